@@ -1,0 +1,1 @@
+"""navfw's built-in controllers. Each is registered in pyproject.toml under `navfw.controllers`."""

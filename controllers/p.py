@@ -1,0 +1,33 @@
+"""The homework's proportional controller, with the bearing error wrapped into [-pi, pi]."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw.interfaces import Controller
+from navfw.params import param
+from navfw.types import Command, RobotState, Target
+
+
+def wrap_angle(angle: float) -> float:
+    """`angle` wrapped into [-pi, pi) (without this the robot loops on sharp turns)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class PParams:
+    pv: float = param(1.0, "gain on distance: v = pv * distance (the homework: 0.02)", low=0.0)
+    pw: float = param(4.0, "gain on bearing error: w = pw * error (the homework: 0.6)", low=0.0)
+
+
+class PController(Controller):
+    """P control: v = pv * distance, w = pw * wrapped bearing error."""
+
+    Params = PParams
+
+    def command(self, state: RobotState, target: Target, dt: float) -> Command:
+        dx = target.point[0] - state.x
+        dy = target.point[1] - state.y
+        bearing = wrap_angle(math.atan2(dy, dx) - state.theta)
+        return Command(self.params.pv * math.hypot(dx, dy), self.params.pw * bearing)

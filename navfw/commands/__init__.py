@@ -1,0 +1,1 @@
+"""navfw sub-commands, one module each (argparse set-up plus a main)."""

@@ -1,0 +1,62 @@
+"""Parsing of the CLI's small value syntaxes (points, --set, --perturb) into typed values."""
+
+from __future__ import annotations
+
+import math
+
+from navfw.errors import BadInput
+
+SET_KINDS = ("world", "planner", "robot", "controller", "estimator")
+
+
+def parse_point(text: str, what: str) -> tuple[float, float]:
+    """'X,Y' -> (x, y); anything else is a one-line BadInput naming the option."""
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        x, y = float(parts[0]), float(parts[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"{what}: {text!r} is not a point X,Y (two finite numbers, e.g. 2.45,-3.55)") from None
+    return x, y
+
+
+def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:
+    """['planner.heuristic=zero', ...] -> {'planner': {'heuristic': 'zero'}, ...}."""
+    out: dict[str, dict[str, str]] = {k: {} for k in SET_KINDS}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        kind, dot, name = key.partition(".")
+        if not sep or not dot or not name:
+            raise BadInput(f"--set {item!r}: expected KIND.KEY=VALUE, e.g. planner.heuristic=octile")
+        if kind not in SET_KINDS:
+            raise BadInput(f"--set {item!r}: KIND must be one of {', '.join(SET_KINDS)}")
+        out[kind][name.strip()] = value.strip()
+    return out
+
+
+def parse_perturb(text: str) -> tuple[int, float, float]:
+    """'N:DX,DY' -> (N, dx, dy)."""
+    n, sep, rest = text.partition(":")
+    try:
+        if not sep:
+            raise ValueError
+        after = int(n)
+        if after < 1:
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"--perturb: {text!r} is not N:DX,DY with N >= 1 (e.g. 15:0,-1.2)") from None
+    dx, dy = parse_point(rest, "--perturb")
+    return after, dx, dy
+
+
+def parse_positive(text: str, what: str) -> float:
+    try:
+        value = float(text)
+        if not (value > 0 and math.isfinite(value)):
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"{what}: {text!r} is not a positive number") from None
+    return value

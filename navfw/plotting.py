@@ -1,0 +1,133 @@
+"""Figures in the homework's style: grid, expanded nodes, path, start/goal, robot trajectory.
+
+matplotlib is imported here only, and only when a figure is drawn.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navfw.types import Plan, WorldDrawing
+
+FREE_COLOUR = "#cfe3f7"
+OBSTACLE_COLOUR = "#8b5a2b"
+PATH_COLOUR = "#7b2cbf"
+TRAJ_COLOUR = "#d62828"
+ARROW_COLOUR = "#2a9d43"
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> None:
+    """Grid cells (obstacles and free), true shapes and landmarks."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Circle, Polygon
+
+    grid = drawing.grid
+    if grid is not None:
+        b = grid.bounds
+        ax.imshow(grid.blocked.astype(np.uint8), origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
+                  cmap=ListedColormap([FREE_COLOUR, OBSTACLE_COLOUR]), vmin=0, vmax=1,
+                  interpolation="nearest", zorder=0)
+        if grid.cost is not None and np.any(grid.cost != 1.0):
+            shown = np.ma.masked_where((grid.cost == 1.0) | grid.blocked, grid.cost)
+            im = ax.imshow(shown, origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
+                           cmap="YlOrBr", alpha=0.55, interpolation="nearest", zorder=0.5)
+            ax.figure.colorbar(im, ax=ax, fraction=0.04, label="terrain cost")
+    for shape in drawing.shapes:
+        if shape["shape"] == "circle":
+            patch = Circle(shape["center"], shape["radius"])
+        else:
+            patch = Polygon(np.asarray(shape["points"]), closed=True)
+        patch.set(facecolor=OBSTACLE_COLOUR, edgecolor="black", linewidth=0.6, zorder=1)
+        ax.add_patch(patch)
+        if footprint > 0 and shape["shape"] == "circle":
+            ax.add_patch(Circle(shape["center"], shape["radius"] + footprint, fill=False,
+                                linestyle="--", edgecolor=OBSTACLE_COLOUR, linewidth=0.6, zorder=1))
+    if len(drawing.landmarks):
+        ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
+                label="landmarks (truth)", zorder=6)
+
+
+def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str = PATH_COLOUR,
+              show_search: bool = True) -> None:
+    """Expanded nodes or the tree/roadmap, then the path."""
+    from matplotlib.collections import LineCollection
+
+    d = plan.drawing
+    if show_search and len(d.edges):
+        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2))
+    if show_search and len(d.expanded):
+        ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
+                label=f"expanded ({len(d.expanded)})", zorder=3)
+    if len(plan.path):
+        ax.plot(plan.path[:, 0], plan.path[:, 1], ".-", color=colour, linewidth=1.6, markersize=4,
+                label=label, zorder=4)
+
+
+def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40) -> None:
+    """The driven trajectory, with heading arrows at regular intervals."""
+    if len(trajectory) < 2:
+        return
+    ax.plot(trajectory[:, 1], trajectory[:, 2], "-", color=TRAJ_COLOUR, linewidth=1.1,
+            label="robot trajectory", zorder=5)
+    idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
+    span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
+    u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
+    ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
+              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6, label="heading")
+
+
+def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
+             trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
+             out: str | Path | None = None, footprint: float = 0.0) -> Any:
+    """Draw one run and save it to `out` (PNG) if given; returns the figure."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.2, 8.4))
+    draw_world(ax, world_drawing, footprint=footprint)
+    draw_plan(ax, plan)
+    for k, replan in enumerate(replans):
+        draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
+    if trajectory is not None:
+        draw_trajectory(ax, trajectory)
+    ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
+    ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
+    grid = world_drawing.grid
+    if grid is not None:
+        b = grid.bounds
+        ax.set_xlim(b.xmin, b.xmax)
+        ax.set_ylim(b.ymin, b.ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="upper right", fontsize=6.5, framealpha=0.85)
+    fig.tight_layout()
+    if out is not None:
+        fig.savefig(out, dpi=130)
+        plt.close(fig)
+    return fig
+
+
+def plot_result(result: Any, out: str | Path) -> Path:
+    """plot.png for a RunResult that still holds its pipeline."""
+    p = result.pipeline
+    inputs = result.inputs
+    title = (f"{inputs['planner']['name']} on {inputs['world']['name']}"
+             + (f" ({inputs['case']})" if inputs.get("case") else "")
+             + f" - {result.status}")
+    traj = result.trajectory if len(result.trajectory) > 1 else None
+    plot_run(p.world.drawing(), result.plan, p.start, p.goal, trajectory=traj,
+             replans=result.replan_plans, title=title, out=out,
+             footprint=p.robot.radius if p.robot is not None else 0.0)
+    return Path(out)

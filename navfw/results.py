@@ -1,0 +1,159 @@
+"""The result of a run, its JSON form (result.json) and its exit code."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navfw import errors
+from navfw.types import Plan, PlanStatus
+
+SCHEMA_VERSION = 1
+
+#: Run statuses, and the CLI exit code of each.
+STATUS_EXIT = {
+    "planned": errors.EXIT_OK,
+    "reached": errors.EXIT_OK,
+    "no_path": errors.EXIT_FAILED,
+    "timeout": errors.EXIT_FAILED,
+    "stuck": errors.EXIT_FAILED,
+    "collision": errors.EXIT_FAILED,
+    "invalid_start": errors.EXIT_BAD_INPUT,
+    "invalid_goal": errors.EXIT_BAD_INPUT,
+}
+
+
+def run_status(plan_status: PlanStatus, mode: str) -> str:
+    """The run status for a run that ended at planning (or plan-only runs)."""
+    if plan_status is PlanStatus.SOLVED:
+        return "planned"
+    if plan_status is PlanStatus.APPROXIMATE:
+        return "no_path"
+    return plan_status.value
+
+
+@dataclass
+class RunResult:
+    """What happened in a run. `to_dict()` is exactly what result.json holds."""
+
+    inputs: dict[str, Any]
+    plan: Plan
+    status: str = "planned"
+    message: str = ""
+    replans: int = 0
+    replan_plans: list[Plan] = field(default_factory=list)
+    total_expanded: int | None = None
+    trajectory: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
+    estimates: np.ndarray | None = None
+    events: list[dict[str, Any]] = field(default_factory=list)
+    collision: dict[str, Any] | None = None
+    goal_error: float | None = None
+    waypoints_reached: int = 0
+    sim_time: float = 0.0
+    steps: int = 0
+    wall_time_s: float = 0.0
+    #: The live plugin objects (for plotting); not serialised.
+    pipeline: Any = field(default=None, repr=False)
+
+    @property
+    def ok(self) -> bool:
+        return STATUS_EXIT.get(self.status, errors.EXIT_FAILED) == errors.EXIT_OK
+
+    @property
+    def exit_code(self) -> int:
+        return STATUS_EXIT.get(self.status, errors.EXIT_FAILED)
+
+    @property
+    def distance_driven(self) -> float:
+        if len(self.trajectory) < 2:
+            return 0.0
+        return float(np.sum(np.hypot(*np.diff(self.trajectory[:, 1:3], axis=0).T)))
+
+    def to_dict(self) -> dict[str, Any]:
+        from navfw import __version__
+
+        d: dict[str, Any] = {
+            "schema_version": SCHEMA_VERSION,
+            "navfw_version": __version__,
+            "inputs": self.inputs,
+            "status": self.status,
+            "message": self.message,
+            "plan": self.plan.as_dict(),
+            "replans": self.replans,
+            "replan_plans": [p.as_dict() for p in self.replan_plans],
+            "expanded_total": self.total_expanded if self.total_expanded is not None
+            else self.plan.stats.expanded,
+            "trajectory": [[float(v) for v in row] for row in self.trajectory],
+            "estimates": None if self.estimates is None
+            else [[float(v) for v in row] for row in self.estimates],
+            "events": self.events,
+            "collision": self.collision,
+            "goal_error": None if self.goal_error is None else float(self.goal_error),
+            "waypoints_reached": self.waypoints_reached,
+            "sim_time": float(self.sim_time),
+            "steps": self.steps,
+            "distance_driven": self.distance_driven,
+            "wall_time_s": self.wall_time_s,
+        }
+        return d
+
+    def save(self, path: str | Path) -> Path:
+        """Write result.json (atomically: a partial file never replaces a good one)."""
+        path = Path(path)
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
+        tmp.replace(path)
+        return path
+
+    def summary_lines(self) -> list[str]:
+        """The console summary."""
+        p = self.plan
+        inp = self.inputs
+        lines = [
+            f"status        {self.status}" + (f"  ({self.message})" if self.message else ""),
+            f"world         {inp['world']['name']}" + (f"  case {inp['case']}" if inp.get("case") else ""),
+            f"planner       {inp['planner']['name']}  mode {inp['mode']}  seed {inp['seed']}",
+            f"start, goal   ({inp['start'][0]:g}, {inp['start'][1]:g}) -> ({inp['goal'][0]:g}, {inp['goal'][1]:g})",
+            f"plan          {p.status.value}, cost {_num(p.cost)}, length {p.length:.3f} m, "
+            f"{len(p.path)} waypoints",
+            f"expanded      {self.plan.stats.expanded}"
+            + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
+            f"planning time {p.stats.time_s * 1000:.1f} ms",
+        ]
+        if len(self.trajectory) > 1 or self.inputs.get("robot"):
+            lines += [
+                f"robot         {inp['robot']['name']} + {inp['controller']['name']}"
+                if inp.get("controller") else f"robot         {inp['robot']['name']}",
+                f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {self.distance_driven:.3f} m",
+                f"replans       {self.replans}",
+                f"goal error    {_num(self.goal_error, 4)} m",
+            ]
+        return lines
+
+
+def load_result(path: str | Path) -> dict[str, Any]:
+    """Read a result.json, checking it is one."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise errors.BadInput(f"{path}: no such file") from None
+    except (OSError, json.JSONDecodeError) as exc:
+        raise errors.BadInput(f"{path}: not a readable result.json ({exc})") from None
+    if not isinstance(data, dict) or "schema_version" not in data:
+        raise errors.BadInput(f"{path}: not a navfw result.json (no schema_version)")
+    if data["schema_version"] > SCHEMA_VERSION:
+        raise errors.BadInput(f"{path}: schema_version {data['schema_version']} is newer than "
+                              f"this navfw understands ({SCHEMA_VERSION})")
+    return data
+
+
+def _num(x: float | None, digits: int = 3) -> str:
+    if x is None or not math.isfinite(x):
+        return "-"
+    return f"{x:.{digits}f}"

@@ -1,0 +1,336 @@
+"""The runner: wires a world, planner, robot, controller and estimator, and simulates.
+
+Modes:
+    plan        plan only
+    follow      plan the whole path, then drive its waypoints in turn
+    interleave  the homework's simultaneous planning and moving: the planner's session gives
+                the next waypoint from the robot's actual position each time one is reached
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from navfw import errors, registry
+from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
+from navfw.noise import streams
+from navfw.results import RunResult, run_status
+from navfw.types import Command, Plan, Point, Problem, RobotState, Target
+
+MODES = ("plan", "follow", "interleave")
+
+
+@dataclass(frozen=True)
+class PluginChoice:
+    """A plugin picked by name, with the parameters the user set (defaults fill the rest)."""
+
+    name: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Perturb:
+    """Displace the robot by (dx, dy) right after it reaches its `after`-th waypoint."""
+
+    after: int
+    dx: float
+    dy: float
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that determines a run; with the same config and seed, the same result."""
+
+    world: PluginChoice = PluginChoice("hw0")
+    planner: PluginChoice = PluginChoice("astar")
+    robot: PluginChoice | None = None
+    controller: PluginChoice | None = None
+    estimator: PluginChoice | None = None
+    case: str | None = None
+    start: Point | None = None
+    goal: Point | None = None
+    mode: str | None = None
+    seed: int = 0
+    perturb: Perturb | None = None
+    waypoint_threshold: float | None = None
+    goal_threshold: float | None = None
+    max_time: float = 20000.0
+    stall_time: float = 120.0
+
+
+@dataclass
+class Pipeline:
+    """The configured plugin instances of one run, and the resolved query."""
+
+    config: RunConfig
+    world: World
+    planner: Planner
+    robot: Robot | None
+    controller: Controller | None
+    estimator: Estimator | None
+    start: Point
+    goal: Point
+    mode: str
+
+    def inputs(self) -> dict[str, Any]:
+        """Every input after defaults, enough to repeat the run."""
+        c = self.config
+        chosen = {"world": self.world, "planner": self.planner, "robot": self.robot,
+                  "controller": self.controller, "estimator": self.estimator}
+        d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
+                             for kind, obj in chosen.items()}
+        d.update(case=c.case, start=list(self.start), goal=list(self.goal), mode=self.mode,
+                 seed=c.seed,
+                 perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
+                 waypoint_threshold=thresholds(self)[0], goal_threshold=thresholds(self)[1],
+                 max_time=c.max_time, stall_time=c.stall_time)
+        return d
+
+
+def build(config: RunConfig) -> Pipeline:
+    """Create and validate every plugin of a run (all bad input is reported before any work)."""
+    if config.mode is not None and config.mode not in MODES:
+        raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
+    world_cls = registry.load("world", config.world.name)
+    world_params = dict(config.world.params)
+    start, goal = config.start, config.goal
+    case_name = config.case
+    if (start is None) != (goal is None):
+        raise errors.BadInput("give both --start and --goal, or neither")
+    if start is None:
+        case_name = case_name or world_cls.default_case
+        if case_name is None:
+            raise errors.BadInput(f"world {config.world.name!r} has no built-in cases; "
+                                  "give --start X,Y and --goal X,Y")
+    elif case_name is not None:
+        raise errors.BadInput("give either --case or --start/--goal, not both")
+    if case_name is not None:
+        if case_name not in world_cls.cases:
+            raise errors.UnknownCase(
+                f"world {config.world.name!r} has no case {case_name!r}"
+                f"{_suggest(case_name, world_cls.cases)} (cases: {', '.join(world_cls.cases)})")
+        case = world_cls.cases[case_name]
+        start, goal = case.start, case.goal
+        world_params = {**case.world_params, **world_params}
+    world = world_cls(**world_params)
+    planner = registry.create("planner", config.planner.name, **config.planner.params)
+    mode = config.mode or ("interleave" if config.controller is not None else "plan")
+    robot = controller = estimator = None
+    if mode != "plan" or config.robot is not None:
+        rc = config.robot or PluginChoice("unicycle")
+        robot = registry.create("robot", rc.name, **rc.params)
+    if mode != "plan":
+        cc = config.controller or PluginChoice("p")
+        controller = registry.create("controller", cc.name, **cc.params)
+        ec = config.estimator or PluginChoice("truth")
+        estimator = registry.create("estimator", ec.name, **ec.params)
+    config = replace(config, case=case_name)
+    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+
+
+def run(config: RunConfig) -> RunResult:
+    """Build the pipeline from `config` and run it."""
+    return run_pipeline(build(config))
+
+
+def run_pipeline(p: Pipeline) -> RunResult:
+    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run."""
+    wall = time.perf_counter()
+    radius = p.robot.radius if p.robot is not None else 0.0
+    problem = Problem(p.world, p.start, p.goal, radius, p.config.seed)
+    plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    result = RunResult(inputs=p.inputs(), plan=plan, pipeline=p)
+    if not plan.solved or p.mode == "plan":
+        result.status = run_status(plan.status, p.mode)
+        result.message = plan.message
+    else:
+        Simulation(p, problem, plan, result).drive()
+    result.wall_time_s = time.perf_counter() - wall
+    return result
+
+
+def thresholds(p: Pipeline) -> tuple[float, float]:
+    """(waypoint, goal) thresholds: 0.005 m on fine grids, 0.08 m on coarse (>= 0.5 m) ones."""
+    auto = 0.08 if p.world.default_resolution >= 0.5 else 0.005
+    wp = p.config.waypoint_threshold if p.config.waypoint_threshold is not None else auto
+    goal = p.config.goal_threshold if p.config.goal_threshold is not None else auto
+    return wp, goal
+
+
+class Simulation:
+    """Drives the robot through the waypoints of a plan or a planning session."""
+
+    def __init__(self, p: Pipeline, problem: Problem, plan: Plan, result: RunResult) -> None:
+        assert p.robot is not None and p.controller is not None and p.estimator is not None
+        self.p = p
+        self.robot, self.controller, self.estimator = p.robot, p.controller, p.estimator
+        self.problem = problem
+        self.plan = plan
+        self.result = result
+        self.noise = streams(p.config.seed, ("robot", "estimator"))
+        self.dt = self.robot.dt
+        self.max_steps = int(math.ceil(p.config.max_time / self.dt))
+        self.stall_steps = max(1, int(math.ceil(p.config.stall_time / self.dt)))
+        self.wp_threshold, self.goal_threshold = thresholds(p)
+        self.state = self.robot.initial_state(p.start)
+        self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
+        self.steps = 0
+        self.t = 0.0
+        self.trajectory: list[tuple[float, float, float, float]] = [(0.0, self.state.x, self.state.y, self.state.theta)]
+        self.estimates: list[tuple[float, float, float, float]] = [(0.0, self.estimate.x, self.estimate.y, self.estimate.theta)]
+        self.reached = 0
+
+    def drive(self) -> None:
+        """Run the mode's waypoint loop, then record the outcome in the result."""
+        status, message = "reached", ""
+        try:
+            if self.p.mode == "follow":
+                self._follow()
+            else:
+                self._interleave()
+            status, message = self._final_leg()
+        except _RunEnded as end:
+            status, message = end.status, end.message
+        except errors.PlanningFailed as exc:
+            status = {errors.PlannerStuck: "stuck", errors.PlannerTimedOut: "timeout"}.get(type(exc), "no_path")
+            message = str(exc)
+        self._record(status, message)
+
+    def _follow(self) -> None:
+        path = self.plan.path
+        for k in range(1, len(path)):
+            self._leg(tuple(path[k]), path[k:], final=False)
+
+    def _interleave(self) -> None:
+        session: PlanSession = self.p.planner.session(self.problem, self.plan)
+        self.session = session
+        while True:
+            waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(self.estimate.position))
+            if waypoint is None:
+                return
+            self._leg(waypoint, None, final=False)
+
+    def _final_leg(self) -> tuple[str, str]:
+        goal = self.p.goal
+        self._leg(goal, None, final=True)
+        return "reached", ""
+
+    def _leg(self, target_point: Point, rest: np.ndarray | None, final: bool) -> None:
+        """Drive until the estimate is within the threshold of `target_point`."""
+        threshold = self.goal_threshold if final else self.wp_threshold
+        target = Target((float(target_point[0]), float(target_point[1])), rest, final)
+        tx, ty = target.point
+        robot, controller, estimator = self.robot, self.controller, self.estimator
+        noise_robot, noise_est = self.noise["robot"], self.noise["estimator"]
+        dt = self.dt
+        state, estimate = self.state, self.estimate
+        traj, ests = self.trajectory, self.estimates
+        leg_start = len(traj) - 1
+        d = best = math.hypot(tx - estimate.x, ty - estimate.y)
+        since_best = 0
+        steps, t = self.steps, self.t
+        while d > threshold:
+            if steps >= self.max_steps:
+                self._sync(state, estimate, steps, t)
+                self._check_collisions(leg_start)
+                raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
+                                "of simulated time")
+            command = controller.command(estimate, target, dt)
+            state = robot.step(state, command, noise_robot)
+            estimate = estimator.update(state, command, noise_est)
+            steps += 1
+            t = steps * dt
+            traj.append((t, state.x, state.y, state.theta))
+            ests.append((t, estimate.x, estimate.y, estimate.theta))
+            d = math.hypot(tx - estimate.x, ty - estimate.y)
+            if d < best - 1e-9:
+                best, since_best = d, 0
+            else:
+                since_best += 1
+                if since_best >= self.stall_steps:
+                    self._sync(state, estimate, steps, t)
+                    self._check_collisions(leg_start)
+                    raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
+                                    f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)")
+        self._sync(state, estimate, steps, t)
+        self._check_collisions(leg_start)
+        if not final:
+            self.reached += 1
+            self._maybe_perturb()
+
+    def _sync(self, state: RobotState, estimate: RobotState, steps: int, t: float) -> None:
+        self.state, self.estimate, self.steps, self.t = state, estimate, steps, t
+
+    def _check_collisions(self, leg_start: int) -> None:
+        points = np.array(self.trajectory[leg_start:])[:, 1:3]
+        hit = self.p.world.trajectory_collision(points, self.robot.radius)
+        if hit is not None:
+            index, what = hit
+            cut = leg_start + index
+            del self.trajectory[cut + 1:]
+            del self.estimates[cut + 1:]
+            t, x, y, _ = self.trajectory[cut]
+            self.result.collision = {"t": t, "x": x, "y": y, "obstacle": what}
+            raise _RunEnded("collision", f"the robot hit {what} at t={t:.1f} s, ({x:.3f}, {y:.3f})")
+
+    def _maybe_perturb(self) -> None:
+        pert = self.p.config.perturb
+        if pert is None or self.reached != pert.after:
+            return
+        s = self.state
+        moved = RobotState(s.x + pert.dx, s.y + pert.dy, s.theta, s.v, s.w, dict(s.extra))
+        self.state = moved
+        # One sensing update at the new pose, without motion: the truth estimator jumps with
+        # the robot; a filter has to relocalise from its measurements.
+        self.estimate = self.estimator.update(moved, Command(0.0, 0.0), self.noise["estimator"])
+        self.trajectory.append((self.t, moved.x, moved.y, moved.theta))
+        self.estimates.append((self.t, self.estimate.x, self.estimate.y, self.estimate.theta))
+        self.result.events.append({"t": self.t, "kind": "perturb", "after_waypoint": pert.after,
+                                   "dx": pert.dx, "dy": pert.dy})
+        hit = self.p.world.trajectory_collision(np.array([[moved.x, moved.y]]), self.robot.radius)
+        if hit is not None:
+            self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
+            raise _RunEnded("collision", f"the perturbation put the robot inside {hit[1]}")
+
+    def _record(self, status: str, message: str) -> None:
+        r = self.result
+        session = getattr(self, "session", None)
+        r.status = status
+        r.message = message
+        r.trajectory = np.array(self.trajectory)
+        if type(self.estimator).__name__ != "TruthEstimator":
+            r.estimates = np.array(self.estimates)
+        r.replans = session.replans if session is not None else 0
+        if session is not None:
+            r.replan_plans = list(session.plans)
+            r.total_expanded = session.expanded
+        r.waypoints_reached = self.reached
+        r.sim_time = self.t
+        r.steps = self.steps
+        r.goal_error = math.dist((self.state.x, self.state.y), self.p.goal)
+
+
+class _RunEnded(Exception):
+    def __init__(self, status: str, message: str) -> None:
+        super().__init__(message)
+        self.status, self.message = status, message
+
+
+def _call_plugin(plugin: Any, fn):
+    """Call into a plugin; an unexpected exception becomes PluginCrashed naming the plugin."""
+    try:
+        return fn()
+    except errors.NavfwError:
+        raise
+    except Exception as exc:
+        raise errors.PluginCrashed(f"{plugin.label()} raised {type(exc).__name__}: {exc}") from exc
+
+
+def _suggest(word: str, options: Any) -> str:
+    from navfw.params import suggest
+    return suggest(word, list(options))

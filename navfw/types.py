@@ -1,0 +1,198 @@
+"""The values that pass between plugins: problems, plans, robot states, commands, drawings."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from navfw import errors
+
+if TYPE_CHECKING:
+    from navfw.interfaces import World
+
+Point = tuple[float, float]
+
+
+class PlanStatus(str, Enum):
+    """How a planning call ended."""
+
+    SOLVED = "solved"
+    APPROXIMATE = "approximate"
+    NO_PATH = "no_path"
+    TIMEOUT = "timeout"
+    STUCK = "stuck"
+    INVALID_START = "invalid_start"
+    INVALID_GOAL = "invalid_goal"
+
+    @property
+    def ok(self) -> bool:
+        return self is PlanStatus.SOLVED
+
+
+_STATUS_ERRORS = {
+    PlanStatus.NO_PATH: errors.NoPathFound,
+    PlanStatus.APPROXIMATE: errors.NoPathFound,
+    PlanStatus.TIMEOUT: errors.PlannerTimedOut,
+    PlanStatus.STUCK: errors.PlannerStuck,
+    PlanStatus.INVALID_START: errors.InvalidStart,
+    PlanStatus.INVALID_GOAL: errors.InvalidGoal,
+}
+
+
+@dataclass
+class Problem:
+    """One planning query: where from, where to, on which world, for how big a robot."""
+
+    world: "World"
+    start: Point
+    goal: Point
+    radius: float = 0.0
+    seed: int = 0
+
+
+@dataclass
+class PlanStats:
+    """What a planner measured while planning (zero where it does not apply)."""
+
+    expanded: int = 0
+    time_s: float = 0.0
+    collision_checks: int = 0
+    motion_checks: int = 0
+    graph_states: int = 0
+    iterations: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        d = {k: getattr(self, k) for k in
+             ("expanded", "time_s", "collision_checks", "motion_checks", "graph_states", "iterations")}
+        d.update(self.extra)
+        return d
+
+
+@dataclass
+class PlanDrawing:
+    """What a plot shows of the search: expanded nodes (world points) and tree/roadmap edges."""
+
+    expanded: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+    edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
+    vertices: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+
+
+@dataclass
+class Plan:
+    """The answer to a Problem: waypoints in world coordinates, cost and status."""
+
+    status: PlanStatus
+    path: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+    cost: float = math.inf
+    stats: PlanStats = field(default_factory=PlanStats)
+    drawing: PlanDrawing = field(default_factory=PlanDrawing)
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status.ok
+
+    @property
+    def length(self) -> float:
+        """Euclidean length of the waypoint polyline."""
+        if len(self.path) < 2:
+            return 0.0
+        return float(np.sum(np.hypot(*np.diff(self.path, axis=0).T)))
+
+    def raise_for_status(self) -> "Plan":
+        """Return self when solved; otherwise raise the typed error matching the status."""
+        if not self.solved:
+            raise _STATUS_ERRORS[self.status](self.message or self.status.value)
+        return self
+
+    def as_dict(self, include_drawing: bool = False) -> dict[str, Any]:
+        d: dict[str, Any] = {
+            "status": self.status.value,
+            "path": [[float(x), float(y)] for x, y in self.path],
+            "cost": _finite_or_none(self.cost),
+            "length": self.length,
+            "expanded": self.stats.expanded,
+            "time_s": self.stats.time_s,
+            "stats": self.stats.as_dict(),
+            "message": self.message,
+        }
+        if include_drawing:
+            d["drawing"] = {"expanded": self.drawing.expanded.tolist(),
+                            "edges": self.drawing.edges.tolist()}
+        return d
+
+
+@dataclass
+class RobotState:
+    """Pose and velocities of a robot; `extra` holds model-specific state (wheel speeds...)."""
+
+    x: float
+    y: float
+    theta: float
+    v: float = 0.0
+    w: float = 0.0
+    extra: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def position(self) -> Point:
+        return (self.x, self.y)
+
+    def copy(self) -> "RobotState":
+        return RobotState(self.x, self.y, self.theta, self.v, self.w, dict(self.extra))
+
+
+@dataclass(frozen=True)
+class Command:
+    """A velocity command: linear v (m/s) and angular w (rad/s)."""
+
+    v: float
+    w: float
+
+
+@dataclass
+class Target:
+    """What a controller steers to: the current waypoint, plus the rest of the path for look-ahead."""
+
+    point: Point
+    path: np.ndarray | None = None
+    final: bool = False
+
+
+@dataclass
+class WorldDrawing:
+    """What a plot shows of a world: its grid, true obstacle shapes and landmarks.
+
+    shapes: list of dicts, {"shape": "circle", "center": [x, y], "radius": r} or
+    {"shape": "polygon", "points": [[x, y], ...]}.
+    """
+
+    grid: Any = None
+    shapes: list[dict[str, Any]] = field(default_factory=list)
+    landmarks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Where a motion first touches an obstacle: fraction t in [0, 1] of the segment, and what."""
+
+    t: float
+    obstacle: str
+
+
+@dataclass(frozen=True)
+class Case:
+    """A named query built into a world, with the world parameters it implies."""
+
+    start: Point
+    goal: Point
+    world_params: dict[str, Any] = field(default_factory=dict)
+    description: str = ""
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None

@@ -1,0 +1,14 @@
+"""Offline A*: the homework's best-first search over the whole grid before moving."""
+
+from __future__ import annotations
+
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import SearchResult, astar
+from planners.grid import GridPlanner
+
+
+class AStar(GridPlanner):
+    """Offline 8-connected grid A* (optimal with an admissible heuristic)."""
+
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        return astar(grid.blocked, start, goal, self.options(), grid.cost)

@@ -1,0 +1,101 @@
+"""Online A*: the homework's robot-bound search, one neighbour step at a time.
+
+Of all the neighbours evaluated only the best (lowest f, then lowest h) is kept, so each
+step goes to a neighbour of the current cell and obstacles are known only once they are
+neighbours. The closed list persists, so the walk visits each cell at most once and always
+ends: at the goal, or at a dead end (status "stuck", with the partial path).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from navfw.errors import PlannerStuck
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import SearchOptions, SearchResult, online_step, path_cost
+from navfw.interfaces import PlanSession
+from navfw.types import Plan, PlanStatus, Point, Problem
+from planners.grid import GridPlanner, endpoint_cells, to_plan
+
+
+class OnlineAStar(GridPlanner):
+    """The homework's online A*: greedy neighbour steps, closed list kept; may get stuck."""
+
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        walk = OnlineWalk(grid, goal, self.options())
+        cells = [start]
+        cell = start
+        while cell != goal:
+            nxt = walk.step(cell)
+            if nxt is None:
+                status = "timeout" if walk.out_of_budget else "stuck"
+                return SearchResult(status, np.array(cells), path_cost(np.array(cells), walk.options.diagonal_cost),
+                                    walk.expanded, np.argwhere(walk.closed)[:, ::-1])
+            cells.append(nxt)
+            cell = nxt
+        path = np.array(cells, dtype=np.int64)
+        return SearchResult("solved", path, walk.g, walk.expanded, np.argwhere(walk.closed)[:, ::-1])
+
+    def solve(self, problem: Problem) -> Plan:
+        plan = super().solve(problem)
+        if plan.status is PlanStatus.STUCK:
+            plan.message = (f"online A* walked into a dead end after {len(plan.path)} cells; "
+                            "every neighbour is blocked or already visited")
+        return plan
+
+    def session(self, problem: Problem, initial: Plan) -> PlanSession:
+        return OnlineSession(self, problem, initial)
+
+
+class OnlineWalk:
+    """The state online A* carries between steps: the closed mask and the g so far."""
+
+    def __init__(self, grid: OccupancyGrid, goal: tuple[int, int], options: SearchOptions) -> None:
+        self.grid = grid
+        self.goal = goal
+        self.options = options
+        self.closed = np.zeros(grid.shape, dtype=bool)
+        self.g = 0.0
+        self.expanded = 0
+        self.out_of_budget = False
+
+    def step(self, current: tuple[int, int]) -> tuple[int, int] | None:
+        """The next cell from `current`, or None at a dead end or when the budget is spent."""
+        if self.options.max_expansions and self.expanded >= self.options.max_expansions:
+            self.out_of_budget = True
+            return None
+        self.expanded += 1
+        found = online_step(self.grid.blocked, current, self.goal, self.closed, self.g,
+                            self.options, self.grid.cost)
+        if found is None:
+            return None
+        cell, self.g = found
+        return cell
+
+
+class OnlineSession(PlanSession):
+    """Interleaved online A*: each waypoint is one step from the robot's actual cell."""
+
+    def __init__(self, planner: OnlineAStar, problem: Problem, initial: Plan) -> None:
+        super().__init__(planner, problem, initial)
+        self.expanded = 0
+        self.grid = planner.grid_for(problem)
+        cells = endpoint_cells(self.grid, problem)
+        assert not isinstance(cells, Plan), "the runner only starts sessions for valid plans"
+        self.goal_cell = cells[1]
+        self.walk = OnlineWalk(self.grid, self.goal_cell, planner.options())
+        self.expected: tuple[int, int] | None = None
+
+    def next_waypoint(self, position: Point) -> Point | None:
+        cell = self.grid.cell_of(*position)
+        if self.expected is not None and cell != self.expected:
+            self.replans += 1   # the robot's actual cell replaces the planner's current node
+        if cell == self.goal_cell:
+            return None
+        nxt = self.walk.step(cell)
+        self.expanded = self.walk.expanded
+        if nxt is None:
+            raise PlannerStuck(f"online A* is stuck at cell {cell}: every neighbour is blocked "
+                               "or already visited")
+        self.expected = nxt
+        return self.grid.center(*nxt)

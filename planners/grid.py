@@ -1,0 +1,98 @@
+"""What every grid planner shares: parameters, the world's grid, cells <-> world points."""
+
+from __future__ import annotations
+
+import math
+import time
+from abc import abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar
+
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import HEURISTICS, SearchOptions, SearchResult
+from navfw.interfaces import PathSession, Planner, PlannerParams
+from navfw.params import param
+from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
+
+
+@dataclass(frozen=True)
+class GridPlannerParams(PlannerParams):
+    heuristic: str = param("auto", "auto = diagonal distance matching diagonal_cost (admissible); "
+                           "octile/chebyshev use D2 = sqrt2 / 1", choices=HEURISTICS)
+    diagonal_cost: float = param(1.0, "cost of a diagonal move in cells (homework: 1; sqrt2 = "
+                                 "Euclidean)", low=1.0, high=2.0)
+    corner_cutting: bool = param(True, "allow a diagonal move past a blocked orthogonal neighbour")
+    resolution: float | None = param(None, "grid cell size in metres (none = the world's own)",
+                                     type=float, low=1e-4)
+    max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
+
+
+class GridPlanner(Planner):
+    """Base of planners that search the world's occupancy grid."""
+
+    Params: ClassVar[type] = GridPlannerParams
+
+    def grid_for(self, problem: Problem) -> OccupancyGrid:
+        """The grid to search: the world's, at the chosen resolution, grown by the robot radius."""
+        return problem.world.occupancy(self.params.resolution, problem.radius)
+
+    def options(self) -> SearchOptions:
+        p = self.params
+        return SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
+                             corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
+                             deadline=time.perf_counter() + p.time_limit)
+
+    def solve(self, problem: Problem) -> Plan:
+        grid = self.grid_for(problem)
+        cells = endpoint_cells(grid, problem)
+        if isinstance(cells, Plan):
+            return cells
+        started = time.perf_counter()
+        result = self.search(grid, cells[0], cells[1])
+        plan = to_plan(result, grid)
+        plan.stats.time_s = time.perf_counter() - started
+        return plan
+
+    @abstractmethod
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        """Search the grid between two free cells."""
+
+    def session(self, problem: Problem, initial: Plan) -> PathSession:
+        return GridPathSession(self, problem, initial)
+
+
+class GridPathSession(PathSession):
+    """Follow the planned cells; replan when the robot's actual cell is not the expected one."""
+
+    def __init__(self, planner: GridPlanner, problem: Problem, initial: Plan) -> None:
+        super().__init__(planner, problem, initial)
+        self.grid = planner.grid_for(problem)
+
+    def displaced(self, position: Point, expected: Point) -> bool:
+        return self.grid.cell_of(*position) != self.grid.cell_of(*expected)
+
+
+def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, int], tuple[int, int]] | Plan:
+    """The start and goal cells, or an invalid_start / invalid_goal Plan if either is blocked."""
+    cells = []
+    for which, point, status in (("start", problem.start, PlanStatus.INVALID_START),
+                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
+        ix, iy = grid.cell_of(*point)
+        ix, iy = min(max(ix, 0), grid.nx - 1), min(max(iy, 0), grid.ny - 1)
+        if grid.blocked[iy, ix]:
+            return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in blocked "
+                        f"cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
+        cells.append((ix, iy))
+    return cells[0], cells[1]
+
+
+def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None = None) -> Plan:
+    """A navfw Plan (world coordinates at cell centres, cost in metres) from a SearchResult."""
+    status = status or PlanStatus(result.status)
+    path = grid.centers(result.path) if len(result.path) else grid.centers(result.path).reshape(0, 2)
+    cost = result.cost * grid.resolution if math.isfinite(result.cost) else math.inf
+    stats = PlanStats(expanded=result.expanded, collision_checks=result.expanded * 8)
+    drawing = PlanDrawing(expanded=grid.centers(result.closed))
+    message = {"no_path": "the search exhausted every reachable cell without reaching the goal",
+               "timeout": "the search used up its time or expansion budget"}.get(result.status, "")
+    return Plan(status, path, cost, stats, drawing, message)

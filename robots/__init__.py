@@ -1,0 +1,1 @@
+"""navfw's built-in robots. Each is registered in pyproject.toml under `navfw.robots`."""

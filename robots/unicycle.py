@@ -1,0 +1,59 @@
+"""The homework's unicycle: multiplicative velocity noise and per-step acceleration limits."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw.interfaces import Robot
+from navfw.noise import Noise
+from navfw.params import param
+from navfw.types import Command, RobotState
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class UnicycleParams:
+    dt: float = param(0.1, "simulation time step in seconds", low=1e-4, high=10.0)
+    noise: float = param(0.1, "std of the multiplicative noise e_v, e_w on v and w (0 = off)",
+                         low=0.0, high=10.0)
+    a_max: float = param(0.288, "maximum linear acceleration in m/s^2", low=1e-6)
+    alpha_max: float = param(5.579, "maximum angular acceleration in rad/s^2", low=1e-6)
+    v_max: float | None = param(None, "linear speed cap in m/s (none = uncapped, as in the homework)",
+                                type=float, low=0.0)
+    w_max: float | None = param(None, "angular speed cap in rad/s (none = uncapped)", type=float,
+                                low=0.0)
+    heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
+    radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
+                          "the body)", low=0.0, high=10.0)
+
+
+def limit(target: float, previous: float, rate: float, dt: float, cap: float | None) -> float:
+    """The homework's rule: change at most rate*dt per step towards `target`, then cap |value|."""
+    if (target - previous) / dt > rate:
+        target = previous + rate * dt
+    elif (target - previous) / dt < -rate:
+        target = previous - rate * dt
+    if cap is not None:
+        target = max(-cap, min(cap, target))
+    return target
+
+
+class Unicycle(Robot):
+    """Unicycle x' = v cos th, y' = v sin th, th' = w, with noise and acceleration limits."""
+
+    Params = UnicycleParams
+
+    def step(self, state: RobotState, command: Command, noise: Noise) -> RobotState:
+        p = self.params
+        dt = p.dt
+        v = limit(command.v, state.v, p.a_max, dt, p.v_max)
+        w = limit(command.w, state.w, p.alpha_max, dt, p.w_max)
+        e_v = noise.normal(p.noise)
+        e_w = noise.normal(p.noise)
+        theta = state.theta
+        x = state.x + v * (1.0 + e_v) * math.cos(theta) * dt
+        y = state.y + v * (1.0 + e_v) * math.sin(theta) * dt
+        theta = (theta + w * (1.0 + e_w) * dt + math.pi) % TWO_PI - math.pi
+        return RobotState(x, y, theta, v, w)

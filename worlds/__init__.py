@@ -1,0 +1,1 @@
+"""navfw's built-in worlds. Each is registered in pyproject.toml under `navfw.worlds`."""

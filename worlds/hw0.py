@@ -1,0 +1,89 @@
+"""The homework's world: the MR.CLAM landmarks as grid obstacles in [-2, 5] x [-6, 6]."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from navfw.grid import OccupancyGrid, inflate, inflate_square
+from navfw.geometry import first_disc_hit
+from navfw.gridworld import GridLayers, GridWorld
+from navfw.params import param
+from navfw.types import Case
+from worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
+
+_COARSE = {"cell_size": 1.0, "inflation": 0.0}
+_FINE = {"cell_size": 0.1}
+
+
+@dataclass(frozen=True)
+class Hw0Params:
+    cell_size: float = param(0.1, "grid cell size in metres (the homework uses 1.0 and 0.1)",
+                             low=0.01, high=7.0)
+    inflation: float = param(0.3, "grow each landmark's cell by this many metres "
+                             "(0.3 on the 0.1 m grid = a 7x7 block)", low=0.0, high=3.0)
+    inflation_shape: str = param("square", "square block (the homework) or disc around the cell",
+                                 choices=("square", "disc"))
+    landmark_radius: float = param(0.1, "physical radius of a landmark, for the runner's collision "
+                                   "check of the driven trajectory (planning uses the grid)",
+                                   low=0.0, high=2.0)
+
+
+class Hw0World(GridWorld):
+    """The homework's landmark map: 15 MR.CLAM landmarks on a grid in [-2, 5] x [-6, 6]."""
+
+    Params = Hw0Params
+    cases = {
+        "coarse-a": Case((0.5, -1.5), (0.5, 1.5), _COARSE, "1.0 m grid"),
+        "coarse-b": Case((4.5, 3.5), (4.5, -1.5), _COARSE, "1.0 m grid"),
+        "coarse-c": Case((-0.5, 5.5), (1.5, -3.5), _COARSE, "1.0 m grid"),
+        "fine-a": Case((2.45, -3.55), (0.95, -1.55), _FINE, "0.1 m grid"),
+        "fine-b": Case((4.95, -0.05), (2.45, 0.25), _FINE, "0.1 m grid"),
+        "fine-c": Case((-0.55, 1.45), (1.95, 3.95), _FINE, "0.1 m grid"),
+    }
+    default_case = "fine-a"
+
+    def build_layers(self) -> GridLayers:
+        xmin, xmax, ymin, ymax = HW0_BOUNDS
+        size = self.params.cell_size
+        nx = int(math.ceil((xmax - xmin) / size - 1e-9))
+        ny = int(math.ceil((ymax - ymin) / size - 1e-9))
+        ids, xy = mrclam_landmarks()
+        raw = np.zeros((ny, nx), dtype=bool)
+        labels = np.full((ny, nx), -1, dtype=np.int32)
+        cells = np.floor((xy - (xmin, ymin)) / size).astype(int)
+        raw[cells[:, 1], cells[:, 0]] = True
+        planning = self._inflate(raw, size)
+        # Label every blocked cell with a landmark whose block holds it (the first listed wins).
+        for k in reversed(range(len(ids))):
+            one = np.zeros_like(raw)
+            one[cells[k, 1], cells[k, 0]] = True
+            labels[self._inflate(one, size)] = k
+        names = tuple(f"landmark {i} at ({x:.2f}, {y:.2f})" for i, (x, y) in zip(ids, xy))
+        return GridLayers(OccupancyGrid(raw, xmin, ymin, size), OccupancyGrid(planning, xmin, ymin, size),
+                          labels, names, np.array(xy))
+
+    def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
+        """Collisions of a driven path with the landmarks as discs (and with the bounds)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        b = self.bounds
+        outside = np.nonzero((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
+                             | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))[0]
+        hit = first_disc_hit(points, self.layers.landmarks, self.params.landmark_radius + radius)
+        first_out = int(outside[0]) if len(outside) else None
+        if hit is not None and (first_out is None or hit[0] <= first_out):
+            return hit[0], self.layers.names[hit[1]]
+        if first_out is not None:
+            return first_out, "the bounds"
+        return None
+
+    def _inflate(self, raw: np.ndarray, size: float) -> np.ndarray:
+        inflation = self.params.inflation
+        if inflation <= 0:
+            return raw.copy()
+        if self.params.inflation_shape == "disc":
+            return inflate(raw, inflation / size)
+        k = int(round(inflation / size))
+        return inflate_square(raw, k)
