@@ -66,6 +66,20 @@ class GridWorld(World):
     def _resampled(self, resolution: float) -> OccupancyGrid:
         return resample(self.layers.planning, resolution)
 
+    def terrain_cost(self, point: Point) -> float:
+        cost = self.layers.planning.cost
+        if cost is None:
+            return 1.0
+        grid = self.layers.planning
+        ix, iy = grid.cell_of(*point)
+        ix, iy = min(max(ix, 0), grid.nx - 1), min(max(iy, 0), grid.ny - 1)
+        return float(cost[iy, ix])
+
+    @property
+    def has_terrain(self) -> bool:
+        cost = self.layers.planning.cost
+        return cost is not None and bool((cost != 1.0).any())
+
     def collision(self, point: Point, radius: float = 0.0) -> str | None:
         x, y = point
         if not self.bounds.contains(x, y):
@@ -151,7 +165,12 @@ def resample(grid: OccupancyGrid, resolution: float) -> OccupancyGrid:
     x0, x1 = np.clip(x0, 0, grid.nx), np.clip(x1, 0, grid.nx)
     y0, y1 = np.clip(y0, 0, grid.ny), np.clip(y1, 0, grid.ny)
     total = (csum[y1][:, x1] - csum[y0][:, x1] - csum[y1][:, x0] + csum[y0][:, x0])
-    return OccupancyGrid(total > 0, grid.xmin, grid.ymin, resolution)
+    cost = None
+    if grid.cost is not None:
+        centres_x = np.clip(((np.arange(nx) + 0.5) * resolution / grid.resolution).astype(int), 0, grid.nx - 1)
+        centres_y = np.clip(((np.arange(ny) + 0.5) * resolution / grid.resolution).astype(int), 0, grid.ny - 1)
+        cost = grid.cost[np.ix_(centres_y, centres_x)]
+    return OccupancyGrid(total > 0, grid.xmin, grid.ymin, resolution, cost)
 
 
 def first_blocked_on_segment(grid: OccupancyGrid, a: Point, b: Point) -> tuple[float, int, int] | None:

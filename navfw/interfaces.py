@@ -90,6 +90,18 @@ class World(Plugin):
         """The occupancy grid grid planners search, at `resolution` (None = the native one),
         with obstacles grown for a footprint of `radius`. Built once and cached."""
 
+    def terrain_cost(self, point: Point) -> float:
+        """Traversal cost multiplier at `point` (1.0 = normal terrain; >= 1 where it is harder).
+
+        Grid planners use the grid's `cost` layer; sampling planners integrate this along paths.
+        """
+        return 1.0
+
+    @property
+    def has_terrain(self) -> bool:
+        """Whether any part of the world costs more than 1.0 to cross."""
+        return False
+
     def is_free(self, point: Point, radius: float = 0.0) -> bool:
         """Whether a footprint of `radius` at `point` is collision-free and inside the bounds."""
         return self.collision(point, radius) is None
