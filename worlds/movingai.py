@@ -1,0 +1,89 @@
+"""MovingAI grid benchmark maps (.map files) as navfw worlds.
+
+Cell (x, y) of the file (column x, line y below the header) is the world point (x + 0.5, y + 0.5):
+one metre per cell, so world y grows with the file's line number. `.`, `G` and `S` are
+passable; `@`, `O`, `T` and `W` are blocked (N. Sturtevant, "Benchmarks for Grid-Based
+Pathfinding", IEEE TCIAIG 4(2), 2012).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from navfw.errors import BadInput
+from navfw.grid import OccupancyGrid
+from navfw.gridworld import GridLayers, GridWorld
+from navfw.params import param
+
+PASSABLE = frozenset(".GS")
+BLOCKED = frozenset("@OTW")
+
+
+@functools.lru_cache(maxsize=16)
+def _read_cached(path: str, mtime_ns: int) -> np.ndarray:
+    return parse_map(Path(path).read_text(errors="replace"), path)
+
+
+def read_map(path: str | Path) -> np.ndarray:
+    """The boolean `blocked[y, x]` array of a MovingAI .map file (read once per file version)."""
+    path = Path(path)
+    try:
+        stat = path.stat()
+    except OSError as exc:
+        raise BadInput(f"{path}: cannot read the map ({exc.strerror})") from None
+    blocked = _read_cached(str(path), stat.st_mtime_ns)
+    return blocked
+
+
+def parse_map(text: str, name: str = "<map>") -> np.ndarray:
+    """Parse .map text: the header (type, height, width, map) then `height` lines of `width` cells."""
+    lines = text.splitlines()
+    header: dict[str, str] = {}
+    i = 0
+    while i < len(lines) and lines[i].strip().lower() != "map":
+        parts = lines[i].split()
+        if len(parts) == 2:
+            header[parts[0].lower()] = parts[1]
+        elif parts:
+            raise BadInput(f"{name}: line {i + 1}: expected 'key value' in the header, got {lines[i]!r}")
+        i += 1
+    if i == len(lines):
+        raise BadInput(f"{name}: no 'map' line: not a MovingAI .map file")
+    try:
+        height, width = int(header["height"]), int(header["width"])
+    except KeyError as exc:
+        raise BadInput(f"{name}: header lacks {exc.args[0]!r}") from None
+    except ValueError:
+        raise BadInput(f"{name}: height/width must be integers") from None
+    rows = lines[i + 1:i + 1 + height]
+    if len(rows) != height:
+        raise BadInput(f"{name}: header says height {height} but the map has {len(rows)} lines")
+    chars = np.array([list(r[:width].ljust(width, "?")) for r in rows]) if height else np.empty((0, width), str)
+    bad = ~np.isin(chars, list(PASSABLE | BLOCKED))
+    if bad.any():
+        y, x = map(int, np.argwhere(bad)[0])
+        raise BadInput(f"{name}: cell ({x}, {y}) is {chars[y, x]!r}, not one of "
+                       f"{''.join(sorted(PASSABLE | BLOCKED))} (or the line is shorter than width {width})")
+    return np.isin(chars, list(BLOCKED))
+
+
+@dataclass(frozen=True)
+class MovingAIParams:
+    file: str = param("", "path to a MovingAI .map file")
+
+
+class MovingAIWorld(GridWorld):
+    """A MovingAI benchmark grid map (.map), one metre per cell."""
+
+    Params = MovingAIParams
+
+    def build_layers(self) -> GridLayers:
+        if not self.params.file:
+            raise BadInput("world 'movingai' needs a map: --set world.file=PATH.map")
+        blocked = read_map(self.params.file)
+        grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
+        return GridLayers(grid, grid)
