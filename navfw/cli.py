@@ -55,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"navfw: error: {exc}", file=sys.stderr)
         return exc.exit_code
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("navfw: interrupted", file=sys.stderr)
         return 130

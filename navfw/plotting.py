@@ -75,12 +75,25 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
                 label=label, zorder=4)
 
 
-def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40) -> None:
-    """The driven trajectory, with heading arrows at regular intervals."""
+def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
+                    jumps: tuple[float, ...] = ()) -> None:
+    """The driven trajectory, with heading arrows at regular intervals.
+
+    `jumps` are times at which the robot was displaced (perturbations): the line breaks there
+    and a dotted line shows the displacement.
+    """
     if len(trajectory) < 2:
         return
-    ax.plot(trajectory[:, 1], trajectory[:, 2], "-", color=TRAJ_COLOUR, linewidth=1.1,
-            label="robot trajectory", zorder=5)
+    # A displacement is recorded as a second sample at the same time: cut before it.
+    cuts = [int(np.searchsorted(trajectory[:, 0], t, side="right")) - 1 for t in jumps]
+    pieces = np.split(trajectory, [c for c in cuts if 0 < c < len(trajectory)])
+    for k, piece in enumerate(pieces):
+        ax.plot(piece[:, 1], piece[:, 2], "-", color=TRAJ_COLOUR, linewidth=1.1,
+                label="robot trajectory" if k == 0 else None, zorder=5)
+        if k:
+            before = pieces[k - 1][-1]
+            ax.plot([before[1], piece[0, 1]], [before[2], piece[0, 2]], ":", color=TRAJ_COLOUR,
+                    linewidth=1.0, label="perturbation" if k == 1 else None, zorder=5)
     idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
@@ -90,7 +103,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40) -> Non
 
 def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
-             out: str | Path | None = None, footprint: float = 0.0) -> Any:
+             out: str | Path | None = None, footprint: float = 0.0,
+             jumps: tuple[float, ...] = ()) -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.2, 8.4))
@@ -99,7 +113,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
-        draw_trajectory(ax, trajectory)
+        draw_trajectory(ax, trajectory, jumps=jumps)
     ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
     ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
     grid = world_drawing.grid
@@ -129,5 +143,6 @@ def plot_result(result: Any, out: str | Path) -> Path:
     traj = result.trajectory if len(result.trajectory) > 1 else None
     plot_run(p.world.drawing(), result.plan, p.start, p.goal, trajectory=traj,
              replans=result.replan_plans, title=title, out=out,
-             footprint=p.robot.radius if p.robot is not None else 0.0)
+             footprint=p.robot.radius if p.robot is not None else 0.0,
+             jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"))
     return Path(out)

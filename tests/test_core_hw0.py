@@ -1,0 +1,56 @@
+"""The hw0 world: the homework's grids, inflation and collision descriptions."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import navfw
+from worlds.landmarks import mrclam_landmarks
+
+
+def test_coarse_grid_blocks_exactly_the_15_landmark_cells():
+    world = navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    grid = world.occupancy()
+    assert grid.shape == (12, 7)
+    assert grid.blocked.sum() == 15
+    _, xy = mrclam_landmarks()
+    cells = np.floor((xy - (-2.0, -6.0)) / 1.0).astype(int)
+    assert grid.blocked[cells[:, 1], cells[:, 0]].all()
+
+
+def test_fine_grid_inflation_is_a_7x7_block_per_landmark():
+    world = navfw.create("world", "hw0")
+    grid = world.occupancy()
+    assert grid.shape == (120, 70)
+    _, xy = mrclam_landmarks()
+    cells = np.floor((xy - (-2.0, -6.0)) / 0.1).astype(int)
+    expected = np.zeros_like(grid.blocked)
+    for ix, iy in cells:
+        expected[max(iy - 3, 0):iy + 4, max(ix - 3, 0):ix + 4] = True
+    assert (grid.blocked == expected).all()
+    assert grid.blocked.sum() == 15 * 49   # no two blocks overlap or leave the map
+
+
+def test_collision_names_the_landmark_and_the_bounds():
+    world = navfw.create("world", "hw0")
+    assert "landmark 7" in world.collision((1.78, -2.44))
+    assert "outside the bounds" in world.collision((6.0, 0.0))
+    assert world.collision((2.45, -3.55)) is None
+
+
+def test_segment_query_is_exact_across_cells():
+    world = navfw.create("world", "hw0")
+    assert world.motion_free((2.45, -3.55), (2.45, -3.05))
+    contact = world.motion_contact((1.0, -2.44), (2.6, -2.44))
+    assert contact is not None and "landmark 7" in contact.obstacle
+    # It enters the block (cells 34..40 in x, i.e. x >= 1.4) at t = (1.4 - 1.0) / 1.6.
+    assert abs(contact.t - 0.4 / 1.6) < 1e-9
+
+
+def test_disc_inflation_option_and_footprint_radius():
+    square = navfw.create("world", "hw0").occupancy().blocked.sum()
+    disc = navfw.create("world", "hw0", inflation_shape="disc").occupancy().blocked.sum()
+    assert 15 < disc < square
+    world = navfw.create("world", "hw0")
+    assert world.occupancy(radius=0.2).blocked.sum() > square
+    assert world.is_free((2.45, -3.55)) and world.is_free((2.45, -3.55), radius=0.2)
