@@ -1,0 +1,1 @@
+"""navfw test suite."""
