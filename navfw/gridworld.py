@@ -199,7 +199,7 @@ def first_blocked_on_segment(grid: OccupancyGrid, a: Point, b: Point) -> tuple[f
             return (max(0.0, min(1.0, t)), ix, iy)
         if ix == end_x and iy == end_y:
             return None
-        if abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
+        if math.isfinite(t_max_x) and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
             t = t_max_x
             ix += step_x
             iy += step_y
@@ -220,19 +220,19 @@ def first_blocked_on_segment(grid: OccupancyGrid, a: Point, b: Point) -> tuple[f
 
 def _start_cell(u: float, du: float, n: int) -> int:
     """Cell index of a segment's start along one axis; on a boundary, the cell it moves into."""
-    cell = math.floor(u)
-    if abs(u - round(u)) < 1e-9:
-        cell = round(u) if du > 0 or du == 0 else round(u) - 1
-        if du == 0:
-            cell = min(max(round(u), 0), n - 1) if round(u) >= n else round(u)
-    return int(cell)
+    return _boundary_cell(u, du, n, moving_in=True)
 
 
 def _end_cell(u: float, du: float, n: int) -> int:
-    """Cell index of a segment's end; on a boundary, the cell it arrives from."""
-    cell = math.floor(u)
-    if abs(u - round(u)) < 1e-9:
-        cell = round(u) - 1 if du > 0 else round(u)
-        if du == 0:
-            cell = min(round(u), n - 1)
-    return int(cell)
+    """Cell index of a segment's end along one axis; on a boundary, the cell it arrives from."""
+    return _boundary_cell(u, du, n, moving_in=False)
+
+
+def _boundary_cell(u: float, du: float, n: int, moving_in: bool) -> int:
+    k = round(u)
+    if abs(u - k) >= 1e-9:
+        return math.floor(u)
+    if du == 0:                 # running along a cell boundary: take the cell above/right of it
+        return min(max(k, 0), n - 1)
+    forward = du > 0
+    return k if forward == moving_in else k - 1
