@@ -19,6 +19,7 @@ import numpy as np
 
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.interfaces import World
+from navfw.params import param
 from navfw.types import Contact, Point, WorldDrawing
 
 _EPS = 1e-12
@@ -35,6 +36,26 @@ class GridLayers:
     landmarks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
 
 
+@dataclass(frozen=True)
+class InflationParams:
+    """The inflation parameter every grid world built from a file shares (inherit from it)."""
+
+    inflation: float = param(0.0, "grow obstacles by a disc of this radius in metres for planning "
+                             "(e.g. the robot's radius; the driven path is checked against the "
+                             "uninflated map)", low=0.0, high=100.0)
+
+
+def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
+    """`raw` with its blocked cells grown by a disc of `radius` metres (a new grid, same cost).
+
+    A cell becomes blocked when its centre is closer than `radius` to a blocked cell's square.
+    """
+    if radius <= 0:
+        return OccupancyGrid(raw.blocked.copy(), raw.xmin, raw.ymin, raw.resolution, raw.cost)
+    return OccupancyGrid(inflate(raw.blocked, radius / raw.resolution), raw.xmin, raw.ymin,
+                         raw.resolution, raw.cost)
+
+
 class GridWorld(World):
     """A world whose obstacles are grid cells. Subclasses implement `build_layers`."""
 
@@ -43,6 +64,10 @@ class GridWorld(World):
     @abstractmethod
     def build_layers(self) -> GridLayers:
         """Build the grid layers (called once, on first use)."""
+
+    def planning_grid(self, raw: OccupancyGrid) -> OccupancyGrid:
+        """The planning grid for `raw`: grown by the world's `inflation` parameter, when it has one."""
+        return inflate_disc(raw, float(getattr(self.params, "inflation", 0.0) or 0.0))
 
     @functools.cached_property
     def layers(self) -> GridLayers:
