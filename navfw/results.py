@@ -51,6 +51,11 @@ class RunResult:
     trajectory: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
     estimates: np.ndarray | None = None
     events: list[dict[str, Any]] = field(default_factory=list)
+    #: When each replan happened: {"step": trajectory index, "t": s, "plan": index into
+    #: replan_plans, or None for a planner that replans without a new full plan}.
+    replan_log: list[dict[str, Any]] = field(default_factory=list)
+    #: The waypoints driven to, in order: [trajectory index where the leg starts, x, y].
+    waypoint_log: list[list[float]] = field(default_factory=list)
     collision: dict[str, Any] | None = None
     goal_error: float | None = None
     waypoints_reached: int = 0
@@ -92,6 +97,8 @@ class RunResult:
             "estimates": None if self.estimates is None
             else [[float(v) for v in row] for row in self.estimates],
             "events": self.events,
+            "replan_log": self.replan_log,
+            "waypoint_log": [[int(k), float(x), float(y)] for k, x, y in self.waypoint_log],
             "collision": self.collision,
             "goal_error": None if self.goal_error is None else float(self.goal_error),
             "waypoints_reached": self.waypoints_reached,

@@ -210,10 +210,21 @@ class Simulation:
         session: PlanSession = self.p.planner.session(self.problem, self.plan)
         self.session = session
         while True:
-            waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(self.estimate.position))
+            before = (session.replans, len(session.plans))
+            try:
+                waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(self.estimate.position))
+            finally:
+                self._log_replans(session, before)
             if waypoint is None:
                 return
             self._leg(waypoint, None, final=False)
+
+    def _log_replans(self, session: PlanSession, before: tuple[int, int]) -> None:
+        """Note the trajectory index of every replan the last session call made (for animations)."""
+        new_replans, new_plans = session.replans - before[0], len(session.plans) - before[1]
+        for k in range(max(new_replans, new_plans)):
+            self.result.replan_log.append({"step": len(self.trajectory) - 1, "t": self.t,
+                                           "plan": before[1] + k if k < new_plans else None})
 
     def _final_leg(self) -> tuple[str, str]:
         goal = self.p.goal
@@ -231,6 +242,7 @@ class Simulation:
         state, estimate = self.state, self.estimate
         traj, ests = self.trajectory, self.estimates
         leg_start = len(traj) - 1
+        self.result.waypoint_log.append([leg_start, tx, ty])
         d = best = math.hypot(tx - estimate.x, ty - estimate.y)
         since_best = 0
         steps, t = self.steps, self.t

@@ -1,16 +1,33 @@
-"""Run one navigation: plan on a world and (with a controller) drive a robot along the plan."""
+"""Run one navigation: plan on a world and (with a controller) drive a robot along the plan.
+
+The run can come from flags, from a scenario file (`navfw run scenario.toml`, flags override
+it), or from a recorded result (`navfw run --replay result.json` repeats it exactly and says
+whether the outcome matched: exit 0 if it did, 1 if not).
+"""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets
 
+#: Flags that define a run (so they cannot be combined with --replay).
+RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
+             "mode", "seed", "sets", "perturb", "waypoint_threshold", "goal_threshold", "max_time")
+DEFAULT_PLUGIN = {"world": "hw0", "planner": "astar", "robot": "unicycle", "controller": "p",
+                  "estimator": "truth"}
+DEFAULT_OUT = "navfw-out"
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--world", default="hw0", help="world plugin (default: hw0)")
-    parser.add_argument("--planner", default="astar", help="planner plugin (default: astar)")
+    parser.add_argument("scenario", nargs="?", metavar="SCENARIO.toml",
+                        help="read the run from a scenario file; flags given too override it")
+    parser.add_argument("--replay", metavar="RESULT.json",
+                        help="repeat the run recorded in a result.json and compare the outcome")
+    parser.add_argument("--world", help="world plugin (default: hw0)")
+    parser.add_argument("--planner", help="planner plugin (default: astar)")
     parser.add_argument("--robot", help="robot plugin (default: unicycle when driving)")
     parser.add_argument("--controller", help="controller plugin; giving one makes the robot drive")
     parser.add_argument("--estimator", help="estimator plugin (default: truth)")
@@ -20,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode", choices=("plan", "follow", "interleave"),
                         help="plan only, follow the whole plan, or plan while moving "
                              "(default: interleave with a controller, else plan)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of every random stream (default 0)")
+    parser.add_argument("--seed", type=int, help="seed of every random stream (default 0)")
     parser.add_argument("--set", action="append", metavar="KIND.KEY=VALUE", dest="sets",
                         help="set a plugin parameter, repeatable (e.g. planner.heuristic=zero)")
     parser.add_argument("--perturb", metavar="N:DX,DY", help="displace the robot by (DX, DY) after "
@@ -28,61 +45,157 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--waypoint-threshold", metavar="M", help="reach distance for waypoints "
                         "(default 0.005 m on fine grids, 0.08 m on grids of 0.5 m or more)")
     parser.add_argument("--goal-threshold", metavar="M", help="reach distance for the goal (same default)")
-    parser.add_argument("--max-time", metavar="S", default="20000",
+    parser.add_argument("--max-time", metavar="S",
                         help="simulated-time bound in seconds; beyond it the run is 'stuck' (default 20000)")
-    parser.add_argument("--out", metavar="DIR", default="navfw-out",
-                        help="write DIR/result.json and DIR/plot.png (default: ./navfw-out)")
+    parser.add_argument("--out", metavar="DIR",
+                        help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
+                             "with --replay nothing is written unless --out is given)")
     parser.add_argument("--no-save", action="store_true", help="write nothing, print the summary only")
+    from navfw.animation import add_arguments as add_animation_arguments
+    add_animation_arguments(parser)
 
 
-def config_from_args(args: argparse.Namespace):
-    """A RunConfig from parsed arguments (all value errors are BadInput)."""
+def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None = None):
+    """A RunConfig from parsed arguments laid over a scenario (all value errors are BadInput)."""
     from navfw.runner import Perturb, PluginChoice, RunConfig
 
+    scenario = scenario or {}
     sets = parse_sets(args.sets)
-    choice = lambda name, kind: None if name is None and not sets[kind] else \
-        PluginChoice(name or {"robot": "unicycle", "controller": "p", "estimator": "truth"}[kind], sets[kind])
+
+    def choice(kind: str, required: bool) -> PluginChoice | None:
+        flag = getattr(args, kind)
+        from_file = scenario.get(kind)
+        name = flag or (from_file["name"] if from_file else None)
+        params: dict[str, Any] = {}
+        if from_file and from_file["name"] == (name or DEFAULT_PLUGIN[kind]):
+            params.update(from_file["params"])
+        params.update(sets[kind])
+        if name is None and not params and not required:
+            return None
+        return PluginChoice(name or DEFAULT_PLUGIN[kind], params)
+
+    if args.start is not None or args.goal is not None:
+        case = None
+        start = None if args.start is None else parse_point(args.start, "--start")
+        goal = None if args.goal is None else parse_point(args.goal, "--goal")
+    elif args.case is not None:
+        case, start, goal = args.case, None, None
+    else:
+        case, start, goal = scenario.get("case"), scenario.get("start"), scenario.get("goal")
+    perturb = parse_perturb(args.perturb) if args.perturb is not None else scenario.get("perturb")
+    controller = choice("controller", False)
     return RunConfig(
-        world=PluginChoice(args.world, sets["world"]),
-        planner=PluginChoice(args.planner, sets["planner"]),
-        robot=choice(args.robot, "robot"),
-        controller=None if args.controller is None else PluginChoice(args.controller, sets["controller"]),
-        estimator=choice(args.estimator, "estimator"),
-        case=args.case,
-        start=None if args.start is None else parse_point(args.start, "--start"),
-        goal=None if args.goal is None else parse_point(args.goal, "--goal"),
-        mode=args.mode,
-        seed=args.seed,
-        perturb=None if args.perturb is None else Perturb(*parse_perturb(args.perturb)),
-        waypoint_threshold=None if args.waypoint_threshold is None
-        else parse_positive(args.waypoint_threshold, "--waypoint-threshold"),
-        goal_threshold=None if args.goal_threshold is None
-        else parse_positive(args.goal_threshold, "--goal-threshold"),
-        max_time=parse_positive(args.max_time, "--max-time"),
+        world=choice("world", True),
+        planner=choice("planner", True),
+        robot=choice("robot", False),
+        controller=controller,
+        estimator=choice("estimator", False),
+        case=case, start=start, goal=goal,
+        mode=args.mode if args.mode is not None else scenario.get("mode"),
+        seed=args.seed if args.seed is not None else scenario.get("seed", 0),
+        perturb=None if perturb is None else Perturb(*perturb),
+        waypoint_threshold=_number(args.waypoint_threshold, "--waypoint-threshold",
+                                   scenario.get("waypoint_threshold")),
+        goal_threshold=_number(args.goal_threshold, "--goal-threshold", scenario.get("goal_threshold")),
+        max_time=_number(args.max_time, "--max-time", scenario.get("max_time", 20000.0)),
+        stall_time=scenario.get("stall_time", 120.0),
     )
+
+
+def _number(flag: str | None, what: str, fallback: float | None) -> float | None:
+    return fallback if flag is None else parse_positive(flag, what)
 
 
 def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
     from navfw.runner import build, run_pipeline
 
-    config = config_from_args(args)
+    if args.replay is not None:
+        return replay(args)
+    scenario: dict[str, Any] = {}
+    if args.scenario is not None:
+        from navfw.scenario import load_scenario
+        scenario = load_scenario(args.scenario)
+    config = config_from_args(args, scenario)
     if config.controller is None and (config.mode in ("follow", "interleave")):
         from dataclasses import replace
         from navfw.runner import PluginChoice
         config = replace(config, controller=PluginChoice("p"))
+    animate = args.animate or scenario.get("animate")
+    options = _animation_options(args, animate)
     pipeline = build(config)
     result = run_pipeline(pipeline)
     for line in result.summary_lines():
         print(line)
     if result.status in ("invalid_start", "invalid_goal"):
         raise BadInput(result.message)
-    if not args.no_save:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        result.save(out / "result.json")
-        from navfw.plotting import plot_result
-
-        plot_result(result, out / "plot.png")
-        print(f"wrote         {out / 'result.json'}, {out / 'plot.png'}")
+    _write(result, None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT))
+    if animate:
+        _animate(result, animate, options)
     return result.exit_code
+
+
+def replay(args: argparse.Namespace) -> int:
+    """`--replay result.json`: rebuild the recorded run, repeat it, compare, exit 0 / 1."""
+    from navfw import __version__
+    from navfw.errors import BadInput
+    from navfw.replay import compare
+    from navfw.results import load_result
+    from navfw.runner import build, run_pipeline
+    from navfw.scenario import config_from_inputs
+
+    given = [name for name in RUN_FLAGS if getattr(args, name) is not None]
+    if args.scenario is not None or given:
+        extra = ["SCENARIO"] if args.scenario is not None else []
+        flags = extra + ["--" + g.replace("_", "-").replace("sets", "set") for g in given]
+        raise BadInput(f"--replay repeats the recorded run exactly; drop {', '.join(flags)} "
+                       "(to change a recorded run, write a scenario file)")
+    recorded = load_result(args.replay)
+    options = _animation_options(args, args.animate)
+    if "inputs" not in recorded:
+        raise BadInput(f"{args.replay}: has no `inputs` to replay")
+    config = config_from_inputs(recorded["inputs"], args.replay)
+    result = run_pipeline(build(config))
+    for line in result.summary_lines():
+        print(line)
+    if recorded.get("navfw_version") not in (None, __version__):
+        print(f"note          recorded with navfw {recorded['navfw_version']}, replayed with {__version__}")
+    checks = compare(recorded, result)
+    for check in checks:
+        print(f"{'same' if check.ok else 'DIFFERS':13} {check.what}" + (f": {check.detail}" if check.detail else ""))
+    if not args.no_save and args.out is not None:
+        _write(result, Path(args.out))
+    if args.animate:
+        _animate(result, args.animate, options)
+    bad = [c.what for c in checks if not c.ok]
+    if bad:
+        print(f"replay        the outcome DIFFERS from {args.replay} ({', '.join(bad)})")
+        return 1
+    print(f"replay        the outcome matched {args.replay} exactly")
+    return 0
+
+
+def _write(result: Any, out: Path | None) -> None:
+    if out is None:
+        return
+    out.mkdir(parents=True, exist_ok=True)
+    result.save(out / "result.json")
+    from navfw.plotting import plot_result
+
+    plot_result(result, out / "plot.png")
+    print(f"wrote         {out / 'result.json'}, {out / 'plot.png'}")
+
+
+def _animation_options(args: argparse.Namespace, animate: str | None):
+    """Validate the animation flags before the run (a bad file type should not cost a run)."""
+    if not animate:
+        return None
+    from navfw.animation import options_from_args
+    return options_from_args(args, animate)
+
+
+def _animate(result: Any, path: str, options: Any) -> None:
+    from navfw.animation import animate, view_of_result
+
+    written = animate(view_of_result(result), path, options)
+    print(f"animated      {written.path} ({len(written.frames)} frames, {written.size[0]}x{written.size[1]} px)")

@@ -1,0 +1,439 @@
+"""Animated runs (GIF, or MP4 through ffmpeg): the robot driving, the current plan, replans as
+they happen and, for sampling planners, the tree growing edge by edge.
+
+Frames are drawn with matplotlib's Agg canvas, blitting the changing artists over a static
+background, and written with Pillow (GIF, one shared palette) or piped to ffmpeg (MP4).
+The size is bounded by default (at most `max_frames` frames, `dpi` dots per inch).
+matplotlib is imported only when an animation is made.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from navfw.errors import BadInput
+
+ROBOT_COLOUR = (230, 0, 126)          # a magenta used by nothing else: tests find the robot by it
+ROBOT_HEX = "#%02x%02x%02x" % ROBOT_COLOUR
+REPLAN_COLOUR = "#f77f00"
+FORMATS = (".gif", ".mp4")
+
+
+@dataclass(frozen=True)
+class AnimationOptions:
+    """How an animation is sampled and sized."""
+
+    stride: int | None = None      # trajectory steps per frame; None = as needed for max_frames
+    max_frames: int = 120          # bound on the driving frames (tree growth adds tree_frames)
+    dpi: int = 100
+    fps: int = 15
+    tree_frames: int = 30          # frames spent growing a sampling planner's tree (0 = none)
+    hold: float = 1.5              # seconds the last frame stays up
+
+
+@dataclass
+class RunView:
+    """What an animation (or a redraw) shows of a run; built from a live result or a result.json."""
+
+    world: Any                     # a WorldDrawing
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    plan_path: np.ndarray
+    trajectory: np.ndarray         # (N, 4): t, x, y, theta
+    tree_edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
+    replan_paths: list[np.ndarray] = field(default_factory=list)
+    replan_log: list[dict[str, Any]] = field(default_factory=list)
+    waypoint_log: list[list[float]] = field(default_factory=list)
+    footprint: float = 0.0
+    title: str = ""
+
+
+@dataclass
+class Frame:
+    """One frame: which trajectory index the robot is at, and how much of the tree is shown."""
+
+    step: int | None               # None: before driving (tree growth / plan reveal)
+    edges: int = 0
+    path: bool = True
+    duration: float = 0.0          # seconds; 0 = 1 / fps
+
+
+@dataclass
+class AnimationInfo:
+    """What was written, and how to find things in it (used by tests and the CLI)."""
+
+    path: Path
+    frames: list[Frame]
+    size: tuple[int, int]          # (width, height) in pixels
+    to_pixel: Callable[[np.ndarray], np.ndarray]  # world (N, 2) -> pixel (N, 2), row 0 at the top
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The --animate flags shared by `run` and `plot`."""
+    d = AnimationOptions()
+    parser.add_argument("--animate", metavar="FILE.gif|FILE.mp4",
+                        help="also write an animation of the run (MP4 needs ffmpeg)")
+    parser.add_argument("--animate-stride", metavar="N", type=int,
+                        help="trajectory steps per frame (default: enough to fit --animate-max-frames)")
+    parser.add_argument("--animate-max-frames", metavar="N", type=int, default=d.max_frames,
+                        help=f"at most N frames of driving (default {d.max_frames})")
+    parser.add_argument("--animate-dpi", metavar="N", type=int, default=d.dpi,
+                        help=f"resolution in dots per inch; the figure is about 6 inches (default {d.dpi})")
+    parser.add_argument("--animate-fps", metavar="N", type=int, default=d.fps,
+                        help=f"frames per second (default {d.fps})")
+    parser.add_argument("--animate-tree-frames", metavar="N", type=int, default=d.tree_frames,
+                        help=f"frames showing a sampling planner's tree grow (default {d.tree_frames}, 0 = off)")
+
+
+def options_from_args(args: argparse.Namespace, path: str) -> AnimationOptions:
+    """Validated AnimationOptions from the flags, checking the output format first."""
+    check_target(path)
+    for name, low, high in (("animate_stride", 1, 10**9), ("animate_max_frames", 2, 100000),
+                            ("animate_dpi", 10, 600), ("animate_fps", 1, 120),
+                            ("animate_tree_frames", 0, 10000)):
+        value = getattr(args, name, None)
+        if value is not None and not low <= value <= high:
+            flag = "--" + name.replace("_", "-")
+            raise BadInput(f"{flag}: {value} is out of range [{low}, {high}]")
+    d = AnimationOptions()
+    return AnimationOptions(stride=getattr(args, "animate_stride", None),
+                            max_frames=getattr(args, "animate_max_frames", d.max_frames),
+                            dpi=getattr(args, "animate_dpi", d.dpi),
+                            fps=getattr(args, "animate_fps", d.fps),
+                            tree_frames=getattr(args, "animate_tree_frames", d.tree_frames))
+
+
+def check_target(path: str | Path) -> None:
+    """BadInput unless `path` is a .gif, or an .mp4 with ffmpeg available."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise BadInput(f"--animate {str(path)!r}: the file must end in .gif or .mp4")
+    if suffix == ".mp4" and ffmpeg_path() is None:
+        raise BadInput(f"--animate {str(path)!r}: MP4 needs ffmpeg, which was not found on PATH "
+                       "(install it, or `pip install imageio-ffmpeg`); use a .gif instead")
+
+
+def ffmpeg_path() -> str | None:
+    """The ffmpeg executable: on PATH, else the one bundled by imageio-ffmpeg if installed."""
+    found = shutil.which("ffmpeg")
+    if found:
+        return found
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    try:
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except Exception:
+        return None
+
+
+# ------------------------------------------------------------------------------ building views
+
+def view_of_result(result: Any) -> RunView:
+    """The view of a live RunResult (it still holds its plugins, so the tree is available)."""
+    p = result.pipeline
+    inputs = result.inputs
+    return RunView(
+        world=p.world.drawing(), start=tuple(p.start), goal=tuple(p.goal),
+        plan_path=np.asarray(result.plan.path, dtype=float).reshape(-1, 2),
+        trajectory=np.asarray(result.trajectory, dtype=float).reshape(-1, 4),
+        tree_edges=np.asarray(result.plan.drawing.edges, dtype=float).reshape(-1, 2, 2),
+        replan_paths=[np.asarray(r.path, dtype=float).reshape(-1, 2) for r in result.replan_plans],
+        replan_log=list(getattr(result, "replan_log", [])),
+        waypoint_log=list(getattr(result, "waypoint_log", [])),
+        footprint=p.robot.radius if p.robot is not None else 0.0,
+        title=title_of(inputs, result.status))
+
+
+def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
+    """The view of a saved result.json (no search tree: result.json does not keep it)."""
+    inputs = data["inputs"]
+    robot = inputs.get("robot") or {}
+    return RunView(
+        world=world.drawing(), start=tuple(inputs["start"]), goal=tuple(inputs["goal"]),
+        plan_path=np.asarray(data["plan"]["path"], dtype=float).reshape(-1, 2),
+        trajectory=np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4),
+        replan_paths=[np.asarray(r["path"], dtype=float).reshape(-1, 2)
+                      for r in data.get("replan_plans", [])],
+        replan_log=list(data.get("replan_log") or []),
+        waypoint_log=list(data.get("waypoint_log") or []),
+        footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0),
+        title=title_of(inputs, data.get("status", "")))
+
+
+def title_of(inputs: dict[str, Any], status: str) -> str:
+    return (f"{inputs['planner']['name']} on {inputs['world']['name']}"
+            + (f" ({inputs['case']})" if inputs.get("case") else "") + f" - {status}")
+
+
+# ------------------------------------------------------------------------------ frame schedule
+
+def schedule(view: RunView, options: AnimationOptions) -> list[Frame]:
+    """Which frames to draw: tree growth (if any), then the drive sampled every `stride` steps,
+    always including each replan's step and the last step."""
+    frames: list[Frame] = []
+    n_edges = len(view.tree_edges)
+    n = len(view.trajectory)
+    if n_edges and options.tree_frames > 0:
+        k = min(options.tree_frames, n_edges)
+        for i in range(1, k + 1):
+            frames.append(Frame(None, edges=int(math.ceil(n_edges * i / k)), path=False))
+        frames.append(Frame(None, edges=n_edges, path=True, duration=0.6))
+    elif n < 2 and len(view.plan_path) > 1:
+        frames.append(Frame(None, path=False, duration=0.4))
+        frames.append(Frame(None, path=True))
+    if n >= 2:
+        stride = options.stride or max(1, int(math.ceil((n - 1) / max(1, options.max_frames - 1))))
+        steps = set(range(0, n, stride)) | {n - 1}
+        steps |= {int(e["step"]) for e in view.replan_log if 0 <= int(e["step"]) < n}
+        replan_steps = {int(e["step"]) for e in view.replan_log}
+        frames += [Frame(s, edges=n_edges, duration=0.5 if s in replan_steps else 0.0)
+                   for s in sorted(steps)]
+    if not frames:
+        frames.append(Frame(None))
+    frames[-1].duration = max(frames[-1].duration, options.hold)
+    return frames
+
+
+def current_path(view: RunView, step: int) -> tuple[np.ndarray, int]:
+    """The plan being followed at trajectory index `step`, and how many replans came before."""
+    path, count = view.plan_path, 0
+    for k, event in enumerate(view.replan_log):
+        if int(event["step"]) > step:
+            break
+        count = k + 1
+        plan = event.get("plan")
+        if plan is not None and plan < len(view.replan_paths):
+            path = view.replan_paths[plan]
+        else:   # a replan without a full plan (online search): the waypoints it drove to next
+            path = np.array([w[1:] for w in view.waypoint_log if w[0] >= int(event["step"])]
+                            or np.empty((0, 2))).reshape(-1, 2)
+    return path, count
+
+
+def current_waypoint(view: RunView, step: int) -> tuple[float, float] | None:
+    point = None
+    for w in view.waypoint_log:
+        if w[0] > step:
+            break
+        point = (w[1], w[2])
+    return point
+
+
+# ------------------------------------------------------------------------------------ drawing
+
+def animate(view: RunView, path: str | Path, options: AnimationOptions | None = None, *,
+            progress: bool = True) -> AnimationInfo:
+    """Render `view` to `path` (.gif or .mp4) and return where things are in the frames."""
+    options = options or AnimationOptions()
+    path = Path(path)
+    check_target(path)
+    frames = schedule(view, options)
+    canvas = _Canvas(view, options)
+    bar = Progress(len(frames), f"animating {path.name}") if progress else None
+    images = []
+    try:
+        for k, frame in enumerate(frames):
+            images.append(canvas.render(frame))
+            if bar:
+                bar.update(k + 1)
+    finally:
+        if bar:
+            bar.close()
+        canvas.close()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    durations = [f.duration or 1.0 / options.fps for f in frames]
+    if path.suffix.lower() == ".gif":
+        _write_gif(images, durations, path)
+    else:
+        _write_mp4(images, durations, options.fps, path)
+    return AnimationInfo(path, frames, (images[0].shape[1], images[0].shape[0]), canvas.to_pixel)
+
+
+class _Canvas:
+    """A figure with a static background and the artists that change from frame to frame."""
+
+    def __init__(self, view: RunView, options: AnimationOptions) -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.collections import LineCollection
+        from matplotlib.patches import Circle
+
+        from navfw.plotting import PATH_COLOUR, TRAJ_COLOUR, draw_world
+
+        self.view = view
+        self.plt = plt
+        grid = view.world.grid
+        if grid is not None:
+            b = grid.bounds
+            xlim, ylim = (b.xmin, b.xmax), (b.ymin, b.ymax)
+        else:
+            pts = np.vstack([view.trajectory[:, 1:3], view.plan_path, [view.start, view.goal]])
+            pad = 0.05 * max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1.0)
+            xlim = (pts[:, 0].min() - pad, pts[:, 0].max() + pad)
+            ylim = (pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+        w, h = xlim[1] - xlim[0], ylim[1] - ylim[0]
+        scale = 6.0 / max(w, h)
+        figsize = (max(2.5, w * scale + 0.7), max(2.5, h * scale + 0.6))
+        self.fig, ax = plt.subplots(figsize=figsize, dpi=options.dpi)
+        self.ax = ax
+        draw_world(ax, view.world, footprint=view.footprint)
+        ax.plot(*view.start, "o", color="#1b9e3e", markersize=8, markeredgecolor="black", zorder=7)
+        ax.plot(*view.goal, "D", color="#1b9e3e", markersize=7, markeredgecolor="black", zorder=7)
+        ax.set_xlim(*xlim)
+        ax.set_ylim(*ylim)
+        ax.set_aspect("equal")
+        ax.tick_params(labelsize=6)
+        self.fig.suptitle(view.title, fontsize=8)
+        self.fig.tight_layout(rect=(0, 0, 1, 0.93))
+        # The changing artists (animated=True keeps them out of the background).
+        self.tree = LineCollection([], colors="#888888", linewidths=0.4, alpha=0.7, zorder=2, animated=True)
+        ax.add_collection(self.tree)
+        (self.plan,) = ax.plot([], [], ".-", color=PATH_COLOUR, linewidth=1.4, markersize=3, zorder=4,
+                               animated=True)
+        (self.traj,) = ax.plot([], [], "-", color=TRAJ_COLOUR, linewidth=1.1, zorder=5, animated=True)
+        (self.replans,) = ax.plot([], [], "x", color=REPLAN_COLOUR, markersize=7, mew=2, zorder=8,
+                                  animated=True)
+        (self.waypoint,) = ax.plot([], [], "+", color="black", markersize=8, zorder=8, animated=True)
+        size = max(view.footprint, 0.013 * max(w, h))
+        self.robot = Circle((0, 0), size, facecolor=ROBOT_HEX, edgecolor="none", zorder=9, animated=True)
+        ax.add_patch(self.robot)
+        self.robot_size = size
+        (self.heading,) = ax.plot([], [], "-", color="black", linewidth=1.0, zorder=10, animated=True)
+        self.status = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=7,
+                              zorder=11, animated=True,
+                              bbox=dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.5))
+        from matplotlib.lines import Line2D
+        legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
+                  Line2D([], [], color=TRAJ_COLOUR, label="driven"),
+                  Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none", label="replan"),
+                  Line2D([], [], color=ROBOT_HEX, marker="o", linestyle="none", label="robot")]
+        if len(view.tree_edges):
+            legend.insert(0, Line2D([], [], color="#888888", label="tree"))
+        ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
+        self.fig.canvas.draw()
+        self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        self.height = int(self.fig.bbox.height)
+
+    def to_pixel(self, points: np.ndarray) -> np.ndarray:
+        """World points -> pixel (column, row) in the rendered frames, row 0 at the top."""
+        display = self.ax.transData.transform(np.asarray(points, dtype=float).reshape(-1, 2))
+        return np.column_stack((display[:, 0], self.height - display[:, 1]))
+
+    def render(self, frame: Frame) -> np.ndarray:
+        v = self.view
+        canvas = self.fig.canvas
+        canvas.restore_region(self.background)
+        self.tree.set_segments(v.tree_edges[:frame.edges])
+        artists: list[Any] = [self.tree]
+        if frame.step is None:
+            path, replans = (v.plan_path if frame.path else np.empty((0, 2))), 0
+            text = f"growing the tree: {frame.edges} edges" if not frame.path and frame.edges else "plan"
+            self.plan.set_data(path[:, 0], path[:, 1])
+            artists.append(self.plan)
+        else:
+            s = frame.step
+            path, replans = current_path(v, s)
+            self.plan.set_data(path[:, 0], path[:, 1])
+            traj = v.trajectory[:s + 1]
+            self.traj.set_data(traj[:, 1], traj[:, 2])
+            done = [e for e in v.replan_log if int(e["step"]) <= s]
+            spots = v.trajectory[[int(e["step"]) for e in done], 1:3] if done else np.empty((0, 2))
+            self.replans.set_data(spots[:, 0], spots[:, 1])
+            wp = current_waypoint(v, s)
+            self.waypoint.set_data(*(([wp[0]], [wp[1]]) if wp else ([], [])))
+            t, x, y, theta = v.trajectory[s]
+            self.robot.center = (x, y)
+            r = self.robot_size
+            self.heading.set_data([x, x + 1.6 * r * math.cos(theta)], [y, y + 1.6 * r * math.sin(theta)])
+            just = any(int(e["step"]) == s for e in v.replan_log)
+            text = f"t = {t:.1f} s   replans {replans}" + ("   REPLAN" if just else "")
+            artists += [self.plan, self.traj, self.replans, self.waypoint, self.robot, self.heading]
+        self.status.set_text(text)
+        artists.append(self.status)
+        for artist in artists:
+            self.ax.draw_artist(artist)
+        canvas.blit(self.fig.bbox)
+        return np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
+
+    def close(self) -> None:
+        self.plt.close(self.fig)
+
+
+def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> None:
+    """One palette for all frames (built from the last frame, with the robot's colour forced in)."""
+    from PIL import Image
+
+    last = images[-1]
+    swatch = np.zeros((max(8, last.shape[0] // 8), last.shape[1], 3), dtype=np.uint8)
+    swatch[:] = ROBOT_COLOUR
+    palette = Image.fromarray(np.vstack([last, swatch])).quantize(colors=96, method=Image.Quantize.MEDIANCUT)
+    frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    tmp = path.with_name(path.name + ".tmp.gif")
+    frames[0].save(tmp, save_all=True, append_images=frames[1:], loop=0,
+                   duration=[max(20, int(round(d * 1000))) for d in durations], optimize=False)
+    tmp.replace(path)
+
+
+def _write_mp4(images: list[np.ndarray], durations: list[float], fps: int, path: Path) -> None:
+    """Pipe raw RGB frames to ffmpeg (each repeated to last its duration at `fps`)."""
+    exe = ffmpeg_path()
+    if exe is None:
+        raise BadInput("MP4 needs ffmpeg, which was not found")
+    h, w = images[0].shape[:2]
+    cmd = [exe, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
+           "-r", str(fps), "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
+           "-c:v", "libx264", str(path)]
+    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdin is not None
+    try:
+        for image, duration in zip(images, durations):
+            data = np.ascontiguousarray(image).tobytes()
+            for _ in range(max(1, int(round(duration * fps)))):
+                proc.stdin.write(data)
+        proc.stdin.close()
+    except BrokenPipeError:
+        pass
+    err = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
+    if proc.wait() != 0:
+        raise BadInput(f"ffmpeg could not write {path}: {err.strip().splitlines()[-1] if err.strip() else 'failed'}")
+
+
+class Progress:
+    """A progress bar on stderr; on a non-terminal, a plain line every 10 %."""
+
+    def __init__(self, total: int, label: str, stream: Any = None) -> None:
+        self.total, self.label = max(1, total), label
+        self.stream = stream or sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.shown = -1
+
+    def update(self, done: int) -> None:
+        fraction = done / self.total
+        if self.tty:
+            filled = int(fraction * 30)
+            self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (30 - filled)}] {done}/{self.total} frames")
+            self.stream.flush()
+        else:
+            tenth = int(fraction * 10)
+            if tenth > self.shown:
+                self.shown = tenth
+                self.stream.write(f"{self.label}: {done}/{self.total} frames ({tenth * 10}%)\n")
+                self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()

@@ -1,0 +1,68 @@
+"""Redraw a saved run from its result.json, without rerunning it (optionally as an animation).
+
+The world is rebuilt from the recorded inputs through the plugin registry; the plan, the
+replans and the driven trajectory come from the file.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("result", metavar="RESULT.json", help="a result.json written by `navfw run`")
+    parser.add_argument("--out", metavar="FILE.png",
+                        help="where to write the figure (default: RESULT.png next to the result)")
+    from navfw.animation import add_arguments as add_animation_arguments
+    add_animation_arguments(parser)
+
+
+def saved_plan(d: dict[str, Any]):
+    """A Plan from its result.json form (path, status, cost; no search drawing)."""
+    from navfw.types import Plan, PlanStatus
+
+    cost = d.get("cost")
+    return Plan(PlanStatus(d["status"]), np.asarray(d.get("path") or [], dtype=float).reshape(-1, 2),
+                cost if cost is not None else float("inf"), message=d.get("message", ""))
+
+
+def world_of(inputs: dict[str, Any], where: str):
+    """The recorded world, rebuilt with every recorded parameter."""
+    from navfw import registry
+    from navfw.errors import BadInput
+
+    try:
+        world = inputs["world"]
+        return registry.create("world", world["name"], **dict(world.get("params") or {}))
+    except (KeyError, TypeError) as exc:
+        raise BadInput(f"{where}: its inputs do not name a world ({exc})") from None
+
+
+def main(args: argparse.Namespace) -> int:
+    from navfw.animation import options_from_args, title_of, view_of_saved
+    from navfw.plotting import plot_run
+    from navfw.results import load_result
+
+    data = load_result(args.result)
+    options = options_from_args(args, args.animate) if args.animate else None
+    inputs = data["inputs"]
+    world = world_of(inputs, args.result)
+    out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
+    trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
+    robot = inputs.get("robot") or {}
+    plot_run(world.drawing(), saved_plan(data["plan"]), tuple(inputs["start"]), tuple(inputs["goal"]),
+             trajectory=trajectory if len(trajectory) > 1 else None,
+             replans=[saved_plan(p) for p in data.get("replan_plans", [])],
+             title=title_of(inputs, data.get("status", "")), out=out,
+             footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0))
+    print(f"wrote         {out}")
+    if args.animate:
+        from navfw.animation import animate
+
+        info = animate(view_of_saved(data, world), args.animate, options)
+        print(f"animated      {info.path} ({len(info.frames)} frames, {info.size[0]}x{info.size[1]} px)")
+    return 0
