@@ -318,8 +318,7 @@ class _Canvas:
         from matplotlib.lines import Line2D
         legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
                   Line2D([], [], color=TRAJ_COLOUR, label="driven"),
-                  Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none", label="replan"),
-                  Line2D([], [], color=ROBOT_HEX, marker="o", linestyle="none", label="robot")]
+                  Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none", label="replan")]
         if len(view.tree_edges):
             legend.insert(0, Line2D([], [], color="#888888", label="tree"))
         ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
