@@ -296,8 +296,8 @@ class _Canvas:
         ax.set_ylim(*ylim)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
-        self.fig.suptitle(view.title, fontsize=8)
-        self.fig.tight_layout(rect=(0, 0, 1, 0.93))
+        ax.set_title(view.title, fontsize=8)
+        self.fig.tight_layout()
         # The changing artists (animated=True keeps them out of the background).
         self.tree = LineCollection([], colors="#888888", linewidths=0.4, alpha=0.7, zorder=2, animated=True)
         ax.add_collection(self.tree)
@@ -325,11 +325,19 @@ class _Canvas:
         self.fig.canvas.draw()
         self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
         self.height = int(self.fig.bbox.height)
+        # Crop the frames to what is drawn (equal aspect leaves empty bands otherwise).
+        tight = self.fig.get_tightbbox(self.fig.canvas.get_renderer())
+        pad = 4
+        width = int(self.fig.bbox.width)
+        self.crop = (max(0, int(tight.x0 * self.fig.dpi) - pad),
+                     max(0, self.height - int(math.ceil(tight.y1 * self.fig.dpi)) - pad),
+                     min(width, int(math.ceil(tight.x1 * self.fig.dpi)) + pad),
+                     min(self.height, self.height - int(tight.y0 * self.fig.dpi) + pad))
 
     def to_pixel(self, points: np.ndarray) -> np.ndarray:
         """World points -> pixel (column, row) in the rendered frames, row 0 at the top."""
         display = self.ax.transData.transform(np.asarray(points, dtype=float).reshape(-1, 2))
-        return np.column_stack((display[:, 0], self.height - display[:, 1]))
+        return np.column_stack((display[:, 0] - self.crop[0], self.height - display[:, 1] - self.crop[1]))
 
     def render(self, frame: Frame) -> np.ndarray:
         v = self.view
@@ -365,7 +373,8 @@ class _Canvas:
         for artist in artists:
             self.ax.draw_artist(artist)
         canvas.blit(self.fig.bbox)
-        return np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
+        x0, y0, x1, y1 = self.crop
+        return np.asarray(canvas.buffer_rgba())[y0:y1, x0:x1, :3].copy()
 
     def close(self) -> None:
         self.plt.close(self.fig)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from navfw import animation
+from navfw import animation, registry
 from navfw.animation import ROBOT_COLOUR, AnimationOptions, RunView, animate, view_of_result
 
 
@@ -63,7 +63,8 @@ def test_stride_and_dpi_bound_the_size(headline, tmp_path):
     assert len(info.frames) == len(set(range(0, n, 200)) | {n - 1} | {e["step"] for e in headline.replan_log})
     big = animate(view_of_result(headline), tmp_path / "big.gif", AnimationOptions(stride=200, dpi=80),
                   progress=False)
-    assert big.size[0] == pytest.approx(2 * info.size[0], abs=2)
+    assert big.size[0] == pytest.approx(2 * info.size[0], rel=0.06)
+    assert big.size[1] == pytest.approx(2 * info.size[1], rel=0.06)
 
 
 def test_a_sampling_tree_grows_edge_by_edge(hw0, tmp_path):
@@ -113,3 +114,17 @@ def test_plot_command_animates_a_saved_run(headline, tmp_path, capsys):
     assert code == 0
     frames = read_frames(tmp_path / "saved.gif")
     assert marker_centre(frames[0]) is not None and len(frames) > 10
+
+
+@pytest.mark.skipif("rrtstar" not in registry.names("planner"),
+                    reason="rrtstar is not installed")
+def test_rrtstar_tree_grows_in_the_animation(tmp_path):
+    from navfw.runner import PluginChoice, RunConfig, run
+    result = run(RunConfig(planner=PluginChoice("rrtstar"), seed=1))
+    assert result.plan.solved and len(result.plan.drawing.edges) > 0
+    info = animate(view_of_result(result), tmp_path / "rrt.gif", AnimationOptions(tree_frames=8),
+                   progress=False)
+    growing = [f.edges for f in info.frames if not f.path]
+    assert growing == sorted(growing) and growing[-1] == len(result.plan.drawing.edges)
+    frames = read_frames(tmp_path / "rrt.gif")
+    assert not np.array_equal(frames[0], frames[len(growing) - 1])
