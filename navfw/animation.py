@@ -51,6 +51,7 @@ class RunView:
     trajectory: np.ndarray         # (N, 4): t, x, y, theta
     tree_edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
     replan_paths: list[np.ndarray] = field(default_factory=list)
+    replan_trees: list[np.ndarray] = field(default_factory=list)   # each replan's tree (E, 2, 2)
     replan_log: list[dict[str, Any]] = field(default_factory=list)
     waypoint_log: list[list[float]] = field(default_factory=list)
     footprint: float = 0.0
@@ -149,6 +150,7 @@ def view_of_result(result: Any) -> RunView:
         trajectory=np.asarray(result.trajectory, dtype=float).reshape(-1, 4),
         tree_edges=np.asarray(result.plan.drawing.edges, dtype=float).reshape(-1, 2, 2),
         replan_paths=[np.asarray(r.path, dtype=float).reshape(-1, 2) for r in result.replan_plans],
+        replan_trees=[np.asarray(r.drawing.edges, dtype=float).reshape(-1, 2, 2) for r in result.replan_plans],
         replan_log=list(getattr(result, "replan_log", [])),
         waypoint_log=list(getattr(result, "waypoint_log", [])),
         footprint=p.robot.radius if p.robot is not None else 0.0,
@@ -205,20 +207,22 @@ def schedule(view: RunView, options: AnimationOptions) -> list[Frame]:
     return frames
 
 
-def current_path(view: RunView, step: int) -> tuple[np.ndarray, int]:
-    """The plan being followed at trajectory index `step`, and how many replans came before."""
-    path, count = view.plan_path, 0
+def current_path(view: RunView, step: int) -> tuple[np.ndarray, int, int | None]:
+    """The plan being followed at trajectory index `step`, how many replans came before, and
+    the index of the replan plan in use (None: the initial plan, or a replan without one)."""
+    path, count, index = view.plan_path, 0, None
     for k, event in enumerate(view.replan_log):
         if int(event["step"]) > step:
             break
         count = k + 1
         plan = event.get("plan")
         if plan is not None and plan < len(view.replan_paths):
-            path = view.replan_paths[plan]
+            path, index = view.replan_paths[plan], plan
         else:   # a replan without a full plan (online search): the waypoints it drove to next
             path = np.array([w[1:] for w in view.waypoint_log if w[0] >= int(event["step"])]
                             or np.empty((0, 2))).reshape(-1, 2)
-    return path, count
+            index = None
+    return path, count, index
 
 
 def current_waypoint(view: RunView, step: int) -> tuple[float, float] | None:
@@ -352,7 +356,9 @@ class _Canvas:
             artists.append(self.plan)
         else:
             s = frame.step
-            path, replans = current_path(v, s)
+            path, replans, index = current_path(v, s)
+            if index is not None and index < len(v.replan_trees) and len(v.replan_trees[index]):
+                self.tree.set_segments(v.replan_trees[index])   # the tree of the plan in use
             self.plan.set_data(path[:, 0], path[:, 1])
             traj = v.trajectory[:s + 1]
             self.traj.set_data(traj[:, 1], traj[:, 2])

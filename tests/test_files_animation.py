@@ -128,3 +128,18 @@ def test_rrtstar_tree_grows_in_the_animation(tmp_path):
     assert growing == sorted(growing) and growing[-1] == len(result.plan.drawing.edges)
     frames = read_frames(tmp_path / "rrt.gif")
     assert not np.array_equal(frames[0], frames[len(growing) - 1])
+
+
+def test_the_current_plan_follows_the_replans(hw0):
+    a, b = np.array([[0.0, 0.0], [1.0, 1.0]]), np.array([[2.0, 2.0], [3.0, 3.0]])
+    view = RunView(world=hw0.drawing(), start=(0, 0), goal=(3, 3), plan_path=a,
+                   trajectory=np.zeros((20, 4)), replan_paths=[b],
+                   replan_log=[{"step": 5, "t": 0.5, "plan": 0}, {"step": 9, "t": 0.9, "plan": None}],
+                   waypoint_log=[[0, 1.0, 1.0], [9, 4.0, 4.0], [12, 5.0, 5.0]])
+    path, count, index = animation.current_path(view, 4)
+    assert path is a and count == 0 and index is None
+    path, count, index = animation.current_path(view, 5)
+    assert path is b and count == 1 and index == 0
+    path, count, index = animation.current_path(view, 10)
+    assert path.tolist() == [[4.0, 4.0], [5.0, 5.0]] and count == 2 and index is None
+    assert animation.current_waypoint(view, 11) == (4.0, 4.0)

@@ -228,3 +228,33 @@ def test_cli_reports_a_bad_map_in_one_line(tmp_path, capsys):
                  "--start", "0.1,0.1", "--goal", "0.2,0.2", "--no-save"])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and "gone.pgm" in err
+
+
+@pytest.mark.parametrize("mode", ["trinary", "scale"])
+def test_rgba_images_follow_map_servers_alpha_rules(tmp_path, mode):
+    """Trinary mode averages alpha in with the colour; scale mode leaves it out but makes
+    fully transparent in-between pixels unknown (ROS 1 image_loader)."""
+    from PIL import Image
+    rng = np.random.default_rng(5)
+    rgba = rng.integers(0, 256, size=(H, W, 4)).astype(np.uint8)
+    rgba[::3, ::2, 3] = 0                        # some fully transparent pixels
+    Image.fromarray(rgba, "RGBA").save(tmp_path / "c.png")
+    (tmp_path / "c.yaml").write_text(f"image: c.png\nresolution: {RES}\norigin: [0, 0, 0]\n"
+                                     f"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: {mode}\n")
+    world = navfw.create("world", "rosmap", yaml=str(tmp_path / "c.yaml"))
+    for j in range(H):
+        for i in range(W):
+            r, g, b, a = (int(c) for c in rgba[j, i])
+            avg = (r + g + b + a) / 4.0 if mode == "trinary" else (r + g + b) / 3.0
+            occ = (255 - avg) / 255.0
+            if occ > 0.65:
+                v = 100
+            elif occ < 0.196:
+                v = 0
+            elif mode == "trinary" or a == 0:
+                v = -1
+            else:
+                v = int(1 + 98 * (occ - 0.196) / (0.65 - 0.196))
+            assert world.map_values[H - 1 - j, i] == v, (i, j)
+    if mode == "scale":
+        assert (world.map_values == -1).any() and ((world.map_values > 0) & (world.map_values < 100)).any()

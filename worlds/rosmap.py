@@ -109,6 +109,8 @@ def map_server_values(pixels: np.ndarray, has_alpha: bool, spec: MapYaml) -> np.
     it (255 - mean); raw mode stores the mean itself (as a byte); otherwise
     p = (255 - mean) / 255, p > occupied_thresh -> 100, p < free_thresh -> 0, in between -1
     (trinary, or a fully transparent pixel) or 1 + 98 * ratio truncated (scale).
+    One deliberate difference: for a 3-channel image without alpha ROS 1 reads the last
+    colour byte as the alpha (a bug); navfw treats such pixels as opaque.
     """
     px = pixels.astype(np.int64)
     channels = px.shape[2]
