@@ -190,3 +190,11 @@ def test_plot_redraws_a_saved_run(tmp_path, capsys):
 def test_plot_of_a_missing_file(tmp_path, capsys):
     code, _, err = run_cli(capsys, ["plot", str(tmp_path / "none.json")])
     assert code == 2 and "none.json" in err
+
+
+def test_the_office_example_runs(tmp_path, capsys, monkeypatch):
+    from pathlib import Path
+    example = Path(__file__).resolve().parent.parent / "examples" / "office" / "office.toml"
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run_cli(capsys, ["run", str(example), "--no-save"])
+    assert code == 0 and "status        reached" in out
