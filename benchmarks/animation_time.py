@@ -11,6 +11,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from navfw import animation
 from navfw.animation import AnimationOptions, animate, view_of_result
 from navfw.runner import Perturb, PluginChoice, RunConfig, run
@@ -27,7 +29,7 @@ def full_redraw(view, path, options):
     for frame in frames:
         canvas.render(frame)
         canvas.fig.canvas.draw()
-        images.append(__import__("numpy").asarray(canvas.fig.canvas.buffer_rgba())[:, :, :3].copy())
+        images.append(np.asarray(canvas.fig.canvas.buffer_rgba())[:, :, :3].copy())
     canvas.close()
     animation._write_gif(images, [0.07] * len(images), path)
     return len(images)

@@ -56,6 +56,7 @@ class RunView:
     waypoint_log: list[list[float]] = field(default_factory=list)
     footprint: float = 0.0
     title: str = ""
+    bounds: tuple[float, float, float, float] | None = None   # xmin, xmax, ymin, ymax
 
 
 @dataclass
@@ -154,7 +155,7 @@ def view_of_result(result: Any) -> RunView:
         replan_log=list(getattr(result, "replan_log", [])),
         waypoint_log=list(getattr(result, "waypoint_log", [])),
         footprint=p.robot.radius if p.robot is not None else 0.0,
-        title=title_of(inputs, result.status))
+        title=title_of(inputs, result.status), bounds=p.world.bounds.as_tuple())
 
 
 def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
@@ -170,7 +171,7 @@ def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
         replan_log=list(data.get("replan_log") or []),
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0),
-        title=title_of(inputs, data.get("status", "")))
+        title=title_of(inputs, data.get("status", "")), bounds=world.bounds.as_tuple())
 
 
 def title_of(inputs: dict[str, Any], status: str) -> str:
@@ -280,7 +281,9 @@ class _Canvas:
         self.view = view
         self.plt = plt
         grid = view.world.grid
-        if grid is not None:
+        if view.bounds is not None:
+            xlim, ylim = tuple(view.bounds[:2]), tuple(view.bounds[2:])
+        elif grid is not None:
             b = grid.bounds
             xlim, ylim = (b.xmin, b.xmax), (b.ymin, b.ymax)
         else:
