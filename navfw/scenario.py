@@ -88,10 +88,14 @@ def _plugin(value: Any, where: str, base: Path) -> dict[str, Any]:
         return {"name": value, "params": {}}
     if not isinstance(value, dict):
         raise BadInput(f"{where}: expected a plugin name or a table with name and params, got {value!r}")
+    table = where.rsplit(": ", 1)[-1]
     for key in value:
+        if key in SCENARIO_KEYS:
+            raise BadInput(f"{where}: unknown key {key!r}: in TOML, keys after a [{table}] header "
+                           "belong to that table; put top-level keys before the first [table]")
         if key not in ("name", "params"):
             raise BadInput(f"{where}: unknown key {key!r} (a plugin table holds `name` and a "
-                           f"`params` table; put parameters under [{where.rsplit(': ', 1)[-1]}.params])")
+                           f"`params` table; put parameters under [{table}.params])")
     name = value.get("name")
     if not isinstance(name, str) or not name:
         raise BadInput(f"{where}: `name` (the plugin's name) is required")

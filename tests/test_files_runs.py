@@ -144,6 +144,7 @@ def test_scenario_paths_are_relative_to_the_file(tmp_path, capsys, monkeypatch):
     ('start = [1, "a"]\ngoal = [0, 0]\n', ["start", "[x, y]"]),
     ('perturb = "x:1,2"\n', ["perturb"]),
     ('seed = 1.5\n', ["seed", "integer"]),
+    ('[world]\nname = "hw0"\nseed = 3\n', ["unknown key 'seed'", "before the first [table]"]),
     ('max_time = -3\n', ["max_time", "positive"]),
     ('world = {name = "hw0", params = {inflashun = 1}}\n', ["inflashun", "did you mean 'inflation'"]),
     ('seed = \n', ["malformed TOML"]),
