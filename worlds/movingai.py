@@ -16,7 +16,7 @@ import numpy as np
 
 from navfw.errors import BadInput
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import GridLayers, GridWorld
+from navfw.gridworld import GridLayers, GridWorld, InflationParams
 from navfw.params import param
 
 PASSABLE = frozenset(".GS")
@@ -72,7 +72,7 @@ def parse_map(text: str, name: str = "<map>") -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class MovingAIParams:
+class MovingAIParams(InflationParams):
     file: str = param("", "path to a MovingAI .map file")
 
 
@@ -86,4 +86,4 @@ class MovingAIWorld(GridWorld):
             raise BadInput("world 'movingai' needs a map: --set world.file=PATH.map")
         blocked = read_map(self.params.file)
         grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
-        return GridLayers(grid, grid)
+        return GridLayers(grid, self.planning_grid(grid))
