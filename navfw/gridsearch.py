@@ -33,6 +33,7 @@ class SearchOptions:
     corner_cutting: bool = True
     max_expansions: int = 0          # 0: unlimited
     deadline: float = math.inf       # time.perf_counter() value after which the search stops
+    weight: float = 1.0              # weighted A*: f = g + weight * h (ties still by lowest h)
 
     def heuristic_fn(self):
         """h(dx, dy) for absolute cell offsets, in cell-cost units."""
@@ -72,19 +73,20 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     h = options.heuristic_fn()
     gx, gy = goal
     diag = options.diagonal_cost
+    w = options.weight
     g = {start: 0.0}
     parent: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
     closed: set[tuple[int, int]] = set()
     counter = 0
     h0 = h(abs(start[0] - gx), abs(start[1] - gy))
-    open_heap = [(h0, h0, counter, start)]
+    open_heap = [(w * h0, h0, counter, start)]
     expanded = 0
     while open_heap:
         f_cur, h_cur, _, cell = heapq.heappop(open_heap)
         if cell in closed:
             continue
         g_cur = g[cell]
-        if f_cur > g_cur + h_cur + 1e-12:   # stale entry: the node was re-parented since
+        if f_cur > g_cur + w * h_cur + 1e-12:   # stale entry: the node was re-parented since
             continue
         closed.add(cell)
         expanded += 1
@@ -111,7 +113,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
                 parent[nxt] = cell
                 h_new = h(abs(x - gx), abs(y - gy))
                 counter += 1
-                heapq.heappush(open_heap, (g_new + h_new, h_new, counter, nxt))
+                heapq.heappush(open_heap, (g_new + w * h_new, h_new, counter, nxt))
     return SearchResult("no_path", expanded=expanded, closed=_cells(closed))
 
 
