@@ -1,0 +1,236 @@
+"""Jump point search (Harabor and Grastien, 2011) on 8-connected grids without corner cutting.
+
+JPS returns the same optimal cost as A* with `corner_cutting=false` and `diagonal_cost=sqrt2`
+but expands only "jump points": from each expanded cell it scans straight and diagonal rays
+and stops only where a forced neighbour appears (an obstacle ends beside the ray) or at the
+goal, skipping the many symmetric equal-cost paths A* would expand one by one.
+
+What it requires: uniform cost (no terrain layer; it refuses a world with terrain, use astar,
+dijkstra or theta-star there), diagonal moves that never cut a blocked corner
+(`corner_cutting` is fixed to false) and diagonal_cost sqrt2 (fixed). Straight scans are O(1)
+lookups in per-direction "next stop" tables built once per grid with numpy.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+import weakref
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from navfw import errors
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import SQRT2, SearchOptions, SearchResult
+from navfw.params import param
+from planners.grid import GridPlanner, GridPlannerParams
+
+_ALL_DIRECTIONS = ((1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (-1, -1), (1, -1))
+
+
+@dataclass(frozen=True)
+class JPSParams(GridPlannerParams):
+    diagonal_cost: float = param(SQRT2, "JPS's pruning rules assume diagonal moves cost sqrt2 "
+                                 "(fixed)", choices=(SQRT2,))
+    corner_cutting: bool = param(False, "JPS here never cuts a blocked corner (fixed: false)",
+                                 choices=(False,))
+
+
+class JumpPointSearch(GridPlanner):
+    """Jump point search: astar's optimal cost (no corner cutting, sqrt2) with far fewer expansions."""
+
+    Params: ClassVar[type] = JPSParams
+
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        if grid.cost is not None and bool((grid.cost != 1.0).any()):
+            raise errors.BadInput("planner 'jps' assumes uniform cost, but this world has terrain "
+                                  "costs; use astar, dijkstra or theta-star")
+        return jump_point_search(grid.blocked, start, goal, self.options(), tables_for(grid))
+
+
+class JumpTables:
+    """Per grid: for each straight direction, the next cell at which a straight scan stops.
+
+    stop_e[iy, ix] is the smallest ix' >= ix whose cell (ix', iy) is blocked or has a forced
+    neighbour when entered moving east (nx when none); likewise west (largest, -1 when none),
+    north and south along columns.
+    """
+
+    def __init__(self, blocked: np.ndarray) -> None:
+        self.blocked = blocked
+        ny, nx = blocked.shape
+        pad = np.ones((ny + 2, nx + 2), dtype=bool)
+        pad[1:-1, 1:-1] = blocked
+        free = ~pad
+
+        def at(ddx: int, ddy: int) -> np.ndarray:      # pad shifted: value at (ix+ddx, iy+ddy)
+            return pad[1 + ddy:ny + 1 + ddy, 1 + ddx:nx + 1 + ddx]
+
+        def free_at(ddx: int, ddy: int) -> np.ndarray:
+            return free[1 + ddy:ny + 1 + ddy, 1 + ddx:nx + 1 + ddx]
+
+        def forced_straight(dx: int, dy: int) -> np.ndarray:
+            # Entering (x, y) moving (dx, dy): a side cell is forced when the cell behind it is blocked.
+            px, py = -dy, dx                      # one perpendicular; the other is its negative
+            return ((at(px - dx, py - dy) & free_at(px, py))
+                    | (at(-px - dx, -py - dy) & free_at(-px, -py)))
+
+        cols = np.arange(nx)[None, :].repeat(ny, axis=0)
+        rows = np.arange(ny)[:, None].repeat(nx, axis=1)
+        stop = blocked | forced_straight(1, 0)
+        self.stop_e = np.minimum.accumulate(np.where(stop, cols, nx)[:, ::-1], axis=1)[:, ::-1]
+        stop = blocked | forced_straight(-1, 0)
+        self.stop_w = np.maximum.accumulate(np.where(stop, cols, -1), axis=1)
+        stop = blocked | forced_straight(0, 1)
+        self.stop_n = np.minimum.accumulate(np.where(stop, rows, ny)[::-1, :], axis=0)[::-1, :]
+        stop = blocked | forced_straight(0, -1)
+        self.stop_s = np.maximum.accumulate(np.where(stop, rows, -1), axis=0)
+        self.rows = blocked.tolist()
+        self.e, self.w = self.stop_e.tolist(), self.stop_w.tolist()
+        self.n, self.s = self.stop_n.tolist(), self.stop_s.tolist()
+
+
+_TABLES: "weakref.WeakKeyDictionary[OccupancyGrid, JumpTables]" = weakref.WeakKeyDictionary()
+
+
+def tables_for(grid: OccupancyGrid) -> JumpTables:
+    """The jump tables of a grid, built on first use and kept while the grid lives."""
+    tables = _TABLES.get(grid)
+    if tables is None:
+        tables = _TABLES[grid] = JumpTables(grid.blocked)
+    return tables
+
+
+def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+                      options: SearchOptions = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False),
+                      tables: JumpTables | None = None) -> SearchResult:
+    """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2).
+
+    `path` is every cell of the path (jump points joined by straight/diagonal runs);
+    `expanded` counts expanded jump points, `closed` lists them.
+    """
+    if tables is None:
+        tables = JumpTables(blocked)
+    ny, nx = blocked.shape
+    rows = tables.rows
+    E, W, N, S = tables.e, tables.w, tables.n, tables.s
+    gx, gy = goal
+    h = options.heuristic_fn()
+
+    def free(x: int, y: int) -> bool:
+        return 0 <= x < nx and 0 <= y < ny and not rows[y][x]
+
+    def jump_straight(x: int, y: int, dx: int, dy: int) -> tuple[int, int] | None:
+        """First jump point scanning from (x, y) (exclusive) in a straight direction."""
+        if dx == 1:
+            if x + 1 >= nx:
+                return None
+            s = E[y][x + 1]
+            if gy == y and x < gx <= s:
+                return goal
+            return (s, y) if s < nx and not rows[y][s] else None
+        if dx == -1:
+            if x - 1 < 0:
+                return None
+            s = W[y][x - 1]
+            if gy == y and s <= gx < x:
+                return goal
+            return (s, y) if s >= 0 and not rows[y][s] else None
+        if dy == 1:
+            if y + 1 >= ny:
+                return None
+            s = N[y + 1][x]
+            if gx == x and y < gy <= s:
+                return goal
+            return (x, s) if s < ny and not rows[s][x] else None
+        if y - 1 < 0:
+            return None
+        s = S[y - 1][x]
+        if gx == x and s <= gy < y:
+            return goal
+        return (x, s) if s >= 0 and not rows[s][x] else None
+
+    def jump_diagonal(x: int, y: int, dx: int, dy: int) -> tuple[int, int] | None:
+        while True:
+            if not (free(x + dx, y) and free(x, y + dy) and free(x + dx, y + dy)):
+                return None
+            x += dx
+            y += dy
+            if (x, y) == goal:
+                return goal
+            if jump_straight(x, y, dx, 0) is not None or jump_straight(x, y, 0, dy) is not None:
+                return (x, y)
+
+    def directions(x: int, y: int, px: int, py: int):
+        """The pruned set of directions to scan from (x, y), reached from (px, py)."""
+        dx = (x > px) - (x < px)
+        dy = (y > py) - (y < py)
+        if dx and dy:
+            return ((dx, 0), (0, dy), (dx, dy))
+        out = [(dx, dy)]
+        for side in (1, -1):
+            sx, sy = (0, side) if dx else (side, 0)          # a perpendicular
+            if not free(x - dx + sx, y - dy + sy) and free(x + sx, y + sy):
+                out.append((sx, sy))
+                out.append((dx + sx, dy + sy))
+        return out
+
+    g = {start: 0.0}
+    parent: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
+    closed: set[tuple[int, int]] = set()
+    counter = 0
+    h0 = h(abs(start[0] - gx), abs(start[1] - gy))
+    heap = [(h0, h0, counter, start)]
+    expanded = 0
+    while heap:
+        f_cur, h_cur, _, cell = heapq.heappop(heap)
+        if cell in closed:
+            continue
+        g_cur = g[cell]
+        if f_cur > g_cur + h_cur + 1e-12:
+            continue
+        closed.add(cell)
+        expanded += 1
+        if cell == goal:
+            return SearchResult("solved", _fill(parent, goal), g_cur, expanded,
+                                np.array(sorted(closed), dtype=np.int64))
+        if (options.max_expansions and expanded >= options.max_expansions) or \
+                (expanded & 255 == 0 and time.perf_counter() > options.deadline):
+            return SearchResult("timeout", expanded=expanded,
+                                closed=np.array(sorted(closed), dtype=np.int64))
+        x, y = cell
+        up = parent[cell]
+        dirs = _ALL_DIRECTIONS if up is None else directions(x, y, up[0], up[1])
+        for dx, dy in dirs:
+            j = jump_diagonal(x, y, dx, dy) if dx and dy else jump_straight(x, y, dx, dy)
+            if j is None or j in closed:
+                continue
+            ax, ay = abs(j[0] - x), abs(j[1] - y)
+            g_new = g_cur + (SQRT2 * ax if dx and dy else float(ax + ay))
+            if g_new < g.get(j, math.inf) - 1e-12:
+                g[j] = g_new
+                parent[j] = cell
+                h_new = h(abs(j[0] - gx), abs(j[1] - gy))
+                counter += 1
+                heapq.heappush(heap, (g_new + h_new, h_new, counter, j))
+    return SearchResult("no_path", expanded=expanded,
+                        closed=np.array(sorted(closed), dtype=np.int64).reshape(-1, 2))
+
+
+def _fill(parent: dict, goal: tuple[int, int]) -> np.ndarray:
+    """Every cell of the path: the straight or diagonal runs between consecutive jump points."""
+    points = []
+    node = goal
+    while node is not None:
+        points.append(node)
+        node = parent[node]
+    points.reverse()
+    cells = [points[0]]
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        sx, sy = (x1 > x0) - (x1 < x0), (y1 > y0) - (y1 < y0)
+        for k in range(1, max(abs(x1 - x0), abs(y1 - y0)) + 1):
+            cells.append((x0 + k * sx, y0 + k * sy))
+    return np.array(cells, dtype=np.int64)

@@ -1,0 +1,125 @@
+"""Theta*: any-angle A* on the occupancy grid (Nash, Daniel, Koenig and Felner, 2007).
+
+When a neighbour s' of the expanded cell s is seen from s's parent (exact line of sight, see
+planners.lineofsight), s' may take that parent directly, so paths bend only at obstacle
+corners instead of following the 8 grid directions. Without terrain a path is never longer
+than 8-connected A*'s with diagonal_cost sqrt2 (every A* step is also a candidate). With a
+cost layer a segment costs the integral of the cell cost along it, and each neighbour keeps
+the cheaper of the grid step and the shortcut. The path's waypoints are the cell centres
+where it turns.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import NEIGHBOURS, SQRT2, SearchResult
+from navfw.params import param
+from planners.grid import GridPlanner, GridPlannerParams
+from planners.lineofsight import SightChecker
+
+
+@dataclass(frozen=True)
+class ThetaStarParams(GridPlannerParams):
+    heuristic: str = param("euclidean", "straight-line distance (admissible for any-angle paths) "
+                           "or zero", choices=("euclidean", "zero"))
+    diagonal_cost: float = param(SQRT2, "segments cost their Euclidean length, so a diagonal "
+                                 "step costs sqrt2 (fixed)", choices=(SQRT2,))
+
+
+class ThetaStar(GridPlanner):
+    """Theta*: any-angle grid search; shortcuts along exact lines of sight."""
+
+    Params: ClassVar[type] = ThetaStarParams
+
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        o = self.options()
+        return theta_star(grid.blocked, start, goal, grid.cost, corner_cutting=o.corner_cutting,
+                          euclidean=o.heuristic == "euclidean", max_expansions=o.max_expansions,
+                          deadline=o.deadline)
+
+
+def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+               cost: np.ndarray | None = None, *, corner_cutting: bool = True,
+               euclidean: bool = True, max_expansions: int = 0,
+               deadline: float = math.inf) -> SearchResult:
+    """Basic Theta* between two free cells; `path` holds the turning cells, cost in cell units."""
+    ny, nx = blocked.shape
+    sight = SightChecker(blocked, cost, corner_cutting)
+    rows, costs = sight.rows, sight.costs
+    gx, gy = goal
+
+    def h(x: int, y: int) -> float:
+        return math.hypot(x - gx, y - gy) if euclidean else 0.0
+
+    def step(c: tuple[int, int], x: int, y: int, diagonal: bool) -> float:
+        base = SQRT2 if diagonal else 1.0
+        if costs is None:
+            return base
+        return base * 0.5 * (costs[c[1]][c[0]] + costs[y][x])
+
+    g: dict[tuple[int, int], float] = {start: 0.0}
+    parent: dict[tuple[int, int], tuple[int, int]] = {start: start}
+    closed: set[tuple[int, int]] = set()
+    counter = 0
+    h0 = h(*start)
+    heap = [(h0, h0, counter, start)]
+    expanded = 0
+    while heap:
+        f_cur, h_cur, _, cell = heapq.heappop(heap)
+        if cell in closed:
+            continue
+        g_cur = g[cell]
+        if f_cur > g_cur + h_cur + 1e-12:
+            continue
+        closed.add(cell)
+        expanded += 1
+        if cell == goal:
+            path = [goal]
+            while path[-1] != start:
+                path.append(parent[path[-1]])
+            return SearchResult("solved", np.array(path[::-1], dtype=np.int64), g_cur, expanded,
+                                _cells(closed))
+        if (max_expansions and expanded >= max_expansions) or \
+                (expanded & 1023 == 0 and time.perf_counter() > deadline):
+            return SearchResult("timeout", expanded=expanded, closed=_cells(closed))
+        cx, cy = cell
+        up = parent[cell]
+        g_up = g[up]
+        for dx, dy in NEIGHBOURS:
+            x, y = cx + dx, cy + dy
+            if not (0 <= x < nx and 0 <= y < ny) or rows[y][x] or (x, y) in closed:
+                continue
+            diagonal = bool(dx and dy)
+            if diagonal and not corner_cutting and (rows[cy][x] or rows[y][cx]):
+                continue
+            best = g_cur + step(cell, x, y, diagonal)
+            best_parent = cell
+            nxt = (x, y)
+            known = g.get(nxt, math.inf)
+            # The shortcut from the parent costs at least its length (terrain costs are >= 1):
+            # look for it only when that could beat both the grid step and nxt's current g.
+            if up != cell and g_up + math.hypot(x - up[0], y - up[1]) < min(best, known) - 1e-12:
+                through = sight.cost(up, nxt)
+                if g_up + through < best - 1e-12:
+                    best, best_parent = g_up + through, up
+            if best < known - 1e-12:
+                g[nxt] = best
+                parent[nxt] = best_parent
+                h_new = h(x, y)
+                counter += 1
+                heapq.heappush(heap, (best + h_new, h_new, counter, nxt))
+    return SearchResult("no_path", expanded=expanded, closed=_cells(closed))
+
+
+def _cells(cells: set[tuple[int, int]]) -> np.ndarray:
+    if not cells:
+        return np.empty((0, 2), dtype=np.int64)
+    return np.array(sorted(cells), dtype=np.int64)

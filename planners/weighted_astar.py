@@ -1,0 +1,64 @@
+"""Weighted A*: f = g + epsilon * h, trading optimality for fewer expansions.
+
+With a consistent heuristic (every `heuristic` here that is admissible for the chosen
+`diagonal_cost`, and terrain costs >= 1) the path found costs at most epsilon times the
+optimum, even without reopening closed nodes. The bound is reported in the plan's stats
+(`suboptimality_bound`) and message; it is omitted, with a warning in the message, when the
+heuristic is not admissible, because then no bound holds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import ClassVar
+
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import SQRT2, SearchOptions, SearchResult, astar
+from navfw.params import param
+from navfw.types import Plan, Problem
+from planners.grid import GridPlanner, GridPlannerParams
+
+@dataclass(frozen=True)
+class WeightedAStarParams(GridPlannerParams):
+    epsilon: float = param(2.0, "heuristic weight: f = g + epsilon*h; the cost is at most epsilon x "
+                           "optimal (1 = plain A*)", low=1.0, high=1e6)
+
+def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:
+    """Whether `heuristic` never overestimates on an 8-connected grid with this diagonal cost
+    (terrain costs are >= 1, so they only make it more so)."""
+    if heuristic in ("auto", "zero", "chebyshev"):
+        return True
+    if heuristic in ("octile", "euclidean"):
+        return diagonal_cost >= SQRT2 - 1e-12
+    return False          # manhattan: a diagonal move costs less than 2
+
+class WeightedAStar(GridPlanner):
+    """Weighted A* (f = g + epsilon*h): fewer expansions, cost within epsilon x optimal."""
+
+    Params: ClassVar[type] = WeightedAStarParams
+
+    def options(self) -> SearchOptions:
+        return replace(super().options(), weight=self.params.epsilon)
+
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
+        return astar(grid.blocked, start, goal, self.options(), grid.cost)
+
+    def solve(self, problem: Problem) -> Plan:
+        plan = super().solve(problem)
+        p = self.params
+        if not plan.solved:
+            return plan
+        grid = self.grid_for(problem)
+        cheap_terrain = grid.cost is not None and float(grid.cost.min()) < 1.0
+        if heuristic_is_admissible(p.heuristic, p.diagonal_cost) and not cheap_terrain:
+            plan.stats.extra["suboptimality_bound"] = p.epsilon
+            plan.stats.extra["optimal_cost_at_least"] = plan.cost / p.epsilon
+            plan.message = (f"weighted A* (epsilon={p.epsilon:g}): cost {plan.cost:.4g} is within "
+                            f"{p.epsilon:g}x the optimum (optimum >= {plan.cost / p.epsilon:.4g})")
+        else:
+            plan.stats.extra["suboptimality_bound"] = None
+            why = ("terrain costs below 1 make the heuristic overestimate" if cheap_terrain else
+                   f"heuristic {p.heuristic!r} is not admissible with diagonal_cost={p.diagonal_cost:g}")
+            plan.message = f"weighted A* (epsilon={p.epsilon:g}): no suboptimality bound, {why}"
+        return plan
+
