@@ -1,0 +1,429 @@
+"""D* Lite (Koenig and Likhachev, 2002): incremental replanning while obstacles are discovered.
+
+The robot knows the grid's extent and the terrain costs but no obstacle until it is within
+`sensor_range`: a cell is sensed when its centre lies within that distance of the robot, and
+the robot's 8 neighbouring cells are always sensed. Unknown cells are assumed free. D* Lite
+searches backwards from the goal, so when new obstacles appear only the goal distances they
+invalidate are repaired (far fewer expansions than a new search) and the robot continues from
+wherever it is. It is complete: if the goal is reachable the robot gets there (it backs out of
+dead ends that online A* gets stuck in); if the known map proves it unreachable it says so.
+
+Plan mode simulates that walk along its own path (the plan is the driven cell path, cost the
+driven cost); interleave mode senses around the robot's actual position at every waypoint.
+Stats: `initial_expansions`, `replan_expansions` (one entry per replan triggered by a
+discovery), `mean_replan_expansions`, `discovered_cells`; with `compare_from_scratch`, also
+`scratch_expansions` (a fresh search on the same knowledge at each replan).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from navfw.errors import NoPathFound, PlannerTimedOut
+from navfw.grid import OccupancyGrid
+from navfw.gridsearch import NEIGHBOURS, SearchOptions
+from navfw.interfaces import PlanSession
+from navfw.params import param
+from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
+from planners.grid import GridPlanner, GridPlannerParams, endpoint_cells
+
+_INF = math.inf
+
+
+@dataclass(frozen=True)
+class DStarLiteParams(GridPlannerParams):
+    sensor_range: float = param(1.0, "metres: obstacle cells whose centre is this close to the robot "
+                                "become known (the 8 neighbouring cells always are)", low=0.0)
+    compare_from_scratch: bool = param(False, "also run a fresh search at every replan and report "
+                                       "its expansions (scratch_expansions) for comparison")
+
+
+class DStarLite(GridPlanner):
+    """D* Lite: replans incrementally as obstacles come within sensor range; never stuck."""
+
+    Params: ClassVar[type] = DStarLiteParams
+
+    def search(self, grid, start, goal):  # pragma: no cover - solve() is overridden
+        raise NotImplementedError("D* Lite plans through solve()/session()")
+
+    def solve(self, problem: Problem) -> Plan:
+        """Simulate the discovery walk from start to goal along D* Lite's own moves."""
+        grid = self.grid_for(problem)
+        cells = endpoint_cells(grid, problem)
+        if isinstance(cells, Plan):
+            return cells
+        started = time.perf_counter()
+        start, goal = cells
+        nav = Navigator(grid, start, goal, self.options(), self.params.sensor_range,
+                        self.params.compare_from_scratch)
+        nav.observe(grid.center(*start))
+        path = [start]
+        walked = 0.0
+        limit = 4 * grid.nx * grid.ny + 16
+        while path[-1] != goal:
+            nxt = nav.next_cell()
+            if nxt is None:
+                return self._finish(Plan(PlanStatus.NO_PATH, message=nav.no_path_message()), nav,
+                                    grid, started)
+            walked += nav.move_cost(path[-1], nxt)
+            path.append(nxt)
+            if len(path) > limit:     # cannot happen with a static world; a guard, not a rule
+                raise PlannerTimedOut(f"D* Lite walked {limit} cells without reaching the goal")
+            nav.observe(grid.center(*nxt))
+        centres = grid.centers(np.array(path, dtype=np.int64))
+        plan = Plan(PlanStatus.SOLVED, centres, walked * grid.resolution)
+        plan.message = (f"walked {len(path) - 1} cells, discovered {nav.discovered} obstacle cells, "
+                        f"{len(nav.replan_expansions)} replans, {nav.mean_replan():.1f} expansions "
+                        f"per replan (initial search {nav.initial_expansions})")
+        return self._finish(plan, nav, grid, started)
+
+    def _finish(self, plan: Plan, nav: "Navigator", grid: OccupancyGrid, started: float) -> Plan:
+        plan.stats = PlanStats(expanded=nav.core.expanded, time_s=time.perf_counter() - started,
+                               iterations=len(nav.replan_expansions), extra=nav.stats())
+        plan.drawing = PlanDrawing(expanded=grid.centers(nav.core.expanded_cells()))
+        return plan
+
+    def session(self, problem: Problem, initial: Plan) -> PlanSession:
+        return DStarLiteSession(self, problem, initial)
+
+
+class DStarLiteSession(PlanSession):
+    """Interleaved D* Lite: sense around the robot's actual position, repair, step on."""
+
+    def __init__(self, planner: DStarLite, problem: Problem, initial: Plan) -> None:
+        super().__init__(planner, problem, initial)
+        self.grid = planner.grid_for(problem)
+        cells = endpoint_cells(self.grid, problem)
+        assert not isinstance(cells, Plan), "the runner only starts sessions for valid plans"
+        self.goal_cell = cells[1]
+        p = planner.params
+        self.nav = Navigator(self.grid, cells[0], cells[1], planner.options(), p.sensor_range,
+                             p.compare_from_scratch)
+        self.nav.observe(problem.start)
+        self.expanded = self.nav.core.expanded
+
+    def next_waypoint(self, position: Point) -> Point | None:
+        cell = self.nav.clip(self.grid.cell_of(*position))
+        if cell == self.goal_cell:
+            return None
+        before = len(self.nav.replan_expansions)
+        self.nav.observe(position)
+        self.expanded = self.nav.core.expanded
+        if len(self.nav.replan_expansions) > before:
+            self.replans += 1
+            self.plans.append(self._current_plan())
+        nxt = self.nav.next_cell()
+        if nxt is None:
+            raise NoPathFound(self.nav.no_path_message())
+        return self.grid.center(*nxt)
+
+    def _current_plan(self) -> Plan:
+        cells = np.array(self.nav.intended_path(), dtype=np.int64)
+        stats = PlanStats(expanded=self.nav.replan_expansions[-1], extra={"replan": self.replans})
+        return Plan(PlanStatus.SOLVED, self.grid.centers(cells), stats=stats,
+                    message="D* Lite replan after discovering obstacles")
+
+
+class Navigator:
+    """What a D* Lite robot carries: the true grid it senses, its known map and the search."""
+
+    def __init__(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int],
+                 options: SearchOptions, sensor_range: float, compare_from_scratch: bool = False) -> None:
+        self.grid = grid
+        self.options = options
+        self.sensor_range = float(sensor_range)
+        self.compare = compare_from_scratch
+        self.known = np.zeros(grid.shape, dtype=bool)
+        self.core = DStarLiteCore(grid.nx, grid.ny, start, goal, options, grid.cost)
+        self.initial_expansions: int | None = None
+        self.replan_expansions: list[int] = []
+        self.scratch_expansions: list[int] = []
+        self.discovered = 0
+
+    def clip(self, cell: tuple[int, int]) -> tuple[int, int]:
+        return (min(max(cell[0], 0), self.grid.nx - 1), min(max(cell[1], 0), self.grid.ny - 1))
+
+    def observe(self, position: Point) -> None:
+        """Move the search start to the robot's cell, sense around `position`, repair the plan."""
+        core = self.core
+        cell = self.clip(self.grid.cell_of(*position))
+        core.move_start(cell)
+        new = self.sense(position, cell)
+        before = core.expanded
+        if new:
+            core.add_obstacles(new)
+        core.compute()
+        if self.initial_expansions is None:
+            self.initial_expansions = core.expanded - before
+        elif new:
+            self.replan_expansions.append(core.expanded - before)
+            if self.compare:
+                self.scratch_expansions.append(self.scratch_search(cell))
+
+    def sense(self, position: Point, cell: tuple[int, int]) -> list[tuple[int, int]]:
+        """Obstacle cells newly within range: centres within sensor_range, plus the 8 around."""
+        g = self.grid
+        reach = int(math.ceil(self.sensor_range / g.resolution)) + 1
+        x0, x1 = max(cell[0] - reach, 0), min(cell[0] + reach, g.nx - 1)
+        y0, y1 = max(cell[1] - reach, 0), min(cell[1] + reach, g.ny - 1)
+        xs = g.xmin + (np.arange(x0, x1 + 1) + 0.5) * g.resolution
+        ys = g.ymin + (np.arange(y0, y1 + 1) + 0.5) * g.resolution
+        near = np.hypot(xs[None, :] - position[0], ys[:, None] - position[1]) <= self.sensor_range
+        ax, ay = cell[0] - x0, cell[1] - y0
+        near[max(ay - 1, 0):ay + 2, max(ax - 1, 0):ax + 2] = True
+        window = (slice(y0, y1 + 1), slice(x0, x1 + 1))
+        fresh = near & g.blocked[window] & ~self.known[window]
+        if not fresh.any():
+            return []
+        self.known[window] |= fresh
+        iy, ix = np.nonzero(fresh)
+        self.discovered += len(ix)
+        return list(zip((ix + x0).tolist(), (iy + y0).tolist()))
+
+    def next_cell(self) -> tuple[int, int] | None:
+        return self.core.best_successor()
+
+    def move_cost(self, a: tuple[int, int], b: tuple[int, int]) -> float:
+        return self.core.step_cost(a, b)
+
+    def intended_path(self) -> list[tuple[int, int]]:
+        return self.core.greedy_path()
+
+    def scratch_search(self, cell: tuple[int, int]) -> int:
+        """Expansions of a fresh search from `cell` on the current knowledge."""
+        fresh = DStarLiteCore(self.grid.nx, self.grid.ny, cell, self.core.goal, self.options,
+                              self.grid.cost)
+        fresh.add_obstacles([tuple(c) for c in np.argwhere(self.known)[:, ::-1].tolist()],
+                            expand=False)
+        fresh.compute()
+        return fresh.expanded
+
+    def mean_replan(self) -> float:
+        return float(np.mean(self.replan_expansions)) if self.replan_expansions else 0.0
+
+    def no_path_message(self) -> str:
+        return (f"the goal is unreachable: with the {self.discovered} obstacle cells discovered so "
+                f"far no path leads from cell {self.core.start_cell} to the goal")
+
+    def stats(self) -> dict:
+        d = {"sensor_range": self.sensor_range, "initial_expansions": self.initial_expansions or 0,
+             "replans": len(self.replan_expansions), "replan_expansions": list(self.replan_expansions),
+             "mean_replan_expansions": self.mean_replan(), "discovered_cells": self.discovered}
+        if self.compare:
+            d["scratch_expansions"] = list(self.scratch_expansions)
+            d["mean_scratch_expansions"] = (float(np.mean(self.scratch_expansions))
+                                            if self.scratch_expansions else 0.0)
+        return d
+
+
+class DStarLiteCore:
+    """The optimized D* Lite of Koenig and Likhachev (2002, fig. 4) on an 8-connected grid.
+
+    Searches from the goal; g/rhs are goal distances. Moves and costs are the grid core's
+    (orthogonal 1, diagonal `diagonal_cost`, times the destination cell's terrain cost; no
+    corner cutting when disabled); cells become blocked through `add_obstacles`. Cells are
+    stored by flat index iy*nx + ix in plain lists, which is what makes pure Python fast.
+    """
+
+    def __init__(self, nx: int, ny: int, start: tuple[int, int], goal: tuple[int, int],
+                 options: SearchOptions, cost: np.ndarray | None = None) -> None:
+        self.nx, self.ny = nx, ny
+        n = nx * ny
+        self.blocked = bytearray(n)
+        self.cost = cost.ravel().astype(float).tolist() if cost is not None else None
+        self.corner_cutting = options.corner_cutting
+        self.moves = [(dx, dy, dy * nx + dx, options.diagonal_cost if dx and dy else 1.0)
+                      for dx, dy in NEIGHBOURS]
+        self.h2 = options.heuristic_fn()
+        self.max_expansions = options.max_expansions
+        self.deadline = options.deadline
+        self.g = [_INF] * n
+        self.rhs = [_INF] * n
+        self.open: dict[int, tuple[float, float]] = {}
+        self.heap: list[tuple[float, float, int]] = []
+        self.km = 0.0
+        self.goal = goal
+        self.goal_index = goal[1] * nx + goal[0]
+        self.start = start[1] * nx + start[0]
+        self.expanded = 0
+        self.touched = bytearray(n)
+        self.rhs[self.goal_index] = 0.0
+        self._push(self.goal_index)
+
+    @property
+    def start_cell(self) -> tuple[int, int]:
+        return (self.start % self.nx, self.start // self.nx)
+
+    # -- graph -------------------------------------------------------------------------------
+    def _h(self, a: int, b: int) -> float:
+        nx = self.nx
+        return self.h2(abs(a % nx - b % nx), abs(a // nx - b // nx))
+
+    def _neighbours(self, u: int, into: bool):
+        """(v, cost) over the edges u->v (into=False) or v->u (into=True) of the known map."""
+        blocked, nx = self.blocked, self.nx
+        if blocked[u]:
+            return
+        ux, uy = u % nx, u // nx
+        cost = self.cost
+        for dx, dy, di, base in self.moves:
+            x, y = ux + dx, uy + dy
+            if not (0 <= x < nx and 0 <= y < self.ny):
+                continue
+            v = u + di
+            if blocked[v]:
+                continue
+            if dx and dy and not self.corner_cutting and (blocked[u + dx] or blocked[u + dy * nx]):
+                continue
+            if cost is None:
+                yield v, base
+            else:
+                yield v, base * cost[u if into else v]
+
+    def step_cost(self, a: tuple[int, int], b: tuple[int, int]) -> float:
+        """Cost of the move from cell a to neighbouring cell b on the known map."""
+        u, v = a[1] * self.nx + a[0], b[1] * self.nx + b[0]
+        for w, c in self._neighbours(u, into=False):
+            if w == v:
+                return c
+        return _INF
+
+    # -- queue -------------------------------------------------------------------------------
+    def _key(self, s: int) -> tuple[float, float]:
+        m = min(self.g[s], self.rhs[s])
+        return (m + self._h(self.start, s) + self.km, m)
+
+    def _push(self, s: int) -> None:
+        key = self._key(s)
+        self.open[s] = key
+        heapq.heappush(self.heap, (key[0], key[1], s))
+
+    def _update(self, s: int) -> None:
+        if self.g[s] != self.rhs[s]:
+            self._push(s)
+        else:
+            self.open.pop(s, None)
+
+    def _top(self) -> tuple[float, float, int] | None:
+        heap, open_ = self.heap, self.open
+        while heap:
+            k0, k1, s = heap[0]
+            if open_.get(s) == (k0, k1):
+                return heap[0]
+            heapq.heappop(heap)
+        return None
+
+    def _best_rhs(self, s: int) -> float:
+        g = self.g
+        return min((c + g[v] for v, c in self._neighbours(s, into=False)), default=_INF)
+
+    # -- D* Lite -----------------------------------------------------------------------------
+    def move_start(self, cell: tuple[int, int]) -> None:
+        """The robot is now at `cell`: keep old keys valid as lower bounds through km."""
+        s = cell[1] * self.nx + cell[0]
+        if s != self.start:
+            self.km += self._h(self.start, s)
+            self.start = s
+
+    def add_obstacles(self, cells: list[tuple[int, int]], expand: bool = True) -> None:
+        """Mark cells blocked and repair every vertex whose outgoing edges changed."""
+        nx, ny = self.nx, self.ny
+        affected = set()
+        for x, y in cells:
+            self.blocked[y * nx + x] = 1
+        if not expand:
+            return
+        for x, y in cells:
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    if 0 <= x + dx < nx and 0 <= y + dy < ny:
+                        affected.add((y + dy) * nx + x + dx)
+        for s in affected:
+            if s != self.goal_index:
+                self.rhs[s] = self._best_rhs(s)
+            self._update(s)
+
+    def compute(self) -> None:
+        """ComputeShortestPath: expand until the start is consistent and its key is lowest."""
+        g, rhs, heap, open_ = self.g, self.rhs, self.heap, self.open
+        goal, touched = self.goal_index, self.touched
+        while True:
+            top = self._top()
+            start = self.start
+            if top is None:
+                return
+            k_start = self._key(start)
+            if not ((top[0], top[1]) < k_start or rhs[start] > g[start]):
+                return
+            heapq.heappop(heap)
+            u = top[2]
+            k_new = self._key(u)
+            if (top[0], top[1]) < k_new:
+                self.open[u] = k_new
+                heapq.heappush(heap, (k_new[0], k_new[1], u))
+                continue
+            self.expanded += 1
+            touched[u] = 1
+            if self.max_expansions and self.expanded >= self.max_expansions:
+                raise PlannerTimedOut(f"D* Lite used up max_expansions={self.max_expansions}")
+            if self.expanded & 1023 == 0 and time.perf_counter() > self.deadline:
+                raise PlannerTimedOut("D* Lite used up its time budget")
+            if g[u] > rhs[u]:
+                g[u] = rhs[u]
+                del open_[u]
+                gu = g[u]
+                for w, c in self._neighbours(u, into=True):
+                    if w != goal and c + gu < rhs[w]:
+                        rhs[w] = c + gu
+                        self._update(w)
+            else:
+                g_old = g[u]
+                g[u] = _INF
+                preds = list(self._neighbours(u, into=True))
+                for w, c in preds:
+                    if w != goal and rhs[w] >= c + g_old - 1e-9:
+                        rhs[w] = self._best_rhs(w)
+                        self._update(w)
+                if u != goal:
+                    rhs[u] = self._best_rhs(u)
+                self._update(u)
+
+    def best_successor(self) -> tuple[int, int] | None:
+        """The neighbour of the start minimising c + g (None when the goal is unreachable)."""
+        s = self.start
+        if self.rhs[s] == _INF and self.g[s] == _INF:
+            return None
+        best, best_v = _INF, None
+        for v, c in self._neighbours(s, into=False):
+            if c + self.g[v] < best:
+                best, best_v = c + self.g[v], v
+        if best_v is None:
+            return None
+        return (best_v % self.nx, best_v // self.nx)
+
+    def greedy_path(self) -> list[tuple[int, int]]:
+        """The currently intended path from the start: follow argmin c + g to the goal."""
+        path = [self.start_cell]
+        seen = {self.start}
+        s = self.start
+        while s != self.goal_index:
+            best, best_v = _INF, None
+            for v, c in self._neighbours(s, into=False):
+                if c + self.g[v] < best:
+                    best, best_v = c + self.g[v], v
+            if best_v is None or best_v in seen:
+                break
+            seen.add(best_v)
+            s = best_v
+            path.append((s % self.nx, s // self.nx))
+        return path
+
+    def expanded_cells(self) -> np.ndarray:
+        flat = np.flatnonzero(np.frombuffer(bytes(self.touched), dtype=np.uint8))
+        return np.column_stack((flat % self.nx, flat // self.nx)).astype(np.int64)
