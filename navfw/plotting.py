@@ -30,6 +30,7 @@ def _pyplot():
 
 def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> None:
     """Grid cells (obstacles and free), true shapes and landmarks."""
+    from matplotlib import colormaps
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Circle, Polygon
 
@@ -41,8 +42,11 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
                   interpolation="nearest", zorder=0)
         if grid.cost is not None and np.any(grid.cost != 1.0):
             shown = np.ma.masked_where((grid.cost == 1.0) | grid.blocked, grid.cost)
+            # Greys from light to dark (not brown: that is the obstacle colour), 1 = lightest.
+            greys = ListedColormap(colormaps["Greys"](np.linspace(0.2, 0.75, 256)))
             im = ax.imshow(shown, origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
-                           cmap="YlOrBr", alpha=0.55, interpolation="nearest", zorder=0.5)
+                           cmap=greys, alpha=0.7, interpolation="nearest", zorder=0.5,
+                           vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
             ax.figure.colorbar(im, ax=ax, fraction=0.04, label="terrain cost")
     for shape in drawing.shapes:
         if shape["shape"] == "circle":

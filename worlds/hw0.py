@@ -13,6 +13,7 @@ from navfw.gridworld import GridLayers, GridWorld
 from navfw.params import param
 from navfw.types import Case
 from worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
+from worlds.terrain import cost_layer, load_cost_file, parse_regions
 
 _COARSE = {"cell_size": 1.0, "inflation": 0.0}
 _FINE = {"cell_size": 0.1}
@@ -29,6 +30,10 @@ class Hw0Params:
     landmark_radius: float = param(0.1, "physical radius of a landmark, for the runner's collision "
                                    "check of the driven trajectory (planning uses the grid)",
                                    low=0.0, high=2.0)
+    terrain: str | None = param(None, "terrain cost regions 'x0,y0,x1,y1:cost;...' in metres "
+                                "(cost >= 1 multiplies moves into those cells)", type=str)
+    terrain_file: str | None = param(None, "terrain cost array (.npy or csv/txt, row 0 at ymin) "
+                                     "covering the bounds; regions are painted over it", type=str)
 
 
 class Hw0World(GridWorld):
@@ -44,6 +49,15 @@ class Hw0World(GridWorld):
         "fine-c": Case((-0.55, 1.45), (1.95, 3.95), _FINE, "0.1 m grid"),
     }
     default_case = "fine-a"
+
+    def __init__(self, **params) -> None:
+        super().__init__(**params)
+        # Validate terrain declarations now, so bad input is reported before any planning.
+        self._regions = parse_regions(self.params.terrain, f"{self.label()}.terrain")
+        self._file_costs = (load_cost_file(self.params.terrain_file, f"{self.label()}.terrain_file")
+                            if self.params.terrain_file else None)
+        if self._regions or self._file_costs is not None:
+            _ = self.layers
 
     def build_layers(self) -> GridLayers:
         xmin, xmax, ymin, ymax = HW0_BOUNDS
@@ -62,7 +76,9 @@ class Hw0World(GridWorld):
             one[cells[k, 1], cells[k, 0]] = True
             labels[self._inflate(one, size)] = k
         names = tuple(f"landmark {i} at ({x:.2f}, {y:.2f})" for i, (x, y) in zip(ids, xy))
-        return GridLayers(OccupancyGrid(raw, xmin, ymin, size), OccupancyGrid(planning, xmin, ymin, size),
+        raw_grid = OccupancyGrid(raw, xmin, ymin, size)
+        cost = cost_layer(raw_grid, self._regions, self._file_costs, f"{self.label()}.terrain")
+        return GridLayers(raw_grid, OccupancyGrid(planning, xmin, ymin, size, cost),
                           labels, names, np.array(xy))
 
     def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
