@@ -16,8 +16,9 @@ from navfw.gridworld import GridLayers, GridWorld
 
 def oracle_cost(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int], *,
                 diagonal_cost: float = 1.0, corner_cutting: bool = True,
-                cost: np.ndarray | None = None) -> float:
-    """Optimal cost (cell units) from start to goal cell; a move costs base * cost[destination]."""
+                cost: np.ndarray | None = None, mean_of_ends: bool = False) -> float:
+    """Optimal cost (cell units) from start to goal cell; a move costs base * cost[destination]
+    (or base * the mean cost of its two cells, the integral along it, with `mean_of_ends`)."""
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
 
@@ -37,7 +38,12 @@ def oracle_cost(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, in
                     base = diagonal_cost if dx and dy else 1.0
                     rows.append(iy * nx + ix)
                     cols.append(y * nx + x)
-                    weights.append(base * (1.0 if cost is None else float(cost[y, x])))
+                    if cost is None:
+                        weights.append(base)
+                    elif mean_of_ends:
+                        weights.append(base * 0.5 * (float(cost[y, x]) + float(cost[iy, ix])))
+                    else:
+                        weights.append(base * float(cost[y, x]))
     graph = csr_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny))
     dist = dijkstra(graph, directed=True, indices=start[1] * nx + start[0])
     return float(dist[goal[1] * nx + goal[0]])
