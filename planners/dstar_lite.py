@@ -27,11 +27,11 @@ import numpy as np
 
 from navfw.errors import NoPathFound, PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import NEIGHBOURS, SearchOptions
+from navfw.gridsearch import NEIGHBOURS, SearchOptions, SearchResult
 from navfw.interfaces import PlanSession
 from navfw.params import param
-from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from planners.grid import GridPlanner, GridPlannerParams, endpoint_cells
+from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
+from planners.grid import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
 
 _INF = math.inf
 
@@ -49,48 +49,62 @@ class DStarLite(GridPlanner):
 
     Params: ClassVar[type] = DStarLiteParams
 
-    def search(self, grid, start, goal):  # pragma: no cover - solve() is overridden
-        raise NotImplementedError("D* Lite plans through solve()/session()")
-
-    def solve(self, problem: Problem) -> Plan:
+    def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> "WalkResult":
         """Simulate the discovery walk from start to goal along D* Lite's own moves."""
-        grid = self.grid_for(problem)
-        cells = endpoint_cells(grid, problem)
-        if isinstance(cells, Plan):
-            return cells
-        started = time.perf_counter()
-        start, goal = cells
         nav = Navigator(grid, start, goal, self.options(), self.params.sensor_range,
                         self.params.compare_from_scratch)
         nav.observe(grid.center(*start))
         path = [start]
         walked = 0.0
         limit = 4 * grid.nx * grid.ny + 16
+        status = "solved"
         while path[-1] != goal:
             nxt = nav.next_cell()
             if nxt is None:
-                return self._finish(Plan(PlanStatus.NO_PATH, message=nav.no_path_message()), nav,
-                                    grid, started)
+                status = "no_path"
+                break
             walked += nav.move_cost(path[-1], nxt)
             path.append(nxt)
-            if len(path) > limit:     # cannot happen with a static world; a guard, not a rule
+            if len(path) > limit:     # cannot happen in a static world; a guard, not a rule
                 raise PlannerTimedOut(f"D* Lite walked {limit} cells without reaching the goal")
             nav.observe(grid.center(*nxt))
-        centres = grid.centers(np.array(path, dtype=np.int64))
-        plan = Plan(PlanStatus.SOLVED, centres, walked * grid.resolution)
-        plan.message = (f"walked {len(path) - 1} cells, discovered {nav.discovered} obstacle cells, "
-                        f"{len(nav.replan_expansions)} replans, {nav.mean_replan():.1f} expansions "
-                        f"per replan (initial search {nav.initial_expansions})")
-        return self._finish(plan, nav, grid, started)
+        cells = np.array(path, dtype=np.int64)
+        if status != "solved":
+            return WalkResult(status, expanded=nav.core.expanded, closed=nav.core.expanded_cells(),
+                              nav=nav)
+        return WalkResult(status, cells, walked, nav.core.expanded, nav.core.expanded_cells(), nav=nav)
 
-    def _finish(self, plan: Plan, nav: "Navigator", grid: OccupancyGrid, started: float) -> Plan:
-        plan.stats = PlanStats(expanded=nav.core.expanded, time_s=time.perf_counter() - started,
-                               iterations=len(nav.replan_expansions), extra=nav.stats())
-        plan.drawing = PlanDrawing(expanded=grid.centers(nav.core.expanded_cells()))
+    def solve(self, problem: Problem) -> Plan:
+        """The walk as a Plan: the driven cells, their cost, and the replanning statistics."""
+        grid = self.grid_for(problem)
+        cells = endpoint_cells(grid, problem)
+        if isinstance(cells, Plan):
+            return cells
+        started = time.perf_counter()
+        result = self.search(grid, cells[0], cells[1])
+        plan = to_plan(result, grid)
+        nav = result.nav
+        plan.stats.time_s = time.perf_counter() - started
+        plan.stats.iterations = len(nav.replan_expansions)
+        plan.stats.extra.update(nav.stats())
+        if plan.solved:
+            plan.message = (f"walked {len(result.path) - 1} cells, discovered {nav.discovered} "
+                            f"obstacle cells, {len(nav.replan_expansions)} replans, "
+                            f"{nav.mean_replan():.1f} expansions per replan "
+                            f"(initial search {nav.initial_expansions})")
+        else:
+            plan.message = nav.no_path_message()
         return plan
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return DStarLiteSession(self, problem, initial)
+
+
+@dataclass
+class WalkResult(SearchResult):
+    """A SearchResult that also carries the walk's navigator (for its statistics)."""
+
+    nav: "Navigator | None" = None
 
 
 class DStarLiteSession(PlanSession):
