@@ -38,6 +38,8 @@ _INF = math.inf
 
 @dataclass(frozen=True)
 class DStarLiteParams(GridPlannerParams):
+    heuristic: str = param("auto", "auto = diagonal distance matching diagonal_cost (consistent, "
+                           "which D* Lite's key bound needs) or zero", choices=("auto", "zero"))
     sensor_range: float = param(1.0, "metres: obstacle cells whose centre is this close to the robot "
                                 "become known (the 8 neighbouring cells always are)", low=0.0)
     compare_from_scratch: bool = param(False, "also run a fresh search at every replan and report "
