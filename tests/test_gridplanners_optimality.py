@@ -164,3 +164,16 @@ def test_theta_star_takes_the_straight_line_in_open_space():
     t = _plan("theta-star", world, (1, 2), (37, 25))
     assert len(t.path) == 2
     assert t.cost == pytest.approx(math.hypot(36, 23))
+
+
+@pytest.mark.parametrize("case", ["fine-a", "fine-b", "fine-c", "coarse-a", "coarse-b", "coarse-c"])
+def test_theta_star_on_hw0_passes_the_worlds_motion_check(case):
+    from navfw import registry
+
+    spec = registry.load("world", "hw0").cases[case]
+    world = navfw.create("world", "hw0", **spec.world_params)
+    t = navfw.create("planner", "theta-star").plan(world, spec.start, spec.goal)
+    a = navfw.create("planner", "astar", diagonal_cost=SQRT2).plan(world, spec.start, spec.goal)
+    assert t.solved and a.solved
+    assert all(world.motion_free(tuple(p), tuple(q)) for p, q in zip(t.path[:-1], t.path[1:]))
+    assert t.length <= a.cost + 1e-9
