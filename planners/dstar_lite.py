@@ -20,14 +20,14 @@ from __future__ import annotations
 import heapq
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
 
 from navfw.errors import NoPathFound, PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import NEIGHBOURS, SearchOptions, SearchResult
+from navfw.gridsearch import NEIGHBOURS, SearchOptions
 from navfw.interfaces import PlanSession
 from navfw.params import param
 from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
@@ -74,7 +74,7 @@ class DStarLite(GridPlanner):
         if status != "solved":
             return WalkResult(status, expanded=nav.core.expanded, closed=nav.core.expanded_cells(),
                               nav=nav)
-        return WalkResult(status, cells, walked, nav.core.expanded, nav.core.expanded_cells(), nav=nav)
+        return WalkResult(status, cells, walked, nav.core.expanded, nav.core.expanded_cells(), nav)
 
     def solve(self, problem: Problem) -> Plan:
         """The walk as a Plan: the driven cells, their cost, and the replanning statistics."""
@@ -103,9 +103,14 @@ class DStarLite(GridPlanner):
 
 
 @dataclass
-class WalkResult(SearchResult):
-    """A SearchResult that also carries the walk's navigator (for its statistics)."""
+class WalkResult:
+    """The walk in SearchResult's shape (what to_plan reads), plus its navigator's statistics."""
 
+    status: str
+    path: np.ndarray = field(default_factory=lambda: np.empty((0, 2), dtype=np.int64))
+    cost: float = math.inf
+    expanded: int = 0
+    closed: np.ndarray = field(default_factory=lambda: np.empty((0, 2), dtype=np.int64))
     nav: "Navigator | None" = None
 
 
