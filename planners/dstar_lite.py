@@ -69,6 +69,8 @@ class DStarLite(GridPlanner):
             path.append(nxt)
             if len(path) > limit:     # cannot happen in a static world; a guard, not a rule
                 raise PlannerTimedOut(f"D* Lite walked {limit} cells without reaching the goal")
+            if time.perf_counter() > nav.options.deadline:
+                raise PlannerTimedOut(f"D* Lite used up its time budget after walking {len(path) - 1} cells")
             nav.observe(grid.center(*nxt))
         cells = np.array(path, dtype=np.int64)
         if status != "solved":
