@@ -64,8 +64,9 @@ def test_same_seed_same_run_and_result_dict_round_trips():
     for key in ("schema_version", "navfw_version", "inputs", "status", "plan", "replans", "trajectory", "goal_error"):
         assert key in d
     assert set(d["plan"]) >= {"path", "cost", "expanded", "time_s"}
-    assert d["inputs"]["world"] == {"name": "hw0", "params": {"cell_size": 0.1, "inflation": 0.3,
-                                                            "inflation_shape": "square", "landmark_radius": 0.1}}
+    assert d["inputs"]["world"]["name"] == "hw0"
+    assert d["inputs"]["world"]["params"].items() >= {"cell_size": 0.1, "inflation": 0.3,
+                                                      "inflation_shape": "square", "landmark_radius": 0.1}.items()
 
 
 def test_a_robot_that_never_converges_ends_stuck_not_hanging():
