@@ -213,6 +213,14 @@ class PlanSession(ABC):
         Raises a PlanningFailed subclass when it cannot continue (dead end, no path).
         """
 
+    def remaining_path(self) -> np.ndarray | None:
+        """The planned path from the waypoint last returned to the goal, (K, 2), when known.
+
+        Path-tracking controllers look ahead along it; None (the default) when the session
+        only knows the next waypoint (e.g. online A*).
+        """
+        return None
+
 
 class PathSession(PlanSession):
     """Follow a planned path; replan from the robot's position when it has been displaced."""
@@ -239,6 +247,11 @@ class PathSession(PlanSession):
         self.index += 1
         return waypoint  # type: ignore[return-value]
 
+    def remaining_path(self) -> np.ndarray | None:
+        if not 0 < self.index <= len(self.path):
+            return None
+        return self.path[self.index - 1:]
+
     def replan(self, position: Point) -> None:
         problem = Problem(self.problem.world, position, self.problem.goal, self.problem.radius,
                           self.problem.seed + self.replans + 1)
@@ -257,6 +270,8 @@ class Robot(Plugin):
     """A simulated vehicle: state, one step from a command over dt with its limits and noise."""
 
     kind: ClassVar[str] = "robot"
+    #: How many standard normals one `step` draws (in order); `step_batch` takes that many per state.
+    noise_dims: ClassVar[int] = 0
 
     @property
     def radius(self) -> float:
@@ -278,6 +293,25 @@ class Robot(Plugin):
     def step(self, state: RobotState, command: Command, noise: Noise) -> RobotState:
         """The state after applying `command` for one dt, with limits and noise."""
 
+    @property
+    def turning_radius(self) -> float:
+        """The smallest turning radius in metres (0 for robots that turn on the spot)."""
+        return 0.0
+
+    def step_batch(self, states: dict[str, np.ndarray], command: Command,
+                   normals: np.ndarray) -> dict[str, np.ndarray]:
+        """`step` for N states at once (particle filters): the same model, vectorised.
+
+        `states` maps "x", "y", "theta", "v", "w" and each `extra` key to (N,) arrays;
+        `normals` is (N, noise_dims) standard normals used where `step` would draw them, in
+        the same order. Optional: estimators fall back to calling `step` per state.
+        """
+        raise NotImplementedError(f"{self.label()} has no vectorised step")
+
+    def stall_reason(self, state: RobotState, point: Point) -> str | None:
+        """Why this robot may be unable to reach `point` from `state` (for the run's message)."""
+        return None
+
 
 # ---------------------------------------------------------------------------------- Controller
 
@@ -285,9 +319,18 @@ class Controller(Plugin):
     """Turns the (estimated) robot state and a target into a velocity command."""
 
     kind: ClassVar[str] = "controller"
+    #: True for controllers that follow Target.path and may pass a waypoint without reaching it.
+    tracks_path: ClassVar[bool] = False
 
     def reset(self) -> None:
         """Forget internal state (integrators, filters) between targets or runs."""
+
+    def passed(self, state: RobotState, target: Target) -> bool:
+        """Whether the (intermediate) target counts as done though not within the threshold.
+
+        Only asked when `tracks_path` is True and the target is not the goal.
+        """
+        return False
 
     @abstractmethod
     def command(self, state: RobotState, target: Target, dt: float) -> Command:

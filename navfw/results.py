@@ -51,6 +51,10 @@ class RunResult:
     trajectory: np.ndarray = field(default_factory=lambda: np.empty((0, 4)))
     estimates: np.ndarray | None = None
     events: list[dict[str, Any]] = field(default_factory=list)
+    #: Distance between estimated and true positions over the run: mean, max, final (m).
+    estimation_error: dict[str, float] | None = None
+    #: (t, points) the estimator drew at intervals, e.g. (N, 2) particle positions.
+    snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     collision: dict[str, Any] | None = None
     goal_error: float | None = None
     waypoints_reached: int = 0
@@ -91,6 +95,9 @@ class RunResult:
             "trajectory": [[float(v) for v in row] for row in self.trajectory],
             "estimates": None if self.estimates is None
             else [[float(v) for v in row] for row in self.estimates],
+            "estimation_error": self.estimation_error,
+            "snapshots": [{"t": float(t), "points": np.asarray(pts, dtype=float).round(5).tolist()}
+                          for t, pts in self.snapshots],
             "events": self.events,
             "collision": self.collision,
             "goal_error": None if self.goal_error is None else float(self.goal_error),
@@ -133,6 +140,10 @@ class RunResult:
                 f"replans       {self.replans}",
                 f"goal error    {_num(self.goal_error, 4)} m",
             ]
+            if self.estimation_error is not None:
+                e = self.estimation_error
+                lines.append(f"estimation    error mean {_num(e['mean'], 4)} m, max {_num(e['max'], 4)} m, "
+                             f"final {_num(e['final'], 4)} m ({inp['estimator']['name']})")
         return lines
 
 

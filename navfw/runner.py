@@ -61,6 +61,8 @@ class RunConfig:
     goal_threshold: float | None = None
     max_time: float = 20000.0
     stall_time: float = 120.0
+    #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
+    snapshot_every: float = 5.0
 
 
 @dataclass
@@ -88,7 +90,7 @@ class Pipeline:
                  seed=c.seed,
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=thresholds(self)[0], goal_threshold=thresholds(self)[1],
-                 max_time=c.max_time, stall_time=c.stall_time)
+                 max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
         return d
 
 
@@ -184,10 +186,17 @@ class Simulation:
         self.trajectory: list[tuple[float, float, float, float]] = [(0.0, self.state.x, self.state.y, self.state.theta)]
         self.estimates: list[tuple[float, float, float, float]] = [(0.0, self.estimate.x, self.estimate.y, self.estimate.theta)]
         self.reached = 0
+        # Snapshots only for estimators that draw something (0 = none, the truth estimator).
+        self.snapshots: list[tuple[float, np.ndarray]] = []
+        draws = type(self.estimator).snapshot is not Estimator.snapshot
+        self.snapshot_steps = max(1, int(round(p.config.snapshot_every / self.dt))) if draws else 0
+        if draws:
+            self._snapshot(0.0)
 
     def drive(self) -> None:
         """Run the mode's waypoint loop, then record the outcome in the result."""
         status, message = "reached", ""
+        self.controller.reset()
         try:
             if self.p.mode == "follow":
                 self._follow()
@@ -209,19 +218,26 @@ class Simulation:
     def _interleave(self) -> None:
         session: PlanSession = self.p.planner.session(self.problem, self.plan)
         self.session = session
+        passed: Point | None = None
         while True:
-            waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(self.estimate.position))
+            # A waypoint the controller passed (tracking the path) counts as reached: the
+            # session continues from it instead of replanning from the corner the robot cut.
+            position = passed if passed is not None else self.estimate.position
+            waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(position))
             if waypoint is None:
                 return
-            self._leg(waypoint, None, final=False)
+            passed = waypoint if self._leg(waypoint, session.remaining_path(), final=False) else None
 
     def _final_leg(self) -> tuple[str, str]:
         goal = self.p.goal
         self._leg(goal, None, final=True)
         return "reached", ""
 
-    def _leg(self, target_point: Point, rest: np.ndarray | None, final: bool) -> None:
-        """Drive until the estimate is within the threshold of `target_point`."""
+    def _leg(self, target_point: Point, rest: np.ndarray | None, final: bool) -> bool:
+        """Drive until the estimate is within the threshold of `target_point`.
+
+        Returns True when the controller declared the waypoint passed instead (and the robot
+        was not perturbed afterwards)."""
         threshold = self.goal_threshold if final else self.wp_threshold
         target = Target((float(target_point[0]), float(target_point[1])), rest, final)
         tx, ty = target.point
@@ -231,6 +247,9 @@ class Simulation:
         state, estimate = self.state, self.estimate
         traj, ests = self.trajectory, self.estimates
         leg_start = len(traj) - 1
+        # A path-tracking controller may declare an intermediate waypoint passed (cut corners).
+        passes = controller.passed if controller.tracks_path and not final and rest is not None else None
+        snap_steps = self.snapshot_steps
         d = best = math.hypot(tx - estimate.x, ty - estimate.y)
         since_best = 0
         steps, t = self.steps, self.t
@@ -248,6 +267,10 @@ class Simulation:
             traj.append((t, state.x, state.y, state.theta))
             ests.append((t, estimate.x, estimate.y, estimate.theta))
             d = math.hypot(tx - estimate.x, ty - estimate.y)
+            if snap_steps and steps % snap_steps == 0:
+                self._snapshot(t)
+            if passes is not None and passes(estimate, target):
+                break
             if d < best - 1e-9:
                 best, since_best = d, 0
             else:
@@ -255,13 +278,21 @@ class Simulation:
                 if since_best >= self.stall_steps:
                     self._sync(state, estimate, steps, t)
                     self._check_collisions(leg_start)
+                    reason = robot.stall_reason(state, (tx, ty))
                     raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
-                                    f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)")
+                                    f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)"
+                                    + (f": {reason}" if reason else ""))
         self._sync(state, estimate, steps, t)
         self._check_collisions(leg_start)
         if not final:
             self.reached += 1
-            self._maybe_perturb()
+            return self._maybe_perturb() is False and d > threshold
+        return False
+
+    def _snapshot(self, t: float) -> None:
+        cloud = self.estimator.snapshot()
+        if cloud is not None:
+            self.snapshots.append((t, np.array(cloud, dtype=float)))
 
     def _sync(self, state: RobotState, estimate: RobotState, steps: int, t: float) -> None:
         self.state, self.estimate, self.steps, self.t = state, estimate, steps, t
@@ -278,10 +309,11 @@ class Simulation:
             self.result.collision = {"t": t, "x": x, "y": y, "obstacle": what}
             raise _RunEnded("collision", f"the robot hit {what} at t={t:.1f} s, ({x:.3f}, {y:.3f})")
 
-    def _maybe_perturb(self) -> None:
+    def _maybe_perturb(self) -> bool:
+        """Apply the configured perturbation if this is its waypoint; whether it did."""
         pert = self.p.config.perturb
         if pert is None or self.reached != pert.after:
-            return
+            return False
         s = self.state
         moved = RobotState(s.x + pert.dx, s.y + pert.dy, s.theta, s.v, s.w, dict(s.extra))
         self.state = moved
@@ -296,6 +328,7 @@ class Simulation:
         if hit is not None:
             self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
             raise _RunEnded("collision", f"the perturbation put the robot inside {hit[1]}")
+        return True
 
     def _record(self, status: str, message: str) -> None:
         r = self.result
@@ -305,6 +338,10 @@ class Simulation:
         r.trajectory = np.array(self.trajectory)
         if type(self.estimator).__name__ != "TruthEstimator":
             r.estimates = np.array(self.estimates)
+            errors_m = np.hypot(*(r.estimates[:, 1:3] - r.trajectory[:, 1:3]).T)
+            r.estimation_error = {"mean": float(errors_m.mean()), "max": float(errors_m.max()),
+                                  "final": float(errors_m[-1])}
+        r.snapshots = list(self.snapshots)
         r.replans = session.replans if session is not None else 0
         if session is not None:
             r.replan_plans = list(session.plans)

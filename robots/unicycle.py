@@ -5,12 +5,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from navfw.interfaces import Robot
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, RobotState
+from robots.kinematics import TWO_PI, limit, limit_array
 
-TWO_PI = 2.0 * math.pi
+__all__ = ["Unicycle", "UnicycleParams", "limit"]
 
 
 @dataclass(frozen=True)
@@ -29,21 +32,11 @@ class UnicycleParams:
                           "the body)", low=0.0, high=10.0)
 
 
-def limit(target: float, previous: float, rate: float, dt: float, cap: float | None) -> float:
-    """The homework's rule: change at most rate*dt per step towards `target`, then cap |value|."""
-    if (target - previous) / dt > rate:
-        target = previous + rate * dt
-    elif (target - previous) / dt < -rate:
-        target = previous - rate * dt
-    if cap is not None:
-        target = max(-cap, min(cap, target))
-    return target
-
-
 class Unicycle(Robot):
     """Unicycle x' = v cos th, y' = v sin th, th' = w, with noise and acceleration limits."""
 
     Params = UnicycleParams
+    noise_dims = 2
 
     def step(self, state: RobotState, command: Command, noise: Noise) -> RobotState:
         p = self.params
@@ -57,3 +50,16 @@ class Unicycle(Robot):
         y = state.y + v * (1.0 + e_v) * math.sin(theta) * dt
         theta = (theta + w * (1.0 + e_w) * dt + math.pi) % TWO_PI - math.pi
         return RobotState(x, y, theta, v, w)
+
+    def step_batch(self, states: dict[str, np.ndarray], command: Command,
+                   normals: np.ndarray) -> dict[str, np.ndarray]:
+        p = self.params
+        dt = p.dt
+        v = limit_array(command.v, states["v"], p.a_max, dt, p.v_max)
+        w = limit_array(command.w, states["w"], p.alpha_max, dt, p.w_max)
+        e_v, e_w = p.noise * normals[:, 0], p.noise * normals[:, 1]
+        theta = states["theta"]
+        return {"x": states["x"] + v * (1.0 + e_v) * np.cos(theta) * dt,
+                "y": states["y"] + v * (1.0 + e_v) * np.sin(theta) * dt,
+                "theta": (theta + w * (1.0 + e_w) * dt + math.pi) % TWO_PI - math.pi,
+                "v": v, "w": w}

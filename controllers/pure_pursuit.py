@@ -1,0 +1,150 @@
+"""Pure pursuit: steer along the arc to a look-ahead point on the path, not the next waypoint.
+
+The robot is projected onto the path (the current waypoint on, searched a few look-aheads
+ahead); the look-ahead point is where the path after that projection leaves the circle of the
+look-ahead distance around the robot (the projection itself when the robot is farther away).
+The arc through it tangent to the heading has curvature 2 sin(alpha) / D. Speed drops with that curvature and with the distance left to the end of the
+known path, so the robot stops on the goal. Works for every robot: w = v * curvature, which a
+car-like robot turns into a steering angle and saturates.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from navfw.interfaces import Controller
+from navfw.params import param
+from navfw.types import Command, RobotState, Target
+from controllers.p import wrap_angle
+
+
+@dataclass(frozen=True)
+class PurePursuitParams:
+    lookahead: float = param(0.3, "look-ahead distance in metres (the minimum when speed-scaled)",
+                             low=1e-3, high=100.0)
+    lookahead_time: float = param(0.0, "speed-scaled look-ahead: max(lookahead, lookahead_time * |v|) "
+                                  "(0 = fixed distance)", low=0.0, high=100.0)
+    speed: float = param(0.3, "cruise speed in m/s on straight path", low=1e-6)
+    curvature_slowdown: float = param(0.5, "speed = speed / (1 + curvature_slowdown * |curvature|), "
+                                      "in metres (0 = no slowdown in turns)", low=0.0)
+    stop_gain: float = param(1.0, "speed <= stop_gain * distance left to the end of the known path "
+                             "(1/s)", low=1e-6)
+    window: float = param(3.0, "how far along the path (in look-ahead distances from the current "
+                          "waypoint) the robot is projected onto it", low=0.0, high=1000.0)
+
+
+class PurePursuit(Controller):
+    """Pure pursuit along the path with a fixed or speed-scaled look-ahead; slows for turns and the goal."""
+
+    Params = PurePursuitParams
+    tracks_path = True
+
+    def __init__(self, **params) -> None:
+        super().__init__(**params)
+        self._cache: tuple[tuple, Tracking] | None = None
+
+    def reset(self) -> None:
+        self._cache = None
+
+    def lookahead(self, state: RobotState) -> float:
+        """The look-ahead distance at the state's speed."""
+        p = self.params
+        return max(p.lookahead, p.lookahead_time * abs(state.v))
+
+    def tracking(self, state: RobotState, target: Target) -> "Tracking":
+        """Where the robot is along the target's path and the point it pursues (cached per state)."""
+        path = target.path if target.path is not None and len(target.path) else None
+        key = (state.x, state.y, state.v, id(path), target.point)
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        if path is None:
+            path = np.array([target.point], dtype=float)
+        distance = self.lookahead(state)
+        found = track(path, state.x, state.y, distance, self.params.window * distance)
+        self._cache = (key, found)
+        return found
+
+    def command(self, state: RobotState, target: Target, dt: float) -> Command:
+        tr = self.tracking(state, target)
+        dx, dy = tr.point[0] - state.x, tr.point[1] - state.y
+        distance = math.hypot(dx, dy)
+        if distance < 1e-12:
+            return Command(0.0, 0.0)
+        alpha = wrap_angle(math.atan2(dy, dx) - state.theta)
+        # Behind the robot, sin(alpha) -> 0 would drive away: turn as hard as at 90 degrees.
+        sin_alpha = math.sin(alpha) if abs(alpha) <= math.pi / 2 else math.copysign(1.0, alpha)
+        curvature = 2.0 * sin_alpha / distance
+        p = self.params
+        v = min(p.speed / (1.0 + p.curvature_slowdown * abs(curvature)),
+                p.stop_gain * (distance + tr.remaining))
+        return Command(v, v * curvature)
+
+    def passed(self, state: RobotState, target: Target) -> bool:
+        """The waypoint is done once the robot, within a look-ahead of the path, projects onto the
+        path beyond it (so the path continues ahead of the robot)."""
+        path = target.path
+        if path is None or len(path) < 2:
+            return False
+        tr = self.tracking(state, target)
+        return tr.beyond_first and tr.offset <= self.lookahead(state)
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """The robot's projection onto a path and the look-ahead point it pursues."""
+
+    point: tuple[float, float]
+    remaining: float  # path length from `point` to the end
+    offset: float  # distance from the robot to the path
+    beyond_first: bool  # whether the projection lies past the path's first vertex
+
+
+def track(path: np.ndarray, x: float, y: float, distance: float, window: float) -> Tracking:
+    """Project (x, y) onto `path` (segments starting within `window` of arc length), then find
+    the first point after the projection at least `distance` from (x, y)."""
+    pts = [(float(p[0]), float(p[1])) for p in path]
+    best, best_i, best_t = math.inf, 0, 0.0
+    arc = 0.0
+    for i in range(len(pts) - 1):
+        (px, py), (qx, qy) = pts[i], pts[i + 1]
+        ex, ey = qx - px, qy - py
+        a = ex * ex + ey * ey
+        t = 0.0 if a == 0.0 else min(1.0, max(0.0, ((x - px) * ex + (y - py) * ey) / a))
+        d = math.hypot(px + t * ex - x, py + t * ey - y)
+        if d < best:
+            best, best_i, best_t = d, i, t
+        arc += math.sqrt(a)
+        if arc > window:
+            break
+    if len(pts) == 1:
+        best = math.hypot(pts[0][0] - x, pts[0][1] - y)
+    (px, py) = pts[best_i]
+    if len(pts) > 1:
+        qx, qy = pts[best_i + 1]
+        px, py = px + best_t * (qx - px), py + best_t * (qy - py)
+    beyond = best_i > 0 or best_t > 0.0
+    rest = [(px, py)] + pts[best_i + 1:]
+    if best >= distance:
+        return Tracking((px, py), _length(rest), best, beyond)
+    for i in range(1, len(rest)):
+        qx, qy = rest[i]
+        if math.hypot(qx - x, qy - y) >= distance:
+            # The segment leaves the circle once: solve |p + t (q - p) - c| = distance for t.
+            ex, ey = qx - px, qy - py
+            fx, fy = px - x, py - y
+            a = ex * ex + ey * ey
+            b = 2.0 * (fx * ex + fy * ey)
+            c = fx * fx + fy * fy - distance * distance
+            t = min(max((-b + math.sqrt(max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0), 1.0)
+            return Tracking((px + t * ex, py + t * ey), (1.0 - t) * math.sqrt(a) + _length(rest[i:]),
+                            best, beyond)
+        px, py = qx, qy
+    return Tracking((px, py), 0.0, best, beyond)
+
+
+def _length(points: list[tuple[float, float]]) -> float:
+    """Polyline length."""
+    return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))
