@@ -17,6 +17,7 @@ OBSTACLE_COLOUR = "#8b5a2b"
 PATH_COLOUR = "#7b2cbf"
 TRAJ_COLOUR = "#d62828"
 ARROW_COLOUR = "#2a9d43"
+ESTIMATE_COLOUR = "#1d3557"
 
 
 def _pyplot():
@@ -88,9 +89,29 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40) -> Non
               scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6, label="heading")
 
 
+def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -> None:
+    """The estimated trajectory (dashed) and the estimator's snapshots (particle clouds),
+    coloured from early (dark) to late (light)."""
+    if estimates is not None and len(estimates) > 1:
+        ax.plot(estimates[:, 1], estimates[:, 2], "--", color=ESTIMATE_COLOUR, linewidth=1.0,
+                label="estimated trajectory", zorder=5)
+    snapshots = [(t, np.asarray(pts)) for t, pts in snapshots if len(pts)]
+    if not snapshots:
+        return
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis"]
+    last = max(t for t, _ in snapshots) or 1.0
+    for k, (t, pts) in enumerate(snapshots):
+        ax.scatter(pts[:, 0], pts[:, 1], s=3, color=cmap(0.85 * t / last), alpha=0.5,
+                   linewidths=0, zorder=6.5,
+                   label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
+
+
 def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
-             out: str | Path | None = None, footprint: float = 0.0) -> Any:
+             out: str | Path | None = None, footprint: float = 0.0,
+             estimates: np.ndarray | None = None, snapshots: Any = ()) -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.2, 8.4))
@@ -100,6 +121,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
         draw_trajectory(ax, trajectory)
+    draw_estimates(ax, estimates, snapshots)
     ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
     ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
     grid = world_drawing.grid
@@ -129,5 +151,6 @@ def plot_result(result: Any, out: str | Path) -> Path:
     traj = result.trajectory if len(result.trajectory) > 1 else None
     plot_run(p.world.drawing(), result.plan, p.start, p.goal, trajectory=traj,
              replans=result.replan_plans, title=title, out=out,
-             footprint=p.robot.radius if p.robot is not None else 0.0)
+             footprint=p.robot.radius if p.robot is not None else 0.0,
+             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()))
     return Path(out)

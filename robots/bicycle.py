@@ -97,8 +97,9 @@ class Bicycle(Robot):
                      for side in (1.0, -1.0))
         where = ("it lies inside the car's turning circle" if inside
                  else "the car overshoots it and cannot turn tightly enough to come back onto it")
-        hint = ("use --controller pure-pursuit (it follows the path and may cut its corners), "
-                "a larger --waypoint-threshold, or a smaller robot.wheelbase / larger robot.steer_max")
+        hint = ("remedies: --controller pure-pursuit with a planner that gives the path ahead (it "
+                "cuts corners; with waypoints only, as from astar-online, it cannot), a larger "
+                "--waypoint-threshold, a smaller robot.wheelbase or a larger robot.steer_max")
         if not self.params.reverse:
             hint += ", or --set robot.reverse=true"
         return (f"bicycle: {where} (minimum turning radius {r:.3f} m = wheelbase "

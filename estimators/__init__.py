@@ -1,0 +1,1 @@
+"""Estimator plugins beyond the built-in `truth` (which stays in navfw.estimators)."""
