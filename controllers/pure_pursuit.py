@@ -45,9 +45,11 @@ class PurePursuit(Controller):
     def __init__(self, **params) -> None:
         super().__init__(**params)
         self._cache: tuple[tuple, Tracking] | None = None
+        self._polyline: tuple[np.ndarray, Polyline] | None = None
 
     def reset(self) -> None:
         self._cache = None
+        self._polyline = None
 
     def lookahead(self, state: RobotState) -> float:
         """The look-ahead distance at the state's speed."""
@@ -61,9 +63,14 @@ class PurePursuit(Controller):
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
         if path is None:
-            path = np.array([target.point], dtype=float)
+            line = Polyline(np.array([target.point], dtype=float))
+        elif self._polyline is not None and self._polyline[0] is path:
+            line = self._polyline[1]
+        else:
+            line = Polyline(path)
+            self._polyline = (path, line)
         distance = self.lookahead(state)
-        found = track(path, state.x, state.y, distance, self.params.window * distance)
+        found = track(line, state.x, state.y, distance, self.params.window * distance)
         self._cache = (key, found)
         return found
 
@@ -102,10 +109,20 @@ class Tracking:
     beyond_first: bool  # whether the projection lies past the path's first vertex
 
 
-def track(path: np.ndarray, x: float, y: float, distance: float, window: float) -> Tracking:
+class Polyline:
+    """A path as Python floats with the length left after each vertex (built once per path)."""
+
+    def __init__(self, path: np.ndarray) -> None:
+        self.points: list[tuple[float, float]] = [(float(p[0]), float(p[1])) for p in np.asarray(path)]
+        seg = np.hypot(*np.diff(np.asarray(path, dtype=float).reshape(-1, 2), axis=0).T)
+        self.after: list[float] = np.concatenate([np.cumsum(seg[::-1])[::-1], [0.0]]).tolist()
+
+
+def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, window: float) -> Tracking:
     """Project (x, y) onto `path` (segments starting within `window` of arc length), then find
     the first point after the projection at least `distance` from (x, y)."""
-    pts = [(float(p[0]), float(p[1])) for p in path]
+    line = path if isinstance(path, Polyline) else Polyline(path)
+    pts, after = line.points, line.after
     best, best_i, best_t = math.inf, 0, 0.0
     arc = 0.0
     for i in range(len(pts) - 1):
@@ -126,11 +143,12 @@ def track(path: np.ndarray, x: float, y: float, distance: float, window: float) 
         qx, qy = pts[best_i + 1]
         px, py = px + best_t * (qx - px), py + best_t * (qy - py)
     beyond = best_i > 0 or best_t > 0.0
-    rest = [(px, py)] + pts[best_i + 1:]
+    nxt = best_i + 1
     if best >= distance:
-        return Tracking((px, py), _length(rest), best, beyond)
-    for i in range(1, len(rest)):
-        qx, qy = rest[i]
+        left = (math.hypot(pts[nxt][0] - px, pts[nxt][1] - py) + after[nxt]) if nxt < len(pts) else 0.0
+        return Tracking((px, py), left, best, beyond)
+    for i in range(nxt, len(pts)):
+        qx, qy = pts[i]
         if math.hypot(qx - x, qy - y) >= distance:
             # The segment leaves the circle once: solve |p + t (q - p) - c| = distance for t.
             ex, ey = qx - px, qy - py
@@ -139,12 +157,8 @@ def track(path: np.ndarray, x: float, y: float, distance: float, window: float) 
             b = 2.0 * (fx * ex + fy * ey)
             c = fx * fx + fy * fy - distance * distance
             t = min(max((-b + math.sqrt(max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0), 1.0)
-            return Tracking((px + t * ex, py + t * ey), (1.0 - t) * math.sqrt(a) + _length(rest[i:]),
+            return Tracking((px + t * ex, py + t * ey), (1.0 - t) * math.sqrt(a) + after[i],
                             best, beyond)
         px, py = qx, qy
     return Tracking((px, py), 0.0, best, beyond)
 
-
-def _length(points: list[tuple[float, float]]) -> float:
-    """Polyline length."""
-    return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))
