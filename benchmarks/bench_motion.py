@@ -4,12 +4,19 @@ Prints robot steps per second of `Simulation` for each combination (the unicycle
 must stay >= 100,000 steps/s) with its ratio to that baseline, and the particle filter's
 vectorised prediction against calling `Robot.step` per particle, measured in the same run.
 
-    python benchmarks/bench_motion.py [--steps 50000]
+    python benchmarks/bench_motion.py [--steps 50000] [--baseline DIR]
+
+--baseline DIR also times the unicycle + p + truth loop of another checkout of navfw (e.g. one
+made with `git worktree add /tmp/base <commit>`) in a subprocess, alternating with this one,
+and prints the ratio (the hot loop must not get slower).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -54,10 +61,37 @@ def prediction_rate(n: int, repeats: int) -> tuple[float, float]:
     return batch, loop
 
 
+_BASE_SNIPPET = """
+import sys, time
+sys.path.insert(0, sys.argv[1])
+from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
+p = build(RunConfig(case="fine-c", mode="follow", controller=PluginChoice("p", {"pv": 1e-5}),
+                    max_time=int(sys.argv[2]) * 0.1, stall_time=1e9))
+t = time.perf_counter(); r = run_pipeline(p); print(r.steps / (time.perf_counter() - t))
+"""
+
+
+def subprocess_rate(root: str, steps: int) -> float:
+    """Steps/s of the unicycle + p + truth loop of the checkout at `root`, in a fresh interpreter."""
+    env = dict(os.environ, PYTHONPATH=root)
+    out = subprocess.run([sys.executable, "-c", _BASE_SNIPPET, root, str(steps)], env=env, cwd=root,
+                         capture_output=True, text=True, check=True)
+    return float(out.stdout.strip())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=50000)
+    parser.add_argument("--baseline", metavar="DIR", help="another navfw checkout to compare the hot loop with")
     args = parser.parse_args()
+    if args.baseline:
+        here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        mine, base = [], []
+        for _ in range(3):
+            mine.append(subprocess_rate(here, args.steps))
+            base.append(subprocess_rate(os.path.abspath(args.baseline), args.steps))
+        print(f"hot loop (unicycle + p + truth), best of 3: this checkout {max(mine):.0f} steps/s, "
+              f"baseline {max(base):.0f} steps/s, ratio {max(mine) / max(base):.2f}")
     combos = [("unicycle", "p", "truth"), ("diffdrive", "p", "truth"), ("bicycle", "p", "truth"),
               ("unicycle", "pid", "truth"), ("unicycle", "pure-pursuit", "truth"),
               ("unicycle", "p", "particle-filter")]
