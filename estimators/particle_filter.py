@@ -5,7 +5,10 @@ Prediction runs the robot's own motion model with its own noise on every particl
 without one). Each update the robot measures range and bearing to every landmark within
 `max_range` of its true pose, with Gaussian noise; particles are weighted by the likelihood of
 those measurements and resampled with low-variance (systematic) resampling when the effective
-sample size drops below a fraction of N. The estimate is the weighted mean pose. All randomness
+sample size drops below a fraction of N. When even the best particle explains the measurements
+badly (the robot was displaced, e.g. by --perturb), the cloud is redrawn from the measurements
+themselves (sensor resetting: a measured landmark, its range and bearing and the cloud's
+headings place each new particle). The estimate is the weighted mean pose. All randomness
 (measurement noise, motion noise of the particles, resampling) comes from the run's estimator
 noise stream.
 """
@@ -39,6 +42,9 @@ class ParticleFilterParams:
                                       "this fraction of the particles (1 = every update)",
                                       low=0.0, high=1.0)
     measure_every: int = param(1, "take measurements every this many steps", low=1)
+    reset_threshold: float = param(9.0, "redraw the cloud from the measurements when the best "
+                                   "particle's mean squared normalised residual exceeds this "
+                                   "(0 = never)", low=0.0)
 
 
 class ParticleFilter(Estimator):
@@ -58,6 +64,8 @@ class ParticleFilter(Estimator):
         self.rng = noise.generator
         self.steps = 0
         self.measurements = 0
+        #: How many times the cloud was redrawn from the measurements.
+        self.resets = 0
         spread = p.init_spread
         self.states: dict[str, np.ndarray] = {
             "x": state.x + spread * self.rng.standard_normal(n),
@@ -77,7 +85,10 @@ class ParticleFilter(Estimator):
         if self.steps % self.params.measure_every == 0:
             ranges, bearings, seen = self.measure(true_state)
             if len(seen):
-                self.weigh(ranges, bearings, seen)
+                misfit = self.weigh(ranges, bearings, seen)
+                if self.params.reset_threshold and misfit > self.params.reset_threshold:
+                    self.sensor_reset(ranges, bearings, seen)
+                    self.weigh(ranges, bearings, seen)
         estimate = self.estimate()
         if self.effective_size() < self.params.resample_threshold * len(self.weights):
             self.resample()
@@ -117,18 +128,39 @@ class ParticleFilter(Estimator):
                          + p.bearing_noise * self.rng.standard_normal(len(seen)))
         return ranges, bearings, seen
 
-    def weigh(self, ranges: np.ndarray, bearings: np.ndarray, seen: np.ndarray) -> None:
-        """Multiply the weights by the Gaussian likelihood of the measurements."""
+    def weigh(self, ranges: np.ndarray, bearings: np.ndarray, seen: np.ndarray) -> float:
+        """Multiply the weights by the Gaussian likelihood of the measurements; returns the best
+        particle's mean squared normalised residual (about 1 when the cloud holds the pose)."""
         p = self.params
         s = self.states
         dx = self.landmarks[seen, 0][None, :] - s["x"][:, None]
         dy = self.landmarks[seen, 1][None, :] - s["y"][:, None]
         r_err = (np.hypot(dx, dy) - ranges[None, :]) / p.range_noise
         b_err = _wrap(np.arctan2(dy, dx) - s["theta"][:, None] - bearings[None, :]) / p.bearing_noise
-        log_w = np.log(np.maximum(self.weights, 1e-300)) - 0.5 * np.sum(r_err ** 2 + b_err ** 2, axis=1)
+        chi2 = np.sum(r_err ** 2 + b_err ** 2, axis=1)
+        log_w = np.log(np.maximum(self.weights, 1e-300)) - 0.5 * chi2
         log_w -= log_w.max()
         w = np.exp(log_w)
         self.weights = w / w.sum()
+        return float(chi2.min()) / (2 * len(seen))
+
+    def sensor_reset(self, ranges: np.ndarray, bearings: np.ndarray, seen: np.ndarray) -> None:
+        """Redraw every particle from one measurement: heading from the cloud, position from a
+        measured landmark's noisy range and bearing (sensor resetting localisation)."""
+        p = self.params
+        n = len(self.weights)
+        rng = self.rng
+        pick = rng.integers(0, n, n)
+        self.states = {k: v[pick] for k, v in self.states.items()}
+        theta = _wrap(self.states["theta"] + p.bearing_noise * rng.standard_normal(n))
+        j = rng.integers(0, len(seen), n)
+        r = ranges[j] + p.range_noise * rng.standard_normal(n)
+        direction = theta + bearings[j] + p.bearing_noise * rng.standard_normal(n)
+        self.states["x"] = self.landmarks[seen[j], 0] - r * np.cos(direction)
+        self.states["y"] = self.landmarks[seen[j], 1] - r * np.sin(direction)
+        self.states["theta"] = theta
+        self.weights = np.full(n, 1.0 / n)
+        self.resets += 1
 
     def effective_size(self) -> float:
         """1 / sum(w^2): how many particles effectively carry the weight."""

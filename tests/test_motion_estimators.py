@@ -138,3 +138,17 @@ def test_world_without_landmarks_is_bad_input():
     with pytest.raises(errors.BadInput, match="landmarks"):
         pf.reset(Bare(), navfw.create("robot", "unicycle"), RobotState(0, 0, 0),
                  Noise(np.random.default_rng(0)))
+
+
+def test_displaced_robot_is_relocalised_by_sensor_resetting():
+    """The homework's perturbation moves the robot 1.2 m: the filter must find it again."""
+    def kidnapped(**est):
+        return run(RunConfig(case="fine-a", controller=PluginChoice("p"), perturb=navfw.Perturb(15, 0.0, -1.2),
+                             estimator=PluginChoice("particle-filter", est)))
+
+    result = kidnapped()
+    assert result.status == "reached", result.message
+    assert result.goal_error < 0.05 and result.estimation_error["final"] < 0.05
+    assert result.pipeline.estimator.resets >= 1
+    lost = kidnapped(reset_threshold=0.0)
+    assert lost.goal_error > 1.0  # without resetting it believes it never moved
