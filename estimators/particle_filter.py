@@ -62,6 +62,7 @@ class ParticleFilter(Estimator):
         self.robot = robot
         self.landmarks = landmarks
         self.rng = noise.generator
+        self._stream = Noise(self.rng)  # for robots without step_batch
         self.steps = 0
         self.measurements = 0
         #: How many times the cloud was redrawn from the measurements.
@@ -99,14 +100,14 @@ class ParticleFilter(Estimator):
     def predict(self, command: Command) -> None:
         """Move every particle with the robot's model and its noise."""
         n = len(self.weights)
-        normals = self.rng.standard_normal((n, self.robot.noise_dims))
         if self._batch:
+            normals = self.rng.standard_normal((n, self.robot.noise_dims))
             try:
                 self.states = self.robot.step_batch(self.states, command, normals)
                 return
             except NotImplementedError:
                 self._batch = False
-        stream = Noise(self.rng)
+        stream = self._stream
         keys = [k for k in self.states if k not in _POSE]
         moved = [self.robot.step(RobotState(*(float(self.states[k][i]) for k in _POSE),
                                             {k: float(self.states[k][i]) for k in keys}), command, stream)

@@ -23,6 +23,8 @@ from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
 MODES = ("plan", "follow", "interleave")
+#: At most this many estimator snapshots are kept per run (see Simulation._snapshot).
+MAX_SNAPSHOTS = 100
 
 
 @dataclass(frozen=True)
@@ -190,6 +192,8 @@ class Simulation:
         self.snapshots: list[tuple[float, np.ndarray]] = []
         draws = type(self.estimator).snapshot is not Estimator.snapshot
         self.snapshot_steps = max(1, int(round(p.config.snapshot_every / self.dt))) if draws else 0
+        self._snapshot_interval = self.snapshot_steps * self.dt
+        self._next_snapshot = 0.0
         if draws:
             self._snapshot(0.0)
 
@@ -290,9 +294,17 @@ class Simulation:
         return False
 
     def _snapshot(self, t: float) -> None:
+        """Keep the estimator's snapshot; past MAX_SNAPSHOTS, keep every other one and double the
+        interval, so a long run's result stays small."""
+        if t + 1e-9 < self._next_snapshot:
+            return
         cloud = self.estimator.snapshot()
         if cloud is not None:
             self.snapshots.append((t, np.array(cloud, dtype=float)))
+        if len(self.snapshots) > MAX_SNAPSHOTS:
+            del self.snapshots[1::2]
+            self._snapshot_interval *= 2
+        self._next_snapshot = t + self._snapshot_interval
 
     def _sync(self, state: RobotState, estimate: RobotState, steps: int, t: float) -> None:
         self.state, self.estimate, self.steps, self.t = state, estimate, steps, t

@@ -100,7 +100,5 @@ class Bicycle(Robot):
         hint = ("remedies: --controller pure-pursuit with a planner that gives the path ahead (it "
                 "cuts corners; with waypoints only, as from astar-online, it cannot), a larger "
                 "--waypoint-threshold, a smaller robot.wheelbase or a larger robot.steer_max")
-        if not self.params.reverse:
-            hint += ", or --set robot.reverse=true"
         return (f"bicycle: {where} (minimum turning radius {r:.3f} m = wheelbase "
                 f"{self.params.wheelbase:g} m / tan(steer_max {self.params.steer_max:g} rad)); {hint}")

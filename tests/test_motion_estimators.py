@@ -152,3 +152,15 @@ def test_displaced_robot_is_relocalised_by_sensor_resetting():
     assert result.pipeline.estimator.resets >= 1
     lost = kidnapped(reset_threshold=0.0)
     assert lost.goal_error > 1.0  # without resetting it believes it never moved
+
+
+def test_snapshots_are_thinned_on_long_runs():
+    from navfw import runner
+
+    result = run(RunConfig(case="fine-c", controller=PluginChoice("p"), snapshot_every=0.1,
+                           estimator=PluginChoice("particle-filter", {"particles": 20})))
+    times = [t for t, _ in result.snapshots]
+    assert 50 <= len(times) <= runner.MAX_SNAPSHOTS + 1
+    assert times[0] == 0.0 and times[-1] > 0.8 * result.sim_time
+    gaps = np.diff(times)
+    assert np.all(gaps > 0) and np.ptp(gaps[:-1]) < 0.2 + 1e-6  # evenly spaced after thinning
