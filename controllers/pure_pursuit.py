@@ -1,11 +1,12 @@
 """Pure pursuit: steer along the arc to a look-ahead point on the path, not the next waypoint.
 
-The robot is projected onto the path (the current waypoint on, searched a few look-aheads
-ahead); the look-ahead point is where the path after that projection leaves the circle of the
-look-ahead distance around the robot (the projection itself when the robot is farther away).
-The arc through it tangent to the heading has curvature 2 sin(alpha) / D. Speed drops with that curvature and with the distance left to the end of the
-known path, so the robot stops on the goal. Works for every robot: w = v * curvature, which a
-car-like robot turns into a steering angle and saturates.
+The robot is projected onto the path from the previous waypoint (the robot's start for the
+first) through the current one and on, searched a few look-aheads ahead; the look-ahead point
+is where the path after that projection leaves the circle of the look-ahead distance around
+the robot (the projection itself when the robot is farther away). The arc through it tangent
+to the heading has curvature 2 sin(alpha) / D. Speed drops with that curvature and with the
+distance left to the end of the known path, so the robot stops on the goal. Works for every
+robot: w = v * curvature, which a car-like robot turns into a steering angle and saturates.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from controllers.p import wrap_angle
 
 @dataclass(frozen=True)
 class PurePursuitParams:
-    lookahead: float = param(0.3, "look-ahead distance in metres (the minimum when speed-scaled)",
+    lookahead: float = param(0.2, "look-ahead distance in metres (the minimum when speed-scaled)",
                              low=1e-3, high=100.0)
     lookahead_time: float = param(0.0, "speed-scaled look-ahead: max(lookahead, lookahead_time * |v|) "
                                   "(0 = fixed distance)", low=0.0, high=100.0)
@@ -44,12 +45,22 @@ class PurePursuit(Controller):
 
     def __init__(self, **params) -> None:
         super().__init__(**params)
-        self._cache: tuple[tuple, Tracking] | None = None
-        self._polyline: tuple[np.ndarray, Polyline] | None = None
+        self.reset()
 
     def reset(self) -> None:
-        self._cache = None
-        self._polyline = None
+        self._cache: tuple[tuple, Tracking] | None = None
+        self._polyline: tuple[tuple, Polyline] | None = None
+        self._current: tuple[float, float] | None = None
+        self._previous: tuple[float, float] | None = None
+
+    def previous_waypoint(self, state: RobotState, target: Target) -> tuple[float, float]:
+        """The waypoint before `target` (where the incoming path segment starts): the previous
+        target, or the robot's position when this is the first."""
+        if target.point != self._current:
+            self._previous = self._current if self._current is not None else (state.x, state.y)
+            self._current = target.point
+        assert self._previous is not None
+        return self._previous
 
     def lookahead(self, state: RobotState) -> float:
         """The look-ahead distance at the state's speed."""
@@ -59,18 +70,20 @@ class PurePursuit(Controller):
     def tracking(self, state: RobotState, target: Target) -> "Tracking":
         """Where the robot is along the target's path and the point it pursues (cached per state)."""
         path = target.path if target.path is not None and len(target.path) else None
+        previous = self.previous_waypoint(state, target)
         key = (state.x, state.y, state.v, id(path), target.point)
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
-        if path is None:
-            line = Polyline(np.array([target.point], dtype=float))
-        elif self._polyline is not None and self._polyline[0] is path:
+        line_key = (id(path), target.point, previous)
+        if self._polyline is not None and self._polyline[0] == line_key:
             line = self._polyline[1]
         else:
-            line = Polyline(path)
-            self._polyline = (path, line)
+            ahead = np.asarray(path if path is not None else [target.point], dtype=float)
+            line = Polyline(np.vstack([previous, ahead]))
+            self._polyline = (line_key, line)
+            self._path_ref = path  # keeps id(path) from being reused while cached
         distance = self.lookahead(state)
-        found = track(line, state.x, state.y, distance, self.params.window * distance)
+        found = track(line, state.x, state.y, distance, self.params.window * distance, first=1)
         self._cache = (key, found)
         return found
 
@@ -106,7 +119,7 @@ class Tracking:
     point: tuple[float, float]
     remaining: float  # path length from `point` to the end
     offset: float  # distance from the robot to the path
-    beyond_first: bool  # whether the projection lies past the path's first vertex
+    beyond_first: bool  # whether the projection lies past the current waypoint
 
 
 class Polyline:
@@ -118,9 +131,12 @@ class Polyline:
         self.after: list[float] = np.concatenate([np.cumsum(seg[::-1])[::-1], [0.0]]).tolist()
 
 
-def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, window: float) -> Tracking:
+def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, window: float,
+          first: int = 0) -> Tracking:
     """Project (x, y) onto `path` (segments starting within `window` of arc length), then find
-    the first point after the projection at least `distance` from (x, y)."""
+    the first point after the projection at least `distance` from (x, y).
+
+    `beyond_first` tells whether the projection lies past vertex `first` (the current waypoint)."""
     line = path if isinstance(path, Polyline) else Polyline(path)
     pts, after = line.points, line.after
     best, best_i, best_t = math.inf, 0, 0.0
@@ -142,7 +158,7 @@ def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, wind
     if len(pts) > 1:
         qx, qy = pts[best_i + 1]
         px, py = px + best_t * (qx - px), py + best_t * (qy - py)
-    beyond = best_i > 0 or best_t > 0.0
+    beyond = best_i > first or (best_i == first and best_t > 0.0)
     nxt = best_i + 1
     if best >= distance:
         left = (math.hypot(pts[nxt][0] - px, pts[nxt][1] - py) + after[nxt]) if nxt < len(pts) else 0.0

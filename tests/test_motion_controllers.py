@@ -152,3 +152,13 @@ def test_pure_pursuit_speed_scaled_lookahead_and_goal_slowdown():
     assert c.lookahead(RobotState(0, 0, 0, v=0.3)) == pytest.approx(0.6)
     near = c.command(RobotState(0.98, 0.0, 0.0), Target((1.0, 0.0)), 0.1)
     assert near.v == pytest.approx(c.params.stop_gain * 0.02)
+
+
+@pytest.mark.parametrize("robot", ["unicycle", "bicycle"])
+def test_coarse_b_tracks_the_segment_from_the_start(robot):
+    """coarse-b's first waypoint lies diagonally past a landmark 0.6 m from the start, on a grid
+    with no inflation: the robot must follow the start->waypoint segment, not cut towards the
+    second waypoint (which runs it into the landmark)."""
+    p, result, states = drive(robot, "pure-pursuit", "coarse-b")
+    assert result.status == "reached", result.message
+    assert result.collision is None
