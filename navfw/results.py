@@ -56,6 +56,10 @@ class RunResult:
     replan_log: list[dict[str, Any]] = field(default_factory=list)
     #: The waypoints driven to, in order: [trajectory index where the leg starts, x, y].
     waypoint_log: list[list[float]] = field(default_factory=list)
+    #: Distance between estimated and true positions over the run: mean, max, final (m).
+    estimation_error: dict[str, float] | None = None
+    #: (t, points) the estimator drew at intervals, e.g. (N, 2) particle positions.
+    snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     collision: dict[str, Any] | None = None
     goal_error: float | None = None
     waypoints_reached: int = 0
@@ -96,6 +100,9 @@ class RunResult:
             "trajectory": [[float(v) for v in row] for row in self.trajectory],
             "estimates": None if self.estimates is None
             else [[float(v) for v in row] for row in self.estimates],
+            "estimation_error": self.estimation_error,
+            "snapshots": [{"t": float(t), "points": np.asarray(pts, dtype=float).round(5).tolist()}
+                          for t, pts in self.snapshots],
             "events": self.events,
             "replan_log": self.replan_log,
             "waypoint_log": [[int(k), float(x), float(y)] for k, x, y in self.waypoint_log],
@@ -140,6 +147,10 @@ class RunResult:
                 f"replans       {self.replans}",
                 f"goal error    {_num(self.goal_error, 4)} m",
             ]
+            if self.estimation_error is not None:
+                e = self.estimation_error
+                lines.append(f"estimation    error mean {_num(e['mean'], 4)} m, max {_num(e['max'], 4)} m, "
+                             f"final {_num(e['final'], 4)} m ({inp['estimator']['name']})")
         return lines
 
 
