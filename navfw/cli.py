@@ -12,7 +12,7 @@ import logging
 import sys
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
-COMMANDS = ("run", "list", "show")
+COMMANDS = ("run", "list", "show", "bench", "compare")
 
 EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, collision),
 2 bad input, 3 a plugin could not be loaded, 130 interrupted"""

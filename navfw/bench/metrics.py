@@ -1,0 +1,137 @@
+"""Per-run path metrics, defined as OMPL defines them so the numbers compare with OMPL's.
+
+smoothness (ompl::geometric::PathGeometric::smoothness): for every three consecutive waypoints
+with segment lengths a = |s0 s1|, b = |s1 s2| and c = |s0 s2|, the turning angle
+theta = pi - acos((a^2 + b^2 - c^2) / (2ab)) contributes (2 theta / (a + b))^2; the sum over the
+path (0 for a straight path, lower is smoother; collinear or degenerate triples add nothing).
+clearance (PathGeometric::clearance): the minimum over the path's waypoints of the state's
+clearance, here the Euclidean distance to the nearest blocked cell of the world's planning grid
+(or the world's own `clearance(point)` when it has one).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+
+def path_length(path: np.ndarray) -> float:
+    """Euclidean length of a polyline."""
+    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(path) < 2:
+        return 0.0
+    return float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+
+
+def smoothness(path: np.ndarray) -> float:
+    """OMPL's smoothness of a waypoint path (see the module docstring)."""
+    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    s = 0.0
+    if len(p) <= 2:
+        return s
+    a = math.dist(p[0], p[1])
+    for i in range(2, len(p)):
+        b = math.dist(p[i - 1], p[i])
+        c = math.dist(p[i - 2], p[i])
+        if a > 0 and b > 0:
+            cos_value = (a * a + b * b - c * c) / (2.0 * a * b)
+            if -1.0 < cos_value < 1.0:
+                angle = math.pi - math.acos(cos_value)
+                k = 2.0 * angle / (a + b)
+                s += k * k
+        a = b
+    return s
+
+
+def clearance(world: Any, path: np.ndarray) -> float | None:
+    """OMPL's path clearance: min over waypoints of the distance to the nearest obstacle."""
+    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(p) == 0:
+        return None
+    own = getattr(world, "clearance", None)
+    if callable(own):
+        return float(min(own((float(x), float(y))) for x, y in p))
+    grid = world.occupancy(None, 0.0)
+    return float(min(point_clearance(grid, x, y) for x, y in p))
+
+
+def point_clearance(grid: Any, x: float, y: float) -> float:
+    """Exact distance from (x, y) to the nearest blocked cell (a square) of `grid`; inf if none."""
+    blocked = grid.blocked
+    if not blocked.any():
+        return math.inf
+    res = grid.resolution
+    ix, iy = grid.cell_of(x, y)
+    ny, nx = blocked.shape
+    r = 1
+    limit = max(nx, ny) + abs(ix) + abs(iy) + 2
+    while r <= limit:
+        d = _window_min(grid, x, y, ix, iy, r)
+        if d is not None:
+            # A blocked cell farther than r rings could still be closer than the best found only
+            # if d > r * res; widen the window once to cover every candidate.
+            need = int(math.ceil(d / res)) + 1
+            if need > r:
+                d2 = _window_min(grid, x, y, ix, iy, need)
+                d = min(d, d2) if d2 is not None else d
+            return d
+        r *= 2
+    return math.inf
+
+
+def _window_min(grid: Any, x: float, y: float, ix: int, iy: int, r: int) -> float | None:
+    ny, nx = grid.blocked.shape
+    x0, x1 = max(ix - r, 0), min(ix + r + 1, nx)
+    y0, y1 = max(iy - r, 0), min(iy + r + 1, ny)
+    if x0 >= x1 or y0 >= y1:
+        return None
+    cells = np.argwhere(grid.blocked[y0:y1, x0:x1])
+    if len(cells) == 0:
+        return None
+    res = grid.resolution
+    cx0 = grid.xmin + (cells[:, 1] + x0) * res
+    cy0 = grid.ymin + (cells[:, 0] + y0) * res
+    dx = np.maximum(np.maximum(cx0 - x, x - (cx0 + res)), 0.0)
+    dy = np.maximum(np.maximum(cy0 - y, y - (cy0 + res)), 0.0)
+    return float(np.min(np.hypot(dx, dy)))
+
+
+def terrain_path_cost(world: Any, path: np.ndarray, step: float | None = None) -> float:
+    """Length weighted by the world's terrain cost, sampled every `step` (the plain length
+    when the world has no terrain), so grid and sampling planners are costed alike."""
+    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    if not getattr(world, "has_terrain", False):
+        return path_length(p)
+    step = step or world.default_resolution / 4
+    total = 0.0
+    for a, b in zip(p[:-1], p[1:]):
+        seg = math.dist(a, b)
+        n = max(1, int(math.ceil(seg / step)))
+        for k in range(n):
+            t = (k + 0.5) / n
+            total += seg / n * world.terrain_cost((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
+    return total
+
+
+def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[float, float] | None:
+    """(mean, max) distance of driven positions to the nearest point of the planned path(s)."""
+    traj = np.asarray(trajectory, dtype=float)
+    segs = [np.asarray(p, dtype=float).reshape(-1, 2) for p in paths if len(p) >= 1]
+    if len(traj) == 0 or not segs:
+        return None
+    pts = traj[:, 1:3] if traj.shape[1] >= 3 else traj
+    best = np.full(len(pts), np.inf)
+    for path in segs:
+        if len(path) == 1:
+            best = np.minimum(best, np.hypot(*(pts - path[0]).T))
+            continue
+        a, b = path[:-1], path[1:]
+        ab = b - a
+        denom = np.maximum(np.sum(ab * ab, axis=1), 1e-300)
+        for k in range(len(a)):
+            t = np.clip(((pts - a[k]) @ ab[k]) / denom[k], 0.0, 1.0)
+            proj = a[k] + t[:, None] * ab[k]
+            best = np.minimum(best, np.hypot(*(pts - proj).T))
+    return float(np.mean(best)), float(np.max(best))

@@ -1,0 +1,135 @@
+"""Write benchmark records in OMPL's benchmark log format (ompl::tools::Benchmark::saveResultsToStream).
+
+OMPL's `ompl_benchmark_statistics LOG -d DB.db` turns such a log into its SQLite database, which
+Planner Arena reads. Every planner label of the experiment (grid planners included) is one
+planner of the log; every record is one run. A log holds one experiment: `write_log` puts all
+records in one (with world, query and seed columns to tell problems apart), `write_logs` writes
+one log per (world, query), the way OMPL benchmarks one problem per experiment.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import socket
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+#: OMPL's PlannerStatus values, in enum order (the "status" ENUM of the log).
+OMPL_STATUS = ("Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type",
+               "Timeout", "Approximate solution", "Exact solution", "Crash", "Abort", "Infeasible")
+
+_STATUS_CODE = {"solved": 6, "reached": 6, "approximate": 5, "timeout": 4, "invalid_start": 1,
+                "invalid_goal": 2, "crash": 7, "stuck": 8, "no_path": 9}
+
+#: (column as OMPL names it, SQL type, function of the record).
+PROPERTIES: tuple[tuple[str, str, Any], ...] = (
+    ("time", "REAL", lambda r: r["time_s"]),
+    ("solved", "BOOLEAN", lambda r: int(bool(r["solved"]))),
+    ("status", "ENUM", lambda r: _STATUS_CODE.get(r["status"], 0)),
+    ("approximate solution", "BOOLEAN", lambda r: int(r["status"] == "approximate")),
+    ("correct solution", "BOOLEAN", lambda r: int(bool(r["solved"]))),
+    ("solution length", "REAL", lambda r: r["path_length"]),
+    ("solution smoothness", "REAL", lambda r: r["smoothness"]),
+    ("solution clearance", "REAL", lambda r: r["clearance"]),
+    ("solution segments", "INTEGER", lambda r: max(0, r["waypoints"] - 1)),
+    ("solution cost", "REAL", lambda r: r["path_cost"]),
+    ("gap to best", "REAL", lambda r: r.get("_gap")),
+    ("memory", "REAL", lambda r: r.get("memory_mb")),
+    ("graph states", "INTEGER", lambda r: r["graph_states"]),
+    ("expanded nodes", "INTEGER", lambda r: r["expanded"]),
+    ("iterations", "INTEGER", lambda r: r["iterations"]),
+    ("collision checks", "INTEGER", lambda r: r["collision_checks"]),
+    ("motion checks", "INTEGER", lambda r: r["motion_checks"]),
+    ("seed", "INTEGER", lambda r: r["seed"]),
+    ("world", "VARCHAR(256)", lambda r: r["world"]),
+    ("query", "VARCHAR(256)", lambda r: r["query"]),
+    ("run id", "VARCHAR(32)", lambda r: r["id"]),
+)
+
+
+def _value(x: Any) -> str:
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return str(int(x))
+    if isinstance(x, float):
+        return repr(x) if x == x and abs(x) != float("inf") else ""
+    return str(x).replace(";", ",").replace("\n", " ")
+
+
+def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float,
+               memory_limit: float = 0.0, setup: str = "", total_time: float | None = None) -> str:
+    """The text of one OMPL benchmark log holding `records`."""
+    from navfw import __version__
+    from navfw.bench.report import summarize
+
+    best = {(q["world"], q["query"]): q["best_cost"] for q in summarize(records)["queries"]}
+    planners: dict[str, list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        b = best.get((r["world"], r["query"]))
+        gap = (r["path_cost"] / b - 1.0) if r["solved"] and b and r["path_cost"] is not None else None
+        planners[r["planner"]].append({**r, "_gap": gap})
+    seeds = sorted({r["seed"] for r in records})
+    lines = [
+        f"navfw version {__version__}",
+        f"Experiment {experiment.replace(chr(10), ' ')}",
+        "0 experiment properties",
+        f"Running on {socket.gethostname()}",
+        f"Starting at {time.strftime('%Y-%m-%d %H:%M:%S')}",
+        "<<<|",
+        (setup or "navfw benchmark").rstrip("\n"),
+        "|>>>",
+        "<<<|",
+        f"{platform.processor() or platform.machine()}",
+        "|>>>",
+        f"{seeds[0] if seeds else 0} is the random seed",
+        f"{time_limit!r} seconds per run",
+        f"{memory_limit!r} MB per run",
+        f"{max((len(v) for v in planners.values()), default=0)} runs per planner",
+        f"{total_time if total_time is not None else sum(r.get('wall_s') or 0 for r in records)!r} "
+        "seconds spent to collect the data",
+        "1 enum types",
+        "status|" + "|".join(OMPL_STATUS),
+        f"{len(planners)} planners",
+    ]
+    for label, runs in planners.items():
+        first = runs[0]
+        settings = {"plugin": first["planner_plugin"], **first["planner_params"]}
+        lines.append(label)
+        lines.append(f"{len(settings)} common properties")
+        lines += [f"{k} = {json.dumps(v) if not isinstance(v, str) else v}" for k, v in settings.items()]
+        lines.append(f"{len(PROPERTIES)} properties for each run")
+        lines += [f"{name} {typ}" for name, typ, _ in PROPERTIES]
+        lines.append(f"{len(runs)} runs")
+        for r in runs:
+            lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in PROPERTIES))
+        lines.append(".")
+    return "\n".join(lines) + "\n"
+
+
+def write_log(path: str | Path, records: list[dict[str, Any]], experiment: str, time_limit: float,
+              memory_limit: float = 0.0, setup: str = "") -> Path:
+    """Write all records as one OMPL log file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(format_log(records, experiment, time_limit, memory_limit, setup))
+    return path
+
+
+def write_logs(folder: str | Path, records: list[dict[str, Any]], experiment: str, time_limit: float,
+               memory_limit: float = 0.0, setup: str = "") -> list[Path]:
+    """One OMPL log per (world, query) problem in `folder`."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        groups[(r["world"], r["query"])].append(r)
+    out = []
+    for (w, q), runs in groups.items():
+        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
+        out.append(write_log(folder / f"{safe}.log", runs, f"{experiment} {w} {q}", time_limit,
+                             memory_limit, setup))
+    return out

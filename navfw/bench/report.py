@@ -1,0 +1,265 @@
+"""The benchmark summary (terminal tables, DIR/report/summary.json) and plots (DIR/report/*.png).
+
+Per world and planner: success rate, median and IQR of planning time (over all runs, failures
+included) and of path length (solved runs). Per query: the best known cost (the optimum when a
+.scen file gives it, else the cheapest solved run of any planner) and each planner's median gap
+to it. Quantiles are linear-interpolated (numpy's default).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from pathlib import Path
+from typing import Any, Iterable
+
+import numpy as np
+
+from navfw.bench.store import write_json
+
+
+def quartiles(values: Iterable[float]) -> tuple[float, float, float] | None:
+    """(q1, median, q3), or None for no values."""
+    v = [float(x) for x in values if x is not None]
+    if not v:
+        return None
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    return float(q1), float(med), float(q3)
+
+
+def _ordered(records: list[dict[str, Any]], key: str) -> list[str]:
+    seen: dict[str, None] = {}
+    for r in records:
+        seen.setdefault(r[key], None)
+    return list(seen)
+
+
+def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """The summary numbers, recomputable from runs.jsonl alone."""
+    worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
+    by_group: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        by_group[(r["world"], r["planner"])].append(r)
+        by_query[(r["world"], r["query"])].append(r)
+    groups = []
+    for w in worlds:
+        for p in planners:
+            runs = by_group.get((w, p), [])
+            if not runs:
+                continue
+            solved = [r for r in runs if r["solved"]]
+            t = quartiles(r["time_s"] for r in runs)
+            length = quartiles(r["path_length"] for r in solved)
+            statuses: dict[str, int] = defaultdict(int)
+            for r in runs:
+                statuses[r["status"]] += 1
+            groups.append({
+                "world": w, "planner": p, "runs": len(runs), "solved": len(solved),
+                "success_rate": len(solved) / len(runs),
+                "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
+                "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
+                "statuses": dict(statuses),
+            })
+    queries = []
+    for (w, q), runs in by_query.items():
+        costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
+        optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
+        candidates = costs + ([optimal] if optimal is not None else [])
+        best = min(candidates) if candidates else None
+        per_planner = {}
+        for p in planners:
+            mine = [r for r in runs if r["planner"] == p]
+            if not mine:
+                continue
+            ok = [r["path_cost"] for r in mine if r["solved"] and r["path_cost"] is not None]
+            gaps = [c / best - 1.0 for c in ok] if best else []
+            per_planner[p] = {"runs": len(mine), "solved": len(ok),
+                              "cost_median": float(np.median(ok)) if ok else None,
+                              "gap_median": float(np.median(gaps)) if gaps else None}
+        queries.append({"world": w, "query": q, "best_cost": best, "optimal": optimal,
+                        "planners": per_planner})
+    return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
+            "queries": queries}
+
+
+def _fmt(x: float | None, scale: float = 1.0, digits: int = 3) -> str:
+    if x is None or not math.isfinite(x):
+        return "-"
+    return f"{x * scale:.{digits}g}" if abs(x * scale) >= 1000 else f"{x * scale:.{digits}f}"
+
+
+def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
+    """The terminal tables."""
+    out = [f"{summary['runs']} runs"]
+    head = f"{'world':<14} {'planner':<16} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
+           f"{'length m: median':>16} {'IQR':>8}"
+    out += ["", head, "-" * len(head)]
+    for g in summary["groups"]:
+        out.append(f"{g['world'][:14]:<14} {g['planner'][:16]:<16} {g['runs']:>5} "
+                   f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
+                   f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
+    planners = summary["planners"]
+    out += ["", "gap of each planner's median path cost to the best known cost "
+            "(* = the best known is the proven optimum)"]
+    head = f"{'world':<14} {'query':<22} {'best':>9}  " + "  ".join(f"{p[:12]:>12}" for p in planners)
+    out += [head, "-" * len(head)]
+    for q in summary["queries"][:max_queries]:
+        cells = []
+        for p in planners:
+            s = q["planners"].get(p)
+            if s is None:
+                cells.append(f"{'':>12}")
+            elif s["gap_median"] is None:
+                cells.append(f"{'unsolved':>12}")
+            else:
+                cells.append(f"{100 * s['gap_median']:>+11.1f}%")
+        best = _fmt(q["best_cost"]) + ("*" if q["optimal"] is not None else " ")
+        out.append(f"{q['world'][:14]:<14} {q['query'][:22]:<22} {best:>9}  " + "  ".join(cells))
+    if len(summary["queries"]) > max_queries:
+        out.append(f"... {len(summary['queries']) - max_queries} more queries in report/summary.json")
+    return "\n".join(out)
+
+
+def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: float | None = None,
+                 max_path_plots: int = 12) -> dict[str, Any]:
+    """Write DIR/report/: summary.json, summary.txt and the plots; returns the summary."""
+    report = Path(out) / "report"
+    report.mkdir(parents=True, exist_ok=True)
+    summary = summarize(records)
+    write_json(report / "summary.json", summary)
+    (report / "summary.txt").write_text(format_summary(summary, max_queries=10 ** 9) + "\n")
+    if records:
+        plot_boxes(records, report / "time_box.png", "time_s", "planning time (s)", log=True)
+        plot_boxes([r for r in records if r["solved"]], report / "length_box.png", "path_length",
+                   "path length (m)")
+        plot_success(records, report / "success_vs_budget.png", run_timeout)
+        plot_paths(records, report / "paths", max_path_plots)
+    return summary
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _colours(planners: list[str]) -> dict[str, Any]:
+    plt = _pyplot()
+    cmap = plt.get_cmap("tab10")
+    return {p: cmap(i % 10) for i, p in enumerate(planners)}
+
+
+def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, log: bool = False) -> None:
+    """One box per planner, one panel per world."""
+    plt = _pyplot()
+    worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
+    if not worlds:
+        return
+    fig, axes = plt.subplots(1, len(worlds), figsize=(max(4.0, 1.0 + 1.1 * len(planners)) * len(worlds), 4.2),
+                             squeeze=False)
+    for ax, w in zip(axes[0], worlds):
+        data, names = [], []
+        for p in planners:
+            values = [r[key] for r in records if r["world"] == w and r["planner"] == p and r[key] is not None]
+            if log:
+                values = [max(v, 1e-6) for v in values]
+            if values:
+                data.append(values)
+                names.append(p)
+        if data:
+            ax.boxplot(data, showfliers=True)
+            ax.set_xticks(range(1, len(names) + 1), names, rotation=30, ha="right", fontsize=8)
+        if log:
+            ax.set_yscale("log")
+        ax.set_title(w, fontsize=9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def success_curve(records: list[dict[str, Any]], budgets: np.ndarray) -> np.ndarray:
+    """Fraction of `records` solved within each time budget."""
+    times = np.array([r["time_s"] for r in records if r["solved"]])
+    n = max(1, len(records))
+    return np.array([np.count_nonzero(times <= b) / n for b in budgets])
+
+
+def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float | None) -> None:
+    """Success rate against the time budget, per planner, one panel per world."""
+    plt = _pyplot()
+    worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
+    colours = _colours(planners)
+    times = [r["time_s"] for r in records if r["time_s"]]
+    lo = max(min(times) if times else 1e-4, 1e-6) / 2
+    hi = max(max(times) if times else 1.0, run_timeout or 0.0) * 1.1
+    budgets = np.geomspace(lo, hi, 200)
+    fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 3.8), squeeze=False)
+    for ax, w in zip(axes[0], worlds):
+        for p in planners:
+            mine = [r for r in records if r["world"] == w and r["planner"] == p]
+            if mine:
+                ax.step(budgets, 100 * success_curve(mine, budgets), where="post", label=p,
+                        color=colours[p])
+        ax.set_xscale("log")
+        ax.set_ylim(-2, 102)
+        ax.set_xlabel("time budget (s)")
+        ax.set_ylabel("solved (%)")
+        ax.set_title(w, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int = 12) -> None:
+    """For each world and query, the world with the path of every planner (its lowest-seed
+    solved run) in its own colour."""
+    from navfw import registry
+    from navfw.plotting import draw_world
+
+    plt = _pyplot()
+    folder.mkdir(parents=True, exist_ok=True)
+    planners = _ordered(records, "planner")
+    colours = _colours(planners)
+    shown: dict[str, int] = defaultdict(int)
+    by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in records:
+        by_query[(r["world"], r["query"])].append(r)
+    for (w, q), runs in by_query.items():
+        if shown[w] >= max_per_world:
+            continue
+        shown[w] += 1
+        first = runs[0]
+        try:
+            world = registry.create("world", first["world_plugin"], **first["world_params"])
+            drawing = world.drawing()
+        except Exception:  # a world that cannot be rebuilt here is skipped, not fatal
+            continue
+        fig, ax = plt.subplots(figsize=(6.0, 6.0))
+        draw_world(ax, drawing)
+        for p in planners:
+            solved = sorted((r for r in runs if r["planner"] == p and r["solved"] and r["path"]),
+                            key=lambda r: r["seed"])
+            if solved:
+                pts = np.asarray(solved[0]["path"])
+                ax.plot(pts[:, 0], pts[:, 1], "-", color=colours[p], linewidth=1.5,
+                        label=f"{p} ({solved[0]['path_length']:.2f} m)", zorder=4)
+        ax.plot(*first["start"], "o", color="#1b9e3e", markeredgecolor="black", markersize=9, zorder=7)
+        ax.plot(*first["goal"], "D", color="#1b9e3e", markeredgecolor="black", markersize=8, zorder=7)
+        b = world.bounds
+        ax.set_xlim(b.xmin, b.xmax)
+        ax.set_ylim(b.ymin, b.ymax)
+        ax.set_aspect("equal")
+        ax.set_title(f"{w}: {q}", fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+        fig.tight_layout()
+        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
+        fig.savefig(folder / f"{safe}.png", dpi=100)
+        plt.close(fig)

@@ -1,0 +1,93 @@
+"""Expand an experiment into tasks: one JSON-able dict per (world, query, planner, seed) run.
+
+A task holds everything that determines its run, and its id is a hash of exactly that, so the
+id is stable across processes, machines and orderings (what --resume keys on).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from typing import Any
+
+from navfw import registry
+from navfw.bench import queries as queries_mod
+from navfw.bench.config import Experiment
+from navfw.errors import BadInput
+
+
+@dataclass
+class Plan:
+    """The expanded experiment: the tasks in run order, and the queries of each world label."""
+
+    tasks: list[dict[str, Any]]
+    queries: dict[str, list[queries_mod.Query]]
+
+
+def expand(exp: Experiment) -> Plan:
+    """Every task of the experiment, after checking every plugin name and parameter."""
+    from navfw.bench.execute import cached_world
+
+    planners = []
+    for spec in exp.planners:
+        cls = registry.load("planner", spec.name)
+        params = dict(spec.params)
+        declared = {s.name for s in cls.param_specs()}
+        if "time_limit" in declared and "time_limit" not in params:
+            params["time_limit"] = exp.budget.planner_time
+        instance = cls(**params)              # validates names and values now, not in a child
+        planners.append({"label": spec.label, "name": spec.name, "params": instance.get_params()})
+    for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
+        if choice is not None:
+            registry.create(kind, choice["name"], **choice["params"])
+    if exp.mode != "plan" and exp.robot is None:
+        robot = {"name": "unicycle", "params": {}}
+    else:
+        robot = exp.robot
+    radius = exp.radius if exp.radius is not None else 0.0
+    per_world: dict[str, list[queries_mod.Query]] = {}
+    world_entries = []
+    for w in exp.worlds:
+        cls = registry.load("world", w.name)
+        base_world = cached_world(w.name, w.params)
+        _ = base_world.bounds                 # build it now: a bad parameter or file fails here
+        found: list[queries_mod.Query] = []
+        for spec in w.queries:
+            found += queries_mod.expand(spec, cls, base_world, radius)
+        seen: set[str] = set()
+        for q in found:
+            if q.name in seen:
+                raise BadInput(f"world {w.label!r}: two queries are named {q.name!r}")
+            seen.add(q.name)
+        per_world[w.label] = found
+        for q in found:
+            params = {**q.world_params, **w.params}
+            world_entries.append(({"label": w.label, "name": w.name, "params": params}, q))
+    tasks = []
+    for seed in exp.seeds:
+        for world, q in world_entries:
+            for planner in planners:
+                task = {
+                    "world": world,
+                    "query": {"name": q.name, "case": q.case, "start": list(q.start),
+                              "goal": list(q.goal), "optimal": q.optimal},
+                    "planner": planner,
+                    "seed": int(seed),
+                    "mode": exp.mode,
+                    "robot": robot if exp.mode != "plan" else None,
+                    "controller": exp.controller if exp.mode != "plan" else None,
+                    "radius": radius,
+                }
+                task["id"] = run_id(task)
+                task["budget"] = {"run_timeout": exp.budget.run_timeout,
+                                  "memory_mb": exp.budget.memory_mb}
+                tasks.append(task)
+    return Plan(tasks, per_world)
+
+
+def run_id(task: dict[str, Any]) -> str:
+    """A stable id from what determines the run (budget and id excluded)."""
+    key = {k: v for k, v in task.items() if k not in ("id", "budget")}
+    text = json.dumps(key, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -1,0 +1,65 @@
+"""Benchmark planners: every planner on every query of every world, isolated runs, resumable.
+
+Reads a TOML experiment (`navfw bench --example` prints one), streams one record per run to
+DIR/runs.jsonl, prints the summary and writes DIR/report/ (tables and plots).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options shared by `bench` and `compare`."""
+    parser.add_argument("-j", "--jobs", type=int, default=max(1, (os.cpu_count() or 2) // 2),
+                        help="runs in parallel (local processes, or Dask workers of a local cluster)")
+    parser.add_argument("--executor", choices=("local", "dask"), default="local",
+                        help="local process pool (default) or Dask distributed")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="Dask scheduler to connect to, e.g. tcp://10.0.0.5:8786 (implies --executor dask)")
+    parser.add_argument("--ompl-log", metavar="FILE",
+                        help="also write OMPL's benchmark log (FILE, or one log per problem if FILE is a directory/)")
+    parser.add_argument("--no-plots", action="store_true", help="skip the plots of DIR/report/")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("config", nargs="?", metavar="CONFIG.toml", help="the experiment")
+    parser.add_argument("--out", metavar="DIR", help="output directory (default: bench-NAME)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue a benchmark in DIR: skip the runs already in runs.jsonl")
+    parser.add_argument("--example", action="store_true", help="print a commented example experiment")
+    add_executor_arguments(parser)
+
+
+def execute(exp, args: argparse.Namespace, out: str) -> int:
+    """Run `exp` with the executor options of `args`, print the summary; shared with `compare`."""
+    from navfw.bench.driver import run_benchmark
+    from navfw.bench.report import format_summary
+    from navfw.errors import BadInput
+
+    if args.jobs < 1:
+        raise BadInput(f"-j/--jobs: {args.jobs} must be >= 1")
+    outcome = run_benchmark(exp, out, jobs=args.jobs, executor=args.executor, scheduler=args.scheduler,
+                            resume=getattr(args, "resume", False), ompl_log_path=args.ompl_log,
+                            write_plots=not args.no_plots)
+    print(format_summary(outcome.summary))
+    print(f"\n{outcome.ran} runs in {outcome.seconds:.1f} s"
+          + (f" ({outcome.skipped} already done)" if outcome.skipped else "")
+          + f"; wrote {out}/runs.jsonl" + ("" if args.no_plots else f", {out}/report/")
+          + (f", {args.ompl_log}" if args.ompl_log else ""))
+    return 0
+
+
+def main(args: argparse.Namespace) -> int:
+    from navfw.bench import config
+    from navfw.errors import BadInput
+
+    if args.example:
+        print(config.EXAMPLE, end="")
+        return 0
+    if not args.config:
+        raise BadInput("give an experiment file (navfw bench CONFIG.toml --out DIR); "
+                       "`navfw bench --example` prints one to start from")
+    exp = config.load(args.config)
+    return execute(exp, args, args.out or f"bench-{exp.name}")

@@ -1,0 +1,52 @@
+"""Compare the grid and sampling planners on a world's built-in cases, in one command.
+
+Runs astar, astar-online, rrtstar and prm (those installed, or --planners) on every case of the
+world with a few seeds, prints the comparison table and writes the report.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+DEFAULT_PLANNERS = ("astar", "astar-online", "rrtstar", "prm")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from navfw.commands.bench import add_executor_arguments
+
+    parser.add_argument("--world", default="hw0", help="world whose built-in cases to run (default hw0)")
+    parser.add_argument("--planners", metavar="A,B,...",
+                        help=f"planners to compare (default: those of {', '.join(DEFAULT_PLANNERS)} installed)")
+    parser.add_argument("--seeds", type=int, default=3, help="runs per case and planner (default 3)")
+    parser.add_argument("--time", type=float, default=2.0, metavar="S",
+                        help="each planner's time limit in seconds (default 2)")
+    parser.add_argument("--out", metavar="DIR", help="output directory (default: compare-WORLD)")
+    parser.add_argument("--resume", action="store_true", help="continue a comparison in DIR")
+    add_executor_arguments(parser)
+
+
+def main(args: argparse.Namespace) -> int:
+    from navfw import registry
+    from navfw.bench import config
+    from navfw.commands.bench import execute
+    from navfw.errors import BadInput
+
+    installed = registry.names("planner")
+    if args.planners:
+        planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    else:
+        planners = [p for p in DEFAULT_PLANNERS if p in installed]
+    if args.seeds < 1:
+        raise BadInput(f"--seeds: {args.seeds} must be >= 1")
+    data = {
+        "name": f"compare-{args.world}",
+        "seeds": args.seeds,
+        "budget": {"planner_time": args.time, "run_timeout": max(30.0, 4 * args.time)},
+        "worlds": [{"name": args.world, "queries": [{"cases": "all"}]}],
+        "planners": [{"name": p} for p in planners],
+    }
+    exp = config.parse(data, source="navfw compare")
+    missing = [p for p in DEFAULT_PLANNERS if p not in installed and not args.planners]
+    if missing:
+        print(f"(not installed, skipped: {', '.join(missing)})")
+    return execute(exp, args, args.out or f"compare-{args.world}")
