@@ -43,6 +43,12 @@ def prepare(task: dict[str, Any]) -> None:
     world.occupancy(None, 0.0)
     world.occupancy(None, float(task.get("radius") or 0.0))
     registry.load("planner", task["planner"]["name"])
+    if task.get("robot"):
+        registry.load("robot", task["robot"]["name"])
+        registry.load("controller", task["controller"]["name"])
+        registry.load("estimator", "truth")
+    import navfw.bench.metrics  # noqa: F401  (imported once here, not in every child)
+    import navfw.runner  # noqa: F401
 
 
 # ------------------------------------------------------------------------------ one run (child)
@@ -217,6 +223,8 @@ def _child_main(task: dict[str, Any], wfd: int, errfd: int) -> None:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, 1)
         os.dup2(errfd, 2)
+        import faulthandler
+        faulthandler.enable(file=2)       # a native crash leaves its Python stack in the record
         limit = float(task["budget"].get("memory_mb") or 0)
         if limit > 0:
             nbytes = int(limit * 1024 * 1024)
@@ -258,7 +266,7 @@ def _stderr_tail(f: Any, n: int = 400) -> str:
         text = f.read().decode(errors="replace").strip()
     except OSError:
         return ""
-    last = [line for line in text.splitlines() if line.strip()][-3:]
+    last = [line.strip() for line in text.splitlines() if line.strip()][-3:]
     return (": " + " | ".join(last)) if last else ""
 
 

@@ -3,7 +3,8 @@
 Per world and planner: success rate, median and IQR of planning time (over all runs, failures
 included) and of path length (solved runs). Per query: the best known cost (the optimum when a
 .scen file gives it, else the cheapest solved run of any planner) and each planner's median gap
-to it. Quantiles are linear-interpolated (numpy's default).
+to it (and, when the optimum is known, the gap to the optimum, which differs when a planner
+with another motion model, e.g. corner cutting, finds a shorter path). Quantiles are linear-interpolated (numpy's default).
 """
 
 from __future__ import annotations
@@ -74,9 +75,11 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                 continue
             ok = [r["path_cost"] for r in mine if r["solved"] and r["path_cost"] is not None]
             gaps = [c / best - 1.0 for c in ok] if best else []
+            opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
                               "cost_median": float(np.median(ok)) if ok else None,
-                              "gap_median": float(np.median(gaps)) if gaps else None}
+                              "gap_median": float(np.median(gaps)) if gaps else None,
+                              "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
         queries.append({"world": w, "query": q, "best_cost": best, "optimal": optimal,
                         "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
@@ -114,7 +117,8 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
                 cells.append(f"{'unsolved':>12}")
             else:
                 cells.append(f"{100 * s['gap_median']:>+11.1f}%")
-        best = _fmt(q["best_cost"]) + ("*" if q["optimal"] is not None else " ")
+        proven = q["optimal"] is not None and q["best_cost"] is not None and q["optimal"] <= q["best_cost"]
+        best = _fmt(q["best_cost"]) + ("*" if proven else " ")
         out.append(f"{q['world'][:14]:<14} {q['query'][:22]:<22} {best:>9}  " + "  ".join(cells))
     if len(summary["queries"]) > max_queries:
         out.append(f"... {len(summary['queries']) - max_queries} more queries in report/summary.json")

@@ -1,0 +1,126 @@
+"""Helpers of the bench tests: generated MovingAI maps/scenarios with oracle optima, test planners."""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+from navfw import registry
+from navfw.interfaces import Planner
+from navfw.types import Plan, PlanStatus
+
+
+def write_map(path: Path, blocked: np.ndarray) -> Path:
+    """A MovingAI .map file of `blocked[y, x]`."""
+    h, w = blocked.shape
+    rows = ["".join("@" if b else "." for b in row) for row in blocked]
+    path.write_text(f"type octile\nheight {h}\nwidth {w}\nmap\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def oracle_lengths(blocked: np.ndarray, start: tuple[int, int]) -> np.ndarray:
+    """Optimal octile distances from `start` (x, y) without corner cutting, by scipy's Dijkstra."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    h, w = blocked.shape
+    idx = lambda x, y: y * w + x
+    rows, cols, vals = [], [], []
+    for y in range(h):
+        for x in range(w):
+            if blocked[y, x]:
+                continue
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    if dx == dy == 0:
+                        continue
+                    xx, yy = x + dx, y + dy
+                    if not (0 <= xx < w and 0 <= yy < h) or blocked[yy, xx]:
+                        continue
+                    if dx and dy and (blocked[y, xx] or blocked[yy, x]):
+                        continue
+                    rows.append(idx(x, y))
+                    cols.append(idx(xx, yy))
+                    vals.append(math.sqrt(2) if dx and dy else 1.0)
+    graph = coo_matrix((vals, (rows, cols)), shape=(w * h, w * h)).tocsr()
+    return dijkstra(graph, indices=idx(*start)).reshape(h, w)
+
+
+def make_scenario(folder: Path, seed: int = 3, size: int = 24, count: int = 12,
+                  density: float = 0.2) -> tuple[Path, Path, list[float]]:
+    """A random map, and a .scen of `count` connected pairs with their oracle optimal lengths."""
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((size, size)) < density
+    map_path = write_map(folder / "gen.map", blocked)
+    free = np.argwhere(~blocked)
+    lines, optima = ["version 1"], []
+    while len(optima) < count:
+        (sy, sx), (gy, gx) = free[rng.integers(len(free), size=2)]
+        d = oracle_lengths(blocked, (int(sx), int(sy)))[gy, gx]
+        if not math.isfinite(d) or d == 0:
+            continue
+        optima.append(float(d))
+        lines.append(f"{len(optima) % 3}\tgen.map\t{size}\t{size}\t{sx}\t{sy}\t{gx}\t{gy}\t{d:.8f}")
+    scen = folder / "gen.scen"
+    scen.write_text("\n".join(lines) + "\n")
+    return map_path, scen, optima
+
+
+# ---------------------------------------------------------------- misbehaving planners for tests
+
+class Crashing(Planner):
+    """Dies of SIGSEGV (like a C++ planner would)."""
+
+    def solve(self, problem):
+        import signal
+        os.kill(os.getpid(), signal.SIGSEGV)
+
+
+class Hanging(Planner):
+    """Never returns."""
+
+    def solve(self, problem):
+        while True:
+            time.sleep(0.05)
+
+
+class Raising(Planner):
+    """Raises an unexpected exception."""
+
+    def solve(self, problem):
+        raise RuntimeError("planner bug")
+
+
+class Straight(Planner):
+    """A straight segment when it is free (a cheap planner with a known answer)."""
+
+    def solve(self, problem):
+        a, b = problem.start, problem.goal
+        if not problem.world.motion_free(a, b, problem.radius):
+            return Plan(PlanStatus.NO_PATH, message="not in line of sight")
+        path = np.array([a, b], dtype=float)
+        return Plan(PlanStatus.SOLVED, path, math.dist(a, b))
+
+
+EXTRA = {"test-crash": "bench_helpers:Crashing", "test-hang": "bench_helpers:Hanging",
+         "test-raise": "bench_helpers:Raising", "test-straight": "bench_helpers:Straight"}
+
+
+def install_test_planners(monkeypatch) -> None:
+    """Register the planners above (in this process; forked children inherit them)."""
+    real = registry.entry_points
+
+    def patched(kind: str):
+        eps = dict(real(kind))
+        if kind == "planner":
+            for name, target in EXTRA.items():
+                eps[name] = metadata.EntryPoint(name, target, "navfw.planners")
+        return eps
+
+    monkeypatch.setattr(registry, "entry_points", patched)
+    registry.load.cache_clear()
