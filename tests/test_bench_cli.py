@@ -1,0 +1,106 @@
+"""The bench and compare commands: example, bad input, kill mid-way then --resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from navfw.bench import config, execute, store
+from navfw.cli import main
+
+NAVFW = [sys.executable, "-m", "navfw.cli"]
+
+
+def test_example_is_a_valid_experiment(capsys):
+    assert main(["bench", "--example"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("#") and "[[planners]]" in text
+    config.parse(tomllib.loads(text))
+
+
+def test_bad_config_is_one_line_and_exit_2(tmp_path, capsys):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text('seeds = 2\n[[worlds]]\nname = "hw0"\n[[planners]]\nname = "astar"\nparms = {}\n')
+    assert main(["bench", str(cfg), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "planners[0].parms: unknown key" in err and "params" in err
+    cfg.write_text('[[worlds]]\nname = "hw1"\n[[planners]]\nname = "astar"\n')
+    assert main(["bench", str(cfg), "--out", str(tmp_path / "o")]) == 2
+    assert "unknown world 'hw1'" in capsys.readouterr().err
+
+
+def test_compare_runs_the_installed_planners_on_every_case(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    assert main(["compare", "--world", "hw0", "--seeds", "1", "--planners", "astar,astar-online",
+                 "--out", str(out), "-j", "2", "--no-plots"]) == 0
+    text = capsys.readouterr().out
+    for case in ("coarse-a", "coarse-b", "coarse-c", "fine-a", "fine-b", "fine-c"):
+        assert case in text
+    assert len(store.read_runs(out)) == 12
+
+
+CONFIG = """
+name = "killme"
+seeds = 40
+[budget]
+planner_time = 2.0
+run_timeout = 10.0
+[[worlds]]
+name = "hw0"
+queries = [{ cases = ["fine-a", "fine-b"] }]
+[[planners]]
+name = "astar"
+[[planners]]
+name = "astar-online"
+"""
+
+
+def _lines(path: Path) -> int:
+    try:
+        return path.read_bytes().count(b"\n")
+    except FileNotFoundError:
+        return 0
+
+
+def test_kill_mid_way_then_resume_adds_only_the_missing_runs(tmp_path):
+    cfg = tmp_path / "k.toml"
+    cfg.write_text(CONFIG)
+    out = tmp_path / "out"
+    runs = out / "runs.jsonl"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(NAVFW + ["bench", str(cfg), "--out", str(out), "-j", "2", "--no-plots"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True, env=env, cwd=tmp_path)
+    deadline = time.monotonic() + 60
+    while _lines(runs) < 15 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.005)
+    assert proc.poll() is None, "the benchmark ended before the kill"
+    os.killpg(proc.pid, signal.SIGKILL)      # the benchmark and its children, at once
+    proc.wait()
+    before = store.read_runs(out)
+    total = 40 * 2 * 2
+    assert 15 <= len(before) < total, "the kill came too late to test anything"
+    done = proc.returncode
+    assert done == -signal.SIGKILL
+    res = subprocess.run(NAVFW + ["bench", str(cfg), "--out", str(out), "-j", "2", "--no-plots",
+                                  "--resume"], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert res.returncode == 0, res.stderr
+    after = store.read_runs(out)
+    ids = [r["id"] for r in after]
+    assert len(ids) == len(set(ids)) == total                 # no duplicates, no gaps
+    assert [r["id"] for r in after[:len(before)]] == [r["id"] for r in before]   # only appended
+    assert f"({len(before)} already done)" in res.stdout
+    # every record, resumed or not, is what an uninterrupted benchmark gives
+    fresh = tmp_path / "fresh"
+    assert main(["bench", str(cfg), "--out", str(fresh), "-j", "2", "--no-plots"]) == 0
+    a = {r["id"]: execute.comparable(r) for r in after}
+    b = {r["id"]: execute.comparable(r) for r in store.read_runs(fresh)}
+    assert a == b

@@ -1,0 +1,37 @@
+"""The Dask executor on a local cluster gives the same records as the local executor."""
+
+from __future__ import annotations
+
+import pytest
+
+from navfw.bench import config, execute, store
+from navfw.bench.driver import run_benchmark
+
+pytest.importorskip("distributed")
+
+
+def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
+    exp = config.parse({
+        "seeds": 2, "budget": {"planner_time": 1.0, "run_timeout": 20.0},
+        "worlds": [{"name": "hw0", "queries": [{"cases": ["coarse-b", "fine-a"]},
+                                               {"random": 2, "seed": 4, "min_distance": 2.0}]}],
+        "planners": [{"name": "astar"}, {"name": "astar-online"}]})
+    quiet = open("/dev/null", "w")
+    local = run_benchmark(exp, tmp_path / "local", jobs=2, write_plots=False, progress_stream=quiet)
+    closed = []
+    real_close = execute.DaskExecutor.close
+
+    def spy_close(self):
+        had = self.cluster is not None
+        real_close(self)
+        closed.append(had and self.cluster is None)
+
+    monkeypatch.setattr(execute.DaskExecutor, "close", spy_close)
+    dask = run_benchmark(exp, tmp_path / "dask", jobs=2, executor="dask", write_plots=False,
+                         progress_stream=quiet)
+    assert closed and closed[0], "the LocalCluster was not shut down"
+    a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "local")}
+    b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "dask")}
+    assert len(a) == len(b) == 4 * 2 * 2
+    assert a == b
+    assert dask.ran == local.ran == 16
