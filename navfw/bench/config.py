@@ -7,6 +7,7 @@ every planner runs on every query of every world, once per seed.
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -252,7 +253,8 @@ def _query(v: _Validator, table: Any, key: str, base: Path) -> QuerySpec:
         v.fail(f"{key}.buckets", f"expected a list of bucket numbers, got {buckets!r}")
     path = _resolve(base, scen)
     if not path.is_file():
-        v.fail(f"{key}.scen", f"{path}: no such file")
+        unset = "  (an environment variable in it is not set)" if "$" in str(path) else ""
+        v.fail(f"{key}.scen", f"{path}: no such file{unset}")
     return QuerySpec("scen", scen=str(path), limit=limit, buckets=tuple(buckets))
 
 
@@ -273,7 +275,7 @@ def _unique(v: _Validator, labels: list[str], key: str, what: str) -> None:
 
 
 def _resolve(base: Path, path: str) -> Path:
-    p = Path(path).expanduser()
+    p = Path(os.path.expandvars(path)).expanduser()
     return p if p.is_absolute() else (base / p)
 
 

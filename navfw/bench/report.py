@@ -103,23 +103,27 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
     planners = summary["planners"]
+    shown = summary["queries"][:max_queries]
+    qw = max([5] + [len(q["query"]) for q in shown])
+    ww = max([5] + [len(q["world"]) for q in shown])
+    pw = max([9] + [len(p) for p in planners])
     out += ["", "gap of each planner's median path cost to the best known cost "
             "(* = the best known is the proven optimum)"]
-    head = f"{'world':<14} {'query':<22} {'best':>9}  " + "  ".join(f"{p[:12]:>12}" for p in planners)
+    head = f"{'world':<{ww}} {'query':<{qw}} {'best':>9}  " + "  ".join(f"{p:>{pw}}" for p in planners)
     out += [head, "-" * len(head)]
-    for q in summary["queries"][:max_queries]:
+    for q in shown:
         cells = []
         for p in planners:
             s = q["planners"].get(p)
             if s is None:
-                cells.append(f"{'':>12}")
+                cells.append(f"{'':>{pw}}")
             elif s["gap_median"] is None:
-                cells.append(f"{'unsolved':>12}")
+                cells.append(f"{'unsolved':>{pw}}")
             else:
-                cells.append(f"{100 * s['gap_median']:>+11.1f}%")
+                cells.append(f"{100 * s['gap_median']:>+{pw - 1}.1f}%")
         proven = q["optimal"] is not None and q["best_cost"] is not None and q["optimal"] <= q["best_cost"]
         best = _fmt(q["best_cost"]) + ("*" if proven else " ")
-        out.append(f"{q['world'][:14]:<14} {q['query'][:22]:<22} {best:>9}  " + "  ".join(cells))
+        out.append(f"{q['world']:<{ww}} {q['query']:<{qw}} {best:>9}  " + "  ".join(cells))
     if len(summary["queries"]) > max_queries:
         out.append(f"... {len(summary['queries']) - max_queries} more queries in report/summary.json")
     return "\n".join(out)
@@ -255,6 +259,12 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
                 pts = np.asarray(solved[0]["path"])
                 ax.plot(pts[:, 0], pts[:, 1], "-", color=colours[p], linewidth=1.5,
                         label=f"{p} ({solved[0]['path_length']:.2f} m)", zorder=4)
+                continue
+            partial = sorted((r for r in runs if r["planner"] == p and r["path"]), key=lambda r: r["seed"])
+            if partial:   # e.g. online A* stuck in a dead end: where it got to, dashed
+                pts = np.asarray(partial[0]["path"])
+                ax.plot(pts[:, 0], pts[:, 1], "--", color=colours[p], linewidth=1.2,
+                        label=f"{p} ({partial[0]['status']})", zorder=4)
         ax.plot(*first["start"], "o", color="#1b9e3e", markeredgecolor="black", markersize=9, zorder=7)
         ax.plot(*first["goal"], "D", color="#1b9e3e", markeredgecolor="black", markersize=8, zorder=7)
         b = world.bounds

@@ -1,0 +1,91 @@
+"""Benchmarks with OMPL planners and the FCL world: run when those plugins are installed.
+
+The forked-child design must make OMPL runs reproducible from (world, query, planner, seed):
+the same records whatever -j and whatever the completion order, and the seed must matter.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+
+import pytest
+
+from navfw import registry
+from navfw.bench import config, execute, store
+from navfw.bench.driver import run_benchmark
+
+PLANNERS = registry.names("planner")
+WORLDS = registry.names("world")
+needs_ompl = pytest.mark.skipif(not {"rrtstar", "prm"} <= set(PLANNERS),
+                                reason="OMPL planners rrtstar/prm not installed")
+needs_fcl = pytest.mark.skipif("hw0-fcl" not in WORLDS, reason="world hw0-fcl not installed")
+
+
+def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
+    return config.parse({
+        "name": "sampling", "seeds": seeds, "budget": {"planner_time": 1.0, "run_timeout": 30.0},
+        "worlds": [{"name": world, "queries": [{"cases": list(cases)}]}],
+        "planners": [{"name": p} for p in planners]})
+
+
+def _quiet():
+    return open("/dev/null", "w")
+
+
+@needs_ompl
+def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
+    exp = _exp()
+    run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
+    run_benchmark(exp, tmp_path / "j1", jobs=1, write_plots=False, progress_stream=_quiet())
+    a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j2")}
+    b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j1")}
+    assert a == b
+    rrt = [r for r in a.values() if r["planner"] == "rrtstar" and r["solved"]]
+    assert rrt, "rrtstar solved nothing"
+    by_query: dict[str, set] = {}
+    for r in rrt:
+        by_query.setdefault(r["query"], set()).add(tuple(map(tuple, r["path"])))
+    assert any(len(paths) > 1 for paths in by_query.values()), "the seed does not change rrtstar's path"
+    for r in a.values():
+        if r["solved"] and r["planner"] in ("rrtstar", "prm"):
+            assert r["graph_states"] > 0 or r["iterations"] > 0
+            assert r["clearance"] is not None and r["clearance"] >= 0
+
+
+@needs_ompl
+def test_ompl_log_with_sampling_and_grid_planners(tmp_path):
+    stats = pytest.importorskip("ompl._benchmark_statistics")
+    out = run_benchmark(_exp(seeds=1), tmp_path, jobs=2, write_plots=False, progress_stream=_quiet(),
+                        ompl_log_path=str(tmp_path / "b.log"))
+    stats.readBenchmarkLog(str(tmp_path / "b.db"), [str(tmp_path / "b.log")], False)
+    con = sqlite3.connect(tmp_path / "b.db")
+    assert con.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == len(out.records)
+    names = {n for (n,) in con.execute("SELECT name FROM plannerConfigs")}
+    assert names == {"astar", "rrtstar", "prm"}
+
+
+@needs_ompl
+def test_compare_on_hw0_includes_the_sampling_planners(tmp_path, capsys):
+    from navfw.cli import main
+
+    assert main(["compare", "--world", "hw0", "--seeds", "1", "--time", "0.5", "--out", str(tmp_path),
+                 "-j", "2", "--no-plots"]) == 0
+    planners = {r["planner"] for r in store.read_runs(tmp_path)}
+    assert {"astar", "astar-online", "rrtstar", "prm"} <= planners
+
+
+@needs_fcl
+def test_benchmark_on_the_fcl_world(tmp_path):
+    planners = ["astar"] + [p for p in ("rrtstar",) if p in PLANNERS]
+    cls = registry.load("world", "hw0-fcl")
+    cases = list(cls.cases)[:2] or None
+    if cases is None:
+        pytest.skip("hw0-fcl has no built-in cases")
+    out = run_benchmark(_exp("hw0-fcl", planners, seeds=1, cases=cases), tmp_path, jobs=2,
+                        progress_stream=_quiet())
+    assert len(out.records) == len(planners) * len(cases)
+    assert not [r for r in out.records if r["status"] == "crash"], [r["message"] for r in out.records]
+    for r in out.records:
+        if r["solved"]:
+            assert r["clearance"] is not None and r["clearance"] >= 0
+    assert list((tmp_path / "report" / "paths").glob("*.png"))
