@@ -104,3 +104,29 @@ def test_kill_mid_way_then_resume_adds_only_the_missing_runs(tmp_path):
     a = {r["id"]: execute.comparable(r) for r in after}
     b = {r["id"]: execute.comparable(r) for r in store.read_runs(fresh)}
     assert a == b
+
+
+def test_progress_bar_on_a_terminal_and_plain_lines_otherwise():
+    import io
+    from navfw.bench.progress import Progress
+
+    rec = {"world": "hw0", "query": "fine-a", "planner": "astar", "seed": 0, "status": "solved",
+           "solved": True, "time_s": 0.002}
+    plain = io.StringIO()
+    p = Progress(4, done=1, stream=plain, live=False)
+    p.update(rec)
+    assert plain.getvalue() == "[2/4] hw0 fine-a astar seed 0: solved (2.0 ms)\n"
+    live = io.StringIO()
+    p = Progress(4, done=1, stream=live, live=True)
+    p.update(rec)
+    p.close()
+    text = live.getvalue()
+    assert text.startswith("\r[") and "2/4" in text and "ETA" in text and text.endswith("\n")
+    assert p.eta() is not None and p.eta() >= 0
+
+
+def test_help_imports_no_heavy_library():
+    code = ("import sys, navfw.cli; navfw.cli.make_parser(); "
+            "print([m for m in ('matplotlib', 'ompl', 'distributed', 'dask', 'fcl', 'numba') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

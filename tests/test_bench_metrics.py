@@ -42,12 +42,22 @@ def test_point_clearance_matches_brute_force():
         assert metrics.point_clearance(grid, x, y) == pytest.approx(float(np.min(np.hypot(dx, dy))))
 
 
-def test_path_clearance_is_the_minimum_over_waypoints(hw0):
-    path = np.array([[2.45, -3.55], [0.95, -1.55]])
+def test_path_clearance_is_ompls_mean_over_waypoints(hw0):
+    path = np.array([[2.45, -3.55], [0.95, -1.55], [1.05, -1.35]])
     grid = hw0.occupancy()
-    expected = min(metrics.point_clearance(grid, *p) for p in path)
-    assert metrics.clearance(hw0, path) == pytest.approx(expected)
-    assert metrics.clearance(hw0, path) > 0
+    each = [metrics.point_clearance(grid, *p) for p in path]
+    assert len(set(each)) > 1
+    assert metrics.clearance(hw0, path) == pytest.approx(sum(each) / 3)
+    assert metrics.clearance_min(hw0, path) == pytest.approx(min(each)) and min(each) > 0
+    assert metrics.clearance(hw0, np.empty((0, 2))) == math.inf
+
+
+def test_clearance_uses_the_worlds_own_when_it_has_one(hw0):
+    class Disc:
+        def clearance(self, p):
+            return math.hypot(*p) - 1.0
+    path = np.array([[2.0, 0.0], [0.0, 3.0]])
+    assert metrics.clearance(Disc(), path) == pytest.approx(1.5)
 
 
 def test_tracking_error_of_a_parallel_offset_is_the_offset():

@@ -118,6 +118,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
         "planner_cost": float(plan.cost) if solved and plan.cost != float("inf") else None,
         "smoothness": metrics.smoothness(path) if solved else None,
         "clearance": metrics.clearance(world, path) if solved else None,
+        "clearance_min": metrics.clearance_min(world, path) if solved else None,
         "waypoints": int(len(path)),
         "expanded": int(sum(pl.stats.expanded for pl in plans)),
         "graph_states": int(stats.graph_states),
@@ -145,7 +146,7 @@ def failure_record(task: dict[str, Any], status: str, message: str, wall: float)
     """The record of a run that crashed or was killed."""
     return {"status": status, "solved": False, "message": message, "time_s": wall, "wall_s": wall,
             "path_length": None, "path_cost": None, "planner_cost": None, "smoothness": None,
-            "clearance": None, "waypoints": 0, "expanded": 0, "graph_states": 0, "iterations": 0,
+            "clearance": None, "clearance_min": None, "waypoints": 0, "expanded": 0, "graph_states": 0, "iterations": 0,
             "collision_checks": 0, "motion_checks": 0, "path": []}
 
 

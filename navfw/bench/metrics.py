@@ -4,9 +4,10 @@ smoothness (ompl::geometric::PathGeometric::smoothness): for every three consecu
 with segment lengths a = |s0 s1|, b = |s1 s2| and c = |s0 s2|, the turning angle
 theta = pi - acos((a^2 + b^2 - c^2) / (2ab)) contributes (2 theta / (a + b))^2; the sum over the
 path (0 for a straight path, lower is smoother; collinear or degenerate triples add nothing).
-clearance (PathGeometric::clearance): the minimum over the path's waypoints of the state's
-clearance, here the Euclidean distance to the nearest blocked cell of the world's planning grid
-(or the world's own `clearance(point)` when it has one).
+clearance (PathGeometric::clearance): the mean over the path's waypoints (no interpolation) of
+the state's clearance cl(s), here the Euclidean distance to the nearest blocked cell of the
+world's planning grid (or the world's own `clearance(point)` when it has one); infinite for an
+empty path. `clearance_min` is the smallest cl(s), the tightest squeeze of the path.
 """
 
 from __future__ import annotations
@@ -45,16 +46,26 @@ def smoothness(path: np.ndarray) -> float:
     return s
 
 
-def clearance(world: Any, path: np.ndarray) -> float | None:
-    """OMPL's path clearance: min over waypoints of the distance to the nearest obstacle."""
+def state_clearances(world: Any, path: np.ndarray) -> np.ndarray:
+    """cl(s) of every waypoint: its distance to the nearest obstacle."""
     p = np.asarray(path, dtype=float).reshape(-1, 2)
-    if len(p) == 0:
-        return None
     own = getattr(world, "clearance", None)
     if callable(own):
-        return float(min(own((float(x), float(y))) for x, y in p))
+        return np.array([float(own((float(x), float(y)))) for x, y in p])
     grid = world.occupancy(None, 0.0)
-    return float(min(point_clearance(grid, x, y) for x, y in p))
+    return np.array([point_clearance(grid, x, y) for x, y in p])
+
+
+def clearance(world: Any, path: np.ndarray) -> float:
+    """OMPL's path clearance: the mean of cl(s) over the waypoints (inf for an empty path)."""
+    cl = state_clearances(world, path)
+    return float(np.mean(cl)) if len(cl) else math.inf
+
+
+def clearance_min(world: Any, path: np.ndarray) -> float:
+    """The smallest cl(s) over the waypoints (inf for an empty path)."""
+    cl = state_clearances(world, path)
+    return float(np.min(cl)) if len(cl) else math.inf
 
 
 def point_clearance(grid: Any, x: float, y: float) -> float:

@@ -34,6 +34,7 @@ PROPERTIES: tuple[tuple[str, str, Any], ...] = (
     ("solution length", "REAL", lambda r: r["path_length"]),
     ("solution smoothness", "REAL", lambda r: r["smoothness"]),
     ("solution clearance", "REAL", lambda r: r["clearance"]),
+    ("solution clearance min", "REAL", lambda r: r.get("clearance_min")),
     ("solution segments", "INTEGER", lambda r: max(0, r["waypoints"] - 1)),
     ("solution cost", "REAL", lambda r: r["path_cost"]),
     ("gap to best", "REAL", lambda r: r.get("_gap")),
