@@ -95,11 +95,13 @@ def _fmt(x: float | None, scale: float = 1.0, digits: int = 3) -> str:
 def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     """The terminal tables."""
     out = [f"{summary['runs']} runs"]
-    head = f"{'world':<14} {'planner':<16} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
+    gw = max([5] + [len(g["world"]) for g in summary["groups"]])
+    gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
+    head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
            f"{'length m: median':>16} {'IQR':>8}"
     out += ["", head, "-" * len(head)]
     for g in summary["groups"]:
-        out.append(f"{g['world'][:14]:<14} {g['planner'][:16]:<16} {g['runs']:>5} "
+        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
     planners = summary["planners"]
