@@ -96,6 +96,14 @@ class Raising(Planner):
         raise RuntimeError("planner bug")
 
 
+class Hungry(Planner):
+    """Allocates 4 GB."""
+
+    def solve(self, problem):
+        block = bytearray(4 << 30)
+        return Plan(PlanStatus.NO_PATH, message=str(len(block)))
+
+
 class Straight(Planner):
     """A straight segment when it is free (a cheap planner with a known answer)."""
 
@@ -108,7 +116,8 @@ class Straight(Planner):
 
 
 EXTRA = {"test-crash": "bench_helpers:Crashing", "test-hang": "bench_helpers:Hanging",
-         "test-raise": "bench_helpers:Raising", "test-straight": "bench_helpers:Straight"}
+         "test-raise": "bench_helpers:Raising", "test-straight": "bench_helpers:Straight",
+         "test-hungry": "bench_helpers:Hungry"}
 
 
 def install_test_planners(monkeypatch) -> None:

@@ -38,6 +38,18 @@ def test_crash_hang_and_exception_are_recorded_and_the_benchmark_goes_on(tmp_pat
     assert len(store.read_runs(tmp_path)) == 4
 
 
+def test_memory_limit_turns_a_hungry_run_into_a_crash(tmp_path, monkeypatch):
+    install_test_planners(monkeypatch)
+    exp = config.parse({
+        "seeds": 1, "budget": {"planner_time": 1.0, "run_timeout": 20.0, "memory_mb": 300},
+        "worlds": [{"name": "hw0", "queries": [{"cases": ["fine-a"]}]}],
+        "planners": [{"name": "test-hungry"}, {"name": "astar"}]})
+    out = run_benchmark(exp, tmp_path, jobs=1, write_plots=False, progress_stream=open("/dev/null", "w"))
+    by = {r["planner"]: r for r in out.records}
+    assert by["test-hungry"]["status"] == "crash" and "MemoryError" in by["test-hungry"]["message"]
+    assert by["astar"]["status"] == "solved"      # the limit leaves room for a normal run
+
+
 @pytest.fixture(scope="module")
 def small_bench(tmp_path_factory):
     out = tmp_path_factory.mktemp("bench")

@@ -293,7 +293,7 @@ mode = "plan"             # plan | follow | interleave (follow/interleave drive 
 [budget]
 planner_time = 2.0        # each planner's time_limit parameter, in seconds
 run_timeout = 30.0        # wall-clock limit of a whole run; beyond it the run is killed -> "timeout"
-memory_mb = 0             # address-space limit per run (0 = none); exceeding it -> "crash"
+memory_mb = 0             # memory a run may allocate, in MB (0 = no limit); beyond it -> "crash"
 
 [[worlds]]
 name = "hw0"              # any installed world plugin (`navfw list`)

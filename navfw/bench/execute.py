@@ -227,8 +227,8 @@ def _child_main(task: dict[str, Any], wfd: int, errfd: int) -> None:
         import faulthandler
         faulthandler.enable(file=2)       # a native crash leaves its Python stack in the record
         limit = float(task["budget"].get("memory_mb") or 0)
-        if limit > 0:
-            nbytes = int(limit * 1024 * 1024)
+        if limit > 0:   # the run may map `limit` MB more than the warm process it forked from
+            nbytes = _mapped_bytes() + int(limit * 1024 * 1024)
             resource.setrlimit(resource.RLIMIT_AS, (nbytes, nbytes))
         try:
             body = run_task(task)
@@ -245,6 +245,15 @@ def _child_main(task: dict[str, Any], wfd: int, errfd: int) -> None:
         code = 70
     finally:
         os._exit(code)
+
+
+def _mapped_bytes() -> int:
+    """This process's virtual address-space size (Linux /proc; 0 elsewhere)."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0
 
 
 def _json_default(value: Any) -> Any:
