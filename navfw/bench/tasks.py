@@ -15,6 +15,7 @@ from navfw import registry
 from navfw.bench import queries as queries_mod
 from navfw.bench.config import Experiment
 from navfw.errors import BadInput
+from navfw.params import as_dict, build
 
 
 @dataclass
@@ -36,11 +37,14 @@ def expand(exp: Experiment) -> Plan:
         declared = {s.name for s in cls.param_specs()}
         if "time_limit" in declared and "time_limit" not in params:
             params["time_limit"] = exp.budget.planner_time
-        instance = cls(**params)              # validates names and values now, not in a child
-        planners.append({"label": spec.label, "name": spec.name, "params": instance.get_params()})
+        # Validate names and values now, not in a child; without instantiating the planner, so
+        # that this process never creates an OMPL object (OMPL's seed would stop taking effect).
+        values = as_dict(build(cls.Params, params, owner=cls.label()))
+        planners.append({"label": spec.label, "name": spec.name, "params": values})
     for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
         if choice is not None:
-            registry.create(kind, choice["name"], **choice["params"])
+            plugin = registry.load(kind, choice["name"])
+            build(plugin.Params, choice["params"], owner=plugin.label())
     if exp.mode != "plan" and exp.robot is None:
         robot = {"name": "unicycle", "params": {}}
     else:
