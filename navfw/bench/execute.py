@@ -180,6 +180,7 @@ class Child:
             self.eof = True
 
     def kill(self) -> None:
+        """SIGKILL the child (it is reaped by finish())."""
         try:
             os.kill(self.pid, signal.SIGKILL)
         except ProcessLookupError:

@@ -36,6 +36,7 @@ class Progress:
         return elapsed / new * (self.total - self.done)
 
     def update(self, record: dict[str, Any]) -> None:
+        """Count one finished run and show it."""
         self.done += 1
         if not record.get("solved"):
             self.failed += 1
@@ -63,6 +64,7 @@ class Progress:
         self.stream.flush()
 
     def close(self) -> None:
+        """End the live bar with a newline."""
         if self.live:
             self._draw()
             self.stream.write("\n")

@@ -76,9 +76,11 @@ class RunStore:
         self.done[record["id"]] = record
 
     def records(self) -> list[dict[str, Any]]:
+        """Every record in the store (resumed and new)."""
         return list(self.done.values())
 
     def close(self) -> None:
+        """Close the file (every record is already durable)."""
         if self.fd >= 0:
             os.close(self.fd)
             self.fd = -1
