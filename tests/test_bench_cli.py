@@ -45,6 +45,10 @@ def test_compare_runs_the_installed_planners_on_every_case(tmp_path, capsys):
     for case in ("coarse-a", "coarse-b", "coarse-c", "fine-a", "fine-b", "fine-c"):
         assert case in text
     assert len(store.read_runs(out)) == 12
+    assert main(["bench", "--report-only", "--out", str(out), "--no-plots"]) == 0
+    again = capsys.readouterr().out
+    table = text[text.index("12 runs"):text.index("\n12 runs in")]
+    assert again.strip() == table.strip()
 
 
 CONFIG = """

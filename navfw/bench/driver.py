@@ -33,7 +33,9 @@ def run_benchmark(exp: config_mod.Experiment, out: str | Path, *, jobs: int = 1,
     plan = tasks_mod.expand(exp)
     with store.RunStore(out, resume=resume) as runs:
         store.write_json(out / "experiment.json", {"name": exp.name, "config": exp.raw,
-                                                   "runs": len(plan.tasks)})
+                                                   "runs": len(plan.tasks),
+                                                   "run_timeout": exp.budget.run_timeout,
+                                                   "order": [t["id"] for t in plan.tasks]})
         todo = store.pending(plan.tasks, runs)
         skipped = len(plan.tasks) - len(todo)
         progress = Progress(len(plan.tasks), skipped, progress_stream, live)

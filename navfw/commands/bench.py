@@ -29,6 +29,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true",
                         help="continue a benchmark in DIR: skip the runs already in runs.jsonl")
     parser.add_argument("--example", action="store_true", help="print a commented example experiment")
+    parser.add_argument("--report-only", action="store_true",
+                        help="run nothing: rebuild DIR/report/ (and --ompl-log) from DIR/runs.jsonl")
     add_executor_arguments(parser)
 
 
@@ -58,8 +60,34 @@ def main(args: argparse.Namespace) -> int:
     if args.example:
         print(config.EXAMPLE, end="")
         return 0
+    if args.report_only:
+        return report_only(args)
     if not args.config:
         raise BadInput("give an experiment file (navfw bench CONFIG.toml --out DIR); "
                        "`navfw bench --example` prints one to start from")
     exp = config.load(args.config)
     return execute(exp, args, args.out or f"bench-{exp.name}")
+
+
+def report_only(args: argparse.Namespace) -> int:
+    """Summarise an existing DIR/runs.jsonl (e.g. of a killed benchmark) without running anything."""
+    from navfw.bench import ompl_log, report, store
+    from navfw.errors import BadInput
+
+    if not args.out:
+        raise BadInput("--report-only needs --out DIR (the folder holding runs.jsonl)")
+    import json
+    from pathlib import Path
+
+    records = store.read_runs(args.out)
+    meta_path = Path(args.out) / "experiment.json"
+    meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+    order = {rid: i for i, rid in enumerate(meta.get("order", []))}
+    records.sort(key=lambda r: order.get(r["id"], len(order)))     # the experiment's order
+    timeout = meta.get("run_timeout")
+    summary = report.summarize(records) if args.no_plots else report.write_report(args.out, records, timeout)
+    print(report.format_summary(summary))
+    if args.ompl_log:
+        ompl_log.write_log(args.ompl_log, records, meta.get("name", "navfw"),
+                           timeout or max((r.get("wall_s") or 0) for r in records))
+    return 0
