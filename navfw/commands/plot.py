@@ -10,19 +10,19 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("result", metavar="RESULT.json", help="a result.json written by `navfw run`")
     parser.add_argument("--out", metavar="FILE.png",
                         help="where to write the figure (default: RESULT.png next to the result)")
-    from navfw.animation import add_arguments as add_animation_arguments
+    from navfw.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
 def saved_plan(d: dict[str, Any]):
     """A Plan from its result.json form (path, status, cost; no search drawing)."""
+    import numpy as np
+
     from navfw.types import Plan, PlanStatus
 
     cost = d.get("cost")
@@ -43,6 +43,8 @@ def world_of(inputs: dict[str, Any], where: str):
 
 
 def main(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from navfw.animation import options_from_args, title_of, view_of_saved
     from navfw.plotting import plot_run
     from navfw.results import load_result

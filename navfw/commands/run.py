@@ -51,7 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
                              "with --replay nothing is written unless --out is given)")
     parser.add_argument("--no-save", action="store_true", help="write nothing, print the summary only")
-    from navfw.animation import add_arguments as add_animation_arguments
+    from navfw.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
