@@ -1,17 +1,24 @@
 """The grid search core shared by the grid planners: offline A* and the online A* step.
 
-Semantics (the homework's, kept exactly): 8-connected grid; f = g + h; the open node with
+Semantics (the homework's, kept exactly): 8-connected grid; f = g + weight * h (weight 1:
+plain A*); the open node with
 the lowest f is expanded first, ties broken by the lowest h, then by insertion order; a
 neighbour that is closed or blocked is skipped; an open neighbour is re-parented when the
 new g is lower. Orthogonal moves cost 1, diagonal moves `diagonal_cost`, both multiplied by
 the destination cell's terrain cost when a cost layer is given. Without corner cutting a
 diagonal move needs both orthogonal neighbours free. Cells are (ix, iy); grids `blocked[iy, ix]`.
+
+`astar` runs a compiled kernel (navfw.gridsearch_jit, numba, imported on first use) that
+expands exactly the nodes `astar_reference`, the readable pure-Python version, expands.
+Set NAVFW_PURE_PYTHON=1 to use the reference instead (also the fallback without numba).
 """
 
 from __future__ import annotations
 
 import heapq
 import math
+import os
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -33,6 +40,7 @@ class SearchOptions:
     corner_cutting: bool = True
     max_expansions: int = 0          # 0: unlimited
     deadline: float = math.inf       # time.perf_counter() value after which the search stops
+    weight: float = 1.0              # f = g + weight * h (> 1: weighted A*, bounded suboptimal)
 
     def heuristic_fn(self):
         """h(dx, dy) for absolute cell offsets, in cell-cost units."""
@@ -46,12 +54,22 @@ class SearchOptions:
         elif name == "manhattan":
             return lambda dx, dy: float(dx + dy)
         elif name == "euclidean":
-            return lambda dx, dy: math.hypot(dx, dy)
+            return lambda dx, dy: math.sqrt(dx * dx + dy * dy)
         elif name == "zero":
             return lambda dx, dy: 0.0
         else:
             raise ValueError(f"unknown heuristic {name!r}")
         return lambda dx, dy: (dx + dy) + (d2 - 2.0) * min(dx, dy)
+
+    def heuristic_code(self) -> tuple[int, float]:
+        """(kernel heuristic code, D2) for the compiled core (codes of navfw.gridsearch_jit)."""
+        d2 = {"auto": self.diagonal_cost, "octile": SQRT2, "chebyshev": 1.0}.get(self.heuristic)
+        if d2 is not None:
+            return 0, float(d2)
+        codes = {"manhattan": 1, "euclidean": 2, "zero": 3}
+        if self.heuristic not in codes:
+            raise ValueError(f"unknown heuristic {self.heuristic!r}")
+        return codes[self.heuristic], 0.0
 
 
 @dataclass
@@ -62,38 +80,85 @@ class SearchResult:
     path: np.ndarray = field(default_factory=lambda: np.empty((0, 2), dtype=np.int64))
     cost: float = math.inf
     expanded: int = 0
+    #: The expanded (closed) cells as (ix, iy) rows, in expansion order.
     closed: np.ndarray = field(default_factory=lambda: np.empty((0, 2), dtype=np.int64))
 
 
 def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
           options: SearchOptions = SearchOptions(), cost: np.ndarray | None = None) -> SearchResult:
-    """Offline A* from start to goal cell. Start and goal must be free cells of the grid."""
+    """Offline A* from start to goal cell. Start and goal must be free cells of the grid.
+
+    Same expansions, path and cost as `astar_reference`, from the compiled core.
+    """
+    kernel = _kernel()
+    if kernel is None:
+        return astar_reference(blocked, start, goal, options, cost)
+    ny, nx = blocked.shape
+    for name, (x, y) in (("start", start), ("goal", goal)):
+        if not (0 <= x < nx and 0 <= y < ny):
+            raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
+    flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+    flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
+    code, d2 = options.heuristic_code()
+    ws = _workspace(nx * ny)
+    st = ws.begin()
+    s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
+    timed = math.isfinite(options.deadline)
+    stop_at = _CHUNK if timed else _NO_STOP
+    args = (flat, flat_cost, nx, ny, s, t, float(options.diagonal_cost), code, d2,
+            float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
+    while True:
+        status = kernel.search(*args, stop_at, ws.mark, ws.g, ws.parent, ws.heap, ws.order, st)
+        if status == kernel.FULL:
+            ws.grow_heap()
+            continue
+        if status != kernel.PAUSED:
+            break
+        if time.perf_counter() > options.deadline:
+            status = kernel.BUDGET
+            break
+        stop_at += _CHUNK
+    expanded = int(st[3])
+    closed = kernel.cells(ws.order, expanded, nx)
+    if status == kernel.SOLVED:
+        return SearchResult("solved", kernel.trace(ws.parent, t, nx), float(ws.g[t]), expanded, closed)
+    if status == kernel.BUDGET:
+        return SearchResult("timeout", expanded=expanded, closed=closed)
+    return SearchResult("no_path", expanded=expanded, closed=closed)
+
+
+def astar_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+          options: SearchOptions = SearchOptions(), cost: np.ndarray | None = None) -> SearchResult:
+    """The pure-Python A* that defines the semantics; the compiled core must match it exactly."""
     ny, nx = blocked.shape
     h = options.heuristic_fn()
     gx, gy = goal
     diag = options.diagonal_cost
     g = {start: 0.0}
     parent: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
+    w = options.weight
     closed: set[tuple[int, int]] = set()
+    order: list[tuple[int, int]] = []
     counter = 0
     h0 = h(abs(start[0] - gx), abs(start[1] - gy))
-    open_heap = [(h0, h0, counter, start)]
+    open_heap = [(0.0 + w * h0, h0, counter, start)]
     expanded = 0
     while open_heap:
         f_cur, h_cur, _, cell = heapq.heappop(open_heap)
         if cell in closed:
             continue
         g_cur = g[cell]
-        if f_cur > g_cur + h_cur + 1e-12:   # stale entry: the node was re-parented since
+        if f_cur > g_cur + w * h_cur + 1e-12:   # stale entry: the node was re-parented since
             continue
         closed.add(cell)
+        order.append(cell)
         expanded += 1
         if cell == goal:
-            return SearchResult("solved", _trace(parent, goal), g_cur, expanded, _cells(closed))
+            return SearchResult("solved", _trace(parent, goal), g_cur, expanded, _cells(order))
         if options.max_expansions and expanded >= options.max_expansions:
-            return SearchResult("timeout", expanded=expanded, closed=_cells(closed))
+            return SearchResult("timeout", expanded=expanded, closed=_cells(order))
         if expanded & 1023 == 0 and time.perf_counter() > options.deadline:
-            return SearchResult("timeout", expanded=expanded, closed=_cells(closed))
+            return SearchResult("timeout", expanded=expanded, closed=_cells(order))
         cx, cy = cell
         for dx, dy in NEIGHBOURS:
             x, y = cx + dx, cy + dy
@@ -111,8 +176,8 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
                 parent[nxt] = cell
                 h_new = h(abs(x - gx), abs(y - gy))
                 counter += 1
-                heapq.heappush(open_heap, (g_new + h_new, h_new, counter, nxt))
-    return SearchResult("no_path", expanded=expanded, closed=_cells(closed))
+                heapq.heappush(open_heap, (g_new + w * h_new, h_new, counter, nxt))
+    return SearchResult("no_path", expanded=expanded, closed=_cells(order))
 
 
 def online_step(blocked: np.ndarray, current: tuple[int, int], goal: tuple[int, int],
@@ -168,7 +233,78 @@ def _trace(parent: dict, goal: tuple[int, int]) -> np.ndarray:
     return np.array(path[::-1], dtype=np.int64)
 
 
-def _cells(cells: set[tuple[int, int]]) -> np.ndarray:
+def _cells(cells: list[tuple[int, int]]) -> np.ndarray:
     if not cells:
         return np.empty((0, 2), dtype=np.int64)
-    return np.array(sorted(cells), dtype=np.int64)
+    return np.array(cells, dtype=np.int64)
+
+
+# ------------------------------------------------------------------ the compiled core's plumbing
+
+_EMPTY_COST = np.empty(0, dtype=np.float64)
+_CHUNK = 1 << 16          # expansions between deadline checks (a few ms)
+_NO_STOP = 1 << 62
+_KERNEL: object = None
+_KERNEL_LOCK = threading.Lock()
+_LOCAL = threading.local()
+
+
+def _kernel():
+    """The compiled kernel module (imported, i.e. loaded from cache or compiled, on first use),
+    or None when NAVFW_PURE_PYTHON is set or numba is unavailable."""
+    global _KERNEL
+    if _KERNEL is None:
+        with _KERNEL_LOCK:
+            if _KERNEL is None:
+                if os.environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0"):
+                    _KERNEL = False
+                else:
+                    try:
+                        from navfw import gridsearch_jit
+                        _KERNEL = gridsearch_jit
+                    except ImportError as exc:
+                        import warnings
+                        warnings.warn(f"numba unavailable ({exc}); grid A* runs in pure Python",
+                                      RuntimeWarning, stacklevel=3)
+                        _KERNEL = False
+    return _KERNEL or None
+
+
+class _Workspace:
+    """Per-thread search arrays, sized for the largest grid seen and reused by every query.
+
+    Entries are valid only where `mark` holds the current query's stamp, so starting a query
+    costs O(1), not O(cells). About 20 bytes per cell plus 32 per open-list entry.
+    """
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.mark = np.zeros(n, dtype=np.int32)
+        self.g = np.empty(n, dtype=np.float64)
+        self.parent = np.empty(n, dtype=np.int32)
+        self.heap = np.empty((max(64, n // 4), 4), dtype=np.float64)
+        self.order = np.empty(n, dtype=np.int32)
+        self.qid = 0
+
+    def grow_heap(self) -> None:
+        """Double the open list's capacity, keeping its entries."""
+        bigger = np.empty((2 * len(self.heap), 4), dtype=np.float64)
+        bigger[:len(self.heap)] = self.heap
+        self.heap = bigger
+
+    def begin(self) -> np.ndarray:
+        """A fresh query: a new stamp (open = qid, closed = qid + 1) and zeroed state slots."""
+        self.qid += 2
+        if self.qid >= 2**31 - 2:
+            self.mark[:] = 0
+            self.qid = 2
+        return np.array([self.qid, 0, 0, 0, 0], dtype=np.int64)
+
+
+def _workspace(n: int) -> _Workspace:
+    if n >= 2**31 - 1:
+        raise ValueError(f"grid of {n} cells is too large for the compiled core")
+    ws = getattr(_LOCAL, "ws", None)
+    if ws is None or ws.n < n:
+        ws = _LOCAL.ws = _Workspace(n)
+    return ws

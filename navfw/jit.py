@@ -1,0 +1,90 @@
+"""Lazy, cache-aware access to numba for navfw's compiled kernels.
+
+numba is imported only when a kernel is first needed (never by `navfw --help` or `navfw list`).
+Compiled code is cached on disk so only the first run after install pays for compilation:
+next to the kernel module (`navfw/__pycache__`) when that directory is writable, otherwise in
+`$XDG_CACHE_HOME/navfw/numba` (default `~/.cache/navfw/numba`). `NUMBA_CACHE_DIR`, when set,
+always wins.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+from pathlib import Path
+from types import ModuleType
+
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def user_cache_dir() -> Path:
+    """navfw's per-user numba cache directory ($XDG_CACHE_HOME/navfw/numba)."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "navfw" / "numba"
+
+
+def _writable_dir(path: Path) -> bool:
+    """Whether `path` exists (or can be created) and a file can be written in it."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+        return True
+    except OSError:
+        return False
+
+
+def _in_tree_writable() -> bool:
+    pycache = _PACKAGE_DIR / "__pycache__"
+    if pycache.is_dir():
+        return os.access(pycache, os.W_OK | os.X_OK)
+    return os.access(_PACKAGE_DIR, os.W_OK | os.X_OK)
+
+
+def choose_cache_dir() -> Path | None:
+    """Where compiled kernels will be cached, or None when no writable place exists.
+
+    Returns the in-tree `__pycache__` when writable (numba's default), else the user cache
+    dir, else a per-user temporary directory.
+    """
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"])
+    if _in_tree_writable():
+        return _PACKAGE_DIR / "__pycache__"
+    for candidate in (user_cache_dir(), Path(tempfile.gettempdir()) / f"navfw-numba-{os.getuid()}"):
+        if _writable_dir(candidate):
+            return candidate
+    return None
+
+
+_CACHE_DIR: Path | None = None
+_CONFIGURED = False
+
+
+def import_numba() -> ModuleType:
+    """Import numba with its cache directory set as described in the module docstring."""
+    global _CACHE_DIR, _CONFIGURED
+    if not _CONFIGURED:
+        _CACHE_DIR = choose_cache_dir()
+        if _CACHE_DIR is not None and _CACHE_DIR != _PACKAGE_DIR / "__pycache__" \
+                and not os.environ.get("NUMBA_CACHE_DIR"):
+            os.environ["NUMBA_CACHE_DIR"] = str(_CACHE_DIR)
+            if "numba" in sys.modules:   # imported before us: its config is already read
+                sys.modules["numba"].config.CACHE_DIR = str(_CACHE_DIR)
+        _CONFIGURED = True
+    import numba
+
+    return numba
+
+
+def cache_enabled() -> bool:
+    """Whether kernels can be cached on disk (a writable cache location exists)."""
+    import_numba()
+    return _CACHE_DIR is not None
+
+
+def cache_dir() -> Path | None:
+    """The directory compiled kernels are cached in (after `import_numba`)."""
+    import_numba()
+    return _CACHE_DIR

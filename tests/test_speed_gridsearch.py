@@ -1,0 +1,149 @@
+"""The compiled grid A* against the pure-Python reference and scipy's Dijkstra oracle."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from navfw import gridsearch as gs
+
+scipy_sparse = pytest.importorskip("scipy.sparse")
+csgraph = pytest.importorskip("scipy.sparse.csgraph")
+
+
+def random_grid(rng: np.random.Generator, max_side: int = 40):
+    ny, nx = int(rng.integers(1, max_side)), int(rng.integers(1, max_side))
+    blocked = rng.random((ny, nx)) < rng.uniform(0.0, 0.45)
+    free = np.argwhere(~blocked)
+    if len(free) == 0:
+        blocked[0, 0] = False
+        free = np.argwhere(~blocked)
+    (sy, sx), (ty, tx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
+    return blocked, (int(sx), int(sy)), (int(tx), int(ty))
+
+
+def oracle_costs(blocked: np.ndarray, start: tuple[int, int], diag: float, corner: bool,
+                 cost: np.ndarray | None = None) -> np.ndarray:
+    """Exact shortest-path costs from `start` to every cell, by scipy's Dijkstra."""
+    ny, nx = blocked.shape
+    rows, cols, weights = [], [], []
+    for dx, dy in gs.NEIGHBOURS:
+        for y in range(ny):
+            for x in range(nx):
+                u, v = x + dx, y + dy
+                if not (0 <= u < nx and 0 <= v < ny) or blocked[y, x] or blocked[v, u]:
+                    continue
+                if dx and dy and not corner and (blocked[y, u] or blocked[v, x]):
+                    continue
+                step = diag if dx and dy else 1.0
+                rows.append(y * nx + x)
+                cols.append(v * nx + u)
+                weights.append(step * (1.0 if cost is None else cost[v, u]))
+    graph = scipy_sparse.csr_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny))
+    return csgraph.dijkstra(graph, indices=start[1] * nx + start[0]).reshape(ny, nx)
+
+
+def assert_valid_path(result: gs.SearchResult, blocked, start, goal, diag, corner, cost=None):
+    path = result.path
+    assert tuple(path[0]) == start and tuple(path[-1]) == goal
+    steps = np.abs(np.diff(path, axis=0))
+    assert steps.max(initial=1) <= 1 and (steps.sum(axis=1) >= 1).all()
+    assert not blocked[path[:, 1], path[:, 0]].any()
+    if not corner:
+        for (x0, y0), (x1, y1) in zip(path[:-1], path[1:]):
+            if x0 != x1 and y0 != y1:
+                assert not blocked[y0, x1] and not blocked[y1, x0]
+    assert math.isclose(gs.path_cost(path, diag, cost), result.cost, rel_tol=1e-12, abs_tol=1e-12)
+
+
+@pytest.mark.parametrize("diag", [1.0, math.sqrt(2.0)])
+@pytest.mark.parametrize("corner", [True, False])
+def test_fast_core_matches_reference_and_oracle(diag: float, corner: bool) -> None:
+    rng = np.random.default_rng(int(diag * 10) + corner)
+    for trial in range(120):
+        blocked, start, goal = random_grid(rng)
+        heuristic = ("auto", "octile", "chebyshev", "euclidean", "manhattan", "zero")[trial % 6]
+        cost = None
+        if trial % 4 == 3:
+            cost = rng.choice([1.0, 1.5, 3.0, 7.25], size=blocked.shape)
+        options = gs.SearchOptions(diagonal_cost=diag, heuristic=heuristic, corner_cutting=corner)
+        fast = gs.astar(blocked, start, goal, options, cost)
+        ref = gs.astar_reference(blocked, start, goal, options, cost)
+        where = f"trial {trial}: {blocked.shape} {start}->{goal} {heuristic} cost={cost is not None}"
+        assert fast.status == ref.status, where
+        assert fast.expanded == ref.expanded, where
+        np.testing.assert_array_equal(fast.closed, ref.closed, err_msg=where)
+        np.testing.assert_array_equal(fast.path, ref.path, err_msg=where)
+        assert fast.cost == ref.cost, where
+        truth = oracle_costs(blocked, start, diag, corner, cost)[goal[1], goal[0]]
+        admissible = heuristic in ("auto", "zero", "chebyshev") \
+            or (heuristic in ("octile", "euclidean") and diag >= math.sqrt(2.0))
+        if math.isinf(truth):
+            assert fast.status == "no_path", where
+        else:
+            assert fast.status == "solved", where
+            assert_valid_path(fast, blocked, start, goal, diag, corner, cost)
+            if admissible:
+                assert math.isclose(fast.cost, truth, rel_tol=1e-12), where
+            else:
+                assert fast.cost >= truth - 1e-9, where
+
+
+def test_weighted_search_matches_reference_and_stays_within_bound() -> None:
+    rng = np.random.default_rng(7)
+    for trial in range(60):
+        blocked, start, goal = random_grid(rng, 60)
+        w = (1.0, 1.5, 2.0, 5.0)[trial % 4]
+        options = gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=bool(trial % 2), weight=w)
+        fast = gs.astar(blocked, start, goal, options)
+        ref = gs.astar_reference(blocked, start, goal, options)
+        assert (fast.status, fast.expanded, fast.cost) == (ref.status, ref.expanded, ref.cost)
+        np.testing.assert_array_equal(fast.path, ref.path)
+        if fast.status == "solved":
+            truth = oracle_costs(blocked, start, math.sqrt(2.0), bool(trial % 2))[goal[1], goal[0]]
+            assert truth - 1e-9 <= fast.cost <= w * truth + 1e-9
+
+
+def test_large_open_grid_cost_is_octile_distance() -> None:
+    blocked = np.zeros((300, 400), dtype=bool)
+    result = gs.astar(blocked, (0, 0), (399, 150), gs.SearchOptions(diagonal_cost=math.sqrt(2.0)))
+    assert result.status == "solved"
+    assert math.isclose(result.cost, 249 + 150 * math.sqrt(2.0), rel_tol=1e-12)
+
+
+def test_workspace_reuse_across_grid_sizes_and_queries() -> None:
+    """Stale per-cell state of an earlier (bigger or smaller) query never leaks into the next."""
+    rng = np.random.default_rng(3)
+    grids = [random_grid(rng, side) for side in (80, 10, 80, 30, 5, 80)]
+    options = gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False)
+    for _ in range(3):
+        for blocked, start, goal in grids:
+            fast = gs.astar(blocked, start, goal, options)
+            ref = gs.astar_reference(blocked, start, goal, options)
+            assert (fast.status, fast.expanded, fast.cost) == (ref.status, ref.expanded, ref.cost)
+
+
+def test_budgets_stop_the_search() -> None:
+    blocked = np.zeros((200, 200), dtype=bool)
+    blocked[100, 1:] = True
+    options = gs.SearchOptions(heuristic="zero", max_expansions=500)
+    fast = gs.astar(blocked, (150, 10), (150, 190), options)
+    ref = gs.astar_reference(blocked, (150, 10), (150, 190), options)
+    assert fast.status == ref.status == "timeout"
+    assert fast.expanded == ref.expanded == 500
+    np.testing.assert_array_equal(fast.closed, ref.closed)
+    big = np.zeros((1500, 1500), dtype=bool)
+    late = gs.astar(big, (0, 0), (1499, 1499),
+                    gs.SearchOptions(heuristic="zero", deadline=time.perf_counter()))
+    assert late.status == "timeout" and 0 < late.expanded < big.size
+
+
+def test_blocked_goal_exhausts_and_out_of_grid_cells_are_rejected() -> None:
+    blocked = np.zeros((5, 5), dtype=bool)
+    blocked[4, 4] = True
+    assert gs.astar(blocked, (0, 0), (4, 4)).status == "no_path"
+    with pytest.raises(ValueError, match="outside"):
+        gs.astar(blocked, (0, 0), (5, 0))
