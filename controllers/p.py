@@ -27,7 +27,10 @@ class PController(Controller):
     Params = PParams
 
     def command(self, state: RobotState, target: Target, dt: float) -> Command:
-        dx = target.point[0] - state.x
-        dy = target.point[1] - state.y
-        bearing = wrap_angle(math.atan2(dy, dx) - state.theta)
-        return Command(self.params.pv * math.hypot(dx, dy), self.params.pw * bearing)
+        tx, ty = target.point
+        dx = tx - state.x
+        dy = ty - state.y
+        # wrap_angle inlined: this runs once per simulation step
+        bearing = (math.atan2(dy, dx) - state.theta + math.pi) % (2.0 * math.pi) - math.pi
+        p = self.params
+        return Command(p.pv * math.hypot(dx, dy), p.pw * bearing)

@@ -234,25 +234,28 @@ class Simulation:
         d = best = math.hypot(tx - estimate.x, ty - estimate.y)
         since_best = 0
         steps, t = self.steps, self.t
+        max_steps, stall_steps = self.max_steps, self.stall_steps
+        append_traj, append_est, hypot = traj.append, ests.append, math.hypot
+        command_of, step, update = controller.command, robot.step, estimator.update
         while d > threshold:
-            if steps >= self.max_steps:
+            if steps >= max_steps:
                 self._sync(state, estimate, steps, t)
                 self._check_collisions(leg_start)
                 raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
                                 "of simulated time")
-            command = controller.command(estimate, target, dt)
-            state = robot.step(state, command, noise_robot)
-            estimate = estimator.update(state, command, noise_est)
+            command = command_of(estimate, target, dt)
+            state = step(state, command, noise_robot)
+            estimate = update(state, command, noise_est)
             steps += 1
             t = steps * dt
-            traj.append((t, state.x, state.y, state.theta))
-            ests.append((t, estimate.x, estimate.y, estimate.theta))
-            d = math.hypot(tx - estimate.x, ty - estimate.y)
+            append_traj((t, state.x, state.y, state.theta))
+            append_est((t, estimate.x, estimate.y, estimate.theta))
+            d = hypot(tx - estimate.x, ty - estimate.y)
             if d < best - 1e-9:
                 best, since_best = d, 0
             else:
                 since_best += 1
-                if since_best >= self.stall_steps:
+                if since_best >= stall_steps:
                     self._sync(state, estimate, steps, t)
                     self._check_collisions(leg_start)
                     raise _RunEnded("stuck", f"the robot stopped converging on waypoint "

@@ -46,14 +46,29 @@ class Unicycle(Robot):
     Params = UnicycleParams
 
     def step(self, state: RobotState, command: Command, noise: Noise) -> RobotState:
+        # The hot loop of every simulation: `limit` is inlined (same arithmetic, same results).
         p = self.params
         dt = p.dt
-        v = limit(command.v, state.v, p.a_max, dt, p.v_max)
-        w = limit(command.w, state.w, p.alpha_max, dt, p.w_max)
-        e_v = noise.normal(p.noise)
-        e_w = noise.normal(p.noise)
+        v, previous, rate = command.v, state.v, p.a_max
+        if (v - previous) / dt > rate:
+            v = previous + rate * dt
+        elif (v - previous) / dt < -rate:
+            v = previous - rate * dt
+        if p.v_max is not None:
+            v = max(-p.v_max, min(p.v_max, v))
+        w, previous, rate = command.w, state.w, p.alpha_max
+        if (w - previous) / dt > rate:
+            w = previous + rate * dt
+        elif (w - previous) / dt < -rate:
+            w = previous - rate * dt
+        if p.w_max is not None:
+            w = max(-p.w_max, min(p.w_max, w))
+        std = p.noise
+        e_v = noise.normal(std)
+        e_w = noise.normal(std)
         theta = state.theta
-        x = state.x + v * (1.0 + e_v) * math.cos(theta) * dt
-        y = state.y + v * (1.0 + e_v) * math.sin(theta) * dt
+        speed = v * (1.0 + e_v)
+        x = state.x + speed * math.cos(theta) * dt
+        y = state.y + speed * math.sin(theta) * dt
         theta = (theta + w * (1.0 + e_w) * dt + math.pi) % TWO_PI - math.pi
         return RobotState(x, y, theta, v, w)

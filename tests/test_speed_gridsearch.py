@@ -147,3 +147,24 @@ def test_blocked_goal_exhausts_and_out_of_grid_cells_are_rejected() -> None:
     assert gs.astar(blocked, (0, 0), (4, 4)).status == "no_path"
     with pytest.raises(ValueError, match="outside"):
         gs.astar(blocked, (0, 0), (5, 0))
+
+
+def test_world_grid_is_built_once_and_reused_by_queries_and_sessions(monkeypatch) -> None:
+    import navfw
+    from worlds.hw0 import Hw0World
+
+    calls = []
+    original = Hw0World.build_layers
+    monkeypatch.setattr(Hw0World, "build_layers", lambda self: calls.append(1) or original(self))
+    world = navfw.create("world", "hw0")
+    planner = navfw.create("planner", "astar")
+    first = planner.plan(world, (2.45, -3.55), (0.95, -1.55), radius=0.05)
+    second = planner.plan(world, (-0.55, 1.45), (1.95, 3.95), radius=0.05)
+    assert first.solved and second.solved
+    assert world.occupancy(None, 0.05) is world.occupancy(None, 0.05)
+    assert world.occupancy(0.2, 0.05) is world.occupancy(0.2, 0.05)
+    online = navfw.create("planner", "astar-online")
+    problem = navfw.Problem(world, (2.45, -3.55), (0.95, -1.55), 0.05, 0)
+    session = online.session(problem, online.plan(world, (2.45, -3.55), (0.95, -1.55), radius=0.05))
+    assert session.grid is world.occupancy(None, 0.05)
+    assert len(calls) == 1

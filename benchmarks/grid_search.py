@@ -1,0 +1,200 @@
+"""Grid A* speed and optimality: navfw against pyastar2d and `pathfinding`, in one run.
+
+On MovingAI maps and a seeded random 512x512 grid (20% blocked), with seeded random queries
+between cells of the map's largest connected region, it times:
+  * navfw `astar` and pyastar2d on the same problem: diagonal cost 1, corner cutting allowed;
+  * navfw `astar` on the sqrt(2) problem without corner cutting, checking every cost against
+    scipy's Dijkstra, and `pathfinding` (pure Python) on the same problem (fewer queries).
+Median wall times per map, their ratios, and navfw's expanded nodes per second.
+
+    pip install -e ".[bench]"
+    python benchmarks/grid_search.py [--maps ../shared/movingai] [--queries 100]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from navfw import gridsearch as gs
+from worlds.movingai import read_map
+
+MAPS = ("den520d", "brc202d", "w_woundedcoast", "orz900d", "random-64-64-20")
+SQRT2 = math.sqrt(2.0)
+TARGETS = {"pyastar2d_ratio": 1.5, "pathfinding_speedup": 100.0, "orz900d_nodes_per_s": 5e6}
+
+
+def random_grid(seed: int = 0, side: int = 512, density: float = 0.2) -> np.ndarray:
+    return np.random.default_rng(seed).random((side, side)) < density
+
+
+def queries(blocked: np.ndarray, count: int, seed: int) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """`count` (start, goal) cell pairs, both in the largest 4-connected free region (so a path
+    exists even without corner cutting), start != goal."""
+    from scipy import ndimage
+
+    labels, _ = ndimage.label(~blocked)
+    biggest = np.argmax(np.bincount(labels.ravel())[1:]) + 1
+    free = np.argwhere(labels == biggest)
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        i, j = rng.integers(len(free), size=2)
+        if i != j:
+            out.append(((int(free[i][1]), int(free[i][0])), (int(free[j][1]), int(free[j][0]))))
+    return out
+
+
+def sqrt2_graph(blocked: np.ndarray):
+    """The sqrt(2), no-corner-cutting 8-connected grid as a scipy sparse graph."""
+    from scipy.sparse import csr_matrix
+
+    ny, nx = blocked.shape
+    free = ~blocked
+    index = np.arange(nx * ny).reshape(ny, nx)
+    rows, cols, weights = [], [], []
+    for dx, dy in gs.NEIGHBOURS:
+        ys, xs = np.mgrid[0:ny, 0:nx]
+        u, v = xs + dx, ys + dy
+        ok = (u >= 0) & (u < nx) & (v >= 0) & (v < ny)
+        ok[ok] &= free[ys[ok], xs[ok]] & free[v[ok], u[ok]]
+        if dx and dy:
+            ok[ok] &= free[ys[ok], u[ok]] & free[v[ok], xs[ok]]
+        rows.append(index[ys[ok], xs[ok]])
+        cols.append(index[v[ok], u[ok]])
+        weights.append(np.full(int(ok.sum()), SQRT2 if dx and dy else 1.0))
+    return csr_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(nx * ny, nx * ny))
+
+
+def oracle_cost(graph, nx: int, start, goal, bound: float) -> float:
+    """Exact shortest-path cost by Dijkstra (searching no further than `bound`)."""
+    from scipy.sparse.csgraph import dijkstra
+
+    dist = dijkstra(graph, indices=start[1] * nx + start[0], limit=bound)
+    return float(dist[goal[1] * nx + goal[0]])
+
+
+def timed(fn, *args):
+    t0 = time.perf_counter()
+    out = fn(*args)
+    return time.perf_counter() - t0, out
+
+
+def bench_map(name: str, blocked: np.ndarray, n_queries: int, n_pathfinding: int, seed: int) -> dict:
+    import pyastar2d
+
+    ny, nx = blocked.shape
+    qs = queries(blocked, n_queries, seed)
+    same = gs.SearchOptions(diagonal_cost=1.0, corner_cutting=True)
+    exact = gs.SearchOptions(diagonal_cost=SQRT2, corner_cutting=False)
+    weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
+    gs.astar(blocked, *qs[0], same)          # warm: the compiled kernel is loaded once per process
+    pyastar2d.astar_path(weights, qs[0][0][::-1], qs[0][1][::-1], allow_diagonal=True)
+    graph = sqrt2_graph(blocked)
+    row = dict(map=name, size=f"{nx}x{ny}", queries=len(qs), nav1=[], pya=[], nav2=[], expanded=0,
+               same_cost_mismatch=0, oracle_mismatch=0)
+    for s, t in qs:
+        dt, r1 = timed(gs.astar, blocked, s, t, same)
+        row["nav1"].append(dt)
+        dt, path = timed(pyastar2d.astar_path, weights, s[::-1], t[::-1], True)
+        row["pya"].append(dt)
+        if path is None or r1.cost != len(path) - 1:
+            row["same_cost_mismatch"] += 1
+        dt, r2 = timed(gs.astar, blocked, s, t, exact)
+        row["nav2"].append(dt)
+        row["expanded"] += r2.expanded
+        truth = oracle_cost(graph, nx, s, t, r2.cost + 1e-6)
+        if r2.status != "solved" or not math.isclose(r2.cost, truth, rel_tol=1e-12):
+            row["oracle_mismatch"] += 1
+    row["pf"], row["pf_nav"], row["pf_mismatch"] = bench_pathfinding(blocked, qs[:n_pathfinding], graph)
+    row["pf_nav"] = row["nav2"][:len(row["pf"])]
+    return row
+
+
+def bench_pathfinding(blocked: np.ndarray, qs, graph) -> tuple[list[float], list[float], int]:
+    """Times of `pathfinding`'s A* (octile, no corner cutting) on the sqrt(2) problem."""
+    from pathfinding.core.diagonal_movement import DiagonalMovement
+    from pathfinding.core.grid import Grid
+    from pathfinding.finder.a_star import AStarFinder
+
+    grid = Grid(matrix=(~blocked).astype(int).tolist())
+    finder = AStarFinder(diagonal_movement=DiagonalMovement.only_when_no_obstacle)
+    times, mismatch = [], 0
+    nx = blocked.shape[1]
+    for s, t in qs:
+        start, end = grid.node(*s), grid.node(*t)
+        dt, (path, _) = timed(finder.find_path, start, end, grid)
+        times.append(dt)
+        cells = np.array([(p.x, p.y) if hasattr(p, "x") else tuple(p) for p in path])
+        cost = gs.path_cost(cells, SQRT2)
+        if not math.isclose(cost, oracle_cost(graph, nx, s, t, cost + 1e-6), rel_tol=1e-9):
+            mismatch += 1
+        grid.cleanup()
+    return times, [], mismatch
+
+
+def report(rows: list[dict], n_pathfinding: int) -> bool:
+    med = statistics.median
+    ok = True
+    print(f"{'map':<16} {'size':>9} {'navfw d1':>9} {'pyastar2d':>9} {'ratio':>6} | "
+          f"{'navfw √2':>9} {'Mexp/s':>6} {'oracle':>7} | {'pathfinding':>11} {'speedup':>8}")
+    for r in rows:
+        n1, pa, n2 = med(r["nav1"]), med(r["pya"]), med(r["nav2"])
+        ratio = n1 / pa
+        rate = r["expanded"] / sum(r["nav2"])
+        speedup = med(r["pf"]) / med(r["pf_nav"]) if r["pf"] else math.nan
+        oracle = f"{r['queries'] - r['oracle_mismatch']}/{r['queries']}"
+        print(f"{r['map']:<16} {r['size']:>9} {n1 * 1e3:7.3f}ms {pa * 1e3:7.3f}ms {ratio:6.2f} | "
+              f"{n2 * 1e3:7.3f}ms {rate / 1e6:6.2f} {oracle:>7} | {med(r['pf']) * 1e3:9.1f}ms "
+              f"{speedup:7.0f}x")
+        ok &= ratio <= TARGETS["pyastar2d_ratio"] and r["oracle_mismatch"] == 0
+        ok &= speedup >= TARGETS["pathfinding_speedup"] and r["same_cost_mismatch"] == 0
+        if r["map"] == "orz900d":
+            ok &= rate >= TARGETS["orz900d_nodes_per_s"]
+    print(f"\nmedian wall times; 'navfw d1' and pyastar2d: diagonal cost 1, corner cutting (the "
+          f"costs agree on {sum(r['queries'] - r['same_cost_mismatch'] for r in rows)}/"
+          f"{sum(r['queries'] for r in rows)} queries);")
+    print("'navfw √2': sqrt(2) diagonals, no corner cutting, cost checked against scipy Dijkstra "
+          "('oracle': equal/total); Mexp/s = navfw expanded nodes per second on that problem;")
+    print(f"pathfinding: same √2 problem on the first {n_pathfinding} queries of each map only "
+          "(it is slow), speedup = its median / navfw's median on those same queries "
+          f"(its costs: {sum(len(r['pf']) - r['pf_mismatch'] for r in rows)}/"
+          f"{sum(len(r['pf']) for r in rows)} optimal).")
+    print(f"targets: ratio <= {TARGETS['pyastar2d_ratio']} on every map, every √2 cost equal to the "
+          f"oracle, speedup >= {TARGETS['pathfinding_speedup']:.0f}x, >= "
+          f"{TARGETS['orz900d_nodes_per_s'] / 1e6:.0f} M expanded/s on orz900d: "
+          f"{'ALL MET' if ok else 'NOT ALL MET'}")
+    return ok
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    here = Path(__file__).resolve().parent
+    parser.add_argument("--maps", type=Path, default=here.parent.parent.parent / "shared" / "movingai",
+                        help="directory of MovingAI .map files (default ../shared/movingai)")
+    parser.add_argument("--queries", type=int, default=100, help="random queries per map")
+    parser.add_argument("--pathfinding-queries", type=int, default=5,
+                        help="queries per map timed for the slow `pathfinding` peer")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    maps = [(name, read_map(args.maps / f"{name}.map")) for name in MAPS
+            if (args.maps / f"{name}.map").exists()]
+    if len(maps) < len(MAPS):
+        print(f"note: {len(MAPS) - len(maps)} map(s) missing from {args.maps}", file=sys.stderr)
+    maps.append(("random-512-20%", random_grid(args.seed)))
+    rows = []
+    for k, (name, blocked) in enumerate(maps):
+        rows.append(bench_map(name, blocked, args.queries, args.pathfinding_queries, args.seed + k))
+        print(f"  done {name}", file=sys.stderr, flush=True)
+    return 0 if report(rows, args.pathfinding_queries) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,125 @@
+"""Start-up, headline-run, simulation-loop, memory and first-run (compilation) costs of navfw.
+
+Each measurement runs navfw the way a user does (the console script, a fresh process) except
+the simulation loop, which is timed in-process over a long run. Prints measured vs target.
+
+    python benchmarks/startup.py [--maps ../shared/movingai] [--repeat 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+BIN = Path(sys.executable).parent
+NAVFW = str(BIN / "navfw")
+HEADLINE = ["run", "--planner", "astar-online", "--controller", "p", "--world", "hw0"]
+
+
+def wall(cmd: list[str], env: dict | None = None) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env)
+    return time.perf_counter() - t0
+
+
+def median_wall(cmd: list[str], repeat: int) -> float:
+    wall(cmd)                                       # warm the OS file cache and the numba cache
+    return statistics.median(wall(cmd) for _ in range(repeat))
+
+
+def sim_steps_per_second(maps: Path) -> tuple[float, int]:
+    """Robot steps per second of Simulation.drive (unicycle + p, truth estimator) on a long
+    route: the longest of 20 seeded den520d queries, driven in follow mode."""
+    from navfw.results import RunResult
+    from navfw.runner import PluginChoice, RunConfig, Simulation, build
+    from navfw.types import Problem
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from grid_search import queries
+    from worlds.movingai import read_map
+
+    path = maps / "den520d.map"
+    (s, g) = max(queries(read_map(path), 20, 1),
+                 key=lambda q: abs(q[0][0] - q[1][0]) + abs(q[0][1] - q[1][1]))
+    rates = []
+    for _ in range(3):
+        config = RunConfig(world=PluginChoice("movingai", {"file": str(path)}),
+                           planner=PluginChoice("astar", {"diagonal_cost": "1.4142135623730951"}),
+                           controller=PluginChoice("p"), start=(s[0] + 0.5, s[1] + 0.5),
+                           goal=(g[0] + 0.5, g[1] + 0.5), mode="follow", seed=1)
+        p = build(config)
+        problem = Problem(p.world, p.start, p.goal, p.robot.radius, 1)
+        plan = p.planner.plan_problem(problem)
+        result = RunResult(inputs={}, plan=plan, pipeline=p)
+        sim = Simulation(p, problem, plan, result)
+        t0 = time.perf_counter()
+        sim.drive()
+        rates.append(result.steps / (time.perf_counter() - t0))
+    return statistics.median(rates), result.steps
+
+
+MEMORY = """
+import json, math, resource, sys
+sys.path.insert(0, {bench!r})
+from grid_search import queries
+from worlds.movingai import read_map
+from navfw import gridsearch as gs
+blocked = read_map({map!r})
+s, t = max(queries(blocked, 20, 0), key=lambda q: abs(q[0][0] - q[1][0]) + abs(q[0][1] - q[1][1]))
+r = gs.astar(blocked, s, t, gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False))
+print(json.dumps({{"maxrss_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+                  "expanded": r.expanded}}))
+"""
+
+
+def orz900d_peak_memory(maps: Path) -> tuple[float, int]:
+    """Max RSS (MB) of a fresh process that runs one long orz900d query (imports included)."""
+    code = MEMORY.format(bench=str(Path(__file__).parent), map=str(maps / "orz900d.map"))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    info = json.loads(out.stdout)
+    return info["maxrss_kb"] / 1024.0, info["expanded"]
+
+
+def first_run(out_dir: str) -> float:
+    """Wall time of a grid-A* run with an empty numba cache, compilation included."""
+    with tempfile.TemporaryDirectory(prefix="navfw-numba-") as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        return wall([NAVFW, "run", "--planner", "astar", "--world", "hw0", "--out", out_dir], env)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    here = Path(__file__).resolve().parent
+    parser.add_argument("--maps", type=Path, default=here.parent.parent.parent / "shared" / "movingai")
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args(argv)
+    out = tempfile.mkdtemp(prefix="navfw-startup-")
+    rows = []
+    rows.append(("navfw --help (warm, median)", median_wall([NAVFW, "--help"], args.repeat), 0.3, "s", "<="))
+    rows.append(("navfw list (warm, median)", median_wall([NAVFW, "list"], args.repeat), 0.6, "s", "<="))
+    rows.append(("headline run astar-online + p on hw0 (warm)",
+                 median_wall([NAVFW, *HEADLINE, "--out", out], max(3, args.repeat // 2)), 2.0, "s", "<="))
+    rate, steps = sim_steps_per_second(args.maps)
+    rows.append((f"simulation loop, unicycle + p ({steps} steps)", rate, 100_000, "steps/s", ">="))
+    mb, expanded = orz900d_peak_memory(args.maps)
+    rows.append((f"peak RSS, one orz900d query ({expanded} expanded)", mb, 200, "MB", "<="))
+    rows.append(("first run after install (empty numba cache)", first_run(out), 15.0, "s", "<="))
+    ok = True
+    print(f"{'measurement':<50} {'measured':>12} {'target':>12}  ok")
+    for name, value, target, unit, sense in rows:
+        met = value <= target if sense == "<=" else value >= target
+        ok &= met
+        fmt = (lambda v: f"{v:,.0f} {unit}") if unit == "steps/s" else (lambda v: f"{v:.2f} {unit}")
+        print(f"{name:<50} {fmt(value):>12} {sense} {fmt(target):>9}  {'yes' if met else 'NO'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
