@@ -35,8 +35,9 @@ def median_wall(cmd: list[str], repeat: int) -> float:
 
 
 def sim_steps_per_second(maps: Path) -> tuple[float, int]:
-    """Robot steps per second of Simulation.drive (unicycle + p, truth estimator) on a long
-    route: the longest of 20 seeded den520d queries, driven in follow mode."""
+    """Robot steps per second of Simulation.drive (unicycle + p, truth estimator) over a long
+    run: the 8 longest of 40 seeded den520d routes, driven in follow mode, total steps / total
+    drive time."""
     from navfw.results import RunResult
     from navfw.runner import PluginChoice, RunConfig, Simulation, build
     from navfw.types import Problem
@@ -46,10 +47,10 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
     from worlds.movingai import read_map
 
     path = maps / "den520d.map"
-    (s, g) = max(queries(read_map(path), 20, 1),
-                 key=lambda q: abs(q[0][0] - q[1][0]) + abs(q[0][1] - q[1][1]))
-    rates = []
-    for _ in range(3):
+    routes = sorted(queries(read_map(path), 40, 1),
+                    key=lambda q: -abs(q[0][0] - q[1][0]) - abs(q[0][1] - q[1][1]))[:8]
+    steps, seconds = 0, 0.0
+    for s, g in routes:
         config = RunConfig(world=PluginChoice("movingai", {"file": str(path)}),
                            planner=PluginChoice("astar", {"diagonal_cost": "1.4142135623730951"}),
                            controller=PluginChoice("p"), start=(s[0] + 0.5, s[1] + 0.5),
@@ -61,8 +62,9 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
         sim = Simulation(p, problem, plan, result)
         t0 = time.perf_counter()
         sim.drive()
-        rates.append(result.steps / (time.perf_counter() - t0))
-    return statistics.median(rates), result.steps
+        seconds += time.perf_counter() - t0
+        steps += result.steps
+    return steps / seconds, steps
 
 
 MEMORY = """
