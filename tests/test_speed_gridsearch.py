@@ -168,3 +168,27 @@ def test_world_grid_is_built_once_and_reused_by_queries_and_sessions(monkeypatch
     session = online.session(problem, online.plan(world, (2.45, -3.55), (0.95, -1.55), radius=0.05))
     assert session.grid is world.occupancy(None, 0.05)
     assert len(calls) == 1
+
+
+def test_open_list_grows_when_full() -> None:
+    """A search that outgrows the workspace's heap resumes after growing it, same result."""
+    import threading
+
+    blocked = np.random.default_rng(5).random((120, 150)) < 0.15
+    blocked[0, 0] = blocked[119, 149] = False
+    options = gs.SearchOptions(diagonal_cost=math.sqrt(2.0), heuristic="zero")
+    out = {}
+
+    def run() -> None:
+        gs._LOCAL.ws = ws = gs._Workspace(blocked.size)
+        ws.heap = np.empty((9, 4))
+        out["fast"] = gs.astar(blocked, (0, 0), (149, 119), options)
+        out["capacity"] = len(ws.heap)
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    thread.join()
+    ref = gs.astar_reference(blocked, (0, 0), (149, 119), options)
+    assert out["capacity"] > 9
+    assert (out["fast"].status, out["fast"].expanded, out["fast"].cost) == (ref.status, ref.expanded, ref.cost)
+    np.testing.assert_array_equal(out["fast"].path, ref.path)
