@@ -282,13 +282,13 @@ class _Workspace:
         self.mark = np.zeros(n, dtype=np.int32)
         self.g = np.empty(n, dtype=np.float64)
         self.parent = np.empty(n, dtype=np.int32)
-        self.heap = np.empty((max(64, n // 4), 4), dtype=np.float64)
+        self.heap = np.empty(4 * max(64, n // 4), dtype=np.float64)   # 4 floats per entry
         self.order = np.empty(n, dtype=np.int32)
         self.qid = 0
 
     def grow_heap(self) -> None:
         """Double the open list's capacity, keeping its entries."""
-        bigger = np.empty((2 * len(self.heap), 4), dtype=np.float64)
+        bigger = np.empty(2 * len(self.heap), dtype=np.float64)
         bigger[:len(self.heap)] = self.heap
         self.heap = bigger
 

@@ -39,34 +39,29 @@ def _heuristic(dx, dy, code, d2):
 
 
 @numba.njit(inline="always")
-def _before(heap, a, b):
-    """Heap order of entries a and b: lower f, then lower h, then earlier insertion."""
-    fa, fb = heap[a, 0], heap[b, 0]
-    if fa != fb:
-        return fa < fb
-    ha, hb = heap[a, 1], heap[b, 1]
-    if ha != hb:
-        return ha < hb
-    return heap[a, 2] < heap[b, 2]
+def _before(fa, ha, ca, fb, hb, cb):
+    """Open-list order: lower f, then lower h, then earlier insertion (counter)."""
+    return fa < fb or (fa == fb and (ha < hb or (ha == hb and ca < cb)))
 
 
 @numba.njit(inline="always")
-def _sift_up(heap, i, f, h, c, cell):
-    """Place entry (f, h, c, cell) at hole `i` and move it up to its place."""
+def _push(heap, size, f, h, c, cell):
+    """Add entry (f, h, c, cell) to the heap of `size` entries (row i is heap[4i:4i+4])."""
+    i = size
     while i > 0:
         p = (i - 1) >> 1
-        pf = heap[p, 0]
-        if f > pf or (f == pf and (h > heap[p, 1] or (h == heap[p, 1] and c > heap[p, 2]))):
+        if not _before(f, h, c, heap[4 * p], heap[4 * p + 1], heap[4 * p + 2]):
             break
-        heap[i, 0], heap[i, 1], heap[i, 2], heap[i, 3] = pf, heap[p, 1], heap[p, 2], heap[p, 3]
+        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
+            heap[4 * p], heap[4 * p + 1], heap[4 * p + 2], heap[4 * p + 3]
         i = p
-    heap[i, 0], heap[i, 1], heap[i, 2], heap[i, 3] = f, h, c, cell
+    heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = f, h, c, cell
 
 
 @numba.njit(inline="always")
 def _pop(heap, size):
-    """Remove the first entry of a heap of `size` > 0 entries (the hole goes down to a leaf,
-    then the last entry moves up into it: fewer comparisons than a plain sift-down)."""
+    """Remove the first of `size` > 0 entries: the hole sinks to a leaf along the smaller
+    children (chosen without branches), then the last entry rises into it."""
     size -= 1
     if size > 0:
         i = 0
@@ -74,12 +69,20 @@ def _pop(heap, size):
             child = 2 * i + 1
             if child >= size:
                 break
-            if child + 1 < size and _before(heap, child + 1, child):
-                child += 1
-            heap[i, 0], heap[i, 1], heap[i, 2], heap[i, 3] = \
-                heap[child, 0], heap[child, 1], heap[child, 2], heap[child, 3]
+            right = child + 1
+            fr, fc = heap[4 * right], heap[4 * child]
+            hr, hc = heap[4 * right + 1], heap[4 * child + 1]
+            take = (right < size) & ((fr < fc) | ((fr == fc) & (
+                (hr < hc) | ((hr == hc) & (heap[4 * right + 2] < heap[4 * child + 2])))))
+            child += np.int64(take)
+            heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
+                heap[4 * child], heap[4 * child + 1], heap[4 * child + 2], heap[4 * child + 3]
             i = child
-        _sift_up(heap, i, heap[size, 0], heap[size, 1], heap[size, 2], heap[size, 3])
+        last = 4 * size
+        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
+            heap[last], heap[last + 1], heap[last + 2], heap[last + 3]
+        f, h, c, cell = heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3]
+        _push(heap, i, f, h, c, cell)
 
 
 _DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
@@ -87,7 +90,7 @@ _DY = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
 
 _SEARCH_SIG = ("int64(boolean[::1], float64[::1], int64, int64, int64, int64, float64, int64, "
                "float64, float64, boolean, int64, int64, int32[::1], float64[::1], int32[::1], "
-               "float64[:, ::1], int32[::1], int64[::1])")
+               "float64[::1], int32[::1], int64[::1])")
 
 
 @numba.njit(_SEARCH_SIG, **_JIT)
@@ -95,13 +98,18 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
            max_expansions, stop_at, mark, g, parent, heap, order, st):
     """Run A* from `start` to `goal` until solved, exhausted or out of budget; or pause
     (PAUSED after `stop_at` expansions, FULL when the heap needs room): then call again with
-    the same arrays (a bigger heap after FULL) to resume."""
+    the same arrays (a bigger heap after FULL) to resume.
+
+    The open list is `heap` plus at most one entry held out of it: after an expansion, its
+    best new entry, when it precedes everything in the heap, is the very next one the
+    reference would pop, so it is expanded without a heap push and pop.
+    """
     qid = st[S_QID]
     closed_mark = qid + 1
     size = st[S_SIZE]
     counter = st[S_COUNTER]
     expanded = st[S_EXPANDED]
-    capacity = heap.shape[0]
+    capacity = heap.shape[0] // 4
     gx = goal % nx
     gy = goal // nx
     if st[S_STARTED] == 0:
@@ -111,22 +119,27 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
         mark[start] = qid
         g[start] = 0.0
         parent[start] = -1
-        heap[0, 0], heap[0, 1], heap[0, 2], heap[0, 3] = 0.0 + weight * h0, h0, 0.0, start
+        heap[0], heap[1], heap[2], heap[3] = 0.0 + weight * h0, h0, 0.0, start
         size = 1
         st[S_STARTED] = 1
     status = NO_PATH
-    while size > 0:
-        if expanded >= stop_at:
-            status = PAUSED
+    held = False                                  # an entry held out of the heap
+    hf = hh = hcount = 0.0
+    hcell = 0
+    while held or size > 0:
+        if expanded >= stop_at or size + 9 > capacity:
+            if held:                              # pause with the whole open list in the heap
+                _push(heap, size, hf, hh, hcount, float(hcell))
+                size += 1
+            status = PAUSED if expanded >= stop_at else FULL
             break
-        if size + 8 > capacity:
-            status = FULL
-            break
-        f_cur = heap[0, 0]
-        h_cur = heap[0, 1]
-        cell = np.int64(heap[0, 3])
-        _pop(heap, size)
-        size -= 1
+        if held:
+            f_cur, h_cur, cell = hf, hh, hcell
+            held = False
+        else:
+            f_cur, h_cur, cell = heap[0], heap[1], np.int64(heap[3])
+            _pop(heap, size)
+            size -= 1
         if mark[cell] == closed_mark:
             continue
         g_cur = g[cell]
@@ -143,6 +156,9 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             break
         cy = cell // nx
         cx = cell - cy * nx
+        best = False                              # best new entry of this expansion so far
+        bf = bh = bc = 0.0
+        bcell = 0
         for k in range(8):   # the order of gridsearch.NEIGHBOURS: E N W S, then diagonals
             x = cx + _DX[k]
             y = cy + _DY[k]
@@ -169,9 +185,23 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             g[nb] = g_new
             parent[nb] = cell
             h_new = _heuristic(abs(x - gx), abs(y - gy), hcode, d2)
+            f_new = g_new + weight * h_new
             counter += 1
-            _sift_up(heap, size, g_new + weight * h_new, h_new, float(counter), float(nb))
-            size += 1
+            if not best:
+                best, bf, bh, bc, bcell = True, f_new, h_new, float(counter), nb
+            elif _before(f_new, h_new, float(counter), bf, bh, bc):
+                _push(heap, size, bf, bh, bc, float(bcell))
+                size += 1
+                bf, bh, bc, bcell = f_new, h_new, float(counter), nb
+            else:
+                _push(heap, size, f_new, h_new, float(counter), float(nb))
+                size += 1
+        if best:
+            if size == 0 or _before(bf, bh, bc, heap[0], heap[1], heap[2]):
+                held, hf, hh, hcount, hcell = True, bf, bh, bc, bcell
+            else:
+                _push(heap, size, bf, bh, bc, float(bcell))
+                size += 1
     st[S_SIZE] = size
     st[S_COUNTER] = counter
     st[S_EXPANDED] = expanded

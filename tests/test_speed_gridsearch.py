@@ -181,7 +181,7 @@ def test_open_list_grows_when_full() -> None:
 
     def run() -> None:
         gs._LOCAL.ws = ws = gs._Workspace(blocked.size)
-        ws.heap = np.empty((9, 4))
+        ws.heap = np.empty(4 * 9)
         out["fast"] = gs.astar(blocked, (0, 0), (149, 119), options)
         out["capacity"] = len(ws.heap)
 
@@ -189,6 +189,6 @@ def test_open_list_grows_when_full() -> None:
     thread.start()
     thread.join()
     ref = gs.astar_reference(blocked, (0, 0), (149, 119), options)
-    assert out["capacity"] > 9
+    assert out["capacity"] > 4 * 9
     assert (out["fast"].status, out["fast"].expanded, out["fast"].cost) == (ref.status, ref.expanded, ref.cost)
     np.testing.assert_array_equal(out["fast"].path, ref.path)
