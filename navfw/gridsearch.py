@@ -108,7 +108,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     args = (flat, flat_cost, nx, ny, s, t, float(options.diagonal_cost), code, d2,
             float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
     while True:
-        status = kernel.search(*args, stop_at, ws.mark, ws.g, ws.parent, ws.heap, ws.order, st)
+        status = kernel.search(*args, stop_at, ws.mark, ws.g, ws.parent, ws.pos, ws.heap, ws.order, st)
         if status == kernel.FULL:
             ws.grow_heap()
             continue
@@ -282,6 +282,7 @@ class _Workspace:
         self.mark = np.zeros(n, dtype=np.int32)
         self.g = np.empty(n, dtype=np.float64)
         self.parent = np.empty(n, dtype=np.int32)
+        self.pos = np.empty(n, dtype=np.int32)       # where an open cell's heap entry is
         self.heap = np.empty(4 * max(64, n // 4), dtype=np.float64)   # 4 floats per entry
         self.order = np.empty(n, dtype=np.int32)
         self.qid = 0

@@ -45,21 +45,23 @@ def _before(fa, ha, ca, fb, hb, cb):
 
 
 @numba.njit(inline="always")
-def _push(heap, size, f, h, c, cell):
-    """Add entry (f, h, c, cell) to the heap of `size` entries (row i is heap[4i:4i+4])."""
-    i = size
+def _push(heap, pos, i, f, h, c, cell):
+    """Put entry (f, h, c, cell) in the hole at `i` and move it up to its place
+    (entry i is heap[4i:4i+4]; pos[cell] tracks where each cell's entry is)."""
     while i > 0:
         p = (i - 1) >> 1
         if not _before(f, h, c, heap[4 * p], heap[4 * p + 1], heap[4 * p + 2]):
             break
         heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
             heap[4 * p], heap[4 * p + 1], heap[4 * p + 2], heap[4 * p + 3]
+        pos[np.int64(heap[4 * i + 3])] = i
         i = p
     heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = f, h, c, cell
+    pos[np.int64(cell)] = i
 
 
 @numba.njit(inline="always")
-def _pop(heap, size):
+def _pop(heap, pos, size):
     """Remove the first of `size` > 0 entries: the hole sinks to a leaf along the smaller
     children (chosen without branches), then the last entry rises into it."""
     size -= 1
@@ -77,12 +79,10 @@ def _pop(heap, size):
             child += np.int64(take)
             heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
                 heap[4 * child], heap[4 * child + 1], heap[4 * child + 2], heap[4 * child + 3]
+            pos[np.int64(heap[4 * i + 3])] = i
             i = child
         last = 4 * size
-        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
-            heap[last], heap[last + 1], heap[last + 2], heap[last + 3]
-        f, h, c, cell = heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3]
-        _push(heap, i, f, h, c, cell)
+        _push(heap, pos, i, heap[last], heap[last + 1], heap[last + 2], heap[last + 3])
 
 
 _DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
@@ -90,12 +90,12 @@ _DY = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
 
 _SEARCH_SIG = ("int64(boolean[::1], float64[::1], int64, int64, int64, int64, float64, int64, "
                "float64, float64, boolean, int64, int64, int32[::1], float64[::1], int32[::1], "
-               "float64[::1], int32[::1], int64[::1])")
+               "int32[::1], float64[::1], int32[::1], int64[::1])")
 
 
 @numba.njit(_SEARCH_SIG, **_JIT)
 def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_cutting,
-           max_expansions, stop_at, mark, g, parent, heap, order, st):
+           max_expansions, stop_at, mark, g, parent, pos, heap, order, st):
     """Run A* from `start` to `goal` until solved, exhausted or out of budget; or pause
     (PAUSED after `stop_at` expansions, FULL when the heap needs room): then call again with
     the same arrays (a bigger heap after FULL) to resume.
@@ -120,6 +120,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
         g[start] = 0.0
         parent[start] = -1
         heap[0], heap[1], heap[2], heap[3] = 0.0 + weight * h0, h0, 0.0, start
+        pos[start] = 0
         size = 1
         st[S_STARTED] = 1
     status = NO_PATH
@@ -129,7 +130,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
     while held or size > 0:
         if expanded >= stop_at or size + 9 > capacity:
             if held:                              # pause with the whole open list in the heap
-                _push(heap, size, hf, hh, hcount, float(hcell))
+                _push(heap, pos, size, hf, hh, hcount, float(hcell))
                 size += 1
             status = PAUSED if expanded >= stop_at else FULL
             break
@@ -138,7 +139,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             held = False
         else:
             f_cur, h_cur, cell = heap[0], heap[1], np.int64(heap[3])
-            _pop(heap, size)
+            _pop(heap, pos, size)
             size -= 1
         if mark[cell] == closed_mark:
             continue
@@ -179,7 +180,16 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             if cost.shape[0] > 0:
                 step *= cost[nb]
             g_new = g_cur + step
-            if m == qid and not g_new < g[nb]:
+            if m == qid:                          # open: re-parent on a strictly cheaper path
+                if not g_new < g[nb]:
+                    continue
+                g[nb] = g_new
+                parent[nb] = cell
+                counter += 1
+                i = pos[nb]
+                f_new = g_new + weight * heap[4 * i + 1]
+                if f_new < heap[4 * i]:           # an equal f keeps its earlier place
+                    _push(heap, pos, i, f_new, heap[4 * i + 1], float(counter), float(nb))
                 continue
             mark[nb] = qid
             g[nb] = g_new
@@ -190,17 +200,17 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             if not best:
                 best, bf, bh, bc, bcell = True, f_new, h_new, float(counter), nb
             elif _before(f_new, h_new, float(counter), bf, bh, bc):
-                _push(heap, size, bf, bh, bc, float(bcell))
+                _push(heap, pos, size, bf, bh, bc, float(bcell))
                 size += 1
                 bf, bh, bc, bcell = f_new, h_new, float(counter), nb
             else:
-                _push(heap, size, f_new, h_new, float(counter), float(nb))
+                _push(heap, pos, size, f_new, h_new, float(counter), float(nb))
                 size += 1
         if best:
             if size == 0 or _before(bf, bh, bc, heap[0], heap[1], heap[2]):
                 held, hf, hh, hcount, hcell = True, bf, bh, bc, bcell
             else:
-                _push(heap, size, bf, bh, bc, float(bcell))
+                _push(heap, pos, size, bf, bh, bc, float(bcell))
                 size += 1
     st[S_SIZE] = size
     st[S_COUNTER] = counter
@@ -234,3 +244,4 @@ def cells(order, count, nx):
         out[i, 0] = c % nx
         out[i, 1] = c // nx
     return out
+
