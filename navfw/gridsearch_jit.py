@@ -3,9 +3,10 @@
 Imported only when a grid search runs. Cells are flat indices `iy * nx + ix`. Per-cell state
 lives in a reusable workspace whose entries are valid only when `mark[cell]` carries the
 current query's stamp (`qid`: open, `qid + 1`: closed), so a query never clears whole-grid
-arrays. The open list is an indexed binary heap keyed by (f, h, insertion counter); a cheaper
-path to an open cell lowers its key in place, which orders expansions exactly as the
-reference's lazy-deletion heap does.
+arrays. The open list is an indexed binary heap of (f, h, insertion counter, cell) entries,
+four float64 each (exact for counters and cells below 2**53), ordered by f, then h, then
+counter. A cheaper path to an open cell lowers its key in place (an equal f keeps the old
+place), which orders expansions exactly as the reference's lazy-deletion heap does.
 """
 
 from __future__ import annotations
