@@ -68,13 +68,11 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
 
 
 MEMORY = """
-import json, math, resource, sys
-sys.path.insert(0, {bench!r})
-from grid_search import queries
+import json, math, resource
 from worlds.movingai import read_map
 from navfw import gridsearch as gs
 blocked = read_map({map!r})
-s, t = max(queries(blocked, 20, 0), key=lambda q: abs(q[0][0] - q[1][0]) + abs(q[0][1] - q[1][1]))
+s, t = {start!r}, {goal!r}
 r = gs.astar(blocked, s, t, gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False))
 print(json.dumps({{"maxrss_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
                   "expanded": r.expanded}}))
@@ -82,8 +80,16 @@ print(json.dumps({{"maxrss_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxr
 
 
 def orz900d_peak_memory(maps: Path) -> tuple[float, int]:
-    """Max RSS (MB) of a fresh process that runs one long orz900d query (imports included)."""
-    code = MEMORY.format(bench=str(Path(__file__).parent), map=str(maps / "orz900d.map"))
+    """Max RSS (MB) of a fresh process that runs one long orz900d query (imports included;
+    the query is chosen here, so the measured process imports only navfw, numpy and numba)."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from grid_search import queries
+    from worlds.movingai import read_map
+
+    path = maps / "orz900d.map"
+    s, t = max(queries(read_map(path), 20, 0),
+               key=lambda q: abs(q[0][0] - q[1][0]) + abs(q[0][1] - q[1][1]))
+    code = MEMORY.format(map=str(path), start=s, goal=t)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     info = json.loads(out.stdout)
     return info["maxrss_kb"] / 1024.0, info["expanded"]
