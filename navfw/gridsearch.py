@@ -186,7 +186,9 @@ def online_step(blocked: np.ndarray, current: tuple[int, int], goal: tuple[int, 
     """One step of the homework's online A*: close `current`, then of its free, unclosed
     neighbours return the one with the lowest f (then lowest h) and its g; None at a dead end.
 
-    `closed` (bool, grid-shaped) is updated in place and persists across steps.
+    `closed` (bool, grid-shaped) is updated in place and persists across steps. It stays in
+    Python: one call per robot step is cheap, and the headline run then never imports numba.
+    f = g + options.weight * h, as in `astar`.
     """
     ny, nx = blocked.shape
     h = options.heuristic_fn()
@@ -205,7 +207,7 @@ def online_step(blocked: np.ndarray, current: tuple[int, int], goal: tuple[int, 
             step *= float(cost[y, x])
         g_new = g_current + step
         h_new = h(abs(x - gx), abs(y - gy))
-        key = (g_new + h_new, h_new)
+        key = (g_new + options.weight * h_new, h_new)
         if best is None or key < best[:2]:
             best = (key[0], key[1], (x, y), g_new)
     if best is None:
@@ -247,6 +249,12 @@ _NO_STOP = 1 << 62
 _KERNEL: object = None
 _KERNEL_LOCK = threading.Lock()
 _LOCAL = threading.local()
+
+
+def load_kernel() -> bool:
+    """Load the compiled core now (from the disk cache, or compile it), so that timing a
+    search afterwards measures the search only. False when the pure-Python core is in use."""
+    return _kernel() is not None
 
 
 def _kernel():

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import HEURISTICS, SearchOptions, SearchResult
+from navfw.gridsearch import HEURISTICS, SearchOptions, SearchResult, load_kernel
 from navfw.interfaces import PathSession, Planner, PlannerParams
 from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
@@ -31,6 +31,8 @@ class GridPlanner(Planner):
     """Base of planners that search the world's occupancy grid."""
 
     Params: ClassVar[type] = GridPlannerParams
+    #: Whether `search` runs gridsearch.astar (its compiled core is loaded before the clock starts).
+    uses_compiled_core: ClassVar[bool] = False
 
     def grid_for(self, problem: Problem) -> OccupancyGrid:
         """The grid to search: the world's, at the chosen resolution, grown by the robot radius."""
@@ -47,6 +49,8 @@ class GridPlanner(Planner):
         cells = endpoint_cells(grid, problem)
         if isinstance(cells, Plan):
             return cells
+        if self.uses_compiled_core:
+            load_kernel()
         started = time.perf_counter()
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)
