@@ -199,7 +199,7 @@ def first_blocked_on_segment(grid: OccupancyGrid, a: Point, b: Point) -> tuple[f
             return (max(0.0, min(1.0, t)), ix, iy)
         if ix == end_x and iy == end_y:
             return None
-        if abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
+        if dx != 0 and dy != 0 and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
             t = t_max_x
             ix += step_x
             iy += step_y
