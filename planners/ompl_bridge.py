@@ -498,18 +498,32 @@ def path_points(path: Any) -> list[tuple[float, float]]:
     return out
 
 
-def planner_graph(si: Any, planner: Any) -> tuple[list[tuple[float, float]], list[tuple[int, int]]]:
-    """Vertices and edges (index pairs) of the planner's tree or roadmap (OMPL PlannerData)."""
+def planner_graph(si: Any, planner: Any) -> tuple[Any, Any]:
+    """(vertices (N, 2), edges (E, 2) index pairs, each undirected edge once) of the planner's
+    tree or roadmap, read from OMPL's PlannerData."""
+    import numpy as np
+
     ob, _, _ = modules()
     data = ob.PlannerData(si)
     planner.getPlannerData(data)
     n = data.numVertices()
-    vertices = []
+    coords: list[float] = []
+    src: list[int] = []
+    dst: list[int] = []
+    get_vertex, get_edges = data.getVertex, data.getEdges
     for i in range(n):
-        s = data.getVertex(i).getState()
-        vertices.append((float(s[0]), float(s[1])))
-    edges = sorted({(min(i, j), max(i, j)) for i in range(n) for j in data.getEdges(i)})
-    return vertices, edges
+        s = get_vertex(i).getState()
+        coords += (s[0], s[1])
+        out = get_edges(i)
+        if out:
+            dst += out
+            src += [i] * len(out)
+    vertices = np.array(coords, dtype=float).reshape(-1, 2)
+    if not src:
+        return vertices, np.empty((0, 2), dtype=np.int64)
+    a, b = np.array(src, dtype=np.int64), np.array(dst, dtype=np.int64)
+    keys = np.unique(np.minimum(a, b) * n + np.maximum(a, b))
+    return vertices, np.stack([keys // n, keys % n], axis=1)
 
 
 def release(query: OmplQuery, planner: Any) -> None:

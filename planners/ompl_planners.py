@@ -124,7 +124,11 @@ class OmplPlanner(Planner):
         query = bridge.build_query(problem, self.params.resolution)
         planner = cls(query.si)
         self._configure(planner, cls)
-        budget = bridge.Budget(self.params.time_limit - (time.perf_counter() - started),
+        # time_limit bounds the whole call: OMPL gets what setup left, minus a reserve for
+        # reading back the path and the tree (PlannerData of a big PRM roadmap takes ~0.1 s).
+        limit = self.params.time_limit
+        reserve = min(0.1 * limit, 0.2)
+        budget = bridge.Budget(limit - reserve - (time.perf_counter() - started),
                                self.params.iterations, query.counters)
         try:
             planner.setProblemDefinition(query.pdef)
@@ -134,7 +138,9 @@ class OmplPlanner(Planner):
                 budget.stopped_by = "time_limit_or_solution"
             else:
                 condition = ob.PlannerTerminationCondition(budget)
+            solve_started = time.perf_counter()
             status = planner.solve(condition)
+            solve_s = time.perf_counter() - solve_started
         except Exception as exc:  # OMPL throws std::exception as RuntimeError etc.
             bridge.forward_log()
             raise errors.PluginCrashed(
@@ -148,7 +154,7 @@ class OmplPlanner(Planner):
         plan = self._to_plan(status.getStatus().name, query, planner, budget, problem)
         bridge.release(query, planner)
         plan.stats.time_s = time.perf_counter() - started
-        plan.stats.extra.update(seed_info)
+        plan.stats.extra.update(seed_info, solve_s=solve_s)
         return plan
 
     def _configure(self, planner: Any, cls: type) -> None:
@@ -260,10 +266,8 @@ def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 
-def _drawing(vertices: list[tuple[float, float]], edges: list[tuple[int, int]]) -> PlanDrawing:
-    v = np.array(vertices, dtype=float).reshape(-1, 2)
-    e = v[np.array(edges, dtype=np.int64).reshape(-1, 2)] if edges else np.empty((0, 2, 2))
-    return PlanDrawing(edges=e, vertices=v)
+def _drawing(vertices: np.ndarray, edges: np.ndarray) -> PlanDrawing:
+    return PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)), vertices=vertices)
 
 
 def _budget_words(p: OmplParams, budget: bridge.Budget) -> str:
