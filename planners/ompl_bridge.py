@@ -176,11 +176,11 @@ class _LogBridge:
     def __init__(self, ou: Any) -> None:
         self.ou = ou
         self.pid = os.getpid()
-        fd, self.path = tempfile.mkstemp(prefix="navfw-ompl-", suffix=".log")
-        os.close(fd)
-        self.offset = 0
-        self.handler = ou.OutputHandlerFile(self.path)
+        fd, path = tempfile.mkstemp(prefix="navfw-ompl-", suffix=".log")
+        self.reader = os.fdopen(fd, "r", errors="replace")
+        self.handler = ou.OutputHandlerFile(path)
         ou.useOutputHandler(self.handler)
+        os.unlink(path)   # both ends stay open; nothing is left behind, even after a crash
         self.sync_level()
 
     def sync_level(self) -> None:
@@ -192,11 +192,8 @@ class _LogBridge:
 
     def drain(self) -> None:
         try:
-            with open(self.path, "r", errors="replace") as f:
-                f.seek(self.offset)
-                text = f.read()
-                self.offset = f.tell()
-        except OSError:
+            text = self.reader.read()
+        except (OSError, ValueError):
             return
         level, lines = None, []
         for line in text.splitlines():
@@ -226,10 +223,7 @@ class _LogBridge:
         except Exception:  # interpreter shutting down
             pass
         self.handler = None
-        try:
-            os.unlink(self.path)
-        except OSError:
-            pass
+        self.reader.close()
 
 
 _BRIDGE: list[_LogBridge] = []
@@ -237,6 +231,7 @@ _BRIDGE: list[_LogBridge] = []
 
 def _install_log_bridge(ou: Any) -> None:
     if _BRIDGE and _BRIDGE[0].pid == os.getpid():
+        _BRIDGE[0].sync_level()
         return
     if not _BRIDGE:
         atexit.register(_close_bridge)

@@ -118,6 +118,17 @@ def test_planner_solves_every_hw0_case_with_a_free_path(name):
             assert s.iterations <= BUDGETS[name]["iterations"]
 
 
+@pytest.mark.parametrize("name", sorted(BUDGETS))
+def test_a_free_straight_line_is_found_as_start_to_goal(name):
+    # OMPL 2.0.1's AORRTC returns [goal, goal] here; navfw repairs that from the world's query.
+    world = navfw.create("world", "hw0")
+    start, goal = (2.45, -3.55), (2.45, -3.0)
+    plan = navfw.create("planner", name, **BUDGETS[name]).plan(world, start, goal, seed=4)
+    assert plan.solved, plan.message
+    assert not path_defects(world, plan.path, start, goal)
+    assert plan.cost == pytest.approx(plan.length, rel=1e-9) and plan.cost >= 0.55 - 1e-9
+
+
 def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
     from planners import ompl_bridge
     from planners.ompl_planners import named_planners
