@@ -355,8 +355,19 @@ class RRTstarParams(OmplParams):
                                       type=bool)
 
 
+_THREAD_ONLY = ("not available: OMPL's PRM family polls its stop condition from a helper thread, "
+                "where a Python counter would deadlock; it stops on time_limit")
+
+
 @dataclass(frozen=True)
-class PRMParams(OmplParams):
+class PRMstarParams(OmplParams):
+    time_limit: float = param(1.0, "wall-clock budget in seconds; the PRM family grows its roadmap "
+                              "for all of it (runs are not bit-reproducible)", low=1e-6)
+    iterations: int | None = param(None, _THREAD_ONLY, type=int, low=1)
+
+
+@dataclass(frozen=True)
+class PRMParams(PRMstarParams):
     max_nearest_neighbors: int | None = _opt("neighbours each new milestone tries to connect "
                                              "to (none = OMPL: 10)", int, 1)
 
@@ -446,7 +457,7 @@ class PRM(OmplPlanner):
 class PRMstar(OmplPlanner):
     """OMPL PRM*: asymptotically optimal PRM (connection count grows with the roadmap)."""
 
-    Params = OmplParams
+    Params = PRMstarParams
     ompl_class = "PRMstar"
 
 

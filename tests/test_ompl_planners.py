@@ -342,6 +342,44 @@ def test_rrtstar_with_a_controller_reaches_the_goal_and_replans_after_a_push():
     assert not path_defects(world, replan.path, tuple(replan.path[0]), pushed.pipeline.goal)
 
 
+class _DoorWorld(Hw0World):
+    """hw0 with a door (a disc) that can close after planning."""
+
+    door = None   # (x, y, r) once closed
+
+    def _in_door(self, p):
+        return self.door is not None and math.dist(p, self.door[:2]) <= self.door[2]
+
+    def collision(self, point, radius=0.0):
+        return "in the closed door" if self._in_door(point) else super().collision(point, radius)
+
+    def motion_contact(self, a, b, radius=0.0):
+        from navfw.types import Contact
+
+        for t in np.linspace(0, 1, 200):
+            if self._in_door((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)):
+                return Contact(float(t), "the closed door")
+        return super().motion_contact(a, b, radius)
+
+
+def test_session_replans_when_the_rest_of_the_path_is_blocked():
+    from navfw.types import Problem
+
+    world = _DoorWorld()
+    case = Hw0World.cases["fine-a"]
+    problem = Problem(world, case.start, case.goal, 0.0, 1)
+    planner = navfw.create("planner", "rrtstar", iterations=300)
+    plan = planner.plan_problem(problem)
+    session = planner.session(problem, plan)
+    a, b = plan.path[0], plan.path[1]
+    world.door = (*((a + b) / 2), 0.15)          # closes across the first leg
+    assert session.next_waypoint(case.start) is not None
+    assert session.replans == 1
+    new = session.plans[0].path
+    assert all(world.motion_free(tuple(p), tuple(q)) for p, q in zip(new, new[1:]))
+    assert session.next_waypoint(tuple(new[1])) is not None and session.replans == 1   # not again
+
+
 # ----------------------------------------------------------------------------- the CLI
 
 def _navfw(*args: str) -> subprocess.CompletedProcess:
