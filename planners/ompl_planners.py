@@ -113,16 +113,23 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         started = time.perf_counter()
-        ob, _, _ = bridge.modules()
         cls = bridge.planner_class(self.ompl_name, self.label())
-        seed_info = bridge.seed_rng(problem.seed)
         if self.threaded and problem.world.has_terrain:
             raise errors.BadInput(
                 f"{self.label()}: OMPL {self.ompl_name} evaluates the objective on a helper thread, "
                 "where navfw's Python terrain-cost objective would deadlock; use rrtstar, "
                 "bitstar or fmt on worlds with terrain costs")
+        seed_info = bridge.seed_rng(problem.seed)
         query = bridge.build_query(problem, self.params.resolution)
         planner = cls(query.si)
+        try:
+            return self._run(planner, cls, query, problem, started, seed_info)
+        finally:
+            bridge.release(query, planner)
+
+    def _run(self, planner: Any, cls: type, query: bridge.OmplQuery, problem: Problem,
+             started: float, seed_info: dict[str, Any]) -> Plan:
+        ob, _, _ = bridge.modules()
         self._configure(planner, cls)
         # time_limit bounds the whole call: OMPL gets what setup left, minus a reserve for
         # reading back the path and the tree (PlannerData of a big PRM roadmap takes ~0.1 s).
@@ -134,7 +141,8 @@ class OmplPlanner(Planner):
             planner.setProblemDefinition(query.pdef)
             planner.setup()
             if self.threaded:
-                condition = ob.timedPlannerTerminationCondition(max(0.0, budget.deadline - time.perf_counter()))
+                left = max(0.0, budget.deadline - time.perf_counter())
+                condition = ob.timedPlannerTerminationCondition(left)
                 budget.stopped_by = "time_limit_or_solution"
             else:
                 condition = ob.PlannerTerminationCondition(budget)
@@ -142,17 +150,18 @@ class OmplPlanner(Planner):
             status = planner.solve(condition)
             solve_s = time.perf_counter() - solve_started
         except Exception as exc:  # OMPL throws std::exception as RuntimeError etc.
-            bridge.forward_log()
             raise errors.PluginCrashed(
                 f"{self.label()} (OMPL {self.ompl_name}) raised {type(exc).__name__}: {exc}") from exc
-        bridge.forward_log()
-        if query.counters.error is not None:
-            exc = query.counters.error
+        finally:
+            bridge.forward_log()
+        exc = query.counters.error
+        if isinstance(exc, KeyboardInterrupt):
+            raise exc
+        if exc is not None:
             raise errors.PluginCrashed(
                 f"{problem.world.label()} raised {type(exc).__name__} in a collision query while "
                 f"{self.label()} was planning: {exc}") from exc
         plan = self._to_plan(status.getStatus().name, query, planner, budget, problem)
-        bridge.release(query, planner)
         plan.stats.time_s = time.perf_counter() - started
         plan.stats.extra.update(seed_info, solve_s=solve_s)
         return plan
