@@ -147,13 +147,25 @@ def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
         assert not path_defects(world, plan.path, case.start, case.goal), ompl_name
 
 
-def test_named_entry_points_cover_the_installed_planners():
+def test_named_entry_points_and_a_class_missing_from_ompl():
     from navfw import registry
     from planners import ompl_bridge
+    from planners.ompl_planners import OmplPlanner
 
-    wrapped = {registry.load("planner", n).ompl_class for n in registry.names("planner")
-               if getattr(registry.load("planner", n), "ompl_class", "")}
-    assert set(ompl_bridge.geometric_planners()) <= wrapped
+    named = {n: registry.load("planner", n) for n in registry.names("planner")
+             if issubclass(registry.load("planner", n), OmplPlanner)}
+    assert set(BUDGETS) | {"ompl"} <= set(named)
+    installed = ompl_bridge.geometric_planners()
+    for name, cls in named.items():
+        if cls.ompl_class and cls.ompl_class not in installed:    # a future OMPL dropped it
+            with pytest.raises(errors.PluginLoadError):
+                cls()
+
+    class Gone(OmplPlanner):
+        ompl_class = "RRTsharp"
+
+    with pytest.raises(errors.PluginLoadError, match="has no geometric planner 'RRTsharp'.*offers: AORRTC"):
+        Gone()
 
 
 def test_tree_and_roadmap_reach_the_drawing():
