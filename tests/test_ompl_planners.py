@@ -428,3 +428,16 @@ def test_cli_list_does_not_import_ompl():
                            " print('ompl' in sys.modules)"], capture_output=True, text=True, timeout=60)
     assert done.stdout.strip().splitlines()[-1] == "False"
     assert "rrtstar" in done.stdout
+
+
+def test_cli_hides_the_leak_report_of_an_ompl_internal_cycle():
+    # BIT* keeps a C++ reference cycle after a trivial solve, pinning navfw's motion validator.
+    args = ("run", "--planner", "bitstar", "--start", "2.45,-3.55", "--goal", "2.45,-3.0", "--no-save")
+    done = _navfw(*args)
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    import os
+
+    shown = subprocess.run([sys.executable, "-m", "navfw.cli", *args], capture_output=True, text=True,
+                           timeout=120, env={**os.environ, "NAVFW_SHOW_LEAKS": "1"})
+    assert shown.returncode == 0
+    assert "nanobind: leaked" in shown.stderr   # the cycle is real, so hiding it is not vacuous
