@@ -51,12 +51,32 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
             patch = Polygon(np.asarray(shape["points"]), closed=True)
         patch.set(facecolor=OBSTACLE_COLOUR, edgecolor="black", linewidth=0.6, zorder=1)
         ax.add_patch(patch)
-        if footprint > 0 and shape["shape"] == "circle":
-            ax.add_patch(Circle(shape["center"], shape["radius"] + footprint, fill=False,
+        grow = footprint + float(shape.get("clearance", 0.0))
+        if grow > 0 and shape["shape"] == "circle":
+            ax.add_patch(Circle(shape["center"], shape["radius"] + grow, fill=False,
                                 linestyle="--", edgecolor=OBSTACLE_COLOUR, linewidth=0.6, zorder=1))
+        elif grow > 0:
+            ax.add_patch(Polygon(grown_outline(np.asarray(shape["points"], dtype=float), grow),
+                                 closed=True, fill=False, linestyle="--", edgecolor=OBSTACLE_COLOUR,
+                                 linewidth=0.6, zorder=1))
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
                 label="landmarks (truth)", zorder=6)
+
+
+def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.ndarray:
+    """Outline of a convex CCW polygon grown by a disc of `grow`: offset edges, rounded corners."""
+    n = len(points)
+    out = []
+    for i in range(n):
+        prev_e = points[i] - points[i - 1]
+        next_e = points[(i + 1) % n] - points[i]
+        a0 = np.arctan2(-prev_e[0], prev_e[1])      # outward normal of the incoming edge
+        a1 = np.arctan2(-next_e[0], next_e[1])      # outward normal of the outgoing edge
+        a1 = a0 + (a1 - a0) % (2 * np.pi)
+        for a in np.linspace(a0, a1, arc_points):
+            out.append(points[i] + grow * np.array([np.cos(a), np.sin(a)]))
+    return np.array(out)
 
 
 def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str = PATH_COLOUR,

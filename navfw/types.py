@@ -168,7 +168,8 @@ class WorldDrawing:
     """What a plot shows of a world: its grid, true obstacle shapes and landmarks.
 
     shapes: list of dicts, {"shape": "circle", "center": [x, y], "radius": r} or
-    {"shape": "polygon", "points": [[x, y], ...]}.
+    {"shape": "polygon", "points": [[x, y], ...]}; an optional "clearance": c makes plots draw a
+    dashed outline of the shape grown by c plus the robot's footprint radius.
     """
 
     grid: Any = None

@@ -1,0 +1,33 @@
+"""The `scene` world: any TOML scene file (circles, boxes, convex polygons, terrain) with FCL."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from navfw.errors import ParameterError
+from navfw.params import param
+from worlds.fcl_world import FclWorld, FclWorldParams
+from worlds.scene import Scene, load_scene
+
+
+@dataclass(frozen=True)
+class SceneWorldParams(FclWorldParams):
+    file: str | None = param(None, "path of the TOML scene file (format: README, 'scene files')",
+                             type=str)
+
+
+class SceneWorld(FclWorld):
+    """Obstacles and terrain from a TOML scene file, with exact FCL continuous collision."""
+
+    Params = SceneWorldParams
+
+    def __init__(self, **params: Any) -> None:
+        super().__init__(**params)
+        if self.params.file is None:
+            raise ParameterError(f"{self.label()} needs a scene file: --set world.file=PATH.toml")
+        # Validate now, so a malformed file is reported before any planning starts.
+        self._scene = load_scene(self.params.file)
+
+    def build_scene(self) -> Scene:
+        return self._scene
