@@ -46,7 +46,8 @@ class Shape:
         raise NotImplementedError
 
     def segment_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Smallest distance from each segment a[i]-b[i] to the shape (0 when it enters)."""
+        """Signed clearance of each segment a[i]-b[i]: its exact distance to the shape when they
+        are disjoint, a negative value when it enters the shape's interior."""
         raise NotImplementedError
 
     def drawing(self) -> dict[str, Any]:
@@ -78,8 +79,7 @@ class Circle(Shape):
         return disc_circle_contact(a, b, (self.cx, self.cy), self.radius + radius)
 
     def segment_distance(self, a, b):
-        d = _segment_point_distance(a, b, np.array([self.cx, self.cy]))
-        return np.maximum(d - self.radius, 0.0)
+        return _segment_point_distance(a, b, np.array([self.cx, self.cy])) - self.radius
 
     def drawing(self) -> dict[str, Any]:
         return {"shape": "circle", "center": [self.cx, self.cy], "radius": self.radius}
@@ -126,15 +126,26 @@ class Polygon(Shape):
     def segment_distance(self, a, b):
         a = np.asarray(a, dtype=float).reshape(-1, 2)
         b = np.asarray(b, dtype=float).reshape(-1, 2)
-        pts = self.points
-        # Distance between two segments that do not cross = min of the four endpoint distances.
+        _, n, _ = self.edges
+        # Clip each segment against the edges' half-planes (Cyrus-Beck) to find interior chords.
+        sa = np.einsum("nmk,mk->nm", a[:, None, :] - self.points[None], n)
+        sb = np.einsum("nmk,mk->nm", b[:, None, :] - self.points[None], n)
+        ds = sb - sa
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cut = -sa / ds
+        enter = np.max(np.where(ds < 0, cut, 0.0), axis=1, initial=0.0)
+        leave = np.min(np.where(ds > 0, cut, 1.0), axis=1, initial=1.0)
+        parallel_out = np.any((ds == 0) & (sa >= 0), axis=1)
+        chord = (enter < leave) & ~parallel_out
+        inside = np.zeros(len(a))
+        if chord.any():
+            mid = a[chord] + ((enter + leave) / 2)[chord, None] * (b[chord] - a[chord])
+            inside[chord] = np.minimum(self.signed_distance(mid), -1e-300)
+        # Disjoint (or touching) segment and polygon: the distance is reached at an endpoint
+        # of one of them.
         d = np.minimum(self.signed_distance(a), self.signed_distance(b))
-        d = np.minimum(d, np.min(_segment_point_distance(a, b, pts), axis=1) if len(pts) else d)
-        crosses = np.zeros(len(a), dtype=bool)
-        nxt = np.roll(pts, -1, axis=0)
-        for p, q in zip(pts, nxt):
-            crosses |= _segments_intersect(a, b, p, q)
-        return np.where(crosses, 0.0, np.maximum(d, 0.0))
+        d = np.minimum(d, np.min(_segment_point_distance(a, b, self.points), axis=1))
+        return np.where(chord, inside, np.maximum(d, 0.0))
 
     def drawing(self) -> dict[str, Any]:
         return {"shape": "polygon", "points": self.points.tolist()}
@@ -267,14 +278,3 @@ def _segment_point_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray) ->
     t = np.clip(np.sum(ap * ab, axis=2) / np.where(denom > 0, denom, 1.0), 0.0, 1.0)
     d = np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1))
     return d[:, 0] if single else d
-
-
-def _segments_intersect(a: np.ndarray, b: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Whether each segment a[i]-b[i] properly crosses the segment p-q."""
-    def orient(u, v, w):
-        return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0])
-    d1 = orient(p, q, a)
-    d2 = orient(p, q, b)
-    d3 = orient(a, b, p)
-    d4 = orient(a, b, q)
-    return (d1 * d2 < 0) & (d3 * d4 < 0)
