@@ -110,7 +110,7 @@ class FclWorld(World):
         if hit is not None and (t_out is None or hit[0] <= t_out):
             return Contact(hit[0], self.obstacles[hit[1]].name)
         if t_out is not None:
-            return Contact(t_out, "the bounds")
+            return Contact(float(t_out), "the bounds")
         return None
 
     def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
@@ -407,7 +407,7 @@ class FclIndex:
         for _, i in self.fcl_contacts(a, b, radius):
             t = self.shapes[i].contact_time(a, b, radius)
             if t is not None and (best is None or t < best[0]):
-                best = (t, i)
+                best = (float(t), i)
         return best
 
 
