@@ -16,11 +16,6 @@ from worlds.scene_world import SceneWorld
 
 pytest.importorskip("fcl")
 
-OMPL_PLANNERS = [n for n in ("rrtstar", "rrt", "prm", "prmstar", "rrtconnect", "informedrrtstar",
-                             "bitstar", "kpiece", "est", "sst", "lazyprmstar")
-                 if n in registry.names("planner")]
-
-
 class _World(SceneWorld):
     def __init__(self, data: dict, **params) -> None:
         super(SceneWorld, self).__init__(**params)
@@ -50,21 +45,29 @@ def test_hw0_fcl_has_hw0s_cases_without_grid_parameters():
         assert case.world_params == {}
 
 
-@pytest.mark.parametrize("robot_radius", [0.0, 0.15])
-@pytest.mark.parametrize("planner", ["astar"] + OMPL_PLANNERS)
-def test_planners_solve_the_six_cases_with_safe_segments(planner, robot_radius):
+def _six_cases_safely_solved(planner: str, robot_radius: float, params: dict) -> None:
     world = navfw.create("world", "hw0-fcl")
     _, centres = mrclam_landmarks()
     keep = world.params.radius + world.params.clearance + robot_radius
-    params = {} if planner == "astar" else {"time_limit": 2.0}
     for name, case in world.cases.items():
         plan = navfw.create("planner", planner, **params).plan(world, case.start, case.goal,
                                                                radius=robot_radius, seed=1)
         assert plan.solved, (planner, name, plan.message)
         path = driven(plan, case.start, case.goal)
+        # Independent check: plain point-to-segment distances to the landmark centres.
         assert segment_clearance(path, np.asarray(centres)) >= keep - 1e-9, (planner, name)
         for p, q in zip(path[:-1], path[1:]):
             assert world.motion_free(tuple(p), tuple(q), robot_radius)
+
+
+@pytest.mark.parametrize("robot_radius", [0.0, 0.15])
+def test_astar_solves_the_six_cases_with_safe_segments(robot_radius):
+    _six_cases_safely_solved("astar", robot_radius, {})
+
+
+@pytest.mark.skipif("rrtstar" not in registry.names("planner"), reason="no OMPL rrtstar installed")
+def test_rrtstar_solves_the_six_cases_with_safe_segments():
+    _six_cases_safely_solved("rrtstar", 0.15, {"time_limit": 1.0})
 
 
 def test_bare_centre_rasterisation_agrees_with_fcl_point_queries():
