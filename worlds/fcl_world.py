@@ -94,11 +94,10 @@ class FclWorld(World):
         if hit is None:
             return None
         what = self.obstacles[hit].name
-        if radius <= 0 and self.params.clearance <= 0:
+        if r <= 0:
             return f"inside {what}"
-        grown = " grown by the robot's radius" if self.params.clearance <= 0 else \
-            f" grown by the robot's radius and the {self.params.clearance:g} m clearance"
-        return f"within reach of {what} (the footprint overlaps it{grown})"
+        parts = f" (robot {radius:g} + clearance {self.params.clearance:g})" if self.params.clearance > 0 else ""
+        return f"too close to {what}: a footprint of radius {r:g} m{parts} overlaps it"
 
     # ---------------------------------------------------------------------- motion queries
 
