@@ -75,7 +75,7 @@ def test_bare_centre_rasterisation_agrees_with_fcl_point_queries():
     obstacles = [{"shape": "circle", "center": rng.uniform(1, 9, 2).tolist(), "radius": 0.4},
                  {"shape": "box", "center": [5, 5], "size": [3, 0.05], "angle": 0.7},
                  {"shape": "polygon", "points": [[1, 6], [3, 6.5], [2, 8]]}]
-    world = _World({"bounds": [0, 10, 0, 9.95], "obstacle": obstacles}, safe_grid=False)
+    world = _World({"bounds": [0, 10, 0, 9.95], "obstacle": obstacles}, grid="centre")
     for r in (0.0, 0.23):
         grid = world.occupancy(0.1, r)
         assert world.occupancy(0.1, r) is grid                    # cached
@@ -93,6 +93,21 @@ def test_bare_centre_rasterisation_agrees_with_fcl_point_queries():
         assert agree > 9000 and grid.blocked.sum() > 100
 
 
+def test_cell_rasterisation_frees_only_collision_free_cells():
+    rng = np.random.default_rng(4)
+    obstacles = [{"shape": "circle", "center": rng.uniform(1, 9, 2).tolist(), "radius": 0.3}
+                 for _ in range(8)] + [{"shape": "box", "center": [5, 5], "size": [4, 0.02], "angle": 0.4}]
+    world = _World({"bounds": [0, 10, 0, 10], "obstacle": obstacles}, grid="cell")
+    for r in (0.0, 0.15):
+        grid = world.occupancy(0.1, r)
+        free = np.argwhere(~grid.blocked)[:, ::-1]
+        points = grid.centers(free) + rng.uniform(-0.05, 0.05, (len(free), 2))
+        sd = np.min([s.signed_distance(points) for s in world.obstacles], axis=0)
+        assert np.all(sd >= r)
+        moves = _World({"bounds": [0, 10, 0, 10], "obstacle": obstacles}).occupancy(0.1, r)
+        assert grid.blocked.sum() > moves.blocked.sum()        # stricter than the default rule
+
+
 def test_safe_rasterisation_makes_every_neighbour_move_free():
     rng = np.random.default_rng(9)
     obstacles = []
@@ -104,7 +119,7 @@ def test_safe_rasterisation_makes_every_neighbour_move_free():
             obstacles.append({"shape": "box", "center": c, "size": rng.uniform(0.01, 1.0, 2).tolist(),
                               "angle": float(rng.uniform(-3, 3))})
     world = _World({"bounds": [0, 10, 0, 10], "obstacle": obstacles})
-    bare = _World({"bounds": [0, 10, 0, 10], "obstacle": obstacles}, safe_grid=False)
+    bare = _World({"bounds": [0, 10, 0, 10], "obstacle": obstacles}, grid="centre")
     for r in (0.0, 0.12):
         grid = world.occupancy(0.1, r)
         free = np.argwhere(~grid.blocked)

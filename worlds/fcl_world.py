@@ -31,6 +31,8 @@ from worlds.shapes import Box, Circle, Polygon, Shape
 FCL_SLACK = 1e-7
 _FOOT_HEIGHT = 1.0      # obstacles are taller (2.0) so no faces are coplanar
 _OBSTACLE_HEIGHT = 2.0
+#: How `occupancy` decides that a cell is blocked (see `rasterise`).
+GRID_RULES = ("moves", "centre", "cell")
 
 
 @dataclass(frozen=True)
@@ -40,8 +42,10 @@ class FclWorldParams:
     clearance: float = param(0.0, "extra distance planning keeps from every obstacle (added to the "
                              "robot radius); driven trajectories are checked against the true "
                              "shapes", low=0.0, high=100.0)
-    safe_grid: bool = param(True, "rasterise with the smallest margin that makes every move between "
-                            "neighbouring free cell centres collision-free (false: bare centre test)")
+    grid: str = param("moves", "grid rasterisation: moves = every move between neighbouring free "
+                      "cell centres is collision-free; centre = bare test at the cell centre; "
+                      "cell = every point of a free cell is free (for any-angle grid planners)",
+                      choices=GRID_RULES)
 
 
 class FclWorld(World):
@@ -159,7 +163,7 @@ class FclWorld(World):
 
     @functools.lru_cache(maxsize=16)
     def _occupancy(self, resolution: float, radius: float) -> OccupancyGrid:
-        return rasterise(self.scene, resolution, radius, safe=self.params.safe_grid)
+        return rasterise(self.scene, resolution, radius, rule=self.params.grid)
 
     def terrain_cost(self, point: Point) -> float:
         p = np.array([[float(point[0]), float(point[1])]])
@@ -209,9 +213,13 @@ def grid_margin(resolution: float, reach: float, curvature: float) -> float:
     return math.sqrt(rho * rho + half * half) - rho
 
 
-def rasterise(scene: Scene, resolution: float, radius: float, *, safe: bool = True) -> OccupancyGrid:
-    """Configuration-space grid: a cell is blocked when a disc of `radius` at its centre overlaps
-    an obstacle (grown by `grid_margin` when `safe`), or its centre is outside the bounds."""
+def rasterise(scene: Scene, resolution: float, radius: float, *, rule: str = "moves") -> OccupancyGrid:
+    """Configuration-space grid: a cell is blocked when its centre is outside the bounds or a
+    disc at its centre overlaps an obstacle. The disc's radius is `radius`, grown by
+    `grid_margin` for rule "moves" and by the cell's half-diagonal for rule "cell" (then no
+    point of a free cell is within `radius` of an obstacle; conservative near flat sides)."""
+    if rule not in GRID_RULES:
+        raise ValueError(f"unknown grid rule {rule!r}")
     b = scene.bounds
     nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
     ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
@@ -221,7 +229,12 @@ def rasterise(scene: Scene, resolution: float, radius: float, *, safe: bool = Tr
     blocked[:, xs > b.xmax] = True
     blocked[ys > b.ymax, :] = True
     for shape in scene.obstacles:
-        reach = radius + (grid_margin(resolution, radius, shape.curvature_radius()) if safe else 0.0)
+        if rule == "moves":
+            reach = radius + grid_margin(resolution, radius, shape.curvature_radius())
+        elif rule == "cell":
+            reach = radius + resolution / math.sqrt(2.0)
+        else:
+            reach = radius
         window = _window(shape, reach, b, resolution, nx, ny)
         if window is None:
             continue
