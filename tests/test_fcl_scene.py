@@ -88,7 +88,7 @@ MALFORMED = [
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[1, 1], [2, 2], [3, 3]]\n",
      "[[obstacle]] #1 (polygon): field 'points': degenerate"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'circle'\ncenter = [9.8, 5]\nradius = 0.5\n",
-     "[[obstacle]] #1 (circle): lies (partly) outside the bounds"),
+     "[[obstacle]] #1 (circle): fields center/radius: the shape lies (partly) outside the bounds"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'box'\ncenter = [50, 5]\nsize = [1, 1]\n",
      "outside the bounds"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'circle'\ncentre = [1, 1]\nradius = 0.5\n",

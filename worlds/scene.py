@@ -199,7 +199,8 @@ def _inside(shape: Shape, bounds: Bounds) -> None:
     tol = 1e-9 * max(bounds.width, bounds.height)
     if xmin < bounds.xmin - tol or xmax > bounds.xmax + tol or ymin < bounds.ymin - tol \
             or ymax > bounds.ymax + tol:
-        raise _Invalid(f"lies (partly) outside the bounds: it spans x [{xmin:g}, {xmax:g}], "
+        fields = "/".join(_FIELDS[shape.kind] + _OPTIONAL[shape.kind])
+        raise _Invalid(f"fields {fields}: the shape lies (partly) outside the bounds: it spans x [{xmin:g}, {xmax:g}], "
                        f"y [{ymin:g}, {ymax:g}]; the bounds are x [{bounds.xmin:g}, {bounds.xmax:g}], "
                        f"y [{bounds.ymin:g}, {bounds.ymax:g}]")
 
