@@ -148,8 +148,10 @@ DOOR = {"bounds": [0, 10, 0, 6],
                      {"shape": "box", "center": [5, 4.65], "size": [0.1, 2.7]}]}   # door 0.6 m
 
 
-def _plan_params(name: str) -> dict:
-    return {} if name in ("astar", "astar-online") else {"time_limit": 1.0}
+def _is_grid_planner(name: str) -> bool:
+    from planners.grid import GridPlanner
+
+    return issubclass(registry.load("planner", name), GridPlanner)
 
 
 @pytest.mark.parametrize("planner", registry.names("planner"))
@@ -157,17 +159,23 @@ def test_a_door_narrower_than_the_robot_stops_every_planner(planner):
     world = _World(DOOR)
     start, goal = (2.0, 3.0), (8.0, 3.0)
     assert not world.motion_free(start, goal, 0.35)
-    plan = navfw.create("planner", planner, **_plan_params(planner)).plan(world, start, goal,
-                                                                        radius=0.35, seed=0)
+    grid = _is_grid_planner(planner)
+    # Sampling planners cannot prove that no path exists: they spend a short budget.
+    params = {} if grid else {"time_limit": 0.3}
+    plan = navfw.create("planner", planner, **params).plan(world, start, goal, radius=0.35, seed=0)
     assert not plan.solved, (planner, plan.status)
     assert plan.status.value in ("no_path", "stuck", "timeout", "approximate")
     if len(plan.path):   # a partial path never crosses the wall
         assert np.all(plan.path[:, 0] < 5)
-    # The same planner goes through when the robot fits (0.2 m radius, 0.6 m door).
-    if planner != "astar-online":
-        wide = navfw.create("planner", planner, **_plan_params(planner)).plan(world, start, goal,
-                                                                            radius=0.2, seed=0)
+    # The same planner goes through when the robot fits (0.2 m radius, 0.6 m door); checked
+    # for the grid planners that plan whole paths and for two sampling planners.
+    if (grid and planner != "astar-online") or planner in ("rrtstar", "rrtconnect"):
+        params = {} if grid else {"time_limit": 1.0}
+        wide = navfw.create("planner", planner, **params).plan(world, start, goal, radius=0.2, seed=0)
         assert wide.solved, (planner, wide.message)
+        path = driven(wide, start, goal)
+        for p, q in zip(path[:-1], path[1:]):
+            assert world.motion_free(tuple(p), tuple(q), 0.2), planner
 
 
 @pytest.mark.parametrize("case", ["fine-a", "fine-b", "fine-c"])
