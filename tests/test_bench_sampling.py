@@ -21,11 +21,16 @@ needs_ompl = pytest.mark.skipif(not {"rrtstar", "prm"} <= set(PLANNERS),
 needs_fcl = pytest.mark.skipif("hw0-fcl" not in WORLDS, reason="world hw0-fcl not installed")
 
 
+#: Sampling planners are reproducible only with an iteration budget (time budgets depend on
+#: the machine's load); PRM stops on time only, so it is compared by outcome, not bit for bit.
+ITERATIONS = {"rrtstar": {"iterations": 1500}}
+
+
 def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
     return config.parse({
         "name": "sampling", "seeds": seeds, "budget": {"planner_time": 1.0, "run_timeout": 30.0},
         "worlds": [{"name": world, "queries": [{"cases": list(cases)}]}],
-        "planners": [{"name": p} for p in planners]})
+        "planners": [{"name": p, "params": ITERATIONS.get(p, {})} for p in planners]})
 
 
 def _quiet():
@@ -39,7 +44,12 @@ def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     run_benchmark(exp, tmp_path / "j1", jobs=1, write_plots=False, progress_stream=_quiet())
     a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j2")}
     b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j1")}
-    assert a == b
+    assert a.keys() == b.keys()
+    for key in a:
+        if a[key]["planner"] == "prm":
+            assert a[key]["solved"] == b[key]["solved"]
+        else:
+            assert a[key] == b[key]
     rrt = [r for r in a.values() if r["planner"] == "rrtstar" and r["solved"]]
     assert rrt, "rrtstar solved nothing"
     by_query: dict[str, set] = {}
