@@ -259,6 +259,9 @@ class PathSession(PlanSession):
         self.replans += 1
         self.plans.append(plan)
         self.expanded += plan.stats.expanded
+        if plan.status is PlanStatus.INVALID_START:
+            # The robot was displaced somewhere unplannable: the run fails, the input was fine.
+            raise errors.NoPathFound(f"cannot replan from the robot's position: {plan.message}")
         plan.raise_for_status()
         self.path = plan.path
         self.index = 1

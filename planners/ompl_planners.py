@@ -314,19 +314,6 @@ class SamplingSession(PathSession):
                 return False
         return True
 
-    def replan(self, position: Point) -> None:
-        problem = Problem(self.problem.world, position, self.problem.goal, self.problem.radius,
-                          self.problem.seed + self.replans + 1)
-        plan = self.planner.plan_problem(problem)
-        self.replans += 1
-        self.plans.append(plan)
-        self.expanded += plan.stats.expanded
-        if plan.status is PlanStatus.INVALID_START:
-            raise errors.NoPathFound(f"cannot replan from the robot's position: {plan.message}")
-        plan.raise_for_status()
-        self.path = plan.path
-        self.index = 1
-
 
 def _sampled_free(world: Any, a: Point, b: Point, radius: float, step: float) -> bool:
     n = max(1, int(math.ceil(math.dist(a, b) / step)))

@@ -99,3 +99,13 @@ def test_bad_configuration_is_reported_before_any_work():
         run(RunConfig(planner=PluginChoice("astar", {"heuristik": "zero"})))
     with pytest.raises(navfw.errors.BadInput):
         run(RunConfig(case="fine-a", start=(0, 0), goal=(1, 1)))
+
+
+def test_displaced_into_the_inflation_zone_is_a_failed_run_not_bad_input():
+    # After the first waypoint (2.45, -3.45) the robot is pushed to 0.25 m right of landmark 7:
+    # inside the planning inflation (so no replan can start there) but clear of the post.
+    result = run(RunConfig(planner=PluginChoice("astar"), controller=P, case="fine-a",
+                           perturb=Perturb(1, 1.776 + 0.25 - 2.45, -2.444 + 3.45)))
+    assert result.status == "no_path", result.message
+    assert "cannot replan from the robot's position" in result.message
+    assert result.exit_code == 1
