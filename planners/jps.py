@@ -13,8 +13,6 @@ lookups in per-direction "next stop" tables built once per grid with numpy.
 
 from __future__ import annotations
 
-import heapq
-import math
 import time
 import weakref
 from dataclasses import dataclass
@@ -24,6 +22,7 @@ import numpy as np
 
 from navfw import errors
 from navfw.grid import OccupancyGrid
+from navfw.frontier import Frontier
 from navfw.gridsearch import SQRT2, SearchOptions, SearchResult
 from navfw.params import param
 from planners.grid import GridPlanner, GridPlannerParams
@@ -178,46 +177,27 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
                 out.append((dx + sx, dy + sy))
         return out
 
-    g = {start: 0.0}
-    parent: dict[tuple[int, int], tuple[int, int] | None] = {start: None}
-    closed: set[tuple[int, int]] = set()
-    counter = 0
-    h0 = h(abs(start[0] - gx), abs(start[1] - gy))
-    heap = [(h0, h0, counter, start)]
-    expanded = 0
-    while heap:
-        f_cur, h_cur, _, cell = heapq.heappop(heap)
-        if cell in closed:
-            continue
-        g_cur = g[cell]
-        if f_cur > g_cur + h_cur + 1e-12:
-            continue
-        closed.add(cell)
-        expanded += 1
+    frontier = Frontier(start, h(abs(start[0] - gx), abs(start[1] - gy)))
+    while (popped := frontier.pop()) is not None:
+        cell, g_cur = popped
+        expanded = frontier.expanded
         if cell == goal:
-            return SearchResult("solved", _fill(parent, goal), g_cur, expanded,
-                                np.array(sorted(closed), dtype=np.int64))
+            return SearchResult("solved", _fill(frontier.parent, goal), g_cur, expanded,
+                                frontier.closed_cells())
         if (options.max_expansions and expanded >= options.max_expansions) or \
                 (expanded & 255 == 0 and time.perf_counter() > options.deadline):
-            return SearchResult("timeout", expanded=expanded,
-                                closed=np.array(sorted(closed), dtype=np.int64))
+            return SearchResult("timeout", expanded=expanded, closed=frontier.closed_cells())
         x, y = cell
-        up = parent[cell]
+        up = frontier.parent[cell]
         dirs = _ALL_DIRECTIONS if up is None else directions(x, y, up[0], up[1])
         for dx, dy in dirs:
             j = jump_diagonal(x, y, dx, dy) if dx and dy else jump_straight(x, y, dx, dy)
-            if j is None or j in closed:
+            if j is None or j in frontier.closed:
                 continue
             ax, ay = abs(j[0] - x), abs(j[1] - y)
             g_new = g_cur + (SQRT2 * ax if dx and dy else float(ax + ay))
-            if g_new < g.get(j, math.inf) - 1e-12:
-                g[j] = g_new
-                parent[j] = cell
-                h_new = h(abs(j[0] - gx), abs(j[1] - gy))
-                counter += 1
-                heapq.heappush(heap, (g_new + h_new, h_new, counter, j))
-    return SearchResult("no_path", expanded=expanded,
-                        closed=np.array(sorted(closed), dtype=np.int64).reshape(-1, 2))
+            frontier.improve(j, g_new, h(abs(j[0] - gx), abs(j[1] - gy)), cell)
+    return SearchResult("no_path", expanded=frontier.expanded, closed=frontier.closed_cells())
 
 
 def _fill(parent: dict, goal: tuple[int, int]) -> np.ndarray:

@@ -11,7 +11,6 @@ where it turns.
 
 from __future__ import annotations
 
-import heapq
 import math
 import time
 from dataclasses import dataclass
@@ -20,6 +19,7 @@ from typing import ClassVar
 import numpy as np
 
 from navfw.grid import OccupancyGrid
+from navfw.frontier import Frontier
 from navfw.gridsearch import NEIGHBOURS, SQRT2, SearchResult
 from navfw.params import param
 from planners.grid import GridPlanner, GridPlannerParams
@@ -65,31 +65,20 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
             return base
         return base * 0.5 * (costs[c[1]][c[0]] + costs[y][x])
 
-    g: dict[tuple[int, int], float] = {start: 0.0}
-    parent: dict[tuple[int, int], tuple[int, int]] = {start: start}
-    closed: set[tuple[int, int]] = set()
-    counter = 0
-    h0 = h(*start)
-    heap = [(h0, h0, counter, start)]
-    expanded = 0
-    while heap:
-        f_cur, h_cur, _, cell = heapq.heappop(heap)
-        if cell in closed:
-            continue
-        g_cur = g[cell]
-        if f_cur > g_cur + h_cur + 1e-12:
-            continue
-        closed.add(cell)
-        expanded += 1
+    frontier = Frontier(start, h(*start), start_parent=start)
+    g, parent, closed = frontier.g, frontier.parent, frontier.closed
+    while (popped := frontier.pop()) is not None:
+        cell, g_cur = popped
+        expanded = frontier.expanded
         if cell == goal:
             path = [goal]
             while path[-1] != start:
                 path.append(parent[path[-1]])
             return SearchResult("solved", np.array(path[::-1], dtype=np.int64), g_cur, expanded,
-                                _cells(closed))
+                                frontier.closed_cells())
         if (max_expansions and expanded >= max_expansions) or \
                 (expanded & 1023 == 0 and time.perf_counter() > deadline):
-            return SearchResult("timeout", expanded=expanded, closed=_cells(closed))
+            return SearchResult("timeout", expanded=expanded, closed=frontier.closed_cells())
         cx, cy = cell
         up = parent[cell]
         g_up = g[up]
@@ -110,15 +99,8 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                 through = sight.cost(up, nxt)
                 if g_up + through < best - 1e-12:
                     best, best_parent = g_up + through, up
-            if best < known - 1e-12:
-                g[nxt] = best
-                parent[nxt] = best_parent
-                h_new = h(x, y)
-                counter += 1
-                heapq.heappush(heap, (best + h_new, h_new, counter, nxt))
-    return SearchResult("no_path", expanded=expanded, closed=_cells(closed))
-
-
+            frontier.improve(nxt, best, h(x, y), best_parent)
+    return SearchResult("no_path", expanded=frontier.expanded, closed=frontier.closed_cells())
 def _cells(cells: set[tuple[int, int]]) -> np.ndarray:
     if not cells:
         return np.empty((0, 2), dtype=np.int64)
