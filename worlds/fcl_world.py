@@ -15,7 +15,7 @@ import functools
 import math
 from abc import abstractmethod
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, Callable, ClassVar
 
 import numpy as np
 
@@ -335,8 +335,10 @@ class FclIndex:
         obj.setTranslation(np.array([x, y, 0.0]))
         return obj
 
-    def overlapping(self, query: Any, stop_at_first: bool = False) -> list[int]:
-        """Indices of the obstacles FCL finds overlapping `query` (broad then narrow phase)."""
+    def overlapping(self, query: Any, stop_at_first: bool = False,
+                    accept: Callable[[int], bool] | None = None) -> list[int]:
+        """Indices of the obstacles FCL finds overlapping `query` (broad then narrow phase),
+        keeping only those `accept` confirms when given."""
         fcl, request, index, found = self._fcl, self.request, self._index, []
 
         def callback(o1: Any, o2: Any, _: Any) -> bool:
@@ -345,7 +347,7 @@ class FclIndex:
             if fcl.collide(o1, o2, request, result):
                 for c in result.contacts:
                     i = index.get(id(c.o1), index.get(id(c.o2)))
-                    if i is not None:
+                    if i is not None and (accept is None or accept(i)):
                         found.append(i)
                         return stop_at_first
             return False
@@ -355,23 +357,9 @@ class FclIndex:
 
     def point_hit(self, x: float, y: float, radius: float) -> int | None:
         """The obstacle a disc of `radius` at (x, y) overlaps (FCL, confirmed exactly), or None."""
-        shapes = self.shapes
-        point = np.array([[x, y]])
-        fcl, request, index = self._fcl, self.request, self._index
-        hit: list[int] = []
-
-        def callback(o1: Any, o2: Any, _: Any) -> bool:
-            result = fcl.CollisionResult()
-            self.narrow_checks += 1
-            if fcl.collide(o1, o2, request, result):
-                for c in result.contacts:
-                    i = index.get(id(c.o1), index.get(id(c.o2)))
-                    if i is not None and float(shapes[i].signed_distance(point)[0]) < radius:
-                        hit.append(i)
-                        return True
-            return False
-
-        self.manager.collide(self.footprint(radius, x, y), None, callback)
+        shapes, point = self.shapes, np.array([[x, y]])
+        hit = self.overlapping(self.footprint(radius, x, y), stop_at_first=True,
+                               accept=lambda i: float(shapes[i].signed_distance(point)[0]) < radius)
         return min(hit) if hit else None
 
     def box_candidates(self, lo: np.ndarray, hi: np.ndarray) -> list[int]:
