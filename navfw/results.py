@@ -156,13 +156,13 @@ class RunResult:
 
 def load_result(path: str | Path) -> dict[str, Any]:
     """Read a result.json, checking it is one."""
+    from navfw.files import read_text
+
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise errors.BadInput(f"{path}: no such file") from None
-    except (OSError, json.JSONDecodeError) as exc:
-        raise errors.BadInput(f"{path}: not a readable result.json ({exc})") from None
+        data = json.loads(read_text(path, "result file"))
+    except json.JSONDecodeError as exc:
+        raise errors.BadInput(f"{path}: not a result.json: malformed JSON ({exc})") from None
     if not isinstance(data, dict) or "schema_version" not in data:
         raise errors.BadInput(f"{path}: not a navfw result.json (no schema_version)")
     if data["schema_version"] > SCHEMA_VERSION:

@@ -32,17 +32,10 @@ def load_scenario(path: str | Path) -> dict[str, Any]:
     relative paths (`out`, `animate`, and plugin parameters naming files that exist next to
     the scenario) are resolved against the scenario's folder.
     """
-    import tomllib
+    from navfw.files import read_toml
 
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise BadInput(f"scenario {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"scenario {str(path)!r} cannot be read ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise BadInput(f"{path}: malformed TOML: {exc}") from None
+    data = read_toml(path, "scenario")
     where = str(path)
     base = path.resolve().parent
     out: dict[str, Any] = {}

@@ -75,7 +75,7 @@ def test_plain_toml_and_terrain(tmp_path):
 
 
 MALFORMED = [
-    ("bounds = [0, 1, 0\n", "not valid TOML"),
+    ("bounds = [0, 1, 0\n", "malformed TOML"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'triangle'\n", "[[obstacle]] #1: unknown shape 'triangle'"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'circle'\ncenter = [1, 1]\nradius = 0.5\n"
      "[[obstacle]]\nshape = 'circle'\ncenter = [5, 5]\n", "[[obstacle]] #2 (circle): missing field 'radius'"),

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from navfw.errors import BadInput
+from navfw.files import read_text
 from navfw.grid import OccupancyGrid
 from navfw.gridworld import GridLayers, GridWorld, InflationParams
 from navfw.params import param
@@ -25,18 +26,17 @@ BLOCKED = frozenset("@OTW")
 
 @functools.lru_cache(maxsize=16)
 def _read_cached(path: str, mtime_ns: int) -> np.ndarray:
-    return parse_map(Path(path).read_text(errors="replace"), path)
+    return parse_map(read_text(path, "map"), path)
 
 
 def read_map(path: str | Path) -> np.ndarray:
     """The boolean `blocked[y, x]` array of a MovingAI .map file (read once per file version)."""
     path = Path(path)
     try:
-        stat = path.stat()
-    except OSError as exc:
-        raise BadInput(f"{path}: cannot read the map ({exc.strerror})") from None
-    blocked = _read_cached(str(path), stat.st_mtime_ns)
-    return blocked
+        version = path.stat().st_mtime_ns
+    except OSError:
+        version = 0        # read_text names the problem
+    return _read_cached(str(path), version)
 
 
 def parse_map(text: str, name: str = "<map>") -> np.ndarray:

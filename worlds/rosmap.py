@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from navfw.errors import BadInput
+from navfw.files import read_text
 from navfw.grid import OccupancyGrid
 from navfw.gridworld import GridLayers, GridWorld, InflationParams
 from navfw.params import param
@@ -48,12 +49,9 @@ def read_map_yaml(path: str | Path) -> MapYaml:
 
     path = Path(path)
     where = str(path)
+    text = read_text(path, "map yaml")
     try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise BadInput(f"map yaml {where!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"map yaml {where!r} cannot be read ({exc})") from None
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from navfw.errors import BadInput
+from navfw.files import read_text
 from navfw.grid import Bounds
 from worlds.shapes import Circle, Shape, box, convex_polygon
 
@@ -51,23 +52,14 @@ def load_scene(path: str | Path) -> Scene:
     import tomllib
 
     path = Path(path)
-    try:
-        text = path.read_bytes()
-    except FileNotFoundError:
-        raise BadInput(f"scene file {str(path)!r} does not exist") from None
-    except OSError as exc:
-        raise BadInput(f"scene file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
-    try:
-        source = text.decode("utf-8")
-    except UnicodeDecodeError:
-        raise BadInput(f"scene file {str(path)!r} is not UTF-8 text") from None
+    source = read_text(path, "scene file")
     try:
         data = tomllib.loads(source)
     except tomllib.TOMLDecodeError as exc:
         try:   # the one-line form `shape = "circle"; radius = 0.5` (';' ends a statement)
             data = tomllib.loads(split_statements(source))
         except tomllib.TOMLDecodeError:
-            raise BadInput(f"scene file {str(path)!r} is not valid TOML: {exc}") from None
+            raise BadInput(f"scene file {str(path)!r}: malformed TOML: {exc}") from None
     return scene_from_dict(data, source=str(path))
 
 

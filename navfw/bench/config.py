@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from navfw.errors import BadInput
+from navfw.files import read_toml
 
 MODES = ("plan", "follow", "interleave")
 
@@ -83,14 +83,7 @@ class Experiment:
 def load(path: str | Path) -> Experiment:
     """Read and validate an experiment file."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise BadInput(f"{path}: cannot read the experiment ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise BadInput(f"{path}: not valid TOML ({exc})") from None
+    data = read_toml(path, "experiment")
     return parse(data, source=str(path), base_dir=path.parent)
 
 
