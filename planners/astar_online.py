@@ -15,7 +15,7 @@ from navfw.grid import OccupancyGrid
 from navfw.gridsearch import SearchOptions, SearchResult, online_step, path_cost
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
-from planners.grid import GridPlanner, endpoint_cells, to_plan
+from planners.grid import GridPlanner, endpoint_cells
 
 
 class OnlineAStar(GridPlanner):

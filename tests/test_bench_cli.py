@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess
@@ -11,7 +10,6 @@ import time
 import tomllib
 from pathlib import Path
 
-import pytest
 
 from navfw.bench import config, execute, store
 from navfw.cli import main

@@ -17,7 +17,7 @@ import tempfile
 import time
 import traceback
 from collections import deque
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any, Iterable, Iterator
 
 from navfw import registry
 
