@@ -91,7 +91,8 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
 
     d = plan.drawing
     if show_search and len(d.edges):
-        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2))
+        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
+                                         label=f"tree / roadmap ({len(d.edges)} edges)"))
     if show_search and len(d.expanded):
         ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
                 label=f"expanded ({len(d.expanded)})", zorder=3)

@@ -72,3 +72,15 @@ def test_failed_run_exits_1(tmp_path):
     # An expansion budget of 2 cannot reach the goal: timeout -> exit 1.
     proc = navfw("run", "--planner", "astar", "--set", "planner.max_expansions=2", "--no-save", cwd=tmp_path)
     assert proc.returncode == 1 and "timeout" in proc.stdout
+
+
+def test_a_closed_stdout_loses_no_files(tmp_path):
+    import subprocess
+    import sys
+    out = tmp_path / "out"
+    proc = subprocess.run(f"'{sys.executable}' -m navfw.cli run --planner astar --controller p "
+                          f"--out '{out}' | head -1", shell=True, capture_output=True, text=True,
+                          env={**__import__("os").environ, "MPLBACKEND": "Agg"}, timeout=120)
+    assert proc.stdout.startswith("status")
+    assert (out / "result.json").exists() and (out / "plot.png").exists()
+    assert "Traceback" not in proc.stderr

@@ -125,14 +125,20 @@ def main(args: argparse.Namespace) -> int:
     options = _animation_options(args, animate)
     pipeline = build(config)
     result = run_pipeline(pipeline)
-    for line in result.summary_lines():
-        print(line)
     if result.status in ("invalid_start", "invalid_goal"):
+        _print(result.summary_lines())
         raise BadInput(result.message)
-    _write(result, None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT))
+    # Files first: a closed stdout (`| head`) must not lose them.
+    wrote = _write(result, None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT))
     if animate:
         _animate(result, animate, options)
+    _print(result.summary_lines() + wrote)
     return result.exit_code
+
+
+def _print(lines: list[str]) -> None:
+    for line in lines:
+        print(line)
 
 
 def replay(args: argparse.Namespace) -> int:
@@ -164,7 +170,7 @@ def replay(args: argparse.Namespace) -> int:
     for check in checks:
         print(f"{'same' if check.ok else 'DIFFERS':13} {check.what}" + (f": {check.detail}" if check.detail else ""))
     if not args.no_save and args.out is not None:
-        _write(result, Path(args.out))
+        _print(_write(result, Path(args.out)))
     if args.animate:
         _animate(result, args.animate, options)
     bad = [c.what for c in checks if not c.ok]
@@ -175,15 +181,16 @@ def replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(result: Any, out: Path | None) -> None:
+def _write(result: Any, out: Path | None) -> list[str]:
+    """Write DIR/result.json and DIR/plot.png; returns the summary line saying so."""
     if out is None:
-        return
+        return []
     out.mkdir(parents=True, exist_ok=True)
     result.save(out / "result.json")
     from navfw.plotting import plot_result
 
     plot_result(result, out / "plot.png")
-    print(f"wrote         {out / 'result.json'}, {out / 'plot.png'}")
+    return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
 
 
 def _animation_options(args: argparse.Namespace, animate: str | None):
