@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+
 import pytest
 
 from navfw.bench import config, execute, store
@@ -27,11 +29,31 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
         closed.append(had and self.cluster is None)
 
     monkeypatch.setattr(execute.DaskExecutor, "close", spy_close)
-    dask = run_benchmark(exp, tmp_path / "dask", jobs=2, executor="dask", write_plots=False,
-                         progress_stream=quiet)
+    seen = _Records()
+    logging.getLogger("distributed").addHandler(seen)
+    try:
+        dask = run_benchmark(exp, tmp_path / "dask", jobs=2, executor="dask", write_plots=False,
+                             progress_stream=quiet)
+    finally:
+        logging.getLogger("distributed").removeHandler(seen)
+    # Dask's INFO chatter (worker registration, a 'cancel' line per finished run...) stays
+    # hidden at the default log level, so that the progress lines stay readable.
+    chatter = [r.getMessage() for r in seen.records if r.levelno < logging.WARNING]
+    assert not chatter, chatter[:5]
     assert closed and closed[0], "the LocalCluster was not shut down"
     a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "local")}
     b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "dask")}
     assert len(a) == len(b) == 4 * 2 * 2
     assert a == b
     assert dask.ran == local.ran == 16
+
+
+class _Records(logging.Handler):
+    """Keeps every record that gets past the logger's level."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.DEBUG)
+        self.records: list[logging.LogRecord] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.records.append(record)

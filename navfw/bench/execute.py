@@ -361,6 +361,7 @@ class DaskExecutor:
             from navfw.errors import BadInput
             raise BadInput('the Dask executor needs dask.distributed: pip install "navfw[dask]"') from None
         self.cluster = None
+        _quiet_dask_logs()
         if address:
             self.client = Client(address)
         else:
@@ -378,8 +379,9 @@ class DaskExecutor:
             for future in as_completed(futures):
                 yield future.result()
         finally:
-            for f in futures:
-                f.cancel()
+            left = [f for f in futures if not f.done()]
+            if left and self.client is not None:    # one request, not one per finished run
+                self.client.cancel(left)
             self.close()
 
     def close(self) -> None:
@@ -389,6 +391,21 @@ class DaskExecutor:
             client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _quiet_dask_logs() -> None:
+    """Dask logs every scheduler/worker event at INFO on its own handler: show them only at
+    navfw's log level (-v or --debug), so that they do not drown the progress lines."""
+    import logging
+
+    level = logging.getLogger().getEffectiveLevel()
+    logging.getLogger("distributed").setLevel(level)
+    try:
+        import dask
+
+        dask.config.set({"logging.distributed": logging.getLevelName(level).lower()})
+    except Exception:  # an old dask without this config key: the parent's loggers are quiet anyway
+        pass
 
 
 def make_executor(kind: str, jobs: int, scheduler: str | None) -> Any:
