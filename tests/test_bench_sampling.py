@@ -99,3 +99,15 @@ def test_benchmark_on_the_fcl_world(tmp_path):
         if r["solved"]:
             assert r["clearance"] is not None and r["clearance"] >= 0
     assert list((tmp_path / "report" / "paths").glob("*.png"))
+
+
+@needs_ompl
+def test_a_planner_setting_the_planner_rejects_fails_before_any_run(tmp_path):
+    # OMPL's PRM cannot stop on an iteration count; asking for one is one clear error up
+    # front, not a 'crash' record in every run of the benchmark.
+    exp = config.parse({"seeds": 2, "worlds": [{"name": "hw0", "queries": [{"cases": ["fine-a"]}]}],
+                        "planners": [{"name": "astar"}, {"name": "prm", "params": {"iterations": 100}}]})
+    from navfw.errors import ParameterError
+    with pytest.raises(ParameterError, match="iterations"):
+        run_benchmark(exp, tmp_path / "o", jobs=1, write_plots=False, progress_stream=_quiet())
+    assert not (tmp_path / "o" / "runs.jsonl").exists()

@@ -89,7 +89,8 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
 def _fmt(x: float | None, scale: float = 1.0, digits: int = 3) -> str:
     if x is None or not math.isfinite(x):
         return "-"
-    return f"{x * scale:.{digits}g}" if abs(x * scale) >= 1000 else f"{x * scale:.{digits}f}"
+    # 1890.5 ms prints as 1891, not 1.89e+03 (which also lost the last digits)
+    return f"{x * scale:.0f}" if abs(x * scale) >= 1000 else f"{x * scale:.{digits}f}"
 
 
 def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
@@ -140,9 +141,10 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
     write_json(report / "summary.json", summary)
     (report / "summary.txt").write_text(format_summary(summary, max_queries=10 ** 9) + "\n")
     if records:
-        plot_boxes(records, report / "time_box.png", "time_s", "planning time (s)", log=True)
+        plot_boxes(records, report / "time_box.png", "time_s", "planning time (s, log scale)", log=True,
+                   title="Planning time per run (all runs, failures included)")
         plot_boxes([r for r in records if r["solved"]], report / "length_box.png", "path_length",
-                   "path length (m)")
+                   "path length (m)", title="Path length per solved run (all queries of the world pooled)")
         plot_success(records, report / "success_vs_budget.png", run_timeout)
         plot_paths(records, report / "paths", max_path_plots)
     return summary
@@ -163,13 +165,15 @@ def _colours(planners: list[str]) -> dict[str, Any]:
     return {p: cmap(i % 10) for i, p in enumerate(planners)}
 
 
-def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, log: bool = False) -> None:
-    """One box per planner, one panel per world."""
+def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, log: bool = False,
+               title: str = "") -> None:
+    """One box per planner (in its colour, with its number of runs), one panel per world."""
     plt = _pyplot()
     worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
     if not worlds:
         return
-    fig, axes = plt.subplots(1, len(worlds), figsize=(max(4.0, 1.0 + 1.1 * len(planners)) * len(worlds), 4.2),
+    colours = _colours(planners)
+    fig, axes = plt.subplots(1, len(worlds), figsize=(max(4.0, 1.0 + 1.1 * len(planners)) * len(worlds), 4.6),
                              squeeze=False)
     for ax, w in zip(axes[0], worlds):
         data, names = [], []
@@ -181,13 +185,22 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
                 data.append(values)
                 names.append(p)
         if data:
-            ax.boxplot(data, showfliers=True)
-            ax.set_xticks(range(1, len(names) + 1), names, rotation=30, ha="right", fontsize=8)
+            boxes = ax.boxplot(data, showfliers=True, patch_artist=True,
+                               medianprops={"color": "black", "linewidth": 1.5},
+                               flierprops={"markersize": 4, "markeredgecolor": "0.4"})
+            for patch, p in zip(boxes["boxes"], names):
+                patch.set(facecolor=colours[p], alpha=0.55)
+            ticks = [f"{p}\n(n={len(v)})" for p, v in zip(names, data)]
+            ax.set_xticks(range(1, len(names) + 1), ticks, rotation=30, ha="right", fontsize=8)
+        else:
+            ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         if log:
             ax.set_yscale("log")
-        ax.set_title(w, fontsize=9)
+        ax.set_title(w, fontsize=10)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+    fig.suptitle((title + "\n" if title else "") + "box: quartiles, black line: median, "
+                 "whiskers: 1.5 IQR, circles: outliers", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -209,7 +222,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
     lo = max(min(times) if times else 1e-4, 1e-6) / 2
     hi = max(max(times) if times else 1.0, run_timeout or 0.0) * 1.1
     budgets = np.geomspace(lo, hi, 200)
-    fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 4.0), squeeze=False)
     for ax, w in zip(axes[0], worlds):
         for p in planners:
             mine = [r for r in records if r["world"] == w and r["planner"] == p]
@@ -218,11 +231,13 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
                         color=colours[p])
         ax.set_xscale("log")
         ax.set_ylim(-2, 102)
-        ax.set_xlabel("time budget (s)")
-        ax.set_ylabel("solved (%)")
-        ax.set_title(w, fontsize=9)
+        ax.set_xlabel("time budget (s, log scale)")
+        ax.set_ylabel("runs solved within the budget (%)")
+        ax.set_title(w, fontsize=10)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle("Success rate against the planning-time budget (from each run's planning time)",
+                 fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -252,7 +267,7 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
             drawing = world.drawing()
         except Exception:  # a world that cannot be rebuilt here is skipped, not fatal
             continue
-        fig, ax = plt.subplots(figsize=(6.0, 6.0))
+        fig, ax = plt.subplots(figsize=(8.0, 6.0))
         draw_world(ax, drawing)
         for p in planners:
             solved = sorted((r for r in runs if r["planner"] == p and r["solved"] and r["path"]),
@@ -267,15 +282,21 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
                 pts = np.asarray(partial[0]["path"])
                 ax.plot(pts[:, 0], pts[:, 1], "--", color=colours[p], linewidth=1.2,
                         label=f"{p} ({partial[0]['status']})", zorder=4)
-        ax.plot(*first["start"], "o", color="#1b9e3e", markeredgecolor="black", markersize=9, zorder=7)
-        ax.plot(*first["goal"], "D", color="#1b9e3e", markeredgecolor="black", markersize=8, zorder=7)
+        ax.plot(*first["start"], "o", color="#1b9e3e", markeredgecolor="black", markersize=9, zorder=7,
+                linestyle="none", label="start")
+        ax.plot(*first["goal"], "D", color="#1b9e3e", markeredgecolor="black", markersize=8, zorder=7,
+                linestyle="none", label="goal")
         b = world.bounds
         ax.set_xlim(b.xmin, b.xmax)
         ax.set_ylim(b.ymin, b.ymax)
         ax.set_aspect("equal")
-        ax.set_title(f"{w}: {q}", fontsize=9)
-        ax.legend(fontsize=7, loc="upper right")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_title(f"{w}: {q}\n(each planner's lowest-seed solved run; path length in brackets)",
+                     fontsize=9)
+        # beside the map, not over it: a legend inside would hide obstacles and paths
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
         fig.tight_layout()
         safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
-        fig.savefig(folder / f"{safe}.png", dpi=100)
+        fig.savefig(folder / f"{safe}.png", dpi=100, bbox_inches="tight")
         plt.close(fig)

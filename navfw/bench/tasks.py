@@ -37,9 +37,13 @@ def expand(exp: Experiment) -> Plan:
         declared = {s.name for s in cls.param_specs()}
         if "time_limit" in declared and "time_limit" not in params:
             params["time_limit"] = exp.budget.planner_time
-        # Validate names and values now, not in a child; without instantiating the planner, so
-        # that this process never creates an OMPL object (OMPL's seed would stop taking effect).
+        # Validate names and values now, not in a child.
         values = as_dict(build(cls.Params, params, owner=cls.label()))
+        # The planner's own checks too (e.g. OMPL's PRM family has no iteration budget): a bad
+        # combination is one error before the first run, not a crash record in every run.
+        # Constructing a planner creates no OMPL object (OMPL planners only look their class
+        # up), so OMPL's seed still takes effect in every forked run.
+        cls(**values)
         planners.append({"label": spec.label, "name": spec.name, "params": values})
     for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
         if choice is not None:

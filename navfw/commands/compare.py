@@ -1,7 +1,8 @@
 """Compare the grid and sampling planners on a world's built-in cases, in one command.
 
 Runs astar, astar-online, rrtstar and prm (those installed, or --planners) on every case of the
-world with a few seeds, prints the comparison table and writes the report.
+world with a few seeds, prints the comparison table and writes the report. Sampling planners
+that can count iterations get an iteration budget, so that their runs are reproducible.
 """
 
 from __future__ import annotations
@@ -18,8 +19,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--planners", metavar="A,B,...",
                         help=f"planners to compare (default: those of {', '.join(DEFAULT_PLANNERS)} installed)")
     parser.add_argument("--seeds", type=int, default=3, help="runs per case and planner (default 3)")
-    parser.add_argument("--time", type=float, default=2.0, metavar="S",
-                        help="each planner's time limit in seconds (default 2)")
+    parser.add_argument("--time", type=float, default=1.0, metavar="S",
+                        help="each planner's time limit in seconds (default 1)")
+    parser.add_argument("--iterations", type=int, default=2000, metavar="N",
+                        help="iteration budget of the sampling planners that support one, e.g. "
+                             "rrtstar, for reproducible runs (default 2000; 0 = the time limit only)")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: compare-WORLD)")
     parser.add_argument("--resume", action="store_true", help="continue a comparison in DIR")
     add_executor_arguments(parser)
@@ -38,15 +42,50 @@ def main(args: argparse.Namespace) -> int:
         planners = [p for p in DEFAULT_PLANNERS if p in installed]
     if args.seeds < 1:
         raise BadInput(f"--seeds: {args.seeds} must be >= 1")
+    if args.iterations < 0:
+        raise BadInput(f"--iterations: {args.iterations} must be >= 0")
+    if args.time <= 0:
+        raise BadInput(f"--time: {args.time:g} must be > 0")
+    entries, budgets = [], []
+    for name in planners:
+        entry, budget = _planner_entry(name, args.time, args.iterations)
+        entries.append(entry)
+        budgets.append(f"{name}: {budget}")
     data = {
         "name": f"compare-{args.world}",
         "seeds": args.seeds,
         "budget": {"planner_time": args.time, "run_timeout": max(30.0, 4 * args.time)},
         "worlds": [{"name": args.world, "queries": [{"cases": "all"}]}],
-        "planners": [{"name": p} for p in planners],
+        "planners": entries,
     }
     exp = config.parse(data, source="navfw compare")
     missing = [p for p in DEFAULT_PLANNERS if p not in installed and not args.planners]
     if missing:
         print(f"(not installed, skipped: {', '.join(missing)})")
-    return execute(exp, args, args.out or f"compare-{args.world}")
+    print(f"{args.seeds} seeds per case; budgets: " + "; ".join(budgets), flush=True)
+    code = execute(exp, args, args.out or f"compare-{args.world}")
+    print("path cost = path length in metres (terrain-weighted where the world has terrain); "
+          "astar is optimal for its grid's moves (by default the homework's: diagonal cost 1), "
+          "the sampling planners are any-angle")
+    return code
+
+
+def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, str]:
+    """The [[planners]] table of one compared planner, and its budget in words."""
+    from navfw import registry
+    from navfw.errors import ParameterError
+
+    cls = registry.load("planner", name)
+    declared = {s.name for s in cls.param_specs()}
+    entry: dict = {"name": name}
+    if iterations and "iterations" in declared:
+        try:
+            cls(iterations=iterations)          # OMPL's PRM family refuses an iteration budget
+        except ParameterError:
+            return entry, f"{seconds:g} s (stops on time only: not bit-reproducible)"
+        backstop = max(10.0, seconds)    # never the stop that ends a run: that would not be reproducible
+        entry["params"] = {"iterations": iterations, "time_limit": backstop}
+        return entry, f"{iterations} iterations (reproducible; {backstop:g} s time limit as a backstop)"
+    if "time_limit" in declared:
+        return entry, f"{seconds:g} s time limit"
+    return entry, "runs to completion"
