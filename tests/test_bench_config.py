@@ -7,6 +7,7 @@ import tomllib
 
 import pytest
 
+from navfw import registry
 from navfw.bench import config, queries, tasks
 from navfw.errors import BadInput
 from tests.bench_helpers import make_scenario
@@ -103,3 +104,20 @@ def test_malformed_scen_is_one_clear_error(tmp_path):
     bad.write_text("version 1\n0\tm.map\t4\t4\t1\t1\n")
     with pytest.raises(BadInput, match="line 2: expected 9 fields"):
         queries.read_scen(bad)
+
+
+def test_the_readme_experiment_parses_and_expands():
+    import re
+    import tomllib
+
+    from tests.cli_helpers import ROOT
+
+    text = (ROOT / "README.md").read_text()
+    body = text.split("## Benchmarks and comparisons\n", 1)[1].split("\n## ", 1)[0]
+    data = tomllib.loads(re.findall(r"```toml\n(.*?)```", body, flags=re.S)[0])
+    # the MovingAI world needs ../shared, which a fresh clone lacks: check the rest
+    data["worlds"] = [w for w in data["worlds"] if "$MOVINGAI" not in str(w)]
+    installed = set(registry.names("planner"))
+    data["planners"] = [p for p in data["planners"] if p["name"] in installed]
+    exp = config.parse(data, source="README")
+    assert len(tasks.expand(exp).tasks) == 5 * len(exp.planners) * (6 + 1 + 4)

@@ -322,5 +322,9 @@ name = "astar-online"
 
 # [[planners]]
 # name = "rrtstar"        # OMPL planners, when installed
-# params = { range = 0.5 }
+# params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
+#
+# [[planners]]
+# name = "prm"            # OMPL's PRM family stops on its time_limit only (not reproducible)
+# params = { time_limit = 0.5 }
 '''
