@@ -134,3 +134,20 @@ def test_help_imports_no_heavy_library():
             "print([m for m in ('matplotlib', 'ompl', 'distributed', 'dask', 'fcl', 'numba') if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_compare_gives_counting_planners_an_iteration_budget_and_prm_its_time():
+    from navfw import registry
+    from navfw.commands.compare import _planner_entry
+
+    entry, words = _planner_entry("astar", 1.0, 2000)
+    assert entry == {"name": "astar"} and "time limit" in words
+    if not {"rrtstar", "prm"} <= set(registry.names("planner")):
+        pytest.skip("OMPL planners not installed")
+    entry, words = _planner_entry("rrtstar", 1.0, 2000)
+    assert entry["params"]["iterations"] == 2000 and entry["params"]["time_limit"] >= 10
+    assert "reproducible" in words
+    entry, words = _planner_entry("prm", 0.5, 2000)      # OMPL's PRM cannot count iterations
+    assert "params" not in entry and "time only" in words
+    entry, _ = _planner_entry("rrtstar", 1.0, 0)         # --iterations 0: the time limit only
+    assert "params" not in entry
