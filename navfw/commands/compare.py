@@ -62,7 +62,8 @@ def main(args: argparse.Namespace) -> int:
     missing = [p for p in DEFAULT_PLANNERS if p not in installed and not args.planners]
     if missing:
         print(f"(not installed, skipped: {', '.join(missing)})")
-    print(f"{args.seeds} seeds per case; budgets: " + "; ".join(budgets), flush=True)
+    seeds = f"{args.seeds} seed{'s' if args.seeds != 1 else ''} per case"
+    print(f"{seeds}; budgets: " + "; ".join(budgets), flush=True)
     code = execute(exp, args, args.out or f"compare-{args.world}")
     print("path cost = path length in metres (terrain-weighted where the world has terrain); "
           "astar is optimal for its grid's moves (by default the homework's: diagonal cost 1), "
