@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import re
 import sys
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
@@ -18,8 +19,22 @@ EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, co
 2 bad input, 3 a plugin could not be loaded, 130 interrupted"""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse that takes `--start -0.5,5.5` as a value, not an option (hw0's cases need it).
+
+    argparse only treats plain negative numbers ('-2', '-.5') as values; coordinates such as
+    '-2,-6' and perturbations such as '-1:0,1' start with '-' too. Any word starting with '-'
+    and a digit is a value (the rule Python 3.13's argparse adopted); no navfw option looks so.
+    Sub-command parsers inherit it (add_subparsers uses the parent's class).
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
+
+
 def make_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="navfw", description="Plugin framework for 2D robot navigation.", epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"navfw {_version()}")
