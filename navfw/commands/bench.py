@@ -42,6 +42,8 @@ def execute(exp, args: argparse.Namespace, out: str) -> int:
 
     if args.jobs < 1:
         raise BadInput(f"-j/--jobs: {args.jobs} must be >= 1")
+    from navfw.commands.common import prepare_out
+    prepare_out(out)
     outcome = run_benchmark(exp, out, jobs=args.jobs, executor=args.executor, scheduler=args.scheduler,
                             resume=getattr(args, "resume", False), ompl_log_path=args.ompl_log,
                             write_plots=not args.no_plots)

@@ -60,3 +60,17 @@ def parse_positive(text: str, what: str) -> float:
     except ValueError:
         raise BadInput(f"{what}: {text!r} is not a positive number") from None
     return value
+
+
+def prepare_out(path: "str | Path", what: str = "--out") -> "Path":
+    """Create the output folder before any work, so a bad --out fails at once with one line."""
+    from pathlib import Path
+
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise BadInput(f"{what} {str(path)!r}: exists and is not a directory (give a folder)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BadInput(f"{what} {str(path)!r}: cannot create the folder ({exc.strerror or exc})") from None
+    return path

@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets
+from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets, prepare_out
 
 #: Flags that define a run (so they cannot be combined with --replay).
 RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
@@ -57,6 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None = None):
     """A RunConfig from parsed arguments laid over a scenario (all value errors are BadInput)."""
+    from navfw.errors import BadInput
     from navfw.runner import Perturb, PluginChoice, RunConfig
 
     scenario = scenario or {}
@@ -75,6 +76,8 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         return PluginChoice(name or DEFAULT_PLUGIN[kind], params)
 
     if args.start is not None or args.goal is not None:
+        if args.case is not None:
+            raise BadInput("give either --case or --start/--goal, not both")
         case = None
         start = None if args.start is None else parse_point(args.start, "--start")
         goal = None if args.goal is None else parse_point(args.goal, "--goal")
@@ -123,13 +126,16 @@ def main(args: argparse.Namespace) -> int:
         config = replace(config, controller=PluginChoice("p"))
     animate = args.animate or scenario.get("animate")
     options = _animation_options(args, animate)
+    out = None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT)
     pipeline = build(config)
+    if out is not None:
+        prepare_out(out)
     result = run_pipeline(pipeline)
     for line in result.summary_lines():
         print(line)
     if result.status in ("invalid_start", "invalid_goal"):
         raise BadInput(result.message)
-    _write(result, None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT))
+    _write(result, out)
     if animate:
         _animate(result, animate, options)
     return result.exit_code
@@ -152,6 +158,8 @@ def replay(args: argparse.Namespace) -> int:
                        "(to change a recorded run, write a scenario file)")
     recorded = load_result(args.replay)
     options = _animation_options(args, args.animate)
+    if not args.no_save and args.out is not None:
+        prepare_out(args.out)
     if "inputs" not in recorded:
         raise BadInput(f"{args.replay}: has no `inputs` to replay")
     config = config_from_inputs(recorded["inputs"], args.replay)
