@@ -161,6 +161,8 @@ class Planner(Plugin):
         invalid = validate_endpoints(problem)
         if invalid is not None:
             return invalid
+        if math.dist(problem.start, problem.goal) == 0.0:  # every planner gives the same answer: stay put
+            return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
         try:
             plan = self.solve(problem)
