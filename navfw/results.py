@@ -139,10 +139,13 @@ class RunResult:
             + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
             f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
-        if len(self.trajectory) > 1 or self.inputs.get("robot"):
+        if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
+            radius = (inp["robot"].get("params") or {}).get("radius")
+            lines.append(f"robot         {inp['robot']['name']} (not driven in plan mode"
+                         + (f"; footprint radius {radius:g} m)" if isinstance(radius, (int, float)) else ")"))
+        elif len(self.trajectory) > 1 or inp.get("controller"):
             lines += [
-                f"robot         {inp['robot']['name']} + {inp['controller']['name']}"
-                if inp.get("controller") else f"robot         {inp['robot']['name']}",
+                f"robot         {inp['robot']['name']} + {inp['controller']['name']}",
                 f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {self.distance_driven:.3f} m",
                 f"replans       {self.replans}",
                 f"goal error    {_num(self.goal_error, 4)} m",
@@ -165,6 +168,9 @@ def load_result(path: str | Path) -> dict[str, Any]:
         raise errors.BadInput(f"{path}: not a readable result.json ({exc})") from None
     if not isinstance(data, dict) or "schema_version" not in data:
         raise errors.BadInput(f"{path}: not a navfw result.json (no schema_version)")
+    if not isinstance(data["schema_version"], int) or isinstance(data["schema_version"], bool):
+        raise errors.BadInput(f"{path}: not a navfw result.json (schema_version "
+                              f"{data['schema_version']!r} is not an integer)")
     if data["schema_version"] > SCHEMA_VERSION:
         raise errors.BadInput(f"{path}: schema_version {data['schema_version']} is newer than "
                               f"this navfw understands ({SCHEMA_VERSION})")

@@ -46,14 +46,18 @@ def main(args: argparse.Namespace) -> int:
     import numpy as np
 
     from navfw.animation import options_from_args, title_of, view_of_saved
+    from navfw.errors import BadInput
     from navfw.plotting import plot_run
     from navfw.results import load_result
 
     data = load_result(args.result)
     options = options_from_args(args, args.animate) if args.animate else None
+    out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
+    _check_picture(out)
+    if not isinstance(data.get("inputs"), dict) or not isinstance(data.get("plan"), dict):
+        raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
     inputs = data["inputs"]
     world = world_of(inputs, args.result)
-    out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
     trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
     robot = inputs.get("robot") or {}
     plot_run(world.drawing(), saved_plan(data["plan"]), tuple(inputs["start"]), tuple(inputs["goal"]),
@@ -68,3 +72,19 @@ def main(args: argparse.Namespace) -> int:
         info = animate(view_of_saved(data, world), args.animate, options)
         print(f"animated      {info.path} ({len(info.frames)} frames, {info.size[0]}x{info.size[1]} px)")
     return 0
+
+
+#: Picture formats `--out` accepts (what matplotlib's Agg backend writes).
+PICTURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".webp", ".tif", ".tiff", ".eps", ".ps")
+
+
+def _check_picture(out: Path) -> None:
+    """Reject an --out matplotlib cannot write before rebuilding the world."""
+    from navfw.errors import BadInput
+
+    if out.suffix.lower() not in PICTURE_SUFFIXES:
+        raise BadInput(f"--out {str(out)!r}: the picture must end in {', '.join(PICTURE_SUFFIXES)}")
+    if out.is_dir():
+        raise BadInput(f"--out {str(out)!r}: is a directory; give a file name such as plot.png")
+    from navfw.commands.common import prepare_out
+    prepare_out(out.parent, f"--out {str(out)!r}: its folder")
