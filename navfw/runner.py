@@ -124,6 +124,11 @@ def build(config: RunConfig) -> Pipeline:
     world = world_cls(**world_params)
     planner = registry.create("planner", config.planner.name, **config.planner.params)
     mode = config.mode or ("interleave" if config.controller is not None else "plan")
+    if mode == "plan" and (config.controller is not None or config.estimator is not None):
+        unused = [f"{kind} {c.name!r}" for kind, c in (("controller", config.controller),
+                                                        ("estimator", config.estimator)) if c is not None]
+        raise errors.BadInput(f"mode 'plan' drives no robot, so the {' and '.join(unused)} would be "
+                              "ignored: drop it (and its --set), or use --mode follow or interleave")
     robot = controller = estimator = None
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice("unicycle")
