@@ -141,7 +141,7 @@ def unknown_message(owner: str, name: str, declared: Sequence[ParamSpec] | Any) 
     if not declared:
         return f"{owner} has no parameters (got {name!r})"
     valid = ", ".join(f"{s.name} ({s.describe_type()})" for s in declared)
-    return f"{owner} has no parameter {name!r}{hint}. Valid: {valid}"
+    return f"{owner} has no parameter {name!r}{hint}{' ' if hint else '. '}Valid: {valid}"
 
 
 def as_dict(params: Any) -> dict[str, Any]:

@@ -534,6 +534,14 @@ class AnyOmpl(OmplPlanner):
     Params = GenericParams
 
     def resolve_class_name(self) -> str:
+        classes = bridge.geometric_planners()
+        if self.params.algorithm not in classes:  # the user's value, not a broken plugin: exit 2
+            from navfw.params import suggest
+
+            raise errors.ParameterError(
+                f"{self.label()}.algorithm: the installed OMPL has no geometric planner "
+                f"{self.params.algorithm!r}{suggest(self.params.algorithm, list(classes))} "
+                f"(it offers: {', '.join(classes)})")
         return self.params.algorithm
 
 

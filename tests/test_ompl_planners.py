@@ -237,7 +237,8 @@ def test_bad_parameters_are_parameter_errors(params, words):
 
 
 def test_unknown_ompl_class_for_the_generic_planner():
-    with pytest.raises(errors.PluginLoadError, match="did you mean 'RRTstar'"):
+    # The class name is the user's parameter value: bad input (exit 2), not a broken plugin.
+    with pytest.raises(errors.ParameterError, match="algorithm: .*did you mean 'RRTstar'"):
         navfw.create("planner", "ompl", algorithm="RRTstr")
 
 
