@@ -1,0 +1,133 @@
+"""Edge cases a newcomer hits at the CLI: negative coordinates, conflicting flags, bad --out,
+start == goal, unused plugins in plan mode, malformed result files. Each is one line, the
+documented exit code, no traceback."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import navfw
+from navfw import errors
+from navfw.cli import main
+
+
+def cli(capsys, *args):
+    """Run `navfw ARGS` in-process; returns (exit code, stdout, stderr)."""
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(err: str, needle: str) -> None:
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1, err
+    assert needle in err, err
+
+
+def test_negative_coordinates_are_values_not_options(capsys, tmp_path):
+    # hw0's coarse-c starts at (-0.5, 5.5): argparse used to read '-0.5,5.5' as an unknown option.
+    code, out, err = cli(capsys, "run", "--start", "-0.5,5.5", "--goal", "-1.5,-5.5", "--no-save")
+    assert code == 0, err
+    assert "(-0.5, 5.5) -> (-1.5, -5.5)" in out
+    code, _, err = cli(capsys, "run", "--controller", "p", "--perturb", "-3:0,1", "--no-save")
+    assert code == 2
+    one_line_error(err, "--perturb: '-3:0,1'")
+
+
+def test_case_and_start_goal_together_is_a_conflict(capsys):
+    code, out, err = cli(capsys, "run", "--case", "fine-b", "--start", "1,1", "--goal", "2,2", "--no-save")
+    assert code == 2 and out == ""
+    one_line_error(err, "either --case or --start/--goal")
+
+
+def test_out_that_is_a_file_fails_before_the_run(capsys, tmp_path):
+    blocker = tmp_path / "taken"
+    blocker.write_text("not a folder")
+    code, out, err = cli(capsys, "run", "--out", str(blocker))
+    assert code == 2 and "status" not in out
+    one_line_error(err, "exists and is not a directory")
+    code, out, err = cli(capsys, "run", "--out", str(blocker / "sub"))
+    assert code == 2
+    one_line_error(err, "cannot create the folder")
+    exp = tmp_path / "exp.toml"
+    exp.write_text('seeds = 1\n[[worlds]]\nname = "hw0"\nqueries = [{ cases = ["fine-a"] }]\n'
+                   '[[planners]]\nname = "astar"\n')
+    code, out, err = cli(capsys, "bench", str(exp), "--out", str(blocker), "-j", "1")
+    assert code == 2
+    one_line_error(err, "exists and is not a directory")
+
+
+PLANNERS = ["astar", "astar-online", "dijkstra", "weighted-astar", "theta-star", "jps", "dstar-lite"]
+try:
+    import ompl  # noqa: F401
+    PLANNERS += ["rrtstar", "rrtconnect", "kpiece1", "bitstar", "aorrtc"]
+except ImportError:
+    pass
+
+
+@pytest.mark.parametrize("name", PLANNERS)
+def test_start_equal_to_goal_is_the_same_trivial_plan_for_every_planner(name):
+    # rrtconnect used to return a 5.6 m round trip and kpiece1 a 12.7 m one; others 1 or 2 points.
+    world = navfw.create("world", "hw0")
+    params = {"time_limit": 0.2} if name not in PLANNERS[:7] else {}
+    plan = navfw.create("planner", name, **params).plan(world, (2.45, -3.55), (2.45, -3.55))
+    assert plan.status.value == "solved"
+    assert plan.cost == 0.0 and plan.length == 0.0
+    assert plan.path.tolist() == [[2.45, -3.55]]
+
+
+def test_start_equal_to_goal_inside_an_obstacle_is_still_invalid():
+    world = navfw.create("world", "hw0")
+    plan = navfw.create("planner", "astar").plan(world, (1.78, -2.44), (1.78, -2.44))
+    assert plan.status.value == "invalid_start"
+
+
+def test_plan_mode_refuses_a_controller_or_estimator_it_would_ignore(capsys):
+    code, _, err = cli(capsys, "run", "--set", "estimator.particles=5", "--no-save")
+    assert code == 2
+    one_line_error(err, "estimator 'truth' would be ignored")
+    code, _, err = cli(capsys, "run", "--controller", "p", "--mode", "plan", "--no-save")
+    assert code == 2
+    one_line_error(err, "controller 'p' would be ignored")
+
+
+def test_plan_mode_summary_does_not_pretend_the_robot_drove(capsys):
+    code, out, _ = cli(capsys, "run", "--set", "robot.radius=0.05", "--no-save")
+    assert code == 0
+    assert "not driven in plan mode; footprint radius 0.05 m" in out
+    assert "simulated" not in out and "goal error" not in out
+
+
+@pytest.mark.parametrize("content,needle", [
+    ({"schema_version": "x"}, "schema_version 'x' is not an integer"),
+    ({"schema_version": 1}, "no recorded `inputs`"),
+])
+def test_plot_of_a_malformed_result_is_one_line(capsys, tmp_path, content, needle):
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(content))
+    code, _, err = cli(capsys, "plot", str(path))
+    assert code == 2
+    one_line_error(err, needle)
+
+
+def test_plot_out_with_an_unknown_picture_type_fails_before_drawing(capsys, tmp_path):
+    code, _, _ = cli(capsys, "run", "--case", "coarse-a", "--out", str(tmp_path / "run"))
+    assert code == 0
+    code, _, err = cli(capsys, "plot", str(tmp_path / "run" / "result.json"), "--out", str(tmp_path / "p.txt"))
+    assert code == 2
+    one_line_error(err, "the picture must end in .png")
+    code, out, err = cli(capsys, "plot", str(tmp_path / "run" / "result.json"), "--out",
+                         str(tmp_path / "new" / "p.svg"))
+    assert code == 0, err
+    assert (tmp_path / "new" / "p.svg").stat().st_size > 1000
+
+
+def test_unknown_parameter_message_reads_as_a_sentence():
+    with pytest.raises(errors.ParameterError) as info:
+        navfw.create("planner", "astar", heuristc="zero")
+    text = str(info.value)
+    assert "did you mean 'heuristic'? Valid: time_limit" in text and "?." not in text
+    with pytest.raises(errors.ParameterError, match=r"has no parameter 'zzz'\. Valid: "):
+        navfw.create("planner", "astar", zzz=1)
