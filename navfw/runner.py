@@ -114,6 +114,9 @@ def build(config: RunConfig) -> Pipeline:
     elif case_name is not None:
         raise errors.BadInput("give either --case or --start/--goal, not both")
     if case_name is not None:
+        if not world_cls.cases:
+            raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
+                                     f"case {case_name!r}); give --start X,Y and --goal X,Y")
         if case_name not in world_cls.cases:
             raise errors.UnknownCase(
                 f"world {config.world.name!r} has no case {case_name!r}"

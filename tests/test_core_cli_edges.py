@@ -131,3 +131,19 @@ def test_unknown_parameter_message_reads_as_a_sentence():
     assert "did you mean 'heuristic'? Valid: time_limit" in text and "?." not in text
     with pytest.raises(errors.ParameterError, match=r"has no parameter 'zzz'\. Valid: "):
         navfw.create("planner", "astar", zzz=1)
+
+
+def test_a_directory_given_as_a_movingai_map_is_bad_input(capsys, tmp_path):
+    code, _, err = cli(capsys, "run", "--world", "movingai", "--set", f"world.file={tmp_path}",
+                       "--start", "1,1", "--goal", "2,2", "--no-save")
+    assert code == 2  # was exit 1: "planner 'astar' raised IsADirectoryError"
+    one_line_error(err, "cannot read the map (Is a directory)")
+
+
+def test_case_on_a_world_without_cases_says_so(capsys, tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text("bounds = [0.0, 4.0, 0.0, 4.0]\n")
+    code, _, err = cli(capsys, "run", "--world", "scene", "--set", f"world.file={scene}",
+                       "--case", "fine-a", "--no-save")
+    assert code == 2
+    one_line_error(err, "world 'scene' has no built-in cases (so no case 'fine-a')")

@@ -35,7 +35,10 @@ def read_map(path: str | Path) -> np.ndarray:
         stat = path.stat()
     except OSError as exc:
         raise BadInput(f"{path}: cannot read the map ({exc.strerror})") from None
-    blocked = _read_cached(str(path), stat.st_mtime_ns)
+    try:
+        blocked = _read_cached(str(path), stat.st_mtime_ns)
+    except OSError as exc:  # a directory, no permission...: the stat above succeeded
+        raise BadInput(f"{path}: cannot read the map ({exc.strerror or exc})") from None
     return blocked
 
 
