@@ -13,7 +13,7 @@ import functools
 import math
 from abc import abstractmethod
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -99,6 +99,16 @@ class GridWorld(World):
         ix, iy = grid.cell_of(*point)
         ix, iy = min(max(ix, 0), grid.nx - 1), min(max(iy, 0), grid.ny - 1)
         return float(cost[iy, ix])
+
+    def terrain_costs(self, points: Any) -> np.ndarray:
+        """`terrain_cost` of each of (N, 2) points in one vectorised lookup (for path integrals)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        grid = self.layers.planning
+        if grid.cost is None:
+            return np.ones(len(p))
+        ix = np.floor((p[:, 0] - grid.xmin) / grid.resolution + 1e-9).astype(np.int64)
+        iy = np.floor((p[:, 1] - grid.ymin) / grid.resolution + 1e-9).astype(np.int64)
+        return grid.cost[np.clip(iy, 0, grid.ny - 1), np.clip(ix, 0, grid.nx - 1)].astype(float)
 
     @property
     def has_terrain(self) -> bool:

@@ -356,11 +356,13 @@ def _terrain_objective_class() -> type:
         Terrain costs are >= 1, so the Euclidean distance is an admissible heuristic.
         """
 
-        def __init__(self, si: Any, terrain: Callable[[Any], float], step: float) -> None:
+        def __init__(self, si: Any, terrain: Callable[[Any], float], step: float,
+                     batch: Callable[[Any], Any] | None = None) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.terrain = terrain
             self.step = step
+            self.batch = batch
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
@@ -369,7 +371,8 @@ def _terrain_objective_class() -> type:
             return ob.Cost(float(self.terrain((s[0], s[1]))))
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
-            return ob.Cost(segment_terrain_cost(self.terrain, (a[0], a[1]), (b[0], b[1]), self.step))
+            return ob.Cost(segment_terrain_cost(self.terrain, (a[0], a[1]), (b[0], b[1]), self.step,
+                                                self.batch))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
             return ob.Cost(math.hypot(b[0] - a[0], b[1] - a[1]))
@@ -378,12 +381,23 @@ def _terrain_objective_class() -> type:
 
 
 def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float],
-                         b: tuple[float, float], step: float) -> float:
-    """The integral of terrain cost along a->b by the midpoint rule with pieces <= step."""
+                         b: tuple[float, float], step: float,
+                         batch: Callable[[Any], Any] | None = None) -> float:
+    """The integral of terrain cost along a->b by the midpoint rule with pieces <= step.
+
+    `batch` (a world's `terrain_costs(points)`, when it has one) evaluates every midpoint in
+    one call; the midpoints and the summation order are the same, so the result is identical.
+    """
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
         return 0.0
     n = max(1, int(math.ceil(length / step)))
+    if batch is not None:
+        import numpy as np
+
+        t = (np.arange(n) + 0.5) / n
+        points = np.column_stack((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t))
+        return sum(np.asarray(batch(points), dtype=float).tolist()) * length / n
     total = 0.0
     for k in range(n):
         t = (k + 0.5) / n
@@ -439,7 +453,8 @@ def build_query(problem: Problem, resolution: float | None) -> OmplQuery:
     pdef.setStartAndGoalStates(start, goal, _goal_tolerance(world))
     if world.has_terrain:
         step = world.default_resolution / 2
-        objective = _terrain_objective_class()(si, world.terrain_cost, step)
+        objective = _terrain_objective_class()(si, world.terrain_cost, step,
+                                               getattr(world, "terrain_costs", None))
         objective_name = "terrain_integral"
     else:
         objective = ob.PathLengthOptimizationObjective(si)

@@ -173,6 +173,15 @@ class FclWorld(World):
                 cost = max(cost, region.cost)
         return cost
 
+    def terrain_costs(self, points: Any) -> np.ndarray:
+        """`terrain_cost` of each of (N, 2) points in one vectorised pass (for path integrals)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        cost = np.ones(len(p))
+        for region in self.scene.terrain:
+            inside = region.shape.signed_distance(p) < 0.0
+            cost[inside] = np.maximum(cost[inside], region.cost)
+        return cost
+
     @property
     def has_terrain(self) -> bool:
         return any(region.cost != 1.0 for region in self.scene.terrain)
