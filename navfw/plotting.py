@@ -48,7 +48,8 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
             im = ax.imshow(shown, origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
                            cmap=greys, alpha=0.7, interpolation="nearest", zorder=0.5,
                            vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
-            ax.figure.colorbar(im, ax=ax, fraction=0.04, label="terrain cost")
+            ax.figure.colorbar(im, ax=ax, location="bottom", fraction=0.035, pad=0.1,
+                               label="terrain cost")  # the legend is on the right
     for shape in drawing.shapes:
         if shape["shape"] == "circle":
             patch = Circle(shape["center"], shape["radius"])
@@ -91,7 +92,8 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
 
     d = plan.drawing
     if show_search and len(d.edges):
-        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2))
+        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
+                                         label=f"search tree / roadmap ({len(d.edges)} edges)"))
     if show_search and len(d.expanded):
         ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
                 label=f"expanded ({len(d.expanded)})", zorder=3)
@@ -152,7 +154,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              estimates: np.ndarray | None = None, snapshots: Any = ()) -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.2, 8.4))
+    fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
     draw_plan(ax, plan)
     for k, replan in enumerate(replans):
@@ -171,12 +173,25 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper right", fontsize=6.5, framealpha=0.85)
+    # Outside the map, so it never hides the goal, the path or an obstacle.
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
+              borderaxespad=0.0)
     fig.tight_layout()
     if out is not None:
-        fig.savefig(out, dpi=130)
+        fig.savefig(out, dpi=130, bbox_inches="tight")
         plt.close(fig)
     return fig
+
+
+def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
+    """Inches for a map of this shape (about 7.5 in on its long side) plus room for the legend."""
+    grid = world_drawing.grid
+    if grid is None:
+        return (8.4, 8.4)
+    b = grid.bounds
+    w, h = b.xmax - b.xmin, b.ymax - b.ymin
+    scale = 7.5 / max(w, h, 1e-9)
+    return (max(3.0, w * scale) + 2.0, max(2.5, h * scale) + 0.8)
 
 
 def plot_result(result: Any, out: str | Path) -> Path:
