@@ -362,7 +362,8 @@ class Simulation:
         hit = self.p.world.trajectory_collision(np.array([[moved.x, moved.y]]), self.robot.radius)
         if hit is not None:
             self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
-            raise _RunEnded("collision", f"the perturbation put the robot inside {hit[1]}")
+            raise _RunEnded("collision", f"the perturbation moved the robot to ({moved.x:.3f}, "
+                                         f"{moved.y:.3f}), where it hits {hit[1]}")
         return True
 
     def _record(self, status: str, message: str) -> None:

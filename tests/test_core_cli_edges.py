@@ -147,3 +147,15 @@ def test_case_on_a_world_without_cases_says_so(capsys, tmp_path):
                        "--case", "fine-a", "--no-save")
     assert code == 2
     one_line_error(err, "world 'scene' has no built-in cases (so no case 'fine-a')")
+
+
+@pytest.mark.parametrize("perturb,needle", [
+    ("15:100,100", "where it hits the bounds"),       # was "put the robot inside the bounds"
+    ("15:0.43,-0.09", "where it hits landmark 7"),
+])
+def test_a_perturbation_into_a_collision_says_where_and_what(capsys, perturb, needle):
+    code, out, _ = cli(capsys, "run", "--controller", "p", "--perturb", perturb, "--no-save")
+    assert code == 1
+    status = out.splitlines()[0]
+    assert status.startswith("status        collision") and needle in status, status
+    assert "inside the bounds" not in status
