@@ -32,8 +32,8 @@ def run_status(plan_status: PlanStatus, mode: str) -> str:
     """The run status for a run that ended at planning (or plan-only runs)."""
     if plan_status is PlanStatus.SOLVED:
         return "planned"
-    if plan_status is PlanStatus.APPROXIMATE:
-        return "no_path"
+    if plan_status is PlanStatus.APPROXIMATE:  # the budget ended short of the goal, as timeout:
+        return "timeout"                        # a sampling planner proves no "no_path"
     return plan_status.value
 
 

@@ -35,7 +35,7 @@ class PlanStatus(str, Enum):
 
 _STATUS_ERRORS = {
     PlanStatus.NO_PATH: errors.NoPathFound,
-    PlanStatus.APPROXIMATE: errors.NoPathFound,
+    PlanStatus.APPROXIMATE: errors.PlannerTimedOut,   # the budget ended short of the goal
     PlanStatus.TIMEOUT: errors.PlannerTimedOut,
     PlanStatus.STUCK: errors.PlannerStuck,
     PlanStatus.INVALID_START: errors.InvalidStart,

@@ -223,6 +223,11 @@ class OmplPlanner(Planner):
             points, cost = repaired, _path_cost(repaired, problem)
             stats.extra["path_repaired"] = ("OMPL's path did not begin at the start; the free "
                                             "straight motion from the start was prepended")
+        if math.dist(points[0], problem.start) > 1e-9 and approximate:
+            # AORRTC's best approximate path can be its goal tree's: no path from the start.
+            return Plan(PlanStatus.TIMEOUT, stats=stats, drawing=drawing,
+                        message=f"OMPL {self.ompl_name} found no path from the start within "
+                                f"{_budget_words(p, budget)} (its closest approach grows from the goal)")
         if math.dist(points[0], problem.start) > 1e-9:
             return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
                         message=f"OMPL {self.ompl_name} returned a path that does not begin at the "
