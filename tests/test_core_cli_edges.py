@@ -159,3 +159,10 @@ def test_a_perturbation_into_a_collision_says_where_and_what(capsys, perturb, ne
     status = out.splitlines()[0]
     assert status.startswith("status        collision") and needle in status, status
     assert "inside the bounds" not in status
+
+
+def test_show_prints_an_empty_default_visibly(capsys):
+    code, out, _ = cli(capsys, "show", "world", "movingai")
+    assert code == 0
+    line = next(l for l in out.splitlines() if l.strip().startswith("file "))
+    assert 'default ""' in line

@@ -34,4 +34,6 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _default(value: object) -> str:
+    if value == "":
+        return '""'  # an empty string (e.g. a file the user must give) would print as nothing
     return "none" if value is None else f"{value:g}" if isinstance(value, float) else str(value)
