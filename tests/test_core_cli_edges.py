@@ -166,3 +166,14 @@ def test_show_prints_an_empty_default_visibly(capsys):
     assert code == 0
     line = next(l for l in out.splitlines() if l.strip().startswith("file "))
     assert 'default ""' in line
+
+
+@pytest.mark.parametrize("line,needle", [
+    ('{"a": 1}', "line 1 is not a navfw run record (no id, world"),
+    ("[1]", "line 1 is not a navfw run record (not a JSON object)"),
+])
+def test_report_only_on_foreign_jsonl_is_bad_input(capsys, tmp_path, line, needle):
+    (tmp_path / "runs.jsonl").write_text(line + "\n")
+    code, _, err = cli(capsys, "bench", "--report-only", "--out", str(tmp_path), "--no-plots")
+    assert code == 2  # was an internal error (KeyError / TypeError)
+    one_line_error(err, needle)

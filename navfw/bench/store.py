@@ -31,12 +31,21 @@ def read_runs(path: str | Path) -> list[dict[str, Any]]:
         if not line.strip():
             continue
         try:
-            records.append(json.loads(line))
+            record = json.loads(line)
         except ValueError:
             if n == len(lines):      # the last line, cut by a kill: not a record
                 break
             raise BadInput(f"{path}: line {n} is not a JSON record") from None
+        missing = [k for k in RECORD_KEYS if k not in record] if isinstance(record, dict) else None
+        if missing is None or missing:
+            raise BadInput(f"{path}: line {n} is not a navfw run record"
+                           + (f" (no {', '.join(missing)})" if missing else " (not a JSON object)"))
+        records.append(record)
     return records
+
+
+#: Keys every run record has (the report and --resume rely on them).
+RECORD_KEYS = ("id", "world", "query", "planner", "seed", "status", "solved", "time_s")
 
 
 class RunStore:
