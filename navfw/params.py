@@ -40,7 +40,7 @@ class ParamSpec:
     def describe_type(self) -> str:
         """A short human description of the accepted values, e.g. 'float in [0, 1]'."""
         if self.choices is not None:
-            text = " | ".join(str(c) for c in self.choices)
+            text = " | ".join(_show(c) for c in self.choices)
         else:
             text = self.type.__name__
             if self.low is not None or self.high is not None:
@@ -63,8 +63,9 @@ class ParamSpec:
                 f"{where}: {value!r} is not a valid {self.describe_type()}") from None
         if self.choices is not None and typed not in self.choices:
             hint = suggest(str(typed), [str(c) for c in self.choices])
+            shown = repr(typed) if isinstance(typed, str) else _show(typed)
             raise ParameterError(
-                f"{where}: {typed!r} is not one of {self.describe_type()}{hint}")
+                f"{where}: {shown} is not one of {self.describe_type()}{hint}")
         if self.low is not None and typed < self.low or self.high is not None and typed > self.high:
             raise ParameterError(f"{where}: {typed!r} is out of range ({self.describe_type()})")
         return typed
@@ -168,3 +169,15 @@ def suggest(word: str, candidates: Sequence[str]) -> str:
 
 def _fmt(x: float) -> str:
     return f"{x:g}"
+
+
+def _show(value: Any) -> str:
+    """A choice as the user would type it: sqrt2 rather than 1.4142135623730951, true not True."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        for word, number in _FLOAT_WORDS.items():
+            if "(" not in word and value == number:
+                return word
+        return _fmt(value)
+    return str(value)

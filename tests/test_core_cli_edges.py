@@ -177,3 +177,10 @@ def test_report_only_on_foreign_jsonl_is_bad_input(capsys, tmp_path, line, needl
     code, _, err = cli(capsys, "bench", "--report-only", "--out", str(tmp_path), "--no-plots")
     assert code == 2  # was an internal error (KeyError / TypeError)
     one_line_error(err, needle)
+
+
+def test_fixed_choices_are_shown_as_the_user_types_them():
+    with pytest.raises(errors.ParameterError, match=r"diagonal_cost: 1 is not one of sqrt2$"):
+        navfw.create("planner", "theta-star", diagonal_cost=1)
+    with pytest.raises(errors.ParameterError, match=r"corner_cutting: true is not one of false$"):
+        navfw.create("planner", "jps", corner_cutting=True)
