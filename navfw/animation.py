@@ -79,11 +79,16 @@ def options_from_args(args: argparse.Namespace, path: str) -> AnimationOptions:
             flag = "--" + name.replace("_", "-")
             raise BadInput(f"{flag}: {value} is out of range [{low}, {high}]")
     d = AnimationOptions()
+
+    def given(name: str, default: int) -> int:
+        value = getattr(args, name, None)
+        return default if value is None else value
+
     return AnimationOptions(stride=getattr(args, "animate_stride", None),
-                            max_frames=getattr(args, "animate_max_frames", d.max_frames),
-                            dpi=getattr(args, "animate_dpi", d.dpi),
-                            fps=getattr(args, "animate_fps", d.fps),
-                            tree_frames=getattr(args, "animate_tree_frames", d.tree_frames))
+                            max_frames=given("animate_max_frames", d.max_frames),
+                            dpi=given("animate_dpi", d.dpi),
+                            fps=given("animate_fps", d.fps),
+                            tree_frames=given("animate_tree_frames", d.tree_frames))
 
 
 def check_target(path: str | Path) -> None:

@@ -184,3 +184,15 @@ def test_fixed_choices_are_shown_as_the_user_types_them():
         navfw.create("planner", "theta-star", diagonal_cost=1)
     with pytest.raises(errors.ParameterError, match=r"corner_cutting: true is not one of false$"):
         navfw.create("planner", "jps", corner_cutting=True)
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["run", "--animate-fps", "5", "--no-save"], "--animate-fps shape an animation: add --animate"),
+    (["run", "--no-save", "--out", "somewhere"], "--no-save writes nothing, --out says where"),
+])
+def test_flags_that_would_be_ignored_are_refused(capsys, tmp_path, monkeypatch, args, needle):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, *args)
+    assert code == 2 and out == ""
+    one_line_error(err, needle)
+    assert not (tmp_path / "somewhere").exists()

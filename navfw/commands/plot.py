@@ -51,6 +51,8 @@ def main(args: argparse.Namespace) -> int:
     from navfw.results import load_result
 
     data = load_result(args.result)
+    from navfw.animation_options import check_used
+    check_used(args, args.animate)
     options = options_from_args(args, args.animate) if args.animate else None
     out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
     _check_picture(out)

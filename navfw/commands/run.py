@@ -113,6 +113,8 @@ def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
     from navfw.runner import build, run_pipeline
 
+    if args.no_save and args.out is not None:
+        raise BadInput("--no-save writes nothing, --out says where to write: give one of them")
     if args.replay is not None:
         return replay(args)
     scenario: dict[str, Any] = {}
@@ -196,6 +198,8 @@ def _write(result: Any, out: Path | None) -> None:
 
 def _animation_options(args: argparse.Namespace, animate: str | None):
     """Validate the animation flags before the run (a bad file type should not cost a run)."""
+    from navfw.animation_options import check_used
+    check_used(args, animate)
     if not animate:
         return None
     from navfw.animation import options_from_args
