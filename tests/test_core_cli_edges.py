@@ -196,3 +196,11 @@ def test_flags_that_would_be_ignored_are_refused(capsys, tmp_path, monkeypatch, 
     assert code == 2 and out == ""
     one_line_error(err, needle)
     assert not (tmp_path / "somewhere").exists()
+
+
+def test_driving_flags_in_a_plan_only_run_are_refused(capsys):
+    code, out, err = cli(capsys, "run", "--perturb", "15:0,-1.2", "--max-time", "5", "--no-save")
+    assert code == 2 and out == ""
+    one_line_error(err, "--perturb, --max-time only matter when the robot drives")
+    code, out, _ = cli(capsys, "run", "--mode", "follow", "--max-time", "500", "--no-save")
+    assert code == 0 and "robot         unicycle + p" in out

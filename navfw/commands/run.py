@@ -122,6 +122,12 @@ def main(args: argparse.Namespace) -> int:
         from navfw.scenario import load_scenario
         scenario = load_scenario(args.scenario)
     config = config_from_args(args, scenario)
+    driving = [f for f in ("perturb", "waypoint_threshold", "goal_threshold", "max_time")
+               if getattr(args, f) is not None]
+    if driving and config.controller is None and config.mode in (None, "plan"):
+        flags = ", ".join("--" + f.replace("_", "-") for f in driving)
+        raise BadInput(f"{flags} only matter when the robot drives: add --controller NAME "
+                       "(e.g. p), or drop them")
     if config.controller is None and (config.mode in ("follow", "interleave")):
         from dataclasses import replace
         from navfw.runner import PluginChoice
