@@ -21,14 +21,15 @@ def compare(recorded: dict[str, Any], result: Any) -> list[Check]:
     """Compare a recorded result.json (as a dict) with a fresh RunResult, exactly (bit for bit)."""
     new = result.to_dict()
     checks = [_same("status", recorded.get("status"), new["status"]),
-              _same("plan status", recorded["plan"]["status"], new["plan"]["status"]),
-              _arrays("plan path", recorded["plan"]["path"], new["plan"]["path"], 2),
+              _same("plan status", (recorded.get("plan") or {}).get("status"), new["plan"]["status"]),
+              _arrays("plan path", (recorded.get("plan") or {}).get("path"), new["plan"]["path"], 2),
               _same("replans", recorded.get("replans"), new["replans"]),
               _arrays("trajectory", recorded.get("trajectory") or [], new["trajectory"], 4)]
     if recorded.get("estimates") is not None or new["estimates"] is not None:
         checks.append(_arrays("estimates", recorded.get("estimates") or [], new["estimates"] or [], 4))
-    for k, (a, b) in enumerate(zip(recorded.get("replan_plans", []), new["replan_plans"])):
-        checks.append(_arrays(f"replan {k + 1} path", a["path"], b["path"], 2))
+    for k, (a, b) in enumerate(zip(recorded.get("replan_plans") or [], new["replan_plans"])):
+        checks.append(_arrays(f"replan {k + 1} path", a.get("path") if isinstance(a, dict) else a,
+                              b["path"], 2))
     checks.append(_same("collision", recorded.get("collision"), new["collision"]))
     return checks
 
@@ -38,7 +39,10 @@ def _same(what: str, a: Any, b: Any) -> Check:
 
 
 def _arrays(what: str, a: Any, b: Any, width: int) -> Check:
-    a = np.asarray(a, dtype=float).reshape(-1, width)
+    try:
+        a = np.asarray(a, dtype=float).reshape(-1, width)
+    except (TypeError, ValueError):
+        return Check(what, False, f"the recorded value is not rows of {width} numbers")
     b = np.asarray(b, dtype=float).reshape(-1, width)
     if a.shape != b.shape:
         return Check(what, False, f"recorded {len(a)} rows, replayed {len(b)}")

@@ -152,7 +152,9 @@ def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
 
         perturb = inputs.get("perturb")
         case = inputs.get("case")
-        start, goal = tuple(inputs["start"]), tuple(inputs["goal"])
+        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
+        if len(start) != 2 or len(goal) != 2 or not all(map(math.isfinite, start + goal)):
+            raise ValueError(f"start and goal must be [x, y] points, got {inputs['start']!r}, {inputs['goal']!r}")
         return RunConfig(
             world=choice("world"), planner=choice("planner"), robot=choice("robot"),
             controller=choice("controller"), estimator=choice("estimator"),

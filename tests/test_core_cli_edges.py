@@ -204,3 +204,34 @@ def test_driving_flags_in_a_plan_only_run_are_refused(capsys):
     one_line_error(err, "--perturb, --max-time only matter when the robot drives")
     code, out, _ = cli(capsys, "run", "--mode", "follow", "--max-time", "500", "--no-save")
     assert code == 0 and "robot         unicycle + p" in out
+
+
+def _broken_copy(tmp_path, capsys, edit):
+    code, _, _ = cli(capsys, "run", "--case", "coarse-a", "--out", str(tmp_path / "run"))
+    assert code == 0
+    data = json.loads((tmp_path / "run" / "result.json").read_text())
+    edit(data)
+    path = tmp_path / "broken.json"
+    path.write_text(json.dumps(data))
+    return str(path)
+
+
+@pytest.mark.parametrize("edit,plot_needle,replay_needle", [
+    (lambda d: d["plan"].update(path="x"), "malformed result.json", None),
+    (lambda d: d["plan"].update(status="weird"), "'weird' is not a valid PlanStatus", None),
+    (lambda d: d["inputs"].update(start="x", case=None), "malformed result.json",
+     "its `inputs` are incomplete or malformed"),
+])
+def test_malformed_fields_of_a_result_are_bad_input_for_plot_and_replay(
+        tmp_path, capsys, edit, plot_needle, replay_needle):
+    path = _broken_copy(tmp_path, capsys, edit)
+    code, _, err = cli(capsys, "plot", path, "--out", str(tmp_path / "p.png"))
+    assert code == 2
+    one_line_error(err, plot_needle)
+    code, out, err = cli(capsys, "run", "--replay", path)
+    assert "Traceback" not in err and "internal error" not in err
+    if replay_needle:
+        assert code == 2
+        one_line_error(err, replay_needle)
+    else:
+        assert code == 1 and "DIFFERS" in out   # a replay says what does not match

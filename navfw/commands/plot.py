@@ -60,13 +60,20 @@ def main(args: argparse.Namespace) -> int:
         raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
     inputs = data["inputs"]
     world = world_of(inputs, args.result)
-    trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
-    robot = inputs.get("robot") or {}
-    plot_run(world.drawing(), saved_plan(data["plan"]), tuple(inputs["start"]), tuple(inputs["goal"]),
-             trajectory=trajectory if len(trajectory) > 1 else None,
-             replans=[saved_plan(p) for p in data.get("replan_plans", [])],
-             title=title_of(inputs, data.get("status", "")), out=out,
-             footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0))
+    try:  # everything read from the file, checked before drawing
+        trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
+        robot = inputs.get("robot") or {}
+        plan = saved_plan(data["plan"])
+        replans = [saved_plan(p) for p in data.get("replan_plans", [])]
+        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
+        if len(start) != 2 or len(goal) != 2:
+            raise ValueError("start and goal must be [x, y]")
+        footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
+    plot_run(world.drawing(), plan, start, goal,
+             trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
+             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.animation import animate
