@@ -235,3 +235,10 @@ def test_malformed_fields_of_a_result_are_bad_input_for_plot_and_replay(
         one_line_error(err, replay_needle)
     else:
         assert code == 1 and "DIFFERS" in out   # a replay says what does not match
+
+
+def test_compare_on_a_world_without_cases_says_what_to_do(capsys, tmp_path):
+    code, _, err = cli(capsys, "compare", "--world", "movingai", "--out", str(tmp_path / "c"))
+    assert code == 2  # it used to suggest --set, which compare does not have
+    one_line_error(err, "world 'movingai' has none (worlds with cases: hw0")
+    assert "--set" not in err

@@ -31,6 +31,12 @@ def main(args: argparse.Namespace) -> int:
     from navfw.commands.bench import execute
     from navfw.errors import BadInput
 
+    world_cls = registry.load("world", args.world)
+    if not getattr(world_cls, "cases", None):
+        with_cases = [n for n in registry.names("world") if _has_cases(registry, n)]
+        raise BadInput(f"navfw compare runs a world's built-in cases and world {args.world!r} has "
+                       f"none (worlds with cases: {', '.join(with_cases)}); for other worlds write "
+                       "an experiment file (`navfw bench --example`)")
     installed = registry.names("planner")
     if args.planners:
         planners = [p.strip() for p in args.planners.split(",") if p.strip()]
@@ -50,3 +56,13 @@ def main(args: argparse.Namespace) -> int:
     if missing:
         print(f"(not installed, skipped: {', '.join(missing)})")
     return execute(exp, args, args.out or f"compare-{args.world}")
+
+
+def _has_cases(registry, name: str) -> bool:
+    """Whether world `name` has built-in cases (False for a plugin that does not load)."""
+    from navfw.errors import NavfwError
+
+    try:
+        return bool(getattr(registry.load("world", name), "cases", None))
+    except NavfwError:
+        return False
