@@ -114,6 +114,9 @@ def build(config: RunConfig) -> Pipeline:
     elif case_name is not None:
         raise errors.BadInput("give either --case or --start/--goal, not both")
     if case_name is not None:
+        if not world_cls.cases:
+            raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
+                                     f"case {case_name!r}); give --start X,Y and --goal X,Y")
         if case_name not in world_cls.cases:
             raise errors.UnknownCase(
                 f"world {config.world.name!r} has no case {case_name!r}"
@@ -124,6 +127,11 @@ def build(config: RunConfig) -> Pipeline:
     world = world_cls(**world_params)
     planner = registry.create("planner", config.planner.name, **config.planner.params)
     mode = config.mode or ("interleave" if config.controller is not None else "plan")
+    if mode == "plan" and (config.controller is not None or config.estimator is not None):
+        unused = [f"{kind} {c.name!r}" for kind, c in (("controller", config.controller),
+                                                        ("estimator", config.estimator)) if c is not None]
+        raise errors.BadInput(f"mode 'plan' drives no robot, so the {' and '.join(unused)} would be "
+                              "ignored: drop it (and its --set), or use --mode follow or interleave")
     robot = controller = estimator = None
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice("unicycle")
@@ -354,7 +362,8 @@ class Simulation:
         hit = self.p.world.trajectory_collision(np.array([[moved.x, moved.y]]), self.robot.radius)
         if hit is not None:
             self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
-            raise _RunEnded("collision", f"the perturbation put the robot inside {hit[1]}")
+            raise _RunEnded("collision", f"the perturbation moved the robot to ({moved.x:.3f}, "
+                                         f"{moved.y:.3f}), where it hits {hit[1]}")
         return True
 
     def _record(self, status: str, message: str) -> None:

@@ -35,6 +35,12 @@ def main(args: argparse.Namespace) -> int:
     from navfw.commands.bench import execute
     from navfw.errors import BadInput
 
+    world_cls = registry.load("world", args.world)
+    if not getattr(world_cls, "cases", None):
+        with_cases = [n for n in registry.names("world") if _has_cases(registry, n)]
+        raise BadInput(f"navfw compare runs a world's built-in cases and world {args.world!r} has "
+                       f"none (worlds with cases: {', '.join(with_cases)}); for other worlds write "
+                       "an experiment file (`navfw bench --example`)")
     installed = registry.names("planner")
     if args.planners:
         planners = [p.strip() for p in args.planners.split(",") if p.strip()]
@@ -90,3 +96,13 @@ def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, st
     if "time_limit" in declared:
         return entry, f"{seconds:g} s time limit"
     return entry, "runs to completion"
+
+
+def _has_cases(registry, name: str) -> bool:
+    """Whether world `name` has built-in cases (False for a plugin that does not load)."""
+    from navfw.errors import NavfwError
+
+    try:
+        return bool(getattr(registry.load("world", name), "cases", None))
+    except NavfwError:
+        return False

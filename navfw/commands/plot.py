@@ -46,21 +46,34 @@ def main(args: argparse.Namespace) -> int:
     import numpy as np
 
     from navfw.animation import options_from_args, title_of, view_of_saved
+    from navfw.errors import BadInput
     from navfw.plotting import plot_run
     from navfw.results import load_result
 
     data = load_result(args.result)
+    from navfw.animation_options import check_used
+    check_used(args, args.animate)
     options = options_from_args(args, args.animate) if args.animate else None
+    out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
+    _check_picture(out)
+    if not isinstance(data.get("inputs"), dict) or not isinstance(data.get("plan"), dict):
+        raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
     inputs = data["inputs"]
     world = world_of(inputs, args.result)
-    out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
-    trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
-    robot = inputs.get("robot") or {}
-    plot_run(world.drawing(), saved_plan(data["plan"]), tuple(inputs["start"]), tuple(inputs["goal"]),
-             trajectory=trajectory if len(trajectory) > 1 else None,
-             replans=[saved_plan(p) for p in data.get("replan_plans", [])],
-             title=title_of(inputs, data.get("status", "")), out=out,
-             footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0))
+    try:  # everything read from the file, checked before drawing
+        trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
+        robot = inputs.get("robot") or {}
+        plan = saved_plan(data["plan"])
+        replans = [saved_plan(p) for p in data.get("replan_plans", [])]
+        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
+        if len(start) != 2 or len(goal) != 2:
+            raise ValueError("start and goal must be [x, y]")
+        footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
+    plot_run(world.drawing(), plan, start, goal,
+             trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
+             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.animation import animate
@@ -68,3 +81,19 @@ def main(args: argparse.Namespace) -> int:
         info = animate(view_of_saved(data, world), args.animate, options)
         print(f"animated      {info.path} ({len(info.frames)} frames, {info.size[0]}x{info.size[1]} px)")
     return 0
+
+
+#: Picture formats `--out` accepts (what matplotlib's Agg backend writes).
+PICTURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".webp", ".tif", ".tiff", ".eps", ".ps")
+
+
+def _check_picture(out: Path) -> None:
+    """Reject an --out matplotlib cannot write before rebuilding the world."""
+    from navfw.errors import BadInput
+
+    if out.suffix.lower() not in PICTURE_SUFFIXES:
+        raise BadInput(f"--out {str(out)!r}: the picture must end in {', '.join(PICTURE_SUFFIXES)}")
+    if out.is_dir():
+        raise BadInput(f"--out {str(out)!r}: is a directory; give a file name such as plot.png")
+    from navfw.commands.common import prepare_out
+    prepare_out(out.parent, f"--out {str(out)!r}: its folder")

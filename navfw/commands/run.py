@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets
+from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets, prepare_out
 
 #: Flags that define a run (so they cannot be combined with --replay).
 RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
@@ -57,6 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None = None):
     """A RunConfig from parsed arguments laid over a scenario (all value errors are BadInput)."""
+    from navfw.errors import BadInput
     from navfw.runner import Perturb, PluginChoice, RunConfig
 
     scenario = scenario or {}
@@ -75,6 +76,8 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         return PluginChoice(name or DEFAULT_PLUGIN[kind], params)
 
     if args.start is not None or args.goal is not None:
+        if args.case is not None:
+            raise BadInput("give either --case or --start/--goal, not both")
         case = None
         start = None if args.start is None else parse_point(args.start, "--start")
         goal = None if args.goal is None else parse_point(args.goal, "--goal")
@@ -110,6 +113,8 @@ def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
     from navfw.runner import build, run_pipeline
 
+    if args.no_save and args.out is not None:
+        raise BadInput("--no-save writes nothing, --out says where to write: give one of them")
     if args.replay is not None:
         return replay(args)
     scenario: dict[str, Any] = {}
@@ -117,19 +122,28 @@ def main(args: argparse.Namespace) -> int:
         from navfw.scenario import load_scenario
         scenario = load_scenario(args.scenario)
     config = config_from_args(args, scenario)
+    driving = [f for f in ("perturb", "waypoint_threshold", "goal_threshold", "max_time")
+               if getattr(args, f) is not None]
+    if driving and config.controller is None and config.mode in (None, "plan"):
+        flags = ", ".join("--" + f.replace("_", "-") for f in driving)
+        raise BadInput(f"{flags} only matter when the robot drives: add --controller NAME "
+                       "(e.g. p), or drop them")
     if config.controller is None and (config.mode in ("follow", "interleave")):
         from dataclasses import replace
         from navfw.runner import PluginChoice
         config = replace(config, controller=PluginChoice("p"))
     animate = args.animate or scenario.get("animate")
     options = _animation_options(args, animate)
+    out = None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT)
     pipeline = build(config)
+    if out is not None:
+        prepare_out(out)
     result = run_pipeline(pipeline)
     if result.status in ("invalid_start", "invalid_goal"):
         _print(result.summary_lines())
         raise BadInput(result.message)
     # Files first: a closed stdout (`| head`) must not lose them.
-    wrote = _write(result, None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT))
+    wrote = _write(result, out)
     if animate:
         _animate(result, animate, options)
     _print(result.summary_lines() + wrote)
@@ -158,6 +172,8 @@ def replay(args: argparse.Namespace) -> int:
                        "(to change a recorded run, write a scenario file)")
     recorded = load_result(args.replay)
     options = _animation_options(args, args.animate)
+    if not args.no_save and args.out is not None:
+        prepare_out(args.out)
     if "inputs" not in recorded:
         raise BadInput(f"{args.replay}: has no `inputs` to replay")
     config = config_from_inputs(recorded["inputs"], args.replay)
@@ -195,6 +211,8 @@ def _write(result: Any, out: Path | None) -> list[str]:
 
 def _animation_options(args: argparse.Namespace, animate: str | None):
     """Validate the animation flags before the run (a bad file type should not cost a run)."""
+    from navfw.animation_options import check_used
+    check_used(args, animate)
     if not animate:
         return None
     from navfw.animation import options_from_args
