@@ -4,8 +4,19 @@ On MovingAI maps and a seeded random 512x512 grid (20% blocked), with seeded ran
 between cells of the map's largest connected region, it times:
   * navfw `astar` and pyastar2d on the same problem: diagonal cost 1, corner cutting allowed;
   * navfw `astar` on the sqrt(2) problem without corner cutting, checking every cost against
-    scipy's Dijkstra, and `pathfinding` (pure Python) on the same problem (fewer queries).
+    scipy's Dijkstra, and `pathfinding` (pure Python) on the same problem and queries.
 Median wall times per map, their ratios, and navfw's expanded nodes per second.
+
+Each side is timed the way a user calls it, one query after another on a grid built once:
+  * navfw: one `gridsearch.astar(blocked, start, goal, options)` call, which resets its search
+    state (an O(1) stamp), runs the kernel and returns the path and closed list as arrays;
+  * pyastar2d: one `astar_path(weights, start, goal, allow_diagonal)` call (the float32 weight
+    grid is built once per map, as a user would);
+  * pathfinding: one `AStarFinder.find_path(start, end, grid)` call. `find_path` resets the
+    grid's nodes itself (`Grid.cleanup`, O(cells) in Python) whenever the grid was used
+    before, which a user must do between queries (or build a new Grid, slower); an untimed
+    warm-up query makes every timed call include that reset, as in a user's steady state. The
+    reset's own cost is measured separately and printed, with the speedup without it.
 
     pip install -e ".[bench]"
     python benchmarks/grid_search.py [--maps ../shared/movingai] [--queries 100]
@@ -113,47 +124,53 @@ def bench_map(name: str, blocked: np.ndarray, n_queries: int, n_pathfinding: int
         truth = oracle_cost(graph, nx, s, t, r2.cost + 1e-6)
         if r2.status != "solved" or not math.isclose(r2.cost, truth, rel_tol=1e-12):
             row["oracle_mismatch"] += 1
-    row["pf"], row["pf_nav"], row["pf_mismatch"] = bench_pathfinding(blocked, qs[:n_pathfinding], graph)
-    row["pf_nav"] = row["nav2"][:len(row["pf"])]
+        row.setdefault("truth", []).append(truth)
+    pf_qs = qs[:n_pathfinding]
+    row["pf"], row["pf_reset"], row["pf_mismatch"] = bench_pathfinding(blocked, pf_qs, row["truth"])
+    row["pf_nav"] = row["nav2"][:len(pf_qs)]
     return row
 
 
-def bench_pathfinding(blocked: np.ndarray, qs, graph) -> tuple[list[float], list[float], int]:
-    """Times of `pathfinding`'s A* (octile, no corner cutting) on the sqrt(2) problem."""
+def bench_pathfinding(blocked: np.ndarray, qs, truths: list[float]) -> tuple[list[float], float, int]:
+    """`pathfinding`'s A* (octile, no corner cutting) on the sqrt(2) problem: the wall time of
+    each `find_path` call (its built-in grid reset included), the median time of that reset
+    alone, and how many of its path costs differ from the oracle's."""
     from pathfinding.core.diagonal_movement import DiagonalMovement
     from pathfinding.core.grid import Grid
     from pathfinding.finder.a_star import AStarFinder
 
     grid = Grid(matrix=(~blocked).astype(int).tolist())
     finder = AStarFinder(diagonal_movement=DiagonalMovement.only_when_no_obstacle)
+    finder.find_path(grid.node(*qs[0][0]), grid.node(*qs[0][1]), grid)   # warm-up: grid now dirty
     times, mismatch = [], 0
-    nx = blocked.shape[1]
-    for s, t in qs:
+    for (s, t), truth in zip(qs, truths):
+        assert grid.dirty                  # so find_path resets the grid inside the timed call
         start, end = grid.node(*s), grid.node(*t)
         dt, (path, _) = timed(finder.find_path, start, end, grid)
         times.append(dt)
         cells = np.array([(p.x, p.y) if hasattr(p, "x") else tuple(p) for p in path])
-        cost = gs.path_cost(cells, SQRT2)
-        if not math.isclose(cost, oracle_cost(graph, nx, s, t, cost + 1e-6), rel_tol=1e-9):
+        if not math.isclose(gs.path_cost(cells, SQRT2), truth, rel_tol=1e-9):
             mismatch += 1
-        grid.cleanup()
-    return times, [], mismatch
+    resets = [timed(grid.cleanup)[0] for _ in range(5)]
+    return times, statistics.median(resets), mismatch
 
 
 def report(rows: list[dict], n_pathfinding: int) -> bool:
     med = statistics.median
     ok = True
     print(f"{'map':<16} {'size':>9} {'navfw d1':>9} {'pyastar2d':>9} {'ratio':>6} | "
-          f"{'navfw √2':>9} {'Mexp/s':>6} {'oracle':>7} | {'pathfinding':>11} {'speedup':>8}")
+          f"{'navfw √2':>9} {'Mexp/s':>6} {'oracle':>7} | {'pathfinding':>11} {'(reset)':>8} "
+          f"{'speedup':>8} {'w/o reset':>9}")
     for r in rows:
         n1, pa, n2 = med(r["nav1"]), med(r["pya"]), med(r["nav2"])
         ratio = n1 / pa
         rate = r["expanded"] / sum(r["nav2"])
-        speedup = med(r["pf"]) / med(r["pf_nav"]) if r["pf"] else math.nan
+        speedup = med(r["pf"]) / med(r["pf_nav"])
+        search_only = (med(r["pf"]) - r["pf_reset"]) / med(r["pf_nav"])
         oracle = f"{r['queries'] - r['oracle_mismatch']}/{r['queries']}"
         print(f"{r['map']:<16} {r['size']:>9} {n1 * 1e3:7.3f}ms {pa * 1e3:7.3f}ms {ratio:6.2f} | "
               f"{n2 * 1e3:7.3f}ms {rate / 1e6:6.2f} {oracle:>7} | {med(r['pf']) * 1e3:9.1f}ms "
-              f"{speedup:7.0f}x")
+              f"{r['pf_reset'] * 1e3:6.1f}ms {speedup:7.0f}x {search_only:8.0f}x")
         ok &= ratio <= TARGETS["pyastar2d_ratio"] and r["oracle_mismatch"] == 0
         ok &= speedup >= TARGETS["pathfinding_speedup"] and r["same_cost_mismatch"] == 0
         if r["map"] == "orz900d":
@@ -163,12 +180,17 @@ def report(rows: list[dict], n_pathfinding: int) -> bool:
           f"{sum(r['queries'] for r in rows)} queries);")
     print("'navfw √2': sqrt(2) diagonals, no corner cutting, cost checked against scipy Dijkstra "
           "('oracle': equal/total); Mexp/s = navfw expanded nodes per second on that problem;")
-    print(f"pathfinding: same √2 problem on the first {n_pathfinding} queries of each map only "
-          "(it is slow), speedup = its median / navfw's median on those same queries "
-          f"(its costs: {sum(len(r['pf']) - r['pf_mismatch'] for r in rows)}/"
-          f"{sum(len(r['pf']) for r in rows)} optimal).")
+    n_pf = min(len(r["pf"]) for r in rows)
+    print(f"pathfinding: same √2 problem, first {n_pf} queries of each map, one find_path call "
+          "each, which includes its own grid reset (Grid.cleanup, median time in '(reset)'); "
+          "speedup = its median / navfw's median on those same queries; 'w/o reset' = "
+          f"(its median - reset) / navfw's median (its costs: "
+          f"{sum(len(r['pf']) - r['pf_mismatch'] for r in rows)}/{sum(len(r['pf']) for r in rows)} "
+          "optimal).")
+    print("navfw times are whole gridsearch.astar calls (state reset, search, path and closed "
+          "list returned as arrays); pyastar2d times are whole astar_path calls.")
     print(f"targets: ratio <= {TARGETS['pyastar2d_ratio']} on every map, every √2 cost equal to the "
-          f"oracle, speedup >= {TARGETS['pathfinding_speedup']:.0f}x, >= "
+          f"oracle, speedup (as called, reset included) >= {TARGETS['pathfinding_speedup']:.0f}x, >= "
           f"{TARGETS['orz900d_nodes_per_s'] / 1e6:.0f} M expanded/s on orz900d: "
           f"{'ALL MET' if ok else 'NOT ALL MET'}")
     return ok
@@ -180,8 +202,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--maps", type=Path, default=here.parent.parent.parent / "shared" / "movingai",
                         help="directory of MovingAI .map files (default ../shared/movingai)")
     parser.add_argument("--queries", type=int, default=100, help="random queries per map")
-    parser.add_argument("--pathfinding-queries", type=int, default=5,
-                        help="queries per map timed for the slow `pathfinding` peer")
+    parser.add_argument("--pathfinding-queries", type=int, default=None,
+                        help="queries per map timed for the slow `pathfinding` peer "
+                             "(default: all of --queries, about 2 min in all)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     maps = [(name, read_map(args.maps / f"{name}.map")) for name in MAPS
@@ -189,6 +212,8 @@ def main(argv: list[str] | None = None) -> int:
     if len(maps) < len(MAPS):
         print(f"note: {len(MAPS) - len(maps)} map(s) missing from {args.maps}", file=sys.stderr)
     maps.append(("random-512-20%", random_grid(args.seed)))
+    if args.pathfinding_queries is None or args.pathfinding_queries > args.queries:
+        args.pathfinding_queries = args.queries
     rows = []
     for k, (name, blocked) in enumerate(maps):
         rows.append(bench_map(name, blocked, args.queries, args.pathfinding_queries, args.seed + k))
