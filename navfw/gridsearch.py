@@ -15,6 +15,7 @@ Set NAVFW_PURE_PYTHON=1 to use the reference instead (also the fallback without 
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 import os
@@ -94,37 +95,39 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     if kernel is None:
         return astar_reference(blocked, start, goal, options, cost)
     ny, nx = blocked.shape
-    for name, (x, y) in (("start", start), ("goal", goal)):
-        if not (0 <= x < nx and 0 <= y < ny):
-            raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
+    sx, sy = int(start[0]), int(start[1])
+    tx, ty = int(goal[0]), int(goal[1])
+    if not (0 <= sx < nx and 0 <= sy < ny and 0 <= tx < nx and 0 <= ty < ny):
+        for name, (x, y) in (("start", start), ("goal", goal)):
+            if not (0 <= x < nx and 0 <= y < ny):
+                raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
     flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
     flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
-    code, d2 = options.heuristic_code()
+    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
     ws = _workspace(nx * ny)
-    st = ws.begin()
-    s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
-    timed = math.isfinite(options.deadline)
+    t = ty * nx + tx
+    timed = options.deadline != math.inf
     stop_at = _CHUNK if timed else _NO_STOP
-    args = (flat, flat_cost, nx, ny, s, t, float(options.diagonal_cost), code, d2,
+    args = (flat, flat_cost, nx, ny, sy * nx + sx, t, float(options.diagonal_cost), code, d2,
             float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
-    while True:
-        status = kernel.search(*args, stop_at, ws.mark, ws.g, ws.parent, ws.pos, ws.heap, ws.order, st)
+    status = kernel.search(*args, stop_at, False, ws.ibuf, ws.g, ws.heap, ws.st)
+    while status >= kernel.PAUSED:
         if status == kernel.FULL:
             ws.grow_heap()
-            continue
-        if status != kernel.PAUSED:
-            break
-        if time.perf_counter() > options.deadline:
+        elif time.perf_counter() > options.deadline:
             status = kernel.BUDGET
             break
-        stop_at += _CHUNK
-    expanded = int(st[3])
-    closed = kernel.cells(ws.order, expanded, nx)
+        else:
+            stop_at += _CHUNK
+        status = kernel.search(*args, stop_at, True, ws.ibuf, ws.g, ws.heap, ws.st)
+    expanded = int(ws.st[kernel.S_EXPANDED])
+    order = ws.ibuf[3 * ws.n:3 * ws.n + expanded].copy()
     if status == kernel.SOLVED:
-        return SearchResult("solved", kernel.trace(ws.parent, t, nx), float(ws.g[t]), expanded, closed)
+        return _CompiledResult("solved", kernel.trace(ws.ibuf, t, nx), float(ws.g[t]), expanded,
+                               order=order, nx=nx)
     if status == kernel.BUDGET:
-        return SearchResult("timeout", expanded=expanded, closed=closed)
-    return SearchResult("no_path", expanded=expanded, closed=closed)
+        return _CompiledResult("timeout", expanded=expanded, order=order, nx=nx)
+    return _CompiledResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def astar_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
@@ -278,36 +281,66 @@ def _kernel():
     return _KERNEL or None
 
 
+class _CompiledResult(SearchResult):
+    """A SearchResult of the compiled core: `closed` is built from the kernel's flat expansion
+    order on first access, so a caller that never reads it does not pay for the conversion.
+
+    It sets SearchResult's fields directly (half a microsecond less per query than the
+    dataclass __init__); a new SearchResult field must be added here too (tests check).
+    """
+
+    def __init__(self, status: str, path: np.ndarray | None = None, cost: float = math.inf,
+                 expanded: int = 0, closed: np.ndarray | None = None, *,
+                 order: np.ndarray | None = None, nx: int = 1) -> None:
+        self.status = status
+        self.path = np.empty((0, 2), dtype=np.int64) if path is None else path
+        self.cost = cost
+        self.expanded = expanded
+        self._closed = closed
+        self._order, self._nx = order, nx
+
+    @property
+    def closed(self) -> np.ndarray:             # type: ignore[override]
+        if self._closed is None:
+            if self._order is None:
+                self._closed = np.empty((0, 2), dtype=np.int64)
+            else:
+                self._closed = _kernel().cells(self._order, self._nx)
+                self._order = None
+        return self._closed
+
+    @closed.setter
+    def closed(self, value: np.ndarray | None) -> None:
+        self._closed = value
+
+
+@functools.lru_cache(maxsize=64)
+def _heuristic_code(heuristic: str, diagonal_cost: float) -> tuple[int, float]:
+    """SearchOptions.heuristic_code, memoised (it runs once per query)."""
+    return SearchOptions(diagonal_cost=diagonal_cost, heuristic=heuristic).heuristic_code()
+
+
 class _Workspace:
     """Per-thread search arrays, sized for the largest grid seen and reused by every query.
 
     Entries are valid only where `mark` holds the current query's stamp, so starting a query
-    costs O(1), not O(cells). About 20 bytes per cell plus 32 per open-list entry.
+    costs O(1), not O(cells). `ibuf` holds the int32 arrays mark, parent, heap position and
+    expansion order (n each); `st` the kernel's state slots, kept across queries (the stamp).
+    About 24 bytes per cell plus 32 per open-list entry.
     """
 
     def __init__(self, n: int) -> None:
         self.n = n
-        self.mark = np.zeros(n, dtype=np.int32)
+        self.ibuf = np.zeros(4 * n, dtype=np.int32)
         self.g = np.empty(n, dtype=np.float64)
-        self.parent = np.empty(n, dtype=np.int32)
-        self.pos = np.empty(n, dtype=np.int32)       # where an open cell's heap entry is
         self.heap = np.empty(4 * max(64, n // 4), dtype=np.float64)   # 4 floats per entry
-        self.order = np.empty(n, dtype=np.int32)
-        self.qid = 0
+        self.st = np.zeros(8, dtype=np.int64)
 
     def grow_heap(self) -> None:
         """Double the open list's capacity, keeping its entries."""
         bigger = np.empty(2 * len(self.heap), dtype=np.float64)
         bigger[:len(self.heap)] = self.heap
         self.heap = bigger
-
-    def begin(self) -> np.ndarray:
-        """A fresh query: a new stamp (open = qid, closed = qid + 1) and zeroed state slots."""
-        self.qid += 2
-        if self.qid >= 2**31 - 2:
-            self.mark[:] = 0
-            self.qid = 2
-        return np.array([self.qid, 0, 0, 0, 0], dtype=np.int64)
 
 
 def _workspace(n: int) -> _Workspace:

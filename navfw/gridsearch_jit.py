@@ -6,7 +6,22 @@ current query's stamp (`qid`: open, `qid + 1`: closed), so a query never clears 
 arrays. The open list is an indexed binary heap of (f, h, insertion counter, cell) entries,
 four float64 each (exact for counters and cells below 2**53), ordered by f, then h, then
 counter. A cheaper path to an open cell lowers its key in place (an equal f keeps the old
-place), which orders expansions exactly as the reference's lazy-deletion heap does.
+place), which orders expansions exactly as the reference's lazy-deletion heap does: there a
+cell's first popped entry is always its latest, lowest-f one (earliest among equal f), so the
+reference's closed and stale checks on pop never fire here and are not repeated.
+
+Speed notes (measured with benchmarks/grid_search.py and per-variant timing): the eight
+neighbours are visited by flat offsets, with the grid's border tested once per expansion
+(four compares) instead of per neighbour and the corner rule reusing the orthogonal
+neighbours' blocked flags (a few per cent); the push of an expansion's best new entry and
+the next pop are one walk down the heap (about 10% on the MovingAI maps); the search state
+(stamp, sizes, counters) stays in one reused array and the four int32 per-cell arrays in one
+buffer, so a call converts few arguments. Tried and dropped, no measurable gain on the
+benchmark maps (their open lists hold only ~150-550 entries, so the heap stays in L1): a
+4-ary heap, a lazy-deletion heap without positions (slower: the ~0.5-1 re-parentings per
+expansion become extra pushes and pops), division by multiplication. Unrolling the
+neighbour loop through an inlined helper returning the updated state made numba's code
+5x slower.
 """
 
 from __future__ import annotations
@@ -24,8 +39,12 @@ SOLVED, NO_PATH, BUDGET, PAUSED, FULL = 0, 1, 2, 3, 4
 #: Heuristic codes: 0 diagonal distance with D2 = d2, 1 manhattan, 2 euclidean, 3 zero.
 H_DIAGONAL, H_MANHATTAN, H_EUCLIDEAN, H_ZERO = 0, 1, 2, 3
 
-# State slots carried between calls (the search can pause and resume).
-S_QID, S_SIZE, S_COUNTER, S_EXPANDED, S_STARTED = range(5)
+# State slots carried between calls (the search can pause and resume); the stamp persists
+# across queries.
+S_QID, S_SIZE, S_COUNTER, S_EXPANDED = range(4)
+STATE_SLOTS = 4
+#: Stamps stay below this (int32 marks); on wrap-around the marks are cleared once.
+QID_LIMIT = 2**31 - 2
 
 
 @numba.njit(inline="always")
@@ -62,58 +81,77 @@ def _push(heap, pos, i, f, h, c, cell):
 
 
 @numba.njit(inline="always")
+def _sift_hole(heap, pos, size, f, h, c, cell):
+    """With a hole at the root of `size` entries (the hole not counted), sink the hole to a
+    leaf along the smaller children (chosen without branches), then let entry (f, h, c, cell)
+    rise from there to its place. New entries on a grid mostly belong near the bottom, so
+    this beats a top-down sift with early exit (measured: the branchy exit test cost more)."""
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        right = child + 1
+        fr, fc = heap[4 * right], heap[4 * child]
+        hr, hc = heap[4 * right + 1], heap[4 * child + 1]
+        take = (right < size) & ((fr < fc) | ((fr == fc) & (
+            (hr < hc) | ((hr == hc) & (heap[4 * right + 2] < heap[4 * child + 2])))))
+        child += np.int64(take)
+        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
+            heap[4 * child], heap[4 * child + 1], heap[4 * child + 2], heap[4 * child + 3]
+        pos[np.int64(heap[4 * i + 3])] = i
+        i = child
+    _push(heap, pos, i, f, h, c, cell)
+
+
+@numba.njit(inline="always")
 def _pop(heap, pos, size):
-    """Remove the first of `size` > 0 entries: the hole sinks to a leaf along the smaller
-    children (chosen without branches), then the last entry rises into it."""
+    """Remove the first of `size` > 0 entries: the last entry fills the hole."""
     size -= 1
     if size > 0:
-        i = 0
-        while True:
-            child = 2 * i + 1
-            if child >= size:
-                break
-            right = child + 1
-            fr, fc = heap[4 * right], heap[4 * child]
-            hr, hc = heap[4 * right + 1], heap[4 * child + 1]
-            take = (right < size) & ((fr < fc) | ((fr == fc) & (
-                (hr < hc) | ((hr == hc) & (heap[4 * right + 2] < heap[4 * child + 2])))))
-            child += np.int64(take)
-            heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
-                heap[4 * child], heap[4 * child + 1], heap[4 * child + 2], heap[4 * child + 3]
-            pos[np.int64(heap[4 * i + 3])] = i
-            i = child
         last = 4 * size
-        _push(heap, pos, i, heap[last], heap[last + 1], heap[last + 2], heap[last + 3])
+        _sift_hole(heap, pos, size, heap[last], heap[last + 1], heap[last + 2], heap[last + 3])
 
 
+#: The order of gridsearch.NEIGHBOURS: E N W S, then NE NW SW SE.
 _DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
 _DY = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
-
 _SEARCH_SIG = ("int64(boolean[::1], float64[::1], int64, int64, int64, int64, float64, int64, "
-               "float64, float64, boolean, int64, int64, int32[::1], float64[::1], int32[::1], "
-               "int32[::1], float64[::1], int32[::1], int64[::1])")
+               "float64, float64, boolean, int64, int64, boolean, int32[::1], float64[::1], "
+               "float64[::1], int64[::1])")
 
 
 @numba.njit(_SEARCH_SIG, **_JIT)
 def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_cutting,
-           max_expansions, stop_at, mark, g, parent, pos, heap, order, st):
+           max_expansions, stop_at, resume, ibuf, g, heap, st):
     """Run A* from `start` to `goal` until solved, exhausted or out of budget; or pause
     (PAUSED after `stop_at` expansions, FULL when the heap needs room): then call again with
-    the same arrays (a bigger heap after FULL) to resume.
+    `resume` and the same arrays (a bigger heap after FULL) to continue.
 
-    The open list is `heap` plus at most one entry held out of it: after an expansion, its
-    best new entry, when it precedes everything in the heap, is the very next one the
-    reference would pop, so it is expanded without a heap push and pop.
+    `ibuf` holds four int32 arrays of m >= nx * ny cells: mark, parent, heap position, and
+    the expansion order (m is fixed per workspace, so a smaller grid's state never lands in
+    a bigger grid's marks). `st` holds the state slots S_*; a fresh query (not `resume`) takes
+    the next stamp there.
+
+    The open list is `heap` plus at most one entry held out of it, the next to expand:
+    after an expansion, its best new entry, when it precedes everything in the heap, is the
+    very next one the reference would pop, so it is held without a heap push and pop;
+    otherwise it replaces the heap's first entry, which is held instead (a push and a pop
+    in one walk down the heap).
     """
-    qid = st[S_QID]
-    closed_mark = qid + 1
-    size = st[S_SIZE]
-    counter = st[S_COUNTER]
-    expanded = st[S_EXPANDED]
-    capacity = heap.shape[0] // 4
+    n = ibuf.shape[0] // 4
+    mark = ibuf[0:n]
+    parent = ibuf[n:2 * n]
+    pos = ibuf[2 * n:3 * n]
+    order = ibuf[3 * n:4 * n]
     gx = goal % nx
     gy = goal // nx
-    if st[S_STARTED] == 0:
+    if not resume:
+        qid = st[S_QID] + 2
+        if qid >= QID_LIMIT:
+            ibuf[:] = 0                           # the whole buffer: marks of bigger grids too
+            qid = 2
+        st[S_QID] = qid
         sx = start % nx
         sy = start // nx
         h0 = _heuristic(abs(sx - gx), abs(sy - gy), hcode, d2)
@@ -122,8 +160,18 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
         parent[start] = -1
         heap[0], heap[1], heap[2], heap[3] = 0.0 + weight * h0, h0, 0.0, start
         pos[start] = 0
-        size = 1
-        st[S_STARTED] = 1
+        st[S_SIZE] = 1
+        st[S_COUNTER] = 0
+        st[S_EXPANDED] = 0
+    qid = st[S_QID]
+    closed_mark = qid + 1
+    size = st[S_SIZE]
+    counter = st[S_COUNTER]
+    expanded = st[S_EXPANDED]
+    capacity = heap.shape[0] // 4
+    offsets = np.empty(8, dtype=np.int64)           # flat index steps of the 8 moves
+    for k in range(8):
+        offsets[k] = _DY[k] * nx + _DX[k]
     status = NO_PATH
     held = False                                  # an entry held out of the heap
     hf = hh = hcount = 0.0
@@ -136,17 +184,13 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             status = PAUSED if expanded >= stop_at else FULL
             break
         if held:
-            f_cur, h_cur, cell = hf, hh, hcell
+            cell = hcell
             held = False
         else:
-            f_cur, h_cur, cell = heap[0], heap[1], np.int64(heap[3])
+            cell = np.int64(heap[3])
             _pop(heap, pos, size)
             size -= 1
-        if mark[cell] == closed_mark:
-            continue
         g_cur = g[cell]
-        if f_cur > g_cur + weight * h_cur + 1e-12:   # stale: re-parented since (defensive)
-            continue
         mark[cell] = closed_mark
         order[expanded] = cell
         expanded += 1
@@ -158,26 +202,36 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             break
         cy = cell // nx
         cx = cell - cy * nx
+        in_e, in_n, in_w, in_s = cx + 1 < nx, cy + 1 < ny, cx > 0, cy > 0
+        free_e = in_e and not blocked[cell + 1]
+        free_n = in_n and not blocked[cell + nx]
+        free_w = in_w and not blocked[cell - 1]
+        free_s = in_s and not blocked[cell - nx]
+        if corner_cutting:
+            ok_ne, ok_nw, ok_sw, ok_se = in_e and in_n, in_w and in_n, in_w and in_s, in_e and in_s
+        else:
+            ok_ne, ok_nw = free_e and free_n, free_w and free_n
+            ok_sw, ok_se = free_w and free_s, free_e and free_s
+        # Bit k: move k of _DX/_DY is allowed (inside the grid, free, corner rule kept).
+        moves = (np.int64(free_e) | (np.int64(free_n) << 1) | (np.int64(free_w) << 2)
+                 | (np.int64(free_s) << 3)
+                 | (np.int64(ok_ne and not blocked[cell + nx + 1]) << 4)
+                 | (np.int64(ok_nw and not blocked[cell + nx - 1]) << 5)
+                 | (np.int64(ok_sw and not blocked[cell - nx - 1]) << 6)
+                 | (np.int64(ok_se and not blocked[cell - nx + 1]) << 7))
         best = False                              # best new entry of this expansion so far
         bf = bh = bc = 0.0
         bcell = 0
-        for k in range(8):   # the order of gridsearch.NEIGHBOURS: E N W S, then diagonals
+        for k in range(8):
+            if not (moves >> k) & 1:
+                continue
+            nb = cell + offsets[k]
             x = cx + _DX[k]
             y = cy + _DY[k]
-            if x < 0 or x >= nx or y < 0 or y >= ny:
-                continue
-            nb = y * nx + x
-            if blocked[nb]:
-                continue
+            step = 1.0 if k < 4 else diag
             m = mark[nb]
             if m == closed_mark:
                 continue
-            if k >= 4:
-                if not corner_cutting and (blocked[cy * nx + x] or blocked[y * nx + cx]):
-                    continue
-                step = diag
-            else:
-                step = 1.0
             if cost.shape[0] > 0:
                 step *= cost[nb]
             g_new = g_cur + step
@@ -191,6 +245,8 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
                 f_new = g_new + weight * heap[4 * i + 1]
                 if f_new < heap[4 * i]:           # an equal f keeps its earlier place
                     _push(heap, pos, i, f_new, heap[4 * i + 1], float(counter), float(nb))
+                continue
+            if not g_new < math.inf:              # as the reference: g < inf to be opened
                 continue
             mark[nb] = qid
             g[nb] = g_new
@@ -210,9 +266,9 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
         if best:
             if size == 0 or _before(bf, bh, bc, heap[0], heap[1], heap[2]):
                 held, hf, hh, hcount, hcell = True, bf, bh, bc, bcell
-            else:
-                _push(heap, pos, size, bf, bh, bc, float(bcell))
-                size += 1
+            else:                                 # push it and pop the first, in one walk
+                held, hf, hh, hcount, hcell = True, heap[0], heap[1], heap[2], np.int64(heap[3])
+                _sift_hole(heap, pos, size, bf, bh, bc, float(bcell))
     st[S_SIZE] = size
     st[S_COUNTER] = counter
     st[S_EXPANDED] = expanded
@@ -220,29 +276,31 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
 
 
 @numba.njit("int64[:, ::1](int32[::1], int64, int64)", **_JIT)
-def trace(parent, goal, nx):
-    """The (ix, iy) cells from the start to `goal`, following parent links."""
-    n = 0
+def trace(ibuf, goal, nx):
+    """The (ix, iy) cells from the start to `goal`, following the parent links of the
+    workspace buffer `ibuf` (see `search`)."""
+    n = ibuf.shape[0] // 4
+    parent = ibuf[n:2 * n]
+    count = 0
     c = goal
     while c != -1:
-        n += 1
+        count += 1
         c = parent[c]
-    out = np.empty((n, 2), dtype=np.int64)
+    out = np.empty((count, 2), dtype=np.int64)
     c = goal
-    for i in range(n - 1, -1, -1):
+    for i in range(count - 1, -1, -1):
         out[i, 0] = c % nx
         out[i, 1] = c // nx
         c = parent[c]
     return out
 
 
-@numba.njit("int64[:, ::1](int32[::1], int64, int64)", **_JIT)
-def cells(order, count, nx):
-    """(ix, iy) of the first `count` flat cell indices of `order`."""
-    out = np.empty((count, 2), dtype=np.int64)
-    for i in range(count):
+@numba.njit("int64[:, ::1](int32[::1], int64)", **_JIT)
+def cells(order, nx):
+    """(ix, iy) of flat cell indices."""
+    out = np.empty((order.shape[0], 2), dtype=np.int64)
+    for i in range(order.shape[0]):
         c = order[i]
         out[i, 0] = c % nx
         out[i, 1] = c // nx
     return out
-

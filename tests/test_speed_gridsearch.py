@@ -192,3 +192,75 @@ def test_open_list_grows_when_full() -> None:
     assert out["capacity"] > 4 * 9
     assert (out["fast"].status, out["fast"].expanded, out["fast"].cost) == (ref.status, ref.expanded, ref.cost)
     np.testing.assert_array_equal(out["fast"].path, ref.path)
+
+
+def test_infinite_terrain_cost_cells_are_never_opened() -> None:
+    """A move of infinite cost does not open a cell (the reference's g < inf rule): no
+    'solved' result of infinite cost. The compiled core used to open such cells."""
+    blocked = np.zeros((3, 4), dtype=bool)
+    cost = np.ones((3, 4))
+    cost[:, 2] = np.inf
+    options = gs.SearchOptions(diagonal_cost=1.0)
+    fast = gs.astar(blocked, (0, 1), (3, 1), options, cost)
+    ref = gs.astar_reference(blocked, (0, 1), (3, 1), options, cost)
+    assert fast.status == ref.status == "no_path"
+    assert fast.expanded == ref.expanded == 6
+    np.testing.assert_array_equal(fast.closed, ref.closed)
+    rng = np.random.default_rng(11)
+    for _ in range(40):
+        blocked, start, goal = random_grid(rng, 25)
+        cost = np.where(rng.random(blocked.shape) < 0.2, np.inf, rng.choice([1.0, 2.5], blocked.shape))
+        fast = gs.astar(blocked, start, goal, options, cost)
+        ref = gs.astar_reference(blocked, start, goal, options, cost)
+        assert (fast.status, fast.expanded, fast.cost) == (ref.status, ref.expanded, ref.cost)
+        np.testing.assert_array_equal(fast.closed, ref.closed)
+
+
+def test_closed_list_is_converted_lazily_but_survives_later_queries() -> None:
+    """The compiled result keeps its own copy of the expansion order: reading `closed` after
+    other queries reused the workspace still gives this query's closed list."""
+    import dataclasses
+
+    rng = np.random.default_rng(13)
+    options = gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False)
+    cases = [random_grid(rng, 50) for _ in range(6)]
+    fast = [gs.astar(b, s, t, options) for b, s, t in cases]
+    for (b, s, t), result in zip(cases, fast):
+        ref = gs.astar_reference(b, s, t, options)
+        np.testing.assert_array_equal(result.closed, ref.closed)
+        np.testing.assert_array_equal(result.path, ref.path)
+        assert result.closed.dtype == np.int64 and result.closed.shape == (ref.expanded, 2)
+        for f in dataclasses.fields(gs.SearchResult):     # every field is set by the fast path
+            getattr(result, f.name)
+        copy = dataclasses.replace(result, status="timeout")
+        assert copy.status == "timeout" and copy.expanded == result.expanded
+        np.testing.assert_array_equal(copy.closed, ref.closed)
+
+
+def test_query_stamp_wrap_around_clears_stale_marks() -> None:
+    """When the per-query stamp reaches its int32 limit the kernel clears the marks once;
+    queries before and after the wrap match the reference."""
+    import threading
+
+    from navfw import gridsearch_jit as kernel
+
+    rng = np.random.default_rng(17)
+    cases = [random_grid(rng, 30) for _ in range(8)]
+    options = gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False)
+    out = []
+
+    def run() -> None:
+        gs._LOCAL.ws = ws = gs._Workspace(30 * 30)
+        ws.st[kernel.S_QID] = kernel.QID_LIMIT - 6
+        for b, s, t in cases:
+            r = gs.astar(b, s, t, options)
+            out.append((r.status, r.expanded, r.cost, r.path.tolist(), r.closed.tolist(),
+                        int(ws.st[kernel.S_QID])))
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    thread.join()
+    assert [o[5] for o in out][:4] == [kernel.QID_LIMIT - 4, kernel.QID_LIMIT - 2, 2, 4]
+    for (b, s, t), got in zip(cases, out):
+        ref = gs.astar_reference(b, s, t, options)
+        assert got[:5] == (ref.status, ref.expanded, ref.cost, ref.path.tolist(), ref.closed.tolist())
