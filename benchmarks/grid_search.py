@@ -9,7 +9,8 @@ Median wall times per map, their ratios, and navfw's expanded nodes per second.
 
 Each side is timed the way a user calls it, one query after another on a grid built once:
   * navfw: one `gridsearch.astar(blocked, start, goal, options)` call, which resets its search
-    state (an O(1) stamp), runs the kernel and returns the path and closed list as arrays;
+    state (an O(1) stamp), runs the kernel and returns the path array (its closed list is
+    kept as a copy of the flat expansion order and converted on first access, untimed here);
   * pyastar2d: one `astar_path(weights, start, goal, allow_diagonal)` call (the float32 weight
     grid is built once per map, as a user would);
   * pathfinding: one `AStarFinder.find_path(start, end, grid)` call. `find_path` resets the
@@ -155,6 +156,14 @@ def bench_pathfinding(blocked: np.ndarray, qs, truths: list[float]) -> tuple[lis
     return times, statistics.median(resets), mismatch
 
 
+def call_overhead(blocked: np.ndarray, calls: int = 3000) -> float:
+    """Median wall time of a navfw `astar` call that expands one cell (start == goal): the
+    fixed cost of a query (argument checks, kernel dispatch, result)."""
+    cell = tuple(int(v) for v in np.argwhere(~blocked)[0][::-1])
+    options = gs.SearchOptions(diagonal_cost=SQRT2, corner_cutting=False)
+    return statistics.median(timed(gs.astar, blocked, cell, cell, options)[0] for _ in range(calls))
+
+
 def report(rows: list[dict], n_pathfinding: int) -> bool:
     med = statistics.median
     ok = True
@@ -187,8 +196,9 @@ def report(rows: list[dict], n_pathfinding: int) -> bool:
           f"(its median - reset) / navfw's median (its costs: "
           f"{sum(len(r['pf']) - r['pf_mismatch'] for r in rows)}/{sum(len(r['pf']) for r in rows)} "
           "optimal).")
-    print("navfw times are whole gridsearch.astar calls (state reset, search, path and closed "
-          "list returned as arrays); pyastar2d times are whole astar_path calls.")
+    print("navfw times are whole gridsearch.astar calls (state reset, search, the path array and "
+          "a copy of the expansion order; `closed` becomes (ix, iy) rows on first access, not "
+          "timed); pyastar2d times are whole astar_path calls.")
     print(f"targets: ratio <= {TARGETS['pyastar2d_ratio']} on every map, every √2 cost equal to the "
           f"oracle, speedup (as called, reset included) >= {TARGETS['pathfinding_speedup']:.0f}x, >= "
           f"{TARGETS['orz900d_nodes_per_s'] / 1e6:.0f} M expanded/s on orz900d: "
@@ -218,7 +228,10 @@ def main(argv: list[str] | None = None) -> int:
     for k, (name, blocked) in enumerate(maps):
         rows.append(bench_map(name, blocked, args.queries, args.pathfinding_queries, args.seed + k))
         print(f"  done {name}", file=sys.stderr, flush=True)
-    return 0 if report(rows, args.pathfinding_queries) else 1
+    ok = report(rows, args.pathfinding_queries)
+    print(f"navfw per-query overhead (a one-expansion astar call on {maps[0][0]}, median): "
+          f"{call_overhead(maps[0][1]) * 1e6:.1f} us")
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
