@@ -5,7 +5,7 @@ between cells of the map's largest connected region, it times:
   * navfw `astar` and pyastar2d on the same problem: diagonal cost 1, corner cutting allowed;
   * navfw `astar` on the sqrt(2) problem without corner cutting, checking every cost against
     scipy's Dijkstra, and `pathfinding` (pure Python) on the same problem and queries.
-Median wall times per map, their ratios, and navfw's expanded nodes per second.
+Median wall times per map (all sides timed query by query, interleaved), their ratios, and navfw's expanded nodes per second.
 
 Each side is timed the way a user calls it, one query after another on a grid built once:
   * navfw: one `gridsearch.astar(blocked, start, goal, options)` call, which resets its search
@@ -100,6 +100,7 @@ def timed(fn, *args):
 
 
 def bench_map(name: str, blocked: np.ndarray, n_queries: int, n_pathfinding: int, seed: int) -> dict:
+    """Time every side query by query (so a change of machine load hits all sides alike)."""
     import pyastar2d
 
     ny, nx = blocked.shape
@@ -109,10 +110,11 @@ def bench_map(name: str, blocked: np.ndarray, n_queries: int, n_pathfinding: int
     weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
     gs.astar(blocked, *qs[0], same)          # warm: the compiled kernel is loaded once per process
     pyastar2d.astar_path(weights, qs[0][0][::-1], qs[0][1][::-1], allow_diagonal=True)
+    pf = Pathfinding(blocked, qs[0])
     graph = sqrt2_graph(blocked)
     row = dict(map=name, size=f"{nx}x{ny}", queries=len(qs), nav1=[], pya=[], nav2=[], expanded=0,
-               same_cost_mismatch=0, oracle_mismatch=0)
-    for s, t in qs:
+               same_cost_mismatch=0, oracle_mismatch=0, pf=[], pf_mismatch=0)
+    for k, (s, t) in enumerate(qs):
         dt, r1 = timed(gs.astar, blocked, s, t, same)
         row["nav1"].append(dt)
         dt, path = timed(pyastar2d.astar_path, weights, s[::-1], t[::-1], True)
@@ -125,35 +127,42 @@ def bench_map(name: str, blocked: np.ndarray, n_queries: int, n_pathfinding: int
         truth = oracle_cost(graph, nx, s, t, r2.cost + 1e-6)
         if r2.status != "solved" or not math.isclose(r2.cost, truth, rel_tol=1e-12):
             row["oracle_mismatch"] += 1
-        row.setdefault("truth", []).append(truth)
-    pf_qs = qs[:n_pathfinding]
-    row["pf"], row["pf_reset"], row["pf_mismatch"] = bench_pathfinding(blocked, pf_qs, row["truth"])
-    row["pf_nav"] = row["nav2"][:len(pf_qs)]
+        if k < n_pathfinding:
+            dt, cost = pf.query(s, t)
+            row["pf"].append(dt)
+            row["pf_mismatch"] += not math.isclose(cost, truth, rel_tol=1e-9)
+    row["pf_nav"] = row["nav2"][:len(row["pf"])]
+    row["pf_reset"] = pf.reset_time()
     return row
 
 
-def bench_pathfinding(blocked: np.ndarray, qs, truths: list[float]) -> tuple[list[float], float, int]:
-    """`pathfinding`'s A* (octile, no corner cutting) on the sqrt(2) problem: the wall time of
-    each `find_path` call (its built-in grid reset included), the median time of that reset
-    alone, and how many of its path costs differ from the oracle's."""
-    from pathfinding.core.diagonal_movement import DiagonalMovement
-    from pathfinding.core.grid import Grid
-    from pathfinding.finder.a_star import AStarFinder
+class Pathfinding:
+    """`pathfinding`'s A* (octile, no corner cutting) on the sqrt(2) problem, on one Grid
+    built once, as a user runs query after query."""
 
-    grid = Grid(matrix=(~blocked).astype(int).tolist())
-    finder = AStarFinder(diagonal_movement=DiagonalMovement.only_when_no_obstacle)
-    finder.find_path(grid.node(*qs[0][0]), grid.node(*qs[0][1]), grid)   # warm-up: grid now dirty
-    times, mismatch = [], 0
-    for (s, t), truth in zip(qs, truths):
-        assert grid.dirty                  # so find_path resets the grid inside the timed call
-        start, end = grid.node(*s), grid.node(*t)
-        dt, (path, _) = timed(finder.find_path, start, end, grid)
-        times.append(dt)
+    def __init__(self, blocked: np.ndarray, warm_query) -> None:
+        from pathfinding.core.diagonal_movement import DiagonalMovement
+        from pathfinding.core.grid import Grid
+        from pathfinding.finder.a_star import AStarFinder
+
+        self.grid = Grid(matrix=(~blocked).astype(int).tolist())
+        self.finder = AStarFinder(diagonal_movement=DiagonalMovement.only_when_no_obstacle)
+        (s, t) = warm_query                # untimed warm-up: the grid is now dirty
+        self.finder.find_path(self.grid.node(*s), self.grid.node(*t), self.grid)
+
+    def query(self, s, t) -> tuple[float, float]:
+        """Wall time of one `find_path` call (its built-in grid reset included) and its path cost."""
+        assert self.grid.dirty                 # so find_path resets the grid inside the timed call
+        start, end = self.grid.node(*s), self.grid.node(*t)
+        dt, (path, _) = timed(self.finder.find_path, start, end, self.grid)
         cells = np.array([(p.x, p.y) if hasattr(p, "x") else tuple(p) for p in path])
-        if not math.isclose(gs.path_cost(cells, SQRT2), truth, rel_tol=1e-9):
-            mismatch += 1
-    resets = [timed(grid.cleanup)[0] for _ in range(5)]
-    return times, statistics.median(resets), mismatch
+        return dt, gs.path_cost(cells, SQRT2)
+
+    def reset_time(self) -> float:
+        """Time of the grid reset alone (`Grid.cleanup`): the fastest of 7, a fixed amount of
+        work that load spikes only inflate (the smallest estimate favours `pathfinding` in
+        the 'w/o reset' column)."""
+        return min(timed(self.grid.cleanup)[0] for _ in range(7))
 
 
 def call_overhead(blocked: np.ndarray, calls: int = 3000) -> float:
@@ -191,7 +200,7 @@ def report(rows: list[dict], n_pathfinding: int) -> bool:
           "('oracle': equal/total); Mexp/s = navfw expanded nodes per second on that problem;")
     n_pf = min(len(r["pf"]) for r in rows)
     print(f"pathfinding: same √2 problem, first {n_pf} queries of each map, one find_path call "
-          "each, which includes its own grid reset (Grid.cleanup, median time in '(reset)'); "
+          "each, which includes its own grid reset (Grid.cleanup; '(reset)': its time alone, fastest of 7); "
           "speedup = its median / navfw's median on those same queries; 'w/o reset' = "
           f"(its median - reset) / navfw's median (its costs: "
           f"{sum(len(r['pf']) - r['pf_mismatch'] for r in rows)}/{sum(len(r['pf']) for r in rows)} "
