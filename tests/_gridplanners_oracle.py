@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from tests.oracles import optimal_cost
+
 from navfw.grid import OccupancyGrid
 from navfw.gridworld import GridLayers, GridWorld
 
@@ -19,34 +21,7 @@ def oracle_cost(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, in
                 cost: np.ndarray | None = None, mean_of_ends: bool = False) -> float:
     """Optimal cost (cell units) from start to goal cell; a move costs base * cost[destination]
     (or base * the mean cost of its two cells, the integral along it, with `mean_of_ends`)."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    ny, nx = blocked.shape
-    rows, cols, weights = [], [], []
-    for iy in range(ny):
-        for ix in range(nx):
-            if blocked[iy, ix]:
-                continue
-            for dx in (-1, 0, 1):
-                for dy in (-1, 0, 1):
-                    x, y = ix + dx, iy + dy
-                    if (dx, dy) == (0, 0) or not (0 <= x < nx and 0 <= y < ny) or blocked[y, x]:
-                        continue
-                    if dx and dy and not corner_cutting and (blocked[iy, x] or blocked[y, ix]):
-                        continue
-                    base = diagonal_cost if dx and dy else 1.0
-                    rows.append(iy * nx + ix)
-                    cols.append(y * nx + x)
-                    if cost is None:
-                        weights.append(base)
-                    elif mean_of_ends:
-                        weights.append(base * 0.5 * (float(cost[y, x]) + float(cost[iy, ix])))
-                    else:
-                        weights.append(base * float(cost[y, x]))
-    graph = csr_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny))
-    dist = dijkstra(graph, directed=True, indices=start[1] * nx + start[0])
-    return float(dist[goal[1] * nx + goal[0]])
+    return optimal_cost(blocked, start, goal, diagonal_cost, corner_cutting, cost, mean_of_ends)
 
 
 def random_problem(rng: np.random.Generator, max_size: int = 24, density: float | None = None):

@@ -13,6 +13,7 @@ import numpy as np
 from navfw import registry
 from navfw.interfaces import Planner
 from navfw.types import Plan, PlanStatus
+from tests.oracles import distances
 
 
 def write_map(path: Path, blocked: np.ndarray) -> Path:
@@ -25,30 +26,7 @@ def write_map(path: Path, blocked: np.ndarray) -> Path:
 
 def oracle_lengths(blocked: np.ndarray, start: tuple[int, int]) -> np.ndarray:
     """Optimal octile distances from `start` (x, y) without corner cutting, by scipy's Dijkstra."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    h, w = blocked.shape
-    idx = lambda x, y: y * w + x
-    rows, cols, vals = [], [], []
-    for y in range(h):
-        for x in range(w):
-            if blocked[y, x]:
-                continue
-            for dx in (-1, 0, 1):
-                for dy in (-1, 0, 1):
-                    if dx == dy == 0:
-                        continue
-                    xx, yy = x + dx, y + dy
-                    if not (0 <= xx < w and 0 <= yy < h) or blocked[yy, xx]:
-                        continue
-                    if dx and dy and (blocked[y, xx] or blocked[yy, x]):
-                        continue
-                    rows.append(idx(x, y))
-                    cols.append(idx(xx, yy))
-                    vals.append(math.sqrt(2) if dx and dy else 1.0)
-    graph = coo_matrix((vals, (rows, cols)), shape=(w * h, w * h)).tocsr()
-    return dijkstra(graph, indices=idx(*start)).reshape(h, w)
+    return distances(blocked, start, math.sqrt(2), False)
 
 
 def make_scenario(folder: Path, seed: int = 3, size: int = 24, count: int = 12,

@@ -10,8 +10,11 @@ from scipy.sparse.csgraph import dijkstra
 
 
 def grid_graph(blocked: np.ndarray, diagonal_cost: float, corner_cutting: bool,
-               cost: np.ndarray | None = None):
-    """Sparse adjacency of the 8-connected free cells; node id = iy * nx + ix."""
+               cost: np.ndarray | None = None, mean_of_ends: bool = False):
+    """Sparse adjacency of the 8-connected free cells; node id = iy * nx + ix.
+
+    A move costs base * cost[destination], or base * the mean cost of its two cells (the
+    integral along it) with `mean_of_ends`."""
     ny, nx = blocked.shape
     rows, cols, weights = [], [], []
     iy, ix = np.nonzero(~blocked)
@@ -23,7 +26,9 @@ def grid_graph(blocked: np.ndarray, diagonal_cost: float, corner_cutting: bool,
             ok[ok] &= ~blocked[iy[ok], x[ok]] & ~blocked[y[ok], ix[ok]]
         step = diagonal_cost if dx and dy else 1.0
         w = np.full(ok.sum(), step)
-        if cost is not None:
+        if cost is not None and mean_of_ends:
+            w = w * 0.5 * (cost[y[ok], x[ok]] + cost[iy[ok], ix[ok]])
+        elif cost is not None:
             w = w * cost[y[ok], x[ok]]
         rows.append(iy[ok] * nx + ix[ok])
         cols.append(y[ok] * nx + x[ok])
@@ -33,12 +38,16 @@ def grid_graph(blocked: np.ndarray, diagonal_cost: float, corner_cutting: bool,
                       shape=(n, n)).tocsr()
 
 
-def optimal_cost(blocked, start, goal, diagonal_cost, corner_cutting, cost=None) -> float:
+def distances(blocked, start, diagonal_cost, corner_cutting, cost=None, mean_of_ends=False) -> np.ndarray:
+    """Optimal costs in cell units from the (ix, iy) cell `start` to every cell, as [iy, ix]."""
+    ny, nx = blocked.shape
+    graph = grid_graph(blocked, diagonal_cost, corner_cutting, cost, mean_of_ends)
+    return dijkstra(graph, indices=start[1] * nx + start[0]).reshape(ny, nx)
+
+
+def optimal_cost(blocked, start, goal, diagonal_cost, corner_cutting, cost=None, mean_of_ends=False) -> float:
     """Optimal path cost in cell units between (ix, iy) cells (inf when unreachable)."""
-    nx = blocked.shape[1]
-    graph = grid_graph(blocked, diagonal_cost, corner_cutting, cost)
-    d = dijkstra(graph, indices=start[1] * nx + start[0])
-    return float(d[goal[1] * nx + goal[0]])
+    return float(distances(blocked, start, diagonal_cost, corner_cutting, cost, mean_of_ends)[goal[1], goal[0]])
 
 
 def random_grid(rng: np.random.Generator, shape=(24, 31), density=0.3) -> np.ndarray:

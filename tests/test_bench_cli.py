@@ -10,6 +10,8 @@ import time
 import tomllib
 from pathlib import Path
 
+import pytest
+
 
 from navfw.bench import config, execute, store
 from navfw.cli import main

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from navfw import gridsearch as gs
+from tests.oracles import distances
 
 scipy_sparse = pytest.importorskip("scipy.sparse")
 csgraph = pytest.importorskip("scipy.sparse.csgraph")
@@ -28,22 +29,7 @@ def random_grid(rng: np.random.Generator, max_side: int = 40):
 def oracle_costs(blocked: np.ndarray, start: tuple[int, int], diag: float, corner: bool,
                  cost: np.ndarray | None = None) -> np.ndarray:
     """Exact shortest-path costs from `start` to every cell, by scipy's Dijkstra."""
-    ny, nx = blocked.shape
-    rows, cols, weights = [], [], []
-    for dx, dy in gs.NEIGHBOURS:
-        for y in range(ny):
-            for x in range(nx):
-                u, v = x + dx, y + dy
-                if not (0 <= u < nx and 0 <= v < ny) or blocked[y, x] or blocked[v, u]:
-                    continue
-                if dx and dy and not corner and (blocked[y, u] or blocked[v, x]):
-                    continue
-                step = diag if dx and dy else 1.0
-                rows.append(y * nx + x)
-                cols.append(v * nx + u)
-                weights.append(step * (1.0 if cost is None else cost[v, u]))
-    graph = scipy_sparse.csr_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny))
-    return csgraph.dijkstra(graph, indices=start[1] * nx + start[0]).reshape(ny, nx)
+    return distances(blocked, start, diag, corner, cost)
 
 
 def assert_valid_path(result: gs.SearchResult, blocked, start, goal, diag, corner, cost=None):
