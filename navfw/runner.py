@@ -100,6 +100,8 @@ def build(config: RunConfig) -> Pipeline:
     """Create and validate every plugin of a run (all bad input is reported before any work)."""
     if config.mode is not None and config.mode not in MODES:
         raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
+    if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
+        raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
     world_cls = registry.load("world", config.world.name)
     world_params = dict(config.world.params)
     start, goal = config.start, config.goal

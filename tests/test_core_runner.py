@@ -99,6 +99,9 @@ def test_bad_configuration_is_reported_before_any_work():
         run(RunConfig(planner=PluginChoice("astar", {"heuristik": "zero"})))
     with pytest.raises(navfw.errors.BadInput):
         run(RunConfig(case="fine-a", start=(0, 0), goal=(1, 1)))
+    # Seeds feed numpy's SeedSequence, which refuses negatives: one clear BadInput, not a crash.
+    with pytest.raises(navfw.errors.BadInput, match="seed"):
+        run(RunConfig(case="fine-a", controller=P, seed=-1))
 
 
 def test_displaced_into_the_inflation_zone_is_a_failed_run_not_bad_input():
