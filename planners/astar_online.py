@@ -12,7 +12,7 @@ import numpy as np
 
 from navfw.errors import PlannerStuck
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SearchOptions, SearchResult, online_step, path_cost
+from navfw.gridsearch import SearchOptions, SearchResult, online_step
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
 from planners.grid import GridPlanner, endpoint_cells
@@ -29,7 +29,8 @@ class OnlineAStar(GridPlanner):
             nxt = walk.step(cell)
             if nxt is None:
                 status = "timeout" if walk.out_of_budget else "stuck"
-                return SearchResult(status, np.array(cells), path_cost(np.array(cells), walk.options.diagonal_cost),
+                # walk.g is the partial path's cost, terrain included
+                return SearchResult(status, np.array(cells, dtype=np.int64), walk.g,
                                     walk.expanded, np.argwhere(walk.closed)[:, ::-1])
             cells.append(nxt)
             cell = nxt
