@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from navfw.errors import PlannerStuck
+from navfw.errors import PlannerStuck, PlannerTimedOut
 from navfw.grid import OccupancyGrid
 from navfw.gridsearch import SearchOptions, SearchResult, online_step
 from navfw.interfaces import PlanSession
@@ -96,6 +96,9 @@ class OnlineSession(PlanSession):
         nxt = self.walk.step(cell)
         self.expanded = self.walk.expanded
         if nxt is None:
+            if self.walk.out_of_budget:
+                raise PlannerTimedOut(f"online A* used up max_expansions="
+                                      f"{self.walk.options.max_expansions} at cell {cell}")
             raise PlannerStuck(f"online A* is stuck at cell {cell}: every neighbour is blocked "
                                "or already visited")
         self.expected = nxt

@@ -86,3 +86,13 @@ def test_a_stuck_walk_reports_the_cost_of_its_partial_path_with_terrain():
     # diagonal_cost 1: every move costs one cell times the terrain cost (3) of the cell entered
     assert plan.cost == pytest.approx(3.0 * (len(plan.path) - 1))
 
+
+def test_the_interleaved_walk_out_of_budget_is_a_timeout_not_a_dead_end():
+    world = ArrayWorld(np.zeros((10, 10), dtype=bool))
+    planner = navfw.create("planner", "astar-online", max_expansions=2)
+    problem = navfw.types.Problem(world, (0.5, 0.5), (9.5, 9.5), 0.0, 0)
+    session = planner.session(problem, navfw.types.Plan(PlanStatus.SOLVED))
+    position = (0.5, 0.5)
+    with pytest.raises(navfw.errors.PlannerTimedOut):
+        for _ in range(3):
+            position = session.next_waypoint(position)
