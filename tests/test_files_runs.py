@@ -43,6 +43,21 @@ def test_replay_reproduces_a_noisy_run_bit_for_bit(tmp_path, capsys):
     assert not np.array_equal(np.array(recorded["trajectory"]), np.array(saved(tmp_path / "other")["trajectory"]))
 
 
+def test_the_recorded_inputs_rebuild_every_setting_of_the_config():
+    from navfw.runner import PluginChoice, RunConfig, build
+    from navfw.scenario import config_from_inputs
+
+    config = RunConfig(controller=PluginChoice("p"), case="fine-a", seed=3, stall_time=60.0,
+                       snapshot_every=2.0, waypoint_threshold=0.01, goal_threshold=0.02)
+    pipeline = build(config)
+    rebuilt = config_from_inputs(pipeline.inputs())
+    # The rebuilt config spells out defaults (mode, plugins, params); compare the scalar settings.
+    for name in ("case", "seed", "stall_time", "snapshot_every", "waypoint_threshold",
+                 "goal_threshold", "max_time"):
+        assert getattr(rebuilt, name) == getattr(config, name), name
+    assert rebuilt.mode == pipeline.mode
+
+
 def test_replay_says_when_the_outcome_differs(tmp_path, capsys):
     out_dir = tmp_path / "r"
     run_cli(capsys, ["run", *HEADLINE, "--seed", "2", "--out", str(out_dir)])
