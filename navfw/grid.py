@@ -87,6 +87,11 @@ class OccupancyGrid:
         return (math.floor((x - self.xmin) / self.resolution + 1e-9),
                 math.floor((y - self.ymin) / self.resolution + 1e-9))
 
+    def clamped_cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """`cell_of`, clamped into the grid: a point on the far bounds (x = xmax) is in the last cell."""
+        ix, iy = self.cell_of(x, y)
+        return min(max(ix, 0), self.nx - 1), min(max(iy, 0), self.ny - 1)
+
     def center(self, ix: int, iy: int) -> tuple[float, float]:
         """World coordinates of the centre of cell (ix, iy)."""
         return (self.xmin + (ix + 0.5) * self.resolution, self.ymin + (iy + 0.5) * self.resolution)

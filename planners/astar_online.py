@@ -88,7 +88,7 @@ class OnlineSession(PlanSession):
         self.expected: tuple[int, int] | None = None
 
     def next_waypoint(self, position: Point) -> Point | None:
-        cell = self.grid.cell_of(*position)
+        cell = self.grid.clamped_cell_of(*position)
         if self.expected is not None and cell != self.expected:
             self.replans += 1   # the robot's actual cell replaces the planner's current node
         if cell == self.goal_cell:

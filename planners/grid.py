@@ -81,8 +81,7 @@ def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, in
     cells = []
     for which, point, status in (("start", problem.start, PlanStatus.INVALID_START),
                                  ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        ix, iy = grid.cell_of(*point)
-        ix, iy = min(max(ix, 0), grid.nx - 1), min(max(iy, 0), grid.ny - 1)
+        ix, iy = grid.clamped_cell_of(*point)
         if grid.blocked[iy, ix]:
             return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in blocked "
                         f"cell ({ix}, {iy}) of the {grid.resolution:g} m grid")

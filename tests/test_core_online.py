@@ -96,3 +96,12 @@ def test_the_interleaved_walk_out_of_budget_is_a_timeout_not_a_dead_end():
     with pytest.raises(navfw.errors.PlannerTimedOut):
         for _ in range(3):
             position = session.next_waypoint(position)
+
+
+def test_the_interleaved_walk_starts_from_a_position_on_the_far_bounds():
+    # (10, 10) is inside the closed bounds but cell_of puts it one past the last cell.
+    world = ArrayWorld(np.zeros((10, 10), dtype=bool))
+    problem = navfw.types.Problem(world, (10.0, 10.0), (0.5, 0.5), 0.0, 0)
+    planner = navfw.create("planner", "astar-online")
+    session = planner.session(problem, planner.plan_problem(problem))
+    assert session.next_waypoint((10.0, 10.0)) == (8.5, 8.5)
