@@ -73,7 +73,7 @@ class GridPathSession(PathSession):
         self.grid = planner.grid_for(problem)
 
     def displaced(self, position: Point, expected: Point) -> bool:
-        return self.grid.cell_of(*position) != self.grid.cell_of(*expected)
+        return self.grid.clamped_cell_of(*position) != self.grid.clamped_cell_of(*expected)
 
 
 def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, int], tuple[int, int]] | Plan:

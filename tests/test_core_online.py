@@ -9,6 +9,7 @@ import navfw
 from navfw.gridworld import GridLayers, GridWorld
 from navfw.grid import OccupancyGrid
 from navfw.types import PlanStatus
+from tests._gridplanners_oracle import ArrayWorld as CostWorld  # with a terrain cost layer
 from worlds.hw0 import Hw0World
 
 
@@ -63,25 +64,14 @@ def test_online_never_loops_on_random_maps():
         assert len(plan.path) <= (~blocked).sum()
 
 
-class CostWorld(ArrayWorld):
-    """ArrayWorld with a terrain cost layer."""
-
-    def __init__(self, blocked: np.ndarray, cost: np.ndarray) -> None:
-        super().__init__(blocked)
-        self._cost = cost
-
-    def build_layers(self) -> GridLayers:
-        grid = OccupancyGrid(self._blocked, 0.0, 0.0, 1.0, self._cost)
-        return GridLayers(grid, grid)
-
-
 def test_a_stuck_walk_reports_the_cost_of_its_partial_path_with_terrain():
     blocked = np.zeros((15, 15), dtype=bool)
     blocked[2:, 10] = True
     blocked[6, 3:10] = True
     blocked[8, 3:10] = True
     cost = np.full(blocked.shape, 3.0)
-    plan = navfw.create("planner", "astar-online").plan(CostWorld(blocked, cost), (3.5, 7.5), (13.5, 7.5))
+    world = CostWorld(blocked, cost)
+    plan = navfw.create("planner", "astar-online").plan(world, (3.5, 7.5), (13.5, 7.5))
     assert plan.status is PlanStatus.STUCK
     # diagonal_cost 1: every move costs one cell times the terrain cost (3) of the cell entered
     assert plan.cost == pytest.approx(3.0 * (len(plan.path) - 1))

@@ -112,3 +112,15 @@ def test_displaced_into_the_inflation_zone_is_a_failed_run_not_bad_input():
     assert result.status == "no_path", result.message
     assert "cannot replan from the robot's position" in result.message
     assert result.exit_code == 1
+
+
+def test_a_grid_session_starting_on_the_far_bounds_does_not_replan():
+    # (10, 10) lies on the closed bounds; its cell is the last one, where the plan starts.
+    from tests._gridplanners_oracle import ArrayWorld
+
+    world = ArrayWorld(np.zeros((10, 10), dtype=bool))
+    problem = navfw.types.Problem(world, (10.0, 10.0), (0.5, 0.5), 0.0, 0)
+    planner = navfw.create("planner", "astar")
+    session = planner.session(problem, planner.plan_problem(problem))
+    assert session.next_waypoint((10.0, 10.0)) == (8.5, 8.5)
+    assert session.replans == 0
