@@ -95,9 +95,7 @@ class GridWorld(World):
         cost = self.layers.planning.cost
         if cost is None:
             return 1.0
-        grid = self.layers.planning
-        ix, iy = grid.cell_of(*point)
-        ix, iy = min(max(ix, 0), grid.nx - 1), min(max(iy, 0), grid.ny - 1)
+        ix, iy = self.layers.planning.clamped_cell_of(*point)
         return float(cost[iy, ix])
 
     def terrain_costs(self, points: Any) -> np.ndarray:
@@ -106,8 +104,7 @@ class GridWorld(World):
         grid = self.layers.planning
         if grid.cost is None:
             return np.ones(len(p))
-        ix = np.floor((p[:, 0] - grid.xmin) / grid.resolution + 1e-9).astype(np.int64)
-        iy = np.floor((p[:, 1] - grid.ymin) / grid.resolution + 1e-9).astype(np.int64)
+        ix, iy = grid.cells_of(p).T
         return grid.cost[np.clip(iy, 0, grid.ny - 1), np.clip(ix, 0, grid.nx - 1)].astype(float)
 
     @property
@@ -122,8 +119,7 @@ class GridWorld(World):
             return (f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], "
                     f"y in [{b.ymin:g}, {b.ymax:g}]")
         grid = self.occupancy(radius=radius)
-        ix, iy = grid.cell_of(x, y)
-        ix, iy = min(ix, grid.nx - 1), min(iy, grid.ny - 1)
+        ix, iy = grid.clamped_cell_of(x, y)
         if grid.blocked[iy, ix]:
             return self.describe_cell(ix, iy, radius)
         return None
