@@ -132,7 +132,7 @@ class DStarLiteSession(PlanSession):
         self.expanded = self.nav.core.expanded
 
     def next_waypoint(self, position: Point) -> Point | None:
-        cell = self.nav.clip(self.grid.cell_of(*position))
+        cell = self.grid.clamped_cell_of(*position)
         if cell == self.goal_cell:
             return None
         before = len(self.nav.replan_expansions)
@@ -169,13 +169,10 @@ class Navigator:
         self.scratch_expansions: list[int] = []
         self.discovered = 0
 
-    def clip(self, cell: tuple[int, int]) -> tuple[int, int]:
-        return (min(max(cell[0], 0), self.grid.nx - 1), min(max(cell[1], 0), self.grid.ny - 1))
-
     def observe(self, position: Point) -> None:
         """Move the search start to the robot's cell, sense around `position`, repair the plan."""
         core = self.core
-        cell = self.clip(self.grid.cell_of(*position))
+        cell = self.grid.clamped_cell_of(*position)
         core.move_start(cell)
         new = self.sense(position, cell)
         before = core.expanded
