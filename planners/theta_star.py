@@ -101,7 +101,3 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                     best, best_parent = g_up + through, up
             frontier.improve(nxt, best, h(x, y), best_parent)
     return SearchResult("no_path", expanded=frontier.expanded, closed=frontier.closed_cells())
-def _cells(cells: set[tuple[int, int]]) -> np.ndarray:
-    if not cells:
-        return np.empty((0, 2), dtype=np.int64)
-    return np.array(sorted(cells), dtype=np.int64)
