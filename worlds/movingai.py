@@ -59,10 +59,12 @@ def parse_map(text: str, name: str = "<map>") -> np.ndarray:
         raise BadInput(f"{name}: header lacks {exc.args[0]!r}") from None
     except ValueError:
         raise BadInput(f"{name}: height/width must be integers") from None
+    if height < 1 or width < 1:
+        raise BadInput(f"{name}: height and width must be at least 1, got height {height}, width {width}")
     rows = lines[i + 1:i + 1 + height]
     if len(rows) != height:
         raise BadInput(f"{name}: header says height {height} but the map has {len(rows)} lines")
-    chars = np.array([list(r[:width].ljust(width, "?")) for r in rows]) if height else np.empty((0, width), str)
+    chars = np.array([list(r[:width].ljust(width, "?")) for r in rows])
     bad = ~np.isin(chars, list(PASSABLE | BLOCKED))
     if bad.any():
         y, x = map(int, np.argwhere(bad)[0])
