@@ -155,11 +155,11 @@ class GridWorld(World):
         bad = outside.copy()
         bad[inside] = raw.blocked_at(points[inside])
         first = int(np.argmax(bad)) if bad.any() else len(points)
-        # Points are dt apart; also traverse the cells between consecutive points exactly.
-        steps = np.hypot(*np.diff(points[:first + 1], axis=0).T) if first > 0 else np.empty(0)
-        for i in np.nonzero(steps > 0.25 * raw.resolution)[0]:
-            if i + 1 >= first:
-                break
+        # A step between the same or edge-adjacent cells stays inside them (their union is a
+        # rectangle); any other step may cross a third cell: traverse those exactly.
+        cells = raw.cells_of(points[:first])
+        jumps = np.abs(np.diff(cells, axis=0)).sum(axis=1) if first > 1 else np.empty(0)
+        for i in np.nonzero(jumps >= 2)[0]:
             hit = first_blocked_on_segment(raw, tuple(points[i]), tuple(points[i + 1]))
             if hit is not None:
                 return int(i + 1), self._raw_description(hit[1], hit[2])

@@ -62,3 +62,18 @@ def test_axis_aligned_and_degenerate_segments():
     assert first_blocked_on_segment(grid, (0.5, 0.5), (0.5, 0.5)) is None
     # Segments ending exactly on the grid's far boundary stay inside.
     assert first_blocked_on_segment(grid, (0.5, 0.5), (0.5, 4.0)) is None
+
+
+def test_a_short_driven_step_that_clips_a_blocked_corner_is_a_collision():
+    # From cell (0, 0) to cell (1, 1) in 0.21 m: the step crosses x = 1 at y = 0.95, inside
+    # the blocked cell (1, 0); both samples are in free cells.
+    from tests._gridplanners_oracle import ArrayWorld
+
+    blocked = np.zeros((3, 3), dtype=bool)
+    blocked[0, 1] = True
+    world = ArrayWorld(blocked)
+    points = np.array([[0.5, 0.5], [0.95, 0.9], [1.1, 1.05], [1.5, 1.5]])
+    hit = world.trajectory_collision(points)
+    assert hit is not None and hit[0] == 2 and "cell (1, 0)" in hit[1]
+    # The same step one cell higher passes (1, 1) -> (2, 2) beside free cells only.
+    assert world.trajectory_collision(points + [0.0, 1.0]) is None
