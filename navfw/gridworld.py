@@ -151,14 +151,13 @@ class GridWorld(World):
         b = self.bounds
         outside = ((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                    | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))
-        inside = ~outside
-        bad = outside.copy()
-        bad[inside] = raw.blocked_at(points[inside])
+        # Clamped like `collision`: a point on the far bounds is in the last cell, not outside.
+        cells = np.clip(raw.cells_of(points), 0, (raw.nx - 1, raw.ny - 1))
+        bad = outside | raw.blocked[cells[:, 1], cells[:, 0]]
         first = int(np.argmax(bad)) if bad.any() else len(points)
         # A step between the same or edge-adjacent cells stays inside them (their union is a
         # rectangle); any other step may cross a third cell: traverse those exactly.
-        cells = raw.cells_of(points[:first])
-        jumps = np.abs(np.diff(cells, axis=0)).sum(axis=1) if first > 1 else np.empty(0)
+        jumps = np.abs(np.diff(cells[:first], axis=0)).sum(axis=1) if first > 1 else np.empty(0)
         for i in np.nonzero(jumps >= 2)[0]:
             hit = first_blocked_on_segment(raw, tuple(points[i]), tuple(points[i + 1]))
             if hit is not None:
@@ -166,8 +165,7 @@ class GridWorld(World):
         if first < len(points):
             if outside[first]:
                 return first, "outside the bounds"
-            ix, iy = raw.cell_of(*points[first])
-            return first, self._raw_description(ix, iy)
+            return first, self._raw_description(int(cells[first, 0]), int(cells[first, 1]))
         return None
 
     def _raw_description(self, ix: int, iy: int) -> str:

@@ -77,3 +77,13 @@ def test_a_short_driven_step_that_clips_a_blocked_corner_is_a_collision():
     assert hit is not None and hit[0] == 2 and "cell (1, 0)" in hit[1]
     # The same step one cell higher passes (1, 1) -> (2, 2) beside free cells only.
     assert world.trajectory_collision(points + [0.0, 1.0]) is None
+
+
+def test_a_trajectory_starting_on_the_far_bounds_is_not_a_collision():
+    # (3, 3) is inside the closed bounds (a valid start for planning) though past the last cell.
+    from tests._gridplanners_oracle import ArrayWorld
+
+    world = ArrayWorld(np.zeros((3, 3), dtype=bool))
+    assert world.is_free((3.0, 3.0))
+    assert world.trajectory_collision(np.array([[3.0, 3.0], [2.5, 2.5], [0.0, 0.0]])) is None
+    assert world.trajectory_collision(np.array([[2.5, 2.5], [3.0, 3.01]]))[0] == 1
