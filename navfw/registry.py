@@ -13,15 +13,10 @@ from importlib import metadata
 from typing import Any
 
 from navfw import errors
+from navfw.kinds import KINDS, group
 from navfw.params import suggest
 
-GROUPS: dict[str, str] = {
-    "world": "navfw.worlds",
-    "planner": "navfw.planners",
-    "robot": "navfw.robots",
-    "controller": "navfw.controllers",
-    "estimator": "navfw.estimators",
-}
+GROUPS: dict[str, str] = {kind: group(kind) for kind in KINDS}
 
 
 @dataclass(frozen=True)

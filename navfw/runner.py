@@ -17,7 +17,9 @@ from typing import Any
 import numpy as np
 
 from navfw import errors, registry
+from navfw.estimators import TruthEstimator
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
+from navfw.kinds import KINDS
 from navfw.noise import streams
 from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
@@ -84,14 +86,14 @@ class Pipeline:
     def inputs(self) -> dict[str, Any]:
         """Every input after defaults, enough to repeat the run."""
         c = self.config
-        chosen = {"world": self.world, "planner": self.planner, "robot": self.robot,
-                  "controller": self.controller, "estimator": self.estimator}
+        chosen = {kind: getattr(self, kind) for kind in KINDS}
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
+        waypoint_threshold, goal_threshold = thresholds(self)
         d.update(case=c.case, start=list(self.start), goal=list(self.goal), mode=self.mode,
                  seed=c.seed,
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
-                 waypoint_threshold=thresholds(self)[0], goal_threshold=thresholds(self)[1],
+                 waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
         return d
 
@@ -374,7 +376,7 @@ class Simulation:
         r.status = status
         r.message = message
         r.trajectory = np.array(self.trajectory)
-        if type(self.estimator).__name__ != "TruthEstimator":
+        if not isinstance(self.estimator, TruthEstimator):
             r.estimates = np.array(self.estimates)
             errors_m = np.hypot(*(r.estimates[:, 1:3] - r.trajectory[:, 1:3]).T)
             r.estimation_error = {"mean": float(errors_m.mean()), "max": float(errors_m.max()),

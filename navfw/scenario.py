@@ -14,7 +14,6 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.params import suggest
 
-PLUGIN_KEYS = ("world", "planner", "robot", "controller", "estimator")
 #: Every key a scenario file may hold, with what it is (shown in errors and the README).
 SCENARIO_KEYS = {
     "world": "plugin", "planner": "plugin", "robot": "plugin", "controller": "plugin",

@@ -65,3 +65,12 @@ def test_broken_plugin_is_reported_and_the_rest_keep_working(tmp_path):
     assert run.returncode == 3 and "planner 'broken'" in run.stderr and "Traceback" not in run.stderr
     ok = navfw("run", "--planner", "astar", "--no-save", env=env, cwd=tmp_path)
     assert ok.returncode == 0
+
+
+def test_every_kind_has_one_interface_and_one_entry_point_group():
+    from navfw import registry
+    from navfw.interfaces import KINDS as INTERFACES
+    from navfw.kinds import KINDS
+
+    assert tuple(INTERFACES) == KINDS == tuple(registry.GROUPS)
+    assert all(registry.names(kind) for kind in KINDS)    # built-ins of every kind are installed

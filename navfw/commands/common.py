@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from navfw.errors import BadInput
-
-SET_KINDS = ("world", "planner", "robot", "controller", "estimator")
+from navfw.kinds import KINDS as SET_KINDS
 
 
 def parse_point(text: str, what: str) -> tuple[float, float]:
@@ -62,10 +62,8 @@ def parse_positive(text: str, what: str) -> float:
     return value
 
 
-def prepare_out(path: "str | Path", what: str = "--out") -> "Path":
+def prepare_out(path: str | Path, what: str = "--out") -> Path:
     """Create the output folder before any work, so a bad --out fails at once with one line."""
-    from pathlib import Path
-
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise BadInput(f"{what} {str(path)!r}: exists and is not a directory (give a folder)")
