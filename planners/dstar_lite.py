@@ -136,6 +136,9 @@ class DStarLiteSession(PlanSession):
         if cell == self.goal_cell:
             return None
         before = len(self.nav.replan_expansions)
+        # Every repair gets the full time budget, like a plan: a budget counted from the
+        # session's start would end long runs as timeouts depending on the machine's speed.
+        self.nav.core.deadline = time.perf_counter() + self.planner.params.time_limit
         self.nav.observe(position)
         self.expanded = self.nav.core.expanded
         if len(self.nav.replan_expansions) > before:

@@ -121,3 +121,21 @@ def test_unreachable_goal_is_reported_after_exploring():
         world, world.centre((0, 0)), world.centre((5, 5)))
     assert plan.status is PlanStatus.NO_PATH
     assert "unreachable" in plan.message and plan.stats.extra["discovered_cells"] >= 20
+
+
+def test_each_repair_gets_the_full_time_budget(monkeypatch):
+    # A session that has been driving for longer than time_limit must not time out its next
+    # repair: the budget is per repair, like a plan, not counted from the session's start.
+    import planners.dstar_lite as dl
+    from navfw.types import Problem
+    from tests._gridplanners_oracle import ArrayWorld, dead_end_blocked
+
+    blocked, start, goal = dead_end_blocked()
+    world = ArrayWorld(blocked)
+    planner = navfw.create("planner", "dstar-lite", time_limit=0.5, sensor_range=2.0)
+    problem = Problem(world, (start[0] + 0.5, start[1] + 0.5), (goal[0] + 0.5, goal[1] + 0.5))
+    session = planner.session(problem, planner.plan_problem(problem))
+    clock = [dl.time.perf_counter() + 3600.0]          # an hour of driving later
+    monkeypatch.setattr(dl.time, "perf_counter", lambda: clock[0])
+    session.next_waypoint(problem.start)
+    assert session.nav.core.deadline > clock[0]
