@@ -80,16 +80,8 @@ def bench_map(name: str, blocked: np.ndarray, pairs: int, rng: np.random.Generat
                         ("theta", lambda: theta_star(blocked, s, g, corner_cutting=False))):
             r, t = timed(fn)
             rows[key].append((r.cost / base.cost, r.expanded / base.expanded, t / t_base))
-        grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
         t0 = time.perf_counter()
-        nav = Navigator(grid, s, g, strict, sensor_range=5.0, compare_from_scratch=False)
-        cell = s
-        nav.observe(grid.center(*cell))
-        steps = 0
-        while cell != g and steps < 20000:
-            cell = nav.next_cell()
-            nav.observe(grid.center(*cell))
-            steps += 1
+        nav = _walk(blocked, s, g, strict, compare_from_scratch=False)
         ds_time += time.perf_counter() - t0
         # The same (deterministic) walk again, searching from scratch at every discovery.
         replans = nav.replan_expansions
@@ -107,10 +99,10 @@ def bench_map(name: str, blocked: np.ndarray, pairs: int, rng: np.random.Generat
               f"{ds_incr / ds_scratch:.4f}  (walks took {ds_time:.2f} s)")
 
 
-def _scratch_estimate(blocked, s, g, options) -> int:
-    """Total expansions of replanning from scratch at every discovery (a separate walk)."""
+def _walk(blocked, s, g, options, compare_from_scratch: bool) -> Navigator:
+    """Drive D* Lite from s to g with a 5-cell sensor; returns the navigator with its counts."""
     grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
-    nav = Navigator(grid, s, g, options, sensor_range=5.0, compare_from_scratch=True)
+    nav = Navigator(grid, s, g, options, sensor_range=5.0, compare_from_scratch=compare_from_scratch)
     cell = s
     nav.observe(grid.center(*cell))
     steps = 0
@@ -118,7 +110,12 @@ def _scratch_estimate(blocked, s, g, options) -> int:
         cell = nav.next_cell()
         nav.observe(grid.center(*cell))
         steps += 1
-    return sum(nav.scratch_expansions)
+    return nav
+
+
+def _scratch_estimate(blocked, s, g, options) -> int:
+    """Total expansions of replanning from scratch at every discovery (a separate walk)."""
+    return sum(_walk(blocked, s, g, options, compare_from_scratch=True).scratch_expansions)
 
 
 def main() -> None:
@@ -135,6 +132,8 @@ def main() -> None:
     else:
         maps = {}
     maps = maps or generated_maps()
+    # Load the compiled A* kernel before timing anything (its first call pays the JIT load).
+    astar(np.zeros((2, 2), dtype=bool), (0, 0), (1, 1))
     for name, blocked in maps.items():
         bench_map(name, blocked, args.pairs, rng)
 
