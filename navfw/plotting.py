@@ -147,6 +147,19 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
                    label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
 
 
+def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
+    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres."""
+    ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
+    ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
+    if bounds is not None:
+        ax.set_xlim(bounds.xmin, bounds.xmax)
+        ax.set_ylim(bounds.ymin, bounds.ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+
+
 def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
              out: str | Path | None = None, footprint: float = 0.0,
@@ -162,17 +175,8 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     if trajectory is not None:
         draw_trajectory(ax, trajectory, jumps=jumps)
     draw_estimates(ax, estimates, snapshots)
-    ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
-    ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
     grid = world_drawing.grid
-    if grid is not None:
-        b = grid.bounds
-        ax.set_xlim(b.xmin, b.xmax)
-        ax.set_ylim(b.ymin, b.ymax)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title, fontsize=9)
+    draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0)

@@ -247,7 +247,7 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
     """For each world and query, the world with the path of every planner (its lowest-seed
     solved run) in its own colour."""
     from navfw import registry
-    from navfw.plotting import draw_world
+    from navfw.plotting import draw_frame, draw_world
 
     plt = _pyplot()
     folder.mkdir(parents=True, exist_ok=True)
@@ -282,18 +282,8 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
                 pts = np.asarray(partial[0]["path"])
                 ax.plot(pts[:, 0], pts[:, 1], "--", color=colours[p], linewidth=1.2,
                         label=f"{p} ({partial[0]['status']})", zorder=4)
-        ax.plot(*first["start"], "o", color="#1b9e3e", markeredgecolor="black", markersize=9, zorder=7,
-                linestyle="none", label="start")
-        ax.plot(*first["goal"], "D", color="#1b9e3e", markeredgecolor="black", markersize=8, zorder=7,
-                linestyle="none", label="goal")
-        b = world.bounds
-        ax.set_xlim(b.xmin, b.xmax)
-        ax.set_ylim(b.ymin, b.ymax)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.set_title(f"{w}: {q}\n(each planner's lowest-seed solved run; path length in brackets)",
-                     fontsize=9)
+        draw_frame(ax, first["start"], first["goal"], world.bounds,
+                   f"{w}: {q}\n(each planner's lowest-seed solved run; path length in brackets)")
         # beside the map, not over it: a legend inside would hide obstacles and paths
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
         fig.tight_layout()
