@@ -41,3 +41,16 @@ def parse_toml(text: str, where: str) -> dict[str, Any]:
 def read_toml(path: str | Path, what: str) -> dict[str, Any]:
     """read_text + parse_toml."""
     return parse_toml(read_text(path, what), str(path))
+
+
+def required_file(plugin: Any, field: str, example: str) -> Path:
+    """The file a plugin parameter names, made absolute and stored back into its params, so
+    result.json records a path that replays from any folder; BadInput when it is not given."""
+    from dataclasses import replace
+
+    value = getattr(plugin.params, field)
+    if not value:
+        raise BadInput(f"{plugin.label()}: give the {example}")
+    path = Path(value).expanduser().resolve()
+    plugin.params = replace(plugin.params, **{field: str(path)})
+    return path

@@ -241,7 +241,7 @@ class PathSession(PlanSession):
     def next_waypoint(self, position: Point) -> Point | None:
         if self.index >= len(self.path):
             return None
-        if self.index > 0 and self.displaced(position, tuple(self.path[self.index - 1])):
+        if self.displaced(position, tuple(self.path[self.index - 1])):
             self.replan(position)
             if self.index >= len(self.path):
                 return None

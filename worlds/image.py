@@ -7,13 +7,13 @@ Row 0 of the image is the top of the map; the bottom-left pixel's corner sits at
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from navfw.errors import BadInput
+from navfw.files import required_file
 from navfw.grid import OccupancyGrid
 from navfw.gridworld import GridLayers, GridWorld, InflationParams
 from navfw.params import param
@@ -37,10 +37,7 @@ class ImageWorld(GridWorld):
 
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
-        if not self.params.file:
-            raise BadInput(f"{self.label()}: give the image, e.g. --set world.file=maps/floor.png")
-        path = Path(self.params.file).expanduser().resolve()
-        self.params = replace(self.params, file=str(path))
+        path = required_file(self, "file", "image, e.g. --set world.file=maps/floor.png")
         from worlds.imagefile import check_image
         check_image(path, f"{self.label()} file")
 

@@ -10,14 +10,14 @@ from __future__ import annotations
 import functools
 import logging
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from navfw.errors import BadInput
-from navfw.files import read_text
+from navfw.files import read_text, required_file
 from navfw.grid import OccupancyGrid
 from navfw.gridworld import GridLayers, GridWorld, InflationParams
 from navfw.params import param
@@ -155,10 +155,7 @@ class RosMapWorld(GridWorld):
 
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
-        if not self.params.yaml:
-            raise BadInput(f"{self.label()}: give the map file, e.g. --set world.yaml=maps/office.yaml")
-        path = Path(self.params.yaml).expanduser().resolve()
-        self.params = replace(self.params, yaml=str(path))
+        path = required_file(self, "yaml", "map file, e.g. --set world.yaml=maps/office.yaml")
         self.spec = read_map_yaml(path)
         yaw = self.spec.origin[2]
         if yaw != 0.0 and not self.params.ignore_yaw:
