@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from navfw import animation
-from navfw.animation import AnimationOptions, animate, view_of_result
+from navfw.viz import animation
+from navfw.viz.animation import AnimationOptions, animate, view_of_result
 from navfw.runner import Perturb, PluginChoice, RunConfig, run
 
 

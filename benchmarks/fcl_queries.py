@@ -16,8 +16,8 @@ import time
 import numpy as np
 
 import navfw
-from worlds.fcl_world import FclWorld
-from worlds.scene import scene_from_dict
+from navfw.worlds.fcl_world import FclWorld
+from navfw.worlds.scene import scene_from_dict
 
 
 class _SceneFromDict(FclWorld):

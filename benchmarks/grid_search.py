@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from navfw import gridsearch as gs
-from worlds.movingai import read_map
+from navfw.grid import search as gs
+from navfw.worlds.movingai import read_map
 
 MAPS = ("den520d", "brc202d", "w_woundedcoast", "orz900d", "random-64-64-20")
 SQRT2 = math.sqrt(2.0)

@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SQRT2, SearchOptions, astar
-from planners.dstar_lite import Navigator
-from planners.jps import JumpTables, jump_point_search
-from planners.theta_star import theta_star
+from navfw.grid.search import SQRT2, SearchOptions, astar
+from navfw.planners.dstar_lite import Navigator
+from navfw.planners.jps import JumpTables, jump_point_search
+from navfw.planners.theta_star import theta_star
 
 SHARED = Path("/work/shared/movingai")
 

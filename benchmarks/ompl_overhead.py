@@ -16,7 +16,7 @@ import statistics
 import time
 
 import navfw
-from worlds.hw0 import Hw0World
+from navfw.worlds.hw0 import Hw0World
 
 
 def direct_rrtstar(world, start, goal, iterations: int, ompl_seed: int) -> list[tuple[float, float]]:

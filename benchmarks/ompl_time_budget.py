@@ -14,7 +14,7 @@ import statistics
 import time
 
 import navfw
-from worlds.hw0 import Hw0World
+from navfw.worlds.hw0 import Hw0World
 
 PLANNERS = ("rrtstar", "prm", "prmstar", "informed-rrtstar", "sorrtstar", "bitstar", "fmt", "bfmt",
             "rrt", "rrtconnect", "kpiece1", "bkpiece1", "lbkpiece1", "aorrtc")

@@ -44,7 +44,7 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
 
     sys.path.insert(0, str(Path(__file__).parent))
     from grid_search import queries
-    from worlds.movingai import read_map
+    from navfw.worlds.movingai import read_map
 
     path = maps / "den520d.map"
     routes = sorted(queries(read_map(path), 40, 1),
@@ -69,8 +69,8 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
 
 MEMORY = """
 import json, math, resource
-from worlds.movingai import read_map
-from navfw import gridsearch as gs
+from navfw.worlds.movingai import read_map
+from navfw.grid import search as gs
 blocked = read_map({map!r})
 s, t = {start!r}, {goal!r}
 r = gs.astar(blocked, s, t, gs.SearchOptions(diagonal_cost=math.sqrt(2.0), corner_cutting=False))
@@ -84,7 +84,7 @@ def orz900d_peak_memory(maps: Path) -> tuple[float, int]:
     the query is chosen here, so the measured process imports only navfw, numpy and numba)."""
     sys.path.insert(0, str(Path(__file__).parent))
     from grid_search import queries
-    from worlds.movingai import read_map
+    from navfw.worlds.movingai import read_map
 
     path = maps / "orz900d.map"
     s, t = max(queries(read_map(path), 20, 0),

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from navfw.interfaces import Controller
 from navfw.params import param
 from navfw.types import Command, RobotState, Target
-from controllers.p import wrap_angle
+from navfw.controllers.p import wrap_angle
 
 
 @dataclass(frozen=True)

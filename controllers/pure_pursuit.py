@@ -19,7 +19,7 @@ import numpy as np
 from navfw.interfaces import Controller
 from navfw.params import param
 from navfw.types import Command, RobotState, Target
-from controllers.p import wrap_angle
+from navfw.controllers.p import wrap_angle
 
 
 @dataclass(frozen=True)

@@ -1,1 +1,1 @@
-"""Estimator plugins beyond the built-in `truth` (which stays in navfw.estimators)."""
+"""navfw's built-in estimators (`truth`, `particle-filter`), installed as `navfw.estimators`."""

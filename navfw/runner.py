@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from navfw import errors, registry
-from navfw.estimators import TruthEstimator
+from navfw.estimators.truth import TruthEstimator
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
 from navfw.kinds import KINDS
 from navfw.noise import streams

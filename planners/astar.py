@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SearchResult, astar
-from planners.grid import GridPlanner
+from navfw.grid.search import SearchResult, astar
+from navfw.planners.grid import GridPlanner
 
 
 class AStar(GridPlanner):

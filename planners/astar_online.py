@@ -12,10 +12,10 @@ import numpy as np
 
 from navfw.errors import PlannerStuck, PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SearchOptions, SearchResult, online_step
+from navfw.grid.search import SearchOptions, SearchResult, online_step
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
-from planners.grid import GridPlanner, endpoint_cells
+from navfw.planners.grid import GridPlanner, endpoint_cells
 
 
 class OnlineAStar(GridPlanner):

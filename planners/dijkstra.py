@@ -10,9 +10,9 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SearchResult, astar
+from navfw.grid.search import SearchResult, astar
 from navfw.params import param
-from planners.grid import GridPlanner, GridPlannerParams
+from navfw.planners.grid import GridPlanner, GridPlannerParams
 
 
 @dataclass(frozen=True)

@@ -27,11 +27,11 @@ import numpy as np
 
 from navfw.errors import NoPathFound, PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import NEIGHBOURS, SearchOptions
+from navfw.grid.search import NEIGHBOURS, SearchOptions
 from navfw.interfaces import PlanSession
 from navfw.params import param
 from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
-from planners.grid import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
+from navfw.planners.grid import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
 
 _INF = math.inf
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import HEURISTICS, SearchOptions, SearchResult, load_kernel
+from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult, load_kernel
 from navfw.interfaces import PathSession, Planner, PlannerParams
 from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem

@@ -22,10 +22,10 @@ import numpy as np
 
 from navfw import errors
 from navfw.grid import OccupancyGrid
-from navfw.frontier import Frontier
-from navfw.gridsearch import SQRT2, SearchOptions, SearchResult
+from navfw.grid.frontier import Frontier
+from navfw.grid.search import SQRT2, SearchOptions, SearchResult
 from navfw.params import param
-from planners.grid import GridPlanner, GridPlannerParams
+from navfw.planners.grid import GridPlanner, GridPlannerParams
 
 _ALL_DIRECTIONS = ((1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (-1, -1), (1, -1))
 

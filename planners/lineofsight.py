@@ -3,7 +3,7 @@
 The segment between two cell centres is walked cell by cell with integer arithmetic, so a
 crossing through a grid corner is detected exactly (no floating tolerance). A cell counts as
 crossed when the segment passes through its interior, the rule of
-navfw.gridworld.first_blocked_on_segment; touching only a corner does not cross a cell. With
+navfw.grid.world.first_blocked_on_segment; touching only a corner does not cross a cell. With
 `corner_cutting=False` a corner crossing is also blocked when either cell beside the corner
 is blocked, which is the grid A* rule for diagonal moves without corner cutting.
 """

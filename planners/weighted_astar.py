@@ -13,10 +13,10 @@ from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SQRT2, SearchOptions, SearchResult, astar
+from navfw.grid.search import SQRT2, SearchOptions, SearchResult, astar
 from navfw.params import param
 from navfw.types import Plan, Problem
-from planners.grid import GridPlanner, GridPlannerParams
+from navfw.planners.grid import GridPlanner, GridPlannerParams
 
 @dataclass(frozen=True)
 class WeightedAStarParams(GridPlannerParams):

@@ -13,7 +13,7 @@ import numpy as np
 from tests.oracles import optimal_cost
 
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import GridLayers, GridWorld
+from navfw.grid.world import GridLayers, GridWorld
 
 
 def oracle_cost(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int], *,

@@ -9,10 +9,10 @@ import pytest
 
 import navfw
 from navfw.grid import OccupancyGrid
-from navfw.gridsearch import SearchOptions, astar, path_cost
+from navfw.grid.search import SearchOptions, astar, path_cost
 from navfw.types import PlanStatus
 from tests.oracles import optimal_cost, random_grid
-from worlds.hw0 import Hw0World
+from navfw.worlds.hw0 import Hw0World
 
 SQRT2 = math.sqrt(2)
 

@@ -47,7 +47,7 @@ def test_bad_map_and_result_files(tmp_path, kind):
 @pytest.mark.parametrize("height, width", [(0, 4), (1, -2), (1, 0)])
 def test_a_movingai_header_with_an_empty_or_negative_size_is_bad_input(height, width):
     from navfw.errors import BadInput
-    from worlds.movingai import parse_map
+    from navfw.worlds.movingai import parse_map
 
     with pytest.raises(BadInput, match="height and width"):
         parse_map(f"type octile\nheight {height}\nwidth {width}\nmap\n....\n", "m.map")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from navfw.frontier import Frontier
+from navfw.grid.frontier import Frontier
 
 
 def test_lowest_f_then_lowest_h_then_insertion_order():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 import navfw
-from worlds.landmarks import mrclam_landmarks
+from navfw.worlds.landmarks import mrclam_landmarks
 
 
 def test_coarse_grid_blocks_exactly_the_15_landmark_cells():

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import navfw
-from navfw.gridworld import GridLayers, GridWorld
+from navfw.grid.world import GridLayers, GridWorld
 from navfw.grid import OccupancyGrid
 from navfw.types import PlanStatus
 from tests._gridplanners_oracle import ArrayWorld as CostWorld  # with a terrain cost layer
-from worlds.hw0 import Hw0World
+from navfw.worlds.hw0 import Hw0World
 
 
 class ArrayWorld(GridWorld):

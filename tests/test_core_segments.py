@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import first_blocked_on_segment
+from navfw.grid.world import first_blocked_on_segment
 from tests.oracles import segment_cells_dense
 
 

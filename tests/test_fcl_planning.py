@@ -8,10 +8,10 @@ import pytest
 
 import navfw
 from navfw import registry
-from worlds.hw0 import Hw0World
-from worlds.landmarks import mrclam_landmarks
-from worlds.scene import scene_from_dict
-from worlds.scene_world import SceneWorld
+from navfw.worlds.hw0 import Hw0World
+from navfw.worlds.landmarks import mrclam_landmarks
+from navfw.worlds.scene import scene_from_dict
+from navfw.worlds.scene_world import SceneWorld
 
 pytest.importorskip("fcl")
 
@@ -148,7 +148,7 @@ DOOR = {"bounds": [0, 10, 0, 6],
 
 
 def _is_grid_planner(name: str) -> bool:
-    from planners.grid import GridPlanner
+    from navfw.planners.grid import GridPlanner
 
     return issubclass(registry.load("planner", name), GridPlanner)
 
@@ -179,7 +179,7 @@ def test_a_door_narrower_than_the_robot_stops_every_planner(planner):
 
 @pytest.mark.parametrize("case", ["fine-a", "fine-b", "fine-c"])
 def test_runs_on_hw0_fcl_reach_the_goal(case, tmp_path):
-    from navfw.plotting import plot_result
+    from navfw.viz.plotting import plot_result
 
     config = navfw.RunConfig(world=navfw.PluginChoice("hw0-fcl"), planner=navfw.PluginChoice("astar"),
                              controller=navfw.PluginChoice("p"), case=case)

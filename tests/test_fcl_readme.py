@@ -17,7 +17,7 @@ def _blocks(language: str) -> list[str]:
 
 
 def test_scene_format_example_loads(tmp_path):
-    from worlds.scene import load_scene
+    from navfw.worlds.scene import load_scene
 
     (example,) = _blocks("toml")
     path = tmp_path / "example.toml"

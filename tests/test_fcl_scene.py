@@ -12,7 +12,7 @@ import pytest
 
 import navfw
 from navfw.errors import BadInput, ParameterError
-from worlds.scene import load_scene
+from navfw.worlds.scene import load_scene
 
 ISSUE_EXAMPLE = """\
 bounds = [0.0, 10.0, 0.0, 8.0]      # xmin, xmax, ymin, ymax
@@ -129,15 +129,15 @@ def test_cli_reports_a_bad_scene_in_one_line_with_exit_2(tmp_path):
 
 def test_listing_plugins_does_not_import_fcl():
     code = ("import sys, navfw.registry as r; r.describe_all(); "
-            "import worlds.hw0_fcl, worlds.scene_world; "
+            "import navfw.worlds.hw0_fcl, navfw.worlds.scene_world; "
             "assert 'fcl' not in sys.modules, 'fcl imported'; print('ok')")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.stdout.strip() == "ok", proc.stderr
 
 
 def test_plot_draws_true_shapes_and_grown_outline(tmp_path):
-    from navfw.plotting import grown_outline, plot_run
-    from worlds.shapes import convex_polygon
+    from navfw.viz.plotting import grown_outline, plot_run
+    from navfw.worlds.shapes import convex_polygon
 
     poly = convex_polygon([[0, 0], [2, 0], [2.5, 1.5], [0.5, 2]])
     outline = grown_outline(poly.points, 0.3)

@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from navfw import animation, registry
-from navfw.animation import ROBOT_COLOUR, AnimationOptions, RunView, animate, view_of_result
+from navfw import registry
+from navfw.viz import animation
+from navfw.viz.animation import ROBOT_COLOUR, AnimationOptions, RunView, animate, view_of_result
 
 
 @pytest.fixture(scope="module")

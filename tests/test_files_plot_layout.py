@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.grid import OccupancyGrid
-from navfw.plotting import plot_run
+from navfw.viz.plotting import plot_run
 from navfw.types import Plan, PlanStatus, WorldDrawing
 
 

@@ -184,7 +184,7 @@ def test_missing_scenario(tmp_path, capsys):
 
 def test_plot_redraws_a_saved_run(tmp_path, capsys):
     from PIL import Image
-    from navfw.plotting import TRAJ_COLOUR
+    from navfw.viz.plotting import TRAJ_COLOUR
 
     out_dir = tmp_path / "r"
     run_cli(capsys, ["run", *HEADLINE, "--out", str(out_dir)])

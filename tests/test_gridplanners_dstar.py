@@ -9,10 +9,10 @@ import pytest
 
 import navfw
 from navfw import registry
-from navfw.gridsearch import SearchOptions
+from navfw.grid.search import SearchOptions
 from navfw.runner import Pipeline, RunConfig, run_pipeline
 from navfw.types import PlanStatus
-from planners.dstar_lite import Navigator
+from navfw.planners.dstar_lite import Navigator
 from tests._gridplanners_oracle import SQRT2, ArrayWorld, dead_end_blocked, oracle_cost, random_problem
 
 
@@ -126,7 +126,7 @@ def test_unreachable_goal_is_reported_after_exploring():
 def test_each_repair_gets_the_full_time_budget(monkeypatch):
     # A session that has been driving for longer than time_limit must not time out its next
     # repair: the budget is per repair, like a plan, not counted from the session's start.
-    import planners.dstar_lite as dl
+    import navfw.planners.dstar_lite as dl
     from navfw.types import Problem
     from tests._gridplanners_oracle import ArrayWorld, dead_end_blocked
 

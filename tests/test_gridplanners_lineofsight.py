@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import first_blocked_on_segment
-from planners.lineofsight import SightChecker, line_of_sight, segment_cost
+from navfw.grid.world import first_blocked_on_segment
+from navfw.planners.lineofsight import SightChecker, line_of_sight, segment_cost
 
 
 def _random_segment(rng, nx, ny):

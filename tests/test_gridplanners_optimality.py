@@ -9,7 +9,7 @@ import pytest
 
 import navfw
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import first_blocked_on_segment
+from navfw.grid.world import first_blocked_on_segment
 from navfw.types import PlanStatus
 from tests._gridplanners_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
 

@@ -11,7 +11,7 @@ import pytest
 import navfw
 from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
 from navfw.types import RobotState, Target
-from controllers.pure_pursuit import track
+from navfw.controllers.pure_pursuit import track
 
 FINE = ("fine-a", "fine-b", "fine-c")
 

@@ -114,7 +114,7 @@ class _NoNoise(Noise):
 
 
 def test_robot_without_batch_step_falls_back_to_step():
-    from robots.unicycle import Unicycle
+    from navfw.robots.unicycle import Unicycle
 
     class Plain(Unicycle):
         def step_batch(self, states, command, normals):

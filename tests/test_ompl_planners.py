@@ -15,9 +15,9 @@ import pytest
 import navfw
 from navfw import errors
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import GridLayers, GridWorld
+from navfw.grid.world import GridLayers, GridWorld
 from navfw.runner import Perturb, PluginChoice, RunConfig, run
-from worlds.hw0 import Hw0World
+from navfw.worlds.hw0 import Hw0World
 
 pytest.importorskip("ompl")
 
@@ -131,7 +131,7 @@ def test_a_free_straight_line_is_found_as_start_to_goal(name):
 
 def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
     from planners import ompl_bridge
-    from planners.ompl_planners import named_planners
+    from navfw.planners.ompl_planners import named_planners
 
     classes = ompl_bridge.geometric_planners()
     assert {"RRTstar", "PRM"} <= set(classes)
@@ -150,7 +150,7 @@ def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
 def test_named_entry_points_and_a_class_missing_from_ompl():
     from navfw import registry
     from planners import ompl_bridge
-    from planners.ompl_planners import OmplPlanner
+    from navfw.planners.ompl_planners import OmplPlanner
 
     named = {n: registry.load("planner", n) for n in registry.names("planner")
              if issubclass(registry.load("planner", n), OmplPlanner)}

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from navfw import gridsearch as gs
+from navfw.grid import search as gs
 from tests.oracles import distances
 
 scipy_sparse = pytest.importorskip("scipy.sparse")
@@ -137,7 +137,7 @@ def test_blocked_goal_exhausts_and_out_of_grid_cells_are_rejected() -> None:
 
 def test_world_grid_is_built_once_and_reused_by_queries_and_sessions(monkeypatch) -> None:
     import navfw
-    from worlds.hw0 import Hw0World
+    from navfw.worlds.hw0 import Hw0World
 
     calls = []
     original = Hw0World.build_layers
@@ -228,7 +228,7 @@ def test_query_stamp_wrap_around_clears_stale_marks() -> None:
     queries before and after the wrap match the reference."""
     import threading
 
-    from navfw import gridsearch_jit as kernel
+    from navfw.grid import kernels as kernel
 
     rng = np.random.default_rng(17)
     cases = [random_grid(rng, 30) for _ in range(8)]

@@ -23,8 +23,8 @@ from navfw.grid import Bounds, OccupancyGrid
 from navfw.interfaces import World
 from navfw.params import param
 from navfw.types import Contact, Point, WorldDrawing
-from worlds.scene import Scene
-from worlds.shapes import Box, Circle, Polygon, Shape
+from navfw.worlds.scene import Scene
+from navfw.worlds.shapes import Box, Circle, Polygon, Shape
 
 #: The footprint FCL sees is this much larger than the query's, so FCL's own tolerance never
 #: hides a contact; the exact 2-D check then decides at the true radius.

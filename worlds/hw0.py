@@ -9,11 +9,11 @@ import numpy as np
 
 from navfw.grid import OccupancyGrid, inflate, inflate_square
 from navfw.geometry import first_disc_hit
-from navfw.gridworld import GridLayers, GridWorld
+from navfw.grid.world import GridLayers, GridWorld
 from navfw.params import param
 from navfw.types import Case
-from worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
-from worlds.terrain import cost_layer, load_cost_file, parse_regions
+from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
+from navfw.worlds.terrain import cost_layer, load_cost_file, parse_regions
 
 _COARSE = {"cell_size": 1.0, "inflation": 0.0}
 _FINE = {"cell_size": 0.1}

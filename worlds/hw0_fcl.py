@@ -8,12 +8,12 @@ import numpy as np
 
 from navfw.params import param
 from navfw.types import Case
-from worlds.fcl_world import FclWorld, FclWorldParams
-from worlds.hw0 import Hw0World
-from worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
-from worlds.scene import Scene
+from navfw.worlds.fcl_world import FclWorld, FclWorldParams
+from navfw.worlds.hw0 import Hw0World
+from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
+from navfw.worlds.scene import Scene
 from navfw.grid import Bounds
-from worlds.shapes import Circle
+from navfw.worlds.shapes import Circle
 
 
 @dataclass(frozen=True)

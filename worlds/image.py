@@ -15,7 +15,7 @@ import numpy as np
 
 from navfw.files import required_file
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import GridLayers, GridWorld, InflationParams
+from navfw.grid.world import GridLayers, GridWorld, InflationParams
 from navfw.params import param
 
 
@@ -38,13 +38,13 @@ class ImageWorld(GridWorld):
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
         path = required_file(self, "file", "image, e.g. --set world.file=maps/floor.png")
-        from worlds.imagefile import check_image
+        from navfw.worlds.imagefile import check_image
         check_image(path, f"{self.label()} file")
 
     @functools.cached_property
     def darkness(self) -> np.ndarray:
         """1 - grey/255 per cell (after negate), row 0 = the map's bottom; alpha is ignored."""
-        from worlds.imagefile import read_channels
+        from navfw.worlds.imagefile import read_channels
 
         pixels, has_alpha = read_channels(Path(self.params.file), f"{self.label()} file")
         colour = pixels[:, :, :-1] if has_alpha else pixels

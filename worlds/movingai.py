@@ -17,7 +17,7 @@ import numpy as np
 from navfw.errors import BadInput
 from navfw.files import read_text
 from navfw.grid import OccupancyGrid
-from navfw.gridworld import GridLayers, GridWorld, InflationParams
+from navfw.grid.world import GridLayers, GridWorld, InflationParams
 from navfw.params import param
 
 PASSABLE = frozenset(".GS")

@@ -7,8 +7,8 @@ from typing import Any
 
 from navfw.errors import ParameterError
 from navfw.params import param
-from worlds.fcl_world import FclWorld, FclWorldParams
-from worlds.scene import Scene, load_scene
+from navfw.worlds.fcl_world import FclWorld, FclWorldParams
+from navfw.worlds.scene import Scene, load_scene
 
 
 @dataclass(frozen=True)

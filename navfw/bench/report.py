@@ -247,7 +247,7 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
     """For each world and query, the world with the path of every planner (its lowest-seed
     solved run) in its own colour."""
     from navfw import registry
-    from navfw.plotting import draw_frame, draw_world
+    from navfw.viz.plotting import draw_frame, draw_world
 
     plt = _pyplot()
     folder.mkdir(parents=True, exist_ok=True)

@@ -15,7 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("result", metavar="RESULT.json", help="a result.json written by `navfw run`")
     parser.add_argument("--out", metavar="FILE.png",
                         help="where to write the figure (default: RESULT.png next to the result)")
-    from navfw.animation_options import add_arguments as add_animation_arguments
+    from navfw.viz.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
@@ -45,13 +45,13 @@ def world_of(inputs: dict[str, Any], where: str):
 def main(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from navfw.animation import options_from_args, title_of, view_of_saved
+    from navfw.viz.animation import options_from_args, title_of, view_of_saved
     from navfw.errors import BadInput
-    from navfw.plotting import plot_run
+    from navfw.viz.plotting import plot_run
     from navfw.results import load_result
 
     data = load_result(args.result)
-    from navfw.animation_options import check_used
+    from navfw.viz.animation_options import check_used
     check_used(args, args.animate)
     options = options_from_args(args, args.animate) if args.animate else None
     out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
@@ -76,7 +76,7 @@ def main(args: argparse.Namespace) -> int:
              title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
     print(f"wrote         {out}")
     if args.animate:
-        from navfw.animation import animate
+        from navfw.viz.animation import animate
 
         info = animate(view_of_saved(data, world), args.animate, options)
         print(f"animated      {info.path} ({len(info.frames)} frames, {info.size[0]}x{info.size[1]} px)")

@@ -51,7 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
                              "with --replay nothing is written unless --out is given)")
     parser.add_argument("--no-save", action="store_true", help="write nothing, print the summary only")
-    from navfw.animation_options import add_arguments as add_animation_arguments
+    from navfw.viz.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
@@ -203,7 +203,7 @@ def _write(result: Any, out: Path | None) -> list[str]:
         return []
     out.mkdir(parents=True, exist_ok=True)
     result.save(out / "result.json")
-    from navfw.plotting import plot_result
+    from navfw.viz.plotting import plot_result
 
     plot_result(result, out / "plot.png")
     return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
@@ -211,16 +211,16 @@ def _write(result: Any, out: Path | None) -> list[str]:
 
 def _animation_options(args: argparse.Namespace, animate: str | None):
     """Validate the animation flags before the run (a bad file type should not cost a run)."""
-    from navfw.animation_options import check_used
+    from navfw.viz.animation_options import check_used
     check_used(args, animate)
     if not animate:
         return None
-    from navfw.animation import options_from_args
+    from navfw.viz.animation import options_from_args
     return options_from_args(args, animate)
 
 
 def _animate(result: Any, path: str, options: Any) -> None:
-    from navfw.animation import animate, view_of_result
+    from navfw.viz.animation import animate, view_of_result
 
     written = animate(view_of_result(result), path, options)
     print(f"animated      {written.path} ({len(written.frames)} frames, {written.size[0]}x{written.size[1]} px)")

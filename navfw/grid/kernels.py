@@ -1,4 +1,4 @@
-"""The compiled (numba) kernel of grid A*: the same search as `gridsearch.astar_reference`.
+"""The compiled (numba) kernel of grid A*: the same search as `navfw.grid.search.astar_reference`.
 
 Imported only when a grid search runs. Cells are flat indices `iy * nx + ix`. Per-cell state
 lives in a reusable workspace whose entries are valid only when `mark[cell]` carries the
@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from navfw.jit import cache_enabled, import_numba
+from navfw.grid.jit import cache_enabled, import_numba
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -113,7 +113,7 @@ def _pop(heap, pos, size):
         _sift_hole(heap, pos, size, heap[last], heap[last + 1], heap[last + 2], heap[last + 3])
 
 
-#: The order of gridsearch.NEIGHBOURS: E N W S, then NE NW SW SE.
+#: The order of navfw.grid.search.NEIGHBOURS: E N W S, then NE NW SW SE.
 _DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
 _DY = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
 _SEARCH_SIG = ("int64(boolean[::1], float64[::1], int64, int64, int64, int64, float64, int64, "

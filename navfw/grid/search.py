@@ -8,7 +8,7 @@ new g is lower. Orthogonal moves cost 1, diagonal moves `diagonal_cost`, both mu
 the destination cell's terrain cost when a cost layer is given. Without corner cutting a
 diagonal move needs both orthogonal neighbours free. Cells are (ix, iy); grids `blocked[iy, ix]`.
 
-`astar` runs a compiled kernel (navfw.gridsearch_jit, numba, imported on first use) that
+`astar` runs a compiled kernel (navfw.grid.kernels, numba, imported on first use) that
 expands exactly the nodes `astar_reference`, the readable pure-Python version, expands.
 Set NAVFW_PURE_PYTHON=1 to use the reference instead (also the fallback without numba).
 """
@@ -63,7 +63,7 @@ class SearchOptions:
         return lambda dx, dy: (dx + dy) + (d2 - 2.0) * min(dx, dy)
 
     def heuristic_code(self) -> tuple[int, float]:
-        """(kernel heuristic code, D2) for the compiled core (codes of navfw.gridsearch_jit)."""
+        """(kernel heuristic code, D2) for the compiled core (codes of navfw.grid.kernels)."""
         d2 = {"auto": self.diagonal_cost, "octile": SQRT2, "chebyshev": 1.0}.get(self.heuristic)
         if d2 is not None:
             return 0, float(d2)
@@ -271,8 +271,8 @@ def _kernel():
                     _KERNEL = False
                 else:
                     try:
-                        from navfw import gridsearch_jit
-                        _KERNEL = gridsearch_jit
+                        from navfw.grid import kernels
+                        _KERNEL = kernels
                     except ImportError as exc:
                         import warnings
                         warnings.warn(f"numba unavailable ({exc}); grid A* runs in pure Python",

@@ -20,7 +20,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from navfw.animation_options import AnimationOptions
+from navfw.viz.animation_options import AnimationOptions
 from navfw.errors import BadInput
 
 ROBOT_COLOUR = (230, 0, 126)          # a magenta used by nothing else: tests find the robot by it
@@ -253,7 +253,7 @@ class _Canvas:
         from matplotlib.collections import LineCollection
         from matplotlib.patches import Circle
 
-        from navfw.plotting import PATH_COLOUR, TRAJ_COLOUR, draw_world
+        from navfw.viz.plotting import PATH_COLOUR, TRAJ_COLOUR, draw_world
 
         self.view = view
         self.plt = plt

@@ -1,0 +1,267 @@
+"""A base for worlds defined by an occupancy grid (hw0, MovingAI maps, ROS maps, images).
+
+A subclass only says how to build its layers: the true obstacle cells, the inflated cells
+planners must avoid, and optionally which named obstacle each cell belongs to. The base
+answers every World query from them: point and exact segment checks (cell traversal, not
+sampling), the grid view at any resolution, and collision checks of driven trajectories
+against the true, uninflated obstacles.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from abc import abstractmethod
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from navfw.grid import Bounds, OccupancyGrid, inflate
+from navfw.interfaces import World
+from navfw.params import param
+from navfw.types import Contact, Point, WorldDrawing
+
+_EPS = 1e-12
+
+
+@dataclass(frozen=True, eq=False)
+class GridLayers:
+    """What a grid world is made of. `labels[iy, ix]` indexes `names` (-1: no obstacle)."""
+
+    raw: OccupancyGrid
+    planning: OccupancyGrid
+    labels: np.ndarray | None = None
+    names: tuple[str, ...] = ()
+    landmarks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+
+
+@dataclass(frozen=True)
+class InflationParams:
+    """The inflation parameter every grid world built from a file shares (inherit from it)."""
+
+    inflation: float = param(0.0, "grow obstacles by a disc of this radius in metres for planning "
+                             "(e.g. the robot's radius; the driven path is checked against the "
+                             "uninflated map)", low=0.0, high=100.0)
+
+
+def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
+    """`raw` with its blocked cells grown by a disc of `radius` metres (a new grid, same cost).
+
+    A cell becomes blocked when its centre is closer than `radius` to a blocked cell's square.
+    """
+    if radius <= 0:
+        return OccupancyGrid(raw.blocked.copy(), raw.xmin, raw.ymin, raw.resolution, raw.cost)
+    return OccupancyGrid(inflate(raw.blocked, radius / raw.resolution), raw.xmin, raw.ymin,
+                         raw.resolution, raw.cost)
+
+
+class GridWorld(World):
+    """A world whose obstacles are grid cells. Subclasses implement `build_layers`."""
+
+    has_motion_query: ClassVar[bool] = True
+
+    @abstractmethod
+    def build_layers(self) -> GridLayers:
+        """Build the grid layers (called once, on first use)."""
+
+    def planning_grid(self, raw: OccupancyGrid) -> OccupancyGrid:
+        """The planning grid for `raw`: grown by the world's `inflation` parameter, when it has one."""
+        return inflate_disc(raw, float(getattr(self.params, "inflation", 0.0) or 0.0))
+
+    @functools.cached_property
+    def layers(self) -> GridLayers:
+        return self.build_layers()
+
+    @property
+    def bounds(self) -> Bounds:
+        return self.layers.planning.bounds
+
+    @property
+    def default_resolution(self) -> float:
+        return self.layers.planning.resolution
+
+    def occupancy(self, resolution: float | None = None, radius: float = 0.0) -> OccupancyGrid:
+        grid = self.layers.planning
+        if resolution is not None and not math.isclose(resolution, grid.resolution):
+            grid = self._resampled(float(resolution))
+        return grid.inflated(radius)
+
+    @functools.lru_cache(maxsize=8)
+    def _resampled(self, resolution: float) -> OccupancyGrid:
+        return resample(self.layers.planning, resolution)
+
+    def terrain_cost(self, point: Point) -> float:
+        cost = self.layers.planning.cost
+        if cost is None:
+            return 1.0
+        ix, iy = self.layers.planning.clamped_cell_of(*point)
+        return float(cost[iy, ix])
+
+    def terrain_costs(self, points: Any) -> np.ndarray:
+        """`terrain_cost` of each of (N, 2) points in one vectorised lookup (for path integrals)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        grid = self.layers.planning
+        if grid.cost is None:
+            return np.ones(len(p))
+        ix, iy = grid.cells_of(p).T
+        return grid.cost[np.clip(iy, 0, grid.ny - 1), np.clip(ix, 0, grid.nx - 1)].astype(float)
+
+    @property
+    def has_terrain(self) -> bool:
+        cost = self.layers.planning.cost
+        return cost is not None and bool((cost != 1.0).any())
+
+    def collision(self, point: Point, radius: float = 0.0) -> str | None:
+        x, y = point
+        if not self.bounds.contains(x, y):
+            b = self.bounds
+            return (f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], "
+                    f"y in [{b.ymin:g}, {b.ymax:g}]")
+        grid = self.occupancy(radius=radius)
+        ix, iy = grid.clamped_cell_of(x, y)
+        if grid.blocked[iy, ix]:
+            return self.describe_cell(ix, iy, radius)
+        return None
+
+    def describe_cell(self, ix: int, iy: int, radius: float = 0.0) -> str:
+        """Human words for what blocks cell (ix, iy), e.g. 'inside landmark 7 at (1.78, -2.44)'."""
+        labels = self.layers.labels
+        if labels is not None and labels[iy, ix] >= 0:
+            what = f"inside {self.layers.names[labels[iy, ix]]}"
+        else:
+            what = "in an obstacle"
+        grown = " grown by the robot's radius" if radius > 0 else ""
+        return f"{what} (blocked cell ({ix}, {iy}){grown})"
+
+    def motion_contact(self, a: Point, b: Point, radius: float = 0.0) -> Contact | None:
+        grid = self.occupancy(radius=radius)
+        for point in (a, b):
+            if not self.bounds.contains(*point):
+                return Contact(0.0 if point is a else 1.0, "the bounds")
+        hit = first_blocked_on_segment(grid, a, b)
+        if hit is None:
+            return None
+        t, ix, iy = hit
+        return Contact(t, self.describe_cell(ix, iy, radius))
+
+    def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        raw = self.layers.raw.inflated(radius)
+        b = self.bounds
+        outside = ((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
+                   | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))
+        # Clamped like `collision`: a point on the far bounds is in the last cell, not outside.
+        cells = np.clip(raw.cells_of(points), 0, (raw.nx - 1, raw.ny - 1))
+        bad = outside | raw.blocked[cells[:, 1], cells[:, 0]]
+        first = int(np.argmax(bad)) if bad.any() else len(points)
+        # A step between the same or edge-adjacent cells stays inside them (their union is a
+        # rectangle); any other step may cross a third cell: traverse those exactly.
+        jumps = np.abs(np.diff(cells[:first], axis=0)).sum(axis=1) if first > 1 else np.empty(0)
+        for i in np.nonzero(jumps >= 2)[0]:
+            hit = first_blocked_on_segment(raw, tuple(points[i]), tuple(points[i + 1]))
+            if hit is not None:
+                return int(i + 1), self._raw_description(hit[1], hit[2])
+        if first < len(points):
+            if outside[first]:
+                return first, "outside the bounds"
+            return first, self._raw_description(int(cells[first, 0]), int(cells[first, 1]))
+        return None
+
+    def _raw_description(self, ix: int, iy: int) -> str:
+        labels = self.layers.labels
+        if labels is not None and 0 <= iy < labels.shape[0] and 0 <= ix < labels.shape[1] \
+                and labels[iy, ix] >= 0:
+            return f"{self.layers.names[labels[iy, ix]]} (cell ({ix}, {iy}))"
+        return f"an obstacle (cell ({ix}, {iy}))"
+
+    def drawing(self) -> WorldDrawing:
+        return WorldDrawing(grid=self.layers.planning, landmarks=self.layers.landmarks)
+
+
+def resample(grid: OccupancyGrid, resolution: float) -> OccupancyGrid:
+    """The grid at another resolution over the same bounds: a cell is blocked when it
+    overlaps any blocked cell of the original (conservative)."""
+    b = grid.bounds
+    nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
+    ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
+    csum = np.zeros((grid.ny + 1, grid.nx + 1), dtype=np.int64)
+    csum[1:, 1:] = np.cumsum(np.cumsum(grid.blocked, axis=0), axis=1)
+    x0 = np.floor(np.arange(nx) * resolution / grid.resolution + 1e-9).astype(int)
+    x1 = np.ceil(np.arange(1, nx + 1) * resolution / grid.resolution - 1e-9).astype(int)
+    y0 = np.floor(np.arange(ny) * resolution / grid.resolution + 1e-9).astype(int)
+    y1 = np.ceil(np.arange(1, ny + 1) * resolution / grid.resolution - 1e-9).astype(int)
+    x0, x1 = np.clip(x0, 0, grid.nx), np.clip(x1, 0, grid.nx)
+    y0, y1 = np.clip(y0, 0, grid.ny), np.clip(y1, 0, grid.ny)
+    total = (csum[y1][:, x1] - csum[y0][:, x1] - csum[y1][:, x0] + csum[y0][:, x0])
+    cost = None
+    if grid.cost is not None:
+        centres_x = np.clip(((np.arange(nx) + 0.5) * resolution / grid.resolution).astype(int), 0, grid.nx - 1)
+        centres_y = np.clip(((np.arange(ny) + 0.5) * resolution / grid.resolution).astype(int), 0, grid.ny - 1)
+        cost = grid.cost[np.ix_(centres_y, centres_x)]
+    return OccupancyGrid(total > 0, grid.xmin, grid.ymin, resolution, cost)
+
+
+def first_blocked_on_segment(grid: OccupancyGrid, a: Point, b: Point) -> tuple[float, int, int] | None:
+    """The first blocked cell whose interior the segment a->b crosses, as (t, ix, iy).
+
+    Exact cell traversal (Amanatides-Woo). Passing exactly through a corner between cells
+    touches no interior, so a diagonal step between two blocked cells' corners is free;
+    this matches grid A* with corner cutting. Out-of-grid cells count as blocked.
+    """
+    res = grid.resolution
+    ax, ay = (a[0] - grid.xmin) / res, (a[1] - grid.ymin) / res
+    bx, by = (b[0] - grid.xmin) / res, (b[1] - grid.ymin) / res
+    dx, dy = bx - ax, by - ay
+    ix, iy = _start_cell(ax, dx, grid.nx), _start_cell(ay, dy, grid.ny)
+    end_x, end_y = _end_cell(bx, dx, grid.nx), _end_cell(by, dy, grid.ny)
+    step_x = 1 if dx > 0 else -1
+    step_y = 1 if dy > 0 else -1
+    t_max_x = ((ix + (step_x > 0)) - ax) / dx if dx != 0 else math.inf
+    t_max_y = ((iy + (step_y > 0)) - ay) / dy if dy != 0 else math.inf
+    t_dx = abs(1.0 / dx) if dx != 0 else math.inf
+    t_dy = abs(1.0 / dy) if dy != 0 else math.inf
+    t = 0.0
+    limit = abs(end_x - ix) + abs(end_y - iy) + 2
+    for _ in range(limit + 1):
+        if grid.is_blocked_cell(ix, iy):
+            return (max(0.0, min(1.0, t)), ix, iy)
+        if ix == end_x and iy == end_y:
+            return None
+        if math.isfinite(t_max_x) and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
+            t = t_max_x
+            ix += step_x
+            iy += step_y
+            t_max_x += t_dx
+            t_max_y += t_dy
+        elif t_max_x < t_max_y:
+            t = t_max_x
+            ix += step_x
+            t_max_x += t_dx
+        else:
+            t = t_max_y
+            iy += step_y
+            t_max_y += t_dy
+        if t > 1.0 + 1e-9:
+            return None
+    return None
+
+
+def _start_cell(u: float, du: float, n: int) -> int:
+    """Cell index of a segment's start along one axis; on a boundary, the cell it moves into."""
+    return _boundary_cell(u, du, n, moving_in=True)
+
+
+def _end_cell(u: float, du: float, n: int) -> int:
+    """Cell index of a segment's end along one axis; on a boundary, the cell it arrives from."""
+    return _boundary_cell(u, du, n, moving_in=False)
+
+
+def _boundary_cell(u: float, du: float, n: int, moving_in: bool) -> int:
+    k = round(u)
+    if abs(u - k) >= 1e-9:
+        return math.floor(u)
+    if du == 0:                 # running along a cell boundary: take the cell above/right of it
+        return min(max(k, 0), n - 1)
+    forward = du > 0
+    return k if forward == moving_in else k - 1

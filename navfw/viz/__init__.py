@@ -1,0 +1,1 @@
+"""Pictures of runs and benchmarks: static plots (`plotting`) and animations (`animation`)."""
