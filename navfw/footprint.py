@@ -1,0 +1,182 @@
+"""Robot footprints as values: a `Disc` or a convex `Polygon` in the robot's own frame.
+
+Worlds receive the footprint with every collision and motion query; a polygon is placed at a
+pose by rotating it by the pose's heading (a free heading counts as 0 for the shape).
+The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x) or
+`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence, Union
+
+import numpy as np
+
+from navfw import errors
+
+
+@dataclass(frozen=True)
+class Disc:
+    """A disc of `radius` metres centred on the robot's reference point."""
+
+    radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        r = float(self.radius)
+        if not math.isfinite(r) or r < 0.0:
+            raise errors.BadInput(f"a disc footprint needs a finite radius >= 0, got {self.radius}")
+        object.__setattr__(self, "radius", r)
+
+    @property
+    def bounding_radius(self) -> float:
+        """The radius of the smallest disc about the reference point that contains the footprint."""
+        return self.radius
+
+    @property
+    def inscribed_radius(self) -> float:
+        """The radius of the largest disc about the reference point inside the footprint."""
+        return self.radius
+
+    @property
+    def smallest_dimension(self) -> float:
+        """The footprint's smallest width (a diameter for a disc)."""
+        return 2.0 * self.radius
+
+    def describe(self) -> str:
+        return f"disc:{self.radius:g}"
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A convex polygon, vertices in the robot frame (x forward), stored counter-clockwise."""
+
+    vertices: tuple[tuple[float, float], ...]
+
+    def __post_init__(self) -> None:
+        pts = tuple((float(x), float(y)) for x, y in self.vertices)
+        if len(pts) < 3:
+            raise errors.BadInput(f"a polygon footprint needs at least 3 vertices, got {len(pts)}")
+        if not all(math.isfinite(c) for p in pts for c in p):
+            raise errors.BadInput("a polygon footprint's vertices must be finite numbers")
+        area = _signed_area(pts)
+        if abs(area) <= 1e-12 and len(set(pts)) >= 3 and not _collinear(pts):
+            raise errors.BadInput(f"a polygon footprint must not cross itself: {_fmt(pts)}")
+        if abs(area) <= 1e-12:
+            raise errors.BadInput(f"a polygon footprint must have a non-zero area: {_fmt(pts)}")
+        if area < 0:
+            pts = pts[::-1]
+        if not _is_convex_ccw(pts):
+            raise errors.BadInput("a polygon footprint must be convex and not self-crossing: "
+                                  f"{_fmt(pts)}")
+        object.__setattr__(self, "vertices", pts)
+
+    @classmethod
+    def box(cls, length: float, width: float, center_x: float = 0.0) -> "Polygon":
+        """A `length` (along x) by `width` rectangle centred at (center_x, 0)."""
+        if not (math.isfinite(length) and math.isfinite(width)) or length <= 0 or width <= 0:
+            raise errors.BadInput(f"a box footprint needs a length and width > 0, got {length}x{width}")
+        hl, hw = length / 2.0, width / 2.0
+        return cls(((center_x - hl, -hw), (center_x + hl, -hw), (center_x + hl, hw),
+                    (center_x - hl, hw)))
+
+    @property
+    def array(self) -> np.ndarray:
+        """The (K, 2) vertices in the robot frame."""
+        return np.asarray(self.vertices, dtype=float)
+
+    def at(self, x: float, y: float, theta: float | None) -> np.ndarray:
+        """The (K, 2) vertices in the world frame at pose (x, y, theta) (None counts as 0)."""
+        c, s = (1.0, 0.0) if not theta else (math.cos(theta), math.sin(theta))
+        v = self.array
+        return np.column_stack((x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]))
+
+    @property
+    def bounding_radius(self) -> float:
+        return float(max(math.hypot(x, y) for x, y in self.vertices))
+
+    @property
+    def inscribed_radius(self) -> float:
+        """Distance from the reference point to the nearest edge (0 when it lies outside)."""
+        pts = self.vertices
+        best = math.inf
+        for (x1, y1), (x2, y2) in zip(pts, pts[1:] + pts[:1]):
+            ex, ey = x2 - x1, y2 - y1
+            # Signed distance of the origin to the edge's line, positive inside (CCW polygon).
+            best = min(best, (ex * (0 - y1) - ey * (0 - x1)) / math.hypot(ex, ey))
+        return max(0.0, best)
+
+    @property
+    def smallest_dimension(self) -> float:
+        """The minimum width over all directions (rotating calipers over the edge normals)."""
+        v = self.array
+        best = math.inf
+        for i in range(len(v)):
+            e = v[(i + 1) % len(v)] - v[i]
+            n = np.array([-e[1], e[0]]) / math.hypot(*e)
+            proj = v @ n
+            best = min(best, float(proj.max() - proj.min()))
+        return best
+
+    def describe(self) -> str:
+        return "polygon:" + ";".join(f"{x:g},{y:g}" for x, y in self.vertices)
+
+
+Footprint = Union[Disc, Polygon]
+
+
+def as_footprint(value: "Footprint | float | int") -> Footprint:
+    """A footprint from a footprint or a navfw 0.1 radius (a number means a disc)."""
+    if isinstance(value, (Disc, Polygon)):
+        return value
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return Disc(float(value))
+    raise errors.BadInput(f"a footprint is a Disc, a Polygon or a radius, got {value!r}")
+
+
+def parse_footprint(text: str) -> Footprint:
+    """`disc:R`, `box:LxW` or `polygon:x,y;x,y;...` (see the module docstring)."""
+    kind, sep, spec = text.strip().partition(":")
+    kind = kind.strip().lower()
+    try:
+        if sep and kind == "disc":
+            return Disc(float(spec))
+        if sep and kind == "box":
+            length, _, width = spec.lower().partition("x")
+            return Polygon.box(float(length), float(width))
+        if sep and kind == "polygon":
+            pts = [tuple(float(c) for c in p.split(",")) for p in spec.split(";") if p.strip()]
+            if any(len(p) != 2 for p in pts):
+                raise ValueError("each vertex is x,y")
+            return Polygon(tuple(pts))  # type: ignore[arg-type]
+    except ValueError as exc:
+        raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW or "
+                              "polygon:x1,y1;x2,y2;x3,y3") from None
+    raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW or polygon:x1,y1;x2,y2;...")
+
+
+def _signed_area(pts: Sequence[tuple[float, float]]) -> float:
+    return 0.5 * sum(x1 * y2 - x2 * y1 for (x1, y1), (x2, y2) in zip(pts, list(pts[1:]) + [pts[0]]))
+
+
+def _is_convex_ccw(pts: Sequence[tuple[float, float]]) -> bool:
+    """Every turn is left (or straight) and the boundary winds once (no self-crossing star)."""
+    n = len(pts)
+    total = 0.0
+    for i in range(n):
+        (ax, ay), (bx, by), (cx, cy) = pts[i], pts[(i + 1) % n], pts[(i + 2) % n]
+        cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
+        if cross < -1e-12:
+            return False
+        total += math.atan2(cross, (bx - ax) * (cx - bx) + (by - ay) * (cy - by))
+    return abs(total - 2 * math.pi) < 1e-6
+
+
+def _collinear(pts: Sequence[tuple[float, float]]) -> bool:
+    (ax, ay), (bx, by) = pts[0], next((p for p in pts if p != pts[0]), pts[0])
+    return all(abs((bx - ax) * (y - ay) - (by - ay) * (x - ax)) <= 1e-12 for x, y in pts)
+
+
+def _fmt(pts: Sequence[tuple[float, float]]) -> str:
+    return ";".join(f"{x:g},{y:g}" for x, y in pts)
