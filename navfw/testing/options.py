@@ -1,0 +1,34 @@
+"""How a plugin asks to be checked: parameters to check it with, and checks that cannot apply.
+
+A plugin class may define a classmethod `conformance()` returning a `CheckOptions`, e.g. an
+anytime planner that is only reproducible with an iteration budget:
+
+    @classmethod
+    def conformance(cls):
+        return CheckOptions(params={"iterations": 2000})
+
+Parameters given to `check_plugin` (or `navfw check --set`) override these.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+
+@dataclass(frozen=True)
+class CheckOptions:
+    """Parameters for the checked instances, and skipped check names with the reason for each."""
+
+    params: Mapping[str, Any] = field(default_factory=dict)
+    skip: Mapping[str, str] = field(default_factory=dict)
+
+
+def options_for(cls: type, params: Mapping[str, Any] | None,
+                skip: Mapping[str, str] | None) -> CheckOptions:
+    """The plugin's own `conformance()` options with the caller's params and skips on top."""
+    hook = getattr(cls, "conformance", None)
+    own = hook() if callable(hook) else CheckOptions()
+    if isinstance(own, Mapping):
+        own = CheckOptions(**own)
+    return CheckOptions({**own.params, **(params or {})}, {**own.skip, **(skip or {})})
