@@ -92,6 +92,21 @@ class OmplPlanner(Planner):
         return self.ompl_class
 
     @classmethod
+    def conformance(cls) -> Any:
+        """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
+        a seed reproduces the path; the PRM family stops on time only, so it is not reproducible."""
+        from navfw.testing import CheckOptions
+
+        name = cls.ompl_class or "RRTstar"
+        if bridge.polls_from_helper_thread(bridge.planner_class(name, cls.label())):
+            return CheckOptions(params={"time_limit": 0.2}, skip={
+                "same seed, same plan": f"OMPL {name} stops on its time limit only"})
+        budget = {"iterations": 1500, "time_limit": 60.0}
+        if "num_samples" in {s.name for s in specs(cls.Params)}:
+            budget["num_samples"] = 300          # FMT's batch: each iteration polls once per sample
+        return CheckOptions(params=budget)
+
+    @classmethod
     def param_specs(cls) -> tuple[ParamSpec, ...]:
         """Declared parameters, then every other scalar OMPL setter of the installed class."""
         declared = specs(cls.Params)

@@ -107,8 +107,11 @@ def check_robot(checks: Checks, robot: Any) -> None:
 
 def _batch_matches(robot: Any) -> str:
     rng = np.random.default_rng(5)
-    pool = [s for seed in range(8) for s in _drive(robot, 100 + seed, 8)]
+    # States reached by stepping (an initial state may lack the model's extra keys).
+    pool = [s for seed in range(8) for s in _drive(robot, 100 + seed, 8)[1:]]
     keys = list(_POSE) + sorted(pool[0].extra)
+    require(all(sorted(s.extra) == keys[len(_POSE):] for s in pool),
+            "states after a step carry different extra keys")
     states = {k: np.array([getattr(s, k) if k in _POSE else s.extra[k] for s in pool]) for k in keys}
     n = len(pool)
     for command in (Command(0.3, 1.2), Command(0.0, -2.0), Command(-0.1, 0.0)):
@@ -153,7 +156,7 @@ def check_controller(checks: Checks, controller: Any) -> None:
             state = RobotState(*rng.uniform(0, 10, 2), rng.uniform(-math.pi, math.pi),
                                rng.uniform(-0.5, 0.5), rng.uniform(-2, 2))
             point = tuple(float(c) for c in rng.uniform(0, 10, 2))
-            path = np.array([(state.x, state.y), point, tuple(rng.uniform(0, 10, 2))])
+            path = np.array([point, tuple(rng.uniform(0, 10, 2)), tuple(rng.uniform(0, 10, 2))])
             target = Target(point, path if i % 2 else None, final=bool(i % 3 == 0))
             _finite_command(controller.command(state, target, 0.1), f"command {i}")
         return "300 random states and targets"
@@ -174,7 +177,8 @@ def check_controller(checks: Checks, controller: Any) -> None:
     def reaches() -> str:
         controller.reset()
         state, goal = RobotState(1.0, 1.0, 0.0), (4.0, 3.0)
-        target = Target(goal, np.array([(1.0, 1.0), (2.5, 2.0), goal]), final=True)
+        # As the runner hands the last waypoint over: the rest of the path starts at it.
+        target = Target(goal, np.array([goal]), final=True)
         for step in range(3000):
             if math.dist((state.x, state.y), goal) <= 0.2:
                 return f"within 0.2 m after {step} steps"

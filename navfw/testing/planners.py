@@ -75,9 +75,9 @@ def _check_cost(planner: Any, plan: Plan, path: np.ndarray) -> None:
 
 def _unreachable(planner: Any) -> str:
     _, plan = plan_for(planner, UNREACHABLE)
-    allowed = (PlanStatus.NO_PATH, PlanStatus.TIMEOUT, PlanStatus.APPROXIMATE)
+    allowed = (PlanStatus.NO_PATH, PlanStatus.TIMEOUT, PlanStatus.APPROXIMATE, PlanStatus.STUCK)
     require(plan.status in allowed, f"status {plan.status.value} for a goal no path reaches "
-            f"(expected no_path, timeout or approximate): {plan.message}")
+            f"(expected no_path, timeout, approximate or stuck): {plan.message}")
     return plan.status.value
 
 

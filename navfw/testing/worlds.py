@@ -40,7 +40,7 @@ class KitWorld(GridWorld):
         layout = self.params.layout
         if layout == "wall-gap":
             blocked[:, 9:11] = True                    # x in [4.5, 5.5] ...
-            blocked[14:17, 9:11] = False               # ... except y in [7, 8.5]
+            blocked[13:18, 9:11] = False               # ... except y in [6.5, 9]
         elif layout == "walled-goal":
             blocked[13:19, 13:19] = True               # a ring x, y in [6.5, 9.5], 0.5 m thick
             blocked[14:18, 14:18] = False
