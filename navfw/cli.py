@@ -13,7 +13,7 @@ import re
 import sys
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
-COMMANDS = ("run", "list", "show", "plot", "bench", "compare")
+COMMANDS = ("run", "list", "show", "plot", "bench", "compare", "check", "new")
 
 EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, collision),
 2 bad input, 3 a plugin could not be loaded, 130 interrupted"""

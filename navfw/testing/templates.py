@@ -1,0 +1,358 @@
+"""The files `navfw new` writes: a pip-installable distribution with one working plugin of a
+kind, its entry point, and a test that runs the conformance kit on it.
+
+Each template is a string.Template ($name placeholders); the plugin code targets navfw 0.2
+(poses and footprints) and passes `check_plugin` as generated.
+"""
+
+from __future__ import annotations
+
+PYPROJECT = '''\
+[build-system]
+requires = ["setuptools>=61"]
+build-backend = "setuptools.build_meta"
+
+[project]
+name = "$dist"
+version = "0.1.0"
+description = "$summary"
+requires-python = ">=3.11"
+dependencies = ["navfw>=$navfw_version"]
+
+[project.optional-dependencies]
+test = ["pytest>=8"]
+
+# navfw finds the plugin through this entry point: NAME = "package.module:Class".
+[project.entry-points."navfw.${kind}s"]
+$name = "$package.$kind:$cls"
+
+[tool.setuptools]
+packages = ["$package"]
+
+[tool.pytest.ini_options]
+testpaths = ["tests"]
+pythonpath = ["."]
+'''
+
+README = '''\
+# $dist
+
+$summary
+
+    pip install .              # registers $kind '$name' with navfw
+    navfw check $kind $name    # navfw's conformance checks
+    pytest                     # the same checks, plus this package's own tests
+    $try_it
+
+The plugin is `$cls` in `$package/$kind.py`; its parameters are in `$cls.Params`
+(`navfw show $kind $name` lists them).
+'''
+
+TEST = '''\
+"""The plugin passes navfw's conformance kit (the checks `navfw check $kind $name` runs)."""
+
+from importlib import metadata
+
+import pytest
+
+import navfw
+from navfw.testing import check_plugin
+
+from $package.$kind import $cls
+
+
+def test_${ident}_passes_the_conformance_kit():
+    check_plugin($cls)
+
+
+def test_the_entry_point_names_this_class():
+    try:
+        metadata.distribution("$dist")
+    except metadata.PackageNotFoundError:
+        pytest.skip("$dist is not installed here (pip install . registers its entry point)")
+    loaded = navfw.load("$kind", "$name")
+    assert (loaded.__module__, loaded.__qualname__) == ($cls.__module__, $cls.__qualname__)
+'''
+
+INIT = '''\
+"""$summary"""
+'''
+
+PLANNER = '''\
+"""$summary
+
+A best-first search over the world's occupancy grid (8-connected, no corner cutting):
+`greediness` 1 is A* (shortest on the grid), larger values expand fewer cells for longer paths.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from navfw import Plan, Planner, PlanStatus
+from navfw.interfaces import PlannerParams
+from navfw.params import param
+from navfw.types import PlanStats
+
+_MOVES = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
+
+
+@dataclass(frozen=True)
+class ${cls}Params(PlannerParams):
+    greediness: float = param(1.0, "weight on the distance still to go (1 = A*, larger = greedier)",
+                              low=1.0, high=100.0)
+
+
+class $cls(Planner):
+    """$summary"""
+
+    Params = ${cls}Params
+
+    def solve(self, problem):
+        grid = problem.world.occupancy(None, problem.radius)
+        start = grid.clamped_cell_of(*problem.start)
+        goal = grid.clamped_cell_of(*problem.goal)
+        for which, (ix, iy) in (("start", start), ("goal", goal)):
+            if grid.blocked[iy, ix]:
+                status = PlanStatus.INVALID_START if which == "start" else PlanStatus.INVALID_GOAL
+                return Plan(status, message=f"the {which} cell ({ix}, {iy}) is blocked on the grid")
+        cells = self.search(grid.blocked, start, goal)
+        if cells is None:
+            return Plan(PlanStatus.NO_PATH, message="no cell path reaches the goal")
+        points = [tuple(problem.start)] + [grid.center(ix, iy) for ix, iy in cells] + [tuple(problem.goal)]
+        path = [points[0]]
+        for point in points[1:]:                       # drop repeats (an endpoint on a centre)
+            if math.dist(point, path[-1]) > 1e-12:
+                path.append(point)
+        path = np.array(path, dtype=float)
+        length = float(np.hypot(*np.diff(path, axis=0).T).sum()) if len(path) > 1 else 0.0
+        return Plan(PlanStatus.SOLVED, path, length, PlanStats(expanded=len(cells)))
+
+    def search(self, blocked, start, goal):
+        """Cells from start to goal (inclusive), or None when the goal cannot be reached."""
+        ny, nx = blocked.shape
+        weight = self.params.greediness
+        came = {start: None}
+        cost = {start: 0.0}
+        frontier = [(0.0, 0, start)]
+        tie = 0
+        while frontier:
+            _, _, cell = heapq.heappop(frontier)
+            if cell == goal:
+                path = []
+                while cell is not None:
+                    path.append(cell)
+                    cell = came[cell]
+                return path[::-1]
+            x, y = cell
+            for dx, dy in _MOVES:
+                nxt = (x + dx, y + dy)
+                if not (0 <= nxt[0] < nx and 0 <= nxt[1] < ny) or blocked[nxt[1], nxt[0]]:
+                    continue
+                if dx and dy and (blocked[y, x + dx] or blocked[y + dy, x]):
+                    continue                            # no corner cutting
+                new = cost[cell] + math.hypot(dx, dy)
+                if new < cost.get(nxt, math.inf):
+                    cost[nxt], came[nxt] = new, cell
+                    tie += 1
+                    h = math.hypot(goal[0] - nxt[0], goal[1] - nxt[1])
+                    heapq.heappush(frontier, (new + weight * h, tie, nxt))
+        return None
+'''
+
+WORLD = '''\
+"""$summary
+
+Discs in a 10 m square: collision is a distance test against each disc grown by the
+footprint's bounding radius, and motions are checked exactly (segment against disc).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw import World
+from navfw.footprint import as_footprint
+from navfw.grid import Bounds
+from navfw.params import param
+from navfw.pose import Pose
+from navfw.types import Case, Contact, WorldDrawing
+
+CENTRES = ((3.0, 3.0), (7.0, 4.0), (4.0, 7.5), (7.5, 8.0))
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    disc_radius: float = param(0.8, "radius of each disc obstacle in metres", low=0.01, high=1.5)
+
+
+class $cls(World):
+    """$summary"""
+
+    Params = ${cls}Params
+    cases = {"across": Case((1.0, 1.0), (9.0, 9.0), description="corner to corner between the discs")}
+    default_case = "across"
+
+    @property
+    def bounds(self):
+        return Bounds(0.0, 10.0, 0.0, 10.0)
+
+    def collision(self, pose, footprint):
+        x, y = Pose.of(pose)
+        if not self.bounds.contains(x, y):
+            return "outside the 10 m square"
+        grown = self.params.disc_radius + as_footprint(footprint).bounding_radius
+        for k, (cx, cy) in enumerate(CENTRES):
+            if math.hypot(x - cx, y - cy) < grown:
+                return f"inside disc {k} at ({cx:g}, {cy:g})"
+        return None
+
+    def motion_contact(self, a, b, footprint):
+        a, b = Pose.of(a), Pose.of(b)
+        for t, point in ((0.0, a), (1.0, b)):
+            hit = self.collision(point, footprint)
+            if hit is not None:
+                return Contact(t, hit)
+        grown = self.params.disc_radius + as_footprint(footprint).bounding_radius
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        for k, (cx, cy) in enumerate(CENTRES):
+            # |a + t (b - a) - c| = grown: the smaller root in [0, 1] is the first contact.
+            fx, fy = a[0] - cx, a[1] - cy
+            qa, qb, qc = dx * dx + dy * dy, 2 * (fx * dx + fy * dy), fx * fx + fy * fy - grown * grown
+            disc = qb * qb - 4 * qa * qc
+            if qa > 0 and disc > 0:
+                t = (-qb - math.sqrt(disc)) / (2 * qa)
+                if 0.0 <= t <= 1.0:
+                    return Contact(t, f"disc {k} at ({cx:g}, {cy:g})")
+        return None
+
+    def drawing(self):
+        r = self.params.disc_radius
+        shapes = [{"shape": "circle", "center": [cx, cy], "radius": r} for cx, cy in CENTRES]
+        return WorldDrawing(grid=self.occupancy(), shapes=shapes)
+'''
+
+ROBOT = '''\
+"""$summary"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw import Robot, RobotState
+from navfw.params import param
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    v_max: float = param(0.5, "speed limit in m/s (forwards and backwards)", low=1e-6)
+
+
+class $cls(Robot):
+    """$summary"""
+
+    Params = ${cls}Params
+
+    def step(self, state, command, noise):
+        dt = self.dt
+        v = max(-self.params.v_max, min(self.params.v_max, command.v))
+        w = command.w
+        theta = state.theta + w * dt
+        # Move along the mean heading of the step (exact for straight lines, close on arcs).
+        mean = state.theta + 0.5 * w * dt
+        return RobotState(state.x + v * dt * math.cos(mean), state.y + v * dt * math.sin(mean),
+                          (theta + math.pi) % (2 * math.pi) - math.pi, v, w)
+'''
+
+CONTROLLER = '''\
+"""$summary"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw import Command, Controller
+from navfw.params import param
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    speed: float = param(0.3, "cruise speed in m/s (slower when close or facing away)", low=1e-6)
+
+
+class $cls(Controller):
+    """$summary"""
+
+    Params = ${cls}Params
+
+    def command(self, state, target, dt):
+        dx, dy = target.point[0] - state.x, target.point[1] - state.y
+        distance = math.hypot(dx, dy)
+        error = (math.atan2(dy, dx) - state.theta + math.pi) % (2 * math.pi) - math.pi
+        v = min(self.params.speed, distance) * max(0.0, math.cos(error))
+        return Command(v, 2.0 * error)
+'''
+
+ESTIMATOR = '''\
+"""$summary"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from navfw import Estimator, RobotState
+from navfw.params import param
+
+_GAIN = 0.3
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    fix_noise: float = param(0.1, "std of the simulated position fix in metres", low=0.0)
+
+
+class $cls(Estimator):
+    """$summary"""
+
+    Params = ${cls}Params
+
+    def reset(self, world, robot, state, noise):
+        self.robot = robot
+        self.estimate = state.copy()
+        return self.estimate.copy()
+
+    def update(self, true_state, command, noise):
+        predicted = self.robot.step(self.estimate, command, noise)
+        fix_x = true_state.x + noise.normal(self.params.fix_noise)
+        fix_y = true_state.y + noise.normal(self.params.fix_noise)
+        x = predicted.x + _GAIN * (fix_x - predicted.x)
+        y = predicted.y + _GAIN * (fix_y - predicted.y)
+        turn = math.remainder(true_state.theta - predicted.theta, 2 * math.pi)
+        theta = predicted.theta + _GAIN * turn
+        self.estimate = RobotState(x, y, theta, predicted.v, predicted.w, dict(predicted.extra))
+        return self.estimate.copy()
+'''
+
+PLUGINS = {"planner": PLANNER, "world": WORLD, "robot": ROBOT, "controller": CONTROLLER,
+           "estimator": ESTIMATOR}
+
+SUMMARIES = {
+    "planner": "A best-first grid search with a greediness weight (1 = A*).",
+    "world": "A 10 m square with four disc obstacles; exact motion checks.",
+    "robot": "A unicycle with a speed limit and no noise.",
+    "controller": "Go to the target: turn towards it, drive at a cruise speed.",
+    "estimator": "Dead reckoning corrected by a noisy position fix.",
+}
+
+#: The README's "try it" line per kind (the other plugins are navfw's defaults).
+TRY = {"planner": "navfw run --planner $name", "world": "navfw run --world $name",
+       "robot": "navfw run --robot $name --controller p",
+       "controller": "navfw run --controller $name", "estimator": "navfw run --estimator $name --controller p"}
