@@ -37,6 +37,8 @@ def test_a_top_level_planners_distribution_beside_navfw_changes_nothing(tmp_path
                  str(out), cwd=tmp_path, env={"PYTHONPATH": str(site)})
     assert done.returncode == 0, done.stderr
     assert "impostor" not in done.stdout + done.stderr
+    listed = navfw("list", cwd=tmp_path, env={"PYTHONPATH": str(site)})
+    assert listed.returncode == 0 and "BROKEN" not in listed.stdout, listed.stdout
     check = subprocess.run([sys.executable, "-c", "import planners"], cwd=tmp_path,
                            env={"PYTHONPATH": str(site)}, capture_output=True, text=True)
     assert "impostor planners imported" in check.stderr   # the impostor is really on the path
