@@ -120,9 +120,10 @@ class $cls(Planner):
             if grid.blocked[iy, ix]:
                 status = PlanStatus.INVALID_START if which == "start" else PlanStatus.INVALID_GOAL
                 return Plan(status, message=f"the {which} cell ({ix}, {iy}) is blocked on the grid")
-        cells = self.search(grid.blocked, start, goal)
+        cells, expanded = self.search(grid.blocked, start, goal)
         if cells is None:
-            return Plan(PlanStatus.NO_PATH, message="no cell path reaches the goal")
+            return Plan(PlanStatus.NO_PATH, message=f"no cell path reaches the goal ({expanded} "
+                        "cells expanded)", stats=PlanStats(expanded=expanded))
         points = [tuple(problem.start)] + [grid.center(ix, iy) for ix, iy in cells] + [tuple(problem.goal)]
         path = [points[0]]
         for point in points[1:]:                       # drop repeats (an endpoint on a centre)
@@ -130,24 +131,29 @@ class $cls(Planner):
                 path.append(point)
         path = np.array(path, dtype=float)
         length = float(np.hypot(*np.diff(path, axis=0).T).sum()) if len(path) > 1 else 0.0
-        return Plan(PlanStatus.SOLVED, path, length, PlanStats(expanded=len(cells)))
+        return Plan(PlanStatus.SOLVED, path, length, PlanStats(expanded=expanded))
 
     def search(self, blocked, start, goal):
-        """Cells from start to goal (inclusive), or None when the goal cannot be reached."""
+        """(cells from start to goal inclusive or None when unreachable, cells expanded)."""
         ny, nx = blocked.shape
         weight = self.params.greediness
         came = {start: None}
         cost = {start: 0.0}
         frontier = [(0.0, 0, start)]
-        tie = 0
+        tie = expanded = 0
+        closed = set()
         while frontier:
             _, _, cell = heapq.heappop(frontier)
+            if cell in closed:
+                continue
+            closed.add(cell)
+            expanded += 1
             if cell == goal:
                 path = []
                 while cell is not None:
                     path.append(cell)
                     cell = came[cell]
-                return path[::-1]
+                return path[::-1], expanded
             x, y = cell
             for dx, dy in _MOVES:
                 nxt = (x + dx, y + dy)
@@ -161,7 +167,7 @@ class $cls(Planner):
                     tie += 1
                     h = math.hypot(goal[0] - nxt[0], goal[1] - nxt[1])
                     heapq.heappush(frontier, (new + weight * h, tie, nxt))
-        return None
+        return None, expanded
 '''
 
 WORLD = '''\

@@ -1,0 +1,56 @@
+"""Every built-in plugin passes the conformance kit (navfw.testing), the checks third-party
+plugins are held to; worlds that need a file are checked on small files made here."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import navfw
+from navfw.testing import check_plugin, plugin_params
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+MOVINGAI = """type octile
+height 8
+width 10
+map
+..........
+..........
+....@@....
+....@@....
+..........
+.@@.......
+..........
+..........
+"""
+
+
+def world_params(name: str, tmp_path: Path) -> dict:
+    """Parameters a world needs before it can be checked (its map file)."""
+    if name == "movingai":
+        path = tmp_path / "small.map"
+        path.write_text(MOVINGAI)
+        return {"file": str(path)}
+    if name == "rosmap":
+        return {"yaml": str(EXAMPLES / "office" / "office.yaml")}
+    if name == "image":
+        return {"file": str(EXAMPLES / "office" / "office.pgm"), "resolution": 0.05}
+    if name == "scene":
+        return {"file": str(EXAMPLES / "scenes" / "door.toml")}
+    return {}
+
+
+@pytest.mark.parametrize("kind, name", plugin_params("navfw"))
+def test_builtin_plugin_passes_the_conformance_kit(kind, name, tmp_path):
+    params = world_params(name, tmp_path) if kind == "world" else {}
+    report = check_plugin(navfw.load(kind, name), params)
+    assert report.ok and len(report.outcomes) >= 9
+
+
+def test_every_builtin_kind_is_in_the_parametrized_list():
+    kinds = {p.values[0] for p in plugin_params("navfw")}
+    assert kinds == {"world", "planner", "robot", "controller", "estimator"}
+    with pytest.raises(LookupError, match="not installed"):
+        plugin_params("no-such-distribution-xyz")
