@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pytest
 
-
 from navfw.bench import config, execute, store
 from navfw.cli import main
 
@@ -51,15 +50,18 @@ def test_compare_runs_the_installed_planners_on_every_case(tmp_path, capsys):
     assert again.strip() == table.strip()
 
 
-CONFIG = """
+#: Few runs (each forked child may load the compiled search kernel, ~1 s on a busy machine):
+#: enough that the kill lands mid-way, few enough that all three benchmarks stay well in budget.
+SEEDS = 12
+CONFIG = f"""
 name = "killme"
-seeds = 40
+seeds = {SEEDS}
 [budget]
 planner_time = 2.0
 run_timeout = 10.0
 [[worlds]]
 name = "hw0"
-queries = [{ cases = ["fine-a", "fine-b"] }]
+queries = [{{ cases = ["fine-a", "fine-b"] }}]
 [[planners]]
 name = "astar"
 [[planners]]
@@ -74,6 +76,7 @@ def _lines(path: Path) -> int:
         return 0
 
 
+@pytest.mark.slow
 def test_kill_mid_way_then_resume_adds_only_the_missing_runs(tmp_path):
     cfg = tmp_path / "k.toml"
     cfg.write_text(CONFIG)
@@ -83,19 +86,19 @@ def test_kill_mid_way_then_resume_adds_only_the_missing_runs(tmp_path):
     proc = subprocess.Popen(NAVFW + ["bench", str(cfg), "--out", str(out), "-j", "2", "--no-plots"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True, env=env, cwd=tmp_path)
-    deadline = time.monotonic() + 60
-    while _lines(runs) < 15 and time.monotonic() < deadline and proc.poll() is None:
+    deadline = time.monotonic() + 300
+    while _lines(runs) < 6 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.005)
     assert proc.poll() is None, "the benchmark ended before the kill"
     os.killpg(proc.pid, signal.SIGKILL)      # the benchmark and its children, at once
     proc.wait()
     before = store.read_runs(out)
-    total = 40 * 2 * 2
-    assert 15 <= len(before) < total, "the kill came too late to test anything"
+    total = SEEDS * 2 * 2
+    assert 6 <= len(before) < total, "the kill came too late to test anything"
     done = proc.returncode
     assert done == -signal.SIGKILL
     res = subprocess.run(NAVFW + ["bench", str(cfg), "--out", str(out), "-j", "2", "--no-plots",
-                                  "--resume"], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+                                  "--resume"], capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert res.returncode == 0, res.stderr
     after = store.read_runs(out)
     ids = [r["id"] for r in after]
@@ -137,13 +140,10 @@ def test_help_imports_no_heavy_library():
 
 
 def test_compare_gives_counting_planners_an_iteration_budget_and_prm_its_time():
-    from navfw import registry
     from navfw.commands.compare import _planner_entry
 
     entry, words = _planner_entry("astar", 1.0, 2000)
     assert entry == {"name": "astar"} and "time limit" in words
-    if not {"rrtstar", "prm"} <= set(registry.names("planner")):
-        pytest.skip("OMPL planners not installed")
     entry, words = _planner_entry("rrtstar", 1.0, 2000)
     assert entry["params"]["iterations"] == 2000 and entry["params"]["time_limit"] >= 10
     assert "reproducible" in words

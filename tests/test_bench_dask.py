@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import logging
 
-import pytest
 
 from navfw.bench import config, execute, store
 from navfw.bench.driver import run_benchmark
 
-pytest.importorskip("distributed")
 
 
 def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import pytest
 
-pytest.importorskip("matplotlib")
 
 from navfw.bench import report
 

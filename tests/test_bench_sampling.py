@@ -14,11 +14,6 @@ from navfw import registry
 from navfw.bench import config, execute, store
 from navfw.bench.driver import run_benchmark
 
-PLANNERS = registry.names("planner")
-WORLDS = registry.names("world")
-needs_ompl = pytest.mark.skipif(not {"rrtstar", "prm"} <= set(PLANNERS),
-                                reason="OMPL planners rrtstar/prm not installed")
-needs_fcl = pytest.mark.skipif("hw0-fcl" not in WORLDS, reason="world hw0-fcl not installed")
 
 
 #: Sampling planners are reproducible only with an iteration budget (time budgets depend on
@@ -37,7 +32,6 @@ def _quiet():
     return open("/dev/null", "w")
 
 
-@needs_ompl
 def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     exp = _exp()
     run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
@@ -62,9 +56,8 @@ def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
             assert r["clearance"] is not None and r["clearance"] >= 0
 
 
-@needs_ompl
 def test_ompl_log_with_sampling_and_grid_planners(tmp_path):
-    stats = pytest.importorskip("ompl._benchmark_statistics")
+    from ompl import _benchmark_statistics as stats
     out = run_benchmark(_exp(seeds=1), tmp_path, jobs=2, write_plots=False, progress_stream=_quiet(),
                         ompl_log_path=str(tmp_path / "b.log"))
     stats.readBenchmarkLog(str(tmp_path / "b.db"), [str(tmp_path / "b.log")], False)
@@ -74,7 +67,6 @@ def test_ompl_log_with_sampling_and_grid_planners(tmp_path):
     assert names == {"astar", "rrtstar", "prm"}
 
 
-@needs_ompl
 def test_compare_on_hw0_includes_the_sampling_planners(tmp_path, capsys):
     from navfw.cli import main
 
@@ -84,13 +76,10 @@ def test_compare_on_hw0_includes_the_sampling_planners(tmp_path, capsys):
     assert {"astar", "astar-online", "rrtstar", "prm"} <= planners
 
 
-@needs_fcl
 def test_benchmark_on_the_fcl_world(tmp_path):
-    planners = ["astar"] + [p for p in ("rrtstar",) if p in PLANNERS]
-    cls = registry.load("world", "hw0-fcl")
-    cases = list(cls.cases)[:2] or None
-    if cases is None:
-        pytest.skip("hw0-fcl has no built-in cases")
+    planners = ["astar", "rrtstar"]
+    cases = list(registry.load("world", "hw0-fcl").cases)[:2]
+    assert cases
     out = run_benchmark(_exp("hw0-fcl", planners, seeds=1, cases=cases), tmp_path, jobs=2,
                         progress_stream=_quiet())
     assert len(out.records) == len(planners) * len(cases)
@@ -101,7 +90,6 @@ def test_benchmark_on_the_fcl_world(tmp_path):
     assert list((tmp_path / "report" / "paths").glob("*.png"))
 
 
-@needs_ompl
 def test_a_planner_setting_the_planner_rejects_fails_before_any_run(tmp_path):
     # OMPL's PRM cannot stop on an iteration count; asking for one is one clear error up
     # front, not a 'crash' record in every run of the benchmark.

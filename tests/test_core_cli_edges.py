@@ -59,23 +59,8 @@ def test_out_that_is_a_file_fails_before_the_run(capsys, tmp_path):
     one_line_error(err, "exists and is not a directory")
 
 
-PLANNERS = ["astar", "astar-online", "dijkstra", "weighted-astar", "theta-star", "jps", "dstar-lite"]
-try:
-    import ompl  # noqa: F401
-    PLANNERS += ["rrtstar", "rrtconnect", "kpiece1", "bitstar", "aorrtc"]
-except ImportError:
-    pass
-
-
-@pytest.mark.parametrize("name", PLANNERS)
-def test_start_equal_to_goal_is_the_same_trivial_plan_for_every_planner(name):
-    # rrtconnect used to return a 5.6 m round trip and kpiece1 a 12.7 m one; others 1 or 2 points.
-    world = navfw.create("world", "hw0")
-    params = {"time_limit": 0.2} if name not in PLANNERS[:7] else {}
-    plan = navfw.create("planner", name, **params).plan(world, (2.45, -3.55), (2.45, -3.55))
-    assert plan.status.value == "solved"
-    assert plan.cost == 0.0 and plan.length == 0.0
-    assert plan.path.tolist() == [[2.45, -3.55]]
+# Start equal to goal gives every planner the one-point plan: a conformance check
+# (navfw.testing.planners), run for every built-in planner by tests/test_kit_conformance.py.
 
 
 def test_start_equal_to_goal_inside_an_obstacle_is_still_invalid():

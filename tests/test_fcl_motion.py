@@ -11,7 +11,6 @@ from navfw.worlds.scene import scene_from_dict
 from navfw.worlds.scene_world import SceneWorld
 from navfw.worlds.shapes import convex_polygon
 
-pytest.importorskip("fcl")
 
 
 class _World(SceneWorld):

@@ -13,7 +13,6 @@ from navfw.worlds.landmarks import mrclam_landmarks
 from navfw.worlds.scene import scene_from_dict
 from navfw.worlds.scene_world import SceneWorld
 
-pytest.importorskip("fcl")
 
 class _World(SceneWorld):
     def __init__(self, data: dict, **params) -> None:
@@ -64,7 +63,6 @@ def test_astar_solves_the_six_cases_with_safe_segments(robot_radius):
     _six_cases_safely_solved("astar", robot_radius, {})
 
 
-@pytest.mark.skipif("rrtstar" not in registry.names("planner"), reason="no OMPL rrtstar installed")
 def test_rrtstar_solves_the_six_cases_with_safe_segments():
     _six_cases_safely_solved("rrtstar", 0.15, {"time_limit": 1.0})
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SECTION = "## Continuous-collision worlds (FCL) and scene files\n"
@@ -29,7 +28,6 @@ def test_scene_format_example_loads(tmp_path):
 
 
 def test_python_example_runs_and_matches_its_comment(monkeypatch):
-    pytest.importorskip("fcl")
     monkeypatch.chdir(ROOT)
     (example,) = _blocks("python")
     ns: dict = {}

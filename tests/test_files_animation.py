@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from navfw import registry
 from navfw.viz import animation
 from navfw.viz.animation import ROBOT_COLOUR, AnimationOptions, RunView, animate, view_of_result
 
@@ -117,8 +116,6 @@ def test_plot_command_animates_a_saved_run(headline, tmp_path, capsys):
     assert marker_centre(frames[0]) is not None and len(frames) > 10
 
 
-@pytest.mark.skipif("rrtstar" not in registry.names("planner"),
-                    reason="rrtstar is not installed")
 def test_rrtstar_tree_grows_in_the_animation(tmp_path):
     from navfw.runner import PluginChoice, RunConfig, run
     result = run(RunConfig(planner=PluginChoice("rrtstar"), seed=1))

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 import navfw
-from navfw import registry
 from navfw.errors import BadInput
 
 W, H = 14, 10
@@ -137,7 +136,6 @@ def test_astar_plans_on_a_ros_map(tmp_path):
     _check_path(world, navfw.create("planner", "astar").plan(world, start, goal))
 
 
-@pytest.mark.skipif("rrtstar" not in registry.names("planner"), reason="rrtstar is not installed")
 def test_rrtstar_plans_on_a_ros_map(tmp_path):
     world = navfw.create("world", "rosmap", yaml=str(write_map(tmp_path, corridor_pixels())))
     start, goal = _start_goal()

@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import math
-import textwrap
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -162,7 +162,7 @@ def test_cli_check_lines_and_exit_codes(tmp_path):
     ok = navfw_cli("check", "planner", "astar")
     assert ok.returncode == 0, ok.stderr
     lines = ok.stdout.splitlines()
-    assert lines[-1] == "planner 'astar': all 15 checks passed"
+    assert re.fullmatch(r"planner 'astar': all \d+ checks passed", lines[-1])
     assert all(line.startswith(("PASS ", "SKIP ")) for line in lines[:-1])
     site = tmp_path / "site"
     site.mkdir()

@@ -12,17 +12,6 @@ from navfw.noise import Noise
 from navfw.types import Command, RobotState
 
 
-class Fixed(Noise):
-    """A Noise that returns given standard normals in order (to replay step_batch's draws)."""
-
-    def __init__(self, normals):
-        self.values = list(normals)
-
-    def normal(self, std: float = 1.0) -> float:
-        value = self.values.pop(0)
-        return std * value if std else 0.0
-
-
 def zero():
     return Noise(np.random.default_rng(0))
 
@@ -119,29 +108,7 @@ def test_bicycle_cannot_turn_on_the_spot():
     assert state.extra["steer"] == pytest.approx(robot.params.steer_max)
 
 
-@pytest.mark.parametrize("name", ["unicycle", "diffdrive", "bicycle"])
-def test_step_batch_is_step_per_state(name):
-    robot = navfw.create("robot", name, noise=0.2)
-    rng = np.random.default_rng(5)
-    n = 64
-    states = {"x": rng.uniform(-1, 1, n), "y": rng.uniform(-1, 1, n), "theta": rng.uniform(-3, 3, n),
-              "v": rng.uniform(-0.2, 0.2, n), "w": rng.uniform(-1, 1, n)}
-    if name == "diffdrive":
-        states["wheel_left"], states["wheel_right"] = rng.uniform(-6, 6, n), rng.uniform(-6, 6, n)
-    if name == "bicycle":
-        states["v"] = np.abs(states["v"])
-        states["steer"] = rng.uniform(-0.6, 0.6, n)
-    for command in (Command(0.3, 1.2), Command(0.0, -2.0), Command(-0.1, 0.0)):
-        normals = rng.standard_normal((n, robot.noise_dims))
-        batch = robot.step_batch(states, command, normals)
-        for i in range(n):
-            extra = {k: float(v[i]) for k, v in states.items() if k not in ("x", "y", "theta", "v", "w")}
-            one = robot.step(RobotState(*(float(states[k][i]) for k in ("x", "y", "theta", "v", "w")), extra),
-                             command, Fixed(normals[i]))
-            for key in ("x", "y", "theta", "v", "w", *one.extra):
-                expected = getattr(one, key) if key in ("x", "y", "theta", "v", "w") else one.extra[key]
-                assert batch[key][i] == pytest.approx(expected, abs=1e-12), (key, i)
-        states = batch
+# step_batch == step per state, for every robot: the conformance kit (tests/test_kit_conformance.py).
 
 
 def test_stall_reason_names_turning_radius():

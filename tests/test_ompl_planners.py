@@ -19,7 +19,6 @@ from navfw.grid.world import GridLayers, GridWorld
 from navfw.runner import Perturb, PluginChoice, RunConfig, run
 from navfw.worlds.hw0 import Hw0World
 
-pytest.importorskip("ompl")
 
 #: Small budgets that solve every case (iterations are deterministic; PRM runs on time only).
 BUDGETS = {
@@ -186,8 +185,10 @@ world = navfw.create("world", "hw0")
 seeds = [int(s) for s in sys.argv[1:]]
 out = []
 for seed in seeds:
-    plan = navfw.create("planner", "rrtstar", iterations=400, time_limit=30).plan(
+    # A time limit that cannot bind: the iteration budget alone ends the run (checked below).
+    plan = navfw.create("planner", "rrtstar", iterations=400, time_limit=1e6).plan(
         world, (2.45, -3.55), (0.95, -1.55), seed=seed)
+    assert plan.stats.extra["stopped_by"] == "iterations", plan.stats.extra
     out.append([p.hex() for p in plan.path.ravel().tolist()])
 print(json.dumps(out))
 """

@@ -7,7 +7,6 @@ import pytest
 
 from navfw.cli import main
 
-pytest.importorskip("ompl")
 
 
 def boxed_goal_map(tmp_path):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import navfw
 from navfw.planners.ompl_bridge import segment_terrain_cost
@@ -22,7 +21,6 @@ def worlds(tmp_path):
     scene = tmp_path / "t.toml"
     scene.write_text(SCENE)
     yield navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5")
-    pytest.importorskip("fcl")
     yield navfw.create("world", "scene", file=str(scene))
 
 

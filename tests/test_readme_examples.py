@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -46,5 +47,9 @@ def test_plugin_guide_examples_work_together(tmp_path, monkeypatch):
 def test_api_example_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (api,) = _blocks("Python API")
-    exec(compile(api, "README api", "exec"), {})
-    assert (tmp_path / "result.json").exists()
+    ns: dict = {}
+    exec(compile(api, "README api", "exec"), ns)
+    # The example's run must succeed, not merely leave a file behind.
+    assert ns["plan"].solved and ns["result"].status == "reached"
+    saved = json.loads((tmp_path / "result.json").read_text())
+    assert saved["status"] == "reached" and saved["replans"] >= 1

@@ -11,8 +11,8 @@ import pytest
 from navfw.grid import search as gs
 from tests.oracles import distances
 
-scipy_sparse = pytest.importorskip("scipy.sparse")
-csgraph = pytest.importorskip("scipy.sparse.csgraph")
+import scipy.sparse as scipy_sparse            # noqa: E402  (scipy is in the test extra)
+import scipy.sparse.csgraph as csgraph          # noqa: E402
 
 
 def random_grid(rng: np.random.Generator, max_side: int = 40):

@@ -23,6 +23,7 @@ def check_planner(checks: Checks, planner: Any) -> None:
     checks.run(f"reports {UNREACHABLE.title} as unsolved", lambda: _unreachable(planner))
     for query in INVALID:
         checks.run(f"reports {query.expect} for {query.title}", lambda q=query: _invalid(planner, q))
+    checks.run("start equal to goal is the one-point plan", lambda: _stay_put(planner))
     checks.run("same seed, same plan", lambda: _deterministic(planner))
 
 
@@ -85,6 +86,15 @@ def _invalid(planner: Any, query: Query) -> None:
     _, plan = plan_for(planner, query)
     require(plan.status.value == query.expect, f"status {plan.status.value}, expected {query.expect}")
     require(bool(plan.message), "no message says what is wrong with the endpoint")
+
+
+def _stay_put(planner: Any) -> None:
+    point = SOLVABLE[1].start
+    _, plan = plan_for(planner, Query("start = goal", "wall-gap", point, point, "solved"))
+    require(plan.status is PlanStatus.SOLVED, f"status {plan.status.value}: {plan.message}")
+    path = np.asarray(plan.path, dtype=float)
+    require(path.shape == (1, 2) and tuple(path[0]) == point and plan.cost == 0.0,
+            f"path {path.tolist()} with cost {plan.cost!r}, expected [{list(point)}] with cost 0")
 
 
 def _deterministic(planner: Any) -> None:
