@@ -36,6 +36,7 @@ def test_bad_config_is_one_line_and_exit_2(tmp_path, capsys):
     assert "unknown world 'hw1'" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_compare_runs_the_installed_planners_on_every_case(tmp_path, capsys):
     out = tmp_path / "cmp"
     assert main(["compare", "--world", "hw0", "--seeds", "1", "--planners", "astar,astar-online",

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import logging
 
+import pytest
 
 from navfw.bench import config, execute, store
 from navfw.bench.driver import run_benchmark
 
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
     exp = config.parse({
         "seeds": 2, "budget": {"planner_time": 1.0, "run_timeout": 20.0},

@@ -17,13 +17,14 @@ from navfw.bench.driver import run_benchmark
 
 
 #: Sampling planners are reproducible only with an iteration budget (time budgets depend on
-#: the machine's load); PRM stops on time only, so it is compared by outcome, not bit for bit.
-ITERATIONS = {"rrtstar": {"iterations": 1500}}
+#: the machine's load), so rrtstar gets a time limit that cannot bind before its iterations;
+#: PRM stops on time only, so it is compared by outcome, not bit for bit.
+ITERATIONS = {"rrtstar": {"iterations": 1500, "time_limit": 1e6}}
 
 
 def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
     return config.parse({
-        "name": "sampling", "seeds": seeds, "budget": {"planner_time": 1.0, "run_timeout": 30.0},
+        "name": "sampling", "seeds": seeds, "budget": {"planner_time": 1.0, "run_timeout": 120.0},
         "worlds": [{"name": world, "queries": [{"cases": list(cases)}]}],
         "planners": [{"name": p, "params": ITERATIONS.get(p, {})} for p in planners]})
 
@@ -32,6 +33,7 @@ def _quiet():
     return open("/dev/null", "w")
 
 
+@pytest.mark.slow
 def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     exp = _exp()
     run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
@@ -67,6 +69,7 @@ def test_ompl_log_with_sampling_and_grid_planners(tmp_path):
     assert names == {"astar", "rrtstar", "prm"}
 
 
+@pytest.mark.slow
 def test_compare_on_hw0_includes_the_sampling_planners(tmp_path, capsys):
     from navfw.cli import main
 

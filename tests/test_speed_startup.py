@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import navfw
 
 HEAVY = ("numpy", "numba", "llvmlite", "ompl", "fcl", "matplotlib", "scipy")
@@ -66,6 +68,7 @@ print(json.dumps({{"file": navfw.__file__, "cost": r.cost, "cache": str(jit.cach
 """
 
 
+@pytest.mark.slow
 def test_compiled_cache_works_from_a_read_only_install(tmp_path: Path) -> None:
     pkg = _copy_package(tmp_path / "site")
     _make_read_only(pkg)
