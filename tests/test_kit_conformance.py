@@ -54,3 +54,12 @@ def test_every_builtin_kind_is_in_the_parametrized_list():
     assert kinds == {"world", "planner", "robot", "controller", "estimator"}
     with pytest.raises(LookupError, match="not installed"):
         plugin_params("no-such-distribution-xyz")
+
+
+def test_the_kit_ships_in_the_wheel():
+    import tomllib
+
+    root = Path(__file__).resolve().parent.parent
+    packages = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    inside = {"navfw." + p.parent.name for p in (root / "navfw").glob("*/__init__.py")}
+    assert "navfw.testing" in packages and inside <= set(packages), sorted(inside - set(packages))
