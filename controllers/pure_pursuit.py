@@ -41,7 +41,6 @@ class PurePursuit(Controller):
     """Pure pursuit along the path with a fixed or speed-scaled look-ahead; slows for turns and the goal."""
 
     Params = PurePursuitParams
-    tracks_path = True
 
     def __init__(self, **params) -> None:
         super().__init__(**params)

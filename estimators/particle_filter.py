@@ -53,7 +53,7 @@ class ParticleFilter(Estimator):
     Params = ParticleFilterParams
 
     def reset(self, world: World, robot: Robot, state: RobotState, noise: Noise) -> RobotState:
-        landmarks = np.asarray(world.drawing().landmarks, dtype=float).reshape(-1, 2)
+        landmarks = np.asarray(world.landmarks(), dtype=float).reshape(-1, 2)
         if len(landmarks) == 0:
             raise errors.BadInput(f"{self.label()} needs a world with landmarks; "
                                   f"world {world.name!r} has none")

@@ -10,15 +10,17 @@ from __future__ import annotations
 import math
 import time
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from navfw import errors
+from navfw import compat, errors
+from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
+from navfw.pose import Pose, wrap_angle
 from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Problem, RobotState,
                          Target, WorldDrawing)
 
@@ -57,38 +59,94 @@ class Plugin(ABC):
 
 # --------------------------------------------------------------------------------------- World
 
+#: The footprint of a point robot (the default of every world query).
+POINT = Disc(0.0)
+
+
 class World(Plugin):
-    """Where the robot lives: bounds, obstacles, and the queries planners and the runner need."""
+    """Where the robot lives: its bounds and a collision query for a footprint at a pose.
+
+    A world must define only `bounds` and `collision`; every other query has a correct default
+    built on them, so every planner, controller and the runner work on it:
+
+    - `motion_contact` samples the straight motion (not exact, like OMPL's
+      DiscreteMotionValidator; see `motion_resolution`); worlds with an exact (continuous)
+      query override it, and then `has_exact_motion` is True.
+    - `occupancy` rasterises `collision` at cell centres (cached), so grid planners run.
+    - `default_resolution` derives from the bounds; `terrain_cost` is 1 everywhere (override
+      it, and `has_terrain` becomes True); `landmarks` is empty; `drawing` shows the grid.
+
+    Capabilities come from what a class overrides, never from flags to keep in sync.
+    Queries written for navfw 0.1 (`collision(point, radius)`) are adapted (navfw.compat).
+    """
 
     kind: ClassVar[str] = "world"
     #: Named queries built into the world (the homework's cases for hw0).
     cases: ClassVar[dict[str, Case]] = {}
     #: The case used when the user gives neither --case nor --start/--goal.
     default_case: ClassVar[str | None] = None
-    #: False for a world that cannot answer motion queries exactly; OMPL then discretises.
-    has_motion_query: ClassVar[bool] = True
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        compat.adapt_world_class(cls)
 
     @property
     @abstractmethod
     def bounds(self) -> Bounds:
         """The rectangle the robot must stay in."""
 
-    @property
     @abstractmethod
-    def default_resolution(self) -> float:
-        """The grid resolution grid planners use when they are given none (metres per cell)."""
+    def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
+        """What `footprint` placed at `pose` hits, or None when it is free.
 
-    @abstractmethod
-    def collision(self, point: Point, radius: float = 0.0) -> str | None:
-        """What a disc footprint of `radius` at `point` hits, or None when it is free.
-
+        A polygon footprint is rotated by the pose's heading (a free heading counts as 0).
         Out of bounds counts as a collision ("outside the bounds ...").
         """
 
-    @abstractmethod
-    def occupancy(self, resolution: float | None = None, radius: float = 0.0) -> OccupancyGrid:
-        """The occupancy grid grid planners search, at `resolution` (None = the native one),
-        with obstacles grown for a footprint of `radius`. Built once and cached."""
+    # ------------------------------------------------------------------ defaults (override)
+
+    @property
+    def default_resolution(self) -> float:
+        """The grid resolution grid planners use when given none (metres per cell).
+
+        Default: 1/200 of the bounds' longer side, rounded down to 1, 2 or 5 times a power of
+        ten (a 12 m world gets 0.05 m cells).
+        """
+        b = self.bounds
+        return nice_step(max(b.width, b.height) / 200.0)
+
+    @property
+    def motion_resolution(self) -> float:
+        """The step, in metres, of the default sampled motion check (half a grid cell).
+
+        The sampled check is not exact: an obstacle thinner than the step (or than half the
+        footprint's smallest width, which also bounds the step) can be missed between samples.
+        """
+        return self.default_resolution / 2.0
+
+    @property
+    def arrival_threshold(self) -> float:
+        """How close (m) a driven robot must come to a waypoint or the goal to have reached it:
+        the world's `arrival_threshold` parameter when it declares one, else 0.005 m (runs may
+        override it with --waypoint-threshold / --goal-threshold)."""
+        value = getattr(self.params, "arrival_threshold", None)
+        return 0.005 if value is None else float(value)
+
+    @property
+    def has_exact_motion(self) -> bool:
+        """Whether `motion_contact` is the world's own query (not the sampled default)."""
+        return type(self).motion_contact is not World.motion_contact
+
+    @property
+    def has_terrain(self) -> bool:
+        """Whether any part of the world costs more than 1.0 to cross (`terrain_cost` defined)."""
+        return type(self).terrain_cost is not World.terrain_cost
+
+    @property
+    def has_motion_query(self) -> bool:
+        """navfw 0.1 flag, kept for 0.1 planners that read it: every 0.2 world answers motion
+        queries (see `has_exact_motion`)."""
+        return True
 
     def terrain_cost(self, point: Point) -> float:
         """Traversal cost multiplier at `point` (1.0 = normal terrain; >= 1 where it is harder).
@@ -97,42 +155,118 @@ class World(Plugin):
         """
         return 1.0
 
-    @property
-    def has_terrain(self) -> bool:
-        """Whether any part of the world costs more than 1.0 to cross."""
-        return False
+    def landmarks(self) -> np.ndarray:
+        """(N, 2) point landmarks (beacons) estimators may measure; none by default."""
+        return np.empty((0, 2))
 
-    def is_free(self, point: Point, radius: float = 0.0) -> bool:
-        """Whether a footprint of `radius` at `point` is collision-free and inside the bounds."""
-        return self.collision(point, radius) is None
+    def is_free(self, pose: Pose, footprint: Footprint = POINT) -> bool:
+        """Whether `footprint` at `pose` is collision-free and inside the bounds."""
+        return self.collision(pose, footprint) is None
 
-    def motion_contact(self, a: Point, b: Point, radius: float = 0.0) -> Contact | None:
-        """First contact of the footprint moving straight from a to b, or None when free."""
-        raise NotImplementedError(f"{self.label()} has no motion query")
+    def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        """First contact of the footprint moving straight from a to b, or None when free.
 
-    def motion_free(self, a: Point, b: Point, radius: float = 0.0) -> bool:
-        """Whether the straight motion from a to b is free (continuous, not sampled)."""
-        return self.motion_contact(a, b, radius) is None
-
-    def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
-        """First collision of a driven polyline with the world's true obstacles.
-
-        Returns (index of the first point whose incoming segment collides, what it hit) or None.
-        Worlds whose planning obstacles are inflated check the uninflated ones here.
+        Default: a SAMPLED check (not exact). The motion is cut into steps of at most
+        `motion_resolution` (and at most half the footprint's smallest width, when it has one);
+        the heading turns the short way from a's to b's (a free heading takes the other's).
+        Returns the fraction t of the first colliding sample.
         """
+        return sampled_motion_contact(self, a, b, footprint)
+
+    def motion_free(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> bool:
+        """Whether the straight motion from a to b is free (by `motion_contact`)."""
+        return self.motion_contact(a, b, footprint) is None
+
+    def occupancy(self, resolution: float | None = None,
+                  footprint: Footprint = POINT) -> OccupancyGrid:
+        """The occupancy grid grid planners search, at `resolution` (None = default_resolution),
+        blocked where `footprint` cannot be (at any heading: a polygon counts as its bounding
+        disc). Default: `collision` asked at every cell centre for the footprint's disc grown by
+        half a cell diagonal, so every move between neighbouring free cell centres is free
+        (conservative: a passage narrower than the disc plus a cell closes). Cached per
+        (resolution, footprint); cells whose centre lies outside the bounds are blocked."""
+        res = float(resolution) if resolution is not None else float(self.default_resolution)
+        shape = Disc(footprint.bounding_radius + res * math.sqrt(2.0) / 2.0)
+        key = (round(res, 12), shape)
+        cache = self.__dict__.setdefault("_occupancy_cache", {})
+        if key not in cache:
+            cache[key] = rasterise_collision(self, res, shape)
+        return cache[key]
+
+    def trajectory_collision(self, points: np.ndarray,
+                             footprint: Footprint = POINT) -> tuple[int, str] | None:
+        """First collision of a driven polyline (rows [x, y] or [x, y, theta]) with the world's
+        true obstacles: (index of the first point whose incoming segment collides, what it hit)
+        or None. Worlds whose planning obstacles are inflated check the uninflated ones here."""
         points = np.asarray(points, dtype=float)
-        for i in range(len(points)):
-            hit = self.collision(tuple(points[i]), radius)
-            if hit is None and i > 0 and self.has_motion_query:
-                contact = self.motion_contact(tuple(points[i - 1]), tuple(points[i]), radius)
+        poses = [Pose(*row[:3]) if len(row) > 2 else Pose(row[0], row[1]) for row in points]
+        for i, pose in enumerate(poses):
+            hit = self.collision(pose, footprint)
+            if hit is None and i > 0:
+                contact = self.motion_contact(poses[i - 1], pose, footprint)
                 hit = contact.obstacle if contact else None
             if hit is not None:
                 return i, hit
         return None
 
     def drawing(self) -> WorldDrawing:
-        """What plots draw of this world."""
-        return WorldDrawing(grid=self.occupancy())
+        """What plots draw of this world: its grid and landmarks."""
+        return WorldDrawing(grid=self.occupancy(), landmarks=self.landmarks())
+
+
+def nice_step(x: float) -> float:
+    """The largest 1, 2 or 5 times a power of ten that is <= x (x > 0)."""
+    if not (x > 0 and math.isfinite(x)):
+        return 1.0
+    power = 10.0 ** math.floor(math.log10(x))
+    for m in (5.0, 2.0, 1.0):
+        if m * power <= x * (1 + 1e-9):
+            return m * power
+    return power
+
+
+def interpolate_pose(a: Pose, b: Pose, t: float) -> Pose:
+    """The pose at fraction t of the straight motion a -> b; the heading turns the short way."""
+    ta, tb = a.theta, b.theta
+    if ta is None or tb is None:
+        theta = ta if tb is None else tb
+    else:
+        theta = ta + wrap_angle(tb - ta) * t
+    return Pose(a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, theta)
+
+
+def sampled_motion_contact(world: World, a: Pose, b: Pose, footprint: Footprint) -> Contact | None:
+    """The default motion check: `collision` at evenly spaced poses (see World.motion_contact)."""
+    a, b = Pose.of(a), Pose.of(b)
+    step = float(world.motion_resolution)
+    if footprint.smallest_dimension > 0:
+        step = min(step, footprint.smallest_dimension / 2.0)
+    reach = footprint.bounding_radius
+    turn = 0.0 if a.theta is None or b.theta is None else abs(wrap_angle(b.theta - a.theta))
+    travel = math.dist(a, b) + turn * reach        # how far any point of the footprint moves
+    n = max(1, int(math.ceil(travel / max(step, 1e-9))))
+    for k in range(n + 1):
+        t = k / n
+        hit = world.collision(interpolate_pose(a, b, t), footprint)
+        if hit is not None:
+            return Contact(t, hit)
+    return None
+
+
+def rasterise_collision(world: World, resolution: float, footprint: Footprint) -> OccupancyGrid:
+    """An occupancy grid over the world's bounds: a cell is blocked when `footprint` at its
+    centre collides (or the centre is outside the bounds); no margin is added here."""
+    b = world.bounds
+    nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
+    ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
+    blocked = np.zeros((ny, nx), dtype=bool)
+    for iy in range(ny):
+        y = b.ymin + (iy + 0.5) * resolution
+        for ix in range(nx):
+            x = b.xmin + (ix + 0.5) * resolution
+            blocked[iy, ix] = (x > b.xmax or y > b.ymax
+                               or world.collision(Pose(x, y), footprint) is not None)
+    return OccupancyGrid(blocked, b.xmin, b.ymin, resolution)
 
 
 # ------------------------------------------------------------------------------------- Planner
@@ -150,18 +284,33 @@ class Planner(Plugin):
     kind: ClassVar[str] = "planner"
     Params: ClassVar[type] = PlannerParams
 
-    def plan(self, world: World, start: Point, goal: Point, *, radius: float = 0.0,
-             seed: int = 0) -> Plan:
-        """Plan on `world`; never raises for a planning failure, the status says what happened."""
-        problem = Problem(world, _point(start), _point(goal), float(radius), int(seed))
+    def plan(self, world: World, start: Pose | Point, goal: Pose | Point, *, radius: float = 0.0,
+             seed: int = 0, footprint: Footprint | None = None) -> Plan:
+        """Plan on `world` for `footprint` (default: a disc of `radius`); never raises for a
+        planning failure, the status says what happened. `start`/`goal` are Poses or (x, y)."""
+        for which, value, status in (("start", start, PlanStatus.INVALID_START),
+                                     ("goal", goal, PlanStatus.INVALID_GOAL)):
+            bad = _bad_endpoint(which, value)
+            if bad is not None:
+                return Plan(status, message=bad)
+        problem = Problem(world, Pose.of(start), Pose.of(goal), float(radius), int(seed),
+                          None if footprint is None else as_footprint(footprint))
         return self.plan_problem(problem)
+
+    def warm_up(self, world: World) -> None:
+        """Load what the first plan would otherwise pay for (compiled kernels, caches).
+
+        The runner and every bench child call it before the timed plan; the default does
+        nothing. It must not change any result.
+        """
 
     def plan_problem(self, problem: Problem) -> Plan:
         """`plan` for a ready-made Problem: validation, timing and error mapping around solve()."""
         invalid = validate_endpoints(problem)
         if invalid is not None:
             return invalid
-        if math.dist(problem.start, problem.goal) == 0.0:  # every planner gives the same answer: stay put
+        if math.dist(problem.start, problem.goal) == 0.0 and _same_heading(problem):
+            # every planner gives the same answer: stay put
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
         try:
@@ -187,14 +336,35 @@ class Planner(Plugin):
 
 def validate_endpoints(problem: Problem) -> Plan | None:
     """A Plan with status invalid_start/invalid_goal when an endpoint is unusable, else None."""
-    for which, point, status in (("start", problem.start, PlanStatus.INVALID_START),
-                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        if not all(math.isfinite(c) for c in point):
-            return Plan(status, message=f"{which} {point} is not a finite point")
-        hit = problem.world.collision(point, problem.radius)
+    for which, pose, status in (("start", problem.start, PlanStatus.INVALID_START),
+                                ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
+        hit = problem.world.collision(pose, problem.footprint)
         if hit is not None:
-            return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) is {hit}")
+            return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}")
     return None
+
+
+def _bad_endpoint(which: str, value: Any) -> str | None:
+    """Why `value` is not a usable start/goal pose, or None."""
+    try:
+        items = tuple(value)
+    except TypeError:
+        return f"{which} {value!r} is not a point"
+    if len(items) not in (2, 3):
+        raise errors.BadInput(f"a point needs two coordinates, got {items}")
+    coords = items[:2] + ((items[2],) if len(items) == 3 and items[2] is not None else ())
+    try:
+        if all(math.isfinite(float(c)) for c in coords):
+            return None
+    except (TypeError, ValueError):
+        pass
+    return f"{which} {items} is not a finite point"
+
+
+def _same_heading(problem: Problem) -> bool:
+    """Whether staying at the start also satisfies the goal's heading."""
+    goal, start = problem.goal.theta, problem.start.theta
+    return goal is None or start is None or abs(wrap_angle(goal - start)) <= 1e-12
 
 
 class PlanSession(ABC):
@@ -255,8 +425,8 @@ class PathSession(PlanSession):
         return self.path[self.index - 1:]
 
     def replan(self, position: Point) -> None:
-        problem = Problem(self.problem.world, position, self.problem.goal, self.problem.radius,
-                          self.problem.seed + self.replans + 1)
+        problem = replace(self.problem, start=Pose.of(position),
+                          seed=self.problem.seed + self.replans + 1)
         plan = self.planner.plan_problem(problem)
         self.replans += 1
         self.plans.append(plan)
@@ -282,6 +452,25 @@ class Robot(Plugin):
     def radius(self) -> float:
         """Footprint radius in metres (a disc)."""
         return float(getattr(self.params, "radius", 0.0))
+
+    def __init__(self, **params: Any) -> None:
+        super().__init__(**params)
+        try:
+            self.footprint                      # a malformed footprint is bad input now
+        except errors.BadInput as exc:
+            raise errors.ParameterError(f"{self.label()}.footprint: {exc}") from None
+
+    @property
+    def footprint(self) -> Footprint:
+        """The robot's outline in its own frame: a `footprint` parameter when the robot
+        declares one (a Footprint or its text form, navfw.footprint.parse_footprint), else a
+        disc of `radius`."""
+        declared = getattr(self.params, "footprint", None)
+        if declared is None or declared == "":
+            return Disc(self.radius)
+        if isinstance(declared, str):
+            return parse_footprint(declared)
+        return as_footprint(declared)
 
     @property
     def dt(self) -> float:
@@ -324,18 +513,23 @@ class Controller(Plugin):
     """Turns the (estimated) robot state and a target into a velocity command."""
 
     kind: ClassVar[str] = "controller"
-    #: True for controllers that follow Target.path and may pass a waypoint without reaching it.
-    tracks_path: ClassVar[bool] = False
 
     def reset(self) -> None:
         """Forget internal state (integrators, filters) between targets or runs."""
 
     def passed(self, state: RobotState, target: Target) -> bool:
-        """Whether the (intermediate) target counts as done though not within the threshold.
+        """Whether the intermediate target counts as done though not within the threshold.
 
-        Only asked when `tracks_path` is True and the target is not the goal.
+        Override it in controllers that follow Target.path and may pass a waypoint without
+        reaching it (path tracking is detected from the override: see `tracks_path`). Asked
+        only for targets that are not the goal.
         """
         return False
+
+    @property
+    def tracks_path(self) -> bool:
+        """Whether this controller follows the path (it overrides `passed`)."""
+        return type(self).passed is not Controller.passed
 
     @abstractmethod
     def command(self, state: RobotState, target: Target, dt: float) -> Command:
@@ -362,13 +556,10 @@ class Estimator(Plugin):
         return None
 
 
+compat.adapt_world_class(World)   # the defaults accept 0.1-style arguments too
+
 KINDS: dict[str, type[Plugin]] = {
     "world": World, "planner": Planner, "robot": Robot, "controller": Controller,
     "estimator": Estimator,
 }
 
-
-def _point(p: Sequence[float]) -> Point:
-    if len(p) != 2:
-        raise errors.BadInput(f"a point needs two coordinates, got {tuple(p)}")
-    return (float(p[0]), float(p[1]))

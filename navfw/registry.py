@@ -57,12 +57,6 @@ def names(kind: str) -> list[str]:
     return sorted(entry_points(kind))
 
 
-def refresh() -> None:
-    """Forget cached entry points and loaded classes (after installing a plugin at run time)."""
-    entry_points.cache_clear()
-    load.cache_clear()
-
-
 @functools.lru_cache(maxsize=None)
 def load(kind: str, name: str) -> type:
     """The plugin class registered as `name`; imports its module only now."""

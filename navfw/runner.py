@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from navfw import errors, registry
-from navfw.estimators.truth import TruthEstimator
+from navfw.footprint import Polygon
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
-from navfw.kinds import KINDS
+from navfw.kinds import DEFAULT_PLUGINS, KINDS
+from navfw.pose import Pose
 from navfw.noise import streams
 from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
@@ -50,8 +51,8 @@ class Perturb:
 class RunConfig:
     """Everything that determines a run; with the same config and seed, the same result."""
 
-    world: PluginChoice = PluginChoice("hw0")
-    planner: PluginChoice = PluginChoice("astar")
+    world: PluginChoice = PluginChoice(DEFAULT_PLUGINS["world"])
+    planner: PluginChoice = PluginChoice(DEFAULT_PLUGINS["planner"])
     robot: PluginChoice | None = None
     controller: PluginChoice | None = None
     estimator: PluginChoice | None = None
@@ -138,12 +139,12 @@ def build(config: RunConfig) -> Pipeline:
                               "ignored: drop it (and its --set), or use --mode follow or interleave")
     robot = controller = estimator = None
     if mode != "plan" or config.robot is not None:
-        rc = config.robot or PluginChoice("unicycle")
+        rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
         robot = registry.create("robot", rc.name, **rc.params)
     if mode != "plan":
-        cc = config.controller or PluginChoice("p")
+        cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
         controller = registry.create("controller", cc.name, **cc.params)
-        ec = config.estimator or PluginChoice("truth")
+        ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
         estimator = registry.create("estimator", ec.name, **ec.params)
     config = replace(config, case=case_name)
     return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
@@ -154,11 +155,21 @@ def run(config: RunConfig) -> RunResult:
     return run_pipeline(build(config))
 
 
+def problem_of(p: Pipeline) -> Problem:
+    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
+    footprint = p.robot.footprint if p.robot is not None else None
+    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
+
+
 def run_pipeline(p: Pipeline) -> RunResult:
-    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run."""
+    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run.
+
+    The planner's `warm_up(world)` runs first, outside the timed plan (compiled kernels load
+    there, so the plan's time is the search's).
+    """
     wall = time.perf_counter()
-    radius = p.robot.radius if p.robot is not None else 0.0
-    problem = Problem(p.world, p.start, p.goal, radius, p.config.seed)
+    problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
+    _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
     result = RunResult(inputs=p.inputs(), plan=plan, pipeline=p)
     if not plan.solved or p.mode == "plan":
@@ -171,8 +182,8 @@ def run_pipeline(p: Pipeline) -> RunResult:
 
 
 def thresholds(p: Pipeline) -> tuple[float, float]:
-    """(waypoint, goal) thresholds: 0.005 m on fine grids, 0.08 m on coarse (>= 0.5 m) ones."""
-    auto = 0.08 if p.world.default_resolution >= 0.5 else 0.005
+    """(waypoint, goal) reach distances: the run's own, else the world's `arrival_threshold`."""
+    auto = float(p.world.arrival_threshold)
     wp = p.config.waypoint_threshold if p.config.waypoint_threshold is not None else auto
     goal = p.config.goal_threshold if p.config.goal_threshold is not None else auto
     return wp, goal
@@ -186,6 +197,9 @@ class Simulation:
         self.p = p
         self.robot, self.controller, self.estimator = p.robot, p.controller, p.estimator
         self.problem = problem
+        self.footprint = problem.footprint
+        #: How many of x, y, theta the collision checks read (the heading turns a polygon).
+        self._pose_width = 3 if isinstance(self.footprint, Polygon) else 2
         self.plan = plan
         self.result = result
         self.noise = streams(p.config.seed, ("robot", "estimator"))
@@ -193,7 +207,8 @@ class Simulation:
         self.max_steps = int(math.ceil(p.config.max_time / self.dt))
         self.stall_steps = max(1, int(math.ceil(p.config.stall_time / self.dt)))
         self.wp_threshold, self.goal_threshold = thresholds(p)
-        self.state = self.robot.initial_state(p.start)
+        start = Pose.of(p.start)
+        self.state = self.robot.initial_state(start.point, start.theta)
         self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
         self.steps = 0
         self.t = 0.0
@@ -337,8 +352,8 @@ class Simulation:
         self.state, self.estimate, self.steps, self.t = state, estimate, steps, t
 
     def _check_collisions(self, leg_start: int) -> None:
-        points = np.array(self.trajectory[leg_start:])[:, 1:3]
-        hit = self.p.world.trajectory_collision(points, self.robot.radius)
+        points = np.array(self.trajectory[leg_start:])[:, 1:1 + self._pose_width]
+        hit = self.p.world.trajectory_collision(points, self.footprint)
         if hit is not None:
             index, what = hit
             cut = leg_start + index
@@ -363,7 +378,8 @@ class Simulation:
         self.estimates.append((self.t, self.estimate.x, self.estimate.y, self.estimate.theta))
         self.result.events.append({"t": self.t, "kind": "perturb", "after_waypoint": pert.after,
                                    "dx": pert.dx, "dy": pert.dy})
-        hit = self.p.world.trajectory_collision(np.array([[moved.x, moved.y]]), self.robot.radius)
+        pose = np.array([[moved.x, moved.y, moved.theta][:self._pose_width]])
+        hit = self.p.world.trajectory_collision(pose, self.footprint)
         if hit is not None:
             self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
             raise _RunEnded("collision", f"the perturbation moved the robot to ({moved.x:.3f}, "
@@ -376,8 +392,10 @@ class Simulation:
         r.status = status
         r.message = message
         r.trajectory = np.array(self.trajectory)
-        if not isinstance(self.estimator, TruthEstimator):
-            r.estimates = np.array(self.estimates)
+        estimates = np.array(self.estimates)
+        # Estimates identical to the truth (e.g. the truth estimator) are not recorded twice.
+        if not np.array_equal(estimates[:, 1:4], r.trajectory[:, 1:4]):
+            r.estimates = estimates
             errors_m = np.hypot(*(r.estimates[:, 1:3] - r.trajectory[:, 1:3]).T)
             r.estimation_error = {"mean": float(errors_m.mean()), "max": float(errors_m.max()),
                                   "final": float(errors_m[-1])}
@@ -389,7 +407,7 @@ class Simulation:
         r.waypoints_reached = self.reached
         r.sim_time = self.t
         r.steps = self.steps
-        r.goal_error = math.dist((self.state.x, self.state.y), self.p.goal)
+        r.goal_error = math.dist((self.state.x, self.state.y), Pose.of(self.p.goal).point)
 
 
 class _RunEnded(Exception):

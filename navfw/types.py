@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from navfw import errors
+from navfw.footprint import Disc, Footprint, Polygon, as_footprint
+from navfw.pose import Pose
 
 if TYPE_CHECKING:
     from navfw.interfaces import World
@@ -45,13 +47,30 @@ _STATUS_ERRORS = {
 
 @dataclass
 class Problem:
-    """One planning query: where from, where to, on which world, for how big a robot."""
+    """One planning query: where from, where to, on which world, for which robot footprint.
+
+    `start` and `goal` become `Pose`s (a Pose is an (x, y) tuple with `.theta`; None = any
+    heading). `footprint` defaults to `Disc(radius)`; when a footprint is given, `radius` is set
+    to its bounding radius, so planners written for navfw 0.1 that read `problem.radius` keep
+    planning for a disc that covers the footprint.
+    """
 
     world: "World"
-    start: Point
-    goal: Point
+    start: Pose
+    goal: Pose
     radius: float = 0.0
     seed: int = 0
+    footprint: Footprint | None = None
+
+    def __post_init__(self) -> None:
+        self.start = Pose.of(self.start)
+        self.goal = Pose.of(self.goal)
+        if self.footprint is None:
+            self.footprint = Disc(float(self.radius))
+        else:
+            self.footprint = as_footprint(self.footprint)
+            self.radius = self.footprint.bounding_radius
+        self.radius = float(self.radius)
 
 
 @dataclass

@@ -25,5 +25,9 @@ class Dijkstra(GridPlanner):
 
     Params: ClassVar[type] = DijkstraParams
 
+    def warm_up(self, world) -> None:
+        """Load the compiled A* kernel (and size its buffers) before the timed plan."""
+        self.warm_up_compiled_astar(world)
+
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         return astar(grid.blocked, start, goal, self.options(), grid.cost)

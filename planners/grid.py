@@ -1,4 +1,8 @@
-"""What every grid planner shares: parameters, the world's grid, cells <-> world points."""
+"""The public base of grid planners: parameters, the world's grid, cells <-> world points.
+
+Third-party grid planners subclass `GridPlanner` (and its `GridPlannerParams`) and implement
+`search(grid, start_cell, goal_cell)`; see GridPlanner's docstring.
+"""
 
 from __future__ import annotations
 
@@ -8,15 +12,20 @@ from abc import abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from navfw.grid import OccupancyGrid
-from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult, load_kernel
-from navfw.interfaces import PathSession, Planner, PlannerParams
+from navfw.grid import search
+from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult
+from navfw.interfaces import PathSession, Planner, PlannerParams, World
 from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 
 
 @dataclass(frozen=True)
 class GridPlannerParams(PlannerParams):
+    """The parameters every grid planner shares (inherit from it to add your own)."""
+
     heuristic: str = param("auto", "auto = diagonal distance matching diagonal_cost (admissible); "
                            "octile/chebyshev use D2 = sqrt2 / 1", choices=HEURISTICS)
     diagonal_cost: float = param(1.0, "cost of a diagonal move in cells (homework: 1; sqrt2 = "
@@ -28,15 +37,40 @@ class GridPlannerParams(PlannerParams):
 
 
 class GridPlanner(Planner):
-    """Base of planners that search the world's occupancy grid."""
+    """Base of planners that search the world's occupancy grid (public: subclass it).
+
+    It declares once what every grid planner takes (`GridPlannerParams`: `resolution`,
+    `max_expansions`, `corner_cutting`, `heuristic`, `diagonal_cost`, and the planner's
+    `time_limit`), fetches the grid (`grid_for`: the world's `occupancy` at the chosen
+    resolution for the problem's footprint), turns the start and goal into cells (blocked ones
+    give invalid_start / invalid_goal), times `search` and converts its `SearchResult` to a
+    Plan at cell centres (`to_plan`). A subclass implements only
+
+        def search(self, grid, start, goal) -> navfw.grid.search.SearchResult
+
+    over `grid.blocked` (and `grid.cost`, terrain multipliers >= 1) between two free (ix, iy)
+    cells, honouring `self.options()` (its deadline and expansion budget). A planner using
+    compiled code loads it in `warm_up(world)`, which the runner calls before the timed plan.
+    Interleaved runs replan when the robot leaves the expected cell (`GridPathSession`).
+    """
 
     Params: ClassVar[type] = GridPlannerParams
-    #: Whether `search` runs gridsearch.astar (its compiled core is loaded before the clock starts).
-    uses_compiled_core: ClassVar[bool] = False
 
     def grid_for(self, problem: Problem) -> OccupancyGrid:
-        """The grid to search: the world's, at the chosen resolution, grown by the robot radius."""
-        return problem.world.occupancy(self.params.resolution, problem.radius)
+        """The grid to search: the world's, at the chosen resolution, for the problem's footprint."""
+        return problem.world.occupancy(self.params.resolution, problem.footprint)
+
+    def warm_up_compiled_astar(self, world: World) -> None:
+        """The `warm_up` of planners that search with navfw.grid.search.astar: load its
+        compiled kernel and size its buffers for the world's grid at this planner's resolution."""
+        grid = world.occupancy(self.params.resolution)
+        search.warm_up(grid.nx * grid.ny)
+        # One search of this planner across its grid: the grid's arrays and the buffers are
+        # then in memory as they are for every later plan (results do not depend on it).
+        free = np.flatnonzero(~grid.blocked.reshape(-1))
+        if len(free) >= 2:
+            a, b = int(free[0]), int(free[-1])
+            to_plan(self.search(grid, (a % grid.nx, a // grid.nx), (b % grid.nx, b // grid.nx)), grid)
 
     def options(self) -> SearchOptions:
         p = self.params
@@ -49,8 +83,6 @@ class GridPlanner(Planner):
         cells = endpoint_cells(grid, problem)
         if isinstance(cells, Plan):
             return cells
-        if self.uses_compiled_core:
-            load_kernel()
         started = time.perf_counter()
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)

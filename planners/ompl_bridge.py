@@ -2,9 +2,9 @@
 
 OMPL is imported only inside functions, so importing this module (as `navfw list` does) costs
 nothing. Everything here works with any World through its interface: validity is
-`world.collision(point, radius) is None`, motion validity is the world's own `motion_free`
-(a Python `ob.MotionValidator`) when the world has a motion query, else OMPL's discretised
-checking at a declared resolution.
+`world.collision(pose, footprint) is None`, motion validity is the world's own `motion_free`
+(a Python `ob.MotionValidator`) when the world has an exact motion query (`has_exact_motion`),
+else OMPL's discretised checking at the planner's resolution or the world's `motion_resolution`.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from navfw import errors
+from navfw.pose import Pose
 from navfw.params import ParamSpec
 from navfw.types import Problem
 
@@ -94,12 +95,9 @@ class Tunable:
     def spec(self, help_text: str | None = None) -> ParamSpec:
         """The ParamSpec `navfw show` lists (default none = OMPL's own default)."""
         text = help_text or f"OMPL {self.setter}() (none = OMPL's default)"
-        low = 0.0 if self.type in (int, float) and self.name not in _SIGNED else None
+        low = 0.0 if self.type in (int, float) else None   # no OMPL 2.0 geometric planner
+        # parameter may be negative
         return ParamSpec(self.name, self.type, None, text, low=low, optional=True)
-
-
-#: Parameters that may legitimately be negative (none known in OMPL 2.0's geometric planners).
-_SIGNED: frozenset[str] = frozenset()
 
 
 @functools.lru_cache(maxsize=None)
@@ -298,12 +296,12 @@ def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bo
     exception is raised after solve() returns, naming the world.
     """
     collision = problem.world.collision
-    radius = problem.radius
+    footprint = problem.footprint
 
     def is_valid(state: Any) -> bool:
         counters.states += 1
         try:
-            return collision((state[0], state[1]), radius) is None
+            return collision(Pose(state[0], state[1]), footprint) is None
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             if counters.error is None:
                 counters.error = exc
@@ -327,7 +325,7 @@ def _motion_validator_class() -> type:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.motion_free
-            self.radius = problem.radius
+            self.footprint = problem.footprint
             self.counters = counters
 
         def __del__(self) -> None:
@@ -337,7 +335,7 @@ def _motion_validator_class() -> type:
             c = self.counters
             c.motions += 1
             try:
-                return bool(self.motion_free((a[0], a[1]), (b[0], b[1]), self.radius))
+                return bool(self.motion_free(Pose(a[0], a[1]), Pose(b[0], b[1]), self.footprint))
             except BaseException as exc:  # noqa: BLE001
                 if c.error is None:
                     c.error = exc
@@ -438,11 +436,11 @@ def build_query(problem: Problem, resolution: float | None) -> OmplQuery:
     si = ob.SpaceInformation(space)
     counters = Counters()
     si.setStateValidityChecker(validity_checker(problem, counters))
-    if world.has_motion_query:
+    if world.has_exact_motion:
         si.setMotionValidator(_motion_validator_class()(si, problem, counters))
         motion_check = "world"
     else:
-        step = resolution if resolution is not None else world.default_resolution / 2
+        step = resolution if resolution is not None else world.motion_resolution
         si.setStateValidityCheckingResolution(min(1.0, step / space.getMaximumExtent()))
         motion_check = "discretised"
     si.setup()

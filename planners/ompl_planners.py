@@ -19,6 +19,7 @@ import numpy as np
 from navfw import errors
 from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
+from navfw.pose import Pose
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 from navfw.planners import ompl_bridge as bridge
 
@@ -256,10 +257,7 @@ def _repair_start(points: list[tuple[float, float]], problem: Problem) -> list[t
     if math.dist(points[0], problem.start) <= 1e-9:
         return None
     world = problem.world
-    free = (world.motion_free(problem.start, points[0], problem.radius) if world.has_motion_query
-            else _sampled_free(world, problem.start, points[0], problem.radius,
-                               world.default_resolution / 2))
-    if not free:
+    if not world.motion_free(problem.start, Pose(*points[0]), problem.footprint):
         return None
     out = [problem.start]
     for p in points:
@@ -309,21 +307,10 @@ class SamplingSession(PathSession):
 
     def remaining_free(self, position: Point) -> bool:
         """Whether the motions from `position` through the remaining waypoints are free."""
-        world, radius = self.problem.world, self.problem.radius
-        points = [position] + [tuple(p) for p in self.path[self.index:]] + [self.problem.goal]
-        for a, b in zip(points, points[1:]):
-            if world.has_motion_query:
-                if not world.motion_free(a, b, radius):
-                    return False
-            elif not _sampled_free(world, a, b, radius, world.default_resolution / 2):
-                return False
-        return True
-
-
-def _sampled_free(world: Any, a: Point, b: Point, radius: float, step: float) -> bool:
-    n = max(1, int(math.ceil(math.dist(a, b) / step)))
-    return all(world.is_free((a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n), radius)
-               for k in range(n + 1))
+        world, footprint = self.problem.world, self.problem.footprint
+        points = ([Pose.of(position)] + [Pose(p[0], p[1]) for p in self.path[self.index:]]
+                  + [self.problem.goal])
+        return all(world.motion_free(a, b, footprint) for a, b in zip(points, points[1:]))
 
 
 # ------------------------------------------------------------------------- the named planners

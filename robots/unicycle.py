@@ -30,6 +30,9 @@ class UnicycleParams:
     heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
     radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
                           "the body)", low=0.0, high=10.0)
+    footprint: str | None = param(None, "footprint outline instead of the radius disc: disc:R, "
+                                  "box:LxW (centred, L along the heading) or polygon:x,y;x,y;...",
+                                  type=str)
 
 
 class Unicycle(Robot):

@@ -52,14 +52,6 @@ def test_path_clearance_is_ompls_mean_over_waypoints(hw0):
     assert metrics.clearance(hw0, np.empty((0, 2))) == math.inf
 
 
-def test_clearance_uses_the_worlds_own_when_it_has_one(hw0):
-    class Disc:
-        def clearance(self, p):
-            return math.hypot(*p) - 1.0
-    path = np.array([[2.0, 0.0], [0.0, 3.0]])
-    assert metrics.clearance(Disc(), path) == pytest.approx(1.5)
-
-
 def test_tracking_error_of_a_parallel_offset_is_the_offset():
     path = np.array([[0.0, 0.0], [10.0, 0.0]])
     traj = np.column_stack([np.arange(11.0), np.arange(11.0), np.full(11, 0.3), np.zeros(11)])

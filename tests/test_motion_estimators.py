@@ -12,7 +12,8 @@ import navfw
 from navfw import errors
 from navfw.noise import Noise
 from navfw.runner import PluginChoice, RunConfig, run
-from navfw.types import Command, RobotState, WorldDrawing
+from navfw.grid import Bounds
+from navfw.types import Command, RobotState
 
 #: The documented bound (README): mean position error of the particle filter on hw0's fine cases
 #: with robot noise 0.1 and range noise 0.1 m.
@@ -128,11 +129,15 @@ def test_robot_without_batch_step_falls_back_to_step():
 
 
 def test_world_without_landmarks_is_bad_input():
-    class Bare:
-        name = "bare"
+    class Bare(navfw.World):
+        """A world with the two required queries only: it has no landmarks."""
 
-        def drawing(self):
-            return WorldDrawing()
+        @property
+        def bounds(self):
+            return Bounds(0.0, 10.0, 0.0, 10.0)
+
+        def collision(self, pose, footprint=None):
+            return None
 
     pf = navfw.create("estimator", "particle-filter")
     with pytest.raises(errors.BadInput, match="landmarks"):

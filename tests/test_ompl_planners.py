@@ -281,17 +281,29 @@ def test_a_world_that_raises_during_planning_is_a_plugin_crash():
 
 # ------------------------------------------------------------------ other kinds of world
 
-class _NoMotionHw0(Hw0World):
-    has_motion_query = False
+class _CollisionOnlyHw0(navfw.World):
+    """hw0 through the two required queries only: motion checks are the sampled default."""
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.inner = Hw0World()
+
+    @property
+    def bounds(self):
+        return self.inner.bounds
+
+    def collision(self, pose, footprint):
+        return self.inner.collision(pose, footprint)
 
 
 def test_world_without_motion_query_uses_discretised_checks():
-    world = _NoMotionHw0()
+    world = _CollisionOnlyHw0()
+    assert not world.has_exact_motion and Hw0World().has_exact_motion
     case = Hw0World.cases["fine-a"]
     plan = navfw.create("planner", "rrtstar", iterations=300, resolution=0.005).plan(world, case.start, case.goal)
     assert plan.solved and plan.stats.extra["motion_check"] == "discretised"
     assert plan.stats.motion_checks > 0
-    assert not path_defects(world, plan.path, case.start, case.goal)
+    assert not path_defects(world.inner, plan.path, case.start, case.goal)
 
 
 @dataclass(frozen=True)

@@ -7,15 +7,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from navfw.footprint import Footprint, Polygon
 from navfw.grid import OccupancyGrid, inflate, inflate_square
 from navfw.geometry import first_disc_hit
 from navfw.grid.world import GridLayers, GridWorld
+from navfw.interfaces import POINT
 from navfw.params import param
 from navfw.types import Case
 from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
 from navfw.worlds.terrain import cost_layer, load_cost_file, parse_regions
 
-_COARSE = {"cell_size": 1.0, "inflation": 0.0}
+_COARSE = {"cell_size": 1.0, "inflation": 0.0, "arrival_threshold": 0.08}
 _FINE = {"cell_size": 0.1}
 
 
@@ -30,6 +32,9 @@ class Hw0Params:
     landmark_radius: float = param(0.1, "physical radius of a landmark, for the runner's collision "
                                    "check of the driven trajectory (planning uses the grid)",
                                    low=0.0, high=2.0)
+    arrival_threshold: float = param(0.005, "how close in metres a driven robot must come to a "
+                                     "waypoint or the goal (the coarse cases use 0.08)",
+                                     low=1e-6, high=10.0)
     terrain: str | None = param(None, "terrain cost regions 'x0,y0,x1,y1:cost;...' in metres "
                                 "(cost >= 1 multiplies moves into those cells)", type=str)
     terrain_file: str | None = param(None, "terrain cost array (.npy or csv/txt, row 0 at ymin) "
@@ -81,9 +86,14 @@ class Hw0World(GridWorld):
         return GridLayers(raw_grid, OccupancyGrid(planning, xmin, ymin, size, cost),
                           labels, names, np.array(xy))
 
-    def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
-        """Collisions of a driven path with the landmarks as discs (and with the bounds)."""
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
+    def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
+        """Collisions of a driven path with the landmarks as discs (and with the bounds); a
+        polygon footprint is checked against the landmarks' raw cells (GridWorld's check)."""
+        if isinstance(footprint, Polygon):
+            return super().trajectory_collision(points, footprint)
+        radius = footprint.radius
+        points = np.asarray(points, dtype=float)
+        points = points[:, :2] if points.ndim == 2 else points.reshape(-1, 2)
         b = self.bounds
         outside = np.nonzero((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                              | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))[0]

@@ -20,6 +20,8 @@ from collections import deque
 from typing import Any, Iterable, Iterator
 
 from navfw import registry
+from navfw.footprint import Disc
+from navfw.kinds import DEFAULT_PLUGINS
 
 #: Record fields that measure the machine rather than the run (excluded when comparing).
 VOLATILE = ("time_s", "wall_s", "memory_mb")
@@ -40,13 +42,15 @@ def cached_world(name: str, params: dict[str, Any]) -> Any:
 def prepare(task: dict[str, Any]) -> None:
     """Warm the process for a task: load its plugin classes and build its world and grids."""
     world = cached_world(task["world"]["name"], task["world"]["params"])
-    world.occupancy(None, 0.0)
-    world.occupancy(None, float(task.get("radius") or 0.0))
-    registry.load("planner", task["planner"]["name"])
+    world.occupancy(None, Disc(0.0))
+    world.occupancy(None, Disc(float(task.get("radius") or 0.0)))
+    planner = task["planner"]
+    # The planner's warm-up (compiled kernels) once in the parent, so forked children share it.
+    registry.create("planner", planner["name"], **planner["params"]).warm_up(world)
     if task.get("robot"):
         registry.load("robot", task["robot"]["name"])
         registry.load("controller", task["controller"]["name"])
-        registry.load("estimator", "truth")
+        registry.load("estimator", DEFAULT_PLUGINS["estimator"])
     import navfw.bench.metrics  # noqa: F401  (imported once here, not in every child)
     import navfw.runner  # noqa: F401
 
@@ -62,6 +66,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
     world = cached_world(task["world"]["name"], task["world"]["params"])
     p = task["planner"]
     planner = registry.create("planner", p["name"], **p["params"])
+    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     q = task["query"]
     start, goal = tuple(q["start"]), tuple(q["goal"])
     started = time.perf_counter()
@@ -76,7 +81,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
         r, c = task["robot"], task["controller"]
         robot = registry.create("robot", r["name"], **r["params"])
         controller = registry.create("controller", c["name"], **c["params"])
-        estimator = registry.create("estimator", "truth")
+        estimator = registry.create("estimator", DEFAULT_PLUGINS["estimator"])
         config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                            planner=PluginChoice(p["name"], p["params"]),
                            robot=PluginChoice(r["name"], r["params"]),

@@ -6,8 +6,7 @@ theta = pi - acos((a^2 + b^2 - c^2) / (2ab)) contributes (2 theta / (a + b))^2; 
 path (0 for a straight path, lower is smoother; collinear or degenerate triples add nothing).
 clearance (PathGeometric::clearance): the mean over the path's waypoints (no interpolation) of
 the state's clearance cl(s), here the Euclidean distance to the nearest blocked cell of the
-world's planning grid (or the world's own `clearance(point)` when it has one); infinite for an
-empty path. `clearance_min` is the smallest cl(s), the tightest squeeze of the path.
+world's planning grid; infinite for an empty path. `clearance_min` is the smallest cl(s), the tightest squeeze of the path.
 """
 
 from __future__ import annotations
@@ -48,11 +47,8 @@ def smoothness(path: np.ndarray) -> float:
 
 def state_clearances(world: Any, path: np.ndarray) -> np.ndarray:
     """cl(s) of every waypoint: its distance to the nearest obstacle."""
-    p = np.asarray(path, dtype=float).reshape(-1, 2)
-    own = getattr(world, "clearance", None)
-    if callable(own):
-        return np.array([float(own((float(x), float(y)))) for x, y in p])
-    grid = world.occupancy(None, 0.0)
+    p = np.asarray(path, dtype=float)[:, :2].reshape(-1, 2)
+    grid = world.occupancy()
     return np.array([point_clearance(grid, x, y) for x, y in p])
 
 

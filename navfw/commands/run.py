@@ -16,8 +16,7 @@ from navfw.commands.common import parse_perturb, parse_point, parse_positive, pa
 #: Flags that define a run (so they cannot be combined with --replay).
 RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
              "mode", "seed", "sets", "perturb", "waypoint_threshold", "goal_threshold", "max_time")
-DEFAULT_PLUGIN = {"world": "hw0", "planner": "astar", "robot": "unicycle", "controller": "p",
-                  "estimator": "truth"}
+from navfw.kinds import DEFAULT_PLUGINS as DEFAULT_PLUGIN
 DEFAULT_OUT = "navfw-out"
 
 
@@ -26,11 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="read the run from a scenario file; flags given too override it")
     parser.add_argument("--replay", metavar="RESULT.json",
                         help="repeat the run recorded in a result.json and compare the outcome")
-    parser.add_argument("--world", help="world plugin (default: hw0)")
-    parser.add_argument("--planner", help="planner plugin (default: astar)")
-    parser.add_argument("--robot", help="robot plugin (default: unicycle when driving)")
+    parser.add_argument("--world", help=f"world plugin (default: {DEFAULT_PLUGIN['world']})")
+    parser.add_argument("--planner", help=f"planner plugin (default: {DEFAULT_PLUGIN['planner']})")
+    parser.add_argument("--robot", help=f"robot plugin (default: {DEFAULT_PLUGIN['robot']} when driving)")
     parser.add_argument("--controller", help="controller plugin; giving one makes the robot drive")
-    parser.add_argument("--estimator", help="estimator plugin (default: truth)")
+    parser.add_argument("--estimator", help=f"estimator plugin (default: {DEFAULT_PLUGIN['estimator']})")
     parser.add_argument("--case", help="a query built into the world (hw0: coarse-a..c, fine-a..c)")
     parser.add_argument("--start", metavar="X,Y", help="start point (with --goal, instead of --case)")
     parser.add_argument("--goal", metavar="X,Y", help="goal point")
@@ -43,7 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--perturb", metavar="N:DX,DY", help="displace the robot by (DX, DY) after "
                         "its N-th waypoint to force a replan (the homework: 15:0,-1.2)")
     parser.add_argument("--waypoint-threshold", metavar="M", help="reach distance for waypoints "
-                        "(default 0.005 m on fine grids, 0.08 m on grids of 0.5 m or more)")
+                        "(default: the world's arrival_threshold, 0.005 m unless it sets one; "
+                        "hw0's coarse cases 0.08 m)")
     parser.add_argument("--goal-threshold", metavar="M", help="reach distance for the goal (same default)")
     parser.add_argument("--max-time", metavar="S",
                         help="simulated-time bound in seconds; beyond it the run is 'stuck' (default 20000)")
@@ -131,7 +131,7 @@ def main(args: argparse.Namespace) -> int:
     if config.controller is None and (config.mode in ("follow", "interleave")):
         from dataclasses import replace
         from navfw.runner import PluginChoice
-        config = replace(config, controller=PluginChoice("p"))
+        config = replace(config, controller=PluginChoice(DEFAULT_PLUGIN["controller"]))
     animate = args.animate or scenario.get("animate")
     options = _animation_options(args, animate)
     out = None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT)

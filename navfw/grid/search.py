@@ -343,6 +343,24 @@ class _Workspace:
         self.heap = bigger
 
 
+def warm_up(cells: int) -> None:
+    """Load the compiled kernel and size this thread's search buffers for grids of `cells`
+    cells, so a first search costs what any other does (planners call it in `warm_up`)."""
+    if load_kernel() is not None:
+        ws = _workspace(int(cells))
+        # Touch every page of the buffers (fresh zeroed memory faults on its first write);
+        # entries are valid only under the current stamp, so the values written do not matter.
+        ws.ibuf[:] = 0
+        ws.g.fill(0.0)
+        ws.heap.fill(0.0)
+        # One tiny search with and without terrain: the dispatcher's first-call work, and the
+        # path and expansion readouts, happen here rather than in the first timed plan.
+        tiny = np.zeros((2, 2), dtype=bool)
+        for cost in (None, np.ones((2, 2))):
+            result = astar(tiny, (0, 0), (1, 1), SearchOptions(), cost)
+            _ = result.closed, result.path
+
+
 def _workspace(n: int) -> _Workspace:
     if n >= 2**31 - 1:
         raise ValueError(f"grid of {n} cells is too large for the compiled core")

@@ -2,9 +2,10 @@
 
 A subclass only says how to build its layers: the true obstacle cells, the inflated cells
 planners must avoid, and optionally which named obstacle each cell belongs to. The base
-answers every World query from them: point and exact segment checks (cell traversal, not
-sampling), the grid view at any resolution, and collision checks of driven trajectories
-against the true, uninflated obstacles.
+answers every World query from them: disc checks on the grid grown by the disc (exact segment
+checks by cell traversal, not sampling), polygon footprints checked exactly against the blocked
+cells' squares (their motions sampled at a quarter cell), the grid view at any resolution, and
+collision checks of driven trajectories against the true, uninflated obstacles.
 """
 
 from __future__ import annotations
@@ -17,9 +18,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from navfw.footprint import Disc, Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
-from navfw.interfaces import World
+from navfw.grid.footprint_cells import first_polygon_hit
+from navfw.interfaces import POINT, World, interpolate_pose, sampled_motion_contact
 from navfw.params import param
+from navfw.pose import Pose, wrap_angle
 from navfw.types import Contact, Point, WorldDrawing
 
 _EPS = 1e-12
@@ -59,8 +63,6 @@ def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
 class GridWorld(World):
     """A world whose obstacles are grid cells. Subclasses implement `build_layers`."""
 
-    has_motion_query: ClassVar[bool] = True
-
     @abstractmethod
     def build_layers(self) -> GridLayers:
         """Build the grid layers (called once, on first use)."""
@@ -81,11 +83,11 @@ class GridWorld(World):
     def default_resolution(self) -> float:
         return self.layers.planning.resolution
 
-    def occupancy(self, resolution: float | None = None, radius: float = 0.0) -> OccupancyGrid:
+    def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
         grid = self.layers.planning
         if resolution is not None and not math.isclose(resolution, grid.resolution):
             grid = self._resampled(float(resolution))
-        return grid.inflated(radius)
+        return grid.inflated(footprint.bounding_radius)
 
     @functools.lru_cache(maxsize=8)
     def _resampled(self, resolution: float) -> OccupancyGrid:
@@ -112,42 +114,69 @@ class GridWorld(World):
         cost = self.layers.planning.cost
         return cost is not None and bool((cost != 1.0).any())
 
-    def collision(self, point: Point, radius: float = 0.0) -> str | None:
-        x, y = point
+    @property
+    def motion_resolution(self) -> float:
+        """Step of the sampled motion check of polygon footprints: a quarter cell."""
+        return self.layers.planning.resolution / 4.0
+
+    def landmarks(self) -> np.ndarray:
+        return self.layers.landmarks
+
+    def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
+        x, y = pose[0], pose[1]
         if not self.bounds.contains(x, y):
-            b = self.bounds
-            return (f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], "
-                    f"y in [{b.ymin:g}, {b.ymax:g}]")
-        grid = self.occupancy(radius=radius)
+            return self._outside()
+        if isinstance(footprint, Polygon):
+            vertices = footprint.at(x, y, pose.theta)
+            if not all(self.bounds.contains(px, py) for px, py in vertices):
+                return self._outside()
+            hit = first_polygon_hit(self.layers.planning, vertices)
+            return None if hit is None else self.describe_cell(*hit, footprint=footprint)
+        grid = self.occupancy(footprint=footprint)
         ix, iy = grid.clamped_cell_of(x, y)
         if grid.blocked[iy, ix]:
-            return self.describe_cell(ix, iy, radius)
+            return self.describe_cell(ix, iy, footprint=footprint)
         return None
 
-    def describe_cell(self, ix: int, iy: int, radius: float = 0.0) -> str:
+    def _outside(self) -> str:
+        b = self.bounds
+        return f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}]"
+
+    def describe_cell(self, ix: int, iy: int, radius: float = 0.0, *,
+                      footprint: Footprint | None = None) -> str:
         """Human words for what blocks cell (ix, iy), e.g. 'inside landmark 7 at (1.78, -2.44)'."""
         labels = self.layers.labels
-        if labels is not None and labels[iy, ix] >= 0:
+        if labels is not None and 0 <= iy < labels.shape[0] and 0 <= ix < labels.shape[1] \
+                and labels[iy, ix] >= 0:
             what = f"inside {self.layers.names[labels[iy, ix]]}"
         else:
             what = "in an obstacle"
+        if isinstance(footprint, Polygon):
+            return f"{what} (the footprint overlaps blocked cell ({ix}, {iy}))"
+        if footprint is not None:
+            radius = footprint.radius
         grown = " grown by the robot's radius" if radius > 0 else ""
         return f"{what} (blocked cell ({ix}, {iy}){grown})"
 
-    def motion_contact(self, a: Point, b: Point, radius: float = 0.0) -> Contact | None:
-        grid = self.occupancy(radius=radius)
+    def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        if isinstance(footprint, Polygon):
+            return sampled_motion_contact(self, a, b, footprint)
+        grid = self.occupancy(footprint=footprint)
         for point in (a, b):
-            if not self.bounds.contains(*point):
+            if not self.bounds.contains(point[0], point[1]):
                 return Contact(0.0 if point is a else 1.0, "the bounds")
         hit = first_blocked_on_segment(grid, a, b)
         if hit is None:
             return None
         t, ix, iy = hit
-        return Contact(t, self.describe_cell(ix, iy, radius))
+        return Contact(t, self.describe_cell(ix, iy, footprint=footprint))
 
-    def trajectory_collision(self, points: np.ndarray, radius: float = 0.0) -> tuple[int, str] | None:
-        points = np.asarray(points, dtype=float).reshape(-1, 2)
-        raw = self.layers.raw.inflated(radius)
+    def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
+        points = np.asarray(points, dtype=float)
+        if isinstance(footprint, Polygon):
+            return self._polygon_trajectory_collision(points, footprint)
+        points = points[:, :2].reshape(-1, 2) if points.ndim == 2 else points.reshape(-1, 2)
+        raw = self.layers.raw.inflated(footprint.radius)
         b = self.bounds
         outside = ((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                    | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))
@@ -168,6 +197,31 @@ class GridWorld(World):
             return first, self._raw_description(int(cells[first, 0]), int(cells[first, 1]))
         return None
 
+    def _polygon_trajectory_collision(self, points: np.ndarray,
+                                      footprint: Polygon) -> tuple[int, str] | None:
+        """A driven path of poses [x, y, theta] against the raw cells, polygon checked exactly
+        at each pose and at quarter-cell steps between them."""
+        raw = self.layers.raw
+        step = raw.resolution / 4.0
+        previous = None
+        for i, row in enumerate(points.reshape(len(points), -1)):
+            pose = Pose(row[0], row[1], row[2] if len(row) > 2 else None)
+            poses = [pose]
+            if previous is not None:
+                travel = (math.dist(previous, pose) + footprint.bounding_radius * abs(
+                    wrap_angle((pose.theta or 0.0) - (previous.theta or 0.0))))
+                n = max(1, int(math.ceil(travel / step)))
+                poses = [interpolate_pose(previous, pose, k / n) for k in range(1, n + 1)]
+            for q in poses:
+                vertices = footprint.at(q[0], q[1], q.theta)
+                if not all(self.bounds.contains(px, py) for px, py in vertices):
+                    return i, "outside the bounds"
+                hit = first_polygon_hit(raw, vertices)
+                if hit is not None:
+                    return i, self._raw_description(*hit)
+            previous = pose
+        return None
+
     def _raw_description(self, ix: int, iy: int) -> str:
         labels = self.layers.labels
         if labels is not None and 0 <= iy < labels.shape[0] and 0 <= ix < labels.shape[1] \
@@ -176,7 +230,7 @@ class GridWorld(World):
         return f"an obstacle (cell ({ix}, {iy}))"
 
     def drawing(self) -> WorldDrawing:
-        return WorldDrawing(grid=self.layers.planning, landmarks=self.layers.landmarks)
+        return WorldDrawing(grid=self.layers.planning, landmarks=self.landmarks())
 
 
 def resample(grid: OccupancyGrid, resolution: float) -> OccupancyGrid:
