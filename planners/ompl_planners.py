@@ -100,11 +100,12 @@ class OmplPlanner(Planner):
 
         name = cls.ompl_class or "RRTstar"
         if bridge.polls_from_helper_thread(bridge.planner_class(name, cls.label())):
-            return CheckOptions(params={"time_limit": 0.2}, skip={
+            return CheckOptions(params={"time_limit": 1.0}, skip={
                 "same seed, same plan": f"OMPL {name} stops on its time limit only"})
-        budget = {"iterations": 1500, "time_limit": 60.0}
+        budget = {"iterations": 400, "time_limit": 60.0}
         if "num_samples" in {s.name for s in specs(cls.Params)}:
-            budget["num_samples"] = 300          # FMT's batch: each iteration polls once per sample
+            # FMT's batch: an iteration is polled per sample, so the budget covers the batch.
+            budget.update(num_samples=300, iterations=1500)
         return CheckOptions(params=budget)
 
     @classmethod

@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from navfw.footprint import Disc
+from navfw.pose import Pose
 from navfw.testing.runner import Checks, close, fmt, require
 from navfw.testing.worlds import INVALID, SOLVABLE, UNREACHABLE, Query, kit_world
 from navfw.types import Plan, PlanStatus
@@ -29,7 +31,8 @@ def check_planner(checks: Checks, planner: Any) -> None:
 
 def plan_for(planner: Any, query: Query, seed: int = 1) -> tuple[Any, Plan]:
     world = kit_world(query.layout)
-    plan = planner.plan(world, query.start, query.goal, radius=query.radius, seed=seed)
+    plan = planner.plan(world, query.start, query.goal, radius=query.radius, seed=seed,
+                        footprint=query.footprint)
     require(isinstance(plan, Plan), f"plan() returned {type(plan).__name__}, not navfw.Plan")
     require(isinstance(plan.status, PlanStatus), f"plan.status is {plan.status!r}, not a PlanStatus")
     return world, plan
@@ -39,19 +42,22 @@ def _solves(planner: Any, query: Query) -> str:
     world, plan = plan_for(planner, query)
     require(plan.status is PlanStatus.SOLVED, f"status {plan.status.value}: {plan.message}")
     path = np.asarray(plan.path, dtype=float)
-    require(path.ndim == 2 and path.shape[1] == 2 and len(path) >= 2,
-            f"path has shape {path.shape}, expected (K >= 2, 2)")
+    require(path.ndim == 2 and path.shape[1] in (2, 3) and len(path) >= 2,
+            f"path has shape {path.shape}, expected (K >= 2, 2) or (K >= 2, 3) with headings")
     require(bool(np.isfinite(path).all()), "path has non-finite coordinates")
+    footprint = query.footprint if query.footprint is not None else Disc(query.radius)
+    poses = [Pose(*row) for row in path]
+    path = path[:, :2]
     require(math.dist(path[0], query.start) <= ENDPOINT_TOL,
             f"path starts at {fmt(path[0])}, not the start {fmt(query.start)}")
     require(math.dist(path[-1], query.goal) <= ENDPOINT_TOL,
             f"path ends at {fmt(path[-1])}, not the goal {fmt(query.goal)}")
-    for i, point in enumerate(path):
-        hit = world.collision(tuple(point), query.radius)
-        require(hit is None, f"waypoint {i} {fmt(point)} collides: {hit}")
-    for i in range(len(path) - 1):
-        contact = world.motion_contact(tuple(path[i]), tuple(path[i + 1]), query.radius)
-        require(contact is None, f"segment {i} {fmt(path[i])} -> {fmt(path[i + 1])} is not free "
+    for i, pose in enumerate(poses):
+        hit = world.collision(pose, footprint)
+        require(hit is None, f"waypoint {i} {fmt(pose)} collides: {hit}")
+    for i in range(len(poses) - 1):
+        contact = world.motion_contact(poses[i], poses[i + 1], footprint)
+        require(contact is None, f"segment {i} {fmt(poses[i])} -> {fmt(poses[i + 1])} is not free "
                 f"under the world's motion query: {contact.obstacle if contact else ''}")
     _check_cost(planner, plan, path)
     return f"{len(path)} waypoints, cost {plan.cost:.4g}"

@@ -8,6 +8,10 @@ from typing import Any
 
 import numpy as np
 
+from navfw import errors
+from navfw.footprint import Disc, Footprint, Polygon
+from navfw.interfaces import interpolate_pose
+from navfw.pose import Pose
 from navfw.testing.runner import Checks, fmt, require
 from navfw.types import Case, Contact, WorldDrawing
 
@@ -17,23 +21,49 @@ SEGMENTS = 150
 CELLS = 300
 
 
-def _radii(world: Any) -> tuple[float, ...]:
-    """A point robot and one a little bigger than a grid cell (at most 2% of the smaller side)."""
+def _footprints(world: Any) -> tuple[Footprint, ...]:
+    """A point robot, a disc a little bigger than a grid cell (at most 2% of the smaller side)
+    and a box 2.5 times as long as wide, the disc's diameter long."""
     b = world.bounds
-    return (0.0, min(0.02 * min(b.width, b.height), 1.5 * float(world.default_resolution)))
+    r = min(0.02 * min(b.width, b.height), 1.5 * float(world.default_resolution))
+    return (Disc(0.0), Disc(r), Polygon.box(2.0 * r, 0.8 * r))
 
 
-def _collision(world: Any, point: Any, radius: float) -> str | None:
-    return world.collision(tuple(float(c) for c in point), radius)
+def supported_footprints(world: Any) -> tuple[tuple[Footprint, ...], str]:
+    """The kit's footprints the world accepts, and a note on a polygon it refuses.
+
+    A world may refuse polygon footprints with navfw.errors.BadInput (0.2 allows disc-only
+    worlds, with a one-line message); its polygon queries are then not checked.
+    """
+    footprints = _footprints(world)
+    b = world.bounds
+    centre = Pose((b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2, 0.0)
+    try:
+        world.collision(centre, footprints[-1])
+    except errors.BadInput as exc:
+        return footprints[:-1], f"polygons refused ({exc})"
+    return footprints, ""
 
 
-def _contact(world: Any, a: Any, b: Any, radius: float) -> Contact | None:
-    return world.motion_contact(tuple(float(c) for c in a), tuple(float(c) for c in b), radius)
+def _collision(world: Any, pose: Any, footprint: Footprint) -> str | None:
+    return world.collision(Pose.of(tuple(float(c) for c in pose)), footprint)
+
+
+def _contact(world: Any, a: Any, b: Any, footprint: Footprint) -> Contact | None:
+    return world.motion_contact(Pose.of(a), Pose.of(b), footprint)
 
 
 def _inside(world: Any, rng: np.random.Generator, n: int) -> np.ndarray:
+    """n random poses (x, y, theta) inside the bounds."""
     b = world.bounds
-    return np.column_stack((rng.uniform(b.xmin, b.xmax, n), rng.uniform(b.ymin, b.ymax, n)))
+    return np.column_stack((rng.uniform(b.xmin, b.xmax, n), rng.uniform(b.ymin, b.ymax, n),
+                            rng.uniform(-math.pi, math.pi, n)))
+
+
+def _poses(rows: np.ndarray, footprint: Footprint) -> list[Pose]:
+    """Poses from rows (x, y, theta); the heading only where the footprint has one to turn."""
+    turns = isinstance(footprint, Polygon)
+    return [Pose(r[0], r[1], r[2] if turns else None) for r in rows]
 
 
 def check_world(checks: Checks, world: Any) -> None:
@@ -49,20 +79,33 @@ def check_world(checks: Checks, world: Any) -> None:
     if not checks.run("has finite bounds and a resolution", bounds):
         checks.not_run("collision queries", "the bounds are unusable")
         return
+    shapes: list[tuple[Footprint, ...]] = []
+    notes: list[str] = []
+
+    def footprints() -> tuple[Footprint, ...]:
+        if not shapes:
+            found, note = supported_footprints(world)
+            shapes.append(found)
+            notes.append(note)
+        return shapes[0]
+
+    def noted(text: str) -> str:
+        return f"{text}; {notes[0]}" if notes and notes[0] else text
 
     def collisions() -> str:
         rng = np.random.default_rng(SEED)
-        blocked = 0
-        for r in _radii(world):
-            for p in _inside(world, rng, POINTS):
-                hit = _collision(world, p, r)
-                require(hit is None or (isinstance(hit, str) and hit), f"collision({fmt(p)}, {r:g}) "
-                        f"returned {hit!r}: expected None or a non-empty description")
+        blocked = total = 0
+        for footprint in footprints():
+            for p in _poses(_inside(world, rng, POINTS), footprint):
+                hit = _collision(world, p, footprint)
+                require(hit is None or (isinstance(hit, str) and hit), f"collision({fmt(p)}, "
+                        f"{footprint.describe()}) returned {hit!r}: expected None or a description")
                 blocked += hit is not None
+                total += 1
         b = world.bounds
         for p in ((b.xmin - 1, b.ymin), (b.xmax + 1, b.ymax), (b.xmin, b.ymax + 1), (b.xmax, b.ymin - 1)):
-            require(_collision(world, p, 0.0) is not None, f"{fmt(p)} outside the bounds is free")
-        return f"{blocked} of {2 * POINTS} random points blocked"
+            require(_collision(world, p, Disc(0.0)) is not None, f"{fmt(p)} outside the bounds is free")
+        return noted(f"{blocked} of {total} random poses blocked")
 
     checks.run("collision queries answer None or what is hit", collisions)
 
@@ -70,40 +113,48 @@ def check_world(checks: Checks, world: Any) -> None:
         rng = np.random.default_rng(SEED + 1)
         b = world.bounds
         reach = 0.3 * max(b.width, b.height)
-        free = 0
-        for r in _radii(world):
-            starts = _inside(world, rng, SEGMENTS)
-            ends = np.clip(starts + rng.uniform(-reach, reach, starts.shape), (b.xmin, b.ymin), (b.xmax, b.ymax))
-            for a, e in zip(starts, ends):
-                contact = _contact(world, a, e, r)
-                where = f"{fmt(a)} -> {fmt(e)} (radius {r:g})"
+        free = total = 0
+        exact = bool(getattr(world, "has_exact_motion", True))
+        for footprint in footprints():
+            rows = _inside(world, rng, SEGMENTS)
+            ends = rows.copy()
+            ends[:, :2] = np.clip(rows[:, :2] + rng.uniform(-reach, reach, (SEGMENTS, 2)),
+                                  (b.xmin, b.ymin), (b.xmax, b.ymax))
+            ends[:, 2] = rng.uniform(-math.pi, math.pi, SEGMENTS)
+            for a, e in zip(_poses(rows, footprint), _poses(ends, footprint)):
+                contact = _contact(world, a, e, footprint)
+                where = f"{fmt(a)} -> {fmt(e)} ({footprint.describe()})"
+                total += 1
                 if contact is not None:
                     require(isinstance(contact, Contact) and 0.0 <= contact.t <= 1.0,
                             f"motion {where}: contact {contact!r} is not a Contact with t in [0, 1]")
                     continue
                 free += 1
                 for name, p in (("start", a), ("end", e)):
-                    hit = _collision(world, p, r)
+                    hit = _collision(world, p, footprint)
                     require(hit is None, f"motion {where} is free but its {name} collides: {hit}")
+                if not exact:       # the sampled default only promises its samples
+                    continue
                 for t in rng.uniform(0.0, 1.0, 5):
-                    p = a + t * (e - a)
-                    hit = _collision(world, p, r)
-                    require(hit is None, f"motion {where} is free but its point {fmt(p)} collides: {hit}")
-        return f"{free} of {2 * SEGMENTS} random motions free"
+                    p = interpolate_pose(a, e, float(t))
+                    hit = _collision(world, p, footprint)
+                    require(hit is None, f"motion {where} is free but its pose {fmt(p)} collides: {hit}")
+        kind = "exact" if exact else "sampled (endpoints checked)"
+        return f"{free} of {total} random motions free; {kind} motion query"
 
     checks.run("a free motion has free endpoints and free points", motions)
 
     def occupancy() -> str:
         rng = np.random.default_rng(SEED + 2)
         checked = 0
-        for r in _radii(world):
+        for footprint in footprints():
             for resolution in (None, float(world.default_resolution) * 2):
-                grid = world.occupancy(resolution, r)
+                grid = world.occupancy(resolution, footprint)
+                where = f"occupancy({resolution}, {footprint.describe()})"
                 gb, b = grid.bounds, world.bounds
                 tol = grid.resolution
                 require(gb.xmin <= b.xmin + tol and gb.ymin <= b.ymin + tol and gb.xmax >= b.xmax - tol
-                        and gb.ymax >= b.ymax - tol, f"occupancy({resolution}, {r:g}) covers {gb}, "
-                        f"not the bounds {b}")
+                        and gb.ymax >= b.ymax - tol, f"{where} covers {gb}, not the bounds {b}")
                 if resolution is not None:
                     require(math.isclose(grid.resolution, resolution), f"occupancy({resolution}) has "
                             f"resolution {grid.resolution:g}")
@@ -112,9 +163,11 @@ def check_world(checks: Checks, world: Any) -> None:
                     centre = grid.center(int(ix), int(iy))
                     if not world.bounds.contains(*centre):
                         continue
-                    hit = _collision(world, centre, r)
-                    require(hit is None, f"cell ({ix}, {iy}) is free in occupancy({resolution}, {r:g}) "
-                            f"but its centre {fmt(centre)} collides: {hit}")
+                    # Free for the footprint at any heading (a polygon counts as its bounding disc).
+                    pose = Pose(centre[0], centre[1], float(rng.uniform(-math.pi, math.pi)))
+                    hit = _collision(world, pose, footprint)
+                    require(hit is None, f"cell ({ix}, {iy}) is free in {where} but the footprint "
+                            f"at its centre {fmt(pose)} collides: {hit}")
                     checked += 1
         return f"{checked} free cell centres"
 
@@ -123,7 +176,7 @@ def check_world(checks: Checks, world: Any) -> None:
     def terrain() -> None:
         rng = np.random.default_rng(SEED + 3)
         for p in _inside(world, rng, 100):
-            cost = world.terrain_cost(tuple(p))
+            cost = world.terrain_cost(Pose(p[0], p[1]))
             require(isinstance(cost, (int, float)) and math.isfinite(cost) and cost >= 1.0,
                     f"terrain_cost({fmt(p)}) is {cost!r}, expected a finite number >= 1")
 
@@ -132,12 +185,13 @@ def check_world(checks: Checks, world: Any) -> None:
     def trajectories() -> str:
         rng = np.random.default_rng(SEED + 4)
         tried = 0
+        point = Disc(0.0)
         for _ in range(60):
-            a, e = _inside(world, rng, 2)
-            if _contact(world, a, e, 0.0) is not None:
+            a, e = _inside(world, rng, 2)[:, :2]
+            if _contact(world, a, e, point) is not None:
                 continue
             points = np.linspace(a, e, 12)
-            hit = world.trajectory_collision(points, 0.0)
+            hit = world.trajectory_collision(points, point)
             require(hit is None, f"a driven line {fmt(a)} -> {fmt(e)} free for planning hits {hit}")
             tried += 1
         return f"{tried} free lines"
@@ -161,7 +215,7 @@ def check_cases(checks: Checks, cls: type, params: dict) -> None:
             require(isinstance(case, Case), f"case {name!r} is {type(case).__name__}, not a navfw Case")
             world = cls(**{**params, **case.world_params})
             for which, point in (("start", case.start), ("goal", case.goal)):
-                hit = _collision(world, point, 0.0)
+                hit = _collision(world, point, Disc(0.0))
                 require(hit is None, f"case {name!r}: {which} {fmt(point)} collides: {hit}")
         return f"{len(table)} cases"
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from navfw.footprint import Footprint, Polygon
 from navfw.grid import OccupancyGrid
 from navfw.grid.world import GridLayers, GridWorld
 from navfw.params import param
@@ -69,6 +70,7 @@ class Query:
     goal: tuple[float, float]
     expect: str            # "solved", "unreachable", "invalid_start" or "invalid_goal"
     radius: float = 0.0
+    footprint: Footprint | None = None
 
 
 #: Start and goal sit on cell centres, so grid planners end exactly on them too.
@@ -77,6 +79,8 @@ SOLVABLE = (
     Query("the wall with a gap", "wall-gap", (2.25, 2.25), (7.75, 2.25), "solved"),
     Query("the wall with a gap, robot radius 0.3", "wall-gap", (2.25, 2.25), (7.75, 2.25),
           "solved", radius=0.3),
+    Query("the wall with a gap, a 0.8 x 0.4 m box robot", "wall-gap", (2.25, 2.25), (7.75, 2.25),
+          "solved", footprint=Polygon.box(0.8, 0.4)),
 )
 UNREACHABLE = Query("the walled-off goal", "walled-goal", (1.25, 1.25), (8.25, 8.25), "unreachable")
 INVALID = (
