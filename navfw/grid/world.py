@@ -84,14 +84,36 @@ class GridWorld(World):
         return self.layers.planning.resolution
 
     def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
-        grid = self.layers.planning
-        if resolution is not None and not math.isclose(resolution, grid.resolution):
-            grid = self._resampled(float(resolution))
-        return grid.inflated(footprint.bounding_radius)
+        """The planning grid grown by the footprint's bounding disc, at `resolution`.
 
-    @functools.lru_cache(maxsize=8)
-    def _resampled(self, resolution: float) -> OccupancyGrid:
-        return resample(self.layers.planning, resolution)
+        Another resolution resamples the grown native grid (a cell is blocked when it overlaps a
+        blocked native cell), so a free cell's centre is free under `collision` too. For a
+        polygon, whose every vertex must stay inside the bounds, cells closer to the bounds than
+        its bounding radius are blocked as well.
+        """
+        grid = self.layers.planning
+        radius = footprint.bounding_radius
+        if resolution is not None and not math.isclose(resolution, grid.resolution):
+            grid = self._resampled(float(resolution), round(radius, 12))
+        else:
+            grid = grid.inflated(radius)
+        if isinstance(footprint, Polygon) and radius > 0:
+            grid = self._inside_bounds(grid, round(radius, 12))
+        return grid
+
+    @functools.lru_cache(maxsize=16)
+    def _resampled(self, resolution: float, radius: float) -> OccupancyGrid:
+        return resample(self.layers.planning.inflated(radius), resolution)
+
+    @functools.lru_cache(maxsize=16)
+    def _inside_bounds(self, grid: OccupancyGrid, radius: float) -> OccupancyGrid:
+        b = self.bounds
+        xs = grid.xmin + (np.arange(grid.nx) + 0.5) * grid.resolution
+        ys = grid.ymin + (np.arange(grid.ny) + 0.5) * grid.resolution
+        near_x = (xs - b.xmin < radius) | (b.xmax - xs < radius)
+        near_y = (ys - b.ymin < radius) | (b.ymax - ys < radius)
+        blocked = grid.blocked | near_x[None, :] | near_y[:, None]
+        return OccupancyGrid(blocked, grid.xmin, grid.ymin, grid.resolution, grid.cost)
 
     def terrain_cost(self, point: Point) -> float:
         cost = self.layers.planning.cost

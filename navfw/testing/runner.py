@@ -44,9 +44,11 @@ def require(condition: bool, message: str) -> None:
 
 
 def fmt(point: Any) -> str:
-    """A point as '(1.25, 2)' for messages."""
+    """A point as '(1.25, 2)', a pose with a heading as '(1.25, 2, theta 0.5)', for messages."""
+    theta = getattr(point, "theta", None)
     try:
-        return "(" + ", ".join(f"{float(c):.6g}" for c in point) + ")"
+        text = ", ".join(f"{float(c):.6g}" for c in point)
+        return f"({text}, theta {theta:.4g})" if theta is not None else f"({text})"
     except (TypeError, ValueError):
         return repr(point)
 

@@ -46,7 +46,8 @@ def supported_footprints(world: Any) -> tuple[tuple[Footprint, ...], str]:
 
 
 def _collision(world: Any, pose: Any, footprint: Footprint) -> str | None:
-    return world.collision(Pose.of(tuple(float(c) for c in pose)), footprint)
+    # A Pose iterates as its point only: keep its heading.
+    return world.collision(pose if isinstance(pose, Pose) else Pose.of(tuple(pose)), footprint)
 
 
 def _contact(world: Any, a: Any, b: Any, footprint: Footprint) -> Contact | None:
