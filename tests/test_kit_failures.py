@@ -188,3 +188,25 @@ def test_cli_check_bad_input_is_one_line_exit_2(args, needle):
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert needle in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert "Traceback" not in proc.stderr
+
+
+class MinimalWorld(navfw.World):
+    """The documented minimum: bounds and a collision query (a 4 m square with one disc)."""
+
+    @property
+    def bounds(self):
+        from navfw.grid import Bounds
+
+        return Bounds(0.0, 4.0, 0.0, 4.0)
+
+    def collision(self, pose, footprint):
+        x, y = pose[0], pose[1]
+        if not self.bounds.contains(x, y):
+            return "outside the square"
+        return "the disc" if math.hypot(x - 2.0, y - 2.0) < 0.5 + footprint.bounding_radius else None
+
+
+def test_a_world_with_only_bounds_and_collision_passes():
+    report = check_plugin(MinimalWorld)
+    motion = next(o for o in report.outcomes if o.name.startswith("a free motion"))
+    assert "sampled" in motion.detail        # the default motion query is the sampled one

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from navfw.footprint import Disc, Polygon
 from navfw.interfaces import Robot
 from navfw.noise import Noise
 from navfw.testing.runner import Checks, fmt, require
@@ -67,10 +68,13 @@ def check_robot(checks: Checks, robot: Any) -> None:
             require(isinstance(value, (int, float)) and math.isfinite(value) and value >= 0,
                     f"{name} is {value!r}, expected a finite number >= 0")
         require(robot.dt > 0, "dt must be > 0")
+        footprint = robot.footprint
+        require(isinstance(footprint, (Disc, Polygon)), f"footprint is {footprint!r}, not a Disc or Polygon")
+        require(math.isfinite(footprint.bounding_radius), f"footprint {footprint.describe()} is unbounded")
         require(isinstance(robot.noise_dims, int) and robot.noise_dims >= 0,
                 f"noise_dims is {robot.noise_dims!r}, expected an int >= 0")
 
-    checks.run("radius, dt, turning radius and noise_dims are sane", properties)
+    checks.run("radius, dt, turning radius, footprint and noise_dims are sane", properties)
 
     def initial() -> None:
         state = robot.initial_state((1.0, 2.0))
