@@ -302,8 +302,9 @@ class $cls(Controller):
         dx, dy = target.point[0] - state.x, target.point[1] - state.y
         distance = math.hypot(dx, dy)
         error = (math.atan2(dy, dx) - state.theta + math.pi) % (2 * math.pi) - math.pi
-        v = min(self.params.speed, distance) * max(0.0, math.cos(error))
-        return Command(v, 2.0 * error)
+        # Slow down near the target and while facing away from it; turn hard towards it.
+        v = min(self.params.speed, 2.0 * distance) * max(0.0, math.cos(error)) ** 2
+        return Command(v, 4.0 * error)
 '''
 
 ESTIMATOR = '''\
