@@ -32,7 +32,8 @@ def main(args: argparse.Namespace) -> int:
     write_all(target, files)
     package = files_package(name)
     print(f"wrote {kind} '{name}' to {target}/ (package {package}, {len(files)} files)")
-    print(f"next: pip install ./{target.as_posix()} && navfw check {kind} {name} && pytest {target.as_posix()}")
+    where = target.as_posix() if target.is_absolute() or target.as_posix().startswith(".") else f"./{target.as_posix()}"
+    print(f"next: pip install {where} && navfw check {kind} {name} && pytest {where}")
     return 0
 
 
