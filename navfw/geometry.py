@@ -5,6 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 
+def path_points(path) -> np.ndarray:
+    """The (N, 2) points of a path given as rows [x, y] or SE(2) rows [x, y, theta]."""
+    p = np.asarray(path, dtype=float)
+    if p.size == 0:
+        return np.empty((0, 2))
+    if p.ndim == 2 and p.shape[1] == 3:
+        return p[:, :2]
+    return p.reshape(-1, 2)
+
+
 def segment_point_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Distance from each of `points` (M, 2) to each segment a[i]-b[i]; shape (N, M)."""
     a = np.asarray(a, dtype=float).reshape(-1, 1, 2)

@@ -22,16 +22,21 @@ def compare(recorded: dict[str, Any], result: Any) -> list[Check]:
     new = result.to_dict()
     checks = [_same("status", recorded.get("status"), new["status"]),
               _same("plan status", (recorded.get("plan") or {}).get("status"), new["plan"]["status"]),
-              _arrays("plan path", (recorded.get("plan") or {}).get("path"), new["plan"]["path"], 2),
+              _arrays("plan path", (recorded.get("plan") or {}).get("path"), new["plan"]["path"], _width(new["plan"]["path"])),
               _same("replans", recorded.get("replans"), new["replans"]),
               _arrays("trajectory", recorded.get("trajectory") or [], new["trajectory"], 4)]
     if recorded.get("estimates") is not None or new["estimates"] is not None:
         checks.append(_arrays("estimates", recorded.get("estimates") or [], new["estimates"] or [], 4))
     for k, (a, b) in enumerate(zip(recorded.get("replan_plans") or [], new["replan_plans"])):
         checks.append(_arrays(f"replan {k + 1} path", a.get("path") if isinstance(a, dict) else a,
-                              b["path"], 2))
+                              b["path"], _width(b["path"])))
     checks.append(_same("collision", recorded.get("collision"), new["collision"]))
     return checks
+
+
+def _width(rows: Any) -> int:
+    """Columns of a recorded path: 3 for an SE(2) plan's rows [x, y, theta], else 2."""
+    return 3 if rows and len(rows[0]) == 3 else 2
 
 
 def _same(what: str, a: Any, b: Any) -> Check:

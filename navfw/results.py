@@ -13,7 +13,11 @@ import numpy as np
 from navfw import errors
 from navfw.types import Plan, PlanStatus
 
-SCHEMA_VERSION = 1
+#: 2 (navfw 0.2): `plan.path` / `replan_plans[*].path` rows are [x, y, theta] for SE(2) plans
+#: ([x, y] otherwise); `inputs.start` / `inputs.goal` are [x, y, theta] when the pose has a
+#: heading; new fields `final_heading`, `heading_error` (to the goal's heading, or null) and
+#: `tracking_error` {mean, max}. Schema-1 files (all rows [x, y]) still load, plot and replay.
+SCHEMA_VERSION = 2
 
 #: Run statuses, and the CLI exit code of each.
 STATUS_EXIT = {
@@ -62,6 +66,11 @@ class RunResult:
     snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     collision: dict[str, Any] | None = None
     goal_error: float | None = None
+    #: The robot's heading at the end of the drive, and its error to the goal's heading (rad).
+    final_heading: float | None = None
+    heading_error: float | None = None
+    #: Distance of the driven positions to the plan(s): {"mean": m, "max": m}.
+    tracking_error: dict[str, float] | None = None
     waypoints_reached: int = 0
     sim_time: float = 0.0
     steps: int = 0
@@ -108,6 +117,9 @@ class RunResult:
             "waypoint_log": [[int(k), float(x), float(y)] for k, x, y in self.waypoint_log],
             "collision": self.collision,
             "goal_error": None if self.goal_error is None else float(self.goal_error),
+            "final_heading": None if self.final_heading is None else float(self.final_heading),
+            "heading_error": None if self.heading_error is None else float(self.heading_error),
+            "tracking_error": self.tracking_error,
             "waypoints_reached": self.waypoints_reached,
             "sim_time": float(self.sim_time),
             "steps": self.steps,
@@ -132,7 +144,7 @@ class RunResult:
             f"status        {self.status}" + (f"  ({self.message})" if self.message else ""),
             f"world         {inp['world']['name']}" + (f"  case {inp['case']}" if inp.get("case") else ""),
             f"planner       {inp['planner']['name']}  mode {inp['mode']}  seed {inp['seed']}",
-            f"start, goal   ({inp['start'][0]:g}, {inp['start'][1]:g}) -> ({inp['goal'][0]:g}, {inp['goal'][1]:g})",
+            f"start, goal   {_pose_text(inp['start'])} -> {_pose_text(inp['goal'])}",
             f"plan          {p.status.value}, cost {_num(p.cost)}, length {p.length:.3f} m, "
             f"{len(p.path)} waypoints",
             f"expanded      {self.plan.stats.expanded}"
@@ -148,8 +160,12 @@ class RunResult:
                 f"robot         {inp['robot']['name']} + {inp['controller']['name']}",
                 f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {self.distance_driven:.3f} m",
                 f"replans       {self.replans}",
-                f"goal error    {_num(self.goal_error, 4)} m",
+                f"goal error    {_num(self.goal_error, 4)} m"
+                + (f", heading {_num(self.heading_error, 4)} rad" if self.heading_error is not None else ""),
             ]
+            if self.tracking_error is not None:
+                lines.append(f"tracking      error mean {_num(self.tracking_error['mean'], 4)} m, "
+                             f"max {_num(self.tracking_error['max'], 4)} m")
             if self.estimation_error is not None:
                 e = self.estimation_error
                 lines.append(f"estimation    error mean {_num(e['mean'], 4)} m, max {_num(e['max'], 4)} m, "
@@ -175,6 +191,11 @@ def load_result(path: str | Path) -> dict[str, Any]:
         raise errors.BadInput(f"{path}: schema_version {data['schema_version']} is newer than "
                               f"this navfw understands ({SCHEMA_VERSION})")
     return data
+
+
+def _pose_text(pose: list[float]) -> str:
+    """(x, y) or (x, y, theta) for the summary."""
+    return "(" + ", ".join(f"{float(v):g}" for v in pose) + ")"
 
 
 def _num(x: float | None, digits: int = 3) -> str:

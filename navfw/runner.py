@@ -21,6 +21,7 @@ from navfw.estimators.truth import TruthEstimator
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
 from navfw.kinds import KINDS
 from navfw.noise import streams
+from navfw.pose import Pose
 from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
@@ -90,7 +91,8 @@ class Pipeline:
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
         waypoint_threshold, goal_threshold = thresholds(self)
-        d.update(case=c.case, start=list(self.start), goal=list(self.goal), mode=self.mode,
+        d.update(case=c.case, start=Pose.of(self.start).as_list(), goal=Pose.of(self.goal).as_list(),
+                 mode=self.mode,
                  seed=c.seed,
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
@@ -146,6 +148,7 @@ def build(config: RunConfig) -> Pipeline:
         ec = config.estimator or PluginChoice("truth")
         estimator = registry.create("estimator", ec.name, **ec.params)
     config = replace(config, case=case_name)
+    start, goal = Pose.of(start), Pose.of(goal)
     return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
 
 
@@ -193,7 +196,8 @@ class Simulation:
         self.max_steps = int(math.ceil(p.config.max_time / self.dt))
         self.stall_steps = max(1, int(math.ceil(p.config.stall_time / self.dt)))
         self.wp_threshold, self.goal_threshold = thresholds(p)
-        self.state = self.robot.initial_state(p.start)
+        # A start pose's heading wins over the robot's `heading` parameter (its default).
+        self.state = self.robot.initial_state(p.start, getattr(p.start, "theta", None))
         self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
         self.steps = 0
         self.t = 0.0
@@ -390,6 +394,14 @@ class Simulation:
         r.sim_time = self.t
         r.steps = self.steps
         r.goal_error = math.dist((self.state.x, self.state.y), self.p.goal)
+        r.final_heading = float(self.state.theta)
+        goal_theta = getattr(self.p.goal, "theta", None)
+        if goal_theta is not None:
+            from navfw.bench.kinematics import heading_error
+            r.heading_error = heading_error(self.state.theta, goal_theta)
+        from navfw.bench.kinematics import tracking_errors
+        r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
+                                                          if pl.solved])
 
 
 class _RunEnded(Exception):

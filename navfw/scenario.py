@@ -17,7 +17,7 @@ from navfw.params import suggest
 #: Every key a scenario file may hold, with what it is (shown in errors and the README).
 SCENARIO_KEYS = {
     "world": "plugin", "planner": "plugin", "robot": "plugin", "controller": "plugin",
-    "estimator": "plugin", "case": "string", "start": "point", "goal": "point",
+    "estimator": "plugin", "case": "string", "start": "pose", "goal": "pose",
     "mode": "string", "seed": "integer", "perturb": "perturb", "waypoint_threshold": "positive",
     "goal_threshold": "positive", "max_time": "positive", "stall_time": "positive",
     "out": "path", "animate": "path",
@@ -27,7 +27,7 @@ SCENARIO_KEYS = {
 def load_scenario(path: str | Path) -> dict[str, Any]:
     """Read and validate a scenario TOML file into plain values keyed like SCENARIO_KEYS.
 
-    Plugins become {"name": str, "params": dict}; points (x, y); perturb (after, dx, dy);
+    Plugins become {"name": str, "params": dict}; start/goal Poses; perturb (after, dx, dy);
     relative paths (`out`, `animate`, and plugin parameters naming files that exist next to
     the scenario) are resolved against the scenario's folder.
     """
@@ -54,8 +54,8 @@ def _convert(kind: str, value: Any, where: str, base: Path) -> Any:
         if not isinstance(value, str):
             raise BadInput(f"{where}: expected a string, got {value!r}")
         return value
-    if kind == "point":
-        return _point(value, where)
+    if kind == "pose":
+        return _pose(value, where)
     if kind == "integer":
         if isinstance(value, bool) or not isinstance(value, int):
             raise BadInput(f"{where}: expected an integer, got {value!r}")
@@ -111,6 +111,17 @@ def _point(value: Any, where: str) -> tuple[float, float]:
     raise BadInput(f"{where}: expected a point [x, y] of two finite numbers, got {value!r}")
 
 
+def _pose(value: Any, where: str):
+    """[x, y] or [x, y, theta] (radians) -> a Pose (heading wrapped into [-pi, pi), or None)."""
+    from navfw.pose import Pose
+
+    if isinstance(value, (list, tuple)) and len(value) in (2, 3) and all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in value):
+        return Pose(*value)
+    raise BadInput(f"{where}: expected a pose [x, y] or [x, y, theta] of finite numbers "
+                   f"(theta in radians), got {value!r}")
+
+
 def _perturb(value: Any, where: str) -> tuple[int, float, float]:
     if isinstance(value, str):
         from navfw.commands.common import parse_perturb
@@ -131,6 +142,16 @@ def _perturb(value: Any, where: str) -> tuple[int, float, float]:
                    f"with N >= 1, got {value!r}")
 
 
+def recorded_pose(value: Any):
+    """The Pose of a recorded start or goal: [x, y] (schema 1, or any heading) or [x, y, theta]."""
+    from navfw.pose import Pose
+
+    items = [float(c) for c in value]
+    if len(items) not in (2, 3) or not all(map(math.isfinite, items)):
+        raise ValueError(f"a start or goal must be [x, y] or [x, y, theta], got {value!r}")
+    return Pose(*items)
+
+
 def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
     """The RunConfig that repeats a recorded run: every parameter after defaults, same seed."""
     from navfw.runner import Perturb, PluginChoice, RunConfig
@@ -144,9 +165,7 @@ def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
 
         perturb = inputs.get("perturb")
         case = inputs.get("case")
-        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
-        if len(start) != 2 or len(goal) != 2 or not all(map(math.isfinite, start + goal)):
-            raise ValueError(f"start and goal must be [x, y] points, got {inputs['start']!r}, {inputs['goal']!r}")
+        start, goal = (recorded_pose(inputs[k]) for k in ("start", "goal"))
         return RunConfig(
             world=choice("world"), planner=choice("planner"), robot=choice("robot"),
             controller=choice("controller"), estimator=choice("estimator"),

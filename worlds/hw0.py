@@ -11,12 +11,20 @@ from navfw.grid import OccupancyGrid, inflate, inflate_square
 from navfw.geometry import first_disc_hit
 from navfw.grid.world import GridLayers, GridWorld
 from navfw.params import param
+from navfw.pose import Pose
 from navfw.types import Case
 from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
 from navfw.worlds.terrain import cost_layer, load_cost_file, parse_regions
 
 _COARSE = {"cell_size": 1.0, "inflation": 0.0}
 _FINE = {"cell_size": 0.1}
+#: The homework's robot starts every case facing -y (its initial heading -pi/2); goal headings
+#: are free (the homework only asks to reach the goal point).
+_START_HEADING = -math.pi / 2
+
+
+def _start(x: float, y: float) -> Pose:
+    return Pose(x, y, _START_HEADING)
 
 
 @dataclass(frozen=True)
@@ -41,12 +49,12 @@ class Hw0World(GridWorld):
 
     Params = Hw0Params
     cases = {
-        "coarse-a": Case((0.5, -1.5), (0.5, 1.5), _COARSE, "1.0 m grid"),
-        "coarse-b": Case((4.5, 3.5), (4.5, -1.5), _COARSE, "1.0 m grid"),
-        "coarse-c": Case((-0.5, 5.5), (1.5, -3.5), _COARSE, "1.0 m grid"),
-        "fine-a": Case((2.45, -3.55), (0.95, -1.55), _FINE, "0.1 m grid"),
-        "fine-b": Case((4.95, -0.05), (2.45, 0.25), _FINE, "0.1 m grid"),
-        "fine-c": Case((-0.55, 1.45), (1.95, 3.95), _FINE, "0.1 m grid"),
+        "coarse-a": Case(_start(0.5, -1.5), (0.5, 1.5), _COARSE, "1.0 m grid"),
+        "coarse-b": Case(_start(4.5, 3.5), (4.5, -1.5), _COARSE, "1.0 m grid"),
+        "coarse-c": Case(_start(-0.5, 5.5), (1.5, -3.5), _COARSE, "1.0 m grid"),
+        "fine-a": Case(_start(2.45, -3.55), (0.95, -1.55), _FINE, "0.1 m grid"),
+        "fine-b": Case(_start(4.95, -0.05), (2.45, 0.25), _FINE, "0.1 m grid"),
+        "fine-c": Case(_start(-0.55, 1.45), (1.95, 3.95), _FINE, "0.1 m grid"),
     }
     default_case = "fine-a"
 

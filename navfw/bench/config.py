@@ -25,8 +25,8 @@ class QuerySpec:
     kind: str                       # "cases", "pair", "random", "scen"
     cases: tuple[str, ...] = ()     # kind "cases": () means every built-in case
     name: str = ""                  # kind "pair"
-    start: tuple[float, float] | None = None
-    goal: tuple[float, float] | None = None
+    start: tuple[float, ...] | None = None      # a Pose: (x, y) with an optional heading
+    goal: tuple[float, ...] | None = None
     count: int = 0                  # kind "random"
     seed: int = 0
     min_distance: float = 0.0
@@ -151,6 +151,14 @@ class _Validator:
             self.fail(key, f"{value!r} must be >= {low:g}")
         return value if integer else float(value)
 
+    def pose(self, value: Any, key: str):
+        """[x, y] or [x, y, theta] (radians, wrapped into [-pi, pi)) -> a Pose."""
+        from navfw.pose import Pose
+
+        if not (isinstance(value, list) and len(value) in (2, 3)):
+            self.fail(key, f"expected [x, y] or [x, y, theta], got {value!r}")
+        return Pose(*(self.number(c, key) for c in value))
+
     def point(self, value: Any, key: str) -> tuple[float, float]:
         if not (isinstance(value, list) and len(value) == 2):
             self.fail(key, f"expected [x, y], got {value!r}")
@@ -228,8 +236,9 @@ def _query(v: _Validator, table: Any, key: str, base: Path) -> QuerySpec:
         v.keys(table, key, {"start", "goal", "name"})
         if "goal" not in table:
             v.fail(f"{key}.goal", "a query with a start needs a goal")
-        start, goal = v.point(table["start"], f"{key}.start"), v.point(table["goal"], f"{key}.goal")
-        name = v.typed(table.get("name", f"({start[0]:g},{start[1]:g})->({goal[0]:g},{goal[1]:g})"),
+        start, goal = v.pose(table["start"], f"{key}.start"), v.pose(table["goal"], f"{key}.goal")
+        name = v.typed(table.get("name", f"({','.join(f'{c:g}' for c in start.as_list())})->"
+                                         f"({','.join(f'{c:g}' for c in goal.as_list())})"),
                        f"{key}.name", str)
         return QuerySpec("pair", name=name, start=start, goal=goal)
     if kind == "random":

@@ -20,6 +20,7 @@ from collections import deque
 from typing import Any, Iterable, Iterator
 
 from navfw import registry
+from navfw.pose import Pose
 
 #: Record fields that measure the machine rather than the run (excluded when comparing).
 VOLATILE = ("time_s", "wall_s", "memory_mb")
@@ -63,7 +64,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
     p = task["planner"]
     planner = registry.create("planner", p["name"], **p["params"])
     q = task["query"]
-    start, goal = tuple(q["start"]), tuple(q["goal"])
+    start, goal = Pose.of(q["start"]), Pose.of(q["goal"])   # [x, y] or [x, y, theta]
     started = time.perf_counter()
     drive: dict[str, Any] = {}
     if task["mode"] == "plan":

@@ -17,10 +17,12 @@ from typing import Any
 
 import numpy as np
 
+from navfw.geometry import path_points
+
 
 def path_length(path: np.ndarray) -> float:
     """Euclidean length of a polyline."""
-    path = np.asarray(path, dtype=float).reshape(-1, 2)
+    path = path_points(path)
     if len(path) < 2:
         return 0.0
     return float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
@@ -28,7 +30,7 @@ def path_length(path: np.ndarray) -> float:
 
 def smoothness(path: np.ndarray) -> float:
     """OMPL's smoothness of a waypoint path (see the module docstring)."""
-    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    p = path_points(path)
     s = 0.0
     if len(p) <= 2:
         return s
@@ -48,7 +50,7 @@ def smoothness(path: np.ndarray) -> float:
 
 def state_clearances(world: Any, path: np.ndarray) -> np.ndarray:
     """cl(s) of every waypoint: its distance to the nearest obstacle."""
-    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    p = path_points(path)
     own = getattr(world, "clearance", None)
     if callable(own):
         return np.array([float(own((float(x), float(y)))) for x, y in p])
@@ -112,7 +114,7 @@ def _window_min(grid: Any, x: float, y: float, ix: int, iy: int, r: int) -> floa
 def terrain_path_cost(world: Any, path: np.ndarray, step: float | None = None) -> float:
     """Length weighted by the world's terrain cost, sampled every `step` (the plain length
     when the world has no terrain), so grid and sampling planners are costed alike."""
-    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    p = path_points(path)
     if not getattr(world, "has_terrain", False):
         return path_length(p)
     step = step or world.default_resolution / 4
@@ -129,7 +131,7 @@ def terrain_path_cost(world: Any, path: np.ndarray, step: float | None = None) -
 def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[float, float] | None:
     """(mean, max) distance of driven positions to the nearest point of the planned path(s)."""
     traj = np.asarray(trajectory, dtype=float)
-    segs = [np.asarray(p, dtype=float).reshape(-1, 2) for p in paths if len(p) >= 1]
+    segs = [path_points(p) for p in paths if len(p) >= 1]
     if len(traj) == 0 or not segs:
         return None
     pts = traj[:, 1:3] if traj.shape[1] >= 3 else traj

@@ -16,15 +16,17 @@ import numpy as np
 
 from navfw.errors import BadInput
 from navfw.bench.config import QuerySpec
+from navfw.pose import Pose
 
 
 @dataclass(frozen=True)
 class Query:
-    """One (start, goal) of a world, under a name unique within the world."""
+    """One (start, goal) of a world, under a name unique within the world (poses: a heading
+    is kept when the case or the pair gives one)."""
 
     name: str
-    start: tuple[float, float]
-    goal: tuple[float, float]
+    start: tuple[float, ...]
+    goal: tuple[float, ...]
     case: str | None = None                 # a built-in case (its world parameters apply)
     optimal: float | None = None            # the known optimal length (.scen files)
     world_params: dict[str, Any] = field(default_factory=dict)
@@ -90,7 +92,7 @@ def expand(spec: QuerySpec, world_cls: type, world: Any, radius: float = 0.0) ->
                 raise BadInput(f"world {world_cls.name!r} has no case {name!r} "
                                f"(cases: {', '.join(world_cls.cases)})")
             case = world_cls.cases[name]
-            out.append(Query(name, tuple(case.start), tuple(case.goal), case=name,
+            out.append(Query(name, Pose.of(case.start), Pose.of(case.goal), case=name,
                              world_params=dict(case.world_params)))
         return out
     if spec.kind == "pair":

@@ -16,6 +16,7 @@ from navfw.bench import queries as queries_mod
 from navfw.bench.config import Experiment
 from navfw.errors import BadInput
 from navfw.params import as_dict, build
+from navfw.pose import Pose
 
 
 @dataclass
@@ -78,8 +79,8 @@ def expand(exp: Experiment) -> Plan:
             for planner in planners:
                 task = {
                     "world": world,
-                    "query": {"name": q.name, "case": q.case, "start": list(q.start),
-                              "goal": list(q.goal), "optimal": q.optimal},
+                    "query": {"name": q.name, "case": q.case, "start": Pose.of(q.start).as_list(),
+                              "goal": Pose.of(q.goal).as_list(), "optimal": q.optimal},
                     "planner": planner,
                     "seed": int(seed),
                     "mode": exp.mode,

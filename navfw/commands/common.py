@@ -23,6 +23,24 @@ def parse_point(text: str, what: str) -> tuple[float, float]:
     return x, y
 
 
+def parse_pose(text: str, what: str):
+    """'X,Y' or 'X,Y,THETA' (radians) -> a Pose (heading None when omitted, else wrapped into
+    [-pi, pi)); anything else is a one-line BadInput naming the option."""
+    from navfw.pose import Pose
+
+    parts = text.split(",")
+    try:
+        if len(parts) not in (2, 3):
+            raise ValueError
+        values = [float(part) for part in parts]
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"{what}: {text!r} is not a point X,Y or a pose X,Y,THETA (finite numbers, THETA in "
+                       "radians, e.g. 2.45,-3.55,-1.5708)") from None
+    return Pose(*values)
+
+
 def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:
     """['planner.heuristic=zero', ...] -> {'planner': {'heuristic': 'zero'}, ...}."""
     out: dict[str, dict[str, str]] = {k: {} for k in SET_KINDS}

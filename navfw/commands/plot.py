@@ -26,7 +26,9 @@ def saved_plan(d: dict[str, Any]):
     from navfw.types import Plan, PlanStatus
 
     cost = d.get("cost")
-    return Plan(PlanStatus(d["status"]), np.asarray(d.get("path") or [], dtype=float).reshape(-1, 2),
+    path = np.asarray(d.get("path") or [], dtype=float)
+    path = path if path.ndim == 2 and path.shape[1] in (2, 3) else path.reshape(-1, 2)
+    return Plan(PlanStatus(d["status"]), path,
                 cost if cost is not None else float("inf"), message=d.get("message", ""))
 
 
@@ -65,9 +67,8 @@ def main(args: argparse.Namespace) -> int:
         robot = inputs.get("robot") or {}
         plan = saved_plan(data["plan"])
         replans = [saved_plan(p) for p in data.get("replan_plans", [])]
-        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
-        if len(start) != 2 or len(goal) != 2:
-            raise ValueError("start and goal must be [x, y]")
+        from navfw.scenario import recorded_pose
+        start, goal = (recorded_pose(inputs[k]) for k in ("start", "goal"))
         footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None

@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from navfw.commands.common import parse_perturb, parse_point, parse_positive, parse_sets, prepare_out
+from navfw.commands.common import parse_perturb, parse_pose, parse_positive, parse_sets, prepare_out
 
 #: Flags that define a run (so they cannot be combined with --replay).
 RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
@@ -32,8 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--controller", help="controller plugin; giving one makes the robot drive")
     parser.add_argument("--estimator", help="estimator plugin (default: truth)")
     parser.add_argument("--case", help="a query built into the world (hw0: coarse-a..c, fine-a..c)")
-    parser.add_argument("--start", metavar="X,Y", help="start point (with --goal, instead of --case)")
-    parser.add_argument("--goal", metavar="X,Y", help="goal point")
+    parser.add_argument("--start", metavar="X,Y[,THETA]", help="start pose, heading THETA in radians "
+                        "(omitted: the robot's own); with --goal, instead of --case")
+    parser.add_argument("--goal", metavar="X,Y[,THETA]", help="goal pose (THETA omitted: any heading)")
     parser.add_argument("--mode", choices=("plan", "follow", "interleave"),
                         help="plan only, follow the whole plan, or plan while moving "
                              "(default: interleave with a controller, else plan)")
@@ -79,8 +80,8 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         if args.case is not None:
             raise BadInput("give either --case or --start/--goal, not both")
         case = None
-        start = None if args.start is None else parse_point(args.start, "--start")
-        goal = None if args.goal is None else parse_point(args.goal, "--goal")
+        start = None if args.start is None else parse_pose(args.start, "--start")
+        goal = None if args.goal is None else parse_pose(args.goal, "--goal")
     elif args.case is not None:
         case, start, goal = args.case, None, None
     else:

@@ -20,6 +20,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from navfw.geometry import path_points
 from navfw.viz.animation_options import AnimationOptions
 from navfw.errors import BadInput
 
@@ -123,11 +124,11 @@ def view_of_result(result: Any) -> RunView:
     p = result.pipeline
     inputs = result.inputs
     return RunView(
-        world=p.world.drawing(), start=tuple(p.start), goal=tuple(p.goal),
-        plan_path=np.asarray(result.plan.path, dtype=float).reshape(-1, 2),
+        world=p.world.drawing(), start=tuple(p.start[:2]), goal=tuple(p.goal[:2]),
+        plan_path=path_points(result.plan.path),
         trajectory=np.asarray(result.trajectory, dtype=float).reshape(-1, 4),
         tree_edges=np.asarray(result.plan.drawing.edges, dtype=float).reshape(-1, 2, 2),
-        replan_paths=[np.asarray(r.path, dtype=float).reshape(-1, 2) for r in result.replan_plans],
+        replan_paths=[path_points(r.path) for r in result.replan_plans],
         replan_trees=[np.asarray(r.drawing.edges, dtype=float).reshape(-1, 2, 2) for r in result.replan_plans],
         replan_log=list(getattr(result, "replan_log", [])),
         waypoint_log=list(getattr(result, "waypoint_log", [])),
@@ -140,11 +141,10 @@ def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
     inputs = data["inputs"]
     robot = inputs.get("robot") or {}
     return RunView(
-        world=world.drawing(), start=tuple(inputs["start"]), goal=tuple(inputs["goal"]),
-        plan_path=np.asarray(data["plan"]["path"], dtype=float).reshape(-1, 2),
+        world=world.drawing(), start=tuple(inputs["start"][:2]), goal=tuple(inputs["goal"][:2]),
+        plan_path=path_points(data["plan"]["path"]),
         trajectory=np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4),
-        replan_paths=[np.asarray(r["path"], dtype=float).reshape(-1, 2)
-                      for r in data.get("replan_plans", [])],
+        replan_paths=[path_points(r["path"]) for r in data.get("replan_plans", [])],
         replan_log=list(data.get("replan_log") or []),
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0),

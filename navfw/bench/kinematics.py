@@ -1,0 +1,157 @@
+"""Kinematic path metrics: curvature, turning-radius respect, direction changes, heading errors.
+
+Pure functions of a path, so runs, bench records and tests measure paths the same way.
+
+A path is an (N, 2) polyline [x, y] or an (N, 3) SE(2) path [x, y, theta].
+
+SE(2) paths: two consecutive poses are joined by the circular arc (or straight line) a car
+drives between them. Its curvature is 2 sin(|dtheta| / 2) / d (d the chord length, dtheta the
+wrapped heading change): exact for poses sampled along arcs and straight lines, which is what
+Hybrid-A*, Dubins and Reeds-Shepp paths are. The arc leaves along the chord direction
+theta0 + dtheta / 2 (forwards) or its opposite (reversing); a step whose chord points elsewhere
+(sideways, or a turn on the spot: d = 0, dtheta != 0) is no arc at all and has infinite
+curvature. Direction changes count the switches between forwards and reversing steps.
+
+Polylines (no headings): the curvature at an interior vertex is 2 phi / (a + b), phi the
+turning angle and a, b the adjacent segment lengths (the discrete curvature OMPL's smoothness
+uses, converging to the curve's curvature for dense samplings); a polyline never reverses.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+#: A step whose chord direction is further than this (radians) from the arc's is not an arc.
+CHORD_TOLERANCE = 0.01
+#: Steps shorter than this (metres) have no direction.
+MIN_STEP = 1e-9
+
+
+def wrap(angle: float | np.ndarray) -> float | np.ndarray:
+    """Angles wrapped into [-pi, pi)."""
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi if isinstance(angle, np.ndarray) \
+        else (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def as_path(path: Any) -> np.ndarray:
+    """`path` as a float array of rows [x, y] or [x, y, theta] (empty: shape (0, 2))."""
+    p = np.asarray(path, dtype=float)
+    if p.size == 0:
+        return np.empty((0, 2))
+    if p.ndim != 2 or p.shape[1] not in (2, 3):
+        raise ValueError(f"a path has rows [x, y] or [x, y, theta], got shape {p.shape}")
+    return p
+
+
+def is_se2(path: Any) -> bool:
+    """Whether the path carries headings (rows [x, y, theta])."""
+    return as_path(path).shape[1] == 3
+
+
+def step_curvatures(path: Any) -> np.ndarray:
+    """The curvature of every step (SE(2) path) or interior vertex (polyline); see the module."""
+    p = as_path(path)
+    if len(p) < 2:
+        return np.empty(0)
+    if p.shape[1] == 2:
+        return _vertex_curvatures(p)
+    d = np.hypot(*np.diff(p[:, :2], axis=0).T)
+    dtheta = wrap(np.diff(p[:, 2]))
+    kappa = np.zeros(len(d))
+    moving = d > MIN_STEP
+    kappa[moving] = 2.0 * np.abs(np.sin(dtheta[moving] / 2.0)) / d[moving]
+    kappa[~moving & (np.abs(dtheta) > 1e-12)] = math.inf       # turning on the spot
+    chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
+    off = np.abs(wrap(chord - (p[:-1, 2] + dtheta / 2.0)))
+    sideways = moving & (np.minimum(off, math.pi - off) > CHORD_TOLERANCE)
+    kappa[sideways] = math.inf
+    return kappa
+
+
+def _vertex_curvatures(p: np.ndarray) -> np.ndarray:
+    seg = np.diff(p, axis=0)
+    lengths = np.hypot(*seg.T)
+    keep = lengths > MIN_STEP
+    seg, lengths = seg[keep], lengths[keep]
+    if len(seg) < 2:
+        return np.zeros(1)
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    phi = np.abs(wrap(np.diff(heading)))
+    return 2.0 * phi / (lengths[:-1] + lengths[1:])
+
+
+def max_curvature(path: Any) -> float:
+    """The largest curvature along the path (1/m; 0 for a straight line or a single pose)."""
+    k = step_curvatures(path)
+    return float(np.max(k)) if len(k) else 0.0
+
+
+def respects_turning_radius(path: Any, turning_radius: float, tolerance: float = 1e-6) -> bool:
+    """Whether the path's curvature stays within 1 / turning_radius (+ tolerance).
+
+    A robot that turns on the spot (turning_radius 0) can follow any path."""
+    if turning_radius <= 0.0:
+        return True
+    return max_curvature(path) <= 1.0 / turning_radius + tolerance
+
+
+def direction_changes(path: Any) -> int:
+    """How often an SE(2) path switches between driving forwards and reversing (0 for polylines)."""
+    p = as_path(path)
+    if p.shape[1] != 3 or len(p) < 3:
+        return 0
+    step = np.diff(p[:, :2], axis=0)
+    d = np.hypot(*step.T)
+    mid = p[:-1, 2] + wrap(np.diff(p[:, 2])) / 2.0
+    along = step[:, 0] * np.cos(mid) + step[:, 1] * np.sin(mid)
+    signs = np.sign(along[d > MIN_STEP])
+    signs = signs[signs != 0]
+    return int(np.count_nonzero(signs[1:] != signs[:-1]))
+
+
+def path_headings(path: Any) -> np.ndarray:
+    """The heading at every row: the recorded theta, or for a polyline the direction of travel."""
+    p = as_path(path)
+    if p.shape[1] == 3:
+        return p[:, 2].copy()
+    if len(p) < 2:
+        return np.zeros(len(p))
+    seg = np.diff(p, axis=0)
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    return np.append(heading, heading[-1])
+
+
+def heading_error(theta: float, goal_theta: float | None) -> float | None:
+    """|theta - goal_theta| wrapped into [0, pi]; None when the goal leaves the heading free."""
+    if goal_theta is None:
+        return None
+    return abs(float(wrap(float(theta) - float(goal_theta))))
+
+
+def tracking_errors(trajectory: Any, paths: Sequence[Any]) -> dict[str, float] | None:
+    """Mean and max distance of the driven positions (trajectory rows [t, x, y, theta]) to the
+    nearest point of the planned path(s); None without a trajectory or a path."""
+    from navfw.bench.metrics import tracking_error
+
+    traj = np.asarray(trajectory, dtype=float)
+    xy_paths = [as_path(path)[:, :2] for path in paths if len(path)]
+    if traj.ndim != 2 or len(traj) == 0 or not xy_paths:
+        return None
+    found = tracking_error(traj, xy_paths)
+    return None if found is None else {"mean": found[0], "max": found[1]}
+
+
+def path_metrics(path: Any, turning_radius: float) -> dict[str, Any]:
+    """The kinematic fields of a bench record for a planned path (None when there is no path)."""
+    p = as_path(path)
+    if len(p) == 0:
+        return {"max_curvature": None, "respects_turning_radius": None, "direction_changes": None,
+                "se2_path": None}
+    kappa = max_curvature(p)
+    return {"max_curvature": kappa if math.isfinite(kappa) else None,   # JSON: None = unbounded
+            "respects_turning_radius": respects_turning_radius(p, turning_radius),
+            "direction_changes": direction_changes(p),
+            "se2_path": bool(p.shape[1] == 3)}
