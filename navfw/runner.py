@@ -119,18 +119,26 @@ def build(config: RunConfig) -> Pipeline:
                                   "give --start X,Y and --goal X,Y")
     elif case_name is not None:
         raise errors.BadInput("give either --case or --start/--goal, not both")
+    world = None
     if case_name is not None:
-        if not world_cls.cases:
+        cases = world_cls.cases
+        if not cases:   # cases a world reads from its file (a scene's [[case]] tables)
+            world = world_cls(**world_params)
+            cases = getattr(world, "cases", None) or {}
+        if not cases:
             raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
                                      f"case {case_name!r}); give --start X,Y and --goal X,Y")
-        if case_name not in world_cls.cases:
+        if case_name not in cases:
             raise errors.UnknownCase(
                 f"world {config.world.name!r} has no case {case_name!r}"
-                f"{_suggest(case_name, world_cls.cases)} (cases: {', '.join(world_cls.cases)})")
-        case = world_cls.cases[case_name]
+                f"{_suggest(case_name, cases)} (cases: {', '.join(cases)})")
+        case = cases[case_name]
         start, goal = case.start, case.goal
-        world_params = {**case.world_params, **world_params}
-    world = world_cls(**world_params)
+        if case.world_params:
+            world_params = {**case.world_params, **world_params}
+            world = None
+    if world is None:
+        world = world_cls(**world_params)
     planner = registry.create("planner", config.planner.name, **config.planner.params)
     mode = config.mode or ("interleave" if config.controller is not None else "plan")
     if mode == "plan" and (config.controller is not None or config.estimator is not None):

@@ -20,7 +20,7 @@ from navfw.worlds.shapes import Circle, Shape, box, convex_polygon
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}
 _OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ()}
-_TOP_LEVEL = ("bounds", "resolution", "name", "obstacle", "terrain")
+_TOP_LEVEL = ("bounds", "resolution", "name", "obstacle", "terrain", "case")
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,8 @@ class Scene:
     resolution: float | None = None
     name: str = ""
     source: str = ""
+    #: Named queries the file ships ([[case]] tables: name, start, goal as [x, y(, theta)]).
+    cases: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...] = ()
 
 
 class _Invalid(Exception):
@@ -118,7 +120,34 @@ def scene_from_dict(data: dict[str, Any], source: str = "<scene>") -> Scene:
         raise BadInput(f"{where}: {exc}") from None
     obstacles = tuple(_entries(data, "obstacle", where, bounds, terrain=False))
     terrain = tuple(_entries(data, "terrain", where, bounds, terrain=True))
-    return Scene(bounds, obstacles, terrain, resolution, name, source)  # type: ignore[arg-type]
+    cases = _cases(data.get("case", []), where)
+    return Scene(bounds, obstacles, terrain, resolution, name, source, cases)  # type: ignore[arg-type]
+
+
+def _cases(raw: Any, where: str) -> tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...]:
+    """The [[case]] tables: a unique `name`, `start` and `goal` poses [x, y] or [x, y, theta]."""
+    if not isinstance(raw, list) or not all(isinstance(e, dict) for e in raw):
+        raise BadInput(f"{where}: 'case' must be an array of tables, written [[case]]")
+    out, seen = [], set()
+    for index, entry in enumerate(raw, start=1):
+        try:
+            unknown = [key for key in entry if key not in ("name", "start", "goal")]
+            if unknown:
+                raise _Invalid(f"unknown field {unknown[0]!r} (fields: name, start, goal)")
+            name = entry.get("name")
+            if not isinstance(name, str) or not name or name in seen:
+                raise _Invalid(f"field 'name' must be a unique non-empty string, got {name!r}")
+            seen.add(name)
+            poses = []
+            for key in ("start", "goal"):
+                value = entry.get(key)
+                if not isinstance(value, list) or len(value) not in (2, 3):
+                    raise _Invalid(f"field {key!r} must be [x, y] or [x, y, theta], got {value!r}")
+                poses.append(tuple(_number(v, key) for v in value))
+            out.append((name, poses[0], poses[1]))
+        except _Invalid as exc:
+            raise BadInput(f"{where}: [[case]] #{index}: {exc}") from None
+    return tuple(out)
 
 
 def _entries(data: dict[str, Any], table: str, where: str, bounds: Bounds, terrain: bool) -> list[Any]:

@@ -7,6 +7,8 @@ from typing import Any
 
 from navfw.errors import ParameterError
 from navfw.params import param
+from navfw.pose import Pose
+from navfw.types import Case
 from navfw.worlds.fcl_world import FclWorld, FclWorldParams
 from navfw.worlds.scene import Scene, load_scene
 
@@ -28,6 +30,9 @@ class SceneWorld(FclWorld):
             raise ParameterError(f"{self.label()} needs a scene file: --set world.file=PATH.toml")
         # Validate now, so a malformed file is reported before any planning starts.
         self._scene = load_scene(self.params.file)
+        # The file's [[case]] queries (poses with headings); the class has none of its own.
+        self.cases = {name: Case(Pose(*start), Pose(*goal), {}, f"from {self.params.file}")
+                      for name, start, goal in self._scene.cases}
 
     def build_scene(self) -> Scene:
         return self._scene

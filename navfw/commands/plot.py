@@ -50,6 +50,7 @@ def main(args: argparse.Namespace) -> int:
     from navfw.viz.animation import options_from_args, title_of, view_of_saved
     from navfw.errors import BadInput
     from navfw.viz.plotting import plot_run
+    from navfw.viz.poses import footprint_of_inputs
     from navfw.results import load_result
 
     data = load_result(args.result)
@@ -74,7 +75,8 @@ def main(args: argparse.Namespace) -> int:
         raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
     plot_run(world.drawing(), plan, start, goal,
              trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
-             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
+             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint,
+             robot_footprint=footprint_of_inputs(inputs) if inputs.get("robot") else None)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.viz.animation import animate

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from navfw.types import Plan, WorldDrawing
+from navfw.viz.poses import footprint_of_robot
 
 FREE_COLOUR = "#cfe3f7"
 OBSTACLE_COLOUR = "#8b5a2b"
@@ -164,8 +165,12 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
-             estimates: np.ndarray | None = None, snapshots: Any = ()) -> Any:
-    """Draw one run and save it to `out` (PNG) if given; returns the figure."""
+             estimates: np.ndarray | None = None, snapshots: Any = (),
+             robot_footprint: Any = None) -> Any:
+    """Draw one run and save it to `out` (PNG) if given; returns the figure.
+
+    With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
+    along the plan and the drive; a goal with a heading is drawn as an arrow."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
@@ -176,7 +181,8 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         draw_trajectory(ax, trajectory, jumps=jumps)
     draw_estimates(ax, estimates, snapshots)
     grid = world_drawing.grid
-    draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
+    draw_poses(ax, plan, trajectory, goal, robot_footprint, grid.bounds if grid is not None else None)
+    draw_frame(ax, tuple(start)[:2], tuple(goal)[:2], grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0)
@@ -185,6 +191,24 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         fig.savefig(out, dpi=130, bbox_inches="tight")
         plt.close(fig)
     return fig
+
+
+def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, goal: Any, footprint: Any,
+               bounds: Any) -> None:
+    """Footprints along the plan and the drive (navfw.viz.poses), the goal pose's arrow."""
+    from navfw.viz import poses
+
+    if bounds is not None:
+        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
+    else:
+        span = float(np.ptp(np.asarray(plan.path)[:, :2])) if len(plan.path) else 1.0
+    if footprint is not None and len(plan.path):
+        poses.draw_footprints(ax, poses.plan_poses(plan.path), footprint, colour=PATH_COLOUR,
+                              label="footprint along the plan", span=span)
+    if footprint is not None and trajectory is not None and len(trajectory) > 1:
+        poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
+                              label="footprint along the drive", span=span)
+    poses.draw_pose_arrow(ax, goal, span=span, label="goal heading")
 
 
 def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
@@ -210,5 +234,6 @@ def plot_result(result: Any, out: str | Path) -> Path:
              replans=result.replan_plans, title=title, out=out,
              footprint=p.robot.radius if p.robot is not None else 0.0,
              jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"),
-             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()))
+             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()),
+             robot_footprint=footprint_of_robot(p.robot))
     return Path(out)
