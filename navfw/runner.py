@@ -155,9 +155,23 @@ def build(config: RunConfig) -> Pipeline:
         controller = registry.create("controller", cc.name, **cc.params)
         ec = config.estimator or PluginChoice("truth")
         estimator = registry.create("estimator", ec.name, **ec.params)
+    planner = _with_robot_turning_radius(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
     return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+
+
+def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
+    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
+    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
+    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
+        return planner
+    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
+        return planner
+    if getattr(planner.params, "turning_radius", 0.0):
+        return planner
+    return registry.create("planner", choice.name,
+                           **{**choice.params, "turning_radius": robot.turning_radius})
 
 
 def run(config: RunConfig) -> RunResult:

@@ -103,6 +103,8 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
             "collision": result.collision,
             "replans": result.replans,
             "goal_error": result.goal_error,
+            "final_heading": result.final_heading,
+            "final_heading_error": result.heading_error,
         }
     wall = time.perf_counter() - started
     path = plan.path
@@ -126,10 +128,28 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
         "iterations": int(stats.iterations),
         "collision_checks": int(stats.collision_checks),
         "motion_checks": int(stats.motion_checks),
-        "path": [[float(x), float(y)] for x, y in path] if len(path) else [],
+        "path": [[float(v) for v in row] for row in path] if len(path) else [],
     }
     record.update(drive)
+    kinematic_robot = task.get("robot") or task.get("plan_robot")
+    if kinematic_robot or start.theta is not None or goal.theta is not None:
+        record.update(kinematic_fields(kinematic_robot, path if solved else [], goal))
     return record
+
+
+def kinematic_fields(robot: dict[str, Any] | None, path: Any, goal: Any) -> dict[str, Any]:
+    """A record's kinematic fields: the robot's turning radius, the path's maximum curvature,
+    whether it respects the radius, its direction changes and the plan's final heading error."""
+    from navfw.bench import kinematics
+
+    turning_radius = 0.0
+    if robot:
+        turning_radius = float(registry.create("robot", robot["name"], **robot["params"]).turning_radius)
+    fields = {"turning_radius": turning_radius, **kinematics.path_metrics(path, turning_radius)}
+    end = kinematics.as_path(path)
+    fields["plan_heading_error"] = (kinematics.heading_error(end[-1, 2], getattr(goal, "theta", None))
+                                    if len(end) and end.shape[1] == 3 else None)
+    return fields
 
 
 def base_record(task: dict[str, Any]) -> dict[str, Any]:

@@ -155,3 +155,67 @@ def path_metrics(path: Any, turning_radius: float) -> dict[str, Any]:
             "respects_turning_radius": respects_turning_radius(p, turning_radius),
             "direction_changes": direction_changes(p),
             "se2_path": bool(p.shape[1] == 3)}
+
+
+def _median(values: list[Any]) -> float | None:
+    values = [float(v) for v in values if v is not None]
+    return float(np.median(values)) if values else None
+
+
+def summarize_group(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """Kinematic numbers of one (world, planner) group of bench records, or None when its
+    records carry no kinematic fields (plain point-robot experiments)."""
+    kinematic = [r for r in runs if "respects_turning_radius" in r]
+    if not kinematic:
+        return None
+    solved = [r for r in kinematic if r.get("solved")]
+    respects = [r for r in solved if r.get("respects_turning_radius")]
+    driven = [r for r in kinematic if "run_status" in r]
+    out = {
+        "turning_radius": _median([r.get("turning_radius") for r in kinematic]),
+        "max_curvature_median": _median([r.get("max_curvature") for r in solved]),
+        "unbounded_curvature": sum(1 for r in solved if r.get("max_curvature") is None),
+        "respects_rate": len(respects) / len(solved) if solved else None,
+        "direction_changes_median": _median([r.get("direction_changes") for r in solved]),
+        "plan_heading_error_median": _median([r.get("plan_heading_error") for r in solved]),
+    }
+    if driven:
+        out.update({
+            "reached_rate": sum(1 for r in driven if r.get("reached")) / len(driven),
+            "goal_error_median": _median([r.get("goal_error") for r in driven]),
+            "final_heading_error_median": _median([r.get("final_heading_error") for r in driven]),
+            "tracking_error_median": _median([r.get("tracking_error_mean") for r in driven]),
+        })
+    return out
+
+
+def format_groups(groups: list[dict[str, Any]]) -> list[str]:
+    """The terminal table of the groups' kinematic numbers (empty when there are none)."""
+    rows = [g for g in groups if g.get("kinematics")]
+    if not rows:
+        return []
+
+    def num(x: float | None, digits: int = 3) -> str:
+        return "-" if x is None else f"{x:.{digits}f}"
+
+    def pct(x: float | None) -> str:
+        return "-" if x is None else f"{100 * x:.0f}%"
+
+    gw = max([5] + [len(g["world"]) for g in rows])
+    gp = max([7] + [len(g["planner"]) for g in rows])
+    head = (f"{'world':<{gw}} {'planner':<{gp}} {'r_min':>6} {'max curv':>9} {'<=1/r':>6} {'dir chg':>7} "
+            f"{'plan dth':>8} {'reached':>8} {'pos err':>8} {'dth err':>8} {'track':>7}")
+    out = ["", "kinematics (medians over solved runs; max curv 1/m, '-' = a kink or a turn on the spot; "
+           "<=1/r: share of paths within the turning radius; dth = heading error, rad; driving: "
+           "final position error m, final heading error, mean tracking error m)", head, "-" * len(head)]
+    for g in rows:
+        k = g["kinematics"]
+        curv = num(k["max_curvature_median"], 2)
+        if k["unbounded_curvature"] and k["max_curvature_median"] is None:
+            curv = "inf"
+        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {num(k['turning_radius'], 2):>6} {curv:>9} "
+                   f"{pct(k['respects_rate']):>6} {num(k['direction_changes_median'], 0):>7} "
+                   f"{num(k['plan_heading_error_median']):>8} {pct(k.get('reached_rate')):>8} "
+                   f"{num(k.get('goal_error_median')):>8} {num(k.get('final_heading_error_median')):>8} "
+                   f"{num(k.get('tracking_error_median')):>7}")
+    return out

@@ -82,16 +82,18 @@ def scen_map_path(scen: str | Path) -> Path:
 def expand(spec: QuerySpec, world_cls: type, world: Any, radius: float = 0.0) -> list[Query]:
     """The concrete queries of one query spec on a built world."""
     if spec.kind == "cases":
-        names = spec.cases or tuple(world_cls.cases)
+        # the class's cases, or those a world reads from its file (a scene's [[case]] tables)
+        cases = world_cls.cases or getattr(world, "cases", None) or {}
+        names = spec.cases or tuple(cases)
         if not names:
             raise BadInput(f"world {world_cls.name!r} has no built-in cases; give start/goal, "
                            "random or scen queries")
         out = []
         for name in names:
-            if name not in world_cls.cases:
+            if name not in cases:
                 raise BadInput(f"world {world_cls.name!r} has no case {name!r} "
-                               f"(cases: {', '.join(world_cls.cases)})")
-            case = world_cls.cases[name]
+                               f"(cases: {', '.join(cases)})")
+            case = cases[name]
             out.append(Query(name, Pose.of(case.start), Pose.of(case.goal), case=name,
                              world_params=dict(case.world_params)))
         return out

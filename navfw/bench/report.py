@@ -16,6 +16,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from navfw.bench import kinematics
 from navfw.bench.store import write_json
 
 
@@ -62,6 +63,9 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                 "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
                 "statuses": dict(statuses),
             })
+            kinematic = kinematics.summarize_group(runs)
+            if kinematic is not None:
+                groups[-1]["kinematics"] = kinematic
     queries = []
     for (w, q), runs in by_query.items():
         costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
@@ -105,6 +109,7 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
         out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
+    out += kinematics.format_groups(summary["groups"])
     planners = summary["planners"]
     shown = summary["queries"][:max_queries]
     qw = max([5] + [len(q["query"]) for q in shown])

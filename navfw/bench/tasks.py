@@ -45,6 +45,7 @@ def expand(exp: Experiment) -> Plan:
         # Constructing a planner creates no OMPL object (OMPL planners only look their class
         # up), so OMPL's seed still takes effect in every forked run.
         cls(**values)
+        values = with_turning_radius(values, declared, exp.robot)
         planners.append({"label": spec.label, "name": spec.name, "params": values})
     for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
         if choice is not None:
@@ -88,11 +89,23 @@ def expand(exp: Experiment) -> Plan:
                     "controller": exp.controller if exp.mode != "plan" else None,
                     "radius": radius,
                 }
+                if exp.mode == "plan" and exp.robot is not None:   # kinematic metrics need it
+                    task["plan_robot"] = exp.robot
                 task["id"] = run_id(task)
                 task["budget"] = {"run_timeout": exp.budget.run_timeout,
                                   "memory_mb": exp.budget.memory_mb}
                 tasks.append(task)
     return Plan(tasks, per_world)
+
+
+def with_turning_radius(values: dict[str, Any], declared: set[str],
+                        robot: dict[str, Any] | None) -> dict[str, Any]:
+    """A planner's parameters with `turning_radius` taken from the robot when the planner
+    declares one and leaves it at 0 (= "the robot's")."""
+    if robot is None or "turning_radius" not in declared or values.get("turning_radius"):
+        return values
+    radius = float(registry.create("robot", robot["name"], **robot["params"]).turning_radius)
+    return {**values, "turning_radius": radius} if radius > 0 else values
 
 
 def run_id(task: dict[str, Any]) -> str:

@@ -10,6 +10,16 @@ from __future__ import annotations
 import argparse
 
 DEFAULT_PLANNERS = ("astar", "astar-online", "rrtstar", "prm")
+#: `--kinematic`: (label, planner, params); those installed (and accepting the params) run.
+KINEMATIC_PLANNERS = (
+    ("hybrid-astar", "hybrid-astar", {}),
+    ("lattice", "lattice", {}),
+    ("rrtconnect-dubins", "rrtconnect", {"space": "dubins"}),
+    ("rrtconnect-reeds-shepp", "rrtconnect", {"space": "reeds-shepp"}),
+    ("bitstar-reeds-shepp", "bitstar", {"space": "reeds-shepp"}),
+    ("sst", "sst", {}),
+    ("astar", "astar", {}),
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,6 +36,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "rrtstar, for reproducible runs (default 2000; 0 = the time limit only)")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: compare-WORLD)")
     parser.add_argument("--resume", action="store_true", help="continue a comparison in DIR")
+    parser.add_argument("--kinematic", action="store_true",
+                        help="the kinematic problems instead of the world's cases: hw0's cases with "
+                             "headings and the example scenes (parking, U-turn), for --robot; records "
+                             "add curvature, turning-radius respect, direction changes, heading errors")
+    parser.add_argument("--robot", metavar="NAME",
+                        help="robot whose turning radius the plans must respect (with --kinematic; "
+                             "default unicycle; e.g. bicycle)")
+    parser.add_argument("--drive", metavar="CONTROLLER",
+                        help="also drive each plan with this controller (mode follow), recording "
+                             "tracking error and final position and heading errors")
+    parser.add_argument("--scenes", metavar="A.toml,B.toml",
+                        help="scene files with [[case]] queries for --kinematic "
+                             "(default: examples/scenes/parking.toml and uturn.toml)")
     add_executor_arguments(parser)
 
 
@@ -35,6 +58,10 @@ def main(args: argparse.Namespace) -> int:
     from navfw.commands.bench import execute
     from navfw.errors import BadInput
 
+    if args.kinematic:
+        return _kinematic(args)
+    if args.robot or args.drive or args.scenes:
+        raise BadInput("--robot, --drive and --scenes go with --kinematic")
     world_cls = registry.load("world", args.world)
     if not getattr(world_cls, "cases", None):
         with_cases = [n for n in registry.names("world") if _has_cases(registry, n)]
@@ -75,6 +102,63 @@ def main(args: argparse.Namespace) -> int:
           "astar is optimal for its grid's moves (by default the homework's: diagonal cost 1), "
           "the sampling planners are any-angle")
     return code
+
+
+def _kinematic(args: argparse.Namespace) -> int:
+    """`navfw compare --kinematic`: the kinematic problem set for one robot."""
+    from navfw import registry
+    from navfw.bench import config, kinematic_problems
+    from navfw.commands.bench import execute
+    from navfw.errors import BadInput, NavfwError
+
+    if args.world != "hw0":
+        raise BadInput("--kinematic runs its own problem set (hw0 and the example scenes): drop --world")
+    if args.seeds < 1 or args.iterations < 0 or args.time <= 0:
+        raise BadInput("--seeds must be >= 1, --iterations >= 0 and --time > 0")
+    robot = args.robot or "unicycle"
+    registry.load("robot", robot)
+    installed = registry.names("planner")
+    chosen = ([(p, p, {}) for p in (n.strip() for n in args.planners.split(",")) if p]
+              if args.planners else KINEMATIC_PLANNERS)
+    entries, budgets, skipped = [], [], []
+    for label, name, params in chosen:
+        if name not in installed:
+            if args.planners:
+                registry.load("planner", name)      # the one-line unknown-plugin error
+            skipped.append(label)
+            continue
+        entry, budget = _planner_entry(name, args.time, args.iterations)
+        declared = {s.name for s in registry.load("planner", name).param_specs()}
+        if any(key not in declared for key in params):
+            skipped.append(f"{label} (no {', '.join(k for k in params if k not in declared)} parameter)")
+            continue
+        entry = {**entry, "label": label, "params": {**entry.get("params", {}), **params}}
+        entries.append(entry)
+        budgets.append(f"{label}: {budget}")
+    if not entries:
+        raise BadInput("none of the kinematic planners is installed (" + ", ".join(skipped) + ")")
+    scenes = [s.strip() for s in args.scenes.split(",") if s.strip()] if args.scenes else None
+    data = {
+        "name": f"compare-kinematic-{robot}",
+        "seeds": args.seeds,
+        "budget": {"planner_time": args.time, "run_timeout": max(60.0, 4 * args.time)},
+        "worlds": kinematic_problems.worlds(scenes),
+        "planners": entries,
+        "robot": {"name": robot, "params": {}},
+        "mode": "follow" if args.drive else "plan",
+    }
+    if args.drive:
+        data["controller"] = {"name": args.drive, "params": {}}
+    exp = config.parse(data, source="navfw compare --kinematic")
+    if skipped:
+        print(f"(not available, skipped: {', '.join(skipped)})")
+    print(f"{args.seeds} seed{'s' if args.seeds != 1 else ''} per problem, robot {robot}"
+          + (f" driven by {args.drive}" if args.drive else "") + "; budgets: " + "; ".join(budgets),
+          flush=True)
+    try:
+        return execute(exp, args, args.out or f"compare-kinematic-{robot}")
+    except NavfwError:
+        raise
 
 
 def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, str]:
