@@ -55,14 +55,18 @@ def test_headings_wrap_across_pi_without_a_false_turn():
     assert k.max_curvature(path) == pytest.approx(2 * math.sin(0.01), rel=1e-9)
 
 
-def test_polyline_curvature_is_the_discrete_turning_rate():
+def test_a_polyline_corner_is_a_kink_and_its_discrete_turning_rate_is_finite():
     corner = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
-    assert k.max_curvature(corner) == pytest.approx(math.pi / 2)    # 2 (pi/2) / (1 + 1)
+    assert k.max_curvature(corner) == math.inf
+    assert not k.respects_turning_radius(corner, 0.1) and k.respects_turning_radius(corner, 0.0)
+    assert k.discrete_curvatures(corner) == pytest.approx([math.pi / 2])    # 2 (pi/2) / (1 + 1)
     assert k.direction_changes(corner) == 0
     assert not k.is_se2(corner) and k.is_se2(arc(1.0, 1.0))
-    # a densely sampled circle as a polyline converges to its curvature
+    straight = np.array([[0.0, 0.0], [1.0, 1.0], [1.0, 1.0], [3.0, 3.0]])  # a repeated point too
+    assert k.max_curvature(straight) == 0.0
+    # a densely sampled circle's discrete turning rate converges to its curvature
     dense = arc(2.0, 3.0, n=2000)[:, :2]
-    assert k.max_curvature(dense) == pytest.approx(0.5, rel=1e-3)
+    assert np.max(k.discrete_curvatures(dense)) == pytest.approx(0.5, rel=1e-3)
 
 
 def test_heading_error_wraps_and_free_headings_have_none():

@@ -12,9 +12,11 @@ theta0 + dtheta / 2 (forwards) or its opposite (reversing); a step whose chord p
 (sideways, or a turn on the spot: d = 0, dtheta != 0) is no arc at all and has infinite
 curvature. Direction changes count the switches between forwards and reversing steps.
 
-Polylines (no headings): the curvature at an interior vertex is 2 phi / (a + b), phi the
-turning angle and a, b the adjacent segment lengths (the discrete curvature OMPL's smoothness
-uses, converging to the curve's curvature for dense samplings); a polyline never reverses.
+Polylines (no headings, e.g. grid A* or R^2 OMPL paths): the path is the polyline itself, so
+every interior vertex where it turns (by more than KINK_TOLERANCE) is a kink of infinite
+curvature, which no car can follow exactly; straight pieces have curvature 0. A polyline never
+reverses. `discrete_curvatures` gives the finite turning rate 2 phi / (a + b) per vertex
+(OMPL's smoothness term) for those who want to rank polylines.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ import numpy as np
 
 #: A step whose chord direction is further than this (radians) from the arc's is not an arc.
 CHORD_TOLERANCE = 0.01
+#: A polyline vertex turning by more than this (radians) is a kink.
+KINK_TOLERANCE = 1e-6
 #: Steps shorter than this (metres) have no direction.
 MIN_STEP = 1e-9
 
@@ -57,7 +61,8 @@ def step_curvatures(path: Any) -> np.ndarray:
     if len(p) < 2:
         return np.empty(0)
     if p.shape[1] == 2:
-        return _vertex_curvatures(p)
+        phi, _ = _vertex_turns(p)
+        return np.where(phi > KINK_TOLERANCE, math.inf, 0.0)
     d = np.hypot(*np.diff(p[:, :2], axis=0).T)
     dtheta = wrap(np.diff(p[:, 2]))
     kappa = np.zeros(len(d))
@@ -71,16 +76,22 @@ def step_curvatures(path: Any) -> np.ndarray:
     return kappa
 
 
-def _vertex_curvatures(p: np.ndarray) -> np.ndarray:
-    seg = np.diff(p, axis=0)
+def _vertex_turns(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Turning angle at every interior vertex of a polyline, and the adjacent lengths a + b."""
+    seg = np.diff(p[:, :2], axis=0)
     lengths = np.hypot(*seg.T)
     keep = lengths > MIN_STEP
     seg, lengths = seg[keep], lengths[keep]
     if len(seg) < 2:
-        return np.zeros(1)
+        return np.zeros(1), np.ones(1)
     heading = np.arctan2(seg[:, 1], seg[:, 0])
-    phi = np.abs(wrap(np.diff(heading)))
-    return 2.0 * phi / (lengths[:-1] + lengths[1:])
+    return np.abs(wrap(np.diff(heading))), lengths[:-1] + lengths[1:]
+
+
+def discrete_curvatures(path: Any) -> np.ndarray:
+    """2 phi / (a + b) at every interior vertex of the path's polyline (finite at kinks)."""
+    phi, spans = _vertex_turns(as_path(path))
+    return 2.0 * phi / spans
 
 
 def max_curvature(path: Any) -> float:
