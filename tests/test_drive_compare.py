@@ -1,0 +1,66 @@
+"""`navfw compare --kinematic` and kinematic bench records: problems, fields, report table."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from navfw.bench import config, kinematic_problems, kinematics
+from tests.cli_helpers import ROOT, navfw
+
+
+def test_hw0_goal_headings_face_from_start_to_goal_rounded_to_45_degrees():
+    worlds = {w["label"]: w for w in kinematic_problems.hw0_worlds()}
+    assert set(worlds) == {"hw0-coarse", "hw0-fine"}
+    assert worlds["hw0-coarse"]["params"] == {"cell_size": 1.0, "inflation": 0.0}
+    goals = {q["name"]: q["goal"][2] for w in worlds.values() for q in w["queries"]}
+    assert goals == pytest.approx({"coarse-a": math.pi / 2, "coarse-b": -math.pi / 2,
+                                   "coarse-c": -math.pi / 2, "fine-a": 3 * math.pi / 4,
+                                   "fine-b": -math.pi, "fine-c": math.pi / 4})
+    starts = [q["start"][2] for w in worlds.values() for q in w["queries"]]
+    assert starts == pytest.approx([-math.pi / 2] * 6)
+
+
+def test_the_example_experiment_holds_the_same_problems_as_compare_kinematic():
+    shipped = config.load(ROOT / "examples" / "kinematic.toml")
+    built = config.parse({"name": "x", "worlds": kinematic_problems.worlds(),
+                          "planners": [{"name": "astar"}]}, source="test")
+    assert shipped.worlds == built.worlds
+
+
+def test_compare_kinematic_records_and_report(tmp_path):
+    out = tmp_path / "cmp"
+    proc = navfw("compare", "--kinematic", "--robot", "bicycle", "--planners", "astar", "--seeds", "1",
+                 "--drive", "pure-pursuit", "--out", str(out), timeout=600)
+    assert proc.returncode in (0, 1), proc.stderr
+    records = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    assert {(r["world"], r["query"]) for r in records} == {
+        ("hw0-coarse", "coarse-a"), ("hw0-coarse", "coarse-b"), ("hw0-coarse", "coarse-c"),
+        ("hw0-fine", "fine-a"), ("hw0-fine", "fine-b"), ("hw0-fine", "fine-c"),
+        ("parking", "park"), ("uturn", "uturn")}
+    for r in records:
+        assert r["turning_radius"] == pytest.approx(0.2 / math.tan(0.6))
+        assert len(r["start"]) == 3 and len(r["goal"]) == 3
+        path = np.asarray(r["path"])
+        # grid A* returns polylines: every corner is a kink no car can follow exactly
+        assert r["se2_path"] is False
+        assert r["respects_turning_radius"] is (kinematics.max_curvature(path) == 0.0)
+        assert r["direction_changes"] == 0 and r["plan_heading_error"] is None
+        assert r["final_heading_error"] == pytest.approx(
+            kinematics.heading_error(r["final_heading"], r["goal"][2]))
+        assert r["tracking_error_mean"] is not None and r["goal_error"] is not None
+    assert "kinematics (medians" in proc.stdout
+    summary = json.loads((out / "report" / "summary.json").read_text())
+    group = next(g for g in summary["groups"] if g["world"] == "hw0-fine")
+    assert group["kinematics"]["respects_rate"] == 0.0
+    assert group["kinematics"]["reached_rate"] is not None
+
+
+def test_compare_kinematic_bad_input_is_one_line():
+    proc = navfw("compare", "--kinematic", "--robot", "bicycl")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    proc = navfw("compare", "--robot", "bicycle")
+    assert proc.returncode == 2 and "--kinematic" in proc.stderr
