@@ -292,7 +292,7 @@ class Simulation:
         Returns True when the controller declared the waypoint passed instead (and the robot
         was not perturbed afterwards)."""
         threshold = self.goal_threshold if final else self.wp_threshold
-        target = Target((float(target_point[0]), float(target_point[1])), rest, final)
+        target = _target(target_point, rest, final, self.p.goal)
         tx, ty = target.point
         robot, controller, estimator = self.robot, self.controller, self.estimator
         noise_robot, noise_est = self.noise["robot"], self.noise["estimator"]
@@ -424,6 +424,20 @@ class Simulation:
         from navfw.bench.kinematics import tracking_errors
         r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
                                                           if pl.solved])
+
+
+def _target(point: Any, rest: np.ndarray | None, final: bool, goal: Any) -> Target:
+    """The controller's target: (x, y) points in `path` as in 0.1, an SE(2) plan's rows in
+    `poses`, and the heading wanted at the point (the plan's, or the goal's on the final leg)."""
+    poses = None
+    heading = getattr(goal, "theta", None) if final else None
+    if rest is not None:
+        rest = np.asarray(rest, dtype=float)
+        if rest.ndim == 2 and rest.shape[1] == 3:
+            poses, rest = rest, rest[:, :2]
+    if not final and len(point) == 3:
+        heading = float(point[2])
+    return Target((float(point[0]), float(point[1])), rest, final, poses, heading)
 
 
 class _RunEnded(Exception):

@@ -99,10 +99,10 @@ class Plan:
 
     @property
     def length(self) -> float:
-        """Euclidean length of the waypoint polyline (of its (x, y) for an SE(2) path)."""
+        """Euclidean length of the waypoint polyline."""
         if len(self.path) < 2:
             return 0.0
-        return float(np.sum(np.hypot(*np.diff(np.asarray(self.path)[:, :2], axis=0).T)))
+        return float(np.sum(np.hypot(*np.diff(self.path[:, :2], axis=0).T)))
 
     def raise_for_status(self) -> "Plan":
         """Return self when solved; otherwise raise the typed error matching the status."""
@@ -113,8 +113,7 @@ class Plan:
     def as_dict(self, include_drawing: bool = False) -> dict[str, Any]:
         d: dict[str, Any] = {
             "status": self.status.value,
-            # rows [x, y], or [x, y, theta] for an SE(2) plan (result schema 2)
-            "path": [[float(v) for v in row] for row in self.path],
+            "path": [[float(v) for v in row] for row in self.path],   # [x, y] or [x, y, theta]
             "cost": _finite_or_none(self.cost),
             "length": self.length,
             "expanded": self.stats.expanded,
@@ -162,6 +161,11 @@ class Target:
     point: Point
     path: np.ndarray | None = None
     final: bool = False
+    #: The rest of an SE(2) plan as rows [x, y, theta] (`path` keeps its (x, y) points, so
+    #: point-tracking controllers are unchanged); None for plans without headings.
+    poses: np.ndarray | None = None
+    #: The heading wanted at `point`: the plan's there, or the goal's on the final leg (None = any).
+    heading: float | None = None
 
 
 @dataclass

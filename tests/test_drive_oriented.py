@@ -163,3 +163,16 @@ def test_plot_draws_footprints_and_the_goal_arrow(tmp_path):
     x0, y0 = arrows[0].xyann
     x1, y1 = arrows[0].xy
     assert math.atan2(y1 - y0, x1 - x0) == pytest.approx(p.goal.theta, abs=1e-9)
+
+
+def test_controllers_get_se2_plans_as_points_plus_poses_and_the_goal_heading():
+    from navfw.runner import _target
+    from navfw.pose import Pose
+
+    rest = np.array([[1.0, 2.0, 0.5], [2.0, 2.5, 0.7]])
+    t = _target((1.0, 2.0, 0.5), rest, False, Pose(3.0, 3.0, 1.0))
+    assert t.path.shape == (2, 2) and t.poses is rest and t.heading == 0.5
+    final = _target(Pose(3.0, 3.0, 1.0), None, True, Pose(3.0, 3.0, 1.0))
+    assert final.point == (3.0, 3.0) and final.heading == 1.0 and final.poses is None
+    plain = _target((1.0, 2.0), rest[:, :2], False, Pose(3.0, 3.0))
+    assert plain.poses is None and plain.heading is None and plain.path.shape == (2, 2)
