@@ -17,7 +17,7 @@ KINEMATIC_PLANNERS = (
     ("rrtconnect-dubins", "rrtconnect", {"space": "dubins"}),
     ("rrtconnect-reeds-shepp", "rrtconnect", {"space": "reeds-shepp"}),
     ("bitstar-reeds-shepp", "bitstar", {"space": "reeds-shepp"}),
-    ("sst", "sst", {}),
+    ("control-rrt", "control-rrt", {}),
     ("astar", "astar", {}),
 )
 
