@@ -41,6 +41,16 @@ def test_sideways_motion_and_turning_on_the_spot_are_not_arcs():
     assert k.respects_turning_radius(on_the_spot, 0.0)      # a unicycle turns on the spot
 
 
+def test_euler_integrated_robot_steps_count_as_arcs():
+    # x += v cos(theta0) dt, theta += w dt: the chord leaves along theta0, not theta0 + dtheta / 2
+    poses = [(0.0, 0.0, 0.0)]
+    for _ in range(40):
+        x, y, t = poses[-1]
+        poses.append((x + 0.01 * math.cos(t), y + 0.01 * math.sin(t), t + 0.01 * 2.0))
+    kappa = k.max_curvature(np.array(poses))
+    assert math.isfinite(kappa) and kappa == pytest.approx(2.0, rel=1e-3)
+
+
 def test_reversing_counts_direction_changes():
     forward = arc(1.0, 1.0)
     backward = forward[::-1]          # the same poses in reverse order: backing along the arc

@@ -7,10 +7,11 @@ A path is an (N, 2) polyline [x, y] or an (N, 3) SE(2) path [x, y, theta].
 SE(2) paths: two consecutive poses are joined by the circular arc (or straight line) a car
 drives between them. Its curvature is 2 sin(|dtheta| / 2) / d (d the chord length, dtheta the
 wrapped heading change): exact for poses sampled along arcs and straight lines, which is what
-Hybrid-A*, Dubins and Reeds-Shepp paths are. The arc leaves along the chord direction
-theta0 + dtheta / 2 (forwards) or its opposite (reversing); a step whose chord points elsewhere
-(sideways, or a turn on the spot: d = 0, dtheta != 0) is no arc at all and has infinite
-curvature. Direction changes count the switches between forwards and reversing steps.
+Hybrid-A*, Dubins and Reeds-Shepp paths are. An exact arc's chord points along
+theta0 + dtheta / 2 (forwards) or its opposite (reversing); a robot model integrated by Euler
+steps moves along theta0. A step whose chord direction lies outside the headings it sweeps
+(by more than CHORD_TOLERANCE: sideways motion) or that turns on the spot (d = 0, dtheta != 0)
+is no car motion and has infinite curvature. Direction changes count the switches between forwards and reversing steps.
 
 Polylines (no headings, e.g. grid A* or R^2 OMPL paths): the path is the polyline itself, so
 every interior vertex where it turns (by more than KINK_TOLERANCE) is a kink of infinite
@@ -26,7 +27,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-#: A step whose chord direction is further than this (radians) from the arc's is not an arc.
+#: A step whose chord direction is further than this (radians) outside the swept headings is
+#: not a car motion.
 CHORD_TOLERANCE = 0.01
 #: A polyline vertex turning by more than this (radians) is a kink.
 KINK_TOLERANCE = 1e-6
@@ -71,7 +73,7 @@ def step_curvatures(path: Any) -> np.ndarray:
     kappa[~moving & (np.abs(dtheta) > 1e-12)] = math.inf       # turning on the spot
     chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
     off = np.abs(wrap(chord - (p[:-1, 2] + dtheta / 2.0)))
-    sideways = moving & (np.minimum(off, math.pi - off) > CHORD_TOLERANCE)
+    sideways = moving & (np.minimum(off, math.pi - off) > np.abs(dtheta) / 2.0 + CHORD_TOLERANCE)
     kappa[sideways] = math.inf
     return kappa
 

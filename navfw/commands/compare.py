@@ -127,8 +127,14 @@ def _kinematic(args: argparse.Namespace) -> int:
                 registry.load("planner", name)      # the one-line unknown-plugin error
             skipped.append(label)
             continue
-        entry, budget = _planner_entry(name, args.time, args.iterations)
-        declared = {s.name for s in registry.load("planner", name).param_specs()}
+        try:
+            entry, budget = _planner_entry(name, args.time, args.iterations)
+            declared = {s.name for s in registry.load("planner", name).param_specs()}
+        except NavfwError as exc:
+            if args.planners:
+                raise
+            skipped.append(f"{label} (does not load: {str(exc).split(': ')[-1]})")
+            continue
         if any(key not in declared for key in params):
             skipped.append(f"{label} (no {', '.join(k for k in params if k not in declared)} parameter)")
             continue
@@ -155,10 +161,7 @@ def _kinematic(args: argparse.Namespace) -> int:
     print(f"{args.seeds} seed{'s' if args.seeds != 1 else ''} per problem, robot {robot}"
           + (f" driven by {args.drive}" if args.drive else "") + "; budgets: " + "; ".join(budgets),
           flush=True)
-    try:
-        return execute(exp, args, args.out or f"compare-kinematic-{robot}")
-    except NavfwError:
-        raise
+    return execute(exp, args, args.out or f"compare-kinematic-{robot}")
 
 
 def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, str]:
