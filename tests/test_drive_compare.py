@@ -24,11 +24,14 @@ def test_hw0_goal_headings_face_from_start_to_goal_rounded_to_45_degrees():
     assert starts == pytest.approx([-math.pi / 2] * 6)
 
 
-def test_the_example_experiment_holds_the_same_problems_as_compare_kinematic():
-    shipped = config.load(ROOT / "examples" / "kinematic.toml")
+@pytest.mark.parametrize("name,robot", [("kinematic.toml", "bicycle"),
+                                        ("kinematic-unicycle.toml", "unicycle")])
+def test_the_example_experiments_hold_the_same_problems_as_compare_kinematic(name, robot):
+    shipped = config.load(ROOT / "examples" / name)
     built = config.parse({"name": "x", "worlds": kinematic_problems.worlds(),
                           "planners": [{"name": "astar"}]}, source="test")
     assert shipped.worlds == built.worlds
+    assert shipped.robot["name"] == robot and shipped.mode == "follow"
 
 
 def test_compare_kinematic_records_and_report(tmp_path):
