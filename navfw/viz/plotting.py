@@ -149,9 +149,19 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
 
 
 def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
-    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres."""
-    ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
-    ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
+    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres.
+
+    `start` and `goal` are points or poses ([x, y, theta] lists too); a goal heading is drawn
+    as an arrow."""
+    from navfw.viz.poses import draw_pose_arrow, pose_of
+
+    ax.plot(start[0], start[1], "o", color="#1b9e3e", markersize=10, markeredgecolor="black",
+            label="start", zorder=7)
+    ax.plot(goal[0], goal[1], "D", color="#1b9e3e", markersize=9, markeredgecolor="black",
+            label="goal", zorder=7)
+    if bounds is not None:
+        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
+        draw_pose_arrow(ax, pose_of(goal), span=span, label="goal heading")
     if bounds is not None:
         ax.set_xlim(bounds.xmin, bounds.xmax)
         ax.set_ylim(bounds.ymin, bounds.ymax)
@@ -181,8 +191,8 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         draw_trajectory(ax, trajectory, jumps=jumps)
     draw_estimates(ax, estimates, snapshots)
     grid = world_drawing.grid
-    draw_poses(ax, plan, trajectory, goal, robot_footprint, grid.bounds if grid is not None else None)
-    draw_frame(ax, tuple(start)[:2], tuple(goal)[:2], grid.bounds if grid is not None else None, title)
+    draw_poses(ax, plan, trajectory, robot_footprint, grid.bounds if grid is not None else None)
+    draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0)
@@ -193,9 +203,9 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     return fig
 
 
-def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, goal: Any, footprint: Any,
+def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: Any,
                bounds: Any) -> None:
-    """Footprints along the plan and the drive (navfw.viz.poses), the goal pose's arrow."""
+    """Footprints along the plan and the drive (navfw.viz.poses)."""
     from navfw.viz import poses
 
     if bounds is not None:
@@ -208,7 +218,6 @@ def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, goal: Any, fo
     if footprint is not None and trajectory is not None and len(trajectory) > 1:
         poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
                               label="footprint along the drive", span=span)
-    poses.draw_pose_arrow(ax, goal, span=span, label="goal heading")
 
 
 def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:

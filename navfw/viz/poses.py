@@ -98,6 +98,13 @@ def draw_pose_arrow(ax: Any, pose: Any, *, span: float, label: str | None,
         ax.plot([], [], color=colour, linewidth=2.2, marker=">", label=label)
 
 
+def pose_of(value: Any) -> Any:
+    """A Pose from a Pose, an (x, y) point or a recorded [x, y, theta] list."""
+    from navfw.pose import Pose
+
+    return Pose.of(tuple(value)[:3]) if not hasattr(value, "theta") else value
+
+
 def plan_poses(path: np.ndarray) -> np.ndarray:
     """(N, 3) poses of a plan: its own headings, or for a polyline the direction of travel."""
     from navfw.bench.kinematics import path_headings
