@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from navfw import registry
 from navfw.bench import config, kinematic_problems, kinematics
 from tests.cli_helpers import ROOT, navfw
 
@@ -15,7 +16,7 @@ from tests.cli_helpers import ROOT, navfw
 def test_hw0_goal_headings_face_from_start_to_goal_rounded_to_45_degrees():
     worlds = {w["label"]: w for w in kinematic_problems.hw0_worlds()}
     assert set(worlds) == {"hw0-coarse", "hw0-fine"}
-    assert worlds["hw0-coarse"]["params"] == {"cell_size": 1.0, "inflation": 0.0}
+    assert worlds["hw0-coarse"]["params"] == registry.load("world", "hw0").cases["coarse-a"].world_params
     goals = {q["name"]: q["goal"][2] for w in worlds.values() for q in w["queries"]}
     assert goals == pytest.approx({"coarse-a": math.pi / 2, "coarse-b": -math.pi / 2,
                                    "coarse-c": -math.pi / 2, "fine-a": 3 * math.pi / 4,
