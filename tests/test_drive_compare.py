@@ -68,3 +68,17 @@ def test_compare_kinematic_bad_input_is_one_line():
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     proc = navfw("compare", "--robot", "bicycle")
     assert proc.returncode == 2 and "--kinematic" in proc.stderr
+
+
+def test_planners_with_a_turning_radius_parameter_get_the_robots():
+    from navfw.bench.tasks import with_turning_radius
+
+    bicycle = {"name": "bicycle", "params": {}}
+    r_min = 0.2 / math.tan(0.6)
+    given = with_turning_radius({"turning_radius": 0.0, "x": 1}, {"turning_radius", "x"}, bicycle)
+    assert given == {"turning_radius": pytest.approx(r_min), "x": 1}
+    assert with_turning_radius({"turning_radius": 0.5}, {"turning_radius"}, bicycle) == {"turning_radius": 0.5}
+    assert with_turning_radius({"x": 1}, {"x"}, bicycle) == {"x": 1}                  # no such parameter
+    assert with_turning_radius({"turning_radius": 0.0}, {"turning_radius"},
+                               {"name": "unicycle", "params": {}}) == {"turning_radius": 0.0}
+    assert with_turning_radius({"turning_radius": 0.0}, {"turning_radius"}, None) == {"turning_radius": 0.0}
