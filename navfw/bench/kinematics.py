@@ -1,0 +1,234 @@
+"""Kinematic path metrics: curvature, turning-radius respect, direction changes, heading errors.
+
+Pure functions of a path, so runs, bench records and tests measure paths the same way.
+
+A path is an (N, 2) polyline [x, y] or an (N, 3) SE(2) path [x, y, theta].
+
+SE(2) paths: two consecutive poses are joined by the circular arc (or straight line) a car
+drives between them. Its curvature is 2 sin(|dtheta| / 2) / d (d the chord length, dtheta the
+wrapped heading change): exact for poses sampled along arcs and straight lines, which is what
+Hybrid-A*, Dubins and Reeds-Shepp paths are. An exact arc's chord points along
+theta0 + dtheta / 2 (forwards) or its opposite (reversing); a robot model integrated by Euler
+steps moves along theta0. A step whose chord direction lies outside the headings it sweeps
+(by more than CHORD_TOLERANCE: sideways motion) or that turns on the spot (d = 0, dtheta != 0)
+is no car motion and has infinite curvature. Direction changes count the switches between forwards and reversing steps.
+
+Polylines (no headings, e.g. grid A* or R^2 OMPL paths): the path is the polyline itself, so
+every interior vertex where it turns (by more than KINK_TOLERANCE) is a kink of infinite
+curvature, which no car can follow exactly; straight pieces have curvature 0. A polyline never
+reverses. `discrete_curvatures` gives the finite turning rate 2 phi / (a + b) per vertex
+(OMPL's smoothness term) for those who want to rank polylines.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+#: A step whose chord direction is further than this (radians) outside the swept headings is
+#: not a car motion.
+CHORD_TOLERANCE = 0.01
+#: A polyline vertex turning by more than this (radians) is a kink.
+KINK_TOLERANCE = 1e-6
+#: Steps shorter than this (metres) have no direction.
+MIN_STEP = 1e-9
+
+
+def wrap(angle: float | np.ndarray) -> float | np.ndarray:
+    """Angles wrapped into [-pi, pi)."""
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi if isinstance(angle, np.ndarray) \
+        else (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def as_path(path: Any) -> np.ndarray:
+    """`path` as a float array of rows [x, y] or [x, y, theta] (empty: shape (0, 2))."""
+    p = np.asarray(path, dtype=float)
+    if p.size == 0:
+        return np.empty((0, 2))
+    if p.ndim != 2 or p.shape[1] not in (2, 3):
+        raise ValueError(f"a path has rows [x, y] or [x, y, theta], got shape {p.shape}")
+    return p
+
+
+def is_se2(path: Any) -> bool:
+    """Whether the path carries headings (rows [x, y, theta])."""
+    return as_path(path).shape[1] == 3
+
+
+def step_curvatures(path: Any) -> np.ndarray:
+    """The curvature of every step (SE(2) path) or interior vertex (polyline); see the module."""
+    p = as_path(path)
+    if len(p) < 2:
+        return np.empty(0)
+    if p.shape[1] == 2:
+        phi, _ = _vertex_turns(p)
+        return np.where(phi > KINK_TOLERANCE, math.inf, 0.0)
+    d = np.hypot(*np.diff(p[:, :2], axis=0).T)
+    dtheta = wrap(np.diff(p[:, 2]))
+    kappa = np.zeros(len(d))
+    moving = d > MIN_STEP
+    kappa[moving] = 2.0 * np.abs(np.sin(dtheta[moving] / 2.0)) / d[moving]
+    kappa[~moving & (np.abs(dtheta) > 1e-12)] = math.inf       # turning on the spot
+    chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
+    off = np.abs(wrap(chord - (p[:-1, 2] + dtheta / 2.0)))
+    sideways = moving & (np.minimum(off, math.pi - off) > np.abs(dtheta) / 2.0 + CHORD_TOLERANCE)
+    kappa[sideways] = math.inf
+    return kappa
+
+
+def _vertex_turns(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Turning angle at every interior vertex of a polyline, and the adjacent lengths a + b."""
+    seg = np.diff(p[:, :2], axis=0)
+    lengths = np.hypot(*seg.T)
+    keep = lengths > MIN_STEP
+    seg, lengths = seg[keep], lengths[keep]
+    if len(seg) < 2:
+        return np.zeros(1), np.ones(1)
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    return np.abs(wrap(np.diff(heading))), lengths[:-1] + lengths[1:]
+
+
+def discrete_curvatures(path: Any) -> np.ndarray:
+    """2 phi / (a + b) at every interior vertex of the path's polyline (finite at kinks)."""
+    phi, spans = _vertex_turns(as_path(path))
+    return 2.0 * phi / spans
+
+
+def max_curvature(path: Any) -> float:
+    """The largest curvature along the path (1/m; 0 for a straight line or a single pose)."""
+    k = step_curvatures(path)
+    return float(np.max(k)) if len(k) else 0.0
+
+
+def respects_turning_radius(path: Any, turning_radius: float, tolerance: float = 1e-6) -> bool:
+    """Whether the path's curvature stays within 1 / turning_radius (+ tolerance).
+
+    A robot that turns on the spot (turning_radius 0) can follow any path."""
+    if turning_radius <= 0.0:
+        return True
+    return max_curvature(path) <= 1.0 / turning_radius + tolerance
+
+
+def direction_changes(path: Any) -> int:
+    """How often an SE(2) path switches between driving forwards and reversing (0 for polylines)."""
+    p = as_path(path)
+    if p.shape[1] != 3 or len(p) < 3:
+        return 0
+    step = np.diff(p[:, :2], axis=0)
+    d = np.hypot(*step.T)
+    mid = p[:-1, 2] + wrap(np.diff(p[:, 2])) / 2.0
+    along = step[:, 0] * np.cos(mid) + step[:, 1] * np.sin(mid)
+    signs = np.sign(along[d > MIN_STEP])
+    signs = signs[signs != 0]
+    return int(np.count_nonzero(signs[1:] != signs[:-1]))
+
+
+def path_headings(path: Any) -> np.ndarray:
+    """The heading at every row: the recorded theta, or for a polyline the direction of travel."""
+    p = as_path(path)
+    if p.shape[1] == 3:
+        return p[:, 2].copy()
+    if len(p) < 2:
+        return np.zeros(len(p))
+    seg = np.diff(p, axis=0)
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    return np.append(heading, heading[-1])
+
+
+def heading_error(theta: float, goal_theta: float | None) -> float | None:
+    """|theta - goal_theta| wrapped into [0, pi]; None when the goal leaves the heading free."""
+    if goal_theta is None:
+        return None
+    return abs(float(wrap(float(theta) - float(goal_theta))))
+
+
+def tracking_errors(trajectory: Any, paths: Sequence[Any]) -> dict[str, float] | None:
+    """Mean and max distance of the driven positions (trajectory rows [t, x, y, theta]) to the
+    nearest point of the planned path(s); None without a trajectory or a path."""
+    from navfw.bench.metrics import tracking_error
+
+    traj = np.asarray(trajectory, dtype=float)
+    xy_paths = [as_path(path)[:, :2] for path in paths if len(path)]
+    if traj.ndim != 2 or len(traj) == 0 or not xy_paths:
+        return None
+    found = tracking_error(traj, xy_paths)
+    return None if found is None else {"mean": found[0], "max": found[1]}
+
+
+def path_metrics(path: Any, turning_radius: float) -> dict[str, Any]:
+    """The kinematic fields of a bench record for a planned path (None when there is no path)."""
+    p = as_path(path)
+    if len(p) == 0:
+        return {"max_curvature": None, "respects_turning_radius": None, "direction_changes": None,
+                "se2_path": None}
+    kappa = max_curvature(p)
+    return {"max_curvature": kappa if math.isfinite(kappa) else None,   # JSON: None = unbounded
+            "respects_turning_radius": respects_turning_radius(p, turning_radius),
+            "direction_changes": direction_changes(p),
+            "se2_path": bool(p.shape[1] == 3)}
+
+
+def _median(values: list[Any]) -> float | None:
+    values = [float(v) for v in values if v is not None]
+    return float(np.median(values)) if values else None
+
+
+def summarize_group(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """Kinematic numbers of one (world, planner) group of bench records, or None when its
+    records carry no kinematic fields (plain point-robot experiments)."""
+    kinematic = [r for r in runs if "respects_turning_radius" in r]
+    if not kinematic:
+        return None
+    solved = [r for r in kinematic if r.get("solved")]
+    respects = [r for r in solved if r.get("respects_turning_radius")]
+    driven = [r for r in kinematic if "run_status" in r]
+    out = {
+        "turning_radius": _median([r.get("turning_radius") for r in kinematic]),
+        "max_curvature_median": _median([r.get("max_curvature") for r in solved]),
+        "unbounded_curvature": sum(1 for r in solved if r.get("max_curvature") is None),
+        "respects_rate": len(respects) / len(solved) if solved else None,
+        "direction_changes_median": _median([r.get("direction_changes") for r in solved]),
+        "plan_heading_error_median": _median([r.get("plan_heading_error") for r in solved]),
+    }
+    if driven:
+        out.update({
+            "reached_rate": sum(1 for r in driven if r.get("reached")) / len(driven),
+            "goal_error_median": _median([r.get("goal_error") for r in driven]),
+            "final_heading_error_median": _median([r.get("final_heading_error") for r in driven]),
+            "tracking_error_median": _median([r.get("tracking_error_mean") for r in driven]),
+        })
+    return out
+
+
+def format_groups(groups: list[dict[str, Any]]) -> list[str]:
+    """The terminal table of the groups' kinematic numbers (empty when there are none)."""
+    rows = [g for g in groups if g.get("kinematics")]
+    if not rows:
+        return []
+
+    def num(x: float | None, digits: int = 3) -> str:
+        return "-" if x is None else f"{x:.{digits}f}"
+
+    def pct(x: float | None) -> str:
+        return "-" if x is None else f"{100 * x:.0f}%"
+
+    gw = max([5] + [len(g["world"]) for g in rows])
+    gp = max([7] + [len(g["planner"]) for g in rows])
+    head = (f"{'world':<{gw}} {'planner':<{gp}} {'r_min':>6} {'max curv':>9} {'<=1/r':>6} {'dir chg':>7} "
+            f"{'plan dth':>8} {'reached':>8} {'pos err':>8} {'dth err':>8} {'track':>7}")
+    out = ["", "kinematics (medians over solved runs; max curv 1/m, '-' = a kink or a turn on the spot; "
+           "<=1/r: share of paths within the turning radius; dth = heading error, rad; driving: "
+           "final position error m, final heading error, mean tracking error m)", head, "-" * len(head)]
+    for g in rows:
+        k = g["kinematics"]
+        curv = num(k["max_curvature_median"], 2)
+        if k["unbounded_curvature"] and k["max_curvature_median"] is None:
+            curv = "inf"
+        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {num(k['turning_radius'], 2):>6} {curv:>9} "
+                   f"{pct(k['respects_rate']):>6} {num(k['direction_changes_median'], 0):>7} "
+                   f"{num(k['plan_heading_error_median']):>8} {pct(k.get('reached_rate')):>8} "
+                   f"{num(k.get('goal_error_median')):>8} {num(k.get('final_heading_error_median')):>8} "
+                   f"{num(k.get('tracking_error_median')):>7}")
+    return out
