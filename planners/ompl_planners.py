@@ -20,7 +20,7 @@ from navfw import errors
 from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from planners import ompl_bridge as bridge
+from navfw.planners import ompl_bridge as bridge
 
 
 @dataclass(frozen=True)
