@@ -1,6 +1,6 @@
 """Typed errors raised inside navfw, and the CLI exit code each one maps to.
 
-Exit codes (documented in the README):
+Exit codes (documented in docs/cli.md):
     0  success (planned, or goal reached)
     1  the run failed (no path, stuck, timeout, collision, a plugin raised while running)
     2  bad input (unknown plugin, parameter or case; malformed value or file; invalid start/goal)

@@ -14,7 +14,7 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.params import suggest
 
-#: Every key a scenario file may hold, with what it is (shown in errors and the README).
+#: Every key a scenario file may hold, with what it is (shown in errors and docs/running.md).
 SCENARIO_KEYS = {
     "world": "plugin", "planner": "plugin", "robot": "plugin", "controller": "plugin",
     "estimator": "plugin", "case": "string", "start": "point", "goal": "point",

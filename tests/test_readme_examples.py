@@ -1,29 +1,45 @@
-"""The README's Python examples run as written (plugin guide and API)."""
+"""The examples of README.md and docs/*.md run as written, and say what they claim.
+
+Every block marked `<!-- runnable -->` runs (tests/doc_examples.py); the pages whose examples
+make claims beyond "it runs" (the plugin examples, the Python API, the FCL worlds) are run by
+the tests below that check those claims, the others by test_runnable_examples.
+"""
 
 from __future__ import annotations
 
-import re
+import json
 
 import numpy as np
+import pytest
 
-from tests.cli_helpers import ROOT
+from tests.doc_examples import ROOT, doc_files, run_page, runnable_blocks
 
-
-def _blocks(section: str) -> list[str]:
-    text = (ROOT / "README.md").read_text()
-    body = text.split(f"## {section}\n", 1)[1].split("\n## ", 1)[0]
-    return re.findall(r"```python\n(.*?)```", body, flags=re.S)
+#: Pages whose runnable blocks a dedicated test runs and checks (here or in test_fcl_readme.py).
+CHECKED_BY_OWN_TEST = {"docs/plugin-examples.md", "docs/python-api.md", "docs/worlds.md"}
 
 
-def test_plugin_guide_examples_work_together(tmp_path, monkeypatch):
+def _pages_with_examples() -> list[str]:
+    return [str(p.relative_to(ROOT)) for p in doc_files() if runnable_blocks(p)]
+
+
+def test_the_documentation_has_runnable_examples():
+    """The marker is in use where it matters (so the tests below cannot pass on nothing)."""
+    pages = set(_pages_with_examples())
+    assert CHECKED_BY_OWN_TEST <= pages
+    assert {"docs/running.md", "docs/planners.md"} <= pages
+
+
+@pytest.mark.parametrize("page", [p for p in _pages_with_examples() if p not in CHECKED_BY_OWN_TEST])
+def test_runnable_examples(page, tmp_path, monkeypatch):
+    run_page(ROOT / page, tmp_path, monkeypatch)
+
+
+def test_plugin_examples_work_together(tmp_path, monkeypatch):
     import navfw
     from navfw.noise import streams
     from navfw.types import PlanStatus, Target
 
-    planner_src, others_src = _blocks("Writing a plugin")
-    ns: dict = {}
-    exec(compile(planner_src, "README planner", "exec"), ns)
-    exec(compile(others_src, "README others", "exec"), ns)
+    ns = run_page(ROOT / "docs/plugin-examples.md", tmp_path, monkeypatch)
     world = navfw.create("world", "hw0")
     straight = ns["StraightLine"]()
     assert straight.plan(world, (2.45, -3.55), (2.45, -4.05)).status is PlanStatus.SOLVED
@@ -43,8 +59,24 @@ def test_plugin_guide_examples_work_together(tmp_path, monkeypatch):
     assert np.hypot(state.x - 1.0, state.y - 1.5) < 0.05
 
 
-def test_api_example_runs(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    (api,) = _blocks("Python API")
-    exec(compile(api, "README api", "exec"), {})
-    assert (tmp_path / "result.json").exists()
+def test_api_example_runs_and_its_run_reaches_the_goal(tmp_path, monkeypatch):
+    ns = run_page(ROOT / "docs/python-api.md", tmp_path, monkeypatch)
+    assert ns["plan"].solved and ns["plan"].cost > 0
+    saved = json.loads((tmp_path / "result.json").read_text())
+    assert ns["result"].status == "reached"
+    assert saved["status"] == "reached" and saved["replans"] == ns["result"].replans >= 1
+    assert saved["inputs"]["case"] == "fine-b" and saved["inputs"]["seed"] == 3
+
+
+def test_results_page_lists_exactly_the_keys_a_run_writes():
+    """docs/results.md's table of result.json keys matches what a run writes."""
+    import re
+
+    from navfw.runner import PluginChoice, RunConfig, run
+
+    written = set(run(RunConfig(planner=PluginChoice("astar"), case="coarse-a")).to_dict())
+    table = (ROOT / "docs/results.md").read_text().split("| key | meaning |", 1)[1]
+    documented = {key for row in table.splitlines() if row.startswith("| `")
+                  for key in re.findall(r"`(\w+)`", row.split("|")[1])}
+    assert written - documented == set(), f"docs/results.md does not describe {written - documented}"
+    assert documented - written == set(), f"docs/results.md describes keys a run does not write: {documented - written}"

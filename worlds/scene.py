@@ -2,7 +2,7 @@
 
 A malformed file raises one BadInput naming the file, the table and its index, and the field;
 the scene is built only when every entry is valid, so nothing is ever half-loaded. The
-format is documented in the README ("Continuous-collision worlds (FCL) and scene files").
+format is documented in docs/worlds.md ("Scene files").
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ from navfw.worlds.scene import Scene, load_scene
 
 @dataclass(frozen=True)
 class SceneWorldParams(FclWorldParams):
-    file: str | None = param(None, "path of the TOML scene file (format: README, 'scene files')",
+    file: str | None = param(None, "path of the TOML scene file (format: docs/worlds.md, 'Scene files')",
                              type=str)
 
 

@@ -1,0 +1,84 @@
+"""mkdocs hook: write the reference parts of the docs from navfw itself at build time.
+
+- `<!-- navfw-cli-reference -->` becomes one section per `navfw` sub-command: its description,
+  its usage line and a table of every positional argument and option with its help text, read
+  from `navfw.cli.make_parser()`.
+- `<!-- navfw-params KIND NAME -->` becomes the table of that plugin's declared parameters
+  (name, accepted values, default, help), read from the installed plugin as `navfw show` does.
+
+So the docs can never list a flag or parameter the program does not have, or miss one it has;
+a marker naming a plugin that does not load fails the build.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+
+MARKER = "<!-- navfw-cli-reference -->"
+PARAMS = re.compile(r"^<!-- navfw-params (\w+) ([\w-]+) -->$", re.M)
+
+
+def on_page_markdown(markdown: str, page, config, files) -> str:
+    """Replace the markers with the generated reference (pages without them are left alone)."""
+    if MARKER in markdown:
+        markdown = markdown.replace(MARKER, cli_reference())
+    return PARAMS.sub(lambda m: params_table(m.group(1), m.group(2)), markdown)
+
+
+def params_table(kind: str, name: str) -> str:
+    """The parameters of plugin `name` of `kind` as a Markdown table."""
+    from navfw import registry
+    from navfw.commands.show import _default
+
+    specs = registry.load(registry.check_kind(kind), name).param_specs()
+    if not specs:
+        return f"`{name}` has no parameters."
+    lines = ["| parameter | values | default | meaning |", "|---|---|---|---|"]
+    lines += [f"| `{s.name}` | {_cell(s.describe_type())} | {_cell(_default(s.default))} | {_cell(s.help)} |"
+              for s in specs]
+    return "\n".join(lines)
+
+
+def cli_reference() -> str:
+    """Markdown for every sub-command of `navfw`, in the order `navfw --help` lists them."""
+    from navfw.cli import make_parser
+
+    os.environ.setdefault("COLUMNS", "100")
+    parser = make_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    sections = [_command("navfw", parser, top=True)]
+    for name, command in sub.choices.items():
+        sections.append(_command(f"navfw {name}", command))
+    return "\n\n".join(sections)
+
+
+def _command(title: str, parser: argparse.ArgumentParser, top: bool = False) -> str:
+    description = (parser.description or "").strip()
+    usage = parser.format_usage().replace("usage: ", "", 1).strip()
+    lines = [f"### `{title}`", "", description, "", "```text", usage, "```", ""]
+    rows = [_row(action) for action in parser._actions
+            if not isinstance(action, (argparse._HelpAction, argparse._SubParsersAction))]
+    if top:
+        rows.append(("`COMMAND`", "one of the sub-commands below"))
+    if rows:
+        lines += ["| argument | meaning |", "|---|---|"]
+        lines += [f"| {flag} | {_cell(text)} |" for flag, text in rows]
+    return "\n".join(lines)
+
+
+def _row(action: argparse.Action) -> tuple[str, str]:
+    if action.option_strings:
+        metavar = "" if action.nargs == 0 else f" {action.metavar or action.dest.upper()}"
+        flag = ", ".join(f"`{s}{metavar}`" for s in action.option_strings)
+    else:
+        flag = f"`{action.metavar or action.dest}`"
+    text = action.help or ""
+    if action.choices and not isinstance(action.choices, dict):
+        text += f" (one of: {', '.join(map(str, action.choices))})"
+    return flag, text % {"default": action.default, "prog": ""} if "%(" in text else text
+
+
+def _cell(text: str) -> str:
+    return " ".join(text.split()).replace("|", "\\|")
