@@ -80,3 +80,30 @@ def test_results_page_lists_exactly_the_keys_a_run_writes():
                   for key in re.findall(r"`(\w+)`", row.split("|")[1])}
     assert written - documented == set(), f"docs/results.md does not describe {written - documented}"
     assert documented - written == set(), f"docs/results.md describes keys a run does not write: {documented - written}"
+
+
+def _slug(heading: str) -> str:
+    """Python-Markdown's default heading id (what mkdocs and the links use)."""
+    import re
+    import unicodedata
+
+    text = unicodedata.normalize("NFKD", heading).encode("ascii", "ignore").decode()
+    text = re.sub(r"[^\w\s-]", "", text).strip().lower()
+    return re.sub(r"[-\s]+", "-", text)
+
+
+def test_readme_links_point_at_existing_pages_and_headings():
+    """The README is not part of the strict site build, so its links are checked here."""
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    links = re.findall(r"\]\(([^)\s]+)\)", text)
+    local = [link for link in links if not re.match(r"[a-z]+:", link)]
+    assert len(local) >= 10
+    for link in local:
+        target, _, anchor = link.partition("#")
+        path = ROOT / target
+        assert path.is_file(), f"README links to {link}, which does not exist"
+        if anchor:
+            headings = re.findall(r"^#+ (.+?)\s*$", path.read_text(), re.M)
+            assert anchor in {_slug(h) for h in headings}, f"README links to {link}: no such heading"
