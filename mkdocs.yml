@@ -52,6 +52,8 @@ plugins:
             merge_init_into_class: true
             filters: ["!^_"]
 
+# Pages that other branches add (plugin guide, plugin contract, SE(2), speed, reliability, the
+# conformance kit's API page) join this nav when present: OPTIONAL_PAGES in docs/_hooks/.
 nav:
   - Home: index.md
   - Getting started: getting-started.md

@@ -7,7 +7,8 @@
   (name, accepted values, default, help), read from the installed plugin as `navfw show` does.
 
 So the docs can never list a flag or parameter the program does not have, or miss one it has;
-a marker naming a plugin that does not load fails the build.
+a marker naming a plugin that does not load fails the build. It also adds the pages of
+OPTIONAL_PAGES to the nav when they exist.
 """
 
 from __future__ import annotations
@@ -18,6 +19,44 @@ import re
 
 MARKER = "<!-- navfw-cli-reference -->"
 PARAMS = re.compile(r"^<!-- navfw-params (\w+) ([\w-]+) -->$", re.M)
+
+
+#: Pages written on other branches, where they join the nav when they are present (so merging a
+#: branch that adds one needs no edit of mkdocs.yml): file -> (nav section, title).
+OPTIONAL_PAGES = {
+    "plugin-guide.md": ("Writing plugins", "Plugin guide (navfw new, navfw check)"),
+    "plugin-contract.md": ("Writing plugins", "The plugin contract"),
+    "se2.md": ("Using navfw", "Headings and car-like robots (SE(2))"),
+    "kinematic.md": ("Using navfw", "Oriented runs and comparisons"),
+    "reliability.md": ("Using navfw", "Reliability: limits, kills, exit codes"),
+    "speed.md": ("Benchmarking", "Speed of the grid planners"),
+    "api/testing.md": ("API reference", "Conformance kit (navfw.testing)"),
+}
+
+
+def on_config(config):
+    """Add each present OPTIONAL_PAGES page that mkdocs.yml's nav does not list yet."""
+    docs = config["docs_dir"]
+    listed = set(_nav_files(config["nav"]))
+    for page, (section, title) in OPTIONAL_PAGES.items():
+        if page in listed or not os.path.isfile(os.path.join(docs, page)):
+            continue
+        entries = next((item[section] for item in config["nav"]
+                        if isinstance(item, dict) and section in item), None)
+        if entries is None:
+            entries = []
+            config["nav"].append({section: entries})
+        entries.append({title: page})
+    return config
+
+
+def _nav_files(nav):
+    for item in nav or []:
+        if isinstance(item, str):
+            yield item
+        elif isinstance(item, dict):
+            for value in item.values():
+                yield from ([value] if isinstance(value, str) else _nav_files(value))
 
 
 def on_page_markdown(markdown: str, page, config, files) -> str:
