@@ -106,18 +106,16 @@ def test_malformed_scen_is_one_clear_error(tmp_path):
         queries.read_scen(bad)
 
 
-def test_the_readme_experiment_parses_and_expands():
-    import re
+def test_the_documented_experiment_parses_and_expands():
     import tomllib
 
-    from tests.cli_helpers import ROOT
+    from tests.doc_examples import ROOT, blocks
 
-    text = (ROOT / "README.md").read_text()
-    body = text.split("## Benchmarks and comparisons\n", 1)[1].split("\n## ", 1)[0]
-    data = tomllib.loads(re.findall(r"```toml\n(.*?)```", body, flags=re.S)[0])
+    (example,) = blocks(ROOT / "docs/benchmarking.md", section="Experiment files", language="toml")
+    data = tomllib.loads(example.code)
     # the MovingAI world needs ../shared, which a fresh clone lacks: check the rest
     data["worlds"] = [w for w in data["worlds"] if "$MOVINGAI" not in str(w)]
     installed = set(registry.names("planner"))
     data["planners"] = [p for p in data["planners"] if p["name"] in installed]
-    exp = config.parse(data, source="README")
+    exp = config.parse(data, source="docs/benchmarking.md")
     assert len(tasks.expand(exp).tasks) == 5 * len(exp.planners) * (6 + 1 + 4)

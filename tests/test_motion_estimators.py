@@ -14,7 +14,7 @@ from navfw.noise import Noise
 from navfw.runner import PluginChoice, RunConfig, run
 from navfw.types import Command, RobotState, WorldDrawing
 
-#: The documented bound (README): mean position error of the particle filter on hw0's fine cases
+#: The documented bound (docs/robots-controllers.md): mean position error of the particle filter on hw0's fine cases
 #: with robot noise 0.1 and range noise 0.1 m.
 MEAN_ERROR_BOUND = 0.03
 
