@@ -107,3 +107,30 @@ def test_readme_links_point_at_existing_pages_and_headings():
         if anchor:
             headings = re.findall(r"^#+ (.+?)\s*$", path.read_text(), re.M)
             assert anchor in {_slug(h) for h in headings}, f"README links to {link}: no such heading"
+
+
+def test_ci_runs_the_readme_set_up_commands():
+    """README's two set-up commands are the ones .ci/run runs (CI adds only an --out folder)."""
+    from tests.doc_examples import blocks
+
+    install, tests = [b.code.strip() for b in blocks(ROOT / "README.md", section="Install and run",
+                                                     language="bash")]
+    ci = [line.strip() for line in (ROOT / ".ci/run").read_text().splitlines()]
+    assert install + " --out .ci-out" in ci
+    assert tests in ci
+
+
+def test_readme_plugin_table_lists_every_built_in_plugin():
+    """README's table of plugins names exactly the entry points navfw's pyproject.toml declares."""
+    import re
+    import tomllib
+
+    groups = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["entry-points"]
+    declared = {(group.removeprefix("navfw.").removesuffix("s"), name)
+                for group, names in groups.items() if group.startswith("navfw.") for name in names}
+    section = (ROOT / "README.md").read_text().split("## Built-in plugins\n", 1)[1].split("\n## ", 1)[0]
+    listed = {(row.split("|")[1].strip(), name) for row in section.splitlines()
+              if re.match(r"\| (world|planner|robot|controller|estimator) \|", row)
+              for name in re.findall(r"`([\w-]+)`", row.split("|")[2])}
+    assert declared - listed == set(), f"README's plugin table lacks {sorted(declared - listed)}"
+    assert listed - declared == set(), f"README's plugin table lists unknown {sorted(listed - declared)}"
