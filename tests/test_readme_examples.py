@@ -78,8 +78,11 @@ def test_results_page_lists_exactly_the_keys_a_run_writes():
     table = (ROOT / "docs/results.md").read_text().split("| key | meaning |", 1)[1]
     documented = {key for row in table.splitlines() if row.startswith("| `")
                   for key in re.findall(r"`(\w+)`", row.split("|")[1])}
-    assert written - documented == set(), f"docs/results.md does not describe {written - documented}"
-    assert documented - written == set(), f"docs/results.md describes keys a run does not write: {documented - written}"
+    assert written - documented == set(), (
+        f"result.json has keys docs/results.md does not describe: {sorted(written - documented)}; "
+        "add a row for each to its table")
+    assert documented - written == set(), (
+        f"docs/results.md describes keys a run no longer writes: {sorted(documented - written)}")
 
 
 def _slug(heading: str) -> str:
@@ -132,5 +135,9 @@ def test_readme_plugin_table_lists_every_built_in_plugin():
     listed = {(row.split("|")[1].strip(), name) for row in section.splitlines()
               if re.match(r"\| (world|planner|robot|controller|estimator) \|", row)
               for name in re.findall(r"`([\w-]+)`", row.split("|")[2])}
-    assert declared - listed == set(), f"README's plugin table lacks {sorted(declared - listed)}"
-    assert listed - declared == set(), f"README's plugin table lists unknown {sorted(listed - declared)}"
+    assert declared - listed == set(), (
+        f"README.md's 'Built-in plugins' table lacks {sorted(declared - listed)}: add them (one line "
+        "per plugin or family)")
+    assert listed - declared == set(), (
+        f"README.md's 'Built-in plugins' table lists plugins pyproject.toml does not declare: "
+        f"{sorted(listed - declared)}")
