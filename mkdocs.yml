@@ -71,6 +71,7 @@ nav:
       - Measurements: measurements.md
   - Writing plugins:
       - Plugin examples: plugin-examples.md
+      - The plugin contract: plugin-contract.md
   - API reference:
       - Interfaces: api/interfaces.md
       - Types: api/types.md
