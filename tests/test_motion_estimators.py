@@ -15,7 +15,7 @@ from navfw.runner import PluginChoice, RunConfig, run
 from navfw.grid import Bounds
 from navfw.types import Command, RobotState
 
-#: The documented bound (README): mean position error of the particle filter on hw0's fine cases
+#: The documented bound (docs/robots-controllers.md): mean position error of the particle filter on hw0's fine cases
 #: with robot noise 0.1 and range noise 0.1 m.
 MEAN_ERROR_BOUND = 0.03
 
