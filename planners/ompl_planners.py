@@ -1,7 +1,7 @@
 """OMPL's geometric planners as navfw planners: RRT*, PRM and every other one the wheel exposes.
 
 Each named planner (rrtstar, prm, ...) declares its important OMPL parameters; every other
-scalar setter the installed OMPL class has (found by introspection, see ompl_bridge.tunables)
+scalar setter the installed OMPL class has (found by introspection, see navfw.planners.ompl.discovery.tunables)
 is accepted too, so `--set planner.<name>=...` reaches all of OMPL's knobs. The generic `ompl`
 planner reaches any geometric planner class of the installed OMPL by `--set planner.algorithm=...`.
 OMPL itself is imported only when a planner is built or run.
@@ -20,7 +20,8 @@ from navfw import errors
 from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from planners import ompl_bridge as bridge
+from navfw.planners.ompl import callbacks, discovery, logbridge, readout, seeding
+from navfw.planners.ompl import query as omplquery
 
 
 @dataclass(frozen=True)
@@ -63,14 +64,14 @@ class OmplPlanner(Planner):
         extra = {k: v for k, v in params.items() if k not in declared}
         self.params = build(self.Params, own, owner=self.label())
         self.ompl_name = self.resolve_class_name()
-        cls = bridge.planner_class(self.ompl_name, self.label())
-        self.threaded = bridge.polls_from_helper_thread(cls)
+        cls = discovery.planner_class(self.ompl_name, self.label())
+        self.threaded = discovery.polls_from_helper_thread(cls)
         if self.threaded and self.params.iterations is not None:
             raise errors.ParameterError(
                 f"{self.label()}.iterations: OMPL {self.ompl_name} polls its termination condition "
                 "from a helper thread, where a Python iteration counter would deadlock; it stops "
                 "on time_limit only (so its runs are not bit-reproducible)")
-        tunables = bridge.tunables(cls)
+        tunables = discovery.tunables(cls)
         self.ompl_settings: dict[str, Any] = {}
         for name, value in as_dict(self.params).items():
             if name in _COMMON or name == "algorithm" or value is None:
@@ -98,7 +99,7 @@ class OmplPlanner(Planner):
         if not cls.ompl_class:
             return declared
         try:
-            tunables = bridge.tunables(bridge.planner_class(cls.ompl_class, cls.label()))
+            tunables = discovery.tunables(discovery.planner_class(cls.ompl_class, cls.label()))
         except errors.PluginLoadError:
             return declared
         names = {s.name for s in declared}
@@ -113,29 +114,29 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         started = time.perf_counter()
-        cls = bridge.planner_class(self.ompl_name, self.label())
+        cls = discovery.planner_class(self.ompl_name, self.label())
         if self.threaded and problem.world.has_terrain:
             raise errors.BadInput(
                 f"{self.label()}: OMPL {self.ompl_name} evaluates the objective on a helper thread, "
                 "where navfw's Python terrain-cost objective would deadlock; use rrtstar, "
                 "bitstar or fmt on worlds with terrain costs")
-        seed_info = bridge.seed_rng(problem.seed)
-        query = bridge.build_query(problem, self.params.resolution)
+        seed_info = seeding.seed_rng(problem.seed)
+        query = omplquery.build_query(problem, self.params.resolution)
         planner = cls(query.si)
         try:
             return self._run(planner, cls, query, problem, started, seed_info)
         finally:
-            bridge.release(query, planner)
+            readout.release(query, planner)
 
-    def _run(self, planner: Any, cls: type, query: bridge.OmplQuery, problem: Problem,
+    def _run(self, planner: Any, cls: type, query: omplquery.OmplQuery, problem: Problem,
              started: float, seed_info: dict[str, Any]) -> Plan:
-        ob, _, _ = bridge.modules()
+        ob, _, _ = discovery.modules()
         self._configure(planner, cls)
         # time_limit bounds the whole call: OMPL gets what setup left, minus a reserve for
         # reading back the path and the tree (PlannerData of a big PRM roadmap takes ~0.1 s).
         limit = self.params.time_limit
         reserve = min(0.1 * limit, 0.2)
-        budget = bridge.Budget(limit - reserve - (time.perf_counter() - started),
+        budget = omplquery.Budget(limit - reserve - (time.perf_counter() - started),
                                self.params.iterations, query.counters)
         try:
             planner.setProblemDefinition(query.pdef)
@@ -153,7 +154,7 @@ class OmplPlanner(Planner):
             raise errors.PluginCrashed(
                 f"{self.label()} (OMPL {self.ompl_name}) raised {type(exc).__name__}: {exc}") from exc
         finally:
-            bridge.forward_log()
+            logbridge.forward_log()
         exc = query.counters.error
         if isinstance(exc, KeyboardInterrupt):
             raise exc
@@ -167,7 +168,7 @@ class OmplPlanner(Planner):
         return plan
 
     def _configure(self, planner: Any, cls: type) -> None:
-        tunables = bridge.tunables(cls)
+        tunables = discovery.tunables(cls)
         for name, value in self.ompl_settings.items():
             t = tunables[name]
             try:
@@ -177,11 +178,11 @@ class OmplPlanner(Planner):
                     f"{self.label()}.{name}={value!r}: OMPL {self.ompl_name}.{t.setter} refused it: "
                     f"{exc}") from exc
 
-    def _to_plan(self, ompl_status: str, query: bridge.OmplQuery, planner: Any,
-                 budget: bridge.Budget, problem: Problem) -> Plan:
+    def _to_plan(self, ompl_status: str, query: omplquery.OmplQuery, planner: Any,
+                 budget: omplquery.Budget, problem: Problem) -> Plan:
         p = self.params
         pdef = query.pdef
-        vertices, edges = bridge.planner_graph(query.si, planner)
+        vertices, edges = readout.planner_graph(query.si, planner)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
                           iterations=budget.iterations_run)
@@ -200,7 +201,7 @@ class OmplPlanner(Planner):
                         message=f"OMPL {self.ompl_name} found no path ({ompl_status.lower()}) "
                                 f"within {_budget_words(p, budget)}")
         path = pdef.getSolutionPath()
-        raw = bridge.path_points(path)
+        raw = readout.path_points(path)
         raw_cost = float(path.cost(query.objective).value())
         cost, points, used = raw_cost, raw, "raw"
         stats.extra["raw_cost"] = raw_cost
@@ -215,7 +216,7 @@ class OmplPlanner(Planner):
             # OMPL's vertex reduction is geometric; under a terrain objective it can make the
             # cost worse, and then the raw path is kept.
             if simplified_cost <= raw_cost:
-                points, cost, used = bridge.path_points(simplified), simplified_cost, "simplified"
+                points, cost, used = readout.path_points(simplified), simplified_cost, "simplified"
         stats.extra["cost_used"] = used
         approximate = bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution()
         repaired = _repair_start(points, problem)
@@ -275,7 +276,7 @@ def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
     world = problem.world
     if world.has_terrain:
         step = world.default_resolution / 2
-        return sum(bridge.segment_terrain_cost(world.terrain_cost, a, b, step)
+        return sum(callbacks.segment_terrain_cost(world.terrain_cost, a, b, step)
                    for a, b in zip(points, points[1:]))
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
@@ -284,7 +285,7 @@ def _drawing(vertices: np.ndarray, edges: np.ndarray) -> PlanDrawing:
     return PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)), vertices=vertices)
 
 
-def _budget_words(p: OmplParams, budget: bridge.Budget) -> str:
+def _budget_words(p: OmplParams, budget: omplquery.Budget) -> str:
     text = f"{p.time_limit:g} s"
     if p.iterations is not None:
         text += f" / {p.iterations} iterations"
@@ -526,7 +527,7 @@ class AnyOmpl(OmplPlanner):
     Params = GenericParams
 
     def resolve_class_name(self) -> str:
-        classes = bridge.geometric_planners()
+        classes = discovery.geometric_planners()
         if self.params.algorithm not in classes:  # the user's value, not a broken plugin: exit 2
             from navfw.params import suggest
 

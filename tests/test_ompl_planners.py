@@ -130,7 +130,7 @@ def test_a_free_straight_line_is_found_as_start_to_goal(name):
 
 
 def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
-    from planners import ompl_bridge
+    from navfw.planners.ompl import discovery as ompl_bridge
     from navfw.planners.ompl_planners import named_planners
 
     classes = ompl_bridge.geometric_planners()
@@ -149,7 +149,7 @@ def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
 
 def test_named_entry_points_and_a_class_missing_from_ompl():
     from navfw import registry
-    from planners import ompl_bridge
+    from navfw.planners.ompl import discovery as ompl_bridge
     from navfw.planners.ompl_planners import OmplPlanner
 
     named = {n: registry.load("planner", n) for n in registry.names("planner")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import navfw
-from navfw.planners.ompl_bridge import segment_terrain_cost
+from navfw.planners.ompl.callbacks import segment_terrain_cost
 
 SCENE = """bounds = [0.0, 10.0, 0.0, 8.0]
 [[terrain]]

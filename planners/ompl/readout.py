@@ -1,0 +1,54 @@
+"""Reading OMPL's answers back: path states, the planner's graph, releasing what it holds."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from navfw.planners.ompl.discovery import modules
+from navfw.planners.ompl.query import OmplQuery
+
+
+def path_points(path: Any) -> list[tuple[float, float]]:
+    """The states of an OMPL PathGeometric as (x, y) tuples."""
+    out = []
+    for i in range(path.getStateCount()):
+        s = path.getState(i)
+        out.append((float(s[0]), float(s[1])))
+    return out
+
+
+def planner_graph(si: Any, planner: Any) -> tuple[Any, Any]:
+    """(vertices (N, 2), edges (E, 2) index pairs, each undirected edge once) of the planner's
+    tree or roadmap, read from OMPL's PlannerData."""
+    import numpy as np
+
+    ob, _, _ = modules()
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    n = data.numVertices()
+    coords: list[float] = []
+    src: list[int] = []
+    dst: list[int] = []
+    get_vertex, get_edges = data.getVertex, data.getEdges
+    for i in range(n):
+        s = get_vertex(i).getState()
+        coords += (s[0], s[1])
+        out = get_edges(i)
+        if out:
+            dst += out
+            src += [i] * len(out)
+    vertices = np.array(coords, dtype=float).reshape(-1, 2)
+    if not src:
+        return vertices, np.empty((0, 2), dtype=np.int64)
+    a, b = np.array(src, dtype=np.int64), np.array(dst, dtype=np.int64)
+    keys = np.unique(np.minimum(a, b) * n + np.maximum(a, b))
+    return vertices, np.stack([keys // n, keys % n], axis=1)
+
+
+def release(query: OmplQuery, planner: Any) -> None:
+    """Drop what OMPL holds of this query (solutions, tree) so no C++ <-> Python reference
+    cycle survives the plan; nanobind would report such objects as leaked at exit."""
+    planner.clear()
+    query.pdef.clearSolutionPaths()
+    query.pdef.clearStartStates()
+    query.pdef.clearGoal()
