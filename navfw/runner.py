@@ -140,6 +140,8 @@ def build(config: RunConfig) -> Pipeline:
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice("unicycle")
         robot = registry.create("robot", rc.name, **rc.params)
+        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
+            planner.use_robot(robot)
     if mode != "plan":
         cc = config.controller or PluginChoice("p")
         controller = registry.create("controller", cc.name, **cc.params)

@@ -20,7 +20,7 @@ from navfw import errors
 from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from navfw.planners.ompl import callbacks, discovery, logbridge, readout, seeding
+from navfw.planners.ompl import callbacks, discovery, logbridge, readout, seeding, spaces
 from navfw.planners.ompl import query as omplquery
 
 
@@ -38,6 +38,11 @@ class OmplParams(PlannerParams):
     resolution: float | None = param(None, "motion-check step in metres on worlds without a "
                                      "motion query (none = half the world's resolution)",
                                      type=float, low=1e-6)
+    space: str = param("r2", "state space: r2 (position only), se2 (position + heading, turns "
+                       "on the spot), dubins (forward arcs of turning_radius), reeds-shepp "
+                       "(forward and reverse arcs); see docs/se2.md", choices=spaces.SPACES)
+    turning_radius: float | None = param(None, "minimum turning radius in metres for dubins and "
+                                         "reeds-shepp (none = the robot's)", type=float, low=0.0)
 
 
 _COMMON = frozenset(f.name for f in fields(OmplParams))
@@ -88,9 +93,29 @@ class OmplPlanner(Planner):
                 raise errors.ParameterError(unknown_message(self.label(), name, valid))
             self.ompl_settings[name] = tunables[name].spec().convert(value, self.label())
 
+        self.robot: Any = None
+        spaces.check_planner_fits(spaces.SpaceChoice(self.params.space), self.ompl_name,
+                                  self.label())
+
     def resolve_class_name(self) -> str:
         """The OMPL class this planner runs."""
         return self.ompl_class
+
+    def use_robot(self, robot: Any) -> None:
+        """The run's robot: its turning radius and initial heading serve the oriented spaces."""
+        self.robot = robot
+
+    def space_choice(self) -> spaces.SpaceChoice:
+        """The state space to search, with its turning radius resolved (BadInput when none)."""
+        kind = self.params.space
+        return spaces.SpaceChoice(kind, spaces.resolve_turning_radius(
+            kind, self.params.turning_radius, self.robot, self.label()))
+
+    def start_heading(self) -> float | None:
+        """The heading the robot starts with (for a start pose without one), if a robot is known."""
+        if self.robot is None:
+            return None
+        return float(getattr(self.robot.params, "heading", 0.0))
 
     @classmethod
     def param_specs(cls) -> tuple[ParamSpec, ...]:
@@ -120,8 +145,9 @@ class OmplPlanner(Planner):
                 f"{self.label()}: OMPL {self.ompl_name} evaluates the objective on a helper thread, "
                 "where navfw's Python terrain-cost objective would deadlock; use rrtstar, "
                 "bitstar or fmt on worlds with terrain costs")
+        choice = self.space_choice()
         seed_info = seeding.seed_rng(problem.seed)
-        query = omplquery.build_query(problem, self.params.resolution)
+        query = omplquery.build_query(problem, self.params.resolution, choice, self.start_heading())
         planner = cls(query.si)
         try:
             return self._run(planner, cls, query, problem, started, seed_info)
@@ -182,13 +208,16 @@ class OmplPlanner(Planner):
                  budget: omplquery.Budget, problem: Problem) -> Plan:
         p = self.params
         pdef = query.pdef
-        vertices, edges = readout.planner_graph(query.si, planner)
+        read = spaces.reader(query.choice) if query.choice.oriented else None
+        vertices, edges = readout.planner_graph(query.si, planner, read)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
                           iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=self.ompl_name, ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, objective=query.objective_name,
-                           motion_check=query.motion_check)
+                           motion_check=query.motion_check, space=query.choice.kind)
+        if query.choice.turning_radius:
+            stats.extra["turning_radius"] = query.choice.turning_radius
         drawing = _drawing(vertices, edges)
         if not pdef.hasSolution():
             status = PlanStatus.TIMEOUT if ompl_status in ("TIMEOUT", "APPROXIMATE_SOLUTION") \
@@ -201,6 +230,8 @@ class OmplPlanner(Planner):
                         message=f"OMPL {self.ompl_name} found no path ({ompl_status.lower()}) "
                                 f"within {_budget_words(p, budget)}")
         path = pdef.getSolutionPath()
+        if query.choice.oriented:
+            return self._oriented_plan(path, query, stats, drawing, problem, budget)
         raw = readout.path_points(path)
         raw_cost = float(path.cost(query.objective).value())
         cost, points, used = raw_cost, raw, "raw"
@@ -245,6 +276,40 @@ class OmplPlanner(Planner):
                         f"OMPL {self.ompl_name} only reached {gap:.3g} m from the goal within "
                         f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
         return Plan(PlanStatus.SOLVED, waypoints, cost, stats, drawing)
+
+    def _oriented_plan(self, path: Any, query: omplquery.OmplQuery, stats: PlanStats,
+                       drawing: PlanDrawing, problem: Problem, budget: omplquery.Budget) -> Plan:
+        """An SE(2) / Dubins / Reeds-Shepp solution as rows [x, y, theta] along its curves."""
+        from ompl import geometric as og
+
+        p = self.params
+        pdef = query.pdef
+        stats.extra["raw_cost"] = float(path.cost(query.objective).value())
+        chosen = path
+        if p.simplify:
+            simplified = og.PathGeometric(path)
+            og.PathSimplifier(query.si, pdef.getGoal(), query.objective).simplifyMax(simplified)
+            stats.extra["simplified_cost"] = float(simplified.cost(query.objective).value())
+            if stats.extra["simplified_cost"] <= stats.extra["raw_cost"]:
+                chosen = simplified
+        stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
+        rows = readout.pose_rows(chosen, spaces.reader(query.choice), query.check_step)
+        stats.extra["readout_step"] = query.check_step
+        cost = float(np.sum(np.hypot(*np.diff(rows[:, :2], axis=0).T))) if len(rows) > 1 else 0.0
+        if math.dist(rows[0, :2], problem.start) > 1e-9:
+            return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
+                        message=f"OMPL {self.ompl_name} returned a path that does not begin at the "
+                                f"start (it begins at {tuple(rows[0, :2])})")
+        if bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution():
+            gap = float(pdef.getSolutionDifference())
+            stats.extra.update(approximate=True, goal_gap=gap)
+            if p.allow_approximate:
+                return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing,
+                            f"approximate solution accepted (ends {gap:.3g} from the goal pose)")
+            return Plan(PlanStatus.APPROXIMATE, rows, cost, stats, drawing,
+                        f"OMPL {self.ompl_name} only reached {gap:.3g} from the goal pose within "
+                        f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
+        return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing)
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return SamplingSession(self, problem, initial)

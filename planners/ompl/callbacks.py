@@ -139,3 +139,42 @@ def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float]
         t = (k + 0.5) / n
         total += float(terrain((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
     return total * length / n
+
+
+def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:
+    """(x, y, theta) -> what the robot's footprint hits there, or None.
+
+    A disc (or no footprint) asks the world the 0.1 way, world.collision(point, radius), which
+    every world answers; a polygon asks world.collision(Pose, footprint) (the 0.2 contract).
+    """
+    world = problem.world
+    footprint = getattr(problem, "footprint", None)
+    radius = getattr(footprint, "radius", None)
+    if footprint is None or radius is not None:
+        r = float(radius) if radius is not None else float(problem.radius)
+        collision = world.collision
+        return lambda x, y, theta: collision((x, y), r)
+    from navfw.pose import Pose
+
+    return lambda x, y, theta: world.collision(Pose(x, y, theta), footprint)
+
+
+def pose_validity_checker(problem: Problem, counters: Counters,
+                          read: Callable[[Any], tuple[float, float, float]]) -> Callable[[Any], bool]:
+    """state -> bool for an oriented space: the footprint at (x, y, heading) is free.
+
+    Same contract as `validity_checker`: a real bool, world exceptions recorded and re-raised
+    after solve().
+    """
+    collide = footprint_collision(problem)
+
+    def is_valid(state: Any) -> bool:
+        counters.states += 1
+        try:
+            return collide(*read(state)) is None
+        except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
+            if counters.error is None:
+                counters.error = exc
+            return False
+
+    return is_valid

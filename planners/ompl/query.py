@@ -6,22 +6,27 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+from navfw.planners.ompl import spaces
 from navfw.planners.ompl.callbacks import (Counters, motion_validator_class,
-                                           terrain_objective_class, validity_checker)
+                                           pose_validity_checker, terrain_objective_class,
+                                           validity_checker)
 from navfw.planners.ompl.discovery import modules
 from navfw.types import Problem
 
 
 @dataclass
 class OmplQuery:
-    """A navfw Problem expressed in OMPL: R^2 over the world's bounds, checkers, objective."""
+    """A navfw Problem expressed in OMPL: the space over the world's bounds, checkers, objective."""
 
     si: Any
     pdef: Any
     objective: Any
     counters: Counters
-    motion_check: str          # "world" or "discretised"
+    motion_check: str          # "world", "discretised", "dubins" or "reeds-shepp"
     objective_name: str        # "path_length" or "terrain_integral"
+    choice: spaces.SpaceChoice = spaces.SpaceChoice()
+    #: The largest motion-check step in metres (oriented spaces: the path readout step too).
+    check_step: float = 0.0
 
     def checked_motions(self) -> int:
         """Motion checks made (ours when the world answers them, else OMPL's count)."""
@@ -30,26 +35,27 @@ class OmplQuery:
         return int(self.si.getCheckedMotionCount())
 
 
-def build_query(problem: Problem, resolution: float | None) -> OmplQuery:
-    """Space, SpaceInformation and ProblemDefinition for `problem` (after seed_rng)."""
+def build_query(problem: Problem, resolution: float | None,
+                choice: spaces.SpaceChoice = spaces.SpaceChoice(),
+                start_heading: float | None = None) -> OmplQuery:
+    """Space, SpaceInformation and ProblemDefinition for `problem` (after seed_rng).
+
+    `start_heading` stands in for a start pose without a heading (the robot's initial one);
+    a start or goal still without one gets every heading of spaces.headings(None).
+    """
+    if choice.oriented:
+        return _oriented_query(problem, resolution, choice, start_heading)
     ob, _, _ = modules()
     world = problem.world
-    b = world.bounds
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0, b.xmin)
-    bounds.setHigh(0, b.xmax)
-    bounds.setLow(1, b.ymin)
-    bounds.setHigh(1, b.ymax)
-    space.setBounds(bounds)
+    space = spaces.make_space(choice, world.bounds)
     si = ob.SpaceInformation(space)
     counters = Counters()
     si.setStateValidityChecker(validity_checker(problem, counters))
+    step = resolution if resolution is not None else world.default_resolution / 2
     if world.has_motion_query:
         si.setMotionValidator(motion_validator_class()(si, problem, counters))
         motion_check = "world"
     else:
-        step = resolution if resolution is not None else world.default_resolution / 2
         si.setStateValidityCheckingResolution(min(1.0, step / space.getMaximumExtent()))
         motion_check = "discretised"
     si.setup()
@@ -59,15 +65,69 @@ def build_query(problem: Problem, resolution: float | None) -> OmplQuery:
     goal[0], goal[1] = problem.goal
     pdef.setStartAndGoalStates(start, goal, _goal_tolerance(world))
     if world.has_terrain:
-        step = world.default_resolution / 2
-        objective = terrain_objective_class()(si, world.terrain_cost, step,
-                                               getattr(world, "terrain_costs", None))
+        tstep = world.default_resolution / 2
+        objective = terrain_objective_class()(si, world.terrain_cost, tstep,
+                                              getattr(world, "terrain_costs", None))
         objective_name = "terrain_integral"
     else:
         objective = ob.PathLengthOptimizationObjective(si)
         objective_name = "path_length"
     pdef.setOptimizationObjective(objective)
-    return OmplQuery(si, pdef, objective, counters, motion_check, objective_name)
+    return OmplQuery(si, pdef, objective, counters, motion_check, objective_name, choice, step)
+
+
+def oriented_check_step(problem: Problem, resolution: float | None) -> float:
+    """Motion-check step in metres on SE(2): the resolution, and at most 1/10 of the
+    footprint's smallest dimension (so a sampled check cannot step over a thin obstacle
+    corner by more than a tenth of the robot)."""
+    world = problem.world
+    step = resolution if resolution is not None else world.default_resolution / 2
+    footprint = getattr(problem, "footprint", None)
+    smallest = float(getattr(footprint, "smallest_dimension", 0.0) or 0.0) if footprint is not None \
+        else 2.0 * float(problem.radius)
+    if smallest > 0.0:
+        step = min(step, smallest / 10.0)
+    return step
+
+
+def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.SpaceChoice,
+                    start_heading: float | None) -> OmplQuery:
+    ob, _, _ = modules()
+    world = problem.world
+    space = spaces.make_space(choice, world.bounds)
+    si = ob.SpaceInformation(space)
+    counters = Counters()
+    read = spaces.reader(choice)
+    si.setStateValidityChecker(pose_validity_checker(problem, counters, read))
+    step = oriented_check_step(problem, resolution)
+    # OMPL counts the resolution as a fraction of the space's extent, which for SE(2) includes
+    # the heading's share; the xy extent is what the step is about.
+    b = world.bounds
+    xy_extent = ((b.xmax - b.xmin) ** 2 + (b.ymax - b.ymin) ** 2) ** 0.5
+    si.setStateValidityCheckingResolution(min(1.0, step / max(space.getMaximumExtent(), xy_extent)))
+    validator = spaces.motion_validator(choice, si)
+    if validator is not None:
+        si.setMotionValidator(validator)
+    si.setup()
+    pdef = ob.ProblemDefinition(si)
+    theta0 = getattr(problem.start, "theta", None)
+    if theta0 is None:
+        theta0 = start_heading
+    for theta in spaces.headings(theta0):
+        state = space.allocState()
+        spaces.write_state(choice, state, problem.start[0], problem.start[1], theta)
+        pdef.addStartState(state)
+    goal = ob.GoalStates(si)
+    for theta in spaces.headings(getattr(problem.goal, "theta", None)):
+        state = space.allocState()
+        spaces.write_state(choice, state, problem.goal[0], problem.goal[1], theta)
+        goal.addState(state)
+    goal.setThreshold(_goal_tolerance(world))
+    pdef.setGoal(goal)
+    objective = ob.PathLengthOptimizationObjective(si)
+    pdef.setOptimizationObjective(objective)
+    motion_check = choice.kind if validator is not None else "discretised"
+    return OmplQuery(si, pdef, objective, counters, motion_check, "path_length", choice, step)
 
 
 def _goal_tolerance(world: Any) -> float:

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any
+import math
+from typing import Any, Callable
 
 from navfw.planners.ompl.discovery import modules
 from navfw.planners.ompl.query import OmplQuery
@@ -17,7 +18,34 @@ def path_points(path: Any) -> list[tuple[float, float]]:
     return out
 
 
-def planner_graph(si: Any, planner: Any) -> tuple[Any, Any]:
+def pose_rows(path: Any, read: Callable[[Any], tuple[float, float, float]], step: float) -> Any:
+    """(N, 3) rows [x, y, theta] along an oriented OMPL path, interpolated along its curves
+    (OMPL's own Dubins / Reeds-Shepp / SE(2) interpolation) until no two consecutive rows are
+    more than `step` metres apart."""
+    import numpy as np
+
+    from ompl import geometric as og
+
+    dense = og.PathGeometric(path)
+
+    def rows() -> Any:
+        return np.array([read(dense.getState(i)) for i in range(dense.getStateCount())],
+                        dtype=float).reshape(-1, 3)
+
+    out = rows()
+    for _ in range(12):
+        gaps = np.hypot(*np.diff(out[:, :2], axis=0).T) if len(out) > 1 else np.zeros(0)
+        widest = float(gaps.max()) if len(gaps) else 0.0
+        if widest <= step:
+            break
+        count = int(math.ceil(len(out) * max(2.0, 1.05 * widest / step)))
+        dense.interpolate(count)
+        out = rows()
+    return out
+
+
+def planner_graph(si: Any, planner: Any,
+                  read: Callable[[Any], tuple[float, float, float]] | None = None) -> tuple[Any, Any]:
     """(vertices (N, 2), edges (E, 2) index pairs, each undirected edge once) of the planner's
     tree or roadmap, read from OMPL's PlannerData."""
     import numpy as np
@@ -32,7 +60,10 @@ def planner_graph(si: Any, planner: Any) -> tuple[Any, Any]:
     get_vertex, get_edges = data.getVertex, data.getEdges
     for i in range(n):
         s = get_vertex(i).getState()
-        coords += (s[0], s[1])
+        if read is None:
+            coords += (s[0], s[1])
+        else:
+            coords += read(s)[:2]
         out = get_edges(i)
         if out:
             dst += out

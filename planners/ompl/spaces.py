@@ -1,0 +1,128 @@
+"""The state spaces a geometric OMPL planner can search: R^2, SE(2), Dubins and Reeds-Shepp.
+
+`r2` is navfw's original point/disc planning. `se2` adds a free heading (straight-line
+interpolation, turning on the spot allowed). `dubins` (forward only) and `reeds-shepp`
+(forward and reverse) restrict motions to arcs of the turning radius and straight segments,
+so every returned path is drivable by a car-like robot. Dubins distances are asymmetric
+(d(a, b) != d(b, a)); planners that assume a symmetric metric (the asymptotically optimal
+and roadmap ones) are refused on it with one line that names the alternatives (see
+`DUBINS_REFUSED`; measured on OMPL 2.0.1: RRT*, Informed RRT*, SORRT* warn, AORRTC crashes with
+a segmentation fault, FMT*/BFMT* never connect, PRM's undirected roadmap edges would be
+driven backwards).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from navfw import errors
+
+SPACES = ("r2", "se2", "dubins", "reeds-shepp")
+#: Spaces whose states carry a heading.
+ORIENTED = ("se2", "dubins", "reeds-shepp")
+#: Spaces whose motions are arcs of a minimum turning radius.
+CURVED = ("dubins", "reeds-shepp")
+
+#: OMPL geometric planners that need a symmetric distance, so they cannot search Dubins paths.
+DUBINS_REFUSED = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar", "AORRTC", "PRM", "PRMstar",
+                            "FMT", "BFMT", "LazyPRM", "LazyPRMstar", "SPARS", "SPARStwo"})
+
+#: How many headings stand for "any heading" at a start or goal given without one.
+ANY_HEADING_SAMPLES = 16
+
+
+@dataclass(frozen=True)
+class SpaceChoice:
+    """Which space to search and, for the curved ones, the turning radius in metres."""
+
+    kind: str = "r2"
+    turning_radius: float = 0.0
+
+    @property
+    def oriented(self) -> bool:
+        return self.kind in ORIENTED
+
+
+def check_planner_fits(choice: SpaceChoice, ompl_name: str, owner: str) -> None:
+    """BadInput (one line) when `ompl_name` cannot search `choice`'s space."""
+    if choice.kind == "dubins" and ompl_name in DUBINS_REFUSED:
+        raise errors.BadInput(
+            f"{owner}: OMPL {ompl_name} needs a symmetric distance and Dubins paths are one-way "
+            "(forward only); use planner.space=reeds-shepp, or rrt, rrtconnect, kpiece1, bkpiece1, "
+            "lbkpiece1 or bitstar on dubins")
+
+
+def resolve_turning_radius(kind: str, given: float | None, robot: Any, owner: str) -> float:
+    """The turning radius for `kind`: the planner parameter, else the robot's; BadInput if none."""
+    if kind not in CURVED:
+        return 0.0
+    if given is not None:
+        if not given > 0.0:
+            raise errors.BadInput(f"{owner}.turning_radius: must be > 0 m, got {given}")
+        return float(given)
+    robot_radius = float(getattr(robot, "turning_radius", 0.0) or 0.0) if robot is not None else 0.0
+    if robot_radius > 0.0:
+        return robot_radius
+    who = f"the robot {getattr(robot, 'name', '') or type(robot).__name__!r} turns on the spot" \
+        if robot is not None else "no robot is given"
+    raise errors.BadInput(f"{owner}: planner.space={kind} needs a turning radius and {who}; set "
+                          "planner.turning_radius=R (metres) or use --robot bicycle")
+
+
+def make_space(choice: SpaceChoice, bounds: Any) -> Any:
+    """The OMPL state space for `choice` over the world's bounds."""
+    from ompl import base as ob
+
+    if choice.kind == "r2":
+        space = ob.RealVectorStateSpace(2)
+    elif choice.kind == "se2":
+        space = ob.SE2StateSpace()
+    elif choice.kind == "dubins":
+        space = ob.DubinsStateSpace(choice.turning_radius, False)
+    elif choice.kind == "reeds-shepp":
+        space = ob.ReedsSheppStateSpace(choice.turning_radius)
+    else:  # guarded by the parameter's choices
+        raise errors.BadInput(f"unknown state space {choice.kind!r} (one of {', '.join(SPACES)})")
+    rv = ob.RealVectorBounds(2)
+    rv.setLow(0, bounds.xmin)
+    rv.setHigh(0, bounds.xmax)
+    rv.setLow(1, bounds.ymin)
+    rv.setHigh(1, bounds.ymax)
+    space.setBounds(rv)
+    return space
+
+
+def motion_validator(choice: SpaceChoice, si: Any) -> Any | None:
+    """OMPL's validator that walks the Dubins / Reeds-Shepp curve (None: OMPL's default)."""
+    from ompl import base as ob
+
+    if choice.kind == "dubins":
+        return ob.DubinsMotionValidator(si)
+    if choice.kind == "reeds-shepp":
+        return ob.ReedsSheppMotionValidator(si)
+    return None
+
+
+def reader(choice: SpaceChoice) -> Callable[[Any], tuple[float, float, float]]:
+    """state -> (x, y, theta) for the space (theta 0.0 in R^2)."""
+    if choice.oriented:
+        return lambda s: (s.getX(), s.getY(), s.getYaw())
+    return lambda s: (s[0], s[1], 0.0)
+
+
+def write_state(choice: SpaceChoice, state: Any, x: float, y: float, theta: float) -> None:
+    """Set an allocated state of the space to (x, y, theta)."""
+    if choice.oriented:
+        state.setXY(x, y)
+        state.setYaw(theta)
+    else:
+        state[0], state[1] = x, y
+
+
+def headings(theta: float | None) -> list[float]:
+    """The heading itself, or ANY_HEADING_SAMPLES evenly spread ones for "any heading"."""
+    if theta is not None:
+        return [float(theta)]
+    return [-math.pi + 2.0 * math.pi * k / ANY_HEADING_SAMPLES for k in range(ANY_HEADING_SAMPLES)]
