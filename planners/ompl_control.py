@@ -1,0 +1,182 @@
+"""OMPL's control-based planners (ompl.control RRT, KPIECE1, EST) driving navfw's robot models.
+
+A plan is a control sequence: (v, w) commands held for whole robot time steps, found by
+propagating the run's robot (or `planner.robot`) through its own noise-free `step`. The plan's
+path is the state after every step ([x, y, theta] rows) and `stats.controls` lists the commands
+as [v, w, steps]: replayed open loop through the robot with zero noise they reach the goal
+region. OMPL 2.0.1's Python wheel declares SST and PDST but binds no constructor for them, so
+they cannot be created from Python and are not offered (docs/se2.md).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from navfw import errors
+from navfw.interfaces import Planner, PlannerParams
+from navfw.params import param
+from navfw.planners.ompl import control as ompl_control
+from navfw.planners.ompl import discovery, logbridge, readout, seeding
+from navfw.planners.ompl.query import Budget
+from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
+
+
+@dataclass(frozen=True)
+class ControlParams(PlannerParams):
+    """Budget, robot model, command box and goal region of the control planners."""
+
+    time_limit: float = param(5.0, "wall-clock budget in seconds (add iterations for "
+                              "bit-identical runs)", low=1e-6)
+    iterations: int | None = param(None, "stop after this many iterations (deterministic with "
+                                   "--seed; none = the time limit only)", type=int, low=1)
+    robot: str | None = param(None, "robot model to propagate (a robot plugin name with its "
+                              "default parameters; none = the run's robot, else unicycle)", type=str)
+    v_max: float | None = param(None, "largest commanded speed in m/s (none = the robot's cap, "
+                                "else 0.5)", type=float, low=1e-6)
+    w_max: float | None = param(None, "largest commanded turn rate in rad/s (none = the robot's "
+                                "cap, else v_max / turning radius, else 1.5)", type=float, low=1e-6)
+    reverse: bool = param(False, "allow negative speeds (if the robot can reverse)")
+    min_steps: int = param(1, "shortest control duration in robot time steps", low=1)
+    max_steps: int = param(10, "longest control duration in robot time steps", low=1)
+    goal_tolerance: float | None = param(None, "goal region radius in metres (none = 0.1 m, or "
+                                         "the world's resolution when coarser)", type=float, low=1e-6)
+    heading_tolerance: float = param(0.3, "goal heading tolerance in radians (goals with a "
+                                     "heading only)", low=1e-6, high=math.pi)
+    goal_bias: float | None = param(None, "probability of sampling the goal (none = OMPL: 0.05)",
+                                    type=float, low=0.0, high=1.0)
+
+
+class ControlPlanner(Planner):
+    """Base of the control planners: robot model, control query, budget and plan readout."""
+
+    Params: ClassVar[type] = ControlParams
+    #: The class name in ompl.control.
+    ompl_class: ClassVar[str] = ""
+
+    def __init__(self, **params: Any) -> None:
+        super().__init__(**params)
+        if self.params.min_steps > self.params.max_steps:
+            raise errors.ParameterError(f"{self.label()}.min_steps ({self.params.min_steps}) is "
+                                        f"above max_steps ({self.params.max_steps})")
+        self.run_robot: Any = None
+
+    def use_robot(self, robot: Any) -> None:
+        """The run's robot: the model propagated unless planner.robot names another."""
+        self.run_robot = robot
+
+    def model(self) -> Any:
+        """The noise-free robot model the plan is made for."""
+        from navfw import registry
+
+        if self.params.robot is not None:
+            robot = registry.create("robot", self.params.robot)
+        elif self.run_robot is not None:
+            robot = self.run_robot
+        else:
+            robot = registry.create("robot", "unicycle")
+        return ompl_control.noise_free(robot)
+
+    def solve(self, problem: Problem) -> Plan:
+        started = time.perf_counter()
+        ob, _, _ = discovery.modules()
+        from ompl import control as oc
+
+        p = self.params
+        robot = self.model()
+        heading = getattr(problem.start, "theta", None)
+        if heading is None:
+            heading = float(getattr(robot.params, "heading", 0.0))
+        tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
+            max(0.1, problem.world.default_resolution)
+        limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
+        seed_info = seeding.seed_rng(problem.seed)
+        query = ompl_control.build_control_query(problem, robot, limits, heading, tolerance,
+                                                 p.heading_tolerance)
+        planner = getattr(oc, self.ompl_class)(query.si)
+        try:
+            if p.goal_bias is not None:
+                planner.setGoalBias(p.goal_bias)
+            reserve = min(0.1 * p.time_limit, 0.2)
+            budget = Budget(p.time_limit - reserve - (time.perf_counter() - started),
+                            p.iterations, query.counters)
+            try:
+                planner.setProblemDefinition(query.pdef)
+                planner.setup()
+                status = planner.solve(ob.PlannerTerminationCondition(budget))
+            except Exception as exc:
+                raise errors.PluginCrashed(f"{self.label()} (OMPL control {self.ompl_class}) raised "
+                                           f"{type(exc).__name__}: {exc}") from exc
+            finally:
+                logbridge.forward_log()
+            exc = query.counters.error
+            if isinstance(exc, KeyboardInterrupt):
+                raise exc
+            if exc is not None:
+                raise errors.PluginCrashed(
+                    f"{problem.world.label()} or robot {robot.name!r} raised {type(exc).__name__} "
+                    f"while {self.label()} was planning: {exc}") from exc
+            plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
+        finally:
+            planner.clear()
+            query.pdef.clearSolutionPaths()
+            query.pdef.clearStartStates()
+            query.pdef.clearGoal()
+        plan.stats.time_s = time.perf_counter() - started
+        plan.stats.extra.update(seed_info)
+        return plan
+
+    def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
+                 budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
+        vertices, edges = readout.planner_graph(query.si, planner,
+                                                lambda s: (s[0].getX(), s[0].getY(), 0.0))
+        stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
+                          graph_states=len(vertices), iterations=budget.iterations_run)
+        stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
+                           stopped_by=budget.stopped_by, space="control", robot_model=robot.name,
+                           control_dt=query.dt, v_range=[limits.v_min, limits.v_max],
+                           w_max=limits.w_max)
+        drawing = PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)),
+                              vertices=vertices)
+        pdef = query.pdef
+        words = f"{self.params.time_limit:g} s" + (
+            f" / {self.params.iterations} iterations" if self.params.iterations else "") + \
+            f" (stopped by {budget.stopped_by.replace('_', ' ')})"
+        if not pdef.hasSolution():
+            return Plan(PlanStatus.TIMEOUT if ompl_status == "TIMEOUT" else PlanStatus.NO_PATH,
+                        stats=stats, drawing=drawing,
+                        message=f"OMPL control {self.ompl_class} found no control sequence "
+                                f"({ompl_status.lower()}) within {words}")
+        controls, rows = ompl_control.solution_controls(query, pdef.getSolutionPath())
+        stats.extra["controls"] = controls
+        stats.extra["duration_s"] = sum(c[2] for c in controls) * query.dt
+        cost = float(np.sum(np.hypot(*np.diff(rows[:, :2], axis=0).T))) if len(rows) > 1 else 0.0
+        if not pdef.hasExactSolution():
+            gap = float(pdef.getSolutionDifference())
+            stats.extra.update(approximate=True, goal_gap=gap)
+            return Plan(PlanStatus.APPROXIMATE, rows, cost, stats, drawing,
+                        f"OMPL control {self.ompl_class} only came within {gap:.3g} m of the goal "
+                        f"region within {words}")
+        return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing)
+
+
+class ControlRRT(ControlPlanner):
+    """OMPL control RRT: a tree of robot-model propagations (kinodynamic, not optimal)."""
+
+    ompl_class = "RRT"
+
+
+class ControlKPIECE1(ControlPlanner):
+    """OMPL control KPIECE1: projection-grid exploration with robot-model propagations."""
+
+    ompl_class = "KPIECE1"
+
+
+class ControlEST(ControlPlanner):
+    """OMPL control EST: expansive space trees with robot-model propagations."""
+
+    ompl_class = "EST"
