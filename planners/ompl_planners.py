@@ -293,7 +293,16 @@ class OmplPlanner(Planner):
             if stats.extra["simplified_cost"] <= stats.extra["raw_cost"]:
                 chosen = simplified
         stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
-        rows = readout.pose_rows(chosen, spaces.reader(query.choice), query.check_step)
+        rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice),
+                                query.check_step,
+                                query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0)
+        hit = _first_invalid_row(rows, query)
+        if hit is not None:
+            stats.extra["invalid_row"] = hit
+            return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
+                        message=f"OMPL {self.ompl_name}'s path passes a pose that collides "
+                                f"(row {hit} at {tuple(np.round(rows[hit], 4))}) between its "
+                                f"sampled motion checks; lower planner.resolution")
         stats.extra["readout_step"] = query.check_step
         cost = float(np.sum(np.hypot(*np.diff(rows[:, :2], axis=0).T))) if len(rows) > 1 else 0.0
         if math.dist(rows[0, :2], problem.start) > 1e-9:
@@ -313,6 +322,18 @@ class OmplPlanner(Planner):
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return SamplingSession(self, problem, initial)
+
+
+def _first_invalid_row(rows: np.ndarray, query: omplquery.OmplQuery) -> int | None:
+    """The index of the first returned pose whose footprint collides (OMPL's motion checks
+    are sampled, so a pose between two samples can clip a corner), or None."""
+    state = query.si.allocState()
+    checker = query.si.isValid
+    for i, (x, y, theta) in enumerate(rows):
+        spaces.write_state(query.choice, state, float(x), float(y), float(theta))
+        if not checker(state):
+            return i
+    return None
 
 
 def _repair_start(points: list[tuple[float, float]], problem: Problem) -> list[tuple[float, float]] | None:

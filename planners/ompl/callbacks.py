@@ -178,3 +178,44 @@ def pose_validity_checker(problem: Problem, counters: Counters,
             return False
 
     return is_valid
+
+
+@functools.lru_cache(maxsize=None)
+def curve_motion_validator_class() -> type:
+    ob, _, _ = modules()
+
+    class CurveMotionValidator(ob.MotionValidator):
+        """Motion validity on SE(2) / Dubins / Reeds-Shepp: the state validity checker at the
+        poses curves.motion_params picks (at most `step` apart, and every cusp), the very
+        poses the plan's rows are read at."""
+
+        def __init__(self, si: Any, step: float, turning_radius: float,
+                     read: Callable[[Any], tuple[float, float, float]], counters: Counters) -> None:
+            super().__init__(si)
+            _LIVE_CALLBACKS[0] += 1
+            self.si_ = si
+            self.space = si.getStateSpace()
+            self.step = step
+            self.turning_radius = turning_radius
+            self.read = read
+            self.counters = counters
+            self.work = self.space.allocState()
+
+        def __del__(self) -> None:
+            _LIVE_CALLBACKS[0] -= 1
+
+        def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
+            from navfw.planners.ompl.curves import motion_params
+
+            self.counters.motions += 1
+            si, space, work = self.si_, self.space, self.work
+            if not si.isValid(b):
+                return False
+            for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
+                                   work)[1:-1]:
+                space.interpolate(a, b, t, work)
+                if not si.isValid(work):
+                    return False
+            return True
+
+    return CurveMotionValidator

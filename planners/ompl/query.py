@@ -7,9 +7,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from navfw.planners.ompl import spaces
-from navfw.planners.ompl.callbacks import (Counters, motion_validator_class,
-                                           pose_validity_checker, terrain_objective_class,
-                                           validity_checker)
+from navfw.planners.ompl.callbacks import (Counters, curve_motion_validator_class,
+                                           motion_validator_class, pose_validity_checker,
+                                           terrain_objective_class, validity_checker)
 from navfw.planners.ompl.discovery import modules
 from navfw.types import Problem
 
@@ -27,10 +27,12 @@ class OmplQuery:
     choice: spaces.SpaceChoice = spaces.SpaceChoice()
     #: The largest motion-check step in metres (oriented spaces: the path readout step too).
     check_step: float = 0.0
+    #: Python callbacks OMPL holds (kept alive with the query).
+    keep: tuple[Any, ...] = ()
 
     def checked_motions(self) -> int:
         """Motion checks made (ours when the world answers them, else OMPL's count)."""
-        if self.motion_check == "world":
+        if self.motion_check in ("world", "poses"):
             return self.counters.motions
         return int(self.si.getCheckedMotionCount())
 
@@ -105,9 +107,10 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     b = world.bounds
     xy_extent = ((b.xmax - b.xmin) ** 2 + (b.ymax - b.ymin) ** 2) ** 0.5
     si.setStateValidityCheckingResolution(min(1.0, step / max(space.getMaximumExtent(), xy_extent)))
-    validator = spaces.motion_validator(choice, si)
-    if validator is not None:
-        si.setMotionValidator(validator)
+    # navfw's validator checks the poses the plan's rows are read at (cusps included)
+    validator = curve_motion_validator_class()(
+        si, step, choice.turning_radius if choice.kind == "reeds-shepp" else 0.0, read, counters)
+    si.setMotionValidator(validator)
     si.setup()
     pdef = ob.ProblemDefinition(si)
     theta0 = getattr(problem.start, "theta", None)
@@ -126,8 +129,8 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     pdef.setGoal(goal)
     objective = ob.PathLengthOptimizationObjective(si)
     pdef.setOptimizationObjective(objective)
-    motion_check = choice.kind if validator is not None else "discretised"
-    return OmplQuery(si, pdef, objective, counters, motion_check, "path_length", choice, step)
+    return OmplQuery(si, pdef, objective, counters, "poses", "path_length", choice, step,
+                     (validator,))
 
 
 def _goal_tolerance(world: Any) -> float:

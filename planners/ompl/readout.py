@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
+from navfw.planners.ompl.curves import motion_params
 from navfw.planners.ompl.discovery import modules
 from navfw.planners.ompl.query import OmplQuery
 
@@ -18,30 +19,22 @@ def path_points(path: Any) -> list[tuple[float, float]]:
     return out
 
 
-def pose_rows(path: Any, read: Callable[[Any], tuple[float, float, float]], step: float) -> Any:
-    """(N, 3) rows [x, y, theta] along an oriented OMPL path, interpolated along its curves
-    (OMPL's own Dubins / Reeds-Shepp / SE(2) interpolation) until no two consecutive rows are
-    more than `step` metres apart."""
+def pose_rows(path: Any, space: Any, read: Callable[[Any], tuple[float, float, float]],
+              step: float, turning_radius: float = 0.0) -> Any:
+    """(N, 3) rows [x, y, theta] along an oriented OMPL path, on its curves (the space's own
+    interpolation), no two consecutive rows more than `step` metres apart; the rows of each
+    motion are exactly the poses the motion validator checked (curves.motion_params)."""
     import numpy as np
 
-    from ompl import geometric as og
-
-    dense = og.PathGeometric(path)
-
-    def rows() -> Any:
-        return np.array([read(dense.getState(i)) for i in range(dense.getStateCount())],
-                        dtype=float).reshape(-1, 3)
-
-    out = rows()
-    for _ in range(12):
-        gaps = np.hypot(*np.diff(out[:, :2], axis=0).T) if len(out) > 1 else np.zeros(0)
-        widest = float(gaps.max()) if len(gaps) else 0.0
-        if widest <= step:
-            break
-        count = int(math.ceil(len(out) * max(2.0, 1.05 * widest / step)))
-        dense.interpolate(count)
-        out = rows()
-    return out
+    work = space.allocState()
+    rows: list[tuple[float, float, float]] = [read(path.getState(0))]
+    for i in range(path.getStateCount() - 1):
+        a, b = path.getState(i), path.getState(i + 1)
+        for t in motion_params(space, read, a, b, step, turning_radius, work)[1:-1]:
+            space.interpolate(a, b, t, work)
+            rows.append(read(work))
+        rows.append(read(b))
+    return np.array(rows, dtype=float).reshape(-1, 3)
 
 
 def planner_graph(si: Any, planner: Any,

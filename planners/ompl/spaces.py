@@ -8,7 +8,8 @@ so every returned path is drivable by a car-like robot. Dubins distances are asy
 and roadmap ones) are refused on it with one line that names the alternatives (see
 `DUBINS_REFUSED`; measured on OMPL 2.0.1: RRT*, Informed RRT*, SORRT* warn, AORRTC crashes with
 a segmentation fault, FMT*/BFMT* never connect, PRM's undirected roadmap edges would be
-driven backwards).
+driven backwards, and BKPIECE1/LBKPIECE1 check their goal tree's motions in the direction
+they are not driven: LBKPIECE1 returned a path through an obstacle).
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ CURVED = ("dubins", "reeds-shepp")
 
 #: OMPL geometric planners that need a symmetric distance, so they cannot search Dubins paths.
 DUBINS_REFUSED = frozenset({"RRTstar", "InformedRRTstar", "SORRTstar", "AORRTC", "PRM", "PRMstar",
-                            "FMT", "BFMT", "LazyPRM", "LazyPRMstar", "SPARS", "SPARStwo"})
+                            "FMT", "BFMT", "BKPIECE1", "LBKPIECE1", "LazyPRM", "LazyPRMstar",
+                            "SPARS", "SPARStwo"})
 
 #: How many headings stand for "any heading" at a start or goal given without one.
 ANY_HEADING_SAMPLES = 16
@@ -50,8 +52,8 @@ def check_planner_fits(choice: SpaceChoice, ompl_name: str, owner: str) -> None:
     if choice.kind == "dubins" and ompl_name in DUBINS_REFUSED:
         raise errors.BadInput(
             f"{owner}: OMPL {ompl_name} needs a symmetric distance and Dubins paths are one-way "
-            "(forward only); use planner.space=reeds-shepp, or rrt, rrtconnect, kpiece1, bkpiece1, "
-            "lbkpiece1 or bitstar on dubins")
+            "(forward only); use planner.space=reeds-shepp, or rrt, rrtconnect, kpiece1 or bitstar "
+            "on dubins")
 
 
 def resolve_turning_radius(kind: str, given: float | None, robot: Any, owner: str) -> float:
@@ -92,17 +94,6 @@ def make_space(choice: SpaceChoice, bounds: Any) -> Any:
     rv.setHigh(1, bounds.ymax)
     space.setBounds(rv)
     return space
-
-
-def motion_validator(choice: SpaceChoice, si: Any) -> Any | None:
-    """OMPL's validator that walks the Dubins / Reeds-Shepp curve (None: OMPL's default)."""
-    from ompl import base as ob
-
-    if choice.kind == "dubins":
-        return ob.DubinsMotionValidator(si)
-    if choice.kind == "reeds-shepp":
-        return ob.ReedsSheppMotionValidator(si)
-    return None
 
 
 def reader(choice: SpaceChoice) -> Callable[[Any], tuple[float, float, float]]:
