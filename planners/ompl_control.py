@@ -47,7 +47,8 @@ class ControlParams(PlannerParams):
                                          "the world's resolution when coarser)", type=float, low=1e-6)
     heading_tolerance: float = param(0.3, "goal heading tolerance in radians (goals with a "
                                      "heading only)", low=1e-6, high=math.pi)
-    goal_bias: float | None = param(None, "probability of sampling the goal (none = OMPL: 0.05)",
+    goal_bias: float | None = param(None, "probability of sampling the goal (none = OMPL: 0.05; "
+                                    "control-rrt only: the wheel binds no setter for the others)",
                                     type=float, low=0.0, high=1.0)
 
 
@@ -100,6 +101,9 @@ class ControlPlanner(Planner):
         planner = getattr(oc, self.ompl_class)(query.si)
         try:
             if p.goal_bias is not None:
+                if not hasattr(planner, "setGoalBias"):
+                    raise errors.ParameterError(f"{self.label()}.goal_bias: the installed OMPL's "
+                                                f"control {self.ompl_class} binds no setGoalBias()")
                 planner.setGoalBias(p.goal_bias)
             reserve = min(0.1 * p.time_limit, 0.2)
             budget = Budget(p.time_limit - reserve - (time.perf_counter() - started),
