@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import weakref
 from typing import Any, Callable
 
 from navfw.planners.ompl.discovery import modules
@@ -93,12 +94,14 @@ def terrain_objective_class() -> type:
         """
 
         def __init__(self, si: Any, terrain: Callable[[Any], float], step: float,
-                     batch: Callable[[Any], Any] | None = None) -> None:
+                     batch: Callable[[Any], Any] | None = None,
+                     plain: "PlainTerrain | None" = None) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.terrain = terrain
             self.step = step
             self.batch = batch
+            self.plain = plain
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
@@ -108,7 +111,7 @@ def terrain_objective_class() -> type:
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
             return ob.Cost(segment_terrain_cost(self.terrain, (a[0], a[1]), (b[0], b[1]), self.step,
-                                                self.batch))
+                                                self.batch, self.plain))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
             return ob.Cost(math.hypot(b[0] - a[0], b[1] - a[1]))
@@ -116,18 +119,138 @@ def terrain_objective_class() -> type:
     return TerrainObjective
 
 
+class PlainTerrain:
+    """Cells whose terrain cost is one known constant at every point (closed border included),
+    so the integral can skip asking the world there: the bulk of most motions.
+
+    Built from what the world's terrain is made of: an FCL scene's terrain shapes (a cell is
+    uniform when its centre is further than its half-diagonal from every shape's border, by
+    the shapes' signed distance; its cost is then the one `terrain_cost` gives) or a grid
+    world's cost layer (uniform when the cell and its 8 neighbours cost the same, so rounding
+    at a border cannot reach another value). Mixed cells are NaN and asked of the world.
+    Other worlds get no mask and every point is asked, as before.
+    """
+
+    def __init__(self, xmin: float, ymin: float, size: float, cost: Any) -> None:
+        import numpy as np
+
+        self.xmin, self.ymin, self.size = xmin, ymin, size
+        self.ny, self.nx = cost.shape
+        self.cost = cost
+        # summed-area table of cells that are not plain (cost != 1 or mixed): O(1) box test
+        table = np.zeros((self.ny + 1, self.nx + 1), dtype=np.int64)
+        table[1:, 1:] = np.cumsum(np.cumsum(~(cost == 1.0), axis=0), axis=1)
+        self.table = table.tolist()
+
+    def costs_at(self, points: Any) -> Any:
+        """The known cost at each of (N, 2) points, NaN where the world must be asked."""
+        import numpy as np
+
+        ix = np.floor((points[:, 0] - self.xmin) / self.size).astype(np.int64)
+        iy = np.floor((points[:, 1] - self.ymin) / self.size).astype(np.int64)
+        inside = (ix >= 0) & (iy >= 0) & (ix < self.nx) & (iy < self.ny)
+        out = np.full(len(points), np.nan)
+        out[inside] = self.cost[iy[inside], ix[inside]]
+        return out
+
+    def box_is_plain(self, x0: float, y0: float, x1: float, y1: float) -> bool:
+        """Whether every cell meeting the box [x0, x1] x [y0, y1] costs exactly 1 (and is inside)."""
+        s = self.size
+        i0, i1 = int((min(x0, x1) - self.xmin) // s), int((max(x0, x1) - self.xmin) // s)
+        j0, j1 = int((min(y0, y1) - self.ymin) // s), int((max(y0, y1) - self.ymin) // s)
+        if i0 < 0 or j0 < 0 or i1 >= self.nx or j1 >= self.ny:
+            return False
+        t = self.table
+        return t[j1 + 1][i1 + 1] - t[j0][i1 + 1] - t[j1 + 1][i0] + t[j0][i0] == 0
+
+    @classmethod
+    def of(cls, world: Any) -> "PlainTerrain | None":
+        """The mask for `world` (built once per world), or None for terrain of an unknown kind."""
+        try:
+            return _MASKS[world]
+        except (KeyError, TypeError):
+            pass
+        mask = cls._build(world)
+        try:
+            _MASKS[world] = mask
+        except TypeError:   # not weakly referenceable: no cache
+            pass
+        return mask
+
+    @classmethod
+    def _build(cls, world: Any) -> "PlainTerrain | None":
+        import numpy as np
+
+        scene = getattr(world, "scene", None)
+        regions = getattr(scene, "terrain", None)
+        if regions is not None and all(hasattr(r.shape, "signed_distance") for r in regions):
+            b = world.bounds
+            # cells of half the resolution: a narrower band of mixed cells along each border
+            # (finer cells cost more to build than they save on door.toml)
+            size = world.default_resolution / 2
+            nx = max(1, int(math.ceil((b.xmax - b.xmin) / size)))
+            ny = max(1, int(math.ceil((b.ymax - b.ymin) / size)))
+            xs = b.xmin + (np.arange(nx) + 0.5) * size
+            ys = b.ymin + (np.arange(ny) + 0.5) * size
+            centres = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+            margin = size * math.sqrt(0.5) * (1 + 1e-9) + 1e-9
+            cost = np.ones(len(centres))
+            mixed = np.zeros(len(centres), dtype=bool)
+            for region in regions:
+                sd = region.shape.signed_distance(centres)
+                mixed |= np.abs(sd) <= margin
+                inside = sd < -margin
+                cost[inside] = np.maximum(cost[inside], region.cost)
+            cost[mixed] = np.nan
+            return cls(b.xmin, b.ymin, size, cost.reshape(ny, nx))
+        layers = getattr(world, "layers", None)
+        grid = getattr(layers, "planning", None)
+        layer = getattr(grid, "cost", None)
+        if grid is not None and layer is not None:
+            layer = np.asarray(layer, dtype=float)
+            padded = np.pad(layer, 1, constant_values=np.nan)
+            ny, nx = layer.shape
+            same = np.ones(layer.shape, dtype=bool)
+            for dy in (0, 1, 2):
+                for dx in (0, 1, 2):
+                    same &= padded[dy:dy + ny, dx:dx + nx] == layer
+            return cls(grid.xmin, grid.ymin, grid.resolution, np.where(same, layer, np.nan))
+        return None
+
+
+_MASKS: "weakref.WeakKeyDictionary[Any, PlainTerrain | None]" = weakref.WeakKeyDictionary()
+
+
 def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float],
                          b: tuple[float, float], step: float,
-                         batch: Callable[[Any], Any] | None = None) -> float:
+                         batch: Callable[[Any], Any] | None = None,
+                         plain: PlainTerrain | None = None) -> float:
     """The integral of terrain cost along a->b by the midpoint rule with pieces <= step.
 
-    `batch` (a world's `terrain_costs(points)`, when it has one) evaluates every midpoint in
-    one call; the midpoints and the summation order are the same, so the result is identical.
+    `batch` (a world's `terrain_costs(points)`, when it has one) evaluates the midpoints in
+    one call; `plain` (a PlainTerrain) answers for midpoints in cells of one known cost
+    without asking the world. The midpoints and the summation order are the same either way, so the result
+    is bit-identical.
     """
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
         return 0.0
     n = max(1, int(math.ceil(length / step)))
+    if plain is not None and plain.box_is_plain(a[0], a[1], b[0], b[1]):
+        return float(n) * length / n      # what summing n costs of exactly 1.0 gives
+    if plain is not None:
+        import numpy as np
+
+        t = (np.arange(n) + 0.5) / n
+        points = np.column_stack((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t))
+        costs = plain.costs_at(points)
+        ask = np.isnan(costs)
+        if ask.any():
+            if batch is not None:
+                costs[ask] = np.asarray(batch(points[ask]), dtype=float)
+            else:
+                costs[ask] = [float(terrain((x, y))) for x, y in points[ask].tolist()]
+        return sum(costs.tolist()) * length / n
     if batch is not None:
         import numpy as np
 
