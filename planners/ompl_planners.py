@@ -170,6 +170,7 @@ class OmplPlanner(Planner):
             if self.threaded:
                 left = max(0.0, budget.deadline - time.perf_counter())
                 condition = ob.timedPlannerTerminationCondition(left)
+                query.counters.stop = condition.terminate   # Ctrl-C / a world error: stop now
                 budget.stopped_by = "time_limit_or_solution"
             else:
                 condition = ob.PlannerTerminationCondition(budget)

@@ -14,12 +14,22 @@ from navfw.types import Problem
 class Counters:
     """Validity and motion checks made, and the first exception a world callback raised."""
 
-    __slots__ = ("states", "motions", "error")
+    __slots__ = ("states", "motions", "error", "stop")
 
     def __init__(self) -> None:
         self.states = 0
         self.motions = 0
         self.error: BaseException | None = None
+        #: Stops the running solve() at once (a C++ condition's terminate, for planners whose
+        #: own stop condition navfw cannot poll from Python, such as the PRM family).
+        self.stop: Callable[[], None] | None = None
+
+    def record(self, exc: BaseException) -> None:
+        """Keep the first exception a callback raised (Ctrl-C included) and stop the solve."""
+        if self.error is None:
+            self.error = exc
+        if self.stop is not None:
+            self.stop()
 
 
 def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bool]:
@@ -33,12 +43,11 @@ def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bo
     radius = problem.radius
 
     def is_valid(state: Any) -> bool:
-        counters.states += 1
-        try:
+        try:   # everything inside: a Ctrl-C escaping into OMPL's threads would abort the process
+            counters.states += 1
             return collision((state[0], state[1]), radius) is None
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
-            if counters.error is None:
-                counters.error = exc
+            counters.record(exc)
             return False
 
     return is_valid
@@ -72,12 +81,11 @@ def motion_validator_class() -> type:
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             c = self.counters
-            c.motions += 1
             try:
+                c.motions += 1
                 return bool(self.motion_free((a[0], a[1]), (b[0], b[1]), self.radius))
             except BaseException as exc:  # noqa: BLE001
-                if c.error is None:
-                    c.error = exc
+                c.record(exc)
                 return False
 
     return WorldMotionValidator
@@ -292,12 +300,11 @@ def pose_validity_checker(problem: Problem, counters: Counters,
     collide = footprint_collision(problem)
 
     def is_valid(state: Any) -> bool:
-        counters.states += 1
         try:
+            counters.states += 1
             return collide(*read(state)) is None
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
-            if counters.error is None:
-                counters.error = exc
+            counters.record(exc)
             return False
 
     return is_valid
@@ -330,15 +337,19 @@ def curve_motion_validator_class() -> type:
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             from navfw.planners.ompl.curves import motion_params
 
-            self.counters.motions += 1
-            si, space, work = self.si_, self.space, self.work
-            if not si.isValid(b):
-                return False
-            for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
-                                   work)[1:-1]:
-                space.interpolate(a, b, t, work)
-                if not si.isValid(work):
+            try:
+                self.counters.motions += 1
+                si, space, work = self.si_, self.space, self.work
+                if not si.isValid(b):
                     return False
-            return True
+                for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
+                                       work)[1:-1]:
+                    space.interpolate(a, b, t, work)
+                    if not si.isValid(work):
+                        return False
+                return True
+            except BaseException as exc:  # noqa: BLE001
+                self.counters.record(exc)
+                return False
 
     return CurveMotionValidator

@@ -128,8 +128,7 @@ def propagator(robot: Any, keys: tuple[str, ...], dt: float, counters: Counters)
                 rs = step(rs, command, ZERO_NOISE)
             _write(result, rs, keys)
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
-            if counters.error is None:
-                counters.error = exc
+            counters.record(exc)
             result[0].setXY(state[0].getX(), state[0].getY())   # no motion; solve() then
             result[0].setYaw(state[0].getYaw())                  # stops and re-raises it
 
@@ -179,13 +178,12 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     collide = footprint_collision(problem)
 
     def is_valid(state: Any) -> bool:
-        counters.states += 1
         try:
+            counters.states += 1
             pose = state[0]
             return collide(pose.getX(), pose.getY(), pose.getYaw()) is None
         except BaseException as exc:  # noqa: BLE001
-            if counters.error is None:
-                counters.error = exc
+            counters.record(exc)
             return False
 
     si.setStateValidityChecker(is_valid)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from navfw import errors
 from navfw.planners.ompl.discovery import modules
 
 
@@ -14,6 +15,21 @@ class _SeedHistory:
 
 
 _SEEDS = _SeedHistory([])
+
+
+#: The seeds OMPL planners accept: OMPL seeds a 32-bit Mersenne twister and rejects 0, so it
+#: has 2^32 - 1 distinct seeds; navfw maps seed s to OMPL seed s + 1 one to one and refuses the
+#: rest (reducing them modulo 2^32 made --seed 1 and --seed 4294967296 the same run).
+MAX_SEED = 2**32 - 2
+
+
+def ompl_seed_of(seed: int) -> int:
+    """OMPL's seed for navfw seed `seed` (seed + 1); BadInput outside 0..MAX_SEED."""
+    seed = int(seed)
+    if not 0 <= seed <= MAX_SEED:
+        raise errors.BadInput(f"--seed {seed}: OMPL planners take seeds 0 to {MAX_SEED} "
+                              "(OMPL has 2^32 - 1 distinct seeds; navfw passes seed + 1)")
+    return seed + 1
 
 
 def seed_rng(seed: int) -> dict[str, Any]:
@@ -26,8 +42,8 @@ def seed_rng(seed: int) -> dict[str, Any]:
     fresh process. tests/test_ompl_planners.py checks that claim (seed 1, 2, 1 in one process
     against a fresh process). The history is recorded so a result says when this happened.
     """
+    ompl_seed = ompl_seed_of(seed)
     _, _, ou = modules()
-    ompl_seed = int(seed) % (2**32 - 1) + 1   # OMPL rejects 0
     reseeded = bool(_SEEDS.seeds)
     ou.RNG.setSeed(ompl_seed)
     _SEEDS.seeds.append(ompl_seed)
