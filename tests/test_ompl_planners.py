@@ -130,16 +130,16 @@ def test_a_free_straight_line_is_found_as_start_to_goal(name):
 
 
 def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
-    from navfw.planners.ompl import discovery as ompl_bridge
+    from navfw.planners.ompl import discovery
     from navfw.planners.ompl_planners import named_planners
 
-    classes = ompl_bridge.geometric_planners()
+    classes = discovery.geometric_planners()
     assert {"RRTstar", "PRM"} <= set(classes)
     assert set(classes) <= set(named_planners()) | set(classes)   # named ones are a subset
     case = Hw0World.cases["fine-a"]
     world = navfw.create("world", "hw0", **case.world_params)
     for ompl_name in classes:
-        threaded = ompl_bridge.polls_from_helper_thread(classes[ompl_name])
+        threaded = discovery.polls_from_helper_thread(classes[ompl_name])
         budget = dict(time_limit=0.1) if threaded else dict(iterations=3000, time_limit=2.0)
         plan = navfw.create("planner", "ompl", algorithm=ompl_name, **budget).plan(world, case.start, case.goal)
         assert plan.solved, (ompl_name, plan.message)
@@ -149,13 +149,13 @@ def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
 
 def test_named_entry_points_and_a_class_missing_from_ompl():
     from navfw import registry
-    from navfw.planners.ompl import discovery as ompl_bridge
+    from navfw.planners.ompl import discovery
     from navfw.planners.ompl_planners import OmplPlanner
 
     named = {n: registry.load("planner", n) for n in registry.names("planner")
              if issubclass(registry.load("planner", n), OmplPlanner)}
     assert set(BUDGETS) | {"ompl"} <= set(named)
-    installed = ompl_bridge.geometric_planners()
+    installed = discovery.geometric_planners()
     for name, cls in named.items():
         if cls.ompl_class and cls.ompl_class not in installed:    # a future OMPL dropped it
             with pytest.raises(errors.PluginLoadError):
