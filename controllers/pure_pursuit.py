@@ -78,7 +78,8 @@ class PurePursuit(Controller):
         if self._polyline is not None and self._polyline[0] == line_key:
             line = self._polyline[1]
         else:
-            ahead = np.asarray(path if path is not None else [target.point], dtype=float)
+            # [:, :2]: an SE(2) plan's rows carry a heading, which pure pursuit does not use
+            ahead = np.asarray(path if path is not None else [target.point], dtype=float)[:, :2]
             line = Polyline(np.vstack([previous, ahead]))
             self._polyline = (line_key, line)
             self._path_ref = path  # keeps id(path) from being reused while cached
