@@ -104,6 +104,7 @@ class OmplPlanner(Planner):
     def use_robot(self, robot: Any) -> None:
         """The run's robot: its turning radius and initial heading serve the oriented spaces."""
         self.robot = robot
+        self._run_start: tuple[float, float] | None = None
 
     def space_choice(self) -> spaces.SpaceChoice:
         """The state space to search, with its turning radius resolved (BadInput when none)."""
@@ -111,9 +112,16 @@ class OmplPlanner(Planner):
         return spaces.SpaceChoice(kind, spaces.resolve_turning_radius(
             kind, self.params.turning_radius, self.robot, self.label()))
 
-    def start_heading(self) -> float | None:
-        """The heading the robot starts with (for a start pose without one), if a robot is known."""
+    def start_heading(self, start: Any) -> float | None:
+        """The heading the robot starts the run with, for the run's first plan from a start pose
+        without one; None (any heading) for other starts, such as an interleaved run's replans
+        from wherever the robot is (its heading there is not known to the planner)."""
         if self.robot is None:
+            return None
+        first = getattr(self, "_run_start", None)
+        if first is None:
+            self._run_start = first = (float(start[0]), float(start[1]))
+        if (float(start[0]), float(start[1])) != first:
             return None
         return float(getattr(self.robot.params, "heading", 0.0))
 
@@ -147,7 +155,8 @@ class OmplPlanner(Planner):
                 "bitstar or fmt on worlds with terrain costs")
         choice = self.space_choice()
         seed_info = seeding.seed_rng(problem.seed)
-        query = omplquery.build_query(problem, self.params.resolution, choice, self.start_heading())
+        query = omplquery.build_query(problem, self.params.resolution, choice,
+                                         self.start_heading(problem.start))
         planner = cls(query.si)
         try:
             return self._run(planner, cls, query, problem, started, seed_info)
@@ -384,7 +393,7 @@ class SamplingSession(PathSession):
     actual position when it has been displaced or the rest of its path is no longer free."""
 
     def next_waypoint(self, position: Point) -> Point | None:
-        expected = tuple(self.path[min(self.index, len(self.path)) - 1])
+        expected = tuple(self.path[min(self.index, len(self.path)) - 1][:2])   # rows may carry theta
         if self.displaced(position, expected) or not self.remaining_free(position):
             if math.dist(position, self.problem.goal) <= self.tolerance:
                 return None
@@ -398,7 +407,7 @@ class SamplingSession(PathSession):
     def remaining_free(self, position: Point) -> bool:
         """Whether the motions from `position` through the remaining waypoints are free."""
         world, radius = self.problem.world, self.problem.radius
-        points = [position] + [tuple(p) for p in self.path[self.index:]] + [self.problem.goal]
+        points = [position] + [tuple(p[:2]) for p in self.path[self.index:]] + [self.problem.goal]
         for a, b in zip(points, points[1:]):
             if world.has_motion_query:
                 if not world.motion_free(a, b, radius):

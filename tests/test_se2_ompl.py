@@ -235,3 +235,17 @@ def test_control_plans_are_reproducible_by_seed():
     a, b = once(7), once(7)
     assert a.stats.extra.get("controls") == b.stats.extra.get("controls")
     assert np.array_equal(a.path, b.path)
+
+
+def test_an_se2_plan_is_driven_and_replanned_in_interleave_mode(tmp_path):
+    import json
+
+    out = tmp_path / "o"
+    r = run_cli("run", "--world", "hw0", "--robot", "unicycle", "--planner", "rrtconnect",
+                "--set", "planner.space=se2", "--set", "planner.iterations=3000",
+                "--controller", "pure-pursuit", "--mode", "interleave", "--perturb", "20:0.2,0",
+                "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    result = json.loads((out / "result.json").read_text())
+    assert result["status"] == "reached"
+    assert result["replans"] >= 1          # the perturbation made it replan from a new pose
