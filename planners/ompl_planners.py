@@ -9,6 +9,7 @@ OMPL itself is imported only when a planner is built or run.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, fields
@@ -184,7 +185,11 @@ class OmplPlanner(Planner):
             else:
                 condition = ob.PlannerTerminationCondition(budget)
             solve_started = time.perf_counter()
-            status = planner.solve(condition)
+            if self.threaded:
+                with _ctrl_c_stops(condition, query.counters):
+                    status = planner.solve(condition)
+            else:
+                status = planner.solve(condition)
             solve_s = time.perf_counter() - solve_started
         except Exception as exc:  # OMPL throws std::exception as RuntimeError etc.
             raise errors.PluginCrashed(
@@ -332,6 +337,31 @@ class OmplPlanner(Planner):
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return SamplingSession(self, problem, initial)
+
+
+@contextlib.contextmanager
+def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
+    """While a PRM-family planner solves, Ctrl-C terminates its C++ stop condition instead of
+    raising: a KeyboardInterrupt raised as a Python callback starts (before any try of ours)
+    would cross PRM's C++ threads and abort the process ("terminate called without an active
+    exception"). The interrupt is recorded and raised once solve() has returned."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        if counters.error is None:
+            counters.error = KeyboardInterrupt()
+        condition.terminate()
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _first_invalid_row(rows: np.ndarray, query: omplquery.OmplQuery) -> int | None:
