@@ -89,7 +89,7 @@ class ControlPlanner(Planner):
 
         p = self.params
         robot = self.model()
-        heading = getattr(problem.start, "theta", None)
+        heading = problem.start.theta
         if heading is None:
             heading = float(getattr(robot.params, "heading", 0.0))
         tolerance = p.goal_tolerance if p.goal_tolerance is not None else \

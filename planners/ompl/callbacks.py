@@ -8,6 +8,7 @@ import weakref
 from typing import Any, Callable
 
 from navfw.planners.ompl.discovery import modules
+from navfw.pose import Pose
 from navfw.types import Problem
 
 
@@ -40,12 +41,12 @@ def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bo
     exception is raised after solve() returns, naming the world.
     """
     collision = problem.world.collision
-    radius = problem.radius
+    footprint = problem.footprint
 
     def is_valid(state: Any) -> bool:
         try:   # everything inside: a Ctrl-C escaping into OMPL's threads would abort the process
             counters.states += 1
-            return collision((state[0], state[1]), radius) is None
+            return collision(Pose(state[0], state[1]), footprint) is None
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
             return False
@@ -73,7 +74,7 @@ def motion_validator_class() -> type:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.motion_free
-            self.radius = problem.radius
+            self.footprint = problem.footprint
             self.counters = counters
 
         def __del__(self) -> None:
@@ -83,7 +84,7 @@ def motion_validator_class() -> type:
             c = self.counters
             try:
                 c.motions += 1
-                return bool(self.motion_free((a[0], a[1]), (b[0], b[1]), self.radius))
+                return bool(self.motion_free(Pose(a[0], a[1]), Pose(b[0], b[1]), self.footprint))
             except BaseException as exc:  # noqa: BLE001
                 c.record(exc)
                 return False
@@ -273,21 +274,11 @@ def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float]
 
 
 def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:
-    """(x, y, theta) -> what the robot's footprint hits there, or None.
-
-    A disc (or no footprint) asks the world the 0.1 way, world.collision(point, radius), which
-    every world answers; a polygon asks world.collision(Pose, footprint) (the 0.2 contract).
-    """
-    world = problem.world
-    footprint = getattr(problem, "footprint", None)
-    radius = getattr(footprint, "radius", None)
-    if footprint is None or radius is not None:
-        r = float(radius) if radius is not None else float(problem.radius)
-        collision = world.collision
-        return lambda x, y, theta: collision((x, y), r)
-    from navfw.pose import Pose
-
-    return lambda x, y, theta: world.collision(Pose(x, y, theta), footprint)
+    """(x, y, theta) -> what the robot's footprint hits there, or None (the 0.2 world query;
+    navfw.compat adapts 0.1 worlds for discs)."""
+    collision = problem.world.collision
+    footprint = problem.footprint
+    return lambda x, y, theta: collision(Pose(x, y, theta), footprint)
 
 
 def pose_validity_checker(problem: Problem, counters: Counters,

@@ -198,7 +198,7 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     initial = robot.initial_state(problem.start, start_heading)
     _write(start, initial, keys)
     pdef.addStartState(start)
-    goal = _goal_region_class()(si, problem.goal, getattr(problem.goal, "theta", None),
+    goal = _goal_region_class()(si, problem.goal, problem.goal.theta,
                                 goal_tolerance, heading_tolerance, keys)
     pdef.setGoal(goal)
     return ControlQuery(si, pdef, space, counters, keys, dt, (projection, propagate, is_valid, goal))

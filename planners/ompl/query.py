@@ -22,7 +22,7 @@ class OmplQuery:
     pdef: Any
     objective: Any
     counters: Counters
-    motion_check: str          # "world", "discretised", "dubins" or "reeds-shepp"
+    motion_check: str          # "world" (exact), "discretised" (OMPL) or "poses" (SE(2), navfw)
     objective_name: str        # "path_length" or "terrain_integral"
     choice: spaces.SpaceChoice = spaces.SpaceChoice()
     #: The largest motion-check step in metres (oriented spaces: the path readout step too).
@@ -53,8 +53,8 @@ def build_query(problem: Problem, resolution: float | None,
     si = ob.SpaceInformation(space)
     counters = Counters()
     si.setStateValidityChecker(validity_checker(problem, counters))
-    step = resolution if resolution is not None else world.default_resolution / 2
-    if world.has_motion_query:
+    step = resolution if resolution is not None else world.motion_resolution
+    if world.has_exact_motion:
         si.setMotionValidator(motion_validator_class()(si, problem, counters))
         motion_check = "world"
     else:
@@ -80,14 +80,12 @@ def build_query(problem: Problem, resolution: float | None,
 
 
 def oriented_check_step(problem: Problem, resolution: float | None) -> float:
-    """Motion-check step in metres on SE(2): the resolution, and at most 1/10 of the
-    footprint's smallest dimension (so a sampled check cannot step over a thin obstacle
+    """Motion-check step in metres on SE(2): the resolution (planner.resolution, else the
+    world's motion_resolution), and at most 1/10 of the footprint's smallest dimension (so a sampled check cannot step over a thin obstacle
     corner by more than a tenth of the robot)."""
     world = problem.world
-    step = resolution if resolution is not None else world.default_resolution / 2
-    footprint = getattr(problem, "footprint", None)
-    smallest = float(getattr(footprint, "smallest_dimension", 0.0) or 0.0) if footprint is not None \
-        else 2.0 * float(problem.radius)
+    step = resolution if resolution is not None else world.motion_resolution
+    smallest = float(problem.footprint.smallest_dimension)
     if smallest > 0.0:
         step = min(step, smallest / 10.0)
     return step
@@ -114,7 +112,7 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     si.setMotionValidator(validator)
     si.setup()
     pdef = ob.ProblemDefinition(si)
-    theta0 = getattr(problem.start, "theta", None)
+    theta0 = problem.start.theta
     if theta0 is None:
         theta0 = start_heading
     for theta in spaces.headings(theta0):
@@ -122,7 +120,7 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
         spaces.write_state(choice, state, problem.start[0], problem.start[1], theta)
         pdef.addStartState(state)
     goal = ob.GoalStates(si)
-    for theta in spaces.headings(getattr(problem.goal, "theta", None)):
+    for theta in spaces.headings(problem.goal.theta):
         state = space.allocState()
         spaces.write_state(choice, state, problem.goal[0], problem.goal[1], theta)
         goal.addState(state)
