@@ -338,13 +338,13 @@ def walk(x, y, th, steer, lengths, radius, step):
     """Poses (N, 3) along a path from (x, y, th), at most `step` metres apart, every segment's
     ends included; lengths in radius units. Headings are continuous (not wrapped)."""
     count = 1
-    for k in range(MAX_SEGMENTS):
+    for k in range(lengths.shape[0]):
         if lengths[k] != 0.0:
             count += max(1, int(math.ceil(abs(lengths[k]) * radius / step)))
     poses = np.empty((count, 3))
     poses[0, 0], poses[0, 1], poses[0, 2] = x, y, th
     i = 1
-    for k in range(MAX_SEGMENTS):
+    for k in range(lengths.shape[0]):
         seg = lengths[k] * radius
         if seg == 0.0:
             continue

@@ -1,0 +1,374 @@
+"""The compiled search core of the grid SE(2) planners (`hybrid-astar` and `lattice`).
+
+Why one core: both search (x, y, heading) with motion primitives made of Dubins-style segments
+(steer -1/0/+1 at the turning radius, signed length); Hybrid-A* applies three (or six) one-cell
+primitives from a node's continuous pose, the lattice applies per-heading multi-cell primitives
+that join lattice poses. States are keyed by (cell, heading bin) in an open-addressing hash
+table (a dense table of 1,500^2 x 72 keys would take gigabytes); g, the continuous pose, the
+parent and the primitive are kept per node; the open list is a lazy binary heap.
+
+Collision: a pose is free when none of the cells in its heading bin's mask, placed at the
+pose's cell, is blocked (masks from navfw.se2.cells, or one offset (0, 0) on a grid already
+grown for a disc). Primitives and the analytic shot are checked at sub-steps of at most
+`step` metres; the masks carry the slack for poses between sub-steps.
+
+Heuristic: max(holonomic-with-obstacles distance from a 2-D Dijkstra from the goal on a
+coarser grid, Dubins / Reeds-Shepp obstacle-free distance) as in Dolgov et al. and nav2's Smac.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from navfw.grid.jit import cache_enabled, import_numba
+from navfw.se2 import curves
+
+numba = import_numba()
+_JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
+
+SOLVED, NO_PATH, BUDGET, FULL = 0, 1, 2, 3
+SPACE_DUBINS, SPACE_REEDS_SHEPP = 0, 1
+SQRT2 = math.sqrt(2.0)
+TWO_PI = 2.0 * math.pi
+
+
+# ------------------------------------------------------------------------ holonomic heuristic
+
+@numba.njit(**_JIT)
+def dijkstra_from(blocked, gx, gy, res):
+    """Distances in metres from cell (gx, gy) over free cells of `blocked` (8-connected,
+    diagonals sqrt2, no corner cutting past two blocked sides); inf where unreachable."""
+    ny, nx = blocked.shape
+    dist = np.full((ny, nx), np.inf)
+    heap_d = np.empty(8 * nx * ny // 4 + 64)
+    heap_c = np.empty(8 * nx * ny // 4 + 64, dtype=np.int64)
+    size = 0
+    if blocked[gy, gx]:
+        return dist
+    dist[gy, gx] = 0.0
+    heap_d[0], heap_c[0], size = 0.0, gy * nx + gx, 1
+    ddx = np.array([1, -1, 0, 0, 1, 1, -1, -1])
+    ddy = np.array([0, 0, 1, -1, 1, -1, 1, -1])
+    while size > 0:
+        d, c = heap_d[0], heap_c[0]
+        size -= 1
+        # sift the last entry down from the root
+        ld, lc = heap_d[size], heap_c[size]
+        i = 0
+        while True:
+            ch = 2 * i + 1
+            if ch >= size:
+                break
+            if ch + 1 < size and heap_d[ch + 1] < heap_d[ch]:
+                ch += 1
+            if heap_d[ch] >= ld:
+                break
+            heap_d[i], heap_c[i] = heap_d[ch], heap_c[ch]
+            i = ch
+        heap_d[i], heap_c[i] = ld, lc
+        cy, cx = c // nx, c % nx
+        if d > dist[cy, cx]:
+            continue
+        for k in range(8):
+            x, y = cx + ddx[k], cy + ddy[k]
+            if x < 0 or y < 0 or x >= nx or y >= ny or blocked[y, x]:
+                continue
+            if k >= 4 and (blocked[cy, x] and blocked[y, cx]):
+                continue
+            nd = d + (res if k < 4 else res * SQRT2)
+            if nd < dist[y, x]:
+                dist[y, x] = nd
+                if size >= heap_d.shape[0]:
+                    heap_d = np.concatenate((heap_d, np.empty(heap_d.shape[0])))
+                    heap_c = np.concatenate((heap_c, np.empty(heap_c.shape[0], dtype=np.int64)))
+                j = size
+                size += 1
+                while j > 0:
+                    p = (j - 1) >> 1
+                    if heap_d[p] <= nd:
+                        break
+                    heap_d[j], heap_c[j] = heap_d[p], heap_c[p]
+                    j = p
+                heap_d[j], heap_c[j] = nd, y * nx + x
+    return dist
+
+
+# ------------------------------------------------------------------------------ the search
+
+@numba.njit(inline="always")
+def _fine_bin(th, fine):
+    b = int(math.floor(th / TWO_PI * fine + 0.5)) % fine
+    return b + fine if b < 0 else b
+
+
+@numba.njit(**_JIT)
+def pose_free(x, y, th, blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, fine):
+    """Whether the footprint at pose (x, y, th) overlaps no blocked cell (outside = blocked)."""
+    ny, nx = blocked.shape
+    ix = int(math.floor((x - xmin) / res))
+    iy = int(math.floor((y - ymin) / res))
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        return False
+    m = mask_of_fine[_fine_bin(th, fine)]
+    for k in range(mask_start[m], mask_start[m + 1]):
+        cx, cy = ix + offsets[k, 0], iy + offsets[k, 1]
+        if cx < 0 or cy < 0 or cx >= nx or cy >= ny or blocked[cy, cx]:
+            return False
+    return True
+
+
+@numba.njit(**_JIT)
+def _segments_free(x, y, th, steer, lengths, radius, step, blocked, xmin, ymin, res, offsets,
+                   mask_start, mask_of_fine, fine):
+    """Check a multi-segment motion (lengths in metres) at sub-steps <= step; returns
+    (free, end x, end y, end heading)."""
+    for k in range(steer.shape[0]):
+        seg = lengths[k]
+        if seg == 0.0:
+            continue
+        n = max(1, int(math.ceil(abs(seg) / step)))
+        for j in range(1, n + 1):
+            px, py, pt = curves.advance(x, y, th, steer[k], seg * j / n, radius)
+            if not pose_free(px, py, pt, blocked, xmin, ymin, res, offsets, mask_start,
+                             mask_of_fine, fine):
+                return False, x, y, th
+        x, y, th = curves.advance(x, y, th, steer[k], seg, radius)
+    return True, x, y, th
+
+
+@numba.njit(**_JIT)
+def _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading):
+    if free_heading:
+        return math.hypot(gx - x, gy - y)
+    rx, ry, rphi = curves.relative(x, y, th, gx, gy, gth, radius)
+    if space == SPACE_REEDS_SHEPP:
+        return curves.reeds_shepp_distance(rx, ry, rphi) * radius
+    return curves.dubins_distance(rx, ry, rphi) * radius
+
+
+@numba.njit(**_JIT)
+def _heuristic(x, y, th, gx, gy, gth, radius, space, free_heading, hol, hxmin, hymin, hres):
+    hy, hx = hol.shape
+    cx = int(math.floor((x - hxmin) / hres))
+    cy = int(math.floor((y - hymin) / hres))
+    cx = min(max(cx, 0), hx - 1)
+    cy = min(max(cy, 0), hy - 1)
+    h = hol[cy, cx]
+    if not math.isfinite(h):
+        return math.inf
+    return max(h, _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading))
+
+
+@numba.njit(**_JIT)
+def _shot_cost(steer, lengths, radius, reverse_penalty, change_penalty, direction):
+    """Cost of an analytic shot (lengths in radius units) driven after `direction`."""
+    cost = 0.0
+    d = direction
+    for k in range(steer.shape[0]):
+        seg = lengths[k] * radius
+        if seg == 0.0:
+            continue
+        nd = 1 if seg > 0 else -1
+        cost += abs(seg) * (reverse_penalty if nd < 0 else 1.0)
+        if d != 0 and nd != d:
+            cost += change_penalty
+        d = nd
+    return cost
+
+
+@numba.njit(cache=cache_enabled(), boundscheck=False, error_model="numpy")  # objmode clock: no nogil
+def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_fine, fine,
+           key_bins, start, goal, free_heading, goal_headings, radius, space,
+           prim_start, prim_steer, prim_len, step, hol, hxmin, hymin, hres,
+           reverse_penalty, change_penalty, turn_penalty, analytic_ratio, max_expansions,
+           deadline_ns, capacity):
+    """Search from `start` (x, y, th) to `goal`; returns (status, node ids of the path from the
+    start, the shot's steer/lengths (radius units), expanded count, node poses, node prims).
+
+    Primitives of start bin b are prim_start[b]:prim_start[b+1] of prim_steer/prim_len
+    (lengths in metres). `goal_headings` are the headings an analytic shot may end at.
+    """
+    ny, nx = blocked.shape
+    table = 1
+    while table < 2 * capacity:
+        table *= 2
+    mask = table - 1
+    keys = np.full(table, -1, dtype=np.int64)
+    slots = np.empty(table, dtype=np.int32)
+    px = np.empty(capacity)
+    py = np.empty(capacity)
+    pt = np.empty(capacity)
+    g = np.empty(capacity)
+    parent = np.empty(capacity, dtype=np.int32)
+    prim = np.empty(capacity, dtype=np.int32)
+    direction = np.zeros(capacity, dtype=np.int8)
+    closed = np.zeros(capacity, dtype=np.bool_)
+    heap_f = np.empty(4 * capacity)
+    heap_n = np.empty(4 * capacity, dtype=np.int32)
+    size = 0
+    count = 0
+    shot_steer = np.zeros(curves.MAX_SEGMENTS, dtype=np.int64)
+    shot_len = np.zeros(curves.MAX_SEGMENTS)
+    best_steer = np.zeros(curves.MAX_SEGMENTS, dtype=np.int64)
+    best_len = np.zeros(curves.MAX_SEGMENTS)
+    shot_m = np.zeros(curves.MAX_SEGMENTS)
+    empty_path = np.empty(0, dtype=np.int32)
+    gx, gy = goal[0], goal[1]
+    gth = goal_headings[0]
+
+    sx, sy, sth = start[0], start[1], start[2]
+    px[0], py[0], pt[0], g[0], parent[0], prim[0] = sx, sy, sth, 0.0, -1, -1
+    count = 1
+    ix = int(math.floor((sx - xmin) / res))
+    iy = int(math.floor((sy - ymin) / res))
+    key = (iy * nx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
+    hsh = (key * 2654435761) & mask
+    keys[hsh], slots[hsh] = key, 0
+    h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, hol, hxmin, hymin, hres)
+    if not math.isfinite(h0):
+        return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1]
+    heap_f[0], heap_n[0], size = h0, 0, 1
+    expanded = 0
+    since_shot = 0
+    status = NO_PATH
+    final = -1
+    while size > 0:
+        f, n = heap_f[0], heap_n[0]
+        size -= 1
+        lf, ln = heap_f[size], heap_n[size]
+        i = 0
+        while True:
+            ch = 2 * i + 1
+            if ch >= size:
+                break
+            if ch + 1 < size and heap_f[ch + 1] < heap_f[ch]:
+                ch += 1
+            if heap_f[ch] >= lf:
+                break
+            heap_f[i], heap_n[i] = heap_f[ch], heap_n[ch]
+            i = ch
+        heap_f[i], heap_n[i] = lf, ln
+        if closed[n]:
+            continue
+        closed[n] = True
+        expanded += 1
+        if max_expansions > 0 and expanded > max_expansions:
+            status = BUDGET
+            break
+        if (expanded & 255) == 0:
+            with numba.objmode(now="int64"):
+                now = _now_ns()
+            if now > deadline_ns:
+                status = BUDGET
+                break
+        x, y, th = px[n], py[n], pt[n]
+        # Analytic expansion: a Dubins / Reeds-Shepp shot to the goal, checked for collision.
+        hn = f - g[n]
+        since_shot += 1
+        interval = max(1, int(hn / (analytic_ratio * step * 4.0))) if analytic_ratio > 0 else 1
+        if since_shot >= interval:
+            since_shot = 0
+            best = math.inf
+            for gi in range(goal_headings.shape[0]):
+                ght = goal_headings[gi]
+                if free_heading and gi == 0:
+                    ght = math.atan2(gy - y, gx - x)
+                rx, ry, rphi = curves.relative(x, y, th, gx, gy, ght, radius)
+                if space == SPACE_REEDS_SHEPP:
+                    curves.reeds_shepp(rx, ry, rphi, shot_steer, shot_len)
+                else:
+                    curves.dubins(rx, ry, rphi, shot_steer, shot_len)
+                c = _shot_cost(shot_steer, shot_len, radius, reverse_penalty, change_penalty,
+                               direction[n])
+                if c >= best:
+                    continue
+                for k in range(curves.MAX_SEGMENTS):
+                    shot_m[k] = shot_len[k] * radius
+                ok, ex, ey, et = _segments_free(x, y, th, shot_steer, shot_m, radius, step,
+                                                blocked, xmin, ymin, res, offsets, mask_start,
+                                                mask_of_fine, fine)
+                if ok:
+                    best = c
+                    best_steer[:] = shot_steer
+                    best_len[:] = shot_len
+            if best < math.inf:
+                status = SOLVED
+                final = n
+                break
+        kb = key_of_fine[_fine_bin(th, fine)]
+        for p in range(prim_start[kb], prim_start[kb + 1]):
+            ok, ex, ey, et = _segments_free(x, y, th, prim_steer[p], prim_len[p], radius, step,
+                                            blocked, xmin, ymin, res, offsets, mask_start,
+                                            mask_of_fine, fine)
+            if not ok:
+                continue
+            cost = 0.0
+            nd = 0
+            for k in range(prim_steer.shape[1]):
+                seg = prim_len[p, k]
+                if seg == 0.0:
+                    continue
+                nd = 1 if seg > 0 else -1
+                cost += abs(seg) * (reverse_penalty if nd < 0 else 1.0) * \
+                    (turn_penalty if prim_steer[p, k] != 0 else 1.0)
+            if direction[n] != 0 and nd != direction[n]:
+                cost += change_penalty
+            ng = g[n] + cost
+            cx = int(math.floor((ex - xmin) / res))
+            cy = int(math.floor((ey - ymin) / res))
+            key = (cy * nx + cx) * key_bins + key_of_fine[_fine_bin(et, fine)]
+            hsh = (key * 2654435761) & mask
+            while keys[hsh] != -1 and keys[hsh] != key:
+                hsh = (hsh + 1) & mask
+            if keys[hsh] == key:
+                m = slots[hsh]
+                if closed[m] or ng >= g[m]:
+                    continue
+            else:
+                if count >= capacity:
+                    return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
+                        pt[:1], prim[:1]
+                m = count
+                count += 1
+                keys[hsh], slots[hsh] = key, m
+            h = _heuristic(ex, ey, et, gx, gy, gth, radius, space, free_heading, hol, hxmin,
+                           hymin, hres)
+            if not math.isfinite(h):
+                continue
+            px[m], py[m], pt[m], g[m], parent[m], prim[m] = ex, ey, et, ng, n, p
+            direction[m] = nd
+            if size >= heap_f.shape[0]:
+                return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
+                    pt[:1], prim[:1]
+            j = size
+            size += 1
+            fv = ng + h
+            while j > 0:
+                q = (j - 1) >> 1
+                if heap_f[q] <= fv:
+                    break
+                heap_f[j], heap_n[j] = heap_f[q], heap_n[q]
+                j = q
+            heap_f[j], heap_n[j] = fv, m
+    if status != SOLVED:
+        return status, empty_path, best_steer, best_len, expanded, px[:count], py[:count], \
+            pt[:count], prim[:count]
+    length = 0
+    n = final
+    while n >= 0:
+        length += 1
+        n = parent[n]
+    chain = np.empty(length, dtype=np.int32)
+    n = final
+    for i in range(length - 1, -1, -1):
+        chain[i] = n
+        n = parent[n]
+    return SOLVED, chain, best_steer, best_len, expanded, px[:count], py[:count], pt[:count], \
+        prim[:count]
+
+
+def _now_ns() -> int:
+    import time
+    return time.perf_counter_ns()

@@ -1,0 +1,265 @@
+"""What `hybrid-astar` and `lattice` share: parameters, collision masks from the world's own
+occupancy grids, the holonomic heuristic, the call into the compiled core, the dense path.
+
+Why: the two planners differ only in their motion primitives; everything that turns a navfw
+Problem into arrays for navfw.se2.kernel and its answer back into an SE(2) Plan lives here.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from navfw.footprint import Disc, Polygon
+from navfw.interfaces import Planner, PlannerParams
+from navfw.params import param
+from navfw.pose import wrap_angle
+from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
+
+SPACES = ("reeds-shepp", "dubins")
+#: Turning radius used when neither the parameter nor the robot gives one (turns on the spot).
+FALLBACK_TURNING_RADIUS = 0.5
+
+
+@dataclass(frozen=True)
+class SE2GridParams(PlannerParams):
+    turning_radius: float = param(0.0, "minimum turning radius in metres (0 = the robot's; "
+                                  f"{FALLBACK_TURNING_RADIUS:g} m for a robot that turns on the spot)",
+                                  low=0.0)
+    space: str = param("reeds-shepp", "reeds-shepp: forward and reverse motion; dubins: forward "
+                       "only", choices=SPACES)
+    resolution: float | None = param(None, "grid cell size in metres (none = the world's own)",
+                                     type=float, low=1e-4)
+    reverse_penalty: float = param(2.0, "cost multiplier of reverse motion", low=1.0)
+    change_penalty: float = param(1.0, "cost in metres added per change of direction", low=0.0)
+    turn_penalty: float = param(1.05, "cost multiplier of turning primitives", low=1.0)
+    goal_heading_tolerance: float = param(0.0, "the path may end within this many radians of "
+                                          "the goal heading", low=0.0, high=math.pi)
+    analytic_ratio: float = param(3.5, "try the analytic shot to the goal about every "
+                                  "h / (ratio * 4 steps) expansions (0 = every expansion)", low=0.0)
+    heuristic_downsample: int = param(2, "cell factor of the holonomic Dijkstra grid", low=1,
+                                      high=16)
+    max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
+
+
+@dataclass(frozen=True)
+class Primitives:
+    """Motion primitives per start heading: rows start[b]:start[b+1] of steer / lengths (m)."""
+
+    start: np.ndarray      # (key_bins + 1,) int64
+    steer: np.ndarray      # (P, S) int64, -1 right, 0 straight, +1 left
+    lengths: np.ndarray    # (P, S) float64 metres, negative = reverse
+    key_of_fine: np.ndarray  # (fine,) int64: the search's heading bin of each fine heading bin
+    key_bins: int
+
+
+@dataclass(frozen=True)
+class CollisionModel:
+    """The arrays the core checks poses with (see navfw.se2.kernel)."""
+
+    blocked: np.ndarray    # (ny, nx) bool
+    xmin: float
+    ymin: float
+    resolution: float
+    offsets: np.ndarray    # (M, 2) int64
+    mask_start: np.ndarray  # (mask_bins + 1,) int64
+    mask_of_fine: np.ndarray  # (fine,) int64
+    fine: int
+    step: float            # sub-step (m) of every motion check
+
+
+def _takes_footprint(world: Any) -> bool:
+    """Whether the world speaks the 0.2 contract (footprints) rather than 0.1 radii."""
+    names = list(inspect.signature(world.occupancy).parameters)
+    return len(names) >= 2 and names[1] != "radius"
+
+
+def world_occupancy(world: Any, resolution: float, radius: float):
+    """world.occupancy for a disc of `radius`, in the 0.2 (footprint) or 0.1 (radius) form."""
+    if _takes_footprint(world):
+        return world.occupancy(resolution, Disc(radius))
+    return world.occupancy(resolution, radius)
+
+
+def problem_footprint(problem: Problem):
+    footprint = getattr(problem, "footprint", None)
+    return footprint if footprint is not None else Disc(float(problem.radius))
+
+
+def native_cells(world: Any, resolution: float) -> bool:
+    """Whether the world's radius-0 occupancy at `resolution` is its exact obstacle cells."""
+    from navfw.grid.world import GridWorld
+    return isinstance(world, GridWorld) and abs(world.default_resolution - resolution) < 1e-12
+
+
+class SE2GridPlanner(Planner):
+    """Base of the grid SE(2) planners: subclasses say which primitives to search with."""
+
+    Params: ClassVar[type] = SE2GridParams
+    #: Heading bins of the collision masks (and of Hybrid-A*'s closed set).
+    mask_bins: ClassVar[int] = 72
+
+    def __init__(self, **params: Any) -> None:
+        super().__init__(**params)
+        self._cache: dict = {}
+
+    # -- inputs -------------------------------------------------------------------------------
+    def turning_radius(self, problem: Problem) -> float:
+        r = self.params.turning_radius or float(getattr(problem, "turning_radius", 0.0) or 0.0)
+        return r if r > 0 else FALLBACK_TURNING_RADIUS
+
+    def resolution(self, problem: Problem) -> float:
+        return float(self.params.resolution or problem.world.default_resolution)
+
+    def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
+        raise NotImplementedError
+
+    def collision_model(self, problem: Problem, resolution: float, fine: int) -> CollisionModel:
+        """Masks per heading bin; for a disc one offset on the world's grid grown by the slack."""
+        footprint = problem_footprint(problem)
+        step = resolution / 2.0
+        key = ("collision", id(problem.world), resolution, footprint, fine)
+        cached = self._cache.get(key)
+        if cached is not None:
+            return cached
+        # The reference point may be anywhere in its cell and half a sub-step beyond it.
+        if isinstance(footprint, Polygon):
+            from navfw.se2.cells import polygon_masks
+            base = 0.0 if native_cells(problem.world, resolution) else resolution * math.sqrt(0.5)
+            grid = world_occupancy(problem.world, resolution, base)
+            turn_per_step = step / self.turning_radius(problem)
+            offsets, starts = polygon_masks(footprint, resolution, self.mask_bins, step / 2.0,
+                                            turn_per_step / 2.0)
+            mask_of_fine = (np.arange(fine) * self.mask_bins // fine).astype(np.int64)
+            mask_of_fine = np.round(np.arange(fine) * self.mask_bins / fine).astype(np.int64) \
+                % self.mask_bins
+        else:
+            grow = footprint.radius + resolution * math.sqrt(0.5) + step / 2.0
+            grid = world_occupancy(problem.world, resolution, grow)
+            offsets = np.zeros((1, 2), dtype=np.int64)
+            starts = np.array([0, 1], dtype=np.int64)
+            mask_of_fine = np.zeros(fine, dtype=np.int64)
+        model = CollisionModel(np.ascontiguousarray(grid.blocked), grid.xmin, grid.ymin,
+                               grid.resolution, offsets, starts, mask_of_fine, fine, step)
+        self._cache[key] = model
+        return model
+
+    def holonomic(self, problem: Problem, resolution: float, goal: tuple[float, float]):
+        """The 2-D Dijkstra distances from the goal on a coarser grid (optimistic: a coarse
+        cell is blocked only when all its cells are), grown by the footprint's inscribed radius."""
+        from navfw.se2.kernel import dijkstra_from
+        footprint = problem_footprint(problem)
+        factor = self.params.heuristic_downsample
+        key = ("coarse", id(problem.world), resolution, footprint, factor)
+        coarse = self._cache.get(key)
+        if coarse is None:
+            grid = world_occupancy(problem.world, resolution, footprint.inscribed_radius)
+            b = grid.blocked
+            ny, nx = (b.shape[0] + factor - 1) // factor, (b.shape[1] + factor - 1) // factor
+            padded = np.ones((ny * factor, nx * factor), dtype=bool)
+            padded[:b.shape[0], :b.shape[1]] = b
+            coarse = (padded.reshape(ny, factor, nx, factor).all(axis=(1, 3)), grid.xmin, grid.ymin,
+                      resolution * factor)
+            self._cache[key] = coarse
+        blocked, xmin, ymin, cres = coarse
+        gx = min(max(int((goal[0] - xmin) // cres), 0), blocked.shape[1] - 1)
+        gy = min(max(int((goal[1] - ymin) // cres), 0), blocked.shape[0] - 1)
+        return dijkstra_from(blocked, gx, gy, cres), xmin, ymin, cres
+
+    def warm_up(self, world: Any = None) -> None:
+        """Load the compiled core (outside any timed plan)."""
+        from navfw.se2 import kernel  # noqa: F401  (compiles or loads the cache)
+
+    # -- the search ---------------------------------------------------------------------------
+    def solve(self, problem: Problem) -> Plan:
+        from navfw.se2 import kernel
+        from navfw.se2.curves import walk
+        p = self.params
+        started = time.perf_counter()
+        radius = self.turning_radius(problem)
+        res = self.resolution(problem)
+        reverse = p.space == "reeds-shepp"
+        prims = self.primitives(radius, res, reverse)
+        fine = len(prims.key_of_fine)
+        model = self.collision_model(problem, res, fine)
+        start_theta = getattr(problem.start, "theta", None)
+        goal_theta = getattr(problem.goal, "theta", None)
+        start = np.array([problem.start[0], problem.start[1], start_theta or 0.0])
+        goal = np.array([problem.goal[0], problem.goal[1]])
+        free_heading = goal_theta is None
+        goal_headings = self.goal_headings(goal_theta)
+        args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
+                model.mask_start, model.mask_of_fine)
+        for which, pose, status in (("start", (start[0], start[1], start[2]), PlanStatus.INVALID_START),
+                                    ("goal", (goal[0], goal[1], goal_headings[0]), PlanStatus.INVALID_GOAL)):
+            if (which == "start" or not free_heading) and not kernel.pose_free(
+                    *pose, *args, model.fine):
+                return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, "
+                            f"{pose[2]:.3g}) leaves the footprint less than the planner's "
+                            f"{model.step:g} m check margin from a blocked cell of the "
+                            f"{res:g} m grid")
+        hol, hxmin, hymin, hres = self.holonomic(problem, res, (goal[0], goal[1]))
+        deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
+        space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
+        capacity = 1 << 18
+        while True:
+            out = kernel.search(*args, prims.key_of_fine, fine, prims.key_bins, start, goal, free_heading,
+                                goal_headings, radius, space, prims.start, prims.steer,
+                                prims.lengths, model.step, hol, hxmin, hymin, hres,
+                                p.reverse_penalty, p.change_penalty, p.turn_penalty,
+                                p.analytic_ratio, p.max_expansions, deadline, capacity)
+            if out[0] != kernel.FULL or capacity >= 1 << 25:
+                break
+            capacity *= 4
+        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim = out
+        stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
+        drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
+        if status != kernel.SOLVED:
+            message = {kernel.NO_PATH: "the search exhausted every reachable pose without "
+                       "reaching the goal", kernel.BUDGET: "the search used up its time or "
+                       "expansion budget", kernel.FULL: "the search ran out of node storage"}[status]
+            kind = PlanStatus.NO_PATH if status == kernel.NO_PATH else PlanStatus.TIMEOUT
+            return Plan(kind, np.empty((0, 3)), math.inf, stats, drawing, message)
+        pieces = [start[None, :]]
+        cost = 0.0
+        for node in chain[1:]:
+            parent_pose = pieces[-1][-1]
+            k = nprim[node]
+            pieces.append(walk(parent_pose[0], parent_pose[1], parent_pose[2], prims.steer[k],
+                               prims.lengths[k] / radius, radius, model.step)[1:])
+        last = pieces[-1][-1]
+        pieces.append(walk(last[0], last[1], last[2], shot_steer, shot_len, radius,
+                           model.step)[1:])
+        path = np.concatenate([piece for piece in pieces if len(piece)])
+        path[:, 2] = [wrap_angle(t) for t in path[:, 2]]
+        if goal_theta is not None and p.goal_heading_tolerance == 0.0:
+            path[-1, 2] = goal_theta
+        cost = float(np.sum(np.hypot(*np.diff(path[:, :2], axis=0).T)))  # metres driven
+        stats.time_s = time.perf_counter() - started
+        stats.extra["direction_changes"] = direction_changes(path)
+        return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
+
+    def goal_headings(self, goal_theta: float | None) -> np.ndarray:
+        """The headings an analytic shot may end at: the goal's (and within its tolerance), or
+        for a free heading the bearing from the node (slot 0, filled in the core) and 16 more."""
+        if goal_theta is None:
+            return np.linspace(-math.pi, math.pi, 17)
+        tol = self.params.goal_heading_tolerance
+        if tol <= 0:
+            return np.array([goal_theta])
+        return goal_theta + np.array([0.0, -tol / 2, tol / 2, -tol, tol])
+
+
+def direction_changes(path: np.ndarray) -> int:
+    """How many times an SE(2) path switches between forward and reverse."""
+    if len(path) < 3:
+        return 0
+    d = np.diff(path[:, :2], axis=0)
+    forward = d[:, 0] * np.cos(path[:-1, 2]) + d[:, 1] * np.sin(path[:-1, 2])
+    signs = np.sign(forward[np.abs(forward) > 1e-9])
+    return int(np.count_nonzero(np.diff(signs)))
