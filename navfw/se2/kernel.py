@@ -13,7 +13,10 @@ grown for a disc). Primitives and the analytic shot are checked at sub-steps of 
 `step` metres; the masks carry the slack for poses between sub-steps.
 
 Heuristic: max(holonomic-with-obstacles distance from a 2-D Dijkstra from the goal on a
-coarser grid, Dubins / Reeds-Shepp obstacle-free distance) as in Dolgov et al. and nav2's Smac.
+coarser grid, Dubins / Reeds-Shepp obstacle-free distance) as in Dolgov et al. and nav2's Smac;
+the curve distance (2-4 us a call) is evaluated only within `window` metres of the goal, where
+it can exceed the holonomic one by much (further out, the Euclidean distance stands in: the
+maximum stays admissible).
 """
 
 from __future__ import annotations
@@ -139,9 +142,10 @@ def _segments_free(x, y, th, steer, lengths, radius, step, blocked, xmin, ymin, 
 
 
 @numba.njit(**_JIT)
-def _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading):
-    if free_heading:
-        return math.hypot(gx - x, gy - y)
+def _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading, window):
+    d = math.hypot(gx - x, gy - y)
+    if free_heading or d > window:
+        return d
     rx, ry, rphi = curves.relative(x, y, th, gx, gy, gth, radius)
     if space == SPACE_REEDS_SHEPP:
         return curves.reeds_shepp_distance(rx, ry, rphi) * radius
@@ -149,16 +153,32 @@ def _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading):
 
 
 @numba.njit(**_JIT)
-def _heuristic(x, y, th, gx, gy, gth, radius, space, free_heading, hol, hxmin, hymin, hres):
+def _holonomic(x, y, hol, hxmin, hymin, hres):
+    """The coarse Dijkstra distance at (x, y), bilinear between coarse cell centres (no
+    plateaus inside a coarse cell); a cell's own value where a neighbour is unreachable."""
     hy, hx = hol.shape
-    cx = int(math.floor((x - hxmin) / hres))
-    cy = int(math.floor((y - hymin) / hres))
-    cx = min(max(cx, 0), hx - 1)
-    cy = min(max(cy, 0), hy - 1)
-    h = hol[cy, cx]
+    u = (x - hxmin) / hres - 0.5
+    v = (y - hymin) / hres - 0.5
+    cx = min(max(int(math.floor(u)), 0), hx - 2)
+    cy = min(max(int(math.floor(v)), 0), hy - 2)
+    fu = min(max(u - cx, 0.0), 1.0)
+    fv = min(max(v - cy, 0.0), 1.0)
+    a, b = hol[cy, cx], hol[cy, cx + 1]
+    c, d = hol[cy + 1, cx], hol[cy + 1, cx + 1]
+    if math.isfinite(a) and math.isfinite(b) and math.isfinite(c) and math.isfinite(d):
+        return (a * (1 - fu) + b * fu) * (1 - fv) + (c * (1 - fu) + d * fu) * fv
+    ox = min(max(int(math.floor(u + 0.5)), 0), hx - 1)
+    oy = min(max(int(math.floor(v + 0.5)), 0), hy - 1)
+    return hol[oy, ox]
+
+
+@numba.njit(**_JIT)
+def _heuristic(x, y, th, gx, gy, gth, radius, space, free_heading, window, hol, hxmin, hymin,
+               hres):
+    h = _holonomic(x, y, hol, hxmin, hymin, hres)
     if not math.isfinite(h):
         return math.inf
-    return max(h, _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading))
+    return max(h, _nonholonomic(x, y, th, gx, gy, gth, radius, space, free_heading, window))
 
 
 @numba.njit(**_JIT)
@@ -180,7 +200,7 @@ def _shot_cost(steer, lengths, radius, reverse_penalty, change_penalty, directio
 
 @numba.njit(cache=cache_enabled(), boundscheck=False, error_model="numpy")  # objmode clock: no nogil
 def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_fine, fine,
-           key_bins, start, goal, free_heading, goal_headings, radius, space,
+           key_bins, start, goal, free_heading, goal_headings, radius, space, window, weight,
            prim_start, prim_steer, prim_len, step, hol, hxmin, hymin, hres,
            reverse_penalty, change_penalty, turn_penalty, analytic_ratio, max_expansions,
            deadline_ns, capacity):
@@ -226,10 +246,10 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
     key = (iy * nx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
     hsh = (key * 2654435761) & mask
     keys[hsh], slots[hsh] = key, 0
-    h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, hol, hxmin, hymin, hres)
+    h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, window, hol, hxmin, hymin, hres)
     if not math.isfinite(h0):
         return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1]
-    heap_f[0], heap_n[0], size = h0, 0, 1
+    heap_f[0], heap_n[0], size = h0 * weight, 0, 1
     expanded = 0
     since_shot = 0
     status = NO_PATH
@@ -265,7 +285,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                 break
         x, y, th = px[n], py[n], pt[n]
         # Analytic expansion: a Dubins / Reeds-Shepp shot to the goal, checked for collision.
-        hn = f - g[n]
+        hn = (f - g[n]) / weight
         since_shot += 1
         interval = max(1, int(hn / (analytic_ratio * step * 4.0))) if analytic_ratio > 0 else 1
         if since_shot >= interval:
@@ -333,7 +353,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                 m = count
                 count += 1
                 keys[hsh], slots[hsh] = key, m
-            h = _heuristic(ex, ey, et, gx, gy, gth, radius, space, free_heading, hol, hxmin,
+            h = _heuristic(ex, ey, et, gx, gy, gth, radius, space, free_heading, window, hol, hxmin,
                            hymin, hres)
             if not math.isfinite(h):
                 continue
@@ -344,7 +364,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                     pt[:1], prim[:1]
             j = size
             size += 1
-            fv = ng + h
+            fv = ng + h * weight
             while j > 0:
                 q = (j - 1) >> 1
                 if heap_f[q] <= fv:

@@ -42,8 +42,14 @@ class SE2GridParams(PlannerParams):
                                           "the goal heading", low=0.0, high=math.pi)
     analytic_ratio: float = param(3.5, "try the analytic shot to the goal about every "
                                   "h / (ratio * 4 steps) expansions (0 = every expansion)", low=0.0)
-    heuristic_downsample: int = param(2, "cell factor of the holonomic Dijkstra grid", low=1,
-                                      high=16)
+    heuristic_resolution: float = param(0.2, "cell size (m) of the holonomic Dijkstra grid, "
+                                        "rounded to a multiple of the grid's", low=1e-4)
+    nonholonomic_window: float = param(0.0, "evaluate the Dubins / Reeds-Shepp heuristic within "
+                                       "this many metres of the goal (0 = 10 turning radii)",
+                                       low=0.0)
+    heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
+                                    "(faster, paths up to weight x longer in the worst case)",
+                                    low=1.0)
     max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
 
 
@@ -154,7 +160,7 @@ class SE2GridPlanner(Planner):
         cell is blocked only when all its cells are), grown by the footprint's inscribed radius."""
         from navfw.se2.kernel import dijkstra_from
         footprint = problem_footprint(problem)
-        factor = self.params.heuristic_downsample
+        factor = max(1, int(round(self.params.heuristic_resolution / resolution)))
         key = ("coarse", id(problem.world), resolution, footprint, factor)
         coarse = self._cache.get(key)
         if coarse is None:
@@ -206,10 +212,11 @@ class SE2GridPlanner(Planner):
         hol, hxmin, hymin, hres = self.holonomic(problem, res, (goal[0], goal[1]))
         deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
-        capacity = 1 << 18
+        capacity = 1 << 19
         while True:
             out = kernel.search(*args, prims.key_of_fine, fine, prims.key_bins, start, goal, free_heading,
-                                goal_headings, radius, space, prims.start, prims.steer,
+                                goal_headings, radius, space,
+                                p.nonholonomic_window or 10.0 * radius, p.heuristic_weight, prims.start, prims.steer,
                                 prims.lengths, model.step, hol, hxmin, hymin, hres,
                                 p.reverse_penalty, p.change_penalty, p.turn_penalty,
                                 p.analytic_ratio, p.max_expansions, deadline, capacity)
