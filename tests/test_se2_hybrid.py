@@ -1,0 +1,236 @@
+"""Hybrid-A* and the state lattice: curves against OMPL, exact footprint masks, and every
+returned SE(2) path checked by the independent oracle (tests/se2_oracle.py)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from navfw import errors
+from navfw.footprint import Disc, Polygon
+from navfw.pose import Pose
+from navfw.types import PlanStatus, Problem
+from tests._gridplanners_oracle import ArrayWorld
+from tests.se2_oracle import check_se2_path, world_collision
+
+
+def make_problem(world, start, goal, footprint) -> Problem:
+    radius = footprint.bounding_radius
+    try:
+        return Problem(world, start, goal, radius, 0, footprint=footprint)
+    except TypeError:        # before the 0.2 contract: Problem has no footprint field yet
+        problem = Problem(world, start, goal, radius, 0)
+        problem.footprint = footprint
+        return problem
+
+
+@pytest.fixture(scope="module")
+def warehouse_world():
+    from navfw.se2.maps import warehouse
+    return ArrayWorld(warehouse(size_m=16.0, resolution=0.1, seed=3), resolution=0.1)
+
+
+def random_free_pose(world, footprint, rng, free_heading=False):
+    b = world.bounds
+    while True:
+        x, y = rng.uniform(b.xmin + 0.5, b.xmax - 0.5), rng.uniform(b.ymin + 0.5, b.ymax - 0.5)
+        th = float(rng.uniform(-math.pi, math.pi))
+        # Aisle-aligned headings half the time (the usual warehouse query), any heading otherwise.
+        if rng.random() < 0.5:
+            th = float(rng.choice([0.0, math.pi / 2, -math.pi / 2, -math.pi]))
+        if world_collision(world, x, y, th, footprint) is None:
+            return Pose(x, y, None if free_heading else th)
+
+
+# ------------------------------------------------------------------------------------ curves
+
+@pytest.mark.parametrize("space", ["reeds-shepp", "dubins"])
+def test_curve_lengths_match_ompl_and_paths_end_at_the_goal(space):
+    ob = pytest.importorskip("ompl.base")
+    from navfw.se2 import curves
+    rng = np.random.default_rng(7)
+    steer, lengths = np.zeros(5, dtype=np.int64), np.zeros(5)
+    spaces = {}
+    for i in range(2500):
+        r = float(rng.choice([0.3, 0.73, 1.7]))
+        if r not in spaces:
+            spaces[r] = ob.ReedsSheppStateSpace(r) if space == "reeds-shepp" else ob.DubinsStateSpace(r)
+        ss = spaces[r]
+        a, b = ss.allocState(), ss.allocState()
+        p = rng.uniform(-6, 6, 4) * (0.05 if i % 10 == 0 else 1.0)    # some very close pairs
+        t0, t1 = rng.uniform(-math.pi, math.pi, 2)
+        a.setXY(p[0], p[1]); a.setYaw(t0)
+        b.setXY(p[2], p[3]); b.setYaw(t1)
+        x, y, phi = curves.relative(p[0], p[1], t0, p[2], p[3], t1, r)
+        solve = curves.reeds_shepp if space == "reeds-shepp" else curves.dubins
+        distance = curves.reeds_shepp_distance if space == "reeds-shepp" else curves.dubins_distance
+        ours = solve(x, y, phi, steer, lengths) * r
+        assert ours == pytest.approx(ss.distance(a, b), abs=1e-6)
+        assert distance(x, y, phi) * r == pytest.approx(ours, abs=1e-9)
+        end = curves.walk(p[0], p[1], t0, steer, lengths, r, 0.05)[-1]
+        assert math.hypot(end[0] - p[2], end[1] - p[3]) < 1e-6
+        assert abs(curves.wrap_pi(end[2] - t1)) < 1e-6
+        if space == "dubins":
+            assert (lengths >= 0).all()
+
+
+# ------------------------------------------------------------------------------------- masks
+
+def _sampled_distance(poly, centre, half):
+    """Distance between polygon and square boundaries sampled densely (a test-only estimate)."""
+    sq = np.array([[-half, -half], [half, -half], [half, half], [-half, half]]) + centre
+    def boundary(v):
+        t = np.linspace(0, 1, 400)[:, None]
+        return np.concatenate([a + t * (b - a) for a, b in zip(v, np.roll(v, -1, axis=0))])
+    pa, pb = boundary(poly), boundary(sq)
+    return float(np.min(np.hypot(*(pa[:, None, :] - pb[None, :, :]).transpose(2, 0, 1))))
+
+
+def test_polygon_square_distance_is_exact():
+    from navfw.se2.cells import polygon_square_distances
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        poly = Polygon.box(rng.uniform(0.2, 1.0), rng.uniform(0.1, 0.6)).at(0, 0, rng.uniform(-3, 3))
+        centre = rng.uniform(-1.2, 1.2, 2)
+        half = rng.uniform(0.02, 0.2)
+        exact = polygon_square_distances(poly, centre[None, :], half)[0]
+        inside = np.all(np.abs(poly - centre) <= half, axis=1).any() or \
+            (np.abs(centre) < 1e-9).all()
+        sampled = _sampled_distance(poly, centre, half)
+        if exact > 0:
+            assert exact == pytest.approx(sampled, abs=2e-3)
+        else:
+            assert sampled < 2e-3 or inside or _overlap(poly, centre, half)
+
+
+def _overlap(poly, centre, half):
+    from matplotlib.path import Path
+    return Path(poly).contains_point(centre)
+
+
+def test_masks_hold_every_cell_the_footprint_can_touch():
+    from navfw.se2.cells import polygon_masks, polygon_square_distances
+    rng = np.random.default_rng(2)
+    res, bins, slack, turn = 0.05, 72, 0.0125, 0.02
+    fp = Polygon.box(0.5, 0.3, center_x=0.1)
+    offsets, starts = polygon_masks(fp, res, bins, slack, turn)
+    for _ in range(300):
+        b = int(rng.integers(bins))
+        th = b * 2 * math.pi / bins + rng.uniform(-1, 1) * (math.pi / bins + turn)
+        p = rng.uniform(-res / 2 - slack, res / 2 + slack, 2)
+        poly = fp.at(p[0], p[1], th)
+        reach = 12
+        dx, dy = np.meshgrid(np.arange(-reach, reach + 1), np.arange(-reach, reach + 1))
+        cells = np.column_stack((dx.ravel(), dy.ravel()))
+        touched = cells[polygon_square_distances(poly, cells * res, res / 2) == 0.0]
+        mask = {tuple(c) for c in offsets[starts[b]:starts[b + 1]]}
+        assert {tuple(c) for c in touched} <= mask
+
+
+# ------------------------------------------------------------------------------------ oracle
+
+def test_the_oracle_rejects_sharp_turns_spins_collisions_and_jumps(warehouse_world):
+    w, fp = warehouse_world, Disc(0.2)
+    free = w.occupancy(None, 0.45).blocked
+    iy, ix = np.argwhere(~free[:, :-10] & ~np.roll(free, -8, axis=1)[:, :-10])[0]
+    x0, y0 = (ix + 0.5) * 0.1, (iy + 0.5) * 0.1
+    ok = np.array([[x0, y0, 0.0], [x0 + 0.4, y0, 0.0], [x0 + 0.8, y0, 0.0]])
+    assert check_se2_path(w, ok, fp, 1.0) == []
+    r = 0.5
+    arc = np.array([[r * math.sin(t) + 8.0, r * (1 - math.cos(t)) + 8.0, t]
+                    for t in np.linspace(0, 1.0, 20)])
+    assert any("curvature" in m for m in check_se2_path(w, arc, fp, 0.8))
+    spin = np.array([[8.0, 8.0, 0.0], [8.0, 8.0, 1.0]])
+    assert any("on the spot" in m for m in check_se2_path(w, spin, fp, 0.8))
+    jump = np.array([[8.0, 8.0, 0.0], [8.0, 8.5, 0.0]])       # sideways: not on a tangent arc
+    assert any("not on an arc" in m for m in check_se2_path(w, jump, fp, 0.8))
+    blocked = np.argwhere(w.occupancy(None, 0.0).blocked)[0]
+    through = np.array([[(blocked[1] + 0.5) * 0.1 - 1.0, (blocked[0] + 0.5) * 0.1, 0.0],
+                        [(blocked[1] + 0.5) * 0.1 + 1.0, (blocked[0] + 0.5) * 0.1, 0.0]])
+    assert any("hits" in m for m in check_se2_path(w, through, fp, 0.8))
+
+
+# ------------------------------------------------------------------------------------ planners
+
+CASES = [("hybrid-astar", "reeds-shepp", Disc(0.25)), ("hybrid-astar", "dubins", Disc(0.25)),
+         ("hybrid-astar", "reeds-shepp", Polygon.box(0.6, 0.35)),
+         ("lattice", "reeds-shepp", Disc(0.25)), ("lattice", "dubins", Polygon.box(0.6, 0.35))]
+
+
+@pytest.mark.parametrize("name,space,footprint", CASES)
+def test_every_returned_path_is_kinematically_feasible(warehouse_world, name, space, footprint):
+    import navfw
+    rng = np.random.default_rng(hash((name, space, footprint.describe())) % 2**32)
+    planner = navfw.create("planner", name, turning_radius=0.6, space=space, time_limit=20.0)
+    solved = 0
+    for i in range(14):
+        free = i % 5 == 4
+        start = random_free_pose(warehouse_world, footprint, rng)
+        goal = random_free_pose(warehouse_world, footprint, rng, free_heading=free)
+        plan = planner.plan_problem(make_problem(warehouse_world, start, goal, footprint))
+        if not plan.solved:
+            assert plan.status in (PlanStatus.NO_PATH, PlanStatus.INVALID_START,
+                                   PlanStatus.INVALID_GOAL, PlanStatus.TIMEOUT), plan.status
+            continue
+        solved += 1
+        assert plan.path.shape[1] == 3
+        problems = check_se2_path(warehouse_world, plan.path, footprint, 0.6,
+                                  start=(*start, start.theta), goal=(*goal, goal.theta))
+        assert problems == [], (start, goal, problems[:3])
+        if space == "dubins":
+            d = np.diff(plan.path[:, :2], axis=0)
+            ahead = d[:, 0] * np.cos(plan.path[:-1, 2]) + d[:, 1] * np.sin(plan.path[:-1, 2])
+            assert (ahead > -1e-9).all()
+    assert solved >= 9
+
+
+def test_same_problem_same_path_and_a_goal_heading_tolerance(warehouse_world):
+    import navfw
+    fp = Disc(0.25)
+    start, goal = Pose(1.0, 1.5, 0.0), Pose(14.0, 14.5, 2.0)
+    a = navfw.create("planner", "hybrid-astar", turning_radius=0.6).plan_problem(
+        make_problem(warehouse_world, start, goal, fp))
+    b = navfw.create("planner", "hybrid-astar", turning_radius=0.6).plan_problem(
+        make_problem(warehouse_world, start, goal, fp))
+    assert a.solved and np.array_equal(a.path, b.path)
+    tol = 0.3
+    c = navfw.create("planner", "hybrid-astar", turning_radius=0.6,
+                     goal_heading_tolerance=tol).plan_problem(make_problem(warehouse_world, start, goal, fp))
+    assert c.solved
+    assert check_se2_path(warehouse_world, c.path, fp, 0.6, goal=(*goal, goal.theta),
+                          goal_heading_tolerance=tol) == []
+    assert c.length <= a.length + 1e-9
+
+
+def test_a_start_pose_in_an_obstacle_is_refused(warehouse_world):
+    import navfw
+    blocked = np.argwhere(warehouse_world.occupancy(None, 0.0).blocked)
+    iy, ix = blocked[len(blocked) // 2]
+    start = Pose((ix + 0.5) * 0.1, (iy + 0.5) * 0.1, 0.0)
+    plan = navfw.create("planner", "hybrid-astar", turning_radius=0.6).plan_problem(
+        make_problem(warehouse_world, start, Pose(8.0, 8.0, 0.0), Disc(0.2)))
+    assert plan.status is PlanStatus.INVALID_START
+
+
+def test_lattice_primitives_round_trip_through_json_and_bad_files_are_refused(tmp_path, warehouse_world):
+    import navfw
+    from navfw.planners.lattice import generate, load, save
+    prims = generate(0.6, 0.1, reverse=True)
+    path = tmp_path / "prims.json"
+    save(prims, str(path))
+    assert load(str(path), 0.6, 0.1) == prims
+    planner = navfw.create("planner", "lattice", turning_radius=0.6, primitives_file=str(path))
+    plan = planner.plan_problem(make_problem(warehouse_world, Pose(1.0, 1.5, 0.0),
+                                             Pose(14.0, 14.5, 0.0), Disc(0.25)))
+    assert plan.solved
+    assert check_se2_path(warehouse_world, plan.path, Disc(0.25), 0.6) == []
+    with pytest.raises(errors.BadInput, match="tighter"):
+        load(str(path), 0.9, 0.1)
+    data = path.read_text().replace('"length": [', '"length": [0.013, ', 1)
+    data = data.replace('"steer": [', '"steer": [1, ', 1)
+    bad = tmp_path / "bad.json"
+    bad.write_text(data)
+    with pytest.raises(errors.BadInput, match="lattice pose"):
+        load(str(bad), 0.6, 0.1)
