@@ -102,7 +102,7 @@ class Plan:
         """Euclidean length of the waypoint polyline."""
         if len(self.path) < 2:
             return 0.0
-        return float(np.sum(np.hypot(*np.diff(self.path, axis=0).T)))
+        return float(np.sum(np.hypot(*np.diff(self.path[:, :2], axis=0).T)))  # SE(2) rows: [x, y, theta]
 
     def raise_for_status(self) -> "Plan":
         """Return self when solved; otherwise raise the typed error matching the status."""
@@ -113,7 +113,7 @@ class Plan:
     def as_dict(self, include_drawing: bool = False) -> dict[str, Any]:
         d: dict[str, Any] = {
             "status": self.status.value,
-            "path": [[float(x), float(y)] for x, y in self.path],
+            "path": [[float(v) for v in row] for row in self.path],   # [x, y] or [x, y, theta]
             "cost": _finite_or_none(self.cost),
             "length": self.length,
             "expanded": self.stats.expanded,

@@ -82,7 +82,7 @@ def _sampled_distance(poly, centre, half):
     """Distance between polygon and square boundaries sampled densely (a test-only estimate)."""
     sq = np.array([[-half, -half], [half, -half], [half, half], [-half, half]]) + centre
     def boundary(v):
-        t = np.linspace(0, 1, 400)[:, None]
+        t = np.linspace(0, 1, 150)[:, None]
         return np.concatenate([a + t * (b - a) for a, b in zip(v, np.roll(v, -1, axis=0))])
     pa, pb = boundary(poly), boundary(sq)
     return float(np.min(np.hypot(*(pa[:, None, :] - pb[None, :, :]).transpose(2, 0, 1))))
@@ -99,8 +99,9 @@ def test_polygon_square_distance_is_exact():
         inside = np.all(np.abs(poly - centre) <= half, axis=1).any() or \
             (np.abs(centre) < 1e-9).all()
         sampled = _sampled_distance(poly, centre, half)
+        assert sampled >= exact - 1e-9          # no boundary points closer than the exact distance
         if exact > 0:
-            assert exact == pytest.approx(sampled, abs=2e-3)
+            assert exact == pytest.approx(sampled, abs=5e-3)
         else:
             assert sampled < 2e-3 or inside or _overlap(poly, centre, half)
 

@@ -33,8 +33,8 @@ class SE2GridParams(PlannerParams):
                                   low=0.0)
     space: str = param("reeds-shepp", "reeds-shepp: forward and reverse motion; dubins: forward "
                        "only", choices=SPACES)
-    resolution: float | None = param(None, "grid cell size in metres (none = the world's own)",
-                                     type=float, low=1e-4)
+    resolution: float | None = param(None, "grid cell size in metres (none = the world's own, "
+                                     "at most a fifth of the turning radius)", type=float, low=1e-4)
     reverse_penalty: float = param(2.0, "cost multiplier of reverse motion", low=1.0)
     change_penalty: float = param(1.0, "cost in metres added per change of direction", low=0.0)
     turn_penalty: float = param(1.05, "cost multiplier of turning primitives", low=1.0)
@@ -120,7 +120,11 @@ class SE2GridPlanner(Planner):
         return r if r > 0 else FALLBACK_TURNING_RADIUS
 
     def resolution(self, problem: Problem) -> float:
-        return float(self.params.resolution or problem.world.default_resolution)
+        """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
+        the cell-sized check margin would not fit a car, so cells are at most r_min / 5."""
+        if self.params.resolution:
+            return float(self.params.resolution)
+        return float(min(problem.world.default_resolution, self.turning_radius(problem) / 5.0))
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         raise NotImplementedError
@@ -178,8 +182,25 @@ class SE2GridPlanner(Planner):
         return dijkstra_from(blocked, gx, gy, cres), xmin, ymin, cres
 
     def warm_up(self, world: Any = None) -> None:
-        """Load the compiled core (outside any timed plan)."""
-        from navfw.se2 import kernel  # noqa: F401  (compiles or loads the cache)
+        """Load (or compile) every compiled function a plan calls, outside any timed plan, by
+        planning once on a small empty grid with this planner's own settings."""
+        from navfw.grid import Bounds, OccupancyGrid
+        from navfw.grid.world import GridLayers, GridWorld
+        from navfw.pose import Pose
+
+        class _Empty(GridWorld):
+            def build_layers(self) -> GridLayers:
+                grid = OccupancyGrid(np.zeros((40, 40), dtype=bool), 0.0, 0.0, 0.1)
+                return GridLayers(grid, grid)
+
+        scratch = _Empty()
+        saved = self._cache
+        self._cache = {}
+        try:
+            for goal in (Pose(3.0, 3.0, 1.0), Pose(3.0, 3.0)):
+                self.solve(Problem(scratch, Pose(1.0, 1.0, 0.0), goal, 0.0, 0))
+        finally:
+            self._cache = saved
 
     # -- the search ---------------------------------------------------------------------------
     def solve(self, problem: Problem) -> Plan:
