@@ -158,12 +158,36 @@ class StateLattice(SE2GridPlanner):
                 self._cache[key] = generate(radius, resolution, reverse, self.params.turns)
         return self._cache[key]
 
+    def _file_header(self) -> tuple[float, float]:
+        """(turning radius, cell size) a primitives file was made for."""
+        if "header" not in self._cache:
+            try:
+                with open(self.params.primitives_file) as handle:
+                    data = json.load(handle)
+                self._cache["header"] = (float(data["turning_radius"]), float(data["resolution"]))
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise errors.BadInput(f"lattice primitives file {self.params.primitives_file!r}:"
+                                      f" {exc}") from None
+        return self._cache["header"]
+
     def turning_radius(self, problem) -> float:
+        """With a primitives file, the file's radius (its arcs are what the path drives; load()
+        refuses one tighter than the robot's)."""
         radius = super().turning_radius(problem)
-        if self.params.primitives_file:   # the file's arcs are what the path will drive
-            return self.primitive_set(radius, self.resolution(problem),
-                                      self.params.space == "reeds-shepp").turning_radius
+        if self.params.primitives_file:
+            file_radius = self._file_header()[0]
+            if file_radius < radius - 1e-9:
+                raise errors.BadInput(f"lattice primitives file {self.params.primitives_file!r}"
+                                      f" turns at {file_radius:g} m, tighter than the robot's "
+                                      f"{radius:g} m")
+            return file_radius
         return radius
+
+    def resolution(self, problem, radius: float) -> float:
+        """With a primitives file, the file's cell size (the lattice is made of its cells)."""
+        if self.params.primitives_file:
+            return self._file_header()[1]
+        return super().resolution(problem, radius)
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         key = ("tables", radius, resolution, reverse)

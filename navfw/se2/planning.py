@@ -42,7 +42,7 @@ class SE2GridParams(PlannerParams):
                                           "the goal heading", low=0.0, high=math.pi)
     analytic_ratio: float = param(3.5, "try the analytic shot to the goal about every "
                                   "h / (ratio * 4 steps) expansions (0 = every expansion)", low=0.0)
-    heuristic_resolution: float = param(0.2, "cell size (m) of the holonomic Dijkstra grid, "
+    heuristic_resolution: float = param(0.4, "cell size (m) of the holonomic Dijkstra grid, "
                                         "rounded to a multiple of the grid's", low=1e-4)
     nonholonomic_window: float = param(0.0, "evaluate the Dubins / Reeds-Shepp heuristic within "
                                        "this many metres of the goal (0 = 10 turning radii)",
@@ -119,12 +119,12 @@ class SE2GridPlanner(Planner):
         r = self.params.turning_radius or float(getattr(problem, "turning_radius", 0.0) or 0.0)
         return r if r > 0 else FALLBACK_TURNING_RADIUS
 
-    def resolution(self, problem: Problem) -> float:
+    def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
         the cell-sized check margin would not fit a car, so cells are at most r_min / 5."""
         if self.params.resolution:
             return float(self.params.resolution)
-        return float(min(problem.world.default_resolution, self.turning_radius(problem) / 5.0))
+        return float(min(problem.world.default_resolution, radius / 5.0))
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         raise NotImplementedError
@@ -209,7 +209,7 @@ class SE2GridPlanner(Planner):
         p = self.params
         started = time.perf_counter()
         radius = self.turning_radius(problem)
-        res = self.resolution(problem)
+        res = self.resolution(problem, radius)
         reverse = p.space == "reeds-shepp"
         prims = self.primitives(radius, res, reverse)
         fine = len(prims.key_of_fine)
@@ -233,7 +233,7 @@ class SE2GridPlanner(Planner):
         hol, hxmin, hymin, hres = self.holonomic(problem, res, (goal[0], goal[1]))
         deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
-        capacity = 1 << 19
+        capacity = 1 << 16
         while True:
             out = kernel.search(*args, prims.key_of_fine, fine, prims.key_bins, start, goal, free_heading,
                                 goal_headings, radius, space,
@@ -243,7 +243,7 @@ class SE2GridPlanner(Planner):
                                 p.analytic_ratio, p.max_expansions, deadline, capacity)
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 break
-            capacity *= 4
+            capacity *= 8
         status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
         drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
