@@ -26,6 +26,7 @@ PI = math.pi
 TWO_PI = 2.0 * math.pi
 _ZERO = 1e-10
 MAX_SEGMENTS = 5
+_NONE = (False, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 @numba.njit(**_JIT)
@@ -176,16 +177,15 @@ _RS_BACKWARDS = np.array([False, False, True, False, False, True, True, False])
 
 
 @numba.njit(**_JIT)
-def _rs_base(word, x, y, phi, out):
-    """Segment lengths of base word `word` for (x, y, phi) into out[0:5]; False if invalid."""
+def _rs_base(word, x, y, phi):
+    """(valid, five segment lengths) of base word `word` for (x, y, phi)."""
     if word == 0:   # 8.1 L+ S+ L+
         u, t = _polar(x - math.sin(phi), y - 1.0 + math.cos(phi))
         if t >= -_ZERO:
             v = wrap_pi(phi - t)
             if v >= -_ZERO:
-                out[0], out[1], out[2] = t, u, v
-                return True
-        return False
+                return True, t, u, v, 0.0, 0.0
+        return _NONE
     if word == 1:   # 8.2 L+ S+ R+
         u1, t1 = _polar(x + math.sin(phi), y - 1.0 - math.cos(phi))
         u1 = u1 * u1
@@ -194,9 +194,8 @@ def _rs_base(word, x, y, phi, out):
             t = wrap_pi(t1 + math.atan2(2.0, u))
             v = wrap_pi(t - phi)
             if t >= -_ZERO and v >= -_ZERO:
-                out[0], out[1], out[2] = t, u, v
-                return True
-        return False
+                return True, t, u, v, 0.0, 0.0
+        return _NONE
     if word == 2:   # 8.3 L+ R- L
         xi, eta = x - math.sin(phi), y - 1.0 + math.cos(phi)
         u1, theta = _polar(xi, eta)
@@ -205,9 +204,8 @@ def _rs_base(word, x, y, phi, out):
             t = wrap_pi(theta + 0.5 * u + PI)
             v = wrap_pi(phi - t + u)
             if t >= -_ZERO and u <= _ZERO:
-                out[0], out[1], out[2] = t, u, v
-                return True
-        return False
+                return True, t, u, v, 0.0, 0.0
+        return _NONE
     if word == 3:   # 8.7 L+ R+ L- R-
         xi, eta = x + math.sin(phi), y - 1.0 - math.cos(phi)
         rho = 0.25 * (2.0 + math.hypot(xi, eta))
@@ -215,9 +213,8 @@ def _rs_base(word, x, y, phi, out):
             u = math.acos(rho)
             t, v = _tau_omega(u, -u, xi, eta, phi)
             if t >= -_ZERO and v <= _ZERO:
-                out[0], out[1], out[2], out[3] = t, u, -u, v
-                return True
-        return False
+                return True, t, u, -u, v, 0.0
+        return _NONE
     if word == 4:   # 8.8 L+ R- L- R+
         xi, eta = x + math.sin(phi), y - 1.0 - math.cos(phi)
         rho = (20.0 - xi * xi - eta * eta) / 16.0
@@ -226,9 +223,8 @@ def _rs_base(word, x, y, phi, out):
             if u >= -0.5 * PI:
                 t, v = _tau_omega(u, u, xi, eta, phi)
                 if t >= -_ZERO and v >= -_ZERO:
-                    out[0], out[1], out[2], out[3] = t, u, u, v
-                    return True
-        return False
+                    return True, t, u, u, v, 0.0
+        return _NONE
     if word == 5:   # 8.9 L+ R-(pi/2) S- L-
         xi, eta = x - math.sin(phi), y - 1.0 + math.cos(phi)
         rho, theta = _polar(xi, eta)
@@ -238,9 +234,8 @@ def _rs_base(word, x, y, phi, out):
             t = wrap_pi(theta + math.atan2(r, -2.0))
             v = wrap_pi(phi - 0.5 * PI - t)
             if t >= -_ZERO and u <= _ZERO and v <= _ZERO:
-                out[0], out[1], out[2], out[3] = t, -0.5 * PI, u, v
-                return True
-        return False
+                return True, t, -0.5 * PI, u, v, 0.0
+        return _NONE
     if word == 6:   # 8.10 L+ R-(pi/2) S- R-
         xi, eta = x + math.sin(phi), y - 1.0 - math.cos(phi)
         rho, theta = _polar(-eta, xi)
@@ -249,9 +244,8 @@ def _rs_base(word, x, y, phi, out):
             u = 2.0 - rho
             v = wrap_pi(t + 0.5 * PI - phi)
             if t >= -_ZERO and u <= _ZERO and v <= _ZERO:
-                out[0], out[1], out[2], out[3] = t, -0.5 * PI, u, v
-                return True
-        return False
+                return True, t, -0.5 * PI, u, v, 0.0
+        return _NONE
     # 8.11 L+ R-(pi/2) S- L-(pi/2) R+
     xi, eta = x + math.sin(phi), y - 1.0 - math.cos(phi)
     rho, theta = _polar(xi, eta)
@@ -261,21 +255,20 @@ def _rs_base(word, x, y, phi, out):
             t = wrap_pi(math.atan2((4.0 - u) * xi - 2.0 * eta, -2.0 * xi + (u - 4.0) * eta))
             v = wrap_pi(t - phi)
             if t >= -_ZERO and v >= -_ZERO:
-                out[0], out[1], out[2], out[3], out[4] = t, -0.5 * PI, u, -0.5 * PI, v
-                return True
-    return False
+                return True, t, -0.5 * PI, u, -0.5 * PI, v
+    return _NONE
 
 
 @numba.njit(**_JIT)
-def _rs_search(x, y, phi, steer, lengths, want_path):
-    """Shortest Reeds-Shepp path over every base word and its symmetries (timeflip: drive it
-    in reverse; reflect: swap left and right; backwards: the word read from the goal)."""
-    out = np.zeros(MAX_SEGMENTS)
+def _rs_best(x, y, phi):
+    """The shortest Reeds-Shepp word over every base word and its symmetries (timeflip: drive
+    it in reverse; reflect: swap left and right; backwards: the word read from the goal):
+    (length, word, backwards, flip, reflect, the base word's five segment lengths)."""
     best = math.inf
+    found = (0, False, False, False, 0.0, 0.0, 0.0, 0.0, 0.0)
     c, s = math.cos(phi), math.sin(phi)
     xb, yb = x * c + y * s, x * s - y * c
     for word in range(8):
-        n = _RS_COUNT[word]
         for back in range(2):
             if back == 1 and not _RS_BACKWARDS[word]:
                 continue
@@ -286,40 +279,39 @@ def _rs_search(x, y, phi, steer, lengths, want_path):
                 qx = -bx if flip else bx
                 qy = -by if reflect else by
                 qphi = -phi if flip != reflect else phi
-                for k in range(MAX_SEGMENTS):
-                    out[k] = 0.0
-                if not _rs_base(word, qx, qy, qphi, out):
+                ok, l0, l1, l2, l3, l4 = _rs_base(word, qx, qy, qphi)
+                if not ok:
                     continue
-                total = 0.0
-                for k in range(n):
-                    total += abs(out[k])
+                total = abs(l0) + abs(l1) + abs(l2) + abs(l3) + abs(l4)
                 if total < best:
                     best = total
-                    if want_path:
-                        sign = -1.0 if flip else 1.0
-                        side = -1 if reflect else 1
-                        for k in range(MAX_SEGMENTS):
-                            steer[k], lengths[k] = 0, 0.0
-                        for k in range(n):
-                            src = n - 1 - k if back == 1 else k
-                            steer[k] = side * _RS_STEER[word, src]
-                            lengths[k] = sign * out[src]
-    return best
+                    found = (word, back == 1, flip, reflect, l0, l1, l2, l3, l4)
+    return best, found
 
 
 @numba.njit(**_JIT)
 def reeds_shepp(x, y, phi, steer, lengths):
     """Shortest Reeds-Shepp path to relative pose (x, y, phi) (radius units) into `steer` and
     `lengths`; returns its length in radius units."""
-    return _rs_search(x, y, phi, steer, lengths, True)
+    best, found = _rs_best(x, y, phi)
+    word, back, flip, reflect = found[0], found[1], found[2], found[3]
+    seg = (found[4], found[5], found[6], found[7], found[8])
+    n = _RS_COUNT[word]
+    sign = -1.0 if flip else 1.0
+    side = -1 if reflect else 1
+    for k in range(MAX_SEGMENTS):
+        steer[k], lengths[k] = 0, 0.0
+    for k in range(n):
+        src = n - 1 - k if back else k
+        steer[k] = side * _RS_STEER[word, src]
+        lengths[k] = sign * seg[src]
+    return best
 
 
 @numba.njit(**_JIT)
 def reeds_shepp_distance(x, y, phi):
     """Length (radius units) of the shortest Reeds-Shepp path to relative pose (x, y, phi)."""
-    dummy_s = np.zeros(MAX_SEGMENTS, dtype=np.int64)
-    dummy_l = np.zeros(MAX_SEGMENTS)
-    return _rs_search(x, y, phi, dummy_s, dummy_l, False)
+    return _rs_best(x, y, phi)[0]
 
 
 @numba.njit(**_JIT)

@@ -248,7 +248,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
     keys[hsh], slots[hsh] = key, 0
     h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, window, hol, hxmin, hymin, hres)
     if not math.isfinite(h0):
-        return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1]
+        return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1], g[:1]
     heap_f[0], heap_n[0], size = h0 * weight, 0, 1
     expanded = 0
     since_shot = 0
@@ -349,7 +349,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             else:
                 if count >= capacity:
                     return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                        pt[:1], prim[:1]
+                        pt[:1], prim[:1], g[:1]
                 m = count
                 count += 1
                 keys[hsh], slots[hsh] = key, m
@@ -361,7 +361,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             direction[m] = nd
             if size >= heap_f.shape[0]:
                 return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                    pt[:1], prim[:1]
+                    pt[:1], prim[:1], g[:1]
             j = size
             size += 1
             fv = ng + h * weight
@@ -374,7 +374,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             heap_f[j], heap_n[j] = fv, m
     if status != SOLVED:
         return status, empty_path, best_steer, best_len, expanded, px[:count], py[:count], \
-            pt[:count], prim[:count]
+            pt[:count], prim[:count], g[:count]
     length = 0
     n = final
     while n >= 0:
@@ -386,9 +386,54 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         chain[i] = n
         n = parent[n]
     return SOLVED, chain, best_steer, best_len, expanded, px[:count], py[:count], pt[:count], \
-        prim[:count]
+        prim[:count], g[:count]
 
 
 def _now_ns() -> int:
     import time
     return time.perf_counter_ns()
+
+
+@numba.njit(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
+def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalty, blocked, xmin,
+             ymin, res, offsets, mask_start, mask_of_fine, fine):
+    """Greedy shortcuts of a solved path (poses xs/ys/ts with costs gs, the goal last): from
+    pose i, the farthest pose j (tried at halving distances) whose Dubins / Reeds-Shepp path
+    from i is collision-free and cheaper than the path between them replaces it, as OMPL's
+    simplifier does with its state space's curves. Returns jump[i] (-1 = keep) and the shots'
+    steer / lengths (radius units) per i."""
+    n = xs.shape[0]
+    jump = np.full(n, -1, dtype=np.int64)
+    steer = np.zeros((n, curves.MAX_SEGMENTS), dtype=np.int64)
+    lengths = np.zeros((n, curves.MAX_SEGMENTS))
+    s_steer = np.zeros(curves.MAX_SEGMENTS, dtype=np.int64)
+    s_len = np.zeros(curves.MAX_SEGMENTS)
+    s_m = np.zeros(curves.MAX_SEGMENTS)
+    i = 0
+    while i < n - 2:
+        span = n - 1 - i
+        done = False
+        while span >= 2 and not done:
+            j = i + span
+            rx, ry, rphi = curves.relative(xs[i], ys[i], ts[i], xs[j], ys[j], ts[j], radius)
+            if space == SPACE_REEDS_SHEPP:
+                curves.reeds_shepp(rx, ry, rphi, s_steer, s_len)
+            else:
+                curves.dubins(rx, ry, rphi, s_steer, s_len)
+            c = _shot_cost(s_steer, s_len, radius, reverse_penalty, change_penalty, 0)
+            if c < gs[j] - gs[i] - 1e-9:
+                for k in range(curves.MAX_SEGMENTS):
+                    s_m[k] = s_len[k] * radius
+                ok, ex, ey, et = _segments_free(xs[i], ys[i], ts[i], s_steer, s_m, radius, step,
+                                                blocked, xmin, ymin, res, offsets, mask_start,
+                                                mask_of_fine, fine)
+                if ok:
+                    jump[i] = j
+                    steer[i, :] = s_steer
+                    lengths[i, :] = s_len
+                    done = True
+                    i = j
+            span //= 2
+        if not done:
+            i += 1
+    return jump, steer, lengths

@@ -50,6 +50,8 @@ class SE2GridParams(PlannerParams):
     heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
                                     "(faster, paths up to weight x longer in the worst case)",
                                     low=1.0)
+    shortcut: bool = param(True, "replace runs of the found path by cheaper collision-free "
+                           "Dubins / Reeds-Shepp curves (as OMPL's path simplifier does)")
     max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
 
 
@@ -205,7 +207,6 @@ class SE2GridPlanner(Planner):
     # -- the search ---------------------------------------------------------------------------
     def solve(self, problem: Problem) -> Plan:
         from navfw.se2 import kernel
-        from navfw.se2.curves import walk
         p = self.params
         started = time.perf_counter()
         radius = self.turning_radius(problem)
@@ -216,7 +217,10 @@ class SE2GridPlanner(Planner):
         model = self.collision_model(problem, res, fine)
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
-        start = np.array([problem.start[0], problem.start[1], start_theta or 0.0])
+        if start_theta is None:   # a start without a heading leaves facing the goal
+            start_theta = math.atan2(problem.goal[1] - problem.start[1],
+                                     problem.goal[0] - problem.start[0])
+        start = np.array([problem.start[0], problem.start[1], start_theta])
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
         goal_headings = self.goal_headings(goal_theta)
@@ -244,7 +248,7 @@ class SE2GridPlanner(Planner):
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 break
             capacity *= 8
-        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim = out
+        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
         drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
         if status != kernel.SOLVED:
@@ -253,17 +257,9 @@ class SE2GridPlanner(Planner):
                        "expansion budget", kernel.FULL: "the search ran out of node storage"}[status]
             kind = PlanStatus.NO_PATH if status == kernel.NO_PATH else PlanStatus.TIMEOUT
             return Plan(kind, np.empty((0, 3)), math.inf, stats, drawing, message)
-        pieces = [start[None, :]]
-        cost = 0.0
-        for node in chain[1:]:
-            parent_pose = pieces[-1][-1]
-            k = nprim[node]
-            pieces.append(walk(parent_pose[0], parent_pose[1], parent_pose[2], prims.steer[k],
-                               prims.lengths[k] / radius, radius, model.step)[1:])
-        last = pieces[-1][-1]
-        pieces.append(walk(last[0], last[1], last[2], shot_steer, shot_len, radius,
-                           model.step)[1:])
-        path = np.concatenate([piece for piece in pieces if len(piece)])
+        path_pieces = self.dense_path(start, goal, goal_headings, chain, nprim, ng, nx_, ny_, nt_,
+                                      shot_steer, shot_len, prims, model, radius, space)
+        path = np.concatenate([piece for piece in path_pieces if len(piece)])
         path[:, 2] = [wrap_angle(t) for t in path[:, 2]]
         if goal_theta is not None and p.goal_heading_tolerance == 0.0:
             path[-1, 2] = goal_theta
@@ -271,6 +267,47 @@ class SE2GridPlanner(Planner):
         stats.time_s = time.perf_counter() - started
         stats.extra["direction_changes"] = direction_changes(path)
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
+
+    def dense_path(self, start, goal, goal_headings, chain, nprim, ng, nx_, ny_, nt_, shot_steer,
+                   shot_len, prims, model, radius, space) -> list[np.ndarray]:
+        """The solved path sampled every sub-step: each node's primitive from its parent, then
+        the analytic shot; with `shortcut`, runs of poses replaced by cheaper free curves."""
+        from navfw.se2 import kernel
+        from navfw.se2.curves import walk
+        p = self.params
+        # Poses along the search's answer: the chain's nodes, then the goal the shot reaches.
+        shot_end = walk(nx_[chain[-1]], ny_[chain[-1]], nt_[chain[-1]], shot_steer, shot_len,
+                        radius, 1e9)[-1]
+        xs = np.append(nx_[chain], shot_end[0])
+        ys = np.append(ny_[chain], shot_end[1])
+        ts = np.append(nt_[chain], shot_end[2])
+        shot_cost = kernel._shot_cost(shot_steer, shot_len, radius, p.reverse_penalty,
+                                      p.change_penalty, 0)
+        gs = np.append(ng[chain], ng[chain[-1]] + shot_cost)
+        xs[0], ys[0], ts[0] = start
+        n = len(xs)
+        jump = np.full(n, -1, dtype=np.int64)
+        if p.shortcut and n > 2:
+            jump, cut_steer, cut_len = kernel.shortcut(
+                xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
+                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
+                model.mask_start, model.mask_of_fine, model.fine)
+        pieces = [start[None, :]]
+        i = 0
+        while i < n - 1:
+            x, y, th = pieces[-1][-1]
+            if jump[i] >= 0:
+                pieces.append(walk(x, y, th, cut_steer[i], cut_len[i], radius, model.step)[1:])
+                i = int(jump[i])
+            elif i + 1 < n - 1:
+                k = nprim[chain[i + 1]]
+                pieces.append(walk(x, y, th, prims.steer[k], prims.lengths[k] / radius, radius,
+                                   model.step)[1:])
+                i += 1
+            else:
+                pieces.append(walk(x, y, th, shot_steer, shot_len, radius, model.step)[1:])
+                i += 1
+        return pieces
 
     def goal_headings(self, goal_theta: float | None) -> np.ndarray:
         """The headings an analytic shot may end at: the goal's (and within its tolerance), or
