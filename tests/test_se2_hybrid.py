@@ -235,3 +235,19 @@ def test_lattice_primitives_round_trip_through_json_and_bad_files_are_refused(tm
     bad.write_text(data)
     with pytest.raises(errors.BadInput, match="lattice pose"):
         load(str(bad), 0.6, 0.1)
+
+
+@pytest.mark.parametrize("name", ["hybrid-astar", "lattice"])
+def test_plans_on_an_fcl_world_through_its_occupancy_and_a_free_start_heading(name):
+    import navfw
+    world = navfw.create("world", "hw0-fcl")
+    case = world.cases["fine-c"]
+    fp = Disc(0.1)
+    start, goal = Pose(*case.start), Pose(*case.goal, 0.0)        # no start heading: faces the goal
+    plan = navfw.create("planner", name, turning_radius=0.4).plan_problem(
+        make_problem(world, start, goal, fp))
+    assert plan.solved, plan.message
+    bearing = math.atan2(goal[1] - start[1], goal[0] - start[0])
+    assert plan.path[0, 2] == pytest.approx(bearing)
+    assert check_se2_path(world, plan.path, fp, 0.4, start=(*start, None),
+                          goal=(*goal, goal.theta)) == []
