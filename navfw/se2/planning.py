@@ -144,10 +144,14 @@ class SE2GridPlanner(Planner):
             from navfw.se2.cells import polygon_masks
             base = 0.0 if native_cells(problem.world, resolution) else resolution * math.sqrt(0.5)
             grid = world_occupancy(problem.world, resolution, base)
-            turn_per_step = step / self.turning_radius(problem)
+            # Headings between two sub-steps are within half a step's turn of one of them; when
+            # the fine heading bins are not the masks' own, rounding a fine bin to a mask bin
+            # adds up to half a fine bin.
+            turn_slack = step / self.turning_radius(problem) / 2.0
+            if fine != self.mask_bins:
+                turn_slack += math.pi / fine
             offsets, starts = polygon_masks(footprint, resolution, self.mask_bins, step / 2.0,
-                                            turn_per_step / 2.0)
-            mask_of_fine = (np.arange(fine) * self.mask_bins // fine).astype(np.int64)
+                                            turn_slack)
             mask_of_fine = np.round(np.arange(fine) * self.mask_bins / fine).astype(np.int64) \
                 % self.mask_bins
         else:
