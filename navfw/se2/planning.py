@@ -228,30 +228,13 @@ class SE2GridPlanner(Planner):
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
         goal_headings = self.goal_headings(goal_theta)
-        args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine)
-        for which, pose, status in (("start", (start[0], start[1], start[2]), PlanStatus.INVALID_START),
-                                    ("goal", (goal[0], goal[1], goal_headings[0]), PlanStatus.INVALID_GOAL)):
-            if (which == "start" or not free_heading) and not kernel.pose_free(
-                    *pose, *args, model.fine):
-                return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, "
-                            f"{pose[2]:.3g}) leaves the footprint less than the planner's "
-                            f"{model.step:g} m check margin from a blocked cell of the "
-                            f"{res:g} m grid")
-        hol, hxmin, hymin, hres = self.holonomic(problem, res, (goal[0], goal[1]))
-        deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
+        refused = self.refuse_endpoints(model, start, goal, goal_headings, free_heading, res)
+        if refused is not None:
+            return refused
+        hol = self.holonomic(problem, res, (goal[0], goal[1]))
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
-        capacity = 1 << 16
-        while True:
-            out = kernel.search(*args, prims.key_of_fine, fine, prims.key_bins, start, goal, free_heading,
-                                goal_headings, radius, space,
-                                p.nonholonomic_window or 10.0 * radius, p.heuristic_weight, prims.start, prims.steer,
-                                prims.lengths, model.step, hol, hxmin, hymin, hres,
-                                p.reverse_penalty, p.change_penalty, p.turn_penalty,
-                                p.analytic_ratio, p.max_expansions, deadline, capacity)
-            if out[0] != kernel.FULL or capacity >= 1 << 25:
-                break
-            capacity *= 8
+        out = self.run_search(model, prims, start, goal, free_heading, goal_headings, radius,
+                              space, hol)
         status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
         drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
@@ -271,6 +254,45 @@ class SE2GridPlanner(Planner):
         stats.time_s = time.perf_counter() - started
         stats.extra["direction_changes"] = direction_changes(path)
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
+
+    def refuse_endpoints(self, model: CollisionModel, start, goal, goal_headings, free_heading,
+                         res: float) -> Plan | None:
+        """invalid_start / invalid_goal when an endpoint fails the planner's own (conservative)
+        check, though the world found it free."""
+        from navfw.se2 import kernel
+        args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
+                model.mask_start, model.mask_of_fine, model.fine)
+        endpoints = [("start", (start[0], start[1], start[2]), PlanStatus.INVALID_START)]
+        if not free_heading:
+            endpoints.append(("goal", (goal[0], goal[1], goal_headings[0]), PlanStatus.INVALID_GOAL))
+        for which, pose, status in endpoints:
+            if not kernel.pose_free(*pose, *args):
+                return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, "
+                            f"{pose[2]:.3g}) leaves the footprint less than the planner's "
+                            f"{model.step:g} m check margin from a blocked cell of the "
+                            f"{res:g} m grid")
+        return None
+
+    def run_search(self, model: CollisionModel, prims: Primitives, start, goal, free_heading,
+                   goal_headings, radius: float, space: int, hol) -> tuple:
+        """The compiled search, restarted with 8x the node storage when it fills up."""
+        from navfw.se2 import kernel
+        p = self.params
+        hol_dist, hxmin, hymin, hres = hol
+        deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
+        window = p.nonholonomic_window or 10.0 * radius
+        capacity = 1 << 16
+        while True:
+            out = kernel.search(
+                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
+                model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
+                prims.key_bins, start, goal, free_heading, goal_headings, radius, space, window,
+                p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
+                hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
+                p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity)
+            if out[0] != kernel.FULL or capacity >= 1 << 25:
+                return out
+            capacity *= 8
 
     def dense_path(self, start, goal, goal_headings, chain, nprim, ng, nx_, ny_, nt_, shot_steer,
                    shot_len, prims, model, radius, space) -> list[np.ndarray]:
