@@ -134,7 +134,7 @@ class OmplPlanner(Planner):
         from navfw.testing import CheckOptions
 
         name = cls.ompl_class or "RRTstar"
-        if bridge.polls_from_helper_thread(bridge.planner_class(name, cls.label())):
+        if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):
             return CheckOptions(params={"time_limit": 1.0}, skip={
                 "same seed, same plan": f"OMPL {name} stops on its time limit only"})
         budget = {"iterations": 400, "time_limit": 60.0}
