@@ -10,7 +10,5 @@ from navfw.planners.grid import GridPlanner
 class AStar(GridPlanner):
     """Offline 8-connected grid A* (optimal with an admissible heuristic)."""
 
-    uses_compiled_core = True
-
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         return astar(grid.blocked, start, goal, self.options(), grid.cost)

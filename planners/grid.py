@@ -31,8 +31,12 @@ class GridPlanner(Planner):
     """Base of planners that search the world's occupancy grid."""
 
     Params: ClassVar[type] = GridPlannerParams
-    #: Whether `search` runs gridsearch.astar (its compiled core is loaded before the clock starts).
-    uses_compiled_core: ClassVar[bool] = False
+
+    def warm_up(self, world=None) -> None:
+        """Load the compiled core `search` runs (here the A* kernel of astar, dijkstra and
+        weighted-astar) from numba's disk cache, or compile it, so that timing excludes it.
+        Idempotent and cheap once loaded; solve calls it before starting the clock."""
+        load_kernel()
 
     def grid_for(self, problem: Problem) -> OccupancyGrid:
         """The grid to search: the world's, at the chosen resolution, grown by the robot radius."""
@@ -49,8 +53,7 @@ class GridPlanner(Planner):
         cells = endpoint_cells(grid, problem)
         if isinstance(cells, Plan):
             return cells
-        if self.uses_compiled_core:
-            load_kernel()
+        self.warm_up(problem.world)
         started = time.perf_counter()
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)

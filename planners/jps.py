@@ -8,7 +8,13 @@ goal, skipping the many symmetric equal-cost paths A* would expand one by one.
 What it requires: uniform cost (no terrain layer; it refuses a world with terrain, use astar,
 dijkstra or theta-star there), diagonal moves that never cut a blocked corner
 (`corner_cutting` is fixed to false) and diagonal_cost sqrt2 (fixed). Straight scans are O(1)
-lookups in per-direction "next stop" tables built once per grid with numpy.
+lookups in per-direction "next stop" tables built once per grid.
+
+`jump_point_search` runs the compiled core (navfw.grid.jps_kernel) which expands exactly the
+jump points of `jump_point_search_reference`, the readable Python version (kept, and used when
+NAVFW_PURE_PYTHON=1). Memory per cell: 1 byte blocked, 16 bytes of int32 jump tables (kept
+while the grid lives) and 20 bytes of search workspace (navfw.grid.anysearch), 37 in all,
+about 0.6 GB on a 4000 x 4000 map; the reference's list-based tables need ~100 bytes per cell.
 """
 
 from __future__ import annotations
@@ -21,9 +27,9 @@ from typing import ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.grid import OccupancyGrid
+from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.frontier import Frontier
-from navfw.grid.search import SQRT2, SearchOptions, SearchResult
+from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
 from navfw.params import param
 from navfw.planners.grid import GridPlanner, GridPlannerParams
 
@@ -43,11 +49,15 @@ class JumpPointSearch(GridPlanner):
 
     Params: ClassVar[type] = JPSParams
 
+    def warm_up(self, world=None) -> None:
+        """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
+        anysearch.load("jps_kernel")
+
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         if grid.cost is not None and bool((grid.cost != 1.0).any()):
             raise errors.BadInput("planner 'jps' assumes uniform cost, but this world has terrain "
                                   "costs; use astar, dijkstra or theta-star")
-        return jump_point_search(grid.blocked, start, goal, self.options(), tables_for(grid))
+        return jump_point_search(grid.blocked, start, goal, self.options(), grid=grid)
 
 
 class JumpTables:
@@ -103,9 +113,63 @@ def tables_for(grid: OccupancyGrid) -> JumpTables:
     return tables
 
 
+class CompiledTables:
+    """JumpTables' four next-stop tables as flat int32 arrays, for the compiled core."""
+
+    def __init__(self, blocked: np.ndarray, kernel) -> None:
+        ny, nx = blocked.shape
+        self.blocked = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+        self.tables = tuple(np.empty(nx * ny, dtype=np.int32) for _ in range(4))
+        kernel.build_tables(self.blocked, nx, ny, *self.tables)
+
+
+_COMPILED: "weakref.WeakKeyDictionary[OccupancyGrid, CompiledTables]" = weakref.WeakKeyDictionary()
+
+
 def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
                       options: SearchOptions = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False),
-                      tables: JumpTables | None = None) -> SearchResult:
+                      tables: JumpTables | None = None, grid: OccupancyGrid | None = None) -> SearchResult:
+    """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2),
+    in the compiled core: the expansions, path and cost of `jump_point_search_reference`.
+    `grid`, when given, keeps the compiled tables for later queries on it."""
+    kernel = anysearch.load("jps_kernel")
+    if kernel is None:
+        if tables is None and grid is not None:
+            tables = tables_for(grid)
+        return jump_point_search_reference(blocked, start, goal, options, tables)
+    ny, nx = blocked.shape
+    for name, (x, y) in (("start", start), ("goal", goal)):
+        if not (0 <= x < nx and 0 <= y < ny):
+            raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
+    compiled = _COMPILED.get(grid) if grid is not None else None
+    if compiled is None:
+        compiled = CompiledTables(blocked, kernel)
+        if grid is not None:
+            _COMPILED[grid] = compiled
+    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
+    ws = anysearch.workspace("jps", nx * ny)
+    s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
+
+    def call(stop_at: int, resume: bool) -> int:
+        return kernel.search(compiled.blocked, nx, ny, *compiled.tables, s, t, code, d2,
+                             int(options.max_expansions), stop_at, resume, ws.mark, ws.parent,
+                             ws.g, ws.order, ws.heap, ws.st)
+
+    status = anysearch.drive(kernel, call, ws, options.deadline)
+    expanded = int(ws.st[kernel.S_EXPANDED])
+    closed = anysearch.sorted_cells(ws.order[:expanded], nx)
+    if status == kernel.SOLVED:
+        points = anysearch.trace(ws.parent, t, nx)
+        return SearchResult("solved", _fill_points(points), float(ws.g[t]), expanded, closed)
+    if status == kernel.BUDGET:
+        return SearchResult("timeout", expanded=expanded, closed=closed)
+    return SearchResult("no_path", expanded=expanded, closed=closed)
+
+
+def jump_point_search_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+                                options: SearchOptions = SearchOptions(diagonal_cost=SQRT2,
+                                                                       corner_cutting=False),
+                                tables: JumpTables | None = None) -> SearchResult:
     """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2).
 
     `path` is every cell of the path (jump points joined by straight/diagonal runs);
@@ -208,6 +272,10 @@ def _fill(parent: dict, goal: tuple[int, int]) -> np.ndarray:
         points.append(node)
         node = parent[node]
     points.reverse()
+    return _fill_points(points)
+
+
+def _fill_points(points: list[tuple[int, int]]) -> np.ndarray:
     cells = [points[0]]
     for (x0, y0), (x1, y1) in zip(points, points[1:]):
         sx, sy = (x1 > x0) - (x1 < x0), (y1 > y0) - (y1 < y0)

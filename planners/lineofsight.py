@@ -38,7 +38,7 @@ def rows_segment_cost(blocked, nx: int, ny: int, a: tuple[int, int], b: tuple[in
         return math.inf
     dx, dy = x1 - x, y1 - y
     n, m = abs(dx), abs(dy)
-    length = math.hypot(dx, dy)
+    length = math.sqrt(dx * dx + dy * dy)     # correctly rounded, as in the compiled core
     if n == 0 and m == 0:
         return 0.0
     sx = 1 if dx > 0 else -1
@@ -110,7 +110,7 @@ class SightChecker:
     def cost(self, a: tuple[int, int], b: tuple[int, int]) -> float:
         """Segment cost between the centres of cells a and b (inf when blocked)."""
         if self.costs is None and max(abs(b[0] - a[0]), abs(b[1] - a[1])) > self.LONG:
-            return math.hypot(b[0] - a[0], b[1] - a[1]) if self._clear_long(a, b) else math.inf
+            return math.sqrt((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) if self._clear_long(a, b) else math.inf
         return rows_segment_cost(self.rows, self.nx, self.ny, a, b, self.costs, self.corner_cutting)
 
     def _clear_long(self, a: tuple[int, int], b: tuple[int, int]) -> bool:

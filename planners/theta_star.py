@@ -7,6 +7,12 @@ than 8-connected A*'s with diagonal_cost sqrt2 (every A* step is also a candidat
 cost layer a segment costs the integral of the cell cost along it, and each neighbour keeps
 the cheaper of the grid step and the shortcut. The path's waypoints are the cell centres
 where it turns.
+
+`theta_star` runs the compiled core (navfw.grid.theta_kernel): the expansions, path and cost
+of `theta_star_reference`, the readable version kept here (and used with NAVFW_PURE_PYTHON=1).
+Memory per cell: the grid (1 byte, 8 with terrain) and the workspace's 20 bytes
+(navfw.grid.anysearch); the reference's SightChecker adds ~100 bytes per cell of lists and
+prefix counts.
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid
+from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
 from navfw.params import param
@@ -39,6 +45,10 @@ class ThetaStar(GridPlanner):
 
     Params: ClassVar[type] = ThetaStarParams
 
+    def warm_up(self, world=None) -> None:
+        """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
+        anysearch.load("theta_kernel")
+
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         o = self.options()
         return theta_star(grid.blocked, start, goal, grid.cost, corner_cutting=o.corner_cutting,
@@ -46,10 +56,49 @@ class ThetaStar(GridPlanner):
                           deadline=o.deadline)
 
 
+_EMPTY = np.empty(0, dtype=np.float64)
+
+
 def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
                cost: np.ndarray | None = None, *, corner_cutting: bool = True,
                euclidean: bool = True, max_expansions: int = 0,
                deadline: float = math.inf) -> SearchResult:
+    """Basic Theta* between two free cells in the compiled core (`theta_star_reference`'s
+    expansions, path and cost); `path` holds the turning cells, cost in cell units."""
+    kernel = anysearch.load("theta_kernel")
+    if kernel is None:
+        return theta_star_reference(blocked, start, goal, cost, corner_cutting=corner_cutting,
+                                    euclidean=euclidean, max_expansions=max_expansions,
+                                    deadline=deadline)
+    ny, nx = blocked.shape
+    for name, (x, y) in (("start", start), ("goal", goal)):
+        if not (0 <= x < nx and 0 <= y < ny):
+            raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
+    flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+    flat_cost = _EMPTY if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
+    ws = anysearch.workspace("theta", nx * ny)
+    s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
+
+    def call(stop_at: int, resume: bool) -> int:
+        return kernel.search(flat, flat_cost, nx, ny, s, t, bool(corner_cutting), bool(euclidean),
+                             int(max_expansions), stop_at, resume, ws.mark, ws.parent, ws.g,
+                             ws.order, ws.heap, ws.st)
+
+    status = anysearch.drive(kernel, call, ws, deadline)
+    expanded = int(ws.st[kernel.S_EXPANDED])
+    closed = anysearch.sorted_cells(ws.order[:expanded], nx)
+    if status == kernel.SOLVED:
+        path = np.array(anysearch.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
+        return SearchResult("solved", path, float(ws.g[t]), expanded, closed)
+    if status == kernel.BUDGET:
+        return SearchResult("timeout", expanded=expanded, closed=closed)
+    return SearchResult("no_path", expanded=expanded, closed=closed)
+
+
+def theta_star_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+                         cost: np.ndarray | None = None, *, corner_cutting: bool = True,
+                         euclidean: bool = True, max_expansions: int = 0,
+                         deadline: float = math.inf) -> SearchResult:
     """Basic Theta* between two free cells; `path` holds the turning cells, cost in cell units."""
     ny, nx = blocked.shape
     sight = SightChecker(blocked, cost, corner_cutting)
@@ -57,7 +106,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
     gx, gy = goal
 
     def h(x: int, y: int) -> float:
-        return math.hypot(x - gx, y - gy) if euclidean else 0.0
+        return math.sqrt((x - gx) ** 2 + (y - gy) ** 2) if euclidean else 0.0
 
     def step(c: tuple[int, int], x: int, y: int, diagonal: bool) -> float:
         base = SQRT2 if diagonal else 1.0
@@ -95,7 +144,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
             known = g.get(nxt, math.inf)
             # The shortcut from the parent costs at least its length (terrain costs are >= 1):
             # look for it only when that could beat both the grid step and nxt's current g.
-            if up != cell and g_up + math.hypot(x - up[0], y - up[1]) < min(best, known) - 1e-12:
+            if up != cell and g_up + math.sqrt((x - up[0]) ** 2 + (y - up[1]) ** 2) < min(best, known) - 1e-12:
                 through = sight.cost(up, nxt)
                 if g_up + through < best - 1e-12:
                     best, best_parent = g_up + through, up

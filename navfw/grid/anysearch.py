@@ -1,0 +1,124 @@
+"""Python side of the compiled best-first kernels of jps and theta-star: loading, workspace, driver.
+
+A kernel module (navfw.grid.jps_kernel, navfw.grid.theta_kernel) is imported - loaded from
+numba's disk cache or compiled - on first use or by `load`, which the planners' `warm_up` calls
+so that timing a search measures the search only. NAVFW_PURE_PYTHON=1 (or a missing numba)
+selects the readable references instead.
+
+Memory per cell of a workspace: mark, parent and expansion order (int32, 12 bytes) and g
+(float64, 8 bytes), 20 bytes, plus 32 bytes per open-list entry (the heap starts at 1024
+entries and doubles when full). Workspaces are per thread and sized for the largest grid seen.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import threading
+import time
+
+import numpy as np
+
+_MODULES: dict[str, object] = {}
+_LOCK = threading.Lock()
+_LOCAL = threading.local()
+CHUNK = 1 << 14           # expansions between deadline checks
+NO_STOP = 1 << 62
+
+
+def pure_python() -> bool:
+    """Whether NAVFW_PURE_PYTHON asks for the readable references instead of compiled cores."""
+    return os.environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0")
+
+
+def load(name: str):
+    """The compiled kernel module navfw.grid.<name> (imported on first use), or None when
+    NAVFW_PURE_PYTHON is set or numba is unavailable."""
+    if pure_python():
+        return None
+    module = _MODULES.get(name)
+    if module is None:
+        with _LOCK:
+            module = _MODULES.get(name)
+            if module is None:
+                try:
+                    module = importlib.import_module(f"navfw.grid.{name}")
+                except ImportError as exc:
+                    import warnings
+                    warnings.warn(f"numba unavailable ({exc}); {name} runs in pure Python",
+                                  RuntimeWarning, stacklevel=3)
+                    module = False
+                _MODULES[name] = module
+    return module or None
+
+
+class Workspace:
+    """Per-thread arrays of one kernel family, valid where `mark` holds the query's stamp."""
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.mark = np.zeros(n, dtype=np.int32)
+        self.parent = np.empty(n, dtype=np.int32)
+        self.order = np.empty(n, dtype=np.int32)
+        self.g = np.empty(n, dtype=np.float64)
+        self.heap = np.empty(4 * 1024, dtype=np.float64)
+        self.st = np.zeros(8, dtype=np.int64)
+
+    def grow_heap(self) -> None:
+        bigger = np.empty(2 * len(self.heap), dtype=np.float64)
+        bigger[:len(self.heap)] = self.heap
+        self.heap = bigger
+
+
+def workspace(kind: str, n: int) -> Workspace:
+    """The calling thread's workspace for kernel family `kind`, with room for n cells."""
+    if n >= 2**31 - 1:
+        raise ValueError(f"grid of {n} cells is too large for the compiled core")
+    spaces = getattr(_LOCAL, "spaces", None)
+    if spaces is None:
+        spaces = _LOCAL.spaces = {}
+    ws = spaces.get(kind)
+    if ws is None or ws.n < n:
+        ws = spaces[kind] = Workspace(n)
+    return ws
+
+
+def drive(kernel, call, ws: Workspace, deadline: float) -> int:
+    """Run `call(stop_at, resume)` until the kernel finishes: grow the heap when it is FULL,
+    check the deadline every CHUNK expansions when one is set. Returns the final status."""
+    timed = deadline != math.inf
+    stop_at = CHUNK if timed else NO_STOP
+    status = call(stop_at, False)
+    while status >= kernel.PAUSED:
+        if status == kernel.FULL:
+            ws.grow_heap()
+        elif time.perf_counter() > deadline:
+            return kernel.BUDGET
+        else:
+            stop_at += CHUNK
+        status = call(stop_at, True)
+    return status
+
+
+def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:
+    """(ix, iy) rows of flat cells, sorted as Python sorts (ix, iy) tuples (Frontier.closed_cells)."""
+    flat = order.astype(np.int64)
+    x, y = flat % nx, flat // nx
+    idx = np.lexsort((y, x))
+    return np.column_stack((x[idx], y[idx])).astype(np.int64).reshape(-1, 2)
+
+
+def trace(parent: np.ndarray, goal: int, nx: int, stop: int = -1) -> list[tuple[int, int]]:
+    """The (ix, iy) cells from the start to `goal` along `parent` links (the start's parent is
+    `stop`, or the start itself when stop is -2)."""
+    cells = []
+    c = goal
+    while True:
+        cells.append((c % nx, c // nx))
+        up = int(parent[c])
+        if up == stop or (stop == -2 and up == c):
+            break
+        c = up
+    cells.reverse()
+    return cells
