@@ -138,9 +138,8 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
             tables = tables_for(grid)
         return jump_point_search_reference(blocked, start, goal, options, tables)
     ny, nx = blocked.shape
-    for name, (x, y) in (("start", start), ("goal", goal)):
-        if not (0 <= x < nx and 0 <= y < ny):
-            raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
+    if not (0 <= start[0] < nx and 0 <= start[1] < ny and 0 <= goal[0] < nx and 0 <= goal[1] < ny):
+        raise ValueError(f"start {start} or goal {goal} is outside the {nx}x{ny} grid")
     compiled = _COMPILED.get(grid) if grid is not None else None
     if compiled is None:
         compiled = CompiledTables(blocked, kernel)
@@ -157,13 +156,13 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
 
     status = anysearch.drive(kernel, call, ws, options.deadline)
     expanded = int(ws.st[kernel.S_EXPANDED])
-    closed = anysearch.sorted_cells(ws.order[:expanded], nx)
+    order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        points = anysearch.trace(ws.parent, t, nx)
-        return SearchResult("solved", _fill_points(points), float(ws.g[t]), expanded, closed)
+        return anysearch.SortedClosedResult("solved", kernel.fill_path(ws.parent, t, nx),
+                                            float(ws.g[t]), expanded, order=order, nx=nx)
     if status == kernel.BUDGET:
-        return SearchResult("timeout", expanded=expanded, closed=closed)
-    return SearchResult("no_path", expanded=expanded, closed=closed)
+        return anysearch.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
+    return anysearch.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def jump_point_search_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],

@@ -86,13 +86,14 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
 
     status = anysearch.drive(kernel, call, ws, deadline)
     expanded = int(ws.st[kernel.S_EXPANDED])
-    closed = anysearch.sorted_cells(ws.order[:expanded], nx)
+    order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
         path = np.array(anysearch.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
-        return SearchResult("solved", path, float(ws.g[t]), expanded, closed)
+        return anysearch.SortedClosedResult("solved", path, float(ws.g[t]), expanded, order=order,
+                                            nx=nx)
     if status == kernel.BUDGET:
-        return SearchResult("timeout", expanded=expanded, closed=closed)
-    return SearchResult("no_path", expanded=expanded, closed=closed)
+        return anysearch.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
+    return anysearch.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def theta_star_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],

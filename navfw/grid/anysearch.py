@@ -20,6 +20,8 @@ import time
 
 import numpy as np
 
+from navfw.grid.search import SearchResult
+
 _MODULES: dict[str, object] = {}
 _LOCK = threading.Lock()
 _LOCAL = threading.local()
@@ -99,6 +101,32 @@ def drive(kernel, call, ws: Workspace, deadline: float) -> int:
             stop_at += CHUNK
         status = call(stop_at, True)
     return status
+
+
+class SortedClosedResult(SearchResult):
+    """A SearchResult whose `closed` (the expanded cells, sorted as Frontier.closed_cells sorts
+    them) is built from the kernel's flat expansion order on first access, so callers that
+    never read it do not pay for it."""
+
+    def __init__(self, status: str, path: np.ndarray | None = None, cost: float = math.inf,
+                 expanded: int = 0, *, order: np.ndarray, nx: int) -> None:
+        self.status = status
+        self.path = np.empty((0, 2), dtype=np.int64) if path is None else path
+        self.cost = cost
+        self.expanded = expanded
+        self._closed = None
+        self._order, self._nx = order, nx
+
+    @property
+    def closed(self) -> np.ndarray:             # type: ignore[override]
+        if self._closed is None:
+            self._closed = sorted_cells(self._order, self._nx)
+            self._order = None
+        return self._closed
+
+    @closed.setter
+    def closed(self, value: np.ndarray) -> None:
+        self._closed = value
 
 
 def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:

@@ -230,3 +230,31 @@ def search(blocked, nx, ny, E, W, N, S, start, goal, hcode, d2, max_expansions, 
     st[S_COUNTER] = counter
     st[S_EXPANDED] = expanded
     return status
+
+
+@numba.njit("int64[:, ::1](int32[::1], int64, int64)", **_JIT)
+def fill_path(parent, goal, nx):
+    """Every cell of the path to `goal`: the straight or diagonal runs between the jump points
+    linked by `parent` (the start's parent is -1), as jps._fill does."""
+    count = 1
+    c = goal
+    while parent[c] >= 0:
+        up = np.int64(parent[c])
+        count += max(abs(c % nx - up % nx), abs(c // nx - up // nx))
+        c = up
+    out = np.empty((count, 2), dtype=np.int64)
+    i = count - 1
+    c = goal
+    out[i, 0], out[i, 1] = c % nx, c // nx
+    while parent[c] >= 0:
+        up = np.int64(parent[c])
+        x, y = c % nx, c // nx
+        sx = (up % nx > x) - (up % nx < x)
+        sy = (up // nx > y) - (up // nx < y)
+        for _ in range(max(abs(x - up % nx), abs(y - up // nx))):
+            x += sx
+            y += sy
+            i -= 1
+            out[i, 0], out[i, 1] = x, y
+        c = up
+    return out
