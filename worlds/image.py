@@ -48,7 +48,7 @@ class ImageWorld(GridWorld):
 
         pixels, has_alpha = read_channels(Path(self.params.file), f"{self.label()} file")
         colour = pixels[:, :, :-1] if has_alpha else pixels
-        grey = colour.astype(float).mean(axis=2)
+        grey = colour.sum(axis=2, dtype=np.int32) / float(colour.shape[2])   # no float copy per channel
         dark = (255.0 - grey) / 255.0
         if self.params.negate:
             dark = 1.0 - dark

@@ -22,6 +22,10 @@ from navfw.params import param
 
 PASSABLE = frozenset(".GS")
 BLOCKED = frozenset("@OTW")
+_BLOCKED_CODE = np.zeros(256, dtype=bool)
+_BLOCKED_CODE[[ord(c) for c in BLOCKED]] = True
+_INVALID = np.ones(256, dtype=bool)
+_INVALID[[ord(c) for c in PASSABLE | BLOCKED]] = False
 
 
 @functools.lru_cache(maxsize=16)
@@ -64,13 +68,16 @@ def parse_map(text: str, name: str = "<map>") -> np.ndarray:
     rows = lines[i + 1:i + 1 + height]
     if len(rows) != height:
         raise BadInput(f"{name}: header says height {height} but the map has {len(rows)} lines")
-    chars = np.array([list(r[:width].ljust(width, "?")) for r in rows])
-    bad = ~np.isin(chars, list(PASSABLE | BLOCKED))
+    # One byte per cell, classified by table lookup (vectorised: ~0.1 s for 16 M cells).
+    # Non-ASCII characters become '?' (one byte each), short lines are padded with '?'.
+    data = "".join(r[:width].ljust(width, "?") for r in rows).encode("ascii", "replace")
+    codes = np.frombuffer(data, dtype=np.uint8).reshape(height, width)
+    bad = _INVALID[codes]
     if bad.any():
         y, x = map(int, np.argwhere(bad)[0])
-        raise BadInput(f"{name}: cell ({x}, {y}) is {chars[y, x]!r}, not one of "
+        raise BadInput(f"{name}: cell ({x}, {y}) is {rows[y][x:x + 1] or '?'!r}, not one of "
                        f"{''.join(sorted(PASSABLE | BLOCKED))} (or the line is shorter than width {width})")
-    return np.isin(chars, list(BLOCKED))
+    return _BLOCKED_CODE[codes]
 
 
 @dataclass(frozen=True)

@@ -110,13 +110,13 @@ def map_server_values(pixels: np.ndarray, has_alpha: bool, spec: MapYaml) -> np.
     One deliberate difference: for a 3-channel image without alpha ROS 1 reads the last
     colour byte as the alpha (a bug); navfw treats such pixels as opaque.
     """
-    px = pixels.astype(np.int64)
+    px = pixels                     # uint8; sums in int32, no 8-byte copy of every channel
     channels = px.shape[2]
     if has_alpha and spec.mode != "trinary":
-        avg = px[:, :, :channels - 1].sum(axis=2) / float(channels - 1)
+        avg = px[:, :, :channels - 1].sum(axis=2, dtype=np.int32) / float(channels - 1)
     else:
-        avg = px.sum(axis=2) / float(channels)
-    alpha = px[:, :, -1] if has_alpha else np.full(px.shape[:2], 255)
+        avg = px.sum(axis=2, dtype=np.int32) / float(channels)
+    alpha = px[:, :, -1] if has_alpha else np.full(px.shape[:2], 255, dtype=np.uint8)
     if spec.negate:
         avg = 255.0 - avg
     if spec.mode == "raw":

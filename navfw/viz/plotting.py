@@ -38,7 +38,10 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
     grid = drawing.grid
     if grid is not None:
         b = grid.bounds
-        ax.imshow(grid.blocked.astype(np.uint8), origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
+        shown, k = reduce_any(grid.blocked)      # big maps: one pixel per k x k cells
+        ax.imshow(shown.astype(np.uint8), origin="lower",
+                  extent=(b.xmin, b.xmin + shown.shape[1] * k * grid.resolution,
+                          b.ymin, b.ymin + shown.shape[0] * k * grid.resolution),
                   cmap=ListedColormap([FREE_COLOUR, OBSTACLE_COLOUR]), vmin=0, vmax=1,
                   interpolation="nearest", zorder=0)
         if grid.cost is not None and np.any(grid.cost != 1.0):
@@ -94,7 +97,9 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
     if show_search and len(d.edges):
         ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
                                          label=f"search tree / roadmap ({len(d.edges)} edges)"))
-    if show_search and len(d.expanded):
+    if show_search and len(d.expanded) > RASTER_ABOVE:
+        draw_expanded_raster(ax, d.expanded, label=f"expanded ({len(d.expanded)})")
+    elif show_search and len(d.expanded):
         ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
                 label=f"expanded ({len(d.expanded)})", zorder=3)
     if len(plan.path):
@@ -145,6 +150,48 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
         ax.scatter(pts[:, 0], pts[:, 1], s=3, color=cmap(0.85 * t / last), alpha=0.5,
                    linewidths=0, zorder=6.5,
                    label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
+
+
+#: Above this many expanded cells they are drawn as one raster image instead of markers
+#: (a million markers took 6.7 s and 1 GB to draw on a 4000 x 4000 map).
+RASTER_ABOVE = 20_000
+
+
+#: Rasters wider or taller than this are reduced (a run figure is about 1000 pixels wide at 130 dpi).
+RASTER_PIXELS = 1000
+
+
+def reduce_any(mask: np.ndarray, limit: int = RASTER_PIXELS) -> tuple[np.ndarray, int]:
+    """`mask` reduced to at most `limit` pixels a side: a pixel is set when any of its k x k
+    cells is (so thin walls stay visible), padded at the top/right; returns (mask, k)."""
+    k = max(1, -(-max(mask.shape) // limit))
+    if k == 1:
+        return mask, 1
+    ny, nx = -(-mask.shape[0] // k), -(-mask.shape[1] // k)
+    padded = np.zeros((ny * k, nx * k), dtype=bool)
+    padded[:mask.shape[0], :mask.shape[1]] = mask
+    return padded.reshape(ny, k, nx, k).any(axis=(1, 3)), k
+
+
+def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str) -> None:
+    """Expanded cell centres (on a regular grid) as a translucent raster, one pixel per cell
+    (per k x k cells on big maps)."""
+    xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
+    steps = np.concatenate((np.diff(xs), np.diff(ys)))
+    step = float(steps.min()) if len(steps) else 1.0
+    ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
+    iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
+    mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
+    mask[iy, ix] = True
+    mask, k = reduce_any(mask)
+    rgba = np.zeros(mask.shape + (4,), dtype=np.float32)
+    rgba[mask] = (0.0, 0.0, 0.0, 0.35)
+    half = step / 2
+    step *= k
+    ax.imshow(rgba, origin="lower", interpolation="nearest", aspect="auto", zorder=3,
+              extent=(xs[0] - half, xs[0] - half + rgba.shape[1] * step,
+                      ys[0] - half, ys[0] - half + rgba.shape[0] * step))
+    ax.plot([], [], "s", color="black", alpha=0.35, markersize=5, label=label)
 
 
 def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
