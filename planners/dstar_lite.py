@@ -26,7 +26,8 @@ import numpy as np
 
 from navfw.errors import NoPathFound, PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.grid.dstar import DStarLiteCore
+from navfw.grid import anysearch
+from navfw.grid.dstar import DStarLiteCore, make_core
 from navfw.grid.search import SearchOptions
 from navfw.interfaces import PlanSession
 from navfw.params import param
@@ -50,6 +51,10 @@ class DStarLite(GridPlanner):
     """D* Lite: replans incrementally as obstacles come within sensor range; never stuck."""
 
     Params: ClassVar[type] = DStarLiteParams
+
+    def warm_up(self, world=None) -> None:
+        """Load the compiled D* Lite core (disk cache or compile) so that timing excludes it."""
+        anysearch.load("dstar_kernel")
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> "WalkResult":
         """Simulate the discovery walk from start to goal along D* Lite's own moves."""
@@ -84,6 +89,7 @@ class DStarLite(GridPlanner):
         cells = endpoint_cells(grid, problem)
         if isinstance(cells, Plan):
             return cells
+        self.warm_up(problem.world)
         started = time.perf_counter()
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)
@@ -166,7 +172,7 @@ class Navigator:
         self.sensor_range = float(sensor_range)
         self.compare = compare_from_scratch
         self.known = np.zeros(grid.shape, dtype=bool)
-        self.core = DStarLiteCore(grid.nx, grid.ny, start, goal, options, grid.cost)
+        self.core = make_core(grid.nx, grid.ny, start, goal, options, grid.cost)
         self.initial_expansions: int | None = None
         self.replan_expansions: list[int] = []
         self.scratch_expansions: list[int] = []
@@ -220,7 +226,7 @@ class Navigator:
 
     def scratch_search(self, cell: tuple[int, int]) -> int:
         """Expansions of a fresh search from `cell` on the current knowledge."""
-        fresh = DStarLiteCore(self.grid.nx, self.grid.ny, cell, self.core.goal, self.options,
+        fresh = make_core(self.grid.nx, self.grid.ny, cell, self.core.goal, self.options,
                               self.grid.cost)
         fresh.add_obstacles([tuple(c) for c in np.argwhere(self.known)[:, ::-1].tolist()],
                             expand=False)

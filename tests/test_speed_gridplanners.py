@@ -73,3 +73,49 @@ def test_workspace_reuse_across_grid_sizes_keeps_results() -> None:
                     jump_point_search_reference(blocked, start, goal, options), "reuse")
         assert_same(theta_star(blocked, start, goal), theta_star_reference(blocked, start, goal),
                     "reuse")
+
+
+def _walk(core_factory, monkeypatch, grid, start, goal, options, sensor_range):
+    from navfw.planners import dstar_lite
+
+    monkeypatch.setattr(dstar_lite, "make_core", core_factory)
+    nav = dstar_lite.Navigator(grid, start, goal, options, sensor_range)
+    cell, moves = start, []
+    nav.observe(grid.center(*cell))
+    while cell != goal and len(moves) < 4 * grid.nx * grid.ny:
+        cell = nav.next_cell()
+        if cell is None:
+            break
+        moves.append(cell)
+        nav.observe(grid.center(*cell))
+    return nav, moves
+
+
+def test_compiled_dstar_lite_matches_reference(monkeypatch) -> None:
+    """Same moves, same initial and per-replan expansions, same g and rhs bit for bit."""
+    from navfw.grid import OccupancyGrid
+    from navfw.grid.dstar import CompiledDStarLiteCore, DStarLiteCore, make_core
+
+    rng = np.random.default_rng(8)
+    compiled_used = 0
+    for trial in range(120):
+        blocked, start, goal = random_grid(rng, 32)
+        cost = None
+        if trial % 3 == 2:
+            cost = np.where(rng.random(blocked.shape) < 0.3, rng.uniform(1, 3, blocked.shape), 1.0)
+        grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0, cost)
+        options = SearchOptions(diagonal_cost=(1.0, SQRT2)[trial % 2],
+                                corner_cutting=trial % 4 < 2,
+                                heuristic="zero" if trial % 5 == 0 else "auto")
+        sensor = float(rng.choice([0.0, 1.5, 4.0]))
+        fast, fast_moves = _walk(make_core, monkeypatch, grid, start, goal, options, sensor)
+        ref, ref_moves = _walk(DStarLiteCore, monkeypatch, grid, start, goal, options, sensor)
+        compiled_used += isinstance(fast.core, CompiledDStarLiteCore)
+        where = f"trial {trial}: {blocked.shape} {start}->{goal} {options} sensor {sensor}"
+        assert fast_moves == ref_moves, where
+        assert fast.initial_expansions == ref.initial_expansions, where
+        assert fast.replan_expansions == ref.replan_expansions, where
+        np.testing.assert_array_equal(fast.core.g, np.array(ref.core.g), err_msg=where)
+        np.testing.assert_array_equal(fast.core.rhs, np.array(ref.core.rhs), err_msg=where)
+        np.testing.assert_array_equal(fast.core.expanded_cells(), ref.core.expanded_cells())
+    assert compiled_used == 120

@@ -240,3 +240,160 @@ class DStarLiteCore:
     def expanded_cells(self) -> np.ndarray:
         flat = np.flatnonzero(np.frombuffer(bytes(self.touched), dtype=np.uint8))
         return np.column_stack((flat % self.nx, flat // self.nx)).astype(np.int64)
+
+
+class CompiledDStarLiteCore:
+    """DStarLiteCore's interface and search, run by the compiled kernel navfw.grid.dstar_kernel.
+
+    Same expansions, g and rhs values, bit for bit (tests compare them on random walks).
+    Memory per cell: g, rhs and the open key (float64, 32 bytes), blocked/open/touched flags
+    (3 bytes) and a repair stamp (int32, 4 bytes): 39 bytes, plus 32 per heap entry.
+    """
+
+    def __init__(self, nx: int, ny: int, start: tuple[int, int], goal: tuple[int, int],
+                 options: SearchOptions, cost: np.ndarray | None = None, kernel=None) -> None:
+        from navfw.grid.search import _heuristic_code
+
+        self.k = kernel
+        self.nx, self.ny = nx, ny
+        n = nx * ny
+        self.blocked = np.zeros(n, dtype=np.uint8)
+        self.cost = (np.empty(0) if cost is None else
+                     np.ascontiguousarray(cost, dtype=np.float64).reshape(-1))
+        self.corner_cutting = bool(options.corner_cutting)
+        self.diag = float(options.diagonal_cost)
+        self.hcode, self.d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
+        self.max_expansions = options.max_expansions
+        self.deadline = options.deadline
+        self.g = np.full(n, _INF)
+        self.rhs = np.full(n, _INF)
+        self.ok0 = np.empty(n)
+        self.ok1 = np.empty(n)
+        self.inopen = np.zeros(n, dtype=np.uint8)
+        self.touched = np.zeros(n, dtype=np.uint8)
+        self.seen = np.zeros(n, dtype=np.int32)
+        self.heap = np.empty(4 * 1024)
+        self.st = np.zeros(4, dtype=np.int64)
+        self.fst = np.zeros(1)
+        self.goal = goal
+        self.goal_index = goal[1] * nx + goal[0]
+        self.st[0] = start[1] * nx + start[0]
+        self.h2 = options.heuristic_fn()
+        self.rhs[self.goal_index] = 0.0
+        self._push_goal()
+
+    def _args(self):
+        return (self.blocked, self.cost, self.nx, self.ny, self.diag, self.corner_cutting,
+                self.hcode, self.d2, self.goal_index, self.g, self.rhs, self.ok0, self.ok1,
+                self.inopen, self.heap, self.st, self.fst)
+
+    def _push_goal(self) -> None:
+        s = self.goal_index
+        k0 = snap(0.0 + self._h(self.start, s) + self.km)
+        self.ok0[s], self.ok1[s], self.inopen[s] = k0, 0.0, 1
+        self.heap[0:4] = (k0, 0.0, s, s)
+        self.st[1] = 1
+
+    def _h(self, a: int, b: int) -> float:
+        return self.h2(abs(a % self.nx - b % self.nx), abs(a // self.nx - b // self.nx))
+
+    def _add(self, cells: np.ndarray, expand: bool) -> None:
+        if expand:
+            self._room(9 * len(cells) + 16)
+        self.k.add_obstacles(*self._args(), cells, self.seen, expand)
+
+    def _room(self, entries: int) -> None:
+        while self.st[1] + entries > len(self.heap) // 4:
+            bigger = np.empty(2 * len(self.heap))
+            bigger[:len(self.heap)] = self.heap
+            self.heap = bigger
+
+    @property
+    def start(self) -> int:
+        return int(self.st[0])
+
+    @property
+    def km(self) -> float:
+        return float(self.fst[0])
+
+    @property
+    def expanded(self) -> int:
+        return int(self.st[2])
+
+    @property
+    def start_cell(self) -> tuple[int, int]:
+        return (self.start % self.nx, self.start // self.nx)
+
+    def move_start(self, cell: tuple[int, int]) -> None:
+        s = cell[1] * self.nx + cell[0]
+        if s != self.start:
+            self.fst[0] += self._h(self.start, s)
+            self.st[0] = s
+
+    def add_obstacles(self, cells: list[tuple[int, int]], expand: bool = True) -> None:
+        flat = np.array([y * self.nx + x for x, y in cells], dtype=np.int64)
+        self._add(flat, expand)
+
+    def compute(self) -> None:
+        import time as _time
+
+        from navfw.grid.anysearch import CHUNK, NO_STOP
+        timed = self.deadline != _INF
+        stop_at = self.expanded + CHUNK if timed else NO_STOP
+        while True:
+            status = self.k.compute(*self._args(), self.touched, int(self.max_expansions), stop_at)
+            if status == self.k.DONE:
+                return
+            if status == self.k.BUDGET:
+                raise PlannerTimedOut(f"D* Lite used up max_expansions={self.max_expansions}")
+            if status == self.k.FULL:
+                self._room(64)
+                self._room(len(self.heap) // 4)     # double
+            elif _time.perf_counter() > self.deadline:
+                raise PlannerTimedOut("D* Lite used up its time budget")
+            else:
+                stop_at += CHUNK
+
+    def step_cost(self, a: tuple[int, int], b: tuple[int, int]) -> float:
+        return self.k.step_cost(self.blocked, self.cost, self.nx, self.ny, self.diag,
+                                self.corner_cutting, a[1] * self.nx + a[0], b[1] * self.nx + b[0])
+
+    def _successor(self, s: int) -> int:
+        return self.k.argmin_successor(self.blocked, self.cost, self.nx, self.ny, self.diag,
+                                       self.corner_cutting, self.g, s)
+
+    def best_successor(self) -> tuple[int, int] | None:
+        s = self.start
+        if self.rhs[s] == _INF and self.g[s] == _INF:
+            return None
+        v = self._successor(s)
+        return None if v < 0 else (v % self.nx, v // self.nx)
+
+    def greedy_path(self) -> list[tuple[int, int]]:
+        path = [self.start_cell]
+        seen = {self.start}
+        s = self.start
+        while s != self.goal_index:
+            v = self._successor(s)
+            if v < 0 or v in seen:
+                break
+            seen.add(v)
+            s = v
+            path.append((s % self.nx, s // self.nx))
+        return path
+
+    def expanded_cells(self) -> np.ndarray:
+        flat = np.flatnonzero(self.touched)
+        return np.column_stack((flat % self.nx, flat // self.nx)).astype(np.int64)
+
+
+def make_core(nx: int, ny: int, start: tuple[int, int], goal: tuple[int, int],
+              options: SearchOptions, cost: np.ndarray | None = None):
+    """The compiled D* Lite core when numba is available (and NAVFW_PURE_PYTHON unset), else
+    the readable DStarLiteCore; both behave identically."""
+    from navfw.grid import anysearch
+
+    kernel = anysearch.load("dstar_kernel")
+    if kernel is None:
+        return DStarLiteCore(nx, ny, start, goal, options, cost)
+    return CompiledDStarLiteCore(nx, ny, start, goal, options, cost, kernel)
