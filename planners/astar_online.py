@@ -4,6 +4,11 @@ Of all the neighbours evaluated only the best (lowest f, then lowest h) is kept,
 step goes to a neighbour of the current cell and obstacles are known only once they are
 neighbours. The closed list persists, so the walk visits each cell at most once and always
 ends: at the goal, or at a dead end (status "stuck", with the partial path).
+
+A whole walk (plan mode) runs in the compiled core navfw.grid.online_kernel, which takes the
+steps of `online_walk_reference` (kept; used with NAVFW_PURE_PYTHON=1). Interleaved sessions
+take one Python step per waypoint. Memory per cell: a closed flag and an int64 path slot
+(9 bytes) besides the grid.
 """
 
 from __future__ import annotations
@@ -11,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.errors import PlannerStuck, PlannerTimedOut
-from navfw.grid import OccupancyGrid
-from navfw.grid.search import SearchOptions, SearchResult, online_step
+from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
 from navfw.planners.grid import GridPlanner, endpoint_cells
@@ -21,21 +26,12 @@ from navfw.planners.grid import GridPlanner, endpoint_cells
 class OnlineAStar(GridPlanner):
     """The homework's online A*: greedy neighbour steps, closed list kept; may get stuck."""
 
+    def warm_up(self, world=None) -> None:
+        """Load the compiled walk (disk cache or compile) so that timing excludes it."""
+        anysearch.load("online_kernel")
+
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
-        walk = OnlineWalk(grid, goal, self.options())
-        cells = [start]
-        cell = start
-        while cell != goal:
-            nxt = walk.step(cell)
-            if nxt is None:
-                status = "timeout" if walk.out_of_budget else "stuck"
-                # walk.g is the partial path's cost, terrain included
-                return SearchResult(status, np.array(cells, dtype=np.int64), walk.g,
-                                    walk.expanded, np.argwhere(walk.closed)[:, ::-1])
-            cells.append(nxt)
-            cell = nxt
-        path = np.array(cells, dtype=np.int64)
-        return SearchResult("solved", path, walk.g, walk.expanded, np.argwhere(walk.closed)[:, ::-1])
+        return online_walk(grid, start, goal, self.options())
 
     def solve(self, problem: Problem) -> Plan:
         plan = super().solve(problem)
@@ -46,6 +42,53 @@ class OnlineAStar(GridPlanner):
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return OnlineSession(self, problem, initial)
+
+
+_EMPTY = np.empty(0, dtype=np.float64)
+
+
+def online_walk(grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int],
+                options: SearchOptions) -> SearchResult:
+    """Online A*'s whole walk from start to goal in the compiled core (the steps, cost,
+    expansions and closed cells of `online_walk_reference`)."""
+    kernel = anysearch.load("online_kernel")
+    if kernel is None:
+        return online_walk_reference(grid, start, goal, options)
+    nx, ny = grid.nx, grid.ny
+    blocked = np.ascontiguousarray(grid.blocked, dtype=np.bool_).reshape(-1)
+    cost = _EMPTY if grid.cost is None else np.ascontiguousarray(grid.cost, dtype=np.float64).reshape(-1)
+    closed = np.zeros(nx * ny, dtype=np.uint8)
+    path = np.empty(nx * ny + 1, dtype=np.int64)
+    out = np.zeros(3)
+    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
+    status = kernel.walk(blocked, cost, nx, ny, start[1] * nx + start[0], goal[1] * nx + goal[0],
+                         float(options.diagonal_cost), code, d2, float(options.weight),
+                         bool(options.corner_cutting), int(options.max_expansions), closed, path, out)
+    flat = path[:int(out[1])]
+    cells = np.column_stack((flat % nx, flat // nx)).astype(np.int64)
+    shut = np.flatnonzero(closed)
+    closed_cells = np.column_stack((shut % nx, shut // nx)).astype(np.int64)
+    name = {kernel.SOLVED: "solved", kernel.STUCK: "stuck", kernel.BUDGET: "timeout"}[status]
+    return SearchResult(name, cells, float(out[0]), int(out[2]), closed_cells)
+
+
+def online_walk_reference(grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int],
+                          options: SearchOptions) -> SearchResult:
+    """Online A*'s walk, one `online_step` at a time (the readable definition)."""
+    walk = OnlineWalk(grid, goal, options)
+    cells = [start]
+    cell = start
+    while cell != goal:
+        nxt = walk.step(cell)
+        if nxt is None:
+            status = "timeout" if walk.out_of_budget else "stuck"
+            # walk.g is the partial path's cost, terrain included
+            return SearchResult(status, np.array(cells, dtype=np.int64), walk.g,
+                                walk.expanded, np.argwhere(walk.closed)[:, ::-1])
+        cells.append(nxt)
+        cell = nxt
+    path = np.array(cells, dtype=np.int64)
+    return SearchResult("solved", path, walk.g, walk.expanded, np.argwhere(walk.closed)[:, ::-1])
 
 
 class OnlineWalk:

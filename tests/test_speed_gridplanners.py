@@ -119,3 +119,27 @@ def test_compiled_dstar_lite_matches_reference(monkeypatch) -> None:
         np.testing.assert_array_equal(fast.core.rhs, np.array(ref.core.rhs), err_msg=where)
         np.testing.assert_array_equal(fast.core.expanded_cells(), ref.core.expanded_cells())
     assert compiled_used == 120
+
+
+def test_compiled_online_walk_matches_reference() -> None:
+    from navfw.grid import OccupancyGrid
+    from navfw.planners.astar_online import online_walk, online_walk_reference
+
+    rng = np.random.default_rng(21)
+    statuses = set()
+    for trial in range(300):
+        blocked, start, goal = random_grid(rng, 40)
+        cost = rng.choice([1.0, 1.5, 3.0], size=blocked.shape) if trial % 4 == 3 else None
+        grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0, cost)
+        options = SearchOptions(diagonal_cost=(1.0, SQRT2)[trial % 2], corner_cutting=trial % 3 > 0,
+                                heuristic=("auto", "euclidean", "manhattan")[trial % 3],
+                                weight=(1.0, 2.0)[trial % 5 == 0],
+                                max_expansions=7 if trial % 11 == 0 else 0)
+        fast, ref = online_walk(grid, start, goal, options), online_walk_reference(grid, start, goal, options)
+        where = f"trial {trial}: {blocked.shape} {start}->{goal} {options}"
+        assert fast.status == ref.status and fast.expanded == ref.expanded, where
+        assert fast.cost == ref.cost, where
+        np.testing.assert_array_equal(fast.path, ref.path, err_msg=where)
+        np.testing.assert_array_equal(fast.closed, ref.closed, err_msg=where)
+        statuses.add(fast.status)
+    assert statuses == {"solved", "stuck", "timeout"}
