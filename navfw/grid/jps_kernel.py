@@ -33,34 +33,48 @@ def _blk(blocked, nx, ny, x, y):
 
 @numba.njit("void(boolean[::1], int64, int64, int32[::1], int32[::1], int32[::1], int32[::1])", **_JIT)
 def build_tables(blocked, nx, ny, stop_e, stop_w, stop_n, stop_s):
-    """The next-stop tables of navfw.planners.jps.JumpTables (flat, row-major)."""
+    """The next-stop tables of navfw.planners.jps.JumpTables (flat, row-major). The grid is
+    copied once into a border of blocked cells (ny + 2 rows of nx + 2), so neighbour tests
+    need no bounds checks (~1 byte per cell while building)."""
+    w = nx + 2
+    pad = np.ones((ny + 2) * w, dtype=np.uint8)
     for y in range(ny):
+        for x in range(nx):
+            pad[(y + 1) * w + x + 1] = blocked[y * nx + x]
+    for y in range(ny):
+        row = (y + 1) * w + 1
         nxt = nx
         for x in range(nx - 1, -1, -1):
-            if blocked[y * nx + x] or (_blk(blocked, nx, ny, x - 1, y + 1) and not _blk(blocked, nx, ny, x, y + 1)) \
-                    or (_blk(blocked, nx, ny, x - 1, y - 1) and not _blk(blocked, nx, ny, x, y - 1)):
+            i = row + x
+            if pad[i] or (pad[i + w - 1] and not pad[i + w]) or (pad[i - w - 1] and not pad[i - w]):
                 nxt = x
             stop_e[y * nx + x] = nxt
         nxt = -1
         for x in range(nx):
-            if blocked[y * nx + x] or (_blk(blocked, nx, ny, x + 1, y - 1) and not _blk(blocked, nx, ny, x, y - 1)) \
-                    or (_blk(blocked, nx, ny, x + 1, y + 1) and not _blk(blocked, nx, ny, x, y + 1)):
+            i = row + x
+            if pad[i] or (pad[i - w + 1] and not pad[i - w]) or (pad[i + w + 1] and not pad[i + w]):
                 nxt = x
             stop_w[y * nx + x] = nxt
     for y in range(ny - 1, -1, -1):
+        row = (y + 1) * w + 1
         for x in range(nx):
-            if blocked[y * nx + x] or (_blk(blocked, nx, ny, x - 1, y - 1) and not _blk(blocked, nx, ny, x - 1, y)) \
-                    or (_blk(blocked, nx, ny, x + 1, y - 1) and not _blk(blocked, nx, ny, x + 1, y)):
+            i = row + x
+            if pad[i] or (pad[i - w - 1] and not pad[i - 1]) or (pad[i - w + 1] and not pad[i + 1]):
                 stop_n[y * nx + x] = y
+            elif y == ny - 1:
+                stop_n[y * nx + x] = ny
             else:
-                stop_n[y * nx + x] = ny if y == ny - 1 else stop_n[(y + 1) * nx + x]
+                stop_n[y * nx + x] = stop_n[(y + 1) * nx + x]
     for y in range(ny):
+        row = (y + 1) * w + 1
         for x in range(nx):
-            if blocked[y * nx + x] or (_blk(blocked, nx, ny, x + 1, y + 1) and not _blk(blocked, nx, ny, x + 1, y)) \
-                    or (_blk(blocked, nx, ny, x - 1, y + 1) and not _blk(blocked, nx, ny, x - 1, y)):
+            i = row + x
+            if pad[i] or (pad[i + w + 1] and not pad[i + 1]) or (pad[i + w - 1] and not pad[i - 1]):
                 stop_s[y * nx + x] = y
+            elif y == 0:
+                stop_s[y * nx + x] = -1
             else:
-                stop_s[y * nx + x] = -1 if y == 0 else stop_s[(y - 1) * nx + x]
+                stop_s[y * nx + x] = stop_s[(y - 1) * nx + x]
 
 
 @numba.njit(inline="always")
