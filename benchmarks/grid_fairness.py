@@ -23,12 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid
+from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.dstar import DStarLiteCore
 from navfw.grid.search import SQRT2, SearchOptions, astar
 from navfw.planners.dijkstra import Dijkstra
 from navfw.planners.dstar_lite import Navigator
-from navfw.planners.jps import JumpPointSearch, jump_point_search
+from navfw.planners.jps import CompiledTables, JumpPointSearch, jump_point_search
 from navfw.planners.theta_star import ThetaStar, theta_star
 from navfw.worlds.movingai import read_map
 
@@ -84,16 +84,14 @@ def bench_map(name: str, blocked: np.ndarray, count: int, rng: np.random.Generat
     zero = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False, heuristic="zero")
     weighted = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False, weight=2.0)
     grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
-    jump_point_search(blocked, (0, 0), (0, 0), strict, grid=grid) if not blocked[0, 0] else None
-    _, t_tables = timed(lambda: jump_point_search(blocked, *next(queries(blocked, 1, rng)), strict,
-                                                  grid=OccupancyGrid(blocked, 0.0, 0.0, 1.0)))
+    _, t_tables = timed(lambda: CompiledTables(blocked, anysearch.load("jps_kernel")))
     planners = {
         "jps": lambda s, g: jump_point_search(blocked, s, g, strict, grid=grid),
         "theta-star": lambda s, g: theta_star(blocked, s, g, corner_cutting=False),
         "dijkstra": lambda s, g: astar(blocked, s, g, zero),
         "weighted-astar": lambda s, g: astar(blocked, s, g, weighted),
     }
-    jump_point_search(blocked, *next(queries(blocked, 1, rng)), strict, grid=grid)   # tables
+    jump_point_search(blocked, *next(queries(blocked, 1, rng)), strict, grid=grid)   # builds tables
     ratios = {k: {"time": [], "expanded": [], "per_node": []} for k in planners}
     base_times, wrong = [], {k: 0 for k in ["astar", *planners]}
     theta_longer = 0
