@@ -5,7 +5,8 @@
 For each map (MovingAI den520d, brc202d, orz900d, w_woundedcoast from /work/shared/movingai when
 present, and a random 512 x 512 grid with 25 % obstacles) and random start/goal pairs in its
 largest connected region, one `search` call per planner and query, all planners on the same
-query one after another (warm: every compiled core is loaded first). Settings are JPS's (8-
+query one after another (warm: every compiled core is loaded first), each call's time the
+fastest of 3 repeats (this machine is shared; the minimum drops preemptions). Settings are JPS's (8-
 connected, diagonal sqrt2, no corner cutting) for every planner. Printed per map, as medians
 over the queries: time / astar's time, expansions / astar's, time per expansion / astar's, and
 whether every cost equals scipy's Dijkstra (theta-star: never longer than the 8-connected
@@ -56,10 +57,18 @@ def oracle(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -
     return optimal_cost(blocked, start, goal, SQRT2, False)
 
 
-def timed(fn):
-    t = time.perf_counter()
-    out = fn()
-    return out, time.perf_counter() - t
+REPEATS = 3
+
+
+def timed(fn, repeats: int = 1):
+    """fn's result and its fastest time over `repeats` calls (the minimum drops the
+    preemptions a loaded machine adds; the calls are deterministic)."""
+    best = math.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return out, best
 
 
 def warm_up() -> None:
@@ -97,11 +106,11 @@ def bench_map(name: str, blocked: np.ndarray, count: int, rng: np.random.Generat
     theta_longer = 0
     for s, g in queries(blocked, count, rng):
         truth = oracle(blocked, s, g)
-        base, t_base = timed(lambda: astar(blocked, s, g, strict))
+        base, t_base = timed(lambda: astar(blocked, s, g, strict), REPEATS)
         base_times.append(t_base)
         wrong["astar"] += not math.isclose(base.cost, truth, rel_tol=1e-9)
         for key, fn in planners.items():
-            r, t = timed(lambda: fn(s, g))
+            r, t = timed(lambda: fn(s, g), REPEATS)
             ratios[key]["time"].append(t / t_base)
             ratios[key]["expanded"].append(r.expanded / base.expanded)
             ratios[key]["per_node"].append((t / r.expanded) / (t_base / base.expanded))

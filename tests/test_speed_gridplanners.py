@@ -143,3 +143,20 @@ def test_compiled_online_walk_matches_reference() -> None:
         np.testing.assert_array_equal(fast.closed, ref.closed, err_msg=where)
         statuses.add(fast.status)
     assert statuses == {"solved", "stuck", "timeout"}
+
+
+@pytest.mark.parametrize("name,module", [
+    ("astar", "navfw.grid.kernels"), ("dijkstra", "navfw.grid.kernels"),
+    ("weighted-astar", "navfw.grid.kernels"), ("jps", "navfw.grid.jps_kernel"),
+    ("theta-star", "navfw.grid.theta_kernel"), ("dstar-lite", "navfw.grid.dstar_kernel"),
+    ("astar-online", "navfw.grid.online_kernel")])
+def test_warm_up_loads_the_core_the_planner_runs(name, module):
+    """Run in a fresh interpreter: before warm_up the kernel is not imported, after it is."""
+    import subprocess
+    import sys
+
+    code = (f"import sys, navfw; p = navfw.create('planner', {name!r}); "
+            f"assert {module!r} not in sys.modules; p.warm_up(None); "
+            f"assert {module!r} in sys.modules; print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.stdout.strip() == "ok", out.stderr
