@@ -7,7 +7,7 @@ cells (a generated rooms map when that is absent), written as a MovingAI .map in
 directory. Parse: `navfw.worlds.movingai.parse_map` on the file's text (median of 3). Run:
 `navfw run --world movingai --planner P` from the free cell nearest one corner to the free cell
 nearest the opposite corner, in a fresh process (so numba's load is included), plot and
-result saved; wall time and the child's peak RSS (ru_maxrss) are printed.
+result saved; wall time, CPU time (user + sys) and peak RSS from /usr/bin/time are printed.
 """
 
 from __future__ import annotations
@@ -88,17 +88,21 @@ def main() -> None:
         for planner in args.planner:
             out = Path(tmp) / f"run-{planner}"
             navfw = Path(sys.executable).with_name("navfw")
-            cmd = ["/usr/bin/time", "-f", "PEAK_KB %M", str(navfw), "run", "--world", "movingai", "--set",
-                   f"world.file={path}", "--planner", planner, "--set", f"planner.time_limit=120",
+            cmd = ["/usr/bin/time", "-f", "PEAK_KB %M %U %S", str(navfw), "run",
+                   "--world", "movingai", "--set", f"world.file={path}", "--planner", planner,
+                   "--set", "planner.time_limit=120",
                    "--start", f"{start[0] + 0.5},{start[1] + 0.5}",
                    "--goal", f"{goal[0] + 0.5},{goal[1] + 0.5}", "--out", str(out)]
             t = time.perf_counter()
             proc = subprocess.run(cmd, capture_output=True, text=True)
             wall = time.perf_counter() - t
-            peak = [int(line.split()[1]) for line in proc.stderr.splitlines()
-                    if line.startswith("PEAK_KB")]
+            stats = [line.split()[1:] for line in proc.stderr.splitlines()
+                     if line.startswith("PEAK_KB")]
+            peak = [int(stats[0][0])] if stats else []
+            cpu = float(stats[0][1]) + float(stats[0][2]) if stats else float("nan")
             pngs = sorted(out.rglob("*.png"))
-            print(f"  navfw run --planner {planner}: exit {proc.returncode}, wall {wall:.2f} s, "
+            print(f"  navfw run --planner {planner}: exit {proc.returncode}, wall {wall:.2f} s "
+                  f"(CPU {cpu:.2f} s), "
                   f"peak RSS {peak[0] / 1024 if peak else float('nan'):.0f} MB, "
                   f"plot: {pngs[0].name if pngs else 'none'}")
             if proc.returncode:
