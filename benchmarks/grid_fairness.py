@@ -139,7 +139,7 @@ def bench_dstar(name: str, blocked: np.ndarray, count: int, rng: np.random.Gener
     on the same knowledge, from the same cell."""
     strict = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False)
     grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
-    ratios, replans = [], 0
+    ratios, replans, totals = [], 0, [0.0, 0.0]
     for s, g in queries(blocked, count, rng):
         nav = Navigator(grid, s, g, strict, sensor_range)
         cell = s
@@ -159,11 +159,15 @@ def bench_dstar(name: str, blocked: np.ndarray, count: int, rng: np.random.Gener
                 t0 = time.perf_counter()
                 fresh.add_obstacles(known, expand=False)
                 fresh.compute()
-                ratios.append(t_replan / (time.perf_counter() - t0))
+                t_scratch = time.perf_counter() - t0
+                ratios.append(t_replan / t_scratch)
+                totals[0] += t_replan
+                totals[1] += t_scratch
     if ratios:
         print(f"  dstar-lite ({name}, sensor {sensor_range:g} cells, {count} walks, {len(ratios)} "
               f"replans): replan time / from-scratch time: median {statistics.median(ratios):.3f}, "
-              f"mean {statistics.fmean(ratios):.3f}")
+              f"mean {statistics.fmean(ratios):.3f}; total replan time / total from-scratch time "
+              f"{totals[0] / totals[1]:.3f} (a replan's time includes sensing)")
 
 
 def main() -> None:
@@ -171,6 +175,7 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=100)
     parser.add_argument("--dstar-walks", type=int, default=5)
     parser.add_argument("--maps", nargs="*", default=[*GAME_MAPS, "random-512"])
+    parser.add_argument("--only-dstar", action="store_true", help="skip the one-shot planners")
     args = parser.parse_args()
     rng = np.random.default_rng(13)
     warm_up()
@@ -182,7 +187,8 @@ def main() -> None:
         else:
             print(f"\n{name}: not found under {SHARED}, skipped")
             continue
-        bench_map(name, blocked, args.queries, rng)
+        if not args.only_dstar:
+            bench_map(name, blocked, args.queries, rng)
         if args.dstar_walks:
             bench_dstar(name, blocked, args.dstar_walks, rng)
 
