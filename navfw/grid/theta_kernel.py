@@ -50,6 +50,26 @@ def segment_cost(blocked, cost, nx, ny, x, y, x1, y1, corner_cutting):
     j = 1
     weighted = 0.0
     t_prev = 0.0
+    if not has_cost:                 # sight only: the same walk without the cost fractions
+        while k <= n or j <= m:
+            ax = (2 * k - 1) * m
+            ay = (2 * j - 1) * n
+            if j > m or (k <= n and ax < ay):
+                x += sx
+                k += 1
+            elif k > n or ay < ax:
+                y += sy
+                j += 1
+            else:
+                if not corner_cutting and (blocked[y * nx + x + sx] or blocked[(y + sy) * nx + x]):
+                    return np.inf
+                x += sx
+                y += sy
+                k += 1
+                j += 1
+            if blocked[y * nx + x]:
+                return np.inf
+        return length
     while k <= n or j <= m:
         ax = (2 * k - 1) * m
         ay = (2 * j - 1) * n
