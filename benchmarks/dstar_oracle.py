@@ -68,6 +68,8 @@ def main() -> None:
             walks += 1
             bad_moves += bad
             bad_walks += bad > 0
+        print(f"  sensor range {sensor:g}: {walks} walks so far, {bad_walks} with a move off a "
+              f"shortest known path", flush=True)
     print(f"{args.map.stem}: {walks} walks ({len(pairs)} queries x {len(args.ranges)} sensor ranges), "
           f"{moves} moves; walks with a move off a shortest known path: {bad_walks}/{walks}; "
           f"such moves: {bad_moves}/{moves}  ({time.perf_counter() - t0:.0f} s)")
