@@ -42,9 +42,11 @@ def random_map(side: int = 512, density: float = 0.25, seed: int = 0) -> np.ndar
 
 
 def largest_component_cells(blocked: np.ndarray) -> np.ndarray:
+    """Free cells of the largest region connected without cutting corners (4-connected: a
+    diagonal move that cuts no corner joins cells that are also joined orthogonally)."""
     from scipy.ndimage import label
 
-    labels, _ = label(~blocked, structure=np.ones((3, 3)))
+    labels, _ = label(~blocked, structure=[[0, 1, 0], [1, 1, 1], [0, 1, 0]])
     sizes = np.bincount(labels.ravel())
     sizes[0] = 0
     return np.argwhere(labels == sizes.argmax())[:, ::-1]
