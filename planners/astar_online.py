@@ -28,7 +28,9 @@ class OnlineAStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled walk (disk cache or compile) so that timing excludes it."""
-        anysearch.load("online_kernel")
+        if anysearch.load("online_kernel") is not None:  # and the dispatcher's first-call work
+            online_walk(OccupancyGrid(np.zeros((2, 2), dtype=bool), 0.0, 0.0, 1.0), (0, 0), (1, 1),
+                        self.options())
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         return online_walk(grid, start, goal, self.options())

@@ -54,7 +54,12 @@ class DStarLite(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled D* Lite core (disk cache or compile) so that timing excludes it."""
-        anysearch.load("dstar_kernel")
+        if anysearch.load("dstar_kernel") is not None:   # and the dispatcher's first-call work
+            core = make_core(2, 2, (0, 0), (1, 1), self.options())
+            core.add_obstacles([(1, 0)])
+            core.compute()
+            core.best_successor()
+            core.step_cost((0, 0), (0, 1))
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> "WalkResult":
         """Simulate the discovery walk from start to goal along D* Lite's own moves."""

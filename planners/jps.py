@@ -51,7 +51,9 @@ class JumpPointSearch(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        anysearch.load("jps_kernel")
+        if anysearch.load("jps_kernel") is not None:     # and the dispatcher's first-call work
+            tiny = np.zeros((2, 2), dtype=bool)
+            _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         if grid.cost is not None and bool((grid.cost != 1.0).any()):

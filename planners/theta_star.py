@@ -47,7 +47,10 @@ class ThetaStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        anysearch.load("theta_kernel")
+        if anysearch.load("theta_kernel") is not None:   # and the dispatcher's first-call work
+            tiny = np.zeros((2, 2), dtype=bool)
+            for cost in (None, np.ones((2, 2))):
+                _ = theta_star(tiny, (0, 0), (1, 1), cost).closed
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         o = self.options()
