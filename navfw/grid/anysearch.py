@@ -1,7 +1,7 @@
-"""Python side of the compiled best-first kernels of jps and theta-star: loading, workspace, driver.
+"""Python side of the compiled cores of jps, theta-star, dstar-lite, astar-online: loading, workspace.
 
-A kernel module (navfw.grid.jps_kernel, navfw.grid.theta_kernel) is imported - loaded from
-numba's disk cache or compiled - on first use or by `load`, which the planners' `warm_up` calls
+A kernel module (navfw.grid.jps_kernel, theta_kernel, dstar_kernel, online_kernel) is
+imported - loaded from numba's disk cache or compiled - on first use or by `load`, which the planners' `warm_up` calls
 so that timing a search measures the search only. NAVFW_PURE_PYTHON=1 (or a missing numba)
 selects the readable references instead.
 
