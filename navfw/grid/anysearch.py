@@ -1,8 +1,8 @@
 """Python side of the compiled cores of jps, theta-star, dstar-lite, astar-online: loading, workspace.
 
 A kernel module (navfw.grid.jps_kernel, theta_kernel, dstar_kernel, online_kernel) is
-imported - loaded from numba's disk cache or compiled - on first use or by `load`, which the planners' `warm_up` calls
-so that timing a search measures the search only. NAVFW_PURE_PYTHON=1 (or a missing numba)
+imported - loaded from numba's disk cache or compiled - on first use or by `load`, which the
+planners' `warm_up` calls so that timing a search measures the search only. NAVFW_PURE_PYTHON=1 (or a missing numba)
 selects the readable references instead.
 
 Memory per cell of a workspace: mark, parent and expansion order (int32, 12 bytes) and g
