@@ -62,7 +62,11 @@ class GridPlanner(Planner):
 
     def warm_up_compiled_astar(self, world: World) -> None:
         """The `warm_up` of planners that search with navfw.grid.search.astar: load its
-        compiled kernel and size its buffers for the world's grid at this planner's resolution."""
+        compiled kernel and size its buffers for the world's grid at this planner's resolution
+        (without a world, only load the kernel)."""
+        if world is None:
+            search.load_kernel()
+            return
         grid = world.occupancy(self.params.resolution)
         search.warm_up(grid.nx * grid.ny)
         # One search of this planner across its grid: the grid's arrays and the buffers are
