@@ -22,6 +22,10 @@ from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 
 
+#: Grids up to this many cells get a whole warm-up search in `warm_up` (see there).
+WARM_SEARCH_CELLS = 1_000_000
+
+
 @dataclass(frozen=True)
 class GridPlannerParams(PlannerParams):
     """The parameters every grid planner shares (inherit from it to add your own)."""
@@ -70,9 +74,11 @@ class GridPlanner(Planner):
         grid = world.occupancy(self.params.resolution)
         search.warm_up(grid.nx * grid.ny)
         # One search of this planner across its grid: the grid's arrays and the buffers are
-        # then in memory as they are for every later plan (results do not depend on it).
+        # then in memory as they are for every later plan (results do not depend on it). Only on
+        # grids up to WARM_SEARCH_CELLS: on larger ones that search costs as much as a plan, and a
+        # single-query run would pay for two (the buffers above are sized either way).
         free = np.flatnonzero(~grid.blocked.reshape(-1))
-        if len(free) >= 2:
+        if len(free) >= 2 and grid.nx * grid.ny <= WARM_SEARCH_CELLS:
             a, b = int(free[0]), int(free[-1])
             to_plan(self.search(grid, (a % grid.nx, a // grid.nx), (b % grid.nx, b // grid.nx)), grid)
 
