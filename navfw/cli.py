@@ -10,13 +10,18 @@ import argparse
 import importlib
 import logging
 import re
+import signal
 import sys
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
 COMMANDS = ("run", "list", "show", "plot", "bench", "compare")
 
-EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, collision),
-2 bad input, 3 a plugin could not be loaded, 130 interrupted"""
+EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, collision, a plugin
+raised, an output could not be written; bench: a run crashed or was killed), 2 bad input,
+3 a plugin could not be loaded, 130 interrupted (Ctrl-C or SIGTERM); see docs/reliability.md"""
+
+#: Exit code of an interrupted command (Ctrl-C, and SIGTERM, which navfw treats the same way).
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -38,14 +43,21 @@ def make_parser() -> argparse.ArgumentParser:
         prog="navfw", description="Plugin framework for 2D robot navigation.", epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"navfw {_version()}")
+    # Also accepted before the sub-command (`navfw --debug show ...`); SUPPRESS keeps the
+    # sub-command's own --debug from resetting it.
+    parser.add_argument("--debug", action="store_true", default=False, help="show tracebacks and debug logs")
+    parser.add_argument("-v", "--verbose", action="store_true", default=False,
+                        help="log progress (and OMPL's log)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         module = importlib.import_module(f"navfw.commands.{name.replace('-', '_')}")
         doc = (module.__doc__ or "").strip().splitlines()[0]
         cmd = sub.add_parser(name, help=doc, description=module.__doc__, epilog=EPILOG,
                              formatter_class=argparse.RawDescriptionHelpFormatter)
-        cmd.add_argument("--debug", action="store_true", help="show tracebacks and debug logs")
-        cmd.add_argument("-v", "--verbose", action="store_true", help="log progress (and OMPL's log)")
+        cmd.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                         help="show tracebacks and debug logs")
+        cmd.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                         help="log progress (and OMPL's log)")
         module.add_arguments(cmd)
         cmd.set_defaults(_module=module)
     return parser
@@ -62,26 +74,56 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.DEBUG if debug else logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     from navfw.errors import NavfwError
+    from navfw.files import remove_created_empty_folders
 
+    code = 1
+    previous = _terminate_like_interrupt()
     try:
-        return int(args._module.main(args) or 0)
+        code = int(args._module.main(args) or 0)
+        return code
     except NavfwError as exc:
+        code = exc.exit_code
         if debug:
             raise
         print(f"navfw: error: {exc}", file=sys.stderr)
         return exc.exit_code
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()
+        code = 0
         return 0
     except KeyboardInterrupt:
+        code = EXIT_INTERRUPTED
         print("navfw: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except MemoryError as exc:
+        if debug:
+            raise
+        print(f"navfw: error: out of memory{': ' + str(exc) if str(exc) else ''} (an input is too "
+              "large for this machine; see docs/reliability.md for the size limits)", file=sys.stderr)
+        return 1
     except Exception as exc:  # a bug: one line, unless --debug
         if debug:
             raise
         print(f"navfw: internal error: {type(exc).__name__}: {exc} (rerun with --debug for the "
               "traceback)", file=sys.stderr)
         return 1
+    finally:
+        if code != 0:                      # no empty --out folders left by a failed command
+            remove_created_empty_folders()
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _terminate_like_interrupt():
+    """SIGTERM raises KeyboardInterrupt, so `kill PID` cleans up (children, temporary files) and
+    exits 130 exactly as Ctrl-C does; returns the previous handler (None off the main thread)."""
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    try:
+        return signal.signal(signal.SIGTERM, interrupt)
+    except ValueError:                     # not the main thread (e.g. main() called from a test)
+        return None
 
 
 def _version() -> str:

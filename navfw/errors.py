@@ -71,3 +71,11 @@ class PlannerStuck(PlanningFailed):
 
 class PluginCrashed(NavfwError):
     """A plugin raised an unexpected exception while running (exit 1)."""
+
+
+class OutputFailed(NavfwError):
+    """An output file could not be written during the work: disk full, file-size limit (exit 1)."""
+
+
+class RunTimedOut(NavfwError):
+    """`navfw run` used up its wall-clock limit (--timeout); the run status is `timeout` (exit 1)."""

@@ -118,11 +118,9 @@ class RunResult:
 
     def save(self, path: str | Path) -> Path:
         """Write result.json (atomically: a partial file never replaces a good one)."""
-        path = Path(path)
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
-        tmp.replace(path)
-        return path
+        from navfw.files import write_text_atomic
+
+        return write_text_atomic(path, json.dumps(self.to_dict(), indent=1, allow_nan=False), "result")
 
     def summary_lines(self) -> list[str]:
         """The console summary."""

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 
-from navfw.bench import config, execute, store
+from navfw.bench import config, execute, record, store
 from navfw.cli import main
 
 NAVFW = [sys.executable, "-m", "navfw.cli"]
@@ -105,8 +105,8 @@ def test_kill_mid_way_then_resume_adds_only_the_missing_runs(tmp_path):
     # every record, resumed or not, is what an uninterrupted benchmark gives
     fresh = tmp_path / "fresh"
     assert main(["bench", str(cfg), "--out", str(fresh), "-j", "2", "--no-plots"]) == 0
-    a = {r["id"]: execute.comparable(r) for r in after}
-    b = {r["id"]: execute.comparable(r) for r in store.read_runs(fresh)}
+    a = {r["id"]: record.comparable(r) for r in after}
+    b = {r["id"]: record.comparable(r) for r in store.read_runs(fresh)}
     assert a == b
 
 

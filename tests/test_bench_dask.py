@@ -6,7 +6,7 @@ import logging
 
 import pytest
 
-from navfw.bench import config, execute, store
+from navfw.bench import config, execute, executors, record, store
 from navfw.bench.driver import run_benchmark
 
 pytest.importorskip("distributed")
@@ -21,14 +21,14 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
     quiet = open("/dev/null", "w")
     local = run_benchmark(exp, tmp_path / "local", jobs=2, write_plots=False, progress_stream=quiet)
     closed = []
-    real_close = execute.DaskExecutor.close
+    real_close = executors.DaskExecutor.close
 
     def spy_close(self):
         had = self.cluster is not None
         real_close(self)
         closed.append(had and self.cluster is None)
 
-    monkeypatch.setattr(execute.DaskExecutor, "close", spy_close)
+    monkeypatch.setattr(executors.DaskExecutor, "close", spy_close)
     seen = _Records()
     logging.getLogger("distributed").addHandler(seen)
     try:
@@ -41,8 +41,8 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
     chatter = [r.getMessage() for r in seen.records if r.levelno < logging.WARNING]
     assert not chatter, chatter[:5]
     assert closed and closed[0], "the LocalCluster was not shut down"
-    a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "local")}
-    b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "dask")}
+    a = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "local")}
+    b = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "dask")}
     assert len(a) == len(b) == 4 * 2 * 2
     assert a == b
     assert dask.ran == local.ran == 16

@@ -10,7 +10,7 @@ import statistics
 
 import pytest
 
-from navfw.bench import config, execute, ompl_log, store
+from navfw.bench import config, execute, ompl_log, record, store
 from navfw.bench.driver import run_benchmark
 from tests.bench_helpers import install_test_planners, make_scenario
 
@@ -67,8 +67,8 @@ def test_one_line_per_run_and_reproducible_whatever_the_order(small_bench, tmp_p
     ids = [json.loads(l)["id"] for l in lines]
     assert len(set(ids)) == len(ids)
     run_benchmark(exp, tmp_path, jobs=1, write_plots=False, progress_stream=open("/dev/null", "w"))
-    first = {r["id"]: execute.comparable(r) for r in store.read_runs(out)}
-    second = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path)}
+    first = {r["id"]: record.comparable(r) for r in store.read_runs(out)}
+    second = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path)}
     assert first == second
 
 

@@ -11,7 +11,7 @@ import sqlite3
 import pytest
 
 from navfw import registry
-from navfw.bench import config, execute, store
+from navfw.bench import config, execute, record, store
 from navfw.bench.driver import run_benchmark
 
 PLANNERS = registry.names("planner")
@@ -42,8 +42,8 @@ def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     exp = _exp()
     run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
     run_benchmark(exp, tmp_path / "j1", jobs=1, write_plots=False, progress_stream=_quiet())
-    a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j2")}
-    b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j1")}
+    a = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j2")}
+    b = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j1")}
     assert a.keys() == b.keys()
     for key in a:
         if a[key]["planner"] == "prm":

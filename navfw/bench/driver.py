@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from navfw.bench import config as config_mod
-from navfw.bench import execute, ompl_log, report, store, tasks as tasks_mod
+from navfw.bench import executors, ompl_log, report, store, tasks as tasks_mod
 from navfw.bench.progress import Progress
 
 
@@ -32,15 +32,18 @@ def run_benchmark(exp: config_mod.Experiment, out: str | Path, *, jobs: int = 1,
     out = Path(out)
     plan = tasks_mod.expand(exp)
     with store.RunStore(out, resume=resume) as runs:
+        if resume:
+            store.check_same_experiment(out, exp.name, exp.raw)
         store.write_json(out / "experiment.json", {"name": exp.name, "config": exp.raw,
                                                    "runs": len(plan.tasks),
                                                    "run_timeout": exp.budget.run_timeout,
+                                                   "planner_time": exp.budget.planner_time,
                                                    "order": [t["id"] for t in plan.tasks]})
         todo = store.pending(plan.tasks, runs)
         skipped = len(plan.tasks) - len(todo)
         progress = Progress(len(plan.tasks), skipped, progress_stream, live)
         if todo:
-            runner = execute.make_executor(executor, jobs, scheduler)
+            runner = executors.make_executor(executor, jobs, scheduler)
             try:
                 for record in runner.run(todo):
                     runs.append(record)
@@ -50,19 +53,25 @@ def run_benchmark(exp: config_mod.Experiment, out: str | Path, *, jobs: int = 1,
                 progress.close()
         wanted = {t["id"] for t in plan.tasks}
         records = [r for r in store.read_runs(runs.path) if r["id"] in wanted]
-    order = {t["id"]: i for i, t in enumerate(plan.tasks)}
-    records.sort(key=lambda r: order[r["id"]])
-    if write_plots:
-        summary = report.write_report(out, records, exp.budget.run_timeout)
-    else:
-        summary = report.summarize(records)
-    if ompl_log_path:
-        setup = f"navfw benchmark {exp.name}: {len(exp.worlds)} worlds, {len(exp.planners)} planners"
-        target = Path(ompl_log_path)
-        if ompl_log_path.endswith("/") or target.is_dir():
-            ompl_log.write_logs(target, records, exp.name, exp.budget.run_timeout,
-                                exp.budget.memory_mb, setup)
+        order = {t["id"]: i for i, t in enumerate(plan.tasks)}
+        records.sort(key=lambda r: order[r["id"]])
+        # Still under the folder's lock: the report and log are this writer's too.
+        if write_plots:
+            summary = report.write_report(out, records, exp.budget.run_timeout)
         else:
-            ompl_log.write_log(target, records, exp.name, exp.budget.run_timeout,
-                               exp.budget.memory_mb, setup)
+            summary = report.summarize(records)
+        if ompl_log_path:
+            write_ompl_log(ompl_log_path, records, exp.name, exp.budget.memory_mb,
+                           exp.budget.planner_time, f"navfw benchmark {exp.name}: {len(exp.worlds)} worlds, {len(exp.planners)} planners")
     return Outcome(records, summary, len(todo), skipped, time.monotonic() - started)
+
+
+def write_ompl_log(path: str, records: list[dict[str, Any]], name: str, memory_mb: float = 0.0,
+                   planner_time: float | None = None, setup: str = "") -> None:
+    """OMPL's benchmark log: one file, or one per problem when `path` is a folder (ends in / or
+    exists as one); used by a benchmark and by --report-only alike."""
+    target = Path(path)
+    if path.endswith("/") or target.is_dir():
+        ompl_log.write_logs(target, records, name, planner_time, memory_mb, setup)
+    else:
+        ompl_log.write_log(target, records, name, planner_time, memory_mb, setup)

@@ -61,9 +61,29 @@ def _value(x: Any) -> str:
     return str(x).replace(";", ",").replace("\n", " ")
 
 
+def one_token(name: str) -> str:
+    """`name` as one whitespace-free word: OMPL's log parser keeps only the last word of the
+    `Experiment NAME` line, so "hw0 fine-a" and "hw0-fcl fine-a" would become one problem."""
+    return "_".join(str(name).split()) or "navfw"
+
+
+def planner_time_limit(records: list[dict[str, Any]], default: float | None = None) -> float:
+    """The planners' time limit (what Planner Arena's `timelimit` column means): the largest
+    `time_limit` parameter of the runs' planners, else `default` (the experiment's
+    budget.planner_time), else the longest run."""
+    limits = [float(r["planner_params"]["time_limit"]) for r in records
+              if isinstance(r.get("planner_params"), dict)
+              and isinstance(r["planner_params"].get("time_limit"), (int, float))]
+    if limits:
+        return max(limits)
+    if default is not None:
+        return float(default)
+    return max((float(r.get("time_s") or 0.0) for r in records), default=0.0)
+
+
 def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float,
                memory_limit: float = 0.0, setup: str = "", total_time: float | None = None) -> str:
-    """The text of one OMPL benchmark log holding `records`."""
+    """The text of one OMPL benchmark log holding `records` (`time_limit`: the planners')."""
     from navfw import __version__
     from navfw.bench.report import summarize
 
@@ -76,7 +96,7 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
     seeds = sorted({r["seed"] for r in records})
     lines = [
         f"navfw version {__version__}",
-        f"Experiment {experiment.replace(chr(10), ' ')}",
+        f"Experiment {one_token(experiment)}",
         "0 experiment properties",
         f"Running on {socket.gethostname()}",
         f"Starting at {time.strftime('%Y-%m-%d %H:%M:%S')}",
@@ -111,17 +131,20 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
     return "\n".join(lines) + "\n"
 
 
-def write_log(path: str | Path, records: list[dict[str, Any]], experiment: str, time_limit: float,
-              memory_limit: float = 0.0, setup: str = "") -> Path:
-    """Write all records as one OMPL log file."""
+def write_log(path: str | Path, records: list[dict[str, Any]], experiment: str,
+              planner_time: float | None = None, memory_limit: float = 0.0, setup: str = "") -> Path:
+    """Write all records as one OMPL log file (atomically); `planner_time` is the experiment's
+    budget.planner_time, used when no planner records a time_limit parameter."""
+    from navfw.files import write_text_atomic
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(format_log(records, experiment, time_limit, memory_limit, setup))
-    return path
+    text = format_log(records, experiment, planner_time_limit(records, planner_time), memory_limit, setup)
+    return write_text_atomic(path, text, "OMPL log")
 
 
-def write_logs(folder: str | Path, records: list[dict[str, Any]], experiment: str, time_limit: float,
-               memory_limit: float = 0.0, setup: str = "") -> list[Path]:
+def write_logs(folder: str | Path, records: list[dict[str, Any]], experiment: str,
+               planner_time: float | None = None, memory_limit: float = 0.0, setup: str = "") -> list[Path]:
     """One OMPL log per (world, query) problem in `folder`."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -131,6 +154,6 @@ def write_logs(folder: str | Path, records: list[dict[str, Any]], experiment: st
     out = []
     for (w, q), runs in groups.items():
         safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
-        out.append(write_log(folder / f"{safe}.log", runs, f"{experiment} {w} {q}", time_limit,
-                             memory_limit, setup))
+        out.append(write_log(folder / f"{safe}.log", runs, f"{experiment}/{w}/{q}",
+                             planner_time, memory_limit, setup))
     return out

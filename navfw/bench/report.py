@@ -17,6 +17,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from navfw.bench.store import write_json
+from navfw.files import save_figure, write_text_atomic
 
 
 def quartiles(values: Iterable[float]) -> tuple[float, float, float] | None:
@@ -139,7 +140,8 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
     report.mkdir(parents=True, exist_ok=True)
     summary = summarize(records)
     write_json(report / "summary.json", summary)
-    (report / "summary.txt").write_text(format_summary(summary, max_queries=10 ** 9) + "\n")
+    write_text_atomic(report / "summary.txt", format_summary(summary, max_queries=10 ** 9) + "\n",
+                      "summary")
     if records:
         plot_boxes(records, report / "time_box.png", "time_s", "planning time (s, log scale)", log=True,
                    title="Planning time per run (all runs, failures included)")
@@ -202,7 +204,7 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
     fig.suptitle((title + "\n" if title else "") + "box: quartiles, black line: median, "
                  "whiskers: 1.5 IQR, circles: outliers", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
 
 
@@ -239,7 +241,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
     fig.suptitle("Success rate against the planning-time budget (from each run's planning time)",
                  fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
 
 
@@ -288,5 +290,5 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
         fig.tight_layout()
         safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
-        fig.savefig(folder / f"{safe}.png", dpi=100, bbox_inches="tight")
+        save_figure(fig, folder / f"{safe}.png", "report plot", dpi=100, bbox_inches="tight")
         plt.close(fig)

@@ -63,12 +63,8 @@ def parse_positive(text: str, what: str) -> float:
 
 
 def prepare_out(path: str | Path, what: str = "--out") -> Path:
-    """Create the output folder before any work, so a bad --out fails at once with one line."""
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise BadInput(f"{what} {str(path)!r}: exists and is not a directory (give a folder)")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise BadInput(f"{what} {str(path)!r}: cannot create the folder ({exc.strerror or exc})") from None
-    return path
+    """Create the output folder and check it is writable before any work, so a bad --out fails
+    at once with one line (exit 2); the folder is removed again if the command fails."""
+    from navfw.files import check_writable_folder
+
+    return check_writable_folder(path, what)

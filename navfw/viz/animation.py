@@ -375,10 +375,11 @@ def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> 
     swatch[:] = ROBOT_COLOUR
     palette = Image.fromarray(np.vstack([last, swatch])).quantize(colors=96, method=Image.Quantize.MEDIANCUT)
     frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
-    tmp = path.with_name(path.name + ".tmp.gif")
-    frames[0].save(tmp, save_all=True, append_images=frames[1:], loop=0,
-                   duration=[max(20, int(round(d * 1000))) for d in durations], optimize=False)
-    tmp.replace(path)
+    from navfw.files import atomic_output
+
+    with atomic_output(path, "animation") as tmp:
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], loop=0,
+                       duration=[max(20, int(round(d * 1000))) for d in durations], optimize=False)
 
 
 def _write_mp4(images: list[np.ndarray], durations: list[float], fps: int, path: Path) -> None:
@@ -386,10 +387,18 @@ def _write_mp4(images: list[np.ndarray], durations: list[float], fps: int, path:
     exe = ffmpeg_path()
     if exe is None:
         raise BadInput("MP4 needs ffmpeg, which was not found")
+    from navfw.files import atomic_output
+
+    with atomic_output(path, "animation") as tmp:
+        _pipe_to_ffmpeg(exe, images, durations, fps, tmp, path)
+
+
+def _pipe_to_ffmpeg(exe: str, images: list[np.ndarray], durations: list[float], fps: int, tmp: Path,
+                    path: Path) -> None:
     h, w = images[0].shape[:2]
     cmd = [exe, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
            "-r", str(fps), "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
-           "-c:v", "libx264", str(path)]
+           "-c:v", "libx264", "-f", "mp4", str(tmp)]
     proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stdin is not None
     try:

@@ -182,8 +182,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
               borderaxespad=0.0)
     fig.tight_layout()
     if out is not None:
-        fig.savefig(out, dpi=130, bbox_inches="tight")
-        plt.close(fig)
+        from navfw.files import save_figure
+        try:
+            save_figure(fig, out, "plot", dpi=130, bbox_inches="tight")
+        finally:
+            plt.close(fig)
     return fig
 
 

@@ -1,0 +1,156 @@
+"""Executors: schedule supervised runs on local processes or on a Dask cluster.
+
+Both yield one record dict per task as runs finish; closing an executor (also on Ctrl-C or
+SIGTERM, which navfw turns into KeyboardInterrupt) kills every run still in flight.
+"""
+
+from __future__ import annotations
+
+import os
+import select
+import time
+from collections import deque
+from typing import Any, Iterable, Iterator
+
+from navfw.bench.execute import prepare
+from navfw.bench.supervise import Child, run_isolated
+
+#: What to run from a checkout when dask.distributed is missing (navfw is not on an index).
+DASK_INSTALL = 'pip install -e ".[dask]" (from the navfw checkout) or pip install "dask[distributed]"'
+
+
+class LocalExecutor:
+    """Up to `jobs` forked children at a time, supervised from this process."""
+
+    name = "local"
+
+    def __init__(self, jobs: int = 1) -> None:
+        self.jobs = max(1, int(jobs))
+        self.running: dict[int, Child] = {}
+
+    def run(self, tasks: Iterable[dict[str, Any]]) -> Iterator[dict[str, Any]]:
+        pending = deque(tasks)
+        for task in pending:
+            prepare(task)
+        try:
+            while pending or self.running:
+                while pending and len(self.running) < self.jobs:
+                    child = Child(pending.popleft())
+                    self.running[child.fd] = child
+                now = time.monotonic()
+                for fd, child in list(self.running.items()):
+                    if child.deadline <= now:
+                        del self.running[fd]
+                        yield child.finish(timed_out=True)
+                if not self.running:
+                    continue
+                wait = max(0.0, min(c.deadline for c in self.running.values()) - time.monotonic())
+                ready, _, _ = select.select(list(self.running), [], [], wait)
+                for fd in ready:
+                    child = self.running[fd]
+                    child.read()
+                    if child.eof:
+                        del self.running[fd]
+                        yield child.finish()
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Kill and reap every child still running (on an interrupt)."""
+        for child in self.running.values():
+            child.reap()
+        self.running.clear()
+
+
+class DaskExecutor:
+    """Runs tasks on a Dask distributed cluster (each worker forks one child per run).
+
+    With an address it connects to a running scheduler; without one it starts a LocalCluster
+    of `jobs` single-threaded worker processes and shuts it down at the end. On Ctrl-C the
+    workers' own interrupt tracebacks and shutdown noise are silenced (they are not errors).
+    """
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, jobs: int = 2) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            from navfw.errors import BadInput
+            raise BadInput(f"the Dask executor needs dask.distributed: {DASK_INSTALL}") from None
+        self.cluster = None
+        _quiet_dask_logs()
+        if address:
+            self.client = Client(address)
+        else:
+            self.cluster = LocalCluster(n_workers=max(1, int(jobs)), threads_per_worker=1,
+                                        processes=True, dashboard_address=None)
+            self.client = Client(self.cluster)
+
+    def run(self, tasks: Iterable[dict[str, Any]]) -> Iterator[dict[str, Any]]:
+        from distributed import as_completed
+
+        tasks = list(tasks)
+        futures = [self.client.submit(run_isolated, t, key=f"navfw-run-{t['id']}", pure=False)
+                   for t in tasks]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        except KeyboardInterrupt:
+            _silence_dask()                  # the shutdown below must not print tracebacks
+            raise
+        finally:
+            left = [f for f in futures if not f.done()]
+            if left and self.client is not None:    # one request, not one per finished run
+                try:
+                    self.client.cancel(left)
+                except Exception:            # the cluster is going away anyway
+                    pass
+            self.close()
+
+    def close(self) -> None:
+        client, cluster = getattr(self, "client", None), getattr(self, "cluster", None)
+        self.client = self.cluster = None
+        if client is not None:
+            try:
+                client.close()
+            except Exception:
+                pass
+        if cluster is not None:
+            try:
+                cluster.close()
+            except Exception:
+                pass
+
+
+def _quiet_dask_logs() -> None:
+    """Dask logs every scheduler/worker event at INFO on its own handler: show them only at
+    navfw's log level (-v or --debug), so that they do not drown the progress lines."""
+    import logging
+
+    level = logging.getLogger().getEffectiveLevel()
+    logging.getLogger("distributed").setLevel(level)
+    try:
+        import dask
+
+        dask.config.set({"logging.distributed": logging.getLevelName(level).lower()})
+    except Exception:  # an old dask without this config key: the parent's loggers are quiet anyway
+        pass
+
+
+def _silence_dask() -> None:
+    """After Ctrl-C: Dask's loggers and the worker processes' inherited stderr say nothing more
+    (their KeyboardInterrupt tracebacks are noise; navfw prints one `interrupted` line)."""
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logger = logging.getLogger(name)
+        logger.setLevel(logging.CRITICAL + 1)
+        logger.propagate = False
+
+
+def make_executor(kind: str, jobs: int, scheduler: str | None) -> Any:
+    """The executor the CLI options ask for."""
+    if scheduler or kind == "dask":
+        return DaskExecutor(scheduler, jobs)
+    return LocalExecutor(jobs)

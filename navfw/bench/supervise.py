@@ -1,0 +1,233 @@
+"""Run tasks isolated and bounded: one forked child per run, killed at its wall-clock limit.
+
+The warm parent (the CLI process, or a Dask worker) has imported navfw, built the worlds and
+warmed the planners (navfw.bench.execute.prepare) but never created an OMPL planner, so each
+forked child starts cheaply and OMPL's seed, which only takes effect before the first planner
+of a process, applies to every run. A crash or a hang kills only the child: it becomes a record
+with status "crash" or "timeout". A child never outlives its supervisor: on Linux it gets
+SIGKILL when the parent dies (prctl PR_SET_PDEATHSIG), and everywhere it polls a watchdog pipe
+whose write end only the parent holds.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import select
+import signal
+import sys
+import tempfile
+import threading
+import time
+import traceback
+from typing import Any
+
+from navfw.bench.execute import prepare, run_task
+from navfw.bench.record import RunRecord, identity
+
+_PR_SET_PDEATHSIG = 1
+
+
+class Child:
+    """One forked run: its pid, its result pipe, its deadline."""
+
+    def __init__(self, task: dict[str, Any]) -> None:
+        self.task = task
+        self.timeout = float(task["budget"]["run_timeout"])
+        self.stderr = tempfile.TemporaryFile()
+        rfd, wfd = os.pipe()
+        watch_r, watch_w = os.pipe()        # the child sees EOF on watch_r when we die
+        parent = os.getpid()
+        # PR_SET_PDEATHSIG fires when the forking *thread* ends: only from the main thread
+        # (a Dask worker forks from a pool thread; its children rely on the watchdog pipe).
+        main_thread = threading.current_thread() is threading.main_thread()
+        self.started = time.monotonic()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            os.close(rfd)
+            os.close(watch_w)
+            _child_main(task, wfd, self.stderr.fileno(), watch_r, parent, main_thread)
+        os.close(wfd)
+        os.close(watch_r)
+        self.pid, self.fd, self.watch = pid, rfd, watch_w
+        self.deadline = self.started + self.timeout
+        self.chunks: list[bytes] = []
+        self.eof = False
+
+    def read(self) -> None:
+        """Read what the child has written (call when the fd is readable)."""
+        data = os.read(self.fd, 1 << 16)
+        if data:
+            self.chunks.append(data)
+        else:
+            self.eof = True
+
+    def kill(self) -> None:
+        """SIGKILL the child (it is reaped by finish() or reap())."""
+        try:
+            os.kill(self.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+    def reap(self) -> None:
+        """Kill, wait for and forget the child (an interrupted benchmark)."""
+        self.kill()
+        try:
+            os.waitpid(self.pid, 0)
+        except ChildProcessError:
+            pass
+        self._close_fds()
+
+    def _close_fds(self) -> None:
+        for fd in (self.fd, self.watch):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+        self.stderr.close()
+
+    def finish(self, timed_out: bool = False) -> dict[str, Any]:
+        """Reap the child and build its record (the runs.jsonl dict)."""
+        if timed_out:
+            self.kill()
+        _, wstatus, usage = os.wait4(self.pid, 0)
+        wall = time.monotonic() - self.started
+        body: dict[str, Any] | None = None
+        if not timed_out and self.chunks:
+            try:
+                body = json.loads(b"".join(self.chunks))
+            except ValueError:
+                body = None
+        if timed_out:
+            body = RunRecord.failure("timeout", f"killed after the run timeout of {self.timeout:g} s",
+                                     wall, stopped_by="run_timeout").as_dict()
+        elif body is None:
+            if os.WIFSIGNALED(wstatus):
+                why = f"the run died of signal {signal.Signals(os.WTERMSIG(wstatus)).name}"
+            else:
+                why = f"the run exited with code {os.WEXITSTATUS(wstatus)} without a result"
+            body = RunRecord.failure("crash", why + _stderr_tail(self.stderr), wall).as_dict()
+        self._close_fds()
+        record = identity(self.task)
+        record.update(body)
+        record["wall_s"] = wall
+        record["memory_mb"] = usage.ru_maxrss / 1024.0
+        return record
+
+
+def _child_main(task: dict[str, Any], wfd: int, errfd: int, watch_fd: int, parent: int,
+                death_signal: bool) -> None:
+    code = 0
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        _die_with_parent(watch_fd, parent, death_signal)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.dup2(errfd, 2)
+        import faulthandler
+        faulthandler.enable(file=2)       # a native crash leaves its Python stack in the record
+        limit = float(task["budget"].get("memory_mb") or 0)
+        if limit > 0:   # the run may map `limit` MB more than the warm process it forked from
+            nbytes = _mapped_bytes() + int(limit * 1024 * 1024)
+            resource.setrlimit(resource.RLIMIT_AS, (nbytes, nbytes))
+        try:
+            body = run_task(task).as_dict()
+        except BaseException as exc:  # anything a plugin raises is a recorded crash, blamed
+            body = crash_record(exc).as_dict()
+        data = json.dumps(body, default=_json_default).encode()
+        view = memoryview(data)
+        while view:
+            n = os.write(wfd, view)
+            view = view[n:]
+    except BaseException:
+        code = 70
+    finally:
+        os._exit(code)
+
+
+def crash_record(exc: BaseException) -> RunRecord:
+    """The record of a run that raised: the plugin to blame (kind and name), the exception and
+    where it was raised."""
+    from navfw.blame import crash_message
+
+    text, culprit = crash_message(exc)
+    tb = traceback.extract_tb(exc.__traceback__)
+    where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
+    stopped = "memory_mb" if isinstance(exc, MemoryError) else None
+    return RunRecord.failure("crash", text + where, 0.0, stopped_by=stopped, culprit=culprit)
+
+
+def _die_with_parent(watch_fd: int, parent: int, death_signal: bool) -> None:
+    """Make this child die when its supervisor does: PR_SET_PDEATHSIG (Linux), and a watchdog
+    thread that exits on EOF of the pipe only the parent can write (any POSIX system)."""
+    if death_signal and sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:             # the parent died before prctl took effect
+        os._exit(71)
+
+    def watch() -> None:
+        try:
+            select.select([watch_fd], [], [])
+        finally:
+            os._exit(71)
+
+    threading.Thread(target=watch, name="navfw-parent-watchdog", daemon=True).start()
+
+
+def _mapped_bytes() -> int:
+    """This process's virtual address-space size (Linux /proc; 0 elsewhere)."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def _json_default(value: Any) -> Any:
+    try:
+        import numpy as np
+        if isinstance(value, np.generic):
+            return value.item()
+        if isinstance(value, np.ndarray):
+            return value.tolist()
+    except ImportError:
+        pass
+    return str(value)
+
+
+def _stderr_tail(f: Any, n: int = 400) -> str:
+    try:
+        f.seek(0, os.SEEK_END)
+        size = f.tell()
+        f.seek(max(0, size - n))
+        text = f.read().decode(errors="replace").strip()
+    except OSError:
+        return ""
+    last = [line.strip() for line in text.splitlines() if line.strip()][-3:]
+    return (": " + " | ".join(last)) if last else ""
+
+
+def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
+    """Run one task in a forked child, bounded by its run timeout (what Dask workers call)."""
+    prepare(task)
+    child = Child(task)
+    try:
+        while not child.eof:
+            left = child.deadline - time.monotonic()
+            if left <= 0:
+                return child.finish(timed_out=True)
+            ready, _, _ = select.select([child.fd], [], [], left)
+            if ready:
+                child.read()
+        return child.finish()
+    except BaseException:
+        child.reap()
+        raise
