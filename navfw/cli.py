@@ -52,7 +52,8 @@ def make_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"navfw.commands.{name.replace('-', '_')}")
         doc = (module.__doc__ or "").strip().splitlines()[0]
-        cmd = sub.add_parser(name, help=doc, description=module.__doc__, epilog=EPILOG,
+        cmd = sub.add_parser(name, help=doc, description=module.__doc__,
+                             epilog=getattr(module, "EXIT_CODES", EPILOG),
                              formatter_class=argparse.RawDescriptionHelpFormatter)
         cmd.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                          help="show tracebacks and debug logs")

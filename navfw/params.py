@@ -21,7 +21,7 @@ _TYPES = (float, int, bool, str)
 _NONE_WORDS = ("none", "null", "")
 _TRUE_WORDS = ("1", "true", "yes", "on")
 _FALSE_WORDS = ("0", "false", "no", "off")
-_FLOAT_WORDS = {"sqrt2": math.sqrt(2.0), "sqrt(2)": math.sqrt(2.0), "inf": math.inf, "pi": math.pi}
+_FLOAT_WORDS = {"sqrt2": math.sqrt(2.0), "sqrt(2)": math.sqrt(2.0), "pi": math.pi}
 
 
 @dataclass(frozen=True)
@@ -58,6 +58,10 @@ class ParamSpec:
             raise ParameterError(f"{where}: a value is required ({self.describe_type()})")
         try:
             typed = self._coerce(value)
+        except _NotFinite:
+            raise ParameterError(
+                f"{where}: {value!r} is not a finite number (every float parameter must be finite"
+                + ("; `none` means no limit here)" if self.optional else ")")) from None
         except (TypeError, ValueError):
             raise ParameterError(
                 f"{where}: {value!r} is not a valid {self.describe_type()}") from None
@@ -86,8 +90,8 @@ class ParamSpec:
             if isinstance(value, str) and value.strip().lower() in _FLOAT_WORDS:
                 return _FLOAT_WORDS[value.strip().lower()]
             number = float(value)
-            if math.isnan(number):
-                raise ValueError(value)
+            if not math.isfinite(number):   # inf and nan make no physical sense in any plugin
+                raise _NotFinite(value)
             return number
         if self.type is int:
             if isinstance(value, bool):
@@ -100,6 +104,10 @@ class ParamSpec:
         if not isinstance(value, str):
             raise TypeError(value)
         return value
+
+
+class _NotFinite(ValueError):
+    """A float parameter given as inf or nan."""
 
 
 def param(default: Any, help: str, *, low: float | None = None, high: float | None = None,

@@ -23,6 +23,7 @@ STATUS_EXIT = {
     "timeout": errors.EXIT_FAILED,
     "stuck": errors.EXIT_FAILED,
     "collision": errors.EXIT_FAILED,
+    "diverged": errors.EXIT_FAILED,
     "invalid_start": errors.EXIT_BAD_INPUT,
     "invalid_goal": errors.EXIT_BAD_INPUT,
 }

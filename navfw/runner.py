@@ -25,6 +25,7 @@ from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
 MODES = ("plan", "follow", "interleave")
+_INF = math.inf
 #: At most this many estimator snapshots are kept per run (see Simulation._snapshot).
 MAX_SNAPSHOTS = 100
 
@@ -165,7 +166,12 @@ def run_pipeline(p: Pipeline) -> RunResult:
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
     else:
-        Simulation(p, problem, plan, result).drive()
+        try:
+            Simulation(p, problem, plan, result).drive()
+        except errors.NavfwError:
+            raise
+        except Exception as exc:   # a robot, controller, estimator or world bug: name it
+            raise errors.PluginCrashed(_crash_text(exc, p.controller)) from exc
     result.wall_time_s = time.perf_counter() - wall
     return result
 
@@ -298,6 +304,13 @@ class Simulation:
             append_traj((t, state.x, state.y, state.theta))
             append_est((t, estimate.x, estimate.y, estimate.theta))
             d = hypot(tx - estimate.x, ty - estimate.y)
+            if not d < _INF:                  # nan or inf: the state diverged
+                traj.pop()
+                ests.pop()
+                self._sync(self._last_finite(), self._last_finite(estimates=True), steps - 1, t - dt)
+                raise _RunEnded("diverged", f"the robot's state became non-finite at t={t:.1f} s "
+                                f"(x={state.x}, y={state.y}, theta={state.theta}); check the robot's "
+                                "and controller's gains and limits")
             if snap_steps and steps % snap_steps == 0:
                 self._snapshot(t)
             if passes is not None and passes(estimate, target):
@@ -319,6 +332,11 @@ class Simulation:
             self.reached += 1
             return self._maybe_perturb() is False and d > threshold
         return False
+
+    def _last_finite(self, estimates: bool = False) -> RobotState:
+        """The last recorded pose (the state before it became non-finite)."""
+        t, x, y, theta = (self.estimates if estimates else self.trajectory)[-1]
+        return RobotState(x, y, theta, 0.0, 0.0, {})
 
     def _snapshot(self, t: float) -> None:
         """Keep the estimator's snapshot; past MAX_SNAPSHOTS, keep every other one and double the
@@ -344,9 +362,18 @@ class Simulation:
             cut = leg_start + index
             del self.trajectory[cut + 1:]
             del self.estimates[cut + 1:]
-            t, x, y, _ = self.trajectory[cut]
+            t, x, y, theta = self.trajectory[cut]
+            self._stop_at(cut, x, y, theta, t)
             self.result.collision = {"t": t, "x": x, "y": y, "obstacle": what}
             raise _RunEnded("collision", f"the robot hit {what} at t={t:.1f} s, ({x:.3f}, {y:.3f})")
+
+    def _stop_at(self, index: int, x: float, y: float, theta: float, t: float) -> None:
+        """End the run at trajectory row `index` (a collision): time, steps and pose are the
+        ones of that row, so summary, record and trajectory agree."""
+        s = self.state
+        self.state = RobotState(x, y, theta, s.v, s.w, dict(s.extra))
+        self.t = t
+        self.steps = sum(1 for k in range(1, index + 1) if self.trajectory[k][0] > self.trajectory[k - 1][0])
 
     def _maybe_perturb(self) -> bool:
         """Apply the configured perturbation if this is its waypoint; whether it did."""
@@ -405,7 +432,14 @@ def _call_plugin(plugin: Any, fn):
     except errors.NavfwError:
         raise
     except Exception as exc:
-        raise errors.PluginCrashed(f"{plugin.label()} raised {type(exc).__name__}: {exc}") from exc
+        raise errors.PluginCrashed(_crash_text(exc, plugin)) from exc
+
+
+def _crash_text(exc: Exception, default: Any) -> str:
+    """"world 'hw0' raised ValueError: ..." (the plugin whose method raised, see navfw.blame)."""
+    from navfw.blame import crash_message
+
+    return crash_message(exc, default)[0]
 
 
 def _suggest(word: str, options: Any) -> str:

@@ -157,11 +157,22 @@ class _Validator:
         return (self.number(value[0], key), self.number(value[1], key))
 
 
+#: At most this many seeds per (world, query, planner): a typo such as `seeds = 100000000`
+#: is refused at once instead of building (and trying to hold) a hundred million tasks.
+MAX_SEEDS = 100_000
+#: At most this many runs in one experiment (split a bigger one into several folders).
+MAX_RUNS = 1_000_000
+
+
 def _seeds(v: _Validator, value: Any) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
             v.fail("seeds", f"{value} runs per combination: must be >= 1")
+        if value > MAX_SEEDS:
+            v.fail("seeds", f"{value} runs per combination: at most {MAX_SEEDS} (see docs/reliability.md)")
         return tuple(range(value))
+    if isinstance(value, list) and len(value) > MAX_SEEDS:
+        v.fail("seeds", f"{len(value)} seeds: at most {MAX_SEEDS} (see docs/reliability.md)")
     if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) for s in value):
         if len(set(value)) != len(value):
             v.fail("seeds", "seeds must be distinct")
@@ -313,11 +324,11 @@ params = { diagonal_cost = "sqrt2", corner_cutting = false }
 [[planners]]
 name = "astar-online"
 
-# [[planners]]
-# name = "rrtstar"        # OMPL planners, when installed
-# params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
-#
-# [[planners]]
-# name = "prm"            # OMPL's PRM family stops on its time_limit only (not reproducible)
-# params = { time_limit = 0.5 }
+[[planners]]
+name = "rrtstar"          # a sampling planner (OMPL)
+params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
+
+[[planners]]
+name = "prm"              # OMPL's PRM family stops on its time_limit only (not reproducible)
+params = { time_limit = 0.5 }
 '''

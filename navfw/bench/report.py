@@ -54,14 +54,22 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             t = quartiles(r["time_s"] for r in runs)
             length = quartiles(r["path_length"] for r in solved)
             statuses: dict[str, int] = defaultdict(int)
+            stops: dict[str, int] = defaultdict(int)
             for r in runs:
                 statuses[r["status"]] += 1
+                if stopped(r):
+                    stops[stopped(r)] += 1
+            overhead = quartiles(overhead_s(r) for r in runs)
             groups.append({
                 "world": w, "planner": p, "runs": len(runs), "solved": len(solved),
                 "success_rate": len(solved) / len(runs),
                 "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
                 "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
                 "statuses": dict(statuses),
+                "crashed": sum(1 for r in runs if r["status"] == "crash"),
+                "killed": sum(1 for r in runs if was_killed(r)),
+                "overhead_median": overhead and overhead[1],
+                "stopped_by": dict(stops),
             })
     queries = []
     for (w, q), runs in by_query.items():
@@ -87,6 +95,35 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             "queries": queries}
 
 
+def was_killed(record: dict[str, Any]) -> bool:
+    """Whether the supervisor killed the run at its run_timeout."""
+    return record["status"] == "timeout" and (
+        record.get("stopped_by") == "run_timeout"
+        or str(record.get("message", "")).startswith("killed after the run timeout"))
+
+
+def stopped(record: dict[str, Any]) -> str | None:
+    """Which budget stopped a run: what the planner reported (OMPL: `stopped_by`), or the
+    supervisor's run_timeout kill; None when no budget did."""
+    if record.get("stopped_by"):
+        return str(record["stopped_by"])
+    return "run_timeout" if was_killed(record) else None
+
+
+def overhead_s(record: dict[str, Any]) -> float | None:
+    """The framework's share of a run: wall time (fork to reap) minus the planner's own time."""
+    wall, t = record.get("wall_s"), record.get("time_s")
+    if wall is None or t is None or was_killed(record) or record["status"] == "crash":
+        return None
+    return max(0.0, float(wall) - float(t))
+
+
+def failures(summary: dict[str, Any]) -> tuple[int, int]:
+    """(runs that crashed, runs killed at their run_timeout) over the whole summary."""
+    return (sum(g.get("crashed", 0) for g in summary["groups"]),
+            sum(g.get("killed", 0) for g in summary["groups"]))
+
+
 def _fmt(x: float | None, scale: float = 1.0, digits: int = 3) -> str:
     if x is None or not math.isfinite(x):
         return "-"
@@ -100,12 +137,22 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     gw = max([5] + [len(g["world"]) for g in summary["groups"]])
     gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
     head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
-           f"{'length m: median':>16} {'IQR':>8}"
+           f"{'overhead ms':>11}  {'length m: median':>16} {'IQR':>8}  stopped by"
     out += ["", head, "-" * len(head)]
     for g in summary["groups"]:
+        stops = ", ".join(f"{k} {v}" for k, v in sorted((g.get("stopped_by") or {}).items())) or "-"
         out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
-                   f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
+                   f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g.get('overhead_median'), 1000, 1):>11}  "
+                   f"{_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}  {stops}")
+    crashed, killed = failures(summary)
+    if crashed or killed:
+        who = [f"{g['world']}/{g['planner']}: {g.get('crashed', 0)} crashed, {g.get('killed', 0)} killed"
+               for g in summary["groups"] if g.get("crashed") or g.get("killed")]
+        out += ["", f"FAILED RUNS: {crashed} crashed, {killed} killed at the run timeout "
+                f"(messages in runs.jsonl) - " + "; ".join(who)]
+    out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
+               "metrics, result transfer)")
     planners = summary["planners"]
     shown = summary["queries"][:max_queries]
     qw = max([5] + [len(q["query"]) for q in shown])

@@ -72,6 +72,13 @@ def expand(exp: Experiment) -> Plan:
         for q in found:
             params = {**q.world_params, **w.params}
             world_entries.append(({"label": w.label, "name": w.name, "params": params}, q))
+    from navfw.bench.config import MAX_RUNS
+
+    total = len(exp.seeds) * len(world_entries) * len(planners)
+    if total > MAX_RUNS:
+        raise BadInput(f"the experiment has {total} runs ({len(exp.seeds)} seeds x "
+                       f"{len(world_entries)} queries x {len(planners)} planners): at most "
+                       f"{MAX_RUNS} in one experiment; split it (see docs/reliability.md)")
     tasks = []
     for seed in exp.seeds:
         for world, q in world_entries:

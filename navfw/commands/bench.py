@@ -23,6 +23,12 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-plots", action="store_true", help="skip the plots of DIR/report/")
 
 
+EXIT_CODES = """exit codes: 0 every run recorded, none crashed or killed; 1 some run crashed or was killed
+at its run_timeout (all runs are still recorded; the summary counts them); 2 bad input (the
+experiment, --out, a folder another navfw process is writing, --resume of another
+experiment); 130 interrupted (Ctrl-C or SIGTERM: the runs finished so far are kept)"""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("config", nargs="?", metavar="CONFIG.toml", help="the experiment")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: bench-NAME)")
@@ -44,6 +50,8 @@ def execute(exp, args: argparse.Namespace, out: str) -> int:
         raise BadInput(f"-j/--jobs: {args.jobs} must be >= 1")
     from navfw.commands.common import prepare_out
     prepare_out(out)
+    if args.ompl_log:
+        check_ompl_log_target(args.ompl_log)
     outcome = run_benchmark(exp, out, jobs=args.jobs, executor=args.executor, scheduler=args.scheduler,
                             resume=getattr(args, "resume", False), ompl_log_path=args.ompl_log,
                             write_plots=not args.no_plots)
@@ -52,7 +60,28 @@ def execute(exp, args: argparse.Namespace, out: str) -> int:
           + (f" ({outcome.skipped} already done)" if outcome.skipped else "")
           + f"; wrote {out}/runs.jsonl" + ("" if args.no_plots else f", {out}/report/")
           + (f", {args.ompl_log}" if args.ompl_log else ""))
-    return 0
+    return exit_code(outcome.summary)
+
+
+def exit_code(summary: dict) -> int:
+    """0 when every run was recorded and none crashed or was killed at its run_timeout; 1 when
+    some did (they are recorded, and counted in the summary's `crashed`/`killed` line)."""
+    from navfw.bench.report import failures
+
+    crashed, killed = failures(summary)
+    return 1 if crashed or killed else 0
+
+
+def check_ompl_log_target(path: str) -> None:
+    """BadInput before any run unless the OMPL log (a FILE, or a DIR/ of logs) can be written."""
+    from pathlib import Path
+
+    from navfw.files import check_writable_file, check_writable_folder
+
+    if path.endswith("/") or Path(path).is_dir():
+        check_writable_folder(path, "--ompl-log")
+    else:
+        check_writable_file(path, "--ompl-log")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -73,7 +102,7 @@ def main(args: argparse.Namespace) -> int:
 
 def report_only(args: argparse.Namespace) -> int:
     """Summarise an existing DIR/runs.jsonl (e.g. of a killed benchmark) without running anything."""
-    from navfw.bench import ompl_log, report, store
+    from navfw.bench import report, store
     from navfw.errors import BadInput
 
     if not args.out:
@@ -81,15 +110,26 @@ def report_only(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
+    from navfw.bench.driver import write_ompl_log
+
+    if args.ompl_log:
+        check_ompl_log_target(args.ompl_log)
     records = store.read_runs(args.out)
     meta_path = Path(args.out) / "experiment.json"
-    meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+    try:
+        meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+    except ValueError:
+        raise BadInput(f"{meta_path}: malformed JSON (not written by navfw bench)") from None
     order = {rid: i for i, rid in enumerate(meta.get("order", []))}
     records.sort(key=lambda r: order.get(r["id"], len(order)))     # the experiment's order
     timeout = meta.get("run_timeout")
-    summary = report.summarize(records) if args.no_plots else report.write_report(args.out, records, timeout)
-    print(report.format_summary(summary))
-    if args.ompl_log:
-        ompl_log.write_log(args.ompl_log, records, meta.get("name", "navfw"),
-                           timeout or max((r.get("wall_s") or 0) for r in records))
-    return 0
+    lock = store.FolderLock(args.out)      # a benchmark still writing this folder: refuse
+    try:
+        summary = report.summarize(records) if args.no_plots else report.write_report(args.out, records, timeout)
+        print(report.format_summary(summary))
+        if args.ompl_log:
+            write_ompl_log(args.ompl_log, records, meta.get("name", "navfw"),
+                           planner_time=meta.get("planner_time"))
+    finally:
+        lock.release()
+    return exit_code(summary)

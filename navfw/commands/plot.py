@@ -69,11 +69,15 @@ def main(args: argparse.Namespace) -> int:
         if len(start) != 2 or len(goal) != 2:
             raise ValueError("start and goal must be [x, y]")
         footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+        collision = data.get("collision")
+        if collision is not None:
+            collision = {"x": float(collision["x"]), "y": float(collision["y"]), "t": float(collision["t"])}
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
     plot_run(world.drawing(), plan, start, goal,
              trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
-             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
+             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint,
+             collision=collision)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.viz.animation import animate

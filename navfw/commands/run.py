@@ -8,6 +8,8 @@ whether the outcome matched: exit 0 if it did, 1 if not).
 from __future__ import annotations
 
 import argparse
+import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +21,9 @@ RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "st
 DEFAULT_PLUGIN = {"world": "hw0", "planner": "astar", "robot": "unicycle", "controller": "p",
                   "estimator": "truth"}
 DEFAULT_OUT = "navfw-out"
+#: Default wall-clock limit of `navfw run` (seconds): generous for any homework run, but a
+#: planner that never returns cannot hold the terminal forever.
+DEFAULT_TIMEOUT = 600.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,6 +52,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--goal-threshold", metavar="M", help="reach distance for the goal (same default)")
     parser.add_argument("--max-time", metavar="S",
                         help="simulated-time bound in seconds; beyond it the run is 'stuck' (default 20000)")
+    parser.add_argument("--timeout", metavar="S", default=None,
+                        help=f"wall-clock limit of the whole run in seconds; beyond it the run ends "
+                             f"with status timeout, exit 1 (default {DEFAULT_TIMEOUT:g}; 0 = none)")
     parser.add_argument("--out", metavar="DIR",
                         help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
                              "with --replay nothing is written unless --out is given)")
@@ -111,7 +119,7 @@ def _number(flag: str | None, what: str, fallback: float | None) -> float | None
 
 def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
-    from navfw.runner import build, run_pipeline
+    from navfw.runner import build
 
     if args.no_save and args.out is not None:
         raise BadInput("--no-save writes nothing, --out says where to write: give one of them")
@@ -135,10 +143,16 @@ def main(args: argparse.Namespace) -> int:
     animate = args.animate or scenario.get("animate")
     options = _animation_options(args, animate)
     out = None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT)
+    limit = _timeout(args)
+    if animate:
+        from navfw.files import check_writable_file
+        check_writable_file(animate, "--animate")
     pipeline = build(config)
     if out is not None:
         prepare_out(out)
-    result = run_pipeline(pipeline)
+    result = run_bounded(pipeline, limit)
+    if result is None:
+        return _timed_out(limit)
     if result.status in ("invalid_start", "invalid_goal"):
         _print(result.summary_lines())
         raise BadInput(result.message)
@@ -148,6 +162,77 @@ def main(args: argparse.Namespace) -> int:
         _animate(result, animate, options)
     _print(result.summary_lines() + wrote)
     return result.exit_code
+
+
+class _WallClockExpired(BaseException):
+    """Raised by the SIGALRM handler (a BaseException, so a plugin's `except Exception` cannot
+    swallow it)."""
+
+
+def _timeout(args: argparse.Namespace) -> float:
+    """The --timeout value in seconds (0 = no limit)."""
+    from navfw.errors import BadInput
+
+    if args.timeout is None:
+        return DEFAULT_TIMEOUT
+    try:
+        value = float(args.timeout)
+        if not (value >= 0 and math.isfinite(value)):
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"--timeout: {args.timeout!r} is not a number of seconds >= 0 (0 = no limit)") from None
+    return value
+
+
+def run_bounded(pipeline: Any, limit: float):
+    """run_pipeline(pipeline), or None when it used up `limit` wall-clock seconds.
+
+    SIGALRM interrupts Python code; a plugin stuck in native code that never returns to Python
+    gets a grace of 5 s, then a watchdog thread ends the process (exit 1, status timeout).
+    """
+    import signal
+    import threading
+
+    from navfw.runner import run_pipeline
+
+    if limit <= 0 or threading.current_thread() is not threading.main_thread():
+        return run_pipeline(pipeline)
+
+    def expire(signum, frame):
+        raise _WallClockExpired
+
+    done = threading.Event()
+
+    def watchdog() -> None:
+        if not done.wait(limit + 5.0):
+            _print_timeout(limit, native=True)
+            os._exit(1)
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, limit)
+    threading.Thread(target=watchdog, name="navfw-run-timeout", daemon=True).start()
+    try:
+        return run_pipeline(pipeline)
+    except _WallClockExpired:
+        return None
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        done.set()
+
+
+def _print_timeout(limit: float, native: bool = False) -> None:
+    print(f"status        timeout  (the run exceeded its wall-clock limit of {limit:g} s"
+          + (", inside a plugin's native code" if native else "")
+          + "; raise it with --timeout S, 0 = no limit)", flush=True)
+
+
+def _timed_out(limit: float) -> int:
+    """What `navfw run` does when the wall-clock limit ended the run: say so, exit 1."""
+    from navfw.errors import EXIT_FAILED
+
+    _print_timeout(limit)
+    return EXIT_FAILED
 
 
 def _print(lines: list[str]) -> None:
@@ -161,7 +246,7 @@ def replay(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
     from navfw.replay import compare
     from navfw.results import load_result
-    from navfw.runner import build, run_pipeline
+    from navfw.runner import build
     from navfw.scenario import config_from_inputs
 
     given = [name for name in RUN_FLAGS if getattr(args, name) is not None]
@@ -177,7 +262,13 @@ def replay(args: argparse.Namespace) -> int:
     if "inputs" not in recorded:
         raise BadInput(f"{args.replay}: has no `inputs` to replay")
     config = config_from_inputs(recorded["inputs"], args.replay)
-    result = run_pipeline(build(config))
+    limit = _timeout(args)
+    if args.animate:
+        from navfw.files import check_writable_file
+        check_writable_file(args.animate, "--animate")
+    result = run_bounded(build(config), limit)
+    if result is None:
+        return _timed_out(limit)
     for line in result.summary_lines():
         print(line)
     if recorded.get("navfw_version") not in (None, __version__):

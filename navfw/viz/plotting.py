@@ -164,8 +164,10 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
-             estimates: np.ndarray | None = None, snapshots: Any = ()) -> Any:
-    """Draw one run and save it to `out` (PNG) if given; returns the figure."""
+             estimates: np.ndarray | None = None, snapshots: Any = (),
+             collision: dict[str, Any] | None = None) -> Any:
+    """Draw one run and save it to `out` (PNG) if given; returns the figure. A `collision`
+    ({"x", "y", "t", ...}) is marked where the run ended."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
@@ -175,6 +177,8 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     if trajectory is not None:
         draw_trajectory(ax, trajectory, jumps=jumps)
     draw_estimates(ax, estimates, snapshots)
+    if collision:
+        draw_collision(ax, collision)
     grid = world_drawing.grid
     draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
@@ -188,6 +192,13 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         finally:
             plt.close(fig)
     return fig
+
+
+def draw_collision(ax: Any, collision: dict[str, Any]) -> None:
+    """A red cross where the robot hit an obstacle (where a collision run ended)."""
+    ax.plot([collision["x"]], [collision["y"]], marker="X", markersize=11, color="#d00000",
+            markeredgecolor="white", linestyle="none", zorder=9,
+            label=f"collision (t={float(collision.get('t', 0.0)):.1f} s)")
 
 
 def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
@@ -213,5 +224,6 @@ def plot_result(result: Any, out: str | Path) -> Path:
              replans=result.replan_plans, title=title, out=out,
              footprint=p.robot.radius if p.robot is not None else 0.0,
              jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"),
-             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()))
+             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()),
+             collision=result.collision)
     return Path(out)
