@@ -46,6 +46,8 @@ class FclWorldParams:
                       "cell centres is collision-free; centre = bare test at the cell centre; "
                       "cell = every point of a free cell is free (for any-angle grid planners)",
                       choices=GRID_RULES)
+    max_cells: int = param(50_000_000, "refuse a planning grid with more cells than this (bounds / "
+                           "resolution), before allocating it", low=1)
 
 
 class FclWorld(World):
@@ -163,6 +165,8 @@ class FclWorld(World):
 
     @functools.lru_cache(maxsize=16)
     def _occupancy(self, resolution: float, radius: float) -> OccupancyGrid:
+        from navfw.worlds.scene import check_grid_size
+        check_grid_size(self.scene, resolution, self.params.max_cells)
         return rasterise(self.scene, resolution, radius, rule=self.params.grid)
 
     def terrain_cost(self, point: Point) -> float:

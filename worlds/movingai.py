@@ -68,9 +68,18 @@ def parse_map(text: str, name: str = "<map>") -> np.ndarray:
     bad = ~np.isin(chars, list(PASSABLE | BLOCKED))
     if bad.any():
         y, x = map(int, np.argwhere(bad)[0])
-        raise BadInput(f"{name}: cell ({x}, {y}) is {chars[y, x]!r}, not one of "
-                       f"{''.join(sorted(PASSABLE | BLOCKED))} (or the line is shorter than width {width})")
+        _raise_bad_cell(name, rows, i + 1, x, y, width)
     return np.isin(chars, list(BLOCKED))
+
+
+def _raise_bad_cell(name: str, rows: list[str], first_line: int, x: int, y: int, width: int) -> None:
+    """The message for the first bad cell: a short line, or a character that is not a terrain."""
+    line = first_line + y + 1
+    if x >= len(rows[y]):
+        raise BadInput(f"{name}: line {line} (map row {y}) has {len(rows[y])} cells, fewer than "
+                       f"the header's width {width}")
+    raise BadInput(f"{name}: line {line}: cell ({x}, {y}) is {str(rows[y][x])!r}, not one of "
+                   f"{''.join(sorted(PASSABLE | BLOCKED))}")
 
 
 @dataclass(frozen=True)
@@ -86,6 +95,8 @@ class MovingAIWorld(GridWorld):
     def build_layers(self) -> GridLayers:
         if not self.params.file:
             raise BadInput("world 'movingai' needs a map: --set world.file=PATH.map")
+        from navfw.grid.limits import check_movingai_header
+        check_movingai_header(self.params.file, self.params.max_cells)
         blocked = read_map(self.params.file)
         grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
         return GridLayers(grid, self.planning_grid(grid))

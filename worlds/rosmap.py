@@ -163,7 +163,7 @@ class RosMapWorld(GridWorld):
                            "axis-aligned, so a rotated map is not supported (set world.ignore_yaw=true "
                            "to use the map unrotated, as many ROS consumers do)")
         from navfw.worlds.imagefile import check_image
-        check_image(self.spec.image, f"{path}: field 'image'")
+        check_image(self.spec.image, f"{path}: field 'image'", self.params.max_cells)
 
     @functools.cached_property
     def map_values(self) -> np.ndarray:
@@ -171,7 +171,7 @@ class RosMapWorld(GridWorld):
         from navfw.worlds.imagefile import read_channels
 
         spec = self.spec
-        pixels, has_alpha = read_channels(spec.image, f"{spec.path}: field 'image'")
+        pixels, has_alpha = read_channels(spec.image, f"{spec.path}: field 'image'", self.params.max_cells)
         if pixels.shape[2] == 2:   # grey + alpha is read by map_server as RGBA
             pixels = np.concatenate([pixels[:, :, :1]] * 3 + [pixels[:, :, 1:]], axis=2)
         return np.ascontiguousarray(map_server_values(pixels, has_alpha, spec)[::-1])

@@ -223,3 +223,17 @@ def _pair(value: Any, name: str) -> tuple[float, float]:
     if not isinstance(value, list) or len(value) != 2:
         raise _Invalid(f"field {name!r} must be [x, y], got {value!r}")
     return (_number(value[0], name), _number(value[1], name))
+
+
+def check_grid_size(scene: Scene, resolution: float, max_cells: int | None = None) -> None:
+    """BadInput naming the scene, its bounds and the resolution when the planning grid they
+    imply has more cells than the limit (before the grid is allocated)."""
+    import math
+
+    from navfw.grid.limits import check_cells
+
+    b = scene.bounds
+    nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
+    ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
+    check_cells(nx, ny, max_cells, f"scene {scene.source or scene.name!r}: bounds "
+                f"{b.width:g} m x {b.height:g} m at resolution {resolution:g} m")

@@ -193,6 +193,10 @@ def convex_polygon(points: Any, *, name: str = "") -> Polygon:
     cross = e[:, 0] * np.roll(e, -1, axis=0)[:, 1] - e[:, 1] * np.roll(e, -1, axis=0)[:, 0]
     area = 0.5 * float(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
     if abs(area) <= 1e-9 * scale * scale:
+        spread = np.linalg.svd(p - p.mean(axis=0), compute_uv=False)
+        if spread[-1] > 1e-9 * scale:        # the points span an area: a bow-tie outline
+            raise ValueError("non-convex polygon: the outline crosses itself (its signed area "
+                             "is zero, as in a bow-tie)")
         raise ValueError("degenerate polygon: zero area (all points on a line)")
     sign = 1.0 if area > 0 else -1.0
     tol = 1e-9 * scale * scale

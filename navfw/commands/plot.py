@@ -60,20 +60,30 @@ def main(args: argparse.Namespace) -> int:
         raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
     inputs = data["inputs"]
     world = world_of(inputs, args.result)
+    field = "trajectory"
     try:  # everything read from the file, checked before drawing
-        trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
+        trajectory = np.asarray(data.get("trajectory") or [], dtype=float)
+        if trajectory.size and (trajectory.ndim != 2 or trajectory.shape[1] != 4):
+            raise ValueError("expected rows of [t, x, y, theta]")
+        trajectory = trajectory.reshape(-1, 4)
+        field = "inputs"
         robot = inputs.get("robot") or {}
+        field = "plan"
         plan = saved_plan(data["plan"])
+        field = "replan_plans"
         replans = [saved_plan(p) for p in data.get("replan_plans", [])]
+        field = "inputs"
         start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
         if len(start) != 2 or len(goal) != 2:
             raise ValueError("start and goal must be [x, y]")
         footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+        field = "collision"
         collision = data.get("collision")
         if collision is not None:
             collision = {"x": float(collision["x"]), "y": float(collision["y"]), "t": float(collision["t"])}
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
-        raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
+        raise BadInput(f"{args.result}: malformed result.json: field {field!r}: "
+                       f"{type(exc).__name__}: {exc}") from None
     plot_run(world.drawing(), plan, start, goal,
              trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
              title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint,

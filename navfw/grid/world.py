@@ -43,6 +43,8 @@ class InflationParams:
     inflation: float = param(0.0, "grow obstacles by a disc of this radius in metres for planning "
                              "(e.g. the robot's radius; the driven path is checked against the "
                              "uninflated map)", low=0.0, high=100.0)
+    max_cells: int = param(50_000_000, "refuse maps with more cells than this, before reading them "
+                           "(raise it for a map that really is that large)", low=1)
 
 
 def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
