@@ -74,7 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     debug = getattr(args, "debug", False)
     logging.basicConfig(level=logging.DEBUG if debug else logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
-    from navfw.errors import NavfwError
+    from navfw.blame import DEBUG_HINT
+    from navfw.errors import NavfwError, PluginCrashed
     from navfw.files import remove_created_empty_folders
 
     code = 1
@@ -86,7 +87,8 @@ def main(argv: list[str] | None = None) -> int:
         code = exc.exit_code
         if debug:
             raise
-        print(f"navfw: error: {exc}", file=sys.stderr)
+        hint = f" ({DEBUG_HINT})" if isinstance(exc, PluginCrashed) else ""
+        print(f"navfw: error: {exc}{hint}", file=sys.stderr)
         return exc.exit_code
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()

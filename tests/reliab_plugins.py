@@ -1,0 +1,83 @@
+"""Misbehaving plugins for the reliability tests, registered in-process (forked runs inherit them)."""
+
+from __future__ import annotations
+
+import math
+import time
+from importlib import metadata
+
+from navfw import registry
+from navfw.controllers.p import PController
+from navfw.interfaces import Planner
+from navfw.types import Command, Plan, PlanStatus
+from navfw.worlds.hw0 import Hw0World
+
+
+class BrokenSensorWorld(Hw0World):
+    """hw0 whose collision queries raise (the planner calling them is not to blame)."""
+
+    def is_free(self, point, radius=0.0):
+        raise RuntimeError("collision sensor cable unplugged")
+
+    def motion_free(self, a, b, radius=0.0):
+        raise RuntimeError("collision sensor cable unplugged")
+
+
+class QueryingPlanner(Planner):
+    """Asks the world whether its straight segment is free (so the world's bug surfaces here)."""
+
+    def solve(self, problem):
+        import numpy as np
+
+        if not problem.world.motion_free(problem.start, problem.goal, problem.radius):
+            return Plan(PlanStatus.NO_PATH, message="blocked")
+        return Plan(PlanStatus.SOLVED, np.array([problem.start, problem.goal], dtype=float),
+                    math.dist(problem.start, problem.goal))
+
+
+class RaisingController(PController):
+    """A controller with a bug."""
+
+    def command(self, state, target, dt):
+        raise ZeroDivisionError("gain schedule divided by zero")
+
+
+class NanController(PController):
+    """A controller whose commands are NaN (its state diverges)."""
+
+    def command(self, state, target, dt):
+        return Command(float("nan"), float("nan"))
+
+
+class Sleeper(Planner):
+    """Never returns (sleeps in Python)."""
+
+    def solve(self, problem):
+        while True:
+            time.sleep(0.02)
+
+
+EXTRA = {
+    ("world", "test-broken-sensor"): "tests.reliab_plugins:BrokenSensorWorld",
+    ("planner", "test-querying"): "tests.reliab_plugins:QueryingPlanner",
+    ("planner", "test-sleeper"): "tests.reliab_plugins:Sleeper",
+    ("planner", "test-crash"): "tests.bench_helpers:Crashing",
+    ("planner", "test-hang"): "tests.bench_helpers:Hanging",
+    ("controller", "test-raising"): "tests.reliab_plugins:RaisingController",
+    ("controller", "test-nan"): "tests.reliab_plugins:NanController",
+}
+
+
+def install(monkeypatch) -> None:
+    """Register the plugins above for this test."""
+    real = registry.entry_points
+
+    def patched(kind: str):
+        eps = dict(real(kind))
+        for (k, name), target in EXTRA.items():
+            if k == kind:
+                eps[name] = metadata.EntryPoint(name, target, f"navfw.{kind}s")
+        return eps
+
+    monkeypatch.setattr(registry, "entry_points", patched)
+    registry.load.cache_clear()
