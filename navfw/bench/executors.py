@@ -13,7 +13,7 @@ from collections import deque
 from typing import Any, Iterable, Iterator
 
 from navfw.bench.execute import prepare
-from navfw.bench.supervise import Child, run_isolated
+from navfw.bench.supervise import Child, freeze_heap, reap_exited, run_isolated
 
 #: What to run from a checkout when dask.distributed is missing (navfw is not on an index).
 DASK_INSTALL = 'pip install -e ".[dask]" (from the navfw checkout) or pip install "dask[distributed]"'
@@ -32,6 +32,7 @@ class LocalExecutor:
         pending = deque(tasks)
         for task in pending:
             prepare(task)
+        freeze_heap()
         try:
             while pending or self.running:
                 while pending and len(self.running) < self.jobs:
@@ -52,6 +53,7 @@ class LocalExecutor:
                     if child.eof:
                         del self.running[fd]
                         yield child.finish()
+                reap_exited()
         finally:
             self.close()
 
@@ -60,6 +62,7 @@ class LocalExecutor:
         for child in self.running.values():
             child.reap()
         self.running.clear()
+        reap_exited(block=True)
 
 
 class DaskExecutor:

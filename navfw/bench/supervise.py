@@ -88,32 +88,71 @@ class Child:
         self.stderr.close()
 
     def finish(self, timed_out: bool = False) -> dict[str, Any]:
-        """Reap the child and build its record (the runs.jsonl dict)."""
-        if timed_out:
-            self.kill()
-        _, wstatus, usage = os.wait4(self.pid, 0)
-        wall = time.monotonic() - self.started
+        """Build the child's record (the runs.jsonl dict) and reap it.
+
+        A child that delivered its result closed its pipe first and reports its own peak
+        memory, so its exit (tearing down a large address space takes milliseconds) need not
+        be waited for: it is reaped without blocking if it is gone, else later by `reap_exited`.
+        """
         body: dict[str, Any] | None = None
         if not timed_out and self.chunks:
             try:
                 body = json.loads(b"".join(self.chunks))
             except ValueError:
                 body = None
-        if timed_out:
-            body = RunRecord.failure("timeout", f"killed after the run timeout of {self.timeout:g} s",
-                                     wall, stopped_by="run_timeout").as_dict()
-        elif body is None:
-            if os.WIFSIGNALED(wstatus):
-                why = f"the run died of signal {signal.Signals(os.WTERMSIG(wstatus)).name}"
-            else:
-                why = f"the run exited with code {os.WEXITSTATUS(wstatus)} without a result"
-            body = RunRecord.failure("crash", why + _stderr_tail(self.stderr), wall).as_dict()
-        self._close_fds()
+        wall = time.monotonic() - self.started
+        memory_mb = body.pop("_memory_mb", None) if isinstance(body, dict) else None
+        if body is not None and memory_mb is not None:
+            self._close_fds()
+            if not _try_reap(self.pid):
+                _UNREAPED.append(self.pid)
+        else:
+            if timed_out:
+                self.kill()
+            _, wstatus, usage = os.wait4(self.pid, 0)
+            wall = time.monotonic() - self.started
+            memory_mb = usage.ru_maxrss / 1024.0
+            if timed_out:
+                body = RunRecord.failure("timeout", f"killed after the run timeout of {self.timeout:g} s",
+                                         wall, stopped_by="run_timeout").as_dict()
+            elif body is None:
+                if os.WIFSIGNALED(wstatus):
+                    why = f"the run died of signal {signal.Signals(os.WTERMSIG(wstatus)).name}"
+                else:
+                    why = f"the run exited with code {os.WEXITSTATUS(wstatus)} without a result"
+                body = RunRecord.failure("crash", why + _stderr_tail(self.stderr), wall).as_dict()
+            self._close_fds()
         record = identity(self.task)
         record.update(body)
         record["wall_s"] = wall
-        record["memory_mb"] = usage.ru_maxrss / 1024.0
+        record["memory_mb"] = memory_mb
         return record
+
+
+#: Children that delivered their result but had not exited yet when it was read.
+_UNREAPED: list[int] = []
+
+
+def _try_reap(pid: int) -> bool:
+    """Reap `pid` if it has exited (never blocks); whether it is gone."""
+    try:
+        done, _ = os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        return True
+    return done != 0
+
+
+def reap_exited(block: bool = False) -> None:
+    """Reap the children left by `finish` (all of them, waiting, when `block`)."""
+    for pid in list(_UNREAPED):
+        if block:
+            try:
+                os.waitpid(pid, 0)
+            except ChildProcessError:
+                pass
+            _UNREAPED.remove(pid)
+        elif _try_reap(pid):
+            _UNREAPED.remove(pid)
 
 
 def _child_main(task: dict[str, Any], wfd: int, errfd: int, watch_fd: int, parent: int,
@@ -136,11 +175,13 @@ def _child_main(task: dict[str, Any], wfd: int, errfd: int, watch_fd: int, paren
             body = run_task(task).as_dict()
         except BaseException as exc:  # anything a plugin raises is a recorded crash, blamed
             body = crash_record(exc).as_dict()
+        body["_memory_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         data = json.dumps(body, default=_json_default).encode()
         view = memoryview(data)
         while view:
             n = os.write(wfd, view)
             view = view[n:]
+        os.close(wfd)                     # the parent has the whole result now: EOF
     except BaseException:
         code = 70
     finally:
@@ -215,9 +256,19 @@ def _stderr_tail(f: Any, n: int = 400) -> str:
     return (": " + " | ".join(last)) if last else ""
 
 
+def freeze_heap() -> None:
+    """Move everything allocated so far out of the garbage collector's reach (gc.freeze), so
+    forked children do not touch, and so copy, the inherited heap when they collect."""
+    import gc
+
+    gc.freeze()
+
+
 def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
     """Run one task in a forked child, bounded by its run timeout (what Dask workers call)."""
     prepare(task)
+    freeze_heap()
+    reap_exited()
     child = Child(task)
     try:
         while not child.eof:
