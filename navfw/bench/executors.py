@@ -86,8 +86,9 @@ class DaskExecutor:
         if address:
             self.client = Client(address)
         else:
-            self.cluster = LocalCluster(n_workers=max(1, int(jobs)), threads_per_worker=1,
-                                        processes=True, dashboard_address=None)
+            self.cluster = _ignoring_interrupts(lambda: LocalCluster(
+                n_workers=max(1, int(jobs)), threads_per_worker=1, processes=True,
+                dashboard_address=None))
             self.client = Client(self.cluster)
 
     def run(self, tasks: Iterable[dict[str, Any]]) -> Iterator[dict[str, Any]]:
@@ -126,13 +127,35 @@ class DaskExecutor:
                 pass
 
 
+def _ignoring_interrupts(start):
+    """Call `start` with SIGINT ignored, so the worker processes it spawns inherit "ignore
+    Ctrl-C" (a terminal's Ctrl-C reaches the whole process group): only navfw handles the
+    interrupt and shuts the cluster down, and the workers print no KeyboardInterrupt
+    tracebacks. Their forked runs still die with them (watchdog pipe)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return start()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return start()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _quiet_dask_logs() -> None:
     """Dask logs every scheduler/worker event at INFO on its own handler: show them only at
     navfw's log level (-v or --debug), so that they do not drown the progress lines."""
     import logging
 
     level = logging.getLogger().getEffectiveLevel()
+    if level > logging.INFO:       # without -v/--debug: Dask's warnings about cancelled tasks
+        level = logging.ERROR      # and closed comms (an interrupt, a shutdown) are noise
+        logging.getLogger("tornado.application").setLevel(logging.CRITICAL)
     logging.getLogger("distributed").setLevel(level)
+    # Worker processes read their logging level from the environment when they import Dask.
+    os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", logging.getLevelName(level).lower())
     try:
         import dask
 
