@@ -50,7 +50,7 @@ def test_example_parses_and_expands():
     plan = tasks.expand(exp)
     per_world = len(plan.queries["hw0"])
     assert per_world == 6 + 1 + 4
-    assert len(plan.tasks) == per_world * 3 * 5
+    assert len(plan.tasks) == per_world * 5 * 5          # 3 grid planners, rrtstar and prm
     assert len({t["id"] for t in plan.tasks}) == len(plan.tasks)
     astar = [t for t in plan.tasks if t["planner"]["label"] == "astar"][0]
     assert astar["planner"]["params"]["time_limit"] == 2.0

@@ -244,3 +244,24 @@ def _all_gone(pids: list[int], timeout: float = 10.0) -> bool:
             return True
         time.sleep(0.1)
     return False
+
+
+def _limit_file_size():
+    import resource
+    import signal
+
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (6_000, 6_000))
+
+
+def test_a_full_disk_during_a_benchmark_is_one_line_and_keeps_whole_records(tmp_path):
+    cfg = _write_cfg(tmp_path / "e.toml", planners=("astar", "dijkstra"), seeds=10)
+    out = tmp_path / "b"
+    proc = subprocess.run([sys.executable, "-m", "navfw.cli", "bench", str(cfg), "--out", str(out), "-j", "1",
+                           "--no-plots"], capture_output=True, text=True, timeout=300,
+                          preexec_fn=_limit_file_size, env={**os.environ, "MPLBACKEND": "Agg"})
+    err = [line for line in proc.stderr.splitlines() if not line.startswith("[")]
+    assert proc.returncode == 1 and len(err) == 1, err
+    assert "runs.jsonl" in err[0] and "EFBIG" in err[0] and "--resume" in err[0]
+    kept = store.read_runs(out)
+    assert 0 < len(kept) < 20 and (out / "runs.jsonl").read_bytes().endswith(b"\n")

@@ -127,10 +127,18 @@ class RunStore:
             return
         line = (json.dumps(_clean(record), allow_nan=False, separators=(",", ":")) + "\n").encode()
         view = memoryview(line)
-        while view:
-            n = os.write(self.fd, view)
-            view = view[n:]
-        os.fsync(self.fd)
+        try:
+            while view:
+                n = os.write(self.fd, view)
+                view = view[n:]
+            os.fsync(self.fd)
+        except OSError as exc:            # disk full, file-size limit: one line, runs so far kept
+            from navfw.errors import OutputFailed
+            from navfw.files import write_cause
+
+            self._truncate_torn_tail()
+            raise OutputFailed(f"cannot append to {self.path}: {write_cause(exc)}; the runs "
+                               "recorded so far are kept (continue with --resume)") from None
         self.done[record["id"]] = record
 
     def records(self) -> list[dict[str, Any]]:
