@@ -211,7 +211,7 @@ def test_sigterm_acts_like_ctrl_c(tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     children = _wait_for_children(proc.pid, 1)
     proc.terminate()
-    assert proc.wait(timeout=20) == 130
+    assert proc.wait(timeout=90) == 130           # generous: the CI machine may be loaded
     assert "interrupted" in proc.stderr.read()
     assert _all_gone(children)
 

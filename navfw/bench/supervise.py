@@ -42,6 +42,7 @@ class Child:
         # PR_SET_PDEATHSIG fires when the forking *thread* ends: only from the main thread
         # (a Dask worker forks from a pool thread; its children rely on the watchdog pipe).
         main_thread = threading.current_thread() is threading.main_thread()
+        _prctl()
         self.started = time.monotonic()
         pid = os.fork()
         if pid == 0:  # the child: never returns
@@ -203,14 +204,9 @@ def crash_record(exc: BaseException) -> RunRecord:
 def _die_with_parent(watch_fd: int, parent: int, death_signal: bool) -> None:
     """Make this child die when its supervisor does: PR_SET_PDEATHSIG (Linux), and a watchdog
     thread that exits on EOF of the pipe only the parent can write (any POSIX system)."""
-    if death_signal and sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-        except (OSError, AttributeError):
-            pass
+    prctl = _prctl() if death_signal else None
+    if prctl is not None:
+        prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
     if os.getppid() != parent:             # the parent died before prctl took effect
         os._exit(71)
 
@@ -221,6 +217,25 @@ def _die_with_parent(watch_fd: int, parent: int, death_signal: bool) -> None:
             os._exit(71)
 
     threading.Thread(target=watch, name="navfw-parent-watchdog", daemon=True).start()
+
+
+_PRCTL: list[Any] = []
+
+
+def _prctl() -> Any:
+    """libc's prctl on Linux, else None; looked up once in the parent (children inherit it
+    instead of importing ctypes and loading libc in every run)."""
+    if not _PRCTL:
+        found = None
+        if sys.platform.startswith("linux"):
+            try:
+                import ctypes
+
+                found = ctypes.CDLL(None, use_errno=True).prctl
+            except (OSError, AttributeError):
+                found = None
+        _PRCTL.append(found)
+    return _PRCTL[0]
 
 
 def _mapped_bytes() -> int:
