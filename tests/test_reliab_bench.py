@@ -265,3 +265,10 @@ def test_a_full_disk_during_a_benchmark_is_one_line_and_keeps_whole_records(tmp_
     assert "runs.jsonl" in err[0] and "EFBIG" in err[0] and "--resume" in err[0]
     kept = store.read_runs(out)
     assert 0 < len(kept) < 20 and (out / "runs.jsonl").read_bytes().endswith(b"\n")
+
+
+def test_the_gap_table_says_crashed_not_unsolved(tmp_path, monkeypatch):
+    reliab_plugins.install(monkeypatch)
+    out = run_benchmark(_exp(planners=("astar", "test-crash")), tmp_path, **QUIET)
+    rows = [line for line in report.format_summary(out.summary).splitlines() if line.startswith("hw0   fine-a")]
+    assert rows and "crashed" in rows[-1] and "unsolved" not in rows[-1]

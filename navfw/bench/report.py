@@ -86,6 +86,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             gaps = [c / best - 1.0 for c in ok] if best else []
             opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
+                              "crashed": sum(1 for r in mine if r["status"] == "crash"),
                               "cost_median": float(np.median(ok)) if ok else None,
                               "gap_median": float(np.median(gaps)) if gaps else None,
                               "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
@@ -169,7 +170,7 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
             if s is None:
                 cells.append(f"{'':>{pw}}")
             elif s["gap_median"] is None:
-                cells.append(f"{'unsolved':>{pw}}")
+                cells.append(f"{'crashed' if s.get('crashed') else 'unsolved':>{pw}}")
             else:
                 cells.append(f"{100 * s['gap_median']:>+{pw - 1}.1f}%")
         proven = q["optimal"] is not None and q["best_cost"] is not None and q["optimal"] <= q["best_cost"]
