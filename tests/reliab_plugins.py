@@ -8,6 +8,7 @@ from importlib import metadata
 
 from navfw import registry
 from navfw.controllers.p import PController
+from navfw.footprint import POINT
 from navfw.interfaces import Planner
 from navfw.types import Command, Plan, PlanStatus
 from navfw.worlds.hw0 import Hw0World
@@ -16,10 +17,10 @@ from navfw.worlds.hw0 import Hw0World
 class BrokenSensorWorld(Hw0World):
     """hw0 whose collision queries raise (the planner calling them is not to blame)."""
 
-    def is_free(self, point, radius=0.0):
+    def is_free(self, pose, footprint=POINT):
         raise RuntimeError("collision sensor cable unplugged")
 
-    def motion_free(self, a, b, radius=0.0):
+    def motion_free(self, a, b, footprint=POINT):
         raise RuntimeError("collision sensor cable unplugged")
 
 
@@ -29,7 +30,7 @@ class QueryingPlanner(Planner):
     def solve(self, problem):
         import numpy as np
 
-        if not problem.world.motion_free(problem.start, problem.goal, problem.radius):
+        if not problem.world.motion_free(problem.start, problem.goal, problem.footprint):
             return Plan(PlanStatus.NO_PATH, message="blocked")
         return Plan(PlanStatus.SOLVED, np.array([problem.start, problem.goal], dtype=float),
                     math.dist(problem.start, problem.goal))

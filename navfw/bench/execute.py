@@ -12,6 +12,8 @@ import time
 from typing import Any
 
 from navfw import registry
+from navfw.footprint import Disc
+from navfw.kinds import DEFAULT_PLUGINS
 from navfw.bench.record import RunRecord, comparable, identity  # noqa: F401  (re-exported)
 
 _WORLDS: dict[str, Any] = {}
@@ -33,8 +35,8 @@ def prepare(task: dict[str, Any]) -> None:
     its planner load what it needs once (`Planner.warm_up(world)`, e.g. compiled kernels), so
     the forked children inherit all of it instead of paying for it in every run."""
     world = cached_world(task["world"]["name"], task["world"]["params"])
-    world.occupancy(None, 0.0)
-    world.occupancy(None, float(task.get("radius") or 0.0))
+    world.occupancy(None, Disc(0.0))
+    world.occupancy(None, Disc(float(task.get("radius") or 0.0)))
     p = task["planner"]
     cls = registry.load("planner", p["name"])
     key = p["name"] + json.dumps(p["params"], sort_keys=True, default=str) + str(id(world))
@@ -44,22 +46,16 @@ def prepare(task: dict[str, Any]) -> None:
     if task.get("robot"):
         registry.load("robot", task["robot"]["name"])
         registry.load("controller", task["controller"]["name"])
-        registry.load("estimator", "truth")
+        registry.load("estimator", DEFAULT_PLUGINS["estimator"])
     import navfw.bench.metrics  # noqa: F401  (imported once here, not in every child)
     import navfw.runner  # noqa: F401
 
 
 def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
-    """Call the planner's warm_up(world) (a Planner method; constructing a planner creates no
-    OMPL object, so OMPL's seed still applies in every child). Until every planner has one, a
-    planner without it that uses navfw's compiled grid search gets that kernel loaded here."""
-    planner = cls(**params)
-    hook = getattr(planner, "warm_up", None)
-    if callable(hook):
-        hook(world)
-    if not type(planner).__module__.startswith("navfw.planners.ompl"):
-        from navfw.grid import search
-        search.load_kernel()
+    """Call the planner's warm_up(world) (a Planner method: grid planners load their compiled
+    kernels there; constructing a planner creates no OMPL object, so OMPL's seed still applies
+    in every child)."""
+    cls(**params).warm_up(world)
 
 
 def run_task(task: dict[str, Any]) -> RunRecord:
@@ -71,6 +67,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     world = cached_world(task["world"]["name"], task["world"]["params"])
     p = task["planner"]
     planner = registry.create("planner", p["name"], **p["params"])
+    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     q = task["query"]
     start, goal = tuple(q["start"]), tuple(q["goal"])
     started = time.perf_counter()
@@ -85,7 +82,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         r, c = task["robot"], task["controller"]
         robot = registry.create("robot", r["name"], **r["params"])
         controller = registry.create("controller", c["name"], **c["params"])
-        estimator = registry.create("estimator", "truth")
+        estimator = registry.create("estimator", DEFAULT_PLUGINS["estimator"])
         config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                            planner=PluginChoice(p["name"], p["params"]),
                            robot=PluginChoice(r["name"], r["params"]),
