@@ -8,7 +8,7 @@ from importlib import metadata
 
 from navfw import registry
 from navfw.controllers.p import PController
-from navfw.footprint import POINT
+from navfw.interfaces import POINT
 from navfw.interfaces import Planner
 from navfw.types import Command, Plan, PlanStatus
 from navfw.worlds.hw0 import Hw0World
