@@ -172,3 +172,13 @@ def test_a_malformed_trajectory_in_a_result_file_is_named(tmp_path, capsys):
     path.write_text(json.dumps(d))
     assert main(["plot", str(path), "--out", str(tmp_path / "p.png")]) == 2
     assert "field 'trajectory'" in capsys.readouterr().err
+
+
+def test_the_wall_clock_limit_also_stops_an_ompl_planner(capsys):
+    import time
+    started = time.monotonic()
+    code = main(["run", "--planner", "rrtstar", "--set", "planner.time_limit=20", "--timeout", "0.5",
+                 "--no-save"])
+    out, err = capsys.readouterr()
+    assert code == 1 and out.startswith("status        timeout") and err == ""
+    assert time.monotonic() - started < 10

@@ -164,9 +164,10 @@ def main(args: argparse.Namespace) -> int:
     return result.exit_code
 
 
-class _WallClockExpired(BaseException):
-    """Raised by the SIGALRM handler (a BaseException, so a plugin's `except Exception` cannot
-    swallow it)."""
+class _WallClockExpired(KeyboardInterrupt):
+    """Raised by the SIGALRM handler. Like Ctrl-C (a KeyboardInterrupt, so a plugin's
+    `except Exception` cannot swallow it and the OMPL bridge stops its planner and re-raises
+    it); run_bounded turns it into status timeout."""
 
 
 def _timeout(args: argparse.Namespace) -> float:
@@ -198,8 +199,11 @@ def run_bounded(pipeline: Any, limit: float):
     if limit <= 0 or threading.current_thread() is not threading.main_thread():
         return run_pipeline(pipeline)
 
+    armed = [True]
+
     def expire(signum, frame):
-        raise _WallClockExpired
+        if armed[0]:
+            raise _WallClockExpired
 
     done = threading.Event()
 
@@ -209,13 +213,14 @@ def run_bounded(pipeline: Any, limit: float):
             os._exit(1)
 
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, limit)
-    threading.Thread(target=watchdog, name="navfw-run-timeout", daemon=True).start()
     try:
+        threading.Thread(target=watchdog, name="navfw-run-timeout", daemon=True).start()
+        signal.setitimer(signal.ITIMER_REAL, limit)
         return run_pipeline(pipeline)
     except _WallClockExpired:
         return None
     finally:
+        armed[0] = False
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
         done.set()
