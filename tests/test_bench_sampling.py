@@ -23,12 +23,13 @@ needs_fcl = pytest.mark.skipif("hw0-fcl" not in WORLDS, reason="world hw0-fcl no
 
 #: Sampling planners are reproducible only with an iteration budget (time budgets depend on
 #: the machine's load); PRM stops on time only, so it is compared by outcome, not bit for bit.
-ITERATIONS = {"rrtstar": {"iterations": 1500}}
+ITERATIONS = {"rrtstar": {"iterations": 1500}, "prm": {"time_limit": 1.0}}
 
 
-def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
+def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a"),
+         planner_time=1.0):
     return config.parse({
-        "name": "sampling", "seeds": seeds, "budget": {"planner_time": 1.0, "run_timeout": 30.0},
+        "name": "sampling", "seeds": seeds, "budget": {"planner_time": planner_time, "run_timeout": 30.0},
         "worlds": [{"name": world, "queries": [{"cases": list(cases)}]}],
         "planners": [{"name": p, "params": ITERATIONS.get(p, {})} for p in planners]})
 
@@ -39,7 +40,10 @@ def _quiet():
 
 @needs_ompl
 def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
-    exp = _exp()
+    # rrtstar's 1500 iterations take 0.7-0.9 s on a loaded 2-core machine: with a 1 s
+    # planner_time, -j 2 runs hit the time limit first and stop at a load-dependent iteration.
+    # A generous time limit leaves the iteration budget in charge (PRM still stops on time).
+    exp = _exp(planner_time=8.0)
     run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
     run_benchmark(exp, tmp_path / "j1", jobs=1, write_plots=False, progress_stream=_quiet())
     a = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j2")}
