@@ -223,11 +223,12 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
-             robot_footprint: Any = None) -> Any:
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
 
     With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
-    along the plan and the drive; a goal with a heading is drawn as an arrow."""
+    along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
+    ({"x", "y", "t", ...}) is marked where the run ended."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
@@ -239,14 +240,19 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     draw_estimates(ax, estimates, snapshots)
     grid = world_drawing.grid
     draw_poses(ax, plan, trajectory, robot_footprint, grid.bounds if grid is not None else None)
+    if collision:
+        draw_collision(ax, collision)
     draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0)
     fig.tight_layout()
     if out is not None:
-        fig.savefig(out, dpi=130, bbox_inches="tight")
-        plt.close(fig)
+        from navfw.files import save_figure
+        try:
+            save_figure(fig, out, "plot", dpi=130, bbox_inches="tight")
+        finally:
+            plt.close(fig)
     return fig
 
 
@@ -265,6 +271,13 @@ def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: An
     if footprint is not None and trajectory is not None and len(trajectory) > 1:
         poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
                               label="footprint along the drive", span=span)
+
+
+def draw_collision(ax: Any, collision: dict[str, Any]) -> None:
+    """A red cross where the robot hit an obstacle (where a collision run ended)."""
+    ax.plot([collision["x"]], [collision["y"]], marker="X", markersize=11, color="#d00000",
+            markeredgecolor="white", linestyle="none", zorder=9,
+            label=f"collision (t={float(collision.get('t', 0.0)):.1f} s)")
 
 
 def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
@@ -291,5 +304,5 @@ def plot_result(result: Any, out: str | Path) -> Path:
              footprint=p.robot.radius if p.robot is not None else 0.0,
              jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"),
              estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()),
-             robot_footprint=footprint_of_robot(p.robot))
+             robot_footprint=footprint_of_robot(p.robot), collision=result.collision)
     return Path(out)
