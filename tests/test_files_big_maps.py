@@ -23,9 +23,12 @@ def test_parse_map_classifies_every_character_like_the_format_says():
     np.testing.assert_array_equal(parse_map(text), np.isin(chars, list("@OTW")))
 
 
-@pytest.mark.parametrize("row,where", [("..x.", "(2, 1)"), ("..", "(2, 1)"), ("..é.", "(2, 1)")])
-def test_parse_map_names_the_first_bad_cell(row, where):
-    with pytest.raises(BadInput, match=r"cell \(2, 1\)"):
+@pytest.mark.parametrize("row,expected", [
+    ("..x.", r"line 6: cell \(2, 1\) is 'x'"),
+    ("..", r"line 6 \(map row 1\) has 2 cells, fewer than the header's width 4"),
+    ("..é.", r"line 6: cell \(2, 1\) is 'é'")])
+def test_parse_map_names_the_first_bad_cell(row, expected):
+    with pytest.raises(BadInput, match=expected):
         parse_map("type octile\nheight 2\nwidth 4\nmap\n....\n" + row + "\n", "m.map")
 
 
