@@ -65,11 +65,14 @@ nav:
       - Robots, controllers, estimators: robots-controllers.md
       - Python API: python-api.md
       - Results (result.json): results.md
+      - Headings and car-like robots (SE(2)): se2.md
+      - Oriented runs and comparisons: kinematic.md
   - Benchmarking:
       - Bench, compare, reports: benchmarking.md
       - Planner Arena: planner-arena.md
       - Measurements: measurements.md
   - Writing plugins:
+      - Plugin guide (navfw new, navfw check): plugin-guide.md
       - Plugin examples: plugin-examples.md
       - The plugin contract: plugin-contract.md
   - API reference:
@@ -78,4 +81,5 @@ nav:
       - Poses and footprints: api/pose-footprint.md
       - Parameters: api/params.md
       - Grids: api/grid.md
+      - Conformance kit (navfw.testing): api/testing.md
   - Glossary: glossary.md

@@ -406,7 +406,7 @@ class PathSession(PlanSession):
 
     def displaced(self, position: Point, expected: Point) -> bool:
         """Whether the robot is not where the last waypoint was (so the plan is stale)."""
-        return math.dist(position, expected) > self.tolerance
+        return math.dist(tuple(position)[:2], tuple(expected)[:2]) > self.tolerance  # SE(2) rows: x, y
 
     def next_waypoint(self, position: Point) -> Point | None:
         if self.index >= len(self.path):
