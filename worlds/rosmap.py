@@ -110,13 +110,13 @@ def map_server_values(pixels: np.ndarray, has_alpha: bool, spec: MapYaml) -> np.
     One deliberate difference: for a 3-channel image without alpha ROS 1 reads the last
     colour byte as the alpha (a bug); navfw treats such pixels as opaque.
     """
-    px = pixels.astype(np.int64)
+    px = pixels                     # uint8; sums in int32, no 8-byte copy of every channel
     channels = px.shape[2]
     if has_alpha and spec.mode != "trinary":
-        avg = px[:, :, :channels - 1].sum(axis=2) / float(channels - 1)
+        avg = px[:, :, :channels - 1].sum(axis=2, dtype=np.int32) / float(channels - 1)
     else:
-        avg = px.sum(axis=2) / float(channels)
-    alpha = px[:, :, -1] if has_alpha else np.full(px.shape[:2], 255)
+        avg = px.sum(axis=2, dtype=np.int32) / float(channels)
+    alpha = px[:, :, -1] if has_alpha else np.full(px.shape[:2], 255, dtype=np.uint8)
     if spec.negate:
         avg = 255.0 - avg
     if spec.mode == "raw":
@@ -163,7 +163,7 @@ class RosMapWorld(GridWorld):
                            "axis-aligned, so a rotated map is not supported (set world.ignore_yaw=true "
                            "to use the map unrotated, as many ROS consumers do)")
         from navfw.worlds.imagefile import check_image
-        check_image(self.spec.image, f"{path}: field 'image'")
+        check_image(self.spec.image, f"{path}: field 'image'", self.params.max_cells)
 
     @functools.cached_property
     def map_values(self) -> np.ndarray:
@@ -171,7 +171,7 @@ class RosMapWorld(GridWorld):
         from navfw.worlds.imagefile import read_channels
 
         spec = self.spec
-        pixels, has_alpha = read_channels(spec.image, f"{spec.path}: field 'image'")
+        pixels, has_alpha = read_channels(spec.image, f"{spec.path}: field 'image'", self.params.max_cells)
         if pixels.shape[2] == 2:   # grey + alpha is read by map_server as RGBA
             pixels = np.concatenate([pixels[:, :, :1]] * 3 + [pixels[:, :, 1:]], axis=2)
         return np.ascontiguousarray(map_server_values(pixels, has_alpha, spec)[::-1])
