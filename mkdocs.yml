@@ -67,9 +67,11 @@ nav:
       - Results (result.json): results.md
       - Headings and car-like robots (SE(2)): se2.md
       - Oriented runs and comparisons: kinematic.md
+      - "Reliability: limits, kills, exit codes": reliability.md
   - Benchmarking:
       - Bench, compare, reports: benchmarking.md
       - Planner Arena: planner-arena.md
+      - Speed of the grid planners: speed.md
       - Measurements: measurements.md
   - Writing plugins:
       - Plugin guide (navfw new, navfw check): plugin-guide.md
