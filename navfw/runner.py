@@ -151,6 +151,8 @@ def build(config: RunConfig) -> Pipeline:
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
         robot = registry.create("robot", rc.name, **rc.params)
+        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
+            planner.use_robot(robot)
     if mode != "plan":
         cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
         controller = registry.create("controller", cc.name, **cc.params)
