@@ -173,8 +173,11 @@ def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: Pl
         return planner
     if getattr(planner.params, "turning_radius", 0.0):
         return planner
-    return registry.create("planner", choice.name,
-                           **{**choice.params, "turning_radius": robot.turning_radius})
+    rebuilt = registry.create("planner", choice.name,
+                              **{**choice.params, "turning_radius": robot.turning_radius})
+    if hasattr(rebuilt, "use_robot"):   # as build() did for the planner it replaces
+        rebuilt.use_robot(robot)
+    return rebuilt
 
 
 def run(config: RunConfig) -> RunResult:

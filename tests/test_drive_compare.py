@@ -82,3 +82,20 @@ def test_planners_with_a_turning_radius_parameter_get_the_robots():
     assert with_turning_radius({"turning_radius": 0.0}, {"turning_radius"},
                                {"name": "unicycle", "params": {}}) == {"turning_radius": 0.0}
     assert with_turning_radius({"turning_radius": 0.0}, {"turning_radius"}, None) == {"turning_radius": 0.0}
+
+
+def test_the_runner_gives_a_kinematic_planner_the_robots_turning_radius():
+    from navfw.runner import PluginChoice, RunConfig, build
+
+    pipeline = build(RunConfig(world=PluginChoice("hw0"), planner=PluginChoice("hybrid-astar"),
+                               robot=PluginChoice("bicycle"), case="fine-a"))
+    assert pipeline.planner.params.turning_radius == pytest.approx(0.2 / math.tan(0.6))
+    assert pipeline.inputs()["planner"]["params"]["turning_radius"] == pytest.approx(0.2 / math.tan(0.6))
+    ompl = build(RunConfig(world=PluginChoice("hw0"), planner=PluginChoice("rrtconnect", {"space": "dubins"}),
+                           robot=PluginChoice("bicycle"), case="fine-a")).planner
+    assert ompl.params.turning_radius == pytest.approx(0.2 / math.tan(0.6))
+    assert ompl.robot is not None                                   # use_robot still bound
+    kept = build(RunConfig(world=PluginChoice("hw0"),
+                           planner=PluginChoice("hybrid-astar", {"turning_radius": 0.5}),
+                           robot=PluginChoice("bicycle"), case="fine-a")).planner
+    assert kept.params.turning_radius == 0.5
