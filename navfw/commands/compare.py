@@ -110,6 +110,7 @@ def _kinematic(args: argparse.Namespace) -> int:
     from navfw.bench import config, kinematic_problems
     from navfw.commands.bench import execute
     from navfw.errors import BadInput, NavfwError
+    from navfw.params import as_dict, build
 
     if args.world != "hw0":
         raise BadInput("--kinematic runs its own problem set (hw0 and the example scenes): drop --world")
@@ -129,11 +130,15 @@ def _kinematic(args: argparse.Namespace) -> int:
             continue
         try:
             entry, budget = _planner_entry(name, args.time, args.iterations)
-            declared = {s.name for s in registry.load("planner", name).param_specs()}
+            cls = registry.load("planner", name)
+            declared = {s.name for s in cls.param_specs()}
+            if not args.planners:   # what the bench will do with it: a failure skips, not aborts
+                values = {**entry.get("params", {}), **{k: v for k, v in params.items() if k in declared}}
+                cls(**as_dict(build(cls.Params, values, owner=cls.label())))
         except NavfwError as exc:
             if args.planners:
                 raise
-            skipped.append(f"{label} (does not load: {str(exc).split(': ')[-1]})")
+            skipped.append(f"{label} (cannot be built: {exc})")
             continue
         if any(key not in declared for key in params):
             skipped.append(f"{label} (no {', '.join(k for k in params if k not in declared)} parameter)")
