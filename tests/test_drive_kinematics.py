@@ -51,6 +51,12 @@ def test_euler_integrated_robot_steps_count_as_arcs():
     assert math.isfinite(kappa) and kappa == pytest.approx(2.0, rel=1e-3)
 
 
+def test_a_pose_repeated_up_to_rounding_is_no_turn():
+    path = arc(1.0, 0.5)
+    noisy = np.insert(path, 10, path[10] + [3e-10, -2e-10, 1e-9], axis=0)
+    assert k.max_curvature(noisy) == pytest.approx(1.0, rel=1e-6)
+
+
 def test_reversing_counts_direction_changes():
     forward = arc(1.0, 1.0)
     backward = forward[::-1]          # the same poses in reverse order: backing along the arc

@@ -32,8 +32,12 @@ import numpy as np
 CHORD_TOLERANCE = 0.01
 #: A polyline vertex turning by more than this (radians) is a kink.
 KINK_TOLERANCE = 1e-6
-#: Steps shorter than this (metres) have no direction.
-MIN_STEP = 1e-9
+#: Rows closer than MIN_STEP (metres) and TURN_ON_THE_SPOT (radians) to the previous kept row
+#: are merged into the next step (repeated poses, up to rounding: OMPL's interpolation repeats
+#: segment ends and cusps within 1e-6 m); turning more than TURN_ON_THE_SPOT within MIN_STEP
+#: is a turn on the spot.
+MIN_STEP = 1e-6
+TURN_ON_THE_SPOT = 1e-4
 
 
 def wrap(angle: float | np.ndarray) -> float | np.ndarray:
@@ -65,17 +69,31 @@ def step_curvatures(path: Any) -> np.ndarray:
     if p.shape[1] == 2:
         phi, _ = _vertex_turns(p)
         return np.where(phi > KINK_TOLERANCE, math.inf, 0.0)
+    p = _merge_tiny_steps(p)
+    if len(p) < 2:
+        return np.zeros(1)
     d = np.hypot(*np.diff(p[:, :2], axis=0).T)
     dtheta = wrap(np.diff(p[:, 2]))
     kappa = np.zeros(len(d))
     moving = d > MIN_STEP
     kappa[moving] = 2.0 * np.abs(np.sin(dtheta[moving] / 2.0)) / d[moving]
-    kappa[~moving & (np.abs(dtheta) > 1e-12)] = math.inf       # turning on the spot
+    kappa[~moving & (np.abs(dtheta) > TURN_ON_THE_SPOT)] = math.inf       # turning on the spot
     chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
     off = np.abs(wrap(chord - (p[:-1, 2] + dtheta / 2.0)))
     sideways = moving & (np.minimum(off, math.pi - off) > np.abs(dtheta) / 2.0 + CHORD_TOLERANCE)
     kappa[sideways] = math.inf
     return kappa
+
+
+def _merge_tiny_steps(p: np.ndarray) -> np.ndarray:
+    """The SE(2) rows without those within MIN_STEP and TURN_ON_THE_SPOT of the last kept one."""
+    keep = [0]
+    for i in range(1, len(p)):
+        last = p[keep[-1]]
+        if (math.hypot(p[i, 0] - last[0], p[i, 1] - last[1]) >= MIN_STEP
+                or abs(wrap(float(p[i, 2] - last[2]))) > TURN_ON_THE_SPOT):
+            keep.append(i)
+    return p[keep]
 
 
 def _vertex_turns(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
