@@ -11,15 +11,15 @@ import sqlite3
 import pytest
 
 from navfw import registry
-from navfw.bench import config, execute, store
+from navfw.bench import config, record, store
 from navfw.bench.driver import run_benchmark
 
 
-
 #: Sampling planners are reproducible only with an iteration budget (time budgets depend on
-#: the machine's load), so rrtstar gets a time limit that cannot bind before its iterations;
-#: PRM stops on time only, so it is compared by outcome, not bit for bit.
-ITERATIONS = {"rrtstar": {"iterations": 1500, "time_limit": 1e6}}
+#: the machine's load), so rrtstar gets a time limit that cannot bind before its iterations
+#: (1500 iterations take 0.7-0.9 s on a loaded 2-core machine, past a 1 s limit under -j 2);
+#: PRM stops on time only (1 s), so it is compared by outcome, not bit for bit.
+ITERATIONS = {"rrtstar": {"iterations": 1500, "time_limit": 1e6}, "prm": {"time_limit": 1.0}}
 
 
 def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
@@ -38,8 +38,8 @@ def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     exp = _exp()
     run_benchmark(exp, tmp_path / "j2", jobs=2, write_plots=False, progress_stream=_quiet())
     run_benchmark(exp, tmp_path / "j1", jobs=1, write_plots=False, progress_stream=_quiet())
-    a = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j2")}
-    b = {r["id"]: execute.comparable(r) for r in store.read_runs(tmp_path / "j1")}
+    a = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j2")}
+    b = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j1")}
     assert a.keys() == b.keys()
     for key in a:
         if a[key]["planner"] == "prm":
