@@ -37,6 +37,13 @@ _LAZY = {
     "Command": "navfw.types",
     "Target": "navfw.types",
     "param": "navfw.params",
+    "Pose": "navfw.pose",
+    "Disc": "navfw.footprint",
+    "Polygon": "navfw.footprint",
+    "parse_footprint": "navfw.footprint",
+    "GridPlanner": "navfw.planners.grid",
+    "GridPlannerParams": "navfw.planners.grid",
+    "DEFAULT_PLUGINS": "navfw.kinds",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]

@@ -11,9 +11,12 @@ from typing import Any
 import numpy as np
 
 from navfw import errors
-from navfw.types import Plan, PlanStatus
+from navfw.types import Plan, PlanStatus, WorldDrawing
 
-SCHEMA_VERSION = 1
+#: 2 (navfw 0.2): a result carries what its plots need: `world_drawing` (the world's grid,
+#: shapes and landmarks), each plan's `drawing` (expanded nodes, tree edges; packed arrays,
+#: navfw.arrays) and the robot's `footprint` (text form), so a saved result redraws alone.
+SCHEMA_VERSION = 2
 
 #: Run statuses, and the CLI exit code of each.
 STATUS_EXIT = {
@@ -66,8 +69,10 @@ class RunResult:
     sim_time: float = 0.0
     steps: int = 0
     wall_time_s: float = 0.0
-    #: The live plugin objects (for plotting); not serialised.
-    pipeline: Any = field(default=None, repr=False)
+    #: What plots draw of the world (recorded, so the result needs no live world to redraw).
+    world_drawing: WorldDrawing | None = field(default=None, repr=False)
+    #: The footprint planned and checked for, in its text form (e.g. "disc:0.2").
+    footprint: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -92,9 +97,9 @@ class RunResult:
             "inputs": self.inputs,
             "status": self.status,
             "message": self.message,
-            "plan": self.plan.as_dict(),
+            "plan": self.plan.as_dict(include_drawing=True),
             "replans": self.replans,
-            "replan_plans": [p.as_dict() for p in self.replan_plans],
+            "replan_plans": [p.as_dict(include_drawing=True) for p in self.replan_plans],
             "expanded_total": self.total_expanded if self.total_expanded is not None
             else self.plan.stats.expanded,
             "trajectory": [[float(v) for v in row] for row in self.trajectory],
@@ -113,6 +118,8 @@ class RunResult:
             "steps": self.steps,
             "distance_driven": self.distance_driven,
             "wall_time_s": self.wall_time_s,
+            "footprint": self.footprint,
+            "world_drawing": None if self.world_drawing is None else self.world_drawing.as_dict(),
         }
         return d
 

@@ -171,7 +171,9 @@ def run_pipeline(p: Pipeline) -> RunResult:
     problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
-    result = RunResult(inputs=p.inputs(), plan=plan, pipeline=p)
+    result = RunResult(inputs=p.inputs(), plan=plan,
+                       world_drawing=_call_plugin(p.world, p.world.drawing),
+                       footprint=problem.footprint.describe())
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message

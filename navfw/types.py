@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from navfw import errors
-from navfw.footprint import Disc, Footprint, Polygon, as_footprint
+from navfw.footprint import Disc, Footprint, as_footprint
 from navfw.pose import Pose
 
 if TYPE_CHECKING:
@@ -100,6 +100,21 @@ class PlanDrawing:
     edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
     vertices: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
 
+    def as_dict(self) -> dict[str, Any]:
+        """The JSON form (packed float32 arrays, see navfw.arrays)."""
+        from navfw.arrays import pack
+        return {"expanded": pack(np.reshape(self.expanded, (-1, 2)), "float32"),
+                "edges": pack(np.reshape(self.edges, (-1, 2, 2)), "float32"),
+                "vertices": pack(np.reshape(self.vertices, (-1, 2)), "float32")}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any] | None) -> "PlanDrawing":
+        from navfw.arrays import unpack
+        d = d or {}
+        return cls(unpack(d.get("expanded"), dtype=float).reshape(-1, 2),
+                   unpack(d.get("edges"), dtype=float).reshape(-1, 2, 2),
+                   unpack(d.get("vertices"), dtype=float).reshape(-1, 2))
+
 
 @dataclass
 class Plan:
@@ -132,7 +147,7 @@ class Plan:
     def as_dict(self, include_drawing: bool = False) -> dict[str, Any]:
         d: dict[str, Any] = {
             "status": self.status.value,
-            "path": [[float(x), float(y)] for x, y in self.path],
+            "path": [[float(v) for v in row] for row in self.path],
             "cost": _finite_or_none(self.cost),
             "length": self.length,
             "expanded": self.stats.expanded,
@@ -141,9 +156,22 @@ class Plan:
             "message": self.message,
         }
         if include_drawing:
-            d["drawing"] = {"expanded": self.drawing.expanded.tolist(),
-                            "edges": self.drawing.edges.tolist()}
+            d["drawing"] = self.drawing.as_dict()
         return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "Plan":
+        """A Plan from its result.json form (path, status, cost, message, drawing when kept)."""
+        cost = d.get("cost")
+        stats = d.get("stats") or {}
+        known = {k: stats[k] for k in ("expanded", "time_s", "collision_checks", "motion_checks",
+                                       "graph_states", "iterations") if k in stats}
+        extra = {k: v for k, v in stats.items() if k not in known}
+        path = np.asarray(d.get("path") or [], dtype=float)
+        return cls(PlanStatus(d["status"]), path.reshape(len(path), -1) if len(path) else
+                   np.empty((0, 2)), float(cost) if cost is not None else math.inf,
+                   PlanStats(**known, extra=extra), PlanDrawing.from_dict(d.get("drawing")),
+                   d.get("message", ""))
 
 
 @dataclass
@@ -194,6 +222,31 @@ class WorldDrawing:
     grid: Any = None
     shapes: list[dict[str, Any]] = field(default_factory=list)
     landmarks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+
+    def as_dict(self) -> dict[str, Any]:
+        """The JSON form a result.json carries, so a saved run redraws without its world."""
+        from navfw.arrays import pack
+        grid = None
+        if self.grid is not None:
+            g = self.grid
+            grid = {"xmin": float(g.xmin), "ymin": float(g.ymin), "resolution": float(g.resolution),
+                    "blocked": pack(g.blocked, "bool"),
+                    "cost": None if g.cost is None else pack(g.cost, "float32")}
+        return {"grid": grid, "shapes": list(self.shapes),
+                "landmarks": pack(np.reshape(self.landmarks, (-1, 2)), "float64")}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "WorldDrawing":
+        from navfw.arrays import unpack
+        from navfw.grid.occupancy import OccupancyGrid
+        grid = None
+        g = d.get("grid")
+        if g is not None:
+            cost = None if g.get("cost") is None else unpack(g["cost"], dtype=float)
+            grid = OccupancyGrid(unpack(g["blocked"], dtype=bool), float(g["xmin"]), float(g["ymin"]),
+                                 float(g["resolution"]), cost)
+        return cls(grid, list(d.get("shapes") or []),
+                   unpack(d.get("landmarks"), dtype=float).reshape(-1, 2))
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import navfw
+from navfw.runner import run_pipeline
 from navfw import errors
 from navfw.noise import Noise
 from navfw.runner import PluginChoice, RunConfig, run
@@ -148,14 +149,16 @@ def test_world_without_landmarks_is_bad_input():
 def test_displaced_robot_is_relocalised_by_sensor_resetting():
     """The homework's perturbation moves the robot 1.2 m: the filter must find it again."""
     def kidnapped(**est):
-        return run(RunConfig(case="fine-a", controller=PluginChoice("p"), perturb=navfw.Perturb(15, 0.0, -1.2),
-                             estimator=PluginChoice("particle-filter", est)))
+        pipeline = navfw.build(RunConfig(case="fine-a", controller=PluginChoice("p"),
+                                         perturb=navfw.Perturb(15, 0.0, -1.2),
+                                         estimator=PluginChoice("particle-filter", est)))
+        return run_pipeline(pipeline), pipeline
 
-    result = kidnapped()
+    result, pipeline = kidnapped()
     assert result.status == "reached", result.message
     assert result.goal_error < 0.05 and result.estimation_error["final"] < 0.05
-    assert result.pipeline.estimator.resets >= 1
-    lost = kidnapped(reset_threshold=0.0)
+    assert pipeline.estimator.resets >= 1
+    lost, _ = kidnapped(reset_threshold=0.0)
     assert lost.goal_error > 1.0  # without resetting it believes it never moved
 
 

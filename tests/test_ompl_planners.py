@@ -363,8 +363,9 @@ def test_rrtstar_with_a_controller_reaches_the_goal_and_replans_after_a_push():
     assert pushed.status == "reached", pushed.message
     assert pushed.replans >= 1
     replan = pushed.replan_plans[0]
-    world = pushed.pipeline.world
-    assert not path_defects(world, replan.path, tuple(replan.path[0]), pushed.pipeline.goal)
+    world = navfw.create("world", "hw0")
+    goal = tuple(pushed.inputs["goal"])
+    assert not path_defects(world, replan.path, tuple(replan.path[0]), goal)
 
 
 class _DoorWorld(Hw0World):

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from navfw.errors import BadInput
+from navfw.kinds import DEFAULT_PLUGINS
 from navfw.files import read_toml
 
 MODES = ("plan", "follow", "interleave")
@@ -103,7 +104,7 @@ def parse(data: dict[str, Any], source: str = "<config>", base_dir: str | Path =
     if controller is not None and mode == "plan":
         mode = "interleave"
     if mode != "plan" and controller is None:
-        controller = {"name": "p", "params": {}}
+        controller = {"name": DEFAULT_PLUGINS["controller"], "params": {}}
     radius = data.get("radius")
     if radius is not None:
         radius = v.number(radius, "radius", low=0.0)

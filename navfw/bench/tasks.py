@@ -15,6 +15,7 @@ from navfw import registry
 from navfw.bench import queries as queries_mod
 from navfw.bench.config import Experiment
 from navfw.errors import BadInput
+from navfw.kinds import DEFAULT_PLUGINS
 from navfw.params import as_dict, build
 
 
@@ -50,7 +51,7 @@ def expand(exp: Experiment) -> Plan:
             plugin = registry.load(kind, choice["name"])
             build(plugin.Params, choice["params"], owner=plugin.label())
     if exp.mode != "plan" and exp.robot is None:
-        robot = {"name": "unicycle", "params": {}}
+        robot = {"name": DEFAULT_PLUGINS["robot"], "params": {}}
     else:
         robot = exp.robot
     radius = exp.radius if exp.radius is not None else 0.0

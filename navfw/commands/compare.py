@@ -15,7 +15,10 @@ DEFAULT_PLANNERS = ("astar", "astar-online", "rrtstar", "prm")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from navfw.commands.bench import add_executor_arguments
 
-    parser.add_argument("--world", default="hw0", help="world whose built-in cases to run (default hw0)")
+    from navfw.kinds import DEFAULT_PLUGINS
+
+    world = DEFAULT_PLUGINS["world"]
+    parser.add_argument("--world", default=world, help=f"world whose built-in cases to run (default {world})")
     parser.add_argument("--planners", metavar="A,B,...",
                         help=f"planners to compare (default: those of {', '.join(DEFAULT_PLANNERS)} installed)")
     parser.add_argument("--seeds", type=int, default=3, help="runs per case and planner (default 3)")

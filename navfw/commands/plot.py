@@ -1,7 +1,8 @@
 """Redraw a saved run from its result.json, without rerunning it (optionally as an animation).
 
-The world is rebuilt from the recorded inputs through the plugin registry; the plan, the
-replans and the driven trajectory come from the file.
+Everything comes from the file (schema 2 records the world's drawing and the plans' search
+drawings); only a schema-1 file has its world rebuilt from the recorded inputs. The picture is
+drawn by the same code as a live run's (navfw.viz.view.view_of, plotting.plot_view).
 """
 
 from __future__ import annotations
@@ -19,66 +20,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_animation_arguments(parser)
 
 
-def saved_plan(d: dict[str, Any]):
-    """A Plan from its result.json form (path, status, cost; no search drawing)."""
-    import numpy as np
-
-    from navfw.types import Plan, PlanStatus
-
-    cost = d.get("cost")
-    return Plan(PlanStatus(d["status"]), np.asarray(d.get("path") or [], dtype=float).reshape(-1, 2),
-                cost if cost is not None else float("inf"), message=d.get("message", ""))
-
-
-def world_of(inputs: dict[str, Any], where: str):
-    """The recorded world, rebuilt with every recorded parameter."""
-    from navfw import registry
-    from navfw.errors import BadInput
-
-    try:
-        world = inputs["world"]
-        return registry.create("world", world["name"], **dict(world.get("params") or {}))
-    except (KeyError, TypeError) as exc:
-        raise BadInput(f"{where}: its inputs do not name a world ({exc})") from None
-
-
 def main(args: argparse.Namespace) -> int:
-    import numpy as np
-
-    from navfw.viz.animation import options_from_args, title_of, view_of_saved
     from navfw.errors import BadInput
-    from navfw.viz.plotting import plot_run
     from navfw.results import load_result
+    from navfw.viz.animation import options_from_args
+    from navfw.viz.animation_options import check_used
+    from navfw.viz.plotting import plot_view
+    from navfw.viz.view import view_of
 
     data = load_result(args.result)
-    from navfw.viz.animation_options import check_used
     check_used(args, args.animate)
     options = options_from_args(args, args.animate) if args.animate else None
     out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
     _check_picture(out)
     if not isinstance(data.get("inputs"), dict) or not isinstance(data.get("plan"), dict):
         raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
-    inputs = data["inputs"]
-    world = world_of(inputs, args.result)
-    try:  # everything read from the file, checked before drawing
-        trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
-        robot = inputs.get("robot") or {}
-        plan = saved_plan(data["plan"])
-        replans = [saved_plan(p) for p in data.get("replan_plans", [])]
-        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
-        if len(start) != 2 or len(goal) != 2:
-            raise ValueError("start and goal must be [x, y]")
-        footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
-    except (KeyError, TypeError, ValueError, AttributeError) as exc:
-        raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
-    plot_run(world.drawing(), plan, start, goal,
-             trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
-             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
+    view = view_of(data, args.result)     # everything read from the file, checked before drawing
+    plot_view(view, out)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.viz.animation import animate
 
-        info = animate(view_of_saved(data, world), args.animate, options)
+        info = animate(view, args.animate, options)
         print(f"animated      {info.path} ({len(info.frames)} frames, {info.size[0]}x{info.size[1]} px)")
     return 0
 

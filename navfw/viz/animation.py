@@ -21,31 +21,13 @@ from typing import Any, Callable
 import numpy as np
 
 from navfw.viz.animation_options import AnimationOptions
+from navfw.viz.view import RunView, title_of, view_of  # noqa: F401  (RunView, title_of: public here)
 from navfw.errors import BadInput
 
 ROBOT_COLOUR = (230, 0, 126)          # a magenta used by nothing else: tests find the robot by it
 ROBOT_HEX = "#%02x%02x%02x" % ROBOT_COLOUR
 REPLAN_COLOUR = "#f77f00"
 FORMATS = (".gif", ".mp4")
-
-
-@dataclass
-class RunView:
-    """What an animation (or a redraw) shows of a run; built from a live result or a result.json."""
-
-    world: Any                     # a WorldDrawing
-    start: tuple[float, float]
-    goal: tuple[float, float]
-    plan_path: np.ndarray
-    trajectory: np.ndarray         # (N, 4): t, x, y, theta
-    tree_edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
-    replan_paths: list[np.ndarray] = field(default_factory=list)
-    replan_trees: list[np.ndarray] = field(default_factory=list)   # each replan's tree (E, 2, 2)
-    replan_log: list[dict[str, Any]] = field(default_factory=list)
-    waypoint_log: list[list[float]] = field(default_factory=list)
-    footprint: float = 0.0
-    title: str = ""
-    bounds: tuple[float, float, float, float] | None = None   # xmin, xmax, ymin, ymax
 
 
 @dataclass
@@ -119,41 +101,8 @@ def ffmpeg_path() -> str | None:
 # ------------------------------------------------------------------------------ building views
 
 def view_of_result(result: Any) -> RunView:
-    """The view of a live RunResult (it still holds its plugins, so the tree is available)."""
-    p = result.pipeline
-    inputs = result.inputs
-    return RunView(
-        world=p.world.drawing(), start=tuple(p.start), goal=tuple(p.goal),
-        plan_path=np.asarray(result.plan.path, dtype=float).reshape(-1, 2),
-        trajectory=np.asarray(result.trajectory, dtype=float).reshape(-1, 4),
-        tree_edges=np.asarray(result.plan.drawing.edges, dtype=float).reshape(-1, 2, 2),
-        replan_paths=[np.asarray(r.path, dtype=float).reshape(-1, 2) for r in result.replan_plans],
-        replan_trees=[np.asarray(r.drawing.edges, dtype=float).reshape(-1, 2, 2) for r in result.replan_plans],
-        replan_log=list(getattr(result, "replan_log", [])),
-        waypoint_log=list(getattr(result, "waypoint_log", [])),
-        footprint=p.robot.radius if p.robot is not None else 0.0,
-        title=title_of(inputs, result.status), bounds=p.world.bounds.as_tuple())
-
-
-def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
-    """The view of a saved result.json (no search tree: result.json does not keep it)."""
-    inputs = data["inputs"]
-    robot = inputs.get("robot") or {}
-    return RunView(
-        world=world.drawing(), start=tuple(inputs["start"]), goal=tuple(inputs["goal"]),
-        plan_path=np.asarray(data["plan"]["path"], dtype=float).reshape(-1, 2),
-        trajectory=np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4),
-        replan_paths=[np.asarray(r["path"], dtype=float).reshape(-1, 2)
-                      for r in data.get("replan_plans", [])],
-        replan_log=list(data.get("replan_log") or []),
-        waypoint_log=list(data.get("waypoint_log") or []),
-        footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0),
-        title=title_of(inputs, data.get("status", "")), bounds=world.bounds.as_tuple())
-
-
-def title_of(inputs: dict[str, Any], status: str) -> str:
-    return (f"{inputs['planner']['name']} on {inputs['world']['name']}"
-            + (f" ({inputs['case']})" if inputs.get("case") else "") + f" - {status}")
+    """The view of a live RunResult: exactly the view of its result.json (one path for both)."""
+    return view_of(result.to_dict())
 
 
 # ------------------------------------------------------------------------------ frame schedule

@@ -198,17 +198,21 @@ def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
     return (max(3.0, w * scale) + 2.0, max(2.5, h * scale) + 0.8)
 
 
-def plot_result(result: Any, out: str | Path) -> Path:
-    """plot.png for a RunResult that still holds its pipeline."""
-    p = result.pipeline
-    inputs = result.inputs
-    title = (f"{inputs['planner']['name']} on {inputs['world']['name']}"
-             + (f" ({inputs['case']})" if inputs.get("case") else "")
-             + f" - {result.status}")
-    traj = result.trajectory if len(result.trajectory) > 1 else None
-    plot_run(p.world.drawing(), result.plan, p.start, p.goal, trajectory=traj,
-             replans=result.replan_plans, title=title, out=out,
-             footprint=p.robot.radius if p.robot is not None else 0.0,
-             jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"),
-             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()))
+def plot_view(view: Any, out: str | Path) -> Path:
+    """Draw a RunView (navfw.viz.view) to `out`: the one picture of a live or saved run."""
+    from navfw.types import Plan, PlanDrawing, PlanStatus
+
+    plan = view.plan if view.plan is not None else Plan(
+        PlanStatus.SOLVED, view.plan_path, drawing=PlanDrawing(view.expanded, view.tree_edges))
+    traj = view.trajectory if len(view.trajectory) > 1 else None
+    plot_run(view.world, plan, view.start, view.goal, trajectory=traj, replans=view.replans,
+             title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
+             estimates=view.estimates, snapshots=view.snapshots)
     return Path(out)
+
+
+def plot_result(result: Any, out: str | Path) -> Path:
+    """plot.png of a RunResult, drawn from its result.json form (the same path as `navfw plot`)."""
+    from navfw.viz.view import view_of
+
+    return plot_view(view_of(result.to_dict()), out)

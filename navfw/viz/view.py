@@ -1,0 +1,112 @@
+"""What a picture of a run shows, read from its result (live or saved): one path for both.
+
+`view_of(data)` takes a result's JSON form (`RunResult.to_dict()`, or a loaded result.json)
+and gives the RunView that `navfw.viz.plotting.plot_view` and `navfw.viz.animation.animate`
+draw. A result carries its world drawing and its plans' search drawings (schema 2), so no
+plugin is needed; for a schema-1 file the world is rebuilt from the recorded inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from navfw import errors
+from navfw.types import Plan, WorldDrawing
+
+
+@dataclass
+class RunView:
+    """What an animation (or a redraw) shows of a run; built from a live result or a result.json."""
+
+    world: Any                     # a WorldDrawing
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    plan_path: np.ndarray
+    trajectory: np.ndarray         # (N, 4): t, x, y, theta
+    tree_edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2, 2)))
+    replan_paths: list[np.ndarray] = field(default_factory=list)
+    replan_trees: list[np.ndarray] = field(default_factory=list)   # each replan's tree (E, 2, 2)
+    replan_log: list[dict[str, Any]] = field(default_factory=list)
+    waypoint_log: list[list[float]] = field(default_factory=list)
+    footprint: float = 0.0          # the footprint's bounding radius (grown outlines)
+    title: str = ""
+    bounds: tuple[float, float, float, float] | None = None   # xmin, xmax, ymin, ymax
+    expanded: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))  # the plan's expanded
+    plan: Plan | None = None        # the initial plan (status, cost, drawing)
+    replans: list[Plan] = field(default_factory=list)
+    estimates: np.ndarray | None = None
+    snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
+    jumps: tuple[float, ...] = ()   # times of perturbations (the drawn trajectory breaks there)
+
+
+
+def view_of(data: dict[str, Any], where: str = "result") -> RunView:
+    """The RunView of a result's JSON form; BadInput naming `where` when it is malformed."""
+    try:
+        inputs = data["inputs"]
+        plan = Plan.from_dict(data["plan"])
+        replans = [Plan.from_dict(p) for p in data.get("replan_plans") or []]
+        start = tuple(float(c) for c in inputs["start"][:2])
+        goal = tuple(float(c) for c in inputs["goal"][:2])
+        trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
+        estimates = data.get("estimates")
+        estimates = None if estimates is None else np.asarray(estimates, dtype=float).reshape(-1, 4)
+        snapshots = [(float(s["t"]), np.asarray(s["points"], dtype=float).reshape(-1, 2))
+                     for s in data.get("snapshots") or []]
+        jumps = tuple(float(e["t"]) for e in data.get("events") or [] if e.get("kind") == "perturb")
+        footprint = footprint_radius(data)
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
+        raise errors.BadInput(f"{where}: malformed result.json ({type(exc).__name__}: {exc})") from None
+    world = world_drawing_of(data, where)
+    grid = world.grid
+    bounds = grid.bounds.as_tuple() if grid is not None else None
+    return RunView(
+        world=world, start=start, goal=goal, plan_path=plan.path[:, :2].reshape(-1, 2),
+        trajectory=trajectory, tree_edges=plan.drawing.edges,
+        replan_paths=[r.path[:, :2].reshape(-1, 2) for r in replans],
+        replan_trees=[r.drawing.edges for r in replans],
+        replan_log=list(data.get("replan_log") or []),
+        waypoint_log=list(data.get("waypoint_log") or []),
+        footprint=footprint, title=title_of(inputs, data.get("status", "")), bounds=bounds,
+        expanded=plan.drawing.expanded, plan=plan, replans=replans, estimates=estimates,
+        snapshots=snapshots, jumps=jumps)
+
+
+def footprint_radius(data: dict[str, Any]) -> float:
+    """The recorded footprint's bounding radius (schema 1: the robot's radius parameter)."""
+    text = data.get("footprint")
+    if text:
+        from navfw.footprint import parse_footprint
+        return parse_footprint(text).bounding_radius
+    robot = (data.get("inputs") or {}).get("robot") or {}
+    return float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+
+
+def world_drawing_of(data: dict[str, Any], where: str = "result") -> WorldDrawing:
+    """The recorded world drawing; for a schema-1 result, the world rebuilt from its inputs."""
+    recorded = data.get("world_drawing")
+    if recorded is not None:
+        try:
+            return WorldDrawing.from_dict(recorded)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise errors.BadInput(f"{where}: malformed world_drawing ({exc})") from None
+    return world_of(data.get("inputs") or {}, where).drawing()
+
+
+def world_of(inputs: dict[str, Any], where: str):
+    """The recorded world, rebuilt with every recorded parameter (schema-1 results)."""
+    from navfw import registry
+
+    try:
+        world = inputs["world"]
+        return registry.create("world", world["name"], **dict(world.get("params") or {}))
+    except (KeyError, TypeError) as exc:
+        raise errors.BadInput(f"{where}: its inputs do not name a world ({exc})") from None
+
+
+def title_of(inputs: dict[str, Any], status: str) -> str:
+    return (f"{inputs['planner']['name']} on {inputs['world']['name']}"
+            + (f" ({inputs['case']})" if inputs.get("case") else "") + f" - {status}")
