@@ -82,6 +82,23 @@ class FclIndex:
         self.manager.collide(query, None, callback)
         return found
 
+    def polygon_object(self, vertices: np.ndarray):
+        """An FCL Convex prism (FCL_SLACK larger) of a placed convex footprint (world vertices)."""
+        fcl = self._fcl
+        v = np.asarray(vertices, dtype=float)
+        centre = v.mean(axis=0)
+        grown = centre + (v - centre) * (1.0 + FCL_SLACK / max(1e-12, float(
+            np.hypot(*(v - centre).T).max())))
+        return fcl.CollisionObject(*prism(fcl, grown, _FOOT_HEIGHT))
+
+    def polygon_candidates(self, vertices: np.ndarray, margin: float) -> list[int]:
+        """Obstacles FCL finds near a placed footprint: overlapping its Convex prism (margin 0)
+        or the box around it grown by `margin`."""
+        v = np.asarray(vertices, dtype=float)
+        if margin <= 0.0:
+            return sorted(set(self.overlapping(self.polygon_object(v))))
+        return self.box_candidates(v.min(axis=0) - margin, v.max(axis=0) + margin)
+
     def point_hit(self, x: float, y: float, radius: float) -> int | None:
         """The obstacle a disc of `radius` at (x, y) overlaps (FCL, confirmed exactly), or None."""
         shapes, point = self.shapes, np.array([[x, y]])
@@ -149,12 +166,17 @@ def fcl_geometry(fcl: Any, shape: Shape) -> tuple[Any, Any]:
         return (fcl.Box(shape.size[0], shape.size[1], h),
                 fcl.Transform(rotation, np.array([shape.center[0], shape.center[1], 0.0])))
     if isinstance(shape, Polygon):
-        p = shape.points
-        n = len(p)
-        vertices = np.array([(x, y, -h / 2) for x, y in p] + [(x, y, h / 2) for x, y in p])
-        faces = [n, *range(n - 1, -1, -1), n, *range(n, 2 * n)]
-        for i in range(n):
-            j = (i + 1) % n
-            faces += [4, i, j, n + j, n + i]
-        return fcl.Convex(vertices, n + 2, np.array(faces)), fcl.Transform()
+        return prism(fcl, shape.points, h)
     raise TypeError(f"no FCL geometry for {type(shape).__name__}")
+
+
+def prism(fcl: Any, points: np.ndarray, height: float) -> tuple[Any, Any]:
+    """An FCL Convex: the CCW convex polygon `points` extruded to `height` about z = 0."""
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    vertices = np.array([(x, y, -height / 2) for x, y in p] + [(x, y, height / 2) for x, y in p])
+    faces = [n, *range(n - 1, -1, -1), n, *range(n, 2 * n)]
+    for i in range(n):
+        j = (i + 1) % n
+        faces += [4, i, j, n + j, n + i]
+    return fcl.Convex(vertices, n + 2, np.array(faces)), fcl.Transform()

@@ -1,6 +1,8 @@
 """The base of continuous-collision worlds: geometric obstacles checked with FCL.
 
-The robot is a disc (an FCL cylinder of the query's radius). Point queries go through an FCL
+A disc robot is an FCL cylinder of the query's radius; a polygon footprint is an FCL Convex
+prism, checked continuously in translation and rotation by conservative advancement on the exact
+2-D gap (see `_polygon_motion`). Point queries go through an FCL
 broad-phase manager (a dynamic AABB tree); motion queries cull candidates with the broad
 phase (an oriented box covering the swept disc), run FCL's continuous collision
 (translational motion, conservative advancement) on each, and refine the time of contact of
@@ -19,7 +21,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import errors
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.interfaces import POINT, World
@@ -27,6 +28,8 @@ from navfw.pose import Pose
 from navfw.params import param
 from navfw.types import Contact, Point, WorldDrawing
 from navfw.worlds.fcl_index import FclIndex
+from navfw.worlds.footprint_geometry import (CONTACT, bounds_gap, footprint_gap,
+                                             polygon_leaves_bounds, polygon_motion_contact)
 from navfw.worlds.fcl_raster import GRID_RULES, rasterise, terrain_layer
 from navfw.worlds.scene import Scene
 from navfw.worlds.shapes import Shape
@@ -87,10 +90,10 @@ class FclWorld(World):
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = float(pose[0]), float(pose[1])
         if not self.bounds.contains(x, y):
-            b = self.bounds
-            return (f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], "
-                    f"y in [{b.ymin:g}, {b.ymax:g}]")
-        radius = self._disc_radius(footprint)
+            return self._outside()
+        if isinstance(footprint, Polygon):
+            return self._polygon_collision(pose, footprint)
+        radius = footprint.radius
         r = self.planning_radius(radius)
         hit = self.fcl.point_hit(x, y, r)
         if hit is None:
@@ -104,7 +107,9 @@ class FclWorld(World):
     # ---------------------------------------------------------------------- motion queries
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
-        radius = self._disc_radius(footprint)
+        if isinstance(footprint, Polygon):
+            return self._polygon_motion(a, b, footprint, float(self.params.clearance))
+        radius = footprint.radius
         a = (float(a[0]), float(a[1]))
         b = (float(b[0]), float(b[1]))
         t_out = leaves_bounds(self.bounds, a, b)
@@ -116,6 +121,11 @@ class FclWorld(World):
         return None
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
+        if isinstance(footprint, Polygon):
+            return self._polygon_trajectory(np.asarray(points, dtype=float), footprint)
+        return self._disc_trajectory(points, footprint.radius)
+
+    def _disc_trajectory(self, points: np.ndarray, radius: float) -> tuple[int, str] | None:
         """First collision of a driven polyline with the true shapes (no clearance).
 
         The broad phase picks the obstacles near the polyline, the exact segment distances
@@ -129,7 +139,7 @@ class FclWorld(World):
         outside = np.nonzero((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                              | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))[0]
         first_out = int(outside[0]) if len(outside) else len(points)
-        r = self._disc_radius(footprint)
+        r = float(radius)
         lo, hi = points.min(axis=0) - r, points.max(axis=0) + r
         first, what = first_out, None
         for i in self.fcl.box_candidates(lo, hi):
@@ -204,11 +214,58 @@ class FclWorld(World):
         grid = OccupancyGrid(np.zeros((ny, nx), dtype=bool), b.xmin, b.ymin, res, cost)
         return WorldDrawing(grid=grid, shapes=shapes, landmarks=self.landmarks())
 
-    def _disc_radius(self, footprint: Footprint) -> float:
-        """The radius of a disc footprint (polygon footprints need the FCL shape queries)."""
-        if isinstance(footprint, Polygon):
-            raise errors.BadInput(f"{self.label()} checks disc footprints only")
-        return footprint.radius
+    # ------------------------------------------------------------- polygon footprints
+
+    def _outside(self) -> str:
+        b = self.bounds
+        return f"outside the bounds x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}]"
+
+    def _polygon_collision(self, pose: Pose, footprint: Polygon, margin: float | None = None) -> str | None:
+        """FCL (the footprint's Convex prism, broad and narrow phase) finds the candidates, the
+        exact 2-D gap decides (touching is free)."""
+        margin = float(self.params.clearance) if margin is None else margin
+        vertices = footprint.at(pose[0], pose[1], pose.theta)
+        if bounds_gap(vertices, self.bounds) < -CONTACT:
+            return self._outside()
+        for i in self.fcl.polygon_candidates(vertices, margin):
+            if footprint_gap(vertices, self.obstacles[i]) < margin - CONTACT:
+                what = self.obstacles[i].name
+                return (f"too close to {what}: the footprint comes within the clearance "
+                        f"{margin:g} m" if margin > 0 else f"overlapping {what} (footprint)")
+        return None
+
+    def _polygon_motion(self, a: Pose, b: Pose, footprint: Polygon, margin: float) -> Contact | None:
+        """Continuous in translation and rotation: the FCL broad phase picks the obstacles near
+        the swept footprint (a box covering its bounding disc's sweep), conservative advancement
+        on the exact 2-D gap gives each one's time of contact (worlds/footprint_geometry)."""
+        a, b = Pose.of(a), Pose.of(b)
+        reach = footprint.bounding_radius + margin
+        best: tuple[float, str] | None = None
+        t_out = polygon_leaves_bounds(a, b, footprint, self.bounds)
+        for i in self.fcl.swept_candidates(a.point, b.point, reach):
+            t = polygon_motion_contact(a, b, footprint, self.obstacles[i], margin)
+            if t is not None and (best is None or t < best[0]):
+                best = (t, self.obstacles[i].name)
+        if best is not None and (t_out is None or best[0] <= t_out):
+            return Contact(float(best[0]), best[1])
+        if t_out is not None:
+            return Contact(float(t_out), "the bounds")
+        return None
+
+    def _polygon_trajectory(self, points: np.ndarray, footprint: Polygon) -> tuple[int, str] | None:
+        """A driven path of poses [x, y, theta] against the true shapes (no clearance)."""
+        rows = points.reshape(len(points), -1)
+        poses = [Pose(r[0], r[1], r[2] if len(r) > 2 else None) for r in rows]
+        for i, pose in enumerate(poses):
+            if i == 0:
+                hit = self._polygon_collision(pose, footprint, margin=0.0)
+                if hit is not None:
+                    return 0, hit
+                continue
+            contact = self._polygon_motion(poses[i - 1], pose, footprint, 0.0)
+            if contact is not None:
+                return i, contact.obstacle
+        return None
 
 
 def leaves_bounds(b: Bounds, a: Point, c: Point) -> float | None:
