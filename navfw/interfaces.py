@@ -338,7 +338,8 @@ def validate_endpoints(problem: Problem) -> Plan | None:
     """A Plan with status invalid_start/invalid_goal when an endpoint is unusable, else None."""
     for which, pose, status in (("start", problem.start, PlanStatus.INVALID_START),
                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        hit = problem.world.collision(pose, problem.footprint)
+        footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
+        hit = problem.world.collision(pose, footprint)
         if hit is not None:
             return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}")
     return None

@@ -72,6 +72,14 @@ class Problem:
             self.radius = self.footprint.bounding_radius
         self.radius = float(self.radius)
 
+    @property
+    def planar_footprint(self) -> Footprint:
+        """What a planner that ignores headings must check: the footprint at every heading, i.e.
+        a disc as it is and a polygon as its bounding disc (a Pose without a heading places a
+        polygon at heading 0, which is not enough for a robot that will turn)."""
+        fp = self.footprint
+        return fp if isinstance(fp, Disc) else Disc(fp.bounding_radius)
+
 
 @dataclass
 class PlanStats:

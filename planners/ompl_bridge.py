@@ -296,7 +296,7 @@ def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bo
     exception is raised after solve() returns, naming the world.
     """
     collision = problem.world.collision
-    footprint = problem.footprint
+    footprint = problem.planar_footprint
 
     def is_valid(state: Any) -> bool:
         counters.states += 1
@@ -325,7 +325,7 @@ def _motion_validator_class() -> type:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.motion_free
-            self.footprint = problem.footprint
+            self.footprint = problem.planar_footprint
             self.counters = counters
 
         def __del__(self) -> None:

@@ -257,7 +257,7 @@ def _repair_start(points: list[tuple[float, float]], problem: Problem) -> list[t
     if math.dist(points[0], problem.start) <= 1e-9:
         return None
     world = problem.world
-    if not world.motion_free(problem.start, Pose(*points[0]), problem.footprint):
+    if not world.motion_free(problem.start, Pose(*points[0]), problem.planar_footprint):
         return None
     out = [problem.start]
     for p in points:
@@ -307,7 +307,7 @@ class SamplingSession(PathSession):
 
     def remaining_free(self, position: Point) -> bool:
         """Whether the motions from `position` through the remaining waypoints are free."""
-        world, footprint = self.problem.world, self.problem.footprint
+        world, footprint = self.problem.world, self.problem.planar_footprint
         points = ([Pose.of(position)] + [Pose(p[0], p[1]) for p in self.path[self.index:]]
                   + [self.problem.goal])
         return all(world.motion_free(a, b, footprint) for a, b in zip(points, points[1:]))

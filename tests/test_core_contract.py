@@ -128,6 +128,7 @@ def test_problem_makes_poses_and_a_footprint():
     box = Polygon.box(0.6, 0.4)
     q = Problem(world, (1, 2), (3, 4), footprint=box)
     assert q.radius == pytest.approx(math.hypot(0.3, 0.2))
+    assert q.planar_footprint == Disc(q.radius) and p.planar_footprint is p.footprint
 
 
 def test_sampled_motion_turns_the_heading_the_short_way():
