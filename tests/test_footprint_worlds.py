@@ -149,3 +149,21 @@ def test_a_box_robot_runs_end_to_end_on_grid_and_fcl_worlds():
                                controller=PluginChoice("p"), case="fine-a"))
         assert result.status == "reached", (world, result.message)
         assert result.footprint.startswith("polygon:")
+
+
+def test_hw0_checks_a_driven_box_against_the_landmark_discs_continuously():
+    world = navfw.create("world", "hw0")
+    box = Polygon.box(0.4, 0.2)
+    x, y = world.landmarks()[7]
+    name = world.layers.names[7]
+    r = world.params.landmark_radius
+    assert world.trajectory_collision(np.array([[x - 1, y + 0.45, 0.0], [x + 1, y + 0.45, 0.0]]), box) is None
+    # Turning on the spot 0.3 m above a landmark: the corner (0.224 m out) dips to 0.076 m < r.
+    hit = world.trajectory_collision(np.array([[x, y + 0.3, 0.0], [x, y + 0.3, math.pi / 2]]), box)
+    assert hit == (1, name)
+    # Dense sampling agrees: some intermediate heading overlaps the disc, neither end does.
+    from navfw.worlds.footprint_geometry import footprint_gap
+    from navfw.worlds.shapes import Circle
+    disc = Circle(float(x), float(y), r)
+    gaps = [footprint_gap(box.at(x, y + 0.3, th), disc) for th in np.linspace(0, math.pi / 2, 2001)]
+    assert gaps[0] >= 0 and gaps[-1] >= 0 and min(gaps) < 0

@@ -88,9 +88,9 @@ class Hw0World(GridWorld):
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         """Collisions of a driven path with the landmarks as discs (and with the bounds); a
-        polygon footprint is checked against the landmarks' raw cells (GridWorld's check)."""
+        polygon footprint (rows [x, y, theta]) continuously, exactly against those discs."""
         if isinstance(footprint, Polygon):
-            return super().trajectory_collision(points, footprint)
+            return self._polygon_trajectory_collision_discs(np.asarray(points, dtype=float), footprint)
         radius = footprint.radius
         points = np.asarray(points, dtype=float)
         points = points[:, :2] if points.ndim == 2 else points.reshape(-1, 2)
@@ -105,6 +105,38 @@ class Hw0World(GridWorld):
             return first_out, "the bounds"
         return None
 
+    def _polygon_trajectory_collision_discs(self, points: np.ndarray,
+                                            footprint: Polygon) -> tuple[int, str] | None:
+        from navfw.pose import Pose
+        from navfw.worlds.footprint_geometry import (footprint_gap, polygon_leaves_bounds,
+                                                     polygon_motion_contact)
+        from navfw.worlds.shapes import Circle
+
+        r = self.params.landmark_radius
+        discs = [Circle(float(x), float(y), r) for x, y in self.layers.landmarks]
+        rows = points.reshape(len(points), -1)
+        poses = [Pose(p[0], p[1], p[2] if len(p) > 2 else None) for p in rows]
+        for i, pose in enumerate(poses):
+            if i == 0:
+                vertices = footprint.at(pose[0], pose[1], pose.theta)
+                for k, disc in enumerate(discs):
+                    if footprint_gap(vertices, disc) < 0.0:
+                        return 0, self.layers.names[k]
+                continue
+            a, reach = poses[i - 1], footprint.bounding_radius + r
+            best = None
+            for k, disc in enumerate(discs):
+                near = _segment_point_distance(a, pose, (disc.cx, disc.cy)) <= reach
+                t = polygon_motion_contact(a, pose, footprint, disc) if near else None
+                if t is not None and (best is None or t < best[0]):
+                    best = (t, self.layers.names[k])
+            t_out = polygon_leaves_bounds(a, pose, footprint, self.bounds)
+            if best is not None and (t_out is None or best[0] <= t_out):
+                return i, best[1]
+            if t_out is not None:
+                return i, "the bounds"
+        return None
+
     def _inflate(self, raw: np.ndarray, size: float) -> np.ndarray:
         inflation = self.params.inflation
         if inflation <= 0:
@@ -113,3 +145,12 @@ class Hw0World(GridWorld):
             return inflate(raw, inflation / size)
         k = int(round(inflation / size))
         return inflate_square(raw, k)
+
+
+def _segment_point_distance(a, b, c) -> float:
+    """Distance from point c to the segment a-b."""
+    ax, ay, bx, by, cx, cy = a[0], a[1], b[0], b[1], c[0], c[1]
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy) / length2))
+    return math.hypot(ax + t * dx - cx, ay + t * dy - cy)
