@@ -166,4 +166,4 @@ def test_hw0_checks_a_driven_box_against_the_landmark_discs_continuously():
     from navfw.worlds.shapes import Circle
     disc = Circle(float(x), float(y), r)
     gaps = [footprint_gap(box.at(x, y + 0.3, th), disc) for th in np.linspace(0, math.pi / 2, 2001)]
-    assert gaps[0] >= 0 and gaps[-1] >= 0 and min(gaps) < 0
+    assert gaps[0] >= -1e-9 and gaps[-1] >= -1e-9 and min(gaps) < -0.02
