@@ -33,15 +33,18 @@ def direct_rrtstar(world, start, goal, iterations: int, ompl_seed: int) -> list[
     bounds.setHigh(1, b.ymax)
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
-    collision = world.collision
-    si.setStateValidityChecker(lambda s: collision((s[0], s[1]), 0.0) is None)
+    from navfw.footprint import Disc
+    from navfw.pose import Pose
+
+    collision, point = world.collision, Disc(0.0)
+    si.setStateValidityChecker(lambda s: collision(Pose(s[0], s[1]), point) is None)
 
     class Motion(ob.MotionValidator):
         def __init__(self, si):
             super().__init__(si)
 
         def checkMotion(self, a, b, *rest):
-            return world.motion_free((a[0], a[1]), (b[0], b[1]), 0.0)
+            return world.motion_free(Pose(a[0], a[1]), Pose(b[0], b[1]), point)
 
     si.setMotionValidator(Motion(si))
     si.setup()
