@@ -1,7 +1,7 @@
 """OMPL's geometric planners as navfw planners: RRT*, PRM and every other one the wheel exposes.
 
 Each named planner (rrtstar, prm, ...) declares its important OMPL parameters; every other
-scalar setter the installed OMPL class has (found by introspection, see ompl_bridge.tunables)
+scalar setter the installed OMPL class has (found by introspection, see navfw.planners.ompl.discovery.tunables)
 is accepted too, so `--set planner.<name>=...` reaches all of OMPL's knobs. The generic `ompl`
 planner reaches any geometric planner class of the installed OMPL by `--set planner.algorithm=...`.
 OMPL itself is imported only when a planner is built or run.
@@ -9,6 +9,7 @@ OMPL itself is imported only when a planner is built or run.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, fields
@@ -21,7 +22,8 @@ from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.pose import Pose
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from navfw.planners import ompl_bridge as bridge
+from navfw.planners.ompl import callbacks, discovery, logbridge, readout, seeding, spaces
+from navfw.planners.ompl import query as omplquery
 
 
 @dataclass(frozen=True)
@@ -38,6 +40,11 @@ class OmplParams(PlannerParams):
     resolution: float | None = param(None, "motion-check step in metres on worlds without a "
                                      "motion query (none = half the world's resolution)",
                                      type=float, low=1e-6)
+    space: str = param("r2", "state space: r2 (position only), se2 (position + heading, turns "
+                       "on the spot), dubins (forward arcs of turning_radius), reeds-shepp "
+                       "(forward and reverse arcs); see docs/se2.md", choices=spaces.SPACES)
+    turning_radius: float | None = param(None, "minimum turning radius in metres for dubins and "
+                                         "reeds-shepp (none = the robot's)", type=float, low=0.0)
 
 
 _COMMON = frozenset(f.name for f in fields(OmplParams))
@@ -64,14 +71,14 @@ class OmplPlanner(Planner):
         extra = {k: v for k, v in params.items() if k not in declared}
         self.params = build(self.Params, own, owner=self.label())
         self.ompl_name = self.resolve_class_name()
-        cls = bridge.planner_class(self.ompl_name, self.label())
-        self.threaded = bridge.polls_from_helper_thread(cls)
+        cls = discovery.planner_class(self.ompl_name, self.label())
+        self.threaded = discovery.polls_from_helper_thread(cls)
         if self.threaded and self.params.iterations is not None:
             raise errors.ParameterError(
                 f"{self.label()}.iterations: OMPL {self.ompl_name} polls its termination condition "
                 "from a helper thread, where a Python iteration counter would deadlock; it stops "
                 "on time_limit only (so its runs are not bit-reproducible)")
-        tunables = bridge.tunables(cls)
+        tunables = discovery.tunables(cls)
         self.ompl_settings: dict[str, Any] = {}
         for name, value in as_dict(self.params).items():
             if name in _COMMON or name == "algorithm" or value is None:
@@ -88,9 +95,53 @@ class OmplPlanner(Planner):
                 raise errors.ParameterError(unknown_message(self.label(), name, valid))
             self.ompl_settings[name] = tunables[name].spec().convert(value, self.label())
 
+        self.robot: Any = None
+        spaces.check_planner_fits(spaces.SpaceChoice(self.params.space), self.ompl_name,
+                                  self.label())
+
     def resolve_class_name(self) -> str:
         """The OMPL class this planner runs."""
         return self.ompl_class
+
+    def use_robot(self, robot: Any) -> None:
+        """The run's robot: its turning radius and initial heading serve the oriented spaces."""
+        self.robot = robot
+        self._run_start: tuple[float, float] | None = None
+
+    def space_choice(self) -> spaces.SpaceChoice:
+        """The state space to search, with its turning radius resolved (BadInput when none)."""
+        kind = self.params.space
+        return spaces.SpaceChoice(kind, spaces.resolve_turning_radius(
+            kind, self.params.turning_radius, self.robot, self.label()))
+
+    def start_heading(self, start: Any) -> float | None:
+        """The heading the robot starts the run with, for the run's first plan from a start pose
+        without one; None (any heading) for other starts, such as an interleaved run's replans
+        from wherever the robot is (its heading there is not known to the planner)."""
+        if self.robot is None:
+            return None
+        first = getattr(self, "_run_start", None)
+        if first is None:
+            self._run_start = first = (float(start[0]), float(start[1]))
+        if (float(start[0]), float(start[1])) != first:
+            return None
+        return float(getattr(self.robot.params, "heading", 0.0))
+
+    @classmethod
+    def conformance(cls) -> Any:
+        """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
+        a seed reproduces the path; the PRM family stops on time only, so it is not reproducible."""
+        from navfw.testing import CheckOptions
+
+        name = cls.ompl_class or "RRTstar"
+        if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):
+            return CheckOptions(params={"time_limit": 1.0}, skip={
+                "same seed, same plan": f"OMPL {name} stops on its time limit only"})
+        budget = {"iterations": 400, "time_limit": 60.0}
+        if "num_samples" in {s.name for s in specs(cls.Params)}:
+            # FMT's batch: an iteration is polled per sample, so the budget covers the batch.
+            budget.update(num_samples=300, iterations=1500)
+        return CheckOptions(params=budget)
 
     @classmethod
     def param_specs(cls) -> tuple[ParamSpec, ...]:
@@ -99,7 +150,7 @@ class OmplPlanner(Planner):
         if not cls.ompl_class:
             return declared
         try:
-            tunables = bridge.tunables(bridge.planner_class(cls.ompl_class, cls.label()))
+            tunables = discovery.tunables(discovery.planner_class(cls.ompl_class, cls.label()))
         except errors.PluginLoadError:
             return declared
         names = {s.name for s in declared}
@@ -114,29 +165,31 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         started = time.perf_counter()
-        cls = bridge.planner_class(self.ompl_name, self.label())
+        cls = discovery.planner_class(self.ompl_name, self.label())
         if self.threaded and problem.world.has_terrain:
             raise errors.BadInput(
                 f"{self.label()}: OMPL {self.ompl_name} evaluates the objective on a helper thread, "
                 "where navfw's Python terrain-cost objective would deadlock; use rrtstar, "
                 "bitstar or fmt on worlds with terrain costs")
-        seed_info = bridge.seed_rng(problem.seed)
-        query = bridge.build_query(problem, self.params.resolution)
+        choice = self.space_choice()
+        seed_info = seeding.seed_rng(problem.seed)
+        query = omplquery.build_query(problem, self.params.resolution, choice,
+                                         self.start_heading(problem.start))
         planner = cls(query.si)
         try:
             return self._run(planner, cls, query, problem, started, seed_info)
         finally:
-            bridge.release(query, planner)
+            readout.release(query, planner)
 
-    def _run(self, planner: Any, cls: type, query: bridge.OmplQuery, problem: Problem,
+    def _run(self, planner: Any, cls: type, query: omplquery.OmplQuery, problem: Problem,
              started: float, seed_info: dict[str, Any]) -> Plan:
-        ob, _, _ = bridge.modules()
+        ob, _, _ = discovery.modules()
         self._configure(planner, cls)
         # time_limit bounds the whole call: OMPL gets what setup left, minus a reserve for
         # reading back the path and the tree (PlannerData of a big PRM roadmap takes ~0.1 s).
         limit = self.params.time_limit
         reserve = min(0.1 * limit, 0.2)
-        budget = bridge.Budget(limit - reserve - (time.perf_counter() - started),
+        budget = omplquery.Budget(limit - reserve - (time.perf_counter() - started),
                                self.params.iterations, query.counters)
         try:
             planner.setProblemDefinition(query.pdef)
@@ -144,17 +197,22 @@ class OmplPlanner(Planner):
             if self.threaded:
                 left = max(0.0, budget.deadline - time.perf_counter())
                 condition = ob.timedPlannerTerminationCondition(left)
+                query.counters.stop = condition.terminate   # Ctrl-C / a world error: stop now
                 budget.stopped_by = "time_limit_or_solution"
             else:
                 condition = ob.PlannerTerminationCondition(budget)
             solve_started = time.perf_counter()
-            status = planner.solve(condition)
+            if self.threaded:
+                with _ctrl_c_stops(condition, query.counters):
+                    status = planner.solve(condition)
+            else:
+                status = planner.solve(condition)
             solve_s = time.perf_counter() - solve_started
         except Exception as exc:  # OMPL throws std::exception as RuntimeError etc.
             raise errors.PluginCrashed(
                 f"{self.label()} (OMPL {self.ompl_name}) raised {type(exc).__name__}: {exc}") from exc
         finally:
-            bridge.forward_log()
+            logbridge.forward_log()
         exc = query.counters.error
         if isinstance(exc, KeyboardInterrupt):
             raise exc
@@ -168,7 +226,7 @@ class OmplPlanner(Planner):
         return plan
 
     def _configure(self, planner: Any, cls: type) -> None:
-        tunables = bridge.tunables(cls)
+        tunables = discovery.tunables(cls)
         for name, value in self.ompl_settings.items():
             t = tunables[name]
             try:
@@ -178,17 +236,20 @@ class OmplPlanner(Planner):
                     f"{self.label()}.{name}={value!r}: OMPL {self.ompl_name}.{t.setter} refused it: "
                     f"{exc}") from exc
 
-    def _to_plan(self, ompl_status: str, query: bridge.OmplQuery, planner: Any,
-                 budget: bridge.Budget, problem: Problem) -> Plan:
+    def _to_plan(self, ompl_status: str, query: omplquery.OmplQuery, planner: Any,
+                 budget: omplquery.Budget, problem: Problem) -> Plan:
         p = self.params
         pdef = query.pdef
-        vertices, edges = bridge.planner_graph(query.si, planner)
+        read = spaces.reader(query.choice) if query.choice.oriented else None
+        vertices, edges = readout.planner_graph(query.si, planner, read)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
                           iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=self.ompl_name, ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, objective=query.objective_name,
-                           motion_check=query.motion_check)
+                           motion_check=query.motion_check, space=query.choice.kind)
+        if query.choice.turning_radius:
+            stats.extra["turning_radius"] = query.choice.turning_radius
         drawing = _drawing(vertices, edges)
         if not pdef.hasSolution():
             status = PlanStatus.TIMEOUT if ompl_status in ("TIMEOUT", "APPROXIMATE_SOLUTION") \
@@ -201,7 +262,9 @@ class OmplPlanner(Planner):
                         message=f"OMPL {self.ompl_name} found no path ({ompl_status.lower()}) "
                                 f"within {_budget_words(p, budget)}")
         path = pdef.getSolutionPath()
-        raw = bridge.path_points(path)
+        if query.choice.oriented:
+            return self._oriented_plan(path, query, stats, drawing, problem, budget)
+        raw = readout.path_points(path)
         raw_cost = float(path.cost(query.objective).value())
         cost, points, used = raw_cost, raw, "raw"
         stats.extra["raw_cost"] = raw_cost
@@ -216,7 +279,7 @@ class OmplPlanner(Planner):
             # OMPL's vertex reduction is geometric; under a terrain objective it can make the
             # cost worse, and then the raw path is kept.
             if simplified_cost <= raw_cost:
-                points, cost, used = bridge.path_points(simplified), simplified_cost, "simplified"
+                points, cost, used = readout.path_points(simplified), simplified_cost, "simplified"
         stats.extra["cost_used"] = used
         approximate = bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution()
         repaired = _repair_start(points, problem)
@@ -246,8 +309,88 @@ class OmplPlanner(Planner):
                         f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
         return Plan(PlanStatus.SOLVED, waypoints, cost, stats, drawing)
 
+    def _oriented_plan(self, path: Any, query: omplquery.OmplQuery, stats: PlanStats,
+                       drawing: PlanDrawing, problem: Problem, budget: omplquery.Budget) -> Plan:
+        """An SE(2) / Dubins / Reeds-Shepp solution as rows [x, y, theta] along its curves."""
+        from ompl import geometric as og
+
+        p = self.params
+        pdef = query.pdef
+        stats.extra["raw_cost"] = float(path.cost(query.objective).value())
+        chosen = path
+        if p.simplify:
+            simplified = og.PathGeometric(path)
+            og.PathSimplifier(query.si, pdef.getGoal(), query.objective).simplifyMax(simplified)
+            stats.extra["simplified_cost"] = float(simplified.cost(query.objective).value())
+            if stats.extra["simplified_cost"] <= stats.extra["raw_cost"]:
+                chosen = simplified
+        stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
+        rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice),
+                                query.check_step,
+                                query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0)
+        hit = _first_invalid_row(rows, query)
+        if hit is not None:
+            stats.extra["invalid_row"] = hit
+            return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
+                        message=f"OMPL {self.ompl_name}'s path passes a pose that collides "
+                                f"(row {hit} at {tuple(np.round(rows[hit], 4))}) between its "
+                                f"sampled motion checks; lower planner.resolution")
+        stats.extra["readout_step"] = query.check_step
+        cost = float(np.sum(np.hypot(*np.diff(rows[:, :2], axis=0).T))) if len(rows) > 1 else 0.0
+        if math.dist(rows[0, :2], problem.start) > 1e-9:
+            return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
+                        message=f"OMPL {self.ompl_name} returned a path that does not begin at the "
+                                f"start (it begins at {tuple(rows[0, :2])})")
+        if bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution():
+            gap = float(pdef.getSolutionDifference())
+            stats.extra.update(approximate=True, goal_gap=gap)
+            if p.allow_approximate:
+                return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing,
+                            f"approximate solution accepted (ends {gap:.3g} from the goal pose)")
+            return Plan(PlanStatus.APPROXIMATE, rows, cost, stats, drawing,
+                        f"OMPL {self.ompl_name} only reached {gap:.3g} from the goal pose within "
+                        f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
+        return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing)
+
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return SamplingSession(self, problem, initial)
+
+
+@contextlib.contextmanager
+def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
+    """While a PRM-family planner solves, Ctrl-C terminates its C++ stop condition instead of
+    raising: a KeyboardInterrupt raised as a Python callback starts (before any try of ours)
+    would cross PRM's C++ threads and abort the process ("terminate called without an active
+    exception"). The interrupt is recorded and raised once solve() has returned."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        if counters.error is None:
+            counters.error = KeyboardInterrupt()
+        condition.terminate()
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _first_invalid_row(rows: np.ndarray, query: omplquery.OmplQuery) -> int | None:
+    """The index of the first returned pose whose footprint collides (OMPL's motion checks
+    are sampled, so a pose between two samples can clip a corner), or None."""
+    state = query.si.allocState()
+    checker = query.si.isValid
+    for i, (x, y, theta) in enumerate(rows):
+        spaces.write_state(query.choice, state, float(x), float(y), float(theta))
+        if not checker(state):
+            return i
+    return None
 
 
 def _repair_start(points: list[tuple[float, float]], problem: Problem) -> list[tuple[float, float]] | None:
@@ -273,7 +416,7 @@ def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
     world = problem.world
     if world.has_terrain:
         step = world.default_resolution / 2
-        return sum(bridge.segment_terrain_cost(world.terrain_cost, a, b, step)
+        return sum(callbacks.segment_terrain_cost(world.terrain_cost, a, b, step)
                    for a, b in zip(points, points[1:]))
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
@@ -282,7 +425,7 @@ def _drawing(vertices: np.ndarray, edges: np.ndarray) -> PlanDrawing:
     return PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)), vertices=vertices)
 
 
-def _budget_words(p: OmplParams, budget: bridge.Budget) -> str:
+def _budget_words(p: OmplParams, budget: omplquery.Budget) -> str:
     text = f"{p.time_limit:g} s"
     if p.iterations is not None:
         text += f" / {p.iterations} iterations"
@@ -294,7 +437,7 @@ class SamplingSession(PathSession):
     actual position when it has been displaced or the rest of its path is no longer free."""
 
     def next_waypoint(self, position: Point) -> Point | None:
-        expected = tuple(self.path[min(self.index, len(self.path)) - 1])
+        expected = tuple(self.path[min(self.index, len(self.path)) - 1][:2])   # rows may carry theta
         if self.displaced(position, expected) or not self.remaining_free(position):
             if math.dist(position, self.problem.goal) <= self.tolerance:
                 return None
@@ -513,7 +656,7 @@ class AnyOmpl(OmplPlanner):
     Params = GenericParams
 
     def resolve_class_name(self) -> str:
-        classes = bridge.geometric_planners()
+        classes = discovery.geometric_planners()
         if self.params.algorithm not in classes:  # the user's value, not a broken plugin: exit 2
             from navfw.params import suggest
 

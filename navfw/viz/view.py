@@ -40,6 +40,7 @@ class RunView:
     estimates: np.ndarray | None = None
     snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     jumps: tuple[float, ...] = ()   # times of perturbations (the drawn trajectory breaks there)
+    robot_footprint: Any = None     # the driven robot's Footprint (drawn along plan and drive)
 
 
 
@@ -49,8 +50,8 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         inputs = data["inputs"]
         plan = Plan.from_dict(data["plan"])
         replans = [Plan.from_dict(p) for p in data.get("replan_plans") or []]
-        start = tuple(float(c) for c in inputs["start"][:2])
-        goal = tuple(float(c) for c in inputs["goal"][:2])
+        from navfw.scenario import recorded_pose
+        start, goal = recorded_pose(inputs["start"]), recorded_pose(inputs["goal"])
         trajectory = np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4)
         estimates = data.get("estimates")
         estimates = None if estimates is None else np.asarray(estimates, dtype=float).reshape(-1, 4)
@@ -58,6 +59,7 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
                      for s in data.get("snapshots") or []]
         jumps = tuple(float(e["t"]) for e in data.get("events") or [] if e.get("kind") == "perturb")
         footprint = footprint_radius(data)
+        robot_footprint = robot_footprint_of(data) if inputs.get("robot") else None
     except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
         raise errors.BadInput(f"{where}: malformed result.json ({type(exc).__name__}: {exc})") from None
     world = world_drawing_of(data, where)
@@ -72,7 +74,7 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=footprint, title=title_of(inputs, data.get("status", "")), bounds=bounds,
         expanded=plan.drawing.expanded, plan=plan, replans=replans, estimates=estimates,
-        snapshots=snapshots, jumps=jumps)
+        snapshots=snapshots, jumps=jumps, robot_footprint=robot_footprint)
 
 
 def footprint_radius(data: dict[str, Any]) -> float:
@@ -83,6 +85,16 @@ def footprint_radius(data: dict[str, Any]) -> float:
         return parse_footprint(text).bounding_radius
     robot = (data.get("inputs") or {}).get("robot") or {}
     return float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+
+
+def robot_footprint_of(data: dict[str, Any]) -> Any:
+    """The recorded robot's Footprint (schema 1: from its parameters)."""
+    text = data.get("footprint")
+    if text:
+        from navfw.footprint import parse_footprint
+        return parse_footprint(text)
+    from navfw.viz.poses import footprint_of_inputs
+    return footprint_of_inputs(data.get("inputs") or {})
 
 
 def world_drawing_of(data: dict[str, Any], where: str = "result") -> WorldDrawing:
