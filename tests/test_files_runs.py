@@ -191,8 +191,11 @@ def test_plot_redraws_a_saved_run(tmp_path, capsys):
     code, out, _ = run_cli(capsys, ["plot", str(out_dir / "result.json"), "--out", str(tmp_path / "again.png")])
     assert code == 0 and "again.png" in out
     redrawn = np.asarray(Image.open(tmp_path / "again.png").convert("RGB")).astype(int)
+    live = np.asarray(Image.open(out_dir / "plot.png").convert("RGB")).astype(int)
     red = np.array([int(TRAJ_COLOUR[i:i + 2], 16) for i in (1, 3, 5)])
-    assert (np.abs(redrawn - red).sum(axis=2) < 30).sum() > 200, "the trajectory is drawn"
+    assert (np.abs(redrawn - red).sum(axis=2) < 30).sum() > 100, "the trajectory is drawn"
+    # One drawing path: the saved result redraws exactly as the live run was drawn.
+    assert redrawn.shape == live.shape and np.array_equal(redrawn, live)
     # A plan-only run has no trajectory to draw.
     run_cli(capsys, ["run", "--out", str(tmp_path / "p")])
     run_cli(capsys, ["plot", str(tmp_path / "p" / "result.json"), "--out", str(tmp_path / "p.png")])

@@ -28,8 +28,7 @@ from navfw.pose import Pose
 from navfw.params import param
 from navfw.types import Contact, Point, WorldDrawing
 from navfw.worlds.fcl_index import FclIndex
-from navfw.worlds.footprint_geometry import (CONTACT, bounds_gap, footprint_gap,
-                                             polygon_leaves_bounds, polygon_motion_contact)
+from navfw.worlds.footprint_geometry import CONTACT, footprint_gap, polygon_motion_contact
 from navfw.worlds.fcl_raster import GRID_RULES, rasterise, terrain_layer
 from navfw.worlds.scene import Scene
 from navfw.worlds.shapes import Shape
@@ -224,9 +223,9 @@ class FclWorld(World):
         """FCL (the footprint's Convex prism, broad and narrow phase) finds the candidates, the
         exact 2-D gap decides (touching is free)."""
         margin = float(self.params.clearance) if margin is None else margin
-        vertices = footprint.at(pose[0], pose[1], pose.theta)
-        if bounds_gap(vertices, self.bounds) < -CONTACT:
+        if not self.bounds.contains(pose[0], pose[1]):   # the reference point, as for a disc
             return self._outside()
+        vertices = footprint.at(pose[0], pose[1], pose.theta)
         for i in self.fcl.polygon_candidates(vertices, margin):
             if footprint_gap(vertices, self.obstacles[i]) < margin - CONTACT:
                 what = self.obstacles[i].name
@@ -241,7 +240,7 @@ class FclWorld(World):
         a, b = Pose.of(a), Pose.of(b)
         reach = footprint.bounding_radius + margin
         best: tuple[float, str] | None = None
-        t_out = polygon_leaves_bounds(a, b, footprint, self.bounds)
+        t_out = leaves_bounds(self.bounds, a.point, b.point)     # the reference point
         for i in self.fcl.swept_candidates(a.point, b.point, reach):
             t = polygon_motion_contact(a, b, footprint, self.obstacles[i], margin)
             if t is not None and (best is None or t < best[0]):

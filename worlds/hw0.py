@@ -116,8 +116,7 @@ class Hw0World(GridWorld):
     def _polygon_trajectory_collision_discs(self, points: np.ndarray,
                                             footprint: Polygon) -> tuple[int, str] | None:
         from navfw.pose import Pose
-        from navfw.worlds.footprint_geometry import (footprint_gap, polygon_leaves_bounds,
-                                                     polygon_motion_contact)
+        from navfw.worlds.footprint_geometry import footprint_gap, polygon_motion_contact
         from navfw.worlds.shapes import Circle
 
         r = self.params.landmark_radius
@@ -138,7 +137,8 @@ class Hw0World(GridWorld):
                 t = polygon_motion_contact(a, pose, footprint, disc) if near else None
                 if t is not None and (best is None or t < best[0]):
                     best = (t, self.layers.names[k])
-            t_out = polygon_leaves_bounds(a, pose, footprint, self.bounds)
+            b = self.bounds
+            t_out = None if b.contains(pose[0], pose[1]) else 1.0   # the reference point
             if best is not None and (t_out is None or best[0] <= t_out):
                 return i, best[1]
             if t_out is not None:

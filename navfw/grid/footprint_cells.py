@@ -21,8 +21,8 @@ TOUCH = 1e-9
 
 def polygon_blocked_cells(grid: OccupancyGrid, vertices: np.ndarray) -> np.ndarray:
     """(M, 2) [ix, iy] of the blocked cells the polygon (world-frame (K, 2) vertices, convex)
-    overlaps, in row-major order; cells outside the grid count as blocked when overlapped
-    (returned with their out-of-range indices)."""
+    overlaps, in row-major order. Cells outside the grid are not obstacles (the bounds
+    constrain the footprint's reference point, as for a disc)."""
     v = np.asarray(vertices, dtype=float)
     res = grid.resolution
     lo = np.floor((v.min(axis=0) - (grid.xmin, grid.ymin)) / res).astype(int)
@@ -32,7 +32,7 @@ def polygon_blocked_cells(grid: OccupancyGrid, vertices: np.ndarray) -> np.ndarr
     gx, gy = np.meshgrid(ix, iy)
     gx, gy = gx.ravel(), gy.ravel()
     inside = (gx >= 0) & (gx < grid.nx) & (gy >= 0) & (gy < grid.ny)
-    blocked = np.ones(len(gx), dtype=bool)
+    blocked = np.zeros(len(gx), dtype=bool)
     blocked[inside] = grid.blocked[gy[inside], gx[inside]]
     gx, gy = gx[blocked], gy[blocked]
     if len(gx) == 0:

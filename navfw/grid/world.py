@@ -150,8 +150,6 @@ class GridWorld(World):
             return self._outside()
         if isinstance(footprint, Polygon):
             vertices = footprint.at(x, y, pose.theta)
-            if not all(self.bounds.contains(px, py) for px, py in vertices):
-                return self._outside()
             hit = first_polygon_hit(self.layers.planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
         grid = self.occupancy(footprint=footprint)
@@ -236,7 +234,7 @@ class GridWorld(World):
                 poses = [interpolate_pose(previous, pose, k / n) for k in range(1, n + 1)]
             for q in poses:
                 vertices = footprint.at(q[0], q[1], q.theta)
-                if not all(self.bounds.contains(px, py) for px, py in vertices):
+                if not self.bounds.contains(q[0], q[1]):
                     return i, "outside the bounds"
                 hit = first_polygon_hit(raw, vertices)
                 if hit is not None:
