@@ -58,7 +58,7 @@ def sim_steps_per_second(maps: Path) -> tuple[float, int]:
         p = build(config)
         problem = Problem(p.world, p.start, p.goal, p.robot.radius, 1)
         plan = p.planner.plan_problem(problem)
-        result = RunResult(inputs={}, plan=plan, pipeline=p)
+        result = RunResult(inputs={}, plan=plan)
         sim = Simulation(p, problem, plan, result)
         t0 = time.perf_counter()
         sim.drive()

@@ -144,8 +144,8 @@ def test_plot_draws_footprints_and_the_goal_arrow(tmp_path):
     config = RunConfig(world=PluginChoice("scene", {"file": str(SCENES / "parking.toml")}),
                        planner=PluginChoice("astar"), robot=PluginChoice("unicycle", {"radius": 0.1}),
                        controller=PluginChoice("pure-pursuit"), case="park", mode="follow")
-    result = run_pipeline(build(config))
-    p = result.pipeline
+    p = build(config)
+    result = run_pipeline(p)
     from navfw.viz.poses import footprint_of_robot
     fig = plot_run(p.world.drawing(), result.plan, p.start, p.goal, trajectory=result.trajectory,
                    robot_footprint=footprint_of_robot(p.robot))
