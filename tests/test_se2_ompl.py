@@ -249,3 +249,28 @@ def test_an_se2_plan_is_driven_and_replanned_in_interleave_mode(tmp_path):
     result = json.loads((out / "result.json").read_text())
     assert result["status"] == "reached"
     assert result["replans"] >= 1          # the perturbation made it replan from a new pose
+
+
+def test_a_box_footprint_is_planned_for_at_every_row():
+    from navfw.footprint import Polygon
+
+    world = navfw.create("world", "hw0")
+    box = Polygon.box(0.3, 0.16)
+    planner = navfw.create("planner", "rrtconnect", space="reeds-shepp", turning_radius=R_MIN,
+                           iterations=3000)
+    result = planner.plan_problem(Problem(world, START, GOAL, seed=1, footprint=box))
+    assert result.solved, result.message
+    step = result.stats.extra["readout_step"]
+    assert step <= box.smallest_dimension / 10 + 1e-12
+    assert not feasibility_defects(world, result.path, START, GOAL, step, R_MIN)
+    # the body, not only the reference point: points spread over the box at every row
+    grid = world.occupancy()
+    u, v = np.meshgrid(np.linspace(-0.15, 0.15, 7), np.linspace(-0.08, 0.08, 5))
+    body = np.column_stack([u.ravel(), v.ravel()])
+    for x, y, theta in result.path:
+        c, s = math.cos(theta), math.sin(theta)
+        pts = body @ np.array([[c, s], [-s, c]]) + (x, y)
+        ix = ((pts[:, 0] - grid.xmin) / grid.resolution).astype(int)
+        iy = ((pts[:, 1] - grid.ymin) / grid.resolution).astype(int)
+        inside = (ix >= 0) & (iy >= 0) & (ix < grid.nx) & (iy < grid.ny)
+        assert inside.all() and not grid.blocked[iy, ix].any(), (x, y, theta)
