@@ -42,7 +42,8 @@ class ControlParams(PlannerParams):
                                 "cap, else v_max / turning radius, else 1.5)", type=float, low=1e-6)
     reverse: bool = param(False, "allow negative speeds (if the robot can reverse)")
     min_steps: int = param(1, "shortest control duration in robot time steps", low=1)
-    max_steps: int = param(10, "longest control duration in robot time steps", low=1)
+    max_steps: int = param(30, "longest control duration in robot time steps (slow robots such "
+                           "as diffdrive need long controls to get anywhere)", low=1)
     goal_tolerance: float | None = param(None, "goal region radius in metres (none = 0.1 m, or "
                                          "the world's resolution when coarser)", type=float, low=1e-6)
     heading_tolerance: float = param(0.3, "goal heading tolerance in radians (goals with a "
@@ -137,7 +138,7 @@ class ControlPlanner(Planner):
     def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner,
-                                                lambda s: (s[0].getX(), s[0].getY(), 0.0))
+                                                lambda s: (s[0], s[1], 0.0))
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           graph_states=len(vertices), iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,

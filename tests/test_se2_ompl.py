@@ -80,6 +80,7 @@ def feasibility_defects(world, rows: np.ndarray, start: Pose, goal: Pose, step: 
 def plan(name, space, start=START, goal=GOAL, seed=1, **extra):
     world = navfw.create("world", "hw0")
     params = dict(BUDGETS[name], space=space, **extra)
+    params.setdefault("time_limit", 60.0)   # iteration budgets stop these, not a loaded machine
     if space in spaces.CURVED:
         params.setdefault("turning_radius", R_MIN)
     planner = navfw.create("planner", name, **params)
@@ -150,7 +151,7 @@ def test_turning_radius_and_start_heading_come_from_the_run_s_robot(tmp_path):
     out = tmp_path / "o"
     r = run_cli("run", "--world", "hw0", "--case", "fine-a", "--planner", "rrtconnect",
                 "--robot", "bicycle", "--set", "planner.space=dubins",
-                "--set", "planner.iterations=3000", "--out", str(out))
+                "--set", "planner.iterations=3000", "--set", "planner.time_limit=60", "--out", str(out))
     assert r.returncode == 0, r.stderr
     plan_out = json.loads((out / "result.json").read_text())["plan"]
     bicycle = navfw.create("robot", "bicycle")
@@ -242,7 +243,7 @@ def test_an_se2_plan_is_driven_and_replanned_in_interleave_mode(tmp_path):
 
     out = tmp_path / "o"
     r = run_cli("run", "--world", "hw0", "--robot", "unicycle", "--planner", "rrtconnect",
-                "--set", "planner.space=se2", "--set", "planner.iterations=3000",
+                "--set", "planner.space=se2", "--set", "planner.iterations=3000", "--set", "planner.time_limit=60",
                 "--controller", "pure-pursuit", "--mode", "interleave", "--perturb", "20:0.2,0",
                 "--out", str(out))
     assert r.returncode == 0, r.stderr
@@ -257,7 +258,7 @@ def test_a_box_footprint_is_planned_for_at_every_row():
     world = navfw.create("world", "hw0")
     box = Polygon.box(0.3, 0.16)
     planner = navfw.create("planner", "rrtconnect", space="reeds-shepp", turning_radius=R_MIN,
-                           iterations=3000)
+                           iterations=3000, time_limit=60.0)
     result = planner.plan_problem(Problem(world, START, GOAL, seed=1, footprint=box))
     assert result.solved, result.message
     step = result.stats.extra["readout_step"]

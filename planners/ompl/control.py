@@ -1,6 +1,6 @@
 """OMPL's control-based planning with a navfw robot model as the state propagator.
 
-The state is the robot's whole simulated state: SE(2) pose plus its velocities (v, w) and
+The state is the robot's whole simulated state: pose (x, y, theta) plus its velocities (v, w) and
 model-specific extras (the bicycle's steering angle, the differential drive's wheel speeds),
 because the acceleration and steering-rate limits make the next step depend on them. A control
 is a velocity command (v, w) held for a whole number of the robot's time steps, and propagating
@@ -21,6 +21,8 @@ from navfw.types import Command, Problem, RobotState
 
 #: Weight of the velocity part in the state distance (the pose dominates nearest-neighbour search).
 _VELOCITY_WEIGHT = 1e-3
+#: Weight of the heading (as in OMPL's SE(2) space: half a radian counts as a quarter metre).
+_HEADING_WEIGHT = 0.5
 #: Bound of the model-specific extras' sampling range (they are clamped by the model itself).
 _EXTRA_BOUND = 100.0
 
@@ -100,18 +102,21 @@ class ControlQuery:
 
     def robot_state(self, state: Any) -> RobotState:
         """The navfw RobotState of an OMPL compound state."""
-        pose, vel = state[0], state[1]
-        extra = {k: vel[2 + i] for i, k in enumerate(self.keys)}
-        return RobotState(pose.getX(), pose.getY(), pose.getYaw(), vel[0], vel[1], extra)
+        return _read(state, self.keys)
+
+
+def _read(state: Any, keys: tuple[str, ...]) -> RobotState:
+    """The RobotState of a flat state [x, y, theta, v, w, extras...] (all but x, y scaled)."""
+    extra = {k: state[5 + i] / _VELOCITY_WEIGHT for i, k in enumerate(keys)}
+    return RobotState(state[0], state[1], state[2] / _HEADING_WEIGHT, state[3] / _VELOCITY_WEIGHT,
+                      state[4] / _VELOCITY_WEIGHT, extra)
 
 
 def _write(state: Any, rs: RobotState, keys: tuple[str, ...]) -> None:
-    pose, vel = state[0], state[1]
-    pose.setXY(rs.x, rs.y)
-    pose.setYaw(rs.theta)
-    vel[0], vel[1] = rs.v, rs.w
+    state[0], state[1], state[2] = rs.x, rs.y, rs.theta * _HEADING_WEIGHT
+    state[3], state[4] = rs.v * _VELOCITY_WEIGHT, rs.w * _VELOCITY_WEIGHT
     for i, k in enumerate(keys):
-        vel[2 + i] = rs.extra.get(k, 0.0)
+        state[5 + i] = rs.extra.get(k, 0.0) * _VELOCITY_WEIGHT
 
 
 def propagator(robot: Any, keys: tuple[str, ...], dt: float, counters: Counters) -> Callable:
@@ -120,17 +125,15 @@ def propagator(robot: Any, keys: tuple[str, ...], dt: float, counters: Counters)
 
     def propagate(state: Any, control: Any, duration: float, result: Any) -> None:
         try:
-            pose, vel = state[0], state[1]
-            extra = {k: vel[2 + i] for i, k in enumerate(keys)}
-            rs = RobotState(pose.getX(), pose.getY(), pose.getYaw(), vel[0], vel[1], extra)
+            rs = _read(state, keys)
             command = Command(control[0], control[1])
             for _ in range(max(1, int(round(duration / dt)))):
                 rs = step(rs, command, ZERO_NOISE)
             _write(result, rs, keys)
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
-            result[0].setXY(state[0].getX(), state[0].getY())   # no motion; solve() then
-            result[0].setYaw(state[0].getYaw())                  # stops and re-raises it
+            for i in range(3):          # no motion; solve() then stops and re-raises it
+                result[i] = state[i]
 
     return propagate
 
@@ -144,26 +147,21 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
 
     b = problem.world.bounds
     keys = extra_keys(robot)
-    se2 = ob.SE2StateSpace()
-    rv = ob.RealVectorBounds(2)
-    rv.setLow(0, b.xmin)
-    rv.setHigh(0, b.xmax)
-    rv.setLow(1, b.ymin)
-    rv.setHigh(1, b.ymax)
-    se2.setBounds(rv)
-    vel = ob.RealVectorStateSpace(2 + len(keys))
-    vb = ob.RealVectorBounds(2 + len(keys))
-    vb.setLow(0, min(limits.v_min, -limits.v_max))
-    vb.setHigh(0, limits.v_max)
-    vb.setLow(1, -limits.w_max)
-    vb.setHigh(1, limits.w_max)
-    for i in range(len(keys)):
-        vb.setLow(2 + i, -_EXTRA_BOUND)
-        vb.setHigh(2 + i, _EXTRA_BOUND)
-    vel.setBounds(vb)
-    space = ob.CompoundStateSpace()
-    space.addSubspace(se2, 1.0)
-    space.addSubspace(vel, _VELOCITY_WEIGHT)
+    # One flat real vector [x, y, theta, v, w, extras...] (heading and velocities scaled by
+    # _HEADING_WEIGHT and _VELOCITY_WEIGHT so the position dominates distances): a compound SE(2) + R^n state's
+    # sub-states came back from the nanobind binding with a stale wrapper type
+    # ('SE2StateType' for the R^n part) after other OMPL objects had been freed.
+    w = _VELOCITY_WEIGHT
+    lows = [b.xmin, b.ymin, -math.pi * _HEADING_WEIGHT, min(limits.v_min, -limits.v_max) * w, -limits.w_max * w]
+    highs = [b.xmax, b.ymax, math.pi * _HEADING_WEIGHT, limits.v_max * w, limits.w_max * w]
+    lows += [-_EXTRA_BOUND * w] * len(keys)
+    highs += [_EXTRA_BOUND * w] * len(keys)
+    space = ob.RealVectorStateSpace(len(lows))
+    rv = ob.RealVectorBounds(len(lows))
+    for k, (lo, hi) in enumerate(zip(lows, highs)):
+        rv.setLow(k, lo)
+        rv.setHigh(k, hi)
+    space.setBounds(rv)
     projection = _xy_projection(space, b)
     space.registerDefaultProjection(projection)
     controls = oc.RealVectorControlSpace(space, 2)
@@ -180,8 +178,7 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     def is_valid(state: Any) -> bool:
         try:
             counters.states += 1
-            pose = state[0]
-            return collide(pose.getX(), pose.getY(), pose.getYaw()) is None
+            return collide(state[0], state[1], state[2] / _HEADING_WEIGHT) is None
         except BaseException as exc:  # noqa: BLE001
             counters.record(exc)
             return False
@@ -213,8 +210,8 @@ def _xy_projection(space: Any, bounds: Any) -> Any:
             return 2
 
         def project(self, state: Any, out: Any) -> None:
-            out[0] = state[0].getX()
-            out[1] = state[0].getY()
+            out[0] = state[0]
+            out[1] = state[1]
 
     projection = XYProjection(space)
     size = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin) / 20.0
@@ -245,11 +242,10 @@ def _goal_region_class() -> type:
             self.setThreshold(tolerance)
 
         def distanceGoal(self, state: Any) -> float:  # noqa: N802
-            pose = state[0]
-            d = math.hypot(pose.getX() - self.gx, pose.getY() - self.gy)
+            d = math.hypot(state[0] - self.gx, state[1] - self.gy)
             if self.theta is None:
                 return d
-            err = abs((pose.getYaw() - self.theta + math.pi) % (2.0 * math.pi) - math.pi)
+            err = abs((state[2] / _HEADING_WEIGHT - self.theta + math.pi) % (2.0 * math.pi) - math.pi)
             return max(d, err * self.scale)
 
         def sampleGoal(self, state: Any) -> None:  # noqa: N802
@@ -274,8 +270,8 @@ def solution_controls(query: ControlQuery, path: Any) -> tuple[list[list[float]]
     path.interpolate()
     rows = []
     for i in range(path.getStateCount()):
-        pose = path.getState(i)[0]
-        rows.append((pose.getX(), pose.getY(), pose.getYaw()))
+        s = path.getState(i)
+        rows.append((s[0], s[1], s[2] / _HEADING_WEIGHT))
     return controls, np.array(rows, dtype=float).reshape(-1, 3)
 
 
