@@ -312,7 +312,7 @@ class OmplPlanner(Planner):
         rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice),
                                 query.check_step,
                                 query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0)
-        hit = _first_invalid_row(rows, query)
+        hit = _first_invalid_row(rows, problem)
         if hit is not None:
             stats.extra["invalid_row"] = hit
             return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
@@ -365,14 +365,12 @@ def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
         signal.signal(signal.SIGINT, previous)
 
 
-def _first_invalid_row(rows: np.ndarray, query: omplquery.OmplQuery) -> int | None:
-    """The index of the first returned pose whose footprint collides (OMPL's motion checks
-    are sampled, so a pose between two samples can clip a corner), or None."""
-    state = query.si.allocState()
-    checker = query.si.isValid
-    for i, (x, y, theta) in enumerate(rows):
-        spaces.write_state(query.choice, state, float(x), float(y), float(theta))
-        if not checker(state):
+def _first_invalid_row(rows: np.ndarray, problem: Problem) -> int | None:
+    """The index of the first returned pose whose footprint collides, or None: a last guard
+    asked of the world directly (no OMPL state is allocated from Python for it)."""
+    collide = callbacks.footprint_collision(problem)
+    for i, (x, y, theta) in enumerate(rows.tolist()):
+        if collide(x, y, theta) is not None:
             return i
     return None
 

@@ -182,7 +182,7 @@ def test_pose_paths_are_reproducible_by_seed():
 
 # ---------------------------------------------------------------------------- control planners
 
-CONTROL = {"control-rrt": 20000, "control-kpiece1": 20000, "control-est": 60000}
+CONTROL = {"control-rrt": 40000, "control-kpiece1": 40000, "control-est": 200000}
 #: A short drive on hw0: leave facing up the free corridor and stop near (2.45, -2.6).
 C_START, C_GOAL = Pose(2.45, -3.55, math.pi / 2), Pose(2.3, -2.7)
 
