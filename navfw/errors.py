@@ -1,6 +1,6 @@
 """Typed errors raised inside navfw, and the CLI exit code each one maps to.
 
-Exit codes (documented in the README):
+Exit codes (documented in docs/cli.md):
     0  success (planned, or goal reached)
     1  the run failed (no path, stuck, timeout, collision, a plugin raised while running)
     2  bad input (unknown plugin, parameter or case; malformed value or file; invalid start/goal)
@@ -71,3 +71,11 @@ class PlannerStuck(PlanningFailed):
 
 class PluginCrashed(NavfwError):
     """A plugin raised an unexpected exception while running (exit 1)."""
+
+
+class OutputFailed(NavfwError):
+    """An output file could not be written during the work: disk full, file-size limit (exit 1)."""
+
+
+class RunTimedOut(NavfwError):
+    """`navfw run` used up its wall-clock limit (--timeout); the run status is `timeout` (exit 1)."""

@@ -180,6 +180,11 @@ class Target:
     point: Point
     path: np.ndarray | None = None
     final: bool = False
+    #: The rest of an SE(2) plan as rows [x, y, theta] (`path` keeps its (x, y) points, so
+    #: point-tracking controllers are unchanged); None for plans without headings.
+    poses: np.ndarray | None = None
+    #: The heading wanted at `point`: the plan's there, or the goal's on the final leg (None = any).
+    heading: float | None = None
 
 
 @dataclass

@@ -128,6 +128,22 @@ class OmplPlanner(Planner):
         return float(getattr(self.robot.params, "heading", 0.0))
 
     @classmethod
+    def conformance(cls) -> Any:
+        """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
+        a seed reproduces the path; the PRM family stops on time only, so it is not reproducible."""
+        from navfw.testing import CheckOptions
+
+        name = cls.ompl_class or "RRTstar"
+        if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):
+            return CheckOptions(params={"time_limit": 1.0}, skip={
+                "same seed, same plan": f"OMPL {name} stops on its time limit only"})
+        budget = {"iterations": 400, "time_limit": 60.0}
+        if "num_samples" in {s.name for s in specs(cls.Params)}:
+            # FMT's batch: an iteration is polled per sample, so the budget covers the batch.
+            budget.update(num_samples=300, iterations=1500)
+        return CheckOptions(params=budget)
+
+    @classmethod
     def param_specs(cls) -> tuple[ParamSpec, ...]:
         """Declared parameters, then every other scalar OMPL setter of the installed class."""
         declared = specs(cls.Params)

@@ -25,8 +25,8 @@ class QuerySpec:
     kind: str                       # "cases", "pair", "random", "scen"
     cases: tuple[str, ...] = ()     # kind "cases": () means every built-in case
     name: str = ""                  # kind "pair"
-    start: tuple[float, float] | None = None
-    goal: tuple[float, float] | None = None
+    start: tuple[float, ...] | None = None      # a Pose: (x, y) with an optional heading
+    goal: tuple[float, ...] | None = None
     count: int = 0                  # kind "random"
     seed: int = 0
     min_distance: float = 0.0
@@ -151,17 +151,36 @@ class _Validator:
             self.fail(key, f"{value!r} must be >= {low:g}")
         return value if integer else float(value)
 
+    def pose(self, value: Any, key: str):
+        """[x, y] or [x, y, theta] (radians, wrapped into [-pi, pi)) -> a Pose."""
+        from navfw.pose import Pose
+
+        if not (isinstance(value, list) and len(value) in (2, 3)):
+            self.fail(key, f"expected [x, y] or [x, y, theta], got {value!r}")
+        return Pose(*(self.number(c, key) for c in value))
+
     def point(self, value: Any, key: str) -> tuple[float, float]:
         if not (isinstance(value, list) and len(value) == 2):
             self.fail(key, f"expected [x, y], got {value!r}")
         return (self.number(value[0], key), self.number(value[1], key))
 
 
+#: At most this many seeds per (world, query, planner): a typo such as `seeds = 100000000`
+#: is refused at once instead of building (and trying to hold) a hundred million tasks.
+MAX_SEEDS = 100_000
+#: At most this many runs in one experiment (split a bigger one into several folders).
+MAX_RUNS = 1_000_000
+
+
 def _seeds(v: _Validator, value: Any) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
             v.fail("seeds", f"{value} runs per combination: must be >= 1")
+        if value > MAX_SEEDS:
+            v.fail("seeds", f"{value} runs per combination: at most {MAX_SEEDS} (see docs/reliability.md)")
         return tuple(range(value))
+    if isinstance(value, list) and len(value) > MAX_SEEDS:
+        v.fail("seeds", f"{len(value)} seeds: at most {MAX_SEEDS} (see docs/reliability.md)")
     if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) for s in value):
         if len(set(value)) != len(value):
             v.fail("seeds", "seeds must be distinct")
@@ -228,8 +247,9 @@ def _query(v: _Validator, table: Any, key: str, base: Path) -> QuerySpec:
         v.keys(table, key, {"start", "goal", "name"})
         if "goal" not in table:
             v.fail(f"{key}.goal", "a query with a start needs a goal")
-        start, goal = v.point(table["start"], f"{key}.start"), v.point(table["goal"], f"{key}.goal")
-        name = v.typed(table.get("name", f"({start[0]:g},{start[1]:g})->({goal[0]:g},{goal[1]:g})"),
+        start, goal = v.pose(table["start"], f"{key}.start"), v.pose(table["goal"], f"{key}.goal")
+        name = v.typed(table.get("name", f"({','.join(f'{c:g}' for c in start.as_list())})->"
+                                         f"({','.join(f'{c:g}' for c in goal.as_list())})"),
                        f"{key}.name", str)
         return QuerySpec("pair", name=name, start=start, goal=goal)
     if kind == "random":
@@ -313,11 +333,11 @@ params = { diagonal_cost = "sqrt2", corner_cutting = false }
 [[planners]]
 name = "astar-online"
 
-# [[planners]]
-# name = "rrtstar"        # OMPL planners, when installed
-# params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
-#
-# [[planners]]
-# name = "prm"            # OMPL's PRM family stops on its time_limit only (not reproducible)
-# params = { time_limit = 0.5 }
+[[planners]]
+name = "rrtstar"          # a sampling planner (OMPL)
+params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
+
+[[planners]]
+name = "prm"              # OMPL's PRM family stops on its time_limit only (not reproducible)
+params = { time_limit = 0.5 }
 '''

@@ -16,7 +16,9 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from navfw.bench import kinematics
 from navfw.bench.store import write_json
+from navfw.files import save_figure, write_text_atomic
 
 
 def quartiles(values: Iterable[float]) -> tuple[float, float, float] | None:
@@ -53,15 +55,26 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             t = quartiles(r["time_s"] for r in runs)
             length = quartiles(r["path_length"] for r in solved)
             statuses: dict[str, int] = defaultdict(int)
+            stops: dict[str, int] = defaultdict(int)
             for r in runs:
                 statuses[r["status"]] += 1
+                if stopped(r):
+                    stops[stopped(r)] += 1
+            overhead = quartiles(overhead_s(r) for r in runs)
             groups.append({
                 "world": w, "planner": p, "runs": len(runs), "solved": len(solved),
                 "success_rate": len(solved) / len(runs),
                 "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
                 "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
                 "statuses": dict(statuses),
+                "crashed": sum(1 for r in runs if r["status"] == "crash"),
+                "killed": sum(1 for r in runs if was_killed(r)),
+                "overhead_median": overhead and overhead[1],
+                "stopped_by": dict(stops),
             })
+            kinematic = kinematics.summarize_group(runs)
+            if kinematic is not None:
+                groups[-1]["kinematics"] = kinematic
     queries = []
     for (w, q), runs in by_query.items():
         costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
@@ -77,6 +90,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             gaps = [c / best - 1.0 for c in ok] if best else []
             opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
+                              "crashed": sum(1 for r in mine if r["status"] == "crash"),
                               "cost_median": float(np.median(ok)) if ok else None,
                               "gap_median": float(np.median(gaps)) if gaps else None,
                               "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
@@ -84,6 +98,35 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                         "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
+
+
+def was_killed(record: dict[str, Any]) -> bool:
+    """Whether the supervisor killed the run at its run_timeout."""
+    return record["status"] == "timeout" and (
+        record.get("stopped_by") == "run_timeout"
+        or str(record.get("message", "")).startswith("killed after the run timeout"))
+
+
+def stopped(record: dict[str, Any]) -> str | None:
+    """Which budget stopped a run: what the planner reported (OMPL: `stopped_by`), or the
+    supervisor's run_timeout kill; None when no budget did."""
+    if record.get("stopped_by"):
+        return str(record["stopped_by"])
+    return "run_timeout" if was_killed(record) else None
+
+
+def overhead_s(record: dict[str, Any]) -> float | None:
+    """The framework's share of a run: wall time (fork to reap) minus the planner's own time."""
+    wall, t = record.get("wall_s"), record.get("time_s")
+    if wall is None or t is None or was_killed(record) or record["status"] == "crash":
+        return None
+    return max(0.0, float(wall) - float(t))
+
+
+def failures(summary: dict[str, Any]) -> tuple[int, int]:
+    """(runs that crashed, runs killed at their run_timeout) over the whole summary."""
+    return (sum(g.get("crashed", 0) for g in summary["groups"]),
+            sum(g.get("killed", 0) for g in summary["groups"]))
 
 
 def _fmt(x: float | None, scale: float = 1.0, digits: int = 3) -> str:
@@ -99,12 +142,23 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     gw = max([5] + [len(g["world"]) for g in summary["groups"]])
     gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
     head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
-           f"{'length m: median':>16} {'IQR':>8}"
+           f"{'overhead ms':>11}  {'length m: median':>16} {'IQR':>8}  stopped by"
     out += ["", head, "-" * len(head)]
     for g in summary["groups"]:
+        stops = ", ".join(f"{k} {v}" for k, v in sorted((g.get("stopped_by") or {}).items())) or "-"
         out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
-                   f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}")
+                   f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g.get('overhead_median'), 1000, 1):>11}  "
+                   f"{_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}  {stops}")
+    crashed, killed = failures(summary)
+    if crashed or killed:
+        who = [f"{g['world']}/{g['planner']}: {g.get('crashed', 0)} crashed, {g.get('killed', 0)} killed"
+               for g in summary["groups"] if g.get("crashed") or g.get("killed")]
+        out += ["", f"FAILED RUNS: {crashed} crashed, {killed} killed at the run timeout "
+                f"(messages in runs.jsonl) - " + "; ".join(who)]
+    out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
+               "metrics, result transfer)")
+    out += kinematics.format_groups(summary["groups"])
     planners = summary["planners"]
     shown = summary["queries"][:max_queries]
     qw = max([5] + [len(q["query"]) for q in shown])
@@ -121,7 +175,7 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
             if s is None:
                 cells.append(f"{'':>{pw}}")
             elif s["gap_median"] is None:
-                cells.append(f"{'unsolved':>{pw}}")
+                cells.append(f"{'crashed' if s.get('crashed') else 'unsolved':>{pw}}")
             else:
                 cells.append(f"{100 * s['gap_median']:>+{pw - 1}.1f}%")
         proven = q["optimal"] is not None and q["best_cost"] is not None and q["optimal"] <= q["best_cost"]
@@ -139,7 +193,8 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
     report.mkdir(parents=True, exist_ok=True)
     summary = summarize(records)
     write_json(report / "summary.json", summary)
-    (report / "summary.txt").write_text(format_summary(summary, max_queries=10 ** 9) + "\n")
+    write_text_atomic(report / "summary.txt", format_summary(summary, max_queries=10 ** 9) + "\n",
+                      "summary")
     if records:
         plot_boxes(records, report / "time_box.png", "time_s", "planning time (s, log scale)", log=True,
                    title="Planning time per run (all runs, failures included)")
@@ -202,7 +257,7 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
     fig.suptitle((title + "\n" if title else "") + "box: quartiles, black line: median, "
                  "whiskers: 1.5 IQR, circles: outliers", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
 
 
@@ -239,7 +294,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
     fig.suptitle("Success rate against the planning-time budget (from each run's planning time)",
                  fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
 
 
@@ -288,5 +343,5 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
         fig.tight_layout()
         safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
-        fig.savefig(folder / f"{safe}.png", dpi=100, bbox_inches="tight")
+        save_figure(fig, folder / f"{safe}.png", "report plot", dpi=100, bbox_inches="tight")
         plt.close(fig)

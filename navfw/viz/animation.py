@@ -20,6 +20,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from navfw.geometry import path_points
 from navfw.viz.animation_options import AnimationOptions
 from navfw.errors import BadInput
 
@@ -123,11 +124,11 @@ def view_of_result(result: Any) -> RunView:
     p = result.pipeline
     inputs = result.inputs
     return RunView(
-        world=p.world.drawing(), start=tuple(p.start), goal=tuple(p.goal),
-        plan_path=np.asarray(result.plan.path, dtype=float).reshape(-1, 2),
+        world=p.world.drawing(), start=tuple(p.start[:2]), goal=tuple(p.goal[:2]),
+        plan_path=path_points(result.plan.path),
         trajectory=np.asarray(result.trajectory, dtype=float).reshape(-1, 4),
         tree_edges=np.asarray(result.plan.drawing.edges, dtype=float).reshape(-1, 2, 2),
-        replan_paths=[np.asarray(r.path, dtype=float).reshape(-1, 2) for r in result.replan_plans],
+        replan_paths=[path_points(r.path) for r in result.replan_plans],
         replan_trees=[np.asarray(r.drawing.edges, dtype=float).reshape(-1, 2, 2) for r in result.replan_plans],
         replan_log=list(getattr(result, "replan_log", [])),
         waypoint_log=list(getattr(result, "waypoint_log", [])),
@@ -140,11 +141,10 @@ def view_of_saved(data: dict[str, Any], world: Any) -> RunView:
     inputs = data["inputs"]
     robot = inputs.get("robot") or {}
     return RunView(
-        world=world.drawing(), start=tuple(inputs["start"]), goal=tuple(inputs["goal"]),
-        plan_path=np.asarray(data["plan"]["path"], dtype=float).reshape(-1, 2),
+        world=world.drawing(), start=tuple(inputs["start"][:2]), goal=tuple(inputs["goal"][:2]),
+        plan_path=path_points(data["plan"]["path"]),
         trajectory=np.asarray(data.get("trajectory") or [], dtype=float).reshape(-1, 4),
-        replan_paths=[np.asarray(r["path"], dtype=float).reshape(-1, 2)
-                      for r in data.get("replan_plans", [])],
+        replan_paths=[path_points(r["path"]) for r in data.get("replan_plans", [])],
         replan_log=list(data.get("replan_log") or []),
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=float((robot.get("params") or {}).get("radius", 0.0) or 0.0),
@@ -375,10 +375,11 @@ def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> 
     swatch[:] = ROBOT_COLOUR
     palette = Image.fromarray(np.vstack([last, swatch])).quantize(colors=96, method=Image.Quantize.MEDIANCUT)
     frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
-    tmp = path.with_name(path.name + ".tmp.gif")
-    frames[0].save(tmp, save_all=True, append_images=frames[1:], loop=0,
-                   duration=[max(20, int(round(d * 1000))) for d in durations], optimize=False)
-    tmp.replace(path)
+    from navfw.files import atomic_output
+
+    with atomic_output(path, "animation") as tmp:
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], loop=0,
+                       duration=[max(20, int(round(d * 1000))) for d in durations], optimize=False)
 
 
 def _write_mp4(images: list[np.ndarray], durations: list[float], fps: int, path: Path) -> None:
@@ -386,10 +387,18 @@ def _write_mp4(images: list[np.ndarray], durations: list[float], fps: int, path:
     exe = ffmpeg_path()
     if exe is None:
         raise BadInput("MP4 needs ffmpeg, which was not found")
+    from navfw.files import atomic_output
+
+    with atomic_output(path, "animation") as tmp:
+        _pipe_to_ffmpeg(exe, images, durations, fps, tmp, path)
+
+
+def _pipe_to_ffmpeg(exe: str, images: list[np.ndarray], durations: list[float], fps: int, tmp: Path,
+                    path: Path) -> None:
     h, w = images[0].shape[:2]
     cmd = [exe, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
            "-r", str(fps), "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
-           "-c:v", "libx264", str(path)]
+           "-c:v", "libx264", "-f", "mp4", str(tmp)]
     proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stdin is not None
     try:

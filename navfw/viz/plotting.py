@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from navfw.types import Plan, WorldDrawing
+from navfw.viz.poses import footprint_of_robot
 
 FREE_COLOUR = "#cfe3f7"
 OBSTACLE_COLOUR = "#8b5a2b"
@@ -38,7 +39,10 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
     grid = drawing.grid
     if grid is not None:
         b = grid.bounds
-        ax.imshow(grid.blocked.astype(np.uint8), origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
+        shown, k = reduce_any(grid.blocked)      # big maps: one pixel per k x k cells
+        ax.imshow(shown.astype(np.uint8), origin="lower",
+                  extent=(b.xmin, b.xmin + shown.shape[1] * k * grid.resolution,
+                          b.ymin, b.ymin + shown.shape[0] * k * grid.resolution),
                   cmap=ListedColormap([FREE_COLOUR, OBSTACLE_COLOUR]), vmin=0, vmax=1,
                   interpolation="nearest", zorder=0)
         if grid.cost is not None and np.any(grid.cost != 1.0):
@@ -94,7 +98,9 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
     if show_search and len(d.edges):
         ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
                                          label=f"search tree / roadmap ({len(d.edges)} edges)"))
-    if show_search and len(d.expanded):
+    if show_search and len(d.expanded) > RASTER_ABOVE:
+        draw_expanded_raster(ax, d.expanded, label=f"expanded ({len(d.expanded)})")
+    elif show_search and len(d.expanded):
         ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
                 label=f"expanded ({len(d.expanded)})", zorder=3)
     if len(plan.path):
@@ -147,10 +153,62 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
                    label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
 
 
+#: Above this many expanded cells they are drawn as one raster image instead of markers
+#: (a million markers took 6.7 s and 1 GB to draw on a 4000 x 4000 map).
+RASTER_ABOVE = 20_000
+
+
+#: Rasters wider or taller than this are reduced (a run figure is about 1000 pixels wide at 130 dpi).
+RASTER_PIXELS = 1000
+
+
+def reduce_any(mask: np.ndarray, limit: int = RASTER_PIXELS) -> tuple[np.ndarray, int]:
+    """`mask` reduced to at most `limit` pixels a side: a pixel is set when any of its k x k
+    cells is (so thin walls stay visible), padded at the top/right; returns (mask, k)."""
+    k = max(1, -(-max(mask.shape) // limit))
+    if k == 1:
+        return mask, 1
+    ny, nx = -(-mask.shape[0] // k), -(-mask.shape[1] // k)
+    padded = np.zeros((ny * k, nx * k), dtype=bool)
+    padded[:mask.shape[0], :mask.shape[1]] = mask
+    return padded.reshape(ny, k, nx, k).any(axis=(1, 3)), k
+
+
+def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str) -> None:
+    """Expanded cell centres (on a regular grid) as a translucent raster, one pixel per cell
+    (per k x k cells on big maps)."""
+    xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
+    steps = np.concatenate((np.diff(xs), np.diff(ys)))
+    step = float(steps.min()) if len(steps) else 1.0
+    ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
+    iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
+    mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
+    mask[iy, ix] = True
+    mask, k = reduce_any(mask)
+    rgba = np.zeros(mask.shape + (4,), dtype=np.float32)
+    rgba[mask] = (0.0, 0.0, 0.0, 0.35)
+    half = step / 2
+    step *= k
+    ax.imshow(rgba, origin="lower", interpolation="nearest", aspect="auto", zorder=3,
+              extent=(xs[0] - half, xs[0] - half + rgba.shape[1] * step,
+                      ys[0] - half, ys[0] - half + rgba.shape[0] * step))
+    ax.plot([], [], "s", color="black", alpha=0.35, markersize=5, label=label)
+
+
 def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
-    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres."""
-    ax.plot(*start, "o", color="#1b9e3e", markersize=10, markeredgecolor="black", label="start", zorder=7)
-    ax.plot(*goal, "D", color="#1b9e3e", markersize=9, markeredgecolor="black", label="goal", zorder=7)
+    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres.
+
+    `start` and `goal` are points or poses ([x, y, theta] lists too); a goal heading is drawn
+    as an arrow."""
+    from navfw.viz.poses import draw_pose_arrow, pose_of
+
+    ax.plot(start[0], start[1], "o", color="#1b9e3e", markersize=10, markeredgecolor="black",
+            label="start", zorder=7)
+    ax.plot(goal[0], goal[1], "D", color="#1b9e3e", markersize=9, markeredgecolor="black",
+            label="goal", zorder=7)
+    if bounds is not None:
+        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
+        draw_pose_arrow(ax, pose_of(goal), span=span, label="goal heading")
     if bounds is not None:
         ax.set_xlim(bounds.xmin, bounds.xmax)
         ax.set_ylim(bounds.ymin, bounds.ymax)
@@ -164,8 +222,13 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
-             estimates: np.ndarray | None = None, snapshots: Any = ()) -> Any:
-    """Draw one run and save it to `out` (PNG) if given; returns the figure."""
+             estimates: np.ndarray | None = None, snapshots: Any = (),
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
+    """Draw one run and save it to `out` (PNG) if given; returns the figure.
+
+    With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
+    along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
+    ({"x", "y", "t", ...}) is marked where the run ended."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
@@ -176,15 +239,45 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         draw_trajectory(ax, trajectory, jumps=jumps)
     draw_estimates(ax, estimates, snapshots)
     grid = world_drawing.grid
+    draw_poses(ax, plan, trajectory, robot_footprint, grid.bounds if grid is not None else None)
+    if collision:
+        draw_collision(ax, collision)
     draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
     # Outside the map, so it never hides the goal, the path or an obstacle.
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0)
     fig.tight_layout()
     if out is not None:
-        fig.savefig(out, dpi=130, bbox_inches="tight")
-        plt.close(fig)
+        from navfw.files import save_figure
+        try:
+            save_figure(fig, out, "plot", dpi=130, bbox_inches="tight")
+        finally:
+            plt.close(fig)
     return fig
+
+
+def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: Any,
+               bounds: Any) -> None:
+    """Footprints along the plan and the drive (navfw.viz.poses)."""
+    from navfw.viz import poses
+
+    if bounds is not None:
+        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
+    else:
+        span = float(np.ptp(np.asarray(plan.path)[:, :2])) if len(plan.path) else 1.0
+    if footprint is not None and len(plan.path):
+        poses.draw_footprints(ax, poses.plan_poses(plan.path), footprint, colour=PATH_COLOUR,
+                              label="footprint along the plan", span=span)
+    if footprint is not None and trajectory is not None and len(trajectory) > 1:
+        poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
+                              label="footprint along the drive", span=span)
+
+
+def draw_collision(ax: Any, collision: dict[str, Any]) -> None:
+    """A red cross where the robot hit an obstacle (where a collision run ended)."""
+    ax.plot([collision["x"]], [collision["y"]], marker="X", markersize=11, color="#d00000",
+            markeredgecolor="white", linestyle="none", zorder=9,
+            label=f"collision (t={float(collision.get('t', 0.0)):.1f} s)")
 
 
 def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
@@ -210,5 +303,6 @@ def plot_result(result: Any, out: str | Path) -> Path:
              replans=result.replan_plans, title=title, out=out,
              footprint=p.robot.radius if p.robot is not None else 0.0,
              jumps=tuple(e["t"] for e in result.events if e["kind"] == "perturb"),
-             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()))
+             estimates=getattr(result, "estimates", None), snapshots=getattr(result, "snapshots", ()),
+             robot_footprint=footprint_of_robot(p.robot), collision=result.collision)
     return Path(out)
