@@ -67,6 +67,20 @@ class ControlPlanner(Planner):
                                         f"above max_steps ({self.params.max_steps})")
         self.run_robot: Any = None
 
+    @classmethod
+    def conformance(cls) -> Any:
+        """How `navfw check` runs it: an iteration budget under a time limit that cannot bind
+        (so a seed reproduces the plan); the kit's "solves" checks want the goal point itself."""
+        from navfw.testing import CheckOptions
+
+        why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
+               "tests/test_se2_ompl.py replays control plans open loop into the region instead")
+        return CheckOptions(params={"iterations": 3000, "time_limit": 120.0, "goal_tolerance": 0.3},
+                            skip={name: why for name in (
+                                "solves the open square", "solves the wall with a gap",
+                                "solves the wall with a gap, robot radius 0.3",
+                                "solves the wall with a gap, a 0.8 x 0.4 m box robot")})
+
     def use_robot(self, robot: Any) -> None:
         """The run's robot: the model propagated unless planner.robot names another."""
         self.run_robot = robot
