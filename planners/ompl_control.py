@@ -42,7 +42,8 @@ class ControlParams(PlannerParams):
                                 "cap, else v_max / turning radius, else 1.5)", type=float, low=1e-6)
     reverse: bool = param(False, "allow negative speeds (if the robot can reverse)")
     min_steps: int = param(1, "shortest control duration in robot time steps", low=1)
-    max_steps: int = param(10, "longest control duration in robot time steps", low=1)
+    max_steps: int = param(30, "longest control duration in robot time steps (slow robots such "
+                           "as diffdrive need long controls to get anywhere)", low=1)
     goal_tolerance: float | None = param(None, "goal region radius in metres (none = 0.1 m, or "
                                          "the world's resolution when coarser)", type=float, low=1e-6)
     heading_tolerance: float = param(0.3, "goal heading tolerance in radians (goals with a "
@@ -65,6 +66,20 @@ class ControlPlanner(Planner):
             raise errors.ParameterError(f"{self.label()}.min_steps ({self.params.min_steps}) is "
                                         f"above max_steps ({self.params.max_steps})")
         self.run_robot: Any = None
+
+    @classmethod
+    def conformance(cls) -> Any:
+        """How `navfw check` runs it: an iteration budget under a time limit that cannot bind
+        (so a seed reproduces the plan); the kit's "solves" checks want the goal point itself."""
+        from navfw.testing import CheckOptions
+
+        why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
+               "tests/test_se2_ompl.py replays control plans open loop into the region instead")
+        return CheckOptions(params={"iterations": 3000, "time_limit": 120.0, "goal_tolerance": 0.3},
+                            skip={name: why for name in (
+                                "solves the open square", "solves the wall with a gap",
+                                "solves the wall with a gap, robot radius 0.3",
+                                "solves the wall with a gap, a 0.8 x 0.4 m box robot")})
 
     def use_robot(self, robot: Any) -> None:
         """The run's robot: the model propagated unless planner.robot names another."""
@@ -137,7 +152,7 @@ class ControlPlanner(Planner):
     def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner,
-                                                lambda s: (s[0].getX(), s[0].getY(), 0.0))
+                                                lambda s: (s[0], s[1], 0.0))
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           graph_states=len(vertices), iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,

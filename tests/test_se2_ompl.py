@@ -80,6 +80,7 @@ def feasibility_defects(world, rows: np.ndarray, start: Pose, goal: Pose, step: 
 def plan(name, space, start=START, goal=GOAL, seed=1, **extra):
     world = navfw.create("world", "hw0")
     params = dict(BUDGETS[name], space=space, **extra)
+    params.setdefault("time_limit", 60.0)   # iteration budgets stop these, not a loaded machine
     if space in spaces.CURVED:
         params.setdefault("turning_radius", R_MIN)
     planner = navfw.create("planner", name, **params)
@@ -150,7 +151,7 @@ def test_turning_radius_and_start_heading_come_from_the_run_s_robot(tmp_path):
     out = tmp_path / "o"
     r = run_cli("run", "--world", "hw0", "--case", "fine-a", "--planner", "rrtconnect",
                 "--robot", "bicycle", "--set", "planner.space=dubins",
-                "--set", "planner.iterations=3000", "--out", str(out))
+                "--set", "planner.iterations=3000", "--set", "planner.time_limit=60", "--out", str(out))
     assert r.returncode == 0, r.stderr
     plan_out = json.loads((out / "result.json").read_text())["plan"]
     bicycle = navfw.create("robot", "bicycle")
@@ -181,14 +182,35 @@ def test_pose_paths_are_reproducible_by_seed():
 
 # ---------------------------------------------------------------------------- control planners
 
-CONTROL = {"control-rrt": 20000, "control-kpiece1": 20000, "control-est": 60000}
+CONTROL = {"control-rrt": 40000, "control-kpiece1": 40000, "control-est": 200000}
 #: A short drive on hw0: leave facing up the free corridor and stop near (2.45, -2.6).
 C_START, C_GOAL = Pose(2.45, -3.55, math.pi / 2), Pose(2.3, -2.7)
+
+
+def _in_fresh_process(function: str, *args) -> None:
+    """Run tests/test_se2_ompl.<function>(*args) in a new interpreter. OMPL 2.0.1's nanobind
+    binding can hand a control planner's states to Python with a stale wrapper type
+    ('SE2StateType') after a process has run many SE(2) plans (seen only in long pytest
+    processes); a navfw run plans in its own process, so the tests do too."""
+    import subprocess
+    import sys
+
+    from tests.cli_helpers import ROOT
+
+    code = f"from tests.test_se2_ompl import {function}; {function}(*{args!r})"
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
 
 
 @pytest.mark.parametrize("robot_name", ["unicycle", "bicycle", "diffdrive"])
 @pytest.mark.parametrize("name", sorted(CONTROL))
 def test_control_plan_replayed_open_loop_reaches_the_goal(name, robot_name):
+    _in_fresh_process("check_control_replay", name, robot_name)
+
+
+def check_control_replay(name, robot_name):
+    """Plan with `name` for the noise-free `robot_name`, replay the controls open loop."""
     world = navfw.create("world", "hw0")
     robot = navfw.create("robot", robot_name, noise=0.0)
     planner = navfw.create("planner", name, iterations=CONTROL[name], time_limit=60.0,
@@ -212,6 +234,10 @@ def test_control_plan_replayed_open_loop_reaches_the_goal(name, robot_name):
 
 
 def test_control_goal_heading_is_reached_within_tolerance():
+    _in_fresh_process("check_control_goal_heading")
+
+
+def check_control_goal_heading():
     world = navfw.create("world", "hw0")
     robot = navfw.create("robot", "unicycle", noise=0.0)
     goal = Pose(2.3, -2.7, math.pi)
@@ -226,6 +252,10 @@ def test_control_goal_heading_is_reached_within_tolerance():
 
 
 def test_control_plans_are_reproducible_by_seed():
+    _in_fresh_process("check_control_reproducible")
+
+
+def check_control_reproducible():
     world = navfw.create("world", "hw0")
 
     def once(seed):
@@ -242,10 +272,35 @@ def test_an_se2_plan_is_driven_and_replanned_in_interleave_mode(tmp_path):
 
     out = tmp_path / "o"
     r = run_cli("run", "--world", "hw0", "--robot", "unicycle", "--planner", "rrtconnect",
-                "--set", "planner.space=se2", "--set", "planner.iterations=3000",
+                "--set", "planner.space=se2", "--set", "planner.iterations=3000", "--set", "planner.time_limit=60",
                 "--controller", "pure-pursuit", "--mode", "interleave", "--perturb", "20:0.2,0",
                 "--out", str(out))
     assert r.returncode == 0, r.stderr
     result = json.loads((out / "result.json").read_text())
     assert result["status"] == "reached"
     assert result["replans"] >= 1          # the perturbation made it replan from a new pose
+
+
+def test_a_box_footprint_is_planned_for_at_every_row():
+    from navfw.footprint import Polygon
+
+    world = navfw.create("world", "hw0")
+    box = Polygon.box(0.3, 0.16)
+    planner = navfw.create("planner", "rrtconnect", space="reeds-shepp", turning_radius=R_MIN,
+                           iterations=3000, time_limit=60.0)
+    result = planner.plan_problem(Problem(world, START, GOAL, seed=1, footprint=box))
+    assert result.solved, result.message
+    step = result.stats.extra["readout_step"]
+    assert step <= box.smallest_dimension / 10 + 1e-12
+    assert not feasibility_defects(world, result.path, START, GOAL, step, R_MIN)
+    # the body, not only the reference point: points spread over the box at every row
+    grid = world.occupancy()
+    u, v = np.meshgrid(np.linspace(-0.15, 0.15, 7), np.linspace(-0.08, 0.08, 5))
+    body = np.column_stack([u.ravel(), v.ravel()])
+    for x, y, theta in result.path:
+        c, s = math.cos(theta), math.sin(theta)
+        pts = body @ np.array([[c, s], [-s, c]]) + (x, y)
+        ix = ((pts[:, 0] - grid.xmin) / grid.resolution).astype(int)
+        iy = ((pts[:, 1] - grid.ymin) / grid.resolution).astype(int)
+        inside = (ix >= 0) & (iy >= 0) & (ix < grid.nx) & (iy < grid.ny)
+        assert inside.all() and not grid.blocked[iy, ix].any(), (x, y, theta)
