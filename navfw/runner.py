@@ -102,8 +102,11 @@ class Pipeline:
         return d
 
 
-def build(config: RunConfig) -> Pipeline:
-    """Create and validate every plugin of a run (all bad input is reported before any work)."""
+def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
+    """Create and validate every plugin of a run (all bad input is reported before any work).
+
+    `world` is an already-built instance of `config.world` (the bench reuses one per process,
+    with its cached grids); it is used as it is for explicit start/goal queries."""
     if config.mode is not None and config.mode not in MODES:
         raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
     if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
@@ -121,7 +124,7 @@ def build(config: RunConfig) -> Pipeline:
                                   "give --start X,Y and --goal X,Y")
     elif case_name is not None:
         raise errors.BadInput("give either --case or --start/--goal, not both")
-    world = None
+    given_world, world = world, None
     if case_name is not None:
         cases = world_cls.cases
         if not cases:   # cases a world reads from its file (a scene's [[case]] tables)
@@ -140,7 +143,7 @@ def build(config: RunConfig) -> Pipeline:
             world_params = {**case.world_params, **world_params}
             world = None
     if world is None:
-        world = world_cls(**world_params)
+        world = given_world if given_world is not None and case_name is None else world_cls(**world_params)
     planner = registry.create("planner", config.planner.name, **config.planner.params)
     mode = config.mode or ("interleave" if config.controller is not None else "plan")
     if mode == "plan" and (config.controller is not None or config.estimator is not None):

@@ -62,7 +62,7 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
 def run_task(task: dict[str, Any]) -> RunRecord:
     """Run one task in this process and return its record (no isolation: call it in a child)."""
     from navfw.bench import metrics
-    from navfw.runner import Pipeline, PluginChoice, RunConfig, run_pipeline
+    from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
     from navfw.types import Problem
 
     world = cached_world(task["world"]["name"], task["world"]["params"])
@@ -80,18 +80,17 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         message = plan.message
         plans = [plan]
     else:
+        # The same build() as `navfw run` (validation, robot-aware planners), on this process's
+        # cached world; the query is the task's explicit start and goal.
         r, c = task["robot"], task["controller"]
-        robot = registry.create("robot", r["name"], **r["params"])
-        controller = registry.create("controller", c["name"], **c["params"])
-        estimator = registry.create("estimator", DEFAULT_PLUGINS["estimator"])
         config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                            planner=PluginChoice(p["name"], p["params"]),
                            robot=PluginChoice(r["name"], r["params"]),
                            controller=PluginChoice(c["name"], c["params"]),
-                           case=q.get("case"), start=start, goal=goal, mode=task["mode"],
-                           seed=int(task["seed"]))
-        pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal,
-                            task["mode"])
+                           estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
+                           start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]))
+        pipeline = build(config, world=world)
+        pipeline.planner.warm_up(world)   # a no-op for the kernels loaded above, outside timing
         result = run_pipeline(pipeline)
         plan = result.plan
         status = plan.status.value if not plan.solved else result.status
