@@ -240,7 +240,7 @@ class OmplPlanner(Planner):
                  budget: omplquery.Budget, problem: Problem) -> Plan:
         p = self.params
         pdef = query.pdef
-        read = spaces.reader(query.choice) if query.choice.oriented else None
+        read = spaces.reader(query.choice, query.si.getStateSpace()) if query.choice.oriented else None
         vertices, edges = readout.planner_graph(query.si, planner, read)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
@@ -264,7 +264,7 @@ class OmplPlanner(Planner):
         path = pdef.getSolutionPath()
         if query.choice.oriented:
             return self._oriented_plan(path, query, stats, drawing, problem, budget)
-        raw = readout.path_points(path)
+        raw = readout.path_points(path, query.si.getStateSpace())
         raw_cost = float(path.cost(query.objective).value())
         cost, points, used = raw_cost, raw, "raw"
         stats.extra["raw_cost"] = raw_cost
@@ -279,7 +279,7 @@ class OmplPlanner(Planner):
             # OMPL's vertex reduction is geometric; under a terrain objective it can make the
             # cost worse, and then the raw path is kept.
             if simplified_cost <= raw_cost:
-                points, cost, used = readout.path_points(simplified), simplified_cost, "simplified"
+                points, cost, used = readout.path_points(simplified, query.si.getStateSpace()), simplified_cost, "simplified"
         stats.extra["cost_used"] = used
         approximate = bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution()
         repaired = _repair_start(points, problem)
@@ -325,7 +325,7 @@ class OmplPlanner(Planner):
             if stats.extra["simplified_cost"] <= stats.extra["raw_cost"]:
                 chosen = simplified
         stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
-        rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice),
+        rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice, query.si.getStateSpace()),
                                 query.check_step,
                                 query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0)
         hit = _first_invalid_row(rows, problem)

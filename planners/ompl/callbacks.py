@@ -33,20 +33,22 @@ class Counters:
             self.stop()
 
 
-def validity_checker(problem: Problem, counters: Counters) -> Callable[[Any], bool]:
+def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callable[[Any], bool]:
     """state -> bool: the footprint at the state's position is collision-free.
 
     Returns a real Python bool (OMPL's nanobind binding rejects numpy.bool_). An exception
     in the world is recorded and the state reported invalid; the planner then stops and the
-    exception is raised after solve() returns, naming the world.
+    exception is raised after solve() returns, naming the world. Coordinates are read through
+    the space (navfw.planners.ompl.spaces.reader says why).
     """
     collision = problem.world.collision
     footprint = problem.planar_footprint
+    value = space.getValueAddressAtIndex
 
     def is_valid(state: Any) -> bool:
         try:   # everything inside: a Ctrl-C escaping into OMPL's threads would abort the process
             counters.states += 1
-            return collision(Pose(state[0], state[1]), footprint) is None
+            return collision(Pose(value(state, 0), value(state, 1)), footprint) is None
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
             return False
@@ -74,6 +76,7 @@ def motion_validator_class() -> type:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.motion_free
+            self.value = si.getStateSpace().getValueAddressAtIndex
             self.footprint = problem.planar_footprint
             self.counters = counters
 
@@ -84,7 +87,9 @@ def motion_validator_class() -> type:
             c = self.counters
             try:
                 c.motions += 1
-                return bool(self.motion_free(Pose(a[0], a[1]), Pose(b[0], b[1]), self.footprint))
+                v = self.value
+                return bool(self.motion_free(Pose(v(a, 0), v(a, 1)), Pose(v(b, 0), v(b, 1)),
+                                             self.footprint))
             except BaseException as exc:  # noqa: BLE001
                 c.record(exc)
                 return False
@@ -108,6 +113,7 @@ def terrain_objective_class() -> type:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.terrain = terrain
+            self.value = si.getStateSpace().getValueAddressAtIndex
             self.step = step
             self.batch = batch
             self.plain = plain
@@ -116,14 +122,17 @@ def terrain_objective_class() -> type:
             _LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
-            return ob.Cost(float(self.terrain((s[0], s[1]))))
+            v = self.value
+            return ob.Cost(float(self.terrain((v(s, 0), v(s, 1)))))
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
-            return ob.Cost(segment_terrain_cost(self.terrain, (a[0], a[1]), (b[0], b[1]), self.step,
-                                                self.batch, self.plain))
+            v = self.value
+            return ob.Cost(segment_terrain_cost(self.terrain, (v(a, 0), v(a, 1)), (v(b, 0), v(b, 1)),
+                                                self.step, self.batch, self.plain))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
-            return ob.Cost(math.hypot(b[0] - a[0], b[1] - a[1]))
+            v = self.value
+            return ob.Cost(math.hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
 
     return TerrainObjective
 

@@ -52,7 +52,7 @@ def build_query(problem: Problem, resolution: float | None,
     space = spaces.make_space(choice, world.bounds)
     si = ob.SpaceInformation(space)
     counters = Counters()
-    si.setStateValidityChecker(validity_checker(problem, counters))
+    si.setStateValidityChecker(validity_checker(problem, counters, space))
     step = resolution if resolution is not None else world.motion_resolution
     if world.has_exact_motion:
         si.setMotionValidator(motion_validator_class()(si, problem, counters))
@@ -98,7 +98,7 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     space = spaces.make_space(choice, world.bounds)
     si = ob.SpaceInformation(space)
     counters = Counters()
-    read = spaces.reader(choice)
+    read = spaces.reader(choice, space)
     si.setStateValidityChecker(pose_validity_checker(problem, counters, read))
     step = oriented_check_step(problem, resolution)
     # OMPL counts the resolution as a fraction of the space's extent, which for SE(2) includes
@@ -117,12 +117,12 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
         theta0 = start_heading
     for theta in spaces.headings(theta0):
         state = space.allocState()
-        spaces.write_state(choice, state, problem.start[0], problem.start[1], theta)
+        spaces.write_state(space, state, problem.start[0], problem.start[1], theta)
         pdef.addStartState(state)
     goal = ob.GoalStates(si)
     for theta in spaces.headings(problem.goal.theta):
         state = space.allocState()
-        spaces.write_state(choice, state, problem.goal[0], problem.goal[1], theta)
+        spaces.write_state(space, state, problem.goal[0], problem.goal[1], theta)
         goal.addState(state)
     goal.setThreshold(_goal_tolerance(world))
     pdef.setGoal(goal)

@@ -10,12 +10,14 @@ from navfw.planners.ompl.discovery import modules
 from navfw.planners.ompl.query import OmplQuery
 
 
-def path_points(path: Any) -> list[tuple[float, float]]:
-    """The states of an OMPL PathGeometric as (x, y) tuples."""
+def path_points(path: Any, space: Any) -> list[tuple[float, float]]:
+    """The states of an OMPL PathGeometric in `space` as (x, y) tuples (read through the space:
+    navfw.planners.ompl.spaces.reader says why)."""
+    value = space.getValueAddressAtIndex
     out = []
     for i in range(path.getStateCount()):
         s = path.getState(i)
-        out.append((float(s[0]), float(s[1])))
+        out.append((float(value(s, 0)), float(value(s, 1))))
     return out
 
 
@@ -51,10 +53,11 @@ def planner_graph(si: Any, planner: Any,
     src: list[int] = []
     dst: list[int] = []
     get_vertex, get_edges = data.getVertex, data.getEdges
+    value = si.getStateSpace().getValueAddressAtIndex
     for i in range(n):
         s = get_vertex(i).getState()
         if read is None:
-            coords += (s[0], s[1])
+            coords += (value(s, 0), value(s, 1))
         else:
             coords += read(s)[:2]
         out = get_edges(i)

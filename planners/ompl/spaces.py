@@ -96,16 +96,22 @@ def make_space(choice: SpaceChoice, bounds: Any) -> Any:
     return space
 
 
-def reader(choice: SpaceChoice) -> Callable[[Any], tuple[float, float, float]]:
-    """state -> (x, y, theta) for the space (theta 0.0 in R^2)."""
+def reader(choice: SpaceChoice, space: Any) -> Callable[[Any], tuple[float, float, float]]:
+    """state -> (x, y, theta) for the space (theta 0.0 in R^2).
+
+    The values are read through the space (`getValueAddressAtIndex`), never through the state's
+    Python wrapper type: the nanobind binding can hand a callback a stale wrapper of another
+    state type when OMPL reuses the memory of a state whose wrapper was leaked (seen after many
+    plans in one process: "'RealVectorStateType' object has no attribute 'getX'")."""
+    value = space.getValueAddressAtIndex
     if choice.oriented:
-        return lambda s: (s.getX(), s.getY(), s.getYaw())
-    return lambda s: (s[0], s[1], 0.0)
+        return lambda s: (value(s, 0), value(s, 1), value(s, 2))
+    return lambda s: (value(s, 0), value(s, 1), 0.0)
 
 
-def write_state(choice: SpaceChoice, state: Any, x: float, y: float, theta: float) -> None:
-    """Set an allocated state of the space to (x, y, theta)."""
-    if choice.oriented:
+def write_state(space: Any, state: Any, x: float, y: float, theta: float) -> None:
+    """Set a state just allocated from `space` to (x, y, theta) (theta ignored in R^2)."""
+    if space.getDimension() == 3:   # SE(2), Dubins, Reeds-Shepp
         state.setXY(x, y)
         state.setYaw(theta)
     else:
