@@ -163,8 +163,11 @@ CASES = [("hybrid-astar", "reeds-shepp", Disc(0.25)), ("hybrid-astar", "dubins",
 @pytest.mark.parametrize("name,space,footprint", CASES)
 def test_every_returned_path_is_kinematically_feasible(warehouse_world, name, space, footprint):
     import navfw
-    rng = np.random.default_rng(hash((name, space, footprint.describe())) % 2**32)
-    planner = navfw.create("planner", name, turning_radius=0.6, space=space, time_limit=20.0)
+    import zlib
+    rng = np.random.default_rng(zlib.crc32(f"{name} {space} {footprint.describe()}".encode()))
+    # An expansion budget, not a time one: the outcome does not depend on the machine's load.
+    planner = navfw.create("planner", name, turning_radius=0.6, space=space, time_limit=300.0,
+                           max_expansions=50_000)
     solved = 0
     for i in range(14):
         free = i % 5 == 4
