@@ -22,6 +22,7 @@ from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot,
 from navfw.kinds import DEFAULT_PLUGINS, KINDS
 from navfw.pose import Pose
 from navfw.noise import streams
+from navfw.pose import Pose
 from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
@@ -91,7 +92,8 @@ class Pipeline:
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
         waypoint_threshold, goal_threshold = thresholds(self)
-        d.update(case=c.case, start=list(self.start), goal=list(self.goal), mode=self.mode,
+        d.update(case=c.case, start=Pose.of(self.start).as_list(), goal=Pose.of(self.goal).as_list(),
+                 mode=self.mode,
                  seed=c.seed,
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
@@ -118,18 +120,26 @@ def build(config: RunConfig) -> Pipeline:
                                   "give --start X,Y and --goal X,Y")
     elif case_name is not None:
         raise errors.BadInput("give either --case or --start/--goal, not both")
+    world = None
     if case_name is not None:
-        if not world_cls.cases:
+        cases = world_cls.cases
+        if not cases:   # cases a world reads from its file (a scene's [[case]] tables)
+            world = world_cls(**world_params)
+            cases = getattr(world, "cases", None) or {}
+        if not cases:
             raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
                                      f"case {case_name!r}); give --start X,Y and --goal X,Y")
-        if case_name not in world_cls.cases:
+        if case_name not in cases:
             raise errors.UnknownCase(
                 f"world {config.world.name!r} has no case {case_name!r}"
-                f"{_suggest(case_name, world_cls.cases)} (cases: {', '.join(world_cls.cases)})")
-        case = world_cls.cases[case_name]
+                f"{_suggest(case_name, cases)} (cases: {', '.join(cases)})")
+        case = cases[case_name]
         start, goal = case.start, case.goal
-        world_params = {**case.world_params, **world_params}
-    world = world_cls(**world_params)
+        if case.world_params:
+            world_params = {**case.world_params, **world_params}
+            world = None
+    if world is None:
+        world = world_cls(**world_params)
     planner = registry.create("planner", config.planner.name, **config.planner.params)
     mode = config.mode or ("interleave" if config.controller is not None else "plan")
     if mode == "plan" and (config.controller is not None or config.estimator is not None):
@@ -141,13 +151,30 @@ def build(config: RunConfig) -> Pipeline:
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
         robot = registry.create("robot", rc.name, **rc.params)
+        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
+            planner.use_robot(robot)
     if mode != "plan":
         cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
         controller = registry.create("controller", cc.name, **cc.params)
         ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
         estimator = registry.create("estimator", ec.name, **ec.params)
+    planner = _with_robot_turning_radius(planner, robot, config.planner)
     config = replace(config, case=case_name)
+    start, goal = Pose.of(start), Pose.of(goal)
     return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+
+
+def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
+    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
+    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
+    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
+        return planner
+    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
+        return planner
+    if getattr(planner.params, "turning_radius", 0.0):
+        return planner
+    return registry.create("planner", choice.name,
+                           **{**choice.params, "turning_radius": robot.turning_radius})
 
 
 def run(config: RunConfig) -> RunResult:
@@ -207,6 +234,7 @@ class Simulation:
         self.max_steps = int(math.ceil(p.config.max_time / self.dt))
         self.stall_steps = max(1, int(math.ceil(p.config.stall_time / self.dt)))
         self.wp_threshold, self.goal_threshold = thresholds(p)
+        # A start pose's heading wins over the robot's `heading` parameter (its default).
         start = Pose.of(p.start)
         self.state = self.robot.initial_state(start.point, start.theta)
         self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
@@ -281,7 +309,7 @@ class Simulation:
         Returns True when the controller declared the waypoint passed instead (and the robot
         was not perturbed afterwards)."""
         threshold = self.goal_threshold if final else self.wp_threshold
-        target = Target((float(target_point[0]), float(target_point[1])), rest, final)
+        target = _target(target_point, rest, final, self.p.goal)
         tx, ty = target.point
         robot, controller, estimator = self.robot, self.controller, self.estimator
         noise_robot, noise_est = self.noise["robot"], self.noise["estimator"]
@@ -408,6 +436,28 @@ class Simulation:
         r.sim_time = self.t
         r.steps = self.steps
         r.goal_error = math.dist((self.state.x, self.state.y), Pose.of(self.p.goal).point)
+        r.final_heading = float(self.state.theta)
+        goal_theta = getattr(self.p.goal, "theta", None)
+        if goal_theta is not None:
+            from navfw.bench.kinematics import heading_error
+            r.heading_error = heading_error(self.state.theta, goal_theta)
+        from navfw.bench.kinematics import tracking_errors
+        r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
+                                                          if pl.solved])
+
+
+def _target(point: Any, rest: np.ndarray | None, final: bool, goal: Any) -> Target:
+    """The controller's target: (x, y) points in `path` as in 0.1, an SE(2) plan's rows in
+    `poses`, and the heading wanted at the point (the plan's, or the goal's on the final leg)."""
+    poses = None
+    heading = getattr(goal, "theta", None) if final else None
+    if rest is not None:
+        rest = np.asarray(rest, dtype=float)
+        if rest.ndim == 2 and rest.shape[1] == 3:
+            poses, rest = rest, rest[:, :2]
+    if not final and len(point) == 3:
+        heading = float(point[2])
+    return Target((float(point[0]), float(point[1])), rest, final, poses, heading)
 
 
 class _RunEnded(Exception):

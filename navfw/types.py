@@ -121,7 +121,7 @@ class Plan:
         """Euclidean length of the waypoint polyline."""
         if len(self.path) < 2:
             return 0.0
-        return float(np.sum(np.hypot(*np.diff(self.path[:, :2], axis=0).T)))  # SE(2) rows: [x, y, theta]
+        return float(np.sum(np.hypot(*np.diff(self.path[:, :2], axis=0).T)))
 
     def raise_for_status(self) -> "Plan":
         """Return self when solved; otherwise raise the typed error matching the status."""
@@ -180,6 +180,11 @@ class Target:
     point: Point
     path: np.ndarray | None = None
     final: bool = False
+    #: The rest of an SE(2) plan as rows [x, y, theta] (`path` keeps its (x, y) points, so
+    #: point-tracking controllers are unchanged); None for plans without headings.
+    poses: np.ndarray | None = None
+    #: The heading wanted at `point`: the plan's there, or the goal's on the final leg (None = any).
+    heading: float | None = None
 
 
 @dataclass

@@ -26,7 +26,9 @@ def saved_plan(d: dict[str, Any]):
     from navfw.types import Plan, PlanStatus
 
     cost = d.get("cost")
-    return Plan(PlanStatus(d["status"]), np.asarray(d.get("path") or [], dtype=float).reshape(-1, 2),
+    path = np.asarray(d.get("path") or [], dtype=float)
+    path = path if path.ndim == 2 and path.shape[1] in (2, 3) else path.reshape(-1, 2)
+    return Plan(PlanStatus(d["status"]), path,
                 cost if cost is not None else float("inf"), message=d.get("message", ""))
 
 
@@ -48,6 +50,7 @@ def main(args: argparse.Namespace) -> int:
     from navfw.viz.animation import options_from_args, title_of, view_of_saved
     from navfw.errors import BadInput
     from navfw.viz.plotting import plot_run
+    from navfw.viz.poses import footprint_of_inputs
     from navfw.results import load_result
 
     data = load_result(args.result)
@@ -65,15 +68,15 @@ def main(args: argparse.Namespace) -> int:
         robot = inputs.get("robot") or {}
         plan = saved_plan(data["plan"])
         replans = [saved_plan(p) for p in data.get("replan_plans", [])]
-        start, goal = (tuple(float(c) for c in inputs[k]) for k in ("start", "goal"))
-        if len(start) != 2 or len(goal) != 2:
-            raise ValueError("start and goal must be [x, y]")
+        from navfw.scenario import recorded_pose
+        start, goal = (recorded_pose(inputs[k]) for k in ("start", "goal"))
         footprint = float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise BadInput(f"{args.result}: malformed result.json ({type(exc).__name__}: {exc})") from None
     plot_run(world.drawing(), plan, start, goal,
              trajectory=trajectory if len(trajectory) > 1 else None, replans=replans,
-             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint)
+             title=title_of(inputs, data.get("status", "")), out=out, footprint=footprint,
+             robot_footprint=footprint_of_inputs(inputs) if inputs.get("robot") else None)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.viz.animation import animate
