@@ -4,7 +4,9 @@ It shares no code with the planners: between consecutive poses it rebuilds the u
 arc (or straight segment) leaving the first pose tangentially and ending at the second, insists
 the second pose's heading is that arc's end heading, that no pose turns on the spot, and that
 the curvature is at most 1 / r_min (+1e-6); it then walks every arc at steps of at most 1/10 of
-the footprint's smallest dimension and asks the world's own collision query at every step.
+the footprint's smallest dimension and asks the world's own collision query at every step, and
+asks the world's own motion query for the straight move between consecutive poses (what the
+conformance kit and path followers check: the dense poses joined by segments must be free too).
 """
 
 from __future__ import annotations
@@ -114,4 +116,19 @@ def check_se2_path(world, path: np.ndarray, footprint, turning_radius: float,
             if hit is not None:
                 problems.append(f"pose {i} + {u:.2f}: ({x:.4f}, {y:.4f}, {t:.4f}) hits {hit}")
                 return problems
+        contact = world_motion_contact(world, path[i], path[i + 1], footprint)
+        if contact is not None:
+            problems.append(f"segment {i} ({xa:.5f}, {ya:.5f}, {ta:.4f}) -> ({xb:.5f}, {yb:.5f}, "
+                            f"{tb:.4f}) is not free under the world's motion query: {contact}")
+            return problems
     return problems
+
+
+def world_motion_contact(world, a, b, footprint) -> str | None:
+    """The world's motion query between two poses (0.2 worlds; None for 0.1 ones)."""
+    names = list(inspect.signature(world.motion_contact).parameters)
+    if len(names) < 2 or names[1] == "radius":
+        return None
+    from navfw.pose import Pose
+    contact = world.motion_contact(Pose(*a), Pose(*b), footprint)
+    return None if contact is None else str(contact.obstacle)

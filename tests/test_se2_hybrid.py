@@ -254,3 +254,53 @@ def test_plans_on_an_fcl_world_through_its_occupancy_and_a_free_start_heading(na
     assert plan.path[0, 2] == pytest.approx(bearing)
     assert check_se2_path(world, plan.path, fp, 0.4, start=(*start, None),
                           goal=(*goal, goal.theta)) == []
+
+
+# ------------------------------------------- coarse worlds, exact goals, the turning radius
+
+@pytest.mark.parametrize("name", ["hybrid-astar", "lattice"])
+@pytest.mark.parametrize("footprint", [Disc(0.0), Disc(0.3), Polygon.box(0.8, 0.4)],
+                         ids=["point", "disc", "box"])
+def test_paths_on_a_coarse_world_are_free_under_its_motion_query_and_end_on_the_goal(
+        name, footprint):
+    """On a 0.5 m grid searched at 0.1 m, the chords between dense poses must not cut the
+    corners of the world's cells (the world's margin was lost when grown at 0.5 m)."""
+    import navfw
+    from navfw.testing.worlds import kit_world
+    world = kit_world("wall-gap")
+    for r_min in (0.4, 0.5, 0.9):
+        planner = navfw.create("planner", name, turning_radius=r_min)
+        for start, goal in (((2.25, 2.25, None), (7.75, 2.25, None)),
+                            ((2.25, 2.25, 0.0), (7.75, 2.25, -1.5708)),
+                            ((1.25, 8.25, -0.5), (8.75, 6.75, None))):
+            plan = planner.plan_problem(make_problem(world, Pose(*start), Pose(*goal), footprint))
+            assert plan.solved, (r_min, start, goal, plan.message)
+            assert check_se2_path(world, plan.path, footprint, r_min,
+                                  start=start, goal=goal) == [], (r_min, start, goal)
+            assert tuple(plan.path[-1, :2]) == goal[:2]
+
+
+def test_the_turning_radius_comes_from_the_parameter_then_the_robot_then_the_plan_only_default():
+    import navfw
+    from navfw.se2.planning import PLAN_ONLY_TURNING_RADIUS
+    from navfw.testing.worlds import kit_world
+    problem = make_problem(kit_world("open"), Pose(1.25, 1.25, 0.0), Pose(8.75, 8.75, 0.0),
+                           Disc(0.0))
+    bicycle = navfw.create("robot", "bicycle")
+    assert bicycle.turning_radius > 0
+    for name in ("hybrid-astar", "lattice"):
+        planner = navfw.create("planner", name)
+        assert planner.turning_radius(problem) == PLAN_ONLY_TURNING_RADIUS
+        assert planner.plan_problem(problem).stats.extra["turning_radius"] == PLAN_ONLY_TURNING_RADIUS
+        planner.use_robot(bicycle)
+        assert planner.turning_radius(problem) == bicycle.turning_radius
+        plan = planner.plan_problem(problem)
+        assert plan.solved and plan.stats.extra["turning_radius"] == bicycle.turning_radius
+        given = navfw.create("planner", name, turning_radius=0.7)
+        given.use_robot(bicycle)
+        assert given.turning_radius(problem) == 0.7
+        spinner = navfw.create("planner", name)
+        spinner.use_robot(navfw.create("robot", "unicycle"))
+        spinner.warm_up(problem.world)        # the warm-up does not refuse; the plan does
+        with pytest.raises(errors.BadInput, match="turns on the spot.*turning_radius"):
+            spinner.plan_problem(problem)

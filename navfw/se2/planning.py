@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from navfw import errors
 from navfw.footprint import Disc, Polygon
 from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
@@ -22,14 +23,17 @@ from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 
 SPACES = ("reeds-shepp", "dubins")
-#: Turning radius used when neither the parameter nor the robot gives one (turns on the spot).
-FALLBACK_TURNING_RADIUS = 0.5
+#: Turning radius of a plan-only call that names no robot and no `turning_radius` (documented
+#: in docs/se2.md; a robot that is known and turns on the spot is refused instead).
+PLAN_ONLY_TURNING_RADIUS = 0.5
+#: How far (m) a dense path's last pose may lie from the goal before the plan is not `solved`.
+GOAL_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
 class SE2GridParams(PlannerParams):
-    turning_radius: float = param(0.0, "minimum turning radius in metres (0 = the robot's; "
-                                  f"{FALLBACK_TURNING_RADIUS:g} m for a robot that turns on the spot)",
+    turning_radius: float = param(0.0, "minimum turning radius in metres (0 = the run's robot's; "
+                                  f"{PLAN_ONLY_TURNING_RADIUS:g} m when no robot is given)",
                                   low=0.0)
     space: str = param("reeds-shepp", "reeds-shepp: forward and reverse motion; dubins: forward "
                        "only", choices=SPACES)
@@ -99,10 +103,39 @@ def problem_footprint(problem: Problem):
     return footprint if footprint is not None else Disc(float(problem.radius))
 
 
-def native_cells(world: Any, resolution: float) -> bool:
-    """Whether the world's radius-0 occupancy at `resolution` is its exact obstacle cells."""
+def footprint_cells(world: Any, resolution: float, disc: Disc):
+    """The cells a disc robot's reference point must avoid at `resolution`, as the world itself
+    decides. On a GridWorld: its own grid for the disc, resampled conservatively (a cell is
+    blocked when it overlaps a blocked world cell), with cells reaching past the bounds blocked
+    too. Elsewhere: the world's occupancy (rasterised at cell centres)."""
+    from navfw.grid import OccupancyGrid
     from navfw.grid.world import GridWorld
-    return isinstance(world, GridWorld) and abs(world.default_resolution - resolution) < 1e-12
+    grid = world_occupancy(world, resolution, disc.radius)
+    if not isinstance(world, GridWorld):
+        return grid
+    b = world.bounds
+    xs = grid.xmin + np.arange(1, grid.nx + 1) * grid.resolution
+    ys = grid.ymin + np.arange(1, grid.ny + 1) * grid.resolution
+    beyond = (xs > b.xmax + 1e-9)[None, :] | (ys > b.ymax + 1e-9)[:, None]
+    if not beyond.any():
+        return grid
+    return OccupancyGrid(grid.blocked | beyond, grid.xmin, grid.ymin, grid.resolution, grid.cost)
+
+
+def disc_grid(world: Any, resolution: float, radius: float, margin: float):
+    """A grid at `resolution` whose free cells keep a disc of `radius` at any point within
+    `margin` of the cell's centre free under the world's own queries.
+
+    On a GridWorld the world's cells for the disc are resampled and then grown by the margin at
+    the planner's resolution: growing the world's coarse cells by a sub-cell margin would be a
+    no-op (a world cell is marked only when its centre is that close), which let the chord
+    between two sub-steps cut an obstacle's corner. Elsewhere the world's occupancy for the
+    disc grown by the margin (free at a cell centre = free within the margin of it).
+    """
+    from navfw.grid.world import GridWorld
+    if isinstance(world, GridWorld):
+        return footprint_cells(world, resolution, Disc(radius)).inflated(margin)
+    return world_occupancy(world, resolution, radius + margin)
 
 
 class SE2GridPlanner(Planner):
@@ -115,11 +148,38 @@ class SE2GridPlanner(Planner):
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
         self._cache: dict = {}
+        self._world_cache: dict = {}
+        self._cached_world: Any = None
+        self.robot: Any = None
+
+    def use_robot(self, robot: Any) -> None:
+        """The run's robot (the runner hands it over, as to the OMPL SE(2) planners): its
+        turning radius serves when the `turning_radius` parameter is 0."""
+        self.robot = robot
 
     # -- inputs -------------------------------------------------------------------------------
     def turning_radius(self, problem: Problem) -> float:
-        r = self.params.turning_radius or float(getattr(problem, "turning_radius", 0.0) or 0.0)
-        return r if r > 0 else FALLBACK_TURNING_RADIUS
+        """The parameter, else the run's robot's (one line, BadInput, when that robot turns on
+        the spot), else PLAN_ONLY_TURNING_RADIUS for a plan-only call with no robot."""
+        if self.params.turning_radius > 0:
+            return float(self.params.turning_radius)
+        if self.robot is not None:
+            robot_radius = float(getattr(self.robot, "turning_radius", 0.0) or 0.0)
+            if robot_radius > 0:
+                return robot_radius
+            name = getattr(self.robot, "name", "") or type(self.robot).__name__
+            raise errors.BadInput(f"{self.label()}: the robot {name!r} turns on the spot, so it "
+                                  "gives no turning radius; set planner.turning_radius=R (metres) "
+                                  "or use --robot bicycle")
+        return PLAN_ONLY_TURNING_RADIUS
+
+    def world_cache(self, world: Any) -> dict:
+        """Grids and masks of `world`: kept for the last world only and keyed by the object
+        itself (an id() key could be reused by a new world after the old one is freed)."""
+        if self._cached_world is not world:
+            self._cached_world = world
+            self._world_cache = {}
+        return self._world_cache
 
     def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
@@ -132,18 +192,19 @@ class SE2GridPlanner(Planner):
         raise NotImplementedError
 
     def collision_model(self, problem: Problem, resolution: float, fine: int) -> CollisionModel:
-        """Masks per heading bin; for a disc one offset on the world's grid grown by the slack."""
+        """Masks per heading bin; for a disc one offset on a grid that blocks every cell closer
+        than the check margin to a cell the world blocks for the disc."""
         footprint = problem_footprint(problem)
         step = resolution / 2.0
-        key = ("collision", id(problem.world), resolution, footprint, fine)
-        cached = self._cache.get(key)
+        cache = self.world_cache(problem.world)
+        key = ("collision", resolution, footprint, fine)
+        cached = cache.get(key)
         if cached is not None:
             return cached
-        # The reference point may be anywhere in its cell and half a sub-step beyond it.
+        world = problem.world
         if isinstance(footprint, Polygon):
             from navfw.se2.cells import polygon_masks
-            base = 0.0 if native_cells(problem.world, resolution) else resolution * math.sqrt(0.5)
-            grid = world_occupancy(problem.world, resolution, base)
+            grid = footprint_cells(world, resolution, Disc(0.0))
             # Headings between two sub-steps are within half a step's turn of one of them; when
             # the fine heading bins are not the masks' own, rounding a fine bin to a mask bin
             # adds up to half a fine bin.
@@ -155,14 +216,16 @@ class SE2GridPlanner(Planner):
             mask_of_fine = np.round(np.arange(fine) * self.mask_bins / fine).astype(np.int64) \
                 % self.mask_bins
         else:
-            grow = footprint.radius + resolution * math.sqrt(0.5) + step / 2.0
-            grid = world_occupancy(problem.world, resolution, grow)
+            # The reference point may be anywhere in its cell (half a diagonal from the centre)
+            # and the straight chord between two sub-steps half a step from one of them.
+            margin = resolution * math.sqrt(0.5) + step / 2.0 + 2.0 * GOAL_TOLERANCE
+            grid = disc_grid(world, resolution, footprint.radius, margin)
             offsets = np.zeros((1, 2), dtype=np.int64)
             starts = np.array([0, 1], dtype=np.int64)
             mask_of_fine = np.zeros(fine, dtype=np.int64)
         model = CollisionModel(np.ascontiguousarray(grid.blocked), grid.xmin, grid.ymin,
                                grid.resolution, offsets, starts, mask_of_fine, fine, step)
-        self._cache[key] = model
+        cache[key] = model
         return model
 
     def holonomic(self, problem: Problem, resolution: float, goal: tuple[float, float]):
@@ -171,8 +234,9 @@ class SE2GridPlanner(Planner):
         from navfw.se2.kernel import dijkstra_from
         footprint = problem_footprint(problem)
         factor = max(1, int(round(self.params.heuristic_resolution / resolution)))
-        key = ("coarse", id(problem.world), resolution, footprint, factor)
-        coarse = self._cache.get(key)
+        cache = self.world_cache(problem.world)
+        key = ("coarse", resolution, footprint, factor)
+        coarse = cache.get(key)
         if coarse is None:
             grid = world_occupancy(problem.world, resolution, footprint.inscribed_radius)
             b = grid.blocked
@@ -181,7 +245,7 @@ class SE2GridPlanner(Planner):
             padded[:b.shape[0], :b.shape[1]] = b
             coarse = (padded.reshape(ny, factor, nx, factor).all(axis=(1, 3)), grid.xmin, grid.ymin,
                       resolution * factor)
-            self._cache[key] = coarse
+            cache[key] = coarse
         blocked, xmin, ymin, cres = coarse
         gx = min(max(int((goal[0] - xmin) // cres), 0), blocked.shape[1] - 1)
         gy = min(max(int((goal[1] - ymin) // cres), 0), blocked.shape[0] - 1)
@@ -200,13 +264,15 @@ class SE2GridPlanner(Planner):
                 return GridLayers(grid, grid)
 
         scratch = _Empty()
-        saved = self._cache
-        self._cache = {}
+        # The compiled code is the same for any radius: a robot that would be refused (it turns
+        # on the spot) is refused by the plan, not by its warm-up; the real world's grids stay.
+        saved = self._cache, self._world_cache, self._cached_world, self.robot
+        self._cache, self.robot = {}, None
         try:
             for goal in (Pose(3.0, 3.0, 1.0), Pose(3.0, 3.0)):
                 self.solve(Problem(scratch, Pose(1.0, 1.0, 0.0), goal, 0.0, 0))
         finally:
-            self._cache = saved
+            self._cache, self._world_cache, self._cached_world, self.robot = saved
 
     # -- the search ---------------------------------------------------------------------------
     def solve(self, problem: Problem) -> Plan:
@@ -244,15 +310,27 @@ class SE2GridPlanner(Planner):
                        "expansion budget", kernel.FULL: "the search ran out of node storage"}[status]
             kind = PlanStatus.NO_PATH if status == kernel.NO_PATH else PlanStatus.TIMEOUT
             return Plan(kind, np.empty((0, 3)), math.inf, stats, drawing, message)
-        path_pieces = self.dense_path(start, goal, goal_headings, chain, nprim, ng, nx_, ny_, nt_,
-                                      shot_steer, shot_len, prims, model, radius, space)
-        path = np.concatenate([piece for piece in path_pieces if len(piece)])
+        path = None
+        for shortcut in ((True, False) if p.shortcut else (False,)):
+            pieces = self.dense_path(start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len,
+                                     prims, model, radius, space, shortcut)
+            path = np.concatenate([piece for piece in pieces if len(piece)])
+            miss = math.hypot(path[-1, 0] - goal[0], path[-1, 1] - goal[1])
+            if miss <= GOAL_TOLERANCE:
+                break
         path[:, 2] = [wrap_angle(t) for t in path[:, 2]]
+        if miss > GOAL_TOLERANCE:
+            # Not expected (every curve ends on its target pose); never reported as solved.
+            return Plan(PlanStatus.APPROXIMATE, path, math.inf, stats, drawing,
+                        f"the dense path ends {miss:.3g} m from the goal (at ({path[-1, 0]:g}, "
+                        f"{path[-1, 1]:g}))")
+        path[-1, :2] = goal      # rounding only (<= GOAL_TOLERANCE): the path ends on the goal
         if goal_theta is not None and p.goal_heading_tolerance == 0.0:
             path[-1, 2] = goal_theta
         cost = float(np.sum(np.hypot(*np.diff(path[:, :2], axis=0).T)))  # metres driven
         stats.time_s = time.perf_counter() - started
         stats.extra["direction_changes"] = direction_changes(path)
+        stats.extra["turning_radius"] = radius
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
 
     def refuse_endpoints(self, model: CollisionModel, start, goal, goal_headings, free_heading,
@@ -294,8 +372,8 @@ class SE2GridPlanner(Planner):
                 return out
             capacity *= 8
 
-    def dense_path(self, start, goal, goal_headings, chain, nprim, ng, nx_, ny_, nt_, shot_steer,
-                   shot_len, prims, model, radius, space) -> list[np.ndarray]:
+    def dense_path(self, start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len, prims,
+                   model, radius, space, shortcut: bool) -> list[np.ndarray]:
         """The solved path sampled every sub-step: each node's primitive from its parent, then
         the analytic shot; with `shortcut`, runs of poses replaced by cheaper free curves."""
         from navfw.se2 import kernel
@@ -313,7 +391,7 @@ class SE2GridPlanner(Planner):
         xs[0], ys[0], ts[0] = start
         n = len(xs)
         jump = np.full(n, -1, dtype=np.int64)
-        if p.shortcut and n > 2:
+        if shortcut and n > 2:
             jump, cut_steer, cut_len = kernel.shortcut(
                 xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
                 model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
