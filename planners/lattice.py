@@ -138,8 +138,9 @@ def to_tables(primitives: PrimitiveSet) -> Primitives:
 
 @dataclass(frozen=True)
 class LatticeParams(SE2GridParams):
-    primitives_file: str = param("", "JSON primitive set to load (empty = generate for the "
-                                 "robot's turning radius; see navfw.planners.lattice.save)")
+    primitives_file: str | None = param(None, "JSON primitive set to load (none = generate for "
+                                        "the turning radius; see navfw.planners.lattice.save)",
+                                        type=str)
     turns: int = param(2, "generated primitives turn by 1..turns lattice headings each way",
                        low=1, high=4)
 
