@@ -49,6 +49,7 @@ def random_free_pose(world, footprint, rng, free_heading=False):
 @pytest.mark.parametrize("space", ["reeds-shepp", "dubins"])
 def test_curve_lengths_match_ompl_and_paths_end_at_the_goal(space):
     ob = pytest.importorskip("ompl.base")
+    from navfw.planners.ompl.spaces import alloc_state
     from navfw.se2 import curves
     rng = np.random.default_rng(7)
     steer, lengths = np.zeros(5, dtype=np.int64), np.zeros(5)
@@ -58,7 +59,7 @@ def test_curve_lengths_match_ompl_and_paths_end_at_the_goal(space):
         if r not in spaces:
             spaces[r] = ob.ReedsSheppStateSpace(r) if space == "reeds-shepp" else ob.DubinsStateSpace(r)
         ss = spaces[r]
-        a, b = ss.allocState(), ss.allocState()
+        a, b = alloc_state(ss), alloc_state(ss)   # a fresh wrapper of the right type
         p = rng.uniform(-6, 6, 4) * (0.05 if i % 10 == 0 else 1.0)    # some very close pairs
         t0, t1 = rng.uniform(-math.pi, math.pi, 2)
         a.setXY(p[0], p[1]); a.setYaw(t0)

@@ -150,8 +150,11 @@ def _quiet_dask_logs() -> None:
     import logging
 
     level = logging.getLogger().getEffectiveLevel()
-    if level > logging.INFO:       # without -v/--debug: Dask's warnings about cancelled tasks
-        level = logging.ERROR      # and closed comms (an interrupt, a shutdown) are noise
+    if level > logging.INFO:       # without -v/--debug: Dask's warnings and errors about
+        # cancelled tasks, lost workers and closed comms (an interrupt, a shutdown) are noise:
+        # a run that fails is recorded as a crash in runs.jsonl and counted in the summary.
+        # (At ERROR, the scheduler's shutdown traces still reached Ctrl-C's output 1 time in 5.)
+        level = logging.CRITICAL
         logging.getLogger("tornado.application").setLevel(logging.CRITICAL)
     logging.getLogger("distributed").setLevel(level)
     # Worker processes read their logging level from the environment when they import Dask.

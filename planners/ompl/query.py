@@ -62,7 +62,7 @@ def build_query(problem: Problem, resolution: float | None,
         motion_check = "discretised"
     si.setup()
     pdef = ob.ProblemDefinition(si)
-    start, goal = space.allocState(), space.allocState()
+    start, goal = spaces.alloc_state(space), spaces.alloc_state(space)
     start[0], start[1] = problem.start
     goal[0], goal[1] = problem.goal
     pdef.setStartAndGoalStates(start, goal, _goal_tolerance(world))
@@ -116,12 +116,12 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     if theta0 is None:
         theta0 = start_heading
     for theta in spaces.headings(theta0):
-        state = space.allocState()
+        state = spaces.alloc_state(space)
         spaces.write_state(space, state, problem.start[0], problem.start[1], theta)
         pdef.addStartState(state)
     goal = ob.GoalStates(si)
     for theta in spaces.headings(problem.goal.theta):
-        state = space.allocState()
+        state = spaces.alloc_state(space)
         spaces.write_state(space, state, problem.goal[0], problem.goal[1], theta)
         goal.addState(state)
     goal.setThreshold(_goal_tolerance(world))

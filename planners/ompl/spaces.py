@@ -109,6 +109,25 @@ def reader(choice: SpaceChoice, space: Any) -> Callable[[Any], tuple[float, floa
     return lambda s: (value(s, 0), value(s, 1), 0.0)
 
 
+#: States whose Python wrapper came back of the wrong type, kept so their memory is not reused.
+_MISWRAPPED: list[Any] = []
+
+
+def alloc_state(space: Any) -> Any:
+    """A new state of `space` whose Python wrapper has the space's state type.
+
+    The nanobind binding may wrap a fresh state in a stale wrapper of another type (see
+    `reader`); such a state is set aside (never freed, so its address is not handed out
+    again) and another one allocated."""
+    oriented = space.getDimension() == 3      # SE(2), Dubins, Reeds-Shepp (make_space's spaces)
+    for _ in range(16):
+        state = space.allocState()
+        if hasattr(state, "setXY") == oriented:
+            return state
+        _MISWRAPPED.append(state)
+    raise RuntimeError("the OMPL binding keeps returning states of the wrong type")
+
+
 def write_state(space: Any, state: Any, x: float, y: float, theta: float) -> None:
     """Set a state just allocated from `space` to (x, y, theta) (theta ignored in R^2)."""
     if space.getDimension() == 3:   # SE(2), Dubins, Reeds-Shepp
