@@ -22,7 +22,7 @@ def pack(a: Any, dtype: str | None = None) -> dict[str, Any]:
     name = arr.dtype.name
     if name not in DTYPES:
         raise ValueError(f"cannot pack arrays of dtype {name}")
-    data = base64.b64encode(zlib.compress(arr.tobytes(), 6)).decode("ascii")
+    data = base64.b64encode(zlib.compress(arr.tobytes(), 1)).decode("ascii")   # level 1: 4x faster than 6 on large grids, a few % larger
     return {"dtype": name, "shape": list(arr.shape), "zlib_base64": data}
 
 

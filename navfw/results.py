@@ -136,11 +136,13 @@ class RunResult:
         }
         return d
 
-    def save(self, path: str | Path) -> Path:
-        """Write result.json (atomically: a partial file never replaces a good one)."""
+    def save(self, path: str | Path, data: dict[str, Any] | None = None) -> Path:
+        """Write result.json (atomically: a partial file never replaces a good one); `data` is
+        this result's `to_dict()` when the caller has it already (it packs large drawings)."""
         from navfw.files import write_text_atomic
 
-        return write_text_atomic(path, json.dumps(self.to_dict(), indent=1, allow_nan=False), "result")
+        data = self.to_dict() if data is None else data
+        return write_text_atomic(path, json.dumps(data, indent=1, allow_nan=False), "result")
 
     def summary_lines(self) -> list[str]:
         """The console summary."""

@@ -299,10 +299,12 @@ def _write(result: Any, out: Path | None) -> list[str]:
     if out is None:
         return []
     out.mkdir(parents=True, exist_ok=True)
-    result.save(out / "result.json")
-    from navfw.viz.plotting import plot_result
+    data = result.to_dict()      # once: the file and the picture are drawn from the same form
+    result.save(out / "result.json", data)
+    from navfw.viz.plotting import plot_view
+    from navfw.viz.view import view_of
 
-    plot_result(result, out / "plot.png")
+    plot_view(view_of(data), out / "plot.png")
     return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
 
 
