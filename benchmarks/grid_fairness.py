@@ -19,10 +19,14 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))   # tests.oracles (the scipy oracle) from a checkout
 
 from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.dstar import DStarLiteCore
