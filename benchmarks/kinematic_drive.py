@@ -26,7 +26,7 @@ from typing import Any
 POSITION_TOLERANCE = 0.1     # m
 HEADING_TOLERANCE = 0.15     # rad
 #: Controllers tried in order when --controller is not given: SE(2) trackers first.
-CONTROLLER_PREFERENCE = ("rpp", "regulated-pure-pursuit", "stanley", "pure-pursuit-heading",
+CONTROLLER_PREFERENCE = ("pose-pursuit", "stanley", "rpp", "regulated-pure-pursuit", "stanley", "pure-pursuit-heading",
                          "pure-pursuit")
 
 
@@ -67,7 +67,7 @@ def parse_sets(items: list[str]) -> dict[str, dict[str, Any]]:
 
 def drive(problem: Problem, planner: str, planner_params: dict[str, Any], controller: str,
           controller_params: dict[str, Any], robot_params: dict[str, Any], seed: int,
-          goal_threshold: float) -> dict[str, Any]:
+          goal_threshold: float, waypoint_threshold: float | None = None) -> dict[str, Any]:
     """One driven run; its plan's kinematic numbers and its final errors."""
     from navfw.bench import kinematics
     from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
@@ -77,7 +77,8 @@ def drive(problem: Problem, planner: str, planner_params: dict[str, Any], contro
                        robot=PluginChoice("bicycle", dict(robot_params)),
                        controller=PluginChoice(controller, dict(controller_params)),
                        start=problem.start, goal=problem.goal, mode="follow", seed=seed,
-                       goal_threshold=goal_threshold, max_time=600.0)
+                       goal_threshold=goal_threshold, waypoint_threshold=waypoint_threshold,
+                       max_time=600.0)
     pipeline = build(config)
     started = time.perf_counter()
     result = run_pipeline(pipeline)
@@ -105,6 +106,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--goal-threshold", type=float, default=0.05,
                     help="the runner's reach distance for the goal, m (default 0.05)")
+    ap.add_argument("--waypoint-threshold", type=float, default=None,
+                    help="the runner's reach distance for waypoints, m (default: the goal threshold; "
+                    "the plan's last pose is a waypoint too, so the world's own, e.g. hw0 coarse's "
+                    "0.08 m, would end the run that far short of the goal)")
     ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KIND.KEY=VALUE",
                     help="planner./controller./robot. parameters of the first planner's runs")
     args = ap.parse_args(argv)
@@ -121,7 +126,8 @@ def main(argv: list[str] | None = None) -> int:
         runs.append((args.reference, {}, args.reference_controller, {}))
     print(f"bicycle (noise {registry.create('robot', 'bicycle', **sets['robot']).params.noise:g}), "
           f"{args.seeds} seeds per problem, pass = within {POSITION_TOLERANCE} m and "
-          f"{HEADING_TOLERANCE} rad of the goal pose; goal threshold {args.goal_threshold} m")
+          f"{HEADING_TOLERANCE} rad of the goal pose; goal threshold {args.goal_threshold} m, waypoint "
+          f"threshold {args.waypoint_threshold if args.waypoint_threshold is not None else args.goal_threshold} m")
     totals = {}
     for planner, pparams, ctrl, cparams in runs:
         print(f"\n{planner} {pparams or ''} driven by {ctrl} {cparams or ''}".rstrip())
@@ -131,8 +137,9 @@ def main(argv: list[str] | None = None) -> int:
         print("-" * len(head))
         passed = total = 0
         for problem in problems():
+            wp = args.waypoint_threshold if args.waypoint_threshold is not None else args.goal_threshold
             rows = [drive(problem, planner, pparams, ctrl, cparams, sets["robot"], seed,
-                          args.goal_threshold) for seed in range(args.seeds)]
+                          args.goal_threshold, wp) for seed in range(args.seeds)]
             ok = sum(r["passed"] for r in rows)
             passed, total = passed + ok, total + len(rows)
             first = rows[0]

@@ -1,0 +1,175 @@
+"""What the SE(2) path trackers share: run switching at cusps, speed, and the final approach.
+
+A tracker follows the route's current run (forwards or backwards as the plan drives it),
+switches to the next run once within `cusp_tolerance` of a cusp, and slows to a stop at cusps
+and the goal. The final approach tracks the goal line (the run's extension along the goal
+heading); when the robot is about to arrive with its heading more than
+`goal_heading_tolerance` off, it backs up along the path by `backoff` and approaches again
+(at most `realign_attempts` times, and only if the robot has been seen to reverse or never
+refused to). Subclasses give the steering: a curvature in the frame of travel.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import abstractmethod
+
+from dataclasses import dataclass
+
+from navfw.interfaces import Controller
+from navfw.params import param
+from navfw.types import Command, RobotState, Target
+from navfw.controllers.se2_route import Projection, RouteMemory, Run, wrap
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """The parameters every SE(2) tracker has."""
+
+    speed: float = param(0.3, "cruise speed in m/s on straight path", low=1e-6, high=100.0)
+    curvature_slowdown: float = param(0.5, "speed = speed / (1 + curvature_slowdown * |curvature|), "
+                                      "in metres (0 = no slowdown in turns)", low=0.0, high=1000.0)
+    stop_gain: float = param(1.0, "speed <= stop_gain * distance left to the next cusp or the goal "
+                             "(1/s)", low=1e-6, high=1000.0)
+    cusp_tolerance: float = param(0.03, "the robot switches direction once this close (m, along the "
+                                  "path) to a cusp", low=1e-4, high=10.0)
+    goal_heading_tolerance: float = param(0.1, "arriving with the heading more than this off the "
+                                          "goal's (rad), the robot backs up and approaches again",
+                                          low=1e-4, high=math.pi)
+    goal_offset_tolerance: float = param(0.03, "likewise for the distance off the goal line (m)",
+                                         low=1e-4, high=10.0)
+    realign_distance: float = param(0.06, "how far before the goal (m, along the path) the arrival "
+                                    "is judged", low=0.0, high=10.0)
+    backoff: float = param(0.4, "how far (m) the robot backs up along the path to realign",
+                           low=1e-3, high=100.0)
+    realign_attempts: int = param(2, "how many times it may back up to realign (0 = never)",
+                                  low=0, high=100)
+    creep: float = param(0.03, "minimum speed (m/s) while backing up and on the final approach (capped "
+                         "so a step never passes the goal)", low=0.0, high=10.0)
+
+
+#: Along-path distance (m) to the plan's end at which its last pose counts as passed.
+_AT_END = 2e-3
+#: Commands of v < 0 the robot may ignore (keep v >= 0) before it counts as forward-only.
+_REFUSALS = 3
+
+
+class SE2Tracker(Controller):
+    """Base of the pose-path trackers (not registered itself)."""
+
+    def __init__(self, **params) -> None:
+        super().__init__(**params)
+        self.reset()
+
+    def extension(self) -> float:
+        """How far each run's virtual extension reaches past its end (m)."""
+        return 2.0 * self.reach() + 1.0
+
+    def reach(self) -> float:
+        """How far ahead the steering looks at most (m)."""
+        return 1.0
+
+    def reset(self) -> None:
+        self.route = RouteMemory(self.extension())
+        self._backing = False
+        self._attempts = 0
+        self._refusals = 0
+        self._can_reverse = True
+        self._last_v = 0.0
+
+    def passed(self, state: RobotState, target: Target) -> bool:
+        """A waypoint is passed once the robot, near the route, projects beyond it: the route
+        knows where the robot is, waypoints are only the runner's bookkeeping."""
+        if target.final or target.path is None or not len(target.path):
+            return False
+        route = self.route
+        route.update(state, target)
+        if route.rows is None or not route.runs:
+            return False
+        if len(target.path) == 1:
+            # The plan's last pose: done when the robot stopped on the end of the route (the
+            # final leg then checks the goal threshold).
+            run = route.runs[route.run]
+            return (run.final and not self._backing and run.s_end
+                    - run.project(state.x, state.y, route.index, 1.0).s <= _AT_END)
+        # The waypoint is the first row of the rest of the plan: its index in the route.
+        k = len(route.rows) - len(target.path)
+        return self._progress_vertex() >= k
+
+    def _progress_vertex(self) -> int:
+        """The route row the robot has last passed (its run's start plus its segment)."""
+        start = sum(len(r.points) - 2 for r in self.route.runs[:self.route.run])
+        return start + self.route.index
+
+    def command(self, state: RobotState, target: Target, dt: float) -> Command:
+        route = self.route
+        if route.update(state, target):
+            self._backing, self._attempts = False, 0
+        if not route.runs:
+            return Command(0.0, 0.0)
+        p = self.params
+        window = 3.0 * self.reach() + 0.5
+        while True:
+            run = route.runs[route.run]
+            # Backing up to realign moves the robot back along the run: search behind it too.
+            back = p.backoff + 0.5 if self._backing else 0.0
+            start = run.index_before(route.index, back) if back else route.index
+            proj = run.project(state.x, state.y, start, window + back)
+            route.index = proj.index
+            remaining = run.s_end - proj.s
+            if run.final or remaining >= p.cusp_tolerance:
+                break
+            route.run, route.index = route.run + 1, 0
+        self._note_reversing(state)
+        along = 1                      # +1: along the run as planned, -1: back along it
+        if run.final:
+            along, remaining = self._final_approach(state, run, proj, remaining)
+        direction = run.direction * along
+        travel = state.theta + (0.0 if direction > 0 else math.pi)
+        curvature = self.curvature(state, run, proj, along, travel)
+        if not math.isfinite(curvature):
+            curvature = 0.0
+        speed = min(p.speed / (1.0 + p.curvature_slowdown * abs(curvature)),
+                    p.stop_gain * max(remaining, 0.0) + (p.creep if self._backing else 0.0))
+        if run.final and along > 0 and dt > 0.0:
+            # Creep onto the goal rather than crawl towards it, but never past it within a step.
+            speed = min(max(speed, p.creep), max(remaining, 0.0) / dt)
+        v = direction * max(speed, 0.0)
+        self._last_v = v
+        return Command(v, abs(v) * curvature)
+
+    def _final_approach(self, state: RobotState, run: Run, proj: Projection,
+                        remaining: float) -> tuple[int, float]:
+        """(+1 or -1 along the run, distance to stop) on the last run, backing up to realign."""
+        p = self.params
+        goal_travel = run.travel[-1]
+        travel = state.theta + (0.0 if run.direction > 0 else math.pi)
+        off = abs(wrap(travel - goal_travel))
+        # Off the goal line when arriving: a car cannot close a sideways gap at the goal either.
+        misaligned = off > p.goal_heading_tolerance or proj.distance > p.goal_offset_tolerance
+        if self._backing:
+            if remaining >= p.backoff or not self._can_reverse:
+                self._backing = False
+            else:
+                return -1, p.backoff - remaining
+        if remaining < 0.0 and self._can_reverse:
+            return -1, -remaining      # overshot the goal along its line: come back
+        if (0.0 <= remaining < p.realign_distance and misaligned
+                and self._can_reverse and self._attempts < p.realign_attempts):
+            self._backing, self._attempts = True, self._attempts + 1
+            return -1, p.backoff - remaining
+        return 1, remaining
+
+    def _note_reversing(self, state: RobotState) -> None:
+        """Learn whether the robot reverses: it keeps v >= 0 against commands of v < 0."""
+        if self._last_v < -1e-6:
+            if state.v >= 0.0:
+                self._refusals += 1
+                if self._refusals >= _REFUSALS:
+                    self._can_reverse = False
+            else:
+                self._refusals = 0
+
+    @abstractmethod
+    def curvature(self, state: RobotState, run: Run, proj: Projection, along: int,
+                  travel: float) -> float:
+        """The curvature to drive (1/m, positive = turning left in the frame of travel)."""
