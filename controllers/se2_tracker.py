@@ -4,7 +4,8 @@ A tracker follows the route's current run (forwards or backwards as the plan dri
 switches to the next run once within `cusp_tolerance` of a cusp, and slows to a stop at cusps
 and the goal. The final approach tracks the goal line (the run's extension along the goal
 heading); when the robot is about to arrive with its heading more than
-`goal_heading_tolerance` off, it backs up along the path by `backoff` and approaches again
+`goal_heading_tolerance` off (or more than `goal_offset_tolerance` beside the goal line), it
+backs up along the goal line by `backoff` and approaches again on it
 (at most `realign_attempts` times, and only if the robot has been seen to reverse or never
 refused to). Subclasses give the steering: a curvature in the frame of travel.
 """
@@ -15,6 +16,8 @@ import math
 from abc import abstractmethod
 
 from dataclasses import dataclass
+
+import numpy as np
 
 from navfw.interfaces import Controller
 from navfw.params import param
@@ -39,7 +42,7 @@ class TrackerParams:
                                          low=1e-4, high=10.0)
     realign_distance: float = param(0.06, "how far before the goal (m, along the path) the arrival "
                                     "is judged", low=0.0, high=10.0)
-    backoff: float = param(0.4, "how far (m) the robot backs up along the path to realign",
+    backoff: float = param(0.4, "how far (m) the robot backs up along the goal line to realign",
                            low=1e-3, high=100.0)
     realign_attempts: int = param(2, "how many times it may back up to realign (0 = never)",
                                   low=0, high=100)
@@ -75,6 +78,7 @@ class SE2Tracker(Controller):
         self._refusals = 0
         self._can_reverse = True
         self._last_v = 0.0
+        self._line_key: tuple | None = None
 
     def passed(self, state: RobotState, target: Target) -> bool:
         """A waypoint is passed once the robot, near the route, projects beyond it: the route
@@ -121,6 +125,12 @@ class SE2Tracker(Controller):
             route.run, route.index = route.run + 1, 0
         self._note_reversing(state)
         along = 1                      # +1: along the run as planned, -1: back along it
+        if run.final and self._attempts:
+            # Realigning: back up along, and approach on, the goal line (the plan's own last
+            # stretch is what brought the robot in askew).
+            run = self._goal_line(run)
+            proj = run.project(state.x, state.y, 0, math.inf)
+            remaining = run.s_end - proj.s
         if run.final:
             along, remaining = self._final_approach(state, run, proj, remaining)
         direction = run.direction * along
@@ -136,6 +146,18 @@ class SE2Tracker(Controller):
         v = direction * max(speed, 0.0)
         self._last_v = v
         return Command(v, abs(v) * curvature)
+
+    def _goal_line(self, run: Run) -> Run:
+        """The straight line onto the goal along its heading of travel (cached per route)."""
+        key = (id(self.route.runs), run.points[-2])
+        if getattr(self, "_line_key", None) != key:
+            gx, gy = run.points[-2]
+            h = run.travel[-2]
+            length = self.params.backoff + self.reach() + 1.0
+            xy = np.array([[gx - length * math.cos(h), gy - length * math.sin(h)], [gx, gy]])
+            self._line = Run(xy, np.array([h, h]), run.direction, True, self.extension())
+            self._line_key = key
+        return self._line
 
     def _final_approach(self, state: RobotState, run: Run, proj: Projection,
                         remaining: float) -> tuple[int, float]:
