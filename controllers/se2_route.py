@@ -149,6 +149,8 @@ class RouteMemory:
 
     def reset(self) -> None:
         self.rows: np.ndarray | None = None
+        #: Whether the route's headings are the plan's own (else a 2-D path's chord directions).
+        self.se2 = False
         self.runs: list[Run] = []
         self.run = 0          # current run
         self.index = 0        # current segment within it
@@ -165,7 +167,7 @@ class RouteMemory:
             if target.final and target.heading is not None:
                 self._set_goal_heading(float(target.heading))
             return False
-        rows, _ = rows_of(state, target)
+        rows, self.se2 = rows_of(state, target)
         self.rows = rows
         self.runs = split_runs(rows, self.extension)
         self.run, self.index = 0, 0

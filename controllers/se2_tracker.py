@@ -5,7 +5,9 @@ switches to the next run once within `cusp_tolerance` of a cusp, and slows to a 
 and the goal. The final approach tracks the goal line (the run's extension along the goal
 heading); when the robot is about to arrive with its heading more than
 `goal_heading_tolerance` off (or more than `goal_offset_tolerance` beside the goal line), it
-backs up along the goal line by `backoff` and approaches again on it
+backs up by `backoff` along the goal line (the straight line through the goal along its
+heading: not checked for obstacles, so keep `backoff` short in tight spaces), and approaches
+again on it
 (at most `realign_attempts` times, and only if the robot has been seen to reverse or never
 refused to). Subclasses give the steering: a curvature in the frame of travel.
 """
@@ -42,7 +44,7 @@ class TrackerParams:
                                          low=1e-4, high=10.0)
     realign_distance: float = param(0.06, "how far before the goal (m, along the path) the arrival "
                                     "is judged", low=0.0, high=10.0)
-    backoff: float = param(0.4, "how far (m) the robot backs up along the goal line to realign",
+    backoff: float = param(0.25, "how far (m) the robot backs up to realign",
                            low=1e-3, high=100.0)
     realign_attempts: int = param(2, "how many times it may back up to realign (0 = never)",
                                   low=0, high=100)
@@ -79,6 +81,7 @@ class SE2Tracker(Controller):
         self._can_reverse = True
         self._last_v = 0.0
         self._line_key: tuple | None = None
+        self._fronts: dict = {}
 
     def passed(self, state: RobotState, target: Target) -> bool:
         """A waypoint is passed once the robot, near the route, projects beyond it: the route
@@ -127,12 +130,12 @@ class SE2Tracker(Controller):
         along = 1                      # +1: along the run as planned, -1: back along it
         if run.final and self._attempts:
             # Realigning: back up along, and approach on, the goal line (the plan's own last
-            # stretch is what brought the robot in askew).
+            # stretch, an arc or a 2-D path's last chord, is what brought the robot in askew).
             run = self._goal_line(run)
             proj = run.project(state.x, state.y, 0, math.inf)
             remaining = run.s_end - proj.s
         if run.final:
-            along, remaining = self._final_approach(state, run, proj, remaining)
+            along, remaining = self._final_approach(state, run, proj, remaining, target.final)
         direction = run.direction * along
         travel = state.theta + (0.0 if direction > 0 else math.pi)
         curvature = self.curvature(state, run, proj, along, travel)
@@ -159,26 +162,30 @@ class SE2Tracker(Controller):
             self._line_key = key
         return self._line
 
-    def _final_approach(self, state: RobotState, run: Run, proj: Projection,
-                        remaining: float) -> tuple[int, float]:
+    def _final_approach(self, state: RobotState, run: Run, proj: Projection, remaining: float,
+                        final_leg: bool) -> tuple[int, float]:
         """(+1 or -1 along the run, distance to stop) on the last run, backing up to realign."""
         p = self.params
-        goal_travel = run.travel[-1]
         travel = state.theta + (0.0 if run.direction > 0 else math.pi)
-        off = abs(wrap(travel - goal_travel))
+        # Judged against the plan's heading where the robot is (it still turns onto the goal's).
+        off = abs(wrap(travel - proj.heading))
         # Off the goal line when arriving: a car cannot close a sideways gap at the goal either.
         misaligned = off > p.goal_heading_tolerance or proj.distance > p.goal_offset_tolerance
+        # Stopped at the plan's end yet the runner still drives: not within its goal threshold.
+        misaligned = misaligned or (final_leg and remaining <= _AT_END)
+        # A final run shorter than `backoff` is backed up along its whole length at most.
+        backoff = min(p.backoff, run.s_end - 1e-3)
         if self._backing:
-            if remaining >= p.backoff or not self._can_reverse:
+            if remaining >= backoff or not self._can_reverse:
                 self._backing = False
             else:
-                return -1, p.backoff - remaining
+                return -1, backoff - remaining
         if remaining < 0.0 and self._can_reverse:
             return -1, -remaining      # overshot the goal along its line: come back
         if (0.0 <= remaining < p.realign_distance and misaligned
                 and self._can_reverse and self._attempts < p.realign_attempts):
             self._backing, self._attempts = True, self._attempts + 1
-            return -1, p.backoff - remaining
+            return -1, max(backoff - remaining, 0.0)
         return 1, remaining
 
     def _note_reversing(self, state: RobotState) -> None:

@@ -74,20 +74,20 @@ def drive_plan(controller, rows, robot="bicycle", steps=3000, **robot_params):
 
 @pytest.mark.parametrize("controller", TRACKERS)
 def test_reverse_run_is_driven_backwards_and_ends_on_the_pose(controller):
-    # Forward 0.8 m east, a cusp, then back 0.5 m curving (a Reeds-Shepp-like parking move).
+    # Forward 0.8 m east, a cusp, back 0.2 m, a cusp, then forward on a 0.5 m right turn.
     rows = [(0.0, 0.0, 0.0)] + line(0.0, 0.0, 0.0, 0.8)
     rows += line(0.8, 0.0, 0.0, 0.2, reverse=True)
-    # Backing while turning left by -0.5 rad on a 0.5 m radius: the rear swings right.
-    x, y, th = rows[-1]
-    back_arc = [(x - 0.5 * math.sin(-a) * 1.0, y - 0.5 * (1 - math.cos(a)), -a)
-                for a in np.linspace(0.0, 0.5, 13)[1:]]
-    rows += back_arc
+    x, y, _ = rows[-1]
+    rows += [(x + 0.5 * math.sin(a), y - 0.5 * (1 - math.cos(a)), -a)
+             for a in np.linspace(0.0, 0.5, 13)[1:]]
+    assert [r.direction for r in split_runs(np.array(rows), 1.0)] == [1, -1, 1]
     state, commands, poses = drive_plan(controller, rows, reverse=True)
     speeds = np.array([c.v for c in commands])
     assert (speeds > 0.05).any() and (speeds < -0.05).any(), "both directions driven"
     first_back = int(np.argmax(speeds < -1e-6))
     assert (speeds[:first_back] >= 0).all(), "forward until the cusp"
     assert poses[first_back][0] > 0.75, "turned back only near the cusp"
+    assert poses[first_back:, 0].min() < 0.63, "backed up to the second cusp"
     goal = rows[-1]
     assert math.dist((state.x, state.y), goal[:2]) < 0.02
     assert abs(math.remainder(state.theta - goal[2], 2 * math.pi)) < HEADING_TOLERANCE
