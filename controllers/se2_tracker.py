@@ -46,7 +46,7 @@ class TrackerParams:
                                     "is judged", low=0.0, high=10.0)
     backoff: float = param(0.25, "how far (m) the robot backs up to realign",
                            low=1e-3, high=100.0)
-    realign_attempts: int = param(2, "how many times it may back up to realign (0 = never)",
+    realign_attempts: int = param(4, "how many times it may back up to realign (0 = never)",
                                   low=0, high=100)
     creep: float = param(0.03, "minimum speed (m/s) while backing up and on the final approach (capped "
                          "so a step never passes the goal)", low=0.0, high=10.0)
@@ -180,9 +180,9 @@ class SE2Tracker(Controller):
                 self._backing = False
             else:
                 return -1, backoff - remaining
-        if remaining < 0.0 and self._can_reverse:
+        if remaining < -_AT_END and self._can_reverse:
             return -1, -remaining      # overshot the goal along its line: come back
-        if (0.0 <= remaining < p.realign_distance and misaligned
+        if (remaining < p.realign_distance and misaligned
                 and self._can_reverse and self._attempts < p.realign_attempts):
             self._backing, self._attempts = True, self._attempts + 1
             return -1, max(backoff - remaining, 0.0)

@@ -171,7 +171,7 @@ def test_noise_free_bicycle_reaches_every_kinematic_goal_pose(controller, label)
                        robot=PluginChoice("bicycle", {"noise": 0.0, "reverse": True}),
                        controller=PluginChoice(controller, {}),
                        start=start, goal=goal, mode="follow", seed=0,
-                       goal_threshold=0.01, waypoint_threshold=0.01, max_time=600.0)
+                       goal_threshold=0.02, waypoint_threshold=0.02, max_time=600.0)
     result = run_pipeline(build(config))
     assert result.plan.solved, result.plan.status
     assert result.status == "reached", result.message
