@@ -104,8 +104,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--controller", help="default: the first installed of " + ", ".join(CONTROLLER_PREFERENCE))
     ap.add_argument("--reference-controller", default="pure-pursuit")
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--goal-threshold", type=float, default=0.05,
-                    help="the runner's reach distance for the goal, m (default 0.05)")
+    ap.add_argument("--goal-threshold", type=float, default=0.02,
+                    help="the runner's reach distance for the goal, m (default 0.02: the run ends "
+                    "where the robot first comes this close, and 0.05 m before the end of a "
+                    "full-lock arc the heading is 0.05 / r_min = 0.17 rad off on the plan itself)")
     ap.add_argument("--waypoint-threshold", type=float, default=None,
                     help="the runner's reach distance for waypoints, m (default: the goal threshold; "
                     "the plan's last pose is a waypoint too, so the world's own, e.g. hw0 coarse's "
