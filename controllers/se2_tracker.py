@@ -155,10 +155,12 @@ class SE2Tracker(Controller):
         key = (id(self.route.runs), run.points[-2])
         if getattr(self, "_line_key", None) != key:
             gx, gy = run.points[-2]
-            h = run.travel[-2]
+            # Forward onto the goal heading, also after a plan that ends reversing (its last
+            # run may be a few centimetres of wiggle): heading is what the goal asks for.
+            h = run.travel[-2] + (0.0 if run.direction > 0 else math.pi)
             length = self.params.backoff + self.reach() + 1.0
             xy = np.array([[gx - length * math.cos(h), gy - length * math.sin(h)], [gx, gy]])
-            self._line = Run(xy, np.array([h, h]), run.direction, True, self.extension())
+            self._line = Run(xy, np.array([h, h]), 1, True, self.extension())
             self._line_key = key
         return self._line
 
