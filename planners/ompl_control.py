@@ -132,13 +132,8 @@ class ControlPlanner(Planner):
                                            f"{type(exc).__name__}: {exc}") from exc
             finally:
                 logbridge.forward_log()
-            exc = query.counters.error
-            if isinstance(exc, KeyboardInterrupt):
-                raise exc
-            if exc is not None:
-                raise errors.PluginCrashed(
-                    f"{problem.world.label()} or robot {robot.name!r} raised {type(exc).__name__} "
-                    f"while {self.label()} was planning: {exc}") from exc
+            query.counters.raise_recorded(f"{problem.world.label()} or robot {robot.name!r}",
+                                          self.label())
             plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
         finally:
             planner.clear()

@@ -213,13 +213,7 @@ class OmplPlanner(Planner):
                 f"{self.label()} (OMPL {self.ompl_name}) raised {type(exc).__name__}: {exc}") from exc
         finally:
             logbridge.forward_log()
-        exc = query.counters.error
-        if isinstance(exc, KeyboardInterrupt):
-            raise exc
-        if exc is not None:
-            raise errors.PluginCrashed(
-                f"{problem.world.label()} raised {type(exc).__name__} in a collision query while "
-                f"{self.label()} was planning: {exc}") from exc
+        query.counters.raise_recorded(problem.world.label(), self.label(), " in a collision query")
         plan = self._to_plan(status.getStatus().name, query, planner, budget, problem)
         plan.stats.time_s = time.perf_counter() - started
         plan.stats.extra.update(seed_info, solve_s=solve_s)

@@ -7,6 +7,7 @@ import math
 import weakref
 from typing import Any, Callable
 
+from navfw import errors
 from navfw.planners.ompl.discovery import modules
 from navfw.pose import Pose
 from navfw.types import Problem
@@ -31,6 +32,17 @@ class Counters:
             self.error = exc
         if self.stop is not None:
             self.stop()
+
+    def raise_recorded(self, culprit: str, planner: str, where: str = "") -> None:
+        """After solve(): re-raise what a callback recorded, Ctrl-C as itself, anything else as
+        PluginCrashed naming the `culprit` plugin(s) and the planner (`where`: e.g. " in a
+        collision query")."""
+        exc = self.error
+        if isinstance(exc, KeyboardInterrupt):
+            raise exc
+        if exc is not None:
+            raise errors.PluginCrashed(f"{culprit} raised {type(exc).__name__}{where} while "
+                                       f"{planner} was planning: {exc}") from exc
 
 
 def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callable[[Any], bool]:
