@@ -67,18 +67,11 @@ def run_task(task: dict[str, Any]) -> RunRecord:
 
     world = cached_world(task["world"]["name"], task["world"]["params"])
     p = task["planner"]
-    planner = registry.create("planner", p["name"], **p["params"])
-    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     q = task["query"]
     start, goal = Pose.of(q["start"]), Pose.of(q["goal"])   # [x, y] or [x, y, theta]
-    started = time.perf_counter()
-    drive: dict[str, Any] | None = None
+    pipeline = None
     if task["mode"] == "plan":
-        problem = Problem(world, start, goal, float(task.get("radius") or 0.0), int(task["seed"]))
-        plan = planner.plan_problem(problem)
-        status = plan.status.value
-        message = plan.message
-        plans = [plan]
+        planner = registry.create("planner", p["name"], **p["params"])
     else:
         # The same build() as `navfw run` (validation, robot-aware planners), on this process's
         # cached world; the query is the task's explicit start and goal.
@@ -90,7 +83,17 @@ def run_task(task: dict[str, Any]) -> RunRecord:
                            estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
                            start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]))
         pipeline = build(config, world=world)
-        pipeline.planner.warm_up(world)   # a no-op for the kernels loaded above, outside timing
+        planner = pipeline.planner
+    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
+    started = time.perf_counter()
+    drive: dict[str, Any] | None = None
+    if pipeline is None:
+        problem = Problem(world, start, goal, float(task.get("radius") or 0.0), int(task["seed"]))
+        plan = planner.plan_problem(problem)
+        status = plan.status.value
+        message = plan.message
+        plans = [plan]
+    else:
         result = run_pipeline(pipeline)
         plan = result.plan
         status = plan.status.value if not plan.solved else result.status
