@@ -158,9 +158,10 @@ def main(args: argparse.Namespace) -> int:
         _print(result.summary_lines())
         raise BadInput(result.message)
     # Files first: a closed stdout (`| head`) must not lose them.
-    wrote = _write(result, out)
+    data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
+    wrote = _write(result, out, data)
     if animate:
-        _animate(result, animate, options)
+        _animate(data, animate, options)
     _print(result.summary_lines() + wrote)
     return result.exit_code
 
@@ -282,10 +283,12 @@ def replay(args: argparse.Namespace) -> int:
     checks = compare(recorded, result)
     for check in checks:
         print(f"{'same' if check.ok else 'DIFFERS':13} {check.what}" + (f": {check.detail}" if check.detail else ""))
-    if not args.no_save and args.out is not None:
-        _print(_write(result, Path(args.out)))
+    save = not args.no_save and args.out is not None
+    data = result.to_dict() if save or args.animate else None   # packed once for all outputs
+    if save:
+        _print(_write(result, Path(args.out), data))
     if args.animate:
-        _animate(result, args.animate, options)
+        _animate(data, args.animate, options)
     bad = [c.what for c in checks if not c.ok]
     if bad:
         print(f"replay        the outcome DIFFERS from {args.replay} ({', '.join(bad)})")
@@ -294,12 +297,12 @@ def replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(result: Any, out: Path | None) -> list[str]:
-    """Write DIR/result.json and DIR/plot.png; returns the summary line saying so."""
+def _write(result: Any, out: Path | None, data: dict[str, Any]) -> list[str]:
+    """Write DIR/result.json and DIR/plot.png from the result's `data` (its to_dict(): the file
+    and the picture are drawn from the same form); returns the summary line saying so."""
     if out is None:
         return []
     out.mkdir(parents=True, exist_ok=True)
-    data = result.to_dict()      # once: the file and the picture are drawn from the same form
     result.save(out / "result.json", data)
     from navfw.viz.plotting import plot_view
     from navfw.viz.view import view_of
@@ -318,8 +321,10 @@ def _animation_options(args: argparse.Namespace, animate: str | None):
     return options_from_args(args, animate)
 
 
-def _animate(result: Any, path: str, options: Any) -> None:
-    from navfw.viz.animation import animate, view_of_result
+def _animate(data: dict[str, Any], path: str, options: Any) -> None:
+    """Animate the run whose result.json form is `data`."""
+    from navfw.viz.animation import animate
+    from navfw.viz.view import view_of
 
-    written = animate(view_of_result(result), path, options)
+    written = animate(view_of(data), path, options)
     print(f"animated      {written.path} ({len(written.frames)} frames, {written.size[0]}x{written.size[1]} px)")
