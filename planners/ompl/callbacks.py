@@ -116,12 +116,16 @@ def terrain_objective_class() -> type:
     class TerrainObjective(ob.OptimizationObjective):
         """Cost = integral of world.terrain_cost along the motion (midpoint rule at `step` m).
 
-        Terrain costs are >= 1, so the Euclidean distance is an admissible heuristic.
+        Terrain costs are >= 1, so the Euclidean distance is an admissible heuristic. With a
+        `compiled` form of the world's terrain (CompiledTerrain) each call is one compiled
+        kernel call, bit-identical to `segment_terrain_cost`; without one the readable
+        integral runs (with `batch` and the `plain` mask when given).
         """
 
         def __init__(self, si: Any, terrain: Callable[[Any], float], step: float,
                      batch: Callable[[Any], Any] | None = None,
-                     plain: "PlainTerrain | None" = None) -> None:
+                     plain: "PlainTerrain | None" = None,
+                     compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.terrain = terrain
@@ -129,17 +133,28 @@ def terrain_objective_class() -> type:
             self.step = step
             self.batch = batch
             self.plain = plain
+            self.compiled = compiled
+            if compiled is not None:
+                self.segment_kernel = compiled.segment_kernel
+                self.point_kernel = compiled.point_kernel
+                self.packed = compiled.packed
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
             v = self.value
+            if self.compiled is not None:
+                return ob.Cost(self.point_kernel(v(s, 0), v(s, 1), self.packed))
             return ob.Cost(float(self.terrain((v(s, 0), v(s, 1)))))
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
             v = self.value
-            return ob.Cost(segment_terrain_cost(self.terrain, (v(a, 0), v(a, 1)), (v(b, 0), v(b, 1)),
+            ax, ay, bx, by = v(a, 0), v(a, 1), v(b, 0), v(b, 1)
+            if self.compiled is not None:   # the hot path: a few hundred calls per RRT* iteration
+                return ob.Cost(self.segment_kernel(ax, ay, bx, by, math.hypot(bx - ax, by - ay),
+                                                   self.step, self.packed))
+            return ob.Cost(segment_terrain_cost(self.terrain, (ax, ay), (bx, by),
                                                 self.step, self.batch, self.plain))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
@@ -251,6 +266,95 @@ class PlainTerrain:
 _MASKS: "weakref.WeakKeyDictionary[Any, PlainTerrain | None]" = weakref.WeakKeyDictionary()
 
 
+class CompiledTerrain:
+    """A world's terrain in the form the compiled integral (navfw.grid.terrain_kernel) reads.
+
+    For an FCL scene (FclWorld's own terrain_cost/terrain_costs, regions that are circles or
+    convex polygons/boxes): PlainTerrain's cell mask plus the region shapes, asked exactly where
+    the mask has no answer. For a grid world (GridWorld's own terrain_costs): its planning cost
+    layer. Any other world, NAVFW_PURE_PYTHON=1 or no numba: None, and the objective runs the
+    readable integral. Either way the costs are the same, bit for bit.
+    """
+
+    def __init__(self, mode: int, raster: Any, xmin: float, ymin: float, size: float,
+                 regions: Any, geom: Any) -> None:
+        from navfw.grid import anysearch
+
+        kernel = anysearch.load("terrain_kernel")
+        self.segment_kernel = kernel.segment_cost
+        self.point_kernel = kernel.point_cost
+        #: the one array the kernels read (navfw.grid.terrain_kernel.pack)
+        self.packed = kernel.pack(mode, raster, xmin, ymin, size, regions, geom)
+
+    def segment_cost(self, a: tuple[float, float], b: tuple[float, float], step: float) -> float:
+        """`segment_terrain_cost` of a->b, compiled."""
+        return self.segment_kernel(a[0], a[1], b[0], b[1], math.hypot(b[0] - a[0], b[1] - a[1]),
+                                   step, self.packed)
+
+    def point_cost(self, x: float, y: float) -> float:
+        """The world's `terrain_cost` at (x, y), compiled."""
+        return self.point_kernel(x, y, self.packed)
+
+    @classmethod
+    def of(cls, world: Any) -> "CompiledTerrain | None":
+        """The compiled form for `world` (built once per world), or None (see the class doc)."""
+        from navfw.grid import anysearch
+
+        if anysearch.pure_python():
+            return None
+        try:
+            return _COMPILED[world]
+        except (KeyError, TypeError):
+            pass
+        compiled = cls._build(world) if anysearch.load("terrain_kernel") is not None else None
+        try:
+            _COMPILED[world] = compiled
+        except TypeError:
+            pass
+        return compiled
+
+    @classmethod
+    def _build(cls, world: Any) -> "CompiledTerrain | None":
+        import sys
+
+        from navfw.grid import terrain_kernel as tk
+        from navfw.grid.world import GridWorld
+        from navfw.worlds.shapes import Circle, Polygon
+
+        fcl_world = sys.modules.get("navfw.worlds.fcl_world")
+        kind = type(world)
+        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) \
+                and kind.terrain_cost is fcl_world.FclWorld.terrain_cost \
+                and kind.terrain_costs is fcl_world.FclWorld.terrain_costs:
+            rows, geom = [], []
+            for region in world.scene.terrain:
+                shape = region.shape
+                if type(shape).signed_distance is Circle.signed_distance:
+                    rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
+                    geom.append((shape.cx, shape.cy, shape.radius, 0.0))
+                elif type(shape).signed_distance is Polygon.signed_distance:
+                    _, normals, _ = shape.edges
+                    rows.append((tk.KIND_POLYGON, region.cost, len(geom), len(shape.points)))
+                    geom.extend(zip(shape.points[:, 0].tolist(), shape.points[:, 1].tolist(),
+                                    normals[:, 0].tolist(), normals[:, 1].tolist()))
+                else:
+                    return None          # a shape kind the kernel does not know
+            mask = PlainTerrain.of(world)
+            if mask is None:
+                return None
+            return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
+        if isinstance(world, GridWorld) and kind.terrain_cost is GridWorld.terrain_cost \
+                and kind.terrain_costs is GridWorld.terrain_costs:
+            grid = world.layers.planning
+            if grid.cost is None:
+                return None
+            return cls(tk.MODE_GRID, grid.cost, grid.xmin, grid.ymin, grid.resolution, [], [])
+        return None
+
+
+_COMPILED: "weakref.WeakKeyDictionary[Any, CompiledTerrain | None]" = weakref.WeakKeyDictionary()
+
+
 def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float],
                          b: tuple[float, float], step: float,
                          batch: Callable[[Any], Any] | None = None,
@@ -280,18 +384,26 @@ def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float]
                 costs[ask] = np.asarray(batch(points[ask]), dtype=float)
             else:
                 costs[ask] = [float(terrain((x, y))) for x, y in points[ask].tolist()]
-        return sum(costs.tolist()) * length / n
+        return _left_to_right_sum(costs.tolist()) * length / n
     if batch is not None:
         import numpy as np
 
         t = (np.arange(n) + 0.5) / n
         points = np.column_stack((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t))
-        return sum(np.asarray(batch(points), dtype=float).tolist()) * length / n
+        return _left_to_right_sum(np.asarray(batch(points), dtype=float).tolist()) * length / n
     total = 0.0
     for k in range(n):
         t = (k + 0.5) / n
         total += float(terrain((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
     return total * length / n
+
+
+def _left_to_right_sum(values: list[float]) -> float:
+    """Plain float sum in order (what the compiled kernel does; Python 3.12's sum() compensates)."""
+    total = 0.0
+    for value in values:
+        total += value
+    return total
 
 
 def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:

@@ -7,9 +7,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from navfw.planners.ompl import spaces
-from navfw.planners.ompl.callbacks import (Counters, PlainTerrain, curve_motion_validator_class,
-                                           motion_validator_class, pose_validity_checker,
-                                           terrain_objective_class, validity_checker)
+from navfw.planners.ompl.callbacks import (CompiledTerrain, Counters, PlainTerrain,
+                                           curve_motion_validator_class, motion_validator_class,
+                                           pose_validity_checker, terrain_objective_class,
+                                           validity_checker)
 from navfw.planners.ompl.discovery import modules
 from navfw.types import Problem
 
@@ -70,7 +71,7 @@ def build_query(problem: Problem, resolution: float | None,
         tstep = world.default_resolution / 2
         objective = terrain_objective_class()(si, world.terrain_cost, tstep,
                                               getattr(world, "terrain_costs", None),
-                                              PlainTerrain.of(world))
+                                              PlainTerrain.of(world), CompiledTerrain.of(world))
         objective_name = "terrain_integral"
     else:
         objective = ob.PathLengthOptimizationObjective(si)

@@ -1,0 +1,146 @@
+"""Compiled (numba) terrain integral of one segment, for the OMPL terrain objective's motionCost.
+
+Bit-identical to the readable midpoint rule `navfw.planners.ompl.callbacks.segment_terrain_cost`:
+the same n = ceil(length / step) midpoints a + (b - a) * (k + 0.5) / n, each costed exactly as
+the world's `terrain_costs` would, summed left to right, times length / n. OMPL calls motionCost
+about 200 times per RRT* iteration; in Python (numpy per call) that made a terrain run 3-4x
+slower than the same iterations on path length.
+
+Two ways to cost a midpoint (`mode`):
+
+- MODE_SCENE (FCL scene worlds): the raster is `PlainTerrain`'s cell mask (the one cost of a
+  cell whose closed square lies inside or outside every region, NaN for cells near a border).
+  NaN cells and points off the raster ask the regions exactly, with the very arithmetic of
+  `worlds.shapes` (`Circle.signed_distance`: hypot(p - c) - r < 0; `Polygon.signed_distance`
+  < 0: every outward offset (p - v_m) . n_m is < 0), taking the largest cost of the regions the
+  point is strictly inside, at least 1.
+- MODE_GRID (grid worlds): the raster is the cost layer; the cell is
+  floor((p - min) / size + 1e-9), clipped into the grid, as `OccupancyGrid.cells_of` and
+  `GridWorld.terrain_costs` compute it.
+
+Everything is packed into one float64 array (`pack`), because numba's per-call dispatch costs
+about 0.1 us per array argument and motionCost is called hundreds of thousands of times:
+
+    [mode, xmin, ymin, size, nx, ny, R, geom_at, raster_at, 0,
+     R region rows (kind, cost, first geom row, geom row count),
+     geom rows of 4: (cx, cy, radius, 0) for a circle, (vx, vy, nx, ny) - a vertex and the unit
+     outward normal of the edge leaving it - for a convex polygon,
+     the raster, ny x nx, row-major]
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from navfw.grid.jit import import_numba
+
+numba = import_numba()
+
+MODE_SCENE = 0
+MODE_GRID = 1
+KIND_CIRCLE = 0
+KIND_POLYGON = 1
+HEADER = 10
+
+
+def pack(mode: int, raster: np.ndarray, xmin: float, ymin: float, size: float,
+         regions: np.ndarray, geom: np.ndarray) -> np.ndarray:
+    """The one float64 array the kernels read (layout in the module docstring)."""
+    raster = np.asarray(raster, dtype=np.float64)
+    regions = np.asarray(regions, dtype=np.float64).reshape(-1, 4)
+    geom = np.asarray(geom, dtype=np.float64).reshape(-1, 4)
+    ny, nx = raster.shape
+    geom_at = HEADER + regions.size
+    raster_at = geom_at + geom.size
+    header = [mode, xmin, ymin, size, nx, ny, len(regions), geom_at, raster_at, 0.0]
+    return np.concatenate((np.array(header, dtype=np.float64), regions.ravel(), geom.ravel(),
+                           raster.ravel()))
+
+
+@numba.njit(cache=True, nogil=True)
+def region_cost(x: float, y: float, terrain: np.ndarray) -> float:
+    """The terrain cost at (x, y) from the region shapes: max(1, costs of the regions holding it)."""
+    cost = 1.0
+    geom_at = int(terrain[7])
+    for r in range(int(terrain[6])):
+        row = HEADER + 4 * r
+        kind = int(terrain[row])
+        g = geom_at + 4 * int(terrain[row + 2])
+        if kind == KIND_CIRCLE:
+            inside = math.hypot(x - terrain[g], y - terrain[g + 1]) - terrain[g + 2] < 0.0
+        else:
+            inside = True
+            for m in range(int(terrain[row + 3])):
+                v = g + 4 * m
+                if (x - terrain[v]) * terrain[v + 2] + (y - terrain[v + 1]) * terrain[v + 3] >= 0.0:
+                    inside = False
+                    break
+        if inside and terrain[row + 1] > cost:
+            cost = terrain[row + 1]
+    return cost
+
+
+@numba.njit(cache=True, nogil=True)
+def point_cost(x: float, y: float, terrain: np.ndarray) -> float:
+    """The terrain cost at (x, y) as the world's `terrain_costs` gives it (see the module doc)."""
+    xmin, ymin, size = terrain[1], terrain[2], terrain[3]
+    nx, ny, raster_at = int(terrain[4]), int(terrain[5]), int(terrain[8])
+    if int(terrain[0]) == MODE_GRID:
+        ix = min(max(int(math.floor((x - xmin) / size + 1e-9)), 0), nx - 1)
+        iy = min(max(int(math.floor((y - ymin) / size + 1e-9)), 0), ny - 1)
+        return terrain[raster_at + iy * nx + ix]
+    qx = (x - xmin) / size
+    qy = (y - ymin) / size
+    if qx >= 0.0 and qy >= 0.0 and qx < nx and qy < ny:   # int() is floor for q >= 0
+        known = terrain[raster_at + int(qy) * nx + int(qx)]
+        if known == known:                                # not NaN: the cell's one cost
+            return known
+    return region_cost(x, y, terrain)
+
+
+@numba.njit(cache=True, nogil=True)
+def segment_cost(ax: float, ay: float, bx: float, by: float, length: float, step: float,
+                 terrain: np.ndarray) -> float:
+    """Midpoint-rule integral of the terrain cost along a->b; `length` is math.hypot(b - a)
+    (Python's, which rounds differently from the C library's in the last bit).
+
+    The loop repeats `point_cost` inline: calling it (even with numba's inline="always") made
+    the loop 5x slower."""
+    if length == 0.0:
+        return 0.0
+    n = max(1, int(math.ceil(length / step)))
+    grid = int(terrain[0]) == MODE_GRID
+    xmin, ymin, size = terrain[1], terrain[2], terrain[3]
+    nx, ny, raster_at = int(terrain[4]), int(terrain[5]), int(terrain[8])
+    dx = bx - ax
+    dy = by - ay
+    total = 0.0
+    for k in range(n):
+        t = (k + 0.5) / n
+        x = ax + dx * t
+        y = ay + dy * t
+        if grid:
+            ix = min(max(int(math.floor((x - xmin) / size + 1e-9)), 0), nx - 1)
+            iy = min(max(int(math.floor((y - ymin) / size + 1e-9)), 0), ny - 1)
+            total += terrain[raster_at + iy * nx + ix]
+            continue
+        qx = (x - xmin) / size
+        qy = (y - ymin) / size
+        known = math.nan
+        if qx >= 0.0 and qy >= 0.0 and qx < nx and qy < ny:
+            known = terrain[raster_at + int(qy) * nx + int(qx)]
+        if known != known:
+            known = region_cost(x, y, terrain)
+        total += known
+    return total * length / n
+
+
+@numba.njit(cache=True, nogil=True)
+def point_costs(points: np.ndarray, terrain: np.ndarray) -> np.ndarray:
+    """`point_cost` of each of (N, 2) points (for tests against the world's `terrain_costs`)."""
+    out = np.empty(points.shape[0])
+    for i in range(points.shape[0]):
+        out[i] = point_cost(points[i, 0], points[i, 1], terrain)
+    return out
