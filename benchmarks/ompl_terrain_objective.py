@@ -1,13 +1,19 @@
-"""How much faster is the OMPL terrain objective with the known-cost cell mask?
+"""How much does the OMPL terrain objective cost against path length, for the same iterations?
 
 Runs RRT* with an iteration budget on a terrain scene (examples/scenes/door.toml by default)
-three ways, side by side in one process, and prints the wall times and ratios:
-  before   the terrain integral asking the world at every midpoint (the mask disabled)
-  after    the terrain integral with navfw.planners.ompl.callbacks.PlainTerrain
-  length   the same scene planned on path length (terrain ignored): the floor
-The costs found before and after must be identical (same seed, bit-identical objective).
+four ways, interleaved in one process (same seeds), and prints median wall and CPU times and
+ratios:
+  before    the readable terrain integral asking the world at every midpoint (no mask)
+  masked    the readable integral with navfw.planners.ompl.callbacks.PlainTerrain's cell mask
+  compiled  the compiled integral (navfw.grid.terrain_kernel via CompiledTerrain): the default
+  length    the same scene planned on path length (terrain ignored): the floor
+The costs found must be identical in the three terrain variants (bit-identical objective).
+Then masked, compiled and length run once more with the planner's default time_limit (1 s)
+and budgets of --check-iterations and --iterations, to show which budget stopped each
+(`stopped_by`) and how many iterations it did.
 
     python benchmarks/ompl_terrain_objective.py [--iterations 1500] [--scene FILE] [--repeat 1]
+                                                [--check-iterations 500] [--skip-before]
 """
 
 from __future__ import annotations
@@ -21,13 +27,35 @@ import navfw
 from navfw.planners.ompl import callbacks
 
 ROOT = Path(__file__).resolve().parents[1]
+VARIANTS = ("before", "masked", "compiled", "length")
 
 
-def timed(world, iterations: int, seed: int, start, goal):
-    planner = navfw.create("planner", "rrtstar", iterations=iterations, time_limit=600.0)
-    t = time.perf_counter()
+def timed(world, iterations: int, seed: int, start, goal, time_limit: float | None = 600.0):
+    settings = {"iterations": iterations}
+    if time_limit is not None:
+        settings["time_limit"] = time_limit
+    planner = navfw.create("planner", "rrtstar", **settings)
+    wall, cpu = time.perf_counter(), time.process_time()
     plan = planner.plan(world, start, goal, seed=seed)
-    return time.perf_counter() - t, plan
+    return time.perf_counter() - wall, time.process_time() - cpu, plan
+
+
+class Variant:
+    """Switch the objective's fast paths off for one run (monkeypatching the class lookups)."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.saved = (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of)
+
+    def __enter__(self) -> None:
+        off = classmethod(lambda cls, w: None)
+        if self.name == "before":
+            callbacks.PlainTerrain.of = off
+        if self.name in ("before", "masked"):
+            callbacks.CompiledTerrain.of = off
+
+    def __exit__(self, *exc) -> None:
+        callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of = self.saved
 
 
 def main() -> int:
@@ -37,38 +65,52 @@ def main() -> int:
     parser.add_argument("--start", default="1,1")
     parser.add_argument("--goal", default="9,7")
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--skip-before", action="store_true", help="leave out the slow unmasked run")
+    parser.add_argument("--check-iterations", type=int, default=500,
+                        help="a budget that fits the default time limit on path length")
     args = parser.parse_args()
     start = tuple(float(v) for v in args.start.split(","))
     goal = tuple(float(v) for v in args.goal.split(","))
     world = navfw.create("world", "scene", file=args.scene)
     plain_world = navfw.create("world", "scene", file=args.scene)
     plain_world.__class__ = type("NoTerrain", (type(world),), {"has_terrain": False})
-    real_of = callbacks.PlainTerrain.of
-    times = {"before": [], "after": [], "length": []}
-    costs = {}
+    names = [v for v in VARIANTS if not (args.skip_before and v == "before")]
+    timed(world, 50, 1, start, goal)             # load OMPL, build the mask, load the kernel
+    timed(plain_world, 50, 1, start, goal)
+    wall = {k: [] for k in names}
+    cpu = {k: [] for k in names}
+    costs: dict[str, list[float]] = {k: [] for k in names}
     for seed in range(1, args.repeat + 1):
-        callbacks.PlainTerrain.of = classmethod(lambda cls, w: None)
-        try:
-            t, plan = timed(world, args.iterations, seed, start, goal)
-        finally:
-            callbacks.PlainTerrain.of = real_of
-        times["before"].append(t)
-        costs.setdefault("before", []).append(plan.cost)
-        t, plan = timed(world, args.iterations, seed, start, goal)
-        times["after"].append(t)
-        costs.setdefault("after", []).append(plan.cost)
-        stopped = plan.stats.extra.get("stopped_by")
-        t, _ = timed(plain_world, args.iterations, seed, start, goal)
-        times["length"].append(t)
-    med = {k: statistics.median(v) for k, v in times.items()}
-    print(f"RRT* {args.iterations} iterations on {Path(args.scene).name}, {args.repeat} seed(s); "
-          f"median wall time, stopped by {stopped}")
-    for k in ("before", "after", "length"):
-        print(f"  {k:7s} {med[k]:8.2f} s")
-    print(f"  before / after = {med['before'] / med['after']:.1f}x; "
-          f"after / length = {med['after'] / med['length']:.1f}x")
-    same = costs["before"] == costs["after"]
-    print(f"  same costs before and after: {same} ({costs['after']})")
+        for name in names:
+            with Variant(name):
+                w, c, plan = timed(plain_world if name == "length" else world, args.iterations,
+                                   seed, start, goal)
+            wall[name].append(w)
+            cpu[name].append(c)
+            costs[name].append(plan.cost)
+    med_wall = {k: statistics.median(v) for k, v in wall.items()}
+    med_cpu = {k: statistics.median(v) for k, v in cpu.items()}
+    print(f"RRT* {args.iterations} iterations on {Path(args.scene).name}, {args.repeat} seed(s), "
+          f"interleaved; median times")
+    print(f"  {'':9s} {'wall s':>8s} {'cpu s':>8s} {'cpu / length':>13s}")
+    for k in names:
+        print(f"  {k:9s} {med_wall[k]:8.2f} {med_cpu[k]:8.2f} {med_cpu[k] / med_cpu['length']:12.2f}x")
+    if "before" in names:
+        print(f"  before / compiled = {med_cpu['before'] / med_cpu['compiled']:.1f}x (cpu)")
+    print(f"  masked / compiled = {med_cpu['masked'] / med_cpu['compiled']:.1f}x; "
+          f"compiled / length = {med_cpu['compiled'] / med_cpu['length']:.2f}x (cpu), "
+          f"{med_wall['compiled'] / med_wall['length']:.2f}x (wall)")
+    terrain = [k for k in names if k != "length"]
+    same = all(costs[k] == costs["compiled"] for k in terrain)
+    print(f"  same costs in {', '.join(terrain)}: {same} ({costs['compiled']})")
+    for budget in (args.check_iterations, args.iterations):
+        print(f"With the planner's default time_limit and {budget} iterations, seed 1:")
+        for name in ("masked", "compiled", "length"):
+            with Variant(name):
+                w, _, plan = timed(plain_world if name == "length" else world, budget, 1,
+                                   start, goal, time_limit=None)
+            print(f"  {name:9s} stopped by {plan.stats.extra.get('stopped_by')}, "
+                  f"{plan.stats.iterations} iterations, {w:.2f} s wall")
     return 0 if same else 1
 
 
