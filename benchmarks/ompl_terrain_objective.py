@@ -1,13 +1,16 @@
 """How much does the OMPL terrain objective cost against path length, for the same iterations?
 
 Runs RRT* with an iteration budget on a terrain scene (examples/scenes/door.toml by default)
-four ways, interleaved in one process (same seeds), and prints median wall and CPU times and
+five ways, interleaved in one process (same seeds), and prints median wall and CPU times and
 ratios:
   before    the readable terrain integral asking the world at every midpoint (no mask)
   masked    the readable integral with navfw.planners.ompl.callbacks.PlainTerrain's cell mask
   compiled  the compiled integral (navfw.grid.terrain_kernel via CompiledTerrain): the default
-  length    the same scene planned on path length (terrain ignored): the floor
+  py-length a Python motionCost that returns the Euclidean length: the same tree as `length`,
+            so py-length / length is what any objective called back from C++ costs (floor)
+  length    the same scene planned on path length (OMPL's C++ objective, terrain ignored)
 The costs found must be identical in the three terrain variants (bit-identical objective).
+Each run's motionCost calls (terrain variants) and motion checks are printed too.
 Then masked, compiled and length run once more with the planner's default time_limit (1 s)
 and budgets of --check-iterations and --iterations, to show which budget stopped each
 (`stopped_by`) and how many iterations it did.
@@ -19,6 +22,7 @@ and budgets of --check-iterations and --iterations, to show which budget stopped
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 from pathlib import Path
@@ -27,7 +31,8 @@ import navfw
 from navfw.planners.ompl import callbacks
 
 ROOT = Path(__file__).resolve().parents[1]
-VARIANTS = ("before", "masked", "compiled", "length")
+VARIANTS = ("before", "masked", "compiled", "py-length", "length")
+CALLS = [0]
 
 
 def timed(world, iterations: int, seed: int, start, goal, time_limit: float | None = 600.0):
@@ -43,9 +48,12 @@ def timed(world, iterations: int, seed: int, start, goal, time_limit: float | No
 class Variant:
     """Switch the objective's fast paths off for one run (monkeypatching the class lookups)."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, count: bool = False) -> None:
         self.name = name
-        self.saved = (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of)
+        self.count = count
+        self.objective = callbacks.terrain_objective_class()
+        self.saved = (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of,
+                      self.objective.motionCost)
 
     def __enter__(self) -> None:
         off = classmethod(lambda cls, w: None)
@@ -53,9 +61,25 @@ class Variant:
             callbacks.PlainTerrain.of = off
         if self.name in ("before", "masked"):
             callbacks.CompiledTerrain.of = off
+        real = self.objective.motionCost
+        if self.name == "py-length":
+            from navfw.planners.ompl.discovery import modules
+            cost, hypot = modules()[0].Cost, math.hypot
+
+            def motion_cost(objective, a, b):
+                v = objective.value
+                return cost(hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
+            self.objective.motionCost = motion_cost
+        elif self.count and self.name != "length":
+            def motion_cost(objective, a, b):
+                CALLS[0] += 1
+                return real(objective, a, b)
+            self.objective.motionCost = motion_cost
+        CALLS[0] = 0
 
     def __exit__(self, *exc) -> None:
-        callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of = self.saved
+        (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of,
+         self.objective.motionCost) = self.saved
 
 
 def main() -> int:
@@ -80,6 +104,7 @@ def main() -> int:
     wall = {k: [] for k in names}
     cpu = {k: [] for k in names}
     costs: dict[str, list[float]] = {k: [] for k in names}
+    checks: dict[str, list[int]] = {k: [] for k in names}
     for seed in range(1, args.repeat + 1):
         for name in names:
             with Variant(name):
@@ -88,22 +113,29 @@ def main() -> int:
             wall[name].append(w)
             cpu[name].append(c)
             costs[name].append(plan.cost)
+            checks[name].append(plan.stats.motion_checks)
+    with Variant("compiled", count=True):     # untimed: the objective's calls on seed 1
+        timed(world, args.iterations, 1, start, goal)
+    calls = CALLS[0]
     med_wall = {k: statistics.median(v) for k, v in wall.items()}
     med_cpu = {k: statistics.median(v) for k, v in cpu.items()}
     print(f"RRT* {args.iterations} iterations on {Path(args.scene).name}, {args.repeat} seed(s), "
           f"interleaved; median times")
-    print(f"  {'':9s} {'wall s':>8s} {'cpu s':>8s} {'cpu / length':>13s}")
+    print(f"  {'':9s} {'wall s':>8s} {'cpu s':>8s} {'cpu / length':>13s} {'motion checks':>14s}")
     for k in names:
-        print(f"  {k:9s} {med_wall[k]:8.2f} {med_cpu[k]:8.2f} {med_cpu[k] / med_cpu['length']:12.2f}x")
+        print(f"  {k:9s} {med_wall[k]:8.2f} {med_cpu[k]:8.2f} {med_cpu[k] / med_cpu['length']:12.2f}x "
+              f"{statistics.median(checks[k]):14.0f}")
+    print(f"  the terrain objective's motionCost ran {calls} times (seed 1); compiled - length = "
+          f"{(med_cpu['compiled'] - med_cpu['length']) / max(calls, 1) * 1e6:.1f} us per call")
     if "before" in names:
         print(f"  before / compiled = {med_cpu['before'] / med_cpu['compiled']:.1f}x (cpu)")
     print(f"  masked / compiled = {med_cpu['masked'] / med_cpu['compiled']:.1f}x; "
           f"compiled / length = {med_cpu['compiled'] / med_cpu['length']:.2f}x (cpu), "
           f"{med_wall['compiled'] / med_wall['length']:.2f}x (wall)")
-    terrain = [k for k in names if k != "length"]
+    terrain = [k for k in names if k not in ("length", "py-length")]
     same = all(costs[k] == costs["compiled"] for k in terrain)
     print(f"  same costs in {', '.join(terrain)}: {same} ({costs['compiled']})")
-    for budget in (args.check_iterations, args.iterations):
+    for budget in sorted({args.check_iterations, args.iterations}):
         print(f"With the planner's default time_limit and {budget} iterations, seed 1:")
         for name in ("masked", "compiled", "length"):
             with Variant(name):

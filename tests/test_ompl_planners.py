@@ -326,21 +326,36 @@ class _TerrainWorld(GridWorld):
 
 
 def test_terrain_costs_are_integrated_and_avoided():
+    from navfw.planners.ompl.callbacks import segment_terrain_cost
+
     world = _TerrainWorld()
     assert world.has_terrain
     start, goal = (1.0, 5.0), (9.0, 5.0)
-    plan = navfw.create("planner", "rrtstar", iterations=1500, simplify=True).plan(world, start, goal, seed=2)
+    # An iteration budget that ends the run (not the machine's speed under the time limit).
+    plan = navfw.create("planner", "rrtstar", iterations=1500, time_limit=600.0,
+                        simplify=True).plan(world, start, goal, seed=2)
     assert plan.solved and plan.stats.extra["objective"] == "terrain_integral"
+    assert plan.stats.extra["stopped_by"] == "iterations"
     straight = 6.0 + 2.0 * 10.0
     assert plan.cost < straight / 1.5
     assert plan.path[:, 1].max() > 7.5          # goes round the band
-    # The reported cost is the terrain integral of the path (checked by fine sampling here).
-    total = 0.0
+    # The reported cost is the objective's midpoint rule (pieces of at most half a cell) along
+    # the path ...
+    step = world.default_resolution / 2
+    pieces = [(a, b) for a, b in zip(map(tuple, plan.path), map(tuple, plan.path[1:]))]
+    assert plan.cost == pytest.approx(sum(segment_terrain_cost(world.terrain_cost, a, b, step)
+                                          for a, b in pieces), rel=1e-12)
+    # ... which is the terrain integral (checked by fine sampling) up to the rule's error: a
+    # piece of length h valued at its midpoint is off by at most h * (max - min cost on it).
+    total = bound = 0.0
     for a, b in zip(plan.path, plan.path[1:]):
-        ts = (np.arange(4000) + 0.5) / 4000
-        pts = a + (b - a) * ts[:, None]
-        total += np.mean([world.terrain_cost(tuple(p)) for p in pts]) * math.dist(a, b)
-    assert plan.cost == pytest.approx(total, rel=0.02)
+        n = max(1, math.ceil(math.dist(a, b) / step))
+        ts = (np.arange(400 * n) + 0.5) / (400 * n)
+        costs = np.array([world.terrain_cost(tuple(p)) for p in a + (b - a) * ts[:, None]])
+        total += costs.mean() * math.dist(a, b)
+        per_piece = costs.reshape(n, 400)
+        bound += float(np.sum(per_piece.max(axis=1) - per_piece.min(axis=1))) * math.dist(a, b) / n
+    assert abs(plan.cost - total) <= bound + 1e-9 * total
     extra = plan.stats.extra   # the simplifier's vertex reduction is geometric: kept only if better
     assert plan.cost == min(extra["raw_cost"], extra["simplified_cost"])
     assert extra["cost_used"] == ("simplified" if extra["simplified_cost"] <= extra["raw_cost"] else "raw")

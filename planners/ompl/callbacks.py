@@ -112,6 +112,7 @@ def motion_validator_class() -> type:
 @functools.lru_cache(maxsize=None)
 def terrain_objective_class() -> type:
     ob, _, _ = modules()
+    cost, hypot = ob.Cost, math.hypot      # closure cells: cheaper than attribute lookups
 
     class TerrainObjective(ob.OptimizationObjective):
         """Cost = integral of world.terrain_cost along the motion (midpoint rule at `step` m).
@@ -134,32 +135,31 @@ def terrain_objective_class() -> type:
             self.batch = batch
             self.plain = plain
             self.compiled = compiled
-            if compiled is not None:
-                self.segment_kernel = compiled.segment_kernel
-                self.point_kernel = compiled.point_kernel
-                self.packed = compiled.packed
+            self.segment_kernel = compiled.segment_kernel if compiled is not None else None
+            self.point_kernel = compiled.point_kernel if compiled is not None else None
+            self.packed = compiled.packed if compiled is not None else None
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
             v = self.value
-            if self.compiled is not None:
-                return ob.Cost(self.point_kernel(v(s, 0), v(s, 1), self.packed))
-            return ob.Cost(float(self.terrain((v(s, 0), v(s, 1)))))
+            if self.point_kernel is not None:
+                return cost(self.point_kernel(v(s, 0), v(s, 1), self.packed))
+            return cost(float(self.terrain((v(s, 0), v(s, 1)))))
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
             v = self.value
             ax, ay, bx, by = v(a, 0), v(a, 1), v(b, 0), v(b, 1)
-            if self.compiled is not None:   # the hot path: a few hundred calls per RRT* iteration
-                return ob.Cost(self.segment_kernel(ax, ay, bx, by, math.hypot(bx - ax, by - ay),
-                                                   self.step, self.packed))
-            return ob.Cost(segment_terrain_cost(self.terrain, (ax, ay), (bx, by),
-                                                self.step, self.batch, self.plain))
+            kernel = self.segment_kernel
+            if kernel is not None:      # the hot path: about 200 calls per RRT* iteration
+                return cost(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), self.step, self.packed))
+            return cost(segment_terrain_cost(self.terrain, (ax, ay), (bx, by),
+                                             self.step, self.batch, self.plain))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
             v = self.value
-            return ob.Cost(math.hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
+            return cost(hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
 
     return TerrainObjective
 
