@@ -120,6 +120,12 @@ class Polygon:
         return best
 
     def describe(self) -> str:
+        """The text form: `box:LxW` for a rectangle centred on the robot, else `polygon:...`."""
+        (x0, y0), (x1, _), (_, y2) = self.vertices[0], self.vertices[1], self.vertices[2]
+        if len(self.vertices) == 4 and x0 == -x1 and y0 == -y2:
+            length, width = x1 - x0, y2 - y0
+            if self == Polygon.box(length, width):
+                return f"box:{length:g}x{width:g}"
         return "polygon:" + ";".join(f"{x:g},{y:g}" for x, y in self.vertices)
 
 

@@ -160,9 +160,8 @@ class RunResult:
             f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
         if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
-            radius = (inp["robot"].get("params") or {}).get("radius")
             lines.append(f"robot         {inp['robot']['name']} (not driven in plan mode"
-                         + (f"; footprint radius {radius:g} m)" if isinstance(radius, (int, float)) else ")"))
+                         + (f"; footprint {self.footprint})" if self.footprint else ")"))
         elif len(self.trajectory) > 1 or inp.get("controller"):
             lines += [
                 f"robot         {inp['robot']['name']} + {inp['controller']['name']}",

@@ -81,8 +81,12 @@ def test_plan_mode_refuses_a_controller_or_estimator_it_would_ignore(capsys):
 def test_plan_mode_summary_does_not_pretend_the_robot_drove(capsys):
     code, out, _ = cli(capsys, "run", "--set", "robot.radius=0.05", "--no-save")
     assert code == 0
-    assert "not driven in plan mode; footprint radius 0.05 m" in out
+    assert "not driven in plan mode; footprint disc:0.05)" in out
     assert "simulated" not in out and "goal error" not in out
+    code, out, _ = cli(capsys, "run", "--set", "robot.footprint=box:0.3x0.2", "--start", "1,1,0",
+                       "--goal", "4,4", "--no-save")
+    assert code == 0
+    assert "not driven in plan mode; footprint box:0.3x0.2)" in out
 
 
 @pytest.mark.parametrize("content,needle", [

@@ -148,7 +148,7 @@ def test_a_box_robot_runs_end_to_end_on_grid_and_fcl_worlds():
                                robot=PluginChoice("unicycle", {"footprint": "box:0.3x0.2"}),
                                controller=PluginChoice("p"), case="fine-a"))
         assert result.status == "reached", (world, result.message)
-        assert result.footprint.startswith("polygon:")
+        assert result.footprint == "box:0.3x0.2"
 
 
 def test_hw0_checks_a_driven_box_against_the_landmark_discs_continuously():
