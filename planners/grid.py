@@ -22,7 +22,8 @@ from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 
 
-#: Grids up to this many cells get a whole warm-up search in `warm_up` (see there).
+#: Grids up to this many cells get a whole warm-up search in `warm_up`, and their search
+#: buffers touched (see there); larger grids only load the kernel and reserve the buffers.
 WARM_SEARCH_CELLS = 1_000_000
 
 
@@ -72,13 +73,17 @@ class GridPlanner(Planner):
             search.load_kernel()
             return
         grid = world.occupancy(self.params.resolution)
-        search.warm_up(grid.nx * grid.ny)
+        small = grid.nx * grid.ny <= WARM_SEARCH_CELLS
+        search.warm_up(grid.nx * grid.ny, touch=small)
         # One search of this planner across its grid: the grid's arrays and the buffers are
         # then in memory as they are for every later plan (results do not depend on it). Only on
-        # grids up to WARM_SEARCH_CELLS: on larger ones that search costs as much as a plan, and a
-        # single-query run would pay for two (the buffers above are sized either way).
+        # grids up to WARM_SEARCH_CELLS: on larger ones that search, like touching every buffer
+        # page, costs as much as a plan, and a single-query run would pay for it twice (on 16 M
+        # cells ~0.6 s and ~400 MB of pages a corner-to-corner search partly never reaches).
+        if not small:
+            return
         free = np.flatnonzero(~grid.blocked.reshape(-1))
-        if len(free) >= 2 and grid.nx * grid.ny <= WARM_SEARCH_CELLS:
+        if len(free) >= 2:
             a, b = int(free[0]), int(free[-1])
             to_plan(self.search(grid, (a % grid.nx, a // grid.nx), (b % grid.nx, b // grid.nx)), grid)
 

@@ -343,16 +343,22 @@ class _Workspace:
         self.heap = bigger
 
 
-def warm_up(cells: int) -> None:
+def warm_up(cells: int, touch: bool = True) -> None:
     """Load the compiled kernel and size this thread's search buffers for grids of `cells`
-    cells, so a first search costs what any other does (planners call it in `warm_up`)."""
+    cells, so a first search costs what any other does (planners call it in `warm_up`).
+
+    With `touch` every page of the buffers is written now (fresh memory faults on its first
+    write). Without it they are only reserved: a search then maps just the pages it reaches,
+    which on a huge grid and a single query saves both the time and the memory of the pages
+    it never reaches (16 M cells: ~400 MB and ~0.6 s touched for a search using a fraction).
+    """
     if load_kernel() is not None:
         ws = _workspace(int(cells))
-        # Touch every page of the buffers (fresh zeroed memory faults on its first write);
-        # entries are valid only under the current stamp, so the values written do not matter.
-        ws.ibuf[:] = 0
-        ws.g.fill(0.0)
-        ws.heap.fill(0.0)
+        if touch:
+            # Entries are valid only under the current stamp: the values written do not matter.
+            ws.ibuf[:] = 0
+            ws.g.fill(0.0)
+            ws.heap.fill(0.0)
         # One tiny search with and without terrain: the dispatcher's first-call work, and the
         # path and expansion readouts, happen here rather than in the first timed plan.
         tiny = np.zeros((2, 2), dtype=bool)

@@ -39,10 +39,12 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
     if grid is not None:
         b = grid.bounds
         shown, k = reduce_any(grid.blocked)      # big maps: one pixel per k x k cells
-        ax.imshow(shown.astype(np.uint8), origin="lower",
+        # Colours looked up here, as bytes: matplotlib then only resamples an RGBA image
+        # (no float conversion and colour mapping of every pixel in each of savefig's draws).
+        ax.imshow(np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)])[shown.view(np.uint8)],
+                  origin="lower",
                   extent=(b.xmin, b.xmin + shown.shape[1] * k * grid.resolution,
                           b.ymin, b.ymin + shown.shape[0] * k * grid.resolution),
-                  cmap=ListedColormap([FREE_COLOUR, OBSTACLE_COLOUR]), vmin=0, vmax=1,
                   interpolation="nearest", zorder=0)
         if grid.cost is not None and np.any(grid.cost != 1.0):
             shown = np.ma.masked_where((grid.cost == 1.0) | grid.blocked, grid.cost)
@@ -89,8 +91,9 @@ def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.nd
 
 
 def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str = PATH_COLOUR,
-              show_search: bool = True) -> None:
-    """Expanded nodes or the tree/roadmap, then the path."""
+              show_search: bool = True, grid: Any = None) -> None:
+    """Expanded nodes or the tree/roadmap, then the path. With the world's `grid` (the map
+    draw_world drew), a raster of expanded cells on that grid shares its pixels."""
     from matplotlib.collections import LineCollection
 
     d = plan.drawing
@@ -98,7 +101,7 @@ def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str =
         ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
                                          label=f"search tree / roadmap ({len(d.edges)} edges)"))
     if show_search and len(d.expanded) > RASTER_ABOVE:
-        draw_expanded_raster(ax, d.expanded, label=f"expanded ({len(d.expanded)})")
+        draw_expanded_raster(ax, d.expanded, label=f"expanded ({len(d.expanded)})", grid=grid)
     elif show_search and len(d.expanded):
         ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
                 label=f"expanded ({len(d.expanded)})", zorder=3)
@@ -164,34 +167,81 @@ RASTER_PIXELS = 1000
 def reduce_any(mask: np.ndarray, limit: int = RASTER_PIXELS) -> tuple[np.ndarray, int]:
     """`mask` reduced to at most `limit` pixels a side: a pixel is set when any of its k x k
     cells is (so thin walls stay visible), padded at the top/right; returns (mask, k)."""
-    k = max(1, -(-max(mask.shape) // limit))
+    k = reduction(mask.shape, limit)
     if k == 1:
         return mask, 1
     ny, nx = -(-mask.shape[0] // k), -(-mask.shape[1] // k)
-    padded = np.zeros((ny * k, nx * k), dtype=bool)
-    padded[:mask.shape[0], :mask.shape[1]] = mask
-    return padded.reshape(ny, k, nx, k).any(axis=(1, 3)), k
+    if mask.shape != (ny * k, nx * k):
+        padded = np.zeros((ny * k, nx * k), dtype=bool)
+        padded[:mask.shape[0], :mask.shape[1]] = mask
+        mask = padded
+    # Rows first (k whole rows OR-ed, contiguous), then columns of the k-times smaller result:
+    # 4x faster than one any() over both block axes.
+    return mask.reshape(ny, k, nx * k).any(axis=1).reshape(ny, nx, k).any(axis=2), k
 
 
-def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str) -> None:
+def reduction(shape: tuple[int, ...], limit: int = RASTER_PIXELS) -> int:
+    """k of `reduce_any`: cells per pixel side so that a raster of `shape` fits `limit` pixels."""
+    return max(1, -(-max(shape) // limit))
+
+
+#: The expanded-cells raster: black at this opacity over the map.
+EXPANDED_ALPHA = 0.35
+
+
+def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any = None) -> None:
     """Expanded cell centres (on a regular grid) as a translucent raster, one pixel per cell
-    (per k x k cells on big maps)."""
-    xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
-    steps = np.concatenate((np.diff(xs), np.diff(ys)))
-    step = float(steps.min()) if len(steps) else 1.0
-    ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
-    iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
-    mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
-    mask[iy, ix] = True
-    mask, k = reduce_any(mask)
-    rgba = np.zeros(mask.shape + (4,), dtype=np.float32)
-    rgba[mask] = (0.0, 0.0, 0.0, 0.35)
-    half = step / 2
+    (per k x k cells on big maps). Cells of `grid` (the drawn map) land on the map's own
+    pixels; other points find their lattice from their coordinates."""
+    lattice = _grid_lattice(points, grid)
+    if lattice is None:
+        xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
+        steps = np.concatenate((np.diff(xs), np.diff(ys)))
+        step = float(steps.min()) if len(steps) else 1.0
+        ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
+        iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
+        mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
+        mask[iy, ix] = True
+        mask, k = reduce_any(mask)
+        x0, y0 = xs[0] - step / 2, ys[0] - step / 2
+    else:
+        # Straight onto the map's k x k pixels (no cell-sized mask, no sorting of the points).
+        ix, iy, step, k = lattice
+        px, py = ix // k, iy // k
+        (left, bottom), (right, top) = (px.min(), py.min()), (px.max(), py.max())
+        mask = np.zeros((top - bottom + 1, right - left + 1), dtype=bool)
+        mask[py - bottom, px - left] = True
+        x0, y0 = grid.xmin + left * k * step, grid.ymin + bottom * k * step
+    rgba = np.zeros(mask.shape + (4,), dtype=np.uint8)
+    rgba[mask, 3] = round(EXPANDED_ALPHA * 255)
     step *= k
     ax.imshow(rgba, origin="lower", interpolation="nearest", aspect="auto", zorder=3,
-              extent=(xs[0] - half, xs[0] - half + rgba.shape[1] * step,
-                      ys[0] - half, ys[0] - half + rgba.shape[0] * step))
-    ax.plot([], [], "s", color="black", alpha=0.35, markersize=5, label=label)
+              extent=(x0, x0 + rgba.shape[1] * step, y0, y0 + rgba.shape[0] * step))
+    ax.plot([], [], "s", color="black", alpha=EXPANDED_ALPHA, markersize=5, label=label)
+
+
+def _grid_lattice(points: np.ndarray, grid: Any) -> tuple[np.ndarray, np.ndarray, float, int] | None:
+    """(ix, iy, resolution, k of the map's reduction) when every point is a centre of a cell
+    of `grid`, else None (e.g. a planner searched at another resolution)."""
+    if grid is None or not len(points):
+        return None
+    res = float(grid.resolution)
+    fx = (points[:, 0] - grid.xmin) / res - 0.5
+    fy = (points[:, 1] - grid.ymin) / res - 0.5
+    ix, iy = np.rint(fx), np.rint(fy)
+    ny, nx = grid.blocked.shape
+    # Centres are stored as float32: allow a thousandth of a cell.
+    if (np.abs(fx - ix).max() > 1e-3 or np.abs(fy - iy).max() > 1e-3
+            or ix.min() < 0 or iy.min() < 0 or ix.max() >= nx or iy.max() >= ny):
+        return None
+    return ix.astype(np.int64), iy.astype(np.int64), res, reduction(grid.blocked.shape)
+
+
+def _rgba8(colour: str) -> tuple[int, int, int, int]:
+    """A matplotlib colour as RGBA bytes."""
+    from matplotlib.colors import to_rgba
+
+    return tuple(round(255 * c) for c in to_rgba(colour))
 
 
 def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
@@ -231,7 +281,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
     draw_world(ax, world_drawing, footprint=footprint)
-    draw_plan(ax, plan)
+    draw_plan(ax, plan, grid=world_drawing.grid)
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
