@@ -166,7 +166,9 @@ def main() -> None:
               f"{statistics.median(times):.3f} s (median of 3); query {start} -> {goal}")
         versions: dict[str, Path | None] = {"this tree": None}
         if args.before:
-            versions = {f"before ({args.before})": export_revision(args.before, Path(tmp) / "before"),
+            sha = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", args.before],
+                                 capture_output=True, text=True, check=True).stdout.strip()
+            versions = {f"before ({sha})": export_revision(args.before, Path(tmp) / "before"),
                         "this tree": None}
         for planner in args.planner:
             runs: dict[str, list[Run]] = {name: [] for name in versions}

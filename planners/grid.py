@@ -16,6 +16,7 @@ import numpy as np
 
 from navfw.grid import OccupancyGrid
 from navfw.grid import search
+from navfw.grid.buffers import LARGE_GRID_CELLS
 from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult
 from navfw.interfaces import PathSession, Planner, PlannerParams, World
 from navfw.params import param
@@ -24,7 +25,7 @@ from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 
 #: Grids up to this many cells get a whole warm-up search in `warm_up`, and their search
 #: buffers touched (see there); larger grids only load the kernel and reserve the buffers.
-WARM_SEARCH_CELLS = 1_000_000
+WARM_SEARCH_CELLS = LARGE_GRID_CELLS
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,7 @@ class GridPlanner(Planner):
             return
         grid = world.occupancy(self.params.resolution)
         small = grid.nx * grid.ny <= WARM_SEARCH_CELLS
-        search.warm_up(grid.nx * grid.ny, touch=small)
+        search.warm_up(grid.nx * grid.ny)
         # One search of this planner across its grid: the grid's arrays and the buffers are
         # then in memory as they are for every later plan (results do not depend on it). Only on
         # grids up to WARM_SEARCH_CELLS: on larger ones that search, like touching every buffer

@@ -55,3 +55,39 @@ def test_reduce_any_keeps_single_cells_visible():
     mask[1234, 2999] = True
     small, k = plotting.reduce_any(mask, 1000)
     assert k == 4 and small.shape == (1000, 750) and small.sum() == 1 and small[308, 749]
+
+
+def test_expanded_cells_of_the_map_share_its_pixels_and_others_find_their_lattice():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    grid = OccupancyGrid(np.zeros((2500, 3000), dtype=bool), -1.0, 2.0, 0.5)   # k = 3
+    cells = np.array([(0, 0), (4, 1), (2999, 2499), (1500, 7)])
+    for points, extent, shape in (
+            (grid.centers(cells).astype(np.float32).astype(float),   # as a result.json stores them
+             (-1.0, -1.0 + 1000 * 1.5, 2.0, 2.0 + 834 * 1.5), (834, 1000)),
+            (grid.centers(cells) + 0.25, None, None)):                 # not on the map's lattice
+        fig, ax = plt.subplots()
+        plotting.draw_expanded_raster(ax, points, label="e", grid=grid)
+        image = ax.images[0]
+        rgba = image.get_array()
+        if extent is not None:
+            assert rgba.shape[:2] == shape and tuple(image.get_extent()) == pytest.approx(extent)
+            set_pixels = sorted(map(tuple, np.argwhere(rgba[..., 3] > 0)))
+            assert set_pixels == sorted({(y // 3, x // 3) for x, y in cells})
+        else:   # its own lattice: one pixel per 3 x 3 of its 3000 x 2500 cells, 4 set
+            assert (rgba[..., 3] > 0).sum() == 4 and rgba.shape[:2] == (834, 1000)
+        plt.close(fig)
+
+
+def test_lazy_grid_buffers_are_zeroed_and_writable():
+    from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer, lazy_zeros
+
+    a = lazy_zeros(3_000_000, np.int32)
+    assert a.dtype == np.int32 and a.shape == (3_000_000,) and not a.any()
+    a[[0, 1_234_567, -1]] = 7
+    assert a.sum() == 21
+    assert grid_buffer(10, np.float64, LARGE_GRID_CELLS + 1).base is not None   # mmap-backed
+    assert not grid_buffer(10, np.float64, 100).any()

@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer
+
 HEURISTICS = ("auto", "octile", "chebyshev", "manhattan", "euclidean", "zero")
 SQRT2 = math.sqrt(2.0)
 
@@ -331,9 +333,10 @@ class _Workspace:
 
     def __init__(self, n: int) -> None:
         self.n = n
-        self.ibuf = np.zeros(4 * n, dtype=np.int32)
-        self.g = np.empty(n, dtype=np.float64)
-        self.heap = np.empty(4 * max(64, n // 4), dtype=np.float64)   # 4 floats per entry
+        # On large grids mapped page by page as the search reaches them (navfw.grid.buffers).
+        self.ibuf = grid_buffer(4 * n, np.int32, n)
+        self.g = grid_buffer(n, np.float64, n)
+        self.heap = grid_buffer(4 * max(64, n // 4), np.float64, n)   # 4 floats per entry
         self.st = np.zeros(8, dtype=np.int64)
 
     def grow_heap(self) -> None:
@@ -343,18 +346,19 @@ class _Workspace:
         self.heap = bigger
 
 
-def warm_up(cells: int, touch: bool = True) -> None:
+def warm_up(cells: int) -> None:
     """Load the compiled kernel and size this thread's search buffers for grids of `cells`
     cells, so a first search costs what any other does (planners call it in `warm_up`).
 
-    With `touch` every page of the buffers is written now (fresh memory faults on its first
-    write). Without it they are only reserved: a search then maps just the pages it reaches,
-    which on a huge grid and a single query saves both the time and the memory of the pages
-    it never reaches (16 M cells: ~400 MB and ~0.6 s touched for a search using a fraction).
+    On grids up to LARGE_GRID_CELLS every page of the buffers is written now (fresh memory
+    faults on its first write). Larger grids' buffers are only reserved: a search maps just the
+    pages it reaches (navfw.grid.buffers), which for a single query on a huge grid saves the
+    time and memory of the pages it never reaches (16 M cells: ~400 MB and ~0.6 s touched for
+    a corner-to-corner search that wrote ~80 MB of them).
     """
     if load_kernel() is not None:
         ws = _workspace(int(cells))
-        if touch:
+        if cells <= LARGE_GRID_CELLS:
             # Entries are valid only under the current stamp: the values written do not matter.
             ws.ibuf[:] = 0
             ws.g.fill(0.0)

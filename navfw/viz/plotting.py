@@ -41,7 +41,8 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
         shown, k = reduce_any(grid.blocked)      # big maps: one pixel per k x k cells
         # Colours looked up here, as bytes: matplotlib then only resamples an RGBA image
         # (no float conversion and colour mapping of every pixel in each of savefig's draws).
-        ax.imshow(np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)])[shown.view(np.uint8)],
+        colours = np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)], dtype=np.uint8)
+        ax.imshow(colours[shown.view(np.uint8)],
                   origin="lower",
                   extent=(b.xmin, b.xmin + shown.shape[1] * k * grid.resolution,
                           b.ymin, b.ymin + shown.shape[0] * k * grid.resolution),
@@ -279,7 +280,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
     ({"x", "y", "t", ...}) is marked where the run ended."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=_figure_size(world_drawing))
+    fig, ax = plt.subplots(figsize=_figure_size(world_drawing), dpi=PLOT_DPI)
     draw_world(ax, world_drawing, footprint=footprint)
     draw_plan(ax, plan, grid=world_drawing.grid)
     for k, replan in enumerate(replans):
@@ -299,10 +300,22 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     if out is not None:
         from navfw.files import save_figure
         try:
-            save_figure(fig, out, "plot", dpi=130, bbox_inches="tight")
+            save_figure(fig, out, "plot", dpi=PLOT_DPI, bbox_inches=tight_bbox(fig))
         finally:
             plt.close(fig)
     return fig
+
+
+#: plot.png's resolution (the figure is made at it, so its layout is measured as saved).
+PLOT_DPI = 130
+
+
+def tight_bbox(fig: Any, pad: float = 0.1) -> Any:
+    """What savefig's bbox_inches="tight" crops to (the drawn artists plus `pad` inches), measured
+    without drawing. "tight" would draw the whole figure once to measure it and again to save
+    it, resampling every image twice; the extents need no pixels."""
+    fig.set_layout_engine(None)        # tight_layout leaves a placeholder that forces that draw too
+    return fig.get_tightbbox(fig.canvas.get_renderer()).padded(pad)
 
 
 def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: Any,
