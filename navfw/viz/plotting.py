@@ -227,15 +227,18 @@ def _grid_lattice(points: np.ndarray, grid: Any) -> tuple[np.ndarray, np.ndarray
     if grid is None or not len(points):
         return None
     res = float(grid.resolution)
-    fx = (points[:, 0] - grid.xmin) / res - 0.5
-    fy = (points[:, 1] - grid.ymin) / res - 0.5
-    ix, iy = np.rint(fx), np.rint(fy)
+    f = points - (grid.xmin, grid.ymin)      # in place from here: 1 M points, few temporaries
+    f /= res
+    f -= 0.5
+    i = np.rint(f)
+    f -= i
+    np.abs(f, out=f)
     ny, nx = grid.blocked.shape
     # Centres are stored as float32: allow a thousandth of a cell.
-    if (np.abs(fx - ix).max() > 1e-3 or np.abs(fy - iy).max() > 1e-3
-            or ix.min() < 0 or iy.min() < 0 or ix.max() >= nx or iy.max() >= ny):
+    if f.max() > 1e-3 or i.min() < 0 or i[:, 0].max() >= nx or i[:, 1].max() >= ny:
         return None
-    return ix.astype(np.int64), iy.astype(np.int64), res, reduction(grid.blocked.shape)
+    cells = i.astype(np.int64)
+    return cells[:, 0], cells[:, 1], res, reduction(grid.blocked.shape)
 
 
 def _rgba8(colour: str) -> tuple[int, int, int, int]:
