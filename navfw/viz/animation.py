@@ -21,6 +21,7 @@ from typing import Any, Callable
 import numpy as np
 
 from navfw.viz.animation_options import AnimationOptions
+from navfw.viz.poses import has_extent, outline
 from navfw.viz.view import RunView, title_of, view_of  # noqa: F401  (RunView, title_of: public here)
 from navfw.errors import BadInput
 
@@ -240,8 +241,22 @@ class _Canvas:
         (self.replans,) = ax.plot([], [], "x", color=REPLAN_COLOUR, markersize=7, mew=2, zorder=8,
                                   animated=True)
         (self.waypoint,) = ax.plot([], [], "+", color="black", markersize=8, zorder=8, animated=True)
-        size = max(view.footprint, 0.013 * max(w, h))
-        self.robot = Circle((0, 0), size, facecolor=ROBOT_HEX, edgecolor="none", zorder=9, animated=True)
+        # The robot: its own outline when it has one big enough to see (a box turns with the
+        # heading), else a disc of its radius, at least 1.3 % of the map (a point robot's marker).
+        marker = 0.013 * max(w, h)
+        footprint = view.robot_footprint
+        self.robot_outline = footprint if (has_extent(footprint) and hasattr(footprint, "at")
+                                           and footprint.bounding_radius >= marker) else None
+        if self.robot_outline is not None:
+            from matplotlib.patches import Polygon
+
+            size = float(footprint.bounding_radius)
+            self.robot = Polygon(outline(footprint, 0.0, 0.0, 0.0), closed=True, facecolor=ROBOT_HEX,
+                                 edgecolor="none", zorder=9, animated=True)
+        else:
+            size = max(view.footprint, marker)
+            self.robot = Circle((0, 0), size, facecolor=ROBOT_HEX, edgecolor="none", zorder=9,
+                                animated=True)
         ax.add_patch(self.robot)
         self.robot_size = size
         (self.heading,) = ax.plot([], [], "-", color="black", linewidth=1.0, zorder=10, animated=True)
@@ -297,7 +312,10 @@ class _Canvas:
             wp = current_waypoint(v, s)
             self.waypoint.set_data(*(([wp[0]], [wp[1]]) if wp else ([], [])))
             t, x, y, theta = v.trajectory[s]
-            self.robot.center = (x, y)
+            if self.robot_outline is not None:
+                self.robot.set_xy(outline(self.robot_outline, x, y, theta))
+            else:
+                self.robot.center = (x, y)
             r = self.robot_size
             self.heading.set_data([x, x + 1.6 * r * math.cos(theta)], [y, y + 1.6 * r * math.sin(theta)])
             just = any(int(e["step"]) == s for e in v.replan_log)

@@ -323,19 +323,34 @@ def tight_bbox(fig: Any, pad: float = 0.1) -> Any:
 
 def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: Any,
                bounds: Any) -> None:
-    """Footprints along the plan and the drive (navfw.viz.poses)."""
+    """Footprints along the plan and the drive (navfw.viz.poses), for a robot with an extent.
+
+    A point robot has no footprint to draw; a plan of it that chose its own headings (an SE(2)
+    plan: (x, y, theta) rows) gets heading ticks, labelled so. The drive's headings are the
+    trajectory's arrows (draw_trajectory)."""
     from navfw.viz import poses
 
-    if bounds is not None:
-        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
-    else:
-        span = float(np.ptp(np.asarray(plan.path)[:, :2])) if len(plan.path) else 1.0
-    if footprint is not None and len(plan.path):
+    if footprint is None:
+        return
+    if not poses.has_extent(footprint):
+        path = np.asarray(plan.path)
+        if path.ndim == 2 and path.shape[1] >= 3 and len(path):
+            poses.draw_headings(ax, path[:, :3], colour=PATH_COLOUR, label="heading along the plan",
+                                span=_span(bounds, path))
+        return
+    if len(plan.path):
         poses.draw_footprints(ax, poses.plan_poses(plan.path), footprint, colour=PATH_COLOUR,
-                              label="footprint along the plan", span=span)
-    if footprint is not None and trajectory is not None and len(trajectory) > 1:
+                              label="footprint along the plan")
+    if trajectory is not None and len(trajectory) > 1:
         poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
-                              label="footprint along the drive", span=span)
+                              label="footprint along the drive")
+
+
+def _span(bounds: Any, path: np.ndarray) -> float:
+    """The map's larger side (or the path's extent without a map), to size marks by."""
+    if bounds is not None:
+        return max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
+    return float(np.ptp(path[:, :2])) if len(path) else 1.0
 
 
 def draw_collision(ax: Any, collision: dict[str, Any]) -> None:

@@ -64,23 +64,43 @@ def sample_poses(poses: np.ndarray, count: int = FOOTPRINTS_ALONG) -> np.ndarray
     return poses[np.unique(np.searchsorted(along, marks).clip(0, len(poses) - 1))]
 
 
-def draw_footprints(ax: Any, poses: np.ndarray, footprint: Any, *, colour: str, label: str,
-                    count: int = FOOTPRINTS_ALONG, span: float = 1.0) -> None:
-    """The footprint outline with a heading tick at `count` poses along (N, 3) `poses`.
+def has_extent(footprint: Any) -> bool:
+    """True for a footprint with an area (a disc of radius > 0, a polygon); False for a point
+    robot (a disc of radius 0) or no footprint at all."""
+    return footprint is not None and float(getattr(footprint, "bounding_radius", 0.0) or 0.0) > 0.0
 
-    A point robot (zero footprint) gets heading ticks only, of 3 % of the map's `span`."""
+
+def draw_footprints(ax: Any, poses: np.ndarray, footprint: Any, *, colour: str, label: str,
+                    count: int = FOOTPRINTS_ALONG) -> None:
+    """The footprint outline with a heading tick (as long as its bounding radius) at `count`
+    poses along (N, 3) `poses`. A point robot has no footprint to draw: nothing is drawn."""
     from matplotlib.collections import LineCollection
 
     poses = np.asarray(poses, dtype=float)
-    if len(poses) == 0 or footprint is None:
+    if len(poses) == 0 or not has_extent(footprint):
         return
     shown = sample_poses(poses, count)
-    size = float(getattr(footprint, "bounding_radius", 0.0) or 0.0)
-    tick = size if size > 0 else 0.03 * span
-    ticks = [[(x, y), (x + tick * math.cos(t), y + tick * math.sin(t))] for x, y, t in shown]
-    lines = [outline(footprint, x, y, t) for x, y, t in shown] if size > 0 else []
+    size = float(footprint.bounding_radius)
+    ticks = [[(x, y), (x + size * math.cos(t), y + size * math.sin(t))] for x, y, t in shown]
+    lines = [outline(footprint, x, y, t) for x, y, t in shown]
     ax.add_collection(LineCollection(lines + ticks, colors=colour, linewidths=0.8, alpha=0.8,
                                      zorder=6.2, label=label))
+
+
+def draw_headings(ax: Any, poses: np.ndarray, *, colour: str, label: str, span: float,
+                  count: int = FOOTPRINTS_ALONG) -> None:
+    """Heading ticks (3 % of the map's `span` long) at `count` poses along (N, 3) `poses`: the
+    headings a plan of a point robot chose (an SE(2) plan's own, not its direction of travel)."""
+    from matplotlib.collections import LineCollection
+
+    poses = np.asarray(poses, dtype=float)
+    if len(poses) == 0:
+        return
+    tick = 0.03 * span
+    ticks = [[(x, y), (x + tick * math.cos(t), y + tick * math.sin(t))]
+             for x, y, t in sample_poses(poses, count)]
+    ax.add_collection(LineCollection(ticks, colors=colour, linewidths=0.8, alpha=0.8, zorder=6.2,
+                                     label=label))
 
 
 def draw_pose_arrow(ax: Any, pose: Any, *, span: float, label: str | None,
