@@ -7,7 +7,8 @@ selects the readable references instead.
 
 Memory per cell of a workspace: mark, parent and expansion order (int32, 12 bytes) and g
 (float64, 8 bytes), 20 bytes, plus 32 bytes per open-list entry (the heap starts at 1024
-entries and doubles when full). Workspaces are per thread and sized for the largest grid seen.
+entries and doubles when full). Workspaces are per thread and sized for the largest grid seen;
+on grids over a million cells only the pages a search writes take memory (navfw.grid.buffers).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import time
 
 import numpy as np
 
+from navfw.grid.buffers import grid_buffer
 from navfw.grid.search import SearchResult
 
 _MODULES: dict[str, object] = {}
@@ -60,10 +62,11 @@ class Workspace:
 
     def __init__(self, n: int) -> None:
         self.n = n
-        self.mark = np.zeros(n, dtype=np.int32)
-        self.parent = np.empty(n, dtype=np.int32)
-        self.order = np.empty(n, dtype=np.int32)
-        self.g = np.empty(n, dtype=np.float64)
+        # On large grids mapped page by page as a search reaches them (navfw.grid.buffers).
+        self.mark = grid_buffer(n, np.int32, n)
+        self.parent = grid_buffer(n, np.int32, n)
+        self.order = grid_buffer(n, np.int32, n)
+        self.g = grid_buffer(n, np.float64, n)
         self.heap = np.empty(4 * 1024, dtype=np.float64)
         self.st = np.zeros(8, dtype=np.int64)
 
