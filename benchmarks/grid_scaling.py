@@ -7,7 +7,8 @@ Map: den520d from /work/shared/movingai scaled up by nearest neighbour to side x
 nearest one corner to the free cell nearest the opposite corner, in the largest connected
 region. Each planner (8-connected, diagonal sqrt2, no corner cutting where it has the choice)
 runs `search` once warm (compiled cores loaded) for the time, then once more under tracemalloc
-for the peak of memory it allocates (numpy arrays included; the map itself excluded). A
+for the peak of memory it allocates (numpy arrays included, and the workspaces' mmap-backed
+buffers of grids over 1 M cells, which tracemalloc does not see; the map itself excluded). A
 planner that takes longer than --skip-after seconds is not run on bigger maps. The fitted
 exponent is the slope of log(time) (resp. log(memory)) against log(cells) over the sizes run.
 """
@@ -62,7 +63,19 @@ def measure(planner, grid, start, goal) -> tuple[float, float, int]:
     result = planner.search(fresh, start, goal)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return seconds, peak / 2**20, int(result.expanded)
+    return seconds, (peak + reserved_bytes()) / 2**20, int(result.expanded)
+
+
+def reserved_bytes() -> int:
+    """Bytes of the workspaces' page-by-page buffers (navfw.grid.buffers, grids over 1 M
+    cells): mapped with mmap, so tracemalloc does not see them. Counted whole, as numpy's
+    allocations are (of which, too, only the pages written take memory)."""
+    from navfw.grid import anysearch, search
+    from navfw.grid.buffers import is_lazy
+
+    spaces = [getattr(search._LOCAL, "ws", None), *getattr(anysearch._LOCAL, "spaces", {}).values()]
+    return sum(a.nbytes for ws in spaces if ws is not None for a in vars(ws).values()
+               if isinstance(a, np.ndarray) and is_lazy(a))
 
 
 def drop_workspaces() -> None:

@@ -83,11 +83,12 @@ def test_expanded_cells_of_the_map_share_its_pixels_and_others_find_their_lattic
 
 
 def test_lazy_grid_buffers_are_zeroed_and_writable():
-    from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer, lazy_zeros
+    from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer, is_lazy, lazy_zeros
 
     a = lazy_zeros(3_000_000, np.int32)
     assert a.dtype == np.int32 and a.shape == (3_000_000,) and not a.any()
     a[[0, 1_234_567, -1]] = 7
     assert a.sum() == 21
-    assert grid_buffer(10, np.float64, LARGE_GRID_CELLS + 1).base is not None   # mmap-backed
-    assert not grid_buffer(10, np.float64, 100).any()
+    assert is_lazy(a) and is_lazy(a[10:20]) and is_lazy(grid_buffer(10, np.float64, LARGE_GRID_CELLS + 1))
+    small = grid_buffer(10, np.float64, 100)
+    assert not is_lazy(small) and not small.any()

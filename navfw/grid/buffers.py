@@ -33,3 +33,11 @@ def grid_buffer(n: int, dtype: type | np.dtype, cells: int) -> np.ndarray:
     if cells > LARGE_GRID_CELLS:
         return lazy_zeros(n, dtype)
     return np.zeros(n, dtype=dtype)
+
+
+def is_lazy(a: np.ndarray) -> bool:
+    """Whether `a` is (a view of) a `lazy_zeros` buffer (memory tracemalloc does not see)."""
+    base = a
+    while isinstance(base, np.ndarray):
+        base = base.base
+    return isinstance(base, memoryview) and isinstance(base.obj, mmap.mmap)
