@@ -13,13 +13,13 @@ import numpy as np
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.grid.kernels import _heuristic
 from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
+from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
+                                  pause_query, resume_query, start_query)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
 
 SOLVED, NO_PATH, BUDGET, PAUSED, FULL = 0, 1, 2, 3, 4
-S_QID, S_SIZE, S_COUNTER, S_EXPANDED = range(4)
-QID_LIMIT = 2**31 - 2
 _EPS = 1e-12
 _SQRT2 = np.sqrt(2.0)
 _ALL_DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
@@ -137,25 +137,10 @@ def search(blocked, nx, ny, E, W, N, S, start, goal, hcode, d2, max_expansions, 
     gx = goal % nx
     gy = goal // nx
     if not resume:
-        qid = st[S_QID] + 2
-        if qid >= QID_LIMIT:
-            mark[:] = 0
-            qid = 2
-        st[S_QID] = qid
-        mark[start] = qid
-        g[start] = 0.0
-        parent[start] = -1
         h0 = _heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
-        heap[0], heap[1], heap[2], heap[3] = h0, h0, 0.0, float(start)
-        st[S_SIZE] = 1
-        st[S_COUNTER] = 0
-        st[S_EXPANDED] = 0
-    qid = st[S_QID]
+        start_query(st, mark, g, parent, heap, start, -1, h0, h0)
+    qid, size, counter, expanded, capacity = resume_query(st, heap)
     closed = qid + 1
-    size = st[S_SIZE]
-    counter = st[S_COUNTER]
-    expanded = st[S_EXPANDED]
-    capacity = heap.shape[0] // 4
     dirs_x = np.empty(8, dtype=np.int64)
     dirs_y = np.empty(8, dtype=np.int64)
     status = NO_PATH
@@ -240,9 +225,7 @@ def search(blocked, nx, ny, E, W, N, S, start, goal, hcode, d2, max_expansions, 
                 h = _heuristic(abs(jx - gx), abs(jy - gy), hcode, d2)
                 push(heap, size, g_new + h, h, float(counter), float(j))
                 size += 1
-    st[S_SIZE] = size
-    st[S_COUNTER] = counter
-    st[S_EXPANDED] = expanded
+    pause_query(st, size, counter, expanded)
     return status
 
 

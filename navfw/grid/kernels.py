@@ -31,6 +31,9 @@ import math
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
+# The state slots and stamps of a resumable search (S_*, QID_LIMIT: public here too).
+from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
+                                  STATE_SLOTS, pause_query, resume_query, start_query)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -39,12 +42,6 @@ SOLVED, NO_PATH, BUDGET, PAUSED, FULL = 0, 1, 2, 3, 4
 #: Heuristic codes: 0 diagonal distance with D2 = d2, 1 manhattan, 2 euclidean, 3 zero.
 H_DIAGONAL, H_MANHATTAN, H_EUCLIDEAN, H_ZERO = 0, 1, 2, 3
 
-# State slots carried between calls (the search can pause and resume); the stamp persists
-# across queries.
-S_QID, S_SIZE, S_COUNTER, S_EXPANDED = range(4)
-STATE_SLOTS = 4
-#: Stamps stay below this (int32 marks); on wrap-around the marks are cleared once.
-QID_LIMIT = 2**31 - 2
 
 
 @numba.njit(inline="always")
@@ -147,28 +144,11 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
     gx = goal % nx
     gy = goal // nx
     if not resume:
-        qid = st[S_QID] + 2
-        if qid >= QID_LIMIT:
-            ibuf[:] = 0                           # the whole buffer: marks of bigger grids too
-            qid = 2
-        st[S_QID] = qid
-        sx = start % nx
-        sy = start // nx
-        h0 = _heuristic(abs(sx - gx), abs(sy - gy), hcode, d2)
-        mark[start] = qid
-        g[start] = 0.0
-        parent[start] = -1
-        heap[0], heap[1], heap[2], heap[3] = 0.0 + weight * h0, h0, 0.0, start
+        h0 = _heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
+        start_query(st, mark, g, parent, heap, start, -1, 0.0 + weight * h0, h0)
         pos[start] = 0
-        st[S_SIZE] = 1
-        st[S_COUNTER] = 0
-        st[S_EXPANDED] = 0
-    qid = st[S_QID]
+    qid, size, counter, expanded, capacity = resume_query(st, heap)
     closed_mark = qid + 1
-    size = st[S_SIZE]
-    counter = st[S_COUNTER]
-    expanded = st[S_EXPANDED]
-    capacity = heap.shape[0] // 4
     offsets = np.empty(8, dtype=np.int64)           # flat index steps of the 8 moves
     for k in range(8):
         offsets[k] = _DY[k] * nx + _DX[k]
@@ -269,9 +249,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             else:                                 # push it and pop the first, in one walk
                 held, hf, hh, hcount, hcell = True, heap[0], heap[1], heap[2], np.int64(heap[3])
                 _sift_hole(heap, pos, size, bf, bh, bc, float(bcell))
-    st[S_SIZE] = size
-    st[S_COUNTER] = counter
-    st[S_EXPANDED] = expanded
+    pause_query(st, size, counter, expanded)
     return status
 
 

@@ -13,13 +13,13 @@ import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
+from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
+                                  pause_query, resume_query, start_query)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
 
 SOLVED, NO_PATH, BUDGET, PAUSED, FULL = 0, 1, 2, 3, 4
-S_QID, S_SIZE, S_COUNTER, S_EXPANDED = range(4)
-QID_LIMIT = 2**31 - 2
 _EPS = 1e-12
 _SQRT2 = math.sqrt(2.0)
 _DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
@@ -119,25 +119,10 @@ def search(blocked, cost, nx, ny, start, goal, corner_cutting, euclidean, max_ex
     gy = goal // nx
     has_cost = cost.shape[0] > 0
     if not resume:
-        qid = st[S_QID] + 2
-        if qid >= QID_LIMIT:
-            mark[:] = 0
-            qid = 2
-        st[S_QID] = qid
-        mark[start] = qid
-        g[start] = 0.0
-        parent[start] = start
         h0 = _h(start % nx, start // nx, gx, gy, euclidean)
-        heap[0], heap[1], heap[2], heap[3] = h0, h0, 0.0, float(start)
-        st[S_SIZE] = 1
-        st[S_COUNTER] = 0
-        st[S_EXPANDED] = 0
-    qid = st[S_QID]
+        start_query(st, mark, g, parent, heap, start, start, h0, h0)
+    qid, size, counter, expanded, capacity = resume_query(st, heap)
     closed = qid + 1
-    size = st[S_SIZE]
-    counter = st[S_COUNTER]
-    expanded = st[S_EXPANDED]
-    capacity = heap.shape[0] // 4
     status = NO_PATH
     while size > 0:
         if expanded >= stop_at or size + 9 > capacity:
@@ -202,7 +187,5 @@ def search(blocked, cost, nx, ny, start, goal, corner_cutting, euclidean, max_ex
                 h = _h(x, y, gx, gy, euclidean)
                 push(heap, size, best + h, h, float(counter), float(nb))
                 size += 1
-    st[S_SIZE] = size
-    st[S_COUNTER] = counter
-    st[S_EXPANDED] = expanded
+    pause_query(st, size, counter, expanded)
     return status
