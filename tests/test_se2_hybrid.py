@@ -305,3 +305,46 @@ def test_the_turning_radius_comes_from_the_parameter_then_the_robot_then_the_pla
         spinner.warm_up(problem.world)        # the warm-up does not refuse; the plan does
         with pytest.raises(errors.BadInput, match="turns on the spot.*turning_radius"):
             spinner.plan_problem(problem)
+
+
+# ------------------------------------------------- endpoints inside the planner's check margin
+
+@pytest.mark.parametrize("name", ["hybrid-astar", "lattice"])
+@pytest.mark.parametrize("space", ["reeds-shepp", "dubins"])
+def test_a_start_or_goal_next_to_the_map_edge_is_planned_from_and_to(name, space):
+    """hw0's fine-b starts 0.05 m from the map's edge x = 5: the world calls the pose free, the
+    planner's conservative grid (cells reaching past the bounds, grown by the check margin)
+    does not. The search must leave (and enter) such a pose by moves the world checks itself,
+    and every path must still pass the independent checker."""
+    import navfw
+    world = navfw.create("world", "hw0", cell_size=0.1)
+    edge = Pose(4.95, -0.05, -math.pi / 2)
+    inner = Pose(2.45, 0.25, None)
+    r_min = 0.3
+    planner = navfw.create("planner", name, turning_radius=r_min, space=space)
+    fp = Disc(0.0)
+    assert world_collision(world, *edge, edge.theta, fp) is None
+    problem = make_problem(world, edge, inner, fp)
+    res = planner.resolution(problem, r_min)
+    fine = len(planner.primitives(r_min, res, space == "reeds-shepp").key_of_fine)
+    model = planner.collision_model(problem, res, fine)
+    from navfw.se2 import kernel
+    assert not kernel.pose_free(*edge, edge.theta, model.blocked, model.xmin, model.ymin,
+                                model.resolution, model.offsets, model.mask_start,
+                                model.mask_of_fine, model.fine), "the premise: the grid refuses it"
+    side = Pose(4.95, -1.0, math.pi / 2)            # 0.05 m from the edge too, clear of landmarks
+    for start, goal in ((edge, inner), (side, Pose(2.45, -1.0, math.pi)),
+                        (Pose(2.45, -1.0, 0.0), Pose(4.95, -1.0, -math.pi / 2)),
+                        (Pose(2.45, -1.0, math.pi), Pose(4.95, -1.0, None))):
+        plan = planner.plan_problem(make_problem(world, start, goal, fp))
+        assert plan.solved, (start, goal, plan.status, plan.message)
+        problems = check_se2_path(world, plan.path, fp, r_min, start=(*start, start.theta),
+                                  goal=(*goal, goal.theta))
+        assert problems == [], (start, goal, problems[:3])
+        if space == "dubins":
+            d = np.diff(plan.path[:, :2], axis=0)
+            ahead = d[:, 0] * np.cos(plan.path[:-1, 2]) + d[:, 1] * np.sin(plan.path[:-1, 2])
+            assert (ahead > -1e-9).all()
+    # A pose the world itself calls blocked (outside the bounds) is still refused.
+    plan = planner.plan_problem(make_problem(world, Pose(5.2, -0.05, 0.0), inner, fp))
+    assert plan.status is PlanStatus.INVALID_START

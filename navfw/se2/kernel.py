@@ -200,15 +200,22 @@ def _shot_cost(steer, lengths, radius, reverse_penalty, change_penalty, directio
 
 @numba.njit(cache=cache_enabled(), boundscheck=False, error_model="numpy")  # objmode clock: no nogil
 def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_fine, fine,
-           key_bins, start, goal, free_heading, goal_headings, radius, space, window, weight,
-           prim_start, prim_steer, prim_len, step, hol, hxmin, hymin, hres,
-           reverse_penalty, change_penalty, turn_penalty, analytic_ratio, max_expansions,
-           deadline_ns, capacity):
-    """Search from `start` (x, y, th) to `goal`; returns (status, node ids of the path from the
-    start, the shot's steer/lengths (radius units), expanded count, node poses, node prims).
+           key_bins, roots, root_g, root_dir, goal, free_heading, targets, target_g, bearing_slot,
+           radius, space, window, weight, prim_start, prim_steer, prim_len, step, hol, hxmin,
+           hymin, hres, reverse_penalty, change_penalty, turn_penalty, analytic_ratio,
+           max_expansions, deadline_ns, capacity):
+    """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
+    the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
+    (radius units), expanded count, node poses, node prims, node g, the shot's target).
 
+    The roots are the start itself, or the ends of short moves out of a start the conservative
+    grid refuses (checked by the caller with the world's own queries); a root node's prim is
+    -1 - its root index. An analytic shot may end at any of `targets` (T, 3) (x, y, heading),
+    costing target_g more: the goal at each allowed heading, or the far ends of short moves
+    into a goal the grid refuses. With `bearing_slot`, target 0's heading is the bearing from
+    the node (a free goal heading). `goal` (x, y, th) is what the heuristic aims at.
     Primitives of start bin b are prim_start[b]:prim_start[b+1] of prim_steer/prim_len
-    (lengths in metres). `goal_headings` are the headings an analytic shot may end at.
+    (lengths in metres).
     """
     ny, nx = blocked.shape
     table = 1
@@ -235,22 +242,45 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
     best_len = np.zeros(curves.MAX_SEGMENTS)
     shot_m = np.zeros(curves.MAX_SEGMENTS)
     empty_path = np.empty(0, dtype=np.int32)
-    gx, gy = goal[0], goal[1]
-    gth = goal_headings[0]
+    gx, gy, gth = goal[0], goal[1], goal[2]
 
-    sx, sy, sth = start[0], start[1], start[2]
-    px[0], py[0], pt[0], g[0], parent[0], prim[0] = sx, sy, sth, 0.0, -1, -1
-    count = 1
-    ix = int(math.floor((sx - xmin) / res))
-    iy = int(math.floor((sy - ymin) / res))
-    key = (iy * nx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
-    hsh = (key * 2654435761) & mask
-    keys[hsh], slots[hsh] = key, 0
-    h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, window, hol, hxmin, hymin, hres)
-    if not math.isfinite(h0):
-        return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1], g[:1]
-    heap_f[0], heap_n[0], size = h0 * weight, 0, 1
+    for r in range(roots.shape[0]):
+        sx, sy, sth = roots[r, 0], roots[r, 1], roots[r, 2]
+        h0 = _heuristic(sx, sy, sth, gx, gy, gth, radius, space, free_heading, window, hol,
+                        hxmin, hymin, hres)
+        if not math.isfinite(h0):
+            continue
+        ix = int(math.floor((sx - xmin) / res))
+        iy = int(math.floor((sy - ymin) / res))
+        key = (iy * nx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
+        hsh = (key * 2654435761) & mask
+        while keys[hsh] != -1 and keys[hsh] != key:
+            hsh = (hsh + 1) & mask
+        if keys[hsh] == key:
+            m = slots[hsh]
+            if root_g[r] >= g[m]:
+                continue
+        else:
+            m = count
+            count += 1
+            keys[hsh], slots[hsh] = key, m
+        px[m], py[m], pt[m], g[m], parent[m], prim[m] = sx, sy, sth, root_g[r], -1, -1 - r
+        direction[m] = root_dir[r]
+        j = size
+        size += 1
+        fv = root_g[r] + h0 * weight
+        while j > 0:
+            q = (j - 1) >> 1
+            if heap_f[q] <= fv:
+                break
+            heap_f[j], heap_n[j] = heap_f[q], heap_n[q]
+            j = q
+        heap_f[j], heap_n[j] = fv, m
+    if size == 0:
+        return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1], \
+            g[:1], -1
     expanded = 0
+    best_target = -1
     since_shot = 0
     status = NO_PATH
     final = -1
@@ -291,17 +321,17 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         if since_shot >= interval:
             since_shot = 0
             best = math.inf
-            for gi in range(goal_headings.shape[0]):
-                ght = goal_headings[gi]
-                if free_heading and gi == 0:
-                    ght = math.atan2(gy - y, gx - x)
-                rx, ry, rphi = curves.relative(x, y, th, gx, gy, ght, radius)
+            for gi in range(targets.shape[0]):
+                tx, ty, ght = targets[gi, 0], targets[gi, 1], targets[gi, 2]
+                if bearing_slot and gi == 0:
+                    ght = math.atan2(ty - y, tx - x)
+                rx, ry, rphi = curves.relative(x, y, th, tx, ty, ght, radius)
                 if space == SPACE_REEDS_SHEPP:
                     curves.reeds_shepp(rx, ry, rphi, shot_steer, shot_len)
                 else:
                     curves.dubins(rx, ry, rphi, shot_steer, shot_len)
                 c = _shot_cost(shot_steer, shot_len, radius, reverse_penalty, change_penalty,
-                               direction[n])
+                               direction[n]) + target_g[gi]
                 if c >= best:
                     continue
                 for k in range(curves.MAX_SEGMENTS):
@@ -311,6 +341,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                                                 mask_of_fine, fine)
                 if ok:
                     best = c
+                    best_target = gi
                     best_steer[:] = shot_steer
                     best_len[:] = shot_len
             if best < math.inf:
@@ -349,7 +380,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             else:
                 if count >= capacity:
                     return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                        pt[:1], prim[:1], g[:1]
+                        pt[:1], prim[:1], g[:1], -1
                 m = count
                 count += 1
                 keys[hsh], slots[hsh] = key, m
@@ -361,7 +392,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             direction[m] = nd
             if size >= heap_f.shape[0]:
                 return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                    pt[:1], prim[:1], g[:1]
+                    pt[:1], prim[:1], g[:1], -1
             j = size
             size += 1
             fv = ng + h * weight
@@ -374,7 +405,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             heap_f[j], heap_n[j] = fv, m
     if status != SOLVED:
         return status, empty_path, best_steer, best_len, expanded, px[:count], py[:count], \
-            pt[:count], prim[:count], g[:count]
+            pt[:count], prim[:count], g[:count], -1
     length = 0
     n = final
     while n >= 0:
@@ -386,7 +417,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         chain[i] = n
         n = parent[n]
     return SOLVED, chain, best_steer, best_len, expanded, px[:count], py[:count], pt[:count], \
-        prim[:count], g[:count]
+        prim[:count], g[:count], best_target
 
 
 def _now_ns() -> int:

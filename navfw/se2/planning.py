@@ -28,6 +28,9 @@ SPACES = ("reeds-shepp", "dubins")
 PLAN_ONLY_TURNING_RADIUS = 0.5
 #: How far (m) a dense path's last pose may lie from the goal before the plan is not `solved`.
 GOAL_TOLERANCE = 1e-6
+#: How far (in cell diagonals) a move out of a start or into a goal that the conservative grid
+#: refuses may reach to get clear of the check margin (navfw.se2.endpoints).
+END_MOVE_CELLS = 10
 
 
 @dataclass(frozen=True)
@@ -83,6 +86,22 @@ class CollisionModel:
     mask_of_fine: np.ndarray  # (fine,) int64
     fine: int
     step: float            # sub-step (m) of every motion check
+
+
+@dataclass
+class SearchEnds:
+    """Where the search starts (roots, entered at root_g after driving root_dir) and the poses
+    its analytic shot may end at (targets, costing target_g more); leave / enter hold, per root
+    and per target, the checked move from the start or into the goal (None: the endpoint itself)."""
+
+    roots: np.ndarray       # (R, 3)
+    root_g: np.ndarray      # (R,)
+    root_dir: np.ndarray    # (R,) int8
+    leave: list
+    targets: np.ndarray     # (T, 3)
+    target_g: np.ndarray    # (T,)
+    bearing_slot: bool      # target 0's heading is the bearing from the node (free heading)
+    enter: list
 
 
 def _takes_footprint(world: Any) -> bool:
@@ -294,14 +313,15 @@ class SE2GridPlanner(Planner):
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
         goal_headings = self.goal_headings(goal_theta)
-        refused = self.refuse_endpoints(model, start, goal, goal_headings, free_heading, res)
-        if refused is not None:
-            return refused
+        ends = self.endpoints(problem, model, start, goal, goal_headings, free_heading, radius,
+                              res, reverse)
+        if isinstance(ends, Plan):
+            return ends
         hol = self.holonomic(problem, res, (goal[0], goal[1]))
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
-        out = self.run_search(model, prims, start, goal, free_heading, goal_headings, radius,
-                              space, hol)
-        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng = out
+        goal_pose = np.array([goal[0], goal[1], goal_headings[0]])
+        out = self.run_search(model, prims, ends, goal_pose, free_heading, radius, space, hol)
+        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng, target = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
         drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
         if status != kernel.SOLVED:
@@ -312,8 +332,8 @@ class SE2GridPlanner(Planner):
             return Plan(kind, np.empty((0, 3)), math.inf, stats, drawing, message)
         path = None
         for shortcut in ((True, False) if p.shortcut else (False,)):
-            pieces = self.dense_path(start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len,
-                                     prims, model, radius, space, shortcut)
+            pieces = self.dense_path(start, ends, chain, target, nprim, ng, nx_, ny_, nt_,
+                                     shot_steer, shot_len, prims, model, radius, space, shortcut)
             path = np.concatenate([piece for piece in pieces if len(piece)])
             miss = math.hypot(path[-1, 0] - goal[0], path[-1, 1] - goal[1])
             if miss <= GOAL_TOLERANCE:
@@ -333,26 +353,69 @@ class SE2GridPlanner(Planner):
         stats.extra["turning_radius"] = radius
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
 
-    def refuse_endpoints(self, model: CollisionModel, start, goal, goal_headings, free_heading,
-                         res: float) -> Plan | None:
-        """invalid_start / invalid_goal when an endpoint fails the planner's own (conservative)
-        check, though the world found it free."""
+    def endpoints(self, problem: Problem, model: CollisionModel, start, goal, goal_headings,
+                  free_heading: bool, radius: float, res: float, reverse: bool
+                  ) -> "SearchEnds | Plan":
+        """Where the search starts and what its analytic shot may end at. An endpoint the
+        planner's conservative check refuses although the world calls it free is left (entered)
+        by short moves checked with the world's own queries (navfw.se2.endpoints); with none,
+        invalid_start / invalid_goal."""
         from navfw.se2 import kernel
+        from navfw.se2.endpoints import end_moves
         args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, model.fine)
-        endpoints = [("start", (start[0], start[1], start[2]), PlanStatus.INVALID_START)]
-        if not free_heading:
-            endpoints.append(("goal", (goal[0], goal[1], goal_headings[0]), PlanStatus.INVALID_GOAL))
-        for which, pose, status in endpoints:
-            if not kernel.pose_free(*pose, *args):
-                return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, "
-                            f"{pose[2]:.3g}) leaves the footprint less than the planner's "
-                            f"{model.step:g} m check margin from a blocked cell of the "
-                            f"{res:g} m grid")
-        return None
 
-    def run_search(self, model: CollisionModel, prims: Primitives, start, goal, free_heading,
-                   goal_headings, radius: float, space: int, hol) -> tuple:
+        def grid_free(x: float, y: float, th: float) -> bool:
+            return bool(kernel.pose_free(x, y, th, *args))
+
+        p = self.params
+        footprint = problem_footprint(problem)
+        unit = math.sqrt(2.0) * res
+        move_args = dict(radius=radius, step=model.step, unit=unit, reverse=reverse,
+                         grid_free=grid_free, penalties=(p.reverse_penalty, p.turn_penalty),
+                         longest=END_MOVE_CELLS * unit)
+
+        def refused(which: str, pose, status: PlanStatus) -> Plan:
+            return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, {pose[2]:.3g}) "
+                        f"leaves the footprint less than the planner's {model.step:g} m check "
+                        f"margin from a blocked cell of the {res:g} m grid, and no short move "
+                        "the world calls free leads out of that margin")
+
+        start_pose = (float(start[0]), float(start[1]), float(start[2]))
+        if grid_free(*start_pose):
+            roots, root_g, root_dir, leave = [start_pose], [0.0], [0], [None]
+        else:
+            moves = end_moves(problem.world, footprint, start_pose, entering=False, **move_args)
+            if not moves:
+                return refused("start", start_pose, PlanStatus.INVALID_START)
+            roots = [m.pose for m in moves]
+            root_g = [m.cost for m in moves]
+            root_dir = [m.direction for m in moves]
+            leave = list(moves)
+        # a free heading: the goal by every other of its 16 headings (moves in are checked by
+        # the world in Python, so fewer of them)
+        headings = goal_headings[1::2] if free_heading else goal_headings
+        goal_poses = [(float(goal[0]), float(goal[1]), float(h)) for h in headings]
+        bearing_slot = free_heading
+        if any(grid_free(*pose) for pose in goal_poses):
+            targets = [(float(goal[0]), float(goal[1]), float(h)) for h in goal_headings]
+            target_g, enter = [0.0] * len(targets), [None] * len(targets)
+        else:
+            moves = [m for pose in goal_poses
+                     for m in end_moves(problem.world, footprint, pose, entering=True, **move_args)]
+            if not moves:
+                return refused("goal", goal_poses[0], PlanStatus.INVALID_GOAL)
+            targets = [m.pose for m in moves]
+            target_g = [m.cost for m in moves]
+            enter = list(moves)
+            bearing_slot = False
+        return SearchEnds(np.array(roots, dtype=float), np.array(root_g, dtype=float),
+                          np.array(root_dir, dtype=np.int8), leave,
+                          np.array(targets, dtype=float), np.array(target_g, dtype=float),
+                          bearing_slot, enter)
+
+    def run_search(self, model: CollisionModel, prims: Primitives, ends: "SearchEnds",
+                   goal_pose, free_heading: bool, radius: float, space: int, hol) -> tuple:
         """The compiled search, restarted with 8x the node storage when it fills up."""
         from navfw.se2 import kernel
         p = self.params
@@ -364,7 +427,8 @@ class SE2GridPlanner(Planner):
             out = kernel.search(
                 model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
-                prims.key_bins, start, goal, free_heading, goal_headings, radius, space, window,
+                prims.key_bins, ends.roots, ends.root_g, ends.root_dir, goal_pose, free_heading,
+                ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
                 hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
                 p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity)
@@ -372,14 +436,19 @@ class SE2GridPlanner(Planner):
                 return out
             capacity *= 8
 
-    def dense_path(self, start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len, prims,
-                   model, radius, space, shortcut: bool) -> list[np.ndarray]:
-        """The solved path sampled every sub-step: each node's primitive from its parent, then
-        the analytic shot; with `shortcut`, runs of poses replaced by cheaper free curves."""
+    def dense_path(self, start, ends: "SearchEnds", chain, target, nprim, ng, nx_, ny_, nt_,
+                   shot_steer, shot_len, prims, model, radius, space, shortcut: bool
+                   ) -> list[np.ndarray]:
+        """The solved path sampled every sub-step: the move out of the start (when the search
+        began at such a move's end), each node's primitive from its parent, the analytic shot,
+        the move into the goal (when the shot ended at one); with `shortcut`, runs of the
+        search's own poses replaced by cheaper free curves."""
         from navfw.se2 import kernel
         from navfw.se2.curves import walk
         p = self.params
-        # Poses along the search's answer: the chain's nodes, then the goal the shot reaches.
+        leave = ends.leave[-1 - int(nprim[chain[0]])]
+        enter = ends.enter[int(target)]
+        # Poses along the search's answer: the chain's nodes, then where the shot ends.
         shot_end = walk(nx_[chain[-1]], ny_[chain[-1]], nt_[chain[-1]], shot_steer, shot_len,
                         radius, 1e9)[-1]
         xs = np.append(nx_[chain], shot_end[0])
@@ -388,7 +457,8 @@ class SE2GridPlanner(Planner):
         shot_cost = kernel._shot_cost(shot_steer, shot_len, radius, p.reverse_penalty,
                                       p.change_penalty, 0)
         gs = np.append(ng[chain], ng[chain[-1]] + shot_cost)
-        xs[0], ys[0], ts[0] = start
+        if leave is None:
+            xs[0], ys[0], ts[0] = start
         n = len(xs)
         jump = np.full(n, -1, dtype=np.int64)
         if shortcut and n > 2:
@@ -397,6 +467,8 @@ class SE2GridPlanner(Planner):
                 model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, model.fine)
         pieces = [start[None, :]]
+        if leave is not None:
+            pieces.append(leave.poses[1:])
         i = 0
         while i < n - 1:
             x, y, th = pieces[-1][-1]
@@ -411,6 +483,8 @@ class SE2GridPlanner(Planner):
             else:
                 pieces.append(walk(x, y, th, shot_steer, shot_len, radius, model.step)[1:])
                 i += 1
+        if enter is not None:
+            pieces.append(enter.poses[1:])
         return pieces
 
     def goal_headings(self, goal_theta: float | None) -> np.ndarray:
