@@ -203,7 +203,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
            key_bins, roots, root_g, root_dir, goal, free_heading, targets, target_g, bearing_slot,
            radius, space, window, weight, prim_start, prim_steer, prim_len, step, hol, hxmin,
            hymin, hres, reverse_penalty, change_penalty, turn_penalty, analytic_ratio,
-           max_expansions, deadline_ns, capacity):
+           max_expansions, deadline_ns, capacity, key_res):
     """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
     the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
     (radius units), expanded count, node poses, node prims, node g, the shot's target).
@@ -218,6 +218,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
     (lengths in metres).
     """
     ny, nx = blocked.shape
+    knx = int(math.ceil(nx * res / key_res)) + 1
     table = 1
     while table < 2 * capacity:
         table *= 2
@@ -250,9 +251,9 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                         hxmin, hymin, hres)
         if not math.isfinite(h0):
             continue
-        ix = int(math.floor((sx - xmin) / res))
-        iy = int(math.floor((sy - ymin) / res))
-        key = (iy * nx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
+        ix = int(math.floor((sx - xmin) / key_res))
+        iy = int(math.floor((sy - ymin) / key_res))
+        key = (iy * knx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
         hsh = (key * 2654435761) & mask
         while keys[hsh] != -1 and keys[hsh] != key:
             hsh = (hsh + 1) & mask
@@ -367,9 +368,9 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             if direction[n] != 0 and nd != direction[n]:
                 cost += change_penalty
             ng = g[n] + cost
-            cx = int(math.floor((ex - xmin) / res))
-            cy = int(math.floor((ey - ymin) / res))
-            key = (cy * nx + cx) * key_bins + key_of_fine[_fine_bin(et, fine)]
+            cx = int(math.floor((ex - xmin) / key_res))
+            cy = int(math.floor((ey - ymin) / key_res))
+            key = (cy * knx + cx) * key_bins + key_of_fine[_fine_bin(et, fine)]
             hsh = (key * 2654435761) & mask
             while keys[hsh] != -1 and keys[hsh] != key:
                 hsh = (hsh + 1) & mask

@@ -60,6 +60,8 @@ class SE2GridParams(PlannerParams):
     shortcut: bool = param(True, "replace runs of the found path by cheaper collision-free "
                            "Dubins / Reeds-Shepp curves (as OMPL's path simplifier does)")
     max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
+    state_cell: float = param(0.0, "cell size (m) of the search's closed set (0 = hybrid-astar: "
+                              "its primitives' length; lattice: the grid's)", low=0.0)
 
 
 @dataclass(frozen=True)
@@ -209,6 +211,11 @@ class SE2GridPlanner(Planner):
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         raise NotImplementedError
+
+    def default_state_cell(self, prims: Primitives, resolution: float) -> float:
+        """The closed set's cell size when `state_cell` is 0: the grid's (lattice poses lie on
+        grid points, so states that meet share a cell anyway)."""
+        return resolution
 
     def collision_model(self, problem: Problem, resolution: float, fine: int) -> CollisionModel:
         """Masks per heading bin; for a disc one offset on a grid that blocks every cell closer
@@ -431,7 +438,8 @@ class SE2GridPlanner(Planner):
                 ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
                 hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
-                p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity)
+                p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity,
+                p.state_cell or self.default_state_cell(prims, model.resolution))
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 return out
             capacity *= 8
