@@ -5,9 +5,9 @@ switches to the next run once within `cusp_tolerance` of a cusp, and slows to a 
 and the goal. The final approach tracks the goal line (the run's extension along the goal
 heading); when the robot is about to arrive with its heading more than
 `goal_heading_tolerance` off (or more than `goal_offset_tolerance` beside the goal line), it
-backs up by `backoff` along the goal line (the straight line through the goal along its
-heading: not checked for obstacles, so keep `backoff` short in tight spaces), and approaches
-again on it
+backs up by `backoff` (half a `backoff` more on each further attempt) along the goal line
+(the straight line through the goal along its heading: not checked for obstacles, so keep
+`backoff` short in tight spaces), and approaches again on it
 (at most `realign_attempts` times, and only if the robot has been seen to reverse or never
 refused to). Subclasses give the steering: a curvature in the frame of travel.
 """
@@ -44,7 +44,8 @@ class TrackerParams:
                                          low=1e-4, high=10.0)
     realign_distance: float = param(0.06, "how far before the goal (m, along the path) the arrival "
                                     "is judged", low=0.0, high=10.0)
-    backoff: float = param(0.25, "how far (m) the robot backs up to realign",
+    backoff: float = param(0.25, "how far (m) the robot backs up to realign (each further attempt "
+                           "half as far again: 0.25, 0.375, 0.5, ...)",
                            low=1e-3, high=100.0)
     realign_attempts: int = param(4, "how many times it may back up to realign (0 = never)",
                                   low=0, high=100)
@@ -83,6 +84,11 @@ class SE2Tracker(Controller):
         self._line_key: tuple | None = None
         self._fronts: dict = {}
 
+    def maneuvering(self) -> bool:
+        """Backing up to realign: the robot may cross the goal point on its way back (a plan
+        ending on a short reverse run arrives from beyond the goal), which is no arrival."""
+        return self._backing
+
     def passed(self, state: RobotState, target: Target) -> bool:
         """A waypoint is passed once the robot, near the route, projects beyond it: the route
         knows where the robot is, waypoints are only the runner's bookkeeping."""
@@ -118,7 +124,7 @@ class SE2Tracker(Controller):
         while True:
             run = route.runs[route.run]
             # Backing up to realign moves the robot back along the run: search behind it too.
-            back = p.backoff + 0.5 if self._backing else 0.0
+            back = self._backoff() + 0.5 if self._backing else 0.0
             start = run.index_before(route.index, back) if back else route.index
             proj = run.project(state.x, state.y, start, window + back)
             route.index = proj.index
@@ -158,7 +164,7 @@ class SE2Tracker(Controller):
             # Forward onto the goal heading, also after a plan that ends reversing (its last
             # run may be a few centimetres of wiggle): heading is what the goal asks for.
             h = run.travel[-2] + (0.0 if run.direction > 0 else math.pi)
-            length = self.params.backoff + self.reach() + 1.0
+            length = self._backoff(self.params.realign_attempts) + self.reach() + 1.0
             xy = np.array([[gx - length * math.cos(h), gy - length * math.sin(h)], [gx, gy]])
             self._line = Run(xy, np.array([h, h]), 1, True, self.extension())
             self._line_key = key
@@ -176,7 +182,7 @@ class SE2Tracker(Controller):
         # Stopped at the plan's end yet the runner still drives: not within its goal threshold.
         misaligned = misaligned or (final_leg and remaining <= _AT_END)
         # A final run shorter than `backoff` is backed up along its whole length at most.
-        backoff = min(p.backoff, run.s_end - 1e-3)
+        backoff = min(self._backoff(), run.s_end - 1e-3)
         if self._backing:
             if remaining >= backoff or not self._can_reverse:
                 self._backing = False
@@ -189,6 +195,14 @@ class SE2Tracker(Controller):
             self._backing, self._attempts = True, self._attempts + 1
             return -1, max(backoff - remaining, 0.0)
         return 1, remaining
+
+    def _backoff(self, attempt: int | None = None) -> float:
+        """How far to back up on realign attempt `attempt` (default: the current one): an
+        approach that came in askew from `backoff` away had too little room to line up (a car
+        at full lock closes a few centimetres of offset in about 2 sqrt(r_min x offset)), so
+        each further attempt backs up half a `backoff` more."""
+        k = self._attempts if attempt is None else attempt
+        return self.params.backoff * (1.0 + 0.5 * max(k - 1, 0))
 
     def _note_reversing(self, state: RobotState) -> None:
         """Learn whether the robot reverses: it keeps v >= 0 against commands of v < 0."""

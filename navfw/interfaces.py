@@ -532,6 +532,12 @@ class Controller(Plugin):
         """Whether this controller follows the path (it overrides `passed`)."""
         return type(self).passed is not Controller.passed
 
+    def maneuvering(self) -> bool:
+        """Whether the controller is in a manoeuvre that may cross the target before arriving
+        properly (an SE(2) tracker backing up to approach the goal again with the right heading):
+        the runner keeps driving while it is, even within the threshold. Default: never."""
+        return False
+
     @abstractmethod
     def command(self, state: RobotState, target: Target, dt: float) -> Command:
         """The (v, w) command steering `state` towards `target`."""

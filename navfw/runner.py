@@ -341,7 +341,8 @@ class Simulation:
         max_steps, stall_steps = self.max_steps, self.stall_steps
         append_traj, append_est, hypot = traj.append, ests.append, math.hypot
         command_of, step, update = controller.command, robot.step, estimator.update
-        while d > threshold:
+        maneuvering = controller.maneuvering
+        while d > threshold or maneuvering():
             if steps >= max_steps:
                 self._sync(state, estimate, steps, t)
                 self._check_collisions(leg_start)
@@ -366,7 +367,7 @@ class Simulation:
                 self._snapshot(t)
             if passes is not None and passes(estimate, target):
                 break
-            if d < best - 1e-9:
+            if d < best - 1e-9 or maneuvering():     # backing away on purpose is no stall
                 best, since_best = d, 0
             else:
                 since_best += 1

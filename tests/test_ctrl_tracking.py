@@ -173,10 +173,6 @@ def test_noise_free_bicycle_reaches_every_kinematic_goal_pose(controller, label)
                        start=start, goal=goal, mode="follow", seed=0,
                        goal_threshold=0.02, waypoint_threshold=0.02, max_time=600.0)
     result = run_pipeline(build(config))
-    if result.plan.status.value == "invalid_start":
-        # main's hybrid-astar refuses fine-b's start (0.05 m from the map's edge) since its check
-        # margin: no plan to follow, nothing this test can say about the controller.
-        pytest.skip(f"hybrid-astar refuses the start: {result.message}")
     assert result.plan.solved, result.plan.status
     assert result.status == "reached", result.message
     assert result.goal_error <= POSITION_TOLERANCE

@@ -206,7 +206,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
            max_expansions, deadline_ns, capacity, key_res):
     """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
     the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
-    (radius units), expanded count, node poses, node prims, node g, the shot's target).
+    (radius units), expanded count, node poses, node prims, node g, the shot's target, whether
+    each node was expanded).
 
     The roots are the start itself, or the ends of short moves out of a start the conservative
     grid refuses (checked by the caller with the world's own queries); a root node's prim is
@@ -279,7 +280,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         heap_f[j], heap_n[j] = fv, m
     if size == 0:
         return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1], \
-            g[:1], -1
+            g[:1], -1, closed[:1]
     expanded = 0
     best_target = -1
     since_shot = 0
@@ -381,7 +382,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             else:
                 if count >= capacity:
                     return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                        pt[:1], prim[:1], g[:1], -1
+                        pt[:1], prim[:1], g[:1], -1, closed[:1]
                 m = count
                 count += 1
                 keys[hsh], slots[hsh] = key, m
@@ -393,7 +394,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             direction[m] = nd
             if size >= heap_f.shape[0]:
                 return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
-                    pt[:1], prim[:1], g[:1], -1
+                    pt[:1], prim[:1], g[:1], -1, closed[:1]
             j = size
             size += 1
             fv = ng + h * weight
@@ -406,7 +407,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             heap_f[j], heap_n[j] = fv, m
     if status != SOLVED:
         return status, empty_path, best_steer, best_len, expanded, px[:count], py[:count], \
-            pt[:count], prim[:count], g[:count], -1
+            pt[:count], prim[:count], g[:count], -1, closed[:count]
     length = 0
     n = final
     while n >= 0:
@@ -418,7 +419,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         chain[i] = n
         n = parent[n]
     return SOLVED, chain, best_steer, best_len, expanded, px[:count], py[:count], pt[:count], \
-        prim[:count], g[:count], best_target
+        prim[:count], g[:count], best_target, closed[:count]
 
 
 def _now_ns() -> int:

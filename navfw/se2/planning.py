@@ -22,7 +22,7 @@ from navfw.params import param
 from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 
-SPACES = ("reeds-shepp", "dubins")
+SPACES = ("auto", "reeds-shepp", "dubins")
 #: Turning radius of a plan-only call that names no robot and no `turning_radius` (documented
 #: in docs/se2.md; a robot that is known and turns on the spot is refused instead).
 PLAN_ONLY_TURNING_RADIUS = 0.5
@@ -38,8 +38,9 @@ class SE2GridParams(PlannerParams):
     turning_radius: float = param(0.0, "minimum turning radius in metres (0 = the run's robot's; "
                                   f"{PLAN_ONLY_TURNING_RADIUS:g} m when no robot is given)",
                                   low=0.0)
-    space: str = param("reeds-shepp", "reeds-shepp: forward and reverse motion; dubins: forward "
-                       "only", choices=SPACES)
+    space: str = param("auto", "reeds-shepp: forward and reverse motion; dubins: forward only; "
+                       "auto: dubins when the run's robot cannot reverse, else reeds-shepp",
+                       choices=SPACES)
     resolution: float | None = param(None, "grid cell size in metres (none = the world's own, "
                                      "at most a fifth of the turning radius)", type=float, low=1e-4)
     reverse_penalty: float = param(2.0, "cost multiplier of reverse motion", low=1.0)
@@ -202,6 +203,14 @@ class SE2GridPlanner(Planner):
             self._world_cache = {}
         return self._world_cache
 
+    def space(self) -> str:
+        """The `space` parameter; `auto` is dubins for a robot that cannot reverse (the
+        bicycle's default `reverse=false`: a Reeds-Shepp plan's cusps would leave it stuck)."""
+        if self.params.space != "auto":
+            return self.params.space
+        robot_params = getattr(self.robot, "params", None)
+        return "dubins" if getattr(robot_params, "reverse", True) is False else "reeds-shepp"
+
     def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
         the cell-sized check margin would not fit a car, so cells are at most r_min / 5."""
@@ -307,7 +316,7 @@ class SE2GridPlanner(Planner):
         started = time.perf_counter()
         radius = self.turning_radius(problem)
         res = self.resolution(problem, radius)
-        reverse = p.space == "reeds-shepp"
+        reverse = self.space() == "reeds-shepp"
         prims = self.primitives(radius, res, reverse)
         fine = len(prims.key_of_fine)
         model = self.collision_model(problem, res, fine)
@@ -328,9 +337,12 @@ class SE2GridPlanner(Planner):
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
         goal_pose = np.array([goal[0], goal[1], goal_headings[0]])
         out = self.run_search(model, prims, ends, goal_pose, free_heading, radius, space, hol)
-        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng, target = out
+        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng, target, closed = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
-        drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
+        # Expanded nodes as such (the plot's "expanded (N)" is the run's count), the poses only
+        # generated as the search's other vertices.
+        drawing = PlanDrawing(expanded=np.column_stack((nx_[closed], ny_[closed])),
+                              vertices=np.column_stack((nx_[~closed], ny_[~closed])))
         if status != kernel.SOLVED:
             message = {kernel.NO_PATH: "the search exhausted every reachable pose without "
                        "reaching the goal", kernel.BUDGET: "the search used up its time or "
@@ -358,6 +370,7 @@ class SE2GridPlanner(Planner):
         stats.time_s = time.perf_counter() - started
         stats.extra["direction_changes"] = direction_changes(path)
         stats.extra["turning_radius"] = radius
+        stats.extra["space"] = self.space()
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
 
     def endpoints(self, problem: Problem, model: CollisionModel, start, goal, goal_headings,
