@@ -5,7 +5,8 @@
 A seeded warehouse of 1,500 x 1,500 cells at 0.05 m (racks, aisles, pallets), a 0.3 m
 (radius) disc robot, r_min 0.73 m; start/goal poses on free cells with aisle-aligned headings,
 10-100 m apart. For every query, in one run: `hybrid-astar` (Reeds-Shepp, median of --repeats
-plans after warm-up), `lattice`, OMPL's Reeds-Shepp RRT-Connect with a Python validity checker
+plans after warm-up), the same with navfw 0.2.0's closed set on the grid's own cells
+(`state_cell=0.05`, "grid-keyed"), `lattice`, OMPL's Reeds-Shepp RRT-Connect with a Python validity checker
 on the same inflated grid plus path simplification, and navfw's compiled 2-D `astar`. Prints
 the time vs path length table, the median time for paths of about 75 m against nav2 Smac's
 144 ms / the 150 ms target, and path-length ratios against the best of the comparison.
@@ -107,50 +108,62 @@ def main() -> None:
     ou.RNG.setSeed(args.seed + 1)     # once, before OMPL draws anything: the run is repeatable
     ou.setLogLevel(ou.LOG_ERROR)
     hybrid = navfw.create("planner", "hybrid-astar", turning_radius=TURNING_RADIUS)
+    # navfw 0.2.0's closed set, on the grid's own cells (a primitive spans 2.5 of them), side by side
+    grid_keyed = navfw.create("planner", "hybrid-astar", turning_radius=TURNING_RADIUS, state_cell=RES)
     lattice = navfw.create("planner", "lattice", turning_radius=TURNING_RADIUS)
     astar = navfw.create("planner", "astar", diagonal_cost=math.sqrt(2))
-    for planner in (hybrid, lattice):
+    for planner in (hybrid, grid_keyed, lattice):
         planner.warm_up(world)
     astar.plan(world, (5.0, 2.0), (6.0, 2.0), radius=ROBOT_RADIUS)   # load its compiled core
     rows = []
     print(f"warehouse {world._blocked.shape[1]}x{world._blocked.shape[0]} cells at {RES} m, "
           f"disc radius {ROBOT_RADIUS} m, r_min {TURNING_RADIUS} m; {args.queries} queries")
-    print(f"{'euclid':>6} {'hybrid m':>8} {'ms':>6} {'exp':>6} {'lattice m':>9} {'ms':>6} "
+    print(f"{'euclid':>6} {'hybrid m':>8} {'ms':>6} {'exp':>6} {'grid-key m':>10} {'ms':>6} {'exp':>6} "
+          f"{'lattice m':>9} {'ms':>6} "
           f"{'RS-RRTC m':>9} {'1st ms':>6} {'astar m':>7} {'ms':>5} {'hyb/bestK':>9} {'hyb/best':>8}")
     for i, (start, goal) in enumerate(queries(world, args.queries, args.seed)):
         problem = Problem(world, start, goal, ROBOT_RADIUS, args.seed)
         hybrid_plans = [hybrid.plan_problem(problem) for _ in range(args.repeats)]
         h = hybrid_plans[0]
         h_ms = statistics.median(p.stats.time_s for p in hybrid_plans) * 1e3
+        old = grid_keyed.plan_problem(problem)
         lat = lattice.plan_problem(problem)
         a = astar.plan_problem(problem)
         ok, first, rs_len = ompl_rrtconnect(world, start, goal, args.ompl_time, args.seed + i)
         kinematic = min([rs_len] + ([lat.length] if lat.solved else []))
         best = min(kinematic, a.length if a.solved else math.inf)
         row = dict(euclid=math.dist(start, goal), h=h.length if h.solved else math.inf,
-                   h_ms=h_ms, exp=h.stats.expanded, lat=lat.length if lat.solved else math.inf,
+                   h_ms=h_ms, exp=h.stats.expanded, old=old.length if old.solved else math.inf,
+                   old_ms=old.stats.time_s * 1e3, old_exp=old.stats.expanded,
+                   lat=lat.length if lat.solved else math.inf,
                    lat_ms=lat.stats.time_s * 1e3, rs=rs_len, rs_ms=first * 1e3,
                    a=a.length if a.solved else math.inf, a_ms=a.stats.time_s * 1e3,
                    rk=(h.length / kinematic) if h.solved else math.inf,
                    rb=(h.length / best) if h.solved else math.inf, solved=h.solved)
         rows.append(row)
         print(f"{row['euclid']:6.1f} {row['h']:8.2f} {row['h_ms']:6.1f} {row['exp']:6d} "
+              f"{row['old']:10.2f} {row['old_ms']:6.1f} {row['old_exp']:6d} "
               f"{row['lat']:9.2f} {row['lat_ms']:6.1f} {row['rs']:9.2f} {row['rs_ms']:6.1f} "
               f"{row['a']:7.2f} {row['a_ms']:5.1f} {row['rk']:9.3f} {row['rb']:8.3f}", flush=True)
     solved = [r for r in rows if r["solved"]]
     print(f"\nhybrid-astar solved {len(solved)}/{len(rows)}")
-    print("time vs path length (hybrid-astar median ms | lattice | 2-D astar | RS-RRTC first path):")
+    print("time vs path length (hybrid-astar median ms | grid-keyed | lattice | 2-D astar | "
+          "RS-RRTC first path):")
     for lo in range(10, 100, 10):
         band = [r for r in solved if lo <= r["h"] < lo + 10]
         if band:
             med = lambda k: statistics.median(r[k] for r in band)  # noqa: E731
-            print(f"  {lo:3d}-{lo + 10:<3d} m  n={len(band):2d}  {med('h_ms'):7.1f} | "
+            print(f"  {lo:3d}-{lo + 10:<3d} m  n={len(band):2d}  {med('h_ms'):7.1f} | {med('old_ms'):7.1f} | "
                   f"{med('lat_ms'):7.1f} | {med('a_ms'):6.1f} | {med('rs_ms'):7.1f}")
     about75 = [r["h_ms"] for r in solved if 65.0 <= r["h"] <= 85.0]
     if about75:
         m = statistics.median(about75)
         print(f"paths of 65-85 m: median {m:.1f} ms over {len(about75)} queries = {m / 144.0:.2f}x "
               f"nav2 Smac's 144 ms; target 150 ms: {'MET' if m <= 150 else 'NOT MET'}")
+    print(f"hybrid-astar max {max(r['h_ms'] for r in solved):.1f} ms, max {max(r['exp'] for r in solved)} "
+          f"expansions; grid-keyed (0.2.0) max {max(r['old_ms'] for r in rows):.1f} ms, max "
+          f"{max(r['old_exp'] for r in rows)} expansions; total length {sum(r['h'] for r in solved):.1f} m "
+          f"vs grid-keyed {sum(r['old'] for r in rows):.1f} m")
     rk = [r["rk"] for r in solved if math.isfinite(r["rk"])]
     rb = [r["rb"] for r in solved if math.isfinite(r["rb"])]
     print(f"length / best kinematic (lattice, OMPL RS RRT-Connect simplified): median {statistics.median(rk):.3f}, "

@@ -143,6 +143,9 @@ class LatticeParams(SE2GridParams):
                                         type=str)
     turns: int = param(2, "generated primitives turn by 1..turns lattice headings each way",
                        low=1, high=4)
+    heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
+                                    "(faster, paths up to weight x longer in the worst case)",
+                                    low=1.0)
 
 
 class StateLattice(SE2GridPlanner):

@@ -466,7 +466,7 @@ def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalt
                     lengths[i, :] = s_len
                     done = True
                     i = j
-            span //= 2
+            span = span * 7 // 8 if span > 7 else span - 1
         if not done:
             i += 1
     return jump, steer, lengths

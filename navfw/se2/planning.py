@@ -55,7 +55,7 @@ class SE2GridParams(PlannerParams):
     nonholonomic_window: float = param(0.0, "evaluate the Dubins / Reeds-Shepp heuristic within "
                                        "this many metres of the goal (0 = 10 turning radii)",
                                        low=0.0)
-    heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
+    heuristic_weight: float = param(1.3, "f = g + weight * h: above 1 the search is greedier "
                                     "(faster, paths up to weight x longer in the worst case)",
                                     low=1.0)
     shortcut: bool = param(True, "replace runs of the found path by cheaper collision-free "
