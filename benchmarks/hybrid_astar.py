@@ -5,11 +5,12 @@
 A seeded warehouse of 1,500 x 1,500 cells at 0.05 m (racks, aisles, pallets), a 0.3 m
 (radius) disc robot, r_min 0.73 m; start/goal poses on free cells with aisle-aligned headings,
 10-100 m apart. For every query, in one run: `hybrid-astar` (Reeds-Shepp, median of --repeats
-plans after warm-up), the same with navfw 0.2.0's closed set on the grid's own cells
-(`state_cell=0.05`, "grid-keyed"), `lattice`, OMPL's Reeds-Shepp RRT-Connect with a Python validity checker
-on the same inflated grid plus path simplification, and navfw's compiled 2-D `astar`. Prints
-the time vs path length table, the median time for paths of about 75 m against nav2 Smac's
-144 ms / the 150 ms target, and path-length ratios against the best of the comparison.
+plans after warm-up), the same with navfw 0.2.0's search settings ("grid-keyed": the closed
+set on the grid's own cells, `state_cell=0.05`, and `heuristic_weight=1.5`), `lattice`, OMPL's
+Reeds-Shepp RRT-Connect with a Python validity checker on the same inflated grid plus path
+simplification, and navfw's compiled 2-D `astar`. Prints the time vs path length table, the
+median time for paths of about 75 m against nav2 Smac's 144 ms / the 150 ms target, and
+path-length ratios against the best of the comparison.
 """
 
 from __future__ import annotations
@@ -108,8 +109,10 @@ def main() -> None:
     ou.RNG.setSeed(args.seed + 1)     # once, before OMPL draws anything: the run is repeatable
     ou.setLogLevel(ou.LOG_ERROR)
     hybrid = navfw.create("planner", "hybrid-astar", turning_radius=TURNING_RADIUS)
-    # navfw 0.2.0's closed set, on the grid's own cells (a primitive spans 2.5 of them), side by side
-    grid_keyed = navfw.create("planner", "hybrid-astar", turning_radius=TURNING_RADIUS, state_cell=RES)
+    # navfw 0.2.0's search, side by side: the closed set on the grid's own cells (a primitive spans
+    # 2.5 of them) and f = g + 1.5 h
+    grid_keyed = navfw.create("planner", "hybrid-astar", turning_radius=TURNING_RADIUS, state_cell=RES,
+                              heuristic_weight=1.5)
     lattice = navfw.create("planner", "lattice", turning_radius=TURNING_RADIUS)
     astar = navfw.create("planner", "astar", diagonal_cost=math.sqrt(2))
     for planner in (hybrid, grid_keyed, lattice):

@@ -431,7 +431,7 @@ def _now_ns() -> int:
 def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalty, blocked, xmin,
              ymin, res, offsets, mask_start, mask_of_fine, fine):
     """Greedy shortcuts of a solved path (poses xs/ys/ts with costs gs, the goal last): from
-    pose i, the farthest pose j (tried at halving distances) whose Dubins / Reeds-Shepp path
+    pose i, the farthest pose j (tried at spans shrinking by 7/8) whose Dubins / Reeds-Shepp path
     from i is collision-free and cheaper than the path between them replaces it, as OMPL's
     simplifier does with its state space's curves. Returns jump[i] (-1 = keep) and the shots'
     steer / lengths (radius units) per i."""
