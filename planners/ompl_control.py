@@ -59,6 +59,9 @@ class ControlPlanner(Planner):
     Params: ClassVar[type] = ControlParams
     #: The class name in ompl.control.
     ompl_class: ClassVar[str] = ""
+    #: The plan is made for a robot model (`use_robot`): the bench hands its robot over in plan
+    #: mode too, so the plan is for the robot its record is judged against.
+    plans_with_robot_model: ClassVar[bool] = True
 
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
