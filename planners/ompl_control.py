@@ -149,8 +149,7 @@ class ControlPlanner(Planner):
 
     def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
-        vertices, edges = readout.planner_graph(query.si, planner,
-                                                lambda s: (s[0], s[1], 0.0))
+        vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           graph_states=len(vertices), iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,

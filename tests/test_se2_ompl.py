@@ -187,30 +187,12 @@ CONTROL = {"control-rrt": 40000, "control-kpiece1": 40000, "control-est": 200000
 C_START, C_GOAL = Pose(2.45, -3.55, math.pi / 2), Pose(2.3, -2.7)
 
 
-def _in_fresh_process(function: str, *args) -> None:
-    """Run tests/test_se2_ompl.<function>(*args) in a new interpreter. OMPL 2.0.1's nanobind
-    binding can hand a control planner's states to Python with a stale wrapper type
-    ('SE2StateType') after a process has run many SE(2) plans (seen only in long pytest
-    processes); a navfw run plans in its own process, so the tests do too."""
-    import subprocess
-    import sys
-
-    from tests.cli_helpers import ROOT
-
-    code = f"from tests.test_se2_ompl import {function}; {function}(*{args!r})"
-    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                          timeout=300)
-    assert done.returncode == 0, done.stderr[-2000:]
-
-
 @pytest.mark.parametrize("robot_name", ["unicycle", "bicycle", "diffdrive"])
 @pytest.mark.parametrize("name", sorted(CONTROL))
 def test_control_plan_replayed_open_loop_reaches_the_goal(name, robot_name):
-    _in_fresh_process("check_control_replay", name, robot_name)
-
-
-def check_control_replay(name, robot_name):
-    """Plan with `name` for the noise-free `robot_name`, replay the controls open loop."""
+    """Plan with `name` for the noise-free `robot_name`, replay the controls open loop (in this
+    process: the propagator reads and writes states through the space, so the binding's stale
+    wrappers after many plans no longer matter; tests/test_se2_control.py mixes many plans)."""
     world = navfw.create("world", "hw0")
     robot = navfw.create("robot", robot_name, noise=0.0)
     planner = navfw.create("planner", name, iterations=CONTROL[name], time_limit=60.0,
@@ -234,10 +216,6 @@ def check_control_replay(name, robot_name):
 
 
 def test_control_goal_heading_is_reached_within_tolerance():
-    _in_fresh_process("check_control_goal_heading")
-
-
-def check_control_goal_heading():
     world = navfw.create("world", "hw0")
     robot = navfw.create("robot", "unicycle", noise=0.0)
     goal = Pose(2.3, -2.7, math.pi)
@@ -252,10 +230,6 @@ def check_control_goal_heading():
 
 
 def test_control_plans_are_reproducible_by_seed():
-    _in_fresh_process("check_control_reproducible")
-
-
-def check_control_reproducible():
     world = navfw.create("world", "hw0")
 
     def once(seed):

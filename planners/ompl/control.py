@@ -99,41 +99,94 @@ class ControlQuery:
     dt: float
     #: Objects OMPL holds raw pointers to from Python (kept alive for the query's lifetime).
     keep: tuple[Any, ...]
+    io: "StateIO | None" = None
 
     def robot_state(self, state: Any) -> RobotState:
-        """The navfw RobotState of an OMPL compound state."""
-        return _read(state, self.keys)
+        """The navfw RobotState of an OMPL state."""
+        io = self.io if self.io is not None else StateIO(self.space, self.keys)
+        return io.read(state)
 
 
-def _read(state: Any, keys: tuple[str, ...]) -> RobotState:
-    """The RobotState of a flat state [x, y, theta, v, w, extras...] (all but x, y scaled)."""
-    extra = {k: state[5 + i] / _VELOCITY_WEIGHT for i, k in enumerate(keys)}
-    return RobotState(state[0], state[1], state[2] / _HEADING_WEIGHT, state[3] / _VELOCITY_WEIGHT,
-                      state[4] / _VELOCITY_WEIGHT, extra)
+#: States whose Python wrapper came back of the wrong type, kept so their memory is not reused.
+_MISWRAPPED: list[Any] = []
 
 
-def _write(state: Any, rs: RobotState, keys: tuple[str, ...]) -> None:
-    state[0], state[1], state[2] = rs.x, rs.y, rs.theta * _HEADING_WEIGHT
-    state[3], state[4] = rs.v * _VELOCITY_WEIGHT, rs.w * _VELOCITY_WEIGHT
-    for i, k in enumerate(keys):
-        state[5 + i] = rs.extra.get(k, 0.0) * _VELOCITY_WEIGHT
+def alloc_flat_state(space: Any) -> Any:
+    """A state of the flat real vector `space` whose Python wrapper is a RealVectorStateType.
+
+    The nanobind binding may wrap a fresh state in a stale wrapper of another state type (it
+    did so after many plans in one process, see navfw.planners.ompl.spaces.reader); such a
+    state is set aside (never freed, so its address is not handed out again) and another one
+    allocated, as `spaces.alloc_state` does for the geometric planners."""
+    for _ in range(16):
+        state = space.allocState()
+        if type(state).__name__ == "RealVectorStateType":
+            return state
+        _MISWRAPPED.append(state)
+    raise RuntimeError("the OMPL binding keeps returning states of the wrong type")
 
 
-def propagator(robot: Any, keys: tuple[str, ...], dt: float, counters: Counters) -> Callable:
-    """OMPL's propagate(state, control, duration, result): the robot's own noise-free steps."""
+class StateIO:
+    """Reads and writes the flat state [x, y, theta, v, w, extras...] (all but x, y scaled)
+    without trusting the Python wrapper OMPL hands a callback: values are read through the
+    space (`getValueAddressAtIndex`), and a state is written by filling a scratch state of the
+    checked type and `copyState`-ing it over (C++ copies by the space, whatever the wrapper;
+    the wheel's `copyFromReals` segfaults)."""
+
+    def __init__(self, space: Any, keys: tuple[str, ...]) -> None:
+        self.space = space
+        self.keys = keys
+        self.dim = 5 + len(keys)
+        self.value = space.getValueAddressAtIndex
+        self.copy = space.copyState
+        self.scratch = alloc_flat_state(space)
+
+    def read(self, state: Any) -> RobotState:
+        """The RobotState of an OMPL state."""
+        value = self.value
+        extra = {k: value(state, 5 + i) / _VELOCITY_WEIGHT for i, k in enumerate(self.keys)}
+        return RobotState(value(state, 0), value(state, 1), value(state, 2) / _HEADING_WEIGHT,
+                          value(state, 3) / _VELOCITY_WEIGHT, value(state, 4) / _VELOCITY_WEIGHT,
+                          extra)
+
+    def pose(self, state: Any) -> tuple[float, float, float]:
+        """(x, y, theta) of an OMPL state."""
+        value = self.value
+        return value(state, 0), value(state, 1), value(state, 2) / _HEADING_WEIGHT
+
+    def write(self, state: Any, rs: RobotState) -> None:
+        """Set an OMPL state to `rs`."""
+        scratch = self.scratch
+        scratch[0], scratch[1], scratch[2] = rs.x, rs.y, rs.theta * _HEADING_WEIGHT
+        scratch[3], scratch[4] = rs.v * _VELOCITY_WEIGHT, rs.w * _VELOCITY_WEIGHT
+        for i, k in enumerate(self.keys):
+            scratch[5 + i] = rs.extra.get(k, 0.0) * _VELOCITY_WEIGHT
+        self.copy(state, scratch)
+
+    def copy_pose(self, result: Any, state: Any) -> None:
+        """`result` := `state` (no motion)."""
+        self.copy(result, state)
+
+
+def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Counters) -> Callable:
+    """OMPL's propagate(state, control, duration, result): the robot's own noise-free steps
+    (states and controls read through their spaces, the result written through `io`)."""
     step = robot.step
+    control_value = controls.getValueAddressAtIndex
 
     def propagate(state: Any, control: Any, duration: float, result: Any) -> None:
         try:
-            rs = _read(state, keys)
-            command = Command(control[0], control[1])
+            rs = io.read(state)
+            command = Command(control_value(control, 0), control_value(control, 1))
             for _ in range(max(1, int(round(duration / dt)))):
                 rs = step(rs, command, ZERO_NOISE)
-            _write(result, rs, keys)
+            io.write(result, rs)
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
-            for i in range(3):          # no motion; solve() then stops and re-raises it
-                result[i] = state[i]
+            try:                        # no motion; solve() then stops and re-raises it
+                io.copy_pose(result, state)
+            except BaseException:  # noqa: BLE001
+                pass
 
     return propagate
 
@@ -175,43 +228,47 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     counters = Counters()
     collide = footprint_collision(problem)
 
+    io = StateIO(space, keys)
+    pose = io.pose
+
     def is_valid(state: Any) -> bool:
         try:
             counters.states += 1
-            return collide(state[0], state[1], state[2] / _HEADING_WEIGHT) is None
+            return collide(*pose(state)) is None
         except BaseException as exc:  # noqa: BLE001
             counters.record(exc)
             return False
 
     si.setStateValidityChecker(is_valid)
     dt = float(robot.dt)
-    propagate = propagator(robot, keys, dt, counters)
+    propagate = propagator(robot, io, controls, dt, counters)
     si.setStatePropagator(propagate)
     si.setPropagationStepSize(dt)
     si.setMinMaxControlDuration(limits.min_steps, limits.max_steps)
     si.setup()
     pdef = ob.ProblemDefinition(si)
-    start = space.allocState()
-    initial = robot.initial_state(problem.start, start_heading)
-    _write(start, initial, keys)
+    start = alloc_flat_state(space)
+    io.write(start, robot.initial_state(problem.start, start_heading))
     pdef.addStartState(start)
     goal = _goal_region_class()(si, problem.goal, problem.goal.theta,
-                                goal_tolerance, heading_tolerance, keys)
+                                goal_tolerance, heading_tolerance, io)
     pdef.setGoal(goal)
-    return ControlQuery(si, pdef, space, counters, keys, dt, (projection, propagate, is_valid, goal))
+    return ControlQuery(si, pdef, space, counters, keys, dt,
+                        (projection, propagate, is_valid, goal, start, io), io)
 
 
 def _xy_projection(space: Any, bounds: Any) -> Any:
     """The (x, y) projection KPIECE1 and EST grid their exploration on (cells of 1/20 extent)."""
     ob, _, _ = modules()
+    value = space.getValueAddressAtIndex
 
     class XYProjection(ob.ProjectionEvaluator):
         def getDimension(self) -> int:  # noqa: N802 - OMPL's name
             return 2
 
         def project(self, state: Any, out: Any) -> None:
-            out[0] = state[0]
-            out[1] = state[1]
+            out[0] = value(state, 0)
+            out[1] = value(state, 1)
 
     projection = XYProjection(space)
     size = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin) / 20.0
@@ -233,23 +290,24 @@ def _goal_region_class() -> type:
         heading within `heading_tolerance` (the heading error is scaled onto metres)."""
 
         def __init__(self, si: Any, point: Any, theta: float | None, tolerance: float,
-                     heading_tolerance: float, keys: tuple[str, ...]) -> None:
+                     heading_tolerance: float, io: StateIO) -> None:
             super().__init__(si)
             self.gx, self.gy = float(point[0]), float(point[1])
             self.theta = theta
             self.scale = tolerance / heading_tolerance
-            self.keys = keys
+            self.io = io
             self.setThreshold(tolerance)
 
         def distanceGoal(self, state: Any) -> float:  # noqa: N802
-            d = math.hypot(state[0] - self.gx, state[1] - self.gy)
+            x, y, theta = self.io.pose(state)
+            d = math.hypot(x - self.gx, y - self.gy)
             if self.theta is None:
                 return d
-            err = abs((state[2] / _HEADING_WEIGHT - self.theta + math.pi) % (2.0 * math.pi) - math.pi)
+            err = abs((theta - self.theta + math.pi) % (2.0 * math.pi) - math.pi)
             return max(d, err * self.scale)
 
         def sampleGoal(self, state: Any) -> None:  # noqa: N802
-            _write(state, RobotState(self.gx, self.gy, self.theta or 0.0), self.keys)
+            self.io.write(state, RobotState(self.gx, self.gy, self.theta or 0.0))
 
         def maxSampleCount(self) -> int:  # noqa: N802
             return 1
@@ -262,16 +320,15 @@ def solution_controls(query: ControlQuery, path: Any) -> tuple[list[list[float]]
     """([[v, w, steps], ...], (N, 3) rows [x, y, theta] at every robot time step) of a PathControl."""
     import numpy as np
 
+    control_value = query.si.getControlSpace().getValueAddressAtIndex
     controls = []
     for i in range(path.getControlCount()):
         c = path.getControl(i)
         steps = int(round(path.getControlDuration(i) / query.dt))
-        controls.append([float(c[0]), float(c[1]), steps])
+        controls.append([float(control_value(c, 0)), float(control_value(c, 1)), steps])
     path.interpolate()
-    rows = []
-    for i in range(path.getStateCount()):
-        s = path.getState(i)
-        rows.append((s[0], s[1], s[2] / _HEADING_WEIGHT))
+    pose = (query.io or StateIO(query.space, query.keys)).pose
+    rows = [pose(path.getState(i)) for i in range(path.getStateCount())]
     return controls, np.array(rows, dtype=float).reshape(-1, 3)
 
 
