@@ -18,6 +18,7 @@ KINEMATIC_PLANNERS = (
     ("rrtconnect-reeds-shepp", "rrtconnect", {"space": "reeds-shepp"}),
     ("bitstar-reeds-shepp", "bitstar", {"space": "reeds-shepp"}),
     ("control-rrt", "control-rrt", {}),
+    ("control-sst", "control-sst", {}),
     ("astar", "astar", {}),
 )
 
