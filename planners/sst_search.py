@@ -118,6 +118,7 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
     h = s.heading_weight
     gx, gy, gtheta = goal
     r_bn2, r_s2 = s.delta_bn ** 2, s.delta_s ** 2
+    tol2 = s.goal_tolerance ** 2 * (1.0 + 1e-12)       # the cheap test before goal_gap's exact one
 
     def metric(x: float, y: float, theta: float) -> np.ndarray:
         return np.array((x, y, h * math.cos(theta), h * math.sin(theta)))
@@ -202,7 +203,8 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
             new_cost += math.hypot(nxt.x - rs.x, nxt.y - rs.y)
             rs = nxt
             taken += 1
-            if goal_gap(rs.x, rs.y, rs.theta) == 0.0:
+            dx, dy = rs.x - gx, rs.y - gy
+            if dx * dx + dy * dy <= tol2 and goal_gap(rs.x, rs.y, rs.theta) == 0.0:
                 in_goal = True
                 break
         if taken < s.min_steps and not in_goal:
