@@ -59,6 +59,9 @@ class ControlPlanner(Planner):
     Params: ClassVar[type] = ControlParams
     #: The class name in ompl.control.
     ompl_class: ClassVar[str] = ""
+    #: The plan is made for a robot model (`use_robot`): the bench hands its robot over in plan
+    #: mode too, so the plan is for the robot its record is judged against.
+    plans_with_robot_model: ClassVar[bool] = True
 
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
@@ -146,8 +149,7 @@ class ControlPlanner(Planner):
 
     def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
-        vertices, edges = readout.planner_graph(query.si, planner,
-                                                lambda s: (s[0], s[1], 0.0))
+        vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           graph_states=len(vertices), iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
