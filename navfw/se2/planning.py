@@ -22,12 +22,15 @@ from navfw.params import param
 from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 
-SPACES = ("reeds-shepp", "dubins")
+SPACES = ("auto", "reeds-shepp", "dubins")
 #: Turning radius of a plan-only call that names no robot and no `turning_radius` (documented
 #: in docs/se2.md; a robot that is known and turns on the spot is refused instead).
 PLAN_ONLY_TURNING_RADIUS = 0.5
 #: How far (m) a dense path's last pose may lie from the goal before the plan is not `solved`.
 GOAL_TOLERANCE = 1e-6
+#: How far (in cell diagonals) a move out of a start or into a goal that the conservative grid
+#: refuses may reach to get clear of the check margin (navfw.se2.endpoints).
+END_MOVE_CELLS = 10
 
 
 @dataclass(frozen=True)
@@ -35,8 +38,9 @@ class SE2GridParams(PlannerParams):
     turning_radius: float = param(0.0, "minimum turning radius in metres (0 = the run's robot's; "
                                   f"{PLAN_ONLY_TURNING_RADIUS:g} m when no robot is given)",
                                   low=0.0)
-    space: str = param("reeds-shepp", "reeds-shepp: forward and reverse motion; dubins: forward "
-                       "only", choices=SPACES)
+    space: str = param("auto", "reeds-shepp: forward and reverse motion; dubins: forward only; "
+                       "auto: dubins when the run's robot cannot reverse, else reeds-shepp",
+                       choices=SPACES)
     resolution: float | None = param(None, "grid cell size in metres (none = the world's own, "
                                      "at most a fifth of the turning radius)", type=float, low=1e-4)
     reverse_penalty: float = param(2.0, "cost multiplier of reverse motion", low=1.0)
@@ -51,12 +55,14 @@ class SE2GridParams(PlannerParams):
     nonholonomic_window: float = param(0.0, "evaluate the Dubins / Reeds-Shepp heuristic within "
                                        "this many metres of the goal (0 = 10 turning radii)",
                                        low=0.0)
-    heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
+    heuristic_weight: float = param(1.3, "f = g + weight * h: above 1 the search is greedier "
                                     "(faster, paths up to weight x longer in the worst case)",
                                     low=1.0)
     shortcut: bool = param(True, "replace runs of the found path by cheaper collision-free "
                            "Dubins / Reeds-Shepp curves (as OMPL's path simplifier does)")
     max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
+    state_cell: float = param(0.0, "cell size (m) of the search's closed set (0 = hybrid-astar: "
+                              "its primitives' length; lattice: the grid's)", low=0.0)
 
 
 @dataclass(frozen=True)
@@ -83,6 +89,22 @@ class CollisionModel:
     mask_of_fine: np.ndarray  # (fine,) int64
     fine: int
     step: float            # sub-step (m) of every motion check
+
+
+@dataclass
+class SearchEnds:
+    """Where the search starts (roots, entered at root_g after driving root_dir) and the poses
+    its analytic shot may end at (targets, costing target_g more); leave / enter hold, per root
+    and per target, the checked move from the start or into the goal (None: the endpoint itself)."""
+
+    roots: np.ndarray       # (R, 3)
+    root_g: np.ndarray      # (R,)
+    root_dir: np.ndarray    # (R,) int8
+    leave: list
+    targets: np.ndarray     # (T, 3)
+    target_g: np.ndarray    # (T,)
+    bearing_slot: bool      # target 0's heading is the bearing from the node (free heading)
+    enter: list
 
 
 def _takes_footprint(world: Any) -> bool:
@@ -181,6 +203,14 @@ class SE2GridPlanner(Planner):
             self._world_cache = {}
         return self._world_cache
 
+    def space(self) -> str:
+        """The `space` parameter; `auto` is dubins for a robot that cannot reverse (the
+        bicycle's default `reverse=false`: a Reeds-Shepp plan's cusps would leave it stuck)."""
+        if self.params.space != "auto":
+            return self.params.space
+        robot_params = getattr(self.robot, "params", None)
+        return "dubins" if getattr(robot_params, "reverse", True) is False else "reeds-shepp"
+
     def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
         the cell-sized check margin would not fit a car, so cells are at most r_min / 5."""
@@ -190,6 +220,11 @@ class SE2GridPlanner(Planner):
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         raise NotImplementedError
+
+    def default_state_cell(self, prims: Primitives, resolution: float) -> float:
+        """The closed set's cell size when `state_cell` is 0: the grid's (lattice poses lie on
+        grid points, so states that meet share a cell anyway)."""
+        return resolution
 
     def collision_model(self, problem: Problem, resolution: float, fine: int) -> CollisionModel:
         """Masks per heading bin; for a disc one offset on a grid that blocks every cell closer
@@ -281,7 +316,7 @@ class SE2GridPlanner(Planner):
         started = time.perf_counter()
         radius = self.turning_radius(problem)
         res = self.resolution(problem, radius)
-        reverse = p.space == "reeds-shepp"
+        reverse = self.space() == "reeds-shepp"
         prims = self.primitives(radius, res, reverse)
         fine = len(prims.key_of_fine)
         model = self.collision_model(problem, res, fine)
@@ -294,16 +329,20 @@ class SE2GridPlanner(Planner):
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
         goal_headings = self.goal_headings(goal_theta)
-        refused = self.refuse_endpoints(model, start, goal, goal_headings, free_heading, res)
-        if refused is not None:
-            return refused
+        ends = self.endpoints(problem, model, start, goal, goal_headings, free_heading, radius,
+                              res, reverse)
+        if isinstance(ends, Plan):
+            return ends
         hol = self.holonomic(problem, res, (goal[0], goal[1]))
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
-        out = self.run_search(model, prims, start, goal, free_heading, goal_headings, radius,
-                              space, hol)
-        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng = out
+        goal_pose = np.array([goal[0], goal[1], goal_headings[0]])
+        out = self.run_search(model, prims, ends, goal_pose, free_heading, radius, space, hol)
+        status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng, target, closed = out
         stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
-        drawing = PlanDrawing(expanded=np.column_stack((nx_, ny_)))
+        # Expanded nodes as such (the plot's "expanded (N)" is the run's count), the poses only
+        # generated as the search's other vertices.
+        drawing = PlanDrawing(expanded=np.column_stack((nx_[closed], ny_[closed])),
+                              vertices=np.column_stack((nx_[~closed], ny_[~closed])))
         if status != kernel.SOLVED:
             message = {kernel.NO_PATH: "the search exhausted every reachable pose without "
                        "reaching the goal", kernel.BUDGET: "the search used up its time or "
@@ -312,8 +351,8 @@ class SE2GridPlanner(Planner):
             return Plan(kind, np.empty((0, 3)), math.inf, stats, drawing, message)
         path = None
         for shortcut in ((True, False) if p.shortcut else (False,)):
-            pieces = self.dense_path(start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len,
-                                     prims, model, radius, space, shortcut)
+            pieces = self.dense_path(start, ends, chain, target, nprim, ng, nx_, ny_, nt_,
+                                     shot_steer, shot_len, prims, model, radius, space, shortcut)
             path = np.concatenate([piece for piece in pieces if len(piece)])
             miss = math.hypot(path[-1, 0] - goal[0], path[-1, 1] - goal[1])
             if miss <= GOAL_TOLERANCE:
@@ -331,28 +370,72 @@ class SE2GridPlanner(Planner):
         stats.time_s = time.perf_counter() - started
         stats.extra["direction_changes"] = direction_changes(path)
         stats.extra["turning_radius"] = radius
+        stats.extra["space"] = self.space()
         return Plan(PlanStatus.SOLVED, path, cost, stats, drawing, "")
 
-    def refuse_endpoints(self, model: CollisionModel, start, goal, goal_headings, free_heading,
-                         res: float) -> Plan | None:
-        """invalid_start / invalid_goal when an endpoint fails the planner's own (conservative)
-        check, though the world found it free."""
+    def endpoints(self, problem: Problem, model: CollisionModel, start, goal, goal_headings,
+                  free_heading: bool, radius: float, res: float, reverse: bool
+                  ) -> "SearchEnds | Plan":
+        """Where the search starts and what its analytic shot may end at. An endpoint the
+        planner's conservative check refuses although the world calls it free is left (entered)
+        by short moves checked with the world's own queries (navfw.se2.endpoints); with none,
+        invalid_start / invalid_goal."""
         from navfw.se2 import kernel
+        from navfw.se2.endpoints import end_moves
         args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, model.fine)
-        endpoints = [("start", (start[0], start[1], start[2]), PlanStatus.INVALID_START)]
-        if not free_heading:
-            endpoints.append(("goal", (goal[0], goal[1], goal_headings[0]), PlanStatus.INVALID_GOAL))
-        for which, pose, status in endpoints:
-            if not kernel.pose_free(*pose, *args):
-                return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, "
-                            f"{pose[2]:.3g}) leaves the footprint less than the planner's "
-                            f"{model.step:g} m check margin from a blocked cell of the "
-                            f"{res:g} m grid")
-        return None
 
-    def run_search(self, model: CollisionModel, prims: Primitives, start, goal, free_heading,
-                   goal_headings, radius: float, space: int, hol) -> tuple:
+        def grid_free(x: float, y: float, th: float) -> bool:
+            return bool(kernel.pose_free(x, y, th, *args))
+
+        p = self.params
+        footprint = problem_footprint(problem)
+        unit = math.sqrt(2.0) * res
+        move_args = dict(radius=radius, step=model.step, unit=unit, reverse=reverse,
+                         grid_free=grid_free, penalties=(p.reverse_penalty, p.turn_penalty),
+                         longest=END_MOVE_CELLS * unit)
+
+        def refused(which: str, pose, status: PlanStatus) -> Plan:
+            return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, {pose[2]:.3g}) "
+                        f"leaves the footprint less than the planner's {model.step:g} m check "
+                        f"margin from a blocked cell of the {res:g} m grid, and no short move "
+                        "the world calls free leads out of that margin")
+
+        start_pose = (float(start[0]), float(start[1]), float(start[2]))
+        if grid_free(*start_pose):
+            roots, root_g, root_dir, leave = [start_pose], [0.0], [0], [None]
+        else:
+            moves = end_moves(problem.world, footprint, start_pose, entering=False, **move_args)
+            if not moves:
+                return refused("start", start_pose, PlanStatus.INVALID_START)
+            roots = [m.pose for m in moves]
+            root_g = [m.cost for m in moves]
+            root_dir = [m.direction for m in moves]
+            leave = list(moves)
+        # a free heading: the goal by every other of its 16 headings (moves in are checked by
+        # the world in Python, so fewer of them)
+        headings = goal_headings[1::2] if free_heading else goal_headings
+        goal_poses = [(float(goal[0]), float(goal[1]), float(h)) for h in headings]
+        bearing_slot = free_heading
+        if any(grid_free(*pose) for pose in goal_poses):
+            targets = [(float(goal[0]), float(goal[1]), float(h)) for h in goal_headings]
+            target_g, enter = [0.0] * len(targets), [None] * len(targets)
+        else:
+            moves = [m for pose in goal_poses
+                     for m in end_moves(problem.world, footprint, pose, entering=True, **move_args)]
+            if not moves:
+                return refused("goal", goal_poses[0], PlanStatus.INVALID_GOAL)
+            targets = [m.pose for m in moves]
+            target_g = [m.cost for m in moves]
+            enter = list(moves)
+            bearing_slot = False
+        return SearchEnds(np.array(roots, dtype=float), np.array(root_g, dtype=float),
+                          np.array(root_dir, dtype=np.int8), leave,
+                          np.array(targets, dtype=float), np.array(target_g, dtype=float),
+                          bearing_slot, enter)
+
+    def run_search(self, model: CollisionModel, prims: Primitives, ends: "SearchEnds",
+                   goal_pose, free_heading: bool, radius: float, space: int, hol) -> tuple:
         """The compiled search, restarted with 8x the node storage when it fills up."""
         from navfw.se2 import kernel
         p = self.params
@@ -364,22 +447,29 @@ class SE2GridPlanner(Planner):
             out = kernel.search(
                 model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
-                prims.key_bins, start, goal, free_heading, goal_headings, radius, space, window,
+                prims.key_bins, ends.roots, ends.root_g, ends.root_dir, goal_pose, free_heading,
+                ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
                 hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
-                p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity)
+                p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity,
+                p.state_cell or self.default_state_cell(prims, model.resolution))
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 return out
             capacity *= 8
 
-    def dense_path(self, start, chain, nprim, ng, nx_, ny_, nt_, shot_steer, shot_len, prims,
-                   model, radius, space, shortcut: bool) -> list[np.ndarray]:
-        """The solved path sampled every sub-step: each node's primitive from its parent, then
-        the analytic shot; with `shortcut`, runs of poses replaced by cheaper free curves."""
+    def dense_path(self, start, ends: "SearchEnds", chain, target, nprim, ng, nx_, ny_, nt_,
+                   shot_steer, shot_len, prims, model, radius, space, shortcut: bool
+                   ) -> list[np.ndarray]:
+        """The solved path sampled every sub-step: the move out of the start (when the search
+        began at such a move's end), each node's primitive from its parent, the analytic shot,
+        the move into the goal (when the shot ended at one); with `shortcut`, runs of the
+        search's own poses replaced by cheaper free curves."""
         from navfw.se2 import kernel
         from navfw.se2.curves import walk
         p = self.params
-        # Poses along the search's answer: the chain's nodes, then the goal the shot reaches.
+        leave = ends.leave[-1 - int(nprim[chain[0]])]
+        enter = ends.enter[int(target)]
+        # Poses along the search's answer: the chain's nodes, then where the shot ends.
         shot_end = walk(nx_[chain[-1]], ny_[chain[-1]], nt_[chain[-1]], shot_steer, shot_len,
                         radius, 1e9)[-1]
         xs = np.append(nx_[chain], shot_end[0])
@@ -388,7 +478,8 @@ class SE2GridPlanner(Planner):
         shot_cost = kernel._shot_cost(shot_steer, shot_len, radius, p.reverse_penalty,
                                       p.change_penalty, 0)
         gs = np.append(ng[chain], ng[chain[-1]] + shot_cost)
-        xs[0], ys[0], ts[0] = start
+        if leave is None:
+            xs[0], ys[0], ts[0] = start
         n = len(xs)
         jump = np.full(n, -1, dtype=np.int64)
         if shortcut and n > 2:
@@ -397,6 +488,8 @@ class SE2GridPlanner(Planner):
                 model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
                 model.mask_start, model.mask_of_fine, model.fine)
         pieces = [start[None, :]]
+        if leave is not None:
+            pieces.append(leave.poses[1:])
         i = 0
         while i < n - 1:
             x, y, th = pieces[-1][-1]
@@ -411,6 +504,8 @@ class SE2GridPlanner(Planner):
             else:
                 pieces.append(walk(x, y, th, shot_steer, shot_len, radius, model.step)[1:])
                 i += 1
+        if enter is not None:
+            pieces.append(enter.poses[1:])
         return pieces
 
     def goal_headings(self, goal_theta: float | None) -> np.ndarray:
