@@ -34,9 +34,10 @@ import math
 
 import numpy as np
 
-from navfw.grid.jit import import_numba
+from navfw.grid.jit import cache_enabled, import_numba
 
 numba = import_numba()
+_JIT = dict(cache=cache_enabled(), nogil=True, error_model="numpy")
 
 MODE_SCENE = 0
 MODE_GRID = 1
@@ -59,7 +60,7 @@ def pack(mode: int, raster: np.ndarray, xmin: float, ymin: float, size: float,
                            raster.ravel()))
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(**_JIT)
 def region_cost(x: float, y: float, terrain: np.ndarray) -> float:
     """The terrain cost at (x, y) from the region shapes: max(1, costs of the regions holding it)."""
     cost = 1.0
@@ -82,7 +83,7 @@ def region_cost(x: float, y: float, terrain: np.ndarray) -> float:
     return cost
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(**_JIT)
 def point_cost(x: float, y: float, terrain: np.ndarray) -> float:
     """The terrain cost at (x, y) as the world's `terrain_costs` gives it (see the module doc)."""
     xmin, ymin, size = terrain[1], terrain[2], terrain[3]
@@ -100,7 +101,7 @@ def point_cost(x: float, y: float, terrain: np.ndarray) -> float:
     return region_cost(x, y, terrain)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(**_JIT)
 def segment_cost(ax: float, ay: float, bx: float, by: float, length: float, step: float,
                  terrain: np.ndarray) -> float:
     """Midpoint-rule integral of the terrain cost along a->b; `length` is math.hypot(b - a)
@@ -137,7 +138,7 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float, step
     return total * length / n
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(**_JIT)
 def point_costs(points: np.ndarray, terrain: np.ndarray) -> np.ndarray:
     """`point_cost` of each of (N, 2) points (for tests against the world's `terrain_costs`)."""
     out = np.empty(points.shape[0])
