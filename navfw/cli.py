@@ -37,6 +37,11 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = re.compile(r"^-\.?\d")
 
+    def error(self, message: str):
+        """Bad command-line input is one line (exit 2), like every other bad input; argparse
+        would print the whole usage block first (12 lines for `navfw run --seed x`)."""
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
 
 def make_parser() -> argparse.ArgumentParser:
     parser = _Parser(

@@ -341,7 +341,12 @@ def validate_endpoints(problem: Problem) -> Plan | None:
         footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
         hit = problem.world.collision(pose, footprint)
         if hit is not None:
-            return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}")
+            why = ""
+            if footprint is not problem.footprint:  # a polygon checked at every heading
+                why = (f"; with no heading the {problem.footprint.describe()} footprint is checked as its "
+                       f"bounding disc of radius {footprint.radius:.3g} m: give a heading "
+                       f"X,Y,THETA to check it at that heading")
+            return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}{why}")
     return None
 
 
