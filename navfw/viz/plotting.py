@@ -56,6 +56,7 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
                            vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
             ax.figure.colorbar(im, ax=ax, location="bottom", fraction=0.035, pad=0.1,
                                label="terrain cost")  # the legend is on the right
+    grown_label = "obstacles grown by the robot's (bounding) radius"
     for shape in drawing.shapes:
         if shape["shape"] == "circle":
             patch = Circle(shape["center"], shape["radius"])
@@ -66,11 +67,14 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
         grow = footprint + float(shape.get("clearance", 0.0))
         if grow > 0 and shape["shape"] == "circle":
             ax.add_patch(Circle(shape["center"], shape["radius"] + grow, fill=False,
-                                linestyle="--", edgecolor=OBSTACLE_COLOUR, linewidth=0.6, zorder=1))
+                                linestyle="--", edgecolor=OBSTACLE_COLOUR, linewidth=0.6, zorder=1,
+                                label=grown_label))
+            grown_label = None             # one legend entry for all the dashed outlines
         elif grow > 0:
             ax.add_patch(Polygon(grown_outline(np.asarray(shape["points"], dtype=float), grow),
                                  closed=True, fill=False, linestyle="--", edgecolor=OBSTACLE_COLOUR,
-                                 linewidth=0.6, zorder=1))
+                                 linewidth=0.6, zorder=1, label=grown_label))
+            grown_label = None
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
                 label="landmarks (truth)", zorder=6)
@@ -134,7 +138,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
-              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6, label="heading")
+              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
+              label="heading along the drive")
 
 
 def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -> None:
