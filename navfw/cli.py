@@ -54,6 +54,7 @@ def make_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", default=False,
                         help="log progress (and OMPL's log)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.set_defaults(_parser=parser)
     for name in COMMANDS:
         module = importlib.import_module(f"navfw.commands.{name.replace('-', '_')}")
         doc = (module.__doc__ or "").strip().splitlines()[0]
@@ -65,14 +66,16 @@ def make_parser() -> argparse.ArgumentParser:
         cmd.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
                          help="log progress (and OMPL's log)")
         module.add_arguments(cmd)
-        cmd.set_defaults(_module=module)
+        cmd.set_defaults(_module=module, _parser=cmd)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     parser = make_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:   # the sub-command's own error, so its line points to `navfw COMMAND --help`
+        args._parser.error(f"unrecognized arguments: {' '.join(unknown)}")
     if args.command is None:
         parser.print_help()
         return 2

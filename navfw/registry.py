@@ -38,8 +38,8 @@ class PluginInfo:
 def check_kind(kind: str) -> str:
     """Return `kind` if it is a plugin kind, else raise BadInput naming the kinds."""
     if kind not in GROUPS:
-        raise errors.BadInput(f"unknown plugin kind {kind!r}{suggest(kind, list(GROUPS))}; "
-                              f"kinds: {', '.join(GROUPS)}")
+        raise errors.BadInput(f"unknown plugin kind {kind!r}{suggest(kind, list(GROUPS))} "
+                              f"(kinds: {', '.join(GROUPS)})")
     return kind
 
 
