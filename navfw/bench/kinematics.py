@@ -236,8 +236,8 @@ def format_groups(groups: list[dict[str, Any]]) -> list[str]:
     gp = max([7] + [len(g["planner"]) for g in rows])
     head = (f"{'world':<{gw}} {'planner':<{gp}} {'r_min':>6} {'max curv':>9} {'<=1/r':>6} {'dir chg':>7} "
             f"{'plan dth':>8} {'reached':>8} {'pos err':>8} {'dth err':>8} {'track':>7}")
-    out = ["", "kinematics (medians over solved runs; max curv 1/m, '-' = a kink or a turn on the spot; "
-           "<=1/r: share of paths within the turning radius; dth = heading error, rad; driving: "
+    out = ["", "kinematics (medians over solved runs; max curv 1/m, inf = a kink or a turn on the spot, "
+           "'-' = no solved run; <=1/r: share of paths within the turning radius; dth = heading error, rad; driving: "
            "final position error m, final heading error, mean tracking error m)", head, "-" * len(head)]
     for g in rows:
         k = g["kinematics"]
