@@ -112,6 +112,9 @@ def draw_pose_arrow(ax: Any, pose: Any, *, span: float, label: str | None,
     length = 0.08 * span
     ax.annotate("", xy=(pose[0] + length * math.cos(theta), pose[1] + length * math.sin(theta)),
                 xytext=(pose[0], pose[1]), zorder=8,
+                # matplotlib hides an annotation whose tip is off the axes: a goal near the
+                # map's edge facing out (the U-turn scene's, 0.3 m from x = 0) lost its arrow
+                annotation_clip=False,
                 arrowprops={"arrowstyle": "-|>,head_width=0.35,head_length=0.7", "color": colour,
                             "linewidth": 2.2, "shrinkA": 0, "shrinkB": 0})
     if label:   # annotations do not enter the legend: a proxy line does
