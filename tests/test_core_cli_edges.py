@@ -176,7 +176,7 @@ def test_fixed_choices_are_shown_as_the_user_types_them():
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["run", "--animate-fps", "5", "--no-save"], "--animate-fps shape an animation: add --animate"),
+    (["run", "--animate-fps", "5", "--no-save"], "--animate-fps shapes an animation: add --animate"),
     (["run", "--no-save", "--out", "somewhere"], "--no-save writes nothing, --out says where"),
 ])
 def test_flags_that_would_be_ignored_are_refused(capsys, tmp_path, monkeypatch, args, needle):

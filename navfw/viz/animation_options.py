@@ -46,4 +46,5 @@ def check_used(args: argparse.Namespace, animate: str | None) -> None:
     if given and not animate:
         from navfw.errors import BadInput
 
-        raise BadInput(f"{', '.join(given)} shape an animation: add --animate FILE.gif, or drop them")
+        verb, them = ("shapes", "it") if len(given) == 1 else ("shape", "them")
+        raise BadInput(f"{', '.join(given)} {verb} an animation: add --animate FILE.gif, or drop {them}")
