@@ -29,8 +29,19 @@ def main(args: argparse.Namespace) -> int:
         for name, case in cases.items():
             extra = ", ".join(f"{k}={v}" for k, v in case.world_params.items())
             mark = " (default)" if name == getattr(cls, "default_case", None) else ""
-            print(f"  {name:<10} start {case.start} goal {case.goal}  {extra}{mark}")
+            print(f"  {name:<10} start {_pose(case.start)} goal {_pose(case.goal)}  {extra}{mark}")
     return 0
+
+
+def _pose(pose) -> str:
+    """(x, y) or (x, y, theta) as the run summary prints it, not Pose's repr (17 digits)."""
+    values = list(pose)[:2]
+    theta = getattr(pose, "theta", None)
+    if theta is None and len(pose) > 2:
+        theta = pose[2]
+    if theta is not None:
+        values.append(theta)
+    return "(" + ", ".join(f"{float(v):g}" for v in values) + ")"
 
 
 def _default(value: object) -> str:
