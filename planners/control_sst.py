@@ -39,8 +39,9 @@ class SSTParams(ControlParams):
 
 
 class ControlSST(ControlPlanner):
-    """Stable Sparse RRT (Li, Littlefield & Bekris 2016) with navfw's robot models: a sparse tree
-    of robot-model propagations whose best solution improves with the budget."""
+    """Stable Sparse RRT (Li, Littlefield & Bekris 2016): robot-model propagations, improving plans.
+
+    A sparse tree of robot-model propagations whose best solution improves with the budget."""
 
     Params = SSTParams
     ompl_class = ""                      # not an OMPL planner (the wheel cannot construct SST)
