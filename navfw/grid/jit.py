@@ -2,9 +2,15 @@
 
 numba is imported only when a kernel is first needed (never by `navfw --help` or `navfw list`).
 Compiled code is cached on disk so only the first run after install pays for compilation:
-next to the kernel module (`navfw/__pycache__`) when that directory is writable, otherwise in
-`$XDG_CACHE_HOME/navfw/numba` (default `~/.cache/navfw/numba`). `NUMBA_CACHE_DIR`, when set,
-always wins.
+next to the kernel module (`navfw/__pycache__`) when navfw runs from a checkout (an editable
+install) and that directory is writable, otherwise in `$XDG_CACHE_HOME/navfw/numba` (default
+`~/.cache/navfw/numba`). `NUMBA_CACHE_DIR`, when set, always wins.
+
+A copy installed in site-packages never gets numba files: pip does not know them, so
+`pip uninstall` (and the uninstall step of a later `pip install -e .`) left
+site-packages/navfw/grid/__pycache__/*.nbi behind, and that leftover folder, an implicit
+namespace package, shadowed the editable install: every navfw command failed with
+"ImportError: cannot import name '__version__' from 'navfw' (unknown location)".
 """
 
 from __future__ import annotations
@@ -35,7 +41,22 @@ def _writable_dir(path: Path) -> bool:
         return False
 
 
+def _installed_copy() -> bool:
+    """Whether this navfw is a copy installed into an environment's site-packages."""
+    import sysconfig
+
+    for key in ("purelib", "platlib"):
+        try:
+            if _PACKAGE_DIR.is_relative_to(Path(sysconfig.get_paths()[key]).resolve()):
+                return True
+        except (KeyError, OSError):
+            continue
+    return any(part in ("site-packages", "dist-packages") for part in _PACKAGE_DIR.parts)
+
+
 def _in_tree_writable() -> bool:
+    if _installed_copy():
+        return False
     pycache = _PACKAGE_DIR / "__pycache__"
     if pycache.is_dir():
         return os.access(pycache, os.W_OK | os.X_OK)
