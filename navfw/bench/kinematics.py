@@ -220,9 +220,21 @@ def summarize_group(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
     return out
 
 
+def _informative(k: dict[str, Any]) -> bool:
+    """Whether a group's kinematic numbers tell more than "point robot, polylines, not driven"."""
+    return bool(k.get("turning_radius") or "reached_rate" in k
+                or k.get("max_curvature_median") is not None
+                or k.get("plan_heading_error_median") is not None
+                or k.get("direction_changes_median"))
+
+
 def format_groups(groups: list[dict[str, Any]]) -> list[str]:
-    """The terminal table of the groups' kinematic numbers (empty when there are none)."""
+    """The terminal table of the groups' kinematic numbers (empty when there are none, or when
+    they say nothing: point-robot polylines on hw0's cases, which start with a heading, made
+    every plain `navfw compare` print a table of r_min 0, curvature inf and dashes)."""
     rows = [g for g in groups if g.get("kinematics")]
+    if not any(_informative(g["kinematics"]) for g in rows):
+        return []
     if not rows:
         return []
 
