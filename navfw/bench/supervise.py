@@ -273,10 +273,23 @@ def _stderr_tail(f: Any, n: int = 400) -> str:
 
 def freeze_heap() -> None:
     """Move everything allocated so far out of the garbage collector's reach (gc.freeze), so
-    forked children do not touch, and so copy, the inherited heap when they collect."""
+    forked children do not touch, and so copy, the inherited heap when they collect.
+
+    The parent unfreezes at exit: frozen objects are never collected, not even when the
+    interpreter shuts down, so OMPL's types and functions (reference cycles, imported while
+    warming up) outlived it and nanobind printed its 25-line "leaked 174 types!" report after
+    every `navfw bench` / `navfw compare` with an OMPL planner."""
+    import atexit
     import gc
 
+    global _UNFREEZE_AT_EXIT
+    if not _UNFREEZE_AT_EXIT:
+        atexit.register(gc.unfreeze)
+        _UNFREEZE_AT_EXIT = True
     gc.freeze()
+
+
+_UNFREEZE_AT_EXIT = False
 
 
 def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
