@@ -48,13 +48,7 @@ class ControlSST(ControlPlanner):
     def solve(self, problem: Problem) -> Plan:
         started = time.perf_counter()
         p = self.params
-        robot = self.model()
-        heading = problem.start.theta
-        if heading is None:
-            heading = float(getattr(robot.params, "heading", 0.0))
-        tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
-            max(0.1, problem.world.default_resolution)
-        limits = robot_model.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
+        robot, heading, tolerance, limits = self.query_terms(problem)
         settings = SSTSettings(
             delta_bn=p.delta_bn, delta_s=p.delta_s, goal_bias=float(p.goal_bias or 0.0),
             iterations=p.iterations, time_limit=p.time_limit - (time.perf_counter() - started),

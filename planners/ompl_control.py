@@ -59,9 +59,6 @@ class ControlPlanner(Planner):
     Params: ClassVar[type] = ControlParams
     #: The class name in ompl.control.
     ompl_class: ClassVar[str] = ""
-    #: The plan is made for a robot model (`use_robot`): the bench hands its robot over in plan
-    #: mode too, so the plan is for the robot its record is judged against.
-    plans_with_robot_model: ClassVar[bool] = True
 
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
@@ -88,6 +85,19 @@ class ControlPlanner(Planner):
         """The run's robot: the model propagated unless planner.robot names another."""
         self.run_robot = robot
 
+    def query_terms(self, problem: Problem) -> tuple[Any, float, float, Any]:
+        """(robot model, start heading, goal tolerance, command limits) of a query: the start's
+        heading else the robot's, the parameter's tolerance else max(0.1 m, the world's cell)."""
+        p = self.params
+        robot = self.model()
+        heading = problem.start.theta
+        if heading is None:
+            heading = float(getattr(robot.params, "heading", 0.0))
+        tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
+            max(0.1, problem.world.default_resolution)
+        limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
+        return robot, heading, tolerance, limits
+
     def model(self) -> Any:
         """The noise-free robot model the plan is made for."""
         from navfw import registry
@@ -106,13 +116,7 @@ class ControlPlanner(Planner):
         from ompl import control as oc
 
         p = self.params
-        robot = self.model()
-        heading = problem.start.theta
-        if heading is None:
-            heading = float(getattr(robot.params, "heading", 0.0))
-        tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
-            max(0.1, problem.world.default_resolution)
-        limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
+        robot, heading, tolerance, limits = self.query_terms(problem)
         seed_info = seeding.seed_rng(problem.seed)
         query = ompl_control.build_control_query(problem, robot, limits, heading, tolerance,
                                                  p.heading_tolerance)

@@ -73,10 +73,10 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     if task["mode"] == "plan":
         planner = registry.create("planner", p["name"], **p["params"])
         plan_robot = task.get("plan_robot")
-        if plan_robot and getattr(planner, "plans_with_robot_model", False):
-            # A control planner propagates the robot model itself: without it, it planned for
-            # its default unicycle while the record judged the path against the bicycle's
-            # turning radius (max curvature 41.9 against 3.42 in `navfw compare`).
+        if plan_robot and hasattr(planner, "use_robot"):
+            # As `navfw run --mode plan` does (runner.build): a kinematic planner plans for the
+            # robot its record is judged against (a control planner without it planned for its
+            # default unicycle: max curvature 41.9 against the bicycle's 3.42 in `navfw compare`).
             planner.use_robot(registry.create("robot", plan_robot["name"], **plan_robot["params"]))
     else:
         # The same build() as `navfw run` (validation, robot-aware planners), on this process's

@@ -86,15 +86,8 @@ def dijkstra_from(blocked, gx, gy, res):
                 if size >= heap_d.shape[0]:
                     heap_d = np.concatenate((heap_d, np.empty(heap_d.shape[0])))
                     heap_c = np.concatenate((heap_c, np.empty(heap_c.shape[0], dtype=np.int64)))
-                j = size
+                _heap_push(heap_d, heap_c, size, nd, y * nx + x)
                 size += 1
-                while j > 0:
-                    p = (j - 1) >> 1
-                    if heap_d[p] <= nd:
-                        break
-                    heap_d[j], heap_c[j] = heap_d[p], heap_c[p]
-                    j = p
-                heap_d[j], heap_c[j] = nd, y * nx + x
     return dist
 
 
@@ -104,6 +97,32 @@ def dijkstra_from(blocked, gx, gy, res):
 def _fine_bin(th, fine):
     b = int(math.floor(th / TWO_PI * fine + 0.5)) % fine
     return b + fine if b < 0 else b
+
+
+@numba.njit(inline="always")
+def _probe(x, y, th, xmin, ymin, key_res, knx, key_bins, key_of_fine, fine, keys, mask):
+    """The closed-set key of pose (x, y, th) and its open-addressing slot in `keys` (the key's
+    own slot when present, else the empty one where it would go)."""
+    ix = int(math.floor((x - xmin) / key_res))
+    iy = int(math.floor((y - ymin) / key_res))
+    key = (iy * knx + ix) * key_bins + key_of_fine[_fine_bin(th, fine)]
+    hsh = (key * 2654435761) & mask
+    while keys[hsh] != -1 and keys[hsh] != key:
+        hsh = (hsh + 1) & mask
+    return key, hsh
+
+
+@numba.njit(inline="always")
+def _heap_push(heap_f, heap_n, size, fv, m):
+    """Push node m with priority fv onto the binary min-heap of `size` entries."""
+    j = size
+    while j > 0:
+        q = (j - 1) >> 1
+        if heap_f[q] <= fv:
+            break
+        heap_f[j], heap_n[j] = heap_f[q], heap_n[q]
+        j = q
+    heap_f[j], heap_n[j] = fv, m
 
 
 @numba.njit(**_JIT)
@@ -252,12 +271,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                         hxmin, hymin, hres)
         if not math.isfinite(h0):
             continue
-        ix = int(math.floor((sx - xmin) / key_res))
-        iy = int(math.floor((sy - ymin) / key_res))
-        key = (iy * knx + ix) * key_bins + key_of_fine[_fine_bin(sth, fine)]
-        hsh = (key * 2654435761) & mask
-        while keys[hsh] != -1 and keys[hsh] != key:
-            hsh = (hsh + 1) & mask
+        key, hsh = _probe(sx, sy, sth, xmin, ymin, key_res, knx, key_bins, key_of_fine, fine,
+                          keys, mask)
         if keys[hsh] == key:
             m = slots[hsh]
             if root_g[r] >= g[m]:
@@ -268,16 +283,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             keys[hsh], slots[hsh] = key, m
         px[m], py[m], pt[m], g[m], parent[m], prim[m] = sx, sy, sth, root_g[r], -1, -1 - r
         direction[m] = root_dir[r]
-        j = size
+        _heap_push(heap_f, heap_n, size, root_g[r] + h0 * weight, m)
         size += 1
-        fv = root_g[r] + h0 * weight
-        while j > 0:
-            q = (j - 1) >> 1
-            if heap_f[q] <= fv:
-                break
-            heap_f[j], heap_n[j] = heap_f[q], heap_n[q]
-            j = q
-        heap_f[j], heap_n[j] = fv, m
     if size == 0:
         return NO_PATH, empty_path, best_steer, best_len, 0, px[:1], py[:1], pt[:1], prim[:1], \
             g[:1], -1, closed[:1]
@@ -369,12 +376,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             if direction[n] != 0 and nd != direction[n]:
                 cost += change_penalty
             ng = g[n] + cost
-            cx = int(math.floor((ex - xmin) / key_res))
-            cy = int(math.floor((ey - ymin) / key_res))
-            key = (cy * knx + cx) * key_bins + key_of_fine[_fine_bin(et, fine)]
-            hsh = (key * 2654435761) & mask
-            while keys[hsh] != -1 and keys[hsh] != key:
-                hsh = (hsh + 1) & mask
+            key, hsh = _probe(ex, ey, et, xmin, ymin, key_res, knx, key_bins, key_of_fine, fine,
+                              keys, mask)
             if keys[hsh] == key:
                 m = slots[hsh]
                 if closed[m] or ng >= g[m]:
@@ -395,16 +398,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
             if size >= heap_f.shape[0]:
                 return FULL, empty_path, best_steer, best_len, expanded, px[:1], py[:1], \
                     pt[:1], prim[:1], g[:1], -1, closed[:1]
-            j = size
+            _heap_push(heap_f, heap_n, size, ng + h * weight, m)
             size += 1
-            fv = ng + h * weight
-            while j > 0:
-                q = (j - 1) >> 1
-                if heap_f[q] <= fv:
-                    break
-                heap_f[j], heap_n[j] = heap_f[q], heap_n[q]
-                j = q
-            heap_f[j], heap_n[j] = fv, m
     if status != SOLVED:
         return status, empty_path, best_steer, best_len, expanded, px[:count], py[:count], \
             pt[:count], prim[:count], g[:count], -1, closed[:count]
