@@ -321,7 +321,8 @@ class OmplPlanner(Planner):
         stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
         rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice, query.si.getStateSpace()),
                                 query.check_step,
-                                query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0)
+                                query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0,
+                                curve_radius=query.choice.turning_radius if query.choice.kind in ("dubins", "reeds-shepp") else 0.0)
         hit = _first_invalid_row(rows, problem)
         if hit is not None:
             stats.extra["invalid_row"] = hit

@@ -52,9 +52,28 @@ def test_euler_integrated_robot_steps_count_as_arcs():
 
 
 def test_a_pose_repeated_up_to_rounding_is_no_turn():
+    # the thresholds of tests/se2_oracle.py: within 1e-12 m and 1e-9 rad is the same pose
     path = arc(1.0, 0.5)
-    noisy = np.insert(path, 10, path[10] + [3e-10, -2e-10, 1e-9], axis=0)
+    noisy = np.insert(path, 10, path[10] + [3e-13, -2e-13, 5e-10], axis=0)
     assert k.max_curvature(noisy) == pytest.approx(1.0, rel=1e-6)
+    spin = np.insert(path, 10, path[10] + [3e-13, -2e-13, 1e-6], axis=0)
+    assert k.max_curvature(spin) == math.inf
+
+
+def test_rows_either_side_of_a_cusp_are_not_merged_into_one_step():
+    # forwards along an arc of curvature 1, then reversing along one of curvature -1: the
+    # heading keeps turning the same way; rows 4e-7 m either side of the cusp, no cusp row
+    fwd = arc(1.0, 0.5)
+    x, y, t = fwd[-1]
+
+    def reversed_right(s: float) -> list[float]:       # s metres back from the cusp, curvature -1
+        return [x - math.sin(t + s) + math.sin(t), y + math.cos(t + s) - math.cos(t), t + s]
+
+    back = np.array([reversed_right(s) for s in np.linspace(0.0, 0.5, 26)])
+    assert k.max_curvature(np.vstack([fwd, back[1:]])) == pytest.approx(1.0, rel=1e-6)
+    before = arc(1.0, 0.5 - 4e-7)[-1]
+    straddled = np.vstack([fwd[:-1], before, reversed_right(4e-7), back[1:]])
+    assert k.max_curvature(straddled) > 1.5          # the old merging measured this as <= 1
 
 
 def test_reversing_counts_direction_changes():

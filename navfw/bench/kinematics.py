@@ -10,8 +10,9 @@ wrapped heading change): exact for poses sampled along arcs and straight lines, 
 Hybrid-A*, Dubins and Reeds-Shepp paths are. An exact arc's chord points along
 theta0 + dtheta / 2 (forwards) or its opposite (reversing); a robot model integrated by Euler
 steps moves along theta0. A step whose chord direction lies outside the headings it sweeps
-(by more than CHORD_TOLERANCE: sideways motion) or that turns on the spot (d = 0, dtheta != 0)
-is no car motion and has infinite curvature. Direction changes count the switches between forwards and reversing steps.
+(by more than CHORD_TOLERANCE: sideways motion) or that turns on the spot (d ~ 0, dtheta != 0)
+is no car motion and has infinite curvature. Rows are never merged: the steps are the path's own
+(the curvature test of tests/se2_oracle.py, with its thresholds). Direction changes count the switches between forwards and reversing steps.
 
 Polylines (no headings, e.g. grid A* or R^2 OMPL paths): the path is the polyline itself, so
 every interior vertex where it turns (by more than KINK_TOLERANCE) is a kink of infinite
@@ -32,12 +33,15 @@ import numpy as np
 CHORD_TOLERANCE = 0.01
 #: A polyline vertex turning by more than this (radians) is a kink.
 KINK_TOLERANCE = 1e-6
-#: Rows closer than MIN_STEP (metres) and TURN_ON_THE_SPOT (radians) to the previous kept row
-#: are merged into the next step (repeated poses, up to rounding: OMPL's interpolation repeats
-#: segment ends and cusps within 1e-6 m); turning more than TURN_ON_THE_SPOT within MIN_STEP
-#: is a turn on the spot.
+#: Consecutive SE(2) rows closer than SAME_PLACE (metres) are one place: the step is skipped,
+#: unless it turns by more than TURN_ON_THE_SPOT (radians), a turn on the spot. These are the
+#: thresholds of the independent feasibility checker of the tests (tests/se2_oracle.py): no row
+#: is merged into a longer step, because a step that joins rows on both sides of a cusp would
+#: measure the heading change of two arcs over the chord of their difference.
+SAME_PLACE = 1e-12
+TURN_ON_THE_SPOT = 1e-9
+#: Steps shorter than this (metres) carry no direction of travel (direction_changes).
 MIN_STEP = 1e-6
-TURN_ON_THE_SPOT = 1e-4
 
 
 def wrap(angle: float | np.ndarray) -> float | np.ndarray:
@@ -69,13 +73,10 @@ def step_curvatures(path: Any) -> np.ndarray:
     if p.shape[1] == 2:
         phi, _ = _vertex_turns(p)
         return np.where(phi > KINK_TOLERANCE, math.inf, 0.0)
-    p = _merge_tiny_steps(p)
-    if len(p) < 2:
-        return np.zeros(1)
     d = np.hypot(*np.diff(p[:, :2], axis=0).T)
     dtheta = wrap(np.diff(p[:, 2]))
     kappa = np.zeros(len(d))
-    moving = d > MIN_STEP
+    moving = d >= SAME_PLACE
     kappa[moving] = 2.0 * np.abs(np.sin(dtheta[moving] / 2.0)) / d[moving]
     kappa[~moving & (np.abs(dtheta) > TURN_ON_THE_SPOT)] = math.inf       # turning on the spot
     chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
@@ -83,17 +84,6 @@ def step_curvatures(path: Any) -> np.ndarray:
     sideways = moving & (np.minimum(off, math.pi - off) > np.abs(dtheta) / 2.0 + CHORD_TOLERANCE)
     kappa[sideways] = math.inf
     return kappa
-
-
-def _merge_tiny_steps(p: np.ndarray) -> np.ndarray:
-    """The SE(2) rows without those within MIN_STEP and TURN_ON_THE_SPOT of the last kept one."""
-    keep = [0]
-    for i in range(1, len(p)):
-        last = p[keep[-1]]
-        if (math.hypot(p[i, 0] - last[0], p[i, 1] - last[1]) >= MIN_STEP
-                or abs(wrap(float(p[i, 2] - last[2]))) > TURN_ON_THE_SPOT):
-            keep.append(i)
-    return p[keep]
 
 
 def _vertex_turns(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -328,17 +328,19 @@ def curve_motion_validator_class() -> type:
 
     class CurveMotionValidator(ob.MotionValidator):
         """Motion validity on SE(2) / Dubins / Reeds-Shepp: the state validity checker at the
-        poses curves.motion_params picks (at most `step` apart, and every cusp), the very
+        poses curves.motion_params picks (at most `step` apart, every cusp and junction), the very
         poses the plan's rows are read at."""
 
         def __init__(self, si: Any, step: float, turning_radius: float,
-                     read: Callable[[Any], tuple[float, float, float]], counters: Counters) -> None:
+                     read: Callable[[Any], tuple[float, float, float]], counters: Counters,
+                     curve_radius: float = 0.0) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.si_ = si
             self.space = si.getStateSpace()
             self.step = step
             self.turning_radius = turning_radius
+            self.curve_radius = curve_radius
             self.read = read
             self.counters = counters
             self.work = self.space.allocState()
@@ -355,7 +357,7 @@ def curve_motion_validator_class() -> type:
                 if not si.isValid(b):
                     return False
                 for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
-                                       work)[1:-1]:
+                                       work, self.curve_radius)[1:-1]:
                     space.interpolate(a, b, t, work)
                     if not si.isValid(work):
                         return False

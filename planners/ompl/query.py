@@ -106,9 +106,10 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     b = world.bounds
     xy_extent = ((b.xmax - b.xmin) ** 2 + (b.ymax - b.ymin) ** 2) ** 0.5
     si.setStateValidityCheckingResolution(min(1.0, step / max(space.getMaximumExtent(), xy_extent)))
-    # navfw's validator checks the poses the plan's rows are read at (cusps included)
+    # navfw's validator checks the poses the plan's rows are read at (cusps and junctions included)
     validator = curve_motion_validator_class()(
-        si, step, choice.turning_radius if choice.kind == "reeds-shepp" else 0.0, read, counters)
+        si, step, choice.turning_radius if choice.kind == "reeds-shepp" else 0.0, read, counters,
+        choice.turning_radius if choice.kind in ("dubins", "reeds-shepp") else 0.0)
     si.setMotionValidator(validator)
     si.setup()
     pdef = ob.ProblemDefinition(si)

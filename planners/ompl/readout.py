@@ -22,17 +22,18 @@ def path_points(path: Any, space: Any) -> list[tuple[float, float]]:
 
 
 def pose_rows(path: Any, space: Any, read: Callable[[Any], tuple[float, float, float]],
-              step: float, turning_radius: float = 0.0) -> Any:
+              step: float, turning_radius: float = 0.0, curve_radius: float = 0.0) -> Any:
     """(N, 3) rows [x, y, theta] along an oriented OMPL path, on its curves (the space's own
-    interpolation), no two consecutive rows more than `step` metres apart; the rows of each
-    motion are exactly the poses the motion validator checked (curves.motion_params)."""
+    interpolation), no two consecutive rows more than `step` metres apart: the poses the motion
+    validator checked (curves.motion_params), and for Dubins / Reeds-Shepp curves (`curve_radius`)
+    also every junction of two curve pieces, so consecutive rows lie on one arc or line."""
     import numpy as np
 
     work = space.allocState()
     rows: list[tuple[float, float, float]] = [read(path.getState(0))]
     for i in range(path.getStateCount() - 1):
         a, b = path.getState(i), path.getState(i + 1)
-        for t in motion_params(space, read, a, b, step, turning_radius, work)[1:-1]:
+        for t in motion_params(space, read, a, b, step, turning_radius, work, curve_radius)[1:-1]:
             space.interpolate(a, b, t, work)
             rows.append(read(work))
         rows.append(read(b))
