@@ -13,7 +13,7 @@ from collections import deque
 from typing import Any, Iterable, Iterator
 
 from navfw.bench.execute import prepare
-from navfw.bench.supervise import Child, freeze_heap, reap_exited, run_isolated
+from navfw.bench.supervise import Child, freeze_heap, reap_exited, run_isolated, thaw_heap
 
 #: What to run from a checkout when dask.distributed is missing (navfw is not on an index).
 DASK_INSTALL = 'pip install -e ".[dask]" (from the navfw checkout) or pip install "dask[distributed]"'
@@ -63,6 +63,7 @@ class LocalExecutor:
             child.reap()
         self.running.clear()
         reap_exited(block=True)
+        thaw_heap()
 
 
 class DaskExecutor:

@@ -273,10 +273,30 @@ def _stderr_tail(f: Any, n: int = 400) -> str:
 
 def freeze_heap() -> None:
     """Move everything allocated so far out of the garbage collector's reach (gc.freeze), so
-    forked children do not touch, and so copy, the inherited heap when they collect."""
+    forked children do not touch, and so copy, the inherited heap when they collect.
+
+    The parent gives it back (thaw_heap) once its children are done: objects left frozen are
+    never collected, not even when the interpreter exits, and nanobind then reports OMPL's
+    objects still alive ("nanobind: leaked 2 instances", the default Cost and PlannerDataEdge
+    arguments of PlannerData.addEdge, when only the module is imported). An exit hook thaws
+    whatever an interrupted bench left frozen."""
+    import atexit
     import gc
 
+    if not _EXIT_HOOK:
+        atexit.register(thaw_heap)
+        _EXIT_HOOK.append(True)
     gc.freeze()
+
+
+def thaw_heap() -> None:
+    """Put the objects freeze_heap moved aside back under the garbage collector (gc.unfreeze)."""
+    import gc
+
+    gc.unfreeze()
+
+
+_EXIT_HOOK: list[bool] = []
 
 
 def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
@@ -297,3 +317,5 @@ def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
     except BaseException:
         child.reap()
         raise
+    finally:
+        thaw_heap()
