@@ -68,6 +68,27 @@ def test_compare_kinematic_bad_input_is_one_line():
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     proc = navfw("compare", "--robot", "bicycle")
     assert proc.returncode == 2 and "--kinematic" in proc.stderr
+    for sets, needle in ((["--set", "planner.range=1"], "robot. and controller."),
+                         (["--set", "controller.lookahead_time=1"], "--drive"),
+                         (["--set", "robot.reverse=maybe"], "'maybe' is not a valid bool")):
+        proc = navfw("compare", "--kinematic", "--robot", "bicycle", *sets, "--out", "never")
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and needle in proc.stderr, sets
+        assert not (ROOT / "never").exists()
+
+
+def test_compare_kinematic_hands_robot_and_controller_parameters_to_the_runs(tmp_path):
+    out = tmp_path / "cmp"
+    proc = navfw("compare", "--kinematic", "--robot", "bicycle", "--set", "robot.reverse=true",
+                 "--drive", "pose-pursuit", "--set", "controller.goal_heading_tolerance=0.2",
+                 "--planners", "hybrid-astar", "--seeds", "1", "--out", str(out), timeout=600)
+    assert proc.returncode in (0, 1), proc.stderr
+    exp = json.loads((out / "experiment.json").read_text())["config"]
+    assert exp["robot"] == {"name": "bicycle", "params": {"reverse": "true"}}
+    assert exp["controller"]["params"] == {"goal_heading_tolerance": "0.2"}
+    records = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    # a bicycle that may reverse gets Reeds-Shepp plans (space=auto): fine-b needs a cusp
+    fine_b = next(r for r in records if r["query"] == "fine-b")
+    assert fine_b["solved"] and fine_b["direction_changes"] >= 1
 
 
 def test_planners_with_a_turning_radius_parameter_get_the_robots():

@@ -50,6 +50,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--drive", metavar="CONTROLLER",
                         help="also drive each plan with this controller (mode follow), recording "
                              "tracking error and final position and heading errors")
+    parser.add_argument("--set", action="append", metavar="KIND.KEY=VALUE", dest="sets",
+                        help="with --kinematic: a robot or controller parameter, repeatable "
+                             "(e.g. robot.reverse=true for a car that may back up)")
     parser.add_argument("--scenes", metavar="A.toml,B.toml",
                         help="scene files with [[case]] queries for --kinematic "
                              "(default: examples/scenes/parking.toml and uturn.toml)")
@@ -64,8 +67,8 @@ def main(args: argparse.Namespace) -> int:
 
     if args.kinematic:
         return _kinematic(args)
-    if args.robot or args.drive or args.scenes:
-        raise BadInput("--robot, --drive and --scenes go with --kinematic")
+    if args.robot or args.drive or args.scenes or args.sets:
+        raise BadInput("--robot, --drive, --set and --scenes go with --kinematic")
     world_cls = registry.load("world", args.world)
     if not getattr(world_cls, "cases", None):
         with_cases = [n for n in registry.names("world") if _has_cases(registry, n)]
@@ -113,6 +116,7 @@ def _kinematic(args: argparse.Namespace) -> int:
     from navfw import registry
     from navfw.bench import config, kinematic_problems
     from navfw.commands.bench import execute
+    from navfw.commands.common import parse_sets
     from navfw.errors import BadInput, NavfwError
     from navfw.params import as_dict, build
 
@@ -122,6 +126,12 @@ def _kinematic(args: argparse.Namespace) -> int:
         raise BadInput("--seeds must be >= 1, --iterations >= 0 and --time > 0")
     robot = args.robot or "unicycle"
     registry.load("robot", robot)
+    sets = parse_sets(args.sets)
+    if any(values for kind, values in sets.items() if kind not in ("robot", "controller")):
+        raise BadInput("--set: compare --kinematic takes robot. and controller. parameters "
+                       "(each planner keeps its own)")
+    if sets["controller"] and not args.drive:
+        raise BadInput("--set controller.*: give --drive CONTROLLER too")
     installed = registry.names("planner")
     chosen = ([(p, p, {}) for p in (n.strip() for n in args.planners.split(",")) if p]
               if args.planners else KINEMATIC_PLANNERS)
@@ -159,11 +169,11 @@ def _kinematic(args: argparse.Namespace) -> int:
         "budget": {"planner_time": args.time, "run_timeout": max(60.0, 4 * args.time)},
         "worlds": kinematic_problems.worlds(scenes),
         "planners": entries,
-        "robot": {"name": robot, "params": {}},
+        "robot": {"name": robot, "params": sets["robot"]},
         "mode": "follow" if args.drive else "plan",
     }
     if args.drive:
-        data["controller"] = {"name": args.drive, "params": {}}
+        data["controller"] = {"name": args.drive, "params": sets["controller"]}
     exp = config.parse(data, source="navfw compare --kinematic")
     if skipped:
         print(f"(not available, skipped: {', '.join(skipped)})")
