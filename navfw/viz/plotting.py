@@ -134,7 +134,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
-              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6, label="heading")
+              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
+              label="heading along the drive")
 
 
 def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -> None:
