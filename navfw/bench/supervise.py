@@ -275,21 +275,28 @@ def freeze_heap() -> None:
     """Move everything allocated so far out of the garbage collector's reach (gc.freeze), so
     forked children do not touch, and so copy, the inherited heap when they collect.
 
-    The parent unfreezes at exit: frozen objects are never collected, not even when the
-    interpreter shuts down, so OMPL's types and functions (reference cycles, imported while
-    warming up) outlived it and nanobind printed its 25-line "leaked 174 types!" report after
-    every `navfw bench` / `navfw compare` with an OMPL planner."""
+    The parent gives it back (thaw_heap) once its children are done: objects left frozen are
+    never collected, not even when the interpreter exits, and nanobind then reports OMPL's
+    objects still alive ("nanobind: leaked 2 instances", the default Cost and PlannerDataEdge
+    arguments of PlannerData.addEdge, when only the module is imported). An exit hook thaws
+    whatever an interrupted bench left frozen."""
     import atexit
     import gc
 
-    global _UNFREEZE_AT_EXIT
-    if not _UNFREEZE_AT_EXIT:
-        atexit.register(gc.unfreeze)
-        _UNFREEZE_AT_EXIT = True
+    if not _EXIT_HOOK:
+        atexit.register(thaw_heap)
+        _EXIT_HOOK.append(True)
     gc.freeze()
 
 
-_UNFREEZE_AT_EXIT = False
+def thaw_heap() -> None:
+    """Put the objects freeze_heap moved aside back under the garbage collector (gc.unfreeze)."""
+    import gc
+
+    gc.unfreeze()
+
+
+_EXIT_HOOK: list[bool] = []
 
 
 def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
@@ -310,3 +317,5 @@ def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
     except BaseException:
         child.reap()
         raise
+    finally:
+        thaw_heap()
