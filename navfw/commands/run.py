@@ -292,6 +292,11 @@ def replay(args: argparse.Namespace) -> int:
     bad = [c.what for c in checks if not c.ok]
     if bad:
         print(f"replay        the outcome DIFFERS from {args.replay} ({', '.join(bad)})")
+        stopped = ((recorded.get("plan") or {}).get("stats") or {}).get("stopped_by")
+        if stopped in ("time_limit", "time_limit_or_solution"):
+            print("why           the recorded plan stopped on its time limit, which depends on the "
+                  "machine's speed; for runs that replay exactly give the planner an iteration "
+                  "budget, --set planner.iterations=N, where it has one (navfw show planner NAME)")
         return 1
     print(f"replay        the outcome matched {args.replay} exactly")
     return 0
