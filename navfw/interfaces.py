@@ -74,7 +74,9 @@ class World(Plugin):
       query override it, and then `has_exact_motion` is True.
     - `occupancy` rasterises `collision` at cell centres (cached), so grid planners run.
     - `default_resolution` derives from the bounds; `terrain_cost` is 1 everywhere (override
-      it, and `has_terrain` becomes True); `landmarks` is empty; `drawing` shows the grid.
+      it, and `has_terrain` becomes True); `terrain_segment_cost` integrates `terrain_cost`
+      along a segment by the midpoint rule (override it with the exact integral, and
+      `has_exact_terrain` becomes True); `landmarks` is empty; `drawing` shows the grid.
 
     Capabilities come from what a class overrides, never from flags to keep in sync.
     Queries written for navfw 0.1 (`collision(point, radius)`) are adapted (navfw.compat).
@@ -143,6 +145,11 @@ class World(Plugin):
         return type(self).terrain_cost is not World.terrain_cost
 
     @property
+    def has_exact_terrain(self) -> bool:
+        """Whether `terrain_segment_cost` is the world's own (exact) integral, not the midpoint rule."""
+        return type(self).terrain_segment_cost is not World.terrain_segment_cost
+
+    @property
     def has_motion_query(self) -> bool:
         """navfw 0.1 flag, kept for 0.1 planners that read it: every 0.2 world answers motion
         queries (see `has_exact_motion`)."""
@@ -154,6 +161,18 @@ class World(Plugin):
         Grid planners use the grid's `cost` layer; sampling planners integrate this along paths.
         """
         return 1.0
+
+    def terrain_segment_cost(self, a: Point, b: Point) -> float:
+        """The integral of `terrain_cost` along the straight segment a->b (metres x cost): what
+        the OMPL terrain objective and every bench record's `path_cost` charge for it.
+
+        Default: the midpoint rule with pieces of at most default_resolution / 4, approximate
+        (it undercounts where a piece clips a costly corner). Worlds whose terrain is made of
+        known pieces override it with the exact integral (navfw.terrain_integral), as the grid
+        and FCL worlds do.
+        """
+        from navfw.terrain_integral import midpoint_segment_cost
+        return midpoint_segment_cost(self.terrain_cost, a, b, self.default_resolution / 4)
 
     def landmarks(self) -> np.ndarray:
         """(N, 2) point landmarks (beacons) estimators may measure; none by default."""

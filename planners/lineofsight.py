@@ -14,14 +14,17 @@ import math
 
 import numpy as np
 
+from navfw.grid.cellwalk import walk_integral
+
 
 def segment_cost(blocked: np.ndarray, a: tuple[int, int], b: tuple[int, int],
                  cost: np.ndarray | None = None, corner_cutting: bool = True) -> float:
     """Cost in cell units of the straight segment between the centres of cells a and b.
 
     Without a cost layer it is the Euclidean length; with one, the integral of the cell cost
-    along the segment (length inside each cell times its cost). math.inf when the segment
-    crosses a blocked cell or leaves the grid.
+    along the segment (length inside each cell times its cost, by the exact walk of
+    navfw.grid.cellwalk that the terrain integral of sampling planners and bench records
+    uses too). math.inf when the segment crosses a blocked cell or leaves the grid.
     """
     ny, nx = blocked.shape
     return float(rows_segment_cost(blocked, nx, ny, a, b, cost, corner_cutting))
@@ -41,40 +44,34 @@ def rows_segment_cost(blocked, nx: int, ny: int, a: tuple[int, int], b: tuple[in
     length = math.sqrt(dx * dx + dy * dy)     # correctly rounded, as in the compiled core
     if n == 0 and m == 0:
         return 0.0
+    if cost is not None:     # the shared exact walk (navfw.grid.cellwalk), from centre to centre
+        return walk_integral(x + 0.5, y + 0.5, x1 + 0.5, y1 + 0.5, length, cost, nx, ny,
+                             blocked, corner_cutting)
     sx = 1 if dx > 0 else -1
     sy = 1 if dy > 0 else -1
-    # The k-th vertical grid line is crossed at t = (2k-1)/(2n), the j-th horizontal one at
-    # t = (2j-1)/(2m); comparing (2k-1)*m with (2j-1)*n decides which comes first, exactly.
+    # Sight only: the same walk in integers. The k-th vertical grid line is crossed at
+    # t = (2k-1)/(2n), the j-th horizontal one at t = (2j-1)/(2m); comparing (2k-1)*m with
+    # (2j-1)*n decides which comes first, exactly (cellwalk's float t compare the same way).
     k = j = 1
-    weighted = 0.0
-    t_prev = 0.0
     while k <= n or j <= m:
         ax = (2 * k - 1) * m if k <= n else None
         ay = (2 * j - 1) * n if j <= m else None
         if ay is None or (ax is not None and ax < ay):
-            t = (2 * k - 1) / (2 * n)
             nxt_x, nxt_y = x + sx, y
             k += 1
         elif ax is None or ay < ax:
-            t = (2 * j - 1) / (2 * m)
             nxt_x, nxt_y = x, y + sy
             j += 1
         else:   # through a corner: straight into the diagonal cell
             if not corner_cutting and (blocked[y][x + sx] or blocked[y + sy][x]):
                 return math.inf
-            t = (2 * k - 1) / (2 * n)
             nxt_x, nxt_y = x + sx, y + sy
             k += 1
             j += 1
         if blocked[nxt_y][nxt_x]:
             return math.inf
-        if cost is not None:
-            weighted += (t - t_prev) * cost[y][x]
-        t_prev = t
         x, y = nxt_x, nxt_y
-    if cost is None:
-        return length
-    return (weighted + (1.0 - t_prev) * cost[y][x]) * length
+    return length
 
 
 def line_of_sight(blocked: np.ndarray, a: tuple[int, int], b: tuple[int, int],

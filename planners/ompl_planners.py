@@ -17,7 +17,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import errors
+from navfw import errors, terrain_integral
 from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.pose import Pose
@@ -415,12 +415,11 @@ def _repair_start(points: list[tuple[float, float]], problem: Problem) -> list[t
 
 
 def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
-    """The objective's cost of a polyline, computed in navfw (length, or the terrain integral)."""
+    """The objective's cost of a polyline, computed in navfw (length, or the terrain integral:
+    `world.terrain_segment_cost`, exact for grid and FCL worlds)."""
     world = problem.world
     if world.has_terrain:
-        step = world.default_resolution / 2
-        return sum(callbacks.segment_terrain_cost(world.terrain_cost, a, b, step)
-                   for a, b in zip(points, points[1:]))
+        return terrain_integral.path_terrain_cost(world.terrain_segment_cost, points)
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 

@@ -326,8 +326,6 @@ class _TerrainWorld(GridWorld):
 
 
 def test_terrain_costs_are_integrated_and_avoided():
-    from navfw.planners.ompl.callbacks import segment_terrain_cost
-
     world = _TerrainWorld()
     assert world.has_terrain
     start, goal = (1.0, 5.0), (9.0, 5.0)
@@ -339,23 +337,22 @@ def test_terrain_costs_are_integrated_and_avoided():
     straight = 6.0 + 2.0 * 10.0
     assert plan.cost < straight / 1.5
     assert plan.path[:, 1].max() > 7.5          # goes round the band
-    # The reported cost is the objective's midpoint rule (pieces of at most half a cell) along
-    # the path ...
-    step = world.default_resolution / 2
-    pieces = [(a, b) for a, b in zip(map(tuple, plan.path), map(tuple, plan.path[1:]))]
-    assert plan.cost == pytest.approx(sum(segment_terrain_cost(world.terrain_cost, a, b, step)
-                                          for a, b in pieces), rel=1e-12)
-    # ... which is the terrain integral (checked by fine sampling) up to the rule's error: a
-    # piece of length h valued at its midpoint is off by at most h * (max - min cost on it).
+    # The reported cost is the exact integral of the terrain along the path: checked by fine
+    # sampling, whose error is at most one sample spacing per cost change it sees (plus two
+    # for an excursion shorter than a spacing); the midpoint rule the objective used before
+    # reported 10.58 here for a path whose integral was 11.11.
     total = bound = 0.0
     for a, b in zip(plan.path, plan.path[1:]):
-        n = max(1, math.ceil(math.dist(a, b) / step))
-        ts = (np.arange(400 * n) + 0.5) / (400 * n)
-        costs = np.array([world.terrain_cost(tuple(p)) for p in a + (b - a) * ts[:, None]])
-        total += costs.mean() * math.dist(a, b)
-        per_piece = costs.reshape(n, 400)
-        bound += float(np.sum(per_piece.max(axis=1) - per_piece.min(axis=1))) * math.dist(a, b) / n
+        n = max(1, math.ceil(math.dist(a, b) / world.default_resolution)) * 2000
+        ts = (np.arange(n) + 0.5) / n
+        costs = world.terrain_costs(a + (b - a) * ts[:, None])
+        h = math.dist(a, b) / n
+        total += float(costs.sum()) * h
+        bound += h * (float(np.abs(np.diff(costs)).sum()) + 2.0 * float(costs.max()))
     assert abs(plan.cost - total) <= bound + 1e-9 * total
+    assert bound < 1e-3 * total                 # a check tight enough to tell the rules apart
+    from navfw.bench.metrics import terrain_path_cost
+    assert plan.cost == pytest.approx(terrain_path_cost(world, plan.path), rel=1e-12)
     extra = plan.stats.extra   # the simplifier's vertex reduction is geometric: kept only if better
     assert plan.cost == min(extra["raw_cost"], extra["simplified_cost"])
     assert extra["cost_used"] == ("simplified" if extra["simplified_cost"] <= extra["raw_cost"] else "raw")

@@ -1,12 +1,18 @@
-"""The batched terrain integral (a world's `terrain_costs`), the masked one and the compiled one
-(navfw.grid.terrain_kernel) all equal the per-point one exactly."""
+"""The exact terrain integral along a segment (navfw.terrain_integral, readable; compiled in
+navfw.grid.terrain_kernel): against a very dense midpoint rule, against Theta*'s cell walk,
+readable against compiled, and the fallback for worlds that only define terrain_cost(point)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import pytest
 
 import navfw
-from navfw.planners.ompl.callbacks import CompiledTerrain, PlainTerrain, segment_terrain_cost
+from navfw.interfaces import World
+from navfw.planners.lineofsight import segment_cost as theta_segment_cost
+from navfw.planners.ompl.callbacks import CompiledTerrain
 
 SCENE = """bounds = [0.0, 10.0, 0.0, 8.0]
 [[terrain]]
@@ -26,21 +32,54 @@ def worlds(tmp_path):
 
 
 def border_segments(world, rng, count):
-    """Random segments, many of them starting, ending or running on cell lines and region
-    borders (where rounding decides), and some of length zero or shorter than a step."""
+    """Random segments, many of them on cell lines and region borders (where rounding decides):
+    ends on cell lines, axis-parallel ones on cell lines, through cell corners (diagonals from
+    a grid point), tangent to the circle, along the polygon's and the box's edges, and some of
+    length zero or shorter than a cell."""
     b = world.bounds
     lo, hi = (b.xmin, b.ymin), (b.xmax, b.ymax)
     for k in range(count):
         a, c = rng.uniform(lo, hi), rng.uniform(lo, hi)
-        if k % 4 == 1:
-            a, c = np.round(a, 1), np.round(c, 1)          # on cell lines
-        elif k % 4 == 2:
-            c = a + rng.normal(size=2) * 0.03               # shorter than a step
-        elif k % 4 == 3:
-            c = np.array([a[0], np.round(c[1], 1)])         # axis-parallel
+        kind = k % 8
+        if kind == 1:
+            a, c = np.round(a, 1), np.round(c, 1)          # ends on cell lines
+        elif kind == 2:
+            c = a + rng.normal(size=2) * 0.03               # shorter than a cell
+        elif kind == 3:
+            a = np.round(a, 1)                              # axis-parallel on a cell line
+            c = np.array([a[0], np.round(c[1], 1)]) if k % 16 == 3 else np.array([np.round(c[0], 1), a[1]])
+        elif kind == 4:
+            a = np.round(a, 1)                              # through grid corners: slope +-1
+            step = rng.uniform(-3, 3)
+            c = a + np.array([step, step * rng.choice([-1.0, 1.0])])
+        elif kind == 5:                                     # tangent to the circle
+            angle = rng.uniform(0, 2 * np.pi)
+            touch = np.array([3.5, 2.0]) + np.array([np.cos(angle), np.sin(angle)])
+            along = np.array([-np.sin(angle), np.cos(angle)])
+            a, c = touch - rng.uniform(0, 2) * along, touch + rng.uniform(0, 2) * along
+        elif kind == 6:                                     # along a polygon edge / box edge
+            if k % 16 == 6:     # (a slanted edge is inside or outside by rounding alone)
+                a, c = np.array([rng.uniform(5, 10), 5.0]), np.array([rng.uniform(5, 10), 5.0])
+            else:
+                a, c = np.array([rng.uniform(0, 5), 2.5]), np.array([rng.uniform(0, 5), 2.5])
         if k % 50 == 0:
             c = a                                           # length zero
-        yield tuple(a.tolist()), tuple(np.clip(c, lo, hi).tolist())
+        yield tuple(np.clip(a, lo, hi).tolist()), tuple(np.clip(c, lo, hi).tolist())
+
+
+def dense_midpoint(world, a, c, n=4000):
+    """The midpoint rule with n pieces (-> the exact integral as n grows), and a bound on its
+    error: each cost change between neighbouring samples misplaces at most one piece, and a
+    short excursion into a region between two samples at most two."""
+    length = math.dist(a, c)
+    if length == 0.0:
+        return 0.0, 0.0
+    t = (np.arange(n) + 0.5) / n
+    points = np.array(a) + (np.array(c) - np.array(a)) * t[:, None]
+    costs = world.terrain_costs(points)
+    h = length / n
+    bound = h * (float(np.abs(np.diff(costs)).sum()) + 2.0 * float(costs.max())) + 1e-12
+    return float(costs.sum()) * h, bound
 
 
 def test_terrain_costs_match_terrain_cost_point_by_point(tmp_path):
@@ -55,15 +94,73 @@ def test_terrain_costs_match_terrain_cost_point_by_point(tmp_path):
         assert batch.max() > 1.0          # the sample does cross terrain
 
 
-def test_batched_segment_integral_is_bit_identical(tmp_path):
+def test_exact_integral_converges_with_the_dense_midpoint_rule(tmp_path):
     rng = np.random.default_rng(5)
     for world in worlds(tmp_path):
-        b = world.bounds
-        for _ in range(300):
-            a, c = (tuple(rng.uniform((b.xmin, b.ymin), (b.xmax, b.ymax))) for _ in range(2))
-            step = world.default_resolution / 2
-            one = segment_terrain_cost(world.terrain_cost, a, c, step)
-            assert segment_terrain_cost(world.terrain_cost, a, c, step, world.terrain_costs) == one
+        assert world.has_exact_terrain
+        costly = 0
+        for a, c in border_segments(world, rng, 400):
+            exact = world.terrain_segment_cost(a, c)
+            dense, bound = dense_midpoint(world, a, c)
+            assert abs(exact - dense) <= bound, (type(world).__name__, a, c, exact, dense)
+            costly += exact > math.dist(a, c) * (1 + 1e-9)
+        assert costly > 50                # many segments do cross terrain
+
+
+def test_exact_integral_of_known_segments(tmp_path):
+    hw0, scene = worlds(tmp_path)
+    # y = 2 through the box (x 1..4, cost 4), then the circle outside the box (x 4..4.5, 2.5)
+    assert scene.terrain_segment_cost((0.5, 2.0), (5.5, 2.0)) == pytest.approx(
+        0.5 + 3.0 * 4.0 + 0.5 * 2.5 + 1.0, rel=1e-12)
+    # tangent to the circle's top (y = 3), along the box's top edge (y = 2.5): on a border is
+    # outside (the point rule is strict), so these cost their length
+    assert scene.terrain_segment_cost((2.0, 3.0), (5.0, 3.0)) == pytest.approx(3.0, rel=1e-12)
+    assert scene.terrain_segment_cost((0.2, 2.5), (2.4, 2.5)) == pytest.approx(2.2, rel=1e-12)
+    # along the polygon's slanted edge the point rule decides by rounding: the one midpoint's cost
+    a, c = (6.3, 5.5), (7.2, 7.0)
+    on_edge = scene.terrain_segment_cost(a, c)
+    mid = scene.terrain_cost(((a[0] + c[0]) / 2, (a[1] + c[1]) / 2))
+    assert on_edge == pytest.approx(math.dist(a, c) * mid, rel=1e-12) and mid in (1.0, 1.5)
+    # the polygon's bottom edge from outside to outside, then just inside it
+    assert scene.terrain_segment_cost((5.0, 5.0), (9.5, 5.0)) == pytest.approx(4.5, rel=1e-12)
+    assert scene.terrain_segment_cost((5.0, 5.01), (9.5, 5.01)) > 4.5 + 2.9 * 0.5
+    # a grid segment on a cell line costs as the cells above / to the right of it (cells_of)
+    grid = hw0.layers.planning
+    res = grid.resolution
+    for iy in range(1, grid.ny - 1, 7):
+        for ix in range(0, grid.nx - 3, 11):
+            y = grid.ymin + iy * res
+            x0, x1 = grid.xmin + ix * res, grid.xmin + (ix + 3) * res
+            above = float(grid.cost[iy, ix:ix + 3].sum()) * res
+            assert hw0.terrain_segment_cost((x0, y), (x1, y)) == pytest.approx(above, rel=1e-9)
+            x = grid.xmin + (ix + 1) * res
+            y0, y1 = grid.ymin + iy * res, grid.ymin + min(iy + 3, grid.ny) * res
+            right = float(grid.cost[iy:iy + 3, ix + 1].sum()) * res
+            assert hw0.terrain_segment_cost((x, y0), (x, y1)) == pytest.approx(right, rel=1e-9)
+
+
+def test_grid_integral_is_theta_stars_cell_walk(tmp_path):
+    """Between cell centres the terrain integral is Theta*'s segment cost (the same walk; the
+    1e-9 shift of cells_of's rounding moves breakpoints by 1e-9 cell at most)."""
+    world = next(worlds(tmp_path))
+    grid = world.layers.planning
+    free = np.zeros_like(grid.blocked)
+    rng = np.random.default_rng(8)
+    res = grid.resolution
+    checked = 0
+    for _ in range(1500):
+        a = (int(rng.integers(grid.nx)), int(rng.integers(grid.ny)))
+        if rng.random() < 0.3:    # through corners: the diagonal
+            d = int(rng.integers(-20, 21))
+            b = (min(max(a[0] + d, 0), grid.nx - 1), min(max(a[1] + d, 0), grid.ny - 1))
+        else:
+            b = (int(rng.integers(grid.nx)), int(rng.integers(grid.ny)))
+        theta = theta_segment_cost(free, a, b, grid.cost) * res
+        centre = lambda c: (grid.xmin + (c[0] + 0.5) * res, grid.ymin + (c[1] + 0.5) * res)
+        exact = world.terrain_segment_cost(centre(a), centre(b))
+        assert exact == pytest.approx(theta, rel=1e-9, abs=1e-12), (a, b)
+        checked += theta > math.dist(a, b) * res * (1 + 1e-9)
+    assert checked > 100
 
 
 def test_compiled_integral_is_bit_identical(tmp_path):
@@ -71,15 +168,51 @@ def test_compiled_integral_is_bit_identical(tmp_path):
     for world in worlds(tmp_path):
         compiled = CompiledTerrain.of(world)
         assert compiled is not None, type(world).__name__
-        step = world.default_resolution / 2
-        plain, costly = PlainTerrain.of(world), 0
-        for a, c in border_segments(world, rng, 2000):
-            one = segment_terrain_cost(world.terrain_cost, a, c, step)
-            assert compiled.segment_cost(a, c, step) == one, (a, c)
-            assert segment_terrain_cost(world.terrain_cost, a, c, step, world.terrain_costs,
-                                        plain) == one, (a, c)
-            costly += one > np.hypot(c[0] - a[0], c[1] - a[1]) * (1 + 1e-9)
-        assert costly > 100               # many segments do cross terrain
+        costly = 0
+        for a, c in border_segments(world, rng, 3000):
+            one = world.terrain_segment_cost(a, c)
+            assert compiled.segment_cost(a, c) == one, (a, c)
+            costly += one > math.dist(a, c) * (1 + 1e-9)
+        assert costly > 300               # many segments do cross terrain
+
+
+class _PointTerrainWorld(World):
+    """A third-party world that only defines terrain_cost(point): cost 3 for x > 5."""
+
+    from navfw.grid import Bounds as _Bounds
+    Params = None
+
+    @property
+    def bounds(self):
+        return self._Bounds(0.0, 10.0, 0.0, 10.0)
+
+    def collision(self, pose, footprint=None):
+        return None
+
+    def terrain_cost(self, point):
+        return 3.0 if point[0] > 5.0 else 1.0
+
+
+def test_worlds_with_only_a_point_rule_get_the_midpoint_fallback():
+    from navfw.terrain_integral import midpoint_segment_cost
+
+    world = _PointTerrainWorld.__new__(_PointTerrainWorld)
+    assert world.has_terrain and not world.has_exact_terrain
+    a, b = (0.3, 1.0), (9.1, 7.0)
+    step = world.default_resolution / 4
+    assert world.terrain_segment_cost(a, b) == midpoint_segment_cost(world.terrain_cost, a, b, step)
+    assert CompiledTerrain.of(world) is None
+
+    class Exact(_PointTerrainWorld):
+        def terrain_segment_cost(self, a, b):
+            length = math.dist(a, b)
+            inside = max(0.0, max(a[0], b[0]) - max(5.0, min(a[0], b[0])))
+            return length + 2.0 * inside / abs(b[0] - a[0]) * length if b[0] != a[0] else length
+
+    exact = Exact.__new__(Exact)
+    assert exact.has_exact_terrain
+    assert exact.terrain_segment_cost(a, b) == pytest.approx(
+        math.dist(a, b) * (1 + 2.0 * 4.1 / 8.8), rel=1e-12)
 
 
 def test_compiled_point_cost_matches_the_world(tmp_path):

@@ -197,6 +197,22 @@ class FclWorld(World):
             cost[inside] = np.maximum(cost[inside], region.cost)
         return cost
 
+    def terrain_segment_cost(self, a: Point, b: Point) -> float:
+        """The exact integral of the terrain regions' cost along a->b: region entries and exits
+        as breakpoints, each piece costed by `terrain_costs` (navfw.terrain_integral)."""
+        from navfw import terrain_integral
+        kind = type(self)
+        geometry = self._terrain_geometry
+        if geometry is None or kind.terrain_cost is not FclWorld.terrain_cost \
+                or kind.terrain_costs is not FclWorld.terrain_costs:
+            return super().terrain_segment_cost(a, b)   # shapes or a rule it cannot clip
+        return terrain_integral.scene_segment_cost(geometry, self.terrain_costs, a, b)
+
+    @functools.cached_property
+    def _terrain_geometry(self) -> Any:
+        from navfw.terrain_integral import region_geometry
+        return region_geometry(self.scene.terrain)
+
     @property
     def has_terrain(self) -> bool:
         return any(region.cost != 1.0 for region in self.scene.terrain)

@@ -107,21 +107,16 @@ def _window_min(grid: Any, x: float, y: float, ix: int, iy: int, r: int) -> floa
     return float(np.min(np.hypot(dx, dy)))
 
 
-def terrain_path_cost(world: Any, path: np.ndarray, step: float | None = None) -> float:
-    """Length weighted by the world's terrain cost, sampled every `step` (the plain length
-    when the world has no terrain), so grid and sampling planners are costed alike."""
+def terrain_path_cost(world: Any, path: np.ndarray) -> float:
+    """The integral of the world's terrain cost along the polyline (its plain length when the
+    world has no terrain): `world.terrain_segment_cost` per segment, exact for grid and FCL
+    worlds (navfw.terrain_integral), so every planner's path is costed alike, whatever rule
+    the planner itself optimised."""
     p = path_points(path)
     if not getattr(world, "has_terrain", False):
         return path_length(p)
-    step = step or world.default_resolution / 4
-    total = 0.0
-    for a, b in zip(p[:-1], p[1:]):
-        seg = math.dist(a, b)
-        n = max(1, int(math.ceil(seg / step)))
-        for k in range(n):
-            t = (k + 0.5) / n
-            total += seg / n * world.terrain_cost((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
-    return total
+    from navfw.terrain_integral import path_terrain_cost
+    return path_terrain_cost(world.terrain_segment_cost, p)
 
 
 def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[float, float] | None:

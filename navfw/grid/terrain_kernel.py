@@ -1,12 +1,12 @@
 """Compiled (numba) terrain integral of one segment, for the OMPL terrain objective's motionCost.
 
-Bit-identical to the readable midpoint rule `navfw.planners.ompl.callbacks.segment_terrain_cost`:
-the same n = ceil(length / step) midpoints a + (b - a) * (k + 0.5) / n, each costed exactly as
-the world's `terrain_costs` would, summed left to right, times length / n. OMPL calls motionCost
-about 200 times per RRT* iteration; in Python (numpy per call) that made a terrain run 3-4x
-slower than the same iterations on path length.
+The exact line integral of navfw.terrain_integral (the readable reference), step for step:
+grid cost layers by the shared cell walk (navfw.grid.cellwalk_kernel), region scenes by the
+regions' entry/exit breakpoints with each piece costed at its midpoint. OMPL calls motionCost
+about 200 times per RRT* iteration; in Python that made a terrain run several times slower
+than the same iterations on path length.
 
-Two ways to cost a midpoint (`mode`):
+Two ways to cost a point (`mode`, `point_cost`; the scene integral costs its pieces' midpoints so):
 
 - MODE_SCENE (FCL scene worlds): the raster is `PlainTerrain`'s cell mask (the one cost of a
   cell whose closed square lies inside or outside every region, NaN for cells near a border).
@@ -34,6 +34,7 @@ import math
 
 import numpy as np
 
+from navfw.grid.cellwalk_kernel import walk_integral
 from navfw.grid.jit import cache_enabled, import_numba
 
 numba = import_numba()
@@ -44,6 +45,8 @@ MODE_GRID = 1
 KIND_CIRCLE = 0
 KIND_POLYGON = 1
 HEADER = 10
+CELL_SHIFT = 1e-9           # navfw.terrain_integral.CELL_SHIFT: OccupancyGrid.cells_of's rounding
+_NO_BLOCKED = np.zeros(0, dtype=np.bool_)
 
 
 def pack(mode: int, raster: np.ndarray, xmin: float, ymin: float, size: float,
@@ -102,31 +105,104 @@ def point_cost(x: float, y: float, terrain: np.ndarray) -> float:
 
 
 @numba.njit(**_JIT)
-def segment_cost(ax: float, ay: float, bx: float, by: float, length: float, step: float,
+def _circle_breakpoints(cx, cy, radius, ax, ay, dx, dy, out, count):
+    """navfw.terrain_integral.circle_breakpoints, appending the roots in (0, 1) to `out`."""
+    fx = ax - cx
+    fy = ay - cy
+    qa = dx * dx + dy * dy
+    qb = 2.0 * (fx * dx + fy * dy)
+    qc = fx * fx + fy * fy - radius * radius
+    disc = qb * qb - 4.0 * qa * qc
+    if disc <= 0.0:
+        return count
+    root = math.sqrt(disc)
+    t = (-qb - root) / (2.0 * qa)
+    if 0.0 < t < 1.0:
+        out[count] = t
+        count += 1
+    t = (-qb + root) / (2.0 * qa)
+    if 0.0 < t < 1.0:
+        out[count] = t
+        count += 1
+    return count
+
+
+@numba.njit(**_JIT)
+def _polygon_breakpoints(terrain, g, edges, ax, ay, dx, dy, out, count):
+    """navfw.terrain_integral.polygon_breakpoints (Cyrus-Beck), appending to `out`."""
+    t_in = -math.inf
+    t_out = math.inf
+    for m in range(edges):
+        v = g + 4 * m
+        offset = (ax - terrain[v]) * terrain[v + 2] + (ay - terrain[v + 1]) * terrain[v + 3]
+        rate = dx * terrain[v + 2] + dy * terrain[v + 3]
+        if rate == 0.0:
+            if offset >= 0.0:
+                return count
+        elif rate < 0.0:
+            t_in = max(t_in, -offset / rate)
+        else:
+            t_out = min(t_out, -offset / rate)
+    if not t_in < t_out:
+        return count
+    if 0.0 < t_in < 1.0:
+        out[count] = t_in
+        count += 1
+    if 0.0 < t_out < 1.0:
+        out[count] = t_out
+        count += 1
+    return count
+
+
+@numba.njit(**_JIT)
+def segment_cost(ax: float, ay: float, bx: float, by: float, length: float,
                  terrain: np.ndarray) -> float:
-    """Midpoint-rule integral of the terrain cost along a->b; `length` is math.hypot(b - a)
+    """The exact integral of the terrain cost along a->b; `length` is math.hypot(b - a)
     (Python's, which rounds differently from the C library's in the last bit).
 
-    The loop repeats `point_cost` inline: calling it (even with numba's inline="always") made
-    the loop 5x slower."""
+    MODE_GRID: the shared cell walk (navfw.grid.cellwalk_kernel) in `cells_of` coordinates.
+    MODE_SCENE: navfw.terrain_integral.scene_segment_cost: the regions' entries and exits,
+    sorted, each piece costed at its midpoint (the raster when it knows the cell, else the
+    regions), summed left to right."""
     if length == 0.0:
         return 0.0
-    n = max(1, int(math.ceil(length / step)))
-    grid = int(terrain[0]) == MODE_GRID
     xmin, ymin, size = terrain[1], terrain[2], terrain[3]
     nx, ny, raster_at = int(terrain[4]), int(terrain[5]), int(terrain[8])
+    if int(terrain[0]) == MODE_GRID:
+        return walk_integral((ax - xmin) / size + CELL_SHIFT, (ay - ymin) / size + CELL_SHIFT,
+                             (bx - xmin) / size + CELL_SHIFT, (by - ymin) / size + CELL_SHIFT,
+                             length, terrain, raster_at, nx, ny, _NO_BLOCKED, True)
     dx = bx - ax
     dy = by - ay
+    regions = int(terrain[6])
+    geom_at = int(terrain[7])
+    ts = np.empty(2 * regions + 2)
+    ts[0] = 0.0
+    ts[1] = 1.0
+    count = 2
+    lox, hix = min(ax, bx), max(ax, bx)
+    loy, hiy = min(ay, by), max(ay, by)
+    for r in range(regions):
+        row = HEADER + 4 * r
+        g = geom_at + 4 * int(terrain[row + 2])
+        if int(terrain[row]) == KIND_CIRCLE:
+            cx, cy, rad = terrain[g], terrain[g + 1], terrain[g + 2]
+            if cx + rad < lox or cx - rad > hix or cy + rad < loy or cy - rad > hiy:
+                continue              # bounding boxes apart: no crossing
+            count = _circle_breakpoints(cx, cy, rad, ax, ay, dx, dy, ts, count)
+        else:
+            count = _polygon_breakpoints(terrain, g, int(terrain[row + 3]), ax, ay, dx, dy,
+                                         ts, count)
+    ts = np.sort(ts[:count])
     total = 0.0
-    for k in range(n):
-        t = (k + 0.5) / n
-        x = ax + dx * t
-        y = ay + dy * t
-        if grid:
-            ix = min(max(int(math.floor((x - xmin) / size + 1e-9)), 0), nx - 1)
-            iy = min(max(int(math.floor((y - ymin) / size + 1e-9)), 0), ny - 1)
-            total += terrain[raster_at + iy * nx + ix]
+    for i in range(count - 1):
+        t0 = ts[i]
+        t1 = ts[i + 1]
+        if not t1 > t0:
             continue
+        tm = (t0 + t1) * 0.5
+        x = ax + dx * tm
+        y = ay + dy * tm
         qx = (x - xmin) / size
         qy = (y - ymin) / size
         known = math.nan
@@ -134,8 +210,8 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float, step
             known = terrain[raster_at + int(qy) * nx + int(qx)]
         if known != known:
             known = region_cost(x, y, terrain)
-        total += known
-    return total * length / n
+        total += (t1 - t0) * known
+    return total * length
 
 
 @numba.njit(**_JIT)

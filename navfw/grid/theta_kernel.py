@@ -2,7 +2,8 @@
 
 Imported only when `theta-star` runs. Cells are flat indices iy * nx + ix; the workspace is
 navfw.grid.anysearch's (stamped marks, so a query never clears whole-grid arrays). The line
-of sight is navfw.planners.lineofsight.rows_segment_cost's exact integer walk.
+of sight is navfw.planners.lineofsight.rows_segment_cost's exact integer walk; the cost along
+a segment is the shared exact walk navfw.grid.cellwalk_kernel.walk_integral.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import math
 
 import numpy as np
 
+from navfw.grid.cellwalk_kernel import walk_integral
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
 from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
@@ -48,8 +50,6 @@ def segment_cost(blocked, cost, nx, ny, x, y, x1, y1, corner_cutting):
     sy = 1 if dy > 0 else -1
     k = 1
     j = 1
-    weighted = 0.0
-    t_prev = 0.0
     if not has_cost:                 # sight only: the same walk without the cost fractions
         while k <= n or j <= m:
             ax = (2 * k - 1) * m
@@ -70,33 +70,8 @@ def segment_cost(blocked, cost, nx, ny, x, y, x1, y1, corner_cutting):
             if blocked[y * nx + x]:
                 return np.inf
         return length
-    while k <= n or j <= m:
-        ax = (2 * k - 1) * m
-        ay = (2 * j - 1) * n
-        if j > m or (k <= n and ax < ay):
-            t = (2 * k - 1) / (2 * n)
-            nxt_x, nxt_y = x + sx, y
-            k += 1
-        elif k > n or ay < ax:
-            t = (2 * j - 1) / (2 * m)
-            nxt_x, nxt_y = x, y + sy
-            j += 1
-        else:
-            if not corner_cutting and (blocked[y * nx + x + sx] or blocked[(y + sy) * nx + x]):
-                return np.inf
-            t = (2 * k - 1) / (2 * n)
-            nxt_x, nxt_y = x + sx, y + sy
-            k += 1
-            j += 1
-        if blocked[nxt_y * nx + nxt_x]:
-            return np.inf
-        if has_cost:
-            weighted += (t - t_prev) * cost[y * nx + x]
-        t_prev = t
-        x, y = nxt_x, nxt_y
-    if not has_cost:
-        return length
-    return (weighted + (1.0 - t_prev) * cost[y * nx + x]) * length
+    return walk_integral(x + 0.5, y + 0.5, x1 + 0.5, y1 + 0.5, length, cost, 0, nx, ny, blocked,
+                         corner_cutting)
 
 
 @numba.njit(inline="always")

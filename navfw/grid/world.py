@@ -133,6 +133,15 @@ class GridWorld(World):
         ix, iy = grid.cells_of(p).T
         return grid.cost[np.clip(iy, 0, grid.ny - 1), np.clip(ix, 0, grid.nx - 1)].astype(float)
 
+    def terrain_segment_cost(self, a: Point, b: Point) -> float:
+        """The exact integral of the planning grid's cost layer along a->b (the cell walk of
+        navfw.grid.cellwalk, with `cells_of`'s rounding; see navfw.terrain_integral)."""
+        kind = type(self)
+        if kind.terrain_cost is not GridWorld.terrain_cost or kind.terrain_costs is not GridWorld.terrain_costs:
+            return super().terrain_segment_cost(a, b)   # a point rule of its own
+        from navfw.terrain_integral import grid_segment_cost
+        return grid_segment_cost(self.layers.planning, a, b)
+
     @property
     def has_terrain(self) -> bool:
         cost = self.layers.planning.cost

@@ -115,25 +115,21 @@ def terrain_objective_class() -> type:
     cost, hypot = ob.Cost, math.hypot      # closure cells: cheaper than attribute lookups
 
     class TerrainObjective(ob.OptimizationObjective):
-        """Cost = integral of world.terrain_cost along the motion (midpoint rule at `step` m).
+        """Cost = the exact integral of the world's terrain cost along the motion
+        (`world.terrain_segment_cost`; the midpoint-rule fallback for worlds that only define
+        `terrain_cost(point)`).
 
         Terrain costs are >= 1, so the Euclidean distance is an admissible heuristic. With a
         `compiled` form of the world's terrain (CompiledTerrain) each call is one compiled
-        kernel call, bit-identical to `segment_terrain_cost`; without one the readable
-        integral runs (with `batch` and the `plain` mask when given).
+        kernel call, equal to the world's readable integral (navfw.terrain_integral).
         """
 
-        def __init__(self, si: Any, terrain: Callable[[Any], float], step: float,
-                     batch: Callable[[Any], Any] | None = None,
-                     plain: "PlainTerrain | None" = None,
-                     compiled: "CompiledTerrain | None" = None) -> None:
+        def __init__(self, si: Any, world: Any, compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
-            self.terrain = terrain
+            self.terrain = world.terrain_cost
+            self.segment = world.terrain_segment_cost
             self.value = si.getStateSpace().getValueAddressAtIndex
-            self.step = step
-            self.batch = batch
-            self.plain = plain
             self.compiled = compiled
             self.segment_kernel = compiled.segment_kernel if compiled is not None else None
             self.point_kernel = compiled.point_kernel if compiled is not None else None
@@ -153,9 +149,8 @@ def terrain_objective_class() -> type:
             ax, ay, bx, by = v(a, 0), v(a, 1), v(b, 0), v(b, 1)
             kernel = self.segment_kernel
             if kernel is not None:      # the hot path: about 200 calls per RRT* iteration
-                return cost(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), self.step, self.packed))
-            return cost(segment_terrain_cost(self.terrain, (ax, ay), (bx, by),
-                                             self.step, self.batch, self.plain))
+                return cost(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), self.packed))
+            return cost(float(self.segment((ax, ay), (bx, by))))
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
             v = self.value
@@ -166,7 +161,7 @@ def terrain_objective_class() -> type:
 
 class PlainTerrain:
     """Cells whose terrain cost is one known constant at every point (closed border included),
-    so the integral can skip asking the world there: the bulk of most motions.
+    so the compiled point rule can skip asking the regions there: the bulk of most points.
 
     Built from what the world's terrain is made of: an FCL scene's terrain shapes (a cell is
     uniform when its centre is further than its half-diagonal from every shape's border, by
@@ -182,31 +177,6 @@ class PlainTerrain:
         self.xmin, self.ymin, self.size = xmin, ymin, size
         self.ny, self.nx = cost.shape
         self.cost = cost
-        # summed-area table of cells that are not plain (cost != 1 or mixed): O(1) box test
-        table = np.zeros((self.ny + 1, self.nx + 1), dtype=np.int64)
-        table[1:, 1:] = np.cumsum(np.cumsum(~(cost == 1.0), axis=0), axis=1)
-        self.table = table.tolist()
-
-    def costs_at(self, points: Any) -> Any:
-        """The known cost at each of (N, 2) points, NaN where the world must be asked."""
-        import numpy as np
-
-        ix = np.floor((points[:, 0] - self.xmin) / self.size).astype(np.int64)
-        iy = np.floor((points[:, 1] - self.ymin) / self.size).astype(np.int64)
-        inside = (ix >= 0) & (iy >= 0) & (ix < self.nx) & (iy < self.ny)
-        out = np.full(len(points), np.nan)
-        out[inside] = self.cost[iy[inside], ix[inside]]
-        return out
-
-    def box_is_plain(self, x0: float, y0: float, x1: float, y1: float) -> bool:
-        """Whether every cell meeting the box [x0, x1] x [y0, y1] costs exactly 1 (and is inside)."""
-        s = self.size
-        i0, i1 = int((min(x0, x1) - self.xmin) // s), int((max(x0, x1) - self.xmin) // s)
-        j0, j1 = int((min(y0, y1) - self.ymin) // s), int((max(y0, y1) - self.ymin) // s)
-        if i0 < 0 or j0 < 0 or i1 >= self.nx or j1 >= self.ny:
-            return False
-        t = self.table
-        return t[j1 + 1][i1 + 1] - t[j0][i1 + 1] - t[j1 + 1][i0] + t[j0][i0] == 0
 
     @classmethod
     def of(cls, world: Any) -> "PlainTerrain | None":
@@ -272,8 +242,9 @@ class CompiledTerrain:
     For an FCL scene (FclWorld's own terrain_cost/terrain_costs, regions that are circles or
     convex polygons/boxes): PlainTerrain's cell mask plus the region shapes, asked exactly where
     the mask has no answer. For a grid world (GridWorld's own terrain_costs): its planning cost
-    layer. Any other world, NAVFW_PURE_PYTHON=1 or no numba: None, and the objective runs the
-    readable integral. Either way the costs are the same, bit for bit.
+    layer. Any other world (or one overriding `terrain_segment_cost`), NAVFW_PURE_PYTHON=1 or
+    no numba: None, and the objective calls the world's `terrain_segment_cost`. Either way the
+    costs are the same (bit for bit on grids, within 1e-12 relative on scenes; see the tests).
     """
 
     def __init__(self, mode: int, raster: Any, xmin: float, ymin: float, size: float,
@@ -286,10 +257,10 @@ class CompiledTerrain:
         #: the one array the kernels read (navfw.grid.terrain_kernel.pack)
         self.packed = kernel.pack(mode, raster, xmin, ymin, size, regions, geom)
 
-    def segment_cost(self, a: tuple[float, float], b: tuple[float, float], step: float) -> float:
-        """`segment_terrain_cost` of a->b, compiled."""
+    def segment_cost(self, a: tuple[float, float], b: tuple[float, float]) -> float:
+        """The world's `terrain_segment_cost` of a->b (the exact integral), compiled."""
         return self.segment_kernel(a[0], a[1], b[0], b[1], math.hypot(b[0] - a[0], b[1] - a[1]),
-                                   step, self.packed)
+                                   self.packed)
 
     def point_cost(self, x: float, y: float) -> float:
         """The world's `terrain_cost` at (x, y), compiled."""
@@ -325,7 +296,8 @@ class CompiledTerrain:
         kind = type(world)
         if fcl_world is not None and isinstance(world, fcl_world.FclWorld) \
                 and kind.terrain_cost is fcl_world.FclWorld.terrain_cost \
-                and kind.terrain_costs is fcl_world.FclWorld.terrain_costs:
+                and kind.terrain_costs is fcl_world.FclWorld.terrain_costs \
+                and kind.terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
             rows, geom = [], []
             for region in world.scene.terrain:
                 shape = region.shape
@@ -344,7 +316,8 @@ class CompiledTerrain:
                 return None
             return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
         if isinstance(world, GridWorld) and kind.terrain_cost is GridWorld.terrain_cost \
-                and kind.terrain_costs is GridWorld.terrain_costs:
+                and kind.terrain_costs is GridWorld.terrain_costs \
+                and kind.terrain_segment_cost is GridWorld.terrain_segment_cost:
             grid = world.layers.planning
             if grid.cost is None:
                 return None
@@ -353,57 +326,6 @@ class CompiledTerrain:
 
 
 _COMPILED: "weakref.WeakKeyDictionary[Any, CompiledTerrain | None]" = weakref.WeakKeyDictionary()
-
-
-def segment_terrain_cost(terrain: Callable[[Any], float], a: tuple[float, float],
-                         b: tuple[float, float], step: float,
-                         batch: Callable[[Any], Any] | None = None,
-                         plain: PlainTerrain | None = None) -> float:
-    """The integral of terrain cost along a->b by the midpoint rule with pieces <= step.
-
-    `batch` (a world's `terrain_costs(points)`, when it has one) evaluates the midpoints in
-    one call; `plain` (a PlainTerrain) answers for midpoints in cells of one known cost
-    without asking the world. The midpoints and the summation order are the same either way, so the result
-    is bit-identical.
-    """
-    length = math.hypot(b[0] - a[0], b[1] - a[1])
-    if length == 0.0:
-        return 0.0
-    n = max(1, int(math.ceil(length / step)))
-    if plain is not None and plain.box_is_plain(a[0], a[1], b[0], b[1]):
-        return float(n) * length / n      # what summing n costs of exactly 1.0 gives
-    if plain is not None:
-        import numpy as np
-
-        t = (np.arange(n) + 0.5) / n
-        points = np.column_stack((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t))
-        costs = plain.costs_at(points)
-        ask = np.isnan(costs)
-        if ask.any():
-            if batch is not None:
-                costs[ask] = np.asarray(batch(points[ask]), dtype=float)
-            else:
-                costs[ask] = [float(terrain((x, y))) for x, y in points[ask].tolist()]
-        return _left_to_right_sum(costs.tolist()) * length / n
-    if batch is not None:
-        import numpy as np
-
-        t = (np.arange(n) + 0.5) / n
-        points = np.column_stack((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t))
-        return _left_to_right_sum(np.asarray(batch(points), dtype=float).tolist()) * length / n
-    total = 0.0
-    for k in range(n):
-        t = (k + 0.5) / n
-        total += float(terrain((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
-    return total * length / n
-
-
-def _left_to_right_sum(values: list[float]) -> float:
-    """Plain float sum in order (what the compiled kernel does; Python 3.12's sum() compensates)."""
-    total = 0.0
-    for value in values:
-        total += value
-    return total
 
 
 def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from navfw.planners.ompl import spaces
-from navfw.planners.ompl.callbacks import (CompiledTerrain, Counters, PlainTerrain,
+from navfw.planners.ompl.callbacks import (CompiledTerrain, Counters,
                                            curve_motion_validator_class, motion_validator_class,
                                            pose_validity_checker, terrain_objective_class,
                                            validity_checker)
@@ -68,10 +68,7 @@ def build_query(problem: Problem, resolution: float | None,
     goal[0], goal[1] = problem.goal
     pdef.setStartAndGoalStates(start, goal, _goal_tolerance(world))
     if world.has_terrain:
-        tstep = world.default_resolution / 2
-        objective = terrain_objective_class()(si, world.terrain_cost, tstep,
-                                              getattr(world, "terrain_costs", None),
-                                              PlainTerrain.of(world), CompiledTerrain.of(world))
+        objective = terrain_objective_class()(si, world, CompiledTerrain.of(world))
         objective_name = "terrain_integral"
     else:
         objective = ob.PathLengthOptimizationObjective(si)
