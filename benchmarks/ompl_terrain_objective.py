@@ -1,22 +1,21 @@
 """How much does the OMPL terrain objective cost against path length, for the same iterations?
 
 Runs RRT* with an iteration budget on a terrain scene (examples/scenes/door.toml by default)
-five ways, interleaved in one process (same seeds), and prints median wall and CPU times and
+four ways, interleaved in one process (same seeds), and prints median wall and CPU times and
 ratios:
-  before    the readable terrain integral asking the world at every midpoint (no mask)
-  masked    the readable integral with navfw.planners.ompl.callbacks.PlainTerrain's cell mask
-  compiled  the compiled integral (navfw.grid.terrain_kernel via CompiledTerrain): the default
+  readable  the world's readable exact integral (FclWorld.terrain_segment_cost, navfw.terrain_integral)
+  compiled  the compiled exact integral (navfw.grid.terrain_kernel via CompiledTerrain): the default
   py-length a Python motionCost that returns the Euclidean length: the same tree as `length`,
             so py-length / length is what any objective called back from C++ costs (floor)
   length    the same scene planned on path length (OMPL's C++ objective, terrain ignored)
-The costs found must be identical in the three terrain variants (bit-identical objective).
+The costs found must be identical in the two terrain variants (bit-identical objective).
 Each run's motionCost calls (terrain variants) and motion checks are printed too.
-Then masked, compiled and length run once more with the planner's default time_limit (1 s)
+Then compiled and length run once more with the planner's default time_limit (1 s)
 and budgets of --check-iterations and --iterations, to show which budget stopped each
 (`stopped_by`) and how many iterations it did.
 
     python benchmarks/ompl_terrain_objective.py [--iterations 1500] [--scene FILE] [--repeat 1]
-                                                [--check-iterations 500] [--skip-before]
+                                                [--check-iterations 500] [--skip-readable]
 """
 
 from __future__ import annotations
@@ -31,7 +30,7 @@ import navfw
 from navfw.planners.ompl import callbacks
 
 ROOT = Path(__file__).resolve().parents[1]
-VARIANTS = ("before", "masked", "compiled", "py-length", "length")
+VARIANTS = ("readable", "compiled", "py-length", "length")
 CALLS = [0]
 
 
@@ -52,15 +51,11 @@ class Variant:
         self.name = name
         self.count = count
         self.objective = callbacks.terrain_objective_class()
-        self.saved = (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of,
-                      self.objective.motionCost)
+        self.saved = (callbacks.CompiledTerrain.of, self.objective.motionCost)
 
     def __enter__(self) -> None:
-        off = classmethod(lambda cls, w: None)
-        if self.name == "before":
-            callbacks.PlainTerrain.of = off
-        if self.name in ("before", "masked"):
-            callbacks.CompiledTerrain.of = off
+        if self.name == "readable":
+            callbacks.CompiledTerrain.of = classmethod(lambda cls, w: None)
         real = self.objective.motionCost
         if self.name == "py-length":
             from navfw.planners.ompl.discovery import modules
@@ -78,8 +73,7 @@ class Variant:
         CALLS[0] = 0
 
     def __exit__(self, *exc) -> None:
-        (callbacks.PlainTerrain.of, callbacks.CompiledTerrain.of,
-         self.objective.motionCost) = self.saved
+        (callbacks.CompiledTerrain.of, self.objective.motionCost) = self.saved
 
 
 def main() -> int:
@@ -89,7 +83,7 @@ def main() -> int:
     parser.add_argument("--start", default="1,1")
     parser.add_argument("--goal", default="9,7")
     parser.add_argument("--repeat", type=int, default=1)
-    parser.add_argument("--skip-before", action="store_true", help="leave out the slow unmasked run")
+    parser.add_argument("--skip-readable", action="store_true", help="leave out the readable run")
     parser.add_argument("--check-iterations", type=int, default=500,
                         help="a budget that fits the default time limit on path length")
     args = parser.parse_args()
@@ -98,7 +92,7 @@ def main() -> int:
     world = navfw.create("world", "scene", file=args.scene)
     plain_world = navfw.create("world", "scene", file=args.scene)
     plain_world.__class__ = type("NoTerrain", (type(world),), {"has_terrain": False})
-    names = [v for v in VARIANTS if not (args.skip_before and v == "before")]
+    names = [v for v in VARIANTS if not (args.skip_readable and v == "readable")]
     timed(world, 50, 1, start, goal)             # load OMPL, build the mask, load the kernel
     timed(plain_world, 50, 1, start, goal)
     wall = {k: [] for k in names}
@@ -127,9 +121,9 @@ def main() -> int:
               f"{statistics.median(checks[k]):14.0f}")
     print(f"  the terrain objective's motionCost ran {calls} times (seed 1); compiled - length = "
           f"{(med_cpu['compiled'] - med_cpu['length']) / max(calls, 1) * 1e6:.1f} us per call")
-    if "before" in names:
-        print(f"  before / compiled = {med_cpu['before'] / med_cpu['compiled']:.1f}x (cpu)")
-    print(f"  masked / compiled = {med_cpu['masked'] / med_cpu['compiled']:.1f}x; "
+    if "readable" in names:
+        print(f"  readable / compiled = {med_cpu['readable'] / med_cpu['compiled']:.1f}x (cpu)")
+    print(f"  compiled / py-length = {med_cpu['compiled'] / med_cpu['py-length']:.2f}x; "
           f"compiled / length = {med_cpu['compiled'] / med_cpu['length']:.2f}x (cpu), "
           f"{med_wall['compiled'] / med_wall['length']:.2f}x (wall)")
     terrain = [k for k in names if k not in ("length", "py-length")]
@@ -137,7 +131,7 @@ def main() -> int:
     print(f"  same costs in {', '.join(terrain)}: {same} ({costs['compiled']})")
     for budget in sorted({args.check_iterations, args.iterations}):
         print(f"With the planner's default time_limit and {budget} iterations, seed 1:")
-        for name in ("masked", "compiled", "length"):
+        for name in ("compiled", "length"):
             with Variant(name):
                 w, _, plan = timed(plain_world if name == "length" else world, budget, 1,
                                    start, goal, time_limit=None)

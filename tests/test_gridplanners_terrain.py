@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -128,3 +129,32 @@ def test_theta_star_terrain_cost_is_the_integral_along_its_path():
         grid_best = oracle_cost(blocked, start, goal, diagonal_cost=SQRT2, cost=cost, mean_of_ends=True)
         assert plan.cost <= grid_best + 1e-9
         assert plan.cost >= plan.length - 1e-9
+
+
+def test_record_path_cost_is_the_exact_integral_for_every_grid_planner():
+    """bench's `path_cost` is the exact terrain integral of the path (checked by fine sampling);
+    theta-star's own cost is that integral too (the same cell walk), astar's is not: its move
+    costs its length times the destination cell's cost, by definition."""
+    from navfw.bench.metrics import path_length, terrain_path_cost
+
+    world = navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5")
+    differ = 0
+    for (start, goal), name in itertools.product((((1.0, 3.25), (1.9, 3.25)), ((0.6, 3.1), (1.9, 3.4))),
+                                                 ("astar", "dijkstra", "theta-star", "dstar-lite")):
+        plan = navfw.create("planner", name).plan(world, start, goal)
+        assert plan.solved, name
+        record = terrain_path_cost(world, plan.path)
+        total = bound = 0.0
+        for a, b in zip(plan.path[:-1], plan.path[1:]):
+            n = 4000
+            costs = world.terrain_costs(a + (b - a) * ((np.arange(n) + 0.5) / n)[:, None])
+            h = math.dist(a, b) / n
+            total += float(costs.sum()) * h
+            bound += h * (float(np.abs(np.diff(costs)).sum()) + 2.0 * float(costs.max()))
+        assert abs(record - total) <= bound + 1e-12, name
+        assert record > path_length(plan.path) * 1.1          # the path does cross terrain
+        if name == "theta-star":
+            assert plan.cost == pytest.approx(record, rel=1e-9)
+        else:
+            differ += abs(plan.cost - record) > 1e-6 * record
+    assert differ > 0            # the destination-cell rule is not the integral
