@@ -231,3 +231,12 @@ def test_compare_on_a_world_without_cases_says_what_to_do(capsys, tmp_path):
     assert code == 2  # it used to suggest --set, which compare does not have
     one_line_error(err, "world 'movingai' has none (worlds with cases: hw0")
     assert "--set" not in err
+
+
+def test_a_colliding_start_pose_is_its_one_line_and_nothing_else(capsys, tmp_path):
+    out_dir = tmp_path / "never"
+    code, out, err = cli(capsys, "run", "--start", "0,0,0", "--goal", "4,4",
+                         "--set", "robot.footprint=box:0.6x0.4", "--out", str(out_dir))
+    assert code == 2
+    one_line_error(err, "start (0, 0) is inside landmark 14")
+    assert out == "" and not out_dir.exists()

@@ -154,8 +154,7 @@ def main(args: argparse.Namespace) -> int:
     result = run_bounded(pipeline, limit)
     if result is None:
         return _timed_out(limit)
-    if result.status in ("invalid_start", "invalid_goal"):
-        _print(result.summary_lines())
+    if result.status in ("invalid_start", "invalid_goal"):   # bad input: its one line only
         raise BadInput(result.message)
     # Files first: a closed stdout (`| head`) must not lose them.
     data = result.to_dict() if out is not None or animate else None   # packed once for all outputs

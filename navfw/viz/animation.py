@@ -265,8 +265,10 @@ class _Canvas:
                               bbox=dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.5))
         from matplotlib.lines import Line2D
         legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
-                  Line2D([], [], color=TRAJ_COLOUR, label="driven"),
-                  Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none", label="replan")]
+                  Line2D([], [], color=TRAJ_COLOUR, label="driven")]
+        if len(view.replan_log):      # a run that never replanned shows no replan marker
+            legend.append(Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none",
+                                 label="replan"))
         if len(view.tree_edges):
             legend.insert(0, Line2D([], [], color="#888888", label="tree"))
         ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
