@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+import navfw
 from navfw import errors
 from navfw.footprint import Disc, Polygon
 from navfw.pose import Pose
@@ -348,3 +349,14 @@ def test_a_start_or_goal_next_to_the_map_edge_is_planned_from_and_to(name, space
     # A pose the world itself calls blocked (outside the bounds) is still refused.
     plan = planner.plan_problem(make_problem(world, Pose(5.2, -0.05, 0.0), inner, fp))
     assert plan.status is PlanStatus.INVALID_START
+
+
+def test_a_start_refused_for_overhanging_the_map_edge_says_so():
+    # The world lets a box overhang x = 5 (it bounds the reference point only); the planner's
+    # grid blocks beyond the edge, and its refusal names the edge instead of a mystery cell.
+    world = navfw.create("world", "hw0")
+    planner = navfw.create("planner", "hybrid-astar", turning_radius=0.3)
+    plan = planner.solve(Problem(world, Pose(4.95, -0.05, -math.pi / 2), Pose(2.0, -1.0, math.pi),
+                                 footprint=Polygon.box(0.6, 0.4)))
+    assert plan.status is PlanStatus.INVALID_START
+    assert "reach past the map's edge, x in [-2, 5]" in plan.message

@@ -399,7 +399,8 @@ class SE2GridPlanner(Planner):
             return Plan(status, message=f"{which} pose ({pose[0]:g}, {pose[1]:g}, {pose[2]:.3g}) "
                         f"leaves the footprint less than the planner's {model.step:g} m check "
                         f"margin from a blocked cell of the {res:g} m grid, and no short move "
-                        "the world calls free leads out of that margin")
+                        "the world calls free leads out of that margin"
+                        + _overhang_note(problem.world.bounds, footprint, pose, model.step))
 
         start_pose = (float(start[0]), float(start[1]), float(start[2]))
         if grid_free(*start_pose):
@@ -527,3 +528,20 @@ def direction_changes(path: np.ndarray) -> int:
     forward = d[:, 0] * np.cos(path[:-1, 2]) + d[:, 1] * np.sin(path[:-1, 2])
     signs = np.sign(forward[np.abs(forward) > 1e-9])
     return int(np.count_nonzero(np.diff(signs)))
+
+
+def _overhang_note(bounds: Any, footprint: Any, pose: tuple[float, float, float],
+                   margin: float) -> str:
+    """Why a pose the world calls free may still be refused: its footprint (plus the margin)
+    reaches past the map's edge, which the planner's grid treats as blocked ("" otherwise)."""
+    if hasattr(footprint, "at"):
+        pts = footprint.at(*pose)
+        lo, hi = pts.min(axis=0) - margin, pts.max(axis=0) + margin
+    else:
+        r = float(footprint.bounding_radius) + margin
+        lo, hi = (pose[0] - r, pose[1] - r), (pose[0] + r, pose[1] + r)
+    if lo[0] >= bounds.xmin and lo[1] >= bounds.ymin and hi[0] <= bounds.xmax and hi[1] <= bounds.ymax:
+        return ""
+    return (f" (the footprint and margin reach past the map's edge, x in [{bounds.xmin:g}, "
+            f"{bounds.xmax:g}], y in [{bounds.ymin:g}, {bounds.ymax:g}], which the planner "
+            "treats as blocked; the world bounds only the robot's reference point)")
