@@ -377,6 +377,7 @@ class Simulation:
                     reason = robot.stall_reason(state, (tx, ty))
                     raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
                                     f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)"
+                                    + (self._short_plan_note(threshold, best) if final else "")
                                     + (f": {reason}" if reason else ""))
         self._sync(state, estimate, steps, t)
         self._check_collisions(leg_start)
@@ -384,6 +385,22 @@ class Simulation:
             self.reached += 1
             return self._maybe_perturb() is False and d > threshold
         return False
+
+    def _short_plan_note(self, threshold: float, closest: float) -> str:
+        """A plan that ends short of the goal (a control planner stops in its goal region):
+        the goal threshold that would have ended the run (the robot came `closest`), else ""."""
+        path = self.plan.path
+        if len(path) == 0:
+            return ""
+        gap = math.dist(tuple(path[-1][:2]), tuple(self.p.goal[:2]))
+        if gap <= threshold:
+            return ""
+        need = math.ceil(closest * 1000.0) / 1000.0
+        planner = self.p.planner
+        tolerance = any(spec.name == "goal_tolerance" for spec in planner.param_specs())
+        return (f"; the plan itself ends {gap:.4f} m from the goal ({planner.label()} stops "
+                f"within its goal region): --goal-threshold {need:g} or more"
+                + (", or a smaller planner.goal_tolerance" if tolerance else ""))
 
     def _last_finite(self, estimates: bool = False) -> RobotState:
         """The last recorded pose (the state before it became non-finite)."""

@@ -240,3 +240,14 @@ def test_a_colliding_start_pose_is_its_one_line_and_nothing_else(capsys, tmp_pat
     assert code == 2
     one_line_error(err, "start (0, 0) is inside landmark 14")
     assert out == "" and not out_dir.exists()
+
+
+def test_a_drive_stuck_short_of_the_goal_on_a_region_plan_names_the_threshold(capsys):
+    # control planners end within goal_tolerance (0.3 m here) of the goal; hw0 wants 5 mm
+    code, out, _ = cli(capsys, "run", "--planner", "control-rrt", "--robot", "bicycle",
+                       "--controller", "pose-pursuit", "--set", "planner.iterations=3000",
+                       "--set", "planner.goal_tolerance=0.3", "--mode", "follow", "--no-save")
+    status = out.splitlines()[0]         # seed 0: the plan ends 0.204 m short, the drive 0.1425 m
+    assert code == 1 and "stuck" in status
+    assert "the plan itself ends 0.2040 m from the goal" in status
+    assert "(planner 'control-rrt' stops within its goal region): --goal-threshold 0.143 or more" in status
