@@ -325,7 +325,7 @@ class Planner(Plugin):
 
     def plan_problem(self, problem: Problem) -> Plan:
         """`plan` for a ready-made Problem: validation, timing and error mapping around solve()."""
-        invalid = validate_endpoints(problem)
+        invalid = self.validate(problem)
         if invalid is not None:
             return invalid
         if math.dist(problem.start, problem.goal) == 0.0 and _same_heading(problem):
@@ -344,6 +344,12 @@ class Planner(Plugin):
             plan.stats.time_s = time.perf_counter() - started
         return plan
 
+    def validate(self, problem: Problem) -> Plan | None:
+        """invalid_start / invalid_goal when an endpoint is unusable, else None. A pose without a
+        heading is checked with the footprint's bounding disc (free at every heading); planners
+        that choose the heading themselves override this to accept a pose free at some heading."""
+        return validate_endpoints(problem)
+
     @abstractmethod
     def solve(self, problem: Problem) -> Plan:
         """Plan for a problem whose start and goal are known to be valid."""
@@ -353,19 +359,48 @@ class Planner(Plugin):
         return PathSession(self, problem, initial)
 
 
-def validate_endpoints(problem: Problem) -> Plan | None:
-    """A Plan with status invalid_start/invalid_goal when an endpoint is unusable, else None."""
+#: Headings tried for a pose without one by planners that pick the heading themselves.
+FREE_HEADINGS = 72
+
+
+def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | None:
+    """A Plan with status invalid_start/invalid_goal when an endpoint is unusable, else None.
+
+    A pose without a heading is checked with the footprint's bounding disc, or, with
+    `any_heading` (planners that choose the heading), accepted when the footprint is free at one
+    of FREE_HEADINGS headings."""
     for which, pose, status in (("start", problem.start, PlanStatus.INVALID_START),
                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
-        hit = problem.world.collision(pose, footprint)
+        sweep = any_heading and pose.theta is None and problem.planar_footprint is not problem.footprint
+        if sweep:
+            hit = problem.world.collision(Pose(pose[0], pose[1], 0.0), problem.footprint)
+            if hit is not None and free_heading_at(problem, pose) is not None:
+                hit = None
+        else:
+            footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
+            hit = problem.world.collision(pose, footprint)
         if hit is not None:
             why = ""
-            if footprint is not problem.footprint:  # a polygon checked at every heading
+            if sweep:
+                why = (f" at every one of {FREE_HEADINGS} headings (the "
+                       f"{problem.footprint.describe()} footprint)")
+            elif pose.theta is None and problem.planar_footprint is not problem.footprint:
                 why = (f"; with no heading the {problem.footprint.describe()} footprint is checked as its "
-                       f"bounding disc of radius {footprint.radius:.3g} m: give a heading "
+                       f"bounding disc of radius {problem.planar_footprint.radius:.3g} m: give a heading "
                        f"X,Y,THETA to check it at that heading")
             return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}{why}")
+    return None
+
+
+def free_heading_at(problem: Problem, point: Any, prefer: float = 0.0) -> float | None:
+    """The heading nearest `prefer` (of FREE_HEADINGS) at which the footprint placed at `point`
+    is free, or None when it collides at every one."""
+    steps = [(k + 1) // 2 * (1 if k % 2 else -1) for k in range(FREE_HEADINGS)]   # 0, 1, -1, 2, ...
+    for k in steps:
+        theta = prefer + k * 2.0 * math.pi / FREE_HEADINGS
+        pose = Pose(point[0], point[1], theta)
+        if problem.world.collision(pose, problem.footprint) is None:
+            return pose.theta
     return None
 
 

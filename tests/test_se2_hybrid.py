@@ -360,3 +360,28 @@ def test_a_start_refused_for_overhanging_the_map_edge_says_so():
                                  footprint=Polygon.box(0.6, 0.4)))
     assert plan.status is PlanStatus.INVALID_START
     assert "reach past the map's edge, x in [-2, 5]" in plan.message
+
+
+def _slot_world() -> ArrayWorld:
+    """An open 8 x 8 m floor (0.1 m cells) with a 0.8 m wide slot running up from y = 5."""
+    blocked = np.zeros((80, 80), dtype=bool)
+    blocked[50:, 30:36] = True
+    blocked[50:, 44:50] = True          # the slot: x in [3.6, 4.4]
+    return ArrayWorld(blocked, resolution=0.1)
+
+
+def test_a_goal_without_heading_is_accepted_where_the_box_fits_at_some_heading():
+    # A 1.0 x 0.4 box fits the 0.8 m slot only lengthwise (heading +-pi/2); its bounding disc
+    # (1.08 m across) fits nowhere in it. Planners that choose the heading accept the goal.
+    world, box = _slot_world(), Polygon.box(1.0, 0.4)
+    problem = Problem(world, Pose(4.0, 2.0, 0.0), Pose(4.0, 6.0), footprint=box)
+    grid = navfw.create("planner", "astar").plan_problem(problem)
+    assert grid.status is PlanStatus.INVALID_GOAL and "bounding disc" in grid.message
+    plan = navfw.create("planner", "hybrid-astar", turning_radius=0.5).plan_problem(problem)
+    assert plan.status is PlanStatus.SOLVED, plan.message
+    assert abs(abs(plan.path[-1][2]) - math.pi / 2) < 0.2          # it arrives lengthwise
+    assert check_se2_path(world, plan.path, box, 0.5) == []
+    # at no heading free: one line naming the sweep
+    inside = Problem(world, Pose(4.0, 2.0, 0.0), Pose(3.3, 6.0), footprint=box)
+    refused = navfw.create("planner", "hybrid-astar", turning_radius=0.5).plan_problem(inside)
+    assert refused.status is PlanStatus.INVALID_GOAL and "at every one of 72 headings" in refused.message

@@ -17,7 +17,7 @@ import numpy as np
 
 from navfw import errors
 from navfw.footprint import Disc, Polygon
-from navfw.interfaces import Planner, PlannerParams
+from navfw.interfaces import Planner, PlannerParams, free_heading_at, validate_endpoints
 from navfw.params import param
 from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
@@ -310,6 +310,11 @@ class SE2GridPlanner(Planner):
             self._cache, self._world_cache, self._cached_world, self.robot = saved
 
     # -- the search ---------------------------------------------------------------------------
+    def validate(self, problem: Problem) -> Plan | None:
+        """A pose without a heading is usable when the footprint is free at some heading: the
+        search picks the heading (a start's facing the goal if free, a goal's among its own)."""
+        return validate_endpoints(problem, any_heading=True)
+
     def solve(self, problem: Problem) -> Plan:
         from navfw.se2 import kernel
         p = self.params
@@ -322,9 +327,11 @@ class SE2GridPlanner(Planner):
         model = self.collision_model(problem, res, fine)
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
-        if start_theta is None:   # a start without a heading leaves facing the goal
-            start_theta = math.atan2(problem.goal[1] - problem.start[1],
-                                     problem.goal[0] - problem.start[0])
+        if start_theta is None:   # a start without a heading leaves facing the goal (or as near as is free)
+            bearing = math.atan2(problem.goal[1] - problem.start[1], problem.goal[0] - problem.start[0])
+            start_theta = free_heading_at(problem, problem.start, bearing)
+            if start_theta is None:
+                start_theta = bearing
         start = np.array([problem.start[0], problem.start[1], start_theta])
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
@@ -418,7 +425,7 @@ class SE2GridPlanner(Planner):
         headings = goal_headings[1::2] if free_heading else goal_headings
         goal_poses = [(float(goal[0]), float(goal[1]), float(h)) for h in headings]
         bearing_slot = free_heading
-        if any(grid_free(*pose) for pose in goal_poses):
+        if any(grid_free(float(goal[0]), float(goal[1]), float(h)) for h in goal_headings):
             targets = [(float(goal[0]), float(goal[1]), float(h)) for h in goal_headings]
             target_g, enter = [0.0] * len(targets), [None] * len(targets)
         else:
