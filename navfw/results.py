@@ -161,7 +161,7 @@ class RunResult:
         ]
         if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
             lines.append(f"robot         {inp['robot']['name']} (not driven in plan mode"
-                         + (f"; footprint {self.footprint})" if self.footprint else ")"))
+                         + (f"; footprint {_footprint_text(self.footprint)})" if self.footprint else ")"))
         elif len(self.trajectory) > 1 or inp.get("controller"):
             lines += [
                 f"robot         {inp['robot']['name']} + {inp['controller']['name']}",
@@ -209,3 +209,8 @@ def _num(x: float | None, digits: int = 3) -> str:
     if x is None or not math.isfinite(x):
         return "-"
     return f"{x:.{digits}f}"
+
+
+def _footprint_text(footprint: str) -> str:
+    """A footprint's text form for the summary, `disc:0` read as what it is: a point."""
+    return "a point" if footprint in ("disc:0", "disc:0.0") else footprint

@@ -103,7 +103,8 @@ class ControlSST(ControlPlanner):
         if not found.controls:
             return Plan(PlanStatus.TIMEOUT if found.stopped_by == "time_limit" else PlanStatus.NO_PATH,
                         stats=stats, drawing=drawing,
-                        message=f"{self.label()} grew no motion from the start within {budget}")
+                        message=f"{self.label()}: no motion came closer to the goal than the "
+                                f"start within {budget}")
         states = robot_model.replay(robot, start, found.controls)
         rows = np.array([(s.x, s.y, s.theta) for s in states], dtype=float)
         stats.extra["controls"] = found.controls

@@ -209,8 +209,10 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
                 break
         if taken < s.min_steps and not in_goal:
             continue
-        gap = 0.0 if in_goal else goal_gap(rs.x, rs.y, rs.theta)
-        if new_cost + gap >= best_cost:          # cannot beat the solution in hand
+        # Branch and bound on the straight-line distance to the goal region only: the heading
+        # part of goal_gap is no lower bound on length (a unicycle turns on the spot).
+        bound = 0.0 if in_goal else max(math.hypot(rs.x - gx, rs.y - gy) - s.goal_tolerance, 0.0)
+        if new_cost + bound >= best_cost:        # cannot beat the solution in hand
             continue
         if in_goal:                              # a better solution, kept whatever SST keeps
             best_cost = new_cost
@@ -249,8 +251,10 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
                 parent = parents[peer]
                 children[parent] -= 1
                 peer = parent
-        if not in_goal and gap < nearest_gap:
-            nearest_gap, nearest_node = gap, node
+        if not in_goal:
+            gap = goal_gap(rs.x, rs.y, rs.theta)
+            if gap < nearest_gap:
+                nearest_gap, nearest_node = gap, node
     solved = best_cost < math.inf
     kept = [i for i in range(len(states)) if alive[i]]
     index = {node: k for k, node in enumerate(kept)}

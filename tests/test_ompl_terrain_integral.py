@@ -266,3 +266,20 @@ def test_planning_with_the_compiled_objective_changes_nothing(monkeypatch):
     assert fast.stats.extra["stopped_by"] == readable.stats.extra["stopped_by"] == "iterations"
     assert fast.cost == readable.cost
     assert fast.path.tolist() == readable.path.tolist()
+
+
+def test_a_grid_world_with_its_own_point_rule_says_its_terrain_is_not_exact():
+    # Its terrain_segment_cost falls back to the midpoint rule; the capability must say so.
+    import numpy as np
+
+    from tests._gridplanners_oracle import ArrayWorld
+
+    plain = ArrayWorld(np.zeros((10, 10), dtype=bool), cost=np.full((10, 10), 2.0))
+    assert plain.has_terrain and plain.has_exact_terrain
+
+    class OwnRule(ArrayWorld):
+        def terrain_cost(self, point):
+            return 1.0 + point[0]
+
+    own = OwnRule(np.zeros((10, 10), dtype=bool), cost=np.full((10, 10), 2.0))
+    assert own.has_terrain and not own.has_exact_terrain

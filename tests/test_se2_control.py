@@ -93,11 +93,13 @@ def test_sst_best_cost_never_increases_and_improves_on_an_open_scene():
 
 
 def test_sst_prunes_and_stops_by_its_budget():
-    _, result = sst("unicycle", iterations=None, time_limit=0.3)
+    _, result = sst("unicycle", iterations=2000)
     extra = result.stats.extra
-    assert extra["stopped_by"] == "time_limit"
-    assert extra["witnesses"] >= 1 and extra["nodes_pruned"] >= 0
-    assert result.stats.graph_states <= result.stats.expanded + 1   # pruned nodes are gone
+    assert extra["stopped_by"] == "iterations"
+    assert extra["witnesses"] > 1 and extra["nodes_pruned"] > 0     # seed 2: 3 pruned
+    assert result.stats.graph_states == result.stats.expanded + 1 - extra["nodes_pruned"]
+    _, timed = sst("unicycle", iterations=None, time_limit=0.3)
+    assert timed.stats.extra["stopped_by"] == "time_limit"
     _, unreachable = sst("unicycle", world=kit_world("walled-goal"), start=Pose(1.25, 1.25, 0.0),
                          goal=Pose(8.25, 8.25), iterations=500)
     assert unreachable.status.value == "approximate" and unreachable.stats.extra["goal_gap"] > 0

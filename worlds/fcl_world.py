@@ -201,12 +201,23 @@ class FclWorld(World):
         """The exact integral of the terrain regions' cost along a->b: region entries and exits
         as breakpoints, each piece costed by `terrain_costs` (navfw.terrain_integral)."""
         from navfw import terrain_integral
-        kind = type(self)
-        geometry = self._terrain_geometry
-        if geometry is None or kind.terrain_cost is not FclWorld.terrain_cost \
-                or kind.terrain_costs is not FclWorld.terrain_costs:
+        if not self._clippable():
             return super().terrain_segment_cost(a, b)   # shapes or a rule it cannot clip
-        return terrain_integral.scene_segment_cost(geometry, self.terrain_costs, a, b)
+        return terrain_integral.scene_segment_cost(self._terrain_geometry, self.terrain_costs, a, b)
+
+    def _clippable(self) -> bool:
+        """Whether the regions are shapes navfw clips exactly and points cost by their rule."""
+        kind = type(self)
+        return (self._terrain_geometry is not None and kind.terrain_cost is FclWorld.terrain_cost
+                and kind.terrain_costs is FclWorld.terrain_costs)
+
+    @property
+    def has_exact_terrain(self) -> bool:
+        """Exact unless the regions cannot be clipped or a subclass costs points its own way
+        (then the midpoint fallback runs), or it integrates segments itself."""
+        if type(self).terrain_segment_cost is not FclWorld.terrain_segment_cost:
+            return True
+        return self._clippable()
 
     @functools.cached_property
     def _terrain_geometry(self) -> Any:

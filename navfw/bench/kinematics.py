@@ -225,8 +225,6 @@ def format_groups(groups: list[dict[str, Any]]) -> list[str]:
     rows = [g for g in groups if g.get("kinematics")]
     if not any(_informative(g["kinematics"]) for g in rows):
         return []
-    if not rows:
-        return []
 
     def num(x: float | None, digits: int = 3) -> str:
         return "-" if x is None else f"{x:.{digits}f}"

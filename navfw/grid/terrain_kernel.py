@@ -36,6 +36,7 @@ import numpy as np
 
 from navfw.grid.cellwalk_kernel import walk_integral
 from navfw.grid.jit import cache_enabled, import_numba
+from navfw.terrain_integral import CELL_SHIFT   # OccupancyGrid.cells_of's rounding
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, error_model="numpy")
@@ -45,7 +46,6 @@ MODE_GRID = 1
 KIND_CIRCLE = 0
 KIND_POLYGON = 1
 HEADER = 10
-CELL_SHIFT = 1e-9           # navfw.terrain_integral.CELL_SHIFT: OccupancyGrid.cells_of's rounding
 _NO_BLOCKED = np.zeros(0, dtype=np.bool_)
 
 
@@ -92,8 +92,8 @@ def point_cost(x: float, y: float, terrain: np.ndarray) -> float:
     xmin, ymin, size = terrain[1], terrain[2], terrain[3]
     nx, ny, raster_at = int(terrain[4]), int(terrain[5]), int(terrain[8])
     if int(terrain[0]) == MODE_GRID:
-        ix = min(max(int(math.floor((x - xmin) / size + 1e-9)), 0), nx - 1)
-        iy = min(max(int(math.floor((y - ymin) / size + 1e-9)), 0), ny - 1)
+        ix = min(max(int(math.floor((x - xmin) / size + CELL_SHIFT)), 0), nx - 1)
+        iy = min(max(int(math.floor((y - ymin) / size + CELL_SHIFT)), 0), ny - 1)
         return terrain[raster_at + iy * nx + ix]
     qx = (x - xmin) / size
     qy = (y - ymin) / size

@@ -14,11 +14,11 @@ import functools
 import math
 from abc import abstractmethod
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 
-from navfw.footprint import Disc, Footprint, Polygon
+from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.interfaces import POINT, World, interpolate_pose, sampled_motion_contact
@@ -136,11 +136,23 @@ class GridWorld(World):
     def terrain_segment_cost(self, a: Point, b: Point) -> float:
         """The exact integral of the planning grid's cost layer along a->b (the cell walk of
         navfw.grid.cellwalk, with `cells_of`'s rounding; see navfw.terrain_integral)."""
-        kind = type(self)
-        if kind.terrain_cost is not GridWorld.terrain_cost or kind.terrain_costs is not GridWorld.terrain_costs:
+        if not self._grid_rule():
             return super().terrain_segment_cost(a, b)   # a point rule of its own
         from navfw.terrain_integral import grid_segment_cost
         return grid_segment_cost(self.layers.planning, a, b)
+
+    def _grid_rule(self) -> bool:
+        """Whether points cost as the planning grid's cost layer says (no rule of a subclass's)."""
+        kind = type(self)
+        return kind.terrain_cost is GridWorld.terrain_cost and kind.terrain_costs is GridWorld.terrain_costs
+
+    @property
+    def has_exact_terrain(self) -> bool:
+        """The cell walk is exact unless a subclass costs points by a rule of its own (then the
+        midpoint fallback runs), or it integrates segments itself."""
+        if type(self).terrain_segment_cost is not GridWorld.terrain_segment_cost:
+            return True
+        return self._grid_rule()
 
     @property
     def has_terrain(self) -> bool:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import inspect
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -61,12 +61,14 @@ class WorldQueries:
         self.usable = self.poses or isinstance(footprint, Disc)
 
     def pose_free(self, x: float, y: float, th: float) -> bool:
+        """Whether the world's own pose query calls the footprint at (x, y, th) free."""
         from navfw.pose import Pose
         if self.poses:
             return self.world.collision(Pose(x, y, th), self.footprint) is None
         return self.usable and self.world.collision((x, y), self.footprint.radius) is None
 
-    def motion_free(self, a, b) -> bool:
+    def motion_free(self, a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
+        """Whether the world's exact motion query (when it has one) calls the move a->b free."""
         from navfw.pose import Pose
         return self.motion is None or self.motion(Pose(*a), Pose(*b), self.footprint) is None
 
@@ -98,7 +100,8 @@ def world_move_free(queries: WorldQueries, poses: np.ndarray, steer: int, radius
 
 
 def end_moves(world: Any, footprint: Any, pose: tuple[float, float, float], radius: float,
-              step: float, unit: float, reverse: bool, grid_free, penalties: tuple[float, float],
+              step: float, unit: float, reverse: bool,
+              grid_free: Callable[[float, float, float], bool], penalties: tuple[float, float],
               entering: bool, longest: float) -> list[EndMove]:
     """Moves out of `pose` (or, `entering`, into it) of whole multiples of `unit` metres up to
     `longest`, straight or at full lock, forward (and reverse when allowed): per kind of move the

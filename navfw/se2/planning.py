@@ -289,7 +289,7 @@ class SE2GridPlanner(Planner):
     def warm_up(self, world: Any = None) -> None:
         """Load (or compile) every compiled function a plan calls, outside any timed plan, by
         planning once on a small empty grid with this planner's own settings."""
-        from navfw.grid import Bounds, OccupancyGrid
+        from navfw.grid import OccupancyGrid
         from navfw.grid.world import GridLayers, GridWorld
         from navfw.pose import Pose
 
@@ -327,7 +327,10 @@ class SE2GridPlanner(Planner):
         model = self.collision_model(problem, res, fine)
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
-        if start_theta is None:   # a start without a heading leaves facing the goal (or as near as is free)
+        robot_heading = getattr(getattr(self.robot, "params", None), "heading", None)
+        if start_theta is None and robot_heading is not None:
+            start_theta = float(robot_heading)    # where the run's robot starts (runner, control planners)
+        elif start_theta is None:   # plan only: leave facing the goal (or as near as is free)
             bearing = math.atan2(problem.goal[1] - problem.start[1], problem.goal[0] - problem.start[0])
             start_theta = free_heading_at(problem, problem.start, bearing)
             if start_theta is None:

@@ -172,8 +172,6 @@ class PlainTerrain:
     """
 
     def __init__(self, xmin: float, ymin: float, size: float, cost: Any) -> None:
-        import numpy as np
-
         self.xmin, self.ymin, self.size = xmin, ymin, size
         self.ny, self.nx = cost.shape
         self.cost = cost
@@ -290,34 +288,30 @@ class CompiledTerrain:
 
         from navfw.grid import terrain_kernel as tk
         from navfw.grid.world import GridWorld
-        from navfw.worlds.shapes import Circle, Polygon
+        from navfw.terrain_integral import region_geometry
 
         fcl_world = sys.modules.get("navfw.worlds.fcl_world")
-        kind = type(world)
-        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) \
-                and kind.terrain_cost is fcl_world.FclWorld.terrain_cost \
-                and kind.terrain_costs is fcl_world.FclWorld.terrain_costs \
-                and kind.terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
+        own_integral = world.has_exact_terrain    # False where the world falls back to midpoints
+        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) and own_integral \
+                and type(world).terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
+            geometry = region_geometry(world.scene.terrain)
+            if geometry is None:
+                return None          # a shape kind the kernel does not know
             rows, geom = [], []
-            for region in world.scene.terrain:
-                shape = region.shape
-                if type(shape).signed_distance is Circle.signed_distance:
+            for region, (shape_kind, shape) in zip(world.scene.terrain, geometry):
+                if shape_kind == "circle":
                     rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
-                    geom.append((shape.cx, shape.cy, shape.radius, 0.0))
-                elif type(shape).signed_distance is Polygon.signed_distance:
-                    _, normals, _ = shape.edges
-                    rows.append((tk.KIND_POLYGON, region.cost, len(geom), len(shape.points)))
-                    geom.extend(zip(shape.points[:, 0].tolist(), shape.points[:, 1].tolist(),
-                                    normals[:, 0].tolist(), normals[:, 1].tolist()))
+                    geom.append((*shape, 0.0))
                 else:
-                    return None          # a shape kind the kernel does not know
+                    points, normals = shape
+                    rows.append((tk.KIND_POLYGON, region.cost, len(geom), len(points)))
+                    geom.extend((p[0], p[1], n[0], n[1]) for p, n in zip(points, normals))
             mask = PlainTerrain.of(world)
             if mask is None:
                 return None
             return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
-        if isinstance(world, GridWorld) and kind.terrain_cost is GridWorld.terrain_cost \
-                and kind.terrain_costs is GridWorld.terrain_costs \
-                and kind.terrain_segment_cost is GridWorld.terrain_segment_cost:
+        if isinstance(world, GridWorld) and own_integral \
+                and type(world).terrain_segment_cost is GridWorld.terrain_segment_cost:
             grid = world.layers.planning
             if grid.cost is None:
                 return None
