@@ -57,20 +57,7 @@ def dijkstra_from(blocked, gx, gy, res):
     while size > 0:
         d, c = heap_d[0], heap_c[0]
         size -= 1
-        # sift the last entry down from the root
-        ld, lc = heap_d[size], heap_c[size]
-        i = 0
-        while True:
-            ch = 2 * i + 1
-            if ch >= size:
-                break
-            if ch + 1 < size and heap_d[ch + 1] < heap_d[ch]:
-                ch += 1
-            if heap_d[ch] >= ld:
-                break
-            heap_d[i], heap_c[i] = heap_d[ch], heap_c[ch]
-            i = ch
-        heap_d[i], heap_c[i] = ld, lc
+        _heap_refill_root(heap_d, heap_c, size)
         cy, cx = c // nx, c % nx
         if d > dist[cy, cx]:
             continue
@@ -110,6 +97,25 @@ def _probe(x, y, th, xmin, ymin, key_res, knx, key_bins, key_of_fine, fine, keys
     while keys[hsh] != -1 and keys[hsh] != key:
         hsh = (hsh + 1) & mask
     return key, hsh
+
+
+@numba.njit(inline="always")
+def _heap_refill_root(heap_f, heap_n, size):
+    """After the root was taken (the heap now holds `size` entries): the last entry, at index
+    `size`, sifted down from the root."""
+    lf, ln = heap_f[size], heap_n[size]
+    i = 0
+    while True:
+        ch = 2 * i + 1
+        if ch >= size:
+            break
+        if ch + 1 < size and heap_f[ch + 1] < heap_f[ch]:
+            ch += 1
+        if heap_f[ch] >= lf:
+            break
+        heap_f[i], heap_n[i] = heap_f[ch], heap_n[ch]
+        i = ch
+    heap_f[i], heap_n[i] = lf, ln
 
 
 @numba.njit(inline="always")
@@ -296,19 +302,7 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
     while size > 0:
         f, n = heap_f[0], heap_n[0]
         size -= 1
-        lf, ln = heap_f[size], heap_n[size]
-        i = 0
-        while True:
-            ch = 2 * i + 1
-            if ch >= size:
-                break
-            if ch + 1 < size and heap_f[ch + 1] < heap_f[ch]:
-                ch += 1
-            if heap_f[ch] >= lf:
-                break
-            heap_f[i], heap_n[i] = heap_f[ch], heap_n[ch]
-            i = ch
-        heap_f[i], heap_n[i] = lf, ln
+        _heap_refill_root(heap_f, heap_n, size)
         if closed[n]:
             continue
         closed[n] = True
