@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from navfw.grid.buffers import grid_buffer
-from navfw.grid.search import SearchResult
+from navfw.grid.search import LazyClosedResult
 
 _MODULES: dict[str, object] = {}
 _LOCK = threading.Lock()
@@ -106,30 +106,12 @@ def drive(kernel, call, ws: Workspace, deadline: float) -> int:
     return status
 
 
-class SortedClosedResult(SearchResult):
-    """A SearchResult whose `closed` (the expanded cells, sorted as Frontier.closed_cells sorts
-    them) is built from the kernel's flat expansion order on first access, so callers that
-    never read it do not pay for it."""
+class SortedClosedResult(LazyClosedResult):
+    """A LazyClosedResult whose `closed` is sorted as Frontier.closed_cells sorts the
+    expanded cells (the order the readable references report)."""
 
-    def __init__(self, status: str, path: np.ndarray | None = None, cost: float = math.inf,
-                 expanded: int = 0, *, order: np.ndarray, nx: int) -> None:
-        self.status = status
-        self.path = np.empty((0, 2), dtype=np.int64) if path is None else path
-        self.cost = cost
-        self.expanded = expanded
-        self._closed = None
-        self._order, self._nx = order, nx
-
-    @property
-    def closed(self) -> np.ndarray:             # type: ignore[override]
-        if self._closed is None:
-            self._closed = sorted_cells(self._order, self._nx)
-            self._order = None
-        return self._closed
-
-    @closed.setter
-    def closed(self, value: np.ndarray) -> None:
-        self._closed = value
+    def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
+        return sorted_cells(order, nx)
 
 
 def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:

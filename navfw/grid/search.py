@@ -125,11 +125,11 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     expanded = int(ws.st[kernel.S_EXPANDED])
     order = ws.ibuf[3 * ws.n:3 * ws.n + expanded].copy()
     if status == kernel.SOLVED:
-        return _CompiledResult("solved", kernel.trace(ws.ibuf, t, nx), float(ws.g[t]), expanded,
+        return LazyClosedResult("solved", kernel.trace(ws.ibuf, t, nx), float(ws.g[t]), expanded,
                                order=order, nx=nx)
     if status == kernel.BUDGET:
-        return _CompiledResult("timeout", expanded=expanded, order=order, nx=nx)
-    return _CompiledResult("no_path", expanded=expanded, order=order, nx=nx)
+        return LazyClosedResult("timeout", expanded=expanded, order=order, nx=nx)
+    return LazyClosedResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def astar_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
@@ -283,9 +283,10 @@ def _kernel():
     return _KERNEL or None
 
 
-class _CompiledResult(SearchResult):
-    """A SearchResult of the compiled core: `closed` is built from the kernel's flat expansion
-    order on first access, so a caller that never reads it does not pay for the conversion.
+class LazyClosedResult(SearchResult):
+    """A SearchResult of a compiled core: `closed` is built from the kernel's flat expansion
+    order on first access (by `to_cells`), so a caller that never reads it does not pay for the
+    conversion.
 
     It sets SearchResult's fields directly (half a microsecond less per query than the
     dataclass __init__); a new SearchResult field must be added here too (tests check).
@@ -301,13 +302,17 @@ class _CompiledResult(SearchResult):
         self._closed = closed
         self._order, self._nx = order, nx
 
+    def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
+        """(ix, iy) rows of the flat cells in `order`, in expansion order."""
+        return _kernel().cells(order, nx)
+
     @property
     def closed(self) -> np.ndarray:             # type: ignore[override]
         if self._closed is None:
             if self._order is None:
                 self._closed = np.empty((0, 2), dtype=np.int64)
             else:
-                self._closed = _kernel().cells(self._order, self._nx)
+                self._closed = self.to_cells(self._order, self._nx)
                 self._order = None
         return self._closed
 
