@@ -174,8 +174,9 @@ def test_the_example_compares_grid_and_sampling_planners():
     assert {"astar", "rrtstar", "prm"} <= names
 
 
-def test_children_die_with_the_bench_parent(tmp_path):
-    """SIGKILL the parent: its forked runs (hanging planners with a long run_timeout) die too."""
+def _hanging_bench(tmp_path, seeds: int, extra: list[str], stderr) -> subprocess.Popen:
+    """`navfw bench` of the hanging test planner on hw0 fine-a, `seeds` runs, in a child process
+    with the reliability test plugins installed (run_timeout 600 s: only a signal ends it)."""
     script = (
         "import sys; import pytest\n"
         "from tests import reliab_plugins\n"
@@ -183,12 +184,17 @@ def test_children_die_with_the_bench_parent(tmp_path):
         "from navfw.cli import main\n"
         "sys.exit(main(sys.argv[1:]))\n")
     cfg = tmp_path / "e.toml"
-    cfg.write_text('seeds = 2\n[budget]\nplanner_time = 1\nrun_timeout = 600\n'
+    cfg.write_text(f'seeds = {seeds}\n[budget]\nplanner_time = 1\nrun_timeout = 600\n'
                    '[[worlds]]\nname = "hw0"\nqueries = [{ cases = ["fine-a"] }]\n'
                    '[[planners]]\nname = "test-hang"\n')
-    proc = subprocess.Popen([sys.executable, "-c", script, "bench", str(cfg), "--out", str(tmp_path / "b"),
-                             "-j", "2", "--no-plots"], cwd=os.path.dirname(os.path.dirname(__file__)),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return subprocess.Popen([sys.executable, "-c", script, "bench", str(cfg), "--out", str(tmp_path / "b"),
+                             *extra, "--no-plots"], cwd=os.path.dirname(os.path.dirname(__file__)),
+                            stdout=subprocess.DEVNULL, stderr=stderr, text=True)
+
+
+def test_children_die_with_the_bench_parent(tmp_path):
+    """SIGKILL the parent: its forked runs (hanging planners with a long run_timeout) die too."""
+    proc = _hanging_bench(tmp_path, seeds=2, extra=["-j", "2"], stderr=subprocess.DEVNULL)
     children = _wait_for_children(proc.pid, 2)
     proc.kill()
     proc.wait()
@@ -196,19 +202,7 @@ def test_children_die_with_the_bench_parent(tmp_path):
 
 
 def test_sigterm_acts_like_ctrl_c(tmp_path):
-    script = (
-        "import sys; import pytest\n"
-        "from tests import reliab_plugins\n"
-        "mp = pytest.MonkeyPatch(); reliab_plugins.install(mp)\n"
-        "from navfw.cli import main\n"
-        "sys.exit(main(sys.argv[1:]))\n")
-    cfg = tmp_path / "e.toml"
-    cfg.write_text('seeds = 1\n[budget]\nplanner_time = 1\nrun_timeout = 600\n'
-                   '[[worlds]]\nname = "hw0"\nqueries = [{ cases = ["fine-a"] }]\n'
-                   '[[planners]]\nname = "test-hang"\n')
-    proc = subprocess.Popen([sys.executable, "-c", script, "bench", str(cfg), "--out", str(tmp_path / "b"),
-                             "--no-plots"], cwd=os.path.dirname(os.path.dirname(__file__)),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = _hanging_bench(tmp_path, seeds=1, extra=[], stderr=subprocess.PIPE)
     children = _wait_for_children(proc.pid, 1)
     proc.terminate()
     assert proc.wait(timeout=90) == 130           # generous: the CI machine may be loaded
