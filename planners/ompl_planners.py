@@ -302,17 +302,8 @@ class OmplPlanner(Planner):
                         message=f"OMPL {self.ompl_name} returned a path that does not begin at the "
                                 f"start (it begins at {points[0]})")
         waypoints = np.array(points, dtype=float).reshape(-1, 2)
-        if approximate:
-            gap = float(pdef.getSolutionDifference())
-            stats.extra["approximate"] = True
-            stats.extra["goal_gap"] = gap
-            if p.allow_approximate:
-                return Plan(PlanStatus.SOLVED, waypoints, cost, stats, drawing,
-                            f"approximate solution accepted (ends {gap:.3g} m from the goal)")
-            return Plan(PlanStatus.APPROXIMATE, waypoints, cost, stats, drawing,
-                        f"OMPL {self.ompl_name} only reached {gap:.3g} m from the goal within "
-                        f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
-        return Plan(PlanStatus.SOLVED, waypoints, cost, stats, drawing)
+        return self._solution(waypoints, cost, stats, drawing, pdef, budget, approximate,
+                              "m from the goal")
 
     def _oriented_plan(self, path: Any, query: omplquery.OmplQuery, stats: PlanStats,
                        drawing: PlanDrawing, problem: Problem, budget: omplquery.Budget) -> Plan:
@@ -347,16 +338,25 @@ class OmplPlanner(Planner):
             return Plan(PlanStatus.NO_PATH, stats=stats, drawing=drawing,
                         message=f"OMPL {self.ompl_name} returned a path that does not begin at the "
                                 f"start (it begins at {tuple(rows[0, :2])})")
-        if bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution():
-            gap = float(pdef.getSolutionDifference())
-            stats.extra.update(approximate=True, goal_gap=gap)
-            if p.allow_approximate:
-                return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing,
-                            f"approximate solution accepted (ends {gap:.3g} from the goal pose)")
-            return Plan(PlanStatus.APPROXIMATE, rows, cost, stats, drawing,
-                        f"OMPL {self.ompl_name} only reached {gap:.3g} from the goal pose within "
-                        f"{_budget_words(p, budget)}; set planner.allow_approximate=true to accept it")
-        return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing)
+        approximate = bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution()
+        return self._solution(rows, cost, stats, drawing, pdef, budget, approximate,
+                              "from the goal pose")
+
+    def _solution(self, path: np.ndarray, cost: float, stats: PlanStats, drawing: PlanDrawing,
+                  pdef: Any, budget: omplquery.Budget, approximate: bool, gap_words: str) -> Plan:
+        """The Plan of a path that begins at the start: solved, or for an approximate solution
+        approximate (solved with allow_approximate), its gap to the goal recorded."""
+        if not approximate:
+            return Plan(PlanStatus.SOLVED, path, cost, stats, drawing)
+        gap = float(pdef.getSolutionDifference())
+        stats.extra.update(approximate=True, goal_gap=gap)
+        if self.params.allow_approximate:
+            return Plan(PlanStatus.SOLVED, path, cost, stats, drawing,
+                        f"approximate solution accepted (ends {gap:.3g} {gap_words})")
+        return Plan(PlanStatus.APPROXIMATE, path, cost, stats, drawing,
+                    f"OMPL {self.ompl_name} only reached {gap:.3g} {gap_words} within "
+                    f"{_budget_words(self.params, budget)}; set planner.allow_approximate=true "
+                    "to accept it")
 
     def session(self, problem: Problem, initial: Plan) -> PlanSession:
         return SamplingSession(self, problem, initial)
