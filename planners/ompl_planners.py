@@ -270,22 +270,11 @@ class OmplPlanner(Planner):
         if query.choice.oriented:
             return self._oriented_plan(path, query, stats, drawing, problem, budget)
         raw = readout.path_points(path, query.si.getStateSpace())
-        raw_cost = float(path.cost(query.objective).value())
-        cost, points, used = raw_cost, raw, "raw"
-        stats.extra["raw_cost"] = raw_cost
+        chosen = self._chosen_path(path, query, stats)
         if p.simplify:
-            from ompl import geometric as og
-
-            simplified = og.PathGeometric(path)
-            og.PathSimplifier(query.si, pdef.getGoal(), query.objective).simplifyMax(simplified)
-            simplified_cost = float(simplified.cost(query.objective).value())
-            stats.extra["simplified_cost"] = simplified_cost
             stats.extra["raw_waypoints"] = len(raw)
-            # OMPL's vertex reduction is geometric; under a terrain objective it can make the
-            # cost worse, and then the raw path is kept.
-            if simplified_cost <= raw_cost:
-                points, cost, used = readout.path_points(simplified, query.si.getStateSpace()), simplified_cost, "simplified"
-        stats.extra["cost_used"] = used
+        points = raw if chosen is path else readout.path_points(chosen, query.si.getStateSpace())
+        cost = stats.extra["raw_cost" if chosen is path else "simplified_cost"]
         approximate = bool(pdef.hasApproximateSolution()) and not pdef.hasExactSolution()
         repaired = _repair_start(points, problem)
         if repaired is not None:
@@ -305,22 +294,29 @@ class OmplPlanner(Planner):
         return self._solution(waypoints, cost, stats, drawing, pdef, budget, approximate,
                               "m from the goal")
 
+    def _chosen_path(self, path: Any, query: omplquery.OmplQuery, stats: PlanStats) -> Any:
+        """The path to report: OMPL's, or with planner.simplify its simplifyMax'd copy unless
+        that costs more (OMPL's vertex reduction is geometric: under a terrain objective it can
+        make the cost worse); records raw_cost, simplified_cost and cost_used."""
+        raw_cost = float(path.cost(query.objective).value())
+        stats.extra["raw_cost"] = raw_cost
+        chosen = path
+        if self.params.simplify:
+            from ompl import geometric as og
+
+            simplified = og.PathGeometric(path)
+            og.PathSimplifier(query.si, query.pdef.getGoal(), query.objective).simplifyMax(simplified)
+            stats.extra["simplified_cost"] = float(simplified.cost(query.objective).value())
+            if stats.extra["simplified_cost"] <= raw_cost:
+                chosen = simplified
+        stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
+        return chosen
+
     def _oriented_plan(self, path: Any, query: omplquery.OmplQuery, stats: PlanStats,
                        drawing: PlanDrawing, problem: Problem, budget: omplquery.Budget) -> Plan:
         """An SE(2) / Dubins / Reeds-Shepp solution as rows [x, y, theta] along its curves."""
-        from ompl import geometric as og
-
-        p = self.params
         pdef = query.pdef
-        stats.extra["raw_cost"] = float(path.cost(query.objective).value())
-        chosen = path
-        if p.simplify:
-            simplified = og.PathGeometric(path)
-            og.PathSimplifier(query.si, pdef.getGoal(), query.objective).simplifyMax(simplified)
-            stats.extra["simplified_cost"] = float(simplified.cost(query.objective).value())
-            if stats.extra["simplified_cost"] <= stats.extra["raw_cost"]:
-                chosen = simplified
-        stats.extra["cost_used"] = "simplified" if chosen is not path else "raw"
+        chosen = self._chosen_path(path, query, stats)
         rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice, query.si.getStateSpace()),
                                 query.check_step,
                                 query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0,
