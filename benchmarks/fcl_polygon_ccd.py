@@ -1,7 +1,7 @@
 """FCL's own continuous collision for a rotating polygon footprint, against navfw's answer.
 
 navfw's FCL worlds check a polygon footprint's motion (translation + rotation) by conservative
-advancement on the exact 2-D gap (worlds/footprint_geometry.py). This script measures, on
+advancement on the exact 2-D gap (navfw/scene/contact.py). This script measures, on
 random motions among circles, boxes and convex polygons, how python-fcl's continuousCollide
 (GST_INDEP, conservative advancement, CCDM_LINEAR (interpolated) and CCDM_SCREW) compares: how many contacts it
 misses or invents, its time-of-contact error, and the time per query of both. The reference is
@@ -21,8 +21,8 @@ import numpy as np
 from navfw.footprint import Polygon
 from navfw.interfaces import interpolate_pose
 from navfw.pose import Pose
-from navfw.worlds.fcl_index import prism
-from navfw.worlds.scene import scene_from_dict
+from navfw.fcl.index import prism
+from navfw.scene.scenefile import scene_from_dict
 from navfw.worlds.scene_world import SceneWorld
 
 OBSTACLES = [{"shape": "circle", "center": [3.0, 0.4], "radius": 0.5},

@@ -16,8 +16,8 @@ import time
 import numpy as np
 
 import navfw
-from navfw.worlds.fcl_world import FclWorld
-from navfw.worlds.scene import scene_from_dict
+from navfw.fcl.world import FclWorld
+from navfw.scene.scenefile import scene_from_dict
 
 
 class _SceneFromDict(FclWorld):

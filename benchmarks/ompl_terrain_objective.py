@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 import navfw
-from navfw.planners.ompl import callbacks
+from navfw.ompl import callbacks
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("readable", "compiled", "py-length", "length")
@@ -58,7 +58,7 @@ class Variant:
             callbacks.CompiledTerrain.of = classmethod(lambda cls, w: None)
         real = self.objective.motionCost
         if self.name == "py-length":
-            from navfw.planners.ompl.discovery import modules
+            from navfw.ompl.discovery import modules
             cost, hypot = modules()[0].Cost, math.hypot
 
             def motion_cost(objective, a, b):

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 from navfw.params import param
 from navfw.types import RobotState
-from navfw.controllers.se2_route import Projection, Run, wrap
-from navfw.controllers.se2_tracker import SE2Tracker, TrackerParams
+from navfw.tracking.route import Projection, Run, wrap
+from navfw.tracking.tracker import SE2Tracker, TrackerParams
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ the front point (the reference point moved `wheelbase` along the direction of tr
 the current run of the plan moved the same way and the heading error is the run's travel heading there minus the
 robot's; the curvature tan(delta) / wheelbase is what a car with that steering angle drives.
 Cusps, reverse runs and the goal heading are handled as in every SE(2) tracker
-(navfw.controllers.se2_tracker): past a run's end the error is taken to its extension line.
+(navfw.tracking.tracker): past a run's end the error is taken to its extension line.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ import numpy as np
 
 from navfw.params import param
 from navfw.types import RobotState
-from navfw.controllers.se2_route import Projection, Run, wrap
-from navfw.controllers.se2_tracker import SE2Tracker, TrackerParams
+from navfw.tracking.route import Projection, Run, wrap
+from navfw.tracking.tracker import SE2Tracker, TrackerParams
 
 
 @dataclass(frozen=True)

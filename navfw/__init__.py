@@ -41,8 +41,8 @@ _LAZY = {
     "Disc": "navfw.footprint",
     "Polygon": "navfw.footprint",
     "parse_footprint": "navfw.footprint",
-    "GridPlanner": "navfw.planners.grid",
-    "GridPlannerParams": "navfw.planners.grid",
+    "GridPlanner": "navfw.grid.planner",
+    "GridPlannerParams": "navfw.grid.planner",
     "DEFAULT_PLUGINS": "navfw.kinds",
 }
 
@@ -76,3 +76,7 @@ def _source_checkout_plugins() -> None:
 
 
 _source_checkout_plugins()
+
+from navfw import moved as _moved  # noqa: E402  (old 0.2 import paths, warned once)
+
+_moved.install()

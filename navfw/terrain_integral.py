@@ -86,7 +86,7 @@ def polygon_breakpoints(points: Sequence[Sequence[float]], normals: Sequence[Seq
 def region_geometry(regions: Sequence[Any]) -> list[tuple[str, tuple[Any, ...]]] | None:
     """Each terrain region's shape as ("circle", (cx, cy, r)) or ("polygon", (points, normals)),
     or None when a shape is of a kind with no exact breakpoints here (then use the fallback)."""
-    from navfw.worlds.shapes import Circle, Polygon
+    from navfw.scene.shapes import Circle, Polygon
 
     out: list[tuple[str, tuple[Any, ...]]] = []
     for region in regions:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from navfw.grid import OccupancyGrid
 from navfw.grid.search import SearchResult, astar
-from navfw.planners.grid import GridPlanner
+from navfw.grid.planner import GridPlanner
 
 
 class AStar(GridPlanner):

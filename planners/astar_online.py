@@ -20,7 +20,7 @@ from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
-from navfw.planners.grid import GridPlanner, endpoint_cells
+from navfw.grid.planner import GridPlanner, endpoint_cells
 
 
 class OnlineAStar(GridPlanner):

@@ -1,7 +1,7 @@
 """control-sst: navfw's own Stable Sparse RRT on the robot model the OMPL control planners use.
 
 OMPL 2.0.1's Python wheel declares `ompl.control.SST` but binds no constructor ("no
-constructor defined!"), so this is SST itself (planners/sst_search.py) with the control
+constructor defined!"), so this is SST itself (navfw/control/sst.py) with the control
 planners' parameters, robot model, command box and goal region: the propagation is the robot's
 own `step` with zero noise, a plan is a control sequence `stats.controls = [[v, w, steps], ...]`
 whose open-loop replay reproduces `path` exactly. Unlike the OMPL control planners it keeps
@@ -19,9 +19,9 @@ import numpy as np
 
 from navfw import errors
 from navfw.params import param
-from navfw.planners.ompl_control import ControlParams, ControlPlanner
-from navfw.planners.ompl import control as robot_model
-from navfw.planners.sst_search import SSTSettings, search
+from navfw.ompl.control_planner import ControlParams, ControlPlanner
+from navfw.ompl import control as robot_model
+from navfw.control.sst import SSTSettings, search
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem, RobotState
 
 

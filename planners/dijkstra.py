@@ -12,7 +12,7 @@ from typing import ClassVar
 from navfw.grid import OccupancyGrid
 from navfw.grid.search import SearchResult, astar
 from navfw.params import param
-from navfw.planners.grid import GridPlanner, GridPlannerParams
+from navfw.grid.planner import GridPlanner, GridPlannerParams
 
 
 @dataclass(frozen=True)

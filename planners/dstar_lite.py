@@ -32,7 +32,7 @@ from navfw.grid.search import SearchOptions
 from navfw.interfaces import PlanSession
 from navfw.params import param
 from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
-from navfw.planners.grid import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
+from navfw.grid.planner import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
 
 __all__ = ["DStarLite", "DStarLiteCore", "Navigator"]
 

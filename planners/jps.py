@@ -31,7 +31,7 @@ from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
 from navfw.params import param
-from navfw.planners.grid import GridPlanner, GridPlannerParams
+from navfw.grid.planner import GridPlanner, GridPlannerParams
 
 _ALL_DIRECTIONS = ((1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (-1, -1), (1, -1))
 

@@ -1,7 +1,7 @@
 """Theta*: any-angle A* on the occupancy grid (Nash, Daniel, Koenig and Felner, 2007).
 
 When a neighbour s' of the expanded cell s is seen from s's parent (exact line of sight, see
-navfw.planners.lineofsight), s' may take that parent directly, so paths bend only at obstacle
+navfw.grid.lineofsight), s' may take that parent directly, so paths bend only at obstacle
 corners instead of following the 8 grid directions. Without terrain a path is never longer
 than 8-connected A*'s with diagonal_cost sqrt2 (every A* step is also a candidate). With a
 cost layer a segment costs the integral of the cell cost along it, and each neighbour keeps
@@ -28,8 +28,8 @@ from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
 from navfw.params import param
-from navfw.planners.grid import GridPlanner, GridPlannerParams
-from navfw.planners.lineofsight import SightChecker
+from navfw.grid.planner import GridPlanner, GridPlannerParams
+from navfw.grid.lineofsight import SightChecker
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from navfw.grid import OccupancyGrid
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, astar
 from navfw.params import param
 from navfw.types import Plan, Problem
-from navfw.planners.grid import GridPlanner, GridPlannerParams
+from navfw.grid.planner import GridPlanner, GridPlannerParams
 
 @dataclass(frozen=True)
 class WeightedAStarParams(GridPlannerParams):

@@ -17,7 +17,7 @@ from navfw.interfaces import Robot
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, Point, RobotState
-from navfw.robots.kinematics import arc_step, arc_step_array, limit, limit_array
+from navfw.motion.kinematics import arc_step, arc_step_array, limit, limit_array
 
 #: Below this speed the commanded curvature w / v is taken as a full-lock request.
 _CREEP = 1e-9

@@ -18,7 +18,7 @@ from navfw.interfaces import Robot
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, RobotState
-from navfw.robots.kinematics import arc_step, arc_step_array
+from navfw.motion.kinematics import arc_step, arc_step_array
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from navfw.interfaces import Robot
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, RobotState
-from navfw.robots.kinematics import TWO_PI, limit, limit_array
+from navfw.motion.kinematics import TWO_PI, limit, limit_array
 
 __all__ = ["Unicycle", "UnicycleParams", "limit"]
 

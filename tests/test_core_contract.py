@@ -199,7 +199,7 @@ def test_the_runner_warms_the_planner_up_before_the_timed_plan(monkeypatch):
 
 
 def test_grid_planners_declare_their_kernel_warm_up():
-    from navfw.planners.grid import GridPlanner
+    from navfw.grid.planner import GridPlanner
     for name in ("astar", "dijkstra", "weighted-astar"):
         cls = navfw.load("planner", name)
         assert issubclass(cls, GridPlanner) and cls.warm_up is not navfw.Planner.warm_up

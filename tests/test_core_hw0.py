@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 import navfw
-from navfw.worlds.landmarks import mrclam_landmarks
+from navfw.maps.landmarks import mrclam_landmarks
 
 
 def test_coarse_grid_blocks_exactly_the_15_landmark_cells():

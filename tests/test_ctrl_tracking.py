@@ -9,7 +9,7 @@ import pytest
 
 from navfw import registry
 from navfw.bench import kinematic_problems
-from navfw.controllers.se2_route import split_runs
+from navfw.tracking.route import split_runs
 from navfw.errors import BadInput
 from navfw.noise import Noise
 from navfw.pose import Pose

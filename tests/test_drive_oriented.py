@@ -127,7 +127,7 @@ def test_example_scenes_load_with_the_scene_world_and_their_cases_are_free(scene
 
 
 def test_scene_case_tables_are_validated(tmp_path):
-    from navfw.worlds.scene import load_scene
+    from navfw.scene.scenefile import load_scene
 
     bad = tmp_path / "bad.toml"
     bad.write_text('bounds = [0, 1, 0, 1]\n[[case]]\nname = "a"; start = [0.1, 0.1, 0]; goal = [0.5]\n')

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from navfw.worlds.scene import scene_from_dict
+from navfw.scene.scenefile import scene_from_dict
 from navfw.worlds.scene_world import SceneWorld
-from navfw.worlds.shapes import convex_polygon
+from navfw.scene.shapes import convex_polygon
 
 
 
@@ -264,7 +264,7 @@ def test_polygon_validation_rejects_bad_outlines():
 
 def test_segment_clearance_matches_dense_sampling():
     rng = np.random.default_rng(13)
-    from navfw.worlds.shapes import Circle, box
+    from navfw.scene.shapes import Circle, box
 
     shapes = [Circle(0.0, 0.0, 0.8), box((0.0, 0.0), (1.5, 0.4), 0.6),
               convex_polygon([[-1, -1], [1, -0.8], [0.3, 1.2]])]

@@ -9,8 +9,8 @@ import pytest
 import navfw
 from navfw import registry
 from navfw.worlds.hw0 import Hw0World
-from navfw.worlds.landmarks import mrclam_landmarks
-from navfw.worlds.scene import scene_from_dict
+from navfw.maps.landmarks import mrclam_landmarks
+from navfw.scene.scenefile import scene_from_dict
 from navfw.worlds.scene_world import SceneWorld
 
 
@@ -146,7 +146,7 @@ DOOR = {"bounds": [0, 10, 0, 6],
 
 
 def _is_grid_planner(name: str) -> bool:
-    from navfw.planners.grid import GridPlanner
+    from navfw.grid.planner import GridPlanner
 
     return issubclass(registry.load("planner", name), GridPlanner)
 

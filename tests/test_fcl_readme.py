@@ -8,7 +8,7 @@ PAGE = ROOT / "docs/worlds.md"
 
 
 def test_scene_format_example_loads(tmp_path):
-    from navfw.worlds.scene import load_scene
+    from navfw.scene.scenefile import load_scene
 
     (example,) = blocks(PAGE, section="Scene files", language="toml")
     path = tmp_path / "example.toml"

@@ -12,7 +12,7 @@ import pytest
 
 import navfw
 from navfw.errors import BadInput, ParameterError
-from navfw.worlds.scene import load_scene
+from navfw.scene.scenefile import load_scene
 
 ISSUE_EXAMPLE = """\
 bounds = [0.0, 10.0, 0.0, 8.0]      # xmin, xmax, ymin, ymax
@@ -137,7 +137,7 @@ def test_listing_plugins_does_not_import_fcl():
 
 def test_plot_draws_true_shapes_and_grown_outline(tmp_path):
     from navfw.viz.plotting import grown_outline, plot_run
-    from navfw.worlds.shapes import convex_polygon
+    from navfw.scene.shapes import convex_polygon
 
     poly = convex_polygon([[0, 0], [2, 0], [2.5, 1.5], [0.5, 2]])
     outline = grown_outline(poly.points, 0.3)

@@ -162,8 +162,8 @@ def test_hw0_checks_a_driven_box_against_the_landmark_discs_continuously():
     hit = world.trajectory_collision(np.array([[x, y + 0.3, 0.0], [x, y + 0.3, math.pi / 2]]), box)
     assert hit == (1, name)
     # Dense sampling agrees: some intermediate heading overlaps the disc, neither end does.
-    from navfw.worlds.footprint_geometry import footprint_gap
-    from navfw.worlds.shapes import Circle
+    from navfw.scene.contact import footprint_gap
+    from navfw.scene.shapes import Circle
     disc = Circle(float(x), float(y), r)
     gaps = [footprint_gap(box.at(x, y + 0.3, th), disc) for th in np.linspace(0, math.pi / 2, 2001)]
     assert gaps[0] >= -1e-9 and gaps[-1] >= -1e-9 and min(gaps) < -0.02

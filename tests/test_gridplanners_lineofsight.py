@@ -9,7 +9,7 @@ import pytest
 
 from navfw.grid import OccupancyGrid
 from navfw.grid.world import first_blocked_on_segment
-from navfw.planners.lineofsight import SightChecker, line_of_sight, segment_cost
+from navfw.grid.lineofsight import SightChecker, line_of_sight, segment_cost
 
 
 def _random_segment(rng, nx, ny):

@@ -11,8 +11,8 @@ import pytest
 import navfw
 from navfw.errors import ParameterError
 from navfw.grid import OccupancyGrid
-from navfw.planners.lineofsight import segment_cost
-from navfw.worlds.terrain import cost_layer, load_cost_file, parse_regions
+from navfw.grid.lineofsight import segment_cost
+from navfw.scene.terrain import cost_layer, load_cost_file, parse_regions
 from tests._gridplanners_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
 
 

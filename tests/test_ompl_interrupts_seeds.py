@@ -14,7 +14,7 @@ import pytest
 pytest.importorskip("ompl")
 
 from navfw import errors  # noqa: E402
-from navfw.planners.ompl.seeding import MAX_SEED, ompl_seed_of  # noqa: E402
+from navfw.ompl.seeding import MAX_SEED, ompl_seed_of  # noqa: E402
 from tests.cli_helpers import navfw as run_cli  # noqa: E402
 
 

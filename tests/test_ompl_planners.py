@@ -129,8 +129,8 @@ def test_a_free_straight_line_is_found_as_start_to_goal(name):
 
 
 def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
-    from navfw.planners.ompl import discovery
-    from navfw.planners.ompl_planners import named_planners
+    from navfw.ompl import discovery
+    from navfw.planners.ompl_geometric import named_planners
 
     classes = discovery.geometric_planners()
     assert {"RRTstar", "PRM"} <= set(classes)
@@ -148,8 +148,8 @@ def test_every_geometric_planner_of_the_installed_ompl_is_reachable():
 
 def test_named_entry_points_and_a_class_missing_from_ompl():
     from navfw import registry
-    from navfw.planners.ompl import discovery
-    from navfw.planners.ompl_planners import OmplPlanner
+    from navfw.ompl import discovery
+    from navfw.ompl.planner import OmplPlanner
 
     named = {n: registry.load("planner", n) for n in registry.names("planner")
              if issubclass(registry.load("planner", n), OmplPlanner)}

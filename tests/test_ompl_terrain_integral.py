@@ -11,8 +11,8 @@ import pytest
 
 import navfw
 from navfw.interfaces import World
-from navfw.planners.lineofsight import segment_cost as theta_segment_cost
-from navfw.planners.ompl.callbacks import CompiledTerrain
+from navfw.grid.lineofsight import segment_cost as theta_segment_cost
+from navfw.ompl.callbacks import CompiledTerrain
 
 SCENE = """bounds = [0.0, 10.0, 0.0, 8.0]
 [[terrain]]
@@ -253,7 +253,7 @@ def test_planning_with_the_compiled_objective_changes_nothing(monkeypatch):
     objective, and the run ends on its iteration budget."""
     from pathlib import Path
 
-    from navfw.planners.ompl import callbacks
+    from navfw.ompl import callbacks
 
     scene = Path(__file__).resolve().parents[1] / "examples" / "scenes" / "door.toml"
     world = navfw.create("world", "scene", file=str(scene))

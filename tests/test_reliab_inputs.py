@@ -73,7 +73,7 @@ def test_a_short_movingai_line_is_named_without_padding_characters(tmp_path, cap
 
 
 def test_a_bow_tie_polygon_is_called_self_crossing():
-    from navfw.worlds.shapes import convex_polygon as polygon
+    from navfw.scene.shapes import convex_polygon as polygon
 
     with pytest.raises(ValueError, match="crosses itself"):
         polygon([(0, 0), (1, 1), (1, 0), (0, 1)])

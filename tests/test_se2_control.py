@@ -16,7 +16,7 @@ import navfw
 from navfw.pose import Pose
 from navfw.testing.worlds import kit_world
 from navfw.types import Problem
-from navfw.planners.ompl.control import replay
+from navfw.ompl.control import replay
 
 ROBOTS = ("unicycle", "bicycle", "diffdrive")
 #: A short drive on hw0: leave facing up the free corridor and stop near (2.3, -2.7).

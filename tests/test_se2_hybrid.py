@@ -50,7 +50,7 @@ def random_free_pose(world, footprint, rng, free_heading=False):
 @pytest.mark.parametrize("space", ["reeds-shepp", "dubins"])
 def test_curve_lengths_match_ompl_and_paths_end_at_the_goal(space):
     ob = pytest.importorskip("ompl.base")
-    from navfw.planners.ompl.spaces import alloc_state
+    from navfw.ompl.spaces import alloc_state
     from navfw.se2 import curves
     rng = np.random.default_rng(7)
     steer, lengths = np.zeros(5, dtype=np.int64), np.zeros(5)

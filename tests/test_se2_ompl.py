@@ -19,8 +19,8 @@ from navfw.types import Problem
 
 pytest.importorskip("ompl")
 
-from navfw.planners.ompl import spaces  # noqa: E402
-from navfw.planners.ompl.control import replay  # noqa: E402
+from navfw.ompl import spaces  # noqa: E402
+from navfw.ompl.control import replay  # noqa: E402
 from tests.cli_helpers import navfw as run_cli  # noqa: E402
 
 #: hw0 fine-a with headings: leave facing down (the homework's -pi/2), arrive facing left.

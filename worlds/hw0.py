@@ -15,8 +15,8 @@ from navfw.interfaces import POINT
 from navfw.params import param
 from navfw.pose import Pose
 from navfw.types import Case
-from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
-from navfw.worlds.terrain import cost_layer, load_cost_file, parse_regions
+from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
+from navfw.scene.terrain import cost_layer, load_cost_file, parse_regions
 
 _COARSE = {"cell_size": 1.0, "inflation": 0.0, "arrival_threshold": 0.08}
 _FINE = {"cell_size": 0.1}
@@ -116,8 +116,8 @@ class Hw0World(GridWorld):
     def _polygon_trajectory_collision_discs(self, points: np.ndarray,
                                             footprint: Polygon) -> tuple[int, str] | None:
         from navfw.pose import Pose
-        from navfw.worlds.footprint_geometry import footprint_gap, polygon_motion_contact
-        from navfw.worlds.shapes import Circle
+        from navfw.scene.contact import footprint_gap, polygon_motion_contact
+        from navfw.scene.shapes import Circle
 
         r = self.params.landmark_radius
         discs = [Circle(float(x), float(y), r) for x, y in self.layers.landmarks]

@@ -8,12 +8,12 @@ import numpy as np
 
 from navfw.params import param
 from navfw.types import Case
-from navfw.worlds.fcl_world import FclWorld, FclWorldParams
+from navfw.fcl.world import FclWorld, FclWorldParams
 from navfw.worlds.hw0 import Hw0World
-from navfw.worlds.landmarks import HW0_BOUNDS, mrclam_landmarks
-from navfw.worlds.scene import Scene
+from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
+from navfw.scene.scenefile import Scene
 from navfw.grid import Bounds
-from navfw.worlds.shapes import Circle
+from navfw.scene.shapes import Circle
 
 
 @dataclass(frozen=True)

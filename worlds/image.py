@@ -38,13 +38,13 @@ class ImageWorld(GridWorld):
     def __init__(self, **params: Any) -> None:
         super().__init__(**params)
         path = required_file(self, "file", "image, e.g. --set world.file=maps/floor.png")
-        from navfw.worlds.imagefile import check_image
+        from navfw.maps.imagefile import check_image
         check_image(path, f"{self.label()} file", self.params.max_cells)
 
     @functools.cached_property
     def darkness(self) -> np.ndarray:
         """1 - grey/255 per cell (after negate), row 0 = the map's bottom; alpha is ignored."""
-        from navfw.worlds.imagefile import read_channels
+        from navfw.maps.imagefile import read_channels
 
         pixels, has_alpha = read_channels(Path(self.params.file), f"{self.label()} file",
                                           self.params.max_cells)

@@ -162,13 +162,13 @@ class RosMapWorld(GridWorld):
             raise BadInput(f"{path}: field 'origin' has yaw {yaw:g} rad; navfw grids are "
                            "axis-aligned, so a rotated map is not supported (set world.ignore_yaw=true "
                            "to use the map unrotated, as many ROS consumers do)")
-        from navfw.worlds.imagefile import check_image
+        from navfw.maps.imagefile import check_image
         check_image(self.spec.image, f"{path}: field 'image'", self.params.max_cells)
 
     @functools.cached_property
     def map_values(self) -> np.ndarray:
         """The nav_msgs/OccupancyGrid data as an int8 (ny, nx) array, row 0 = the map's bottom."""
-        from navfw.worlds.imagefile import read_channels
+        from navfw.maps.imagefile import read_channels
 
         spec = self.spec
         pixels, has_alpha = read_channels(spec.image, f"{spec.path}: field 'image'", self.params.max_cells)

@@ -9,8 +9,8 @@ from navfw.errors import ParameterError
 from navfw.params import param
 from navfw.pose import Pose
 from navfw.types import Case
-from navfw.worlds.fcl_world import FclWorld, FclWorldParams
-from navfw.worlds.scene import Scene, load_scene
+from navfw.fcl.world import FclWorld, FclWorldParams
+from navfw.scene.scenefile import Scene, load_scene
 
 
 @dataclass(frozen=True)

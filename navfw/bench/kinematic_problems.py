@@ -59,7 +59,7 @@ def scene_worlds(files: list[str] | None = None) -> list[dict[str, Any]]:
                            "give scene files with --scenes A.toml,B.toml")
     out = []
     for f in files:
-        from navfw.worlds.scene import load_scene
+        from navfw.scene.scenefile import load_scene
 
         scene = load_scene(f)
         if not scene.cases:

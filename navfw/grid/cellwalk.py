@@ -1,6 +1,6 @@
 """The exact walk of a straight segment across grid cells, and the line integral of a cell cost.
 
-One walk serves Theta*'s cost between cell centres (navfw.planners.lineofsight) and the exact
+One walk serves Theta*'s cost between cell centres (navfw.grid.lineofsight) and the exact
 terrain integral of any segment (navfw.terrain_integral); its compiled twin is
 navfw.grid.cellwalk_kernel.walk_integral, step for step the same float arithmetic.
 

@@ -2,7 +2,7 @@
 
 Imported only when `theta-star` runs. Cells are flat indices iy * nx + ix; the workspace is
 navfw.grid.anysearch's (stamped marks, so a query never clears whole-grid arrays). The line
-of sight is navfw.planners.lineofsight.rows_segment_cost's exact integer walk; the cost along
+of sight is navfw.grid.lineofsight.rows_segment_cost's exact integer walk; the cost along
 a segment is the shared exact walk navfw.grid.cellwalk_kernel.walk_integral.
 """
 

@@ -18,7 +18,7 @@ import numpy as np
 from navfw.footprint import Polygon as Footprint
 from navfw.grid import Bounds
 from navfw.pose import Pose, wrap_angle
-from navfw.worlds.shapes import Circle, Polygon, Shape
+from navfw.scene.shapes import Circle, Polygon, Shape
 
 #: Gaps at or below this (metres) count as contact when advancing.
 CONTACT = 1e-9

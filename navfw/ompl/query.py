@@ -6,12 +6,12 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from navfw.planners.ompl import spaces
-from navfw.planners.ompl.callbacks import (CompiledTerrain, Counters,
+from navfw.ompl import spaces
+from navfw.ompl.callbacks import (CompiledTerrain, Counters,
                                            curve_motion_validator_class, motion_validator_class,
                                            pose_validity_checker, terrain_objective_class,
                                            validity_checker)
-from navfw.planners.ompl.discovery import modules
+from navfw.ompl.discovery import modules
 from navfw.types import Problem
 
 

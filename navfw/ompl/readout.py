@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from navfw.planners.ompl.curves import motion_params
-from navfw.planners.ompl.discovery import modules
-from navfw.planners.ompl.query import OmplQuery
+from navfw.ompl.curves import motion_params
+from navfw.ompl.discovery import modules
+from navfw.ompl.query import OmplQuery
 
 
 def path_points(path: Any, space: Any) -> list[tuple[float, float]]:
     """The states of an OMPL PathGeometric in `space` as (x, y) tuples (read through the space:
-    navfw.planners.ompl.spaces.reader says why)."""
+    navfw.ompl.spaces.reader says why)."""
     value = space.getValueAddressAtIndex
     out = []
     for i in range(path.getStateCount()):

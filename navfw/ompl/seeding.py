@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from navfw import errors
-from navfw.planners.ompl.discovery import modules
+from navfw.ompl.discovery import modules
 
 
 @dataclass

@@ -20,9 +20,9 @@ import numpy as np
 from navfw import errors
 from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
-from navfw.planners.ompl import control as ompl_control
-from navfw.planners.ompl import discovery, logbridge, readout, seeding
-from navfw.planners.ompl.query import Budget
+from navfw.ompl import control as ompl_control
+from navfw.ompl import discovery, logbridge, readout, seeding
+from navfw.ompl.query import Budget
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 
 
@@ -182,21 +182,3 @@ class ControlPlanner(Planner):
                         f"OMPL control {self.ompl_class} only came within {gap:.3g} m of the goal "
                         f"region within {words}")
         return Plan(PlanStatus.SOLVED, rows, cost, stats, drawing)
-
-
-class ControlRRT(ControlPlanner):
-    """OMPL control RRT: a tree of robot-model propagations (kinodynamic, not optimal)."""
-
-    ompl_class = "RRT"
-
-
-class ControlKPIECE1(ControlPlanner):
-    """OMPL control KPIECE1: projection-grid exploration with robot-model propagations."""
-
-    ompl_class = "KPIECE1"
-
-
-class ControlEST(ControlPlanner):
-    """OMPL control EST: expansive space trees with robot-model propagations."""
-
-    ompl_class = "EST"

@@ -24,7 +24,7 @@ import numpy as np
 from navfw.interfaces import Controller
 from navfw.params import param
 from navfw.types import Command, RobotState, Target
-from navfw.controllers.se2_route import Projection, RouteMemory, Run, wrap
+from navfw.tracking.route import Projection, RouteMemory, Run, wrap
 
 @dataclass(frozen=True)
 class TrackerParams:

@@ -15,7 +15,7 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.files import read_text
 from navfw.grid import Bounds
-from navfw.worlds.shapes import Circle, Shape, box, convex_polygon
+from navfw.scene.shapes import Circle, Shape, box, convex_polygon
 
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}

@@ -27,11 +27,11 @@ from navfw.interfaces import POINT, World
 from navfw.pose import Pose
 from navfw.params import param
 from navfw.types import Contact, Point, WorldDrawing
-from navfw.worlds.fcl_index import FclIndex
-from navfw.worlds.footprint_geometry import CONTACT, footprint_gap, polygon_motion_contact
-from navfw.worlds.fcl_raster import GRID_RULES, rasterise, terrain_layer
-from navfw.worlds.scene import Scene
-from navfw.worlds.shapes import Shape
+from navfw.fcl.index import FclIndex
+from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
+from navfw.fcl.raster import GRID_RULES, rasterise, terrain_layer
+from navfw.scene.scenefile import Scene
+from navfw.scene.shapes import Shape
 
 
 
@@ -176,7 +176,7 @@ class FclWorld(World):
 
     @functools.lru_cache(maxsize=16)
     def _occupancy(self, resolution: float, radius: float) -> OccupancyGrid:
-        from navfw.worlds.scene import check_grid_size
+        from navfw.scene.scenefile import check_grid_size
         check_grid_size(self.scene, resolution, self.params.max_cells)
         return rasterise(self.scene, resolution, radius, rule=self.params.grid)
 
@@ -267,7 +267,7 @@ class FclWorld(World):
     def _polygon_motion(self, a: Pose, b: Pose, footprint: Polygon, margin: float) -> Contact | None:
         """Continuous in translation and rotation: the FCL broad phase picks the obstacles near
         the swept footprint (a box covering its bounding disc's sweep), conservative advancement
-        on the exact 2-D gap gives each one's time of contact (worlds/footprint_geometry)."""
+        on the exact 2-D gap gives each one's time of contact (navfw/scene/contact.py)."""
         a, b = Pose.of(a), Pose.of(b)
         reach = footprint.bounding_radius + margin
         best: tuple[float, str] | None = None

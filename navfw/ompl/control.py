@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from navfw.noise import Noise
-from navfw.planners.ompl.callbacks import Counters, footprint_collision
-from navfw.planners.ompl.discovery import modules
+from navfw.ompl.callbacks import Counters, footprint_collision
+from navfw.ompl.discovery import modules
 from navfw.types import Command, Problem, RobotState
 
 #: Weight of the velocity part in the state distance (the pose dominates nearest-neighbour search).
@@ -115,7 +115,7 @@ def alloc_flat_state(space: Any) -> Any:
     """A state of the flat real vector `space` whose Python wrapper is a RealVectorStateType.
 
     The nanobind binding may wrap a fresh state in a stale wrapper of another state type (it
-    did so after many plans in one process, see navfw.planners.ompl.spaces.reader); such a
+    did so after many plans in one process, see navfw.ompl.spaces.reader); such a
     state is set aside (never freed, so its address is not handed out again) and another one
     allocated, as `spaces.alloc_state` does for the geometric planners."""
     for _ in range(16):

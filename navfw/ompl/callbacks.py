@@ -8,7 +8,7 @@ import weakref
 from typing import Any, Callable
 
 from navfw import errors
-from navfw.planners.ompl.discovery import modules
+from navfw.ompl.discovery import modules
 from navfw.pose import Pose
 from navfw.types import Problem
 
@@ -51,7 +51,7 @@ def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callab
     Returns a real Python bool (OMPL's nanobind binding rejects numpy.bool_). An exception
     in the world is recorded and the state reported invalid; the planner then stops and the
     exception is raised after solve() returns, naming the world. Coordinates are read through
-    the space (navfw.planners.ompl.spaces.reader says why).
+    the space (navfw.ompl.spaces.reader says why).
     """
     collision = problem.world.collision
     footprint = problem.planar_footprint
@@ -290,7 +290,7 @@ class CompiledTerrain:
         from navfw.grid.world import GridWorld
         from navfw.terrain_integral import region_geometry
 
-        fcl_world = sys.modules.get("navfw.worlds.fcl_world")
+        fcl_world = sys.modules.get("navfw.fcl.world")
         own_integral = world.has_exact_terrain    # False where the world falls back to midpoints
         if fcl_world is not None and isinstance(world, fcl_world.FclWorld) and own_integral \
                 and type(world).terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
@@ -377,7 +377,7 @@ def curve_motion_validator_class() -> type:
             _LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
-            from navfw.planners.ompl.curves import motion_params
+            from navfw.ompl.curves import motion_params
 
             try:
                 self.counters.motions += 1

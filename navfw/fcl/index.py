@@ -11,7 +11,7 @@ from typing import Any, Callable
 import numpy as np
 
 from navfw.types import Point
-from navfw.worlds.shapes import Box, Circle, Polygon, Shape
+from navfw.scene.shapes import Box, Circle, Polygon, Shape
 
 #: The footprint FCL sees is this much larger than the query's, so FCL's own tolerance never
 #: hides a contact; the exact 2-D check then decides at the true radius.

@@ -10,8 +10,8 @@ import math
 import numpy as np
 
 from navfw.grid import Bounds, OccupancyGrid
-from navfw.worlds.scene import Scene
-from navfw.worlds.shapes import Shape
+from navfw.scene.scenefile import Scene
+from navfw.scene.shapes import Shape
 
 #: How `rasterise` decides that a cell is blocked.
 GRID_RULES = ("moves", "centre", "cell")

@@ -21,7 +21,7 @@ def modules() -> tuple[Any, Any, Any]:
     except ImportError as exc:
         raise errors.PluginLoadError(
             f"the OMPL planners need the 'ompl' package (pip install 'ompl>=2.0,<2.1'): {exc}") from exc
-    from navfw.planners.ompl.logbridge import install
+    from navfw.ompl.logbridge import install
 
     install(ou)
     return ob, og, ou

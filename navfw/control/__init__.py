@@ -1,0 +1,1 @@
+"""navfw's own kinodynamic (control-space) planning engines."""

@@ -1,0 +1,1 @@
+"""Robot motion models shared by the robot plugins and model-based planners."""

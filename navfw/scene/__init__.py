@@ -1,0 +1,1 @@
+"""Exact 2-D scene geometry: shapes, scene files, terrain regions, polygon contact."""

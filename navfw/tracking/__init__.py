@@ -1,0 +1,1 @@
+"""Path-tracking engines shared by the SE(2) controller plugins."""
