@@ -91,13 +91,23 @@ class PlanStats:
     motion_checks: int = 0
     graph_states: int = 0
     iterations: int = 0
+    # Seconds of time_s spent inside world queries (pose and motion checks, occupancy/mask
+    # building): Bench-MR's collision-checking time, for grid and sampling planners alike.
+    collision_time_s: float = 0.0
+    # Anytime progress: (seconds since the plan started, best path cost so far) at each
+    # improvement; empty for planners that return one path.
+    cost_curve: list[tuple[float, float]] = field(default_factory=list)
     extra: dict[str, Any] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
-        d = {k: getattr(self, k) for k in
-             ("expanded", "time_s", "collision_checks", "motion_checks", "graph_states", "iterations")}
+        d: dict[str, Any] = {k: getattr(self, k) for k in _STAT_FIELDS}
+        d["cost_curve"] = [list(point) for point in self.cost_curve]
         d.update(self.extra)
         return d
+
+
+_STAT_FIELDS = ("expanded", "time_s", "collision_checks", "motion_checks", "graph_states",
+                "iterations", "collision_time_s")
 
 
 @dataclass
@@ -172,8 +182,9 @@ class Plan:
         """A Plan from its result.json form (path, status, cost, message, drawing when kept)."""
         cost = d.get("cost")
         stats = d.get("stats") or {}
-        known = {k: stats[k] for k in ("expanded", "time_s", "collision_checks", "motion_checks",
-                                       "graph_states", "iterations") if k in stats}
+        known: dict[str, Any] = {k: stats[k] for k in _STAT_FIELDS if k in stats}
+        if "cost_curve" in stats:
+            known["cost_curve"] = [(float(t), float(c)) for t, c in stats["cost_curve"]]
         extra = {k: v for k, v in stats.items() if k not in known}
         path = np.asarray(d.get("path") or [], dtype=float)
         return cls(PlanStatus(d["status"]), path.reshape(len(path), -1) if len(path) else
