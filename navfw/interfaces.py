@@ -196,6 +196,13 @@ class World(Plugin):
         """Whether the straight motion from a to b is free (by `motion_contact`)."""
         return self.motion_contact(a, b, footprint) is None
 
+    def queries(self, footprint: Footprint = POINT) -> "WorldQueries":
+        """The pose and motion queries a sampling planner calls per state and per motion, for
+        one footprint: `pose_free(x, y, theta)` and `motion_free(ax, ay, at, bx, by, bt)`
+        (bools, headings in radians), the same answers as `collision` / `motion_free`.
+        Default: those two queries; built-in worlds return compiled exact ones."""
+        return WorldQueries(self, footprint)
+
     def occupancy(self, resolution: float | None = None,
                   footprint: Footprint = POINT) -> OccupancyGrid:
         """The occupancy grid grid planners search, at `resolution` (None = default_resolution),
@@ -231,6 +238,23 @@ class World(Plugin):
     def drawing(self) -> WorldDrawing:
         """What plots draw of this world: its grid and landmarks."""
         return WorldDrawing(grid=self.occupancy(), landmarks=self.landmarks())
+
+
+class WorldQueries:
+    """World.queries' default: `collision` and `motion_free` behind the fast queries' signatures."""
+
+    def __init__(self, world: World, footprint: Footprint) -> None:
+        collision, motion = world.collision, world.motion_free
+
+        def pose_free(x: float, y: float, theta: float | None = None) -> bool:
+            return collision(Pose(x, y, theta), footprint) is None
+
+        def motion_free(ax: float, ay: float, at: float | None, bx: float, by: float,
+                        bt: float | None) -> bool:
+            return bool(motion(Pose(ax, ay, at), Pose(bx, by, bt), footprint))
+
+        self.pose_free = pose_free
+        self.motion_free = motion_free
 
 
 def nice_step(x: float) -> float:

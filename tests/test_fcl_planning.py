@@ -46,7 +46,7 @@ def test_hw0_fcl_has_hw0s_cases_without_grid_parameters():
 def _six_cases_safely_solved(planner: str, robot_radius: float, params: dict) -> None:
     world = navfw.create("world", "hw0-fcl")
     _, centres = mrclam_landmarks()
-    keep = world.params.radius + world.params.clearance + robot_radius
+    keep = world.params.radius + world.params.inflation + robot_radius
     for name, case in world.cases.items():
         plan = navfw.create("planner", planner, **params).plan(world, case.start, case.goal,
                                                                radius=robot_radius, seed=1)

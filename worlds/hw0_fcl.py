@@ -20,9 +20,9 @@ from navfw.scene.shapes import Circle
 class Hw0FclParams(FclWorldParams):
     radius: float = param(0.1, "landmark radius in metres (0.1: the physical landmark, as hw0's "
                           "landmark_radius)", low=1e-3, high=2.0)
-    clearance: float = param(0.2, "extra distance planning keeps from every landmark; with the "
-                             "default radius the planning discs are 0.3 m, hw0's 0.3 m inflation",
-                             low=0.0, high=3.0)
+    inflation: float = param(0.2, "grow every landmark by this many metres for planning; with "
+                             "the default radius the planning discs are 0.3 m, hw0's 0.3 m "
+                             "inflation", low=0.0, high=3.0)
 
 
 class Hw0FclWorld(FclWorld):

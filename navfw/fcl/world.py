@@ -39,9 +39,12 @@ from navfw.scene.shapes import Shape
 class FclWorldParams:
     resolution: float | None = param(None, "default grid cell size in metres for grid planners "
                                      "(none = the scene's, else 0.1)", type=float, low=1e-3)
-    clearance: float = param(0.0, "extra distance planning keeps from every obstacle (added to the "
-                             "robot radius); driven trajectories are checked against the true "
-                             "shapes", low=0.0, high=100.0)
+    inflation: float = param(0.0, "grow every obstacle by this many metres for planning (a pose "
+                             "collides when the footprint comes closer than this to an obstacle; "
+                             "driven trajectories are checked against the true shapes)",
+                             low=0.0, high=100.0)
+    clearance: float | None = param(None, "navfw 0.2's name of inflation (used instead of it when "
+                                    "given)", type=float, low=0.0, high=100.0)
     grid: str = param("moves", "grid rasterisation: moves = every move between neighbouring free "
                       "cell centres is collision-free; centre = bare test at the cell centre; "
                       "cell = every point of a free cell is free (for any-angle grid planners)",
@@ -82,9 +85,42 @@ class FclWorld(World):
             return float(self.params.resolution)
         return float(self.scene.resolution or 0.1)
 
+    @property
+    def planning_inflation(self) -> float:
+        """How far planning keeps from every obstacle: `inflation` (or its old name `clearance`)."""
+        old = self.params.clearance
+        return float(self.params.inflation if old is None else old)
+
     def planning_radius(self, radius: float) -> float:
-        """The radius planning queries use: the robot's plus the world's clearance."""
-        return float(radius) + float(self.params.clearance)
+        """The radius planning queries use: the robot's plus the world's inflation."""
+        return float(radius) + self.planning_inflation
+
+    def queries(self, footprint: Footprint = POINT) -> Any:
+        """Fast pose and motion queries for `footprint`: the compiled ones when the world
+        answers collisions the base's way, else the generic ones (World.queries)."""
+        compiled = self._compiled_queries(footprint)
+        return compiled if compiled is not None else super().queries(footprint)
+
+    def _compiled_queries(self, footprint: Footprint) -> Any:
+        """The compiled exact pose and motion queries for `footprint` (navfw.scene.queries),
+        built once per footprint; None when a subclass answers collisions its own way."""
+        kind = type(self)
+        if kind.collision is not FclWorld.collision or kind.motion_contact is not FclWorld.motion_contact:
+            return None
+        last = self.__dict__.get("_last_queries")
+        if last is not None and last[0] is footprint:   # hashing a polygon costs ~1 us
+            return last[1] or None
+        cache = self.__dict__.setdefault("_queries", {})
+        found = cache.get(footprint)
+        if found is None:
+            from navfw.scene.queries import SceneQueries
+            try:
+                found = SceneQueries(self, footprint)
+            except TypeError:      # a shape kind the compiled tests do not know
+                found = False
+            cache[footprint] = found
+        self.__dict__["_last_queries"] = (footprint, found)
+        return found or None
 
     # ----------------------------------------------------------------------- point queries
 
@@ -92,24 +128,39 @@ class FclWorld(World):
         x, y = float(pose[0]), float(pose[1])
         if not self.bounds.contains(x, y):
             return self._outside()
+        queries = self._compiled_queries(footprint)
         if isinstance(footprint, Polygon):
-            return self._polygon_collision(pose, footprint)
+            if queries is None:
+                return self._polygon_collision(pose, footprint)
+            if queries.pose_free(x, y, pose.theta or 0.0):
+                return None
+            hit = queries.pose_hit(x, y, pose.theta)
+            return None if hit < 0 else self._polygon_message(self.obstacles[hit].name,
+                                                              self.planning_inflation)
         radius = footprint.radius
         r = self.planning_radius(radius)
-        hit = self.fcl.point_hit(x, y, r)
-        if hit is None:
+        hit = self.fcl.point_hit(x, y, r) if queries is None else queries.pose_hit(x, y)
+        if hit is None or hit < 0:
             return None
         what = self.obstacles[hit].name
         if r <= 0:
             return f"inside {what}"
-        parts = f" (robot {radius:g} + clearance {self.params.clearance:g})" if self.params.clearance > 0 else ""
+        inflation = self.planning_inflation
+        parts = f" (robot {radius:g} + inflation {inflation:g})" if inflation > 0 else ""
         return f"too close to {what}: a footprint of radius {r:g} m{parts} overlaps it"
 
     # ---------------------------------------------------------------------- motion queries
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        queries = self._compiled_queries(footprint)
+        if queries is not None:
+            t, code = queries.motion_hit(float(a[0]), float(a[1]), a.theta, float(b[0]),
+                                         float(b[1]), b.theta)
+            if t < 0:
+                return None
+            return Contact(t, "the bounds" if code < 0 else self.obstacles[code].name)
         if isinstance(footprint, Polygon):
-            return self._polygon_motion(a, b, footprint, float(self.params.clearance))
+            return self._polygon_motion(a, b, footprint, self.planning_inflation)
         radius = footprint.radius
         a = (float(a[0]), float(a[1]))
         b = (float(b[0]), float(b[1]))
@@ -229,12 +280,13 @@ class FclWorld(World):
         return any(region.cost != 1.0 for region in self.scene.terrain)
 
     def drawing(self) -> WorldDrawing:
-        """True shapes (with the clearance band), plus a light grid carrying bounds and terrain."""
+        """True shapes (with the inflation band), plus a light grid carrying bounds and terrain."""
         shapes = []
+        inflation = self.planning_inflation
         for shape in self.obstacles:
             entry = shape.drawing()
-            if self.params.clearance > 0:
-                entry["clearance"] = float(self.params.clearance)
+            if inflation > 0:
+                entry["clearance"] = inflation
             shapes.append(entry)
         res = self.default_resolution
         b = self.bounds
@@ -253,16 +305,19 @@ class FclWorld(World):
     def _polygon_collision(self, pose: Pose, footprint: Polygon, margin: float | None = None) -> str | None:
         """FCL (the footprint's Convex prism, broad and narrow phase) finds the candidates, the
         exact 2-D gap decides (touching is free)."""
-        margin = float(self.params.clearance) if margin is None else margin
+        margin = self.planning_inflation if margin is None else margin
         if not self.bounds.contains(pose[0], pose[1]):   # the reference point, as for a disc
             return self._outside()
         vertices = footprint.at(pose[0], pose[1], pose.theta)
         for i in self.fcl.polygon_candidates(vertices, margin):
             if footprint_gap(vertices, self.obstacles[i]) < margin - CONTACT:
-                what = self.obstacles[i].name
-                return (f"too close to {what}: the footprint comes within the clearance "
-                        f"{margin:g} m" if margin > 0 else f"overlapping {what} (footprint)")
+                return self._polygon_message(self.obstacles[i].name, margin)
         return None
+
+    @staticmethod
+    def _polygon_message(what: str, margin: float) -> str:
+        return (f"too close to {what}: the footprint comes within the inflation {margin:g} m"
+                if margin > 0 else f"overlapping {what} (footprint)")
 
     def _polygon_motion(self, a: Pose, b: Pose, footprint: Polygon, margin: float) -> Contact | None:
         """Continuous in translation and rotation: the FCL broad phase picks the obstacles near

@@ -37,8 +37,9 @@ def pure_python() -> bool:
 
 
 def load(name: str):
-    """The compiled kernel module navfw.grid.<name> (imported on first use), or None when
-    NAVFW_PURE_PYTHON is set or numba is unavailable."""
+    """The compiled kernel module navfw.grid.<name> (a dotted name: that module, e.g.
+    navfw.scene.shape_kernel), imported on first use, or None when NAVFW_PURE_PYTHON is set or
+    numba is unavailable."""
     if pure_python():
         return None
     module = _MODULES.get(name)
@@ -47,7 +48,7 @@ def load(name: str):
             module = _MODULES.get(name)
             if module is None:
                 try:
-                    module = importlib.import_module(f"navfw.grid.{name}")
+                    module = importlib.import_module(name if "." in name else f"navfw.grid.{name}")
                 except ImportError as exc:
                     import warnings
                     warnings.warn(f"numba unavailable ({exc}); {name} runs in pure Python",

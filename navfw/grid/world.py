@@ -167,11 +167,44 @@ class GridWorld(World):
     def landmarks(self) -> np.ndarray:
         return self.layers.landmarks
 
+    def queries(self, footprint: Footprint = POINT) -> Any:
+        """Fast pose and motion queries for `footprint`: the compiled ones when the world
+        answers collisions the base's way, else the generic ones (World.queries)."""
+        compiled = self._compiled_queries(footprint)
+        return compiled if compiled is not None else super().queries(footprint)
+
+    def _compiled_queries(self, footprint: Footprint) -> Any:
+        """The compiled exact pose and motion queries for `footprint` (navfw.grid.queries),
+        built once per footprint; None when a subclass answers collisions its own way."""
+        kind = type(self)
+        if kind.collision is not GridWorld.collision or kind.motion_contact is not GridWorld.motion_contact \
+                or kind.occupancy is not GridWorld.occupancy:
+            return None
+        last = self.__dict__.get("_last_queries")
+        if last is not None and last[0] is footprint:   # hashing a polygon costs ~1 us
+            return last[1]
+        cache = self.__dict__.setdefault("_queries", {})
+        found = cache.get(footprint)
+        if found is None:
+            from navfw.grid.queries import GridQueries
+            found = cache[footprint] = GridQueries(self, footprint)
+        self.__dict__["_last_queries"] = (footprint, found)
+        return found
+
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = pose[0], pose[1]
         if not self.bounds.contains(x, y):
             return self._outside()
         if isinstance(footprint, Polygon):
+            queries = self._compiled_queries(footprint)
+            if queries is not None:
+                if queries.pose_free(x, y, pose.theta or 0.0):
+                    return None
+                code = queries.pose_hit(x, y, pose.theta)
+                if code < 0:
+                    return None
+                nx = self.layers.planning.nx
+                return self.describe_cell(code % nx, code // nx, footprint=footprint)
             vertices = footprint.at(x, y, pose.theta)
             hit = first_polygon_hit(self.layers.planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
@@ -202,6 +235,15 @@ class GridWorld(World):
         return f"{what} (blocked cell ({ix}, {iy}){grown})"
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        queries = self._compiled_queries(footprint)
+        if queries is not None:
+            t, code = queries.motion_hit(a[0], a[1], a.theta, b[0], b[1], b.theta)
+            if t < 0:
+                return None
+            if code < 0:
+                return Contact(t, "the bounds" if not isinstance(footprint, Polygon) else self._outside())
+            nx = queries.grid.nx
+            return Contact(t, self.describe_cell(code % nx, code // nx, footprint=footprint))
         if isinstance(footprint, Polygon):
             return sampled_motion_contact(self, a, b, footprint)
         grid = self.occupancy(footprint=footprint)

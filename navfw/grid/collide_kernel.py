@@ -1,0 +1,232 @@
+"""Compiled (numba) twins of the grid worlds' collision queries, for the sampling planners.
+
+Each function has a readable reference it equals (tests/test_speed_collide.py compares them on
+random queries):
+
+- `segment_hit`: navfw.grid.world.first_blocked_on_segment (exact Amanatides-Woo cell walk);
+- `polygon_hit`: navfw.grid.footprint_cells.first_polygon_hit (separating axes against cells);
+- `polygon_motion_hit`: navfw.interfaces.sampled_motion_contact on a GridWorld (the footprint at
+  evenly spaced poses, the reference point inside the bounds at each).
+
+Grids are flat row-major bool arrays (iy * nx + ix). `geo` packs a grid's placement and the
+footprint (one array: numba unboxes each array argument for ~0.17 us): [xmin, ymin,
+resolution, nx, ny, bounds xmin, xmax, ymin, ymax, K, then the K robot-frame vertices x0, y0, ...].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from navfw.grid.jit import cache_enabled, import_numba
+
+numba = import_numba()
+_JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
+_TOUCH = 1e-9     # navfw.grid.footprint_cells.TOUCH
+_PI = math.pi
+
+
+def pack_geo(grid, bounds, vertices=None) -> np.ndarray:
+    """`geo` for an OccupancyGrid, the world's Bounds and a footprint's robot-frame vertices."""
+    local = np.zeros((0, 2)) if vertices is None else np.asarray(vertices, dtype=np.float64)
+    head = [grid.xmin, grid.ymin, grid.resolution, grid.nx, grid.ny,
+            bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax, len(local)]
+    return np.concatenate((np.array(head, dtype=np.float64), local.ravel()))
+
+
+@numba.njit(inline="always")
+def _local(geo):
+    k = int(geo[9])
+    return geo[10:10 + 2 * k].reshape((k, 2))
+
+
+@numba.njit(inline="always")
+def _boundary_cell(u, du, n, moving_in):
+    k = math.floor(u + 0.5)
+    if abs(u - k) >= 1e-9:
+        return int(math.floor(u))
+    if du == 0.0:
+        return int(min(max(k, 0), n - 1))
+    forward = du > 0
+    return int(k) if forward == moving_in else int(k) - 1
+
+
+@numba.njit(inline="always")
+def _blocked(blocked, nx, ny, ix, iy):
+    return ix < 0 or iy < 0 or ix >= nx or iy >= ny or blocked[iy * nx + ix]
+
+
+# Explicit signatures: compiled (or loaded from the cache) at import, and integer arguments
+# convert instead of compiling another version.
+_B, _G = "boolean[::1]", "float64[::1]"
+
+
+@numba.njit(f"Tuple((float64, int64, int64))({_B}, {_G}, float64, float64, float64, float64)", **_JIT)
+def segment_hit(blocked, geo, ax, ay, bx, by):
+    """first_blocked_on_segment: (t, ix, iy) of the first blocked cell a->b enters, t < 0: none."""
+    xmin, ymin, res = geo[0], geo[1], geo[2]
+    nx, ny = int(geo[3]), int(geo[4])
+    ax, ay = (ax - xmin) / res, (ay - ymin) / res
+    bx, by = (bx - xmin) / res, (by - ymin) / res
+    dx, dy = bx - ax, by - ay
+    ix, iy = _boundary_cell(ax, dx, nx, True), _boundary_cell(ay, dy, ny, True)
+    end_x, end_y = _boundary_cell(bx, dx, nx, False), _boundary_cell(by, dy, ny, False)
+    step_x = 1 if dx > 0 else -1
+    step_y = 1 if dy > 0 else -1
+    t_max_x = ((ix + (1 if step_x > 0 else 0)) - ax) / dx if dx != 0 else math.inf
+    t_max_y = ((iy + (1 if step_y > 0 else 0)) - ay) / dy if dy != 0 else math.inf
+    t_dx = abs(1.0 / dx) if dx != 0 else math.inf
+    t_dy = abs(1.0 / dy) if dy != 0 else math.inf
+    t = 0.0
+    limit = abs(end_x - ix) + abs(end_y - iy) + 2
+    for _ in range(limit + 1):
+        if _blocked(blocked, nx, ny, ix, iy):
+            return max(0.0, min(1.0, t)), ix, iy
+        if ix == end_x and iy == end_y:
+            return -1.0, 0, 0
+        if math.isfinite(t_max_x) and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
+            t = t_max_x
+            ix += step_x
+            iy += step_y
+            t_max_x += t_dx
+            t_max_y += t_dy
+        elif t_max_x < t_max_y:
+            t = t_max_x
+            ix += step_x
+            t_max_x += t_dx
+        else:
+            t = t_max_y
+            iy += step_y
+            t_max_y += t_dy
+        if t > 1.0 + 1e-9:
+            return -1.0, 0, 0
+    return -1.0, 0, 0
+
+
+@numba.njit(f"boolean({_B}, {_G}, float64, float64, float64, float64)", **_JIT)
+def segment_free(blocked, geo, ax, ay, bx, by):
+    """GridWorld.motion_free for a disc on its grown grid: both ends in the bounds, no cell hit."""
+    if not (geo[5] <= ax <= geo[6] and geo[7] <= ay <= geo[8]):
+        return False
+    if not (geo[5] <= bx <= geo[6] and geo[7] <= by <= geo[8]):
+        return False
+    return segment_hit(blocked, geo, ax, ay, bx, by)[0] < 0.0
+
+
+@numba.njit(inline="always")
+def _place(local, x, y, theta, out):
+    """Footprint.at: world vertices of the robot-frame `local` at (x, y, theta)."""
+    if theta == 0.0:
+        c, s = 1.0, 0.0
+    else:
+        c, s = math.cos(theta), math.sin(theta)
+    for k in range(local.shape[0]):
+        vx, vy = local[k, 0], local[k, 1]
+        out[k, 0] = x + c * vx - s * vy
+        out[k, 1] = y + s * vx + c * vy
+
+
+@numba.njit(**_JIT)
+def _polygon_cells(blocked, geo, v):
+    """first_polygon_hit on placed vertices v: flat index of the first overlapped blocked
+    cell in row-major order, or -1."""
+    xmin, ymin, res = geo[0], geo[1], geo[2]
+    nx, ny = int(geo[3]), int(geo[4])
+    k = v.shape[0]
+    vxmin, vxmax, vymin, vymax = v[0, 0], v[0, 0], v[0, 1], v[0, 1]
+    for i in range(1, k):
+        vxmin = min(vxmin, v[i, 0])
+        vxmax = max(vxmax, v[i, 0])
+        vymin = min(vymin, v[i, 1])
+        vymax = max(vymax, v[i, 1])
+    lo_x = int(math.floor((vxmin - xmin) / res))
+    hi_x = int(math.floor((vxmax - xmin) / res))
+    lo_y = int(math.floor((vymin - ymin) / res))
+    hi_y = int(math.floor((vymax - ymin) / res))
+    for iy in range(max(lo_y, 0), min(hi_y, ny - 1) + 1):
+        y0 = ymin + iy * res
+        if not (vymax > y0 + _TOUCH and vymin < y0 + res - _TOUCH):
+            continue
+        for ix in range(max(lo_x, 0), min(hi_x, nx - 1) + 1):
+            if not blocked[iy * nx + ix]:
+                continue
+            x0 = xmin + ix * res
+            if not (vxmax > x0 + _TOUCH and vxmin < x0 + res - _TOUCH):
+                continue
+            overlap = True
+            for e in range(k):
+                f = e + 1 if e + 1 < k else 0
+                ex, ey = v[f, 0] - v[e, 0], v[f, 1] - v[e, 1]
+                length = math.hypot(ex, ey)
+                if length == 0.0:
+                    continue
+                nxe, nye = ey / length, -ex / length
+                pmin, pmax = math.inf, -math.inf
+                for q in range(k):
+                    p = v[q, 0] * nxe + v[q, 1] * nye
+                    pmin = min(pmin, p)
+                    pmax = max(pmax, p)
+                c0 = x0 * nxe + y0 * nye
+                cmin = c0 + res * (min(nxe, 0.0) + min(nye, 0.0))
+                cmax = c0 + res * (max(nxe, 0.0) + max(nye, 0.0))
+                if not (cmax > pmin + _TOUCH and cmin < pmax - _TOUCH):
+                    overlap = False
+                    break
+            if overlap:
+                return iy * nx + ix
+    return -1
+
+
+@numba.njit(f"int64({_B}, {_G}, float64, float64, float64)", **_JIT)
+def polygon_hit(blocked, geo, x, y, theta):
+    """GridWorld.collision for a polygon: -2 outside the bounds, the flat index of a blocked
+    cell it overlaps, or -1 when free."""
+    if not (geo[5] <= x <= geo[6] and geo[7] <= y <= geo[8]):
+        return -2
+    local = _local(geo)
+    v = np.empty((local.shape[0], 2))
+    _place(local, x, y, theta, v)
+    return _polygon_cells(blocked, geo, v)
+
+
+@numba.njit(inline="always")
+def _wrap(theta):
+    """navfw.pose.wrap_angle."""
+    wrapped = np.fmod(theta + _PI, 2.0 * _PI)
+    if wrapped < 0.0:
+        wrapped += 2.0 * _PI
+    result = wrapped - _PI
+    return -_PI if result >= _PI else result
+
+
+@numba.njit(f"Tuple((float64, int64))({_B}, {_G}, {', '.join(['float64'] * 8)}, int64)", **_JIT)
+def polygon_motion_hit(blocked, geo, reach, step, ax, ay, at, bx, by, bt, headings):
+    """sampled_motion_contact of a polygon on a grid world: (t of the first colliding sample,
+    its polygon_hit code), t < 0 when every sample is free. `headings`: 0 neither pose has one
+    (heading 0), 1 only a's, 2 only b's, 3 both."""
+    turn = abs(_wrap(bt - at)) if headings == 3 else 0.0
+    travel = math.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)) + turn * reach
+    n = max(1, int(math.ceil(travel / max(step, 1e-9))))
+    local = _local(geo)
+    v = np.empty((local.shape[0], 2))
+    delta = _wrap(bt - at) if headings == 3 else 0.0
+    for k in range(n + 1):
+        t = k / n
+        x = ax + (bx - ax) * t
+        y = ay + (by - ay) * t
+        if headings == 3:
+            theta = at + delta * t
+        elif headings == 1:
+            theta = at
+        elif headings == 2:
+            theta = bt
+        else:
+            theta = 0.0
+        if not (geo[5] <= x <= geo[6] and geo[7] <= y <= geo[8]):
+            return t, -2
+        _place(local, x, y, theta, v)
+        hit = _polygon_cells(blocked, geo, v)
+        if hit >= 0:
+            return t, hit
+    return -1.0, -1

@@ -1,0 +1,222 @@
+"""A grid world's pose and motion queries for one footprint, in their fastest exact form.
+
+What the sampling planners call per state and per motion (navfw.ompl.callbacks), and what
+`GridWorld.collision` / `motion_contact` call for polygon footprints. The answers are the
+world's own, bit for bit (tests/test_speed_collide.py):
+
+- a disc: the cell of the grid grown by the disc, looked up in Python from a `bytes` copy
+  (one index: cheaper than any compiled call, measured 0.85 us against numba's 1.2 us dispatch);
+  motions by the compiled twin of the exact cell walk (navfw.grid.collide_kernel.segment_hit).
+- a polygon: a Python lookup of the reference point's cell in a "certainly free" raster (no
+  blocked cell within the footprint's bounding radius of any point of that cell) answers most
+  poses; the others, and every motion (sampled at the world's motion resolution, as
+  World.motion_contact), go to the compiled separating-axis test against the cells.
+
+NAVFW_PURE_PYTHON=1 or no numba: the same queries by the readable references.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from navfw.footprint import Footprint, Polygon
+from navfw.grid.occupancy import OccupancyGrid
+
+#: Reported by pose_hit/motion_hit for the reference point outside the world's bounds.
+OUTSIDE = -2
+_EPS = 1e-9
+
+
+def certainly_free(grid: OccupancyGrid, reach: float) -> np.ndarray:
+    """(ny, nx) bool: cells with no blocked cell's square within `reach` of any of their
+    points (a footprint inside the disc of radius `reach` about a point of the cell overlaps
+    no blocked cell). Conservative: a square window of blocked-cell counts (summed-area table)."""
+    res = grid.resolution
+    k = int(math.ceil((reach + res * math.sqrt(0.5) + _EPS) / res + 0.5))
+    blocked = grid.blocked.astype(np.int64)
+    ny, nx = blocked.shape
+    csum = np.zeros((ny + 1, nx + 1), dtype=np.int64)
+    csum[1:, 1:] = blocked.cumsum(0).cumsum(1)
+    ix = np.arange(nx)
+    iy = np.arange(ny)
+    x0, x1 = np.clip(ix - k, 0, nx), np.clip(ix + k + 1, 0, nx)
+    y0, y1 = np.clip(iy - k, 0, ny), np.clip(iy + k + 1, 0, ny)
+    count = csum[y1][:, x1] - csum[y0][:, x1] - csum[y1][:, x0] + csum[y0][:, x0]
+    return count == 0
+
+
+class GridQueries:
+    """Pose and motion queries of one footprint on a GridWorld (see the module docstring)."""
+
+    def __init__(self, world: Any, footprint: Footprint) -> None:
+        from navfw.grid import anysearch
+
+        self.world = world
+        self.footprint = footprint
+        b = world.bounds
+        self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
+        self.polygon = isinstance(footprint, Polygon)
+        self.kernel = anysearch.load("collide_kernel")
+        if self.polygon:
+            grid = world.layers.planning
+            self.grid = grid
+            step = float(world.motion_resolution)
+            if footprint.smallest_dimension > 0:
+                step = min(step, footprint.smallest_dimension / 2.0)
+            self.step = step
+            self.reach = footprint.bounding_radius
+            lookup = certainly_free(grid, self.reach)
+            self._free_cells = (~lookup).ravel().astype(np.uint8).tobytes()   # 0: certainly free
+        else:
+            grid = world.occupancy(footprint=footprint)
+            self.grid = grid
+            self._free_cells = grid.blocked.ravel().astype(np.uint8).tobytes()  # 0: free
+        self.flat = np.ascontiguousarray(grid.blocked.ravel())
+        self.geo = (self.kernel.pack_geo(grid, b, footprint.array if self.polygon else None)
+                    if self.kernel is not None else None)
+        self.pose_free = self._polygon_pose_free() if self.polygon else self._disc_pose_free()
+        self.verdict = self._verdict()
+        self.motion_free = self._motion_free()
+
+    def exact_free(self, x: float, y: float, theta: float = 0.0) -> bool:
+        """The exact pose test, for poses `verdict` leaves open (ASK)."""
+        return self.pose_hit(x, y, theta) == -1
+
+    def _verdict(self):
+        """(x, y) -> 0 free at every heading, 1 blocked, 2 ask `exact_free` (the heading
+        decides): lets an oriented checker skip reading the heading for most states."""
+        bx0, bx1, by0, by1 = self.bounds
+        cells, cell = self._free_cells, self._cell()
+        ask = 2 if self.polygon else 1
+
+        def verdict(x: float, y: float) -> int:
+            if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+                return 1
+            return ask if cells[cell(x, y)] else 0
+
+        return verdict
+
+    # ------------------------------------------------------------------------ poses
+
+    def _cell(self):
+        """(x, y) -> flat index of the clamped cell (OccupancyGrid.clamped_cell_of)."""
+        g = self.grid
+        xmin, ymin, res, nx, ny = g.xmin, g.ymin, g.resolution, g.nx, g.ny
+        floor = math.floor
+
+        def cell(x: float, y: float) -> int:
+            ix = floor((x - xmin) / res + 1e-9)
+            iy = floor((y - ymin) / res + 1e-9)
+            ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
+            iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
+            return iy * nx + ix
+
+        return cell
+
+    def _disc_pose_free(self):
+        bx0, bx1, by0, by1 = self.bounds
+        cells, cell = self._free_cells, self._cell()
+
+        def pose_free(x: float, y: float, theta: float = 0.0) -> bool:
+            return bx0 <= x <= bx1 and by0 <= y <= by1 and not cells[cell(x, y)]
+
+        return pose_free
+
+    def _polygon_pose_free(self):
+        bx0, bx1, by0, by1 = self.bounds
+        cells, cell = self._free_cells, self._cell()
+        exact = self.pose_hit
+
+        def pose_free(x: float, y: float, theta: float = 0.0) -> bool:
+            if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+                return False
+            if not cells[cell(x, y)]:
+                return True
+            return exact(x, y, theta) == -1
+
+        return pose_free
+
+    def pose_hit(self, x: float, y: float, theta: float | None = 0.0) -> int:
+        """-1 free, OUTSIDE, or the flat index (iy * nx + ix) of a blocked cell the footprint hits."""
+        bx0, bx1, by0, by1 = self.bounds
+        if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+            return OUTSIDE
+        if not self.polygon:
+            k = self._cell()(x, y)
+            return k if self._free_cells[k] else -1
+        if self.kernel is not None:
+            return int(self.kernel.polygon_hit(self.flat, self.geo, x, y, theta or 0.0))
+        from navfw.grid.footprint_cells import first_polygon_hit
+        hit = first_polygon_hit(self.grid, self.footprint.at(x, y, theta))
+        return -1 if hit is None else hit[1] * self.grid.nx + hit[0]
+
+    # ---------------------------------------------------------------------- motions
+
+    def _motion_free(self):
+        kernel = self.kernel
+        if kernel is None:
+            def reference(ax, ay, at, bx, by, bt) -> bool:
+                return self.motion_hit(ax, ay, at, bx, by, bt)[0] < 0.0
+            return reference
+        flat, geo = self.flat, self.geo
+        if not self.polygon:
+            segment_free = kernel.segment_free
+
+            def disc_motion_free(ax: float, ay: float, at: float, bx: float, by: float,
+                                 bt: float) -> bool:
+                return segment_free(flat, geo, ax, ay, bx, by)
+
+            return disc_motion_free
+        motion, reach, step = kernel.polygon_motion_hit, self.reach, self.step
+
+        def polygon_motion_free(ax: float, ay: float, at: float, bx: float, by: float,
+                                bt: float) -> bool:
+            return motion(flat, geo, reach, step, ax, ay, at, bx, by, bt, 3)[0] < 0.0
+
+        return polygon_motion_free
+
+    def motion_hit(self, ax: float, ay: float, at: float | None, bx: float, by: float,
+                   bt: float | None) -> tuple[float, int]:
+        """(t, code) of the first contact of the motion (code as pose_hit's), t < 0 when free.
+        Headings may be None (a free heading), as in World.motion_contact."""
+        bx0, bx1, by0, by1 = self.bounds
+        if not self.polygon:
+            for t, x, y in ((0.0, ax, ay), (1.0, bx, by)):
+                if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+                    return t, OUTSIDE
+            if self.kernel is not None:
+                t, ix, iy = self.kernel.segment_hit(self.flat, self.geo, ax, ay, bx, by)
+            else:
+                from navfw.grid.world import first_blocked_on_segment
+                hit = first_blocked_on_segment(self.grid, (ax, ay), (bx, by))
+                t, ix, iy = (-1.0, 0, 0) if hit is None else hit
+            return (float(t), -1) if t < 0 else (float(t), int(iy) * self.grid.nx + int(ix))
+        headings = (at is not None) + 2 * (bt is not None)
+        if self.kernel is not None:
+            t, code = self.kernel.polygon_motion_hit(self.flat, self.geo, self.reach, self.step,
+                                                     ax, ay, at or 0.0, bx, by, bt or 0.0,
+                                                     headings)
+            return float(t), int(code)
+        from navfw.interfaces import sampled_motion_contact
+        from navfw.pose import Pose
+        contact = sampled_motion_contact(_ReferenceWorld(self), Pose(ax, ay, at), Pose(bx, by, bt),
+                                         self.footprint)
+        if contact is None:
+            return -1.0, -1
+        return float(contact.t), int(contact.obstacle)
+
+
+class _ReferenceWorld:
+    """The readable sampled motion check's view of a GridQueries: motion_resolution and a
+    collision answering the flat cell index (as text) or None."""
+
+    def __init__(self, queries: GridQueries) -> None:
+        self.queries = queries
+        self.motion_resolution = queries.world.motion_resolution
+
+    def collision(self, pose: Any, footprint: Footprint) -> str | None:
+        code = self.queries.pose_hit(pose[0], pose[1], pose.theta)
+        return None if code == -1 else str(code)
