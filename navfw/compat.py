@@ -118,12 +118,19 @@ def _legacy(method: Callable[..., Any], name: str, slot: int) -> Callable[..., A
 
 
 def _normalised(method: Callable[..., Any], pose_slots: tuple[int, ...], slot: int) -> Callable[..., Any]:
+    first = pose_slots[0] if pose_slots else -1
+    second = pose_slots[1] if len(pose_slots) > 1 else -1
+    disc, polygon = _FOOTPRINT_TYPES
+
     @functools.wraps(method)
     def normalised(self: Any, *args: Any, **kwargs: Any) -> Any:
         n = len(args)
-        if all(i < n and type(args[i]) is Pose for i in pose_slots) and not kwargs \
-                and (n <= slot or isinstance(args[slot], _FOOTPRINT_TYPES)):
-            return method(self, *args)                      # already 0.2 arguments: fast path
+        # already 0.2 arguments: the fast path (written out: a generator here cost ~1 us a call)
+        if not kwargs and (first < 0 or (first < n and type(args[first]) is Pose)) \
+                and (second < 0 or (second < n and type(args[second]) is Pose)) \
+                and (n <= slot or type(args[slot]) is disc or type(args[slot]) is polygon
+                     or isinstance(args[slot], _FOOTPRINT_TYPES)):
+            return method(self, *args)
         args = tuple(normalise_pose(a) if i in pose_slots else
                      (a if i != slot or isinstance(a, _FOOTPRINT_TYPES) else as_footprint(a))
                      for i, a in enumerate(args))

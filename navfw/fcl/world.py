@@ -125,15 +125,15 @@ class FclWorld(World):
     # ----------------------------------------------------------------------- point queries
 
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
+        queries = self._compiled_queries(footprint)
+        if queries is not None and queries.verdict(pose[0], pose[1]) == 0:
+            return None                        # the common case first: one lookup
         x, y = float(pose[0]), float(pose[1])
         if not self.bounds.contains(x, y):
             return self._outside()
-        queries = self._compiled_queries(footprint)
         if isinstance(footprint, Polygon):
             if queries is None:
                 return self._polygon_collision(pose, footprint)
-            if queries.pose_free(x, y, pose.theta or 0.0):
-                return None
             hit = queries.pose_hit(x, y, pose.theta)
             return None if hit < 0 else self._polygon_message(self.obstacles[hit].name,
                                                               self.planning_inflation)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import time
 import weakref
 from typing import Any, Callable
 
@@ -14,9 +15,19 @@ from navfw.types import Problem
 
 
 class Counters:
-    """Validity and motion checks made, and the first exception a world callback raised."""
+    """Validity and motion checks made, the time spent in them, and the first exception a
+    world callback raised.
 
-    __slots__ = ("states", "motions", "error", "stop")
+    Time in world queries (PlanStats.collision_time_s): every motion check is timed (one
+    perf_counter pair, against checks of 1-100 us); validity checks, which cost about as much
+    as reading the clock twice, are timed one in TIME_EVERY and the total is extrapolated from
+    their mean (`query_time`).
+    """
+
+    __slots__ = ("states", "motions", "error", "stop", "motion_time", "state_time", "states_timed")
+
+    #: One validity check in this many is timed (a power of two: tested with a mask).
+    TIME_EVERY = 16
 
     def __init__(self) -> None:
         self.states = 0
@@ -25,6 +36,15 @@ class Counters:
         #: Stops the running solve() at once (a C++ condition's terminate, for planners whose
         #: own stop condition navfw cannot poll from Python, such as the PRM family).
         self.stop: Callable[[], None] | None = None
+        self.motion_time = 0.0
+        self.state_time = 0.0
+        self.states_timed = 0
+
+    def query_time(self) -> float:
+        """Seconds spent in world queries: the motion checks' measured time plus the sampled
+        validity checks' mean times their count."""
+        states = self.state_time * self.states / self.states_timed if self.states_timed else 0.0
+        return self.motion_time + states
 
     def record(self, exc: BaseException) -> None:
         """Keep the first exception a callback raised (Ctrl-C included) and stop the solve."""
@@ -51,16 +71,29 @@ def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callab
     Returns a real Python bool (OMPL's nanobind binding rejects numpy.bool_). An exception
     in the world is recorded and the state reported invalid; the planner then stops and the
     exception is raised after solve() returns, naming the world. Coordinates are read through
-    the space (navfw.ompl.spaces.reader says why).
+    the space (navfw.ompl.spaces.reader says why); the world answers through its fast
+    queries (World.queries: compiled for the built-in worlds).
     """
-    collision = problem.world.collision
-    footprint = problem.planar_footprint
+    free = problem.world.queries(problem.planar_footprint).pose_free
     value = space.getValueAddressAtIndex
+    return timed_checker(counters, lambda state: free(value(state, 0), value(state, 1)))
+
+
+def timed_checker(counters: Counters, check: Callable[[Any], bool]) -> Callable[[Any], bool]:
+    """OMPL's validity callback around `check`: counted, one in TIME_EVERY calls timed,
+    exceptions recorded (see Counters)."""
+    clock, mask = time.perf_counter, Counters.TIME_EVERY - 1
 
     def is_valid(state: Any) -> bool:
         try:   # everything inside: a Ctrl-C escaping into OMPL's threads would abort the process
             counters.states += 1
-            return collision(Pose(value(state, 0), value(state, 1)), footprint) is None
+            if counters.states & mask:
+                return check(state)
+            started = clock()
+            ok = check(state)
+            counters.state_time += clock() - started
+            counters.states_timed += 1
+            return ok
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
             return False
@@ -87,10 +120,10 @@ def motion_validator_class() -> type:
         def __init__(self, si: Any, problem: Problem, counters: Counters) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
-            self.motion_free = problem.world.motion_free
+            self.motion_free = problem.world.queries(problem.planar_footprint).motion_free
             self.value = si.getStateSpace().getValueAddressAtIndex
-            self.footprint = problem.planar_footprint
             self.counters = counters
+            self.clock = time.perf_counter
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
@@ -100,8 +133,10 @@ def motion_validator_class() -> type:
             try:
                 c.motions += 1
                 v = self.value
-                return bool(self.motion_free(Pose(v(a, 0), v(a, 1)), Pose(v(b, 0), v(b, 1)),
-                                             self.footprint))
+                started = self.clock()
+                ok = self.motion_free(v(a, 0), v(a, 1), None, v(b, 0), v(b, 1), None)
+                c.motion_time += self.clock() - started
+                return ok
             except BaseException as exc:  # noqa: BLE001
                 c.record(exc)
                 return False
@@ -331,23 +366,29 @@ def footprint_collision(problem: Problem) -> Callable[[float, float, float], str
 
 
 def pose_validity_checker(problem: Problem, counters: Counters,
-                          read: Callable[[Any], tuple[float, float, float]]) -> Callable[[Any], bool]:
+                          read: Callable[[Any], tuple[float, float, float]],
+                          space: Any = None) -> Callable[[Any], bool]:
     """state -> bool for an oriented space: the footprint at (x, y, heading) is free.
 
     Same contract as `validity_checker`: a real bool, world exceptions recorded and re-raised
-    after solve().
+    after solve(). With the `space` and a world query that has a `verdict` (the compiled
+    ones), the heading is read only for the states whose position leaves the answer open.
     """
-    collide = footprint_collision(problem)
+    queries = problem.world.queries(problem.footprint)
+    verdict = getattr(queries, "verdict", None)
+    if verdict is None or space is None:
+        free = queries.pose_free
+        return timed_checker(counters, lambda state: free(*read(state)))
+    value, exact = space.getValueAddressAtIndex, queries.exact_free
 
-    def is_valid(state: Any) -> bool:
-        try:
-            counters.states += 1
-            return collide(*read(state)) is None
-        except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
-            counters.record(exc)
-            return False
+    def check(state: Any) -> bool:
+        x, y = value(state, 0), value(state, 1)
+        v = verdict(x, y)
+        if v == 2:
+            return exact(x, y, value(state, 2))
+        return v == 0
 
-    return is_valid
+    return timed_checker(counters, check)
 
 
 @functools.lru_cache(maxsize=None)
@@ -361,7 +402,7 @@ def curve_motion_validator_class() -> type:
 
         def __init__(self, si: Any, step: float, turning_radius: float,
                      read: Callable[[Any], tuple[float, float, float]], counters: Counters,
-                     curve_radius: float = 0.0) -> None:
+                     curve_radius: float = 0.0, pose_free: Callable[..., bool] | None = None) -> None:
             super().__init__(si)
             _LIVE_CALLBACKS[0] += 1
             self.si_ = si
@@ -371,7 +412,11 @@ def curve_motion_validator_class() -> type:
             self.curve_radius = curve_radius
             self.read = read
             self.counters = counters
-            self.work = self.space.allocState()
+            from navfw.ompl.spaces import alloc_state
+            self.work = alloc_state(self.space)      # a wrapper of the right type (its getters)
+            #: (x, y, theta) -> bool, the world's fast query; None: ask OMPL's validity checker
+            self.pose_free = pose_free
+            self.clock = time.perf_counter
 
         def __del__(self) -> None:
             _LIVE_CALLBACKS[0] -= 1
@@ -379,9 +424,21 @@ def curve_motion_validator_class() -> type:
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             from navfw.ompl.curves import motion_params
 
+            c = self.counters
             try:
-                self.counters.motions += 1
-                si, space, work = self.si_, self.space, self.work
+                c.motions += 1
+                started = self.clock()
+                ok = self._check(a, b, motion_params)
+                c.motion_time += self.clock() - started
+                return ok
+            except BaseException as exc:  # noqa: BLE001
+                c.record(exc)
+                return False
+
+        def _check(self, a: Any, b: Any, motion_params: Callable[..., list[float]]) -> bool:
+            si, space, work, free = self.si_, self.space, self.work, self.pose_free
+            c = self.counters
+            if free is None:
                 if not si.isValid(b):
                     return False
                 for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
@@ -390,8 +447,46 @@ def curve_motion_validator_class() -> type:
                     if not si.isValid(work):
                         return False
                 return True
-            except BaseException as exc:  # noqa: BLE001
-                self.counters.record(exc)
+            c.states += 1
+            if not free(*self.read(b)):
                 return False
+            poses: dict[float, tuple[float, float, float]] = {}
+            checked = {0.0, 1.0}
+            # The evenly spaced poses motion_params starts from (t = k / n; every later choice
+            # keeps them) are checked as they are interpolated, every 8th first: an invalid
+            # motion ends at its first blocked pose instead of after the whole curve.
+            n = max(1, int(math.ceil(space.distance(a, b) / self.step)))
+            interpolate = space.interpolate
+            # our own state: its wrapper is the right type, so its getters read it (cheaper
+            # than getValueAddressAtIndex, the same doubles)
+            get_x, get_y, get_yaw = work.getX, work.getY, work.getYaw
+            for first in (True, False):
+                for k in range(8 if first else 1, n, 8 if first else 1):
+                    if not first and k % 8 == 0:
+                        continue
+                    t = k / n
+                    interpolate(a, b, t, work)
+                    pose = poses[t] = (get_x(), get_y(), get_yaw())
+                    checked.add(t)
+                    c.states += 1
+                    if not free(*pose):
+                        return False
+            # Then what motion_params adds (cusps; the curve's junctions, the plan's extra
+            # rows, costly to locate, only once the rest passed): the same poses as before.
+            for radius in ((0.0, self.curve_radius) if self.curve_radius > 0 else (0.0,)):
+                ts = motion_params(space, self.read, a, b, self.step, self.turning_radius, work,
+                                   radius, poses)
+                for t in ts:        # the poses motion_params interpolated, each checked once
+                    if t in checked:
+                        continue
+                    checked.add(t)
+                    pose = poses.get(t)
+                    if pose is None:
+                        space.interpolate(a, b, t, work)
+                        pose = poses[t] = self.read(work)
+                    c.states += 1
+                    if not free(*pose):
+                        return False
+            return True
 
     return CurveMotionValidator

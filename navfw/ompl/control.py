@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from navfw.noise import Noise
-from navfw.ompl.callbacks import Counters, footprint_collision
+from navfw.ompl.callbacks import Counters, timed_checker
 from navfw.ompl.discovery import modules
 from navfw.types import Command, Problem, RobotState
 
@@ -226,19 +226,11 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     controls.setBounds(cb)
     si = oc.SpaceInformation(space, controls)
     counters = Counters()
-    collide = footprint_collision(problem)
+    free = problem.world.queries(problem.footprint).pose_free
 
     io = StateIO(space, keys)
     pose = io.pose
-
-    def is_valid(state: Any) -> bool:
-        try:
-            counters.states += 1
-            return collide(*pose(state)) is None
-        except BaseException as exc:  # noqa: BLE001
-            counters.record(exc)
-            return False
-
+    is_valid = timed_checker(counters, lambda state: free(*pose(state)))
     si.setStateValidityChecker(is_valid)
     dt = float(robot.dt)
     propagate = propagator(robot, io, controls, dt, counters)

@@ -111,6 +111,7 @@ class ControlPlanner(Planner):
         return ompl_control.noise_free(robot)
 
     def solve(self, problem: Problem) -> Plan:
+        problem.world.queries(problem.footprint)   # compiled queries: loaded before the clock
         started = time.perf_counter()
         ob, _, _ = discovery.modules()
         from ompl import control as oc
@@ -155,7 +156,8 @@ class ControlPlanner(Planner):
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
-                          graph_states=len(vertices), iterations=budget.iterations_run)
+                          graph_states=len(vertices), iterations=budget.iterations_run,
+                          collision_time_s=query.counters.query_time())
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, space="control", robot_model=robot.name,
                            control_dt=query.dt, v_range=[limits.v_min, limits.v_max],

@@ -24,13 +24,22 @@ from typing import Any, Callable
 
 
 def motion_params(space: Any, read: Callable[[Any], tuple[float, float, float]], a: Any, b: Any,
-                  step: float, turning_radius: float, work: Any, curve_radius: float = 0.0) -> list[float]:
+                  step: float, turning_radius: float, work: Any, curve_radius: float = 0.0,
+                  poses: dict[float, tuple[float, float, float]] | None = None) -> list[float]:
     """The parameters t (0 first, 1 last) of the poses to check / report on the motion a -> b:
     cusps split when `turning_radius` > 0 (Reeds-Shepp); with `curve_radius` > 0 (the radius
-    of a Dubins / Reeds-Shepp curve's arcs), also where the curve switches pieces (a plan's rows)."""
+    of a Dubins / Reeds-Shepp curve's arcs), also where the curve switches pieces (a plan's rows).
+
+    Each parameter's pose is interpolated once (OMPL recomputes the whole curve per call) and
+    kept in `poses` (t -> (x, y, theta)) when given, for the motion check to reuse."""
+    seen: dict[float, tuple[float, float, float]] = {} if poses is None else poses
+
     def at(t: float) -> tuple[float, float, float]:
-        space.interpolate(a, b, t, work)
-        return read(work)
+        pose = seen.get(t)
+        if pose is None:
+            space.interpolate(a, b, t, work)
+            pose = seen[t] = read(work)
+        return pose
 
     length = space.distance(a, b)   # >= the xy distance in SE(2), the arc length on curves
     ts = segment_params(at, step, max(1, int(math.ceil(length / step))))
@@ -80,11 +89,27 @@ def split_cusps(at: Callable[[float], tuple[float, float, float]], ts: list[floa
         return cusps(t0, tm, p0, pm, depth + 1) + cusps(tm, t1, pm, p1, depth + 1) or [tm]
 
     pts = [at(t) for t in ts]
+    maybe = _maybe_cusps(ts, pts, length, r)
     out = [ts[0]]
     for k in range(len(ts) - 1):
-        out += [t for t in cusps(ts[k], ts[k + 1], pts[k], pts[k + 1], 0) if ts[k] < t < ts[k + 1]]
+        if maybe[k]:
+            out += [t for t in cusps(ts[k], ts[k + 1], pts[k], pts[k + 1], 0) if ts[k] < t < ts[k + 1]]
         out.append(ts[k + 1])
     return out
+
+
+def _maybe_cusps(ts: list[float], pts: list[Any], length: float, r: float) -> Any:
+    """Per interval, False where has_cusp is surely False (its chord is longer than the cusp
+    bound by a margin far above rounding), so only the others are tested one by one: the same
+    parameters as testing every interval, in a fraction of the time (numpy over the intervals)."""
+    import numpy as np
+
+    t = np.asarray(ts)
+    p = np.asarray(pts)
+    arc = np.diff(t) * length
+    chord = np.hypot(p[1:, 0] - p[:-1, 0], p[1:, 1] - p[:-1, 1])
+    bound = 2.0 * r * np.sin(np.minimum(arc / (2.0 * r), math.pi / 2))
+    return ~(chord >= bound * (1 - 1e-9) - 1e-12 + 1e-11 * (1.0 + bound))
 
 
 def cusp_apex(at: Callable[[float], tuple[float, float, float]], t0: float, t1: float,
@@ -148,14 +173,36 @@ def split_junctions(at: Callable[[float], tuple[float, float, float]], ts: list[
 
     for _ in range(4):     # a junction at a halving point hides from both halves: look again
         pts = [at(t) for t in ts]
+        maybe = _maybe_bent(pts, r)
         out = [ts[0]]
         for k in range(len(ts) - 1):
-            out += junctions(ts[k], ts[k + 1], pts[k], pts[k + 1], 0)
+            if maybe[k]:
+                out += junctions(ts[k], ts[k + 1], pts[k], pts[k + 1], 0)
             out.append(ts[k + 1])
         if len(out) == len(ts):
             return out
         ts = out
     return ts
+
+
+def _maybe_bent(pts: list[Any], r: float) -> Any:
+    """Per interval of consecutive poses, False where split_junctions' `bent` is surely False
+    (every test below half its threshold, far above rounding), so only the others are tested
+    one by one: the same junctions as testing every interval (numpy over the intervals)."""
+    import numpy as np
+
+    p = np.asarray(pts)
+    dx, dy = p[1:, 0] - p[:-1, 0], p[1:, 1] - p[:-1, 1]
+    chord = np.hypot(dx, dy)
+    dth = np.mod(p[1:, 2] - p[:-1, 2] + math.pi, 2.0 * math.pi) - math.pi
+    ahead = np.abs(np.mod(np.arctan2(dy, dx) - p[:-1, 2] - dth / 2.0 + math.pi, 2.0 * math.pi)
+                   - math.pi)
+    off = np.minimum(ahead, math.pi - ahead)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        radius_off = np.abs(2.0 * r * np.sin(np.abs(dth) / 2.0) / chord - 1.0)
+    straight_or_arc = (np.abs(dth) <= 0.5e-9) | (radius_off <= 0.5e-7)
+    clear = (chord < 1e-12) | ((off <= 0.5e-7) & straight_or_arc)
+    return ~clear
 
 
 def _wrap(angle: float) -> float:

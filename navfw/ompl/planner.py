@@ -165,7 +165,9 @@ class OmplPlanner(Planner):
         """Build the terrain objective's per-world caches before the timed plan (a bench parent
         before forking; `solve` calls it before starting its clock): the known-cost cell mask
         and the compiled integral, whose numba kernel takes about half a second to load.
-        Nothing for oriented spaces (they plan on length)."""
+        Nothing for oriented spaces (they plan on length). The world's fast collision
+        queries (World.queries) load their compiled kernels here too."""
+        world.queries()
         if world.has_terrain and not self.threaded \
                 and not spaces.SpaceChoice(self.params.space).oriented:
             callbacks.PlainTerrain.of(world)
@@ -175,6 +177,9 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         self.warm_up(problem.world)      # before the clock: a no-op once the caches exist
+        # the footprint's queries (a verdict raster, packed shapes), built once per world
+        problem.world.queries(problem.footprint if self.space_choice().oriented
+                              else problem.planar_footprint)
         started = time.perf_counter()
         cls = discovery.planner_class(self.ompl_name, self.label())
         if self.threaded and problem.world.has_terrain:
@@ -249,7 +254,8 @@ class OmplPlanner(Planner):
         vertices, edges = readout.planner_graph(query.si, planner, read)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
-                          iterations=budget.iterations_run)
+                          iterations=budget.iterations_run,
+                          collision_time_s=query.counters.query_time())
         stats.extra.update(ompl_planner=self.ompl_name, ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, objective=query.objective_name,
                            motion_check=query.motion_check, space=query.choice.kind)

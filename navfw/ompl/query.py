@@ -97,7 +97,7 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     si = ob.SpaceInformation(space)
     counters = Counters()
     read = spaces.reader(choice, space)
-    si.setStateValidityChecker(pose_validity_checker(problem, counters, read))
+    si.setStateValidityChecker(pose_validity_checker(problem, counters, read, space))
     step = oriented_check_step(problem, resolution)
     # OMPL counts the resolution as a fraction of the space's extent, which for SE(2) includes
     # the heading's share; the xy extent is what the step is about.
@@ -107,7 +107,8 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     # navfw's validator checks the poses the plan's rows are read at (cusps and junctions included)
     validator = curve_motion_validator_class()(
         si, step, choice.turning_radius if choice.kind == "reeds-shepp" else 0.0, read, counters,
-        choice.turning_radius if choice.kind in ("dubins", "reeds-shepp") else 0.0)
+        choice.turning_radius if choice.kind in ("dubins", "reeds-shepp") else 0.0,
+        world.queries(problem.footprint).pose_free)
     si.setMotionValidator(validator)
     si.setup()
     pdef = ob.ProblemDefinition(si)
