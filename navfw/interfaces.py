@@ -406,6 +406,10 @@ def free_heading_at(problem: Problem, point: Any, prefer: float = 0.0) -> float 
 
 def _bad_endpoint(which: str, value: Any) -> str | None:
     """Why `value` is not a usable start/goal pose, or None."""
+    if type(value) is Pose or (type(value) is tuple and len(value) == 2
+                               and type(value[0]) is float and type(value[1]) is float):
+        if math.isfinite(value[0]) and math.isfinite(value[1]):
+            return None                       # a Pose is finite by construction; a float pair here
     try:
         items = tuple(value)
     except TypeError:

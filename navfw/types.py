@@ -66,7 +66,7 @@ class Problem:
         self.start = Pose.of(self.start)
         self.goal = Pose.of(self.goal)
         if self.footprint is None:
-            self.footprint = Disc(float(self.radius))
+            self.footprint = _POINT if self.radius == 0.0 else Disc(float(self.radius))
         else:
             self.footprint = as_footprint(self.footprint)
             self.radius = self.footprint.bounding_radius
@@ -79,6 +79,9 @@ class Problem:
         polygon at heading 0, which is not enough for a robot that will turn)."""
         fp = self.footprint
         return fp if isinstance(fp, Disc) else Disc(fp.bounding_radius)
+
+
+_POINT = Disc(0.0)
 
 
 @dataclass

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.errors import PlannerStuck, PlannerTimedOut
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
 from navfw.interfaces import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
@@ -28,7 +28,7 @@ class OnlineAStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled walk (disk cache or compile) so that timing excludes it."""
-        if anysearch.load("online_kernel") is not None:  # and the dispatcher's first-call work
+        if anysearch.load("online_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
             online_walk(OccupancyGrid(np.zeros((2, 2), dtype=bool), 0.0, 0.0, 1.0), (0, 0), (1, 1),
                         self.options())
 
@@ -53,9 +53,9 @@ def online_walk(grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, in
                 options: SearchOptions) -> SearchResult:
     """Online A*'s whole walk from start to goal in the compiled core (the steps, cost,
     expansions and closed cells of `online_walk_reference`)."""
-    kernel = anysearch.load("online_kernel")
+    kernel = anysearch.load("online_kernel", grid.nx * grid.ny)
     if kernel is None:
-        return online_walk_reference(grid, start, goal, options)
+        return core_choice.timed_reference(lambda: online_walk_reference(grid, start, goal, options))
     nx, ny = grid.nx, grid.ny
     blocked = np.ascontiguousarray(grid.blocked, dtype=np.bool_).reshape(-1)
     cost = _EMPTY if grid.cost is None else np.ascontiguousarray(grid.cost, dtype=np.float64).reshape(-1)

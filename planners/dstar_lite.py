@@ -54,7 +54,7 @@ class DStarLite(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled D* Lite core (disk cache or compile) so that timing excludes it."""
-        if anysearch.load("dstar_kernel") is not None:   # and the dispatcher's first-call work
+        if anysearch.load("dstar_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
             core = make_core(2, 2, (0, 0), (1, 1), self.options())
             core.add_obstacles([(1, 0)])
             core.compute()

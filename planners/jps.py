@@ -27,7 +27,7 @@ from typing import ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
 from navfw.params import param
@@ -51,7 +51,7 @@ class JumpPointSearch(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("jps_kernel") is not None:     # and the dispatcher's first-call work
+        if anysearch.load("jps_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
 
@@ -134,11 +134,12 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2),
     in the compiled core: the expansions, path and cost of `jump_point_search_reference`.
     `grid`, when given, keeps the compiled tables for later queries on it."""
-    kernel = anysearch.load("jps_kernel")
+    kernel = anysearch.load("jps_kernel", blocked.size)
     if kernel is None:
         if tables is None and grid is not None:
             tables = tables_for(grid)
-        return jump_point_search_reference(blocked, start, goal, options, tables)
+        return core_choice.timed_reference(
+            lambda: jump_point_search_reference(blocked, start, goal, options, tables))
     ny, nx = blocked.shape
     if not (0 <= start[0] < nx and 0 <= start[1] < ny and 0 <= goal[0] < nx and 0 <= goal[1] < ny):
         raise ValueError(f"start {start} or goal {goal} is outside the {nx}x{ny} grid")

@@ -24,7 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
 from navfw.params import param
@@ -47,7 +47,7 @@ class ThetaStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("theta_kernel") is not None:   # and the dispatcher's first-call work
+        if anysearch.load("theta_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             for cost in (None, np.ones((2, 2))):
                 _ = theta_star(tiny, (0, 0), (1, 1), cost).closed
@@ -68,11 +68,11 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                deadline: float = math.inf) -> SearchResult:
     """Basic Theta* between two free cells in the compiled core (`theta_star_reference`'s
     expansions, path and cost); `path` holds the turning cells, cost in cell units."""
-    kernel = anysearch.load("theta_kernel")
+    kernel = anysearch.load("theta_kernel", blocked.size)
     if kernel is None:
-        return theta_star_reference(blocked, start, goal, cost, corner_cutting=corner_cutting,
-                                    euclidean=euclidean, max_expansions=max_expansions,
-                                    deadline=deadline)
+        return core_choice.timed_reference(lambda: theta_star_reference(
+            blocked, start, goal, cost, corner_cutting=corner_cutting, euclidean=euclidean,
+            max_expansions=max_expansions, deadline=deadline))
     ny, nx = blocked.shape
     for name, (x, y) in (("start", start), ("goal", goal)):
         if not (0 <= x < nx and 0 <= y < ny):

@@ -15,3 +15,8 @@ def hw0():
     import navfw
 
     return navfw.create("world", "hw0")
+
+# In-process tests run the compiled grid cores on every grid size, so the tests that compare them
+# with their readable references compare two different implementations (the default, auto, runs
+# the references on small grids: navfw.grid.core_choice; tests/test_grid_core_choice.py tests it).
+os.environ.setdefault("NAVFW_GRID_CORE", "compiled")

@@ -56,7 +56,18 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
     """Call the planner's warm_up(world) (a Planner method: grid planners load their compiled
     kernels there; constructing a planner creates no OMPL object, so OMPL's seed still applies
     in every child)."""
+    compiled_grid_cores()
     cls(**params).warm_up(world)
+
+
+def compiled_grid_cores() -> None:
+    """A bench times the compiled grid planners, never their readable Python references (which
+    `navfw run` picks on small grids to skip loading numba): NAVFW_GRID_CORE=compiled for this
+    process and its children, unless the user asked for python explicitly."""
+    from navfw.grid import core_choice
+
+    if core_choice.mode() == "auto":
+        core_choice.set_mode("compiled")
 
 
 def run_task(task: dict[str, Any]) -> RunRecord:
@@ -65,6 +76,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
     from navfw.types import Problem
 
+    compiled_grid_cores()
     world = cached_world(task["world"]["name"], task["world"]["params"])
     p = task["planner"]
     q = task["query"]

@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from navfw.grid import core_choice
 from navfw.grid.buffers import grid_buffer
 from navfw.grid.search import LazyClosedResult
 
@@ -32,14 +33,15 @@ NO_STOP = 1 << 62
 
 
 def pure_python() -> bool:
-    """Whether NAVFW_PURE_PYTHON asks for the readable references instead of compiled cores."""
-    return os.environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0")
+    """Whether NAVFW_GRID_CORE=python (or NAVFW_PURE_PYTHON=1) asks for the readable references."""
+    return not core_choice.compiled_allowed()
 
 
-def load(name: str):
-    """The compiled kernel module navfw.grid.<name> (imported on first use), or None when
-    NAVFW_PURE_PYTHON is set or numba is unavailable."""
-    if pure_python():
+def load(name: str, cells: int | None = None):
+    """The compiled kernel module navfw.grid.<name> (imported on first use), or None when the
+    readable reference should run: NAVFW_GRID_CORE=python, numba unavailable, or a grid of
+    `cells` cells too small for loading numba to pay (navfw.grid.core_choice)."""
+    if not core_choice.wants_compiled(cells):
         return None
     module = _MODULES.get(name)
     if module is None:

@@ -393,7 +393,7 @@ def make_core(nx: int, ny: int, start: tuple[int, int], goal: tuple[int, int],
     the readable DStarLiteCore; both behave identically."""
     from navfw.grid import anysearch
 
-    kernel = anysearch.load("dstar_kernel")
+    kernel = anysearch.load("dstar_kernel", nx * ny)
     if kernel is None:
         return DStarLiteCore(nx, ny, start, goal, options, cost)
     return CompiledDStarLiteCore(nx, ny, start, goal, options, cost, kernel)

@@ -7,6 +7,7 @@ row 0 at the world's ymin. Cell (ix, iy) covers
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -77,8 +78,9 @@ class OccupancyGrid:
     def ny(self) -> int:
         return self.blocked.shape[0]
 
-    @property
+    @functools.cached_property
     def bounds(self) -> Bounds:
+        """The world rectangle the grid covers (computed once: every endpoint check reads it)."""
         return Bounds(self.xmin, self.xmin + self.nx * self.resolution,
                       self.ymin, self.ymin + self.ny * self.resolution)
 
@@ -89,8 +91,13 @@ class OccupancyGrid:
 
     def clamped_cell_of(self, x: float, y: float) -> tuple[int, int]:
         """`cell_of`, clamped into the grid: a point on the far bounds (x = xmax) is in the last cell."""
-        ix, iy = self.cell_of(x, y)
-        return min(max(ix, 0), self.nx - 1), min(max(iy, 0), self.ny - 1)
+        # cell_of's arithmetic inlined (every endpoint check and session step calls this)
+        res = self.resolution
+        ix = math.floor((x - self.xmin) / res + 1e-9)
+        iy = math.floor((y - self.ymin) / res + 1e-9)
+        ny, nx = self.blocked.shape
+        return (0 if ix < 0 else nx - 1 if ix >= nx else ix,
+                0 if iy < 0 else ny - 1 if iy >= ny else iy)
 
     def center(self, ix: int, iy: int) -> tuple[float, float]:
         """World coordinates of the centre of cell (ix, iy)."""

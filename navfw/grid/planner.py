@@ -66,6 +66,14 @@ class GridPlanner(Planner):
         """The grid to search: the world's, at the chosen resolution, for the problem's footprint."""
         return problem.world.occupancy(self.params.resolution, problem.footprint)
 
+    def grid_cells(self, world: World | None) -> int | None:
+        """Cells of the grid this planner searches on `world` (None without a world): what
+        decides whether its compiled core is worth loading (navfw.grid.core_choice)."""
+        if world is None:
+            return None
+        grid = world.occupancy(self.params.resolution)
+        return grid.nx * grid.ny
+
     def warm_up_compiled_astar(self, world: World) -> None:
         """The `warm_up` of planners that search with navfw.grid.search.astar: load its
         compiled kernel and size its buffers for the world's grid at this planner's resolution
@@ -74,8 +82,11 @@ class GridPlanner(Planner):
             search.load_kernel()
             return
         grid = world.occupancy(self.params.resolution)
-        small = grid.nx * grid.ny <= WARM_SEARCH_CELLS
-        search.warm_up(grid.nx * grid.ny)
+        cells = grid.nx * grid.ny
+        if not search.load_kernel(cells):
+            return              # the readable core will run: nothing to load or to warm
+        small = cells <= WARM_SEARCH_CELLS
+        search.warm_up(cells)
         # One search of this planner across its grid: the grid's arrays and the buffers are
         # then in memory as they are for every later plan (results do not depend on it). Only on
         # grids up to WARM_SEARCH_CELLS: on larger ones that search, like touching every buffer
@@ -126,15 +137,44 @@ class GridPathSession(PathSession):
 
 def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, int], tuple[int, int]] | Plan:
     """The start and goal cells, or an invalid_start / invalid_goal Plan if either is blocked."""
-    cells = []
-    for which, point, status in (("start", problem.start, PlanStatus.INVALID_START),
-                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        ix, iy = grid.clamped_cell_of(*point)
-        if grid.blocked[iy, ix]:
-            return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in blocked "
-                        f"cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
-        cells.append((ix, iy))
-    return cells[0], cells[1]
+    start = grid.clamped_cell_of(problem.start[0], problem.start[1])
+    goal = grid.clamped_cell_of(problem.goal[0], problem.goal[1])
+    blocked = grid.blocked
+    if blocked[start[1], start[0]] or blocked[goal[1], goal[0]]:
+        for which, point, (ix, iy), status in (
+                ("start", problem.start, start, PlanStatus.INVALID_START),
+                ("goal", problem.goal, goal, PlanStatus.INVALID_GOAL)):
+            if blocked[iy, ix]:
+                return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in "
+                            f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
+    return start, goal
+
+
+class ExpandedCellsDrawing(PlanDrawing):
+    """A grid plan's drawing whose expanded cells become world points only when first read.
+
+    Most plans (bench runs, API loops) are never drawn; converting a search's closed cells to
+    sorted world points cost more than a fast search itself (JPS on den520d: ~60 us of ~35 us).
+    """
+
+    def __init__(self, result: SearchResult, grid: OccupancyGrid) -> None:
+        self._source: tuple[SearchResult, OccupancyGrid] | None = (result, grid)
+        self._expanded: np.ndarray | None = None
+        self.edges = np.empty((0, 2, 2))
+        self.vertices = np.empty((0, 2))
+
+    @property
+    def expanded(self) -> np.ndarray:              # type: ignore[override]
+        if self._source is not None:
+            result, grid = self._source
+            self._expanded = grid.centers(result.closed)
+            self._source = None
+        return self._expanded
+
+    @expanded.setter
+    def expanded(self, value: np.ndarray) -> None:
+        self._expanded = value
+        self._source = None
 
 
 def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None = None) -> Plan:
@@ -143,7 +183,7 @@ def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None
     path = grid.centers(result.path) if len(result.path) else grid.centers(result.path).reshape(0, 2)
     cost = result.cost * grid.resolution if math.isfinite(result.cost) else math.inf
     stats = PlanStats(expanded=result.expanded, collision_checks=result.expanded * 8)
-    drawing = PlanDrawing(expanded=grid.centers(result.closed))
+    drawing = ExpandedCellsDrawing(result, grid)
     message = {"no_path": "the search exhausted every reachable cell without reaching the goal",
                "timeout": "the search used up its time or expansion budget"}.get(result.status, "")
     return Plan(status, path, cost, stats, drawing, message)

@@ -18,13 +18,13 @@ from __future__ import annotations
 import functools
 import heapq
 import math
-import os
 import threading
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from navfw.grid import core_choice
 from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer
 
 HEURISTICS = ("auto", "octile", "chebyshev", "manhattan", "euclidean", "zero")
@@ -93,9 +93,9 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
 
     Same expansions, path and cost as `astar_reference`, from the compiled core.
     """
-    kernel = _kernel()
+    kernel = _kernel(blocked.size)
     if kernel is None:
-        return astar_reference(blocked, start, goal, options, cost)
+        return core_choice.timed_reference(lambda: astar_reference(blocked, start, goal, options, cost))
     ny, nx = blocked.shape
     sx, sy = int(start[0]), int(start[1])
     tx, ty = int(goal[0]), int(goal[1])
@@ -256,30 +256,31 @@ _KERNEL_LOCK = threading.Lock()
 _LOCAL = threading.local()
 
 
-def load_kernel() -> bool:
+def load_kernel(cells: int | None = None) -> bool:
     """Load the compiled core now (from the disk cache, or compile it), so that timing a
-    search afterwards measures the search only. False when the pure-Python core is in use."""
-    return _kernel() is not None
+    search afterwards measures the search only. False when the pure-Python core will run (for
+    grids of `cells` cells: see navfw.grid.core_choice)."""
+    return _kernel(cells) is not None
 
 
-def _kernel():
+def _kernel(cells: int | None = None):
     """The compiled kernel module (imported, i.e. loaded from cache or compiled, on first use),
-    or None when NAVFW_PURE_PYTHON is set or numba is unavailable."""
+    or None when the reference should run: NAVFW_GRID_CORE=python, numba unavailable, or a grid
+    of `cells` cells too small for loading numba to pay (navfw.grid.core_choice)."""
     global _KERNEL
+    if not core_choice.wants_compiled(cells):
+        return None
     if _KERNEL is None:
         with _KERNEL_LOCK:
             if _KERNEL is None:
-                if os.environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0"):
+                try:
+                    from navfw.grid import kernels
+                    _KERNEL = kernels
+                except ImportError as exc:
+                    import warnings
+                    warnings.warn(f"numba unavailable ({exc}); grid A* runs in pure Python",
+                                  RuntimeWarning, stacklevel=3)
                     _KERNEL = False
-                else:
-                    try:
-                        from navfw.grid import kernels
-                        _KERNEL = kernels
-                    except ImportError as exc:
-                        import warnings
-                        warnings.warn(f"numba unavailable ({exc}); grid A* runs in pure Python",
-                                      RuntimeWarning, stacklevel=3)
-                        _KERNEL = False
     return _KERNEL or None
 
 
@@ -361,7 +362,7 @@ def warm_up(cells: int) -> None:
     time and memory of the pages it never reaches (16 M cells: ~400 MB and ~0.6 s touched for
     a corner-to-corner search that wrote ~80 MB of them).
     """
-    if load_kernel() is not None:
+    if load_kernel(cells):
         ws = _workspace(int(cells))
         if cells <= LARGE_GRID_CELLS:
             # Entries are valid only under the current stamp: the values written do not matter.

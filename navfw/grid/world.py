@@ -169,13 +169,15 @@ class GridWorld(World):
 
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = pose[0], pose[1]
-        if not self.bounds.contains(x, y):
+        planning = self.layers.planning
+        b = planning.bounds
+        if not (b.xmin <= x <= b.xmax and b.ymin <= y <= b.ymax):
             return self._outside()
         if isinstance(footprint, Polygon):
             vertices = footprint.at(x, y, pose.theta)
-            hit = first_polygon_hit(self.layers.planning, vertices)
+            hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
-        grid = self.occupancy(footprint=footprint)
+        grid = planning.inflated(footprint.bounding_radius)   # what occupancy(footprint=...) gives
         ix, iy = grid.clamped_cell_of(x, y)
         if grid.blocked[iy, ix]:
             return self.describe_cell(ix, iy, footprint=footprint)
