@@ -9,7 +9,6 @@ keep working) and warns once, naming the new path.
 from __future__ import annotations
 
 import importlib
-import importlib.abc
 import importlib.machinery
 import sys
 import types
@@ -66,7 +65,9 @@ class MovedModule(types.ModuleType):
         return sorted(names)
 
 
-class _MovedLoader(importlib.abc.Loader):
+class _MovedLoader:
+    """The loader of MOVED names (duck-typed: importing importlib.abc costs 20 ms of start-up)."""
+
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> types.ModuleType:
         targets = MOVED[spec.name]
         warnings.warn(f"{spec.name} moved to {' and '.join(targets)} in navfw 0.3; import it "
@@ -81,7 +82,7 @@ class _MovedLoader(importlib.abc.Loader):
         return None
 
 
-class MovedFinder(importlib.abc.MetaPathFinder):
+class MovedFinder:
     """Finds the old names in MOVED before the path finder (which no longer has their files)."""
 
     def find_spec(self, fullname: str, path: Any = None, target: Any = None

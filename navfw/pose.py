@@ -32,7 +32,7 @@ class Pose(tuple):
 
     def __new__(cls, x: float, y: float, theta: float | None = None) -> "Pose":
         values = (float(x), float(y))
-        if not all(math.isfinite(v) for v in values):
+        if not (math.isfinite(values[0]) and math.isfinite(values[1])):
             raise errors.BadInput(f"a pose needs finite coordinates, got ({x}, {y})")
         if theta is not None:
             theta = float(theta)

@@ -31,9 +31,13 @@ T = TypeVar("T")
 
 def mode() -> str:
     """The NAVFW_GRID_CORE mode in force (auto, compiled or python)."""
-    if os.environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0"):
+    environ = os.environ
+    if environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0"):
         return "python"
-    value = os.environ.get("NAVFW_GRID_CORE", "auto").strip().lower() or "auto"
+    value = environ.get("NAVFW_GRID_CORE")
+    if value is None or value == "auto":
+        return "auto"
+    value = value.strip().lower() or "auto"
     if value not in MODES:
         from navfw.errors import BadInput
 
