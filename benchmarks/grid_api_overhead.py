@@ -1,0 +1,131 @@
+"""Grid planners through the public API (`Planner.plan`, what bench and users call) against their
+core search, side by side on the same queries: the fixed per-plan overhead, and the speed ratios
+users see.
+
+    python benchmarks/grid_api_overhead.py [--queries 60] [--repeat 3] [--maps DIR]
+
+For each MovingAI game map (from /work/shared/movingai when present, else generated mazes),
+`--queries` random start/goal pairs in the largest connected region (8-connected, no corner
+cutting, diagonal sqrt2: JPS's setting). Each query's time is the fastest of `--repeat` calls.
+Prints per planner the median API and core-search time and the per-plan overhead (API - core),
+then JPS and Theta* against A* through the API, with the targets (overhead <= 20 us per plan;
+JPS >= 5x A* and Theta* <= 3x A*'s time on every game map).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+import navfw
+from navfw.grid.search import SQRT2
+
+GAME_MAPS = ("den312d", "den520d", "brc202d", "ht_chantry", "lak303d", "orz900d", "w_woundedcoast")
+PLANNERS = ("astar", "jps", "theta-star")
+OVERHEAD_TARGET_US = 20.0
+
+
+def fastest(fn, repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def queries(world, count: int, rng: np.random.Generator) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    from scipy.ndimage import label
+
+    grid = world.occupancy(None)
+    labels, _ = label(~grid.blocked, structure=np.ones((3, 3)))
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0
+    cells = np.argwhere(labels == sizes.argmax())
+    out = []
+    for _ in range(count):
+        a, b = cells[rng.choice(len(cells), 2, replace=False)]
+        out.append(((int(a[1]), int(a[0])), (int(b[1]), int(b[0]))))
+    return out
+
+
+def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], list[float]]:
+    """(API seconds, core-search seconds) per solved query."""
+    planner = navfw.create("planner", planner_name, diagonal_cost=SQRT2, corner_cutting=False)
+    planner.warm_up(world)
+    grid = world.occupancy(None)
+    api, core = [], []
+    for s, g in qs:
+        ps, pg = grid.center(*s), grid.center(*g)
+        if planner.plan(world, ps, pg).status.value != "solved":
+            continue
+        api.append(fastest(lambda: planner.plan(world, ps, pg), repeat))
+        core.append(fastest(lambda: planner.search(grid, s, g), repeat))
+    return api, core
+
+
+def maps(folder: Path | None) -> dict[str, object]:
+    if folder is not None and folder.is_dir():
+        found = {name: navfw.create("world", "movingai", file=str(folder / f"{name}.map"))
+                 for name in GAME_MAPS if (folder / f"{name}.map").is_file()}
+        if found:
+            return found
+    from tempfile import mkdtemp
+    rng = np.random.default_rng(0)
+    out = {}
+    for size in (256, 512):
+        blocked = rng.random((size, size)) < 0.25
+        blocked[::32, :] = True
+        blocked[:, ::32] = True
+        blocked[::32, 5::16] = False
+        blocked[5::16, ::32] = False
+        path = Path(mkdtemp()) / f"generated-{size}.map"
+        rows = ["".join("@" if b else "." for b in row) for row in blocked]
+        path.write_text(f"type octile\nheight {size}\nwidth {size}\nmap\n" + "\n".join(rows) + "\n")
+        out[path.stem] = navfw.create("world", "movingai", file=str(path))
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--queries", type=int, default=60)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"))
+    args = parser.parse_args()
+    from navfw.grid import core_choice
+
+    core_choice.set_mode("compiled")          # as the bench does
+    rng = np.random.default_rng(1)
+    print(f"{'map':16s} {'planner':10s} {'API ms':>8s} {'core ms':>8s} {'overhead us':>12s}")
+    summary = []
+    for name, world in maps(args.maps).items():
+        qs = queries(world, args.queries, rng)
+        med = {}
+        for planner in PLANNERS:
+            api, core = measure(world, planner, qs, args.repeat)
+            over = [a - c for a, c in zip(api, core)]
+            med[planner] = (statistics.mean(api), statistics.mean(core), statistics.median(over))
+            print(f"{name:16s} {planner:10s} {med[planner][0] * 1e3:8.3f} {med[planner][1] * 1e3:8.3f} "
+                  f"{med[planner][2] * 1e6:12.1f}")
+        summary.append((name, med))
+    print("\nthrough the API (mean time per plan over the solved queries):")
+    print(f"{'map':16s} {'A*/JPS':>8s} {'(core)':>8s} {'Theta*/A*':>10s} {'(core)':>8s} {'max overhead us':>16s}")
+    ok = True
+    for name, med in summary:
+        jps_api = med["astar"][0] / med["jps"][0]
+        jps_core = med["astar"][1] / med["jps"][1]
+        th_api = med["theta-star"][0] / med["astar"][0]
+        th_core = med["theta-star"][1] / med["astar"][1]
+        worst = max(v[2] for v in med.values()) * 1e6
+        ok &= jps_api >= 5.0 and th_api <= 3.0 and worst <= OVERHEAD_TARGET_US
+        print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {worst:16.1f}")
+    print(f"\ntargets: A*/JPS >= 5, Theta*/A* <= 3, overhead <= {OVERHEAD_TARGET_US:g} us: "
+          f"{'met' if ok else 'NOT met'}")
+
+
+if __name__ == "__main__":
+    main()
