@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
@@ -20,9 +20,15 @@ from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
-from navfw.pose import Pose, wrap_angle
+from navfw.pose import Pose
 from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Problem, RobotState,
                          Target, WorldDrawing)
+# The default algorithms and the plan sessions live beside the interfaces (re-exported here,
+# where navfw 0.2 had them).
+from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
+                            interpolate_pose, nice_step, rasterise_collision, same_heading,
+                            sampled_motion_contact, validate_endpoints)
+from navfw.sessions import PathSession, PlanSession
 
 
 class Plugin(ABC):
@@ -233,61 +239,6 @@ class World(Plugin):
         return WorldDrawing(grid=self.occupancy(), landmarks=self.landmarks())
 
 
-def nice_step(x: float) -> float:
-    """The largest 1, 2 or 5 times a power of ten that is <= x (x > 0)."""
-    if not (x > 0 and math.isfinite(x)):
-        return 1.0
-    power = 10.0 ** math.floor(math.log10(x))
-    for m in (5.0, 2.0, 1.0):
-        if m * power <= x * (1 + 1e-9):
-            return m * power
-    return power
-
-
-def interpolate_pose(a: Pose, b: Pose, t: float) -> Pose:
-    """The pose at fraction t of the straight motion a -> b; the heading turns the short way."""
-    ta, tb = a.theta, b.theta
-    if ta is None or tb is None:
-        theta = ta if tb is None else tb
-    else:
-        theta = ta + wrap_angle(tb - ta) * t
-    return Pose(a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, theta)
-
-
-def sampled_motion_contact(world: World, a: Pose, b: Pose, footprint: Footprint) -> Contact | None:
-    """The default motion check: `collision` at evenly spaced poses (see World.motion_contact)."""
-    a, b = Pose.of(a), Pose.of(b)
-    step = float(world.motion_resolution)
-    if footprint.smallest_dimension > 0:
-        step = min(step, footprint.smallest_dimension / 2.0)
-    reach = footprint.bounding_radius
-    turn = 0.0 if a.theta is None or b.theta is None else abs(wrap_angle(b.theta - a.theta))
-    travel = math.dist(a, b) + turn * reach        # how far any point of the footprint moves
-    n = max(1, int(math.ceil(travel / max(step, 1e-9))))
-    for k in range(n + 1):
-        t = k / n
-        hit = world.collision(interpolate_pose(a, b, t), footprint)
-        if hit is not None:
-            return Contact(t, hit)
-    return None
-
-
-def rasterise_collision(world: World, resolution: float, footprint: Footprint) -> OccupancyGrid:
-    """An occupancy grid over the world's bounds: a cell is blocked when `footprint` at its
-    centre collides (or the centre is outside the bounds); no margin is added here."""
-    b = world.bounds
-    nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
-    ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
-    blocked = np.zeros((ny, nx), dtype=bool)
-    for iy in range(ny):
-        y = b.ymin + (iy + 0.5) * resolution
-        for ix in range(nx):
-            x = b.xmin + (ix + 0.5) * resolution
-            blocked[iy, ix] = (x > b.xmax or y > b.ymax
-                               or world.collision(Pose(x, y), footprint) is not None)
-    return OccupancyGrid(blocked, b.xmin, b.ymin, resolution)
-
-
 # ------------------------------------------------------------------------------------- Planner
 
 @dataclass(frozen=True)
@@ -309,7 +260,7 @@ class Planner(Plugin):
         planning failure, the status says what happened. `start`/`goal` are Poses or (x, y)."""
         for which, value, status in (("start", start, PlanStatus.INVALID_START),
                                      ("goal", goal, PlanStatus.INVALID_GOAL)):
-            bad = _bad_endpoint(which, value)
+            bad = bad_endpoint(which, value)
             if bad is not None:
                 return Plan(status, message=bad)
         problem = Problem(world, Pose.of(start), Pose.of(goal), float(radius), int(seed),
@@ -328,7 +279,7 @@ class Planner(Plugin):
         invalid = self.validate(problem)
         if invalid is not None:
             return invalid
-        if math.dist(problem.start, problem.goal) == 0.0 and _same_heading(problem):
+        if math.dist(problem.start, problem.goal) == 0.0 and same_heading(problem):
             # every planner gives the same answer: stay put
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
@@ -354,149 +305,9 @@ class Planner(Plugin):
     def solve(self, problem: Problem) -> Plan:
         """Plan for a problem whose start and goal are known to be valid."""
 
-    def session(self, problem: Problem, initial: Plan) -> "PlanSession":
+    def session(self, problem: Problem, initial: Plan) -> PlanSession:
         """Simultaneous planning and moving: yields waypoints from the robot's actual position."""
         return PathSession(self, problem, initial)
-
-
-#: Headings tried for a pose without one by planners that pick the heading themselves.
-FREE_HEADINGS = 72
-
-
-def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | None:
-    """A Plan with status invalid_start/invalid_goal when an endpoint is unusable, else None.
-
-    A pose without a heading is checked with the footprint's bounding disc, or, with
-    `any_heading` (planners that choose the heading), accepted when the footprint is free at one
-    of FREE_HEADINGS headings."""
-    for which, pose, status in (("start", problem.start, PlanStatus.INVALID_START),
-                                ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
-        sweep = any_heading and pose.theta is None and problem.planar_footprint is not problem.footprint
-        if sweep:
-            hit = problem.world.collision(Pose(pose[0], pose[1], 0.0), problem.footprint)
-            if hit is not None and free_heading_at(problem, pose) is not None:
-                hit = None
-        else:
-            footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
-            hit = problem.world.collision(pose, footprint)
-        if hit is not None:
-            why = ""
-            if sweep:
-                why = (f" at every one of {FREE_HEADINGS} headings (the "
-                       f"{problem.footprint.describe()} footprint)")
-            elif pose.theta is None and problem.planar_footprint is not problem.footprint:
-                why = (f"; with no heading the {problem.footprint.describe()} footprint is checked as its "
-                       f"bounding disc of radius {problem.planar_footprint.radius:.3g} m: give a heading "
-                       f"X,Y,THETA to check it at that heading")
-            return Plan(status, message=f"{which} ({pose[0]:g}, {pose[1]:g}) is {hit}{why}")
-    return None
-
-
-def free_heading_at(problem: Problem, point: Any, prefer: float = 0.0) -> float | None:
-    """The heading nearest `prefer` (of FREE_HEADINGS) at which the footprint placed at `point`
-    is free, or None when it collides at every one."""
-    steps = [(k + 1) // 2 * (1 if k % 2 else -1) for k in range(FREE_HEADINGS)]   # 0, 1, -1, 2, ...
-    for k in steps:
-        theta = prefer + k * 2.0 * math.pi / FREE_HEADINGS
-        pose = Pose(point[0], point[1], theta)
-        if problem.world.collision(pose, problem.footprint) is None:
-            return pose.theta
-    return None
-
-
-def _bad_endpoint(which: str, value: Any) -> str | None:
-    """Why `value` is not a usable start/goal pose, or None."""
-    try:
-        items = tuple(value)
-    except TypeError:
-        return f"{which} {value!r} is not a point"
-    if len(items) not in (2, 3):
-        raise errors.BadInput(f"a point needs two coordinates, got {items}")
-    coords = items[:2] + ((items[2],) if len(items) == 3 and items[2] is not None else ())
-    try:
-        if all(math.isfinite(float(c)) for c in coords):
-            return None
-    except (TypeError, ValueError):
-        pass
-    return f"{which} {items} is not a finite point"
-
-
-def _same_heading(problem: Problem) -> bool:
-    """Whether staying at the start also satisfies the goal's heading."""
-    goal, start = problem.goal.theta, problem.start.theta
-    return goal is None or start is None or abs(wrap_angle(goal - start)) <= 1e-12
-
-
-class PlanSession(ABC):
-    """One interleaved run: asked for the next waypoint each time the robot reaches one."""
-
-    def __init__(self, planner: Planner, problem: Problem, initial: Plan) -> None:
-        self.planner = planner
-        self.problem = problem
-        self.replans = 0
-        self.expanded = initial.stats.expanded
-        #: Every plan made after the initial one (replans), for the result and the plot.
-        self.plans: list[Plan] = []
-
-    @abstractmethod
-    def next_waypoint(self, position: Point) -> Point | None:
-        """The next point to drive to from `position`, or None when the goal has been reached.
-
-        Raises a PlanningFailed subclass when it cannot continue (dead end, no path).
-        """
-
-    def remaining_path(self) -> np.ndarray | None:
-        """The planned path from the waypoint last returned to the goal, (K, 2), when known.
-
-        Path-tracking controllers look ahead along it; None (the default) when the session
-        only knows the next waypoint (e.g. online A*).
-        """
-        return None
-
-
-class PathSession(PlanSession):
-    """Follow a planned path; replan from the robot's position when it has been displaced."""
-
-    def __init__(self, planner: Planner, problem: Problem, initial: Plan,
-                 tolerance: float | None = None) -> None:
-        super().__init__(planner, problem, initial)
-        self.path = initial.path
-        self.index = 1
-        self.tolerance = tolerance if tolerance is not None else problem.world.default_resolution / 2
-
-    def displaced(self, position: Point, expected: Point) -> bool:
-        """Whether the robot is not where the last waypoint was (so the plan is stale)."""
-        return math.dist(tuple(position)[:2], tuple(expected)[:2]) > self.tolerance  # SE(2) rows: x, y
-
-    def next_waypoint(self, position: Point) -> Point | None:
-        if self.index >= len(self.path):
-            return None
-        if self.displaced(position, tuple(self.path[self.index - 1])):
-            self.replan(position)
-            if self.index >= len(self.path):
-                return None
-        waypoint = tuple(float(c) for c in self.path[self.index])
-        self.index += 1
-        return waypoint  # type: ignore[return-value]
-
-    def remaining_path(self) -> np.ndarray | None:
-        if not 0 < self.index <= len(self.path):
-            return None
-        return self.path[self.index - 1:]
-
-    def replan(self, position: Point) -> None:
-        problem = replace(self.problem, start=Pose.of(position),
-                          seed=self.problem.seed + self.replans + 1)
-        plan = self.planner.plan_problem(problem)
-        self.replans += 1
-        self.plans.append(plan)
-        self.expanded += plan.stats.expanded
-        if plan.status is PlanStatus.INVALID_START:
-            # The robot was displaced somewhere unplannable: the run fails, the input was fine.
-            raise errors.NoPathFound(f"cannot replan from the robot's position: {plan.message}")
-        plan.raise_for_status()
-        self.path = plan.path
-        self.index = 1
 
 
 # --------------------------------------------------------------------------------------- Robot

@@ -18,7 +18,7 @@ import numpy as np
 from navfw.errors import PlannerStuck, PlannerTimedOut
 from navfw.grid import OccupancyGrid, anysearch
 from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
-from navfw.interfaces import PlanSession
+from navfw.sessions import PlanSession
 from navfw.types import Plan, PlanStatus, Point, Problem
 from navfw.grid.planner import GridPlanner, endpoint_cells
 

@@ -29,7 +29,7 @@ from navfw.grid import OccupancyGrid
 from navfw.grid import anysearch
 from navfw.grid.dstar import DStarLiteCore, make_core
 from navfw.grid.search import SearchOptions
-from navfw.interfaces import PlanSession
+from navfw.sessions import PlanSession
 from navfw.params import param
 from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
 from navfw.grid.planner import GridPlanner, GridPlannerParams, endpoint_cells, to_plan

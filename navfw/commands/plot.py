@@ -16,15 +16,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("result", metavar="RESULT.json", help="a result.json written by `navfw run`")
     parser.add_argument("--out", metavar="FILE.png",
                         help="where to write the figure (default: RESULT.png next to the result)")
-    from navfw.viz.animation_options import add_arguments as add_animation_arguments
+    from navfw.commands.animation_flags import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
 def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
     from navfw.results import load_result
-    from navfw.viz.animation import options_from_args
-    from navfw.viz.animation_options import check_used
+    from navfw.commands.animation_flags import check_used, options_from_args
     from navfw.viz.plotting import plot_view
     from navfw.viz.view import view_of
 

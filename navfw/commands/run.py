@@ -60,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
                              "with --replay nothing is written unless --out is given)")
     parser.add_argument("--no-save", action="store_true", help="write nothing, print the summary only")
-    from navfw.viz.animation_options import add_arguments as add_animation_arguments
+    from navfw.commands.animation_flags import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
 
@@ -317,11 +317,10 @@ def _write(result: Any, out: Path | None, data: dict[str, Any]) -> list[str]:
 
 def _animation_options(args: argparse.Namespace, animate: str | None):
     """Validate the animation flags before the run (a bad file type should not cost a run)."""
-    from navfw.viz.animation_options import check_used
+    from navfw.commands.animation_flags import check_used, options_from_args
     check_used(args, animate)
     if not animate:
         return None
-    from navfw.viz.animation import options_from_args
     return options_from_args(args, animate)
 
 

@@ -18,7 +18,8 @@ from navfw.grid import OccupancyGrid
 from navfw.grid import search
 from navfw.grid.buffers import LARGE_GRID_CELLS
 from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult
-from navfw.interfaces import PathSession, Planner, PlannerParams, World
+from navfw.interfaces import Planner, PlannerParams, World
+from navfw.sessions import PathSession
 from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
 

@@ -21,7 +21,8 @@ import numpy as np
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.grid.footprint_cells import first_polygon_hit
-from navfw.interfaces import POINT, World, interpolate_pose, sampled_motion_contact
+from navfw.defaults import interpolate_pose, sampled_motion_contact
+from navfw.interfaces import POINT, World
 from navfw.params import param
 from navfw.pose import Pose, wrap_angle
 from navfw.types import Contact, Point, WorldDrawing

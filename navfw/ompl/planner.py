@@ -18,7 +18,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from navfw import errors, terrain_integral
-from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
+from navfw.interfaces import Planner, PlannerParams
+from navfw.sessions import PathSession, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.pose import Pose
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem

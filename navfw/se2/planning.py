@@ -17,7 +17,8 @@ import numpy as np
 
 from navfw import errors
 from navfw.footprint import Disc, Polygon
-from navfw.interfaces import Planner, PlannerParams, free_heading_at, validate_endpoints
+from navfw.defaults import free_heading_at, validate_endpoints
+from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
 from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem

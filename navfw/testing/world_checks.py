@@ -10,7 +10,7 @@ import numpy as np
 
 from navfw import errors
 from navfw.footprint import Disc, Footprint, Polygon
-from navfw.interfaces import interpolate_pose
+from navfw.defaults import interpolate_pose
 from navfw.pose import Pose
 from navfw.testing.runner import Checks, fmt, require
 from navfw.types import Case, Contact, WorldDrawing

@@ -9,7 +9,6 @@ matplotlib is imported only when an animation is made.
 
 from __future__ import annotations
 
-import argparse
 import math
 import shutil
 import subprocess
@@ -49,29 +48,6 @@ class AnimationInfo:
     frames: list[Frame]
     size: tuple[int, int]          # (width, height) in pixels
     to_pixel: Callable[[np.ndarray], np.ndarray]  # world (N, 2) -> pixel (N, 2), row 0 at the top
-
-
-def options_from_args(args: argparse.Namespace, path: str) -> AnimationOptions:
-    """Validated AnimationOptions from the flags, checking the output format first."""
-    check_target(path)
-    for name, low, high in (("animate_stride", 1, 10**9), ("animate_max_frames", 2, 100000),
-                            ("animate_dpi", 10, 600), ("animate_fps", 1, 120),
-                            ("animate_tree_frames", 0, 10000)):
-        value = getattr(args, name, None)
-        if value is not None and not low <= value <= high:
-            flag = "--" + name.replace("_", "-")
-            raise BadInput(f"{flag}: {value} is out of range [{low}, {high}]")
-    d = AnimationOptions()
-
-    def given(name: str, default: int) -> int:
-        value = getattr(args, name, None)
-        return default if value is None else value
-
-    return AnimationOptions(stride=getattr(args, "animate_stride", None),
-                            max_frames=given("animate_max_frames", d.max_frames),
-                            dpi=given("animate_dpi", d.dpi),
-                            fps=given("animate_fps", d.fps),
-                            tree_frames=given("animate_tree_frames", d.tree_frames))
 
 
 def check_target(path: str | Path) -> None:

@@ -71,8 +71,12 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         field = "events"
         jumps = tuple(float(e["t"]) for e in data.get("events") or [] if e.get("kind") == "perturb")
         field = "footprint"
-        footprint = footprint_radius(data)
-        robot_footprint = robot_footprint_of(data) if inputs.get("robot") else None
+        recorded = recorded_footprint(data)          # parsed once for the whole view
+        footprint = (recorded.bounding_radius if recorded is not None
+                     else _schema1_radius(data))
+        robot_footprint = None
+        if inputs.get("robot"):
+            robot_footprint = recorded if recorded is not None else _schema1_footprint(data)
         field = "collision"
         collision = data.get("collision")
         if collision is not None:
@@ -96,22 +100,35 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         snapshots=snapshots, jumps=jumps, robot_footprint=robot_footprint, collision=collision)
 
 
+def recorded_footprint(data: dict[str, Any]) -> Any:
+    """The result's recorded `footprint` text, parsed (None when it records none: schema 1)."""
+    text = data.get("footprint")
+    if not text:
+        return None
+    from navfw.footprint import parse_footprint
+    return parse_footprint(text)
+
+
 def footprint_radius(data: dict[str, Any]) -> float:
     """The recorded footprint's bounding radius (schema 1: the robot's radius parameter)."""
-    text = data.get("footprint")
-    if text:
-        from navfw.footprint import parse_footprint
-        return parse_footprint(text).bounding_radius
-    robot = (data.get("inputs") or {}).get("robot") or {}
-    return float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+    recorded = recorded_footprint(data)
+    return recorded.bounding_radius if recorded is not None else _schema1_radius(data)
 
 
 def robot_footprint_of(data: dict[str, Any]) -> Any:
     """The recorded robot's Footprint (schema 1: from its parameters)."""
-    text = data.get("footprint")
-    if text:
-        from navfw.footprint import parse_footprint
-        return parse_footprint(text)
+    recorded = recorded_footprint(data)
+    return recorded if recorded is not None else _schema1_footprint(data)
+
+
+def _schema1_radius(data: dict[str, Any]) -> float:
+    """A schema-1 result's footprint radius: its robot's `radius` parameter (0 without one)."""
+    robot = (data.get("inputs") or {}).get("robot") or {}
+    return float((robot.get("params") or {}).get("radius", 0.0) or 0.0)
+
+
+def _schema1_footprint(data: dict[str, Any]) -> Any:
+    """A schema-1 result's robot footprint, from its recorded parameters."""
     from navfw.viz.poses import footprint_of_inputs
     return footprint_of_inputs(data.get("inputs") or {})
 

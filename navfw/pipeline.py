@@ -1,0 +1,190 @@
+"""Run configuration and building: what a run is made of (RunConfig) and the plugins built from it.
+
+`build` turns a RunConfig into a Pipeline of validated plugin instances and the resolved query
+(all bad input is reported here, before any planning); navfw.simulation drives it and
+navfw.runner ties the two together.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from navfw import errors, registry
+from navfw.interfaces import Controller, Estimator, Planner, Robot, World
+from navfw.kinds import DEFAULT_PLUGINS, KINDS
+from navfw.pose import Pose
+from navfw.types import Point, Problem
+
+MODES = ("plan", "follow", "interleave")
+
+
+@dataclass(frozen=True)
+class PluginChoice:
+    """A plugin picked by name, with the parameters the user set (defaults fill the rest)."""
+
+    name: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Perturb:
+    """Displace the robot by (dx, dy) right after it reaches its `after`-th waypoint."""
+
+    after: int
+    dx: float
+    dy: float
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that determines a run; with the same config and seed, the same result."""
+
+    world: PluginChoice = PluginChoice(DEFAULT_PLUGINS["world"])
+    planner: PluginChoice = PluginChoice(DEFAULT_PLUGINS["planner"])
+    robot: PluginChoice | None = None
+    controller: PluginChoice | None = None
+    estimator: PluginChoice | None = None
+    case: str | None = None
+    start: Point | None = None
+    goal: Point | None = None
+    mode: str | None = None
+    seed: int = 0
+    perturb: Perturb | None = None
+    waypoint_threshold: float | None = None
+    goal_threshold: float | None = None
+    max_time: float = 20000.0
+    stall_time: float = 120.0
+    #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
+    snapshot_every: float = 5.0
+
+
+@dataclass
+class Pipeline:
+    """The configured plugin instances of one run, and the resolved query."""
+
+    config: RunConfig
+    world: World
+    planner: Planner
+    robot: Robot | None
+    controller: Controller | None
+    estimator: Estimator | None
+    start: Point
+    goal: Point
+    mode: str
+
+    def inputs(self) -> dict[str, Any]:
+        """Every input after defaults, enough to repeat the run."""
+        c = self.config
+        chosen = {kind: getattr(self, kind) for kind in KINDS}
+        d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
+                             for kind, obj in chosen.items()}
+        waypoint_threshold, goal_threshold = thresholds(self)
+        d.update(case=c.case, start=Pose.of(self.start).as_list(), goal=Pose.of(self.goal).as_list(),
+                 mode=self.mode,
+                 seed=c.seed,
+                 perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
+                 waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
+                 max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        return d
+
+
+def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
+    """Create and validate every plugin of a run (all bad input is reported before any work).
+
+    `world` is an already-built instance of `config.world` (the bench reuses one per process,
+    with its cached grids); it is used as it is for explicit start/goal queries."""
+    if config.mode is not None and config.mode not in MODES:
+        raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
+    if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
+        raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
+    world_cls = registry.load("world", config.world.name)
+    world_params = dict(config.world.params)
+    start, goal = config.start, config.goal
+    case_name = config.case
+    if (start is None) != (goal is None):
+        raise errors.BadInput("give both --start and --goal, or neither")
+    if start is None:
+        case_name = case_name or world_cls.default_case
+        if case_name is None:
+            raise errors.BadInput(f"world {config.world.name!r} has no built-in cases; "
+                                  "give --start X,Y and --goal X,Y")
+    elif case_name is not None:
+        raise errors.BadInput("give either --case or --start/--goal, not both")
+    given_world, world = world, None
+    if case_name is not None:
+        cases = world_cls.cases
+        if not cases:   # cases a world reads from its file (a scene's [[case]] tables)
+            world = world_cls(**world_params)
+            cases = getattr(world, "cases", None) or {}
+        if not cases:
+            raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
+                                     f"case {case_name!r}); give --start X,Y and --goal X,Y")
+        if case_name not in cases:
+            raise errors.UnknownCase(
+                f"world {config.world.name!r} has no case {case_name!r}"
+                f"{_suggest(case_name, cases)} (cases: {', '.join(cases)})")
+        case = cases[case_name]
+        start, goal = case.start, case.goal
+        if case.world_params:
+            world_params = {**case.world_params, **world_params}
+            world = None
+    if world is None:
+        world = given_world if given_world is not None and case_name is None else world_cls(**world_params)
+    planner = registry.create("planner", config.planner.name, **config.planner.params)
+    mode = config.mode or ("interleave" if config.controller is not None else "plan")
+    if mode == "plan" and (config.controller is not None or config.estimator is not None):
+        unused = [f"{kind} {c.name!r}" for kind, c in (("controller", config.controller),
+                                                        ("estimator", config.estimator)) if c is not None]
+        raise errors.BadInput(f"mode 'plan' drives no robot, so the {' and '.join(unused)} would be "
+                              "ignored: drop it (and its --set), or use --mode follow or interleave")
+    robot = controller = estimator = None
+    if mode != "plan" or config.robot is not None:
+        rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
+        robot = registry.create("robot", rc.name, **rc.params)
+        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
+            planner.use_robot(robot)
+    if mode != "plan":
+        cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
+        controller = registry.create("controller", cc.name, **cc.params)
+        ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
+        estimator = registry.create("estimator", ec.name, **ec.params)
+    planner = _with_robot_turning_radius(planner, robot, config.planner)
+    config = replace(config, case=case_name)
+    start, goal = Pose.of(start), Pose.of(goal)
+    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+
+
+def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
+    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
+    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
+    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
+        return planner
+    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
+        return planner
+    if getattr(planner.params, "turning_radius", 0.0):
+        return planner
+    rebuilt = registry.create("planner", choice.name,
+                              **{**choice.params, "turning_radius": robot.turning_radius})
+    if hasattr(rebuilt, "use_robot"):   # as build() did for the planner it replaces
+        rebuilt.use_robot(robot)
+    return rebuilt
+
+
+def problem_of(p: Pipeline) -> Problem:
+    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
+    footprint = p.robot.footprint if p.robot is not None else None
+    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
+
+
+def thresholds(p: Pipeline) -> tuple[float, float]:
+    """(waypoint, goal) reach distances: the run's own, else the world's `arrival_threshold`."""
+    auto = float(p.world.arrival_threshold)
+    wp = p.config.waypoint_threshold if p.config.waypoint_threshold is not None else auto
+    goal = p.config.goal_threshold if p.config.goal_threshold is not None else auto
+    return wp, goal
+
+
+def _suggest(word: str, options: Any) -> str:
+    from navfw.params import suggest
+    return suggest(word, list(options))
