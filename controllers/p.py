@@ -5,14 +5,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from navfw.angles import wrap_angle  # noqa: F401  (its 0.2 home was here)
 from navfw.interfaces import Controller
 from navfw.params import param
 from navfw.types import Command, RobotState, Target
-
-
-def wrap_angle(angle: float) -> float:
-    """`angle` wrapped into [-pi, pi) (without this the robot loops on sharp turns)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)

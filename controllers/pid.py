@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from navfw.interfaces import Controller
 from navfw.params import param
 from navfw.types import Command, RobotState, Target
-from navfw.controllers.p import wrap_angle
+from navfw.angles import wrap_angle
 
 
 @dataclass(frozen=True)
@@ -62,16 +62,17 @@ class PidController(Controller):
         w_raw = p.kp_heading * error + p.ki_heading * self._heading_i - p.kd_heading * rate
         w = max(-p.w_max, min(p.w_max, w_raw))
         if w == w_raw or (error > 0.0) != (w_raw > 0.0):
-            self._heading_i = _clamp(self._heading_i + error * dt, p.integral_max)
+            self._heading_i = self._clamp(self._heading_i + error * dt, p.integral_max)
 
         ahead = distance * math.cos(error)
         v_raw = p.kp_distance * ahead + p.ki_distance * self._distance_i
         v = max(-p.v_max, min(p.v_max, v_raw))
         if v == v_raw or (ahead > 0.0) != (v_raw > 0.0):
-            self._distance_i = _clamp(self._distance_i + ahead * dt, p.integral_max)
+            self._distance_i = self._clamp(self._distance_i + ahead * dt, p.integral_max)
         v = max(v, min(p.creep, p.kp_distance * distance))
         return Command(v, w)
 
-
-def _clamp(value: float, bound: float) -> float:
-    return max(-bound, min(bound, value))
+    @staticmethod
+    def _clamp(value: float, bound: float) -> float:
+        """`value` limited to [-bound, bound] (the integrators' anti-windup)."""
+        return max(-bound, min(bound, value))

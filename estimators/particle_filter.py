@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from navfw import errors
+from navfw.angles import wrap_angles
 from navfw.interfaces import Estimator, Robot, World
 from navfw.noise import Noise
 from navfw.params import param
@@ -71,7 +72,7 @@ class ParticleFilter(Estimator):
         self.states: dict[str, np.ndarray] = {
             "x": state.x + spread * self.rng.standard_normal(n),
             "y": state.y + spread * self.rng.standard_normal(n),
-            "theta": _wrap(state.theta + spread * self.rng.standard_normal(n)),
+            "theta": wrap_angles(state.theta + spread * self.rng.standard_normal(n)),
             "v": np.full(n, state.v), "w": np.full(n, state.w),
         }
         for key, value in state.extra.items():
@@ -125,7 +126,7 @@ class ParticleFilter(Estimator):
         seen = np.nonzero(dist <= p.max_range)[0]
         self.measurements += len(seen)
         ranges = dist[seen] + p.range_noise * self.rng.standard_normal(len(seen))
-        bearings = _wrap(np.arctan2(dy[seen], dx[seen]) - true_state.theta
+        bearings = wrap_angles(np.arctan2(dy[seen], dx[seen]) - true_state.theta
                          + p.bearing_noise * self.rng.standard_normal(len(seen)))
         return ranges, bearings, seen
 
@@ -137,7 +138,7 @@ class ParticleFilter(Estimator):
         dx = self.landmarks[seen, 0][None, :] - s["x"][:, None]
         dy = self.landmarks[seen, 1][None, :] - s["y"][:, None]
         r_err = (np.hypot(dx, dy) - ranges[None, :]) / p.range_noise
-        b_err = _wrap(np.arctan2(dy, dx) - s["theta"][:, None] - bearings[None, :]) / p.bearing_noise
+        b_err = wrap_angles(np.arctan2(dy, dx) - s["theta"][:, None] - bearings[None, :]) / p.bearing_noise
         chi2 = np.sum(r_err ** 2 + b_err ** 2, axis=1)
         log_w = np.log(np.maximum(self.weights, 1e-300)) - 0.5 * chi2
         log_w -= log_w.max()
@@ -153,7 +154,7 @@ class ParticleFilter(Estimator):
         rng = self.rng
         pick = rng.integers(0, n, n)
         self.states = {k: v[pick] for k, v in self.states.items()}
-        theta = _wrap(self.states["theta"] + p.bearing_noise * rng.standard_normal(n))
+        theta = wrap_angles(self.states["theta"] + p.bearing_noise * rng.standard_normal(n))
         j = rng.integers(0, len(seen), n)
         r = ranges[j] + p.range_noise * rng.standard_normal(n)
         direction = theta + bearings[j] + p.bearing_noise * rng.standard_normal(n)
@@ -187,7 +188,3 @@ class ParticleFilter(Estimator):
 
     def snapshot(self) -> np.ndarray | None:
         return np.column_stack([self.states["x"], self.states["y"]])
-
-
-def _wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + np.pi) % (2.0 * np.pi) - np.pi

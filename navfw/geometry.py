@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -26,6 +28,15 @@ def segment_point_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray) -> 
     t = np.clip(t, 0.0, 1.0)
     closest = a + t[..., None] * ab
     return np.hypot(*(p - closest).transpose(2, 0, 1))
+
+
+def point_segment_distance(a, b, c) -> float:
+    """Distance from point c to the segment a-b (plain floats: a scalar hot path)."""
+    ax, ay, bx, by, cx, cy = a[0], a[1], b[0], b[1], c[0], c[1]
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy) / length2))
+    return math.hypot(ax + t * dx - cx, ay + t * dy - cy)
 
 
 def first_disc_hit(polyline: np.ndarray, centers: np.ndarray, radii: np.ndarray | float) -> tuple[int, int] | None:

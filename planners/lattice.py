@@ -5,141 +5,21 @@ turning radius (or loaded from a JSON file), searched by the same compiled core 
 from __future__ import annotations
 
 import json
-import math
-import os
-import tempfile
 from dataclasses import dataclass
-from typing import Any, ClassVar
-
-import numpy as np
+from typing import ClassVar
 
 from navfw import errors
 from navfw.params import param
 from navfw.se2.planning import Primitives, SE2GridParams, SE2GridPlanner
-
-#: The 16 lattice headings: directions of these cell vectors (and their mirror images).
-_DIRECTIONS = [(1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1),
-               (-1, 0), (-2, -1), (-1, -1), (-1, -2), (0, -1), (1, -2), (1, -1), (2, -1)]
-HEADINGS = np.array([math.atan2(dy, dx) for dx, dy in _DIRECTIONS])
-#: Fine heading bins mapping continuous headings onto the lattice's (0.5 degree each).
-FINE_BINS = 720
-
-
-@dataclass(frozen=True)
-class PrimitiveSet:
-    """Primitives per lattice heading, lengths in metres (negative = reverse)."""
-
-    turning_radius: float
-    resolution: float
-    headings: tuple[float, ...]
-    rows: tuple[tuple[int, tuple[int, ...], tuple[float, ...]], ...]   # (heading, steer, length)
-
-    def as_json(self) -> dict[str, Any]:
-        return {"format": "navfw-lattice-primitives/1", "turning_radius": self.turning_radius,
-                "resolution": self.resolution, "headings": list(self.headings),
-                "primitives": [{"heading": k, "steer": list(s), "length": list(l)}
-                               for k, s, l in self.rows]}
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
-def generate(turning_radius: float, resolution: float, reverse: bool,
-             turns: int = 2) -> PrimitiveSet:
-    """For every heading: the straight move to the next lattice point along it, and for each
-    heading 1..`turns` bins to either side the shortest Dubins path to a lattice pose at that
-    heading that turns only one way (no S-bends or loops); reverse copies when asked."""
-    from navfw.se2.lattice_gen import best_turn
-    reach = int(math.ceil(2.5 * turning_radius / resolution)) + 2
-    rows: list[tuple[int, tuple[int, ...], tuple[float, ...]]] = []
-    forward: dict[int, list[tuple[tuple[int, ...], tuple[float, ...]]]] = {}
-    for k, (ax, ay) in enumerate(_DIRECTIONS):
-        th = HEADINGS[k]
-        prims = [((0,), (math.hypot(ax, ay) * resolution,))]
-        for dj in [d for t in range(1, turns + 1) for d in (t, -t)]:
-            j = (k + dj) % 16
-            found, steer, lengths = best_turn(th, HEADINGS[j], ax, ay, reach, resolution,
-                                              turning_radius, _wrap(HEADINGS[j] - th))
-            keep = [i for i in range(3) if lengths[i] > 1e-12]
-            best = (0.0, tuple(int(steer[i]) for i in keep),
-                    tuple(float(lengths[i]) for i in keep)) if found else None
-            if best is not None:
-                prims.append(best[1:])
-        forward[k] = prims
-        rows.extend((k, s, l) for s, l in prims)
-    if reverse:
-        # Reversing at heading k traces heading k+8's forward primitive with steering flipped.
-        for k in range(16):
-            for s, l in forward[(k + 8) % 16]:
-                rows.append((k, tuple(-v for v in s), tuple(-v for v in l)))
-    return PrimitiveSet(turning_radius, resolution, tuple(float(h) for h in HEADINGS), tuple(rows))
-
-
-def save(primitives: PrimitiveSet, path: str) -> None:
-    """Write a primitive set as JSON (temp file, then rename)."""
-    folder = os.path.dirname(os.path.abspath(path))
-    with tempfile.NamedTemporaryFile("w", dir=folder, delete=False, suffix=".tmp") as handle:
-        json.dump(primitives.as_json(), handle, indent=1)
-    os.replace(handle.name, path)
-
-
-def load(path: str, turning_radius: float, resolution: float) -> PrimitiveSet:
-    """A primitive set from JSON, checked: its radius no tighter than the robot's, its grid
-    the planner's, steering -1/0/1, every primitive ending on a lattice pose."""
-    from navfw.se2.curves import advance
-    try:
-        with open(path) as handle:
-            data = json.load(handle)
-        r, res = float(data["turning_radius"]), float(data["resolution"])
-        headings = tuple(float(h) for h in data["headings"])
-        rows = tuple((int(p["heading"]), tuple(int(s) for s in p["steer"]),
-                      tuple(float(v) for v in p["length"])) for p in data["primitives"])
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise errors.BadInput(f"lattice primitives file {path!r}: {exc}") from None
-    if headings != tuple(float(h) for h in HEADINGS):
-        raise errors.BadInput(f"lattice primitives file {path!r}: headings are not navfw's 16")
-    if r < turning_radius - 1e-9:
-        raise errors.BadInput(f"lattice primitives file {path!r} turns at {r:g} m, tighter than "
-                              f"the robot's {turning_radius:g} m")
-    if abs(res - resolution) > 1e-12:
-        raise errors.BadInput(f"lattice primitives file {path!r} is for {res:g} m cells, the "
-                              f"planner's grid has {resolution:g} m")
-    for k, steer, lengths in rows:
-        if not 0 <= k < 16 or len(steer) != len(lengths) or not 1 <= len(steer) <= 5 \
-                or any(s not in (-1, 0, 1) for s in steer):
-            raise errors.BadInput(f"lattice primitives file {path!r}: bad primitive "
-                                  f"{k, steer, lengths}")
-        x, y, th = 0.0, 0.0, HEADINGS[k]
-        for s, l in zip(steer, lengths):
-            x, y, th = advance(x, y, th, s, l, r)
-        off = max(abs(x / res - round(x / res)), abs(y / res - round(y / res)))
-        if off > 1e-6 or min(abs(_wrap(th - h)) for h in HEADINGS) > 1e-6:
-            raise errors.BadInput(f"lattice primitives file {path!r}: primitive {k, steer, lengths}"
-                                  " does not end on a lattice pose")
-    return PrimitiveSet(r, res, headings, rows)
-
-
-def to_tables(primitives: PrimitiveSet) -> Primitives:
-    """The core's arrays: rows grouped by start heading, segments padded to 5."""
-    order = sorted(range(len(primitives.rows)), key=lambda i: primitives.rows[i][0])
-    steer = np.zeros((len(order), 5), dtype=np.int64)
-    lengths = np.zeros((len(order), 5))
-    counts = np.zeros(17, dtype=np.int64)
-    for row, i in enumerate(order):
-        k, s, l = primitives.rows[i]
-        steer[row, :len(s)] = s
-        lengths[row, :len(l)] = l
-        counts[k + 1] += 1
-    fine = np.arange(FINE_BINS) * 2 * math.pi / FINE_BINS
-    diff = np.abs((fine[:, None] - HEADINGS[None, :] + math.pi) % (2 * math.pi) - math.pi)
-    return Primitives(np.cumsum(counts), steer, lengths, diff.argmin(axis=1).astype(np.int64), 16)
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+from navfw.se2.lattice import (FINE_BINS, HEADINGS, PrimitiveSet, generate, load,  # noqa: F401
+                               save, to_tables)
 
 
 @dataclass(frozen=True)
 class LatticeParams(SE2GridParams):
     primitives_file: str | None = param(None, "JSON primitive set to load (none = generate for "
-                                        "the turning radius; see navfw.planners.lattice.save)",
+                                        "the turning radius; see navfw.se2.lattice.save)",
                                         type=str)
     turns: int = param(2, "generated primitives turn by 1..turns lattice headings each way",
                        low=1, high=4)

@@ -16,6 +16,8 @@ from navfw import errors
 from navfw.ompl import discovery
 from navfw.ompl.planner import _GOAL_BIAS, _RANGE, _REWIRE, OmplParams, OmplPlanner, _opt
 from navfw.params import param
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+from navfw.ompl.planner import named_planners  # noqa: F401
 
 
 # ------------------------------------------------------------------------- the named planners
@@ -229,6 +231,3 @@ class AnyOmpl(OmplPlanner):
         return self.params.algorithm
 
 
-def named_planners() -> dict[str, type[OmplPlanner]]:
-    """OMPL class name -> the named navfw planner class wrapping it (for tests and docs)."""
-    return {cls.ompl_class: cls for cls in OmplPlanner.__subclasses__() if cls.ompl_class}

@@ -13,24 +13,17 @@ from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.grid.search import SQRT2, SearchOptions, SearchResult, astar
+from navfw.grid.search import SearchOptions, SearchResult, astar, heuristic_is_admissible
 from navfw.params import param
 from navfw.types import Plan, Problem
 from navfw.grid.planner import GridPlanner, GridPlannerParams
+
 
 @dataclass(frozen=True)
 class WeightedAStarParams(GridPlannerParams):
     epsilon: float = param(2.0, "heuristic weight: f = g + epsilon*h; the cost is at most epsilon x "
                            "optimal (1 = plain A*)", low=1.0, high=1e6)
 
-def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:
-    """Whether `heuristic` never overestimates on an 8-connected grid with this diagonal cost
-    (terrain costs are >= 1, so they only make it more so)."""
-    if heuristic in ("auto", "zero", "chebyshev"):
-        return True
-    if heuristic in ("octile", "euclidean"):
-        return diagonal_cost >= SQRT2 - 1e-12
-    return False          # manhattan: a diagonal move costs less than 2
 
 class WeightedAStar(GridPlanner):
     """Weighted A* (f = g + epsilon*h): fewer expansions, cost within epsilon x optimal."""

@@ -57,4 +57,4 @@ def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(tmp_path: Path) -
     assert top == {"navfw"}
     for folder in PLUGIN_FOLDERS:
         assert f"navfw/{folder}/__init__.py" in names
-    assert "navfw/worlds/data/mrclam_ds1_landmarks.csv" in names
+    assert "navfw/maps/data/mrclam_ds1_landmarks.csv" in names

@@ -8,8 +8,8 @@ import pytest
 
 from navfw.grid import anysearch
 from navfw.grid.search import SQRT2, SearchOptions
-from navfw.planners.jps import jump_point_search, jump_point_search_reference
-from navfw.planners.theta_star import theta_star, theta_star_reference
+from navfw.grid.jps import jump_point_search, jump_point_search_reference
+from navfw.grid.theta import theta_star, theta_star_reference
 from tests.test_speed_gridsearch import random_grid
 
 pytestmark = pytest.mark.skipif(anysearch.pure_python(), reason="NAVFW_PURE_PYTHON set")
@@ -76,10 +76,10 @@ def test_workspace_reuse_across_grid_sizes_keeps_results() -> None:
 
 
 def _walk(core_factory, monkeypatch, grid, start, goal, options, sensor_range):
-    from navfw.planners import dstar_lite
+    from navfw.grid import dstar_navigator
 
-    monkeypatch.setattr(dstar_lite, "make_core", core_factory)
-    nav = dstar_lite.Navigator(grid, start, goal, options, sensor_range)
+    monkeypatch.setattr(dstar_navigator, "make_core", core_factory)
+    nav = dstar_navigator.Navigator(grid, start, goal, options, sensor_range)
     cell, moves = start, []
     nav.observe(grid.center(*cell))
     while cell != goal and len(moves) < 4 * grid.nx * grid.ny:
@@ -123,7 +123,7 @@ def test_compiled_dstar_lite_matches_reference(monkeypatch) -> None:
 
 def test_compiled_online_walk_matches_reference() -> None:
     from navfw.grid import OccupancyGrid
-    from navfw.planners.astar_online import online_walk, online_walk_reference
+    from navfw.grid.online import online_walk, online_walk_reference
 
     rng = np.random.default_rng(21)
     statuses = set()

@@ -9,24 +9,14 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import OccupancyGrid, inflate, inflate_square
-from navfw.geometry import first_disc_hit
+from navfw.geometry import first_disc_hit, point_segment_distance
 from navfw.grid.world import GridLayers, GridWorld
 from navfw.interfaces import POINT
 from navfw.params import param
 from navfw.pose import Pose
-from navfw.types import Case
+from navfw.maps.hw0 import CASES
 from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
 from navfw.scene.terrain import cost_layer, load_cost_file, parse_regions
-
-_COARSE = {"cell_size": 1.0, "inflation": 0.0, "arrival_threshold": 0.08}
-_FINE = {"cell_size": 0.1}
-#: The homework's robot starts every case facing -y (its initial heading -pi/2); goal headings
-#: are free (the homework only asks to reach the goal point).
-_START_HEADING = -math.pi / 2
-
-
-def _start(x: float, y: float) -> Pose:
-    return Pose(x, y, _START_HEADING)
 
 
 @dataclass(frozen=True)
@@ -53,14 +43,7 @@ class Hw0World(GridWorld):
     """The homework's landmark map: 15 MR.CLAM landmarks on a grid in [-2, 5] x [-6, 6]."""
 
     Params = Hw0Params
-    cases = {
-        "coarse-a": Case(_start(0.5, -1.5), (0.5, 1.5), _COARSE, "1.0 m grid"),
-        "coarse-b": Case(_start(4.5, 3.5), (4.5, -1.5), _COARSE, "1.0 m grid"),
-        "coarse-c": Case(_start(-0.5, 5.5), (1.5, -3.5), _COARSE, "1.0 m grid"),
-        "fine-a": Case(_start(2.45, -3.55), (0.95, -1.55), _FINE, "0.1 m grid"),
-        "fine-b": Case(_start(4.95, -0.05), (2.45, 0.25), _FINE, "0.1 m grid"),
-        "fine-c": Case(_start(-0.55, 1.45), (1.95, 3.95), _FINE, "0.1 m grid"),
-    }
+    cases = CASES
     default_case = "fine-a"
 
     def __init__(self, **params) -> None:
@@ -115,7 +98,6 @@ class Hw0World(GridWorld):
 
     def _polygon_trajectory_collision_discs(self, points: np.ndarray,
                                             footprint: Polygon) -> tuple[int, str] | None:
-        from navfw.pose import Pose
         from navfw.scene.contact import footprint_gap, polygon_motion_contact
         from navfw.scene.shapes import Circle
 
@@ -133,7 +115,7 @@ class Hw0World(GridWorld):
             a, reach = poses[i - 1], footprint.bounding_radius + r
             best = None
             for k, disc in enumerate(discs):
-                near = _segment_point_distance(a, pose, (disc.cx, disc.cy)) <= reach
+                near = point_segment_distance(a, pose, (disc.cx, disc.cy)) <= reach
                 t = polygon_motion_contact(a, pose, footprint, disc) if near else None
                 if t is not None and (best is None or t < best[0]):
                     best = (t, self.layers.names[k])
@@ -153,12 +135,3 @@ class Hw0World(GridWorld):
             return inflate(raw, inflation / size)
         k = int(round(inflation / size))
         return inflate_square(raw, k)
-
-
-def _segment_point_distance(a, b, c) -> float:
-    """Distance from point c to the segment a-b."""
-    ax, ay, bx, by, cx, cy = a[0], a[1], b[0], b[1], c[0], c[1]
-    dx, dy = bx - ax, by - ay
-    length2 = dx * dx + dy * dy
-    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy) / length2))
-    return math.hypot(ax + t * dx - cx, ay + t * dy - cy)

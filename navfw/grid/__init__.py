@@ -1,10 +1,32 @@
 """Grid maps and grid search: the occupancy grid, the grid-world base, A* and its compiled kernels.
 
-`navfw.grid` itself exports the occupancy-grid types (as in navfw 0.1); the search lives in
+`navfw.grid` itself exports the occupancy-grid types (as in navfw 0.1) and the base classes
+GridPlanner and GridWorld; the search lives in
 `navfw.grid.search` (readable reference) and `navfw.grid.kernels` (numba), the world base in
 `navfw.grid.world`.
 """
 
 from navfw.grid.occupancy import Bounds, OccupancyGrid, inflate, inflate_square
 
-__all__ = ["Bounds", "OccupancyGrid", "inflate", "inflate_square"]
+__all__ = ["Bounds", "OccupancyGrid", "inflate", "inflate_square", "GridPlanner",
+           "GridPlannerParams", "GridWorld", "InflationParams"]
+
+import importlib as _importlib
+from typing import Any as _Any
+
+#: The public base classes (the grid planner and grid world base classes),
+#: loaded on first use so that importing the package stays cheap:
+#: `from navfw.grid import GridPlanner`.
+_BASES = {
+    "GridPlanner": "navfw.grid.planner",
+    "GridPlannerParams": "navfw.grid.planner",
+    "GridWorld": "navfw.grid.world",
+    "InflationParams": "navfw.grid.world",
+}
+
+
+def __getattr__(name: str) -> _Any:
+    module = _BASES.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(_importlib.import_module(module), name)

@@ -1,4 +1,4 @@
-"""The compiled (numba) core of jump point search: navfw.planners.jps.jump_point_search exactly.
+"""The compiled (numba) core of jump point search: navfw.grid.jps.jump_point_search exactly.
 
 Imported only when `jps` runs. Cells are flat indices iy * nx + ix. Per-cell state (see
 navfw.grid.anysearch.Workspace) is valid where `mark` carries the query's stamp (qid: seen,
@@ -33,7 +33,7 @@ def _blk(blocked, nx, ny, x, y):
 
 @numba.njit("void(boolean[::1], int64, int64, int32[::1], int32[::1], int32[::1], int32[::1])", **_JIT)
 def build_tables(blocked, nx, ny, stop_e, stop_w, stop_n, stop_s):
-    """The next-stop tables of navfw.planners.jps.JumpTables (flat, row-major). The grid is
+    """The next-stop tables of navfw.grid.jps.JumpTables (flat, row-major). The grid is
     copied once into a border of blocked cells (ny + 2 rows of nx + 2), so neighbour tests
     need no bounds checks (~1 byte per cell while building)."""
     w = nx + 2

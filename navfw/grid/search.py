@@ -383,3 +383,13 @@ def _workspace(n: int) -> _Workspace:
     if ws is None or ws.n < n:
         ws = _LOCAL.ws = _Workspace(n)
     return ws
+
+
+def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:
+    """Whether `heuristic` never overestimates on an 8-connected grid with this diagonal cost
+    (terrain costs are >= 1, so they only make it more so)."""
+    if heuristic in ("auto", "zero", "chebyshev"):
+        return True
+    if heuristic in ("octile", "euclidean"):
+        return diagonal_cost >= SQRT2 - 1e-12
+    return False          # manhattan: a diagonal move costs less than 2

@@ -1,4 +1,4 @@
-"""The compiled (numba) core of Theta*: navfw.planners.theta_star.theta_star_reference exactly.
+"""The compiled (numba) core of Theta*: navfw.grid.theta.theta_star_reference exactly.
 
 Imported only when `theta-star` runs. Cells are flat indices iy * nx + ix; the workspace is
 navfw.grid.anysearch's (stamped marks, so a query never clears whole-grid arrays). The line

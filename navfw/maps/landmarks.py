@@ -14,7 +14,7 @@ HW0_BOUNDS = (-2.0, 5.0, -6.0, 6.0)
 @functools.lru_cache(maxsize=1)
 def mrclam_landmarks() -> tuple[tuple[int, ...], np.ndarray]:
     """(subject ids, (15, 2) array of x, y) of the 15 landmarks."""
-    text = resources.files("navfw.worlds").joinpath("data/mrclam_ds1_landmarks.csv").read_text()
+    text = resources.files("navfw.maps").joinpath("data/mrclam_ds1_landmarks.csv").read_text()
     rows = [line.split(",") for line in text.splitlines() if line and not line.startswith("#")]
     ids = tuple(int(r[0]) for r in rows)
     xy = np.array([[float(r[1]), float(r[2])] for r in rows])

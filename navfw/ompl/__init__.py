@@ -6,3 +6,23 @@ objective), query (a Problem as SpaceInformation + ProblemDefinition, the stop c
 readout (paths and planner graphs back into navfw values). OMPL itself is imported only inside
 functions, so importing any of these (as `navfw list` does) costs nothing.
 """
+
+import importlib as _importlib
+from typing import Any as _Any
+
+#: The public base classes (the geometric and control OMPL planner base classes),
+#: loaded on first use so that importing the package stays cheap:
+#: `from navfw.ompl import OmplPlanner`.
+_BASES = {
+    "OmplPlanner": "navfw.ompl.planner",
+    "OmplParams": "navfw.ompl.planner",
+    "ControlPlanner": "navfw.ompl.control_planner",
+    "ControlParams": "navfw.ompl.control_planner",
+}
+
+
+def __getattr__(name: str) -> _Any:
+    module = _BASES.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(_importlib.import_module(module), name)

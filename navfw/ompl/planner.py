@@ -454,3 +454,9 @@ class SamplingSession(PathSession):
         points = ([Pose.of(position)] + [Pose(p[0], p[1]) for p in self.path[self.index:]]
                   + [self.problem.goal])
         return all(world.motion_free(a, b, footprint) for a, b in zip(points, points[1:]))
+
+
+def named_planners() -> dict[str, type[OmplPlanner]]:
+    """OMPL class name -> the named navfw planner class wrapping it (for tests and docs; the
+    catalogue navfw.planners.ompl_geometric must be imported for its classes to be listed)."""
+    return {cls.ompl_class: cls for cls in OmplPlanner.__subclasses__() if cls.ompl_class}
