@@ -21,8 +21,8 @@ from navfw.grid import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
 from navfw.pose import Pose, wrap_angle
-from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Problem, RobotState,
-                         Target, WorldDrawing)
+from navfw.types import (Case, Command, Contact, FinishedRun, Plan, PlanStatus, Point, Problem,
+                         RobotState, Target, WorldDrawing)
 
 
 class Plugin(ABC):
@@ -211,6 +211,15 @@ class World(Plugin):
         if key not in cache:
             cache[key] = rasterise_collision(self, res, shape)
         return cache[key]
+
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Distance (m) from `footprint` placed at `pose` to the nearest true obstacle: 0 when
+        it touches or overlaps one, inf when there is none (the bounds are no obstacle).
+        Default: measured exactly against the blocked cells (squares) of `occupancy()` at the
+        default resolution, so within about a cell of the true geometry; worlds with exact
+        obstacles override it (grid worlds measure their raw cells, FCL worlds their shapes)."""
+        from navfw.pathmetrics.clearance import grid_clearance
+        return grid_clearance(self.occupancy(), Pose.of(pose), footprint)
 
     def trajectory_collision(self, points: np.ndarray,
                              footprint: Footprint = POINT) -> tuple[int, str] | None:
@@ -622,10 +631,53 @@ class Estimator(Plugin):
         return None
 
 
+# -------------------------------------------------------------------------------------- Metric
+
+class Metric(Plugin):
+    """A number computed once per finished run from what it recorded (navfw.pathmetrics).
+
+    `compute` gets a FinishedRun and returns a finite float, or None where the metric does not
+    apply (e.g. no path, no drive). Its value appears under the metric's name in result.json,
+    every bench record, the bench report and the OMPL log.
+    """
+
+    kind: ClassVar[str] = "metric"
+    #: The value's unit as reports print it ("m", "1/m", "s", "" for a count or ratio).
+    unit: ClassVar[str] = ""
+    #: Whether the value is a count (the OMPL log declares it INTEGER, not REAL).
+    integer: ClassVar[bool] = False
+    #: What the metric reads: "path" (computed for solved runs only), "drive" (driven runs
+    #: only) or "run" (every run, e.g. planning statistics).
+    needs: ClassVar[str] = "path"
+
+    @abstractmethod
+    def compute(self, run: FinishedRun) -> float | None:
+        """The metric's value for `run`, or None where it does not apply."""
+
+
+# ------------------------------------------------------------------------------------ Smoother
+
+class Smoother(Plugin):
+    """Post-processes a solved plan's path (navfw.smoothing re-checks what it returns).
+
+    `smooth` may call the world's queries through `problem.world` with `problem.footprint`;
+    navfw itself re-checks the answer against the world for the robot's footprint and, on
+    paths with headings planned for a turning radius, against that radius, and keeps the
+    input (saying why) when the answer fails either check.
+    """
+
+    kind: ClassVar[str] = "smoother"
+
+    @abstractmethod
+    def smooth(self, path: np.ndarray, problem: Problem, rng: np.random.Generator) -> np.ndarray:
+        """A path from the same start to the same goal (rows like `path`'s), e.g. shorter or
+        with gentler turns; `rng` is seeded from the run's seed."""
+
+
 compat.adapt_world_class(World)   # the defaults accept 0.1-style arguments too
 
 KINDS: dict[str, type[Plugin]] = {
     "world": World, "planner": Planner, "robot": Robot, "controller": Controller,
-    "estimator": Estimator,
+    "estimator": Estimator, "metric": Metric, "smoother": Smoother,
 }
 

@@ -1,7 +1,11 @@
-"""The five plugin kinds, in the one order every listing uses (no imports: the CLI parser
+"""The plugin kinds, in the one order every listing uses (no imports: the CLI parser
 reads this before anything heavy is loaded)."""
 
-KINDS: tuple[str, ...] = ("world", "planner", "robot", "controller", "estimator")
+#: The kinds a run is built from (one instance of each per run, --set KIND.KEY=VALUE).
+RUN_KINDS: tuple[str, ...] = ("world", "planner", "robot", "controller", "estimator")
+#: Every plugin kind: the run's, the metrics computed on every finished run, and the path
+#: smoothers a run or bench entry may apply after planning.
+KINDS: tuple[str, ...] = RUN_KINDS + ("metric", "smoother")
 
 
 def group(kind: str) -> str:

@@ -83,6 +83,12 @@ class RunResult:
     world_drawing: WorldDrawing | None = field(default=None, repr=False)
     #: The footprint planned and checked for, in its text form (e.g. "disc:0.2").
     footprint: str | None = None
+    #: Every installed metric's value for this run, by name (navfw.pathmetrics.compute).
+    metrics: dict[str, float | None] = field(default_factory=dict)
+    #: The path metrics of the planner's own path when a smoother replaced it, else None.
+    raw_metrics: dict[str, float | None] | None = None
+    #: What the run's smoother did (navfw.smoothing.apply.SmoothingOutcome.as_dict), or None.
+    smoothing: dict[str, Any] | None = None
 
     @property
     def ok(self) -> bool:
@@ -132,6 +138,9 @@ class RunResult:
             "distance_driven": self.distance_driven,
             "wall_time_s": self.wall_time_s,
             "footprint": self.footprint,
+            "metrics": self.metrics,
+            "raw_metrics": self.raw_metrics,
+            "smoothing": self.smoothing,
             "world_drawing": None if self.world_drawing is None else self.world_drawing.as_dict(),
         }
         return d
@@ -159,6 +168,8 @@ class RunResult:
             + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
             f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
+        if self.smoothing is not None:
+            lines.append(f"smoothing     {self.smoothing['smoother']}: {self.smoothing['message']}")
         if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
             lines.append(f"robot         {inp['robot']['name']} (not driven in plan mode"
                          + (f"; footprint {_footprint_text(self.footprint)})" if self.footprint else ")"))
@@ -177,7 +188,21 @@ class RunResult:
                 e = self.estimation_error
                 lines.append(f"estimation    error mean {_num(e['mean'], 4)} m, max {_num(e['max'], 4)} m, "
                              f"final {_num(e['final'], 4)} m ({inp['estimator']['name']})")
+        lines += metric_lines(self.metrics)
         return lines
+
+
+def metric_lines(metrics: dict[str, float | None]) -> list[str]:
+    """'metrics       aol 0.5236, cusps 2, ...': every metric with a value, wrapped at ~96 columns."""
+    items = [f"{name} {_num(value, 4) if not float(value).is_integer() else int(value)}"
+             for name, value in metrics.items() if value is not None]
+    lines: list[str] = []
+    for item in items:
+        if lines and len(lines[-1]) + len(item) + 2 <= 96:
+            lines[-1] += ", " + item
+        else:
+            lines.append(("metrics       " if not lines else "              ") + item)
+    return lines
 
 
 def load_result(path: str | Path) -> dict[str, Any]:

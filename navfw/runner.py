@@ -18,9 +18,8 @@ import numpy as np
 
 from navfw import errors, registry
 from navfw.footprint import Polygon
-from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
-from navfw.kinds import DEFAULT_PLUGINS, KINDS
-from navfw.pose import Pose
+from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, Smoother, World
+from navfw.kinds import DEFAULT_PLUGINS, RUN_KINDS
 from navfw.noise import streams
 from navfw.pose import Pose
 from navfw.results import RunResult, run_status
@@ -70,6 +69,8 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
+    smoother: PluginChoice | None = None
 
 
 @dataclass
@@ -85,11 +86,12 @@ class Pipeline:
     start: Point
     goal: Point
     mode: str
+    smoother: Smoother | None = None
 
     def inputs(self) -> dict[str, Any]:
         """Every input after defaults, enough to repeat the run."""
         c = self.config
-        chosen = {kind: getattr(self, kind) for kind in KINDS}
+        chosen = {kind: getattr(self, kind) for kind in RUN_KINDS}
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
         waypoint_threshold, goal_threshold = thresholds(self)
@@ -99,7 +101,18 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if self.smoother is not None:
+            d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
         return d
+
+    @property
+    def turning_radius(self) -> float:
+        """The turning radius the plan is held to: the planner's `turning_radius` parameter when
+        set, else the robot's (0: no bound)."""
+        planned = float(getattr(self.planner.params, "turning_radius", 0.0) or 0.0)
+        if planned > 0.0:
+            return planned
+        return float(self.robot.turning_radius) if self.robot is not None else 0.0
 
 
 def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
@@ -165,7 +178,20 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     planner = _with_robot_turning_radius(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
-    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    if config.smoother is not None:
+        pipeline.smoother = build_smoother(config.smoother, pipeline.turning_radius)
+    return pipeline
+
+
+def build_smoother(choice: PluginChoice, turning_radius: float) -> Smoother:
+    """The smoother of `choice`, with the run's turning radius where it declares a
+    `turning_radius` parameter left at 0 (= "the robot's"), as planners get it."""
+    params = dict(choice.params)
+    declared = {s.name for s in registry.load("smoother", choice.name).param_specs()}
+    if turning_radius > 0.0 and "turning_radius" in declared and not float(params.get("turning_radius", 0) or 0):
+        params["turning_radius"] = turning_radius
+    return registry.create("smoother", choice.name, **params)
 
 
 def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
@@ -205,9 +231,16 @@ def run_pipeline(p: Pipeline) -> RunResult:
     problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    raw_plan = plan
+    outcome = None
+    if p.smoother is not None:
+        from navfw.smoothing.apply import smooth_plan
+        plan, outcome = smooth_plan(p.smoother, plan, problem, p.turning_radius)
     result = RunResult(inputs=p.inputs(), plan=plan,
                        world_drawing=_call_plugin(p.world, p.world.drawing),
                        footprint=problem.footprint.describe())
+    if outcome is not None:
+        result.smoothing = outcome.as_dict()
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
@@ -218,8 +251,38 @@ def run_pipeline(p: Pipeline) -> RunResult:
             raise
         except Exception as exc:   # a robot, controller, estimator or world bug: name it
             raise errors.PluginCrashed(_crash_text(exc, p.controller)) from exc
+    record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
     result.wall_time_s = time.perf_counter() - wall
     return result
+
+
+def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> "FinishedRun":
+    """What metrics read of a finished run (`plan`: another plan than the result's, e.g. the
+    raw plan a smoother replaced)."""
+    from navfw.types import FinishedRun
+
+    plan = plan or result.plan
+    driven = result.trajectory if p.mode != "plan" and len(result.trajectory) else None
+    return FinishedRun(world=p.world, path=np.asarray(plan.path, dtype=float), plan=plan,
+                       footprint=problem.footprint, plans=[plan, *result.replan_plans],
+                       trajectory=driven, goal=Pose.of(p.goal), turning_radius=p.turning_radius)
+
+
+def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: Plan | None) -> None:
+    """Every installed metric of the run into `result.metrics` (and of the planner's own path
+    into `result.raw_metrics` when a smoother replaced it); tracking_error from them."""
+    from navfw.pathmetrics.compute import compute_metrics
+
+    result.metrics = compute_metrics(finished_run(result, p, problem))
+    if raw_plan is not None:
+        raw = compute_metrics(finished_run(result, p, problem, raw_plan))
+        result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
+    mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
+    result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}
+
+
+#: Metrics of the drive, not of a path (a raw path that was never driven has none).
+_DRIVE_METRICS = ("tracking_error_mean", "tracking_error_max")
 
 
 def thresholds(p: Pipeline) -> tuple[float, float]:
@@ -494,9 +557,6 @@ class Simulation:
         if goal_theta is not None:
             from navfw.bench.kinematics import heading_error
             r.heading_error = heading_error(self.state.theta, goal_theta)
-        from navfw.bench.kinematics import tracking_errors
-        r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
-                                                          if pl.solved])
 
 
 def _target(point: Any, rest: np.ndarray | None, final: bool, goal: Any) -> Target:

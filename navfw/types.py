@@ -293,3 +293,46 @@ class Case:
 
 def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
+
+
+@dataclass
+class FinishedRun:
+    """What a metric reads of one finished run: the evaluated path (the smoothed one when a
+    smoother ran), every plan, the drive, the world and the robot's footprint."""
+
+    world: Any
+    path: np.ndarray
+    plan: "Plan"
+    footprint: Footprint
+    #: The initial plan and every replan (a drive's plans), in order.
+    plans: list["Plan"] = field(default_factory=list)
+    #: The driven trajectory, rows [t, x, y, theta]; None for a plan-only run.
+    trajectory: np.ndarray | None = None
+    goal: Pose | None = None
+    #: The robot's smallest turning radius (0 for robots that turn on the spot or no robot).
+    turning_radius: float = 0.0
+    _memo: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def memo(self, key: str, compute: Any) -> Any:
+        """`compute()` once per run and key (metrics share e.g. the interpolated path)."""
+        if key not in self._memo:
+            self._memo[key] = compute()
+        return self._memo[key]
+
+    @property
+    def solved(self) -> bool:
+        """Whether the run has a path to measure (a solved plan with at least one row)."""
+        return bool(self.plan.solved and len(self.path))
+
+
+@dataclass
+class Smoothed:
+    """A smoother's answer: the path to use, and what happened (`kept`: the input was kept,
+    `message` says why or what changed)."""
+
+    path: np.ndarray
+    kept: bool = False
+    message: str = ""
+    #: Seconds spent smoothing, and of it in world queries (motion and pose checks).
+    time_s: float = 0.0
+    collision_time_s: float = 0.0

@@ -53,6 +53,8 @@ class PlannerSpec:
     label: str
     name: str
     params: dict[str, Any]
+    #: The smoother applied to this entry's plans, {"name": ..., "params": {...}}, or None.
+    smoother: dict[str, Any] | None = None
 
 
 @dataclass(frozen=True)
@@ -273,11 +275,24 @@ def _query(v: _Validator, table: Any, key: str, base: Path) -> QuerySpec:
 
 
 def _planner(v: _Validator, table: Any, key: str) -> PlannerSpec:
-    v.keys(table, key, {"name", "label", "params"})
+    v.keys(table, key, {"name", "label", "params", "smoother"})
     name = v.typed(table.get("name"), f"{key}.name", str, "a planner plugin name")
-    label = v.typed(table.get("label", name), f"{key}.label", str)
     params = v.typed(table.get("params", {}), f"{key}.params", dict, "a table of parameters")
-    return PlannerSpec(label, name, dict(params))
+    smoother = _smoother(v, table["smoother"], f"{key}.smoother") if "smoother" in table else None
+    default_label = name if smoother is None else f"{name}+{smoother['name']}"
+    label = v.typed(table.get("label", default_label), f"{key}.label", str)
+    return PlannerSpec(label, name, dict(params), smoother)
+
+
+def _smoother(v: _Validator, value: Any, key: str) -> dict[str, Any]:
+    """`smoother = "NAME"` or `smoother = {name = "NAME", params = {...}}`."""
+    if isinstance(value, str):
+        return {"name": value, "params": {}}
+    table = v.typed(value, key, dict, 'a smoother name or a table {name = "...", params = {...}}')
+    v.keys(table, key, {"name", "params"})
+    name = v.typed(table.get("name"), f"{key}.name", str, "a smoother plugin name")
+    params = v.typed(table.get("params", {}), f"{key}.params", dict, "a table of parameters")
+    return {"name": name, "params": dict(params)}
 
 
 def _unique(v: _Validator, labels: list[str], key: str, what: str) -> None:

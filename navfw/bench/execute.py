@@ -82,8 +82,10 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         # The same build() as `navfw run` (validation, robot-aware planners), on this process's
         # cached world; the query is the task's explicit start and goal.
         r, c = task["robot"], task["controller"]
+        smoother = p.get("smoother")
         config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                            planner=PluginChoice(p["name"], p["params"]),
+                           smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
                            robot=PluginChoice(r["name"], r["params"]),
                            controller=PluginChoice(c["name"], c["params"]),
                            estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
@@ -96,23 +98,22 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     if pipeline is None:
         problem = Problem(world, start, goal, float(task.get("radius") or 0.0), int(task["seed"]))
         plan = planner.plan_problem(problem)
+        values, raw_values, smoothing, plan = plan_metrics(task, world, problem, plan, planner)
         status = plan.status.value
         message = plan.message
         plans = [plan]
     else:
         result = run_pipeline(pipeline)
         plan = result.plan
+        values, raw_values, smoothing = result.metrics, result.raw_metrics, result.smoothing
         status = plan.status.value if not plan.solved else result.status
         message = result.message or plan.message
         plans = [plan] + list(result.replan_plans)
-        track = metrics.tracking_error(result.trajectory, [pl.path for pl in plans if pl.solved])
         drive = {
             "run_status": result.status,
             "reached": result.status == "reached",
             "distance_driven": result.distance_driven,
             "sim_time": float(result.sim_time),
-            "tracking_error_mean": None if track is None else track[0],
-            "tracking_error_max": None if track is None else track[1],
             "collisions": 1 if result.collision else 0,
             "collision": result.collision,
             "replans": result.replans,
@@ -125,8 +126,8 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     record = RunRecord(
         status=status, solved=bool(solved), message=message,
         time_s=float(stats.time_s), wall_s=wall,
-        path_length=metrics.path_length(path) if solved else None,
-        path_cost=metrics.terrain_path_cost(world, path) if solved else None,
+        path_length=values.get("length", metrics.path_length(path)) if solved else None,
+        path_cost=values.get("cost", metrics.terrain_path_cost(world, path)) if solved else None,
         planner_cost=float(plan.cost) if solved and plan.cost != float("inf") else None,
         smoothness=metrics.smoothness(path) if solved else None,
         clearance=metrics.clearance(world, path) if solved else None,
@@ -136,11 +137,41 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         graph_states=int(stats.graph_states), iterations=int(stats.iterations),
         collision_checks=int(stats.collision_checks), motion_checks=int(stats.motion_checks),
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
-        stopped_by=stopped_by(plan), drive=drive)
+        stopped_by=stopped_by(plan), drive=drive,
+        metrics=values, raw_metrics=raw_values, smoothing=smoothing)
     kinematic_robot = task.get("robot") or task.get("plan_robot")
     if kinematic_robot or start.theta is not None or goal.theta is not None:
         record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))
     return record
+
+
+def plan_metrics(task: dict[str, Any], world: Any, problem: Any, plan: Any, planner: Any) -> tuple:
+    """A plan-mode run's (metrics, raw metrics or None, smoothing or None, plan used): the
+    entry's smoother applied as `navfw run --smoother` applies it, then every metric."""
+    from navfw.pathmetrics.compute import compute_metrics
+    from navfw.runner import PluginChoice, build_smoother
+    from navfw.types import FinishedRun
+
+    robot = task.get("plan_robot")
+    turning = float(getattr(planner.params, "turning_radius", 0.0) or 0.0)
+    if turning <= 0.0 and robot:
+        turning = float(registry.create("robot", robot["name"], **robot["params"]).turning_radius)
+    raw_plan, smoothing = plan, None
+    choice = task["planner"].get("smoother")
+    if choice is not None:
+        from navfw.smoothing.apply import smooth_plan
+        smoother = build_smoother(PluginChoice(choice["name"], choice["params"]), turning)
+        plan, outcome = smooth_plan(smoother, plan, problem, turning)
+        smoothing = outcome.as_dict()
+        del smoothing["raw_path"]
+
+    def measure(which: Any) -> dict[str, Any]:
+        return compute_metrics(FinishedRun(world=world, path=which.path, plan=which,
+                                           footprint=problem.footprint, plans=[which],
+                                           goal=problem.goal, turning_radius=turning))
+    values = measure(plan)
+    raw = measure(raw_plan) if smoothing is not None and smoothing["applied"] else None
+    return values, raw, smoothing, plan
 
 
 def kinematic_fields(robot: dict[str, Any] | None, path: Any, goal: Any) -> dict[str, Any]:

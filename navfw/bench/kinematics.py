@@ -155,7 +155,7 @@ def heading_error(theta: float, goal_theta: float | None) -> float | None:
 def tracking_errors(trajectory: Any, paths: Sequence[Any]) -> dict[str, float] | None:
     """Mean and max distance of the driven positions (trajectory rows [t, x, y, theta]) to the
     nearest point of the planned path(s); None without a trajectory or a path."""
-    from navfw.bench.metrics import tracking_error
+    from navfw.pathmetrics.tracking import tracking_error
 
     traj = np.asarray(trajectory, dtype=float)
     xy_paths = [as_path(path)[:, :2] for path in paths if len(path)]
@@ -194,8 +194,8 @@ def summarize_group(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
     driven = [r for r in kinematic if "run_status" in r]
     out = {
         "turning_radius": _median([r.get("turning_radius") for r in kinematic]),
-        "max_curvature_median": _median([r.get("max_curvature") for r in solved]),
-        "unbounded_curvature": sum(1 for r in solved if r.get("max_curvature") is None),
+        "max_curvature_median": _median([r.get("kinematic_max_curvature") for r in solved]),
+        "unbounded_curvature": sum(1 for r in solved if r.get("kinematic_max_curvature") is None),
         "respects_rate": len(respects) / len(solved) if solved else None,
         "direction_changes_median": _median([r.get("direction_changes") for r in solved]),
         "plan_heading_error_median": _median([r.get("plan_heading_error") for r in solved]),

@@ -17,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from navfw.geometry import path_points
+from navfw.pathmetrics.clearance import point_clearance  # noqa: F401  (its old home)
+from navfw.pathmetrics.tracking import tracking_error  # noqa: F401  (its old home)
 
 
 def path_length(path: np.ndarray) -> float:
@@ -66,47 +68,6 @@ def clearance_min(world: Any, path: np.ndarray) -> float:
     return float(np.min(cl)) if len(cl) else math.inf
 
 
-def point_clearance(grid: Any, x: float, y: float) -> float:
-    """Exact distance from (x, y) to the nearest blocked cell (a square) of `grid`; inf if none."""
-    blocked = grid.blocked
-    if not blocked.any():
-        return math.inf
-    res = grid.resolution
-    ix, iy = grid.cell_of(x, y)
-    ny, nx = blocked.shape
-    r = 1
-    limit = max(nx, ny) + abs(ix) + abs(iy) + 2
-    while r <= limit:
-        d = _window_min(grid, x, y, ix, iy, r)
-        if d is not None:
-            # A blocked cell farther than r rings could still be closer than the best found only
-            # if d > r * res; widen the window once to cover every candidate.
-            need = int(math.ceil(d / res)) + 1
-            if need > r:
-                d2 = _window_min(grid, x, y, ix, iy, need)
-                d = min(d, d2) if d2 is not None else d
-            return d
-        r *= 2
-    return math.inf
-
-
-def _window_min(grid: Any, x: float, y: float, ix: int, iy: int, r: int) -> float | None:
-    ny, nx = grid.blocked.shape
-    x0, x1 = max(ix - r, 0), min(ix + r + 1, nx)
-    y0, y1 = max(iy - r, 0), min(iy + r + 1, ny)
-    if x0 >= x1 or y0 >= y1:
-        return None
-    cells = np.argwhere(grid.blocked[y0:y1, x0:x1])
-    if len(cells) == 0:
-        return None
-    res = grid.resolution
-    cx0 = grid.xmin + (cells[:, 1] + x0) * res
-    cy0 = grid.ymin + (cells[:, 0] + y0) * res
-    dx = np.maximum(np.maximum(cx0 - x, x - (cx0 + res)), 0.0)
-    dy = np.maximum(np.maximum(cy0 - y, y - (cy0 + res)), 0.0)
-    return float(np.min(np.hypot(dx, dy)))
-
-
 def terrain_path_cost(world: Any, path: np.ndarray) -> float:
     """The integral of the world's terrain cost along the polyline (its plain length when the
     world has no terrain): `world.terrain_segment_cost` per segment, exact for grid and FCL
@@ -117,25 +78,3 @@ def terrain_path_cost(world: Any, path: np.ndarray) -> float:
         return path_length(p)
     from navfw.terrain_integral import path_terrain_cost
     return path_terrain_cost(world.terrain_segment_cost, p)
-
-
-def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[float, float] | None:
-    """(mean, max) distance of driven positions to the nearest point of the planned path(s)."""
-    traj = np.asarray(trajectory, dtype=float)
-    segs = [path_points(p) for p in paths if len(p) >= 1]
-    if len(traj) == 0 or not segs:
-        return None
-    pts = traj[:, 1:3] if traj.shape[1] >= 3 else traj
-    best = np.full(len(pts), np.inf)
-    for path in segs:
-        if len(path) == 1:
-            best = np.minimum(best, np.hypot(*(pts - path[0]).T))
-            continue
-        a, b = path[:-1], path[1:]
-        ab = b - a
-        denom = np.maximum(np.sum(ab * ab, axis=1), 1e-300)
-        for k in range(len(a)):
-            t = np.clip(((pts - a[k]) @ ab[k]) / denom[k], 0.0, 1.0)
-            proj = a[k] + t[:, None] * ab[k]
-            best = np.minimum(best, np.hypot(*(pts - proj).T))
-    return float(np.mean(best)), float(np.max(best))

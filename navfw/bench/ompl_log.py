@@ -51,6 +51,24 @@ PROPERTIES: tuple[tuple[str, str, Any], ...] = (
 )
 
 
+def properties() -> tuple[tuple[str, str, Any], ...]:
+    """Every run property of a log: OMPL's own (PROPERTIES), then one per installed metric
+    (its name; INTEGER for counts, REAL otherwise), read from the records' metric fields."""
+    from navfw.pathmetrics.compute import metric_infos
+
+    taken = {name for name, _, _ in PROPERTIES}
+    extra = tuple((m.name, "INTEGER" if m.integer else "REAL", _metric_reader(m.name, m.integer))
+                  for m in metric_infos() if m.name not in taken)
+    return PROPERTIES + extra
+
+
+def _metric_reader(name: str, integer: bool) -> Any:
+    def read(record: dict[str, Any]) -> Any:
+        value = record.get(name)
+        return int(value) if integer and value is not None else value
+    return read
+
+
 def _value(x: Any) -> str:
     if x is None:
         return ""
@@ -94,6 +112,7 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
         gap = (r["path_cost"] / b - 1.0) if r["solved"] and b and r["path_cost"] is not None else None
         planners[r["planner"]].append({**r, "_gap": gap})
     seeds = sorted({r["seed"] for r in records})
+    props = properties()
     lines = [
         f"navfw version {__version__}",
         f"Experiment {one_token(experiment)}",
@@ -122,11 +141,11 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
         lines.append(label)
         lines.append(f"{len(settings)} common properties")
         lines += [f"{k} = {json.dumps(v) if not isinstance(v, str) else v}" for k, v in settings.items()]
-        lines.append(f"{len(PROPERTIES)} properties for each run")
-        lines += [f"{name} {typ}" for name, typ, _ in PROPERTIES]
+        lines.append(f"{len(props)} properties for each run")
+        lines += [f"{name} {typ}" for name, typ, _ in props]
         lines.append(f"{len(runs)} runs")
         for r in runs:
-            lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in PROPERTIES))
+            lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in props))
         lines.append(".")
     return "\n".join(lines) + "\n"
 

@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 #: Record fields that measure the machine rather than the run (excluded when comparing).
-VOLATILE = ("time_s", "wall_s", "memory_mb")
+VOLATILE = ("time_s", "wall_s", "memory_mb", "collision_time_s", "smoothing_time_s")
 
 
 @dataclass
@@ -49,18 +49,28 @@ class RunRecord:
     #: navfw.bench.kinematics.path_metrics). turning_radius None means a plain point-robot run:
     #: its dict form has none of these keys, which is how the report tells kinematic groups apart.
     turning_radius: float | None = None
-    max_curvature: float | None = None          # 1/m; None for no path or an unbounded one
+    #: navfw's step curvature (navfw.bench.kinematics; 1/m; None for no path or an unbounded
+    #: one: a polyline's corner), what respects_turning_radius is judged on. Bench-MR's
+    #: max_curvature is a metric (navfw.metrics).
+    kinematic_max_curvature: float | None = None
     respects_turning_radius: bool | None = None
     direction_changes: int | None = None
     se2_path: bool | None = None                # the path carries headings [x, y, theta]
     plan_heading_error: float | None = None     # rad, plan's last heading vs the goal's
+    #: Every installed metric's value, by name (navfw.pathmetrics.compute): flattened into the
+    #: dict form, one key per metric.
+    metrics: dict[str, float | None] = field(default_factory=dict)
+    #: The path metrics of the planner's own path when a smoother replaced it (key "raw").
+    raw_metrics: dict[str, float | None] | None = None
+    #: The entry's smoother and what it did: {"smoother", "applied", "message", "time_s", ...}.
+    smoothing: dict[str, Any] | None = None
 
     def set_kinematics(self, turning_radius: float, max_curvature: float | None,
                        respects_turning_radius: bool | None, direction_changes: int | None,
                        se2_path: bool | None, plan_heading_error: float | None) -> None:
         """Mark this a kinematic run and record its kinematic path metrics."""
         self.turning_radius = float(turning_radius)
-        self.max_curvature = max_curvature
+        self.kinematic_max_curvature = max_curvature
         self.respects_turning_radius = respects_turning_radius
         self.direction_changes = direction_changes
         self.se2_path = se2_path
@@ -76,6 +86,9 @@ class RunRecord:
         """The runs.jsonl form: flat, without the None-valued optional fields."""
         d = asdict(self)
         drive = d.pop("drive")
+        metrics = d.pop("metrics")
+        raw = d.pop("raw_metrics")
+        smoothing = d.pop("smoothing")
         for key in ("stopped_by", "culprit"):
             if d[key] is None:
                 del d[key]
@@ -84,11 +97,24 @@ class RunRecord:
                 del d[key]
         if drive:
             d.update(drive)
+        if smoothing is not None:
+            d["smoother"] = smoothing["smoother"]
+            d["smoothed"] = bool(smoothing["applied"])
+            d["smoothing_message"] = smoothing["message"]
+            d["smoothing_time_s"] = smoothing["time_s"]
+        if raw is not None:
+            d["raw"] = raw
+        for name, value in metrics.items():
+            if name in d:
+                from navfw.errors import PluginLoadError
+                raise PluginLoadError(f"metric {name!r} has the name of a bench record field; "
+                                      "rename its entry point")
+            d[name] = value
         return d
 
 
 #: The RunRecord fields only kinematic runs carry in their dict form.
-KINEMATIC_FIELDS = ("turning_radius", "max_curvature", "respects_turning_radius",
+KINEMATIC_FIELDS = ("turning_radius", "kinematic_max_curvature", "respects_turning_radius",
                     "direction_changes", "se2_path", "plan_heading_error")
 
 

@@ -75,6 +75,10 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             kinematic = kinematics.summarize_group(runs)
             if kinematic is not None:
                 groups[-1]["kinematics"] = kinematic
+            groups[-1]["metrics"] = metric_medians(runs)
+            smoothing = smoothing_summary(runs)
+            if smoothing is not None:
+                groups[-1]["smoothing"] = smoothing
     queries = []
     for (w, q), runs in by_query.items():
         costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
@@ -98,6 +102,73 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                         "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
+
+
+def metric_names(records: list[dict[str, Any]]) -> list[str]:
+    """The installed metrics that the records carry (the report's metric columns)."""
+    from navfw.pathmetrics.compute import metric_names as installed
+
+    return [name for name in installed() if any(name in r for r in records)]
+
+
+def metric_medians(runs: list[dict[str, Any]]) -> dict[str, float | None]:
+    """Each metric's median over the runs that have a value for it (solved runs for path
+    metrics, driven runs for drive metrics)."""
+    out: dict[str, float | None] = {}
+    for name in metric_names(runs):
+        values = [float(r[name]) for r in runs if r.get(name) is not None]
+        out[name] = float(np.median(values)) if values else None
+    return out
+
+
+def smoothing_summary(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """For a planner + smoother entry: how many solved paths the smoother replaced, and the
+    median raw and smoothed length; None for an entry without a smoother."""
+    smoothed = [r for r in runs if r.get("smoother")]
+    if not smoothed:
+        return None
+    solved = [r for r in smoothed if r["solved"]]
+    applied = [r for r in solved if r.get("smoothed")]
+    raw = [r["raw"]["length"] if r.get("raw") else r.get("length") for r in solved]
+    return {"smoother": smoothed[0]["smoother"], "solved": len(solved), "applied": len(applied),
+            "kept": len(solved) - len(applied),
+            "raw_length_median": _median(raw), "length_median": _median([r.get("length") for r in solved])}
+
+
+def _median(values: list[Any]) -> float | None:
+    values = [float(v) for v in values if v is not None]
+    return float(np.median(values)) if values else None
+
+
+def format_metrics(summary: dict[str, Any]) -> list[str]:
+    """The metrics table: one row per (world, planner), one column per metric (medians)."""
+    names: list[str] = []
+    for g in summary["groups"]:
+        for name, value in g.get("metrics", {}).items():
+            if name not in names and value is not None:
+                names.append(name)
+    if not names:
+        return []
+    gw = max([5] + [len(g["world"]) for g in summary["groups"]])
+    gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
+    widths = [max(8, len(n)) for n in names]
+    head = f"{'world':<{gw}} {'planner':<{gp}} " + " ".join(f"{n:>{w}}" for n, w in zip(names, widths))
+    out = ["", "metrics: medians (path metrics over solved runs, drive metrics over driven runs; "
+           "docs/metrics.md defines each)", head, "-" * len(head)]
+    for g in summary["groups"]:
+        values = g.get("metrics", {})
+        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} "
+                   + " ".join(f"{_fmt(values.get(n), digits=4):>{w}}" for n, w in zip(names, widths)))
+    smoothed = [g for g in summary["groups"] if g.get("smoothing")]
+    if smoothed:
+        out += ["", "smoothing: solved paths the smoother replaced (the rest failed its re-check and "
+                "kept the planner's path), median length before -> after"]
+        for g in smoothed:
+            sm = g["smoothing"]
+            out.append(f"  {g['world']}/{g['planner']}: {sm['smoother']} replaced {sm['applied']} of "
+                       f"{sm['solved']}, length {_fmt(sm['raw_length_median'])} -> "
+                       f"{_fmt(sm['length_median'])} m")
+    return out
 
 
 def was_killed(record: dict[str, Any]) -> bool:
@@ -159,6 +230,7 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
                "metrics, result transfer)")
     out += kinematics.format_groups(summary["groups"])
+    out += format_metrics(summary)
     planners = summary["planners"]
     shown = summary["queries"][:max_queries]
     qw = max([5] + [len(q["query"]) for q in shown])

@@ -47,7 +47,10 @@ def expand(exp: Experiment) -> Plan:
         # up), so OMPL's seed still takes effect in every forked run.
         cls(**values)
         values = with_turning_radius(values, declared, exp.robot)
-        planners.append({"label": spec.label, "name": spec.name, "params": values})
+        entry = {"label": spec.label, "name": spec.name, "params": values}
+        if spec.smoother is not None:
+            entry["smoother"] = checked_smoother(spec.smoother, spec.label)
+        planners.append(entry)
     for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
         if choice is not None:
             plugin = registry.load(kind, choice["name"])
@@ -104,6 +107,13 @@ def expand(exp: Experiment) -> Plan:
                                   "memory_mb": exp.budget.memory_mb}
                 tasks.append(task)
     return Plan(tasks, per_world)
+
+
+def checked_smoother(choice: dict[str, Any], label: str) -> dict[str, Any]:
+    """A [[planners]] entry's smoother with its parameters validated (defaults filled in)."""
+    cls = registry.load("smoother", choice["name"])
+    values = as_dict(build(cls.Params, dict(choice["params"]), owner=f"planners {label!r}: {cls.label()}"))
+    return {"name": choice["name"], "params": values}
 
 
 def with_turning_radius(values: dict[str, Any], declared: set[str],

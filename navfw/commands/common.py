@@ -6,7 +6,10 @@ import math
 from pathlib import Path
 
 from navfw.errors import BadInput
-from navfw.kinds import KINDS as SET_KINDS
+from navfw.kinds import RUN_KINDS
+
+#: The kinds `--set KIND.KEY=VALUE` configures (one plugin of each per run).
+SET_KINDS: tuple[str, ...] = RUN_KINDS + ("smoother",)
 
 
 def parse_point(text: str, what: str) -> tuple[float, float]:

@@ -16,7 +16,7 @@ from typing import Any
 from navfw.commands.common import parse_perturb, parse_pose, parse_positive, parse_sets, prepare_out
 
 #: Flags that define a run (so they cannot be combined with --replay).
-RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "case", "start", "goal",
+RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "smoother", "case", "start", "goal",
              "mode", "seed", "sets", "perturb", "waypoint_threshold", "goal_threshold", "max_time")
 from navfw.kinds import DEFAULT_PLUGINS as DEFAULT_PLUGIN
 DEFAULT_OUT = "navfw-out"
@@ -35,6 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", help=f"robot plugin (default: {DEFAULT_PLUGIN['robot']} when driving)")
     parser.add_argument("--controller", help="controller plugin; giving one makes the robot drive")
     parser.add_argument("--estimator", help=f"estimator plugin (default: {DEFAULT_PLUGIN['estimator']})")
+    parser.add_argument("--smoother", help="smooth the plan before the drive with this smoother "
+                        "plugin (shortcut, bspline, ompl-simplify; --set smoother.KEY=V)")
     parser.add_argument("--case", help="a query built into the world (hw0: coarse-a..c, fine-a..c)")
     parser.add_argument("--start", metavar="X,Y[,THETA]", help="start pose, heading THETA in radians "
                         "(omitted: the robot's own); with --goal, instead of --case")
@@ -82,6 +84,8 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         params.update(sets[kind])
         if name is None and not params and not required:
             return None
+        if name is None and kind not in DEFAULT_PLUGIN:
+            raise BadInput(f"--set {kind}.KEY=VALUE needs --{kind} NAME (e.g. --{kind} shortcut)")
         return PluginChoice(name or DEFAULT_PLUGIN[kind], params)
 
     if args.start is not None or args.goal is not None:
@@ -102,6 +106,7 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         robot=choice("robot", False),
         controller=controller,
         estimator=choice("estimator", False),
+        smoother=choice("smoother", False),
         case=case, start=start, goal=goal,
         mode=args.mode if args.mode is not None else scenario.get("mode"),
         seed=args.seed if args.seed is not None else scenario.get("seed", 0),

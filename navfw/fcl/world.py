@@ -121,6 +121,11 @@ class FclWorld(World):
             return Contact(float(t_out), "the bounds")
         return None
 
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Exact distance from the placed footprint to the nearest true shape (no clearance margin)."""
+        from navfw.pathmetrics.clearance import shape_clearance
+        return shape_clearance(self.obstacles, Pose.of(pose), footprint)
+
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         if isinstance(footprint, Polygon):
             return self._polygon_trajectory(np.asarray(points, dtype=float), footprint)

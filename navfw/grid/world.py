@@ -214,6 +214,11 @@ class GridWorld(World):
         t, ix, iy = hit
         return Contact(t, self.describe_cell(ix, iy, footprint=footprint))
 
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Exact distance from the placed footprint to the nearest raw (uninflated) blocked cell."""
+        from navfw.pathmetrics.clearance import grid_clearance
+        return grid_clearance(self.layers.raw, Pose.of(pose), footprint)
+
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         points = np.asarray(points, dtype=float)
         if isinstance(footprint, Polygon):
