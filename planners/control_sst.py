@@ -66,8 +66,15 @@ class ControlSST(ControlPlanner):
         def propagate(state: RobotState, command: Any) -> RobotState:
             return step(state, command, noise)
 
+        spent = [0.0]                   # seconds in world queries (PlanStats.collision_time_s)
+        clock = time.perf_counter
+
         def collides(x: float, y: float, theta: float) -> Any:
-            return collision(Pose(x, y, theta), footprint)
+            t = clock()
+            try:
+                return collision(Pose(x, y, theta), footprint)
+            finally:
+                spent[0] += clock() - t
 
         rng = np.random.default_rng(int(problem.seed))
         goal = (float(problem.goal[0]), float(problem.goal[1]), problem.goal.theta)
@@ -81,6 +88,7 @@ class ControlSST(ControlPlanner):
                                        f"{exc}") from exc
         plan = self._sst_plan(found, robot, start, limits, problem)
         plan.stats.time_s = time.perf_counter() - started
+        plan.stats.collision_time_s = spent[0]
         plan.stats.extra["seed"] = int(problem.seed)
         return plan
 

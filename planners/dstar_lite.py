@@ -90,16 +90,16 @@ class DStarLite(GridPlanner):
 
     def solve(self, problem: Problem) -> Plan:
         """The walk as a Plan: the driven cells, their cost, and the replanning statistics."""
-        grid = self.grid_for(problem)
-        cells = endpoint_cells(grid, problem)
-        if isinstance(cells, Plan):
-            return cells
         self.warm_up(problem.world)
         started = time.perf_counter()
+        grid, cells, queried = self.grid_and_cells(problem)
+        if isinstance(cells, Plan):
+            return cells
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)
         nav = result.nav
         plan.stats.time_s = time.perf_counter() - started
+        plan.stats.collision_time_s = queried
         plan.stats.iterations = len(nav.replan_expansions)
         plan.stats.extra.update(nav.stats())
         if plan.solved:

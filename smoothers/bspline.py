@@ -35,7 +35,7 @@ class BSpline(Smoother):
         checker = PathChecker(problem, rows.shape[1])
         for _ in range(self.params.steps):
             if 2 * len(rows) - 1 <= self.params.max_rows:
-                rows = subdivide(rows)
+                rows = subdivide(rows, checker)
             moved = 0.0
             for i in range(1, len(rows) - 1):
                 target = blend(rows[i], blend(rows[i - 1], rows[i + 1], 0.5), 0.5)
@@ -57,9 +57,14 @@ def blend(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
     return out
 
 
-def subdivide(rows: np.ndarray) -> np.ndarray:
-    """The rows with the midpoint of every segment inserted (OMPL's PathGeometric::subdivide)."""
-    mids = np.array([blend(rows[i], rows[i + 1], 0.5) for i in range(len(rows) - 1)])
-    out = np.empty((2 * len(rows) - 1, rows.shape[1]))
-    out[0::2], out[1::2] = rows, mids
-    return out
+def subdivide(rows: np.ndarray, checker: PathChecker) -> np.ndarray:
+    """The rows with the midpoint of every segment inserted (OMPL's PathGeometric::subdivide),
+    except a midpoint the world calls blocked (a grid path's diagonal step through the corner
+    of two blocked cells: free as a motion, its midpoint on the blocked corner)."""
+    out = [rows[0]]
+    for a, b in zip(rows[:-1], rows[1:]):
+        mid = blend(a, b, 0.5)
+        if checker.pose_hit(mid) is None:
+            out.append(mid)
+        out.append(b)
+    return np.asarray(out)

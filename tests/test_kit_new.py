@@ -14,7 +14,7 @@ from navfw.commands.new import class_name, files_package
 from navfw.testing import check_plugin
 from tests.cli_helpers import navfw
 
-KINDS = ("planner", "robot", "controller", "estimator", "world")
+KINDS = ("planner", "robot", "controller", "estimator", "world", "metric", "smoother")
 
 
 def generate(tmp_path, kind: str, name: str):

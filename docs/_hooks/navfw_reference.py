@@ -30,6 +30,7 @@ OPTIONAL_PAGES = {
     "kinematic.md": ("Using navfw", "Oriented runs and comparisons"),
     "reliability.md": ("Using navfw", "Reliability: limits, kills, exit codes"),
     "speed.md": ("Benchmarking", "Speed of the grid planners"),
+    "metrics.md": ("Benchmarking", "Metrics and smoothing"),
     "api/testing.md": ("API reference", "Conformance kit (navfw.testing)"),
 }
 

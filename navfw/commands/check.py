@@ -10,7 +10,7 @@ import argparse
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("kind", help="world, planner, robot, controller or estimator")
+    parser.add_argument("kind", help="world, planner, robot, controller, estimator, metric or smoother")
     parser.add_argument("name", help="the plugin's registered name")
     parser.add_argument("--set", dest="sets", action="append", metavar="NAME=VALUE", default=[],
                         help="a parameter of the checked plugin (repeatable), e.g. file=map.map")

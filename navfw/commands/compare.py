@@ -38,6 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--iterations", type=int, default=2000, metavar="N",
                         help="iteration budget of the sampling planners that support one, e.g. "
                              "rrtstar, for reproducible runs (default 2000; 0 = the time limit only)")
+    parser.add_argument("--smoothers", metavar="A,B,...",
+                        help="also run every planner with each of these smoothers (labels "
+                             "PLANNER+SMOOTHER beside the raw planner), e.g. shortcut,bspline")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: compare-WORLD)")
     parser.add_argument("--resume", action="store_true", help="continue a comparison in DIR")
     parser.add_argument("--kinematic", action="store_true",
@@ -91,6 +94,7 @@ def main(args: argparse.Namespace) -> int:
         entry, budget = _planner_entry(name, args.time, args.iterations)
         entries.append(entry)
         budgets.append(f"{name}: {budget}")
+    entries = with_smoothers(entries, args.smoothers)
     data = {
         "name": f"compare-{args.world}",
         "seeds": args.seeds,
@@ -162,6 +166,7 @@ def _kinematic(args: argparse.Namespace) -> int:
         budgets.append(f"{label}: {budget}")
     if not entries:
         raise BadInput("none of the kinematic planners is installed (" + ", ".join(skipped) + ")")
+    entries = with_smoothers(entries, args.smoothers)
     scenes = [s.strip() for s in args.scenes.split(",") if s.strip()] if args.scenes else None
     data = {
         "name": f"compare-kinematic-{robot}",
@@ -181,6 +186,22 @@ def _kinematic(args: argparse.Namespace) -> int:
           + (f" driven by {args.drive}" if args.drive else "") + "; budgets: " + "; ".join(budgets),
           flush=True)
     return execute(exp, args, args.out or f"compare-kinematic-{robot}")
+
+
+def with_smoothers(entries: list[dict], smoothers: str | None) -> list[dict]:
+    """The entries, each followed by a copy per smoother of `smoothers` ("a,b"), labelled
+    PLANNER+SMOOTHER: planner + smoother pairs beside the raw planner in every table."""
+    from navfw import registry
+
+    names = [n.strip() for n in (smoothers or "").split(",") if n.strip()]
+    for name in names:
+        registry.load("smoother", name)             # an unknown name: one line, exit 2
+    out = []
+    for entry in entries:
+        out.append(entry)
+        label = entry.get("label", entry["name"])
+        out += [{**entry, "label": f"{label}+{name}", "smoother": name} for name in names]
+    return out
 
 
 def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, str]:

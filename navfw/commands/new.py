@@ -12,10 +12,12 @@ from pathlib import Path
 
 #: Entry-point names: lower-case words of letters and digits joined by single hyphens.
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
+#: Metric names are also record keys and OMPL-log columns: underscores allowed (max_curvature).
+METRIC_NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*([-_][a-z0-9]+)*$")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("kind", help="world, planner, robot, controller or estimator")
+    parser.add_argument("kind", help="world, planner, robot, controller, estimator, metric or smoother")
     parser.add_argument("name", help="the plugin's name, e.g. my-planner (lower case, digits, '-')")
     parser.add_argument("--dir", help="where to write it (default: ./navfw-NAME; must not exist "
                         "or be empty)")
@@ -42,7 +44,7 @@ def check_name(kind: str, name: str) -> str:
     from navfw import registry
     from navfw.errors import BadInput
 
-    if not NAME_PATTERN.match(name):
+    if not (METRIC_NAME_PATTERN if kind == "metric" else NAME_PATTERN).match(name):
         raise BadInput(f"plugin name {name!r}: use lower-case letters, digits and single hyphens, "
                        "starting with a letter (e.g. my-planner)")
     if name in registry.entry_points(kind):
@@ -66,7 +68,7 @@ def files_package(name: str) -> str:
 
 def class_name(kind: str, name: str) -> str:
     """'my-planner' -> 'MyPlanner'; 'demo' -> 'DemoPlanner'."""
-    words = "".join(w.title() for w in name.split("-"))
+    words = "".join(w.title() for w in re.split("[-_]", name))
     return words if words.lower().endswith(kind) else words + kind.title()
 
 

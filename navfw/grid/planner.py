@@ -10,7 +10,7 @@ import math
 import time
 from abc import abstractmethod
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -95,15 +95,29 @@ class GridPlanner(Planner):
                              deadline=time.perf_counter() + p.time_limit)
 
     def solve(self, problem: Problem) -> Plan:
-        grid = self.grid_for(problem)
-        cells = endpoint_cells(grid, problem)
+        started = time.perf_counter()
+        grid, cells, queried = self.grid_and_cells(problem)
         if isinstance(cells, Plan):
             return cells
-        started = time.perf_counter()
         result = self.search(grid, cells[0], cells[1])
         plan = to_plan(result, grid)
         plan.stats.time_s = time.perf_counter() - started
+        plan.stats.collision_time_s = queried
         return plan
+
+    def grid_and_cells(self, problem: Problem) -> tuple[OccupancyGrid, Any, float]:
+        """(grid, endpoint cells or an invalid_start/invalid_goal Plan, seconds): the world
+        queries of a grid plan, timed (PlanStats.collision_time_s): the world's occupancy grid
+        for the footprint (built on first use, cached after) and the endpoint cells. The search
+        itself reads the grid's array, no world query."""
+        started = time.perf_counter()
+        grid = self.grid_for(problem)
+        cells = endpoint_cells(grid, problem)
+        seconds = time.perf_counter() - started
+        if isinstance(cells, Plan):
+            cells.stats.collision_time_s = seconds
+            cells.stats.time_s = seconds
+        return grid, cells, seconds
 
     @abstractmethod
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:

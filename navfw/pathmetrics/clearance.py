@@ -114,10 +114,49 @@ def _window_min(grid: Any, x: float, y: float, ix: int, iy: int, r: int) -> floa
 
 
 
+#: Boundary cells of recently measured grids: id -> (grid, lower corners (B, 2)); the grid is
+#: kept so its id stays its own.
+_BOUNDARY: dict[int, tuple[Any, np.ndarray]] = {}
+
+
+def boundary_corners(grid: Any) -> np.ndarray:
+    """Lower corners of the blocked cells with a free 8-neighbour (the only cells that can be
+    nearest to a free point), cached per grid."""
+    found = _BOUNDARY.get(id(grid))
+    if found is not None and found[0] is grid:
+        return found[1]
+    blocked = grid.blocked
+    padded = np.pad(blocked, 1, constant_values=True)
+    ny, nx = blocked.shape
+    surrounded = np.ones_like(blocked)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            surrounded &= padded[1 + dy:1 + dy + ny, 1 + dx:1 + dx + nx]
+    cells = np.argwhere(blocked & ~surrounded)
+    corners = np.column_stack((grid.xmin + cells[:, 1] * grid.resolution,
+                               grid.ymin + cells[:, 0] * grid.resolution))
+    if len(_BOUNDARY) >= 8:
+        _BOUNDARY.pop(next(iter(_BOUNDARY)))
+    _BOUNDARY[id(grid)] = (grid, corners)
+    return corners
+
+
+def grid_point_clearance(grid: Any, x: float, y: float) -> float:
+    """Exact distance from (x, y) to the nearest blocked cell of `grid` (0 inside one; inf if none)."""
+    ix, iy = grid.cell_of(x, y)
+    if 0 <= ix < grid.nx and 0 <= iy < grid.ny and grid.blocked[iy, ix]:
+        return 0.0
+    corners = boundary_corners(grid)
+    if len(corners) == 0:
+        return math.inf
+    d = np.maximum(np.maximum(corners - (x, y), (x, y) - (corners + grid.resolution)), 0.0)
+    return float(np.sqrt(np.min(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
+
+
 def grid_clearance(grid: Any, pose: Pose, footprint: Footprint) -> float:
     """Distance from the footprint at `pose` to the nearest blocked cell of `grid` (see module)."""
     x, y = float(pose[0]), float(pose[1])
-    centre = point_clearance(grid, x, y)
+    centre = grid_point_clearance(grid, x, y)
     vertices = placed_vertices(pose, footprint)
     if vertices is None:
         return max(0.0, centre - footprint.radius) if math.isfinite(centre) else math.inf

@@ -324,7 +324,9 @@ class SE2GridPlanner(Planner):
         reverse = self.space() == "reeds-shepp"
         prims = self.primitives(radius, res, reverse)
         fine = len(prims.key_of_fine)
+        queried = time.perf_counter()
         model = self.collision_model(problem, res, fine)
+        queries = time.perf_counter() - queried     # world queries: masks, then the endpoints
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
         robot_heading = getattr(getattr(self.robot, "params", None), "heading", None)
@@ -339,16 +341,19 @@ class SE2GridPlanner(Planner):
         goal = np.array([problem.goal[0], problem.goal[1]])
         free_heading = goal_theta is None
         goal_headings = self.goal_headings(goal_theta)
+        queried = time.perf_counter()
         ends = self.endpoints(problem, model, start, goal, goal_headings, free_heading, radius,
                               res, reverse)
+        queries += time.perf_counter() - queried
         if isinstance(ends, Plan):
+            ends.stats.collision_time_s = queries
             return ends
         hol = self.holonomic(problem, res, (goal[0], goal[1]))
         space = kernel.SPACE_REEDS_SHEPP if reverse else kernel.SPACE_DUBINS
         goal_pose = np.array([goal[0], goal[1], goal_headings[0]])
         out = self.run_search(model, prims, ends, goal_pose, free_heading, radius, space, hol)
         status, chain, shot_steer, shot_len, expanded, nx_, ny_, nt_, nprim, ng, target, closed = out
-        stats = PlanStats(expanded=int(expanded), graph_states=len(nx_))
+        stats = PlanStats(expanded=int(expanded), graph_states=len(nx_), collision_time_s=queries)
         # Expanded nodes as such (the plot's "expanded (N)" is the run's count), the poses only
         # generated as the search's other vertices.
         drawing = PlanDrawing(expanded=np.column_stack((nx_[closed], ny_[closed])),

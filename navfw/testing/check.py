@@ -6,6 +6,7 @@ from typing import Any, Mapping
 
 from navfw.interfaces import KINDS
 from navfw.testing.common import check_class, check_constructor, check_round_trip
+from navfw.testing.metric_checks import check_metric, check_smoother
 from navfw.testing.motion import check_controller, check_estimator, check_robot
 from navfw.testing.options import options_for
 from navfw.testing.planners import check_planner
@@ -14,7 +15,8 @@ from navfw.testing.runner import Checks
 from navfw.testing.world_checks import check_cases, check_world
 
 _KIND_CHECKS = {"planner": check_planner, "robot": check_robot, "controller": check_controller,
-                "estimator": check_estimator, "world": check_world}
+                "estimator": check_estimator, "world": check_world, "metric": check_metric,
+                "smoother": check_smoother}
 
 
 def kind_of(cls: type) -> str:

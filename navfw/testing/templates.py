@@ -348,8 +348,78 @@ class $cls(Estimator):
         return self.estimate.copy()
 '''
 
+METRIC = '''\
+"""$summary"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from navfw import Metric
+from navfw.params import param
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    threshold: float = param(1.0, "a segment longer than this (m) counts", low=0.0)
+
+
+class $cls(Metric):
+    """$summary"""
+
+    Params = ${cls}Params
+    integer = True          # a count: the OMPL log declares it INTEGER
+    needs = "path"          # computed for solved runs only ("drive": driven runs, "run": every run)
+
+    def compute(self, run):
+        points = np.asarray(run.path, dtype=float)[:, :2]
+        lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 else np.empty(0)
+        return float(np.count_nonzero(lengths > self.params.threshold))
+'''
+
+SMOOTHER = '''\
+"""$summary"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from navfw import Pose, Smoother
+from navfw.params import param
+
+
+@dataclass(frozen=True)
+class ${cls}Params:
+    passes: int = param(3, "how many times to sweep the path", low=1)
+
+
+class $cls(Smoother):
+    """$summary"""
+
+    Params = ${cls}Params
+
+    def smooth(self, path, problem, rng):
+        rows = [np.asarray(row, dtype=float) for row in path]
+        world, footprint = problem.world, problem.planar_footprint
+        if len(rows[0]) == 3:           # rows with headings: keep them (navfw re-checks curvature)
+            return np.asarray(rows)
+        for _ in range(self.params.passes):
+            i = 1
+            while i < len(rows) - 1:
+                # drop row i where its neighbours see each other (navfw re-checks the result)
+                if world.motion_contact(Pose(*rows[i - 1]), Pose(*rows[i + 1]), footprint) is None:
+                    del rows[i]
+                else:
+                    i += 1
+        return np.asarray(rows)
+'''
+
 PLUGINS = {"planner": PLANNER, "world": WORLD, "robot": ROBOT, "controller": CONTROLLER,
-           "estimator": ESTIMATOR}
+           "estimator": ESTIMATOR, "metric": METRIC, "smoother": SMOOTHER}
 
 SUMMARIES = {
     "planner": "A best-first grid search with a greediness weight (1 = A*).",
@@ -357,9 +427,13 @@ SUMMARIES = {
     "robot": "A unicycle with a speed limit and no noise.",
     "controller": "Go to the target: turn towards it, drive at a cruise speed.",
     "estimator": "Dead reckoning corrected by a noisy position fix.",
+    "metric": "How many of the path's segments are longer than a threshold.",
+    "smoother": "Drop every waypoint whose neighbours see each other (greedy vertex removal).",
 }
 
 #: The README's "try it" line per kind (the other plugins are navfw's defaults).
 TRY = {"planner": "navfw run --planner $name", "world": "navfw run --world $name",
        "robot": "navfw run --robot $name --controller p",
-       "controller": "navfw run --controller $name", "estimator": "navfw run --estimator $name --controller p"}
+       "controller": "navfw run --controller $name", "estimator": "navfw run --estimator $name --controller p",
+       "metric": "navfw run --planner rrt   # result.json's metrics.$name",
+       "smoother": "navfw run --planner rrt --smoother $name"}
