@@ -17,7 +17,7 @@ from navfw.params import suggest
 #: Every key a scenario file may hold, with what it is (shown in errors and docs/running.md).
 SCENARIO_KEYS = {
     "world": "plugin", "planner": "plugin", "robot": "plugin", "controller": "plugin",
-    "estimator": "plugin", "case": "string", "start": "pose", "goal": "pose",
+    "estimator": "plugin", "smoother": "plugin", "case": "string", "start": "pose", "goal": "pose",
     "mode": "string", "seed": "integer", "perturb": "perturb", "waypoint_threshold": "positive",
     "goal_threshold": "positive", "max_time": "positive", "stall_time": "positive",
     "out": "path", "animate": "path",
@@ -169,7 +169,7 @@ def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
         return RunConfig(
             world=choice("world"), planner=choice("planner"), robot=choice("robot"),
             controller=choice("controller"), estimator=choice("estimator"),
-            case=case, start=None if case else start, goal=None if case else goal,
+            smoother=choice("smoother"), case=case, start=None if case else start, goal=None if case else goal,
             mode=inputs["mode"], seed=int(inputs["seed"]),
             perturb=None if perturb is None else Perturb(int(perturb[0]), float(perturb[1]), float(perturb[2])),
             waypoint_threshold=inputs.get("waypoint_threshold"),

@@ -281,8 +281,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
-             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None,
+             raw_path: np.ndarray | None = None, smoother: str = "") -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
+
+    A `raw_path` (the planner's path a smoother replaced) is drawn thin and dashed beneath.
 
     With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
     along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
@@ -290,7 +293,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing), dpi=PLOT_DPI)
     draw_world(ax, world_drawing, footprint=footprint)
-    draw_plan(ax, plan, grid=world_drawing.grid)
+    draw_plan(ax, plan, grid=world_drawing.grid,
+              **({"label": f"planned path, smoothed ({smoother})"} if raw_path is not None else {}))
+    if raw_path is not None and len(raw_path):
+        ax.plot(raw_path[:, 0], raw_path[:, 1], "--", color="0.35", linewidth=1.0, zorder=4,
+                label="planner's path before smoothing")
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
@@ -386,7 +393,8 @@ def plot_view(view: Any, out: str | Path) -> Path:
     plot_run(view.world, plan, view.start, view.goal, trajectory=traj, replans=view.replans,
              title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
              estimates=view.estimates, snapshots=view.snapshots,
-             robot_footprint=view.robot_footprint, collision=view.collision)
+             robot_footprint=view.robot_footprint, collision=view.collision,
+             raw_path=view.raw_path, smoother=view.smoother)
     return Path(out)
 
 

@@ -42,6 +42,9 @@ class RunView:
     jumps: tuple[float, ...] = ()   # times of perturbations (the drawn trajectory breaks there)
     robot_footprint: Any = None     # the driven robot's Footprint (drawn along plan and drive)
     collision: dict[str, float] | None = None   # {"x", "y", "t"} where a collision run ended
+    #: The planner's own path when a smoother replaced it (drawn thin and dashed), else None.
+    raw_path: np.ndarray | None = None
+    smoother: str = ""
 
 
 
@@ -73,6 +76,10 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         field = "footprint"
         footprint = footprint_radius(data)
         robot_footprint = robot_footprint_of(data) if inputs.get("robot") else None
+        field = "smoothing"
+        smoothing = data.get("smoothing")
+        raw_path = (np.asarray(smoothing["raw_path"], dtype=float)[:, :2].reshape(-1, 2)
+                    if smoothing and smoothing.get("applied") else None)
         field = "collision"
         collision = data.get("collision")
         if collision is not None:
@@ -93,7 +100,8 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=footprint, title=title_of(inputs, data.get("status", "")), bounds=bounds,
         expanded=plan.drawing.expanded, plan=plan, replans=replans, estimates=estimates,
-        snapshots=snapshots, jumps=jumps, robot_footprint=robot_footprint, collision=collision)
+        snapshots=snapshots, jumps=jumps, robot_footprint=robot_footprint, collision=collision,
+        raw_path=raw_path, smoother=(smoothing or {}).get("smoother", ""))
 
 
 def footprint_radius(data: dict[str, Any]) -> float:
