@@ -9,22 +9,8 @@ from typing import ClassVar
 import numpy as np
 
 from navfw.interfaces import Metric
-from navfw.pathmetrics import benchmr
-from navfw.pose import Pose
-from navfw.types import FinishedRun, Problem
-
-
-def clearances(run: FinishedRun) -> np.ndarray:
-    """World.clearance at every interpolated row: the footprint at the row's heading, or, for a
-    path without headings, the footprint's bounding disc (what such paths are planned for)."""
-    def measure() -> np.ndarray:
-        rows = benchmr.interpolated(run.path)
-        if rows.shape[1] == 3:
-            fp = run.footprint
-            return np.array([run.world.clearance(Pose(r[0], r[1], r[2]), fp) for r in rows])
-        fp = Problem(run.world, Pose(0.0, 0.0), Pose(0.0, 0.0), footprint=run.footprint).planar_footprint
-        return np.array([run.world.clearance(Pose(r[0], r[1]), fp) for r in rows])
-    return run.memo("clearances", measure)
+from navfw.pathmetrics.shared import clearances
+from navfw.types import FinishedRun
 
 
 class MeanClearance(Metric):

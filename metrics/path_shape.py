@@ -7,17 +7,11 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-import numpy as np
-
 from navfw.interfaces import Metric
 from navfw.params import param
 from navfw.pathmetrics import benchmr
+from navfw.pathmetrics.shared import benchmr_points as points
 from navfw.types import FinishedRun
-
-
-def points(run: FinishedRun) -> np.ndarray:
-    """The run's path interpolated as Bench-MR does, (x, y) only (shared by the metrics)."""
-    return run.memo("benchmr_points", lambda: benchmr.interpolated(run.path)[:, :2])
 
 
 class Length(Metric):

@@ -7,6 +7,7 @@ from typing import ClassVar
 
 from navfw.geometry import path_points
 from navfw.interfaces import Metric
+from navfw.pathmetrics.shared import tracking
 from navfw.types import FinishedRun
 
 
@@ -32,14 +33,6 @@ class CollisionTime(Metric):
 
     def compute(self, run: FinishedRun) -> float | None:
         return float(sum(plan.stats.collision_time_s for plan in (run.plans or [run.plan])))
-
-
-def tracking(run: FinishedRun) -> tuple[float, float] | None:
-    """(mean, max) distance of the driven positions to the solved plans' paths."""
-    from navfw.pathmetrics.tracking import tracking_error
-
-    return run.memo("tracking", lambda: tracking_error(
-        run.trajectory, [plan.path for plan in (run.plans or [run.plan]) if plan.solved]))
 
 
 class TrackingErrorMean(Metric):

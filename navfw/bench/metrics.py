@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from navfw.geometry import path_points
-from navfw.pathmetrics.clearance import point_clearance  # noqa: F401  (its old home)
+from navfw.clearance import point_clearance  # noqa: F401  (its old home)
 from navfw.pathmetrics.tracking import tracking_error  # noqa: F401  (its old home)
 
 

@@ -123,7 +123,7 @@ class FclWorld(World):
 
     def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
         """Exact distance from the placed footprint to the nearest true shape (no clearance margin)."""
-        from navfw.pathmetrics.clearance import shape_clearance
+        from navfw.scene.clearance import shape_clearance
         return shape_clearance(self.obstacles, Pose.of(pose), footprint)
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:

@@ -1,4 +1,4 @@
-"""Footprint-to-obstacle distances: the exact queries behind World.clearance.
+"""Footprint-to-obstacle distances on grids: the exact queries behind World.clearance.
 
 `grid_clearance` measures a placed footprint against the blocked cells of an occupancy grid
 (each cell a closed square), `shape_clearance` against exact obstacle shapes. Both return 0
@@ -174,22 +174,3 @@ def grid_clearance(grid: Any, pose: Pose, footprint: Footprint) -> float:
         return math.inf
     lo = np.column_stack((grid.xmin + (cells[:, 1] + ix0) * res, grid.ymin + (cells[:, 0] + iy0) * res))
     return float(polygon_box_distance(vertices, lo, lo + res).min())
-
-
-def shape_clearance(shapes: Iterable[Any], pose: Pose, footprint: Footprint) -> float:
-    """Distance from the footprint at `pose` to the nearest of exact obstacle `shapes` (scene
-    Circles and convex Polygons; see module)."""
-    from navfw.scene.contact import footprint_gap
-
-    vertices = placed_vertices(pose, footprint)
-    best = math.inf
-    centre = np.array([[float(pose[0]), float(pose[1])]])
-    for shape in shapes:
-        if vertices is None:
-            gap = float(shape.signed_distance(centre)[0]) - footprint.radius
-        else:
-            gap = footprint_gap(vertices, shape)
-        best = min(best, gap)
-        if best <= 0.0:
-            return 0.0
-    return best
