@@ -30,7 +30,7 @@ class Layer:
 LAYERS: tuple[Layer, ...] = (
     Layer("base", "values and helpers with no navfw dependencies beyond this layer",
           ("navfw", "navfw.layers", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
-           "navfw.angles", "navfw.geometry", "navfw.pose", "navfw.noise", "navfw.params",
+           "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise", "navfw.params",
            "navfw.footprint", "navfw.kinds", "navfw.occupancy")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
           ("navfw.types", "navfw.terrain_integral")),
@@ -42,7 +42,7 @@ LAYERS: tuple[Layer, ...] = (
           "run measures",
           ("navfw.grid", "navfw.gridworld", "navfw.se2", "navfw.scene", "navfw.maps",
            "navfw.motion", "navfw.tracking", "navfw.fcl", "navfw.ompl", "navfw.control",
-           "navfw.measures")),
+           "navfw.measures", "navfw.pathmetrics", "navfw.smoothing")),
     Layer("plugins", "the registered plugin classes and their parameters (entry points)",
           tuple(group(kind) for kind in KINDS)),
     Layer("run", "one run: configuration and building, the simulation loop, results, replays, "

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from navfw import errors, registry
-from navfw.interfaces import Controller, Estimator, Planner, Robot, World
-from navfw.kinds import DEFAULT_PLUGINS, KINDS
+from navfw.interfaces import Controller, Estimator, Planner, Robot, Smoother, World
+from navfw.kinds import DEFAULT_PLUGINS, RUN_KINDS
 from navfw.pose import Pose
 from navfw.types import Point, Problem
 
@@ -57,6 +57,8 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
+    smoother: PluginChoice | None = None
 
 
 @dataclass
@@ -72,11 +74,12 @@ class Pipeline:
     start: Point
     goal: Point
     mode: str
+    smoother: Smoother | None = None
 
     def inputs(self) -> dict[str, Any]:
         """Every input after defaults, enough to repeat the run."""
         c = self.config
-        chosen = {kind: getattr(self, kind) for kind in KINDS}
+        chosen = {kind: getattr(self, kind) for kind in RUN_KINDS}
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
         waypoint_threshold, goal_threshold = thresholds(self)
@@ -86,7 +89,18 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if self.smoother is not None:
+            d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
         return d
+
+    @property
+    def turning_radius(self) -> float:
+        """The turning radius the plan is held to: the planner's `turning_radius` parameter when
+        set, else the robot's (0: no bound)."""
+        planned = float(getattr(self.planner.params, "turning_radius", 0.0) or 0.0)
+        if planned > 0.0:
+            return planned
+        return float(self.robot.turning_radius) if self.robot is not None else 0.0
 
 
 def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
@@ -152,7 +166,20 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     planner = _with_robot_turning_radius(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
-    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    if config.smoother is not None:
+        pipeline.smoother = build_smoother(config.smoother, pipeline.turning_radius)
+    return pipeline
+
+
+def build_smoother(choice: PluginChoice, turning_radius: float) -> Smoother:
+    """The smoother of `choice`, with the run's turning radius where it declares a
+    `turning_radius` parameter left at 0 (= "the robot's"), as planners get it."""
+    params = dict(choice.params)
+    declared = {s.name for s in registry.load("smoother", choice.name).param_specs()}
+    if turning_radius > 0.0 and "turning_radius" in declared and not float(params.get("turning_radius", 0) or 0):
+        params["turning_radius"] = turning_radius
+    return registry.create("smoother", choice.name, **params)
 
 
 def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:

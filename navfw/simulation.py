@@ -286,9 +286,6 @@ class Simulation:
         if goal_theta is not None:
             from navfw.bench.kinematics import heading_error
             r.heading_error = heading_error(self.state.theta, goal_theta)
-        from navfw.bench.kinematics import tracking_errors
-        r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
-                                                          if pl.solved])
 
 
 def _target(point: Any, rest: np.ndarray | None, final: bool, goal: Any) -> Target:
