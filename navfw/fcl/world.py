@@ -30,6 +30,7 @@ from navfw.types import Contact, Point, WorldDrawing
 from navfw.fcl.index import FclIndex
 from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
 from navfw.fcl.raster import GRID_RULES, rasterise, terrain_layer
+from navfw.scene.outline import drawn_once
 from navfw.scene.scenefile import Scene
 from navfw.scene.shapes import Shape
 
@@ -230,12 +231,10 @@ class FclWorld(World):
 
     def drawing(self) -> WorldDrawing:
         """True shapes (with the clearance band), plus a light grid carrying bounds and terrain."""
-        shapes = []
-        for shape in self.obstacles:
-            entry = shape.drawing()
-            if self.params.clearance > 0:
+        shapes = drawn_once(self.obstacles)      # a non-convex obstacle's outline, not its pieces
+        if self.params.clearance > 0:
+            for entry in shapes:
                 entry["clearance"] = float(self.params.clearance)
-            shapes.append(entry)
         res = self.default_resolution
         b = self.bounds
         nx = max(1, int(math.ceil(b.width / res - 1e-9)))
