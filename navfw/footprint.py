@@ -2,8 +2,9 @@
 
 Worlds receive the footprint with every collision and motion query; a polygon is placed at a
 pose by rotating it by the pose's heading (a free heading counts as 0 for the shape).
-The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x) or
-`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area).
+The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x),
+`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area) or
+`svg:FILE.svg[@SCALE]` (one convex shape drawn in an SVG, see `svg_footprint`).
 """
 
 from __future__ import annotations
@@ -156,10 +157,60 @@ def parse_footprint(text: str) -> Footprint:
             if any(len(p) != 2 for p in pts):
                 raise ValueError("each vertex is x,y")
             return Polygon(tuple(pts))  # type: ignore[arg-type]
+        if sep and kind == "svg":
+            path, at, scale = spec.strip().rpartition("@") if "@" in spec else (spec.strip(), "", "1")
+            return svg_footprint(path, float(scale))
     except ValueError as exc:
-        raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW or "
-                              "polygon:x1,y1;x2,y2;x3,y3") from None
-    raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW or polygon:x1,y1;x2,y2;...")
+        raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW, "
+                              "polygon:x1,y1;x2,y2;x3,y3 or svg:FILE.svg[@SCALE]") from None
+    raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW, polygon:x1,y1;x2,y2;... "
+                          "or svg:FILE.svg[@SCALE]")
+
+
+def svg_footprint(path: str, scale: float = 1.0) -> Footprint:
+    """The one filled shape of an SVG drawing as a footprint, `scale` metres per user unit.
+
+    The robot's reference point is the centre of the circle or ellipse with id "reference"
+    (never part of the shape), else the page's (viewBox's) centre; the robot's x (forward)
+    is the drawing's rightward x, its y (left) the drawing's upward direction. A circle centred
+    on the reference point is a disc; any other shape must be one convex polygon (worlds check
+    convex footprints only).
+    """
+    from navfw.scene.shapes import Circle
+    from navfw.scene.svgfile import load_drawing
+
+    if not math.isfinite(scale) or scale <= 0:
+        raise errors.BadInput(f"footprint svg:{path}@{scale:g}: the scale (metres per user unit) "
+                              "must be positive")
+    what = "footprint svg file"
+    drawing = load_drawing(path, scale, what=what)
+    where = f"{what} {path!r}"
+    if len(drawing.rings) != 1:
+        found = ", ".join(name for name, _ in drawing.rings) or "none"
+        raise errors.BadInput(f"{where}: a footprint is one filled shape, found {len(drawing.rings)} "
+                              f"({found}); unfilled shapes (fill:none) and a circle with id "
+                              "'reference' may be added")
+    if drawing.reference is not None:
+        ref = drawing.reference
+    else:
+        b = drawing.page
+        ref = np.array([(b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2])
+    shapes = drawing.shapes
+    if len(shapes) == 1 and isinstance(shapes[0], Circle):
+        c = shapes[0]
+        if math.hypot(c.cx - ref[0], c.cy - ref[1]) <= 1e-9 * max(1.0, c.radius):
+            return Disc(c.radius)
+        from navfw.scene.svgpath import ellipse_points
+        pts = ellipse_points(c.cx, c.cy, c.radius, c.radius, 0.0, 0.0, 2 * math.pi,
+                             min(0.001, c.radius / 100))[:-1]
+        return Polygon(tuple((x - ref[0], y - ref[1]) for x, y in pts))
+    if len(shapes) != 1 or getattr(shapes[0], "outline", None) is not None:
+        raise errors.BadInput(f"{where}: the shape is not convex (its outline has a reflex corner "
+                              "or a hole); non-convex footprints are not supported: draw a convex "
+                              "outline (e.g. its convex hull)")
+    # Rounded to 1e-12 m, so that a drawing in round numbers gives round vertices.
+    return Polygon(tuple((round(float(x - ref[0]), 12), round(float(y - ref[1]), 12))
+                         for x, y in shapes[0].points))
 
 
 def _signed_area(pts: Sequence[tuple[float, float]]) -> float:

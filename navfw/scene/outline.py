@@ -53,12 +53,18 @@ def outline_shapes(outer: Sequence[Sequence[float]], holes: Sequence[Sequence[Se
     outer_ring = clean_ring(outer_ring, tol)
     hole_rings = [clean_ring(_ring(h, f"hole {k + 1}"), tol) for k, h in enumerate(holes)]
     rings = [outer_ring, *hole_rings]
-    for k, ring in enumerate(rings):
-        if len(ring) < 3 or abs(signed_area(ring)) <= 1e-12 * scale * scale:
-            what = "the outline" if k == 0 else f"hole {k}"
-            raise ValueError(f"{what} has no area (fewer than 3 distinct points, or all on a line)")
+
+    def no_area(k: int) -> ValueError:
+        what = "the outline" if k == 0 else f"hole {k}"
+        return ValueError(f"{what} has no area (fewer than 3 distinct points, or all on a line)")
+
+    if any(len(ring) < 3 for ring in rings):
+        raise no_area(next(k for k, ring in enumerate(rings) if len(ring) < 3))
     try:
         check_rings(rings)
+        for k, ring in enumerate(rings):
+            if abs(signed_area(ring)) <= 1e-12 * scale * scale:
+                raise no_area(k)
         for k, hole in enumerate(hole_rings, start=1):
             if not _inside(hole[0], outer_ring):
                 raise DecompositionError(f"hole {k} is not inside the outline")

@@ -15,11 +15,12 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.files import read_text
 from navfw.grid import Bounds
-from navfw.scene.shapes import Circle, Shape, box, convex_polygon
+from navfw.scene.outline import outline_shapes
+from navfw.scene.shapes import Circle, Shape, box
 
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}
-_OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ()}
+_OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ("holes",)}
 _TOP_LEVEL = ("bounds", "resolution", "name", "obstacle", "terrain", "case")
 
 
@@ -158,15 +159,16 @@ def _entries(data: dict[str, Any], table: str, where: str, bounds: Bounds, terra
     for index, entry in enumerate(raw, start=1):
         label = f"[[{table}]] #{index}"
         try:
-            shape = _shape(entry, index, table, terrain)
-            _inside(shape, bounds)
+            shapes = _shapes(entry, index, table, terrain)
+            for shape in shapes:
+                _inside(shape, bounds, entry["shape"])
             if terrain:
                 cost = _number(entry.get("cost"), "cost")
                 if not cost >= 1.0:
                     raise _Invalid(f"field 'cost' must be >= 1 (1 = normal ground), got {cost:g}")
-                out.append(TerrainRegion(shape, cost))
+                out.extend(TerrainRegion(shape, cost) for shape in shapes)
             else:
-                out.append(shape)
+                out.extend(shapes)
         except _Invalid as exc:
             kind = entry.get("shape")
             shown = f" ({kind})" if isinstance(kind, str) and kind in SHAPES else ""
@@ -174,7 +176,8 @@ def _entries(data: dict[str, Any], table: str, where: str, bounds: Bounds, terra
     return out
 
 
-def _shape(entry: dict[str, Any], index: int, table: str, terrain: bool) -> Shape:
+def _shapes(entry: dict[str, Any], index: int, table: str, terrain: bool) -> tuple[Shape, ...]:
+    """The entry's shape; a non-convex polygon (or one with holes) as its exact convex pieces."""
     kind = entry.get("shape")
     if kind is None:
         raise _Invalid(f"missing field 'shape' (one of {', '.join(SHAPES)})")
@@ -197,30 +200,36 @@ def _shape(entry: dict[str, Any], index: int, table: str, terrain: bool) -> Shap
         radius = _number(entry["radius"], "radius")
         if radius <= 0:
             raise _Invalid(f"field 'radius' must be positive, got {radius:g}")
-        return Circle(cx, cy, radius, name=label)
+        return (Circle(cx, cy, radius, name=label),)
     if kind == "box":
         center = _pair(entry["center"], "center")
         w, h = _pair(entry["size"], "size")
         if w <= 0 or h <= 0:
             raise _Invalid(f"field 'size' must be two positive numbers, got [{w:g}, {h:g}]")
         angle = _number(entry.get("angle", 0.0), "angle")
-        return box(center, (w, h), angle, name=label)
+        return (box(center, (w, h), angle, name=label),)
     points = entry["points"]
     if not isinstance(points, list):
         raise _Invalid("field 'points' must be a list of [x, y] pairs")
     pts = [_pair(p, f"points[{k}]") for k, p in enumerate(points)]
+    if len(pts) < 3:
+        raise _Invalid(f"field 'points': a polygon needs at least 3 points, got {len(pts)}")
+    holes = entry.get("holes", [])
+    if not isinstance(holes, list) or not all(isinstance(h, list) for h in holes):
+        raise _Invalid("field 'holes' must be a list of rings, each a list of [x, y] pairs")
+    rings = [[_pair(p, f"holes[{k}][{j}]") for j, p in enumerate(h)] for k, h in enumerate(holes)]
     try:
-        return convex_polygon(pts, name=label)
+        return outline_shapes(pts, rings, name=label)
     except ValueError as exc:
-        raise _Invalid(f"field 'points': {exc}") from None
+        raise _Invalid(f"field {'points' if not rings else 'points/holes'!r}: {exc}") from None
 
 
-def _inside(shape: Shape, bounds: Bounds) -> None:
+def _inside(shape: Shape, bounds: Bounds, kind: str) -> None:
     xmin, xmax, ymin, ymax = shape.bbox()
     tol = 1e-9 * max(bounds.width, bounds.height)
     if xmin < bounds.xmin - tol or xmax > bounds.xmax + tol or ymin < bounds.ymin - tol \
             or ymax > bounds.ymax + tol:
-        fields = "/".join(_FIELDS[shape.kind] + _OPTIONAL[shape.kind])
+        fields = "/".join(_FIELDS[kind] + _OPTIONAL[kind])
         raise _Invalid(f"fields {fields}: the shape lies (partly) outside the bounds: it spans x [{xmin:g}, {xmax:g}], "
                        f"y [{ymin:g}, {ymax:g}]; the bounds are x [{bounds.xmin:g}, {bounds.xmax:g}], "
                        f"y [{bounds.ymin:g}, {bounds.ymax:g}]")

@@ -315,6 +315,7 @@ class _Reader:
                 radius = rx * math.sqrt(abs(np.linalg.det(lin)))
                 self._check_size(np.array([centre + radius, centre - radius]), label)
                 self._note_vertices(1, label)
+                self.filled.append((name, []))
                 yield Circle(float(centre[0]), float(centre[1]), float(radius), name=name)
                 return
             ring = np.array(ellipse_points(cx, cy, rx, ry, 0.0, 0.0, 2 * math.pi, tol)[:-1])
