@@ -345,7 +345,7 @@ class _Reader:
                 continue
             scale = max(float(np.ptp(world[:, 0])), float(np.ptp(world[:, 1])))
             world = clean_ring(world, 1e-9 * max(scale, 1e-300))
-            if len(world) >= 3 and abs(signed_area(world)) > 1e-12 * scale * scale:
+            if len(world) >= 3 and not _flat(world, scale):   # a line draws no fill
                 placed.append(world)
         if not placed:
             return
@@ -375,6 +375,12 @@ class _Reader:
         a = el.attrs
         centre = np.array([[length(a.get("cx"), "cx", 0.0), length(a.get("cy"), "cy", 0.0)]])
         self.marks[el.attrs["id"]] = apply(ctm, centre)[0]
+
+
+def _flat(ring: np.ndarray, scale: float) -> bool:
+    """Whether all the ring's points lie on one line (no area; a bow-tie is not flat)."""
+    spread = np.linalg.svd(ring - ring.mean(axis=0), compute_uv=False)
+    return bool(spread[-1] <= 1e-9 * max(scale, 1e-300))
 
 
 def _similarity(lin: np.ndarray) -> bool:
