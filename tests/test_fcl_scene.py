@@ -158,3 +158,40 @@ def test_plot_draws_true_shapes_and_grown_outline(tmp_path):
     assert plan.solved
     fig = plot_run(drawing, plan, (0.5, 0.5), (9.5, 7.5), footprint=0.1, out=tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 10_000
+
+
+def test_non_convex_polygon_with_hole_agrees_with_shapely(tmp_path):
+    """A non-convex polygon with a hole: the world's point and disc queries against its convex
+    pieces agree with shapely's polygon; the drawing holds the outline, not the pieces."""
+    import shapely
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    outer = [[1, 1], [9, 1], [9, 7], [6, 7], [6, 3], [4, 3], [4, 7], [1, 7]]
+    hole = [[2, 4], [3, 4], [3, 6], [2, 6]]
+    path = write(tmp_path, f"bounds = [0, 10, 0, 8]\n[[obstacle]]\nshape = 'polygon'\n"
+                           f"points = {outer}\nholes = [{hole}]\nname = 'U'\n", "u.toml")
+    world = navfw.create("world", "scene", file=path)
+    truth = ShapelyPolygon(outer, [hole])
+    assert len(world.obstacles) > 1 and {s.name for s in world.obstacles} == {"U (obstacle 1, polygon)"}
+    (drawn,) = world.drawing().shapes
+    assert drawn["shape"] == "outline" and len(drawn["rings"]) == 2
+    rng = np.random.default_rng(5)
+    pts = rng.uniform((0, 0), (10, 8), (1500, 2))
+    for radius in (0.0, 0.3):
+        expected = shapely.distance(truth, shapely.points(pts)) < radius if radius else \
+            shapely.contains_xy(truth, pts[:, 0], pts[:, 1])
+        edge = np.abs(shapely.distance(truth.boundary, shapely.points(pts)) - radius) < 1e-9
+        got = np.array([world.collision((x, y), radius) is not None for x, y in pts])
+        assert np.array_equal(got[~edge], expected[~edge])
+
+
+def test_scene_inflation_is_the_default_planning_margin(tmp_path):
+    path = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = 0.25\n[[obstacle]]\n"
+                           "shape = 'circle'\ncenter = [3.0, 4.0]\nradius = 0.5\n", "i.toml")
+    world = navfw.create("world", "scene", file=path)
+    assert world.collision((3.7, 4.0)) is not None            # within 0.25 of the disc
+    assert world.trajectory_collision(np.array([[3.7, 4.0]])) is None   # the drive: true shape
+    assert navfw.create("world", "scene", file=path, clearance=0.0).collision((3.7, 4.0)) is None
+    bad = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = -1\n", "bad.toml")
+    with pytest.raises(BadInput, match="field 'inflation' must be in"):
+        navfw.create("world", "scene", file=bad)

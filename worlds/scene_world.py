@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from navfw.errors import ParameterError
@@ -11,6 +11,11 @@ from navfw.pose import Pose
 from navfw.types import Case
 from navfw.fcl.world import FclWorld, FclWorldParams
 from navfw.scene.scenefile import Scene, load_scene
+
+
+#: The world parameter holding the planning margin, and every name a run may set it by.
+PLANNING_MARGIN = "clearance"
+INFLATION_KEYS = {"clearance", "inflation"}
 
 
 @dataclass(frozen=True)
@@ -30,6 +35,10 @@ class SceneWorld(FclWorld):
             raise ParameterError(f"{self.label()} needs a scene file: --set world.file=PATH.toml")
         # Validate now, so a malformed file is reported before any planning starts.
         self._scene = load_scene(self.params.file)
+        # The file's planning inflation, unless the run sets the world's own (recorded in the
+        # world's parameters, so result.json and replays carry the value used).
+        if self._scene.inflation is not None and not INFLATION_KEYS & set(params):
+            self.params = replace(self.params, **{PLANNING_MARGIN: self._scene.inflation})
         # The file's [[case]] queries (poses with headings); the class has none of its own.
         self.cases = {name: Case(Pose(*start), Pose(*goal), {}, f"from {self.params.file}")
                       for name, start, goal in self._scene.cases}

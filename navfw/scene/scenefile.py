@@ -21,7 +21,7 @@ from navfw.scene.shapes import Circle, Shape, box
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}
 _OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ("holes",)}
-_TOP_LEVEL = ("bounds", "resolution", "name", "obstacle", "terrain", "case")
+_TOP_LEVEL = ("bounds", "resolution", "inflation", "name", "obstacle", "terrain", "case")
 
 
 @dataclass(frozen=True)
@@ -44,6 +44,8 @@ class Scene:
     source: str = ""
     #: Named queries the file ships ([[case]] tables: name, start, goal as [x, y(, theta)]).
     cases: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...] = ()
+    #: The planning inflation the scene asks for when the world's parameter is not given.
+    inflation: float | None = None
 
 
 class _Invalid(Exception):
@@ -117,12 +119,18 @@ def scene_from_dict(data: dict[str, Any], source: str = "<scene>") -> Scene:
         name = data.get("name", "")
         if not isinstance(name, str):
             raise _Invalid("field 'name' must be a string")
+        inflation = None
+        if "inflation" in data:
+            inflation = _number(data["inflation"], "inflation")
+            if not 0.0 <= inflation <= 100.0:
+                raise _Invalid(f"field 'inflation' must be in [0, 100] metres, got {inflation:g}")
     except _Invalid as exc:
         raise BadInput(f"{where}: {exc}") from None
     obstacles = tuple(_entries(data, "obstacle", where, bounds, terrain=False))
     terrain = tuple(_entries(data, "terrain", where, bounds, terrain=True))
     cases = _cases(data.get("case", []), where)
-    return Scene(bounds, obstacles, terrain, resolution, name, source, cases)  # type: ignore[arg-type]
+    return Scene(bounds, obstacles, terrain, resolution, name, source, cases,  # type: ignore[arg-type]
+                 inflation)
 
 
 def _cases(raw: Any, where: str) -> tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...]:

@@ -1,0 +1,93 @@
+"""Do the README's and the examples' driven runs reach their goal without collision, seed after seed?
+
+Runs each command below (the README's commands with a controller, each example scene's and
+scenario's own command, the door scene with rrtstar) as a user would, `navfw run ... --seed S`
+in a fresh process per run (OMPL seeds once per process), with the robot's default noise, and
+prints per command how many seeds reached the goal, collided, or ended otherwise:
+
+    python benchmarks/drive_clearance.py [--seeds 8] [--only door] [--extra world.inflation=0.1]
+
+`--extra` appends `--set` values to the scene/svg commands (to measure a candidate default).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DOOR = ["--world", "scene", "--set", "world.file=examples/scenes/door.toml", "--start", "1,1",
+        "--goal", "9,7"]
+SVG = ["--world", "svg", "--set", "world.file=examples/svg/parking.svg", "--set", "world.scale=0.05",
+       "--start", "1,3.2", "--goal", "9.4,7"]
+
+#: (label, navfw run arguments, is it a geometric-world command --extra applies to)
+COMMANDS = [
+    ("readme headline", ["--planner", "astar-online", "--controller", "p", "--world", "hw0"], False),
+    ("readme rrtstar fine-c", ["--planner", "rrtstar", "--controller", "p", "--case", "fine-c"], False),
+    ("readme perturb fine-b", ["--planner", "astar", "--controller", "p", "--case", "fine-b",
+                               "--perturb", "15:0,-1.2"], False),
+    ("readme hybrid fine-c", ["--planner", "hybrid-astar", "--robot", "bicycle", "--controller",
+                              "pure-pursuit", "--case", "fine-c"], False),
+    ("readme door astar", DOOR + ["--planner", "astar", "--controller", "p", "--set",
+                                  "robot.radius=0.15"], True),
+    ("door rrtstar r=0.15", DOOR + ["--planner", "rrtstar", "--controller", "p", "--set",
+                                    "robot.radius=0.15"], True),
+    ("door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"], True),
+    ("readme office scenario", ["examples/office/office.toml"], False),
+    ("worlds hw0-fcl fine-b", ["--world", "hw0-fcl", "--planner", "astar", "--controller", "p",
+                               "--case", "fine-b"], False),
+    ("scene parking", ["--world", "scene", "--set", "world.file=examples/scenes/parking.toml",
+                       "--case", "park", "--planner", "hybrid-astar", "--robot", "bicycle",
+                       "--controller", "pure-pursuit"], True),
+    ("scene uturn", ["--world", "scene", "--set", "world.file=examples/scenes/uturn.toml",
+                     "--case", "uturn", "--planner", "hybrid-astar", "--robot", "bicycle",
+                     "--controller", "pure-pursuit"], True),
+    ("svg parking rrtstar", SVG + ["--planner", "rrtstar", "--controller", "p", "--set",
+                                   "robot.radius=0.2"], True),
+]
+
+
+def run_once(args: list[str], seed: int) -> tuple[str, str]:
+    """(status, detail) of one `navfw run` with `seed` (its summary's status line)."""
+    proc = subprocess.run([sys.executable, "-m", "navfw.cli", "run", *args, "--seed", str(seed),
+                           "--no-save"], cwd=ROOT, capture_output=True, text=True,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+    for line in proc.stdout.splitlines():
+        if line.startswith("status"):
+            words = line.split(None, 2)
+            return words[1], (words[2] if len(words) > 2 else "")
+    lines = proc.stderr.strip().splitlines()
+    return f"exit-{proc.returncode}", lines[-1] if lines else ""
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=8)
+    parser.add_argument("--only", default="", help="run only the commands whose label has this")
+    parser.add_argument("--extra", action="append", default=[], help="--set KEY=VALUE for scene/svg commands")
+    opts = parser.parse_args()
+    print(f"{'command':26s} {'reached':>7s} {'collision':>9s} {'other':>5s}  collided seeds / other statuses")
+    total_collisions = 0
+    for label, args, geometric in COMMANDS:
+        if opts.only and opts.only not in label:
+            continue
+        if geometric:
+            for item in opts.extra:
+                args = args + ["--set", item]
+        outcomes = [run_once(args, seed) for seed in range(opts.seeds)]
+        reached = sum(s == "reached" for s, _ in outcomes)
+        hits = [seed for seed, (s, _) in enumerate(outcomes) if s == "collision"]
+        other = sorted({s for s, _ in outcomes if s not in ("reached", "collision")})
+        total_collisions += len(hits)
+        print(f"{label:26s} {reached:7d} {len(hits):9d} {opts.seeds - reached - len(hits):5d}  "
+              f"{hits or ''} {other or ''}", flush=True)
+    print(f"collisions in total: {total_collisions}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
