@@ -3,7 +3,6 @@ points, per element type, transform and fill rule; hostile and unsupported files
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest

@@ -53,6 +53,16 @@ def clean_ring(points: Sequence[Sequence[float]], tol: float) -> np.ndarray:
     return np.array(keep, dtype=float).reshape(-1, 2)
 
 
+def inside_ring(point: np.ndarray, ring: np.ndarray) -> bool:
+    """Even-odd point-in-ring test (for a point not on the ring: rings checked not to meet)."""
+    x, y = point
+    a, b = ring, np.roll(ring, -1, axis=0)
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return bool(np.count_nonzero(crosses & (xs > x)) % 2)
+
+
 def check_rings(rings: Sequence[np.ndarray]) -> None:
     """DecompositionError when an edge of any ring crosses or touches a non-adjacent edge."""
     starts, ends, owner, index = [], [], [], []

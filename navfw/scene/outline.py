@@ -13,7 +13,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from navfw.scene.decompose import DecompositionError, check_rings, clean_ring, convex_pieces, signed_area
+from navfw.scene.decompose import (DecompositionError, check_rings, clean_ring, convex_pieces,
+                                   inside_ring, signed_area)
 from navfw.scene.shapes import Polygon, Shape
 
 
@@ -66,7 +67,7 @@ def outline_shapes(outer: Sequence[Sequence[float]], holes: Sequence[Sequence[Se
             if abs(signed_area(ring)) <= 1e-12 * scale * scale:
                 raise no_area(k)
         for k, hole in enumerate(hole_rings, start=1):
-            if not _inside(hole[0], outer_ring):
+            if not inside_ring(hole[0], outer_ring):
                 raise DecompositionError(f"hole {k} is not inside the outline")
         pieces = convex_pieces(outer_ring, hole_rings)
     except DecompositionError as exc:
@@ -98,13 +99,3 @@ def _ring(points: Any, what: str) -> np.ndarray:
     if not np.all(np.isfinite(p)):
         raise ValueError(f"{what}: points must be finite numbers")
     return p
-
-
-def _inside(point: np.ndarray, ring: np.ndarray) -> bool:
-    """Even-odd point-in-ring test (the point is not on the ring: rings do not meet)."""
-    x, y = point
-    a, b = ring, np.roll(ring, -1, axis=0)
-    crosses = (a[:, 1] > y) != (b[:, 1] > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-    return bool(np.count_nonzero(crosses & (xs > x)) % 2)

@@ -25,8 +25,8 @@ import numpy as np
 from navfw.errors import BadInput
 from navfw.files import check_regular_file
 from navfw.grid import Bounds
-from navfw.scene.decompose import DecompositionError, check_rings, clean_ring, signed_area
-from navfw.scene.outline import _inside, outline_shapes
+from navfw.scene.decompose import DecompositionError, check_rings, clean_ring, inside_ring, signed_area
+from navfw.scene.outline import outline_shapes
 from navfw.scene.scenefile import Scene
 from navfw.scene.shapes import Circle, Shape
 from navfw.scene.svgpath import (SvgValueError, apply, ellipse_points, length, numbers,
@@ -423,7 +423,7 @@ def fill_regions(rings: list[np.ndarray], evenodd: bool) -> list[tuple[np.ndarra
     (that ring is no boundary); an unfilled face inside a filled one is a hole.
     """
     n = len(rings)
-    contains = [[j for j in range(n) if j != i and _inside(rings[i][0], rings[j])] for i in range(n)]
+    contains = [[j for j in range(n) if j != i and inside_ring(rings[i][0], rings[j])] for i in range(n)]
     depth = [len(c) for c in contains]
     parent = [max(c, key=lambda j: depth[j]) if c else -1 for c in contains]
     children: list[list[int]] = [[] for _ in range(n)]
