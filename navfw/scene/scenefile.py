@@ -15,12 +15,13 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.files import read_text
 from navfw.grid import Bounds
-from navfw.scene.shapes import Circle, Shape, box, convex_polygon
+from navfw.scene.outline import outline_shapes
+from navfw.scene.shapes import Circle, Shape, box
 
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}
-_OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ()}
-_TOP_LEVEL = ("bounds", "resolution", "name", "obstacle", "terrain", "case")
+_OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ("holes",)}
+_TOP_LEVEL = ("bounds", "resolution", "inflation", "name", "obstacle", "terrain", "case")
 
 
 @dataclass(frozen=True)
@@ -43,6 +44,8 @@ class Scene:
     source: str = ""
     #: Named queries the file ships ([[case]] tables: name, start, goal as [x, y(, theta)]).
     cases: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...] = ()
+    #: The planning inflation the scene asks for when the world's parameter is not given.
+    inflation: float | None = None
 
 
 class _Invalid(Exception):
@@ -116,12 +119,18 @@ def scene_from_dict(data: dict[str, Any], source: str = "<scene>") -> Scene:
         name = data.get("name", "")
         if not isinstance(name, str):
             raise _Invalid("field 'name' must be a string")
+        inflation = None
+        if "inflation" in data:
+            inflation = _number(data["inflation"], "inflation")
+            if not 0.0 <= inflation <= 100.0:
+                raise _Invalid(f"field 'inflation' must be in [0, 100] metres, got {inflation:g}")
     except _Invalid as exc:
         raise BadInput(f"{where}: {exc}") from None
     obstacles = tuple(_entries(data, "obstacle", where, bounds, terrain=False))
     terrain = tuple(_entries(data, "terrain", where, bounds, terrain=True))
     cases = _cases(data.get("case", []), where)
-    return Scene(bounds, obstacles, terrain, resolution, name, source, cases)  # type: ignore[arg-type]
+    return Scene(bounds, obstacles, terrain, resolution, name, source, cases,  # type: ignore[arg-type]
+                 inflation)
 
 
 def _cases(raw: Any, where: str) -> tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...]:
@@ -158,15 +167,16 @@ def _entries(data: dict[str, Any], table: str, where: str, bounds: Bounds, terra
     for index, entry in enumerate(raw, start=1):
         label = f"[[{table}]] #{index}"
         try:
-            shape = _shape(entry, index, table, terrain)
-            _inside(shape, bounds)
+            shapes = _shapes(entry, index, table, terrain)
+            for shape in shapes:
+                _inside(shape, bounds, entry["shape"])
             if terrain:
                 cost = _number(entry.get("cost"), "cost")
                 if not cost >= 1.0:
                     raise _Invalid(f"field 'cost' must be >= 1 (1 = normal ground), got {cost:g}")
-                out.append(TerrainRegion(shape, cost))
+                out.extend(TerrainRegion(shape, cost) for shape in shapes)
             else:
-                out.append(shape)
+                out.extend(shapes)
         except _Invalid as exc:
             kind = entry.get("shape")
             shown = f" ({kind})" if isinstance(kind, str) and kind in SHAPES else ""
@@ -174,7 +184,8 @@ def _entries(data: dict[str, Any], table: str, where: str, bounds: Bounds, terra
     return out
 
 
-def _shape(entry: dict[str, Any], index: int, table: str, terrain: bool) -> Shape:
+def _shapes(entry: dict[str, Any], index: int, table: str, terrain: bool) -> tuple[Shape, ...]:
+    """The entry's shape; a non-convex polygon (or one with holes) as its exact convex pieces."""
     kind = entry.get("shape")
     if kind is None:
         raise _Invalid(f"missing field 'shape' (one of {', '.join(SHAPES)})")
@@ -197,30 +208,36 @@ def _shape(entry: dict[str, Any], index: int, table: str, terrain: bool) -> Shap
         radius = _number(entry["radius"], "radius")
         if radius <= 0:
             raise _Invalid(f"field 'radius' must be positive, got {radius:g}")
-        return Circle(cx, cy, radius, name=label)
+        return (Circle(cx, cy, radius, name=label),)
     if kind == "box":
         center = _pair(entry["center"], "center")
         w, h = _pair(entry["size"], "size")
         if w <= 0 or h <= 0:
             raise _Invalid(f"field 'size' must be two positive numbers, got [{w:g}, {h:g}]")
         angle = _number(entry.get("angle", 0.0), "angle")
-        return box(center, (w, h), angle, name=label)
+        return (box(center, (w, h), angle, name=label),)
     points = entry["points"]
     if not isinstance(points, list):
         raise _Invalid("field 'points' must be a list of [x, y] pairs")
     pts = [_pair(p, f"points[{k}]") for k, p in enumerate(points)]
+    if len(pts) < 3:
+        raise _Invalid(f"field 'points': a polygon needs at least 3 points, got {len(pts)}")
+    holes = entry.get("holes", [])
+    if not isinstance(holes, list) or not all(isinstance(h, list) for h in holes):
+        raise _Invalid("field 'holes' must be a list of rings, each a list of [x, y] pairs")
+    rings = [[_pair(p, f"holes[{k}][{j}]") for j, p in enumerate(h)] for k, h in enumerate(holes)]
     try:
-        return convex_polygon(pts, name=label)
+        return outline_shapes(pts, rings, name=label)
     except ValueError as exc:
-        raise _Invalid(f"field 'points': {exc}") from None
+        raise _Invalid(f"field {'points' if not rings else 'points/holes'!r}: {exc}") from None
 
 
-def _inside(shape: Shape, bounds: Bounds) -> None:
+def _inside(shape: Shape, bounds: Bounds, kind: str) -> None:
     xmin, xmax, ymin, ymax = shape.bbox()
     tol = 1e-9 * max(bounds.width, bounds.height)
     if xmin < bounds.xmin - tol or xmax > bounds.xmax + tol or ymin < bounds.ymin - tol \
             or ymax > bounds.ymax + tol:
-        fields = "/".join(_FIELDS[shape.kind] + _OPTIONAL[shape.kind])
+        fields = "/".join(_FIELDS[kind] + _OPTIONAL[kind])
         raise _Invalid(f"fields {fields}: the shape lies (partly) outside the bounds: it spans x [{xmin:g}, {xmax:g}], "
                        f"y [{ymin:g}, {ymax:g}]; the bounds are x [{bounds.xmin:g}, {bounds.xmax:g}], "
                        f"y [{bounds.ymin:g}, {bounds.ymax:g}]")
