@@ -51,7 +51,7 @@ def test_builtin_plugin_passes_the_conformance_kit(kind, name, tmp_path):
 
 def test_every_builtin_kind_is_in_the_parametrized_list():
     kinds = {p.values[0] for p in plugin_params("navfw")}
-    assert kinds == {"world", "planner", "robot", "controller", "estimator"}
+    assert kinds == {"world", "planner", "robot", "controller", "estimator", "metric", "smoother"}
     with pytest.raises(LookupError, match="not installed"):
         plugin_params("no-such-distribution-xyz")
 

@@ -133,7 +133,7 @@ def test_readme_plugin_table_lists_every_built_in_plugin():
                 for group, names in groups.items() if group.startswith("navfw.") for name in names}
     section = (ROOT / "README.md").read_text().split("## Built-in plugins\n", 1)[1].split("\n## ", 1)[0]
     listed = {(row.split("|")[1].strip(), name) for row in section.splitlines()
-              if re.match(r"\| (world|planner|robot|controller|estimator) \|", row)
+              if re.match(r"\| (world|planner|robot|controller|estimator|metric|smoother) \|", row)
               for name in re.findall(r"`([\w-]+)`", row.split("|")[2])}
     assert declared - listed == set(), (
         f"README.md's 'Built-in plugins' table lacks {sorted(declared - listed)}: add them (one line "
