@@ -111,7 +111,8 @@ def test_the_documented_experiment_parses_and_expands():
 
     from tests.doc_examples import ROOT, blocks
 
-    (example,) = blocks(ROOT / "docs/benchmarking.md", section="Experiment files", language="toml")
+    # the section's first block is the whole experiment (the Smoothers subsection shows an entry)
+    example = blocks(ROOT / "docs/benchmarking.md", section="Experiment files", language="toml")[0]
     data = tomllib.loads(example.code)
     # the MovingAI world needs ../shared, which a fresh clone lacks: check the rest
     data["worlds"] = [w for w in data["worlds"] if "$MOVINGAI" not in str(w)]
