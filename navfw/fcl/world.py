@@ -30,6 +30,7 @@ from navfw.types import Contact, Point, WorldDrawing
 from navfw.fcl.index import FclIndex
 from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
 from navfw.fcl.raster import GRID_RULES, rasterise, terrain_layer
+from navfw.scene.outline import drawn_once
 from navfw.scene.scenefile import Scene
 from navfw.scene.shapes import Shape
 
@@ -172,6 +173,11 @@ class FclWorld(World):
             return Contact(float(t_out), "the bounds")
         return None
 
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Exact distance from the placed footprint to the nearest true shape (no clearance margin)."""
+        from navfw.scene.clearance import shape_clearance
+        return shape_clearance(self.obstacles, Pose.of(pose), footprint)
+
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         if isinstance(footprint, Polygon):
             return self._polygon_trajectory(np.asarray(points, dtype=float), footprint)
@@ -281,13 +287,11 @@ class FclWorld(World):
 
     def drawing(self) -> WorldDrawing:
         """True shapes (with the inflation band), plus a light grid carrying bounds and terrain."""
-        shapes = []
+        shapes = drawn_once(self.obstacles)      # a non-convex obstacle's outline, not its pieces
         inflation = self.planning_inflation
-        for shape in self.obstacles:
-            entry = shape.drawing()
-            if inflation > 0:
+        if inflation > 0:
+            for entry in shapes:
                 entry["clearance"] = inflation
-            shapes.append(entry)
         res = self.default_resolution
         b = self.bounds
         nx = max(1, int(math.ceil(b.width / res - 1e-9)))
