@@ -10,7 +10,6 @@ from typing import Any, Callable
 
 from navfw import errors
 from navfw.ompl.discovery import modules
-from navfw.pose import Pose
 from navfw.types import Problem
 
 
@@ -355,14 +354,6 @@ class CompiledTerrain:
 
 
 _COMPILED: "weakref.WeakKeyDictionary[Any, CompiledTerrain | None]" = weakref.WeakKeyDictionary()
-
-
-def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:
-    """(x, y, theta) -> what the robot's footprint hits there, or None (the 0.2 world query;
-    navfw.compat adapts 0.1 worlds for discs)."""
-    collision = problem.world.collision
-    footprint = problem.footprint
-    return lambda x, y, theta: collision(Pose(x, y, theta), footprint)
 
 
 def pose_validity_checker(problem: Problem, counters: Counters,

@@ -392,10 +392,11 @@ def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
 
 def _first_invalid_row(rows: np.ndarray, problem: Problem) -> int | None:
     """The index of the first returned pose whose footprint collides, or None: a last guard
-    asked of the world directly (no OMPL state is allocated from Python for it)."""
-    collide = callbacks.footprint_collision(problem)
+    asked of the world directly (its fast queries, World.queries, which answer as `collision`;
+    no OMPL state is allocated from Python for it)."""
+    free = problem.world.queries(problem.footprint).pose_free
     for i, (x, y, theta) in enumerate(rows.tolist()):
-        if collide(x, y, theta) is not None:
+        if not free(x, y, theta):
             return i
     return None
 
