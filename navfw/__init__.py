@@ -6,6 +6,7 @@ The public API is imported lazily so that `navfw --help` stays fast:
     world = navfw.create("world", "hw0", cell_size=0.1)
     plan = navfw.create("planner", "astar").plan(world, (2.45, -3.55), (0.95, -1.55))
     result = navfw.run(navfw.RunConfig(controller=navfw.PluginChoice("p")))
+    navfw.register("planner", "mine", MyPlanner)   # usable by name in this process
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ __version__ = "0.2.0"
 _LAZY = {
     "create": "navfw.registry",
     "load": "navfw.registry",
+    "register": "navfw.registry",
+    "unregister": "navfw.registry",
     "run": "navfw.runner",
     "build": "navfw.runner",
     "RunConfig": "navfw.runner",

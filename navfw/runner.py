@@ -34,10 +34,34 @@ MAX_SNAPSHOTS = 100
 
 @dataclass(frozen=True)
 class PluginChoice:
-    """A plugin picked by name, with the parameters the user set (defaults fill the rest)."""
+    """A plugin picked by name, with the parameters the user set (defaults fill the rest).
+
+    `name` may also be a plugin class (registered under its name if no name refers to it yet,
+    see navfw.register) or a configured instance (its parameters under the given ones); the
+    choice then holds the name, so `result.json` records a name as for any plugin. The kind is
+    the base class's (a class is resolved when the choice is made)."""
 
     name: str
     params: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.name, str):
+            return
+        plugin = self.name
+        kind = getattr(plugin, "kind", None)
+        if kind not in KINDS:
+            raise errors.BadInput(f"a plugin choice takes a plugin name, class or instance, not "
+                                  f"{plugin!r}")
+        object.__setattr__(self, "name", registry.name_of(kind, plugin))
+        if not isinstance(plugin, type):
+            object.__setattr__(self, "params", {**plugin.get_params(), **self.params})
+
+    @classmethod
+    def of(cls, choice: Any) -> "PluginChoice | None":
+        """A choice from a PluginChoice, a name, a plugin class or instance (None stays None)."""
+        if choice is None or isinstance(choice, PluginChoice):
+            return choice
+        return cls(choice)
 
 
 @dataclass(frozen=True)
@@ -70,6 +94,14 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+
+    def __post_init__(self) -> None:
+        # A plugin may be given as a name, a class or an instance where a PluginChoice goes.
+        for kind in KINDS:
+            given = getattr(self, kind, None)
+            choice = PluginChoice.of(given)
+            if choice is not given:
+                object.__setattr__(self, kind, choice)
 
 
 @dataclass

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import os
 import time
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -93,21 +92,12 @@ class Straight(Planner):
         return Plan(PlanStatus.SOLVED, path, math.dist(a, b))
 
 
-EXTRA = {"test-crash": "tests.bench_helpers:Crashing", "test-hang": "tests.bench_helpers:Hanging",
-         "test-raise": "tests.bench_helpers:Raising", "test-straight": "tests.bench_helpers:Straight",
-         "test-hungry": "tests.bench_helpers:Hungry"}
+EXTRA = {"test-crash": Crashing, "test-hang": Hanging, "test-raise": Raising,
+         "test-straight": Straight, "test-hungry": Hungry}
 
 
-def install_test_planners(monkeypatch) -> None:
-    """Register the planners above (in this process; forked children inherit them)."""
-    real = registry.entry_points
-
-    def patched(kind: str):
-        eps = dict(real(kind))
-        if kind == "planner":
-            for name, target in EXTRA.items():
-                eps[name] = metadata.EntryPoint(name, target, "navfw.planners")
-        return eps
-
-    monkeypatch.setattr(registry, "entry_points", patched)
-    registry.load.cache_clear()
+def install_test_planners(register=registry.register) -> None:
+    """Register the planners above (the `register` fixture unregisters them after the test;
+    forked runs inherit them)."""
+    for name, cls in EXTRA.items():
+        register("planner", name, cls)

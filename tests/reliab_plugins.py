@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 import time
-from importlib import metadata
 
 from navfw import registry
 from navfw.controllers.p import PController
 from navfw.interfaces import POINT
 from navfw.interfaces import Planner
 from navfw.types import Command, Plan, PlanStatus
+from tests.bench_helpers import Crashing, Hanging
 from navfw.worlds.hw0 import Hw0World
 
 
@@ -59,26 +59,18 @@ class Sleeper(Planner):
 
 
 EXTRA = {
-    ("world", "test-broken-sensor"): "tests.reliab_plugins:BrokenSensorWorld",
-    ("planner", "test-querying"): "tests.reliab_plugins:QueryingPlanner",
-    ("planner", "test-sleeper"): "tests.reliab_plugins:Sleeper",
-    ("planner", "test-crash"): "tests.bench_helpers:Crashing",
-    ("planner", "test-hang"): "tests.bench_helpers:Hanging",
-    ("controller", "test-raising"): "tests.reliab_plugins:RaisingController",
-    ("controller", "test-nan"): "tests.reliab_plugins:NanController",
+    ("world", "test-broken-sensor"): BrokenSensorWorld,
+    ("planner", "test-querying"): QueryingPlanner,
+    ("planner", "test-sleeper"): Sleeper,
+    ("planner", "test-crash"): Crashing,
+    ("planner", "test-hang"): Hanging,
+    ("controller", "test-raising"): RaisingController,
+    ("controller", "test-nan"): NanController,
 }
 
 
-def install(monkeypatch) -> None:
-    """Register the plugins above for this test."""
-    real = registry.entry_points
-
-    def patched(kind: str):
-        eps = dict(real(kind))
-        for (k, name), target in EXTRA.items():
-            if k == kind:
-                eps[name] = metadata.EntryPoint(name, target, f"navfw.{kind}s")
-        return eps
-
-    monkeypatch.setattr(registry, "entry_points", patched)
-    registry.load.cache_clear()
+def install(register=registry.register) -> None:
+    """Register the plugins above (the `register` fixture unregisters them after the test;
+    forked runs inherit them)."""
+    for (kind, name), cls in EXTRA.items():
+        register(kind, name, cls)

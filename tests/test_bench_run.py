@@ -23,8 +23,8 @@ def _hw0_exp(planners, seeds=2, **budget):
         "planners": [{"name": p} if isinstance(p, str) else p for p in planners]})
 
 
-def test_crash_hang_and_exception_are_recorded_and_the_benchmark_goes_on(tmp_path, monkeypatch):
-    install_test_planners(monkeypatch)
+def test_crash_hang_and_exception_are_recorded_and_the_benchmark_goes_on(tmp_path, monkeypatch, register):
+    install_test_planners(register)
     exp = config.parse({
         "seeds": 1, "budget": {"planner_time": 0.1, "run_timeout": 1.0},
         "worlds": [{"name": "hw0", "queries": [{"cases": ["fine-a"]}]}],
@@ -38,8 +38,8 @@ def test_crash_hang_and_exception_are_recorded_and_the_benchmark_goes_on(tmp_pat
     assert len(store.read_runs(tmp_path)) == 4
 
 
-def test_memory_limit_turns_a_hungry_run_into_a_crash(tmp_path, monkeypatch):
-    install_test_planners(monkeypatch)
+def test_memory_limit_turns_a_hungry_run_into_a_crash(tmp_path, monkeypatch, register):
+    install_test_planners(register)
     exp = config.parse({
         "seeds": 1, "budget": {"planner_time": 1.0, "run_timeout": 20.0, "memory_mb": 300},
         "worlds": [{"name": "hw0", "queries": [{"cases": ["fine-a"]}]}],

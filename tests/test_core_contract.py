@@ -85,8 +85,8 @@ def test_planners_run_on_the_minimal_world(planner, params):
     assert _free_path(world, plan.path, Disc(0.2))
 
 
-def test_a_driven_p_run_on_the_minimal_world_reaches_the_goal(monkeypatch):
-    monkeypatch.setattr(navfw.registry, "load", _with_world(navfw.registry.load, "pillars", Pillars))
+def test_a_driven_p_run_on_the_minimal_world_reaches_the_goal(register):
+    register("world", "pillars", Pillars)
     config = RunConfig(world=PluginChoice("pillars"), planner=PluginChoice("astar"),
                        controller=PluginChoice("p"), start=START, goal=GOAL)
     result = run_pipeline(build(config))
@@ -94,15 +94,6 @@ def test_a_driven_p_run_on_the_minimal_world_reaches_the_goal(monkeypatch):
     assert result.goal_error <= 0.005 + 1e-9
     assert result.inputs["goal_threshold"] == 0.005       # the world's arrival_threshold default
     assert result.estimates is None                       # the truth estimator's estimates = truth
-
-
-def _with_world(load, name, cls):
-    def patched(kind, plugin):
-        if kind == "world" and plugin == name:
-            cls.name = name
-            return cls
-        return load(kind, plugin)
-    return patched
 
 
 def test_capabilities_come_from_overrides():
@@ -186,11 +177,9 @@ class _Counting(navfw.Planner):
         return Plan(PlanStatus.SOLVED, path, math.dist(problem.start, problem.goal))
 
 
-def test_the_runner_warms_the_planner_up_before_the_timed_plan(monkeypatch):
-    load = navfw.registry.load
-    monkeypatch.setattr(navfw.registry, "load", _with_world(
-        lambda kind, name: _Counting if (kind, name) == ("planner", "counting") else load(kind, name),
-        "pillars", Pillars))
+def test_the_runner_warms_the_planner_up_before_the_timed_plan(register):
+    register("world", "pillars", Pillars)
+    register("planner", "counting", _Counting)
     _Counting.calls.clear()
     result = run_pipeline(build(RunConfig(world=PluginChoice("pillars"),
                                           planner=PluginChoice("counting"),

@@ -12,6 +12,8 @@ import json
 import numpy as np
 import pytest
 
+import navfw
+
 from tests.doc_examples import ROOT, doc_files, run_page, runnable_blocks
 
 #: Pages whose runnable blocks a dedicated test runs and checks (here or in test_fcl_readme.py).
@@ -59,8 +61,15 @@ def test_plugin_examples_work_together(tmp_path, monkeypatch):
     assert np.hypot(state.x - 1.0, state.y - 1.5) < 0.05
 
 
-def test_api_example_runs_and_its_run_reaches_the_goal(tmp_path, monkeypatch):
-    ns = run_page(ROOT / "docs/python-api.md", tmp_path, monkeypatch)
+def test_api_example_runs_and_its_run_reaches_the_goal(tmp_path, monkeypatch, capsys):
+    try:
+        ns = run_page(ROOT / "docs/python-api.md", tmp_path, monkeypatch)
+        assert navfw.load("planner", "beeline") is ns["Beeline"]      # registered by the page
+    finally:
+        navfw.unregister("planner", "beeline")
+    printed = capsys.readouterr().out
+    assert "planned\n{'name': 'beeline', 'params': {'time_limit': 2.0}}" in printed
+    assert "from this process (navfw.register)" in printed
     assert ns["plan"].solved and ns["plan"].cost > 0
     saved = json.loads((tmp_path / "result.json").read_text())
     assert ns["result"].status == "reached"

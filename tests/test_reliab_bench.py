@@ -91,8 +91,8 @@ def test_resume_refuses_another_experiment(tmp_path, capsys):
                  "--no-plots"]) == 0
 
 
-def test_a_world_raising_in_a_planners_collision_query_is_a_crash_record_blaming_the_world(tmp_path, monkeypatch):
-    reliab_plugins.install(monkeypatch)
+def test_a_world_raising_in_a_planners_collision_query_is_a_crash_record_blaming_the_world(tmp_path, monkeypatch, register):
+    reliab_plugins.install(register)
     exp = config.parse({
         "seeds": 1, "budget": {"planner_time": 1.0, "run_timeout": 20.0},
         "worlds": [{"name": "test-broken-sensor", "queries": [{"cases": ["fine-a"]}]},
@@ -106,8 +106,8 @@ def test_a_world_raising_in_a_planners_collision_query_is_a_crash_record_blaming
     assert by["hw0"]["status"] in ("solved", "no_path")        # the benchmark went on
 
 
-def test_bench_exits_1_and_counts_crashes_and_kills(tmp_path, monkeypatch, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_bench_exits_1_and_counts_crashes_and_kills(tmp_path, monkeypatch, capsys, register):
+    reliab_plugins.install(register)
     cfg = tmp_path / "e.toml"
     cfg.write_text('seeds = 1\n[budget]\nplanner_time = 0.2\nrun_timeout = 1.0\n'
                    '[[worlds]]\nname = "hw0"\nqueries = [{ cases = ["fine-a"] }]\n'
@@ -180,7 +180,7 @@ def _hanging_bench(tmp_path, seeds: int, extra: list[str], stderr) -> subprocess
     script = (
         "import sys; import pytest\n"
         "from tests import reliab_plugins\n"
-        "mp = pytest.MonkeyPatch(); reliab_plugins.install(mp)\n"
+        "reliab_plugins.install()\n"
         "from navfw.cli import main\n"
         "sys.exit(main(sys.argv[1:]))\n")
     cfg = tmp_path / "e.toml"
@@ -261,8 +261,8 @@ def test_a_full_disk_during_a_benchmark_is_one_line_and_keeps_whole_records(tmp_
     assert 0 < len(kept) < 20 and (out / "runs.jsonl").read_bytes().endswith(b"\n")
 
 
-def test_the_gap_table_says_crashed_not_unsolved(tmp_path, monkeypatch):
-    reliab_plugins.install(monkeypatch)
+def test_the_gap_table_says_crashed_not_unsolved(tmp_path, monkeypatch, register):
+    reliab_plugins.install(register)
     out = run_benchmark(_exp(planners=("astar", "test-crash")), tmp_path, **QUIET)
     rows = [line for line in report.format_summary(out.summary).splitlines() if line.startswith("hw0   fine-a")]
     assert rows and "crashed" in rows[-1] and "unsolved" not in rows[-1]

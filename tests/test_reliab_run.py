@@ -18,8 +18,8 @@ from tests import reliab_plugins
 from tests.cli_helpers import navfw
 
 
-def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_world(monkeypatch, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_world(monkeypatch, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--world", "test-broken-sensor", "--planner", "test-querying", "--no-save"])
     err = capsys.readouterr().err.strip()
     assert code == 1 and err.count("\n") == 0
@@ -27,8 +27,8 @@ def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_wo
     assert "planner" not in err.split("raised")[0] and "--debug" in err
 
 
-def test_a_raising_controller_is_named(monkeypatch, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_raising_controller_is_named(monkeypatch, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--controller", "test-raising", "--no-save"])
     err = capsys.readouterr().err.strip()
     assert code == 1 and "internal error" not in err
@@ -36,8 +36,8 @@ def test_a_raising_controller_is_named(monkeypatch, capsys):
     assert "--debug" in err
 
 
-def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path):
-    reliab_plugins.install(monkeypatch)
+def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path, register):
+    reliab_plugins.install(register)
     import time
     started = time.monotonic()
     code = main(["run", "--planner", "test-sleeper", "--timeout", "0.5", "--out", str(tmp_path / "o")])
@@ -91,8 +91,8 @@ def test_non_finite_parameters_are_refused(capsys):
     assert main(["run", "--controller", "p", "--set", "controller.pv=nan", "--no-save"]) == 2
 
 
-def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--controller", "test-nan", "--out", str(tmp_path / "o")])
     out = capsys.readouterr().out
     assert code == 1 and out.startswith("status        diverged") and "non-finite" in out

@@ -95,8 +95,14 @@ class DaskExecutor:
     def run(self, tasks: Iterable[dict[str, Any]]) -> Iterator[dict[str, Any]]:
         from distributed import as_completed
 
+        from navfw import registry
+
         tasks = list(tasks)
-        futures = [self.client.submit(run_isolated, t, key=f"navfw-run-{t['id']}", pure=False)
+        # Dask's workers are separate processes, not forks of this one: the classes registered
+        # here (navfw.register) travel with each task (cloudpickled; a class defined in the
+        # running script goes by value, an importable one by reference).
+        own = registry.registered() or None
+        futures = [self.client.submit(run_isolated, t, own, key=f"navfw-run-{t['id']}", pure=False)
                    for t in tasks]
         try:
             for future in as_completed(futures):

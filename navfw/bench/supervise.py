@@ -299,8 +299,14 @@ def thaw_heap() -> None:
 _EXIT_HOOK: list[bool] = []
 
 
-def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
-    """Run one task in a forked child, bounded by its run timeout (what Dask workers call)."""
+def run_isolated(task: dict[str, Any], registered: dict[str, dict[str, type]] | None = None
+                 ) -> dict[str, Any]:
+    """Run one task in a forked child, bounded by its run timeout (what Dask workers call);
+    `registered` are the classes navfw.register added in the submitting process."""
+    if registered:
+        from navfw import registry
+
+        registry.restore(registered)
     prepare(task)
     freeze_heap()
     reap_exited()
