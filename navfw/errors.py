@@ -53,6 +53,12 @@ class PluginLoadError(NavfwError):
     exit_code = EXIT_PLUGIN_BROKEN
 
 
+class PluginContractError(PluginLoadError):
+    """A plugin is written against the contract in a way its author must fix: a Params field
+    without param(), a non-frozen Params, solve() returning something that is not a Plan, ...
+    (exit 3, one line saying what to change)."""
+
+
 class PlanningFailed(NavfwError):
     """Planning ended without a usable path (exit 1)."""
 

@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import compat, errors
+from navfw import compat, contract, errors
 from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.noise import Noise
@@ -333,7 +333,7 @@ class Planner(Plugin):
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
         try:
-            plan = self.solve(problem)
+            plan = contract.plan(self, self.solve(problem))
         except errors.PlannerTimedOut as exc:
             plan = Plan(PlanStatus.TIMEOUT, message=str(exc))
         except errors.PlannerStuck as exc:
@@ -378,7 +378,7 @@ def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | No
                 hit = None
         else:
             footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
-            hit = problem.world.collision(pose, footprint)
+            hit = contract.collision(problem.world, problem.world.collision(pose, footprint))
         if hit is not None:
             why = ""
             if sweep:

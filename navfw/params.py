@@ -135,6 +135,9 @@ def specs(params_cls: type) -> tuple[ParamSpec, ...]:
 
 def build(params_cls: type, values: Mapping[str, Any], owner: str = "") -> Any:
     """Make a parameter dataclass from raw values, validating names, types and ranges."""
+    from navfw.contract import check_params_class
+
+    check_params_class(params_cls, owner)           # a plugin author's mistake: exit 3
     declared = {s.name: s for s in specs(params_cls)}
     unknown = [k for k in values if k not in declared]
     if unknown:

@@ -18,6 +18,7 @@ from importlib import metadata
 from typing import Any, Mapping
 
 from navfw import errors
+from navfw.contract import check_params_class
 from navfw.kinds import KINDS, group
 from navfw.params import suggest
 
@@ -164,6 +165,7 @@ def _check_class(kind: str, name: str, cls: Any, what: str) -> None:
     if not (isinstance(cls, type) and issubclass(cls, base)):
         raise errors.PluginLoadError(f"{kind} {name!r}: {what} is not a subclass of "
                                      f"navfw.{base.__name__}")
+    check_params_class(cls.Params, f"{kind} {name!r}")
 
 
 @functools.lru_cache(maxsize=None)
@@ -188,6 +190,7 @@ def _load_installed(kind: str, name: str) -> type:
         raise errors.PluginLoadError(
             f"{kind} {name!r} ({ep.value}, from {_dist_name(ep)}) is not a subclass of "
             f"navfw.{base.__name__}")
+    check_params_class(cls.Params, f"{kind} {name!r} ({ep.value})")
     cls.name = name
     return cls
 

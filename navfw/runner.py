@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from navfw import errors, registry
+from navfw import contract, errors, registry
 from navfw.footprint import Polygon
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
 from navfw.kinds import DEFAULT_PLUGINS, KINDS
@@ -282,8 +282,10 @@ class Simulation:
         self.wp_threshold, self.goal_threshold = thresholds(p)
         # A start pose's heading wins over the robot's `heading` parameter (its default).
         start = Pose.of(p.start)
-        self.state = self.robot.initial_state(start.point, start.theta)
-        self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
+        self.state = contract.state(self.robot, "initial_state",
+                                    self.robot.initial_state(start.point, start.theta))
+        self.estimate = contract.state(self.estimator, "reset", self.estimator.reset(
+            p.world, self.robot, self.state, self.noise["estimator"]))
         self.steps = 0
         self.t = 0.0
         self.trajectory: list[tuple[float, float, float, float]] = [(0.0, self.state.x, self.state.y, self.state.theta)]
@@ -374,6 +376,7 @@ class Simulation:
         append_traj, append_est, hypot = traj.append, ests.append, math.hypot
         command_of, step, update = controller.command, robot.step, estimator.update
         maneuvering = controller.maneuvering
+        unchecked = True                      # the first step's answers are checked (navfw.contract)
         while d > threshold or maneuvering():
             if steps >= max_steps:
                 self._sync(state, estimate, steps, t)
@@ -381,8 +384,15 @@ class Simulation:
                 raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
                                 "of simulated time")
             command = command_of(estimate, target, dt)
+            if unchecked:
+                contract.command(controller, command)
             state = step(state, command, noise_robot)
+            if unchecked:
+                contract.state(robot, "step", state)
             estimate = update(state, command, noise_est)
+            if unchecked:
+                contract.state(estimator, "update", estimate)
+                unchecked = False
             steps += 1
             t = steps * dt
             append_traj((t, state.x, state.y, state.theta))

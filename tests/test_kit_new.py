@@ -44,6 +44,31 @@ def test_generated_plugin_passes_check_plugin(kind, tmp_path, monkeypatch):
     assert ran.returncode == 0 and "1 passed, 1 skipped" in ran.stdout, ran.stdout + ran.stderr
 
 
+def test_generated_planner_plans_for_the_footprint_and_draws_what_it_expands(tmp_path, monkeypatch):
+    import numpy as np
+
+    import navfw
+    from navfw.footprint import Polygon
+
+    target = generate(tmp_path, "planner", "demo-draw")
+    package = files_package("demo-draw")
+    source = (target / package / "planner.py").read_text()
+    assert "problem.radius" not in source and "occupancy(None, problem.footprint)" in source
+    monkeypatch.syspath_prepend(str(target))
+    cls = getattr(importlib.import_module(f"{package}.planner"), class_name("planner", "demo-draw"))
+    world = navfw.create("world", "hw0")
+    plan = cls().plan(world, (2.45, -3.55), (0.95, -1.55), footprint=Polygon.box(0.3, 0.2))
+    assert plan.solved and plan.stats.expanded > 0
+    drawn = plan.drawing.expanded
+    assert drawn.shape == (plan.stats.expanded, 2)
+    grid = world.occupancy(None, Polygon.box(0.3, 0.2))
+    cells = grid.cells_of(drawn)
+    assert not grid.blocked[cells[:, 1], cells[:, 0]].any()       # expanded cells are free cells
+    assert np.allclose(grid.centers(cells), drawn)                # drawn at their centres
+    start_cell = grid.clamped_cell_of(2.45, -3.55)
+    assert tuple(cells[0]) == start_cell                          # in expansion order
+
+
 @pytest.mark.parametrize("args, needle", [
     (("new", "planet", "demo"), "unknown plugin kind 'planet'"),
     (("new", "planner", "Demo_1"), "lower-case letters"),

@@ -10,10 +10,15 @@ import argparse
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("kind", help="world, planner, robot, controller or estimator")
+    from navfw.kinds import KINDS
+
+    parser.add_argument("kind", help=", ".join(KINDS))
     parser.add_argument("name", help="the plugin's registered name")
     parser.add_argument("--set", dest="sets", action="append", metavar="NAME=VALUE", default=[],
                         help="a parameter of the checked plugin (repeatable), e.g. file=map.map")
+    parser.add_argument("--skip", dest="skips", action="append", metavar="SLUG", default=[],
+                        help="skip the check with this id (the [slug] after its name; repeatable), "
+                             "e.g. --skip same-plans-fresh-processes")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -27,7 +32,7 @@ def main(args: argparse.Namespace) -> int:
     from navfw.testing.options import options_for
 
     usable(cls, kind, dict(options_for(cls, params, None).params))
-    report = run_checks(cls, params)
+    report = run_checks(cls, params, skip={slug: "skipped with --skip" for slug in args.skips})
     for line in report.lines():
         print(line)
     failed = len(report.failures)

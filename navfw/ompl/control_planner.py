@@ -76,10 +76,9 @@ class ControlPlanner(Planner):
         why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
                "tests/test_se2_ompl.py replays control plans open loop into the region instead")
         return CheckOptions(params={"iterations": 3000, "time_limit": 120.0, "goal_tolerance": 0.3},
-                            skip={name: why for name in (
-                                "solves the open square", "solves the wall with a gap",
-                                "solves the wall with a gap, robot radius 0.3",
-                                "solves the wall with a gap, a 0.8 x 0.4 m box robot")})
+                            skip={slug: why for slug in (
+                                "solves-open", "solves-wall-gap", "solves-wall-gap-disc",
+                                "solves-wall-gap-box")})
 
     def use_robot(self, robot: Any) -> None:
         """The run's robot: the model propagated unless planner.robot names another."""

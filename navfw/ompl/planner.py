@@ -135,8 +135,9 @@ class OmplPlanner(Planner):
 
         name = cls.ompl_class or "RRTstar"
         if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):
+            why = f"OMPL {name} stops on its time limit only"
             return CheckOptions(params={"time_limit": 1.0}, skip={
-                "same seed, same plan": f"OMPL {name} stops on its time limit only"})
+                "same-seed-same-plan": why, "same-plans-fresh-processes": why})
         budget = {"iterations": 400, "time_limit": 60.0}
         if "num_samples" in {s.name for s in specs(cls.Params)}:
             # FMT's batch: an iteration is polled per sample, so the budget covers the batch.

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
+
+from navfw import errors
 
 from navfw.interfaces import KINDS
 from navfw.testing.common import check_class, check_constructor, check_round_trip
@@ -13,8 +15,15 @@ from navfw.testing.report import Report
 from navfw.testing.runner import Checks
 from navfw.testing.world_checks import check_cases, check_world
 
-_KIND_CHECKS = {"planner": check_planner, "robot": check_robot, "controller": check_controller,
-                "estimator": check_estimator, "world": check_world}
+#: The checks of each kind, run after the checks every kind shares (class, constructor,
+#: parameters). A new plugin kind plugs in here: `KIND_CHECKS["metric"] = check_metric`, where
+#: `check_metric(checks, instance)` calls `checks.run(name, check, slug)` once per check (a check
+#: fails by raising CheckFailed/AssertionError, returns a detail string, or a Skipped reason).
+KIND_CHECKS: dict[str, Callable[[Checks, Any], None]] = {
+    "planner": check_planner, "robot": check_robot, "controller": check_controller,
+    "estimator": check_estimator, "world": check_world}
+#: Checks that also need the class and the parameters (a world's built-in cases).
+CLASS_CHECKS: dict[str, Callable[[Checks, type, dict], None]] = {"world": check_cases}
 
 
 def kind_of(cls: type) -> str:
@@ -31,7 +40,8 @@ def run_checks(cls: type, params: Mapping[str, Any] | None = None, *,
     """Run every check for `cls`'s kind and return the report (nothing raised for failures).
 
     `params` are given to each instance (on top of the plugin's own `conformance()` options);
-    `skip` maps check names to the reason they do not apply.
+    `skip` maps check slugs (or names) to the reason they do not apply; one that names no check
+    is a BadInput listing the slugs.
     """
     kind = kind_of(cls)
     options = options_for(cls, params, skip)
@@ -40,12 +50,17 @@ def run_checks(cls: type, params: Mapping[str, Any] | None = None, *,
         return checks.report
     instance = check_constructor(checks, cls, dict(options.params))
     if instance is None:
-        checks.not_run(f"{kind} checks", "the plugin could not be constructed")
+        checks.not_run(f"{kind} checks", "the plugin could not be constructed", f"{kind}-checks")
         return checks.report
     check_round_trip(checks, cls, instance)
-    _KIND_CHECKS[kind](checks, instance)
-    if kind == "world":
-        check_cases(checks, cls, dict(options.params))
+    KIND_CHECKS[kind](checks, instance)
+    if kind in CLASS_CHECKS:
+        CLASS_CHECKS[kind](checks, cls, dict(options.params))
+    unknown = sorted(set(skip or {}) - checks.used)
+    if unknown:
+        known = ", ".join(o.slug for o in checks.report.outcomes)
+        raise errors.BadInput(f"no check of {cls.label()} is called {', '.join(map(repr, unknown))} "
+                              f"(its checks: {known})")
     return checks.report
 
 

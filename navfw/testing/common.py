@@ -8,6 +8,7 @@ import json
 from typing import Any, Mapping
 
 from navfw import errors
+from navfw.contract import check_params_class
 from navfw.params import specs
 from navfw.testing.runner import Checks, require
 
@@ -20,21 +21,22 @@ def check_class(checks: Checks, cls: type, base: type) -> bool:
         require(not inspect.isabstract(cls), "abstract methods left unimplemented: "
                 + ", ".join(sorted(getattr(cls, "__abstractmethods__", ()))))
 
-    if not checks.run("is a concrete subclass of its kind", subclass):
+    if not checks.run("is a concrete subclass of its kind", subclass, "concrete-subclass"):
         return False
 
     def described() -> None:
         require(bool(cls.summary()), "no docstring: `navfw list` shows its first line")
 
-    checks.run("has a one-line description", described)
+    checks.run("has a one-line description", described, "description")
 
     def declared() -> str:
-        found = specs(cls.Params)                  # TypeError names a field without param()
+        check_params_class(cls.Params, cls.label())   # names what to change (navfw.contract)
+        found = specs(cls.Params)
         missing = [s.name for s in found if not s.help]
         require(not missing, f"parameters without help text: {', '.join(missing)}")
         return f"{len(found)} declared"
 
-    checks.run("declares its parameters with param()", declared)
+    checks.run("declares its parameters with param()", declared, "declared-params")
     return True
 
 
@@ -47,13 +49,13 @@ def check_constructor(checks: Checks, cls: type, params: Mapping[str, Any]) -> A
         require(not required, f"__init__ requires {', '.join(required)}: navfw constructs "
                 "plugins from parameters only (world and robot come with each call)")
 
-    checks.run("constructor takes parameters only", signature)
+    checks.run("constructor takes parameters only", signature, "params-only-constructor")
     made: list[Any] = []
 
     def construct() -> None:
         made.append(cls(**params))
 
-    if not checks.run("constructs from its parameters", construct):
+    if not checks.run("constructs from its parameters", construct, "constructs"):
         return None
 
     def unknown() -> None:
@@ -63,7 +65,7 @@ def check_constructor(checks: Checks, cls: type, params: Mapping[str, Any]) -> A
             return
         raise AssertionError("an unknown parameter was accepted (expected navfw.errors.ParameterError)")
 
-    checks.run("refuses an unknown parameter", unknown)
+    checks.run("refuses an unknown parameter", unknown, "refuses-unknown-param")
     return made[0]
 
 
@@ -79,4 +81,4 @@ def check_round_trip(checks: Checks, cls: type, instance: Any) -> None:
         require(not changed, "constructing with get_params() changed: " + ", ".join(
             f"{k} {a!r} -> {b!r}" for k, (a, b) in sorted(changed.items())))
 
-    checks.run("parameters round-trip through get_params", round_trip)
+    checks.run("parameters round-trip through get_params", round_trip, "params-round-trip")

@@ -74,7 +74,7 @@ def check_robot(checks: Checks, robot: Any) -> None:
         require(isinstance(robot.noise_dims, int) and robot.noise_dims >= 0,
                 f"noise_dims is {robot.noise_dims!r}, expected an int >= 0")
 
-    checks.run("radius, dt, turning radius, footprint and noise_dims are sane", properties)
+    checks.run("radius, dt, turning radius, footprint and noise_dims are sane", properties, "robot-properties")
 
     def initial() -> None:
         state = robot.initial_state((1.0, 2.0))
@@ -83,7 +83,7 @@ def check_robot(checks: Checks, robot: Any) -> None:
         turned = robot.initial_state((1.0, 2.0), 0.5)
         require(math.isclose(turned.theta, 0.5), f"initial_state(heading=0.5) has theta {turned.theta}")
 
-    checks.run("initial_state is at the given point and heading", initial)
+    checks.run("initial_state is at the given point and heading", initial, "initial-state")
 
     def steps() -> None:
         rng = np.random.default_rng(3)
@@ -97,16 +97,16 @@ def check_robot(checks: Checks, robot: Any) -> None:
             _finite_state(new, f"the state after step {i}")
             state = new
 
-    checks.run("step gives finite new states and leaves its input alone", steps)
+    checks.run("step gives finite new states and leaves its input alone", steps, "step-finite-pure")
 
     def reproducible() -> None:
         a, b = _drive(robot, 11), _drive(robot, 11)
         require(a == b, "two drives with the same seed and commands differ")
 
-    checks.run("same noise seed, same motion", reproducible)
+    checks.run("same noise seed, same motion", reproducible, "robot-same-seed")
     if type(robot).step_batch is Robot.step_batch:
         checks.skip.setdefault("step_batch equals step per state", "step_batch is not overridden")
-    checks.run("step_batch equals step per state", lambda: _batch_matches(robot))
+    checks.run("step_batch equals step per state", lambda: _batch_matches(robot), "step-batch")
 
 
 def _batch_matches(robot: Any) -> str:
@@ -165,7 +165,7 @@ def check_controller(checks: Checks, controller: Any) -> None:
             _finite_command(controller.command(state, target, 0.1), f"command {i}")
         return "300 random states and targets"
 
-    checks.run("commands are finite and bounded", bounded)
+    checks.run("commands are finite and bounded", bounded, "commands-bounded")
 
     def degenerate() -> None:
         controller.reset()
@@ -176,7 +176,7 @@ def check_controller(checks: Checks, controller: Any) -> None:
             for dt in (0.1, 1e-6):
                 _finite_command(controller.command(state, target, dt), f"command at the target (dt {dt:g})")
 
-    checks.run("commands at the target itself are finite", degenerate)
+    checks.run("commands at the target itself are finite", degenerate, "command-at-target")
 
     def reaches() -> str:
         controller.reset()
@@ -192,7 +192,7 @@ def check_controller(checks: Checks, controller: Any) -> None:
         raise AssertionError(f"an ideal unicycle it steers ends {math.dist((state.x, state.y), goal):.3g} m "
                              f"from a target 3.6 m away after 150 s")
 
-    checks.run("steers an ideal unicycle to a target", reaches)
+    checks.run("steers an ideal unicycle to a target", reaches, "steers-to-target")
 
     def reproducible() -> None:
         runs = []
@@ -206,7 +206,7 @@ def check_controller(checks: Checks, controller: Any) -> None:
             runs.append(seq)
         require(runs[0] == runs[1], "after reset() the same states give different commands")
 
-    checks.run("reset() makes commands reproducible", reproducible)
+    checks.run("reset() makes commands reproducible", reproducible, "reset-reproducible")
 
 
 # ----------------------------------------------------------------------------- estimators
@@ -256,7 +256,7 @@ def check_estimator(checks: Checks, estimator: Any) -> None:
                 "landmark square (limit 1 m)")
         return f"largest error {worst:.3g} m"
 
-    checks.run("estimates are finite and near the truth", finite)
+    checks.run("estimates are finite and near the truth", finite, "estimates-near-truth")
 
     def reproducible() -> None:
         again = _estimate_run(estimator, 21)
@@ -264,4 +264,4 @@ def check_estimator(checks: Checks, estimator: Any) -> None:
         require(poses[0] == poses[1],
                 "two runs with the same seeds give different estimates")
 
-    checks.run("same seed, same estimates", reproducible)
+    checks.run("same seed, same estimates", reproducible, "estimator-same-seed")

@@ -1,6 +1,6 @@
 """Planner checks on the kit's worlds: paths that start at the start, end at the goal and are
 free under the world's own motion query; costs that match the path; statuses for invalid and
-unreachable queries; the same path for the same seed."""
+unreachable queries; the same path for the same seed, in this process and in two fresh ones."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import numpy as np
 
 from navfw.footprint import Disc
 from navfw.pose import Pose
+from navfw.testing.fresh import check_fresh_processes
 from navfw.testing.runner import Checks, close, fmt, require
 from navfw.testing.worlds import INVALID, SOLVABLE, UNREACHABLE, Query, kit_world
 from navfw.types import Plan, PlanStatus
@@ -21,12 +22,17 @@ ENDPOINT_TOL = 1e-6
 
 def check_planner(checks: Checks, planner: Any) -> None:
     for query in SOLVABLE:
-        checks.run(f"solves {query.title}", lambda q=query: _solves(planner, q))
-    checks.run(f"reports {UNREACHABLE.title} as unsolved", lambda: _unreachable(planner))
+        checks.run(f"solves {query.title}", lambda q=query: _solves(planner, q), f"solves-{query.slug}")
+    checks.run(f"reports {UNREACHABLE.title} as unsolved", lambda: _unreachable(planner),
+               f"unsolved-{UNREACHABLE.slug}")
     for query in INVALID:
-        checks.run(f"reports {query.expect} for {query.title}", lambda q=query: _invalid(planner, q))
-    checks.run("start equal to goal is the one-point plan", lambda: _stay_put(planner))
-    checks.run("same seed, same plan", lambda: _deterministic(planner))
+        checks.run(f"reports {query.expect} for {query.title}", lambda q=query: _invalid(planner, q),
+                   f"refuses-{query.slug}")
+    checks.run("start equal to goal is the one-point plan", lambda: _stay_put(planner), "start-is-goal")
+    checks.run("same seed, same plan", lambda: _deterministic(planner), "same-seed-same-plan")
+    checks.run("same seed, same plans in two fresh processes",
+               lambda: check_fresh_processes(type(planner), planner.get_params()),
+               "same-plans-fresh-processes")
 
 
 def plan_for(planner: Any, query: Query, seed: int = 1) -> tuple[Any, Plan]:

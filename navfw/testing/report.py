@@ -12,14 +12,19 @@ class CheckOutcome:
     name: str
     status: str            # "pass", "fail" or "skip"
     detail: str = ""
+    #: The check's stable id: what `navfw check --skip SLUG` and `CheckOptions.skip` name.
+    slug: str = ""
 
     @property
     def failed(self) -> bool:
         return self.status == "fail"
 
     def line(self) -> str:
-        """E.g. 'FAIL  solves the wall with a gap: ended at (3, 4), not the goal (8.75, 2.25)'."""
+        """E.g. 'FAIL  solves the wall with a gap [solves-wall-gap]: ended at (3, 4), not the
+        goal (8.75, 2.25)'."""
         text = f"{self.status.upper():<4}  {self.name}"
+        if self.slug:
+            text += f" [{self.slug}]"
         return f"{text}: {self.detail}" if self.detail else text
 
 
@@ -55,7 +60,8 @@ class ConformanceError(AssertionError):
         self.report = report
         failed = report.failures
         lines = [f"{report.label} failed {len(failed)} of {len(report.outcomes)} conformance checks:"]
-        lines += [f"  - {o.name}: {o.detail}" for o in failed]
+        lines += [f"  - {o.name} [{o.slug}]: {o.detail}" if o.slug else f"  - {o.name}: {o.detail}"
+                  for o in failed]
         super().__init__("\n".join(lines))
 
 

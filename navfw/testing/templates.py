@@ -96,7 +96,7 @@ import numpy as np
 from navfw import Plan, Planner, PlanStatus
 from navfw.interfaces import PlannerParams
 from navfw.params import param
-from navfw.types import PlanStats
+from navfw.types import PlanDrawing, PlanStats
 
 _MOVES = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
 
@@ -113,17 +113,21 @@ class $cls(Planner):
     Params = ${cls}Params
 
     def solve(self, problem):
-        grid = problem.world.occupancy(None, problem.radius)
-        start = grid.clamped_cell_of(*problem.start)
-        goal = grid.clamped_cell_of(*problem.goal)
+        # Blocked where the footprint (at any heading) cannot be, at the world's resolution.
+        grid = problem.world.occupancy(None, problem.footprint)
+        start = grid.clamped_cell_of(problem.start[0], problem.start[1])
+        goal = grid.clamped_cell_of(problem.goal[0], problem.goal[1])
         for which, (ix, iy) in (("start", start), ("goal", goal)):
             if grid.blocked[iy, ix]:
                 status = PlanStatus.INVALID_START if which == "start" else PlanStatus.INVALID_GOAL
                 return Plan(status, message=f"the {which} cell ({ix}, {iy}) is blocked on the grid")
-        cells, expanded = self.search(grid.blocked, start, goal)
+        cells, closed = self.search(grid.blocked, start, goal)
+        expanded = len(closed)
+        # The plot draws the expanded cells' centres (navfw plot, --animate).
+        drawing = PlanDrawing(expanded=grid.centers(np.array(closed, dtype=np.int64).reshape(-1, 2)))
         if cells is None:
             return Plan(PlanStatus.NO_PATH, message=f"no cell path reaches the goal ({expanded} "
-                        "cells expanded)", stats=PlanStats(expanded=expanded))
+                        "cells expanded)", stats=PlanStats(expanded=expanded), drawing=drawing)
         points = [tuple(problem.start)] + [grid.center(ix, iy) for ix, iy in cells] + [tuple(problem.goal)]
         path = [points[0]]
         for point in points[1:]:                       # drop repeats (an endpoint on a centre)
@@ -131,29 +135,29 @@ class $cls(Planner):
                 path.append(point)
         path = np.array(path, dtype=float)
         length = float(np.hypot(*np.diff(path, axis=0).T).sum()) if len(path) > 1 else 0.0
-        return Plan(PlanStatus.SOLVED, path, length, PlanStats(expanded=expanded))
+        return Plan(PlanStatus.SOLVED, path, length, PlanStats(expanded=expanded), drawing=drawing)
 
     def search(self, blocked, start, goal):
-        """(cells from start to goal inclusive or None when unreachable, cells expanded)."""
+        """(cells from start to goal inclusive or None when unreachable, the expanded cells in
+        the order they were expanded)."""
         ny, nx = blocked.shape
         weight = self.params.greediness
         came = {start: None}
         cost = {start: 0.0}
         frontier = [(0.0, 0, start)]
-        tie = expanded = 0
-        closed = set()
+        tie = 0
+        closed = {}                                     # cell -> None, in expansion order
         while frontier:
             _, _, cell = heapq.heappop(frontier)
             if cell in closed:
                 continue
-            closed.add(cell)
-            expanded += 1
+            closed[cell] = None
             if cell == goal:
                 path = []
                 while cell is not None:
                     path.append(cell)
                     cell = came[cell]
-                return path[::-1], expanded
+                return path[::-1], list(closed)
             x, y = cell
             for dx, dy in _MOVES:
                 nxt = (x + dx, y + dy)
@@ -167,7 +171,7 @@ class $cls(Planner):
                     tie += 1
                     h = math.hypot(goal[0] - nxt[0], goal[1] - nxt[1])
                     heapq.heappush(frontier, (new + weight * h, tie, nxt))
-        return None, expanded
+        return None, list(closed)
 '''
 
 WORLD = '''\
@@ -220,22 +224,35 @@ class $cls(World):
 
     def motion_contact(self, a, b, footprint):
         a, b = Pose.of(a), Pose.of(b)
-        for t, point in ((0.0, a), (1.0, b)):
-            hit = self.collision(point, footprint)
-            if hit is not None:
-                return Contact(t, hit)
+        hit = self.collision(a, footprint)
+        if hit is not None:
+            return Contact(0.0, hit)
         grown = self.params.disc_radius + as_footprint(footprint).bounding_radius
         dx, dy = b[0] - a[0], b[1] - a[1]
+        first = None
         for k, (cx, cy) in enumerate(CENTRES):
-            # |a + t (b - a) - c| = grown: the smaller root in [0, 1] is the first contact.
+            # |a + t (b - a) - c| = grown: the smaller root in [0, 1] is where it touches disc k.
             fx, fy = a[0] - cx, a[1] - cy
             qa, qb, qc = dx * dx + dy * dy, 2 * (fx * dx + fy * dy), fx * fx + fy * fy - grown * grown
             disc = qb * qb - 4 * qa * qc
             if qa > 0 and disc > 0:
                 t = (-qb - math.sqrt(disc)) / (2 * qa)
-                if 0.0 <= t <= 1.0:
-                    return Contact(t, f"disc {k} at ({cx:g}, {cy:g})")
-        return None
+                if 0.0 <= t <= 1.0 and (first is None or t < first.t):   # the earliest disc
+                    first = Contact(t, f"disc {k} at ({cx:g}, {cy:g})")
+        leaves = self._leaves_square(a, b)
+        if leaves is not None and (first is None or leaves < first.t):
+            return Contact(leaves, "outside the 10 m square")
+        return first
+
+    def _leaves_square(self, a, b):
+        """The fraction of a -> b where it leaves the square, or None when it stays inside."""
+        box, t = self.bounds, 1.0
+        for p, q, low, high in ((a[0], b[0], box.xmin, box.xmax), (a[1], b[1], box.ymin, box.ymax)):
+            if q > high:
+                t = min(t, (high - p) / (q - p))
+            elif q < low:
+                t = min(t, (low - p) / (q - p))
+        return None if self.bounds.contains(b[0], b[1]) else t
 
     def drawing(self):
         r = self.params.disc_radius

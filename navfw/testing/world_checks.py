@@ -12,7 +12,9 @@ from navfw import errors
 from navfw.footprint import Disc, Footprint, Polygon
 from navfw.interfaces import interpolate_pose
 from navfw.pose import Pose
-from navfw.testing.runner import Checks, fmt, require
+from navfw.pose import wrap_angle
+from navfw.testing.report import CheckFailed
+from navfw.testing.runner import Checks, Skipped, fmt, require
 from navfw.types import Case, Contact, WorldDrawing
 
 SEED = 2024
@@ -77,8 +79,8 @@ def check_world(checks: Checks, world: Any) -> None:
                 f"default_resolution is {resolution!r}, expected a number > 0")
         return f"[{b.xmin:g}, {b.xmax:g}] x [{b.ymin:g}, {b.ymax:g}]"
 
-    if not checks.run("has finite bounds and a resolution", bounds):
-        checks.not_run("collision queries", "the bounds are unusable")
+    if not checks.run("has finite bounds and a resolution", bounds, "bounds"):
+        checks.not_run("collision queries", "the bounds are unusable", "collision-queries")
         return
     shapes: list[tuple[Footprint, ...]] = []
     notes: list[str] = []
@@ -108,7 +110,7 @@ def check_world(checks: Checks, world: Any) -> None:
             require(_collision(world, p, Disc(0.0)) is not None, f"{fmt(p)} outside the bounds is free")
         return noted(f"{blocked} of {total} random poses blocked")
 
-    checks.run("collision queries answer None or what is hit", collisions)
+    checks.run("collision queries answer None or what is hit", collisions, "collision-answers")
 
     def motions() -> str:
         rng = np.random.default_rng(SEED + 1)
@@ -129,6 +131,7 @@ def check_world(checks: Checks, world: Any) -> None:
                 if contact is not None:
                     require(isinstance(contact, Contact) and 0.0 <= contact.t <= 1.0,
                             f"motion {where}: contact {contact!r} is not a Contact with t in [0, 1]")
+                    contacts.append((a, e, footprint, contact))
                     continue
                 free += 1
                 for name, p in (("start", a), ("end", e)):
@@ -143,7 +146,11 @@ def check_world(checks: Checks, world: Any) -> None:
         kind = "exact" if exact else "sampled (endpoints checked)"
         return f"{free} of {total} random motions free; {kind} motion query"
 
-    checks.run("a free motion has free endpoints and free points", motions)
+    contacts: list[tuple[Pose, Pose, Footprint, Contact]] = []
+    checks.run("a free motion has free endpoints and free points", motions, "free-motion-free-poses")
+    check_contacts(checks, world, contacts)
+    checks.run("a polygon's check turns with the heading",
+               lambda: _polygon_heading(world, footprints()), "polygon-heading")
 
     def occupancy() -> str:
         rng = np.random.default_rng(SEED + 2)
@@ -172,7 +179,7 @@ def check_world(checks: Checks, world: Any) -> None:
                     checked += 1
         return f"{checked} free cell centres"
 
-    checks.run("a free occupancy cell has a free centre", occupancy)
+    checks.run("a free occupancy cell has a free centre", occupancy, "occupancy-free-centres")
 
     def terrain() -> None:
         rng = np.random.default_rng(SEED + 3)
@@ -181,7 +188,7 @@ def check_world(checks: Checks, world: Any) -> None:
             require(isinstance(cost, (int, float)) and math.isfinite(cost) and cost >= 1.0,
                     f"terrain_cost({fmt(p)}) is {cost!r}, expected a finite number >= 1")
 
-    checks.run("terrain costs are finite and >= 1", terrain)
+    checks.run("terrain costs are finite and >= 1", terrain, "terrain-costs")
 
     def trajectories() -> str:
         rng = np.random.default_rng(SEED + 4)
@@ -197,13 +204,13 @@ def check_world(checks: Checks, world: Any) -> None:
             tried += 1
         return f"{tried} free lines"
 
-    checks.run("a motion free for planning is free to drive", trajectories)
+    checks.run("a motion free for planning is free to drive", trajectories, "free-to-drive")
 
     def drawing() -> None:
         drawn = world.drawing()
         require(isinstance(drawn, WorldDrawing), f"drawing() returned {type(drawn).__name__}")
 
-    checks.run("drawing() is a WorldDrawing", drawing)
+    checks.run("drawing() is a WorldDrawing", drawing, "drawing")
 
 
 def check_cases(checks: Checks, cls: type, params: dict) -> None:
@@ -220,4 +227,131 @@ def check_cases(checks: Checks, cls: type, params: dict) -> None:
                 require(hit is None, f"case {name!r}: {which} {fmt(point)} collides: {hit}")
         return f"{len(table)} cases"
 
-    checks.run("built-in cases are valid queries", cases)
+    checks.run("built-in cases are valid queries", cases, "cases-valid")
+
+
+#: How many poses along a motion "not stricter than its poses" samples (plus the contact's own).
+DENSE = 400
+#: The contacts each contact check looks at (the first ones the random motions found).
+CONTACTS = 80
+
+
+def _travel(a: Pose, b: Pose, footprint: Footprint) -> float:
+    """How far any point of the footprint moves on a -> b (translation plus turn at its reach)."""
+    turn = 0.0 if a.theta is None or b.theta is None else abs(wrap_angle(b.theta - a.theta))
+    return math.dist(a, b) + turn * footprint.bounding_radius
+
+
+def check_contacts(checks: Checks, world: Any, contacts: list) -> None:
+    """Contacts the motion query reports are real: the pose at the reported fraction collides
+    (within a hair after it), the motion a little before it is free (exact motion queries),
+    and no contact is reported on a motion whose every pose is free."""
+    exact = bool(getattr(world, "has_exact_motion", True))
+    resolution = float(world.default_resolution)
+    hair = 1e-3 * resolution                    # metres of travel "at" the contact
+
+    def before_of(footprint: Footprint) -> float:
+        """Metres of travel "a little before" a contact: one step of the sampled motion check
+        (a world may sample polygon motions), at least 5% of a cell."""
+        step = float(world.motion_resolution)
+        if footprint.smallest_dimension > 0:
+            step = min(step, footprint.smallest_dimension / 2.0)
+        return max(0.05 * resolution, 1.01 * step)
+    by_shape: dict[Footprint, list] = {}
+    for entry in contacts:
+        by_shape.setdefault(entry[2], []).append(entry)
+    share = CONTACTS // max(1, len(by_shape))
+    picked = [entry for found in by_shape.values() for entry in found[:share]]
+
+    def collides_at(a: Pose, e: Pose, footprint: Footprint, t: float) -> str | None:
+        return _collision(world, interpolate_pose(a, e, min(1.0, max(0.0, t))), footprint)
+
+    def not_stricter() -> str:
+        if not picked:
+            return Skipped("no random motion had a contact")
+        for a, e, footprint, contact in picked:
+            ts = np.append(np.linspace(0.0, 1.0, DENSE), contact.t)
+            if any(collides_at(a, e, footprint, float(t)) is not None for t in ts):
+                continue
+            raise CheckFailed(
+                f"motion {fmt(a)} -> {fmt(e)} ({footprint.describe()}) reports a contact with "
+                f"{contact.obstacle!r} at t={contact.t:.4g}, but all {DENSE + 1} poses along it are "
+                "free by collision(): the motion check is stricter than the poses it moves through")
+        return f"{len(picked)} contacts"
+
+    def real() -> str:
+        if not picked:
+            return Skipped("no random motion had a contact")
+        for a, e, footprint, contact in picked:
+            dt = hair / max(_travel(a, e, footprint), 1e-12)
+            if (collides_at(a, e, footprint, contact.t) is not None
+                    or collides_at(a, e, footprint, contact.t + dt) is not None):
+                continue
+            p = interpolate_pose(a, e, contact.t)
+            raise CheckFailed(
+                f"motion {fmt(a)} -> {fmt(e)} ({footprint.describe()}) reports a contact with "
+                f"{contact.obstacle!r} at t={contact.t:.4g}, but the pose there {fmt(p)} is free "
+                f"(and {hair:.2g} m of travel later): a contact's t is where the footprint touches")
+        return f"{len(picked)} contacts"
+
+    def first() -> str:
+        if not picked:
+            return Skipped("no random motion had a contact")
+        if not exact:
+            return Skipped("the sampled default motion query promises only its samples")
+        looked = 0
+        for a, e, footprint, contact in picked:
+            travel = _travel(a, e, footprint)
+            before = before_of(footprint)
+            if contact.t * travel <= before or _collision(world, a, footprint) is not None:
+                continue
+            looked += 1
+            t = contact.t - before / travel
+            hit = collides_at(a, e, footprint, t)
+            if hit is None:
+                continue
+            raise CheckFailed(
+                f"motion {fmt(a)} -> {fmt(e)} ({footprint.describe()}) reports its first contact "
+                f"at t={contact.t:.4g}, but {before:.3g} m of travel before it (t={t:.4g}) the pose "
+                f"{fmt(interpolate_pose(a, e, t))} already collides: {hit}")
+        return f"{looked} contacts"
+
+    checks.run("a reported contact is on a motion that collides somewhere", not_stricter,
+               "contact-not-stricter")
+    checks.run("a reported contact's pose collides", real, "contact-pose-collides")
+    checks.run("a little before a reported contact the motion is free", first, "contact-is-first")
+
+
+def _inside_points(corners: np.ndarray) -> np.ndarray:
+    """Points inside a placed convex polygon: its corners, edge midpoints and centre, each moved
+    1% towards the centre (so none sits on the outline), and points halfway in."""
+    centre = corners.mean(axis=0)
+    mids = (corners + np.roll(corners, -1, axis=0)) / 2.0
+    ring = np.vstack((corners, mids))
+    return np.vstack((centre + 0.99 * (ring - centre), centre + 0.5 * (ring - centre), centre[None]))
+
+
+def _polygon_heading(world: Any, footprints: tuple[Footprint, ...]) -> str:
+    """Where a point inside the polygon placed at its heading collides, the polygon collides."""
+    polygons = [f for f in footprints if isinstance(f, Polygon)]
+    if not polygons:
+        return Skipped("the world refuses polygon footprints")
+    rng = np.random.default_rng(SEED + 5)
+    checked = 0
+    for footprint in polygons:
+        for row in _inside(world, rng, 2 * POINTS):
+            pose = Pose(row[0], row[1], row[2])
+            if _collision(world, pose, footprint) is not None:
+                continue
+            for point in _inside_points(footprint.at(pose[0], pose[1], pose.theta)):
+                if not world.bounds.contains(point[0], point[1]):
+                    continue             # the bounds hold the reference point, not the outline
+                hit = _collision(world, Pose(point[0], point[1]), Disc(0.0))
+                if hit is None:
+                    continue
+                raise CheckFailed(
+                    f"collision({fmt(pose)}, {footprint.describe()}) is free, but the point "
+                    f"{fmt(point)} inside that polygon placed at heading {pose.theta:.4g} collides "
+                    f"({hit}): does the polygon check ignore or misapply the heading?")
+            checked += 1
+    return f"{checked} free polygon poses, their inside points free"

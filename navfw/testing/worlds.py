@@ -71,22 +71,28 @@ class Query:
     expect: str            # "solved", "unreachable", "invalid_start" or "invalid_goal"
     radius: float = 0.0
     footprint: Footprint | None = None
+    #: The query's part of check slugs, e.g. 'wall-gap-box' in 'solves-wall-gap-box'.
+    slug: str = ""
 
 
 #: Start and goal sit on cell centres, so grid planners end exactly on them too.
 SOLVABLE = (
-    Query("the open square", "open", (1.25, 1.25), (8.75, 8.75), "solved"),
-    Query("the wall with a gap", "wall-gap", (2.25, 2.25), (7.75, 2.25), "solved"),
+    Query("the open square", "open", (1.25, 1.25), (8.75, 8.75), "solved", slug="open"),
+    Query("the wall with a gap", "wall-gap", (2.25, 2.25), (7.75, 2.25), "solved", slug="wall-gap"),
     Query("the wall with a gap, robot radius 0.3", "wall-gap", (2.25, 2.25), (7.75, 2.25),
-          "solved", radius=0.3),
+          "solved", radius=0.3, slug="wall-gap-disc"),
     Query("the wall with a gap, a 0.8 x 0.4 m box robot", "wall-gap", (2.25, 2.25), (7.75, 2.25),
-          "solved", footprint=Polygon.box(0.8, 0.4)),
+          "solved", footprint=Polygon.box(0.8, 0.4), slug="wall-gap-box"),
 )
-UNREACHABLE = Query("the walled-off goal", "walled-goal", (1.25, 1.25), (8.25, 8.25), "unreachable")
+UNREACHABLE = Query("the walled-off goal", "walled-goal", (1.25, 1.25), (8.25, 8.25), "unreachable",
+                    slug="walled-goal")
 INVALID = (
-    Query("a start inside the wall", "wall-gap", (4.75, 4.75), (7.75, 2.25), "invalid_start"),
-    Query("a start outside the bounds", "wall-gap", (-1.0, 5.0), (7.75, 2.25), "invalid_start"),
-    Query("a goal inside the wall", "wall-gap", (2.25, 2.25), (5.25, 3.25), "invalid_goal"),
+    Query("a start inside the wall", "wall-gap", (4.75, 4.75), (7.75, 2.25), "invalid_start",
+          slug="start-in-wall"),
+    Query("a start outside the bounds", "wall-gap", (-1.0, 5.0), (7.75, 2.25), "invalid_start",
+          slug="start-outside"),
+    Query("a goal inside the wall", "wall-gap", (2.25, 2.25), (5.25, 3.25), "invalid_goal",
+          slug="goal-in-wall"),
 )
 
 

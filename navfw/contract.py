@@ -1,0 +1,116 @@
+"""Plugin-author mistakes, caught where navfw first meets them: one line naming the plugin,
+what is wrong and what to change (navfw.errors.PluginContractError, exit 3), instead of an
+AttributeError deep inside the runner.
+
+Checked: a plugin's `Params` (a frozen dataclass whose every field is made with `param()`),
+and the first answer of each method a run calls: a planner's `solve` (a `Plan` with a
+`PlanStatus` and an (N, 2) or (N, 3) path), a controller's `command` (a `Command`), a robot's
+`initial_state`/`step` and an estimator's `reset`/`update` (a `RobotState`), a world's
+`collision` (None or a description string).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from typing import Any
+
+from navfw.errors import PluginContractError
+
+_META_KEY = "navfw"        # navfw.params' field metadata key
+
+
+def _label(owner: Any) -> str:
+    label = getattr(owner, "label", None)
+    return label() if callable(label) else str(owner)
+
+
+def _type(value: Any) -> str:
+    return "None" if value is None else type(value).__name__
+
+
+@functools.lru_cache(maxsize=None)
+def check_params_class(params_cls: type, owner: str = "") -> None:
+    """Raise PluginContractError unless `params_cls` is a frozen dataclass of param() fields."""
+    who = owner or getattr(params_cls, "__name__", repr(params_cls))
+    name = getattr(params_cls, "__name__", repr(params_cls))
+    if not dataclasses.is_dataclass(params_cls) or not isinstance(params_cls, type):
+        raise PluginContractError(
+            f"{who}: Params ({name}) is not a dataclass: decorate it with @dataclass(frozen=True) "
+            "and declare each field with navfw.param(default, \"help\")")
+    if not params_cls.__dataclass_params__.frozen:
+        raise PluginContractError(
+            f"{who}: Params ({name}) is not frozen: use @dataclass(frozen=True) (parameters "
+            "must not change after construction; result.json records them)")
+    for field in dataclasses.fields(params_cls):
+        if _META_KEY not in field.metadata:
+            example = field.default if field.default is not dataclasses.MISSING else 1.0
+            raise PluginContractError(
+                f"{who}: {name}.{field.name} is not declared with param(): write "
+                f"`{field.name}: {_annotation(field)} = param({example!r}, \"what it does\")`")
+
+
+def _annotation(field: dataclasses.Field) -> str:
+    kind = field.type
+    return kind if isinstance(kind, str) else getattr(kind, "__name__", "float")
+
+
+def plan(planner: Any, value: Any) -> Any:
+    """`value` if it is a usable Plan from `planner.solve`, else PluginContractError."""
+    import numpy as np
+
+    from navfw.types import Plan, PlanStatus
+
+    who = _label(planner)
+    if not isinstance(value, Plan):
+        hint = (" (an array of waypoints? wrap it: Plan(PlanStatus.SOLVED, path, cost))"
+                if isinstance(value, (np.ndarray, list, tuple)) else "")
+        raise PluginContractError(f"{who}: solve() returned {_type(value)}, not a navfw.Plan{hint}")
+    if not isinstance(value.status, PlanStatus):
+        raise PluginContractError(
+            f"{who}: solve() returned a Plan whose status is {value.status!r}, not a PlanStatus "
+            f"member: use e.g. PlanStatus.SOLVED")
+    try:
+        path = np.asarray(value.path, dtype=float)
+    except (TypeError, ValueError):
+        raise PluginContractError(f"{who}: solve() returned a Plan whose path is not numbers: "
+                                  "give an (N, 2) array of x, y or (N, 3) of x, y, theta") from None
+    if value.status.ok and (path.ndim != 2 or path.shape[1] not in (2, 3) or len(path) < 1):
+        raise PluginContractError(
+            f"{who}: solve() returned a solved Plan whose path has shape {path.shape}: give an "
+            "(N, 2) array of x, y or (N, 3) of x, y, theta, start first")
+    if not isinstance(value.path, np.ndarray) and value.status.ok:
+        value.path = path
+    return value
+
+
+def command(controller: Any, value: Any) -> Any:
+    """`value` if it is a navfw Command, else PluginContractError."""
+    from navfw.types import Command
+
+    if not isinstance(value, Command):
+        raise PluginContractError(
+            f"{_label(controller)}: command() returned {_type(value)}, not a navfw.Command: "
+            "return Command(v, w)")
+    return value
+
+
+def state(plugin: Any, method: str, value: Any) -> Any:
+    """`value` if it is a navfw RobotState (what robots and estimators return), else an error."""
+    from navfw.types import RobotState
+
+    if not isinstance(value, RobotState):
+        raise PluginContractError(
+            f"{_label(plugin)}: {method}() returned {_type(value)}, not a navfw.RobotState: "
+            "return RobotState(x, y, theta, v, w)")
+    return value
+
+
+def collision(world: Any, value: Any) -> Any:
+    """`value` if it is what `collision` answers (None, or a non-empty description), else an error."""
+    if value is None or (isinstance(value, str) and value):
+        return value
+    hint = " (True/False? return None when free, a string saying what is hit otherwise)" \
+        if isinstance(value, bool) else ": return None when free, a string saying what is hit"
+    raise PluginContractError(f"{_label(world)}: collision() returned {value!r}, not None or a "
+                              f"description{hint}")
