@@ -18,8 +18,13 @@ from navfw.testing.worlds import KitWorld
 from tests.cli_helpers import navfw as navfw_cli
 
 
+#: The fresh-process check is tested in test_kit_catches.py; here it would only add time.
+IN_PROCESS = {"same-plans-fresh-processes": "tested in test_kit_catches.py"}
+
+
 def failed(cls, **params) -> dict[str, str]:
-    return {o.name: o.detail for o in run_checks(cls, params).failures}
+    skip = IN_PROCESS if issubclass(cls, Planner) else None
+    return {o.name: o.detail for o in run_checks(cls, params, skip=skip).failures}
 
 
 class Straight(Planner):

@@ -44,7 +44,14 @@ def run_checks(cls: type, params: Mapping[str, Any] | None = None, *,
     is a BadInput listing the slugs.
     """
     kind = kind_of(cls)
-    options = options_for(cls, params, skip)
+    options = options_for(cls, params, None)
+    if skip:
+        unknown = sorted(set(skip) - set(slugs(cls, options.params)))
+        if unknown:
+            raise errors.BadInput(f"no check of {cls.label()} is called "
+                                  f"{', '.join(map(repr, unknown))} (its checks: "
+                                  f"{', '.join(slugs(cls, options.params))})")
+        options = options_for(cls, params, skip)
     checks = Checks(cls.label(), options.skip)
     if not check_class(checks, cls, KINDS[kind]):
         return checks.report
@@ -56,12 +63,24 @@ def run_checks(cls: type, params: Mapping[str, Any] | None = None, *,
     KIND_CHECKS[kind](checks, instance)
     if kind in CLASS_CHECKS:
         CLASS_CHECKS[kind](checks, cls, dict(options.params))
-    unknown = sorted(set(skip or {}) - checks.used)
-    if unknown:
-        known = ", ".join(o.slug for o in checks.report.outcomes)
-        raise errors.BadInput(f"no check of {cls.label()} is called {', '.join(map(repr, unknown))} "
-                              f"(its checks: {known})")
     return checks.report
+
+
+def slugs(cls: type, params: Mapping[str, Any] | None = None) -> list[str]:
+    """The ids of every check `cls` gets, without running any (the instance is constructed)."""
+    kind = kind_of(cls)
+    checks = Checks(cls.label(), {}, dry=True)
+    check_class(checks, cls, KINDS[kind])
+    check_constructor(checks, cls, {})
+    check_round_trip(checks, cls, None)
+    try:
+        instance = cls(**dict(params or {}))
+    except Exception:         # cannot be built: the kind's checks are reported as not run
+        return [o.slug for o in checks.report.outcomes] + [f"{kind}-checks"]
+    KIND_CHECKS[kind](checks, instance)
+    if kind in CLASS_CHECKS:
+        CLASS_CHECKS[kind](checks, cls, dict(params or {}))
+    return [o.slug for o in checks.report.outcomes]
 
 
 def check_plugin(cls: type, params: Mapping[str, Any] | None = None, *,

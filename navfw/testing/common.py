@@ -66,7 +66,7 @@ def check_constructor(checks: Checks, cls: type, params: Mapping[str, Any]) -> A
         raise AssertionError("an unknown parameter was accepted (expected navfw.errors.ParameterError)")
 
     checks.run("refuses an unknown parameter", unknown, "refuses-unknown-param")
-    return made[0]
+    return made[0] if made else None
 
 
 def check_round_trip(checks: Checks, cls: type, instance: Any) -> None:

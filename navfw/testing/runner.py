@@ -20,10 +20,12 @@ class Checks:
     Every check has a stable slug (given, or made from its name); `skip` maps slugs (or, as
     in navfw 0.2, names) to the reason the check does not apply."""
 
-    def __init__(self, label: str, skip: Mapping[str, str]) -> None:
+    def __init__(self, label: str, skip: Mapping[str, str], *, dry: bool = False) -> None:
         self.report = Report(label)
         self.skip = dict(skip)
         self.used: set[str] = set()
+        #: List the checks without running them (what `slugs` needs).
+        self.dry = dry
 
     def _skipped(self, name: str, slug: str) -> str | None:
         for key in (slug, name):
@@ -40,6 +42,9 @@ class Checks:
         reason = self._skipped(name, slug)
         if reason is not None:
             self.report.outcomes.append(CheckOutcome(name, "skip", reason, slug))
+            return True
+        if self.dry:
+            self.report.outcomes.append(CheckOutcome(name, "pass", "not run", slug))
             return True
         try:
             detail = check()
