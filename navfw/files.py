@@ -6,6 +6,7 @@ content and malformed TOML all give the same kind of one-line BadInput naming th
 
 from __future__ import annotations
 
+import math
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator
@@ -109,6 +110,18 @@ def atomic_output(path: str | Path, what: str = "output") -> Iterator[Path]:
     except BaseException:
         _remove(tmp)
         raise
+
+
+def json_safe(value: Any) -> Any:
+    """`value` with every non-finite float (inf, nan) replaced by None, so it is valid JSON
+    (null: not defined, e.g. the tracking error of a run whose state overflowed)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    return value
 
 
 def write_text_atomic(path: str | Path, text: str, what: str = "output") -> Path:

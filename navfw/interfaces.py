@@ -209,6 +209,9 @@ class World(Plugin):
         key = (round(res, 12), shape)
         cache = self.__dict__.setdefault("_occupancy_cache", {})
         if key not in cache:
+            from navfw.grid.limits import check_resolution
+
+            check_resolution(self, res)                  # before the grid is allocated
             cache[key] = rasterise_collision(self, res, shape)
         return cache[key]
 

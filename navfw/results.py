@@ -139,10 +139,12 @@ class RunResult:
     def save(self, path: str | Path, data: dict[str, Any] | None = None) -> Path:
         """Write result.json (atomically: a partial file never replaces a good one); `data` is
         this result's `to_dict()` when the caller has it already (it packs large drawings)."""
-        from navfw.files import write_text_atomic
+        from navfw.files import json_safe, write_text_atomic
 
         data = self.to_dict() if data is None else data
-        return write_text_atomic(path, json.dumps(data, indent=1, allow_nan=False), "result")
+        # A diverged run's numbers may overflow (a mean of 1e308s): they are written as null.
+        return write_text_atomic(path, json.dumps(json_safe(data), indent=1, allow_nan=False),
+                                 "result")
 
     def summary_lines(self) -> list[str]:
         """The console summary."""
@@ -165,7 +167,7 @@ class RunResult:
         elif len(self.trajectory) > 1 or inp.get("controller"):
             lines += [
                 f"robot         {inp['robot']['name']} + {inp['controller']['name']}",
-                f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {self.distance_driven:.3f} m",
+                f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {_num(self.distance_driven)} m",
                 f"replans       {self.replans}",
                 f"goal error    {_num(self.goal_error, 4)} m"
                 + (f", heading {_num(self.heading_error, 4)} rad" if self.heading_error is not None else ""),
@@ -208,6 +210,8 @@ def _pose_text(pose: list[float]) -> str:
 def _num(x: float | None, digits: int = 3) -> str:
     if x is None or not math.isfinite(x):
         return "-"
+    if abs(x) >= 1e6:                        # e.g. a diverged drive: 4.968e+307, not 308 digits
+        return f"{x:.4g}"
     return f"{x:.{digits}f}"
 
 

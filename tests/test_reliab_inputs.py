@@ -87,3 +87,41 @@ def test_a_ros_map_whose_image_is_a_directory_says_so(tmp_path, capsys):
     yaml.write_text("image: img.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n")
     code, err = _run_world(capsys, f"world.yaml={yaml}", world="rosmap")
     assert code == 2 and "is a directory" in err and "does not exist" not in err
+
+
+@pytest.mark.parametrize("args", [
+    ("--set", "planner.resolution=0.0001"),
+    ("--world", "hw0-fcl", "--set", "planner.resolution=0.0001"),
+    ("--planner", "hybrid-astar", "--robot", "bicycle", "--set", "planner.resolution=0.0005"),
+    ("--planner", "theta-star", "--world", "scene", "--set", "world.file=examples/scenes/door.toml",
+     "--start", "1,1", "--goal", "9,7", "--set", "planner.resolution=0.0002"),
+])
+def test_a_grid_at_a_tiny_planner_resolution_is_refused_before_allocating(args, capsys, monkeypatch):
+    monkeypatch.chdir(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    assert main(["run", "--no-save", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "more than the limit of 50,000,000 cells" in err
+    assert "planner.resolution" in err and "--set world.max_cells=N" in err
+
+
+def test_max_cells_raises_the_resolution_limit_and_a_world_without_it_says_so():
+    import navfw
+    from navfw.errors import BadInput
+    from navfw.grid.limits import check_resolution
+
+    hw0 = navfw.create("world", "hw0", max_cells=400_000_000)
+    check_resolution(hw0, 0.0005)                         # 336 M cells: within the raised limit
+
+    class Square(navfw.World):
+        """A bare 10 m square (the default rasterising occupancy)."""
+
+        @property
+        def bounds(self):
+            from navfw.grid import Bounds
+            return Bounds(0.0, 10.0, 0.0, 10.0)
+
+        def collision(self, pose, footprint=None):
+            return None if self.bounds.contains(pose[0], pose[1]) else "outside"
+
+    with pytest.raises(BadInput, match="declares no max_cells parameter"):
+        Square().occupancy(0.001)                          # 100 M cells, refused before rasterising

@@ -100,6 +100,26 @@ def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, cap
     assert d["status"] == "diverged" and d["sim_time"] == pytest.approx(d["trajectory"][-1][0])
 
 
+def test_an_overflowing_state_is_diverged_with_a_strict_json_result(tmp_path):
+    """Gains and limits of 1e308 overflow the state to inf: status diverged, and result.json
+    is strict JSON (an overflowed mean is null), with no warning or internal error on stderr."""
+    from tests.cli_helpers import navfw as navfw_cli
+
+    proc = navfw_cli("run", "--controller", "p", "--set", "controller.pv=1e308", "--set",
+                     "controller.pw=1e308", "--set", "robot.a_max=1e308", "--set",
+                     "robot.alpha_max=1e308", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stdout.startswith("status        diverged") and proc.stderr == ""
+    assert "e+307" in proc.stdout and "000000000" not in proc.stdout   # huge numbers stay short
+
+    def refuse(constant):
+        raise AssertionError(f"result.json holds {constant}")
+
+    d = json.loads((tmp_path / "o" / "result.json").read_text(), parse_constant=refuse)
+    assert d["status"] == "diverged" and d["tracking_error"]["mean"] is None
+    assert (tmp_path / "o" / "plot.png").stat().st_size > 0
+
+
 def test_debug_is_accepted_before_the_subcommand(capsys):
     assert main(["--debug", "show", "planner", "astar"]) == 0
     assert "planner astar" in capsys.readouterr().out

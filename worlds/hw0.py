@@ -43,6 +43,8 @@ class Hw0Params:
     arrival_threshold: float = param(0.005, "how close in metres a driven robot must come to a "
                                      "waypoint or the goal (the coarse cases use 0.08)",
                                      low=1e-6, high=10.0)
+    max_cells: int = param(50_000_000, "refuse a planning grid (e.g. at a planner's resolution) "
+                           "with more cells than this, before allocating it", low=1)
     terrain: str | None = param(None, "terrain cost regions 'x0,y0,x1,y1:cost;...' in metres "
                                 "(cost >= 1 multiplies moves into those cells)", type=str)
     terrain_file: str | None = param(None, "terrain cost array (.npy or csv/txt, row 0 at ymin) "

@@ -126,6 +126,11 @@ def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[flo
     if len(traj) == 0 or not segs:
         return None
     pts = traj[:, 1:3] if traj.shape[1] >= 3 else traj
+    with np.errstate(over="ignore", invalid="ignore"):   # a diverged drive: inf, said as null
+        return _tracking_error(pts, segs)
+
+
+def _tracking_error(pts: np.ndarray, segs: list[np.ndarray]) -> tuple[float, float]:
     best = np.full(len(pts), np.inf)
     for path in segs:
         if len(path) == 1:

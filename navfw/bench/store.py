@@ -161,14 +161,10 @@ class RunStore:
 
 
 def _clean(value: Any) -> Any:
-    """JSON-safe: non-finite floats become null."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    return value
+    """JSON-safe: non-finite floats become null (navfw.files.json_safe)."""
+    from navfw.files import json_safe
+
+    return json_safe(value)
 
 
 def write_json(path: Path, data: Any) -> None:

@@ -7,7 +7,9 @@ map really is that large: `--set world.max_cells=200000000`.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
+from typing import Any
 
 from navfw.errors import BadInput
 
@@ -16,14 +18,32 @@ from navfw.errors import BadInput
 DEFAULT_MAX_CELLS = 50_000_000
 
 
-def check_cells(width: int, height: int, limit: int | None, what: str) -> None:
+def check_cells(width: int, height: int, limit: int | None, what: str,
+                raise_hint: str = "raise it with --set world.max_cells=N if the map really is "
+                                  "that large") -> None:
     """BadInput when a width x height grid has more than `limit` cells (None: the default)."""
     limit = DEFAULT_MAX_CELLS if limit is None else int(limit)
     cells = int(width) * int(height)
     if cells > limit:
-        raise BadInput(f"{what}: {width} x {height} = {cells:,} cells is more than the limit of "
-                       f"{limit:,} cells (raise it with --set world.max_cells=N if the map really "
-                       "is that large)")
+        raise BadInput(f"{what}: {width:,} x {height:,} = {cells:,} cells is more than the limit "
+                       f"of {limit:,} cells ({raise_hint})")
+
+
+def check_resolution(world: Any, resolution: float) -> None:
+    """BadInput, before anything is allocated, when a grid over `world`'s bounds at
+    `resolution` (what a planner's `resolution` asks of `occupancy`) has more cells than the
+    world's `max_cells` (the same limit as its map files; the default where it declares none)."""
+    b = world.bounds
+    nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
+    ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
+    limit = getattr(getattr(world, "params", None), "max_cells", None)
+    if "max_cells" in {s.name for s in world.param_specs()}:
+        hint = "use a coarser planner.resolution, or raise the limit with --set world.max_cells=N"
+    else:
+        hint = (f"use a coarser planner.resolution; {world.label()} declares no max_cells "
+                "parameter to raise the limit with")
+    check_cells(nx, ny, limit, f"{world.label()} ({b.width:g} m x {b.height:g} m) at grid "
+                f"resolution {resolution:g} m", hint)
 
 
 def check_movingai_header(path: str | Path, limit: int | None = None) -> None:

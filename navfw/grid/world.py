@@ -20,6 +20,7 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
+from navfw.grid.limits import check_resolution
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.interfaces import POINT, World, interpolate_pose, sampled_motion_contact
 from navfw.params import param
@@ -96,6 +97,7 @@ class GridWorld(World):
         grid = self.layers.planning
         radius = footprint.bounding_radius
         if resolution is not None and not math.isclose(resolution, grid.resolution):
+            check_resolution(self, float(resolution))     # before the grid is allocated
             grid = self._resampled(float(resolution), round(radius, 12))
         else:
             grid = grid.inflated(radius)

@@ -265,4 +265,6 @@ def check_grid_size(scene: Scene, resolution: float, max_cells: int | None = Non
     nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
     ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
     check_cells(nx, ny, max_cells, f"scene {scene.source or scene.name!r}: bounds "
-                f"{b.width:g} m x {b.height:g} m at resolution {resolution:g} m")
+                f"{b.width:g} m x {b.height:g} m at resolution {resolution:g} m",
+                "use a coarser planner.resolution (or scene resolution), or raise the limit with "
+                "--set world.max_cells=N")

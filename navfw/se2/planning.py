@@ -293,6 +293,10 @@ class SE2GridPlanner(Planner):
         from navfw.grid.world import GridLayers, GridWorld
         from navfw.pose import Pose
 
+        if world is not None and self.params.resolution is not None:
+            from navfw.grid.limits import check_resolution
+
+            check_resolution(world, float(self.params.resolution))   # named for the real world
         class _Empty(GridWorld):
             def build_layers(self) -> GridLayers:
                 grid = OccupancyGrid(np.zeros((40, 40), dtype=bool), 0.0, 0.0, 0.1)

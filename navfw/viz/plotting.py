@@ -137,6 +137,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
+    if not span < 1e12:                    # a diverged drive spans ~1e308 m: no arrows to see
+        return
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
               scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
               label="heading along the drive")
