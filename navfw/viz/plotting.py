@@ -206,6 +206,12 @@ def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any =
         xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
         steps = np.concatenate((np.diff(xs), np.diff(ys)))
         step = float(steps.min()) if len(steps) else 1.0
+        # Off-lattice points (an SE(2) search's continuous poses) have no cell: bin them at the
+        # drawn map's resolution, and never finer than RASTER_PIXELS per side of their extent
+        # (their tiniest gap could be 1e-7 m: a 1e16-pixel raster).
+        span = max(float(np.ptp(points[:, 0])), float(np.ptp(points[:, 1])))
+        cell = float(grid.resolution) if grid is not None else 0.0
+        step = max(step, span / RASTER_PIXELS, cell, 1e-12)
         ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
         iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
         mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
