@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import zipfile
@@ -58,3 +59,27 @@ def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(tmp_path: Path) -
     for folder in PLUGIN_FOLDERS:
         assert f"navfw/{folder}/__init__.py" in names
     assert "navfw/worlds/data/mrclam_ds1_landmarks.csv" in names
+    assert {"navfw/scenes/parking.toml", "navfw/scenes/uturn.toml"} <= set(names)
+    _compare_kinematic_finds_its_scenes_in(wheel, tmp_path)
+
+
+def _compare_kinematic_finds_its_scenes_in(wheel: Path, tmp_path: Path) -> None:
+    """Installed from the wheel (not editable, no checkout on the path), `navfw compare
+    --kinematic`'s default problem set finds the example scenes it ships."""
+    import sysconfig
+
+    site = tmp_path / "site"
+    done = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target",
+                           str(site), str(wheel)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    code = ("import navfw; from navfw.bench.kinematic_problems import scene_worlds\n"
+            "print(navfw.__file__)\n"
+            "for w in scene_worlds(): print(w['params']['file'])\n")
+    # -S: no .pth files, so the editable install's finder cannot bring the checkout back.
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), sysconfig.get_paths()["purelib"]])}
+    ran = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True,
+                         cwd=tmp_path, env=env, timeout=120)
+    assert ran.returncode == 0, ran.stderr
+    lines = ran.stdout.split()
+    assert all(line.startswith(str(site)) for line in lines), lines
+    assert [Path(line).name for line in lines[1:]] == ["parking.toml", "uturn.toml"]

@@ -15,7 +15,7 @@ from typing import Any
 
 from navfw.errors import BadInput
 
-#: The scenes shipped with the source tree (examples/scenes/), used when none are given.
+#: The example scenes (examples/scenes/, shipped as navfw.scenes), used when none are given.
 EXAMPLE_SCENES = ("parking.toml", "uturn.toml")
 
 
@@ -44,8 +44,16 @@ def hw0_worlds() -> list[dict[str, Any]]:
 
 
 def default_scene_folder() -> Path:
-    """examples/scenes/ of the source tree navfw runs from (an editable or source install)."""
-    return Path(__file__).resolve().parents[2] / "examples" / "scenes"
+    """The example scenes: examples/scenes/ of the source tree, installed with every navfw
+    (editable or not) as the package data `navfw.scenes` (pyproject.toml's package-dir)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("navfw.scenes")
+    if spec is not None and spec.submodule_search_locations:
+        for folder in spec.submodule_search_locations:
+            if all((Path(folder) / name).is_file() for name in EXAMPLE_SCENES):
+                return Path(folder)
+    return Path(__file__).resolve().parents[2] / "examples" / "scenes"   # a bare source tree
 
 
 def scene_worlds(files: list[str] | None = None) -> list[dict[str, Any]]:
