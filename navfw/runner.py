@@ -24,7 +24,7 @@ from navfw.pose import Pose
 from navfw.noise import streams
 from navfw.pose import Pose
 from navfw.results import RunResult, run_status
-from navfw.types import Command, Plan, Point, Problem, RobotState, Target
+from navfw.types import Command, Plan, PlanStatus, Point, Problem, RobotState, Target
 
 MODES = ("plan", "follow", "interleave")
 _INF = math.inf
@@ -236,7 +236,7 @@ def run_pipeline(p: Pipeline) -> RunResult:
     wall = time.perf_counter()
     problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
-    plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    plan = _call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
     result = RunResult(inputs=p.inputs(), plan=plan,
                        world_drawing=_call_plugin(p.world, p.world.drawing),
                        footprint=problem.footprint.describe())
@@ -252,6 +252,32 @@ def run_pipeline(p: Pipeline) -> RunResult:
             raise errors.PluginCrashed(_crash_text(exc, p.controller)) from exc
     result.wall_time_s = time.perf_counter() - wall
     return result
+
+
+#: Seconds a planner may run past its own `time_limit` before the runner stops it (status
+#: timeout): a planner checks its clock only now and then, and may tidy up its answer.
+PLAN_GRACE_S = 5.0
+
+
+def bounded_plan(planner: Planner, problem: Problem) -> Plan:
+    """`planner.plan_problem(problem)`, stopped PLAN_GRACE_S after the planner's own
+    `time_limit` (when it declares one) with status timeout: a planner that ignores its budget
+    does not run until `--timeout`."""
+    from navfw.deadline import DeadlinePassed, deadline
+
+    limit = getattr(getattr(planner, "params", None), "time_limit", None)
+    if not isinstance(limit, (int, float)) or isinstance(limit, bool) or not limit > 0:
+        return planner.plan_problem(problem)
+    started = time.perf_counter()
+    try:
+        with deadline(float(limit) + PLAN_GRACE_S):
+            return planner.plan_problem(problem)
+    except DeadlinePassed:
+        plan = Plan(PlanStatus.TIMEOUT, message=(
+            f"{planner.label()} ignored its time_limit of {limit:g} s: stopped after "
+            f"{limit:g} + {PLAN_GRACE_S:g} s grace"))
+        plan.stats.time_s = time.perf_counter() - started
+        return plan
 
 
 def thresholds(p: Pipeline) -> tuple[float, float]:

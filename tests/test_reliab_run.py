@@ -48,6 +48,29 @@ def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path, register):
     assert main(["run", "--timeout", "-1", "--no-save"]) == 2
 
 
+def test_a_planner_ignoring_its_time_limit_is_stopped_after_the_grace(capsys, tmp_path, register):
+    """test-sleeper never returns; with time_limit 0.5 s the planning phase ends at 0.5 s + the
+    documented grace (status timeout, saying so), not at --timeout's 600 s; the run's own
+    --timeout still works around it (re-armed after the plan)."""
+    import time
+
+    from navfw.runner import PLAN_GRACE_S
+
+    reliab_plugins.install(register)
+    started = time.monotonic()
+    code = main(["run", "--planner", "test-sleeper", "--set", "planner.time_limit=0.5",
+                 "--out", str(tmp_path / "o")])
+    took = time.monotonic() - started
+    out = capsys.readouterr().out
+    assert code == 1 and 0.5 + PLAN_GRACE_S <= took < 0.5 + PLAN_GRACE_S + 60, (code, took, out)
+    assert out.startswith("status        timeout")
+    assert "ignored its time_limit of 0.5 s: stopped after 0.5 + 5 s grace" in out
+    saved = json.loads((tmp_path / "o" / "result.json").read_text())
+    assert saved["status"] == "timeout" and saved["plan"]["time_s"] >= 5.5
+    import signal
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)     # nothing left armed
+
+
 def test_a_collision_run_records_time_steps_and_distance_at_the_collision(tmp_path, capsys):
     out = tmp_path / "o"
     code = main(["run", "--controller", "p", "--set", "controller.pv=1e308", "--set",
