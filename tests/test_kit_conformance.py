@@ -42,11 +42,35 @@ def world_params(name: str, tmp_path: Path) -> dict:
     return {}
 
 
+#: Planners whose fresh-process check runs in the default test run (one per engine: the grid
+#: kernels, the SE(2) kernel, OMPL's geometric bridge); the slow run checks every planner so.
+FRESH_IN_DEFAULT_RUN = {"astar", "hybrid-astar", "rrtstar"}
+FRESH = "same-plans-fresh-processes"
+
+
 @pytest.mark.parametrize("kind, name", plugin_params("navfw"))
 def test_builtin_plugin_passes_the_conformance_kit(kind, name, tmp_path):
     params = world_params(name, tmp_path) if kind == "world" else {}
-    report = check_plugin(navfw.load(kind, name), params)
+    skip = None
+    if kind == "planner" and name not in FRESH_IN_DEFAULT_RUN:
+        skip = {FRESH: "checked in the slow run (test_every_builtin_planner_plans_alike_in_fresh_processes)"}
+    report = check_plugin(navfw.load(kind, name), params, skip=skip)
     assert report.ok and len(report.outcomes) >= 9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind, name", [p for p in plugin_params("navfw") if p.values[0] == "planner"
+                                        and p.values[1] not in FRESH_IN_DEFAULT_RUN])
+def test_every_builtin_planner_plans_alike_in_fresh_processes(kind, name):
+    """`navfw check`'s fresh-process check for every other built-in planner (two interpreters
+    per planner, with different PYTHONHASHSEED)."""
+    from navfw.testing.check import slugs
+
+    cls = navfw.load(kind, name)
+    skip = {slug: "the default run checks it" for slug in slugs(cls) if slug != FRESH}
+    report = check_plugin(cls, skip=skip)
+    fresh = [o for o in report.outcomes if o.slug == FRESH]
+    assert len(fresh) == 1 and fresh[0].status in ("pass", "skip"), report.lines()
 
 
 def test_every_builtin_kind_is_in_the_parametrized_list():
