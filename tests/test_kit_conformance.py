@@ -75,7 +75,7 @@ def test_every_builtin_planner_plans_alike_in_fresh_processes(kind, name):
 
 def test_every_builtin_kind_is_in_the_parametrized_list():
     kinds = {p.values[0] for p in plugin_params("navfw")}
-    assert kinds == {"world", "planner", "robot", "controller", "estimator"}
+    assert kinds == {"world", "planner", "robot", "controller", "estimator", "metric", "smoother"}
     with pytest.raises(LookupError, match="not installed"):
         plugin_params("no-such-distribution-xyz")
 

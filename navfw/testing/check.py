@@ -8,6 +8,7 @@ from navfw import errors
 
 from navfw.interfaces import KINDS
 from navfw.testing.common import check_class, check_constructor, check_round_trip
+from navfw.testing.metric_checks import check_metric, check_smoother
 from navfw.testing.motion import check_controller, check_estimator, check_robot
 from navfw.testing.options import options_for
 from navfw.testing.planners import check_planner
@@ -16,12 +17,13 @@ from navfw.testing.runner import Checks
 from navfw.testing.world_checks import check_cases, check_world
 
 #: The checks of each kind, run after the checks every kind shares (class, constructor,
-#: parameters). A new plugin kind plugs in here: `KIND_CHECKS["metric"] = check_metric`, where
-#: `check_metric(checks, instance)` calls `checks.run(name, check, slug)` once per check (a check
+#: parameters). A new plugin kind plugs in here, as metric and smoother do: `KIND_CHECKS[kind] =
+#: check_fn`, where `check_fn(checks, instance)` calls `checks.run(name, check, slug)` once per check (a check
 #: fails by raising CheckFailed/AssertionError, returns a detail string, or a Skipped reason).
 KIND_CHECKS: dict[str, Callable[[Checks, Any], None]] = {
     "planner": check_planner, "robot": check_robot, "controller": check_controller,
-    "estimator": check_estimator, "world": check_world}
+    "estimator": check_estimator, "world": check_world, "metric": check_metric,
+    "smoother": check_smoother}
 #: Checks that also need the class and the parameters (a world's built-in cases).
 CLASS_CHECKS: dict[str, Callable[[Checks, type, dict], None]] = {"world": check_cases}
 

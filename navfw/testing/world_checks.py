@@ -10,7 +10,7 @@ import numpy as np
 
 from navfw import errors
 from navfw.footprint import Disc, Footprint, Polygon
-from navfw.interfaces import interpolate_pose
+from navfw.defaults import interpolate_pose
 from navfw.pose import Pose
 from navfw.pose import wrap_angle
 from navfw.testing.report import CheckFailed
