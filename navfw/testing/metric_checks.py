@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from navfw.footprint import Disc
-from navfw.testing.runner import Checks, require
+from navfw.testing.runner import Checks, require, slugify
 from navfw.testing.worlds import SOLVABLE, UNREACHABLE, Query, kit_world
 from navfw.types import FinishedRun, Plan, Problem
 
@@ -65,11 +65,12 @@ def check_metric(checks: Checks, metric: Any) -> None:
         require(isinstance(metric.unit, str), f"unit = {metric.unit!r} is not a string")
         return f"needs {metric.needs}"
 
-    if not checks.run("declares what it reads (needs) and its unit", declared):
+    if not checks.run("declares what it reads (needs) and its unit", declared, "declares-needs-unit"):
         return
     runs = recorded_runs()
     for title, run in runs:
-        checks.run(f"computes a finite number or None on {title}", lambda r=run: _value(metric, r, applies(metric, r)))
+        checks.run(f"computes a finite number or None on {title}",
+                   lambda r=run: _value(metric, r, applies(metric, r)), "computes-" + slugify(title))
     applicable = [(t, r) for t, r in runs if applies(metric, r)]
 
     def some_value() -> None:
@@ -77,7 +78,7 @@ def check_metric(checks: Checks, metric: Any) -> None:
         require(any(v is not None for v in values),
                 f"None on every run it applies to ({len(applicable)} runs): a metric must measure something")
 
-    checks.run("has a value on some recorded run", some_value)
+    checks.run("has a value on some recorded run", some_value, "has-a-value")
 
     def deterministic() -> None:
         again = type(metric)(**metric.get_params())
@@ -88,7 +89,7 @@ def check_metric(checks: Checks, metric: Any) -> None:
             require(a == b or (a is not None and b is not None and math.isclose(a, b, rel_tol=1e-12)),
                     f"{title}: {a!r} then {b!r} on the same run")
 
-    checks.run("same run, same value", deterministic)
+    checks.run("same run, same value", deterministic, "same-run-same-value")
 
 
 def _value(metric: Any, run: FinishedRun, applicable: bool) -> str:
@@ -120,4 +121,4 @@ def check_smoother(checks: Checks, smoother: Any) -> None:
             require(np.array_equal(np.asarray(out), np.asarray(again)), "same seed, different paths")
             return f"{len(raw)} -> {len(out)} rows"
         checks.run(f"returns a free path between the endpoints, the same for the same seed, on {query.title}",
-                   smooths)
+                   smooths, f"smooths-{query.slug}")
