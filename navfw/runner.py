@@ -18,6 +18,7 @@ from navfw import errors
 from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
                             build, build_smoother, problem_of, thresholds)
 from navfw.pose import Pose
+from navfw.interfaces import Planner
 from navfw.types import FinishedRun, Plan, Problem
 
 import numpy as np
@@ -26,6 +27,33 @@ from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  
                               crash_text)
 
 _call_plugin, _crash_text = call_plugin, crash_text     # their navfw 0.2 names
+
+
+#: Seconds a planner may run past its own `time_limit` before the runner stops it (status
+#: timeout): a planner checks its clock only now and then, and may tidy up its answer.
+PLAN_GRACE_S = 5.0
+
+
+def bounded_plan(planner: Planner, problem: Problem) -> Plan:
+    """`planner.plan_problem(problem)`, stopped PLAN_GRACE_S after the planner's own
+    `time_limit` (when it declares one) with status timeout: a planner that ignores its budget
+    does not run until `--timeout`."""
+    from navfw.deadline import DeadlinePassed, deadline
+    from navfw.types import PlanStatus
+
+    limit = getattr(getattr(planner, "params", None), "time_limit", None)
+    if not isinstance(limit, (int, float)) or isinstance(limit, bool) or not limit > 0:
+        return planner.plan_problem(problem)
+    started = time.perf_counter()
+    try:
+        with deadline(float(limit) + PLAN_GRACE_S):
+            return planner.plan_problem(problem)
+    except DeadlinePassed:
+        plan = Plan(PlanStatus.TIMEOUT, message=(
+            f"{planner.label()} ignored its time_limit of {limit:g} s: stopped after "
+            f"{limit:g} + {PLAN_GRACE_S:g} s grace"))
+        plan.stats.time_s = time.perf_counter() - started
+        return plan
 
 
 def run(config: RunConfig) -> RunResult:
@@ -42,7 +70,7 @@ def run_pipeline(p: Pipeline) -> RunResult:
     wall = time.perf_counter()
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
-    plan = call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    plan = call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
     raw_plan = plan
     outcome = None
     if p.smoother is not None:

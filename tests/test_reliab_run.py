@@ -18,8 +18,8 @@ from tests import reliab_plugins
 from tests.cli_helpers import navfw
 
 
-def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_world(monkeypatch, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_world(monkeypatch, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--world", "test-broken-sensor", "--planner", "test-querying", "--no-save"])
     err = capsys.readouterr().err.strip()
     assert code == 1 and err.count("\n") == 0
@@ -27,8 +27,8 @@ def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_wo
     assert "planner" not in err.split("raised")[0] and "--debug" in err
 
 
-def test_a_raising_controller_is_named(monkeypatch, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_raising_controller_is_named(monkeypatch, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--controller", "test-raising", "--no-save"])
     err = capsys.readouterr().err.strip()
     assert code == 1 and "internal error" not in err
@@ -36,8 +36,8 @@ def test_a_raising_controller_is_named(monkeypatch, capsys):
     assert "--debug" in err
 
 
-def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path):
-    reliab_plugins.install(monkeypatch)
+def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path, register):
+    reliab_plugins.install(register)
     import time
     started = time.monotonic()
     code = main(["run", "--planner", "test-sleeper", "--timeout", "0.5", "--out", str(tmp_path / "o")])
@@ -46,6 +46,29 @@ def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path):
     assert out.startswith("status        timeout") and "--timeout" in out
     assert not (tmp_path / "o").exists()          # the failed run left no empty folder
     assert main(["run", "--timeout", "-1", "--no-save"]) == 2
+
+
+def test_a_planner_ignoring_its_time_limit_is_stopped_after_the_grace(capsys, tmp_path, register):
+    """test-sleeper never returns; with time_limit 0.5 s the planning phase ends at 0.5 s + the
+    documented grace (status timeout, saying so), not at --timeout's 600 s; the run's own
+    --timeout still works around it (re-armed after the plan)."""
+    import time
+
+    from navfw.runner import PLAN_GRACE_S
+
+    reliab_plugins.install(register)
+    started = time.monotonic()
+    code = main(["run", "--planner", "test-sleeper", "--set", "planner.time_limit=0.5",
+                 "--out", str(tmp_path / "o")])
+    took = time.monotonic() - started
+    out = capsys.readouterr().out
+    assert code == 1 and 0.5 + PLAN_GRACE_S <= took < 0.5 + PLAN_GRACE_S + 60, (code, took, out)
+    assert out.startswith("status        timeout")
+    assert "ignored its time_limit of 0.5 s: stopped after 0.5 + 5 s grace" in out
+    saved = json.loads((tmp_path / "o" / "result.json").read_text())
+    assert saved["status"] == "timeout" and saved["plan"]["time_s"] >= 5.5
+    import signal
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)     # nothing left armed
 
 
 def test_a_collision_run_records_time_steps_and_distance_at_the_collision(tmp_path, capsys):
@@ -91,13 +114,33 @@ def test_non_finite_parameters_are_refused(capsys):
     assert main(["run", "--controller", "p", "--set", "controller.pv=nan", "--no-save"]) == 2
 
 
-def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, capsys):
-    reliab_plugins.install(monkeypatch)
+def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, capsys, register):
+    reliab_plugins.install(register)
     code = main(["run", "--controller", "test-nan", "--out", str(tmp_path / "o")])
     out = capsys.readouterr().out
     assert code == 1 and out.startswith("status        diverged") and "non-finite" in out
     d = json.loads((tmp_path / "o" / "result.json").read_text())   # saved: JSON-compliant
     assert d["status"] == "diverged" and d["sim_time"] == pytest.approx(d["trajectory"][-1][0])
+
+
+def test_an_overflowing_state_is_diverged_with_a_strict_json_result(tmp_path):
+    """Gains and limits of 1e308 overflow the state to inf: status diverged, and result.json
+    is strict JSON (an overflowed mean is null), with no warning or internal error on stderr."""
+    from tests.cli_helpers import navfw as navfw_cli
+
+    proc = navfw_cli("run", "--controller", "p", "--set", "controller.pv=1e308", "--set",
+                     "controller.pw=1e308", "--set", "robot.a_max=1e308", "--set",
+                     "robot.alpha_max=1e308", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stdout.startswith("status        diverged") and proc.stderr == ""
+    assert "e+307" in proc.stdout and "000000000" not in proc.stdout   # huge numbers stay short
+
+    def refuse(constant):
+        raise AssertionError(f"result.json holds {constant}")
+
+    d = json.loads((tmp_path / "o" / "result.json").read_text(), parse_constant=refuse)
+    assert d["status"] == "diverged" and d["tracking_error"]["mean"] is None
+    assert (tmp_path / "o" / "plot.png").stat().st_size > 0
 
 
 def test_debug_is_accepted_before_the_subcommand(capsys):

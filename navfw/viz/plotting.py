@@ -187,6 +187,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
+    if not span < 1e12:                    # a diverged drive spans ~1e308 m: no arrows to see
+        return
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
               scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
               label="heading along the drive")
@@ -254,6 +256,12 @@ def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any =
         xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
         steps = np.concatenate((np.diff(xs), np.diff(ys)))
         step = float(steps.min()) if len(steps) else 1.0
+        # Off-lattice points (an SE(2) search's continuous poses) have no cell: bin them at the
+        # drawn map's resolution, and never finer than RASTER_PIXELS per side of their extent
+        # (their tiniest gap could be 1e-7 m: a 1e16-pixel raster).
+        span = max(float(np.ptp(points[:, 0])), float(np.ptp(points[:, 1])))
+        cell = float(grid.resolution) if grid is not None else 0.0
+        step = max(step, span / RASTER_PIXELS, cell, 1e-12)
         ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
         iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
         mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
