@@ -48,15 +48,11 @@ class RRTstarParams(OmplParams):
                                       type=bool)
 
 
-_THREAD_ONLY = ("not available: OMPL's PRM family polls its stop condition from a helper thread, "
-                "where a Python counter would deadlock; it stops on time_limit")
-
-
 @dataclass(frozen=True)
 class PRMstarParams(OmplParams):
-    time_limit: float = param(1.0, "wall-clock budget in seconds; the PRM family grows its roadmap "
-                              "for all of it (runs are not bit-reproducible)", low=1e-6)
-    iterations: int | None = param(None, _THREAD_ONLY, type=int, low=1)
+    milestones: int | None = param(None, "stop once the roadmap has this many vertices "
+                                   "(deterministic with --seed, like iterations; none = no "
+                                   "milestone budget)", type=int, low=1)
 
 
 @dataclass(frozen=True)
@@ -141,7 +137,10 @@ class SORRTstar(OmplPlanner):
 
 
 class PRM(OmplPlanner):
-    """OMPL PRM: probabilistic roadmap grown for the whole budget, then searched."""
+    """OMPL PRM: probabilistic roadmap grown for the whole budget, searched after every round.
+
+    Driven from the calling thread (navfw.ompl.roadmap), so any goal is safe and an
+    iterations or milestones budget reproduces the run."""
 
     Params = PRMParams
     ompl_class = "PRM"

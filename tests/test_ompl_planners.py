@@ -243,9 +243,15 @@ def test_unknown_ompl_class_for_the_generic_planner():
         navfw.create("planner", "ompl", algorithm="RRTstr")
 
 
-def test_iterations_on_a_threaded_planner_is_refused():
-    with pytest.raises(errors.ParameterError, match="helper thread"):
-        navfw.create("planner", "prm", iterations=100)
+@pytest.mark.parametrize("name", ["prm", "prmstar"])
+def test_prm_family_takes_an_iteration_budget(name):
+    world = navfw.create("world", "hw0")
+    case = Hw0World.cases["fine-a"]
+    plan = navfw.create("planner", name, iterations=300, time_limit=1e6).plan(
+        world, case.start, case.goal, seed=2)
+    assert plan.solved and plan.stats.extra["stopped_by"] == "iterations"
+    assert plan.stats.iterations == 300
+    assert not path_defects(world, plan.path, case.start, case.goal)
 
 
 def test_invalid_start_and_goal_are_statuses():
@@ -358,9 +364,13 @@ def test_terrain_costs_are_integrated_and_avoided():
     assert extra["cost_used"] == ("simplified" if extra["simplified_cost"] <= extra["raw_cost"] else "raw")
 
 
-def test_prm_refuses_terrain_clearly():
-    with pytest.raises(errors.BadInput, match="helper thread"):
-        navfw.create("planner", "prm", time_limit=0.1).plan(_TerrainWorld(), (1, 5), (9, 5))
+def test_prm_plans_on_terrain_with_the_terrain_objective():
+    # Driven from the main thread, PRM can call navfw's Python terrain objective.
+    world = _TerrainWorld()
+    plan = navfw.create("planner", "prm", iterations=300, time_limit=60).plan(world, (1, 5), (9, 5))
+    assert plan.solved and plan.stats.extra["objective"] == "terrain_integral"
+    from navfw.bench.metrics import terrain_path_cost
+    assert plan.cost == pytest.approx(terrain_path_cost(world, plan.path), rel=1e-9)
 
 
 # -------------------------------------------------------------------- driving a robot

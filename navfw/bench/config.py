@@ -339,6 +339,6 @@ name = "rrtstar"          # a sampling planner (OMPL)
 params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
 
 [[planners]]
-name = "prm"              # OMPL's PRM family stops on its time_limit only (not reproducible)
-params = { time_limit = 0.5 }
+name = "prm"              # a roadmap planner: iterations (or milestones) make it reproducible
+params = { iterations = 600, time_limit = 10.0 }
 '''

@@ -193,7 +193,7 @@ def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, st
     entry: dict = {"name": name}
     if iterations and "iterations" in declared:
         try:
-            cls(iterations=iterations)          # OMPL's PRM family refuses an iteration budget
+            cls(iterations=iterations)          # a plugin may refuse an iteration budget
         except ParameterError:
             return entry, f"{seconds:g} s (stops on time only: not bit-reproducible)"
         backstop = max(10.0, seconds)    # never the stop that ends a run: that would not be reproducible

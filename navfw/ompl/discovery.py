@@ -43,14 +43,15 @@ def geometric_planners() -> dict[str, type]:
     return dict(sorted(found.items()))
 
 
-#: OMPL planners that poll their termination condition (and the objective) from a helper
-#: thread. The binding keeps the GIL during solve(), so a Python condition or objective would
-#: deadlock there: these run with OMPL's own C++ time condition and the path-length objective.
+#: OMPL planners whose solve() checks for solutions from a helper thread. The binding keeps the
+#: GIL during solve(), so Python callbacks from that thread deadlock (a multi-state goal's motion
+#: checks under the roadmap mutex; a Python stop condition at the join): navfw never calls their
+#: solve() to plan but drives their roadmap from the calling thread (navfw.ompl.roadmap).
 _THREADED_BASES = ("PRM",)
 
 
 def polls_from_helper_thread(ompl_cls: type) -> bool:
-    """Whether `ompl_cls` evaluates its termination condition on a second thread (PRM family)."""
+    """Whether `ompl_cls` checks for solutions on a second thread in solve() (PRM family)."""
     return any(base.__name__ in _THREADED_BASES for base in ompl_cls.__mro__)
 
 

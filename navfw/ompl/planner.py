@@ -22,7 +22,7 @@ from navfw.interfaces import PathSession, Planner, PlannerParams, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
 from navfw.pose import Pose
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
-from navfw.ompl import callbacks, discovery, logbridge, readout, seeding, spaces
+from navfw.ompl import callbacks, discovery, logbridge, progress, readout, roadmap, seeding, spaces
 from navfw.ompl import query as omplquery
 
 
@@ -47,7 +47,8 @@ class OmplParams(PlannerParams):
                                          "reeds-shepp (none = the robot's)", type=float, low=0.0)
 
 
-_COMMON = frozenset(f.name for f in fields(OmplParams))
+#: Parameters navfw handles itself (never handed to an OMPL setter).
+_COMMON = frozenset(f.name for f in fields(OmplParams)) | {"milestones"}
 
 _RANGE = "maximum length of one extension in metres (none = OMPL: 20% of the world's extent)"
 _GOAL_BIAS = "probability of sampling the goal (none = OMPL: 0.05)"
@@ -72,12 +73,9 @@ class OmplPlanner(Planner):
         self.params = build(self.Params, own, owner=self.label())
         self.ompl_name = self.resolve_class_name()
         cls = discovery.planner_class(self.ompl_name, self.label())
-        self.threaded = discovery.polls_from_helper_thread(cls)
-        if self.threaded and self.params.iterations is not None:
-            raise errors.ParameterError(
-                f"{self.label()}.iterations: OMPL {self.ompl_name} polls its termination condition "
-                "from a helper thread, where a Python iteration counter would deadlock; it stops "
-                "on time_limit only (so its runs are not bit-reproducible)")
+        #: PRM and PRM*: driven from this thread (navfw.ompl.roadmap), never through their
+        #: own solve(), whose helper thread deadlocks with Python callbacks.
+        self.roadmap = discovery.polls_from_helper_thread(cls)
         tunables = discovery.tunables(cls)
         self.ompl_settings: dict[str, Any] = {}
         for name, value in as_dict(self.params).items():
@@ -130,13 +128,9 @@ class OmplPlanner(Planner):
     @classmethod
     def conformance(cls) -> Any:
         """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
-        a seed reproduces the path; the PRM family stops on time only, so it is not reproducible."""
+        a seed reproduces the path."""
         from navfw.testing import CheckOptions
 
-        name = cls.ompl_class or "RRTstar"
-        if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):
-            return CheckOptions(params={"time_limit": 1.0}, skip={
-                "same seed, same plan": f"OMPL {name} stops on its time limit only"})
         budget = {"iterations": 400, "time_limit": 60.0}
         if "num_samples" in {s.name for s in specs(cls.Params)}:
             # FMT's batch: an iteration is polled per sample, so the budget covers the batch.
@@ -166,8 +160,7 @@ class OmplPlanner(Planner):
         before forking; `solve` calls it before starting its clock): the known-cost cell mask
         and the compiled integral, whose numba kernel takes about half a second to load.
         Nothing for oriented spaces (they plan on length)."""
-        if world.has_terrain and not self.threaded \
-                and not spaces.SpaceChoice(self.params.space).oriented:
+        if world.has_terrain and not spaces.SpaceChoice(self.params.space).oriented:
             callbacks.PlainTerrain.of(world)
             callbacks.CompiledTerrain.of(world)
 
@@ -177,11 +170,6 @@ class OmplPlanner(Planner):
         self.warm_up(problem.world)      # before the clock: a no-op once the caches exist
         started = time.perf_counter()
         cls = discovery.planner_class(self.ompl_name, self.label())
-        if self.threaded and problem.world.has_terrain:
-            raise errors.BadInput(
-                f"{self.label()}: OMPL {self.ompl_name} evaluates the objective on a helper thread, "
-                "where navfw's Python terrain-cost objective would deadlock; use rrtstar, "
-                "bitstar or fmt on worlds with terrain costs")
         choice = self.space_choice()
         seed_info = seeding.seed_rng(problem.seed)
         query = omplquery.build_query(problem, self.params.resolution, choice,
@@ -205,19 +193,16 @@ class OmplPlanner(Planner):
         try:
             planner.setProblemDefinition(query.pdef)
             planner.setup()
-            if self.threaded:
-                left = max(0.0, budget.deadline - time.perf_counter())
-                condition = ob.timedPlannerTerminationCondition(left)
-                query.counters.stop = condition.terminate   # Ctrl-C / a world error: stop now
-                budget.stopped_by = "time_limit_or_solution"
-            else:
-                condition = ob.PlannerTerminationCondition(budget)
+            curve = progress.CostCurve(planner, started) if progress.has_best_cost(planner) \
+                else None
+            budget.progress = curve
             solve_started = time.perf_counter()
-            if self.threaded:
-                with _ctrl_c_stops(condition, query.counters):
-                    status = planner.solve(condition)
-            else:
-                status = planner.solve(condition)
+            with _ctrl_c_stops(query.counters):
+                if self.roadmap:
+                    status_name = self._drive_roadmap(planner, query, budget, started)
+                else:
+                    status_name = planner.solve(ob.PlannerTerminationCondition(budget)) \
+                        .getStatus().name
             solve_s = time.perf_counter() - solve_started
         except Exception as exc:  # OMPL throws std::exception as RuntimeError etc.
             raise errors.PluginCrashed(
@@ -225,10 +210,29 @@ class OmplPlanner(Planner):
         finally:
             logbridge.forward_log()
         query.counters.raise_recorded(problem.world.label(), self.label(), " in a collision query")
-        plan = self._to_plan(status.getStatus().name, query, planner, budget, problem)
+        if budget.stopped_by == "planner" and status_name == "EXACT_SOLUTION":
+            budget.stopped_by = "solution"      # the planner ended itself on its solution
+        plan = self._to_plan(status_name, query, planner, budget, problem)
+        if curve is not None:
+            plan.stats.cost_curve = curve.finish()
+        elif self.roadmap:
+            run = self._roadmap_run
+            plan.stats.cost_curve = list(run.cost_curve)
+            plan.stats.extra.update(roadmap_rounds=run.rounds, roadmap_checks=run.checks,
+                                    roadmap_check_s=run.check_s)
         plan.stats.time_s = time.perf_counter() - started
         plan.stats.extra.update(seed_info, solve_s=solve_s)
         return plan
+
+    def _drive_roadmap(self, planner: Any, query: omplquery.OmplQuery,
+                       budget: omplquery.Budget, started: float) -> str:
+        """PRM / PRM*: grown in this thread by navfw.ompl.roadmap; its status name."""
+        read = spaces.reader(query.choice, query.si.getStateSpace()) \
+            if query.choice.oriented else None
+        run = roadmap.drive(planner, query, budget, milestones=getattr(self.params, "milestones", None),
+                            started=started, read=read)
+        self._roadmap_run = run
+        return run.status
 
     def _configure(self, planner: Any, cls: type) -> None:
         tunables = discovery.tunables(cls)
@@ -359,11 +363,10 @@ class OmplPlanner(Planner):
 
 
 @contextlib.contextmanager
-def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
-    """While a PRM-family planner solves, Ctrl-C terminates its C++ stop condition instead of
-    raising: a KeyboardInterrupt raised as a Python callback starts (before any try of ours)
-    would cross PRM's C++ threads and abort the process ("terminate called without an active
-    exception"). The interrupt is recorded and raised once solve() has returned."""
+def _ctrl_c_stops(counters: Any) -> Any:
+    """While OMPL solves, Ctrl-C is recorded instead of raised: a KeyboardInterrupt raised
+    where no callback of ours catches it would cross OMPL's C++ frames. The budget sees the
+    record at its next poll and stops the planner; it is raised once solve() has returned."""
     import signal
     import threading
 
@@ -374,7 +377,6 @@ def _ctrl_c_stops(condition: Any, counters: Any) -> Any:
     def on_sigint(signum: int, frame: Any) -> None:
         if counters.error is None:
             counters.error = KeyboardInterrupt()
-        condition.terminate()
 
     previous = signal.signal(signal.SIGINT, on_sigint)
     try:
@@ -428,6 +430,8 @@ def _budget_words(p: OmplParams, budget: omplquery.Budget) -> str:
     text = f"{p.time_limit:g} s"
     if p.iterations is not None:
         text += f" / {p.iterations} iterations"
+    if getattr(p, "milestones", None) is not None:
+        text += f" / {p.milestones} milestones"
     return text + f" (stopped by {budget.stopped_by.replace('_', ' ')})"
 
 

@@ -151,11 +151,14 @@ class Budget:
         #: Polls answered "go on" (planners poll again after a stop; those are not counted).
         self.iterations_run = 0
         self.stopped_by = "planner"
+        #: Called at every poll that lets the planner go on (navfw.ompl.progress.CostCurve).
+        self.progress: Any = None
 
     def __call__(self) -> bool:
         self.calls += 1
         if self.counters.error is not None:
-            self.stopped_by = "error"
+            self.stopped_by = "interrupted" if isinstance(self.counters.error, KeyboardInterrupt) \
+                else "error"
             return True
         if self.iterations is not None and self.calls > self.iterations:
             self.stopped_by = "iterations"
@@ -164,4 +167,9 @@ class Budget:
             self.stopped_by = "time_limit"
             return True
         self.iterations_run += 1
+        if self.progress is not None:
+            try:
+                self.progress()
+            except BaseException as exc:  # noqa: BLE001 - never across the C++ boundary
+                self.counters.record(exc)
         return False
