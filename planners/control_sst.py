@@ -71,14 +71,17 @@ class ControlSST(ControlPlanner):
 
         rng = np.random.default_rng(int(problem.seed))
         goal = (float(problem.goal[0]), float(problem.goal[1]), problem.goal.theta)
+        searching = time.perf_counter() - started     # the curve counts from the plan's start
         try:
-            found = search(start, propagate, collides, problem.world.bounds, goal, settings, rng)
+            found = search(start, propagate, collides, problem.world.bounds, goal, settings, rng,
+                           robot_model.motion_blocked(problem))
         except (KeyboardInterrupt, errors.NavfwError):
             raise
         except Exception as exc:
             raise errors.PluginCrashed(f"{problem.world.label()} or robot {robot.name!r} raised "
                                        f"{type(exc).__name__} while {self.label()} was planning: "
                                        f"{exc}") from exc
+        found.cost_curve = [(t + searching, c) for t, c in found.cost_curve]
         plan = self._sst_plan(found, robot, start, limits, problem)
         plan.stats.time_s = time.perf_counter() - started
         plan.stats.extra["seed"] = int(problem.seed)
@@ -87,7 +90,8 @@ class ControlSST(ControlPlanner):
     def _sst_plan(self, found: Any, robot: Any, start: RobotState,
                   limits: robot_model.ControlLimits, problem: Problem) -> Plan:
         stats = PlanStats(expanded=found.nodes_added, collision_checks=found.collision_checks,
-                          graph_states=len(found.vertices), iterations=found.iterations)
+                          motion_checks=found.motion_checks, graph_states=len(found.vertices),
+                          iterations=found.iterations, cost_curve=found.cost_curve)
         stats.extra.update(planner="navfw SST (Li, Littlefield & Bekris 2016)",
                            stopped_by=found.stopped_by, space="control", robot_model=robot.name,
                            control_dt=float(robot.dt), v_range=[limits.v_min, limits.v_max],

@@ -21,7 +21,8 @@ plus its straight-line distance to the goal region cannot beat the best solution
 (branch and bound; path length is never shorter than that distance). The best solution is kept
 as its control sequence when found, so pruning cannot lose it; its cost never increases.
 
-The hot loop is one Python `robot.step` and one world collision query per time step; the
+The hot loop is one Python `robot.step`, one world collision query and one motion query (the
+step's straight motion, so it cannot cut an obstacle between two free states) per time step; the
 nearest-node and nearest-witness searches are numpy over preallocated arrays (inactive nodes
 are moved far away instead of masked), and the random numbers come in seeded blocks.
 """
@@ -74,11 +75,14 @@ class SSTResult:
     iterations: int
     stopped_by: str
     collision_checks: int
+    motion_checks: int
     nodes_added: int
     nodes_pruned: int
     witnesses: int
     #: [iteration, cost] every time the best solution improved (non-increasing costs).
     cost_history: list[list[float]] = field(default_factory=list)
+    #: (seconds since the search started, cost) at the same improvements.
+    cost_curve: list[tuple[float, float]] = field(default_factory=list)
     #: Alive nodes' (x, y) and their (parent, child) index pairs into that array, for drawing.
     vertices: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
     edges: np.ndarray = field(default_factory=lambda: np.empty((0, 2), dtype=int))
@@ -108,11 +112,14 @@ class _Points:
 def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
            collides: Callable[[float, float, float], Any], bounds: Any,
            goal: tuple[float, float, float | None], settings: SSTSettings,
-           rng: np.random.Generator) -> SSTResult:
+           rng: np.random.Generator,
+           blocked: Callable[[RobotState, RobotState], bool] | None = None) -> SSTResult:
     """Grow an SST tree from `start` until the budget ends; see the module docstring.
 
     `step(state, command)` is the noise-free robot step, `collides(x, y, theta)` the world's
-    footprint query (None when free), `goal` is (x, y, theta or None).
+    footprint query (None when free), `blocked(a, b)` whether the motion of one step from a to
+    b touches an obstacle (the world's motion query; None: states only), `goal` is
+    (x, y, theta or None).
     """
     s = settings
     h = s.heading_weight
@@ -148,8 +155,10 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
     best_cost = math.inf
     best_controls: list[list[float]] = []
     history: list[list[float]] = []
+    curve: list[tuple[float, float]] = []
     nearest_gap, nearest_node = goal_gap(start.x, start.y, start.theta), 0
-    checks = added = pruned = 0
+    checks = motions = added = pruned = 0
+    started = time.perf_counter()
 
     def chain(node: int) -> list[list[float]]:
         out = []
@@ -200,6 +209,10 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
             checks += 1
             if collides(nxt.x, nxt.y, nxt.theta) is not None:
                 break
+            if blocked is not None:
+                motions += 1
+                if blocked(rs, nxt):
+                    break
             new_cost += math.hypot(nxt.x - rs.x, nxt.y - rs.y)
             rs = nxt
             taken += 1
@@ -218,6 +231,7 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
             best_cost = new_cost
             best_controls = chain(selected) + [[command.v, command.w, taken]]
             history.append([iteration, new_cost])
+            curve.append((time.perf_counter() - started, new_cost))
         # 3. is it locally the best? (its witness's representative is costlier, or none)
         point = metric(rs.x, rs.y, rs.theta)
         wd2 = witnesses.sq_distances(point)
@@ -265,5 +279,5 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
         controls=best_controls if solved else chain(nearest_node),
         cost=best_cost if solved else math.inf, solved=solved,
         goal_gap=0.0 if solved else nearest_gap, iterations=iteration, stopped_by=stopped_by,
-        collision_checks=checks, nodes_added=added, nodes_pruned=pruned, witnesses=witnesses.n,
+        collision_checks=checks, motion_checks=motions, cost_curve=curve, nodes_added=added, nodes_pruned=pruned, witnesses=witnesses.n,
         cost_history=history, vertices=vertices, edges=edges)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from navfw.noise import Noise
+from navfw.pose import Pose
 from navfw.ompl.callbacks import Counters, footprint_collision
 from navfw.ompl.discovery import modules
 from navfw.types import Command, Problem, RobotState
@@ -168,9 +169,27 @@ class StateIO:
         self.copy(result, state)
 
 
-def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Counters) -> Callable:
+def motion_blocked(problem: Problem) -> Callable[[RobotState, RobotState], bool]:
+    """(a, b) -> whether the footprint's straight motion from pose a to pose b (heading turning
+    the short way) touches an obstacle: the world's own motion query, exact where the world's is."""
+    motion_free = problem.world.motion_free
+    footprint = problem.footprint
+
+    def blocked(a: RobotState, b: RobotState) -> bool:
+        return not motion_free(Pose(a.x, a.y, a.theta), Pose(b.x, b.y, b.theta), footprint)
+
+    return blocked
+
+
+def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Counters,
+               blocked: Callable[[RobotState, RobotState], bool] | None = None) -> Callable:
     """OMPL's propagate(state, control, duration, result): the robot's own noise-free steps
-    (states and controls read through their spaces, the result written through `io`)."""
+    (states and controls read through their spaces, the result written through `io`).
+
+    With `blocked`, the motion of every step is checked too (OMPL checks only the state each
+    step ends in, so a motion between two free states could cut an obstacle corner): a step
+    whose motion is blocked ends the propagation in a state marked invalid (x = NaN), which
+    the validity checker rejects, so OMPL keeps only the steps before it."""
     step = robot.step
     control_value = controls.getValueAddressAtIndex
 
@@ -179,7 +198,14 @@ def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Coun
             rs = io.read(state)
             command = Command(control_value(control, 0), control_value(control, 1))
             for _ in range(max(1, int(round(duration / dt)))):
-                rs = step(rs, command, ZERO_NOISE)
+                nxt = step(rs, command, ZERO_NOISE)
+                if blocked is not None:
+                    counters.motions += 1
+                    if blocked(rs, nxt):
+                        nxt = RobotState(math.nan, nxt.y, nxt.theta, nxt.v, nxt.w, nxt.extra)
+                        rs = nxt
+                        break
+                rs = nxt
             io.write(result, rs)
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
@@ -233,15 +259,18 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
 
     def is_valid(state: Any) -> bool:
         try:
+            x, y, theta = pose(state)
+            if x != x:          # NaN: the propagator found the motion into this state blocked
+                return False
             counters.states += 1
-            return collide(*pose(state)) is None
+            return collide(x, y, theta) is None
         except BaseException as exc:  # noqa: BLE001
             counters.record(exc)
             return False
 
     si.setStateValidityChecker(is_valid)
     dt = float(robot.dt)
-    propagate = propagator(robot, io, controls, dt, counters)
+    propagate = propagator(robot, io, controls, dt, counters, motion_blocked(problem))
     si.setStatePropagator(propagate)
     si.setPropagationStepSize(dt)
     si.setMinMaxControlDuration(limits.min_steps, limits.max_steps)

@@ -155,9 +155,11 @@ class ControlPlanner(Planner):
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
-                          graph_states=len(vertices), iterations=budget.iterations_run)
+                          motion_checks=query.counters.motions, graph_states=len(vertices),
+                          iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, space="control", robot_model=robot.name,
+                           motion_check="world (every propagation step)",
                            control_dt=query.dt, v_range=[limits.v_min, limits.v_max],
                            w_max=limits.w_max)
         drawing = PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)),
