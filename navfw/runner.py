@@ -5,194 +5,32 @@ Modes:
     follow      plan the whole path, then drive its waypoints in turn
     interleave  the homework's simultaneous planning and moving: the planner's session gives
                 the next waypoint from the robot's actual position each time one is reached
+
+Configuration and building live in navfw.pipeline (RunConfig, PluginChoice, build), the drive
+in navfw.simulation (Simulation); their names stay importable from here, as in navfw 0.2.
 """
 
 from __future__ import annotations
 
-import math
 import time
-from dataclasses import dataclass, field, replace
-from typing import Any
+
+from navfw import errors
+from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
+                            build, build_smoother, problem_of, thresholds)
+from navfw.pose import Pose
+from navfw.types import FinishedRun, Plan, Problem
 
 import numpy as np
-
-from navfw import errors, registry
-from navfw.footprint import Polygon
-from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
-from navfw.kinds import DEFAULT_PLUGINS, KINDS
-from navfw.pose import Pose
-from navfw.noise import streams
-from navfw.pose import Pose
 from navfw.results import RunResult, run_status
-from navfw.types import Command, Plan, Point, Problem, RobotState, Target
+from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  # noqa: F401
+                              crash_text)
 
-MODES = ("plan", "follow", "interleave")
-_INF = math.inf
-#: At most this many estimator snapshots are kept per run (see Simulation._snapshot).
-MAX_SNAPSHOTS = 100
-
-
-@dataclass(frozen=True)
-class PluginChoice:
-    """A plugin picked by name, with the parameters the user set (defaults fill the rest)."""
-
-    name: str
-    params: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Perturb:
-    """Displace the robot by (dx, dy) right after it reaches its `after`-th waypoint."""
-
-    after: int
-    dx: float
-    dy: float
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """Everything that determines a run; with the same config and seed, the same result."""
-
-    world: PluginChoice = PluginChoice(DEFAULT_PLUGINS["world"])
-    planner: PluginChoice = PluginChoice(DEFAULT_PLUGINS["planner"])
-    robot: PluginChoice | None = None
-    controller: PluginChoice | None = None
-    estimator: PluginChoice | None = None
-    case: str | None = None
-    start: Point | None = None
-    goal: Point | None = None
-    mode: str | None = None
-    seed: int = 0
-    perturb: Perturb | None = None
-    waypoint_threshold: float | None = None
-    goal_threshold: float | None = None
-    max_time: float = 20000.0
-    stall_time: float = 120.0
-    #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
-    snapshot_every: float = 5.0
-
-
-@dataclass
-class Pipeline:
-    """The configured plugin instances of one run, and the resolved query."""
-
-    config: RunConfig
-    world: World
-    planner: Planner
-    robot: Robot | None
-    controller: Controller | None
-    estimator: Estimator | None
-    start: Point
-    goal: Point
-    mode: str
-
-    def inputs(self) -> dict[str, Any]:
-        """Every input after defaults, enough to repeat the run."""
-        c = self.config
-        chosen = {kind: getattr(self, kind) for kind in KINDS}
-        d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
-                             for kind, obj in chosen.items()}
-        waypoint_threshold, goal_threshold = thresholds(self)
-        d.update(case=c.case, start=Pose.of(self.start).as_list(), goal=Pose.of(self.goal).as_list(),
-                 mode=self.mode,
-                 seed=c.seed,
-                 perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
-                 waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
-                 max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
-        return d
-
-
-def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
-    """Create and validate every plugin of a run (all bad input is reported before any work).
-
-    `world` is an already-built instance of `config.world` (the bench reuses one per process,
-    with its cached grids); it is used as it is for explicit start/goal queries."""
-    if config.mode is not None and config.mode not in MODES:
-        raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
-    if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
-        raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
-    world_cls = registry.load("world", config.world.name)
-    world_params = dict(config.world.params)
-    start, goal = config.start, config.goal
-    case_name = config.case
-    if (start is None) != (goal is None):
-        raise errors.BadInput("give both --start and --goal, or neither")
-    if start is None:
-        case_name = case_name or world_cls.default_case
-        if case_name is None:
-            raise errors.BadInput(f"world {config.world.name!r} has no built-in cases; "
-                                  "give --start X,Y and --goal X,Y")
-    elif case_name is not None:
-        raise errors.BadInput("give either --case or --start/--goal, not both")
-    given_world, world = world, None
-    if case_name is not None:
-        cases = world_cls.cases
-        if not cases:   # cases a world reads from its file (a scene's [[case]] tables)
-            world = world_cls(**world_params)
-            cases = getattr(world, "cases", None) or {}
-        if not cases:
-            raise errors.UnknownCase(f"world {config.world.name!r} has no built-in cases (so no "
-                                     f"case {case_name!r}); give --start X,Y and --goal X,Y")
-        if case_name not in cases:
-            raise errors.UnknownCase(
-                f"world {config.world.name!r} has no case {case_name!r}"
-                f"{_suggest(case_name, cases)} (cases: {', '.join(cases)})")
-        case = cases[case_name]
-        start, goal = case.start, case.goal
-        if case.world_params:
-            world_params = {**case.world_params, **world_params}
-            world = None
-    if world is None:
-        world = given_world if given_world is not None and case_name is None else world_cls(**world_params)
-    planner = registry.create("planner", config.planner.name, **config.planner.params)
-    mode = config.mode or ("interleave" if config.controller is not None else "plan")
-    if mode == "plan" and (config.controller is not None or config.estimator is not None):
-        unused = [f"{kind} {c.name!r}" for kind, c in (("controller", config.controller),
-                                                        ("estimator", config.estimator)) if c is not None]
-        raise errors.BadInput(f"mode 'plan' drives no robot, so the {' and '.join(unused)} would be "
-                              "ignored: drop it (and its --set), or use --mode follow or interleave")
-    robot = controller = estimator = None
-    if mode != "plan" or config.robot is not None:
-        rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
-        robot = registry.create("robot", rc.name, **rc.params)
-        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
-            planner.use_robot(robot)
-    if mode != "plan":
-        cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
-        controller = registry.create("controller", cc.name, **cc.params)
-        ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
-        estimator = registry.create("estimator", ec.name, **ec.params)
-    planner = _with_robot_turning_radius(planner, robot, config.planner)
-    config = replace(config, case=case_name)
-    start, goal = Pose.of(start), Pose.of(goal)
-    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
-
-
-def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
-    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
-    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
-    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
-        return planner
-    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
-        return planner
-    if getattr(planner.params, "turning_radius", 0.0):
-        return planner
-    rebuilt = registry.create("planner", choice.name,
-                              **{**choice.params, "turning_radius": robot.turning_radius})
-    if hasattr(rebuilt, "use_robot"):   # as build() did for the planner it replaces
-        rebuilt.use_robot(robot)
-    return rebuilt
+_call_plugin, _crash_text = call_plugin, crash_text     # their navfw 0.2 names
 
 
 def run(config: RunConfig) -> RunResult:
     """Build the pipeline from `config` and run it."""
     return run_pipeline(build(config))
-
-
-def problem_of(p: Pipeline) -> Problem:
-    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
-    footprint = p.robot.footprint if p.robot is not None else None
-    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
 
 
 def run_pipeline(p: Pipeline) -> RunResult:
@@ -202,12 +40,19 @@ def run_pipeline(p: Pipeline) -> RunResult:
     there, so the plan's time is the search's).
     """
     wall = time.perf_counter()
-    problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
-    _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
-    plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
+    call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
+    plan = call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    raw_plan = plan
+    outcome = None
+    if p.smoother is not None:
+        from navfw.smoothing.apply import smooth_plan
+        plan, outcome = smooth_plan(p.smoother, plan, problem, p.turning_radius)
     result = RunResult(inputs=p.inputs(), plan=plan,
-                       world_drawing=_call_plugin(p.world, p.world.drawing),
+                       world_drawing=call_plugin(p.world, p.world.drawing),
                        footprint=problem.footprint.describe())
+    if outcome is not None:
+        result.smoothing = outcome.as_dict()
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
@@ -217,325 +62,34 @@ def run_pipeline(p: Pipeline) -> RunResult:
         except errors.NavfwError:
             raise
         except Exception as exc:   # a robot, controller, estimator or world bug: name it
-            raise errors.PluginCrashed(_crash_text(exc, p.controller)) from exc
+            raise errors.PluginCrashed(crash_text(exc, p.controller)) from exc
+    record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
     result.wall_time_s = time.perf_counter() - wall
     return result
 
 
-def thresholds(p: Pipeline) -> tuple[float, float]:
-    """(waypoint, goal) reach distances: the run's own, else the world's `arrival_threshold`."""
-    auto = float(p.world.arrival_threshold)
-    wp = p.config.waypoint_threshold if p.config.waypoint_threshold is not None else auto
-    goal = p.config.goal_threshold if p.config.goal_threshold is not None else auto
-    return wp, goal
+def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> FinishedRun:
+    """What metrics read of a finished run (`plan`: another plan than the result's, e.g. the
+    raw plan a smoother replaced)."""
+    plan = plan or result.plan
+    driven = result.trajectory if p.mode != "plan" and len(result.trajectory) else None
+    return FinishedRun(world=p.world, path=np.asarray(plan.path, dtype=float), plan=plan,
+                       footprint=problem.footprint, plans=[plan, *result.replan_plans],
+                       trajectory=driven, goal=Pose.of(p.goal), turning_radius=p.turning_radius)
 
 
-class Simulation:
-    """Drives the robot through the waypoints of a plan or a planning session."""
+def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: Plan | None) -> None:
+    """Every installed metric of the run into `result.metrics` (and of the planner's own path
+    into `result.raw_metrics` when a smoother replaced it); tracking_error from them."""
+    from navfw.pathmetrics.compute import compute_metrics
 
-    def __init__(self, p: Pipeline, problem: Problem, plan: Plan, result: RunResult) -> None:
-        assert p.robot is not None and p.controller is not None and p.estimator is not None
-        self.p = p
-        self.robot, self.controller, self.estimator = p.robot, p.controller, p.estimator
-        self.problem = problem
-        self.footprint = problem.footprint
-        #: How many of x, y, theta the collision checks read (the heading turns a polygon).
-        self._pose_width = 3 if isinstance(self.footprint, Polygon) else 2
-        self.plan = plan
-        self.result = result
-        self.noise = streams(p.config.seed, ("robot", "estimator"))
-        self.dt = self.robot.dt
-        self.max_steps = int(math.ceil(p.config.max_time / self.dt))
-        self.stall_steps = max(1, int(math.ceil(p.config.stall_time / self.dt)))
-        self.wp_threshold, self.goal_threshold = thresholds(p)
-        # A start pose's heading wins over the robot's `heading` parameter (its default).
-        start = Pose.of(p.start)
-        self.state = self.robot.initial_state(start.point, start.theta)
-        self.estimate = self.estimator.reset(p.world, self.robot, self.state, self.noise["estimator"])
-        self.steps = 0
-        self.t = 0.0
-        self.trajectory: list[tuple[float, float, float, float]] = [(0.0, self.state.x, self.state.y, self.state.theta)]
-        self.estimates: list[tuple[float, float, float, float]] = [(0.0, self.estimate.x, self.estimate.y, self.estimate.theta)]
-        self.reached = 0
-        # Snapshots only for estimators that draw something (0 = none, the truth estimator).
-        self.snapshots: list[tuple[float, np.ndarray]] = []
-        draws = type(self.estimator).snapshot is not Estimator.snapshot
-        self.snapshot_steps = max(1, int(round(p.config.snapshot_every / self.dt))) if draws else 0
-        self._snapshot_interval = self.snapshot_steps * self.dt
-        self._next_snapshot = 0.0
-        if draws:
-            self._snapshot(0.0)
-
-    def drive(self) -> None:
-        """Run the mode's waypoint loop, then record the outcome in the result."""
-        status, message = "reached", ""
-        self.controller.reset()
-        try:
-            if self.p.mode == "follow":
-                self._follow()
-            else:
-                self._interleave()
-            status, message = self._final_leg()
-        except _RunEnded as end:
-            status, message = end.status, end.message
-        except errors.PlanningFailed as exc:
-            status = {errors.PlannerStuck: "stuck", errors.PlannerTimedOut: "timeout"}.get(type(exc), "no_path")
-            message = str(exc)
-        self._record(status, message)
-
-    def _follow(self) -> None:
-        path = self.plan.path
-        for k in range(1, len(path)):
-            self._leg(tuple(path[k]), path[k:], final=False)
-
-    def _interleave(self) -> None:
-        session: PlanSession = self.p.planner.session(self.problem, self.plan)
-        self.session = session
-        passed: Point | None = None
-        while True:
-            before = (session.replans, len(session.plans))
-            # A waypoint the controller passed (tracking the path) counts as reached: the
-            # session continues from it instead of replanning from the corner the robot cut.
-            position = passed if passed is not None else self.estimate.position
-            try:
-                waypoint = _call_plugin(self.p.planner, lambda: session.next_waypoint(position))
-            finally:
-                self._log_replans(session, before)
-            if waypoint is None:
-                return
-            passed = waypoint if self._leg(waypoint, session.remaining_path(), final=False) else None
-
-    def _log_replans(self, session: PlanSession, before: tuple[int, int]) -> None:
-        """Note the trajectory index of every replan the last session call made (for animations)."""
-        new_replans, new_plans = session.replans - before[0], len(session.plans) - before[1]
-        for k in range(max(new_replans, new_plans)):
-            self.result.replan_log.append({"step": len(self.trajectory) - 1, "t": self.t,
-                                           "plan": before[1] + k if k < new_plans else None})
-
-    def _final_leg(self) -> tuple[str, str]:
-        goal = self.p.goal
-        self._leg(goal, None, final=True)
-        return "reached", ""
-
-    def _leg(self, target_point: Point, rest: np.ndarray | None, final: bool) -> bool:
-        """Drive until the estimate is within the threshold of `target_point`.
-
-        Returns True when the controller declared the waypoint passed instead (and the robot
-        was not perturbed afterwards)."""
-        threshold = self.goal_threshold if final else self.wp_threshold
-        target = _target(target_point, rest, final, self.p.goal)
-        tx, ty = target.point
-        robot, controller, estimator = self.robot, self.controller, self.estimator
-        noise_robot, noise_est = self.noise["robot"], self.noise["estimator"]
-        dt = self.dt
-        state, estimate = self.state, self.estimate
-        traj, ests = self.trajectory, self.estimates
-        leg_start = len(traj) - 1
-        self.result.waypoint_log.append([leg_start, tx, ty])
-        # A path-tracking controller may declare an intermediate waypoint passed (cut corners).
-        passes = controller.passed if controller.tracks_path and not final and rest is not None else None
-        snap_steps = self.snapshot_steps
-        d = best = math.hypot(tx - estimate.x, ty - estimate.y)
-        since_best = 0
-        steps, t = self.steps, self.t
-        max_steps, stall_steps = self.max_steps, self.stall_steps
-        append_traj, append_est, hypot = traj.append, ests.append, math.hypot
-        command_of, step, update = controller.command, robot.step, estimator.update
-        maneuvering = controller.maneuvering
-        while d > threshold or maneuvering():
-            if steps >= max_steps:
-                self._sync(state, estimate, steps, t)
-                self._check_collisions(leg_start)
-                raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
-                                "of simulated time")
-            command = command_of(estimate, target, dt)
-            state = step(state, command, noise_robot)
-            estimate = update(state, command, noise_est)
-            steps += 1
-            t = steps * dt
-            append_traj((t, state.x, state.y, state.theta))
-            append_est((t, estimate.x, estimate.y, estimate.theta))
-            d = hypot(tx - estimate.x, ty - estimate.y)
-            if not d < _INF:                  # nan or inf: the state diverged
-                traj.pop()
-                ests.pop()
-                self._sync(self._last_finite(), self._last_finite(estimates=True), steps - 1, t - dt)
-                raise _RunEnded("diverged", f"the robot's state became non-finite at t={t:.1f} s "
-                                f"(x={state.x}, y={state.y}, theta={state.theta}); check the robot's "
-                                "and controller's gains and limits")
-            if snap_steps and steps % snap_steps == 0:
-                self._snapshot(t)
-            if passes is not None and passes(estimate, target):
-                break
-            if d < best - 1e-9 or maneuvering():     # backing away on purpose is no stall
-                best, since_best = d, 0
-            else:
-                since_best += 1
-                if since_best >= stall_steps:
-                    self._sync(state, estimate, steps, t)
-                    self._check_collisions(leg_start)
-                    reason = robot.stall_reason(state, (tx, ty))
-                    raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
-                                    f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)"
-                                    + (self._short_plan_note(threshold, best) if final else "")
-                                    + (f": {reason}" if reason else ""))
-        self._sync(state, estimate, steps, t)
-        self._check_collisions(leg_start)
-        if not final:
-            self.reached += 1
-            return self._maybe_perturb() is False and d > threshold
-        return False
-
-    def _short_plan_note(self, threshold: float, closest: float) -> str:
-        """A plan that ends short of the goal (a control planner stops in its goal region):
-        the goal threshold that would have ended the run (the robot came `closest`), else ""."""
-        path = self.plan.path
-        if len(path) == 0:
-            return ""
-        gap = math.dist(tuple(path[-1][:2]), tuple(self.p.goal[:2]))
-        if gap <= threshold:
-            return ""
-        need = math.ceil(closest * 1000.0) / 1000.0
-        planner = self.p.planner
-        tolerance = any(spec.name == "goal_tolerance" for spec in planner.param_specs())
-        return (f"; the plan itself ends {gap:.4f} m from the goal ({planner.label()} stops "
-                f"within its goal region): --goal-threshold {need:g} or more"
-                + (", or a smaller planner.goal_tolerance" if tolerance else ""))
-
-    def _last_finite(self, estimates: bool = False) -> RobotState:
-        """The last recorded pose (the state before it became non-finite)."""
-        t, x, y, theta = (self.estimates if estimates else self.trajectory)[-1]
-        return RobotState(x, y, theta, 0.0, 0.0, {})
-
-    def _snapshot(self, t: float) -> None:
-        """Keep the estimator's snapshot; past MAX_SNAPSHOTS, keep every other one and double the
-        interval, so a long run's result stays small."""
-        if t + 1e-9 < self._next_snapshot:
-            return
-        cloud = self.estimator.snapshot()
-        if cloud is not None:
-            self.snapshots.append((t, np.array(cloud, dtype=float)))
-        if len(self.snapshots) > MAX_SNAPSHOTS:
-            del self.snapshots[1::2]
-            self._snapshot_interval *= 2
-        self._next_snapshot = t + self._snapshot_interval
-
-    def _sync(self, state: RobotState, estimate: RobotState, steps: int, t: float) -> None:
-        self.state, self.estimate, self.steps, self.t = state, estimate, steps, t
-
-    def _check_collisions(self, leg_start: int) -> None:
-        points = np.array(self.trajectory[leg_start:])[:, 1:1 + self._pose_width]
-        hit = self.p.world.trajectory_collision(points, self.footprint)
-        if hit is not None:
-            index, what = hit
-            cut = leg_start + index
-            del self.trajectory[cut + 1:]
-            del self.estimates[cut + 1:]
-            t, x, y, theta = self.trajectory[cut]
-            self._stop_at(cut, x, y, theta, t)
-            self.result.collision = {"t": t, "x": x, "y": y, "obstacle": what}
-            raise _RunEnded("collision", f"the robot hit {what} at t={t:.1f} s, ({x:.3f}, {y:.3f})")
-
-    def _stop_at(self, index: int, x: float, y: float, theta: float, t: float) -> None:
-        """End the run at trajectory row `index` (a collision): time, steps and pose are the
-        ones of that row, so summary, record and trajectory agree."""
-        s = self.state
-        self.state = RobotState(x, y, theta, s.v, s.w, dict(s.extra))
-        self.t = t
-        self.steps = sum(1 for k in range(1, index + 1) if self.trajectory[k][0] > self.trajectory[k - 1][0])
-
-    def _maybe_perturb(self) -> bool:
-        """Apply the configured perturbation if this is its waypoint; whether it did."""
-        pert = self.p.config.perturb
-        if pert is None or self.reached != pert.after:
-            return False
-        s = self.state
-        moved = RobotState(s.x + pert.dx, s.y + pert.dy, s.theta, s.v, s.w, dict(s.extra))
-        self.state = moved
-        # One sensing update at the new pose, without motion: the truth estimator jumps with
-        # the robot; a filter has to relocalise from its measurements.
-        self.estimate = self.estimator.update(moved, Command(0.0, 0.0), self.noise["estimator"])
-        self.trajectory.append((self.t, moved.x, moved.y, moved.theta))
-        self.estimates.append((self.t, self.estimate.x, self.estimate.y, self.estimate.theta))
-        self.result.events.append({"t": self.t, "kind": "perturb", "after_waypoint": pert.after,
-                                   "dx": pert.dx, "dy": pert.dy})
-        pose = np.array([[moved.x, moved.y, moved.theta][:self._pose_width]])
-        hit = self.p.world.trajectory_collision(pose, self.footprint)
-        if hit is not None:
-            self.result.collision = {"t": self.t, "x": moved.x, "y": moved.y, "obstacle": hit[1]}
-            raise _RunEnded("collision", f"the perturbation moved the robot to ({moved.x:.3f}, "
-                                         f"{moved.y:.3f}), where it hits {hit[1]}")
-        return True
-
-    def _record(self, status: str, message: str) -> None:
-        r = self.result
-        session = getattr(self, "session", None)
-        r.status = status
-        r.message = message
-        r.trajectory = np.array(self.trajectory)
-        estimates = np.array(self.estimates)
-        # Estimates identical to the truth (e.g. the truth estimator) are not recorded twice.
-        if not np.array_equal(estimates[:, 1:4], r.trajectory[:, 1:4]):
-            r.estimates = estimates
-            errors_m = np.hypot(*(r.estimates[:, 1:3] - r.trajectory[:, 1:3]).T)
-            r.estimation_error = {"mean": float(errors_m.mean()), "max": float(errors_m.max()),
-                                  "final": float(errors_m[-1])}
-        r.snapshots = list(self.snapshots)
-        r.replans = session.replans if session is not None else 0
-        if session is not None:
-            r.replan_plans = list(session.plans)
-            r.total_expanded = session.expanded
-        r.waypoints_reached = self.reached
-        r.sim_time = self.t
-        r.steps = self.steps
-        r.goal_error = math.dist((self.state.x, self.state.y), Pose.of(self.p.goal).point)
-        r.final_heading = float(self.state.theta)
-        goal_theta = getattr(self.p.goal, "theta", None)
-        if goal_theta is not None:
-            from navfw.bench.kinematics import heading_error
-            r.heading_error = heading_error(self.state.theta, goal_theta)
-        from navfw.bench.kinematics import tracking_errors
-        r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
-                                                          if pl.solved])
+    result.metrics = compute_metrics(finished_run(result, p, problem))
+    if raw_plan is not None:
+        raw = compute_metrics(finished_run(result, p, problem, raw_plan))
+        result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
+    mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
+    result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}
 
 
-def _target(point: Any, rest: np.ndarray | None, final: bool, goal: Any) -> Target:
-    """The controller's target: (x, y) points in `path` as in 0.1, an SE(2) plan's rows in
-    `poses`, and the heading wanted at the point (the plan's, or the goal's on the final leg)."""
-    poses = None
-    heading = getattr(goal, "theta", None) if final else None
-    if rest is not None:
-        rest = np.asarray(rest, dtype=float)
-        if rest.ndim == 2 and rest.shape[1] == 3:
-            poses, rest = rest, rest[:, :2]
-    if not final and len(point) == 3:
-        heading = float(point[2])
-    return Target((float(point[0]), float(point[1])), rest, final, poses, heading)
-
-
-class _RunEnded(Exception):
-    def __init__(self, status: str, message: str) -> None:
-        super().__init__(message)
-        self.status, self.message = status, message
-
-
-def _call_plugin(plugin: Any, fn):
-    """Call into a plugin; an unexpected exception becomes PluginCrashed naming the plugin."""
-    try:
-        return fn()
-    except errors.NavfwError:
-        raise
-    except Exception as exc:
-        raise errors.PluginCrashed(_crash_text(exc, plugin)) from exc
-
-
-def _crash_text(exc: Exception, default: Any) -> str:
-    """"world 'hw0' raised ValueError: ..." (the plugin whose method raised, see navfw.blame)."""
-    from navfw.blame import crash_message
-
-    return crash_message(exc, default)[0]
-
-
-def _suggest(word: str, options: Any) -> str:
-    from navfw.params import suggest
-    return suggest(word, list(options))
+#: Metrics of the drive, not of a path (a raw path that was never driven has none).
+_DRIVE_METRICS = ("tracking_error_mean", "tracking_error_max")

@@ -21,7 +21,8 @@ import numpy as np
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.grid.footprint_cells import first_polygon_hit
-from navfw.interfaces import POINT, World, interpolate_pose, sampled_motion_contact
+from navfw.defaults import interpolate_pose, sampled_motion_contact
+from navfw.interfaces import POINT, World
 from navfw.params import param
 from navfw.pose import Pose, wrap_angle
 from navfw.types import Contact, Point, WorldDrawing
@@ -169,13 +170,15 @@ class GridWorld(World):
 
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = pose[0], pose[1]
-        if not self.bounds.contains(x, y):
+        planning = self.layers.planning
+        b = planning.bounds
+        if not (b.xmin <= x <= b.xmax and b.ymin <= y <= b.ymax):
             return self._outside()
         if isinstance(footprint, Polygon):
             vertices = footprint.at(x, y, pose.theta)
-            hit = first_polygon_hit(self.layers.planning, vertices)
+            hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
-        grid = self.occupancy(footprint=footprint)
+        grid = planning.inflated(footprint.bounding_radius)   # what occupancy(footprint=...) gives
         ix, iy = grid.clamped_cell_of(x, y)
         if grid.blocked[iy, ix]:
             return self.describe_cell(ix, iy, footprint=footprint)
@@ -213,6 +216,11 @@ class GridWorld(World):
             return None
         t, ix, iy = hit
         return Contact(t, self.describe_cell(ix, iy, footprint=footprint))
+
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Exact distance from the placed footprint to the nearest raw (uninflated) blocked cell."""
+        from navfw.clearance import grid_clearance
+        return grid_clearance(self.layers.raw, Pose.of(pose), footprint)
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         points = np.asarray(points, dtype=float)
