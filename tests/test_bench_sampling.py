@@ -18,8 +18,9 @@ from navfw.bench.driver import run_benchmark
 #: Sampling planners are reproducible only with an iteration budget (time budgets depend on
 #: the machine's load), so rrtstar gets a time limit that cannot bind before its iterations
 #: (1500 iterations take 0.7-0.9 s on a loaded 2-core machine, past a 1 s limit under -j 2);
-#: PRM stops on time only (1 s), so it is compared by outcome, not bit for bit.
-ITERATIONS = {"rrtstar": {"iterations": 1500, "time_limit": 1e6}, "prm": {"time_limit": 1.0}}
+#: PRM gets a milestone budget (navfw drives its roadmap), as reproducible as iterations.
+ITERATIONS = {"rrtstar": {"iterations": 1500, "time_limit": 1e6},
+              "prm": {"milestones": 300, "time_limit": 1e6}}
 
 
 def _exp(world="hw0", planners=("astar", "rrtstar", "prm"), seeds=2, cases=("coarse-b", "fine-a")):
@@ -42,10 +43,7 @@ def test_ompl_runs_are_reproducible_whatever_the_parallelism(tmp_path):
     b = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "j1")}
     assert a.keys() == b.keys()
     for key in a:
-        if a[key]["planner"] == "prm":
-            assert a[key]["solved"] == b[key]["solved"]
-        else:
-            assert a[key] == b[key]
+        assert a[key] == b[key]          # PRM included: bit for bit, its anytime costs too
     rrt = [r for r in a.values() if r["planner"] == "rrtstar" and r["solved"]]
     assert rrt, "rrtstar solved nothing"
     by_query: dict[str, set] = {}
@@ -67,6 +65,23 @@ def test_ompl_log_with_sampling_and_grid_planners(tmp_path):
     assert con.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == len(out.records)
     names = {n for (n,) in con.execute("SELECT name FROM plannerConfigs")}
     assert names == {"astar", "rrtstar", "prm"}
+    # The anytime curves reach Planner Arena's progress table: best cost sampled every 0.05 s,
+    # carried forward, ending at each run's best cost.
+    rows = con.execute("SELECT p.name, progress.runid, progress.time, progress.best_cost "
+                       "FROM progress JOIN runs ON runs.id = progress.runid JOIN plannerConfigs p "
+                       "ON p.id = runs.plannerid ORDER BY progress.runid, progress.time").fetchall()
+    assert {name for name, *_ in rows} == {"rrtstar", "prm"}     # astar returns one path
+    last: dict[int, float] = {}
+    for _, run, t, cost in rows:
+        if cost is not None:
+            assert cost <= last.get(run, float("inf")) + 1e-12
+            last[run] = cost
+    by_run = {r["id"]: r for r in out.records}
+    ids = dict(con.execute("SELECT id, run_id FROM runs").fetchall())
+    assert last
+    for run in last:
+        rid = ids[run]
+        assert last[run] == pytest.approx(by_run[rid]["cost_curve"][-1][1], rel=1e-12)
 
 
 @pytest.mark.slow
@@ -94,11 +109,11 @@ def test_benchmark_on_the_fcl_world(tmp_path):
 
 
 def test_a_planner_setting_the_planner_rejects_fails_before_any_run(tmp_path):
-    # OMPL's PRM cannot stop on an iteration count; asking for one is one clear error up
-    # front, not a 'crash' record in every run of the benchmark.
+    # A setting the installed OMPL planner has no setter for is one clear error up front, not
+    # a 'crash' record in every run of the benchmark.
     exp = config.parse({"seeds": 2, "worlds": [{"name": "hw0", "queries": [{"cases": ["fine-a"]}]}],
-                        "planners": [{"name": "astar"}, {"name": "prm", "params": {"iterations": 100}}]})
+                        "planners": [{"name": "astar"}, {"name": "prm", "params": {"rewire_factor": 2}}]})
     from navfw.errors import ParameterError
-    with pytest.raises(ParameterError, match="iterations"):
+    with pytest.raises(ParameterError, match="rewire_factor"):
         run_benchmark(exp, tmp_path / "o", jobs=1, write_plots=False, progress_stream=_quiet())
     assert not (tmp_path / "o" / "runs.jsonl").exists()

@@ -33,7 +33,7 @@ BUDGETS = {
     "rrtstar": dict(iterations=400), "informed-rrtstar": dict(iterations=400),
     "sorrtstar": dict(iterations=400), "aorrtc": dict(iterations=400),
     "fmt": dict(iterations=2000, num_samples=1000), "bfmt": dict(iterations=2000, num_samples=1000),
-    "prm": dict(time_limit=0.5), "prmstar": dict(time_limit=0.5),
+    "prm": dict(milestones=40), "prmstar": dict(milestones=40),   # reproducible, like iterations
 }
 DUBINS_OK = ("rrt", "rrtconnect", "kpiece1", "bitstar")
 

@@ -150,7 +150,8 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         collision_checks=int(stats.collision_checks), motion_checks=int(stats.motion_checks),
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
         stopped_by=stopped_by(plan), drive=drive,
-        metrics=values, raw_metrics=raw_values, smoothing=smoothing)
+        metrics=values, raw_metrics=raw_values, smoothing=smoothing,
+        cost_curve=[[float(t), float(c)] for t, c in stats.cost_curve])
     kinematic_robot = task.get("robot") or task.get("plan_robot")
     if kinematic_robot or start.theta is not None or goal.theta is not None:
         record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))

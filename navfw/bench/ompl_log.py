@@ -79,6 +79,44 @@ def _value(x: Any) -> str:
     return str(x).replace(";", ",").replace("\n", " ")
 
 
+#: Seconds between progress samples: OMPL's Benchmark::Request::timeBetweenUpdates default.
+PROGRESS_STEP = 0.05
+#: Progress properties of a run, as OMPL's log names them (Planner Arena's `progress` table).
+PROGRESS_PROPERTIES = ("time REAL", "best cost REAL")
+
+
+def progress_samples(curve: list[list[float]], run_time: float,
+                     step: float = PROGRESS_STEP) -> list[tuple[float, float]]:
+    """(time, best cost) every `step` seconds of a run, as OMPL's Benchmark samples its
+    planners' progress: the anytime curve as a step function carried forward (inf before the
+    first solution), from `step` up to the first multiple of `step` at or after the run's end."""
+    points = sorted((float(t), float(c)) for t, c in curve)
+    out = []
+    k, i, best = 1, 0, float("inf")
+    end = max(run_time, points[-1][0] if points else 0.0)
+    while True:
+        t = round(k * step, 9)
+        while i < len(points) and points[i][0] <= t:
+            best = min(best, points[i][1])
+            i += 1
+        out.append((t, best))
+        if t >= end:
+            return out
+        k += 1
+
+
+def progress_lines(runs: list[dict[str, Any]]) -> list[str]:
+    """A planner's progress block of an OMPL log: the property names, then one line per run
+    (in the runs' order, empty for a run without a curve) of `time,best cost,;` samples."""
+    lines = [f"{len(PROGRESS_PROPERTIES)} progress properties for each run", *PROGRESS_PROPERTIES,
+             f"{len(runs)} runs"]
+    for r in runs:
+        curve = r.get("cost_curve") or []
+        samples = progress_samples(curve, float(r.get("time_s") or 0.0)) if curve else []
+        lines.append("".join(f"{t!r},{_value(c) or 'inf'},;" for t, c in samples))
+    return lines
+
+
 def one_token(name: str) -> str:
     """`name` as one whitespace-free word: OMPL's log parser keeps only the last word of the
     `Experiment NAME` line, so "hw0 fine-a" and "hw0-fcl fine-a" would become one problem."""
@@ -146,6 +184,8 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
         lines.append(f"{len(runs)} runs")
         for r in runs:
             lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in props))
+        if any(r.get("cost_curve") for r in runs):
+            lines += progress_lines(runs)
         lines.append(".")
     return "\n".join(lines) + "\n"
 

@@ -64,6 +64,9 @@ class RunRecord:
     raw_metrics: dict[str, float | None] | None = None
     #: The entry's smoother and what it did: {"smoother", "applied", "message", "time_s", ...}.
     smoothing: dict[str, Any] | None = None
+    #: Anytime progress of the (first) plan: [seconds since it started, best cost] at each
+    #: improvement (PlanStats.cost_curve); empty for planners that return one path.
+    cost_curve: list[list[float]] = field(default_factory=list)
 
     def set_kinematics(self, turning_radius: float, max_curvature: float | None,
                        respects_turning_radius: bool | None, direction_changes: int | None,
@@ -130,5 +133,9 @@ def identity(task: dict[str, Any]) -> dict[str, Any]:
 
 
 def comparable(record: dict[str, Any]) -> dict[str, Any]:
-    """A record without its machine-dependent fields (what must match across executors)."""
-    return {k: v for k, v in record.items() if k not in VOLATILE}
+    """A record without its machine-dependent fields (what must match across executors): the
+    anytime curve keeps its costs, not their times."""
+    out = {k: v for k, v in record.items() if k not in VOLATILE}
+    if out.get("cost_curve"):
+        out["cost_curve"] = [cost for _, cost in out["cost_curve"]]
+    return out

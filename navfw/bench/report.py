@@ -274,6 +274,7 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
                    "path length (m)", title="Path length per solved run (all queries of the world pooled)")
         plot_success(records, report / "success_vs_budget.png", run_timeout)
         plot_paths(records, report / "paths", max_path_plots)
+        plot_anytime(records, report / "anytime")
     return summary
 
 
@@ -368,6 +369,55 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
     fig.tight_layout()
     save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
+
+
+def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
+    """For each world and query with anytime planners, their best cost against time
+    (DIR/report/anytime/WORLD__QUERY.png): per planner the median over its seeds (a step
+    function carried forward) with the interquartile band, on a log time axis, and the
+    median time to the first solution marked. Nothing when no run recorded a curve."""
+    from navfw.bench.anytime import bands
+
+    found = bands(records)
+    if not found:
+        return []
+    plt = _pyplot()
+    folder.mkdir(parents=True, exist_ok=True)
+    colours = _colours(_ordered(records, "planner"))
+    written = []
+    for (w, q), planner_bands in found.items():
+        fig, ax = plt.subplots(figsize=(7.5, 4.5))
+        for band in planner_bands:
+            colour = colours[band.planner]
+            finite = lambda a: np.where(np.isfinite(a), a, np.nan)   # noqa: E731 - no solution yet
+            first = band.median_first_solution
+            label = f"{band.planner} ({len(band.first_solutions)}/{band.runs} runs solved"
+            label += f", first solution {first:.3g} s)" if first is not None else ")"
+            ax.step(band.times, finite(band.median), where="post", color=colour, label=label,
+                    linewidth=1.6)
+            if band.runs > 1:
+                ax.fill_between(band.times, finite(band.q1), finite(band.q3), step="post",
+                                color=colour, alpha=0.18, linewidth=0)
+            if first is not None:
+                at = float(band.median[min(len(band.times) - 1,
+                                           int(np.searchsorted(band.times, first)))])
+                ax.axvline(first, color=colour, linestyle=":", linewidth=1.0)
+                if np.isfinite(at):
+                    ax.plot([first], [at], "o", color=colour, markersize=5)
+        ax.set_xscale("log")
+        ax.set_xlabel("time since the plan started (s, log scale)")
+        ax.set_ylabel("best cost so far (planner's objective)")
+        ax.set_title(f"{w}: {q}\nmedian over seeds (line), interquartile range (band), "
+                     "median first solution (dotted)", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        fig.tight_layout()
+        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
+        path = folder / f"{safe}.png"
+        save_figure(fig, path, "report plot", dpi=100, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+    return written
 
 
 def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int = 12) -> None:
