@@ -17,7 +17,9 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
         "seeds": 2, "budget": {"planner_time": 1.0, "run_timeout": 20.0},
         "worlds": [{"name": "hw0", "queries": [{"cases": ["coarse-b", "fine-a"]},
                                                {"random": 2, "seed": 4, "min_distance": 2.0}]}],
-        "planners": [{"name": "astar"}, {"name": "astar-online"}]})
+        "planners": [{"name": "astar"}, {"name": "astar-online"},
+                     # PRM on a milestones budget: the same records whatever the executor
+                     {"name": "prm", "params": {"milestones": 150, "time_limit": 1e6}}]})
     quiet = open("/dev/null", "w")
     local = run_benchmark(exp, tmp_path / "local", jobs=2, write_plots=False, progress_stream=quiet)
     closed = []
@@ -43,9 +45,10 @@ def test_dask_local_cluster_gives_the_local_records(tmp_path, monkeypatch):
     assert closed and closed[0], "the LocalCluster was not shut down"
     a = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "local")}
     b = {r["id"]: record.comparable(r) for r in store.read_runs(tmp_path / "dask")}
-    assert len(a) == len(b) == 4 * 2 * 2
+    assert len(a) == len(b) == 4 * 3 * 2
     assert a == b
-    assert dask.ran == local.ran == 16
+    assert dask.ran == local.ran == 24
+    assert {r["stopped_by"] for r in a.values() if r["planner"] == "prm"} == {"milestones"}
 
 
 class _Records(logging.Handler):

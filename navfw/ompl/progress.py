@@ -5,9 +5,9 @@ The `ompl` 2.0.1 wheel cannot take a Python intermediate-solution callback
 `std::function` over `Planner const*` has no type caster) and cannot convert
 `getPlannerProgressProperties()`'s map of functions. What it binds is `bestCost()` on the
 anytime planners (RRT*, Informed RRT*, SORRT*, BIT*, AORRTC), so navfw reads that at every poll
-of the termination condition, i.e. once per planner iteration: one C++ call of about 0.2 us
+of the termination condition, i.e. once per planner iteration: one C++ call of about 1 us
 against an iteration of tens of microseconds or more (benchmarks/anytime_overhead.py measures
-it), and a curve exact to the iteration. PRM and PRM* record theirs as navfw's roadmap driver
+both, and the whole plan with and without the curve), and a curve exact to the iteration. PRM and PRM* record theirs as navfw's roadmap driver
 finds each better path (navfw.ompl.roadmap).
 """
 
