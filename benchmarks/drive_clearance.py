@@ -24,6 +24,10 @@ DOOR = ["--world", "scene", "--set", "world.file=examples/scenes/door.toml", "--
 SVG = ["--world", "svg", "--set", "world.file=examples/svg/parking.svg", "--set", "world.scale=0.05",
        "--start", "1,3.2", "--goal", "9.4,7"]
 
+#: Sampling planners stop on an iteration count, not the 1 s default, so that a loaded machine
+#: measures the same plans (the README's rrtstar command on hw0 keeps its defaults).
+ITERATIONS = ["--set", "planner.iterations=1500", "--set", "planner.time_limit=120"]
+
 #: (label, navfw run arguments, is it a geometric-world command --extra applies to)
 COMMANDS = [
     ("readme headline", ["--planner", "astar-online", "--controller", "p", "--world", "hw0"], False),
@@ -35,8 +39,8 @@ COMMANDS = [
     ("readme door astar", DOOR + ["--planner", "astar", "--controller", "p", "--set",
                                   "robot.radius=0.15"], True),
     ("door rrtstar r=0.15", DOOR + ["--planner", "rrtstar", "--controller", "p", "--set",
-                                    "robot.radius=0.15"], True),
-    ("door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"], True),
+                                    "robot.radius=0.15"] + ITERATIONS, True),
+    ("door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"] + ITERATIONS, True),
     ("readme office scenario", ["examples/office/office.toml"], False),
     ("worlds hw0-fcl fine-b", ["--world", "hw0-fcl", "--planner", "astar", "--controller", "p",
                                "--case", "fine-b"], False),
@@ -47,7 +51,7 @@ COMMANDS = [
                      "--case", "uturn", "--planner", "hybrid-astar", "--robot", "bicycle",
                      "--controller", "pure-pursuit"], True),
     ("svg parking rrtstar", SVG + ["--planner", "rrtstar", "--controller", "p", "--set",
-                                   "robot.radius=0.2"], True),
+                                   "robot.radius=0.2"] + ITERATIONS, True),
 ]
 
 

@@ -39,6 +39,8 @@ def world_params(name: str, tmp_path: Path) -> dict:
         return {"file": str(EXAMPLES / "office" / "office.pgm"), "resolution": 0.05}
     if name == "scene":
         return {"file": str(EXAMPLES / "scenes" / "door.toml")}
+    if name == "svg":
+        return {"file": str(EXAMPLES / "svg" / "parking.svg"), "scale": 0.05}
     return {}
 
 
