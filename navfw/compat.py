@@ -118,12 +118,17 @@ def _legacy(method: Callable[..., Any], name: str, slot: int) -> Callable[..., A
 
 
 def _normalised(method: Callable[..., Any], pose_slots: tuple[int, ...], slot: int) -> Callable[..., Any]:
+    need = max(pose_slots, default=-1) + 1
+
     @functools.wraps(method)
     def normalised(self: Any, *args: Any, **kwargs: Any) -> Any:
         n = len(args)
-        if all(i < n and type(args[i]) is Pose for i in pose_slots) and not kwargs \
-                and (n <= slot or isinstance(args[slot], _FOOTPRINT_TYPES)):
-            return method(self, *args)                      # already 0.2 arguments: fast path
+        # Already 0.2 arguments (Poses and a footprint, no keywords): straight through. Written
+        # out for the one- and two-pose queries: every planner's endpoint check and every
+        # session step passes here (a generator over the slots cost ~1 us a call).
+        if not kwargs and n >= need and (n <= slot or type(args[slot]) in _FOOTPRINT_TYPES):
+            if need == 0 or (type(args[0]) is Pose and (need == 1 or type(args[1]) is Pose)):
+                return method(self, *args)
         args = tuple(normalise_pose(a) if i in pose_slots else
                      (a if i != slot or isinstance(a, _FOOTPRINT_TYPES) else as_footprint(a))
                      for i, a in enumerate(args))
