@@ -11,6 +11,7 @@ through `robot.step` (noise 0) reproduces the planned states exactly.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -168,18 +169,47 @@ class StateIO:
         self.copy(result, state)
 
 
-def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Counters) -> Callable:
+def motion_blocked(problem: Problem) -> Callable[[RobotState, RobotState], bool]:
+    """(a, b) -> whether the footprint's straight motion from pose a to pose b (heading turning
+    the short way) touches an obstacle: the world's fast motion query (World.queries), exact
+    where the world's is."""
+    motion_free = problem.world.queries(problem.footprint).motion_free
+
+    def blocked(a: RobotState, b: RobotState) -> bool:
+        return not motion_free(a.x, a.y, a.theta, b.x, b.y, b.theta)
+
+    return blocked
+
+
+def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Counters,
+               blocked: Callable[[RobotState, RobotState], bool] | None = None) -> Callable:
     """OMPL's propagate(state, control, duration, result): the robot's own noise-free steps
-    (states and controls read through their spaces, the result written through `io`)."""
+    (states and controls read through their spaces, the result written through `io`).
+
+    With `blocked`, the motion of every step is checked too (OMPL checks only the state each
+    step ends in, so a motion between two free states could cut an obstacle corner): a step
+    whose motion is blocked ends the propagation in a state marked invalid (x = NaN), which
+    the validity checker rejects, so OMPL keeps only the steps before it."""
     step = robot.step
     control_value = controls.getValueAddressAtIndex
+    clock = time.perf_counter
 
     def propagate(state: Any, control: Any, duration: float, result: Any) -> None:
         try:
             rs = io.read(state)
             command = Command(control_value(control, 0), control_value(control, 1))
             for _ in range(max(1, int(round(duration / dt)))):
-                rs = step(rs, command, ZERO_NOISE)
+                nxt = step(rs, command, ZERO_NOISE)
+                if blocked is not None:
+                    counters.motions += 1
+                    started = clock()
+                    hit = blocked(rs, nxt)
+                    counters.motion_time += clock() - started
+                    if hit:
+                        nxt = RobotState(math.nan, nxt.y, nxt.theta, nxt.v, nxt.w, nxt.extra)
+                        rs = nxt
+                        break
+                rs = nxt
             io.write(result, rs)
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
@@ -230,10 +260,16 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
 
     io = StateIO(space, keys)
     pose = io.pose
-    is_valid = timed_checker(counters, lambda state: free(*pose(state)))
+
+    def check(state: Any) -> bool:
+        x, y, theta = pose(state)
+        # NaN: the propagator found the motion into this state blocked
+        return x == x and free(x, y, theta)
+
+    is_valid = timed_checker(counters, check)
     si.setStateValidityChecker(is_valid)
     dt = float(robot.dt)
-    propagate = propagator(robot, io, controls, dt, counters)
+    propagate = propagator(robot, io, controls, dt, counters, motion_blocked(problem))
     si.setStatePropagator(propagate)
     si.setPropagationStepSize(dt)
     si.setMinMaxControlDuration(limits.min_steps, limits.max_steps)
