@@ -32,22 +32,22 @@ def test_parse_map_names_the_first_bad_cell(row, expected):
         parse_map("type octile\nheight 2\nwidth 4\nmap\n....\n" + row + "\n", "m.map")
 
 
-def test_many_expanded_cells_are_one_raster_and_few_stay_markers():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def test_expanded_cells_are_one_translucent_raster_and_off_grid_nodes_stay_markers():
     grid = OccupancyGrid(np.zeros((300, 400), dtype=bool), 0.0, 0.0, 0.5)
-    for count, images in ((plotting.RASTER_ABOVE + 1, 2), (50, 1)):
+    for count, offset, images in ((plotting.RASTER_ABOVE + 1, 0.0, 2), (50, 0.0, 2), (50, 0.2, 1)):
         cells = np.argwhere(np.ones((300, 400), dtype=bool))[:count, ::-1]
         plan = Plan(PlanStatus.SOLVED, grid.centers(cells[:2]), 1.0,
-                    drawing=PlanDrawing(expanded=grid.centers(cells)))
-        fig = plotting.plot_run(WorldDrawing(grid=grid), plan, (0.25, 0.25), (1.0, 1.0), title="t")
+                    drawing=PlanDrawing(expanded=grid.centers(cells) + offset))
+        fig = plotting.plot_run(WorldDrawing(grid=grid), plan, (0.25, 0.25), (1.0, 1.0), title="t",
+                                view="whole")
         ax = fig.axes[0]
         assert len(ax.images) == images           # the map, plus the raster of expanded cells
         assert max(len(line.get_xdata()) for line in ax.lines) <= max(count if images == 1 else 2, 2)
-        plt.close(fig)
+        if images == 2:   # translucent: the map shows through every expanded cell
+            alpha = ax.images[1].get_array()[..., 3]
+            assert (alpha > 0).sum() == count and 0 < alpha.max() < 200
+        legend = [t.get_text() for t in ax.legend_.get_texts()]
+        assert f"expanded {'cells' if images == 2 else 'nodes'} ({count})" in legend
 
 
 def test_reduce_any_keeps_single_cells_visible():

@@ -37,10 +37,12 @@ def test_a_point_robot_gets_no_footprint_drawing(path_columns):
     found = labels_of(fig)
     assert not any("footprint" in label for label in found)
     if path_columns == 3:   # an SE(2) plan's own headings, called what they are
-        ticks = found["heading along the plan"].get_segments()
-        assert len(ticks) == 3 and all(len(t) == 2 for t in ticks)
-        (x0, y0), (x1, y1) = ticks[-1]
-        assert x1 == pytest.approx(x0) and y1 > y0
+        arrows = found["heading along the plan"].get_segments()
+        assert len(arrows) == 3 and all(len(a) == 5 for a in arrows)   # tail, tip, barb, tip, barb
+        (x0, y0), (x1, y1), barb, tip, other = arrows[-1]
+        assert x1 == pytest.approx(x0) and y1 > y0                   # pointing up, as the plan
+        assert tuple(tip) == pytest.approx((x1, y1))
+        assert barb[1] < y1 and other[1] < y1 and barb[0] != pytest.approx(other[0])  # a head
     else:
         assert "heading along the plan" not in found
     plt.close(fig)

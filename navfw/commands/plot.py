@@ -16,6 +16,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("result", metavar="RESULT.json", help="a result.json written by `navfw run`")
     parser.add_argument("--out", metavar="FILE.png",
                         help="where to write the figure (default: RESULT.png next to the result)")
+    from navfw.viz.plot_options import add_arguments as add_plot_arguments
+    add_plot_arguments(parser)
     from navfw.viz.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
@@ -26,9 +28,11 @@ def main(args: argparse.Namespace) -> int:
     from navfw.viz.animation import options_from_args
     from navfw.viz.animation_options import check_used
     from navfw.viz.plotting import plot_view
+    from navfw.viz.plot_options import options_from_args as plot_options_from_args
     from navfw.viz.view import view_of
 
     data = load_result(args.result)
+    pictures = plot_options_from_args(args)
     check_used(args, args.animate)
     options = options_from_args(args, args.animate) if args.animate else None
     out = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
@@ -36,7 +40,7 @@ def main(args: argparse.Namespace) -> int:
     if not isinstance(data.get("inputs"), dict) or not isinstance(data.get("plan"), dict):
         raise BadInput(f"{args.result}: has no recorded `inputs` and `plan` to draw")
     view = view_of(data, args.result)     # everything read from the file, checked before drawing
-    plot_view(view, out)
+    plot_view(view, out, pictures)
     print(f"wrote         {out}")
     if args.animate:
         from navfw.viz.animation import animate

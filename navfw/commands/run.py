@@ -60,6 +60,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"write DIR/result.json and DIR/plot.png (default: ./{DEFAULT_OUT}; "
                              "with --replay nothing is written unless --out is given)")
     parser.add_argument("--no-save", action="store_true", help="write nothing, print the summary only")
+    from navfw.viz.plot_options import add_arguments as add_plot_arguments
+    add_plot_arguments(parser)
     from navfw.viz.animation_options import add_arguments as add_animation_arguments
     add_animation_arguments(parser)
 
@@ -143,6 +145,7 @@ def main(args: argparse.Namespace) -> int:
         config = replace(config, controller=PluginChoice(DEFAULT_PLUGIN["controller"]))
     animate = args.animate or scenario.get("animate")
     options = _animation_options(args, animate)
+    pictures = _plot_options(args)
     out = None if args.no_save else Path(args.out or scenario.get("out") or DEFAULT_OUT)
     limit = _timeout(args)
     if animate:
@@ -158,7 +161,7 @@ def main(args: argparse.Namespace) -> int:
         raise BadInput(result.message)
     # Files first: a closed stdout (`| head`) must not lose them.
     data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
-    wrote = _write(result, out, data)
+    wrote = _write(result, out, data, pictures)
     if animate:
         _animate(data, animate, options)
     _print(result.summary_lines() + wrote)
@@ -263,6 +266,7 @@ def replay(args: argparse.Namespace) -> int:
                        "(to change a recorded run, write a scenario file)")
     recorded = load_result(args.replay)
     options = _animation_options(args, args.animate)
+    pictures = _plot_options(args)
     if not args.no_save and args.out is not None:
         prepare_out(args.out)
     if "inputs" not in recorded:
@@ -285,7 +289,7 @@ def replay(args: argparse.Namespace) -> int:
     save = not args.no_save and args.out is not None
     data = result.to_dict() if save or args.animate else None   # packed once for all outputs
     if save:
-        _print(_write(result, Path(args.out), data))
+        _print(_write(result, Path(args.out), data, pictures))
     if args.animate:
         _animate(data, args.animate, options)
     bad = [c.what for c in checks if not c.ok]
@@ -301,7 +305,7 @@ def replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(result: Any, out: Path | None, data: dict[str, Any]) -> list[str]:
+def _write(result: Any, out: Path | None, data: dict[str, Any], pictures: Any = None) -> list[str]:
     """Write DIR/result.json and DIR/plot.png from the result's `data` (its to_dict(): the file
     and the picture are drawn from the same form); returns the summary line saying so."""
     if out is None:
@@ -311,8 +315,14 @@ def _write(result: Any, out: Path | None, data: dict[str, Any]) -> list[str]:
     from navfw.viz.plotting import plot_view
     from navfw.viz.view import view_of
 
-    plot_view(view_of(data), out / "plot.png")
+    plot_view(view_of(data), out / "plot.png", pictures)
     return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
+
+
+def _plot_options(args: argparse.Namespace):
+    """The framing of plot.png and the animation (--view, --whole-world)."""
+    from navfw.viz.plot_options import options_from_args
+    return options_from_args(args)
 
 
 def _animation_options(args: argparse.Namespace, animate: str | None):

@@ -67,7 +67,10 @@ def options_from_args(args: argparse.Namespace, path: str) -> AnimationOptions:
         value = getattr(args, name, None)
         return default if value is None else value
 
+    from navfw.viz.plot_options import options_from_args as plot_options_from_args
+
     return AnimationOptions(stride=getattr(args, "animate_stride", None),
+                            view=plot_options_from_args(args).view,
                             max_frames=given("animate_max_frames", d.max_frames),
                             dpi=given("animate_dpi", d.dpi),
                             fps=given("animate_fps", d.fps),

@@ -17,6 +17,7 @@ class AnimationOptions:
     fps: int = 15
     tree_frames: int = 30          # frames spent growing a sampling planner's tree (0 = none)
     hold: float = 1.5              # seconds the last frame stays up
+    view: str = "auto"             # framing, as plot.png's (navfw.viz.framing): "auto" or "whole"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -1,16 +1,22 @@
 """Figures in the homework's style: grid, expanded nodes, path, start/goal, robot trajectory.
 
-matplotlib is imported here only, and only when a figure is drawn.
+A plot frames the run (navfw.viz.framing) unless asked for the whole world, and draws its
+layers bottom to top: the map, the search (a translucent raster of expanded cells, the tree),
+the plan and its heading marks, the drive's heading arrows, the driven trajectory, start and
+goal. Every layer drawn has a legend entry. Figures are drawn on an Agg canvas without pyplot,
+one collection per layer. matplotlib is imported here only, and only when a figure is drawn.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from navfw.types import Plan, WorldDrawing
+from navfw.viz.framing import Limits, frame, run_points
 
 FREE_COLOUR = "#cfe3f7"
 OBSTACLE_COLOUR = "#8b5a2b"
@@ -18,66 +24,110 @@ PATH_COLOUR = "#7b2cbf"
 TRAJ_COLOUR = "#d62828"
 ARROW_COLOUR = "#2a9d43"
 ESTIMATE_COLOUR = "#1d3557"
+EXPANDED_COLOUR = "#f08c00"          # amber: not a map colour, translucent over the map
+TREE_COLOUR = "#6c6c6c"
+REPLAN_COLOUR = "#f77f00"
+START_COLOUR = "#1b9e3e"
+#: How strongly the world outside the framed run is faded (white at this opacity over it).
+FADE_ALPHA = 0.5
 
 
-def _pyplot():
-    import matplotlib
+def new_figure(figsize: tuple[float, float], dpi: float = 100) -> Any:
+    """A Figure on its own Agg canvas: no pyplot (its state machine and backend switching cost
+    import time, and a figure it does not know needs no closing)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    fig = Figure(figsize=figsize, dpi=dpi)
+    FigureCanvasAgg(fig)
+    return fig
 
-    return plt
 
-
-def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> None:
-    """Grid cells (obstacles and free), true shapes and landmarks."""
-    from matplotlib import colormaps
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Circle, Polygon
+def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
+               limits: Limits | None = None) -> None:
+    """Grid cells (obstacles and free), true shapes and landmarks, each with a legend entry.
+    With `limits`, only the cells inside them are rasterised (a zoomed view stays sharp)."""
+    from matplotlib.collections import LineCollection, PolyCollection
 
     grid = drawing.grid
     if grid is not None:
-        b = grid.bounds
-        shown, k = reduce_any(grid.blocked)      # big maps: one pixel per k x k cells
+        blocked, (x0, y0), res = _cells_in(grid, grid.blocked, limits)
+        shown, k = reduce_any(blocked)      # big maps: one pixel per k x k cells
         # Colours looked up here, as bytes: matplotlib then only resamples an RGBA image
         # (no float conversion and colour mapping of every pixel in each of savefig's draws).
         colours = np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)], dtype=np.uint8)
-        ax.imshow(colours[shown.view(np.uint8)],
-                  origin="lower",
-                  extent=(b.xmin, b.xmin + shown.shape[1] * k * grid.resolution,
-                          b.ymin, b.ymin + shown.shape[0] * k * grid.resolution),
-                  interpolation="nearest", zorder=0)
+        ax.imshow(colours[shown.view(np.uint8)], origin="lower",
+                  extent=(x0, x0 + shown.shape[1] * k * res, y0, y0 + shown.shape[0] * k * res),
+                  interpolation="nearest", zorder=0, aspect="auto")
+        if shown.any():
+            inflated = len(drawing.landmarks) and not drawing.shapes
+            what = ("blocked cells (the landmarks inflated)" if inflated
+                    else "blocked cells (what the planner avoids)")
+            ax.plot([], [], "s", color=OBSTACLE_COLOUR, markersize=7, label=what)   # legend only
         if grid.cost is not None and np.any(grid.cost != 1.0):
-            shown = np.ma.masked_where((grid.cost == 1.0) | grid.blocked, grid.cost)
-            # Greys from light to dark (not brown: that is the obstacle colour), 1 = lightest.
-            greys = ListedColormap(colormaps["Greys"](np.linspace(0.2, 0.75, 256)))
-            im = ax.imshow(shown, origin="lower", extent=(b.xmin, b.xmax, b.ymin, b.ymax),
-                           cmap=greys, alpha=0.7, interpolation="nearest", zorder=0.5,
-                           vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
-            ax.figure.colorbar(im, ax=ax, location="bottom", fraction=0.035, pad=0.1,
-                               label="terrain cost")  # the legend is on the right
-    grown_label = "obstacles grown by the robot's (bounding) radius"
-    for shape in drawing.shapes:
-        if shape["shape"] == "circle":
-            patch = Circle(shape["center"], shape["radius"])
-        else:
-            patch = Polygon(np.asarray(shape["points"]), closed=True)
-        patch.set(facecolor=OBSTACLE_COLOUR, edgecolor="black", linewidth=0.6, zorder=1)
-        ax.add_patch(patch)
-        grow = footprint + float(shape.get("clearance", 0.0))
-        if grow > 0 and shape["shape"] == "circle":
-            ax.add_patch(Circle(shape["center"], shape["radius"] + grow, fill=False,
-                                linestyle="--", edgecolor=OBSTACLE_COLOUR, linewidth=0.6, zorder=1,
-                                label=grown_label))
-            grown_label = None             # one legend entry for all the dashed outlines
-        elif grow > 0:
-            ax.add_patch(Polygon(grown_outline(np.asarray(shape["points"], dtype=float), grow),
-                                 closed=True, fill=False, linestyle="--", edgecolor=OBSTACLE_COLOUR,
-                                 linewidth=0.6, zorder=1, label=grown_label))
-            grown_label = None
+            _draw_terrain(ax, grid, limits)
+    if drawing.shapes:
+        outlines = [_shape_outline(shape) for shape in drawing.shapes]
+        ax.add_collection(PolyCollection(outlines, facecolors=OBSTACLE_COLOUR, edgecolors="black",
+                                         linewidths=0.6, zorder=1, label="obstacles (true shapes)"))
+        grown = []
+        for shape, ring in zip(drawing.shapes, outlines):
+            grow = footprint + float(shape.get("clearance", 0.0))
+            if grow > 0 and shape["shape"] == "circle":
+                grown.append(_circle(shape["center"], shape["radius"] + grow))
+            elif grow > 0:
+                grown.append(grown_outline(np.asarray(shape["points"], dtype=float), grow))
+        if grown:   # one legend entry for all the dashed outlines
+            ax.add_collection(LineCollection([np.vstack([g, g[:1]]) for g in grown],
+                                             linestyles="--", colors=OBSTACLE_COLOUR, linewidths=0.6,
+                                             zorder=1, label="obstacles grown by the robot's "
+                                                             "(bounding) radius"))
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
-                label="landmarks (truth)", zorder=6)
+                label="landmarks (truth)", zorder=6.8, linestyle="none")
+
+
+def _cells_in(grid: Any, cells: np.ndarray, limits: Limits | None) -> tuple[np.ndarray, tuple[float, float], float]:
+    """The block of `cells` (a grid-shaped array) inside `limits` (with a cell to spare), and
+    the world coordinates of its lower-left corner."""
+    res = float(grid.resolution)
+    ny, nx = cells.shape[:2]
+    if limits is None:
+        return cells, (float(grid.xmin), float(grid.ymin)), res
+    i0 = max(0, int(math.floor((limits.xmin - grid.xmin) / res)) - 1)
+    i1 = min(nx, int(math.ceil((limits.xmax - grid.xmin) / res)) + 1)
+    j0 = max(0, int(math.floor((limits.ymin - grid.ymin) / res)) - 1)
+    j1 = min(ny, int(math.ceil((limits.ymax - grid.ymin) / res)) + 1)
+    if i1 <= i0 or j1 <= j0:
+        return cells[:1, :1], (float(grid.xmin), float(grid.ymin)), res
+    return cells[j0:j1, i0:i1], (float(grid.xmin) + i0 * res, float(grid.ymin) + j0 * res), res
+
+
+def _draw_terrain(ax: Any, grid: Any, limits: Limits | None) -> None:
+    """Terrain cost as greys (not brown: that is the obstacle colour), with a colour bar below."""
+    from matplotlib import colormaps
+    from matplotlib.colors import ListedColormap
+
+    cost, (x0, y0), res = _cells_in(grid, grid.cost, limits)
+    blocked, _, _ = _cells_in(grid, grid.blocked, limits)
+    shown = np.ma.masked_where((cost == 1.0) | blocked, cost)
+    greys = ListedColormap(colormaps["Greys"](np.linspace(0.2, 0.75, 256)))   # 1 = lightest
+    im = ax.imshow(shown, origin="lower", cmap=greys, alpha=0.7, interpolation="nearest", zorder=0.5,
+                   extent=(x0, x0 + cost.shape[1] * res, y0, y0 + cost.shape[0] * res), aspect="auto",
+                   vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
+    ax._navfw_colour_bar = im          # placed below the map by plot_run's layout
+
+
+def _shape_outline(shape: dict[str, Any]) -> np.ndarray:
+    """A scene shape as a polygon (a circle as a 64-gon)."""
+    if shape["shape"] == "circle":
+        return _circle(shape["center"], shape["radius"])
+    return np.asarray(shape["points"], dtype=float)
+
+
+def _circle(center: Any, radius: float, n: int = 64) -> np.ndarray:
+    a = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    return np.column_stack([center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)])
 
 
 def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.ndarray:
@@ -95,51 +145,87 @@ def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.nd
     return np.array(out)
 
 
-def draw_plan(ax: Any, plan: Plan, *, label: str = "planned path", colour: str = PATH_COLOUR,
-              show_search: bool = True, grid: Any = None) -> None:
-    """Expanded nodes or the tree/roadmap, then the path. With the world's `grid` (the map
-    draw_world drew), a raster of expanded cells on that grid shares its pixels."""
+def draw_plan(ax: Any, plan: Plan, *, label: str | None = "planned path", colour: str = PATH_COLOUR,
+              show_search: bool = True, grid: Any = None, zorder: float = 4.0) -> None:
+    """The search (expanded cells as a translucent raster, or the tree/roadmap), then the path.
+    With the world's `grid` (the map draw_world drew), the expanded cells land on its pixels."""
     from matplotlib.collections import LineCollection
 
     d = plan.drawing
     if show_search and len(d.edges):
-        ax.add_collection(LineCollection(d.edges, colors="#888888", linewidths=0.4, alpha=0.6, zorder=2,
-                                         label=f"search tree / roadmap ({len(d.edges)} edges)"))
-    if show_search and len(d.expanded) > RASTER_ABOVE:
-        draw_expanded_raster(ax, d.expanded, label=f"expanded ({len(d.expanded)})", grid=grid)
-    elif show_search and len(d.expanded):
-        ax.plot(d.expanded[:, 0], d.expanded[:, 1], "*", color="black", markersize=2.5, alpha=0.5,
-                label=f"expanded ({len(d.expanded)})", zorder=3)
+        states = len(d.vertices) if len(d.vertices) else len(d.edges)
+        what = "states" if len(d.vertices) else "edges"
+        ax.add_collection(LineCollection(d.edges, colors=TREE_COLOUR, linewidths=0.45, alpha=0.6, zorder=2,
+                                         label=f"search tree / roadmap ({states} {what})"))
+    if show_search and len(d.expanded):
+        on_grid = _grid_lattice(d.expanded, grid) is not None
+        label_e = f"expanded {'cells' if on_grid else 'nodes'} ({len(d.expanded)})"
+        if on_grid or len(d.expanded) > RASTER_ABOVE:
+            draw_expanded_raster(ax, d.expanded, label=label_e, grid=grid)
+        else:   # points off any grid (few): small translucent marks
+            ax.plot(d.expanded[:, 0], d.expanded[:, 1], ".", color=EXPANDED_COLOUR, markersize=3,
+                    alpha=0.7, label=label_e, zorder=3, linestyle="none")
     if len(plan.path):
-        ax.plot(plan.path[:, 0], plan.path[:, 1], ".-", color=colour, linewidth=1.6, markersize=4,
-                label=label, zorder=4)
+        ax.plot(plan.path[:, 0], plan.path[:, 1], ".-", color=colour, linewidth=1.6, markersize=3.5,
+                label=label, zorder=zorder)
+
+
+def arrow_segments(x: np.ndarray, y: np.ndarray, theta: np.ndarray, length: float,
+                   head: float = 0.4, spread: float = 0.45) -> np.ndarray:
+    """(N, 5, 2) open arrows drawn as one polyline each: tail, tip, one barb, tip, other barb;
+    the head is `head` of the arrow's `length`, its barbs `spread` radians off the shaft."""
+    x, y, theta = (np.asarray(v, dtype=float) for v in (x, y, theta))
+    tip = np.column_stack([x + length * np.cos(theta), y + length * np.sin(theta)])
+    tail = np.column_stack([x, y])
+    barbs = [np.column_stack([tip[:, 0] - head * length * np.cos(theta + s),
+                              tip[:, 1] - head * length * np.sin(theta + s)]) for s in (spread, -spread)]
+    return np.stack([tail, tip, barbs[0], tip, barbs[1]], axis=1)
+
+
+def draw_arrows(ax: Any, poses: np.ndarray, *, length: float, colour: str, label: str,
+                zorder: float, linewidth: float = 0.9) -> None:
+    """Heading arrows (with arrowheads) at (N, 3) `poses`, one LineCollection."""
+    from matplotlib.collections import LineCollection
+
+    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    if not len(poses):
+        return
+    ax.add_collection(LineCollection(arrow_segments(poses[:, 0], poses[:, 1], poses[:, 2], length),
+                                     colors=colour, linewidths=linewidth, zorder=zorder, label=label,
+                                     capstyle="round", joinstyle="round"))
+
+
+#: Heading arrows along a drive: about one per this share of the view's larger side driven.
+ARROW_EVERY = 0.05
+ARROW_LENGTH = 0.03
 
 
 def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
-                    jumps: tuple[float, ...] = ()) -> None:
-    """The driven trajectory, with heading arrows at regular intervals.
+                    jumps: tuple[float, ...] = (), span: float | None = None) -> None:
+    """The driven trajectory (above the plan), with heading arrows spread along it.
 
     `jumps` are times at which the robot was displaced (perturbations): the line breaks there
-    and a dotted line shows the displacement.
-    """
+    and a dotted line shows the displacement. `span` is the view's larger side (sizes arrows)."""
+    from navfw.viz.poses import sample_poses
+
     if len(trajectory) < 2:
         return
     # A displacement is recorded as a second sample at the same time: cut before it.
     cuts = [int(np.searchsorted(trajectory[:, 0], t, side="right")) - 1 for t in jumps]
     pieces = np.split(trajectory, [c for c in cuts if 0 < c < len(trajectory)])
     for k, piece in enumerate(pieces):
-        ax.plot(piece[:, 1], piece[:, 2], "-", color=TRAJ_COLOUR, linewidth=1.1,
-                label="robot trajectory" if k == 0 else None, zorder=5)
+        ax.plot(piece[:, 1], piece[:, 2], "-", color=TRAJ_COLOUR, linewidth=1.3,
+                label="robot trajectory" if k == 0 else None, zorder=6)
         if k:
             before = pieces[k - 1][-1]
             ax.plot([before[1], piece[0, 1]], [before[2], piece[0, 2]], ":", color=TRAJ_COLOUR,
-                    linewidth=1.0, label="perturbation" if k == 1 else None, zorder=5)
-    idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
-    span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
-    u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
-    ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
-              scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
-              label="heading along the drive")
+                    linewidth=1.0, label="perturbation" if k == 1 else None, zorder=6)
+    if span is None:
+        span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
+    driven = float(np.hypot(*np.diff(trajectory[:, 1:3], axis=0).T).sum())
+    count = int(min(arrows, max(2, round(driven / (ARROW_EVERY * span)))))
+    draw_arrows(ax, sample_poses(trajectory[:, 1:4], count), length=ARROW_LENGTH * span,
+                colour=ARROW_COLOUR, label="heading along the drive", zorder=5.5)
 
 
 def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -> None:
@@ -147,7 +233,7 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
     coloured from early (dark) to late (light)."""
     if estimates is not None and len(estimates) > 1:
         ax.plot(estimates[:, 1], estimates[:, 2], "--", color=ESTIMATE_COLOUR, linewidth=1.0,
-                label="estimated trajectory", zorder=5)
+                label="estimated trajectory", zorder=6.2)
     snapshots = [(t, np.asarray(pts)) for t, pts in snapshots if len(pts)]
     if not snapshots:
         return
@@ -157,7 +243,7 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
     last = max(t for t, _ in snapshots) or 1.0
     for k, (t, pts) in enumerate(snapshots):
         ax.scatter(pts[:, 0], pts[:, 1], s=3, color=cmap(0.85 * t / last), alpha=0.5,
-                   linewidths=0, zorder=6.5,
+                   linewidths=0, zorder=6.3,
                    label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
 
 
@@ -191,8 +277,8 @@ def reduction(shape: tuple[int, ...], limit: int = RASTER_PIXELS) -> int:
     return max(1, -(-max(shape) // limit))
 
 
-#: The expanded-cells raster: black at this opacity over the map.
-EXPANDED_ALPHA = 0.35
+#: The expanded-cells raster: EXPANDED_COLOUR at this opacity over the map (never hides it).
+EXPANDED_ALPHA = 0.4
 
 
 def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any = None) -> None:
@@ -219,11 +305,11 @@ def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any =
         mask[py - bottom, px - left] = True
         x0, y0 = grid.xmin + left * k * step, grid.ymin + bottom * k * step
     rgba = np.zeros(mask.shape + (4,), dtype=np.uint8)
-    rgba[mask, 3] = round(EXPANDED_ALPHA * 255)
+    rgba[mask] = _rgba8(EXPANDED_COLOUR)[:3] + (round(EXPANDED_ALPHA * 255),)
     step *= k
-    ax.imshow(rgba, origin="lower", interpolation="nearest", aspect="auto", zorder=3,
+    ax.imshow(rgba, origin="lower", interpolation="nearest", aspect="auto", zorder=1.5,
               extent=(x0, x0 + rgba.shape[1] * step, y0, y0 + rgba.shape[0] * step))
-    ax.plot([], [], "s", color="black", alpha=EXPANDED_ALPHA, markersize=5, label=label)
+    ax.plot([], [], "s", color=EXPANDED_COLOUR, alpha=EXPANDED_ALPHA, markersize=7, label=label)
 
 
 def _grid_lattice(points: np.ndarray, grid: Any) -> tuple[np.ndarray, np.ndarray, float, int] | None:
@@ -253,27 +339,47 @@ def _rgba8(colour: str) -> tuple[int, int, int, int]:
     return tuple(round(255 * c) for c in to_rgba(colour))
 
 
-def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str) -> None:
-    """Start (circle) and goal (diamond), the map's extent (when known), equal axes in metres.
-
-    `start` and `goal` are points or poses ([x, y, theta] lists too); a goal heading is drawn
-    as an arrow."""
+def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str,
+               limits: Limits | None = None) -> None:
+    """Start (circle) and goal (diamond), never clipped at the view's edge; a goal heading as an
+    arrow; the view's limits (`limits`, else the map's extent when known); equal axes in metres."""
     from navfw.viz.poses import draw_pose_arrow, pose_of
 
-    ax.plot(start[0], start[1], "o", color="#1b9e3e", markersize=10, markeredgecolor="black",
-            label="start", zorder=7)
-    ax.plot(goal[0], goal[1], "D", color="#1b9e3e", markersize=9, markeredgecolor="black",
-            label="goal", zorder=7)
-    if bounds is not None:
-        span = max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
-        draw_pose_arrow(ax, pose_of(goal), span=span, label="goal heading")
-    if bounds is not None:
-        ax.set_xlim(bounds.xmin, bounds.xmax)
-        ax.set_ylim(bounds.ymin, bounds.ymax)
+    ax.plot(start[0], start[1], "o", color=START_COLOUR, markersize=10, markeredgecolor="black",
+            label="start", zorder=7, clip_on=False)
+    ax.plot(goal[0], goal[1], "D", color=START_COLOUR, markersize=9, markeredgecolor="black",
+            label="goal", zorder=7, clip_on=False)
+    if limits is None and bounds is not None:
+        limits = Limits(bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax)
+    if limits is not None:
+        draw_pose_arrow(ax, pose_of(goal), span=limits.span, label="goal heading")
+        ax.set_xlim(limits.xmin, limits.xmax)
+        ax.set_ylim(limits.ymin, limits.ymax)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title, fontsize=9)
+
+
+def draw_fade(ax: Any, limits: Limits, pixels: int = 240) -> None:
+    """Fade the world around the framed run (a zoomed view): white, more opaque away from the
+    run's box, so the run and what is near it stand out while the world around stays visible."""
+    if not limits.zoomed or limits.focus is None:
+        return
+    fx0, fx1, fy0, fy1 = limits.focus
+    nx = max(2, int(pixels * limits.width / limits.span))
+    ny = max(2, int(pixels * limits.height / limits.span))
+    xs = np.linspace(limits.xmin, limits.xmax, nx)
+    ys = np.linspace(limits.ymin, limits.ymax, ny)
+    dx = np.maximum(np.maximum(fx0 - xs, xs - fx1), 0.0)
+    dy = np.maximum(np.maximum(fy0 - ys, ys - fy1), 0.0)
+    # clear up to 4 % of the view beyond the run's box, then fading to FADE_ALPHA over 16 %
+    span = limits.span
+    alpha = np.clip((np.hypot(dx[None, :], dy[:, None]) - 0.04 * span) / (0.16 * span), 0.0, 1.0)
+    rgba = np.full((ny, nx, 4), 255, dtype=np.uint8)
+    rgba[..., 3] = np.round(FADE_ALPHA * 255 * alpha).astype(np.uint8)
+    ax.imshow(rgba, origin="lower", extent=(limits.xmin, limits.xmax, limits.ymin, limits.ymax),
+              interpolation="bilinear", aspect="auto", zorder=1.8)
 
 
 def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
@@ -281,58 +387,93 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
-             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None,
+             view: str = "auto") -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
 
-    With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
-    along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
-    ({"x", "y", "t", ...}) is marked where the run ended."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=_figure_size(world_drawing), dpi=PLOT_DPI)
-    draw_world(ax, world_drawing, footprint=footprint)
-    draw_plan(ax, plan, grid=world_drawing.grid)
-    for k, replan in enumerate(replans):
-        draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
-    if trajectory is not None:
-        draw_trajectory(ax, trajectory, jumps=jumps)
-    draw_estimates(ax, estimates, snapshots)
+    `view` "auto" frames the run when it uses a small part of the world (navfw.viz.framing),
+    "whole" shows the whole world. With a `robot_footprint` (a navfw.footprint value), the
+    footprint is drawn at intervals along the plan and the drive; a goal with a heading is drawn
+    as an arrow. A `collision` ({"x", "y", "t", ...}) is marked where the run ended."""
     grid = world_drawing.grid
-    draw_poses(ax, plan, trajectory, robot_footprint, grid.bounds if grid is not None else None)
+    bounds = grid.bounds if grid is not None else None
+    pad = max(footprint, float(getattr(robot_footprint, "bounding_radius", 0.0) or 0.0))
+    limits = frame(bounds, run_points(plan.path, trajectory, [r.path for r in replans], start, goal,
+                                      collision), view=view, pad=pad)
+    fig, ax = _run_axes(limits, terrain=grid is not None and grid.cost is not None
+                        and bool(np.any(grid.cost != 1.0)))
+    draw_world(ax, world_drawing, footprint=footprint, limits=limits if limits.zoomed else None)
+    draw_fade(ax, limits)
+    draw_plan(ax, plan, grid=grid)
+    for k, replan in enumerate(replans):
+        draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour=REPLAN_COLOUR,
+                  show_search=False, zorder=4.2)
+    if trajectory is not None:
+        draw_trajectory(ax, trajectory, jumps=jumps, span=limits.span)
+    draw_estimates(ax, estimates, snapshots)
+    draw_poses(ax, plan, trajectory, robot_footprint, limits)
     if collision:
         draw_collision(ax, collision)
-    draw_frame(ax, start, goal, grid.bounds if grid is not None else None, title)
+    draw_frame(ax, start, goal, bounds, title, limits)
+    _place_colour_bar(fig, ax)
     # Outside the map, so it never hides the goal, the path or an obstacle.
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.85,
-              borderaxespad=0.0)
-    fig.tight_layout()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, framealpha=0.85,
+              borderaxespad=0.0, title="zoomed on the run (--view whole: the world)"
+              if limits.zoomed else None, title_fontsize=6.5)
     if out is not None:
         from navfw.files import save_figure
-        try:
-            save_figure(fig, out, "plot", dpi=PLOT_DPI, bbox_inches=tight_bbox(fig))
-        finally:
-            plt.close(fig)
+        save_figure(fig, out, "plot", dpi=PLOT_DPI, bbox_inches=tight_bbox(fig))
     return fig
 
 
 #: plot.png's resolution (the figure is made at it, so its layout is measured as saved).
 PLOT_DPI = 130
+#: Inches around the map: left (y labels), bottom (x labels), top (title), right (the legend).
+_MARGINS = (0.75, 0.6, 0.4, 2.6)
+_BAR = 0.75   # inches below the map for a terrain colour bar
+
+
+def _run_axes(limits: Limits, terrain: bool = False) -> tuple[Any, Any]:
+    """A figure sized to the view's shape (about 7.5 in on its long side) with the axes placed
+    by hand (no tight_layout passes): room for labels, the title and the legend on the right."""
+    w, h = limits.width, limits.height
+    scale = 7.5 / max(w, h, 1e-9)
+    aw, ah = max(2.0, w * scale), max(2.0, h * scale)
+    aw, ah = (aw, aw * h / w) if w >= h else (ah * w / h, ah)
+    left, bottom, top, right = _MARGINS
+    bottom += _BAR if terrain else 0.0
+    fw, fh = left + aw + right, bottom + ah + top
+    fig = new_figure((fw, fh), dpi=PLOT_DPI)
+    ax = fig.add_axes((left / fw, bottom / fh, aw / fw, ah / fh))
+    ax._navfw_inches = (left, bottom, aw, ah, fw, fh)
+    return fig, ax
+
+
+def _place_colour_bar(fig: Any, ax: Any) -> None:
+    """The terrain colour bar (if draw_world drew terrain) below the map; the legend is right."""
+    im = getattr(ax, "_navfw_colour_bar", None)
+    if im is None:
+        return
+    left, bottom, aw, ah, fw, fh = ax._navfw_inches
+    cax = fig.add_axes((left / fw, (bottom - _BAR + 0.05) / fh, aw / fw, 0.14 / fh))
+    fig.colorbar(im, cax=cax, orientation="horizontal", label="terrain cost")
 
 
 def tight_bbox(fig: Any, pad: float = 0.1) -> Any:
     """What savefig's bbox_inches="tight" crops to (the drawn artists plus `pad` inches), measured
     without drawing. "tight" would draw the whole figure once to measure it and again to save
     it, resampling every image twice; the extents need no pixels."""
-    fig.set_layout_engine(None)        # tight_layout leaves a placeholder that forces that draw too
+    fig.set_layout_engine(None)
     return fig.get_tightbbox(fig.canvas.get_renderer()).padded(pad)
 
 
 def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: Any,
-               bounds: Any) -> None:
+               limits: Any) -> None:
     """Footprints along the plan and the drive (navfw.viz.poses), for a robot with an extent.
 
     A point robot has no footprint to draw; a plan of it that chose its own headings (an SE(2)
-    plan: (x, y, theta) rows) gets heading ticks, labelled so. The drive's headings are the
-    trajectory's arrows (draw_trajectory)."""
+    plan: (x, y, theta) rows) gets heading arrows, labelled so. The drive's headings are the
+    trajectory's arrows (draw_trajectory). `limits` (a Limits or world Bounds) sizes the marks."""
     from navfw.viz import poses
 
     if footprint is None:
@@ -341,18 +482,18 @@ def draw_poses(ax: Any, plan: Plan, trajectory: np.ndarray | None, footprint: An
         path = np.asarray(plan.path)
         if path.ndim == 2 and path.shape[1] >= 3 and len(path):
             poses.draw_headings(ax, path[:, :3], colour=PATH_COLOUR, label="heading along the plan",
-                                span=_span(bounds, path))
+                                span=_span(limits, path))
         return
     if len(plan.path):
         poses.draw_footprints(ax, poses.plan_poses(plan.path), footprint, colour=PATH_COLOUR,
-                              label="footprint along the plan")
+                              label="footprint along the plan", zorder=4.8)
     if trajectory is not None and len(trajectory) > 1:
         poses.draw_footprints(ax, np.asarray(trajectory)[:, 1:4], footprint, colour=TRAJ_COLOUR,
-                              label="footprint along the drive")
+                              label="footprint along the drive", zorder=5.8)
 
 
 def _span(bounds: Any, path: np.ndarray) -> float:
-    """The map's larger side (or the path's extent without a map), to size marks by."""
+    """The view's (or map's) larger side (or the path's extent without one), to size marks by."""
     if bounds is not None:
         return max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin)
     return float(np.ptp(path[:, :2])) if len(path) else 1.0
@@ -361,23 +502,13 @@ def _span(bounds: Any, path: np.ndarray) -> float:
 def draw_collision(ax: Any, collision: dict[str, Any]) -> None:
     """A red cross where the robot hit an obstacle (where a collision run ended)."""
     ax.plot([collision["x"]], [collision["y"]], marker="X", markersize=11, color="#d00000",
-            markeredgecolor="white", linestyle="none", zorder=9,
+            markeredgecolor="white", linestyle="none", zorder=9, clip_on=False,
             label=f"collision (t={float(collision.get('t', 0.0)):.1f} s)")
 
 
-def _figure_size(world_drawing: WorldDrawing) -> tuple[float, float]:
-    """Inches for a map of this shape (about 7.5 in on its long side) plus room for the legend."""
-    grid = world_drawing.grid
-    if grid is None:
-        return (8.4, 8.4)
-    b = grid.bounds
-    w, h = b.xmax - b.xmin, b.ymax - b.ymin
-    scale = 7.5 / max(w, h, 1e-9)
-    return (max(3.0, w * scale) + 2.0, max(2.5, h * scale) + 0.8)
-
-
-def plot_view(view: Any, out: str | Path) -> Path:
-    """Draw a RunView (navfw.viz.view) to `out`: the one picture of a live or saved run."""
+def plot_view(view: Any, out: str | Path, options: Any = None) -> Path:
+    """Draw a RunView (navfw.viz.view) to `out`: the one picture of a live or saved run.
+    `options` is a navfw.viz.plot_options.PlotOptions (default: framed on the run)."""
     from navfw.types import Plan, PlanDrawing, PlanStatus
 
     plan = view.plan if view.plan is not None else Plan(
@@ -386,12 +517,13 @@ def plot_view(view: Any, out: str | Path) -> Path:
     plot_run(view.world, plan, view.start, view.goal, trajectory=traj, replans=view.replans,
              title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
              estimates=view.estimates, snapshots=view.snapshots,
-             robot_footprint=view.robot_footprint, collision=view.collision)
+             robot_footprint=view.robot_footprint, collision=view.collision,
+             view=getattr(options, "view", "auto"))
     return Path(out)
 
 
-def plot_result(result: Any, out: str | Path) -> Path:
+def plot_result(result: Any, out: str | Path, options: Any = None) -> Path:
     """plot.png of a RunResult, drawn from its result.json form (the same path as `navfw plot`)."""
     from navfw.viz.view import view_of
 
-    return plot_view(view_of(result.to_dict()), out)
+    return plot_view(view_of(result.to_dict()), out, options)

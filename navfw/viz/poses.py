@@ -71,7 +71,7 @@ def has_extent(footprint: Any) -> bool:
 
 
 def draw_footprints(ax: Any, poses: np.ndarray, footprint: Any, *, colour: str, label: str,
-                    count: int = FOOTPRINTS_ALONG) -> None:
+                    count: int = FOOTPRINTS_ALONG, zorder: float = 6.2) -> None:
     """The footprint outline with a heading tick (as long as its bounding radius) at `count`
     poses along (N, 3) `poses`. A point robot has no footprint to draw: nothing is drawn."""
     from matplotlib.collections import LineCollection
@@ -84,23 +84,21 @@ def draw_footprints(ax: Any, poses: np.ndarray, footprint: Any, *, colour: str, 
     ticks = [[(x, y), (x + size * math.cos(t), y + size * math.sin(t))] for x, y, t in shown]
     lines = [outline(footprint, x, y, t) for x, y, t in shown]
     ax.add_collection(LineCollection(lines + ticks, colors=colour, linewidths=0.8, alpha=0.8,
-                                     zorder=6.2, label=label))
+                                     zorder=zorder, label=label))
 
 
 def draw_headings(ax: Any, poses: np.ndarray, *, colour: str, label: str, span: float,
                   count: int = FOOTPRINTS_ALONG) -> None:
-    """Heading ticks (3 % of the map's `span` long) at `count` poses along (N, 3) `poses`: the
-    headings a plan of a point robot chose (an SE(2) plan's own, not its direction of travel)."""
-    from matplotlib.collections import LineCollection
+    """Heading arrows (4 % of the view's `span` long, with heads) at `count` poses along (N, 3)
+    `poses`: the headings a plan of a point robot chose (an SE(2) plan's own, not its direction
+    of travel)."""
+    from navfw.viz.plotting import draw_arrows
 
     poses = np.asarray(poses, dtype=float)
     if len(poses) == 0:
         return
-    tick = 0.03 * span
-    ticks = [[(x, y), (x + tick * math.cos(t), y + tick * math.sin(t))]
-             for x, y, t in sample_poses(poses, count)]
-    ax.add_collection(LineCollection(ticks, colors=colour, linewidths=0.8, alpha=0.8, zorder=6.2,
-                                     label=label))
+    draw_arrows(ax, sample_poses(poses, count), length=0.04 * span, colour=colour, label=label,
+                zorder=4.5, linewidth=1.0)
 
 
 def draw_pose_arrow(ax: Any, pose: Any, *, span: float, label: str | None,
