@@ -34,20 +34,27 @@ def test_parse_map_names_the_first_bad_cell(row, expected):
 
 def test_expanded_cells_are_one_translucent_raster_and_off_grid_nodes_stay_markers():
     grid = OccupancyGrid(np.zeros((300, 400), dtype=bool), 0.0, 0.0, 0.5)
-    for count, offset, images in ((plotting.RASTER_ABOVE + 1, 0.0, 2), (50, 0.0, 2), (50, 0.2, 1)):
+    free = np.array(plotting._rgba8(plotting.FREE_COLOUR)[:3])
+    for count, offset, on_grid in ((plotting.RASTER_ABOVE + 1, 0.0, True), (50, 0.0, True),
+                                   (50, 0.2, False)):
         cells = np.argwhere(np.ones((300, 400), dtype=bool))[:count, ::-1]
         plan = Plan(PlanStatus.SOLVED, grid.centers(cells[:2]), 1.0,
                     drawing=PlanDrawing(expanded=grid.centers(cells) + offset))
         fig = plotting.plot_run(WorldDrawing(grid=grid), plan, (0.25, 0.25), (1.0, 1.0), title="t",
                                 view="whole")
         ax = fig.axes[0]
-        assert len(ax.images) == images           # the map, plus the raster of expanded cells
-        assert max(len(line.get_xdata()) for line in ax.lines) <= max(count if images == 1 else 2, 2)
-        if images == 2:   # translucent: the map shows through every expanded cell
-            alpha = ax.images[1].get_array()[..., 3]
-            assert (alpha > 0).sum() == count and 0 < alpha.max() < 200
+        (image,) = ax.images       # the map's image, with the expanded cells blended in
+        assert max(len(line.get_xdata()) for line in ax.lines) == (2 if on_grid else count)
+        tinted = (np.abs(image.get_array()[..., :3].astype(int) - free).sum(axis=2) > 0)
+        if on_grid:   # translucent: each expanded cell tinted, never a solid colour
+            assert tinted.sum() == count
+            cell = image.get_array()[0, 0, :3].astype(int)
+            orange = np.array(plotting._rgba8(plotting.EXPANDED_COLOUR)[:3])
+            assert np.abs(cell - free).sum() > 30 and np.abs(cell - orange).sum() > 30
+        else:
+            assert not tinted.any()
         legend = [t.get_text() for t in ax.legend_.get_texts()]
-        assert f"expanded {'cells' if images == 2 else 'nodes'} ({count})" in legend
+        assert f"expanded {'cells' if on_grid else 'nodes'} ({count})" in legend
 
 
 def test_reduce_any_keeps_single_cells_visible():

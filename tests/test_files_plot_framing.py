@@ -40,7 +40,11 @@ def test_a_small_run_is_framed_with_a_margin_inside_the_world():
     assert (x1 - x0) * (y1 - y0) < 0.5 * 7 * 12                           # a part of it
     assert x0 < PATH[:, 0].min() - 0.2 and y0 < PATH[:, 1].min() - 0.2 and y1 > PATH[:, 1].max() + 0.2
     assert "zoomed" in ax.get_legend().get_title().get_text()
-    assert len(ax.images) == 2                                            # the map, then the fade
+    (image,) = ax.images              # one image: the map, faded away from the run
+    rgb = image.get_array()[..., :3].astype(int)
+    free = np.array([0xcf, 0xe3, 0xf7])
+    corner, near = rgb[0, 0], rgb[rgb.shape[0] // 2, -3]                 # far from / at the drive
+    assert (255 - corner).sum() < 0.6 * (255 - free).sum() and np.abs(near - free).max() <= 2
 
 
 def test_view_whole_shows_the_world():

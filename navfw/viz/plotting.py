@@ -44,28 +44,18 @@ def new_figure(figsize: tuple[float, float], dpi: float = 100) -> Any:
 
 
 def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
-               limits: Limits | None = None) -> None:
-    """Grid cells (obstacles and free), true shapes and landmarks, each with a legend entry.
-    With `limits`, only the cells inside them are rasterised (a zoomed view stays sharp)."""
+               limits: Limits | None = None, expanded: np.ndarray | None = None) -> bool:
+    """Grid cells (obstacles and free, terrain), true shapes and landmarks, each with a legend
+    entry. The cells are one RGBA image composed here: with `limits` only the cells inside them
+    (a zoomed view stays sharp) and, for a zoomed view, the world faded away from the run; with
+    `expanded` points on the grid's cells, those cells tinted translucent amber. Returns whether
+    `expanded` was drawn (points off the grid are left to draw_plan)."""
     from matplotlib.collections import LineCollection, PolyCollection
 
     grid = drawing.grid
+    drew_expanded = False
     if grid is not None:
-        blocked, (x0, y0), res = _cells_in(grid, grid.blocked, limits)
-        shown, k = reduce_any(blocked)      # big maps: one pixel per k x k cells
-        # Colours looked up here, as bytes: matplotlib then only resamples an RGBA image
-        # (no float conversion and colour mapping of every pixel in each of savefig's draws).
-        colours = np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)], dtype=np.uint8)
-        ax.imshow(colours[shown.view(np.uint8)], origin="lower",
-                  extent=(x0, x0 + shown.shape[1] * k * res, y0, y0 + shown.shape[0] * k * res),
-                  interpolation="nearest", zorder=0, aspect="auto")
-        if shown.any():
-            inflated = len(drawing.landmarks) and not drawing.shapes
-            what = ("blocked cells (the landmarks inflated)" if inflated
-                    else "blocked cells (what the planner avoids)")
-            ax.plot([], [], "s", color=OBSTACLE_COLOUR, markersize=7, label=what)   # legend only
-        if grid.cost is not None and np.any(grid.cost != 1.0):
-            _draw_terrain(ax, grid, limits)
+        drew_expanded = _draw_cells(ax, drawing, limits, expanded)
     if drawing.shapes:
         outlines = [_shape_outline(shape) for shape in drawing.shapes]
         ax.add_collection(PolyCollection(outlines, facecolors=OBSTACLE_COLOUR, edgecolors="black",
@@ -85,6 +75,112 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
                 label="landmarks (truth)", zorder=6.8, linestyle="none")
+    return drew_expanded
+
+
+#: A faded (zoomed) map image is upsampled to about this many pixels a side (a smooth fade).
+FADE_PIXELS = 360
+
+
+def _draw_cells(ax: Any, drawing: WorldDrawing, limits: Limits | None,
+                expanded: np.ndarray | None) -> bool:
+    """The map's cells as one image: free/blocked colours, terrain greys, expanded cells and
+    the fade, blended here in numpy so that savefig resamples one image, not four."""
+    grid = drawing.grid
+    zoomed = limits is not None and limits.zoomed
+    blocked, (x0, y0), res = _cells_in(grid, grid.blocked, limits if zoomed else None)
+    shown, k = reduce_any(blocked)      # big maps: one pixel per k x k cells
+    # Colours looked up as bytes: matplotlib then only resamples an RGBA image
+    # (no float conversion and colour mapping of every pixel in each of savefig's draws).
+    colours = np.array([_rgba8(FREE_COLOUR), _rgba8(OBSTACLE_COLOUR)], dtype=np.uint8)
+    rgb = colours[shown.view(np.uint8)][..., :3].astype(np.float32)
+    if shown.any():
+        inflated = len(drawing.landmarks) and not drawing.shapes
+        what = ("blocked cells (the landmarks inflated)" if inflated
+                else "blocked cells (what the planner avoids)")
+        ax.plot([], [], "s", color=OBSTACLE_COLOUR, markersize=7, label=what)   # legend only
+    if grid.cost is not None and np.any(grid.cost != 1.0):
+        rgb = _blend_terrain(ax, grid, rgb, limits if zoomed else None, k)
+    drew = False
+    if expanded is not None and len(expanded):
+        mask = _expanded_mask(grid, expanded, blocked.shape, (x0, y0))
+        if mask is not None:
+            mask, _ = reduce_any(mask) if k > 1 else (mask, 1)
+            mask = mask[:rgb.shape[0], :rgb.shape[1]]
+            rgb[mask] += EXPANDED_ALPHA * (np.array(_rgba8(EXPANDED_COLOUR)[:3], np.float32) - rgb[mask])
+            ax.plot([], [], "s", color=EXPANDED_COLOUR, alpha=EXPANDED_ALPHA, markersize=7,
+                    label=f"expanded cells ({len(expanded)})")
+            drew = True
+    step = k * res
+    extent = (x0, x0 + rgb.shape[1] * step, y0, y0 + rgb.shape[0] * step)
+    if zoomed and limits.focus is not None:
+        u = max(1, min(16, FADE_PIXELS // max(rgb.shape[:2])))
+        if u > 1:
+            rgb = np.repeat(np.repeat(rgb, u, axis=0), u, axis=1)
+        rgb = _faded(rgb, extent, limits)
+    ax.imshow(np.rint(rgb).astype(np.uint8), origin="lower", extent=extent, interpolation="nearest",
+              zorder=0, aspect="auto")
+    return drew
+
+
+def _expanded_mask(grid: Any, points: np.ndarray, shape: tuple[int, int],
+                   corner: tuple[float, float]) -> np.ndarray | None:
+    """Which cells of the (cropped) block of `shape` at `corner` the expanded `points` are
+    centres of; None when they are not on the grid's cells (another resolution)."""
+    res = float(grid.resolution)
+    f = (points - (grid.xmin, grid.ymin)) / res - 0.5
+    i = np.rint(f)
+    ny, nx = grid.blocked.shape
+    # Centres are stored as float32: allow a thousandth of a cell.
+    if np.abs(f - i).max() > 1e-3 or i.min() < 0 or i[:, 0].max() >= nx or i[:, 1].max() >= ny:
+        return None
+    ix = i[:, 0].astype(np.int64) - int(round((corner[0] - grid.xmin) / res))
+    iy = i[:, 1].astype(np.int64) - int(round((corner[1] - grid.ymin) / res))
+    inside = (ix >= 0) & (iy >= 0) & (ix < shape[1]) & (iy < shape[0])
+    mask = np.zeros(shape, dtype=bool)
+    mask[iy[inside], ix[inside]] = True
+    return mask
+
+
+def _blend_terrain(ax: Any, grid: Any, rgb: np.ndarray, limits: Limits | None, k: int) -> np.ndarray:
+    """Terrain cost as greys (not brown: that is the obstacle colour) at 70 % over the free
+    cells, and a colour bar for plot_run to place below the map."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import ListedColormap, Normalize
+
+    cost, _, _ = _cells_in(grid, grid.cost, limits)
+    blocked, _, _ = _cells_in(grid, grid.blocked, limits)
+    if k > 1:
+        ny, nx = rgb.shape[:2]
+        padded = np.ones((ny * k, nx * k), dtype=np.float32)
+        padded[:cost.shape[0], :cost.shape[1]] = cost
+        cost = padded.reshape(ny, k, nx, k).max(axis=(1, 3))
+        pb = np.zeros((ny * k, nx * k), dtype=bool)
+        pb[:blocked.shape[0], :blocked.shape[1]] = blocked
+        blocked = pb.reshape(ny, k, nx, k).any(axis=(1, 3))
+    greys = ListedColormap(colormaps["Greys"](np.linspace(0.2, 0.75, 256)))   # 1 = lightest
+    norm = Normalize(1.0, max(float(grid.cost.max()), 1.0 + 1e-9))
+    where = (cost != 1.0) & ~blocked
+    tone = greys(norm(cost[where]))[:, :3] * 255.0
+    rgb[where] += 0.7 * (tone.astype(np.float32) - rgb[where])
+    ax._navfw_colour_bar = ScalarMappable(norm=norm, cmap=greys)   # placed by plot_run
+    return rgb
+
+
+def _faded(rgb: np.ndarray, extent: tuple[float, float, float, float], limits: Limits) -> np.ndarray:
+    """`rgb` whitened away from the framed run: clear up to 4 % of the view beyond the run's
+    box, then fading to FADE_ALPHA white over the next 16 %."""
+    ny, nx = rgb.shape[:2]
+    fx0, fx1, fy0, fy1 = limits.focus
+    xs = extent[0] + (np.arange(nx) + 0.5) * (extent[1] - extent[0]) / nx
+    ys = extent[2] + (np.arange(ny) + 0.5) * (extent[3] - extent[2]) / ny
+    dx = np.maximum(np.maximum(fx0 - xs, xs - fx1), 0.0)
+    dy = np.maximum(np.maximum(fy0 - ys, ys - fy1), 0.0)
+    span = limits.span
+    alpha = np.clip((np.hypot(dx[None, :], dy[:, None]) - 0.04 * span) / (0.16 * span), 0.0, 1.0)
+    alpha = (FADE_ALPHA * alpha).astype(np.float32)[..., None]
+    return rgb + alpha * (255.0 - rgb)
 
 
 def _cells_in(grid: Any, cells: np.ndarray, limits: Limits | None) -> tuple[np.ndarray, tuple[float, float], float]:
@@ -101,21 +197,6 @@ def _cells_in(grid: Any, cells: np.ndarray, limits: Limits | None) -> tuple[np.n
     if i1 <= i0 or j1 <= j0:
         return cells[:1, :1], (float(grid.xmin), float(grid.ymin)), res
     return cells[j0:j1, i0:i1], (float(grid.xmin) + i0 * res, float(grid.ymin) + j0 * res), res
-
-
-def _draw_terrain(ax: Any, grid: Any, limits: Limits | None) -> None:
-    """Terrain cost as greys (not brown: that is the obstacle colour), with a colour bar below."""
-    from matplotlib import colormaps
-    from matplotlib.colors import ListedColormap
-
-    cost, (x0, y0), res = _cells_in(grid, grid.cost, limits)
-    blocked, _, _ = _cells_in(grid, grid.blocked, limits)
-    shown = np.ma.masked_where((cost == 1.0) | blocked, cost)
-    greys = ListedColormap(colormaps["Greys"](np.linspace(0.2, 0.75, 256)))   # 1 = lightest
-    im = ax.imshow(shown, origin="lower", cmap=greys, alpha=0.7, interpolation="nearest", zorder=0.5,
-                   extent=(x0, x0 + cost.shape[1] * res, y0, y0 + cost.shape[0] * res), aspect="auto",
-                   vmin=1.0, vmax=max(float(grid.cost.max()), 1.0 + 1e-9))
-    ax._navfw_colour_bar = im          # placed below the map by plot_run's layout
 
 
 def _shape_outline(shape: dict[str, Any]) -> np.ndarray:
@@ -146,7 +227,8 @@ def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.nd
 
 
 def draw_plan(ax: Any, plan: Plan, *, label: str | None = "planned path", colour: str = PATH_COLOUR,
-              show_search: bool = True, grid: Any = None, zorder: float = 4.0) -> None:
+              show_search: bool = True, grid: Any = None, zorder: float = 4.0,
+              show_expanded: bool = True) -> None:
     """The search (expanded cells as a translucent raster, or the tree/roadmap), then the path.
     With the world's `grid` (the map draw_world drew), the expanded cells land on its pixels."""
     from matplotlib.collections import LineCollection
@@ -157,7 +239,7 @@ def draw_plan(ax: Any, plan: Plan, *, label: str | None = "planned path", colour
         what = "states" if len(d.vertices) else "edges"
         ax.add_collection(LineCollection(d.edges, colors=TREE_COLOUR, linewidths=0.45, alpha=0.6, zorder=2,
                                          label=f"search tree / roadmap ({states} {what})"))
-    if show_search and len(d.expanded):
+    if show_search and show_expanded and len(d.expanded):
         on_grid = _grid_lattice(d.expanded, grid) is not None
         label_e = f"expanded {'cells' if on_grid else 'nodes'} ({len(d.expanded)})"
         if on_grid or len(d.expanded) > RASTER_ABOVE:
@@ -361,27 +443,6 @@ def draw_frame(ax: Any, start: Any, goal: Any, bounds: Any, title: str,
     ax.set_title(title, fontsize=9)
 
 
-def draw_fade(ax: Any, limits: Limits, pixels: int = 240) -> None:
-    """Fade the world around the framed run (a zoomed view): white, more opaque away from the
-    run's box, so the run and what is near it stand out while the world around stays visible."""
-    if not limits.zoomed or limits.focus is None:
-        return
-    fx0, fx1, fy0, fy1 = limits.focus
-    nx = max(2, int(pixels * limits.width / limits.span))
-    ny = max(2, int(pixels * limits.height / limits.span))
-    xs = np.linspace(limits.xmin, limits.xmax, nx)
-    ys = np.linspace(limits.ymin, limits.ymax, ny)
-    dx = np.maximum(np.maximum(fx0 - xs, xs - fx1), 0.0)
-    dy = np.maximum(np.maximum(fy0 - ys, ys - fy1), 0.0)
-    # clear up to 4 % of the view beyond the run's box, then fading to FADE_ALPHA over 16 %
-    span = limits.span
-    alpha = np.clip((np.hypot(dx[None, :], dy[:, None]) - 0.04 * span) / (0.16 * span), 0.0, 1.0)
-    rgba = np.full((ny, nx, 4), 255, dtype=np.uint8)
-    rgba[..., 3] = np.round(FADE_ALPHA * 255 * alpha).astype(np.uint8)
-    ax.imshow(rgba, origin="lower", extent=(limits.xmin, limits.xmax, limits.ymin, limits.ymax),
-              interpolation="bilinear", aspect="auto", zorder=1.8)
-
-
 def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              trajectory: np.ndarray | None = None, replans: list[Plan] = (), title: str = "",
              out: str | Path | None = None, footprint: float = 0.0,
@@ -402,9 +463,9 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
                                       collision), view=view, pad=pad)
     fig, ax = _run_axes(limits, terrain=grid is not None and grid.cost is not None
                         and bool(np.any(grid.cost != 1.0)))
-    draw_world(ax, world_drawing, footprint=footprint, limits=limits if limits.zoomed else None)
-    draw_fade(ax, limits)
-    draw_plan(ax, plan, grid=grid)
+    drew = draw_world(ax, world_drawing, footprint=footprint, limits=limits,
+                      expanded=plan.drawing.expanded)
+    draw_plan(ax, plan, grid=grid, show_expanded=not drew)
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour=REPLAN_COLOUR,
                   show_search=False, zorder=4.2)
@@ -420,10 +481,30 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, framealpha=0.85,
               borderaxespad=0.0, title="zoomed on the run (--view whole: the world)"
               if limits.zoomed else None, title_fontsize=6.5)
+    fit_legend(fig, ax)
     if out is not None:
         from navfw.files import save_figure
-        save_figure(fig, out, "plot", dpi=PLOT_DPI, bbox_inches=tight_bbox(fig))
+        save_figure(fig, out, "plot", dpi=PLOT_DPI, **png_speed(out))
     return fig
+
+
+def fit_legend(fig: Any, ax: Any, pad: float = 0.12) -> None:
+    """Resize the figure so that the legend beside the map fits exactly (width, and height when
+    it is taller than the map), keeping the axes' size and place in inches. Only the legend is
+    measured: savefig's bbox_inches="tight" would lay out every tick label an extra time."""
+    left, bottom, aw, ah, fw, fh = ax._navfw_inches
+    legend = ax.get_legend()
+    box = legend.get_window_extent(fig.canvas.get_renderer())
+    lw, lh = box.width / fig.dpi, box.height / fig.dpi
+    gap = 0.02 * aw
+    width = left + aw + gap + lw + pad
+    top = fh - bottom - ah
+    height = max(fh, bottom + max(0.0, lh - ah) + ah + top)
+    fig.set_size_inches(width, height)
+    ax.set_position((left / width, bottom / height, aw / width, ah / height))
+    for cax in fig.axes[1:]:        # the terrain colour bar, in inches below the map
+        x0, y0, w, h = cax.get_position().bounds
+        cax.set_position((left / width, y0 * fh / height, aw / width, h * fh / height))
 
 
 #: plot.png's resolution (the figure is made at it, so its layout is measured as saved).
@@ -457,6 +538,12 @@ def _place_colour_bar(fig: Any, ax: Any) -> None:
     left, bottom, aw, ah, fw, fh = ax._navfw_inches
     cax = fig.add_axes((left / fw, (bottom - _BAR + 0.05) / fh, aw / fw, 0.14 / fh))
     fig.colorbar(im, cax=cax, orientation="horizontal", label="terrain cost")
+
+
+def png_speed(out: str | Path) -> dict[str, Any]:
+    """savefig arguments that write a PNG fast: zlib level 1 instead of 6 (measured on the
+    headline plot: 4x faster to encode for a 25 % larger file)."""
+    return {"pil_kwargs": {"compress_level": 1}} if str(out).lower().endswith(".png") else {}
 
 
 def tight_bbox(fig: Any, pad: float = 0.1) -> Any:
