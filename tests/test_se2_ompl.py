@@ -278,3 +278,32 @@ def test_a_box_footprint_is_planned_for_at_every_row():
         iy = ((pts[:, 1] - grid.ymin) / grid.resolution).astype(int)
         inside = (ix >= 0) & (iy >= 0) & (ix < grid.nx) & (iy < grid.ny)
         assert inside.all() and not grid.blocked[iy, ix].any(), (x, y, theta)
+
+
+@pytest.mark.parametrize("space", ["dubins", "reeds-shepp"])
+def test_curved_spaces_draw_their_tree_edges_as_the_curves_not_chords(space):
+    _, result = plan("rrtconnect", space)
+    d = result.drawing
+    segments = np.asarray(d.edges)
+    assert len(segments) > len(d.vertices)            # several pieces per edge
+    # chains: a piece starts where the one before it ended (the same curve, piece by piece)
+    joined = np.all(np.isclose(segments[1:, 0], segments[:-1, 1]), axis=1)
+    starts = np.concatenate([[0], np.flatnonzero(~joined) + 1, [len(segments)]])
+    chains = [segments[a:b] for a, b in zip(starts[:-1], starts[1:])]
+    pieces = np.hypot(*(segments[:, 1] - segments[:, 0]).T)
+    assert np.quantile(pieces, 0.9) <= 0.26 * R_MIN     # pieces of a quarter radius of curve
+    # the curves turn no tighter than the turning radius, and some edges do turn (not chords)
+    bent = 0
+    vertices = {tuple(np.round(v, 6)) for v in np.asarray(d.vertices)}
+    for c in chains:
+        p = np.vstack([c[:, 0], c[-1:, 1]])
+        for a, b, e in zip(p[:-2], p[1:-1], p[2:]):
+            ab, be, ae = math.dist(a, b), math.dist(b, e), math.dist(a, e)
+            area2 = abs((b[0] - a[0]) * (e[1] - a[1]) - (b[1] - a[1]) * (e[0] - a[0]))
+            cusp = np.dot(b - a, e - b) < 0          # Reeds-Shepp reverses there
+            if min(ab, be) < 1e-6 or area2 < 1e-12 or cusp or tuple(np.round(b, 6)) in vertices:
+                continue          # straight, a cusp, or where two edges meet at a tree state
+            radius = ab * be * ae / (2 * area2)
+            assert radius > R_MIN * 0.98
+            bent += radius < 10 * R_MIN
+    assert bent > 10

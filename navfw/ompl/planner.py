@@ -246,7 +246,8 @@ class OmplPlanner(Planner):
         p = self.params
         pdef = query.pdef
         read = spaces.reader(query.choice, query.si.getStateSpace()) if query.choice.oriented else None
-        vertices, edges = readout.planner_graph(query.si, planner, read)
+        curve_step = 0.25 * query.choice.turning_radius if query.choice.kind in spaces.CURVED else 0.0
+        vertices, edges, *curves = readout.planner_graph(query.si, planner, read, curve_step)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
                           iterations=budget.iterations_run)
@@ -255,7 +256,7 @@ class OmplPlanner(Planner):
                            motion_check=query.motion_check, space=query.choice.kind)
         if query.choice.turning_radius:
             stats.extra["turning_radius"] = query.choice.turning_radius
-        drawing = _drawing(vertices, edges)
+        drawing = _drawing(vertices, edges, curves[0] if curves else None)
         if not pdef.hasSolution():
             status = PlanStatus.TIMEOUT if ompl_status in ("TIMEOUT", "APPROXIMATE_SOLUTION") \
                 else PlanStatus.NO_PATH
@@ -420,7 +421,11 @@ def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 
-def _drawing(vertices: np.ndarray, edges: np.ndarray) -> PlanDrawing:
+def _drawing(vertices: np.ndarray, edges: np.ndarray, curves: np.ndarray | None = None) -> PlanDrawing:
+    """The tree or roadmap to draw: straight edges, or `curves` (segments along each edge's
+    Dubins / Reeds-Shepp curve) where the planner connected states by curves."""
+    if curves is not None:
+        return PlanDrawing(edges=curves, vertices=vertices)
     return PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)), vertices=vertices)
 
 

@@ -41,9 +41,12 @@ def pose_rows(path: Any, space: Any, read: Callable[[Any], tuple[float, float, f
 
 
 def planner_graph(si: Any, planner: Any,
-                  read: Callable[[Any], tuple[float, float, float]] | None = None) -> tuple[Any, Any]:
+                  read: Callable[[Any], tuple[float, float, float]] | None = None,
+                  curve_step: float = 0.0) -> tuple[Any, ...]:
     """(vertices (N, 2), edges (E, 2) index pairs, each undirected edge once) of the planner's
-    tree or roadmap, read from OMPL's PlannerData."""
+    tree or roadmap, read from OMPL's PlannerData. With `curve_step` > 0 (Dubins / Reeds-Shepp
+    spaces), also (S, 2, 2) segments tracing each edge along the curve the planner connected
+    it by (the space's interpolate, pieces at most `curve_step` metres of curve long)."""
     import numpy as np
 
     ob, _, _ = modules()
@@ -67,10 +70,43 @@ def planner_graph(si: Any, planner: Any,
             src += [i] * len(out)
     vertices = np.array(coords, dtype=float).reshape(-1, 2)
     if not src:
-        return vertices, np.empty((0, 2), dtype=np.int64)
+        empty = np.empty((0, 2), dtype=np.int64)
+        return (vertices, empty, np.empty((0, 2, 2))) if curve_step > 0 else (vertices, empty)
     a, b = np.array(src, dtype=np.int64), np.array(dst, dtype=np.int64)
     keys = np.unique(np.minimum(a, b) * n + np.maximum(a, b))
-    return vertices, np.stack([keys // n, keys % n], axis=1)
+    edges = np.stack([keys // n, keys % n], axis=1)
+    if curve_step <= 0:
+        return vertices, edges
+    return vertices, edges, edge_curves(si.getStateSpace(), data, a, b, read, curve_step)
+
+
+def edge_curves(space: Any, data: Any, src: Any, dst: Any,
+                read: Callable[[Any], tuple[float, float, float]] | None, step: float) -> Any:
+    """(S, 2, 2) segments along each directed edge src -> dst of PlannerData `data` (each
+    undirected pair once, in the direction the planner stored it: a Dubins curve is one-way)."""
+    import numpy as np
+
+    if read is None:
+        value = space.getValueAddressAtIndex
+        read = lambda s: (value(s, 0), value(s, 1), 0.0)   # noqa: E731
+    work = space.allocState()          # never freed: freeState on an allocState() state crashes
+    seen: set[tuple[int, int]] = set()
+    segments: list[Any] = []
+    for i, j in zip(src.tolist(), dst.tolist()):
+        key = (min(i, j), max(i, j))
+        if key in seen:
+            continue
+        seen.add(key)
+        sa, sb = data.getVertex(i).getState(), data.getVertex(j).getState()
+        pieces = max(1, min(64, int(math.ceil(space.distance(sa, sb) / step))))
+        points = [read(sa)[:2]]
+        for k in range(1, pieces):
+            space.interpolate(sa, sb, k / pieces, work)
+            points.append(read(work)[:2])
+        points.append(read(sb)[:2])
+        p = np.asarray(points, dtype=float)
+        segments.append(np.stack([p[:-1], p[1:]], axis=1))
+    return np.concatenate(segments) if segments else np.empty((0, 2, 2))
 
 
 def release(query: OmplQuery, planner: Any) -> None:

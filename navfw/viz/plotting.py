@@ -247,8 +247,9 @@ def draw_plan(ax: Any, plan: Plan, *, label: str | None = "planned path", colour
         else:   # points off any grid (few): small translucent marks
             ax.plot(d.expanded[:, 0], d.expanded[:, 1], ".", color=EXPANDED_COLOUR, markersize=3,
                     alpha=0.7, label=label_e, zorder=3, linestyle="none")
-    if len(plan.path):
-        ax.plot(plan.path[:, 0], plan.path[:, 1], ".-", color=colour, linewidth=1.6, markersize=3.5,
+    if len(plan.path):   # waypoints marked where they are few enough to be told apart
+        style = ".-" if len(plan.path) <= 80 else "-"
+        ax.plot(plan.path[:, 0], plan.path[:, 1], style, color=colour, linewidth=1.6, markersize=3.5,
                 label=label, zorder=zorder)
 
 
