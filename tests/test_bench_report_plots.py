@@ -24,14 +24,9 @@ def _records():
 @pytest.fixture
 def figures(monkeypatch):
     """Keep every figure the plot functions close, to inspect it."""
-    plt = report._pyplot()
-    real_close = plt.close
     kept = []
-    monkeypatch.setattr(plt, "close", lambda fig=None: kept.append(fig))
+    monkeypatch.setattr(report, "_close", kept.append)
     yield kept
-    for fig in kept:
-        if fig is not None:
-            real_close(fig)
 
 
 def test_boxes_name_planners_counts_and_units(tmp_path, figures):
@@ -41,8 +36,38 @@ def test_boxes_name_planners_counts_and_units(tmp_path, figures):
     ax = fig.axes[0]
     ticks = [t.get_text() for t in ax.get_xticklabels()]
     assert ticks == ["astar\n(n=3)", "rrtstar\n(n=3)"]
-    assert "(s" in ax.get_ylabel() and ax.get_title() == "hw0"
+    assert "(s" in ax.get_ylabel() and ax.get_title() == "hw0: q1 (1 query)"
     assert "median" in fig._suptitle.get_text()
+
+
+def test_boxes_are_per_query_or_query_class_never_pooled(tmp_path, figures):
+    runs = _records() + [{**r, "query": "fine-a", "case": "fine-a"} for r in _records()] + \
+        [{**r, "query": "fine-b", "case": "fine-b"} for r in _records()]
+    report.plot_boxes(runs, tmp_path / "l.png", "path_length", "path length (m)", by="query")
+    report.plot_boxes(runs, tmp_path / "t.png", "time_s", "time (s)", by="class")
+    per_query, per_class = (f for f in figures)
+    assert [a.get_title() for a in per_query.axes if a.get_visible()] == ["hw0: q1", "hw0: fine-a", "hw0: fine-b"]
+    assert [a.get_title() for a in per_class.axes if a.get_visible()] == ["hw0: q1 (1 query)",
+                                                                          "hw0: fine (2 queries)"]
+    summary = report.summarize(runs)
+    assert [(g["query_class"], g["planner"], g["runs"]) for g in summary["groups"]] == [
+        ("q1", "astar", 3), ("q1", "rrtstar", 3), ("fine", "astar", 6), ("fine", "rrtstar", 6)]
+
+
+def test_titles_are_never_clipped_and_the_time_axis_spans_the_runs(tmp_path, figures):
+    from PIL import Image
+
+    report.plot_success(_records(), tmp_path / "s.png", 30.0)
+    (fig,) = figures
+    ax = fig.axes[0]
+    lo, hi = ax.get_xlim()
+    times = [r["time_s"] for r in _records()]
+    assert lo < min(times) and max(times) < hi < 4 * max(times)       # not out to the 30 s timeout
+    # the saved picture holds the whole title: nothing drawn touches its edges
+    picture = Image.open(tmp_path / "s.png").convert("L")
+    import numpy as np
+    px = np.asarray(picture)
+    assert (px[:, :2] > 250).all() and (px[:, -2:] > 250).all() and (px[:2] > 250).all()
 
 
 def test_success_curve_has_labelled_axes_and_a_legend(tmp_path, figures):
@@ -58,7 +83,11 @@ def test_paths_plot_labels_axes_and_keeps_the_legend_off_the_map(tmp_path, figur
     ax = fig.axes[0]
     assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "astar (2.00 m)" in legend and "rrtstar (1.50 m)" in legend
+    # the two planners' paths are the same: the second is dashed over the first, and says so
+    assert "astar (2.00 m)" in legend and "rrtstar (1.50 m; the same path as astar, dashed)" in legend
+    lines = {line.get_label(): line for line in ax.lines}
+    assert lines["astar (2.00 m)"].get_linestyle() == "-"
+    assert lines["rrtstar (1.50 m; the same path as astar, dashed)"].get_linestyle() == "--"
     assert "start" in legend and "goal" in legend
     fig.canvas.draw()
     box, axes_box = ax.get_legend().get_window_extent(), ax.get_window_extent()
@@ -73,4 +102,4 @@ def test_summary_prints_large_times_in_full_not_in_scientific_notation():
     row = next(line for line in report.format_summary(report.summarize(runs)).splitlines()
                if line.startswith("w ") and "slow" in line)
     cells = row.split()
-    assert cells[4] == "2274" and cells[7] == "1235", row   # ms, (overhead), m
+    assert cells[6] == "2274" and cells[9] == "1235", row   # (class, its count) ms, (overhead), m

@@ -232,7 +232,11 @@ def format_groups(groups: list[dict[str, Any]]) -> list[str]:
     def pct(x: float | None) -> str:
         return "-" if x is None else f"{100 * x:.0f}%"
 
-    gw = max([5] + [len(g["world"]) for g in rows])
+    def where(g: dict[str, Any]) -> str:    # the world and, when it has several, the query class
+        return g["world"] + (f" {g['query_class']}" if g.get("query_class") and len(
+            {h.get("query_class") for h in rows if h["world"] == g["world"]}) > 1 else "")
+
+    gw = max([5] + [len(where(g)) for g in rows])
     gp = max([7] + [len(g["planner"]) for g in rows])
     head = (f"{'world':<{gw}} {'planner':<{gp}} {'r_min':>6} {'max curv':>9} {'<=1/r':>6} {'dir chg':>7} "
             f"{'plan dth':>8} {'reached':>8} {'pos err':>8} {'dth err':>8} {'track':>7}")
@@ -244,7 +248,7 @@ def format_groups(groups: list[dict[str, Any]]) -> list[str]:
         curv = num(k["max_curvature_median"], 2)
         if k["unbounded_curvature"] and k["max_curvature_median"] is None:
             curv = "inf"
-        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {num(k['turning_radius'], 2):>6} {curv:>9} "
+        out.append(f"{where(g):<{gw}} {g['planner']:<{gp}} {num(k['turning_radius'], 2):>6} {curv:>9} "
                    f"{pct(k['respects_rate']):>6} {num(k['direction_changes_median'], 0):>7} "
                    f"{num(k['plan_heading_error_median']):>8} {pct(k.get('reached_rate')):>8} "
                    f"{num(k.get('goal_error_median')):>8} {num(k.get('final_heading_error_median')):>8} "

@@ -10,6 +10,8 @@ with another motion model, e.g. corner cutting, finds a shorter path). Quantiles
 from __future__ import annotations
 
 import math
+import re
+import textwrap
 from collections import defaultdict
 from pathlib import Path
 from typing import Any, Iterable
@@ -37,47 +39,71 @@ def _ordered(records: list[dict[str, Any]], key: str) -> list[str]:
     return list(seen)
 
 
+def query_class(record: dict[str, Any]) -> str:
+    """Which queries are alike enough to pool: a world's built-in cases by the name before their
+    last dash (hw0's coarse-a, -b, -c are "coarse", 1 m cells; fine-a.. "fine", 0.1 m cells),
+    random queries by their generator ("random1"), a .scen file's by its bucket, else the query
+    alone."""
+    given = record.get("query_class")
+    if given:
+        return str(given)
+    name = str(record["query"])
+    if record.get("case") and "-" in name:
+        return name.rsplit("-", 1)[0]
+    m = re.fullmatch(r"(random\d*)-\d+", name)
+    if m:
+        return m.group(1)
+    m = re.fullmatch(r"(.+)-b(\d+)-\d+", name)        # MovingAI scenarios: bucket b<k>
+    if m:
+        return f"{m.group(1)}-b{m.group(2)}"
+    return name
+
+
 def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
-    """The summary numbers, recomputable from runs.jsonl alone."""
+    """The summary numbers, recomputable from runs.jsonl alone: per world, query class and
+    planner (never pooled across unlike queries), and per query."""
     worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
-    by_group: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    by_group: dict[tuple[str, str, str], list[dict[str, Any]]] = defaultdict(list)
     by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
+    classes: dict[str, dict[str, None]] = defaultdict(dict)
     for r in records:
-        by_group[(r["world"], r["planner"])].append(r)
+        c = query_class(r)
+        classes[r["world"]].setdefault(c, None)
+        by_group[(r["world"], c, r["planner"])].append(r)
         by_query[(r["world"], r["query"])].append(r)
     groups = []
-    for w in worlds:
-        for p in planners:
-            runs = by_group.get((w, p), [])
-            if not runs:
-                continue
-            solved = [r for r in runs if r["solved"]]
-            t = quartiles(r["time_s"] for r in runs)
-            length = quartiles(r["path_length"] for r in solved)
-            statuses: dict[str, int] = defaultdict(int)
-            stops: dict[str, int] = defaultdict(int)
-            for r in runs:
-                statuses[r["status"]] += 1
-                if stopped(r):
-                    stops[stopped(r)] += 1
-            overhead = quartiles(overhead_s(r) for r in runs)
-            groups.append({
-                "world": w, "planner": p, "runs": len(runs), "solved": len(solved),
-                "success_rate": len(solved) / len(runs),
-                "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
-                "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
-                "statuses": dict(statuses),
-                "crashed": sum(1 for r in runs if r["status"] == "crash"),
-                "killed": sum(1 for r in runs if was_killed(r)),
-                "overhead_median": overhead and overhead[1],
-                "stopped_by": dict(stops),
-            })
-            kinematic = kinematics.summarize_group(runs)
-            if kinematic is not None:
-                groups[-1]["kinematics"] = kinematic
+    for w, c, p in ((w, c, p) for w in worlds for c in classes[w] for p in planners):
+        runs = by_group.get((w, c, p), [])
+        if not runs:
+            continue
+        solved = [r for r in runs if r["solved"]]
+        t = quartiles(r["time_s"] for r in runs)
+        length = quartiles(r["path_length"] for r in solved)
+        statuses: dict[str, int] = defaultdict(int)
+        stops: dict[str, int] = defaultdict(int)
+        for r in runs:
+            statuses[r["status"]] += 1
+            if stopped(r):
+                stops[stopped(r)] += 1
+        overhead = quartiles(overhead_s(r) for r in runs)
+        groups.append({
+            "world": w, "query_class": c, "queries": len(_ordered(runs, "query")),
+            "planner": p, "runs": len(runs), "solved": len(solved),
+            "success_rate": len(solved) / len(runs),
+            "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
+            "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
+            "statuses": dict(statuses),
+            "crashed": sum(1 for r in runs if r["status"] == "crash"),
+            "killed": sum(1 for r in runs if was_killed(r)),
+            "overhead_median": overhead and overhead[1],
+            "stopped_by": dict(stops),
+        })
+        kinematic = kinematics.summarize_group(runs)
+        if kinematic is not None:
+            groups[-1]["kinematics"] = kinematic
     queries = []
     for (w, q), runs in by_query.items():
-        costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
+        costs = [r["path_cost"] for r in runs if r["solved"] and r.get("path_cost") is not None]
         optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
         candidates = costs + ([optimal] if optimal is not None else [])
         best = min(candidates) if candidates else None
@@ -86,7 +112,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             mine = [r for r in runs if r["planner"] == p]
             if not mine:
                 continue
-            ok = [r["path_cost"] for r in mine if r["solved"] and r["path_cost"] is not None]
+            ok = [r["path_cost"] for r in mine if r["solved"] and r.get("path_cost") is not None]
             gaps = [c / best - 1.0 for c in ok] if best else []
             opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
@@ -94,8 +120,8 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                               "cost_median": float(np.median(ok)) if ok else None,
                               "gap_median": float(np.median(gaps)) if gaps else None,
                               "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
-        queries.append({"world": w, "query": q, "best_cost": best, "optimal": optimal,
-                        "planners": per_planner})
+        queries.append({"world": w, "query": q, "query_class": query_class(runs[0]),
+                        "best_cost": best, "optimal": optimal, "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
 
@@ -140,13 +166,15 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     """The terminal tables."""
     out = [f"{summary['runs']} runs"]
     gw = max([5] + [len(g["world"]) for g in summary["groups"]])
+    gc = max([7] + [len(_class_cell(g)) for g in summary["groups"]])
     gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
-    head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
+    head = f"{'world':<{gw}} {'queries':<{gc}} {'planner':<{gp}} {'runs':>5} {'success':>8}  " \
+           f"{'time ms: median':>15} {'IQR':>9}  " \
            f"{'overhead ms':>11}  {'length m: median':>16} {'IQR':>8}  stopped by"
-    out += ["", head, "-" * len(head)]
+    out += ["", "per world, query class (alike queries, their count) and planner", head, "-" * len(head)]
     for g in summary["groups"]:
         stops = ", ".join(f"{k} {v}" for k, v in sorted((g.get("stopped_by") or {}).items())) or "-"
-        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
+        out.append(f"{g['world']:<{gw}} {_class_cell(g):<{gc}} {g['planner']:<{gp}} {g['runs']:>5} "
                    f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g.get('overhead_median'), 1000, 1):>11}  "
                    f"{_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}  {stops}")
@@ -186,9 +214,15 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     return "\n".join(out)
 
 
+def _class_cell(group: dict[str, Any]) -> str:
+    """A group's query class and how many queries it pools, e.g. "fine (3)"."""
+    return f"{group.get('query_class', 'all')} ({group.get('queries', '?')})"
+
+
 def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: float | None = None,
-                 max_path_plots: int = 12) -> dict[str, Any]:
-    """Write DIR/report/: summary.json, summary.txt and the plots; returns the summary."""
+                 max_path_plots: int = 12, html: bool = True) -> dict[str, Any]:
+    """Write DIR/report/: summary.json, summary.txt, the plots and index.html; returns the
+    summary."""
     report = Path(out) / "report"
     report.mkdir(parents=True, exist_ok=True)
     summary = summarize(records)
@@ -197,43 +231,112 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
                       "summary")
     if records:
         plot_boxes(records, report / "time_box.png", "time_s", "planning time (s, log scale)", log=True,
-                   title="Planning time per run (all runs, failures included)")
+                   title="Planning time per run (all runs, failures included), per query class",
+                   by="class")
         plot_boxes([r for r in records if r["solved"]], report / "length_box.png", "path_length",
-                   "path length (m)", title="Path length per solved run (all queries of the world pooled)")
+                   "path length (m)", title="Path length per solved run, per query", by="query")
+        plot_boxes(with_gaps(records), report / "cost_gap_box.png", "cost_gap",
+                   "cost above the best known (%)",
+                   title="Path cost above the query's best known cost, per solved run, per query class",
+                   by="class")
         plot_success(records, report / "success_vs_budget.png", run_timeout)
         plot_paths(records, report / "paths", max_path_plots)
+    if html:
+        from navfw.bench.html_report import write_html
+
+        write_html(Path(out), records, summary)
     return summary
 
 
-def _pyplot():
-    import matplotlib
+def with_gaps(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Solved records with `cost_gap`: their path cost above the query's best known cost, in %
+    (alike across unlike queries, unlike a length)."""
+    best: dict[tuple[str, str], float] = {}
+    for r in records:
+        for c in (r.get("path_cost") if r["solved"] else None, r.get("optimal")):
+            if c is not None and c > 0:
+                k = (r["world"], r["query"])
+                best[k] = min(best.get(k, math.inf), float(c))
+    out = []
+    for r in records:
+        b = best.get((r["world"], r["query"]))
+        if r["solved"] and r.get("path_cost") is not None and b:
+            out.append({**r, "cost_gap": 100.0 * (float(r["path_cost"]) / b - 1.0)})
+    return out
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    return plt
+def _figure(figsize: tuple[float, float]) -> Any:
+    from navfw.viz.plotting import new_figure
+
+    return new_figure(figsize, dpi=110)
+
+
+def _save(fig: Any, path: Path, dpi: int = 110) -> None:
+    """Save a report picture cropped to everything drawn (no title or label is ever cut)."""
+    from navfw.viz.plotting import png_speed
+
+    save_figure(fig, path, "report plot", dpi=dpi, bbox_inches="tight", pad_inches=0.08,
+                **png_speed(path))
+    _close(fig)
+
+
+def _close(fig: Any) -> None:
+    """Release a report figure (a hook the tests use to keep it for inspection)."""
+    fig.clear()
 
 
 def _colours(planners: list[str]) -> dict[str, Any]:
-    plt = _pyplot()
-    cmap = plt.get_cmap("tab10")
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab10"]
     return {p: cmap(i % 10) for i, p in enumerate(planners)}
 
 
+def _count(n: int, one: str, many: str) -> str:
+    return f"{n} {one if n == 1 else many}"
+
+
+def _title(fig: Any, text: str, width_in: float, fontsize: float = 9) -> None:
+    """A figure title wrapped to the figure's width (never wider than the picture)."""
+    chars = max(30, int(width_in * 72 / (0.55 * fontsize)))
+    fig.suptitle("\n".join(textwrap.wrap(text, chars)), fontsize=fontsize)
+
+
+#: At most this many panels in a per-query picture (the rest is in summary.json / index.html).
+MAX_PANELS = 24
+
+
+def panels_of(records: list[dict[str, Any]], by: str) -> list[tuple[str, str]]:
+    """(world, query or query class) panels in first-seen order."""
+    seen: dict[tuple[str, str], None] = {}
+    for r in records:
+        seen.setdefault((r["world"], r["query"] if by == "query" else query_class(r)), None)
+    return list(seen)
+
+
 def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, log: bool = False,
-               title: str = "") -> None:
-    """One box per planner (in its colour, with its number of runs), one panel per world."""
-    plt = _pyplot()
-    worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
-    if not worlds:
+               title: str = "", by: str = "class") -> None:
+    """One box per planner (in its colour, with its number of runs), one panel per world and
+    query (`by` "query") or query class ("class"): unlike queries are never pooled."""
+    planners = _ordered(records, "planner")
+    panels = panels_of(records, by)
+    if not panels:
         return
+    more = len(panels) - MAX_PANELS
+    panels = panels[:MAX_PANELS]
     colours = _colours(planners)
-    fig, axes = plt.subplots(1, len(worlds), figsize=(max(4.0, 1.0 + 1.1 * len(planners)) * len(worlds), 4.6),
-                             squeeze=False)
-    for ax, w in zip(axes[0], worlds):
+    ncols = min(len(panels), 4)
+    nrows = -(-len(panels) // ncols)
+    pw, ph = max(3.0, 0.9 + 0.55 * len(planners)), 3.4
+    fig = _figure((pw * ncols, ph * nrows + 0.6))
+    axes = fig.subplots(nrows, ncols, squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (w, q) in zip(axes.flat, panels):
         data, names = [], []
         for p in planners:
-            values = [r[key] for r in records if r["world"] == w and r["planner"] == p and r[key] is not None]
+            values = [r[key] for r in records if r["world"] == w and r["planner"] == p
+                      and (r["query"] if by == "query" else query_class(r)) == q and r.get(key) is not None]
             if log:
                 values = [max(v, 1e-6) for v in values]
             if values:
@@ -242,23 +345,26 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
         if data:
             boxes = ax.boxplot(data, showfliers=True, patch_artist=True,
                                medianprops={"color": "black", "linewidth": 1.5},
-                               flierprops={"markersize": 4, "markeredgecolor": "0.4"})
+                               flierprops={"markersize": 3, "markeredgecolor": "0.4"})
             for patch, p in zip(boxes["boxes"], names):
                 patch.set(facecolor=colours[p], alpha=0.55)
             ticks = [f"{p}\n(n={len(v)})" for p, v in zip(names, data)]
-            ax.set_xticks(range(1, len(names) + 1), ticks, rotation=30, ha="right", fontsize=8)
+            ax.set_xticks(range(1, len(names) + 1), ticks, rotation=30, ha="right", fontsize=7)
         else:
             ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         if log:
             ax.set_yscale("log")
-        ax.set_title(w, fontsize=10)
-        ax.set_ylabel(label)
+        queries = len({r["query"] for r in records if r["world"] == w and query_class(r) == q})
+        ax.set_title(f"{w}: {q}" + (f" ({_count(queries, 'query', 'queries')})" if by == "class" else ""),
+                     fontsize=9)
+        ax.set_ylabel(label, fontsize=8)
+        ax.tick_params(axis="y", labelsize=7)
         ax.grid(alpha=0.3)
-    fig.suptitle((title + "\n" if title else "") + "box: quartiles, black line: median, "
-                 "whiskers: 1.5 IQR, circles: outliers", fontsize=9)
-    fig.tight_layout()
-    save_figure(fig, path, "report plot", dpi=110)
-    plt.close(fig)
+    note = f" First {MAX_PANELS} panels; {more} more in summary.json and index.html." if more > 0 else ""
+    _title(fig, (title + ". " if title else "") + "Box: quartiles, black line: median, "
+           "whiskers: 1.5 IQR, circles: outliers." + note, pw * ncols)
+    fig.subplots_adjust(hspace=0.75, wspace=0.35)
+    _save(fig, path)
 
 
 def success_curve(records: list[dict[str, Any]], budgets: np.ndarray) -> np.ndarray:
@@ -269,79 +375,122 @@ def success_curve(records: list[dict[str, Any]], budgets: np.ndarray) -> np.ndar
 
 
 def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float | None) -> None:
-    """Success rate against the time budget, per planner, one panel per world."""
-    plt = _pyplot()
-    worlds, planners = _ordered(records, "world"), _ordered(records, "planner")
+    """Success rate against the time budget, per planner, one panel per world and query class.
+    The time axis spans the runs' planning times (not the run timeout)."""
+    planners = _ordered(records, "planner")
+    panels = panels_of(records, "class")[:MAX_PANELS]
     colours = _colours(planners)
-    times = [r["time_s"] for r in records if r["time_s"]]
-    lo = max(min(times) if times else 1e-4, 1e-6) / 2
-    hi = max(max(times) if times else 1.0, run_timeout or 0.0) * 1.1
+    times = [r["time_s"] for r in records if r["time_s"] and r["time_s"] > 0]
+    lo = max(min(times) if times else 1e-4, 1e-6) / 1.5
+    hi = max(max(times) if times else 1.0, lo * 10) * 1.5
     budgets = np.geomspace(lo, hi, 200)
-    fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 4.0), squeeze=False)
-    for ax, w in zip(axes[0], worlds):
+    ncols = min(len(panels), 3)
+    nrows = -(-len(panels) // ncols)
+    fig = _figure((4.4 * ncols, 3.6 * nrows + 0.6))
+    axes = fig.subplots(nrows, ncols, squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (w, c) in zip(axes.flat, panels):
         for p in planners:
-            mine = [r for r in records if r["world"] == w and r["planner"] == p]
+            mine = [r for r in records if r["world"] == w and r["planner"] == p and query_class(r) == c]
             if mine:
                 ax.step(budgets, 100 * success_curve(mine, budgets), where="post", label=p,
                         color=colours[p])
         ax.set_xscale("log")
+        ax.set_xlim(lo, hi)
         ax.set_ylim(-2, 102)
-        ax.set_xlabel("time budget (s, log scale)")
-        ax.set_ylabel("runs solved within the budget (%)")
-        ax.set_title(w, fontsize=10)
+        ax.set_xlabel("time budget (s, log scale)", fontsize=8)
+        ax.set_ylabel("runs solved within it (%)", fontsize=8)
+        ax.tick_params(labelsize=7)
+        queries = len({r["query"] for r in records if r["world"] == w and query_class(r) == c})
+        ax.set_title(f"{w}: {c} ({_count(queries, 'query', 'queries')})", fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
-    fig.suptitle("Success rate against the planning-time budget (from each run's planning time)",
-                 fontsize=9)
-    fig.tight_layout()
-    save_figure(fig, path, "report plot", dpi=110)
-    plt.close(fig)
+    _title(fig, "Success rate against the planning-time budget, from each run's planning time"
+           + (f" (runs were killed at {run_timeout:g} s)" if run_timeout else ""), 4.4 * ncols)
+    fig.subplots_adjust(hspace=0.6, wspace=0.3)
+    _save(fig, path)
 
 
-def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int = 12) -> None:
+def shown_runs(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[str, dict[str, Any]]]:
+    """Per (world, query), each planner's run a picture shows: its lowest-seed solved run, else
+    its lowest-seed run with a partial path, else its lowest-seed run."""
+    out: dict[tuple[str, str], dict[str, dict[str, Any]]] = defaultdict(dict)
+    for r in sorted(records, key=lambda r: (not r["solved"], not r.get("path"), r["seed"])):
+        out[(r["world"], r["query"])].setdefault(r["planner"], r)
+    return out
+
+
+def picture_name(world: str, query: str) -> str:
+    """The file name of a query's picture under report/paths/."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{world}__{query}") + ".png"
+
+
+#: Points between the drawn paths of consecutive planners in report/paths/ (overlaps stay visible).
+PATH_SHIFT_PT = 1.3
+
+
+def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int = 12) -> list[Path]:
     """For each world and query, the world with the path of every planner (its lowest-seed
-    solved run) in its own colour."""
+    solved run) in its own colour, framed as a run's plot is; a path identical to one drawn
+    before it is dashed over it (and the legend says so). Returns the pictures written."""
     from navfw import registry
-    from navfw.viz.plotting import draw_frame, draw_world
+    from navfw.viz.framing import frame
+    from navfw.viz.plotting import PLOT_DPI, draw_frame, draw_world, new_figure
 
-    plt = _pyplot()
     folder.mkdir(parents=True, exist_ok=True)
     planners = _ordered(records, "planner")
     colours = _colours(planners)
-    shown: dict[str, int] = defaultdict(int)
-    by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
-    for r in records:
-        by_query[(r["world"], r["query"])].append(r)
-    for (w, q), runs in by_query.items():
-        if shown[w] >= max_per_world:
+    count: dict[str, int] = defaultdict(int)
+    written = []
+    for (w, q), runs in shown_runs(records).items():
+        if count[w] >= max_per_world:
             continue
-        shown[w] += 1
-        first = runs[0]
+        count[w] += 1
+        first = next(iter(runs.values()))
         try:
             world = registry.create("world", first["world_plugin"], **first["world_params"])
             drawing = world.drawing()
         except Exception:  # a world that cannot be rebuilt here is skipped, not fatal
             continue
-        fig, ax = plt.subplots(figsize=(8.0, 6.0))
-        draw_world(ax, drawing)
-        for p in planners:
-            solved = sorted((r for r in runs if r["planner"] == p and r["solved"] and r["path"]),
-                            key=lambda r: r["seed"])
-            if solved:
-                pts = np.asarray(solved[0]["path"])
-                ax.plot(pts[:, 0], pts[:, 1], "-", color=colours[p], linewidth=1.5,
-                        label=f"{p} ({solved[0]['path_length']:.2f} m)", zorder=4)
+        paths = [np.asarray(r["path"], dtype=float)[:, :2] for r in runs.values() if r.get("path")]
+        limits = frame(world.bounds, np.vstack(paths + [np.array([first["start"][:2], first["goal"][:2]])]))
+        scale = 6.5 / max(limits.width, limits.height)
+        fig = new_figure((limits.width * scale + 0.9, limits.height * scale + 0.9), dpi=100)
+        ax = fig.add_subplot()
+        draw_world(ax, drawing, limits=limits)
+        drawn: list[tuple[str, np.ndarray]] = []
+        from matplotlib.transforms import offset_copy
+
+        for k, p in enumerate(planners):
+            # each planner's path shifted by its own fraction of a line width, so paths along
+            # the same cells (astar and astar-online) stay visible side by side
+            shift = PATH_SHIFT_PT * (k - (len(planners) - 1) / 2)
+            moved = offset_copy(ax.transData, fig=fig, x=shift, y=shift, units="points")
+            r = runs.get(p)
+            if r is None or not r.get("path"):
                 continue
-            partial = sorted((r for r in runs if r["planner"] == p and r["path"]), key=lambda r: r["seed"])
-            if partial:   # e.g. online A* stuck in a dead end: where it got to, dashed
-                pts = np.asarray(partial[0]["path"])
-                ax.plot(pts[:, 0], pts[:, 1], "--", color=colours[p], linewidth=1.2,
-                        label=f"{p} ({partial[0]['status']})", zorder=4)
+            pts = np.asarray(r["path"], dtype=float)[:, :2]
+            same = next((name for name, other in drawn if other.shape == pts.shape
+                         and np.allclose(other, pts, atol=1e-6)), None)
+            what = f"{r['path_length']:.2f} m" if r["solved"] and r.get("path_length") is not None \
+                else r["status"]
+            if same is not None:   # dashed over the same path, so both colours show
+                ax.plot(pts[:, 0], pts[:, 1], color=colours[p], linewidth=2.0, zorder=4 + 0.01 * k,
+                        linestyle=(0, (3, 3)), transform=moved,
+                        label=f"{p} ({what}; the same path as {same}, dashed)")
+            else:
+                ax.plot(pts[:, 0], pts[:, 1], "-" if r["solved"] else "--", color=colours[p],
+                        linewidth=2.0 if r["solved"] else 1.4, zorder=4 + 0.01 * k,
+                        label=f"{p} ({what})", transform=moved)
+            drawn.append((p, pts))
         draw_frame(ax, first["start"], first["goal"], world.bounds,
-                   f"{w}: {q}\n(each planner's lowest-seed solved run; path length in brackets)")
+                   f"{w}: {q}\n(each planner's lowest-seed solved run; path length in brackets;\n"
+                   f"paths shifted {PATH_SHIFT_PT:g} pt apart so that overlapping ones stay visible)",
+                   limits)
         # beside the map, not over it: a legend inside would hide obstacles and paths
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
-        fig.tight_layout()
-        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
-        save_figure(fig, folder / f"{safe}.png", "report plot", dpi=100, bbox_inches="tight")
-        plt.close(fig)
+        target = folder / picture_name(w, q)
+        _save(fig, target, dpi=100)
+        written.append(target)
+    return written
