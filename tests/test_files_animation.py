@@ -29,8 +29,11 @@ def read_frames(path):
     return frames
 
 
-def marker_centre(frame):
+def marker_centre(frame, legend=None):
     close = np.abs(frame - np.array(ROBOT_COLOUR)).sum(axis=2) < 60
+    if legend is not None:                 # the legend's robot entry has the robot's colour too
+        x0, y0, x1, y1 = legend
+        close[y0:y1, x0:x1] = False
     rows, cols = np.nonzero(close)
     return None if len(rows) == 0 else np.array([cols.mean(), rows.mean()])
 
@@ -47,7 +50,7 @@ def test_headline_animation_shows_the_robot_driving(headline, tmp_path):
     traj = headline.trajectory
     steps = [f.step for f in info.frames]
     expected = info.to_pixel(traj[steps, 1:3])
-    found = np.array([marker_centre(f) for f in frames])
+    found = np.array([marker_centre(f, info.legend) for f in frames])
     error = np.hypot(*(found - expected).T)
     assert np.all(error < 4.0), error.max()
     travelled = np.hypot(*(found[-1] - found[0]))
@@ -74,7 +77,10 @@ def test_a_sampling_tree_grows_edge_by_edge(hw0, tmp_path):
     view = RunView(world=hw0.drawing(), start=(2.45, -3.55), goal=(0.95, -1.55),
                    plan_path=np.array([[2.45, -3.55], [0.95, -1.55]]), trajectory=np.empty((0, 4)),
                    tree_edges=edges)
-    info = animate(view, tmp_path / "tree.gif", AnimationOptions(tree_frames=10), progress=False)
+    # the whole world: the tree's 60 random edges spread over all of hw0 (the framing would
+    # show the two-point plan's neighbourhood only)
+    info = animate(view, tmp_path / "tree.gif", AnimationOptions(tree_frames=10, view="whole"),
+                   progress=False)
     assert [f.edges for f in info.frames[:10]] == [6 * k for k in range(1, 11)]
     frames = read_frames(tmp_path / "tree.gif")
     drawn = [int((f != frames[0]).any(axis=2).sum()) for f in frames[:10]]
@@ -141,3 +147,37 @@ def test_the_current_plan_follows_the_replans(hw0):
     path, count, index = animation.current_path(view, 10)
     assert path.tolist() == [[4.0, 4.0], [5.0, 5.0]] and count == 2 and index is None
     assert animation.current_waypoint(view, 11) == (4.0, 4.0)
+
+
+def test_each_frame_shows_the_status_of_that_moment_with_axes_in_metres_and_the_robot_named(headline):
+    view = view_of_result(headline)
+    canvas = animation._Canvas(view, AnimationOptions())
+    try:
+        frames = animation.schedule(view, AnimationOptions())
+        texts = []
+        for frame in frames:
+            canvas.render(frame)
+            texts.append(canvas.status.get_text())
+        assert "reached" not in canvas.ax.get_title()            # the title names the run only
+        assert all("reached" not in t for t in texts[:-1]), texts[:3]
+        assert "driving" in texts[0] and texts[-1].endswith("replans 1") and " reached " in texts[-1]
+        replan_step = int(view.replan_log[0]["step"])
+        at_replan = [t for f, t in zip(frames, texts) if f.step == replan_step]
+        assert at_replan and "REPLANNING" in at_replan[0]
+        assert canvas.ax.get_xlabel() == "x (m)" and canvas.ax.get_ylabel() == "y (m)"
+        legend = [t.get_text() for t in canvas.ax.get_legend().get_texts()]
+        assert "robot" in legend and "robot heading" in legend
+        # framed as plot.png: the drive uses a small part of hw0, so the frame is zoomed on it
+        assert canvas.limits.zoomed and canvas.ax.get_xlim() == pytest.approx(
+            (canvas.limits.xmin, canvas.limits.xmax))
+    finally:
+        canvas.close()
+
+
+def test_view_whole_animates_the_whole_world(headline):
+    view = view_of_result(headline)
+    canvas = animation._Canvas(view, AnimationOptions(view="whole"))
+    try:
+        assert not canvas.limits.zoomed and canvas.ax.get_ylim() == pytest.approx((-6.0, 6.0))
+    finally:
+        canvas.close()

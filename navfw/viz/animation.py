@@ -48,6 +48,7 @@ class AnimationInfo:
     frames: list[Frame]
     size: tuple[int, int]          # (width, height) in pixels
     to_pixel: Callable[[np.ndarray], np.ndarray]  # world (N, 2) -> pixel (N, 2), row 0 at the top
+    legend: tuple[int, int, int, int] | None = None  # its pixel box (x0, y0, x1, y1), row 0 at the top
 
 
 def check_target(path: str | Path) -> None:
@@ -165,7 +166,8 @@ def animate(view: RunView, path: str | Path, options: AnimationOptions | None = 
         _write_gif(images, durations, path)
     else:
         _write_mp4(images, durations, options.fps, path)
-    return AnimationInfo(path, frames, (images[0].shape[1], images[0].shape[0]), canvas.to_pixel)
+    return AnimationInfo(path, frames, (images[0].shape[1], images[0].shape[0]), canvas.to_pixel,
+                         canvas.legend_box)
 
 
 class _Canvas:
@@ -183,30 +185,37 @@ class _Canvas:
 
         self.view = view
         self.plt = plt
+        from navfw.viz.framing import frame, run_points
+
         grid = view.world.grid
-        if view.bounds is not None:
-            xlim, ylim = tuple(view.bounds[:2]), tuple(view.bounds[2:])
-        elif grid is not None:
-            b = grid.bounds
-            xlim, ylim = (b.xmin, b.xmax), (b.ymin, b.ymax)
-        else:
-            pts = np.vstack([view.trajectory[:, 1:3], view.plan_path, [view.start, view.goal]])
-            pad = 0.05 * max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1.0)
-            xlim = (pts[:, 0].min() - pad, pts[:, 0].max() + pad)
-            ylim = (pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+        bounds = grid.bounds if grid is not None else None
+        pad = max(view.footprint, float(getattr(view.robot_footprint, "bounding_radius", 0.0) or 0.0))
+        # framed as plot.png is (navfw.viz.framing): the run with a margin, or the whole world
+        self.limits = limits = frame(bounds, run_points(view.plan_path, view.trajectory, view.replan_paths,
+                                                        view.start, view.goal, view.collision),
+                                     view=options.view, pad=pad)
+        xlim, ylim = (limits.xmin, limits.xmax), (limits.ymin, limits.ymax)
         w, h = xlim[1] - xlim[0], ylim[1] - ylim[0]
         scale = 6.0 / max(w, h)
-        figsize = (max(2.5, w * scale + 0.7), max(2.5, h * scale + 0.6))
+        figsize = (max(2.5, w * scale + 0.9), max(2.5, h * scale + 0.8))
         self.fig, ax = plt.subplots(figsize=figsize, dpi=options.dpi)
         self.ax = ax
-        draw_world(ax, view.world, footprint=view.footprint)
-        ax.plot(*view.start, "o", color="#1b9e3e", markersize=8, markeredgecolor="black", zorder=7)
-        ax.plot(*view.goal, "D", color="#1b9e3e", markersize=7, markeredgecolor="black", zorder=7)
+        draw_world(ax, view.world, footprint=view.footprint, limits=limits)
+        ax.plot(*view.start[:2], "o", color="#1b9e3e", markersize=8, markeredgecolor="black", zorder=7,
+                clip_on=False)
+        ax.plot(*view.goal[:2], "D", color="#1b9e3e", markersize=7, markeredgecolor="black", zorder=7,
+                clip_on=False)
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=6)
-        ax.set_title(view.title, fontsize=8)
+        ax.set_xlabel("x (m)", fontsize=7)
+        ax.set_ylabel("y (m)", fontsize=7)
+        # the title names the run; how it ended is the last frame's status, not every frame's
+        title = view.title
+        if view.status and title.endswith(f" - {view.status}"):
+            title = title[:-len(f" - {view.status}")]
+        ax.set_title(title + ("  (zoomed on the run)" if limits.zoomed else ""), fontsize=8)
         self.fig.tight_layout()
         # The changing artists (animated=True keeps them out of the background).
         self.tree = LineCollection([], colors="#888888", linewidths=0.4, alpha=0.7, zorder=2, animated=True)
@@ -242,6 +251,12 @@ class _Canvas:
         from matplotlib.lines import Line2D
         legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
                   Line2D([], [], color=TRAJ_COLOUR, label="driven")]
+        if len(view.trajectory):
+            legend.append(Line2D([], [], color=ROBOT_HEX, marker="s" if self.robot_outline is not None
+                                 else "o", markersize=6, linestyle="none",
+                                 label="robot (its footprint)" if self.robot_outline is not None
+                                 else "robot"))
+            legend.append(Line2D([], [], color="black", linewidth=1.0, label="robot heading"))
         if len(view.replan_log):      # a run that never replanned shows no replan marker
             legend.append(Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none",
                                  label="replan"))
@@ -250,6 +265,7 @@ class _Canvas:
         ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
         self.fig.canvas.draw()
         self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        box = ax.get_legend().get_window_extent()
         self.height = int(self.fig.bbox.height)
         # Crop the frames to what is drawn (equal aspect leaves empty bands otherwise).
         tight = self.fig.get_tightbbox(self.fig.canvas.get_renderer())
@@ -259,6 +275,18 @@ class _Canvas:
                      max(0, self.height - int(math.ceil(tight.y1 * self.fig.dpi)) - pad),
                      min(width, int(math.ceil(tight.x1 * self.fig.dpi)) + pad),
                      min(self.height, self.height - int(tight.y0 * self.fig.dpi) + pad))
+        # the legend's box in the cropped frames (row 0 at the top), for finding the robot
+        self.legend_box = (int(box.x0) - self.crop[0] - 1, self.height - int(math.ceil(box.y1)) - self.crop[1] - 1,
+                           int(math.ceil(box.x1)) - self.crop[0] + 1, self.height - int(box.y0) - self.crop[1] + 1)
+
+    def state_at(self, step: int, replanning: bool) -> str:
+        """What the run is doing at trajectory index `step`: driving (replanning at a replan),
+        and at the last step how it ended (reached, stuck, collision...)."""
+        if replanning:
+            return "REPLANNING"
+        if step >= len(self.view.trajectory) - 1:
+            return self.view.status or "ended"
+        return "driving"
 
     def to_pixel(self, points: np.ndarray) -> np.ndarray:
         """World points -> pixel (column, row) in the rendered frames, row 0 at the top."""
@@ -273,7 +301,12 @@ class _Canvas:
         artists: list[Any] = [self.tree]
         if frame.step is None:
             path, replans = (v.plan_path if frame.path else np.empty((0, 2))), 0
-            text = f"growing the tree: {frame.edges} edges" if not frame.path and frame.edges else "plan"
+            if not frame.path and frame.edges:
+                text = f"planning: the tree at {frame.edges} edges"
+            elif len(v.trajectory) < 2:     # a plan-only run: the plan is how it ended
+                text = f"plan: {v.status}" if v.status else "plan"
+            else:
+                text = "planned: about to drive"
             self.plan.set_data(path[:, 0], path[:, 1])
             artists.append(self.plan)
         else:
@@ -297,7 +330,7 @@ class _Canvas:
             r = self.robot_size
             self.heading.set_data([x, x + 1.6 * r * math.cos(theta)], [y, y + 1.6 * r * math.sin(theta)])
             just = any(int(e["step"]) == s for e in v.replan_log)
-            text = f"t = {t:.1f} s   replans {replans}" + ("   REPLAN" if just else "")
+            text = f"t = {t:.1f} s   {self.state_at(s, just)}   replans {replans}"
             artists += [self.plan, self.traj, self.replans, self.waypoint, self.robot, self.heading]
         self.status.set_text(text)
         artists.append(self.status)
@@ -312,13 +345,20 @@ class _Canvas:
 
 
 def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> None:
-    """One palette for all frames (built from the last frame, with the robot's colour forced in)."""
+    """One palette for all frames: built from the last frame, with the robot's colour and every
+    layer's own colour forced in (small marks such as the start and goal lost their green)."""
     from PIL import Image
 
+    from navfw.viz import plotting
+
     last = images[-1]
-    swatch = np.zeros((max(8, last.shape[0] // 8), last.shape[1], 3), dtype=np.uint8)
-    swatch[:] = ROBOT_COLOUR
-    palette = Image.fromarray(np.vstack([last, swatch])).quantize(colors=96, method=Image.Quantize.MEDIANCUT)
+    band = max(8, last.shape[0] // 8)
+    swatches = [np.broadcast_to(np.array(c, dtype=np.uint8), (band, last.shape[1], 3))
+                for c in [ROBOT_COLOUR] + [plotting._rgba8(h)[:3] for h in (
+                    plotting.START_COLOUR, plotting.PATH_COLOUR, plotting.TRAJ_COLOUR, REPLAN_COLOUR,
+                    plotting.TREE_COLOUR, plotting.OBSTACLE_COLOUR)]]
+    palette = Image.fromarray(np.vstack([last, *swatches])).quantize(colors=160,
+                                                                     method=Image.Quantize.MEDIANCUT)
     frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
     from navfw.files import atomic_output
 

@@ -42,6 +42,7 @@ class RunView:
     jumps: tuple[float, ...] = ()   # times of perturbations (the drawn trajectory breaks there)
     robot_footprint: Any = None     # the driven robot's Footprint (drawn along plan and drive)
     collision: dict[str, float] | None = None   # {"x", "y", "t"} where a collision run ended
+    status: str = ""                # how the run ended (an animation shows it on its last frame)
 
 
 
@@ -96,6 +97,7 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         replan_log=list(data.get("replan_log") or []),
         waypoint_log=list(data.get("waypoint_log") or []),
         footprint=footprint, title=title_of(inputs, data.get("status", "")), bounds=bounds,
+        status=str(data.get("status", "")),
         expanded=plan.drawing.expanded, plan=plan, replans=replans, estimates=estimates,
         snapshots=snapshots, jumps=jumps, robot_footprint=robot_footprint, collision=collision)
 
