@@ -102,18 +102,61 @@ def first_run(out_dir: str) -> float:
         return wall([NAVFW, "run", "--planner", "astar", "--world", "hw0", "--out", out_dir], env)
 
 
+PLOT = """
+import json, sys, time
+t0 = time.perf_counter()
+from navfw.viz.plotting import plot_view
+from navfw.viz.view import view_of
+view = view_of(json.load(open(sys.argv[1])))
+t1 = time.perf_counter()
+plot_view(view, sys.argv[2])
+t2 = time.perf_counter()
+print(json.dumps({"import_s": t1 - t0, "draw_s": t2 - t1}))
+"""
+
+
+def plot_share(out_dir: str, repeat: int) -> tuple[float, float, float, float]:
+    """(headline wall s, plot.png in a fresh process s, of which drawing and saving s, the
+    plot's share of the headline wall) - the headline run and a fresh process drawing its
+    plot.png from its result.json, alternated so that load changes hit both alike."""
+    result = str(Path(out_dir) / "result.json")
+    subprocess.run([NAVFW, *HEADLINE, "--out", out_dir], stdout=subprocess.DEVNULL, check=True)
+    walls, plots, draws = [], [], []
+    for _ in range(repeat):
+        walls.append(wall([NAVFW, *HEADLINE, "--out", out_dir]))
+        t0 = time.perf_counter()
+        info = subprocess.run([sys.executable, "-c", PLOT, result, str(Path(out_dir) / "again.png")],
+                              capture_output=True, text=True, check=True)
+        plots.append(time.perf_counter() - t0)
+        draws.append(json.loads(info.stdout)["draw_s"])
+    interpreter = statistics.median(wall([sys.executable, "-c", "pass"]) for _ in range(repeat))
+    w, p = statistics.median(walls), statistics.median(plots) - interpreter
+    return w, p, statistics.median(draws), p / w
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     here = Path(__file__).resolve().parent
     parser.add_argument("--maps", type=Path, default=here.parent.parent.parent / "shared" / "movingai")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--plot-only", action="store_true",
+                        help="only the headline run and its plot's share of it")
     args = parser.parse_args(argv)
+    if args.plot_only:
+        w, p, d, share = plot_share(tempfile.mkdtemp(prefix="navfw-startup-"), args.repeat)
+        print(f"headline run (median wall)                  {w:.3f} s")
+        print(f"plot.png in a fresh process (imports incl.) {p:.3f} s  = {100 * share:.0f} % of the run")
+        print(f"  of which drawing and saving               {d:.3f} s")
+        return 0
     out = tempfile.mkdtemp(prefix="navfw-startup-")
     rows = []
     rows.append(("navfw --help (warm, median)", median_wall([NAVFW, "--help"], args.repeat), 0.3, "s", "<="))
     rows.append(("navfw list (warm, median)", median_wall([NAVFW, "list"], args.repeat), 0.6, "s", "<="))
     rows.append(("headline run astar-online + p on hw0 (warm)",
                  median_wall([NAVFW, *HEADLINE, "--out", out], max(3, args.repeat // 2)), 2.0, "s", "<="))
+    w, p, d, share = plot_share(out, max(3, args.repeat // 2))
+    rows.append((f"plot.png's share of the headline ({p:.2f} s, drawing {d:.2f} s)", 100 * share,
+                 50.0, "%", "<="))
     rate, steps = sim_steps_per_second(args.maps)
     rows.append((f"simulation loop, unicycle + p ({steps} steps)", rate, 100_000, "steps/s", ">="))
     mb, expanded = orz900d_peak_memory(args.maps)

@@ -98,10 +98,17 @@ def test_report_numbers_agree_with_a_recomputation_from_runs_jsonl(small_bench):
         q = statistics.quantiles(v, n=4, method="inclusive") if len(v) > 1 else [v[0]] * 3
         return q[1], q[2] - q[0]
 
+    def query_class(r):   # cases pool by the name before their dash (coarse-a: coarse), others alone
+        return r["query"].rsplit("-", 1)[0] if r.get("case") else r["query"]
+
+    assert {(g["world"], g["query_class"], g["planner"]) for g in summary["groups"]} == \
+        {(r["world"], query_class(r), r["planner"]) for r in runs}
     for g in summary["groups"]:
-        mine = [r for r in runs if r["world"] == g["world"] and r["planner"] == g["planner"]]
+        mine = [r for r in runs if r["world"] == g["world"] and r["planner"] == g["planner"]
+                and query_class(r) == g["query_class"]]
         solved = [r for r in mine if r["solved"]]
         assert g["runs"] == len(mine) and g["solved"] == len(solved)
+        assert g["queries"] == len({r["query"] for r in mine})
         assert g["success_rate"] == pytest.approx(len(solved) / len(mine))
         med, iqr = quart([r["time_s"] for r in mine])
         assert g["time_median"] == pytest.approx(med) and g["time_iqr"] == pytest.approx(iqr)
@@ -123,7 +130,8 @@ def test_report_numbers_agree_with_a_recomputation_from_runs_jsonl(small_bench):
     text = (out / "report" / "summary.txt").read_text()
     g = summary["groups"][0]
     assert f"{g['time_median'] * 1000:.3f}" in text
-    for name in ("time_box.png", "length_box.png", "success_vs_budget.png"):
+    for name in ("time_box.png", "length_box.png", "success_vs_budget.png", "cost_gap_box.png",
+                 "index.html"):
         assert (out / "report" / name).stat().st_size > 1000
     assert len(list((out / "report" / "paths").glob("*.png"))) == 4
 

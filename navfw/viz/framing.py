@@ -14,7 +14,7 @@ ZOOM_BELOW = 0.5
 #: The margin around what is framed, as a share of its larger side.
 MARGIN = 0.2
 #: A frame is never smaller than this share of the world's larger side (context stays visible).
-MIN_SIDE = 0.35
+MIN_SIDE = 0.45
 #: A frame is never more elongated than this (a straight corridor still shows its sides).
 MAX_ASPECT = 1.8
 

@@ -24,7 +24,7 @@ PATH_COLOUR = "#7b2cbf"
 TRAJ_COLOUR = "#d62828"
 ARROW_COLOUR = "#2a9d43"
 ESTIMATE_COLOUR = "#1d3557"
-EXPANDED_COLOUR = "#f08c00"          # amber: not a map colour, translucent over the map
+EXPANDED_COLOUR = "#ffcc00"          # yellow: far from the obstacles' brown, translucent over the map
 TREE_COLOUR = "#6c6c6c"
 REPLAN_COLOUR = "#f77f00"
 START_COLOUR = "#1b9e3e"
@@ -48,7 +48,7 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
     """Grid cells (obstacles and free, terrain), true shapes and landmarks, each with a legend
     entry. The cells are one RGBA image composed here: with `limits` only the cells inside them
     (a zoomed view stays sharp) and, for a zoomed view, the world faded away from the run; with
-    `expanded` points on the grid's cells, those cells tinted translucent amber. Returns whether
+    `expanded` points on the grid's cells, those cells tinted translucent yellow. Returns whether
     `expanded` was drawn (points off the grid are left to draw_plan)."""
     from matplotlib.collections import LineCollection, PolyCollection
 
