@@ -16,7 +16,11 @@ import time
 
 from navfw import errors
 from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
-                            build, problem_of, thresholds)
+                            build, build_smoother, problem_of, thresholds)
+from navfw.pose import Pose
+from navfw.types import FinishedRun, Plan, Problem
+
+import numpy as np
 from navfw.results import RunResult, run_status
 from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  # noqa: F401
                               crash_text)
@@ -39,9 +43,16 @@ def run_pipeline(p: Pipeline) -> RunResult:
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     plan = call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    raw_plan = plan
+    outcome = None
+    if p.smoother is not None:
+        from navfw.smoothing.apply import smooth_plan
+        plan, outcome = smooth_plan(p.smoother, plan, problem, p.turning_radius)
     result = RunResult(inputs=p.inputs(), plan=plan,
                        world_drawing=call_plugin(p.world, p.world.drawing),
                        footprint=problem.footprint.describe())
+    if outcome is not None:
+        result.smoothing = outcome.as_dict()
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
@@ -52,5 +63,33 @@ def run_pipeline(p: Pipeline) -> RunResult:
             raise
         except Exception as exc:   # a robot, controller, estimator or world bug: name it
             raise errors.PluginCrashed(crash_text(exc, p.controller)) from exc
+    record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
     result.wall_time_s = time.perf_counter() - wall
     return result
+
+
+def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> FinishedRun:
+    """What metrics read of a finished run (`plan`: another plan than the result's, e.g. the
+    raw plan a smoother replaced)."""
+    plan = plan or result.plan
+    driven = result.trajectory if p.mode != "plan" and len(result.trajectory) else None
+    return FinishedRun(world=p.world, path=np.asarray(plan.path, dtype=float), plan=plan,
+                       footprint=problem.footprint, plans=[plan, *result.replan_plans],
+                       trajectory=driven, goal=Pose.of(p.goal), turning_radius=p.turning_radius)
+
+
+def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: Plan | None) -> None:
+    """Every installed metric of the run into `result.metrics` (and of the planner's own path
+    into `result.raw_metrics` when a smoother replaced it); tracking_error from them."""
+    from navfw.pathmetrics.compute import compute_metrics
+
+    result.metrics = compute_metrics(finished_run(result, p, problem))
+    if raw_plan is not None:
+        raw = compute_metrics(finished_run(result, p, problem, raw_plan))
+        result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
+    mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
+    result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}
+
+
+#: Metrics of the drive, not of a path (a raw path that was never driven has none).
+_DRIVE_METRICS = ("tracking_error_mean", "tracking_error_max")

@@ -49,7 +49,7 @@ class JumpPointSearch(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("jps_kernel") is not None:     # and the dispatcher's first-call work
+        if anysearch.load("jps_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
 

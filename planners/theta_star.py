@@ -45,7 +45,7 @@ class ThetaStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("theta_kernel") is not None:   # and the dispatcher's first-call work
+        if anysearch.load("theta_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             for cost in (None, np.ones((2, 2))):
                 _ = theta_star(tiny, (0, 0), (1, 1), cost).closed

@@ -140,11 +140,23 @@ def group_columns(summary: dict[str, Any]) -> list[tuple[str, str, str]]:
     known = {k for k, _, _ in GROUP_COLUMNS}
     cols = [c for c in GROUP_COLUMNS if any(c[0] in g for g in summary["groups"])]
     extra: dict[str, None] = {}
+    metrics: dict[str, None] = {}
     for g in summary["groups"]:
         for k, v in g.items():
             if k not in known and (isinstance(v, (int, float, str)) or v is None):
                 extra.setdefault(k, None)
-    return cols + [(k, k.replace("_", " "), "auto") for k in extra]
+        for k, v in (g.get("metrics") or {}).items():   # each metric's median, a column each
+            if v is not None:
+                metrics.setdefault(k, None)
+    return (cols + [(k, k.replace("_", " "), "auto") for k in extra]
+            + [(f"metrics.{k}", f"{k} (median)", "auto") for k in metrics])
+
+
+def _value(group: dict[str, Any], key: str) -> Any:
+    """A group's value for a column key ("metrics.NAME": that metric's median)."""
+    if key.startswith("metrics."):
+        return (group.get("metrics") or {}).get(key[len("metrics."):])
+    return group.get(key)
 
 
 def _groups_table(summary: dict[str, Any]) -> str:
@@ -154,7 +166,7 @@ def _groups_table(summary: dict[str, Any]) -> str:
     rows = []
     for g in summary["groups"]:
         bad = " class=\"bad\"" if g.get("crashed") or g.get("killed") else ""
-        rows.append(f"<tr{bad}>" + "".join(_cell(g.get(k), how) for k, _, how in cols) + "</tr>")
+        rows.append(f"<tr{bad}>" + "".join(_cell(_value(g, k), how) for k, _, how in cols) + "</tr>")
     return (f"<div class=\"scroll\"><table id=\"groups-table\" class=\"sortable\"><thead><tr>{head}"
             f"</tr></thead><tbody>{''.join(rows)}</tbody></table></div>")
 

@@ -13,7 +13,7 @@ import weakref
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
 
@@ -92,11 +92,12 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2),
     in the compiled core: the expansions, path and cost of `jump_point_search_reference`.
     `grid`, when given, keeps the compiled tables for later queries on it."""
-    kernel = anysearch.load("jps_kernel")
+    kernel = anysearch.load("jps_kernel", blocked.size)
     if kernel is None:
         if tables is None and grid is not None:
             tables = tables_for(grid)
-        return jump_point_search_reference(blocked, start, goal, options, tables)
+        return core_choice.timed_reference(
+            lambda: jump_point_search_reference(blocked, start, goal, options, tables))
     ny, nx = blocked.shape
     if not (0 <= start[0] < nx and 0 <= start[1] < ny and 0 <= goal[0] < nx and 0 <= goal[1] < ny):
         raise ValueError(f"start {start} or goal {goal} is outside the {nx}x{ny} grid")

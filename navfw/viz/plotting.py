@@ -56,12 +56,20 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
     drew_expanded = False
     if grid is not None:
         drew_expanded = _draw_cells(ax, drawing, limits, expanded)
+    grown_label: str | None = "obstacles grown by the robot's (bounding) radius"
+    shapes = [s for s in drawing.shapes if s["shape"] != "outline"]
+    for shape in drawing.shapes:
+        if shape["shape"] == "outline":          # a non-convex obstacle (holes included)
+            grown_label = draw_outline(ax, shape, footprint, grown_label)
     if drawing.shapes:
-        outlines = [_shape_outline(shape) for shape in drawing.shapes]
+        ax.plot([], [], "s", color=OBSTACLE_COLOUR, markeredgecolor="black", markersize=7,
+                label="obstacles (true shapes)")      # legend only: one entry for every shape
+    if shapes:
+        outlines = [_shape_outline(shape) for shape in shapes]
         ax.add_collection(PolyCollection(outlines, facecolors=OBSTACLE_COLOUR, edgecolors="black",
-                                         linewidths=0.6, zorder=1, label="obstacles (true shapes)"))
+                                         linewidths=0.6, zorder=1))
         grown = []
-        for shape, ring in zip(drawing.shapes, outlines):
+        for shape, ring in zip(shapes, outlines):
             grow = footprint + float(shape.get("clearance", 0.0))
             if grow > 0 and shape["shape"] == "circle":
                 grown.append(_circle(shape["center"], shape["radius"] + grow))
@@ -70,8 +78,7 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
         if grown:   # one legend entry for all the dashed outlines
             ax.add_collection(LineCollection([np.vstack([g, g[:1]]) for g in grown],
                                              linestyles="--", colors=OBSTACLE_COLOUR, linewidths=0.6,
-                                             zorder=1, label="obstacles grown by the robot's "
-                                                             "(bounding) radius"))
+                                             zorder=1, label=grown_label))
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
                 label="landmarks (truth)", zorder=6.8, linestyle="none")
@@ -209,6 +216,100 @@ def _shape_outline(shape: dict[str, Any]) -> np.ndarray:
 def _circle(center: Any, radius: float, n: int = 64) -> np.ndarray:
     a = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
     return np.column_stack([center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)])
+
+
+def draw_outline(ax: Any, shape: dict[str, Any], footprint: float, grown_label: str | None) -> str | None:
+    """A polygon with holes ({"rings": [outer, hole, ...]}), and its dashed outline grown by the
+    clearance plus the footprint (a level line of the distance to it); the legend label left."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
+
+    rings = [np.asarray(r, dtype=float) for r in shape["rings"]]
+    vertices = np.concatenate([np.vstack((r, r[:1])) for r in rings])
+    codes = np.concatenate([[Path.MOVETO] + [Path.LINETO] * (len(r) - 1) + [Path.CLOSEPOLY]
+                            for r in rings])
+    ax.add_patch(PathPatch(Path(vertices, codes), facecolor=OBSTACLE_COLOUR, edgecolor="black",
+                           linewidth=0.6, zorder=1))
+    grow = footprint + float(shape.get("clearance", 0.0))
+    if grow <= 0:
+        return grown_label
+    lo, hi = rings[0].min(axis=0) - 1.5 * grow, rings[0].max(axis=0) + 1.5 * grow
+    step = max(float((hi - lo).max()) / 400.0, grow / 8.0)
+    xs, ys = np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)
+    gx, gy = np.meshgrid(xs, ys)
+    distance = _ring_distance(np.column_stack((gx.ravel(), gy.ravel())), rings).reshape(gx.shape)
+    ax.contour(gx, gy, distance, levels=[grow], colors=[OBSTACLE_COLOUR], linewidths=0.6,
+               linestyles="--", zorder=1)
+    if grown_label:                      # contour sets carry no legend label: a stand-in line
+        ax.plot([], [], "--", color=OBSTACLE_COLOUR, linewidth=0.6, label=grown_label)
+    return None
+
+
+def _ring_distance(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
+    """Distance from each point to the region bounded by the rings (0 inside, even-odd)."""
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    best = np.full(len(points), np.inf)
+    inside = np.zeros(len(points), dtype=bool)
+    for k in range(0, len(a), 64):
+        sa, sb = a[k:k + 64], b[k:k + 64]
+        ab = sb - sa
+        ap = points[:, None, :] - sa[None]
+        t = np.clip(np.sum(ap * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=1), 1e-300), 0, 1)
+        best = np.minimum(best, np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1)).min(axis=1))
+        y = points[:, 1:2]
+        cross = (sa[None, :, 1] > y) != (sb[None, :, 1] > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = sa[None, :, 0] + (y - sa[None, :, 1]) * ab[None, :, 0] / ab[None, :, 1]
+        inside ^= (np.count_nonzero(cross & (x > points[:, :1]), axis=1) % 2).astype(bool)
+    return np.where(inside, 0.0, best)
+
+
+def draw_outline(ax: Any, shape: dict[str, Any], footprint: float, grown_label: str | None) -> str | None:
+    """A polygon with holes ({"rings": [outer, hole, ...]}), and its dashed outline grown by the
+    clearance plus the footprint (a level line of the distance to it); the legend label left."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
+
+    rings = [np.asarray(r, dtype=float) for r in shape["rings"]]
+    vertices = np.concatenate([np.vstack((r, r[:1])) for r in rings])
+    codes = np.concatenate([[Path.MOVETO] + [Path.LINETO] * (len(r) - 1) + [Path.CLOSEPOLY]
+                            for r in rings])
+    ax.add_patch(PathPatch(Path(vertices, codes), facecolor=OBSTACLE_COLOUR, edgecolor="black",
+                           linewidth=0.6, zorder=1))
+    grow = footprint + float(shape.get("clearance", 0.0))
+    if grow <= 0:
+        return grown_label
+    lo, hi = rings[0].min(axis=0) - 1.5 * grow, rings[0].max(axis=0) + 1.5 * grow
+    step = max(float((hi - lo).max()) / 400.0, grow / 8.0)
+    xs, ys = np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)
+    gx, gy = np.meshgrid(xs, ys)
+    distance = _ring_distance(np.column_stack((gx.ravel(), gy.ravel())), rings).reshape(gx.shape)
+    ax.contour(gx, gy, distance, levels=[grow], colors=[OBSTACLE_COLOUR], linewidths=0.6,
+               linestyles="--", zorder=1)
+    if grown_label:                      # contour sets carry no legend label: a stand-in line
+        ax.plot([], [], "--", color=OBSTACLE_COLOUR, linewidth=0.6, label=grown_label)
+    return None
+
+
+def _ring_distance(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
+    """Distance from each point to the region bounded by the rings (0 inside, even-odd)."""
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    best = np.full(len(points), np.inf)
+    inside = np.zeros(len(points), dtype=bool)
+    for k in range(0, len(a), 64):
+        sa, sb = a[k:k + 64], b[k:k + 64]
+        ab = sb - sa
+        ap = points[:, None, :] - sa[None]
+        t = np.clip(np.sum(ap * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=1), 1e-300), 0, 1)
+        best = np.minimum(best, np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1)).min(axis=1))
+        y = points[:, 1:2]
+        cross = (sa[None, :, 1] > y) != (sb[None, :, 1] > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = sa[None, :, 0] + (y - sa[None, :, 1]) * ab[None, :, 0] / ab[None, :, 1]
+        inside ^= (np.count_nonzero(cross & (x > points[:, :1]), axis=1) % 2).astype(bool)
+    return np.where(inside, 0.0, best)
 
 
 def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.ndarray:
@@ -450,11 +551,12 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
              robot_footprint: Any = None, collision: dict[str, Any] | None = None,
-             view: str = "auto") -> Any:
+             raw_path: np.ndarray | None = None, smoother: str = "", view: str = "auto") -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
 
     `view` "auto" frames the run when it uses a small part of the world (navfw.viz.framing),
-    "whole" shows the whole world. With a `robot_footprint` (a navfw.footprint value), the
+    "whole" shows the whole world. A `raw_path` (the planner's path a smoother replaced) is
+    drawn thin and dashed beneath. With a `robot_footprint` (a navfw.footprint value), the
     footprint is drawn at intervals along the plan and the drive; a goal with a heading is drawn
     as an arrow. A `collision` ({"x", "y", "t", ...}) is marked where the run ended."""
     grid = world_drawing.grid
@@ -466,7 +568,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
                         and bool(np.any(grid.cost != 1.0)))
     drew = draw_world(ax, world_drawing, footprint=footprint, limits=limits,
                       expanded=plan.drawing.expanded)
-    draw_plan(ax, plan, grid=grid, show_expanded=not drew)
+    draw_plan(ax, plan, grid=grid, show_expanded=not drew,
+              **({"label": f"planned path, smoothed ({smoother})"} if raw_path is not None else {}))
+    if raw_path is not None and len(raw_path):
+        ax.plot(raw_path[:, 0], raw_path[:, 1], "--", color="0.35", linewidth=1.0, zorder=3.9,
+                label="planner's path before smoothing")
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour=REPLAN_COLOUR,
                   show_search=False, zorder=4.2)
@@ -606,7 +712,7 @@ def plot_view(view: Any, out: str | Path, options: Any = None) -> Path:
              title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
              estimates=view.estimates, snapshots=view.snapshots,
              robot_footprint=view.robot_footprint, collision=view.collision,
-             view=getattr(options, "view", "auto"))
+             raw_path=view.raw_path, smoother=view.smoother, view=getattr(options, "view", "auto"))
     return Path(out)
 
 
