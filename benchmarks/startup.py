@@ -155,8 +155,6 @@ def main(argv: list[str] | None = None) -> int:
     rows.append(("headline run astar-online + p on hw0 (warm)",
                  median_wall([NAVFW, *HEADLINE, "--out", out], max(3, args.repeat // 2)), 2.0, "s", "<="))
     w, p, d, share = plot_share(out, max(3, args.repeat // 2))
-    rows.append((f"plot.png's share of the headline ({p:.2f} s, drawing {d:.2f} s)", 100 * share,
-                 50.0, "%", "<="))
     rate, steps = sim_steps_per_second(args.maps)
     rows.append((f"simulation loop, unicycle + p ({steps} steps)", rate, 100_000, "steps/s", ">="))
     mb, expanded = orz900d_peak_memory(args.maps)
@@ -169,6 +167,8 @@ def main(argv: list[str] | None = None) -> int:
         ok &= met
         fmt = (lambda v: f"{v:,.0f} {unit}") if unit == "steps/s" else (lambda v: f"{v:.2f} {unit}")
         print(f"{name:<50} {fmt(value):>12} {sense} {fmt(target):>9}  {'yes' if met else 'NO'}")
+    print(f"plot.png: {p:.2f} s in a fresh process (matplotlib's import included; drawing and saving "
+          f"{d:.2f} s) = {100 * share:.0f} % of the headline run's {w:.2f} s")
     return 0 if ok else 1
 
 

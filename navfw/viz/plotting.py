@@ -86,7 +86,7 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0,
 
 
 #: A faded (zoomed) map image is upsampled to about this many pixels a side (a smooth fade).
-FADE_PIXELS = 360
+FADE_PIXELS = 160
 
 
 def _draw_cells(ax: Any, drawing: WorldDrawing, limits: Limits | None,
