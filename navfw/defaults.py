@@ -1,25 +1,34 @@
 """The default algorithms behind the plugin interfaces' methods, usable on their own.
 
-`World`'s sampled motion check and rasterised occupancy grid, and `Planner`'s endpoint
-validation, live here so that navfw.interfaces holds only the abstract classes; a plugin that
+`World`'s sampled motion check, rasterised occupancy grid and midpoint-rule terrain integral,
+and `Planner`'s endpoint validation, live here so that navfw.interfaces holds only the abstract classes; a plugin that
 overrides a method can still call the default it replaces.
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
 
 from navfw import errors
 from navfw.footprint import Footprint
-from navfw.grid import OccupancyGrid
+from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.pose import Pose, wrap_angle
 from navfw.types import Contact, Plan, PlanStatus, Problem
 
-if TYPE_CHECKING:
-    from navfw.interfaces import World
+
+class CollisionQueries(Protocol):
+    """What the defaults ask of a world (every navfw.interfaces.World answers it)."""
+
+    @property
+    def bounds(self) -> Bounds: ...
+
+    @property
+    def motion_resolution(self) -> float: ...
+
+    def collision(self, pose: Pose, footprint: Footprint = ...) -> str | None: ...
 
 
 def nice_step(x: float) -> float:
@@ -43,7 +52,7 @@ def interpolate_pose(a: Pose, b: Pose, t: float) -> Pose:
     return Pose(a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, theta)
 
 
-def sampled_motion_contact(world: World, a: Pose, b: Pose, footprint: Footprint) -> Contact | None:
+def sampled_motion_contact(world: CollisionQueries, a: Pose, b: Pose, footprint: Footprint) -> Contact | None:
     """The default motion check: `collision` at evenly spaced poses (see World.motion_contact)."""
     a, b = Pose.of(a), Pose.of(b)
     step = float(world.motion_resolution)
@@ -61,7 +70,7 @@ def sampled_motion_contact(world: World, a: Pose, b: Pose, footprint: Footprint)
     return None
 
 
-def rasterise_collision(world: World, resolution: float, footprint: Footprint) -> OccupancyGrid:
+def rasterise_collision(world: CollisionQueries, resolution: float, footprint: Footprint) -> OccupancyGrid:
     """An occupancy grid over the world's bounds: a cell is blocked when `footprint` at its
     centre collides (or the centre is outside the bounds); no margin is added here."""
     b = world.bounds
@@ -143,3 +152,18 @@ def same_heading(problem: Problem) -> bool:
     """Whether staying at the start also satisfies the goal's heading."""
     goal, start = problem.goal.theta, problem.start.theta
     return goal is None or start is None or abs(wrap_angle(goal - start)) <= 1e-12
+
+
+def midpoint_segment_cost(terrain_cost: Callable[[Any], float], a: Sequence[float],
+                          b: Sequence[float], step: float) -> float:
+    """The midpoint rule: n = ceil(length / step) equal pieces, each costed at its midpoint by
+    `terrain_cost(point)`; approximate (low where a piece clips a costly corner)."""
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    if length == 0.0:
+        return 0.0
+    n = max(1, int(math.ceil(length / step)))
+    total = 0.0
+    for k in range(n):
+        t = (k + 0.5) / n
+        total += float(terrain_cost((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
+    return total * length / n

@@ -17,7 +17,7 @@ import numpy as np
 
 from navfw import compat, errors
 from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
-from navfw.grid import Bounds, OccupancyGrid
+from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
 from navfw.pose import Pose
@@ -26,8 +26,9 @@ from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Proble
 # The default algorithms and the plan sessions live beside the interfaces (re-exported here,
 # where navfw 0.2 had them).
 from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
-                            interpolate_pose, nice_step, rasterise_collision, same_heading,
-                            sampled_motion_contact, validate_endpoints)
+                            interpolate_pose, midpoint_segment_cost, nice_step,
+                            rasterise_collision, same_heading, sampled_motion_contact,
+                            validate_endpoints)
 from navfw.sessions import PathSession, PlanSession
 
 
@@ -177,7 +178,6 @@ class World(Plugin):
         known pieces override it with the exact integral (navfw.terrain_integral), as the grid
         and FCL worlds do.
         """
-        from navfw.terrain_integral import midpoint_segment_cost
         return midpoint_segment_cost(self.terrain_cost, a, b, self.default_resolution / 4)
 
     def landmarks(self) -> np.ndarray:

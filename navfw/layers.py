@@ -26,35 +26,42 @@ class Layer:
     modules: tuple[str, ...]
 
 
-#: Bottom to top. A package name covers its submodules unless one is named on its own.
+#: Bottom to top. A package name covers its submodules unless one is named on its own (the
+#: root package `navfw` only itself: every top-level module is placed by name).
 LAYERS: tuple[Layer, ...] = (
     Layer("base", "values and helpers with no navfw dependencies beyond this layer",
           ("navfw", "navfw.layers", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
            "navfw.angles", "navfw.geometry", "navfw.pose", "navfw.noise", "navfw.params",
-           "navfw.footprint", "navfw.kinds", "navfw.occupancy")),
+           "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
-          ("navfw.types", "navfw.terrain_integral")),
+          ("navfw.types",)),
     Layer("interfaces", "the abstract plugin classes, their default algorithms, plan sessions, "
           "the registry",
-          ("navfw.compat", "navfw.defaults", "navfw.sessions", "navfw.interfaces", "navfw.registry")),
+          ("navfw.compat", "navfw.defaults", "navfw.sessions", "navfw.interfaces", "navfw.registry",
+           "navfw.conformance")),
     Layer("engines", "the algorithms plugins are built from: grid and SE(2) search, the OMPL "
-          "bridge, FCL worlds, scene geometry, map files, robot kinematics, path tracking, "
-          "run measures",
+          "bridge, FCL worlds, scene geometry, map files, robot kinematics, path tracking and "
+          "tracking errors",
           ("navfw.grid", "navfw.gridworld", "navfw.se2", "navfw.scene", "navfw.maps",
            "navfw.motion", "navfw.tracking", "navfw.fcl", "navfw.ompl", "navfw.control",
-           "navfw.measures")),
+           "navfw.terrain_integral")),
     Layer("plugins", "the registered plugin classes and their parameters (entry points)",
           tuple(group(kind) for kind in KINDS)),
+    Layer("pictures", "plots and animations, drawn from a run's recorded (result.json) form, so "
+          "they need nothing of the run machinery",
+          ("navfw.viz",)),
     Layer("run", "one run: configuration and building, the simulation loop, results, replays, "
           "scenario files",
           ("navfw.blame", "navfw.results", "navfw.pipeline", "navfw.simulation", "navfw.runner",
            "navfw.replay", "navfw.scenario")),
-    Layer("tools", "what works on many runs or on their results: the benchmark harness, the "
-          "plugin check kit, pictures and animations",
-          ("navfw.bench", "navfw.testing", "navfw.viz")),
+    Layer("tools", "what works on many runs: the benchmark harness and the plugin check kit",
+          ("navfw.bench", "navfw.testing")),
     Layer("cli", "the command line: argparse and the commands",
           ("navfw.commands", "navfw.cli")),
 )
+
+#: The index of the plugins layer in LAYERS.
+PLUGIN_LAYER = [layer.name for layer in LAYERS].index("plugins")
 
 #: The top-level folders of a checkout that install as navfw's plugin packages (planners/ is
 #: navfw.planners, one per kind).
@@ -66,7 +73,8 @@ def layer_of(module: str) -> int:
     best, index = -1, -1
     for i, layer in enumerate(LAYERS):
         for name in layer.modules:
-            if (module == name or module.startswith(name + ".")) and len(name) > best:
+            covers = module == name or (name != "navfw" and module.startswith(name + "."))
+            if covers and len(name) > best:
                 best, index = len(name), i
     if index < 0:
         raise KeyError(f"{module} is in no layer of navfw.layers.LAYERS: add it to one")
@@ -125,14 +133,23 @@ def import_graph(site: Path) -> dict[str, set[str]]:
 
 
 def upward_imports(graph: dict[str, set[str]]) -> list[str]:
-    """Every import from a lower layer into a higher one, as 'a (layer) imports b (layer)'."""
+    """Every import from a lower layer into a higher one, as 'a (layer) imports b (layer)', and
+    every import of a plugin module (plugins are loaded by name through the registry, so no
+    module, not even another plugin, imports one)."""
+    plugins = PLUGIN_LAYER
     found = []
     for module in sorted(graph):
         own = layer_of(module)
         for target in sorted(graph[module]):
-            if target in graph and layer_of(target) > own:
+            if target not in graph:
+                continue
+            theirs = layer_of(target)
+            if theirs > own:
                 found.append(f"{module} ({LAYERS[own].name}) imports {target} "
-                             f"({LAYERS[layer_of(target)].name})")
+                             f"({LAYERS[theirs].name})")
+            elif theirs == plugins and target.count(".") > 1:
+                found.append(f"{module} imports the plugin module {target}: import the engine "
+                             "it uses from its navfw package instead")
     return found
 
 

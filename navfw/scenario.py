@@ -13,6 +13,8 @@ from typing import Any
 
 from navfw.errors import BadInput
 from navfw.params import suggest
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+from navfw.parsing import parse_perturb, recorded_pose
 
 #: Every key a scenario file may hold, with what it is (shown in errors and docs/running.md).
 SCENARIO_KEYS = {
@@ -124,7 +126,6 @@ def _pose(value: Any, where: str):
 
 def _perturb(value: Any, where: str) -> tuple[int, float, float]:
     if isinstance(value, str):
-        from navfw.commands.common import parse_perturb
         try:
             return parse_perturb(value)
         except BadInput:
@@ -140,16 +141,6 @@ def _perturb(value: Any, where: str) -> tuple[int, float, float]:
         return int(value[0]), dx, dy
     raise BadInput(f"{where}: expected \"N:DX,DY\", [N, DX, DY] or {{after = N, dx = DX, dy = DY}} "
                    f"with N >= 1, got {value!r}")
-
-
-def recorded_pose(value: Any):
-    """The Pose of a recorded start or goal: [x, y] (schema 1, or any heading) or [x, y, theta]."""
-    from navfw.pose import Pose
-
-    items = [float(c) for c in value]
-    if len(items) not in (2, 3) or not all(map(math.isfinite, items)):
-        raise ValueError(f"a start or goal must be [x, y] or [x, y, theta], got {value!r}")
-    return Pose(*items)
 
 
 def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -17,14 +17,19 @@ from navfw import errors
 from navfw.pose import Pose
 from navfw.types import Plan, PlanStatus, Point, Problem
 
-if TYPE_CHECKING:
-    from navfw.interfaces import Planner
+
+class Replanner(Protocol):
+    """What a session asks of its planner (every navfw.interfaces.Planner answers it)."""
+
+    params: Any
+
+    def plan_problem(self, problem: Problem) -> Plan: ...
 
 
 class PlanSession(ABC):
     """One interleaved run: asked for the next waypoint each time the robot reaches one."""
 
-    def __init__(self, planner: Planner, problem: Problem, initial: Plan) -> None:
+    def __init__(self, planner: Replanner, problem: Problem, initial: Plan) -> None:
         self.planner = planner
         self.problem = problem
         self.replans = 0
@@ -51,7 +56,7 @@ class PlanSession(ABC):
 class PathSession(PlanSession):
     """Follow a planned path; replan from the robot's position when it has been displaced."""
 
-    def __init__(self, planner: Planner, problem: Problem, initial: Plan,
+    def __init__(self, planner: Replanner, problem: Problem, initial: Plan,
                  tolerance: float | None = None) -> None:
         super().__init__(planner, problem, initial)
         self.path = initial.path

@@ -15,6 +15,7 @@ from navfw.noise import streams
 from navfw.pipeline import Pipeline, thresholds
 from navfw.pose import Pose
 from navfw.results import RunResult
+from navfw.tracking.errors import heading_error, tracking_errors
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
 _INF = math.inf
@@ -284,9 +285,7 @@ class Simulation:
         r.final_heading = float(self.state.theta)
         goal_theta = getattr(self.p.goal, "theta", None)
         if goal_theta is not None:
-            from navfw.bench.kinematics import heading_error
             r.heading_error = heading_error(self.state.theta, goal_theta)
-        from navfw.bench.kinematics import tracking_errors
         r.tracking_error = tracking_errors(r.trajectory, [pl.path for pl in [self.plan, *r.replan_plans]
                                                           if pl.solved])
 

@@ -32,6 +32,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from navfw.grid.cellwalk import walk_integral
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+# The midpoint rule is World.terrain_segment_cost's default, so it lives with the defaults.
+from navfw.defaults import midpoint_segment_cost  # noqa: F401
 
 #: OccupancyGrid.cells_of's shift: a point within 1e-9 cell below a cell line is in the cell above.
 CELL_SHIFT = 1e-9
@@ -140,21 +143,6 @@ def scene_segment_cost(geometry: Sequence[tuple[str, tuple[Any, ...]]],
     for (t0, t1), c in zip(pieces, costs):
         total += (t1 - t0) * c
     return total * length
-
-
-def midpoint_segment_cost(terrain_cost: Callable[[Any], float], a: Sequence[float],
-                          b: Sequence[float], step: float) -> float:
-    """The midpoint rule: n = ceil(length / step) equal pieces, each costed at its midpoint by
-    `terrain_cost(point)`; approximate (low where a piece clips a costly corner)."""
-    length = math.hypot(b[0] - a[0], b[1] - a[1])
-    if length == 0.0:
-        return 0.0
-    n = max(1, int(math.ceil(length / step)))
-    total = 0.0
-    for k in range(n):
-        t = (k + 0.5) / n
-        total += float(terrain_cost((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
-    return total * length / n
 
 
 def path_terrain_cost(segment_cost: Callable[[Any, Any], float], points: Any) -> float:

@@ -5,16 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from navfw import errors
 from navfw.footprint import Disc, Footprint, as_footprint
 from navfw.pose import Pose
-
-if TYPE_CHECKING:
-    from navfw.interfaces import World
 
 Point = tuple[float, float]
 
@@ -23,15 +20,24 @@ class PlanStatus(str, Enum):
     """How a planning call ended."""
 
     SOLVED = "solved"
+    """A path from the start to the goal (the only status `ok` and `Plan.solved` accept)."""
     APPROXIMATE = "approximate"
+    """The budget ended with a path that stops short of the goal; `plan.message` says how far
+    (raises PlannerTimedOut)."""
     NO_PATH = "no_path"
+    """The planner proved, or concluded, that no path exists (raises NoPathFound)."""
     TIMEOUT = "timeout"
+    """The time or iteration budget ran out without a path (raises PlannerTimedOut)."""
     STUCK = "stuck"
+    """An online planner walked into a dead end; the partial path is kept (raises PlannerStuck)."""
     INVALID_START = "invalid_start"
+    """The start is outside the bounds or its footprint collides (bad input, exit code 2)."""
     INVALID_GOAL = "invalid_goal"
+    """The goal is outside the bounds or its footprint collides (bad input, exit code 2)."""
 
     @property
     def ok(self) -> bool:
+        """Whether the plan is usable: SOLVED only."""
         return self is PlanStatus.SOLVED
 
 
@@ -55,7 +61,7 @@ class Problem:
     planning for a disc that covers the footprint.
     """
 
-    world: "World"
+    world: Any              # the navfw.interfaces.World queried (types sits below interfaces)
     start: Pose
     goal: Pose
     radius: float = 0.0
@@ -262,7 +268,7 @@ class WorldDrawing:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "WorldDrawing":
         from navfw.arrays import unpack
-        from navfw.grid.occupancy import OccupancyGrid
+        from navfw.occupancy import OccupancyGrid
         grid = None
         g = d.get("grid")
         if g is not None:

@@ -67,3 +67,57 @@ def test_each_engine_package_exposes_its_base_classes(package, names):
     for name in names:
         cls = getattr(module, name)
         assert isinstance(cls, type) and cls.__module__.startswith(package + "."), name
+
+
+# ------------------------------------------------------------------------------------ layers
+
+def test_every_module_sits_on_a_layer_and_no_import_runs_up_or_round():
+    from navfw.layers import problems
+
+    assert problems(installed_site()) == []
+
+
+def _tree(tmp_path: Path, files: dict[str, str]) -> Path:
+    for name, text in {"navfw/__init__.py": "", **files}.items():
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return tmp_path
+
+
+@pytest.mark.parametrize("files, expected", [
+    # a function-level import from the base layer into the CLI
+    ({"navfw/pose.py": "def f():\n    from navfw.cli import main\n", "navfw/cli.py": ""},
+     "navfw.pose (base) imports navfw.cli (cli)"),
+    # a typing-only import counts as well
+    ({"navfw/types.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                        "    from navfw.interfaces import World\n", "navfw/interfaces.py": ""},
+     "navfw.types (types) imports navfw.interfaces (interfaces)"),
+    # `from package import module` names the module; relative imports resolve
+    ({"navfw/grid/__init__.py": "", "navfw/grid/search.py": "from .. import runner\n",
+      "navfw/runner.py": ""},
+     "navfw.grid.search (engines) imports navfw.runner (run)"),
+    # plugins are never imported, even by another plugin
+    ({"navfw/worlds/__init__.py": "", "navfw/worlds/a.py": "from navfw.worlds.b import B\n",
+      "navfw/worlds/b.py": "B = 1\n"},
+     "navfw.worlds.a imports the plugin module navfw.worlds.b"),
+    # a cycle within one layer
+    ({"navfw/bench/__init__.py": "", "navfw/bench/config.py": "import navfw.bench.queries\n",
+      "navfw/bench/queries.py": "def f():\n    from navfw.bench import config\n"},
+     "import cycle: navfw.bench.config <-> navfw.bench.queries"),
+    # a module no layer declares
+    ({"navfw/attic.py": ""}, "navfw.attic is in no layer"),
+])
+def test_the_layer_check_finds_what_breaks_the_rules(tmp_path, files, expected):
+    from navfw.layers import problems
+
+    found = problems(_tree(tmp_path, files))
+    assert any(expected in line for line in found), found
+
+
+def test_the_layer_check_reads_a_checkout_with_its_plugin_folders(tmp_path):
+    from navfw.layers import problems
+
+    site = _tree(tmp_path, {"planners/__init__.py": "", "planners/mine.py": "import navfw.cli\n",
+                            "navfw/cli.py": ""})
+    assert problems(site) == ["navfw.planners.mine (plugins) imports navfw.cli (cli)"]

@@ -9,7 +9,7 @@ import numpy as np
 from navfw.params import param
 from navfw.types import Case
 from navfw.fcl.world import FclWorld, FclWorldParams
-from navfw.worlds.hw0 import Hw0World
+from navfw.maps.hw0 import CASES as HW0_CASES
 from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
 from navfw.scene.scenefile import Scene
 from navfw.grid import Bounds
@@ -31,7 +31,7 @@ class Hw0FclWorld(FclWorld):
     Params = Hw0FclParams
     #: hw0's six queries; the coarse/fine grid sizes do not apply here (one exact world).
     cases = {name: Case(case.start, case.goal, {}, f"hw0's {name} query ({case.description} there)")
-             for name, case in Hw0World.cases.items()}
+             for name, case in HW0_CASES.items()}
     default_case = "fine-a"
 
     def build_scene(self) -> Scene:

@@ -15,25 +15,10 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.kinds import DEFAULT_PLUGINS
 from navfw.files import read_toml
+# QuerySpec lives with the queries it describes (navfw.bench.queries), re-exported here.
+from navfw.bench.queries import QuerySpec, scen_map_path
 
 MODES = ("plan", "follow", "interleave")
-
-
-@dataclass(frozen=True)
-class QuerySpec:
-    """One entry of a world's `queries` list (exactly one of its kinds is set)."""
-
-    kind: str                       # "cases", "pair", "random", "scen"
-    cases: tuple[str, ...] = ()     # kind "cases": () means every built-in case
-    name: str = ""                  # kind "pair"
-    start: tuple[float, ...] | None = None      # a Pose: (x, y) with an optional heading
-    goal: tuple[float, ...] | None = None
-    count: int = 0                  # kind "random"
-    seed: int = 0
-    min_distance: float = 0.0
-    scen: str = ""                  # kind "scen"
-    limit: int = 0
-    buckets: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -225,7 +210,6 @@ def _world(v: _Validator, table: Any, key: str, base: Path) -> WorldSpec:
         params["file"] = str(_resolve(base, params["file"]))
     scen = [q for q in queries if q.kind == "scen"]
     if name == "movingai" and not params.get("file") and scen:
-        from navfw.bench.queries import scen_map_path
         params["file"] = str(scen_map_path(scen[0].scen))
     return WorldSpec(label, name, params, queries)
 

@@ -17,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from navfw.geometry import path_points
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+from navfw.tracking.errors import tracking_error  # noqa: F401
 
 
 def path_length(path: np.ndarray) -> float:
@@ -119,23 +121,3 @@ def terrain_path_cost(world: Any, path: np.ndarray) -> float:
     return path_terrain_cost(world.terrain_segment_cost, p)
 
 
-def tracking_error(trajectory: np.ndarray, paths: list[np.ndarray]) -> tuple[float, float] | None:
-    """(mean, max) distance of driven positions to the nearest point of the planned path(s)."""
-    traj = np.asarray(trajectory, dtype=float)
-    segs = [path_points(p) for p in paths if len(p) >= 1]
-    if len(traj) == 0 or not segs:
-        return None
-    pts = traj[:, 1:3] if traj.shape[1] >= 3 else traj
-    best = np.full(len(pts), np.inf)
-    for path in segs:
-        if len(path) == 1:
-            best = np.minimum(best, np.hypot(*(pts - path[0]).T))
-            continue
-        a, b = path[:-1], path[1:]
-        ab = b - a
-        denom = np.maximum(np.sum(ab * ab, axis=1), 1e-300)
-        for k in range(len(a)):
-            t = np.clip(((pts - a[k]) @ ab[k]) / denom[k], 0.0, 1.0)
-            proj = a[k] + t[:, None] * ab[k]
-            best = np.minimum(best, np.hypot(*(pts - proj).T))
-    return float(np.mean(best)), float(np.max(best))

@@ -15,8 +15,24 @@ from typing import Any
 import numpy as np
 
 from navfw.errors import BadInput
-from navfw.bench.config import QuerySpec
 from navfw.pose import Pose
+
+
+@dataclass(frozen=True)
+class QuerySpec:
+    """One entry of a world's `queries` list (exactly one of its kinds is set)."""
+
+    kind: str                       # "cases", "pair", "random", "scen"
+    cases: tuple[str, ...] = ()     # kind "cases": () means every built-in case
+    name: str = ""                  # kind "pair"
+    start: tuple[float, ...] | None = None      # a Pose: (x, y) with an optional heading
+    goal: tuple[float, ...] | None = None
+    count: int = 0                  # kind "random"
+    seed: int = 0
+    min_distance: float = 0.0
+    scen: str = ""                  # kind "scen"
+    limit: int = 0
+    buckets: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)

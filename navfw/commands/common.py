@@ -7,38 +7,9 @@ from pathlib import Path
 
 from navfw.errors import BadInput
 from navfw.kinds import KINDS as SET_KINDS
-
-
-def parse_point(text: str, what: str) -> tuple[float, float]:
-    """'X,Y' -> (x, y); anything else is a one-line BadInput naming the option."""
-    parts = text.split(",")
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        x, y = float(parts[0]), float(parts[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ValueError
-    except ValueError:
-        raise BadInput(f"{what}: {text!r} is not a point X,Y (two finite numbers, e.g. 2.45,-3.55)") from None
-    return x, y
-
-
-def parse_pose(text: str, what: str):
-    """'X,Y' or 'X,Y,THETA' (radians) -> a Pose (heading None when omitted, else wrapped into
-    [-pi, pi)); anything else is a one-line BadInput naming the option."""
-    from navfw.pose import Pose
-
-    parts = text.split(",")
-    try:
-        if len(parts) not in (2, 3):
-            raise ValueError
-        values = [float(part) for part in parts]
-        if not all(math.isfinite(v) for v in values):
-            raise ValueError
-    except ValueError:
-        raise BadInput(f"{what}: {text!r} is not a point X,Y or a pose X,Y,THETA (finite numbers, THETA in "
-                       "radians, e.g. 2.45,-3.55,-1.5708)") from None
-    return Pose(*values)
+# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+# The point, pose and perturbation syntaxes are navfw.parsing's (scenario files share them).
+from navfw.parsing import parse_perturb, parse_point, parse_pose  # noqa: F401
 
 
 def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:
@@ -53,21 +24,6 @@ def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:
             raise BadInput(f"--set {item!r}: KIND must be one of {', '.join(SET_KINDS)}")
         out[kind][name.strip()] = value.strip()
     return out
-
-
-def parse_perturb(text: str) -> tuple[int, float, float]:
-    """'N:DX,DY' -> (N, dx, dy)."""
-    n, sep, rest = text.partition(":")
-    try:
-        if not sep:
-            raise ValueError
-        after = int(n)
-        if after < 1:
-            raise ValueError
-    except ValueError:
-        raise BadInput(f"--perturb: {text!r} is not N:DX,DY with N >= 1 (e.g. 15:0,-1.2)") from None
-    dx, dy = parse_point(rest, "--perturb")
-    return after, dx, dy
 
 
 def parse_positive(text: str, what: str) -> float:

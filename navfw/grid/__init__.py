@@ -6,7 +6,7 @@ GridPlanner and GridWorld; the search lives in
 `navfw.grid.world`.
 """
 
-from navfw.grid.occupancy import Bounds, OccupancyGrid, inflate, inflate_square
+from navfw.occupancy import Bounds, OccupancyGrid, inflate, inflate_square
 
 __all__ = ["Bounds", "OccupancyGrid", "inflate", "inflate_square", "GridPlanner",
            "GridPlannerParams", "GridWorld", "InflationParams"]

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from navfw.grid.occupancy import OccupancyGrid
+from navfw.occupancy import OccupancyGrid
 
 #: Overlaps thinner than this (metres) count as touching, so rounding never blocks a pose that
 #: only meets a cell's side.

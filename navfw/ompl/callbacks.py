@@ -9,6 +9,8 @@ from typing import Any, Callable
 
 from navfw import errors
 from navfw.ompl.discovery import modules
+# The count of live callbacks lives in navfw.ompl.liveness (live_callbacks re-exported).
+from navfw.ompl.liveness import LIVE_CALLBACKS, live_callbacks  # noqa: F401
 from navfw.pose import Pose
 from navfw.types import Problem
 
@@ -68,15 +70,6 @@ def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callab
     return is_valid
 
 
-#: Python objects handed to OMPL (motion validators, objectives) that are still alive.
-_LIVE_CALLBACKS = [0]
-
-
-def live_callbacks() -> int:
-    """How many navfw callback objects OMPL still holds (the leak report hides when > 0)."""
-    return _LIVE_CALLBACKS[0]
-
-
 @functools.lru_cache(maxsize=None)
 def motion_validator_class() -> type:
     ob, _, _ = modules()
@@ -86,14 +79,14 @@ def motion_validator_class() -> type:
 
         def __init__(self, si: Any, problem: Problem, counters: Counters) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.motion_free
             self.value = si.getStateSpace().getValueAddressAtIndex
             self.footprint = problem.planar_footprint
             self.counters = counters
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             c = self.counters
@@ -126,7 +119,7 @@ def terrain_objective_class() -> type:
 
         def __init__(self, si: Any, world: Any, compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.terrain = world.terrain_cost
             self.segment = world.terrain_segment_cost
             self.value = si.getStateSpace().getValueAddressAtIndex
@@ -136,7 +129,7 @@ def terrain_objective_class() -> type:
             self.packed = compiled.packed if compiled is not None else None
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
             v = self.value
@@ -363,7 +356,7 @@ def curve_motion_validator_class() -> type:
                      read: Callable[[Any], tuple[float, float, float]], counters: Counters,
                      curve_radius: float = 0.0) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.si_ = si
             self.space = si.getStateSpace()
             self.step = step
@@ -374,7 +367,7 @@ def curve_motion_validator_class() -> type:
             self.work = self.space.allocState()
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             from navfw.ompl.curves import motion_params

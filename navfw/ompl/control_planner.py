@@ -71,7 +71,7 @@ class ControlPlanner(Planner):
     def conformance(cls) -> Any:
         """How `navfw check` runs it: an iteration budget under a time limit that cannot bind
         (so a seed reproduces the plan); the kit's "solves" checks want the goal point itself."""
-        from navfw.testing import CheckOptions
+        from navfw.conformance import CheckOptions
 
         why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
                "tests/test_se2_ompl.py replays control plans open loop into the region instead")

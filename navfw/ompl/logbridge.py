@@ -106,7 +106,7 @@ def _silence_leak_report() -> None:
     reach the user's console; NAVFW_SHOW_LEAKS=1 keeps it."""
     import gc
 
-    from navfw.ompl.callbacks import live_callbacks
+    from navfw.ompl.liveness import live_callbacks
 
     gc.collect()
     if live_callbacks() <= 0 or os.environ.get("NAVFW_SHOW_LEAKS"):

@@ -132,7 +132,7 @@ class OmplPlanner(Planner):
     def conformance(cls) -> Any:
         """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
         a seed reproduces the path; the PRM family stops on time only, so it is not reproducible."""
-        from navfw.testing import CheckOptions
+        from navfw.conformance import CheckOptions
 
         name = cls.ompl_class or "RRTstar"
         if discovery.polls_from_helper_thread(discovery.planner_class(name, cls.label())):

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from navfw.footprint import Polygon as Footprint
-from navfw.grid import Bounds
+from navfw.occupancy import Bounds
 from navfw.pose import Pose, wrap_angle
 from navfw.scene.shapes import Circle, Polygon, Shape
 

@@ -14,7 +14,7 @@ from typing import Any
 
 from navfw.errors import BadInput
 from navfw.files import read_text
-from navfw.grid import Bounds
+from navfw.occupancy import Bounds
 from navfw.scene.shapes import Circle, Shape, box, convex_polygon
 
 SHAPES = ("circle", "box", "polygon")

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from navfw.errors import ParameterError
-from navfw.grid import OccupancyGrid
+from navfw.occupancy import OccupancyGrid
 
 
 @dataclass(frozen=True)

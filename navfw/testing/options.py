@@ -7,21 +7,15 @@ anytime planner that is only reproducible with an iteration budget:
     def conformance(cls):
         return CheckOptions(params={"iterations": 2000})
 
-Parameters given to `check_plugin` (or `navfw check --set`) override these.
+Parameters given to `check_plugin` (or `navfw check --set`) override these. CheckOptions is
+navfw.conformance's (the hook is part of the plugin contract).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-
-@dataclass(frozen=True)
-class CheckOptions:
-    """Parameters for the checked instances, and skipped check names with the reason for each."""
-
-    params: Mapping[str, Any] = field(default_factory=dict)
-    skip: Mapping[str, str] = field(default_factory=dict)
+from navfw.conformance import CheckOptions
 
 
 def options_for(cls: type, params: Mapping[str, Any] | None,

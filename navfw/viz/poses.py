@@ -130,7 +130,7 @@ def pose_of(value: Any) -> Any:
 
 def plan_poses(path: np.ndarray) -> np.ndarray:
     """(N, 3) poses of a plan: its own headings, or for a polyline the direction of travel."""
-    from navfw.bench.kinematics import path_headings
+    from navfw.tracking.errors import path_headings
 
     path = np.asarray(path, dtype=float)
     if len(path) == 0:

@@ -54,7 +54,7 @@ def view_of(data: dict[str, Any], where: str = "result") -> RunView:
         plan = Plan.from_dict(data["plan"])
         field = "replan_plans"
         replans = [Plan.from_dict(p) for p in data.get("replan_plans") or []]
-        from navfw.scenario import recorded_pose
+        from navfw.parsing import recorded_pose
         field = "inputs"
         start, goal = recorded_pose(inputs["start"]), recorded_pose(inputs["goal"])
         field = "trajectory"
