@@ -32,7 +32,11 @@ markdown_extensions:
   - toc:
       permalink: true
   - pymdownx.highlight
-  - pymdownx.superfences
+  - pymdownx.superfences:
+      custom_fences:
+        - name: mermaid
+          class: mermaid
+          format: !!python/name:pymdownx.superfences.fence_code_format
 
 plugins:
   - search
@@ -77,11 +81,18 @@ nav:
       - Plugin guide (navfw new, navfw check): plugin-guide.md
       - Plugin examples: plugin-examples.md
       - The plugin contract: plugin-contract.md
+  - Working on navfw:
+      - Architecture: architecture.md
+      - Contributing: contributing.md
   - API reference:
+      - Running from Python: api/running.md
       - Interfaces: api/interfaces.md
       - Types: api/types.md
+      - Errors and exit codes: api/errors.md
+      - Noise, angles, parsing: api/helpers.md
       - Poses and footprints: api/pose-footprint.md
       - Parameters: api/params.md
       - Grids: api/grid.md
+      - Layers and moved paths: api/house.md
       - Conformance kit (navfw.testing): api/testing.md
   - Glossary: glossary.md

@@ -18,6 +18,8 @@ import os
 import re
 
 MARKER = "<!-- navfw-cli-reference -->"
+LAYERS_MARKER = "<!-- navfw-layers -->"
+MOVED_MARKER = "<!-- navfw-moved -->"
 PARAMS = re.compile(r"^<!-- navfw-params (\w+) ([\w-]+) -->$", re.M)
 
 
@@ -63,7 +65,39 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
     """Replace the markers with the generated reference (pages without them are left alone)."""
     if MARKER in markdown:
         markdown = markdown.replace(MARKER, cli_reference())
+    if LAYERS_MARKER in markdown:
+        markdown = markdown.replace(LAYERS_MARKER, layers_diagram())
+    if MOVED_MARKER in markdown:
+        markdown = markdown.replace(MOVED_MARKER, moved_table())
     return PARAMS.sub(lambda m: params_table(m.group(1), m.group(2)), markdown)
+
+
+def layers_diagram() -> str:
+    """navfw.layers.LAYERS as a mermaid diagram (top layer first) and a table of what each holds."""
+    from navfw.layers import LAYERS
+
+    lines = ["```mermaid", "flowchart TB"]
+    for i, layer in reversed(list(enumerate(LAYERS))):
+        names = ", ".join(m.removeprefix("navfw.") if m != "navfw" else "navfw (package)"
+                          for m in layer.modules)
+        lines.append(f'    L{i}["<b>{layer.name}</b><br/>{names}"]')
+    for i in range(len(LAYERS) - 1, 0, -1):
+        lines.append(f"    L{i} --> L{i - 1}")
+    lines += ["```", "", "| layer | what lives there | modules and packages |", "|---|---|---|"]
+    for layer in reversed(LAYERS):
+        modules = ", ".join(f"`{m}`" for m in layer.modules)
+        lines.append(f"| **{layer.name}** | {_cell(layer.summary)} | {modules} |")
+    return "\n".join(lines)
+
+
+def moved_table() -> str:
+    """navfw.moved.MOVED as a table: each navfw 0.2 module path and where it lives now."""
+    from navfw.moved import MOVED
+
+    lines = ["| navfw 0.2 path | navfw 0.3 home |", "|---|---|"]
+    for old, new in MOVED.items():
+        lines.append(f"| `{old}` | {' and '.join(f'`{n}`' for n in new)} |")
+    return "\n".join(lines)
 
 
 def params_table(kind: str, name: str) -> str:
