@@ -58,25 +58,6 @@ def __getattr__(name: str) -> Any:
     return value
 
 
-def _source_checkout_plugins() -> None:
-    """Run from a source checkout, find navfw.planners etc. in the top-level plugin folders.
-
-    The wheel installs planners/, worlds/, ... as navfw.planners, navfw.worlds, ... (a package-dir
-    mapping in pyproject.toml). When this navfw/ is the checkout's own folder (e.g. `python -m
-    pytest` from the repository root puts it first on sys.path), those folders sit beside it, so
-    the repository root joins this package's search path.
-    """
-    import os
-
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    if (os.path.isfile(os.path.join(root, "pyproject.toml"))
-            and os.path.isfile(os.path.join(root, "planners", "__init__.py"))
-            and root not in __path__):
-        __path__.append(root)
-
-
-_source_checkout_plugins()
-
 from navfw import moved as _moved  # noqa: E402  (old 0.2 import paths, warned once)
 
 _moved.install()

@@ -3,10 +3,29 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def _require_the_installed_plugins() -> None:
+    """Stop at once, saying what to do, when the plugin packages cannot be imported: the tests
+    run from a checkout whose navfw is not installed editable (`pip install .` installs a copy,
+    and the checkout's own navfw/, first on sys.path, has no planners/ beside it)."""
+    import importlib.util
+
+    if importlib.util.find_spec("navfw.planners") is None:
+        import navfw
+
+        pytest.exit(f"navfw is imported from {os.path.dirname(navfw.__file__)}, but its plugin "
+                    "packages (navfw.planners, ...) are not installed from this checkout: "
+                    "install it editable, `pip install -e \".[test]\"`, and run the tests again",
+                    returncode=4)
+
+
+_require_the_installed_plugins()
 
 
 @pytest.fixture
@@ -15,3 +34,26 @@ def hw0():
     import navfw
 
     return navfw.create("world", "hw0")
+
+
+@pytest.fixture(scope="session")
+def navfw_wheel(tmp_path_factory) -> Path:
+    """navfw's own wheel, built offline from this checkout once per session, unpacked: the
+    folder holding its navfw/ (what a `pip install` of the wheel puts in site-packages)."""
+    import subprocess
+    import sys
+    import zipfile
+
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path_factory.mktemp("wheel")
+    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
+                           "-q", "-w", str(out), str(root)], capture_output=True, text=True,
+                          timeout=300)
+    if done.returncode != 0 and "No module named" in done.stderr:
+        pytest.skip(f"cannot build a wheel here: {done.stderr.strip().splitlines()[-1]}")
+    assert done.returncode == 0, done.stderr
+    (wheel,) = out.glob("navfw-*.whl")
+    site = out / "site"
+    zipfile.ZipFile(wheel).extractall(site)
+    (site / "wheel-name").write_text(wheel.name)
+    return site

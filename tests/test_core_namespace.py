@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import zipfile
 from pathlib import Path
 
 import pytest
@@ -44,17 +43,76 @@ def test_a_top_level_planners_distribution_beside_navfw_changes_nothing(tmp_path
     assert "impostor planners imported" in check.stderr   # the impostor is really on the path
 
 
-def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(tmp_path: Path) -> None:
-    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                           "-q", "-w", str(tmp_path), str(ROOT)], capture_output=True, text=True,
-                          timeout=300)
-    if done.returncode != 0 and "No module named" in done.stderr:
-        pytest.skip(f"cannot build a wheel here: {done.stderr.strip().splitlines()[-1]}")
-    assert done.returncode == 0, done.stderr
-    (wheel,) = tmp_path.glob("navfw-*.whl")
-    names = zipfile.ZipFile(wheel).namelist()
-    top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith((".dist-info", ".data"))}
+def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(navfw_wheel: Path) -> None:
+    names = [str(p.relative_to(navfw_wheel)) for p in navfw_wheel.rglob("*") if p.is_file()]
+    top = {n.split("/")[0] for n in names
+           if not n.split("/")[0].endswith((".dist-info", ".data")) and n != "wheel-name"}
     assert top == {"navfw"}
     for folder in PLUGIN_FOLDERS:
         assert f"navfw/{folder}/__init__.py" in names
     assert "navfw/maps/data/mrclam_ds1_landmarks.csv" in names
+
+
+# ------------------------------------------------------------------------------- one tree
+
+def test_a_checkout_and_its_wheel_hold_exactly_the_same_modules(navfw_wheel: Path) -> None:
+    from navfw.layers import module_files
+
+    checkout, wheel = set(module_files(ROOT)), set(module_files(navfw_wheel))
+    assert checkout - wheel == set(), "modules the wheel lacks (add their package to pyproject.toml)"
+    assert wheel - checkout == set()
+
+
+def test_the_checkout_imports_the_same_modules_as_the_wheel() -> None:
+    """The editable install maps navfw and the plugin packages to the checkout's folders, and
+    nothing else: no navfw.__path__ extension makes the repository's other folders importable."""
+    import importlib.util
+
+    import navfw
+    from navfw.layers import module_files
+
+    assert list(navfw.__path__) == [str(ROOT / "navfw")]
+    for name, (path, _package) in module_files(ROOT).items():
+        if name.startswith("navfw.planners.") or name == "navfw.layers":
+            spec = importlib.util.find_spec(name)
+            assert spec is not None and Path(spec.origin) == path, name
+
+
+@pytest.mark.parametrize("where", ["checkout", "wheel"])
+@pytest.mark.parametrize("name", ["navfw.tests", "navfw.benchmarks", "navfw.docs", "navfw.examples"])
+def test_the_repository_s_other_folders_are_not_navfw_modules(name: str, where: str,
+                                                              request, tmp_path: Path) -> None:
+    env = None
+    cwd = ROOT
+    if where == "wheel":
+        env = {"PYTHONPATH": str(request.getfixturevalue("navfw_wheel")), "PATH": "/usr/bin:/bin"}
+        cwd = tmp_path
+    done = subprocess.run([sys.executable, "-c", f"import navfw, {name}"], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0
+    assert f"No module named '{name}'" in done.stderr
+
+
+def test_the_wheel_s_modules_keep_the_layers(navfw_wheel: Path) -> None:
+    from navfw.layers import problems
+
+    assert problems(navfw_wheel) == []
+
+
+def test_tests_from_a_checkout_without_the_editable_install_stop_with_what_to_do(tmp_path: Path) -> None:
+    """A plain `pip install .` leaves the checkout's navfw/ (first on sys.path) without plugin
+    packages: pytest stops at once and says to install editable."""
+    import shutil
+    import sysconfig
+
+    shutil.copytree(ROOT / "navfw", tmp_path / "navfw", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "tests", tmp_path / "tests", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(ROOT / "pyproject.toml", tmp_path)
+    # -S: no site processing, so the editable install's finder (a .pth file) is not loaded;
+    # site-packages on PYTHONPATH still provides numpy and pytest.
+    site = sysconfig.get_paths()["purelib"]
+    done = subprocess.run([sys.executable, "-S", "-m", "pytest", "-q", "tests/test_core_rooms.py"],
+                          cwd=tmp_path, env={"PYTHONPATH": site, "PATH": "/usr/bin:/bin"},
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 4, done.stdout + done.stderr
+    assert 'pip install -e ".[test]"' in done.stdout + done.stderr
