@@ -22,7 +22,7 @@ from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
 from navfw.pose import Pose
 from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Problem, RobotState,
-                         Target, WorldDrawing)
+                         Target, TerrainPieces, WorldDrawing)
 # The default algorithms and the plan sessions live beside the interfaces (re-exported here,
 # where navfw 0.2 had them).
 from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
@@ -157,6 +157,14 @@ class World(Plugin):
         return type(self).terrain_segment_cost is not World.terrain_segment_cost
 
     @property
+    def occupancy_covers_cells(self) -> bool:
+        """Whether `occupancy` blocks every cell that overlaps a blocked part of the world (a
+        free cell is free everywhere inside it), not only cells whose centre collides. The
+        default grid is sampled at cell centres (False); grid worlds resample their own cells
+        conservatively (True), so SE(2) planners use those cells as they are."""
+        return False
+
+    @property
     def has_motion_query(self) -> bool:
         """navfw 0.1 flag, kept for 0.1 planners that read it: every 0.2 world answers motion
         queries (see `has_exact_motion`)."""
@@ -179,6 +187,12 @@ class World(Plugin):
         and FCL worlds do.
         """
         return midpoint_segment_cost(self.terrain_cost, a, b, self.default_resolution / 4)
+
+    def terrain_pieces(self) -> TerrainPieces | None:
+        """The terrain as pieces of constant cost that compiled integrators (the OMPL terrain
+        objective) can integrate exactly, when `terrain_segment_cost` is exactly their
+        integral; None (the default) where the terrain is known only point by point."""
+        return None
 
     def landmarks(self) -> np.ndarray:
         """(N, 2) point landmarks (beacons) estimators may measure; none by default."""
@@ -267,6 +281,29 @@ class Planner(Plugin):
                           None if footprint is None else as_footprint(footprint))
         return self.plan_problem(problem)
 
+    def use_robot(self, robot: "Robot") -> None:
+        """Model the run's robot (kinematic planners: its turning radius, start heading, limits).
+
+        The runner and the bench hand every planner the run's robot before planning; the
+        default ignores it. A planner models its robot when it overrides this (`models_robot`).
+        """
+
+    @property
+    def models_robot(self) -> bool:
+        """Whether this planner plans for the run's robot (it overrides `use_robot`)."""
+        return type(self).use_robot is not Planner.use_robot
+
+    def robot_params(self, robot: "Robot") -> dict[str, Any]:
+        """Parameters this planner takes from the run's robot where the user set none (a
+        kinematic planner's turning radius): the runner rebuilds the planner with them, so the
+        result records what was planned with. Default: none."""
+        return {}
+
+    def short_plan_advice(self) -> str:
+        """What to change in this planner when its plan ends short of the goal (e.g. a control
+        planner stopping in its goal region); the runner's stall message adds it. Default: ""."""
+        return ""
+
     def warm_up(self, world: World) -> None:
         """Load what the first plan would otherwise pay for (compiled kernels, caches).
 
@@ -312,6 +349,20 @@ class Planner(Plugin):
 
 # --------------------------------------------------------------------------------------- Robot
 
+@dataclass(frozen=True)
+class RobotParams:
+    """What every robot declares (subclass it and add the model's own parameters): the time
+    step, the start heading and the footprint (a disc of `radius`, or a `footprint` outline)."""
+
+    dt: float = param(0.1, "simulation time step in seconds", low=1e-4, high=10.0)
+    heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
+    radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
+                          "the body)", low=0.0, high=10.0)
+    footprint: str | None = param(None, "footprint outline instead of the radius disc: disc:R, "
+                                  "box:LxW (centred, L along the heading) or polygon:x,y;x,y;...",
+                                  type=str)
+
+
 class Robot(Plugin):
     """A simulated vehicle: state, one step from a command over dt with its limits and noise."""
 
@@ -351,7 +402,7 @@ class Robot(Plugin):
     def initial_state(self, position: Point, heading: float | None = None) -> RobotState:
         """The state at the start of a run (heading defaults to the robot's declared one)."""
         if heading is None:
-            heading = float(getattr(self.params, "heading", 0.0))
+            heading = self.heading
         return RobotState(float(position[0]), float(position[1]), heading)
 
     @abstractmethod
@@ -362,6 +413,16 @@ class Robot(Plugin):
     def turning_radius(self) -> float:
         """The smallest turning radius in metres (0 for robots that turn on the spot)."""
         return 0.0
+
+    @property
+    def can_reverse(self) -> bool:
+        """Whether the robot may drive backwards (planners then may plan cusps). Default: yes."""
+        return True
+
+    @property
+    def heading(self) -> float:
+        """The heading a run starts with when its start pose gives none (radians)."""
+        return float(getattr(self.params, "heading", 0.0))
 
     def step_batch(self, states: dict[str, np.ndarray], command: Command,
                    normals: np.ndarray) -> dict[str, np.ndarray]:

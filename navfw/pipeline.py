@@ -142,32 +142,29 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
         robot = registry.create("robot", rc.name, **rc.params)
-        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
-            planner.use_robot(robot)
+        planner.use_robot(robot)            # kinematic planners model the run's robot
     if mode != "plan":
         cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
         controller = registry.create("controller", cc.name, **cc.params)
         ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
         estimator = registry.create("estimator", ec.name, **ec.params)
-    planner = _with_robot_turning_radius(planner, robot, config.planner)
+    planner = _with_robot_params(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
     return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
 
 
-def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
-    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
-    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
-    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
+def _with_robot_params(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
+    """The planner, rebuilt with the parameters it takes from the robot (`Planner.robot_params`,
+    e.g. a kinematic planner's turning radius) that the user did not set, so the result records
+    what it planned with."""
+    if robot is None:
         return planner
-    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
+    taken = {k: v for k, v in planner.robot_params(robot).items() if k not in choice.params}
+    if not taken:
         return planner
-    if getattr(planner.params, "turning_radius", 0.0):
-        return planner
-    rebuilt = registry.create("planner", choice.name,
-                              **{**choice.params, "turning_radius": robot.turning_radius})
-    if hasattr(rebuilt, "use_robot"):   # as build() did for the planner it replaces
-        rebuilt.use_robot(robot)
+    rebuilt = registry.create("planner", choice.name, **{**choice.params, **taken})
+    rebuilt.use_robot(robot)                # as build() did for the planner it replaces
     return rebuilt
 
 

@@ -190,10 +190,10 @@ class Simulation:
             return ""
         need = math.ceil(closest * 1000.0) / 1000.0
         planner = self.p.planner
-        tolerance = any(spec.name == "goal_tolerance" for spec in planner.param_specs())
+        advice = planner.short_plan_advice()
         return (f"; the plan itself ends {gap:.4f} m from the goal ({planner.label()} stops "
                 f"within its goal region): --goal-threshold {need:g} or more"
-                + (", or a smaller planner.goal_tolerance" if tolerance else ""))
+                + (f", or {advice}" if advice else ""))
 
     def _last_finite(self, estimates: bool = False) -> RobotState:
         """The last recorded pose (the state before it became non-finite)."""

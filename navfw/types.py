@@ -280,6 +280,18 @@ class WorldDrawing:
 
 
 @dataclass(frozen=True)
+class TerrainPieces:
+    """A world's terrain as pieces of constant cost, what compiled integrators (the OMPL terrain
+    objective) integrate exactly: a grid's cost layer (`kind` "grid", `grid` an OccupancyGrid
+    with `cost`), or scene regions (`kind` "regions", `regions` with `.shape` and `.cost`, the
+    highest cost winning where they overlap, 1 outside them)."""
+
+    kind: str
+    grid: Any = None
+    regions: tuple[Any, ...] = ()
+
+
+@dataclass(frozen=True)
 class Contact:
     """Where a motion first touches an obstacle: fraction t in [0, 1] of the segment, and what."""
 

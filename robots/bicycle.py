@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from navfw.interfaces import Robot
+from navfw.interfaces import Robot, RobotParams
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, Point, RobotState
@@ -24,8 +24,9 @@ _CREEP = 1e-9
 
 
 @dataclass(frozen=True)
-class BicycleParams:
-    dt: float = param(0.1, "simulation time step in seconds", low=1e-4, high=10.0)
+class BicycleParams(RobotParams):
+    """RobotParams (dt, heading, radius, footprint) and the bicycle model's own."""
+
     wheelbase: float = param(0.2, "distance between the axles in metres", low=1e-4, high=20.0)
     steer_max: float = param(0.6, "maximum steering angle in radians", low=1e-3, high=1.5)
     steer_rate_max: float = param(1.5, "maximum steering rate in rad/s", low=1e-6)
@@ -34,12 +35,6 @@ class BicycleParams:
     reverse: bool = param(False, "whether the car may drive backwards (otherwise v >= 0)")
     noise: float = param(0.1, "std of the multiplicative noise on speed and steering angle (0 = off)",
                          low=0.0, high=10.0)
-    heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
-    radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
-                          "the body)", low=0.0, high=10.0)
-    footprint: str | None = param(None, "footprint outline instead of the radius disc: disc:R, "
-                                  "box:LxW (centred, L along the heading) or polygon:x,y;x,y;...",
-                                  type=str)
 
 
 class Bicycle(Robot):
@@ -47,6 +42,11 @@ class Bicycle(Robot):
 
     Params = BicycleParams
     noise_dims = 2
+
+    @property
+    def can_reverse(self) -> bool:
+        """Only with `reverse` set (otherwise v >= 0)."""
+        return bool(self.params.reverse)
 
     @property
     def turning_radius(self) -> float:

@@ -9,12 +9,11 @@ the (noisy) constant wheel speeds drive over dt.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from navfw.interfaces import Robot
+from navfw.interfaces import Robot, RobotParams
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, RobotState
@@ -22,8 +21,9 @@ from navfw.motion.kinematics import arc_step, arc_step_array
 
 
 @dataclass(frozen=True)
-class DiffDriveParams:
-    dt: float = param(0.1, "simulation time step in seconds", low=1e-4, high=10.0)
+class DiffDriveParams(RobotParams):
+    """RobotParams (dt, heading, radius, footprint) and the diffdrive model's own."""
+
     wheel_radius: float = param(0.033, "wheel radius in metres", low=1e-4, high=10.0)
     track: float = param(0.16, "track width (distance between the wheels) in metres",
                          low=1e-4, high=10.0)
@@ -36,12 +36,6 @@ class DiffDriveParams:
                                 type=float, low=0.0)
     w_max: float | None = param(None, "angular speed cap in rad/s (none = only the wheel cap)",
                                 type=float, low=0.0)
-    heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
-    radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
-                          "the body)", low=0.0, high=10.0)
-    footprint: str | None = param(None, "footprint outline instead of the radius disc: disc:R, "
-                                  "box:LxW (centred, L along the heading) or polygon:x,y;x,y;...",
-                                  type=str)
 
 
 class DiffDrive(Robot):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from navfw.interfaces import Robot
+from navfw.interfaces import Robot, RobotParams
 from navfw.noise import Noise
 from navfw.params import param
 from navfw.types import Command, RobotState
@@ -17,8 +17,9 @@ __all__ = ["Unicycle", "UnicycleParams", "limit"]
 
 
 @dataclass(frozen=True)
-class UnicycleParams:
-    dt: float = param(0.1, "simulation time step in seconds", low=1e-4, high=10.0)
+class UnicycleParams(RobotParams):
+    """RobotParams (dt, heading, radius, footprint) and the unicycle model's own."""
+
     noise: float = param(0.1, "std of the multiplicative noise e_v, e_w on v and w (0 = off)",
                          low=0.0, high=10.0)
     a_max: float = param(0.288, "maximum linear acceleration in m/s^2", low=1e-6)
@@ -27,12 +28,6 @@ class UnicycleParams:
                                 type=float, low=0.0)
     w_max: float | None = param(None, "angular speed cap in rad/s (none = uncapped)", type=float,
                                 low=0.0)
-    heading: float = param(-math.pi / 2, "initial heading in radians (the homework: -pi/2)")
-    radius: float = param(0.0, "footprint radius in metres (0: a point, hw0's inflation covers "
-                          "the body)", low=0.0, high=10.0)
-    footprint: str | None = param(None, "footprint outline instead of the radius disc: disc:R, "
-                                  "box:LxW (centred, L along the heading) or polygon:x,y;x,y;...",
-                                  type=str)
 
 
 class Unicycle(Robot):

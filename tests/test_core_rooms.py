@@ -33,7 +33,8 @@ def test_interfaces_module_defines_only_the_abstract_classes_and_their_params():
     functions = [node.name for node in tree.body if isinstance(node, ast.FunctionDef)]
     assert functions == []
     classes = {node.name for node in tree.body if isinstance(node, ast.ClassDef)}
-    assert classes == {"Plugin", "World", "PlannerParams", "Planner", "Robot", "Controller", "Estimator"}
+    assert classes == {"Plugin", "World", "PlannerParams", "Planner", "RobotParams", "Robot",
+                       "Controller", "Estimator"}
 
 
 def test_viz_never_sees_the_argparse_namespace():

@@ -73,7 +73,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     if task["mode"] == "plan":
         planner = registry.create("planner", p["name"], **p["params"])
         plan_robot = task.get("plan_robot")
-        if plan_robot and hasattr(planner, "use_robot"):
+        if plan_robot and planner.models_robot:
             # As `navfw run --mode plan` does (runner.build): a kinematic planner plans for the
             # robot its record is judged against (a control planner without it planned for its
             # default unicycle: max curvature 41.9 against the bicycle's 3.42 in `navfw compare`).

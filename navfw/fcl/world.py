@@ -26,7 +26,7 @@ from navfw.grid import Bounds, OccupancyGrid
 from navfw.interfaces import POINT, World
 from navfw.pose import Pose
 from navfw.params import param
-from navfw.types import Contact, Point, WorldDrawing
+from navfw.types import Contact, Point, TerrainPieces, WorldDrawing
 from navfw.fcl.index import FclIndex
 from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
 from navfw.fcl.raster import GRID_RULES, rasterise, terrain_layer
@@ -210,6 +210,13 @@ class FclWorld(World):
         kind = type(self)
         return (self._terrain_geometry is not None and kind.terrain_cost is FclWorld.terrain_cost
                 and kind.terrain_costs is FclWorld.terrain_costs)
+
+    def terrain_pieces(self) -> TerrainPieces | None:
+        """The scene's terrain regions, when their clipped integral is this world's own."""
+        if (not self.has_exact_terrain
+                or type(self).terrain_segment_cost is not FclWorld.terrain_segment_cost):
+            return None
+        return TerrainPieces("regions", regions=tuple(self.scene.terrain))
 
     @property
     def has_exact_terrain(self) -> bool:

@@ -25,7 +25,7 @@ from navfw.defaults import interpolate_pose, sampled_motion_contact
 from navfw.interfaces import POINT, World
 from navfw.params import param
 from navfw.pose import Pose, wrap_angle
-from navfw.types import Contact, Point, WorldDrawing
+from navfw.types import Contact, Point, TerrainPieces, WorldDrawing
 
 _EPS = 1e-12
 
@@ -85,6 +85,11 @@ class GridWorld(World):
     @property
     def default_resolution(self) -> float:
         return self.layers.planning.resolution
+
+    @property
+    def occupancy_covers_cells(self) -> bool:
+        """True: another resolution resamples the native cells conservatively (see occupancy)."""
+        return True
 
     def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
         """The planning grid grown by the footprint's bounding disc, at `resolution`.
@@ -146,6 +151,14 @@ class GridWorld(World):
         """Whether points cost as the planning grid's cost layer says (no rule of a subclass's)."""
         kind = type(self)
         return kind.terrain_cost is GridWorld.terrain_cost and kind.terrain_costs is GridWorld.terrain_costs
+
+    def terrain_pieces(self) -> TerrainPieces | None:
+        """The planning grid's cost layer, when the cell walk is this world's exact integral."""
+        if (not self.has_exact_terrain
+                or type(self).terrain_segment_cost is not GridWorld.terrain_segment_cost):
+            return None
+        grid = self.layers.planning
+        return None if grid.cost is None else TerrainPieces("grid", grid=grid)
 
     @property
     def has_exact_terrain(self) -> bool:

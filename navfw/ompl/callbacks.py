@@ -277,21 +277,16 @@ class CompiledTerrain:
 
     @classmethod
     def _build(cls, world: Any) -> "CompiledTerrain | None":
-        import sys
-
         from navfw.grid import terrain_kernel as tk
-        from navfw.grid.world import GridWorld
         from navfw.terrain_integral import region_geometry
 
-        fcl_world = sys.modules.get("navfw.fcl.world")
-        own_integral = world.has_exact_terrain    # False where the world falls back to midpoints
-        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) and own_integral \
-                and type(world).terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
-            geometry = region_geometry(world.scene.terrain)
+        pieces = world.terrain_pieces()        # None where the world integrates point by point
+        if pieces is not None and pieces.kind == "regions":
+            geometry = region_geometry(pieces.regions)
             if geometry is None:
                 return None          # a shape kind the kernel does not know
             rows, geom = [], []
-            for region, (shape_kind, shape) in zip(world.scene.terrain, geometry):
+            for region, (shape_kind, shape) in zip(pieces.regions, geometry):
                 if shape_kind == "circle":
                     rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
                     geom.append((*shape, 0.0))
@@ -303,11 +298,8 @@ class CompiledTerrain:
             if mask is None:
                 return None
             return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
-        if isinstance(world, GridWorld) and own_integral \
-                and type(world).terrain_segment_cost is GridWorld.terrain_segment_cost:
-            grid = world.layers.planning
-            if grid.cost is None:
-                return None
+        if pieces is not None and pieces.kind == "grid":
+            grid = pieces.grid
             return cls(tk.MODE_GRID, grid.cost, grid.xmin, grid.ymin, grid.resolution, [], [])
         return None
 

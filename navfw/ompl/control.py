@@ -75,7 +75,7 @@ def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: boo
     if v is None:
         v = 0.5
     w = w_max if w_max is not None else getattr(p, "w_max", None)
-    turning = float(getattr(robot, "turning_radius", 0.0) or 0.0)
+    turning = float(robot.turning_radius)
     if w is None:
         w = v / turning if turning > 0.0 else 1.5
     if hasattr(robot, "wheel_targets") and (v_max is None or w_max is None):
@@ -83,7 +83,7 @@ def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: boo
         rim = p.wheel_speed_max * p.wheel_radius
         v = min(v, rim) if v_max is None else v
         w = min(w, 2.0 * rim / p.track) if w_max is None else w
-    allowed_reverse = reverse and bool(getattr(p, "reverse", True))
+    allowed_reverse = reverse and robot.can_reverse
     return ControlLimits(-v if allowed_reverse else 0.0, float(v), float(w), min_steps, max_steps)
 
 

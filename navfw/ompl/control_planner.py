@@ -85,6 +85,10 @@ class ControlPlanner(Planner):
         """The run's robot: the model propagated unless planner.robot names another."""
         self.run_robot = robot
 
+    def short_plan_advice(self) -> str:
+        """A control plan ends in its goal region: a smaller one brings it closer."""
+        return "a smaller planner.goal_tolerance"
+
     def query_terms(self, problem: Problem) -> tuple[Any, float, float, Any]:
         """(robot model, start heading, goal tolerance, command limits) of a query: the start's
         heading else the robot's, the parameter's tolerance else max(0.1 m, the world's cell)."""
@@ -92,7 +96,7 @@ class ControlPlanner(Planner):
         robot = self.model()
         heading = problem.start.theta
         if heading is None:
-            heading = float(getattr(robot.params, "heading", 0.0))
+            heading = robot.heading
         tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
             max(0.1, problem.world.default_resolution)
         limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)

@@ -109,6 +109,12 @@ class OmplPlanner(Planner):
         self.robot = robot
         self._run_start: tuple[float, float] | None = None
 
+    def robot_params(self, robot: Any) -> dict[str, Any]:
+        """The robot's turning radius when `turning_radius` is unset (the dubins spaces')."""
+        if self.params.turning_radius or robot.turning_radius <= 0.0:
+            return {}
+        return {"turning_radius": robot.turning_radius}
+
     def space_choice(self) -> spaces.SpaceChoice:
         """The state space to search, with its turning radius resolved (BadInput when none)."""
         kind = self.params.space
@@ -126,7 +132,7 @@ class OmplPlanner(Planner):
             self._run_start = first = (float(start[0]), float(start[1]))
         if (float(start[0]), float(start[1])) != first:
             return None
-        return float(getattr(self.robot.params, "heading", 0.0))
+        return self.robot.heading
 
     @classmethod
     def conformance(cls) -> Any:

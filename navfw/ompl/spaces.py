@@ -64,7 +64,7 @@ def resolve_turning_radius(kind: str, given: float | None, robot: Any, owner: st
         if not given > 0.0:
             raise errors.BadInput(f"{owner}.turning_radius: must be > 0 m, got {given}")
         return float(given)
-    robot_radius = float(getattr(robot, "turning_radius", 0.0) or 0.0) if robot is not None else 0.0
+    robot_radius = float(robot.turning_radius) if robot is not None else 0.0
     if robot_radius > 0.0:
         return robot_radius
     who = f"the robot {getattr(robot, 'name', '') or type(robot).__name__!r} turns on the spot" \

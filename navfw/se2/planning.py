@@ -128,13 +128,13 @@ def problem_footprint(problem: Problem):
 
 def footprint_cells(world: Any, resolution: float, disc: Disc):
     """The cells a disc robot's reference point must avoid at `resolution`, as the world itself
-    decides. On a GridWorld: its own grid for the disc, resampled conservatively (a cell is
-    blocked when it overlaps a blocked world cell), with cells reaching past the bounds blocked
-    too. Elsewhere: the world's occupancy (rasterised at cell centres)."""
+    decides. Where the world's occupancy covers cells (`World.occupancy_covers_cells`, grid
+    worlds): its own grid for the disc, resampled conservatively (a cell is blocked when it
+    overlaps a blocked world cell), with cells reaching past the bounds blocked too. Elsewhere:
+    the world's occupancy (rasterised at cell centres)."""
     from navfw.grid import OccupancyGrid
-    from navfw.grid.world import GridWorld
     grid = world_occupancy(world, resolution, disc.radius)
-    if not isinstance(world, GridWorld):
+    if not world.occupancy_covers_cells:
         return grid
     b = world.bounds
     xs = grid.xmin + np.arange(1, grid.nx + 1) * grid.resolution
@@ -149,14 +149,14 @@ def disc_grid(world: Any, resolution: float, radius: float, margin: float):
     """A grid at `resolution` whose free cells keep a disc of `radius` at any point within
     `margin` of the cell's centre free under the world's own queries.
 
-    On a GridWorld the world's cells for the disc are resampled and then grown by the margin at
+    On a world whose occupancy covers cells (grid worlds) the world's cells for the disc are
+    resampled and then grown by the margin at
     the planner's resolution: growing the world's coarse cells by a sub-cell margin would be a
     no-op (a world cell is marked only when its centre is that close), which let the chord
     between two sub-steps cut an obstacle's corner. Elsewhere the world's occupancy for the
     disc grown by the margin (free at a cell centre = free within the margin of it).
     """
-    from navfw.grid.world import GridWorld
-    if isinstance(world, GridWorld):
+    if world.occupancy_covers_cells:
         return footprint_cells(world, resolution, Disc(radius)).inflated(margin)
     return world_occupancy(world, resolution, radius + margin)
 
@@ -180,6 +180,12 @@ class SE2GridPlanner(Planner):
         turning radius serves when the `turning_radius` parameter is 0."""
         self.robot = robot
 
+    def robot_params(self, robot: Any) -> dict[str, Any]:
+        """The robot's turning radius when `turning_radius` is left at 0 (= the robot's)."""
+        if self.params.turning_radius or robot.turning_radius <= 0.0:
+            return {}
+        return {"turning_radius": robot.turning_radius}
+
     # -- inputs -------------------------------------------------------------------------------
     def turning_radius(self, problem: Problem) -> float:
         """The parameter, else the run's robot's (one line, BadInput, when that robot turns on
@@ -187,7 +193,7 @@ class SE2GridPlanner(Planner):
         if self.params.turning_radius > 0:
             return float(self.params.turning_radius)
         if self.robot is not None:
-            robot_radius = float(getattr(self.robot, "turning_radius", 0.0) or 0.0)
+            robot_radius = float(self.robot.turning_radius)
             if robot_radius > 0:
                 return robot_radius
             name = getattr(self.robot, "name", "") or type(self.robot).__name__
@@ -209,8 +215,8 @@ class SE2GridPlanner(Planner):
         bicycle's default `reverse=false`: a Reeds-Shepp plan's cusps would leave it stuck)."""
         if self.params.space != "auto":
             return self.params.space
-        robot_params = getattr(self.robot, "params", None)
-        return "dubins" if getattr(robot_params, "reverse", True) is False else "reeds-shepp"
+        reverses = self.robot is None or self.robot.can_reverse
+        return "reeds-shepp" if reverses else "dubins"
 
     def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
@@ -328,7 +334,7 @@ class SE2GridPlanner(Planner):
         model = self.collision_model(problem, res, fine)
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
-        robot_heading = getattr(getattr(self.robot, "params", None), "heading", None)
+        robot_heading = self.robot.heading if self.robot is not None else None
         if start_theta is None and robot_heading is not None:
             start_theta = float(robot_heading)    # where the run's robot starts (runner, control planners)
         elif start_theta is None:   # plan only: leave facing the goal (or as near as is free)
