@@ -12,7 +12,7 @@ from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
 
-from navfw import errors
+from navfw import contract, errors
 from navfw.footprint import Footprint
 from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.pose import Pose, wrap_angle
@@ -105,7 +105,7 @@ def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | No
                 hit = None
         else:
             footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
-            hit = problem.world.collision(pose, footprint)
+            hit = contract.collision(problem.world, problem.world.collision(pose, footprint))
         if hit is not None:
             why = ""
             if sweep:
@@ -133,6 +133,10 @@ def free_heading_at(problem: Problem, point: Any, prefer: float = 0.0) -> float 
 
 def bad_endpoint(which: str, value: Any) -> str | None:
     """Why `value` is not a usable start/goal pose, or None."""
+    if type(value) is Pose or (type(value) is tuple and len(value) == 2
+                               and type(value[0]) is float and type(value[1]) is float):
+        if math.isfinite(value[0]) and math.isfinite(value[1]):
+            return None                       # a Pose is finite by construction; a float pair here
     try:
         items = tuple(value)
     except TypeError:

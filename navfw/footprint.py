@@ -2,15 +2,17 @@
 
 Worlds receive the footprint with every collision and motion query; a polygon is placed at a
 pose by rotating it by the pose's heading (a free heading counts as 0 for the shape).
-The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x) or
-`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area).
+The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x),
+`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area) or
+`svg:FILE.svg[@SCALE]` (one convex shape drawn in an SVG, see `svg_footprint`).
 """
 
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import dataclass
-from typing import Sequence, Union
+from typing import Any, Sequence, Union
 
 import numpy as np
 
@@ -156,10 +158,14 @@ def parse_footprint(text: str) -> Footprint:
             if any(len(p) != 2 for p in pts):
                 raise ValueError("each vertex is x,y")
             return Polygon(tuple(pts))  # type: ignore[arg-type]
+        if sep and kind == "svg":
+            path, at, scale = spec.strip().rpartition("@") if "@" in spec else (spec.strip(), "", "1")
+            return _text_form("svg")(path, float(scale))
     except ValueError as exc:
-        raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW or "
-                              "polygon:x1,y1;x2,y2;x3,y3") from None
-    raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW or polygon:x1,y1;x2,y2;...")
+        raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW, "
+                              "polygon:x1,y1;x2,y2;x3,y3 or svg:FILE.svg[@SCALE]") from None
+    raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW, polygon:x1,y1;x2,y2;... "
+                          "or svg:FILE.svg[@SCALE]")
 
 
 def _signed_area(pts: Sequence[tuple[float, float]]) -> float:
@@ -186,3 +192,20 @@ def _collinear(pts: Sequence[tuple[float, float]]) -> bool:
 
 def _fmt(pts: Sequence[tuple[float, float]]) -> str:
     return ";".join(f"{x:g},{y:g}" for x, y in pts)
+
+
+#: Footprint text forms whose reader is an engine above this module, loaded by name when used
+#: (as the registry loads plugins), so that footprint values import nothing above them.
+TEXT_FORMS = {"svg": "navfw.scene.svgfootprint:svg_footprint"}
+
+
+def _text_form(kind: str) -> Any:
+    """The reader of a TEXT_FORMS form, imported on first use."""
+    module, _, attr = TEXT_FORMS[kind].partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "svg_footprint":          # its navfw 0.2 home
+        return _text_form("svg")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -15,14 +15,14 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import compat, errors
+from navfw import compat, contract, errors
 from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
 from navfw.pose import Pose
-from navfw.types import (Case, Command, Contact, Plan, PlanStatus, Point, Problem, RobotState,
-                         Target, TerrainPieces, WorldDrawing)
+from navfw.types import (Case, Command, Contact, FinishedRun, Plan, PlanStatus, Point, Problem,
+                         RobotState, Target, TerrainPieces, WorldDrawing)
 # The default algorithms and the plan sessions live beside the interfaces (re-exported here,
 # where navfw 0.2 had them).
 from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
@@ -229,8 +229,20 @@ class World(Plugin):
         key = (round(res, 12), shape)
         cache = self.__dict__.setdefault("_occupancy_cache", {})
         if key not in cache:
+            from navfw.limits import check_resolution
+
+            check_resolution(self, res)                  # before the grid is allocated
             cache[key] = rasterise_collision(self, res, shape)
         return cache[key]
+
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Distance (m) from `footprint` placed at `pose` to the nearest true obstacle: 0 when
+        it touches or overlaps one, inf when there is none (the bounds are no obstacle).
+        Default: measured exactly against the blocked cells (squares) of `occupancy()` at the
+        default resolution, so within about a cell of the true geometry; worlds with exact
+        obstacles override it (grid worlds measure their raw cells, FCL worlds their shapes)."""
+        from navfw.clearance import grid_clearance
+        return grid_clearance(self.occupancy(), Pose.of(pose), footprint)
 
     def trajectory_collision(self, points: np.ndarray,
                              footprint: Footprint = POINT) -> tuple[int, str] | None:
@@ -321,7 +333,7 @@ class Planner(Plugin):
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
         try:
-            plan = self.solve(problem)
+            plan = contract.plan(self, self.solve(problem))
         except errors.PlannerTimedOut as exc:
             plan = Plan(PlanStatus.TIMEOUT, message=str(exc))
         except errors.PlannerStuck as exc:
@@ -494,10 +506,53 @@ class Estimator(Plugin):
         return None
 
 
+# -------------------------------------------------------------------------------------- Metric
+
+class Metric(Plugin):
+    """A number computed once per finished run from what it recorded (navfw.pathmetrics).
+
+    `compute` gets a FinishedRun and returns a finite float, or None where the metric does not
+    apply (e.g. no path, no drive). Its value appears under the metric's name in result.json,
+    every bench record, the bench report and the OMPL log.
+    """
+
+    kind: ClassVar[str] = "metric"
+    #: The value's unit as reports print it ("m", "1/m", "s", "" for a count or ratio).
+    unit: ClassVar[str] = ""
+    #: Whether the value is a count (the OMPL log declares it INTEGER, not REAL).
+    integer: ClassVar[bool] = False
+    #: What the metric reads: "path" (computed for solved runs only), "drive" (driven runs
+    #: only) or "run" (every run, e.g. planning statistics).
+    needs: ClassVar[str] = "path"
+
+    @abstractmethod
+    def compute(self, run: FinishedRun) -> float | None:
+        """The metric's value for `run`, or None where it does not apply."""
+
+
+# ------------------------------------------------------------------------------------ Smoother
+
+class Smoother(Plugin):
+    """Post-processes a solved plan's path (navfw.smoothing re-checks what it returns).
+
+    `smooth` may call the world's queries through `problem.world` with `problem.footprint`;
+    navfw itself re-checks the answer against the world for the robot's footprint and, on
+    paths with headings planned for a turning radius, against that radius, and keeps the
+    input (saying why) when the answer fails either check.
+    """
+
+    kind: ClassVar[str] = "smoother"
+
+    @abstractmethod
+    def smooth(self, path: np.ndarray, problem: Problem, rng: np.random.Generator) -> np.ndarray:
+        """A path from the same start to the same goal (rows like `path`'s), e.g. shorter or
+        with gentler turns; `rng` is seeded from the run's seed."""
+
+
 compat.adapt_world_class(World)   # the defaults accept 0.1-style arguments too
 
 KINDS: dict[str, type[Plugin]] = {
     "world": World, "planner": Planner, "robot": Robot, "controller": Controller,
-    "estimator": Estimator,
+    "estimator": Estimator, "metric": Metric, "smoother": Smoother,
 }
 

@@ -31,20 +31,21 @@ class Layer:
 LAYERS: tuple[Layer, ...] = (
     Layer("base", "values and helpers with no navfw dependencies beyond this layer",
           ("navfw", "navfw.layers", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
-           "navfw.angles", "navfw.geometry", "navfw.pose", "navfw.noise", "navfw.params",
-           "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing")),
+           "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise",
+           "navfw.params", "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
+           "navfw.deadline", "navfw.limits")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
           ("navfw.types",)),
     Layer("interfaces", "the abstract plugin classes, their default algorithms, plan sessions, "
           "the registry",
           ("navfw.compat", "navfw.defaults", "navfw.sessions", "navfw.interfaces", "navfw.registry",
-           "navfw.conformance")),
+           "navfw.conformance", "navfw.contract")),
     Layer("engines", "the algorithms plugins are built from: grid and SE(2) search, the OMPL "
           "bridge, FCL worlds, scene geometry, map files, robot kinematics, path tracking and "
           "tracking errors",
           ("navfw.grid", "navfw.gridworld", "navfw.se2", "navfw.scene", "navfw.maps",
            "navfw.motion", "navfw.tracking", "navfw.fcl", "navfw.ompl", "navfw.control",
-           "navfw.terrain_integral")),
+           "navfw.terrain_integral", "navfw.pathmetrics", "navfw.smoothing")),
     Layer("plugins", "the registered plugin classes and their parameters (entry points)",
           tuple(group(kind) for kind in KINDS)),
     Layer("pictures", "plots and animations, drawn from a run's recorded (result.json) form, so "

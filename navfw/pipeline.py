@@ -11,8 +11,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from navfw import errors, registry
-from navfw.interfaces import Controller, Estimator, Planner, Robot, World
-from navfw.kinds import DEFAULT_PLUGINS, KINDS
+from navfw.interfaces import Controller, Estimator, Planner, Robot, Smoother, World
+from navfw.kinds import DEFAULT_PLUGINS, RUN_KINDS
 from navfw.pose import Pose
 from navfw.types import Point, Problem
 
@@ -21,10 +21,34 @@ MODES = ("plan", "follow", "interleave")
 
 @dataclass(frozen=True)
 class PluginChoice:
-    """A plugin picked by name, with the parameters the user set (defaults fill the rest)."""
+    """A plugin picked by name, with the parameters the user set (defaults fill the rest).
+
+    `name` may also be a plugin class (registered under its name if no name refers to it yet,
+    see navfw.register) or a configured instance (its parameters under the given ones); the
+    choice then holds the name, so `result.json` records a name as for any plugin. The kind is
+    the base class's (a class is resolved when the choice is made)."""
 
     name: str
     params: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.name, str):
+            return
+        plugin = self.name
+        kind = getattr(plugin, "kind", None)
+        if kind not in registry.GROUPS:
+            raise errors.BadInput(f"a plugin choice takes a plugin name, class or instance, not "
+                                  f"{plugin!r}")
+        object.__setattr__(self, "name", registry.name_of(kind, plugin))
+        if not isinstance(plugin, type):
+            object.__setattr__(self, "params", {**plugin.get_params(), **self.params})
+
+    @classmethod
+    def of(cls, choice: Any) -> "PluginChoice | None":
+        """A choice from a PluginChoice, a name, a plugin class or instance (None stays None)."""
+        if choice is None or isinstance(choice, PluginChoice):
+            return choice
+        return cls(choice)
 
 
 @dataclass(frozen=True)
@@ -57,6 +81,16 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
+    smoother: PluginChoice | None = None
+
+    def __post_init__(self) -> None:
+        # A plugin may be given as a name, a class or an instance where a PluginChoice goes.
+        for kind in (*RUN_KINDS, "smoother"):
+            given = getattr(self, kind, None)
+            choice = PluginChoice.of(given)
+            if choice is not given:
+                object.__setattr__(self, kind, choice)
 
 
 @dataclass
@@ -72,11 +106,12 @@ class Pipeline:
     start: Point
     goal: Point
     mode: str
+    smoother: Smoother | None = None
 
     def inputs(self) -> dict[str, Any]:
         """Every input after defaults, enough to repeat the run."""
         c = self.config
-        chosen = {kind: getattr(self, kind) for kind in KINDS}
+        chosen = {kind: getattr(self, kind) for kind in RUN_KINDS}
         d: dict[str, Any] = {kind: (None if obj is None else {"name": obj.name, "params": obj.get_params()})
                              for kind, obj in chosen.items()}
         waypoint_threshold, goal_threshold = thresholds(self)
@@ -86,7 +121,18 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if self.smoother is not None:
+            d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
         return d
+
+    @property
+    def turning_radius(self) -> float:
+        """The turning radius the plan is held to: the planner's `turning_radius` parameter when
+        set, else the robot's (0: no bound)."""
+        planned = float(getattr(self.planner.params, "turning_radius", 0.0) or 0.0)
+        if planned > 0.0:
+            return planned
+        return float(self.robot.turning_radius) if self.robot is not None else 0.0
 
 
 def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
@@ -151,7 +197,20 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     planner = _with_robot_params(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
-    return Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
+    if config.smoother is not None:
+        pipeline.smoother = build_smoother(config.smoother, pipeline.turning_radius)
+    return pipeline
+
+
+def build_smoother(choice: PluginChoice, turning_radius: float) -> Smoother:
+    """The smoother of `choice`, with the run's turning radius where it declares a
+    `turning_radius` parameter left at 0 (= "the robot's"), as planners get it."""
+    params = dict(choice.params)
+    declared = {s.name for s in registry.load("smoother", choice.name).param_specs()}
+    if turning_radius > 0.0 and "turning_radius" in declared and not float(params.get("turning_radius", 0) or 0):
+        params["turning_radius"] = turning_radius
+    return registry.create("smoother", choice.name, **params)
 
 
 def _with_robot_params(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:

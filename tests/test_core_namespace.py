@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -43,7 +44,8 @@ def test_a_top_level_planners_distribution_beside_navfw_changes_nothing(tmp_path
     assert "impostor planners imported" in check.stderr   # the impostor is really on the path
 
 
-def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(navfw_wheel: Path) -> None:
+def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(navfw_wheel: Path,
+                                                                tmp_path: Path) -> None:
     names = [str(p.relative_to(navfw_wheel)) for p in navfw_wheel.rglob("*") if p.is_file()]
     top = {n.split("/")[0] for n in names
            if not n.split("/")[0].endswith((".dist-info", ".data")) and n != "wheel-name"}
@@ -51,6 +53,31 @@ def test_the_wheel_puts_only_navfw_at_the_top_of_site_packages(navfw_wheel: Path
     for folder in PLUGIN_FOLDERS:
         assert f"navfw/{folder}/__init__.py" in names
     assert "navfw/maps/data/mrclam_ds1_landmarks.csv" in names
+    assert {"navfw/scenes/parking.toml", "navfw/scenes/uturn.toml"} <= set(names)
+    wheel = navfw_wheel.parent / (navfw_wheel / "wheel-name").read_text()
+    _compare_kinematic_finds_its_scenes_in(wheel, tmp_path)
+
+
+def _compare_kinematic_finds_its_scenes_in(wheel: Path, tmp_path: Path) -> None:
+    """Installed from the wheel (not editable, no checkout on the path), `navfw compare
+    --kinematic`'s default problem set finds the example scenes it ships."""
+    import sysconfig
+
+    site = tmp_path / "site"
+    done = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target",
+                           str(site), str(wheel)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    code = ("import navfw; from navfw.bench.kinematic_problems import scene_worlds\n"
+            "print(navfw.__file__)\n"
+            "for w in scene_worlds(): print(w['params']['file'])\n")
+    # -S: no .pth files, so the editable install's finder cannot bring the checkout back.
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), sysconfig.get_paths()["purelib"]])}
+    ran = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True,
+                         cwd=tmp_path, env=env, timeout=120)
+    assert ran.returncode == 0, ran.stderr
+    lines = ran.stdout.split()
+    assert all(line.startswith(str(site)) for line in lines), lines
+    assert [Path(line).name for line in lines[1:]] == ["parking.toml", "uturn.toml"]
 
 
 # ------------------------------------------------------------------------------- one tree

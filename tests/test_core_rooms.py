@@ -34,7 +34,7 @@ def test_interfaces_module_defines_only_the_abstract_classes_and_their_params():
     assert functions == []
     classes = {node.name for node in tree.body if isinstance(node, ast.ClassDef)}
     assert classes == {"Plugin", "World", "PlannerParams", "Planner", "RobotParams", "Robot",
-                       "Controller", "Estimator"}
+                       "Controller", "Estimator", "Metric", "Smoother"}
 
 
 def test_viz_never_sees_the_argparse_namespace():

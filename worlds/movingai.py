@@ -31,7 +31,7 @@ class MovingAIWorld(GridWorld):
     def build_layers(self) -> GridLayers:
         if not self.params.file:
             raise BadInput("world 'movingai' needs a map: --set world.file=PATH.map")
-        from navfw.grid.limits import check_movingai_header
+        from navfw.limits import check_movingai_header
         check_movingai_header(self.params.file, self.params.max_cells)
         blocked = read_map(self.params.file)
         grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)

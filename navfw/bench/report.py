@@ -75,6 +75,10 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             kinematic = kinematics.summarize_group(runs)
             if kinematic is not None:
                 groups[-1]["kinematics"] = kinematic
+            groups[-1]["metrics"] = metric_medians(runs)
+            smoothing = smoothing_summary(runs)
+            if smoothing is not None:
+                groups[-1]["smoothing"] = smoothing
     queries = []
     for (w, q), runs in by_query.items():
         costs = [r["path_cost"] for r in runs if r["solved"] and r["path_cost"] is not None]
@@ -98,6 +102,73 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                         "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
+
+
+def metric_names(records: list[dict[str, Any]]) -> list[str]:
+    """The installed metrics that the records carry (the report's metric columns)."""
+    from navfw.pathmetrics.compute import metric_names as installed
+
+    return [name for name in installed() if any(name in r for r in records)]
+
+
+def metric_medians(runs: list[dict[str, Any]]) -> dict[str, float | None]:
+    """Each metric's median over the runs that have a value for it (solved runs for path
+    metrics, driven runs for drive metrics)."""
+    out: dict[str, float | None] = {}
+    for name in metric_names(runs):
+        values = [float(r[name]) for r in runs if r.get(name) is not None]
+        out[name] = float(np.median(values)) if values else None
+    return out
+
+
+def smoothing_summary(runs: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """For a planner + smoother entry: how many solved paths the smoother replaced, and the
+    median raw and smoothed length; None for an entry without a smoother."""
+    smoothed = [r for r in runs if r.get("smoother")]
+    if not smoothed:
+        return None
+    solved = [r for r in smoothed if r["solved"]]
+    applied = [r for r in solved if r.get("smoothed")]
+    raw = [r["raw"]["length"] if r.get("raw") else r.get("length") for r in solved]
+    return {"smoother": smoothed[0]["smoother"], "solved": len(solved), "applied": len(applied),
+            "kept": len(solved) - len(applied),
+            "raw_length_median": _median(raw), "length_median": _median([r.get("length") for r in solved])}
+
+
+def _median(values: list[Any]) -> float | None:
+    values = [float(v) for v in values if v is not None]
+    return float(np.median(values)) if values else None
+
+
+def format_metrics(summary: dict[str, Any]) -> list[str]:
+    """The metrics table: one row per (world, planner), one column per metric (medians)."""
+    names: list[str] = []
+    for g in summary["groups"]:
+        for name, value in g.get("metrics", {}).items():
+            if name not in names and value is not None:
+                names.append(name)
+    if not names:
+        return []
+    gw = max([5] + [len(g["world"]) for g in summary["groups"]])
+    gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
+    widths = [max(8, len(n)) for n in names]
+    head = f"{'world':<{gw}} {'planner':<{gp}} " + " ".join(f"{n:>{w}}" for n, w in zip(names, widths))
+    out = ["", "metrics: medians (path metrics over solved runs, drive metrics over driven runs; "
+           "docs/metrics.md defines each)", head, "-" * len(head)]
+    for g in summary["groups"]:
+        values = g.get("metrics", {})
+        out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} "
+                   + " ".join(f"{_fmt(values.get(n), digits=4):>{w}}" for n, w in zip(names, widths)))
+    smoothed = [g for g in summary["groups"] if g.get("smoothing")]
+    if smoothed:
+        out += ["", "smoothing: solved paths the smoother replaced (the rest failed its re-check and "
+                "kept the planner's path), median length before -> after"]
+        for g in smoothed:
+            sm = g["smoothing"]
+            out.append(f"  {g['world']}/{g['planner']}: {sm['smoother']} replaced {sm['applied']} of "
+                       f"{sm['solved']}, length {_fmt(sm['raw_length_median'])} -> "
+                       f"{_fmt(sm['length_median'])} m")
+    return out
 
 
 def was_killed(record: dict[str, Any]) -> bool:
@@ -159,6 +230,7 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
                "metrics, result transfer)")
     out += kinematics.format_groups(summary["groups"])
+    out += format_metrics(summary)
     planners = summary["planners"]
     shown = summary["queries"][:max_queries]
     qw = max([5] + [len(q["query"]) for q in shown])
@@ -202,6 +274,7 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
                    "path length (m)", title="Path length per solved run (all queries of the world pooled)")
         plot_success(records, report / "success_vs_budget.png", run_timeout)
         plot_paths(records, report / "paths", max_path_plots)
+        plot_anytime(records, report / "anytime")
     return summary
 
 
@@ -296,6 +369,55 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
     fig.tight_layout()
     save_figure(fig, path, "report plot", dpi=110)
     plt.close(fig)
+
+
+def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
+    """For each world and query with anytime planners, their best cost against time
+    (DIR/report/anytime/WORLD__QUERY.png): per planner the median over its seeds (a step
+    function carried forward) with the interquartile band, on a log time axis, and the
+    median time to the first solution marked. Nothing when no run recorded a curve."""
+    from navfw.bench.anytime import bands
+
+    found = bands(records)
+    if not found:
+        return []
+    plt = _pyplot()
+    folder.mkdir(parents=True, exist_ok=True)
+    colours = _colours(_ordered(records, "planner"))
+    written = []
+    for (w, q), planner_bands in found.items():
+        fig, ax = plt.subplots(figsize=(7.5, 4.5))
+        for band in planner_bands:
+            colour = colours[band.planner]
+            finite = lambda a: np.where(np.isfinite(a), a, np.nan)   # noqa: E731 - no solution yet
+            first = band.median_first_solution
+            label = f"{band.planner} ({len(band.first_solutions)}/{band.runs} runs solved"
+            label += f", first solution {first:.3g} s)" if first is not None else ")"
+            ax.step(band.times, finite(band.median), where="post", color=colour, label=label,
+                    linewidth=1.6)
+            if band.runs > 1:
+                ax.fill_between(band.times, finite(band.q1), finite(band.q3), step="post",
+                                color=colour, alpha=0.18, linewidth=0)
+            if first is not None:
+                at = float(band.median[min(len(band.times) - 1,
+                                           int(np.searchsorted(band.times, first)))])
+                ax.axvline(first, color=colour, linestyle=":", linewidth=1.0)
+                if np.isfinite(at):
+                    ax.plot([first], [at], "o", color=colour, markersize=5)
+        ax.set_xscale("log")
+        ax.set_xlabel("time since the plan started (s, log scale)")
+        ax.set_ylabel("best cost so far (planner's objective)")
+        ax.set_title(f"{w}: {q}\nmedian over seeds (line), interquartile range (band), "
+                     "median first solution (dotted)", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        fig.tight_layout()
+        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{w}__{q}")
+        path = folder / f"{safe}.png"
+        save_figure(fig, path, "report plot", dpi=100, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+    return written
 
 
 def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int = 12) -> None:

@@ -6,10 +6,12 @@ import math
 from pathlib import Path
 
 from navfw.errors import BadInput
-from navfw.kinds import KINDS as SET_KINDS
-# Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
+from navfw.kinds import RUN_KINDS
 # The point, pose and perturbation syntaxes are navfw.parsing's (scenario files share them).
 from navfw.parsing import parse_perturb, parse_point, parse_pose  # noqa: F401
+
+#: The kinds `--set KIND.KEY=VALUE` configures (one plugin of each per run).
+SET_KINDS: tuple[str, ...] = RUN_KINDS + ("smoother",)
 
 
 def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.errors import PlannerStuck, PlannerTimedOut
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.planner import GridPlanner, endpoint_cells
 from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
 from navfw.sessions import PlanSession
@@ -22,9 +22,9 @@ def online_walk(grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, in
                 options: SearchOptions) -> SearchResult:
     """Online A*'s whole walk from start to goal in the compiled core (the steps, cost,
     expansions and closed cells of `online_walk_reference`)."""
-    kernel = anysearch.load("online_kernel")
+    kernel = anysearch.load("online_kernel", grid.nx * grid.ny)
     if kernel is None:
-        return online_walk_reference(grid, start, goal, options)
+        return core_choice.timed_reference(lambda: online_walk_reference(grid, start, goal, options))
     nx, ny = grid.nx, grid.ny
     blocked = np.ascontiguousarray(grid.blocked, dtype=np.bool_).reshape(-1)
     cost = _EMPTY if grid.cost is None else np.ascontiguousarray(grid.cost, dtype=np.float64).reshape(-1)

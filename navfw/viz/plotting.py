@@ -58,6 +58,9 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
                                label="terrain cost")  # the legend is on the right
     grown_label = "obstacles grown by the robot's (bounding) radius"
     for shape in drawing.shapes:
+        if shape["shape"] == "outline":          # a non-convex obstacle (holes included)
+            grown_label = draw_outline(ax, shape, footprint, grown_label)
+            continue
         if shape["shape"] == "circle":
             patch = Circle(shape["center"], shape["radius"])
         else:
@@ -78,6 +81,53 @@ def draw_world(ax: Any, drawing: WorldDrawing, *, footprint: float = 0.0) -> Non
     if len(drawing.landmarks):
         ax.plot(drawing.landmarks[:, 0], drawing.landmarks[:, 1], "o", color="black", markersize=4,
                 label="landmarks (truth)", zorder=6)
+
+
+def draw_outline(ax: Any, shape: dict[str, Any], footprint: float, grown_label: str | None) -> str | None:
+    """A polygon with holes ({"rings": [outer, hole, ...]}), and its dashed outline grown by the
+    clearance plus the footprint (a level line of the distance to it); the legend label left."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
+
+    rings = [np.asarray(r, dtype=float) for r in shape["rings"]]
+    vertices = np.concatenate([np.vstack((r, r[:1])) for r in rings])
+    codes = np.concatenate([[Path.MOVETO] + [Path.LINETO] * (len(r) - 1) + [Path.CLOSEPOLY]
+                            for r in rings])
+    ax.add_patch(PathPatch(Path(vertices, codes), facecolor=OBSTACLE_COLOUR, edgecolor="black",
+                           linewidth=0.6, zorder=1))
+    grow = footprint + float(shape.get("clearance", 0.0))
+    if grow <= 0:
+        return grown_label
+    lo, hi = rings[0].min(axis=0) - 1.5 * grow, rings[0].max(axis=0) + 1.5 * grow
+    step = max(float((hi - lo).max()) / 400.0, grow / 8.0)
+    xs, ys = np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)
+    gx, gy = np.meshgrid(xs, ys)
+    distance = _ring_distance(np.column_stack((gx.ravel(), gy.ravel())), rings).reshape(gx.shape)
+    ax.contour(gx, gy, distance, levels=[grow], colors=[OBSTACLE_COLOUR], linewidths=0.6,
+               linestyles="--", zorder=1)
+    if grown_label:                      # contour sets carry no legend label: a stand-in line
+        ax.plot([], [], "--", color=OBSTACLE_COLOUR, linewidth=0.6, label=grown_label)
+    return None
+
+
+def _ring_distance(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
+    """Distance from each point to the region bounded by the rings (0 inside, even-odd)."""
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    best = np.full(len(points), np.inf)
+    inside = np.zeros(len(points), dtype=bool)
+    for k in range(0, len(a), 64):
+        sa, sb = a[k:k + 64], b[k:k + 64]
+        ab = sb - sa
+        ap = points[:, None, :] - sa[None]
+        t = np.clip(np.sum(ap * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=1), 1e-300), 0, 1)
+        best = np.minimum(best, np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1)).min(axis=1))
+        y = points[:, 1:2]
+        cross = (sa[None, :, 1] > y) != (sb[None, :, 1] > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = sa[None, :, 0] + (y - sa[None, :, 1]) * ab[None, :, 0] / ab[None, :, 1]
+        inside ^= (np.count_nonzero(cross & (x > points[:, :1]), axis=1) % 2).astype(bool)
+    return np.where(inside, 0.0, best)
 
 
 def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.ndarray:
@@ -137,6 +187,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
+    if not span < 1e12:                    # a diverged drive spans ~1e308 m: no arrows to see
+        return
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
               scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
               label="heading along the drive")
@@ -204,6 +256,12 @@ def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any =
         xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
         steps = np.concatenate((np.diff(xs), np.diff(ys)))
         step = float(steps.min()) if len(steps) else 1.0
+        # Off-lattice points (an SE(2) search's continuous poses) have no cell: bin them at the
+        # drawn map's resolution, and never finer than RASTER_PIXELS per side of their extent
+        # (their tiniest gap could be 1e-7 m: a 1e16-pixel raster).
+        span = max(float(np.ptp(points[:, 0])), float(np.ptp(points[:, 1])))
+        cell = float(grid.resolution) if grid is not None else 0.0
+        step = max(step, span / RASTER_PIXELS, cell, 1e-12)
         ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
         iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
         mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
@@ -281,8 +339,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
-             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None,
+             raw_path: np.ndarray | None = None, smoother: str = "") -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
+
+    A `raw_path` (the planner's path a smoother replaced) is drawn thin and dashed beneath.
 
     With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
     along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
@@ -290,7 +351,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing), dpi=PLOT_DPI)
     draw_world(ax, world_drawing, footprint=footprint)
-    draw_plan(ax, plan, grid=world_drawing.grid)
+    draw_plan(ax, plan, grid=world_drawing.grid,
+              **({"label": f"planned path, smoothed ({smoother})"} if raw_path is not None else {}))
+    if raw_path is not None and len(raw_path):
+        ax.plot(raw_path[:, 0], raw_path[:, 1], "--", color="0.35", linewidth=1.0, zorder=4,
+                label="planner's path before smoothing")
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
@@ -386,7 +451,8 @@ def plot_view(view: Any, out: str | Path) -> Path:
     plot_run(view.world, plan, view.start, view.goal, trajectory=traj, replans=view.replans,
              title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
              estimates=view.estimates, snapshots=view.snapshots,
-             robot_footprint=view.robot_footprint, collision=view.collision)
+             robot_footprint=view.robot_footprint, collision=view.collision,
+             raw_path=view.raw_path, smoother=view.smoother)
     return Path(out)
 
 
