@@ -15,6 +15,7 @@ from navfw.noise import streams
 from navfw.pipeline import Pipeline, thresholds
 from navfw.pose import Pose
 from navfw.results import RunResult
+from navfw.tracking.errors import heading_error
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
 
 _INF = math.inf
@@ -199,10 +200,10 @@ class Simulation:
             return ""
         need = math.ceil(closest * 1000.0) / 1000.0
         planner = self.p.planner
-        tolerance = any(spec.name == "goal_tolerance" for spec in planner.param_specs())
+        advice = planner.short_plan_advice()
         return (f"; the plan itself ends {gap:.4f} m from the goal ({planner.label()} stops "
                 f"within its goal region): --goal-threshold {need:g} or more"
-                + (", or a smaller planner.goal_tolerance" if tolerance else ""))
+                + (f", or {advice}" if advice else ""))
 
     def _last_finite(self, estimates: bool = False) -> RobotState:
         """The last recorded pose (the state before it became non-finite)."""
@@ -294,7 +295,6 @@ class Simulation:
         r.final_heading = float(self.state.theta)
         goal_theta = getattr(self.p.goal, "theta", None)
         if goal_theta is not None:
-            from navfw.bench.kinematics import heading_error
             r.heading_error = heading_error(self.state.theta, goal_theta)
 
 
