@@ -83,6 +83,11 @@ class RunResult:
     world_drawing: WorldDrawing | None = field(default=None, repr=False)
     #: The footprint planned and checked for, in its text form (e.g. "disc:0.2").
     footprint: str | None = None
+    #: Whether the (initial) plan's path is free for the true footprint by the world's own
+    #: trajectory check (navfw.validity); None without a path. Where it first collides:
+    #: {"waypoint": index into plan.path, "obstacle": what it hit}.
+    plan_valid: bool | None = None
+    plan_collision: dict[str, Any] | None = None
 
     @property
     def ok(self) -> bool:
@@ -132,6 +137,8 @@ class RunResult:
             "distance_driven": self.distance_driven,
             "wall_time_s": self.wall_time_s,
             "footprint": self.footprint,
+            "plan_valid": self.plan_valid,
+            "plan_collision": self.plan_collision,
             "world_drawing": None if self.world_drawing is None else self.world_drawing.as_dict(),
         }
         return d
@@ -159,6 +166,10 @@ class RunResult:
             + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
             f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
+        if self.plan_valid is False:     # said only when it matters: the plan is not drivable
+            where = self.plan_collision or {}
+            lines.append(f"plan check    INVALID: the footprint along the plan hits "
+                         f"{where.get('obstacle')} at waypoint {where.get('waypoint')}")
         if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
             lines.append(f"robot         {inp['robot']['name']} (not driven in plan mode"
                          + (f"; footprint {_footprint_text(self.footprint)})" if self.footprint else ")"))

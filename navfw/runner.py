@@ -20,11 +20,11 @@ from navfw import errors, registry
 from navfw.footprint import Polygon
 from navfw.interfaces import Controller, Estimator, Planner, PlanSession, Robot, World
 from navfw.kinds import DEFAULT_PLUGINS, KINDS
-from navfw.pose import Pose
 from navfw.noise import streams
 from navfw.pose import Pose
 from navfw.results import RunResult, run_status
 from navfw.types import Command, Plan, Point, Problem, RobotState, Target
+from navfw.validity import NO_PATH, PathCheck, check_path
 
 MODES = ("plan", "follow", "interleave")
 _INF = math.inf
@@ -70,6 +70,9 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: The disc planned for in a plan-only run without a robot (a robot plans for its own
+    #: footprint: give it `radius` or `footprint` parameters instead).
+    radius: float = 0.0
 
 
 @dataclass
@@ -99,6 +102,8 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if c.radius:        # a plan-only run's disc (absent otherwise: older results lack it)
+            d["radius"] = c.radius
         return d
 
 
@@ -111,6 +116,13 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
         raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
     if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
         raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
+    if not (isinstance(config.radius, (int, float)) and math.isfinite(config.radius)
+            and config.radius >= 0):
+        raise errors.BadInput(f"radius must be a non-negative number, got {config.radius!r}")
+    if config.radius and (config.robot is not None or config.mode not in (None, "plan")
+                          or config.controller is not None):
+        raise errors.BadInput("radius is the disc of a plan-only run without a robot; a robot "
+                              "plans for its own footprint: set robot.radius or robot.footprint")
     world_cls = registry.load("world", config.world.name)
     world_params = dict(config.world.params)
     start, goal = config.start, config.goal
@@ -190,24 +202,47 @@ def run(config: RunConfig) -> RunResult:
 
 
 def problem_of(p: Pipeline) -> Problem:
-    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
+    """The planning query of a pipeline: its start, goal and seed, and the footprint it plans
+    and is judged for (the robot's; without a robot the config's disc). `navfw run`, bench,
+    compare, suites and the Python API all build their Problem here."""
     footprint = p.robot.footprint if p.robot is not None else None
-    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
+    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), float(p.config.radius),
+                   p.config.seed, footprint)
 
 
-def run_pipeline(p: Pipeline) -> RunResult:
-    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run.
-
-    The planner's `warm_up(world)` runs first, outside the timed plan (compiled kernels load
-    there, so the plan's time is the search's).
-    """
-    wall = time.perf_counter()
+def plan_pipeline(p: Pipeline) -> tuple[Problem, Plan]:
+    """The planning half of a run: the problem for the run's footprint, the planner's
+    `warm_up(world)` outside the timed plan (compiled kernels load there, so the plan's time is
+    the search's), then the plan."""
     problem = _call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     _call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     plan = _call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    return problem, plan
+
+
+def plan_check(p: Pipeline, problem: Problem, plan: Plan) -> PathCheck:
+    """Whether the plan's path is valid for the run's true footprint (navfw.validity), by the
+    world's own trajectory check; PathCheck(None) when the plan has no path."""
+    if not plan.solved or plan.path is None or len(plan.path) == 0:
+        return NO_PATH
+    return _call_plugin(p.world, lambda: check_path(p.world, plan.path, problem.footprint))
+
+
+def record_check(result: RunResult, check: PathCheck) -> None:
+    """Put a plan's PathCheck into the result (plan_valid, plan_collision)."""
+    result.plan_valid = check.valid
+    result.plan_collision = (None if check.valid is not False else
+                             {"waypoint": check.first_waypoint, "obstacle": check.obstacle})
+
+
+def run_pipeline(p: Pipeline) -> RunResult:
+    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run."""
+    wall = time.perf_counter()
+    problem, plan = plan_pipeline(p)
     result = RunResult(inputs=p.inputs(), plan=plan,
                        world_drawing=_call_plugin(p.world, p.world.drawing),
                        footprint=problem.footprint.describe())
+    record_check(result, plan_check(p, problem, plan))
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message

@@ -177,6 +177,7 @@ def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
             max_time=float(inputs.get("max_time", 20000.0)),
             stall_time=float(inputs.get("stall_time", 120.0)),
             snapshot_every=float(inputs.get("snapshot_every", 5.0)),
+            radius=float(inputs.get("radius", 0.0)),
         )
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise BadInput(f"{where}: its `inputs` are incomplete or malformed ({type(exc).__name__}: {exc})") from None

@@ -108,6 +108,9 @@ def parse(data: dict[str, Any], source: str = "<config>", base_dir: str | Path =
     radius = data.get("radius")
     if radius is not None:
         radius = v.number(radius, "radius", low=0.0)
+        if robot is not None or mode != "plan":
+            v.fail("radius", "is the disc of plan-only runs without a robot; a robot plans and is "
+                   "judged for its own footprint: give robot.params.radius or robot.params.footprint")
     worlds_raw = v.typed(data.get("worlds"), "worlds", list, "a list of [[worlds]] tables")
     planners_raw = v.typed(data.get("planners"), "planners", list, "a list of [[planners]] tables")
     if not worlds_raw:
@@ -300,7 +303,7 @@ EXAMPLE = '''\
 name = "grid-vs-sampling"
 seeds = 5                 # runs per (world, query, planner): seeds 0..4 (or a list: [0, 7, 42])
 mode = "plan"             # plan | follow | interleave (follow/interleave drive a robot)
-# radius = 0.0            # robot footprint for planning (default: the robot's, else 0)
+# radius = 0.0            # disc planned for without a robot (a robot plans for its footprint)
 # robot = "unicycle"      # with a controller, each run also drives the robot:
 # controller = { name = "p", params = {} }
 

@@ -62,49 +62,43 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
 def run_task(task: dict[str, Any]) -> RunRecord:
     """Run one task in this process and return its record (no isolation: call it in a child)."""
     from navfw.bench import metrics
-    from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
-    from navfw.types import Problem
+    from navfw.runner import PluginChoice, RunConfig, build, plan_check, plan_pipeline, run_pipeline
+    from navfw.validity import PathCheck
 
     world = cached_world(task["world"]["name"], task["world"]["params"])
     p = task["planner"]
     q = task["query"]
     start, goal = Pose.of(q["start"]), Pose.of(q["goal"])   # [x, y] or [x, y, theta]
-    pipeline = None
-    if task["mode"] == "plan":
-        planner = registry.create("planner", p["name"], **p["params"])
-        plan_robot = task.get("plan_robot")
-        if plan_robot and hasattr(planner, "use_robot"):
-            # As `navfw run --mode plan` does (runner.build): a kinematic planner plans for the
-            # robot its record is judged against (a control planner without it planned for its
-            # default unicycle: max curvature 41.9 against the bicycle's 3.42 in `navfw compare`).
-            planner.use_robot(registry.create("robot", plan_robot["name"], **plan_robot["params"]))
-    else:
-        # The same build() as `navfw run` (validation, robot-aware planners), on this process's
-        # cached world; the query is the task's explicit start and goal.
-        r, c = task["robot"], task["controller"]
-        config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
-                           planner=PluginChoice(p["name"], p["params"]),
-                           robot=PluginChoice(r["name"], r["params"]),
-                           controller=PluginChoice(c["name"], c["params"]),
-                           estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
-                           start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]))
-        pipeline = build(config, world=world)
-        planner = pipeline.planner
-    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
+    # The same build() as `navfw run` (validation, robot-aware planners, the robot's footprint),
+    # on this process's cached world; the query is the task's explicit start and goal.
+    robot = task.get("robot") or task.get("plan_robot")
+    controller = task.get("controller")
+    config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
+                       planner=PluginChoice(p["name"], p["params"]),
+                       robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
+                       controller=None if task["mode"] == "plan" else PluginChoice(controller["name"],
+                                                                                   controller["params"]),
+                       estimator=None if task["mode"] == "plan" else PluginChoice(DEFAULT_PLUGINS["estimator"]),
+                       start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]),
+                       radius=0.0 if robot is not None else float(task.get("radius") or 0.0))
+    pipeline = build(config, world=world)
+    pipeline.planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     started = time.perf_counter()
     drive: dict[str, Any] | None = None
-    if pipeline is None:
-        problem = Problem(world, start, goal, float(task.get("radius") or 0.0), int(task["seed"]))
-        plan = planner.plan_problem(problem)
+    if task["mode"] == "plan":
+        problem, plan = plan_pipeline(pipeline)
         status = plan.status.value
         message = plan.message
         plans = [plan]
+        check = plan_check(pipeline, problem, plan)
     else:
         result = run_pipeline(pipeline)
         plan = result.plan
         status = plan.status.value if not plan.solved else result.status
         message = result.message or plan.message
         plans = [plan] + list(result.replan_plans)
+        check = PathCheck(result.plan_valid, (result.plan_collision or {}).get("waypoint"),
+                          (result.plan_collision or {}).get("obstacle"))
         track = metrics.tracking_error(result.trajectory, [pl.path for pl in plans if pl.solved])
         drive = {
             "run_status": result.status,
@@ -136,8 +130,11 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         graph_states=int(stats.graph_states), iterations=int(stats.iterations),
         collision_checks=int(stats.collision_checks), motion_checks=int(stats.motion_checks),
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
-        stopped_by=stopped_by(plan), drive=drive)
-    kinematic_robot = task.get("robot") or task.get("plan_robot")
+        stopped_by=stopped_by(plan), drive=drive,
+        valid=check.valid,
+        invalid_at=None if check.valid is not False else {"waypoint": check.first_waypoint,
+                                                          "obstacle": check.obstacle})
+    kinematic_robot = robot
     if kinematic_robot or start.theta is not None or goal.theta is not None:
         record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))
     return record

@@ -37,6 +37,11 @@ class RunRecord:
     collision_checks: int = 0
     motion_checks: int = 0
     path: list[list[float]] = field(default_factory=list)
+    #: Whether the returned path is free for the run's true footprint by the world's own
+    #: trajectory check (navfw.validity; no planning inflation): None when there is no path.
+    valid: bool | None = None
+    #: Where an invalid path first collides: {"waypoint": index into path, "obstacle": name}.
+    invalid_at: dict[str, Any] | None = None
     #: Which budget ended the run, when one did: the planner's own ("time_limit", "iterations",
     #: as OMPL planners report it), or the supervisor's ("run_timeout", "memory_mb").
     stopped_by: str | None = None
@@ -76,7 +81,7 @@ class RunRecord:
         """The runs.jsonl form: flat, without the None-valued optional fields."""
         d = asdict(self)
         drive = d.pop("drive")
-        for key in ("stopped_by", "culprit"):
+        for key in ("stopped_by", "culprit", "invalid_at"):
             if d[key] is None:
                 del d[key]
         if self.turning_radius is None:         # not a kinematic run

@@ -61,9 +61,15 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                 if stopped(r):
                     stops[stopped(r)] += 1
             overhead = quartiles(overhead_s(r) for r in runs)
+            invalid = [r for r in solved if r.get("valid") is False]
             groups.append({
                 "world": w, "planner": p, "runs": len(runs), "solved": len(solved),
                 "success_rate": len(solved) / len(runs),
+                # solved runs whose path the world's own check passes for the true footprint
+                # (records without the check, from before it existed, count as unchecked)
+                "valid": sum(1 for r in solved if r.get("valid") is True),
+                "invalid": len(invalid),
+                "valid_rate": sum(1 for r in solved if r.get("valid") is True) / len(runs),
                 "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
                 "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
                 "statuses": dict(statuses),
@@ -141,13 +147,14 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     out = [f"{summary['runs']} runs"]
     gw = max([5] + [len(g["world"]) for g in summary["groups"]])
     gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
-    head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8}  {'time ms: median':>15} {'IQR':>9}  " \
+    head = f"{'world':<{gw}} {'planner':<{gp}} {'runs':>5} {'success':>8} {'valid':>7}  {'time ms: median':>15} {'IQR':>9}  " \
            f"{'overhead ms':>11}  {'length m: median':>16} {'IQR':>8}  stopped by"
     out += ["", head, "-" * len(head)]
     for g in summary["groups"]:
         stops = ", ".join(f"{k} {v}" for k, v in sorted((g.get("stopped_by") or {}).items())) or "-"
         out.append(f"{g['world']:<{gw}} {g['planner']:<{gp}} {g['runs']:>5} "
-                   f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
+                   f"{100 * g['success_rate']:>7.1f}% {100 * g.get('valid_rate', 0.0):>6.1f}%  "
+                   f"{_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g.get('overhead_median'), 1000, 1):>11}  "
                    f"{_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}  {stops}")
     crashed, killed = failures(summary)
@@ -156,7 +163,13 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
                for g in summary["groups"] if g.get("crashed") or g.get("killed")]
         out += ["", f"FAILED RUNS: {crashed} crashed, {killed} killed at the run timeout "
                 f"(messages in runs.jsonl) - " + "; ".join(who)]
-    out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
+    invalid = [f"{g['world']}/{g['planner']}: {g['invalid']} of {g['solved']}"
+               for g in summary["groups"] if g.get("invalid")]
+    if invalid:
+        out += ["", f"INVALID PATHS (solved, but the footprint along the path collides; counted in "
+                f"success, not in valid): {'; '.join(invalid)}"]
+    out.append("(valid = solved and the path is free for the true footprint by the world's own check; "
+               "overhead = wall time of a run minus the planner's own time: fork, world queries, "
                "metrics, result transfer)")
     out += kinematics.format_groups(summary["groups"])
     planners = summary["planners"]

@@ -193,7 +193,10 @@ def crash_record(exc: BaseException) -> RunRecord:
     """The record of a run that raised: the plugin to blame (kind and name), the exception and
     where it was raised."""
     from navfw.blame import crash_message
+    from navfw.errors import PluginCrashed
 
+    if isinstance(exc, PluginCrashed) and exc.__cause__ is not None:
+        exc = exc.__cause__     # the runner's wrapper: blame (and locate) what it wraps
     text, culprit = crash_message(exc)
     tb = traceback.extract_tb(exc.__traceback__)
     where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""

@@ -57,6 +57,9 @@ def expand(exp: Experiment) -> Plan:
     else:
         robot = exp.robot
     radius = exp.radius if exp.radius is not None else 0.0
+    # Random pairs must be free for what is planned: the robot's footprint at any heading.
+    pair_radius = radius if robot is None else float(
+        registry.create("robot", robot["name"], **robot["params"]).footprint.bounding_radius)
     per_world: dict[str, list[queries_mod.Query]] = {}
     world_entries = []
     for w in exp.worlds:
@@ -65,7 +68,7 @@ def expand(exp: Experiment) -> Plan:
         _ = base_world.bounds                 # build it now: a bad parameter or file fails here
         found: list[queries_mod.Query] = []
         for spec in w.queries:
-            found += queries_mod.expand(spec, cls, base_world, radius)
+            found += queries_mod.expand(spec, cls, base_world, pair_radius)
         seen: set[str] = set()
         for q in found:
             if q.name in seen:
