@@ -330,8 +330,8 @@ def test_a_start_or_goal_next_to_the_map_edge_is_planned_from_and_to(name, space
     fine = len(planner.primitives(r_min, res, space == "reeds-shepp").key_of_fine)
     model = planner.collision_model(problem, res, fine)
     from navfw.se2 import kernel
-    assert not kernel.pose_free(*edge, edge.theta, model.blocked, model.xmin, model.ymin,
-                                model.resolution, model.offsets, model.mask_start,
+    assert not kernel.pose_free(*edge, edge.theta, model.blocked, model.rowsum, model.clear, model.far,
+                                model.xmin, model.ymin, model.resolution, model.runs, model.mask_start,
                                 model.mask_of_fine, model.fine), "the premise: the grid refuses it"
     side = Pose(4.95, -1.0, math.pi / 2)            # 0.05 m from the edge too, clear of landmarks
     for start, goal in ((edge, inner), (side, Pose(2.45, -1.0, math.pi)),

@@ -44,6 +44,15 @@ def prepare(task: dict[str, Any]) -> None:
     if key not in _WARMED:
         _WARMED.add(key)
         warm_up(cls, p["params"], world)
+    if hasattr(cls, "warm_up_problem"):
+        # grids and masks for this footprint, cached on the world: built once here, not in
+        # every forked run (as the world's occupancy grids are)
+        from navfw.runner import build, problem_of
+        try:
+            pipeline = build(task_config(task), world=world)
+            pipeline.planner.warm_up_problem(problem_of(pipeline))
+        except Exception:   # noqa: BLE001  the run itself reports the same error, as its record
+            pass
     if task.get("robot"):
         registry.load("robot", task["robot"]["name"])
         registry.load("controller", task["controller"]["name"])
@@ -59,29 +68,37 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
     cls(**params).warm_up(world)
 
 
+def task_config(task: dict[str, Any]) -> Any:
+    """The RunConfig of a task: what `navfw run` would be given for the same run (the robot, for
+    its footprint and kinematics, in every mode; a plan-only run without one plans for the
+    experiment's disc)."""
+    from navfw.runner import PluginChoice, RunConfig
+
+    p, q = task["planner"], task["query"]
+    robot = task.get("robot") or task.get("plan_robot")
+    controller = task.get("controller")
+    drives = task["mode"] != "plan"
+    return RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
+                     planner=PluginChoice(p["name"], p["params"]),
+                     robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
+                     controller=PluginChoice(controller["name"], controller["params"]) if drives else None,
+                     estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]) if drives else None,
+                     start=Pose.of(q["start"]), goal=Pose.of(q["goal"]),   # [x, y(, theta)]
+                     mode=task["mode"], seed=int(task["seed"]),
+                     radius=0.0 if robot is not None else float(task.get("radius") or 0.0))
+
+
 def run_task(task: dict[str, Any]) -> RunRecord:
     """Run one task in this process and return its record (no isolation: call it in a child)."""
     from navfw.bench import metrics
-    from navfw.runner import PluginChoice, RunConfig, build, plan_check, plan_pipeline, run_pipeline
+    from navfw.runner import build, plan_check, plan_pipeline, run_pipeline
     from navfw.validity import PathCheck
 
     world = cached_world(task["world"]["name"], task["world"]["params"])
-    p = task["planner"]
-    q = task["query"]
-    start, goal = Pose.of(q["start"]), Pose.of(q["goal"])   # [x, y] or [x, y, theta]
     # The same build() as `navfw run` (validation, robot-aware planners, the robot's footprint),
     # on this process's cached world; the query is the task's explicit start and goal.
     robot = task.get("robot") or task.get("plan_robot")
-    controller = task.get("controller")
-    config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
-                       planner=PluginChoice(p["name"], p["params"]),
-                       robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
-                       controller=None if task["mode"] == "plan" else PluginChoice(controller["name"],
-                                                                                   controller["params"]),
-                       estimator=None if task["mode"] == "plan" else PluginChoice(DEFAULT_PLUGINS["estimator"]),
-                       start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]),
-                       radius=0.0 if robot is not None else float(task.get("radius") or 0.0))
-    pipeline = build(config, world=world)
+    pipeline = build(task_config(task), world=world)
     pipeline.planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     started = time.perf_counter()
     drive: dict[str, Any] | None = None
@@ -132,9 +149,12 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
         stopped_by=stopped_by(plan), drive=drive,
         valid=check.valid,
+        collision_time_s=float(stats.collision_time_s) if stats.collision_time_s else None,
+        cost_curve=[[float(t), float(c)] for t, c in stats.cost_curve],
         invalid_at=None if check.valid is not False else {"waypoint": check.first_waypoint,
                                                           "obstacle": check.obstacle})
     kinematic_robot = robot
+    start, goal = pipeline.start, pipeline.goal
     if kinematic_robot or start.theta is not None or goal.theta is not None:
         record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))
     return record

@@ -13,6 +13,7 @@ upper bound on how far any footprint point moves when the heading turns that muc
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -52,13 +53,15 @@ def polygon_square_distances(poly: np.ndarray, centers: np.ndarray, half: float)
     return np.where(separated, np.minimum(d1, d2), 0.0)
 
 
+@lru_cache(maxsize=16)
 def polygon_masks(polygon: Polygon, resolution: float, bins: int, slack: float,
                   heading_slack: float) -> tuple[np.ndarray, np.ndarray]:
     """Cell offsets (M, 2) int64 (dx, dy) per heading bin and the bins' start indices (bins + 1).
 
     Bin b covers headings b * 2pi / bins +- pi / bins; the robot's reference point may be anywhere
     in its cell and up to `slack` metres outside it; headings may be `heading_slack` beyond the
-    bin's half width.
+    bin's half width. Cached per process (the masks depend on nothing else, no world): the
+    arrays returned are read-only.
     """
     rho = polygon.bounding_radius
     turn = math.pi / bins + heading_slack
@@ -76,4 +79,24 @@ def polygon_masks(polygon: Polygon, resolution: float, bins: int, slack: float,
         near = polygon_square_distances(poly, centers, half) <= allowance
         chunks.append(offsets[near])
         starts.append(starts[-1] + int(near.sum()))
-    return np.concatenate(chunks), np.asarray(starts, dtype=np.int64)
+    offsets, starts = np.concatenate(chunks), np.asarray(starts, dtype=np.int64)
+    offsets.flags.writeable = starts.flags.writeable = False
+    return offsets, starts
+
+
+def row_runs(offsets: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The masks as row runs: per bin, (dy, dx0, dx1) for every maximal run of consecutive
+    offsets dx0..dx1 in row dy (any mask shape, convex or not), and the bins' start indices."""
+    runs, run_starts = [], [0]
+    for b in range(len(starts) - 1):
+        cells = np.asarray(offsets[starts[b]:starts[b + 1]])
+        if len(cells):
+            order = np.lexsort((cells[:, 0], cells[:, 1]))
+            dx, dy = cells[order, 0], cells[order, 1]
+            breaks = np.flatnonzero((np.diff(dy) != 0) | (np.diff(dx) != 1)) + 1
+            first = np.concatenate(([0], breaks))
+            last = np.concatenate((breaks - 1, [len(dx) - 1]))
+            runs.append(np.column_stack((dy[first], dx[first], dx[last])))
+        run_starts.append(run_starts[-1] + (len(first) if len(cells) else 0))
+    out = np.concatenate(runs).astype(np.int64) if runs else np.zeros((0, 3), dtype=np.int64)
+    return np.ascontiguousarray(out), np.asarray(run_starts, dtype=np.int64)

@@ -8,9 +8,11 @@ table (a dense table of 1,500^2 x 72 keys would take gigabytes); g, the continuo
 parent and the primitive are kept per node; the open list is a lazy binary heap.
 
 Collision: a pose is free when none of the cells in its heading bin's mask, placed at the
-pose's cell, is blocked (masks from navfw.se2.cells, or one offset (0, 0) on a grid already
-grown for a disc). Primitives and the analytic shot are checked at sub-steps of at most
-`step` metres; the masks carry the slack for poses between sub-steps.
+pose's cell, is blocked (masks from navfw.se2.cells as row runs, tested by row prefix sums, or
+the one cell (0, 0) on a grid already grown for a disc); a pose whose cell is farther from
+every blocked cell than the mask reaches is free at once. Primitives and the analytic shot are
+checked at sub-steps of at most `step` metres; the masks carry the slack for poses between
+sub-steps.
 
 Heuristic: max(holonomic-with-obstacles distance from a 2-D Dijkstra from the goal on a
 coarser grid, Dubins / Reeds-Shepp obstacle-free distance) as in Dolgov et al. and nav2's Smac;
@@ -78,6 +80,59 @@ def dijkstra_from(blocked, gx, gy, res):
     return dist
 
 
+# ------------------------------------------------------------------------------ clearance
+
+@numba.njit(**_JIT)
+def row_prefix_sums(blocked):
+    """rowsum[y, x]: how many cells of row y left of column x are blocked ((ny, nx + 1) int32)."""
+    ny, nx = blocked.shape
+    out = np.zeros((ny, nx + 1), dtype=np.int32)
+    for y in range(ny):
+        for x in range(nx):
+            out[y, x + 1] = out[y, x] + (1 if blocked[y, x] else 0)
+    return out
+
+
+@numba.njit(**_JIT)
+def chebyshev_clearance(blocked):
+    """clear[iy, ix]: the Chebyshev distance in cells from each cell to the nearest blocked
+    cell or to the outside of the grid (0 on a blocked cell); two exact chessboard passes."""
+    ny, nx = blocked.shape
+    d = np.empty((ny, nx), dtype=np.int32)
+    for y in range(ny):
+        for x in range(nx):
+            d[y, x] = 0 if blocked[y, x] else min(min(x + 1, y + 1), min(nx - x, ny - y))
+    for y in range(ny):
+        for x in range(nx):
+            v = d[y, x]
+            if v == 0:
+                continue
+            if x > 0:
+                v = min(v, d[y, x - 1] + 1)
+            if y > 0:
+                v = min(v, d[y - 1, x] + 1)
+                if x > 0:
+                    v = min(v, d[y - 1, x - 1] + 1)
+                if x < nx - 1:
+                    v = min(v, d[y - 1, x + 1] + 1)
+            d[y, x] = v
+    for y in range(ny - 1, -1, -1):
+        for x in range(nx - 1, -1, -1):
+            v = d[y, x]
+            if v == 0:
+                continue
+            if x < nx - 1:
+                v = min(v, d[y, x + 1] + 1)
+            if y < ny - 1:
+                v = min(v, d[y + 1, x] + 1)
+                if x < nx - 1:
+                    v = min(v, d[y + 1, x + 1] + 1)
+                if x > 0:
+                    v = min(v, d[y + 1, x - 1] + 1)
+            d[y, x] = v
+    return d
+
+
 # ------------------------------------------------------------------------------ the search
 
 @numba.njit(inline="always")
@@ -132,24 +187,38 @@ def _heap_push(heap_f, heap_n, size, fv, m):
 
 
 @numba.njit(**_JIT)
-def pose_free(x, y, th, blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, fine):
-    """Whether the footprint at pose (x, y, th) overlaps no blocked cell (outside = blocked)."""
+def pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start,
+              mask_of_fine, fine):
+    """Whether the footprint at pose (x, y, th) overlaps no blocked cell (outside = blocked).
+
+    The heading bin's mask is a list of row runs (dy, dx0, dx1): cells (ix + dx0 .. ix + dx1,
+    iy + dy); `rowsum[y, x]` counts the blocked cells of row y left of x, so a run is free when
+    its two prefix sums are equal (one test per mask row instead of one per cell).
+    `clear[iy, ix]` is the Chebyshev distance (cells) from the cell to the nearest blocked or
+    outside cell, `far` the largest Chebyshev norm of any mask cell: where clear > far no mask
+    cell can be blocked, so the pose is free without reading its mask. Both are exact."""
     ny, nx = blocked.shape
     ix = int(math.floor((x - xmin) / res))
     iy = int(math.floor((y - ymin) / res))
     if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
         return False
+    if clear[iy, ix] > far:
+        return True
     m = mask_of_fine[_fine_bin(th, fine)]
     for k in range(mask_start[m], mask_start[m + 1]):
-        cx, cy = ix + offsets[k, 0], iy + offsets[k, 1]
-        if cx < 0 or cy < 0 or cx >= nx or cy >= ny or blocked[cy, cx]:
+        cy = iy + runs[k, 0]
+        x0 = ix + runs[k, 1]
+        x1 = ix + runs[k, 2]
+        if cy < 0 or cy >= ny or x0 < 0 or x1 >= nx:
+            return False
+        if rowsum[cy, x1 + 1] != rowsum[cy, x0]:
             return False
     return True
 
 
 @numba.njit(**_JIT)
-def _segments_free(x, y, th, steer, lengths, radius, step, blocked, xmin, ymin, res, offsets,
-                   mask_start, mask_of_fine, fine):
+def _segments_free(x, y, th, steer, lengths, radius, step, blocked, rowsum, clear, far, xmin,
+                   ymin, res, runs, mask_start, mask_of_fine, fine):
     """Check a multi-segment motion (lengths in metres) at sub-steps <= step; returns
     (free, end x, end y, end heading)."""
     for k in range(steer.shape[0]):
@@ -159,8 +228,8 @@ def _segments_free(x, y, th, steer, lengths, radius, step, blocked, xmin, ymin, 
         n = max(1, int(math.ceil(abs(seg) / step)))
         for j in range(1, n + 1):
             px, py, pt = curves.advance(x, y, th, steer[k], seg * j / n, radius)
-            if not pose_free(px, py, pt, blocked, xmin, ymin, res, offsets, mask_start,
-                             mask_of_fine, fine):
+            if not pose_free(px, py, pt, blocked, rowsum, clear, far, xmin, ymin, res, runs,
+                             mask_start, mask_of_fine, fine):
                 return False, x, y, th
         x, y, th = curves.advance(x, y, th, steer[k], seg, radius)
     return True, x, y, th
@@ -224,11 +293,11 @@ def _shot_cost(steer, lengths, radius, reverse_penalty, change_penalty, directio
 
 
 @numba.njit(cache=cache_enabled(), boundscheck=False, error_model="numpy")  # objmode clock: no nogil
-def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_fine, fine,
-           key_bins, roots, root_g, root_dir, goal, free_heading, targets, target_g, bearing_slot,
-           radius, space, window, weight, prim_start, prim_steer, prim_len, step, hol, hxmin,
-           hymin, hres, reverse_penalty, change_penalty, turn_penalty, analytic_ratio,
-           max_expansions, deadline_ns, capacity, key_res):
+def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_of_fine,
+           key_of_fine, fine, key_bins, roots, root_g, root_dir, goal, free_heading, targets,
+           target_g, bearing_slot, radius, space, window, weight, prim_start, prim_steer,
+           prim_len, step, hol, hxmin, hymin, hres, reverse_penalty, change_penalty,
+           turn_penalty, analytic_ratio, max_expansions, deadline_ns, capacity, key_res):
     """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
     the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
     (radius units), expanded count, node poses, node prims, node g, the shot's target, whether
@@ -340,8 +409,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
                 for k in range(curves.MAX_SEGMENTS):
                     shot_m[k] = shot_len[k] * radius
                 ok, ex, ey, et = _segments_free(x, y, th, shot_steer, shot_m, radius, step,
-                                                blocked, xmin, ymin, res, offsets, mask_start,
-                                                mask_of_fine, fine)
+                                                blocked, rowsum, clear, far, xmin, ymin, res, runs,
+                                                mask_start, mask_of_fine, fine)
                 if ok:
                     best = c
                     best_target = gi
@@ -354,8 +423,8 @@ def search(blocked, xmin, ymin, res, offsets, mask_start, mask_of_fine, key_of_f
         kb = key_of_fine[_fine_bin(th, fine)]
         for p in range(prim_start[kb], prim_start[kb + 1]):
             ok, ex, ey, et = _segments_free(x, y, th, prim_steer[p], prim_len[p], radius, step,
-                                            blocked, xmin, ymin, res, offsets, mask_start,
-                                            mask_of_fine, fine)
+                                            blocked, rowsum, clear, far, xmin, ymin, res, runs,
+                                            mask_start, mask_of_fine, fine)
             if not ok:
                 continue
             cost = 0.0
@@ -417,8 +486,8 @@ def _now_ns() -> int:
 
 
 @numba.njit(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
-def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalty, blocked, xmin,
-             ymin, res, offsets, mask_start, mask_of_fine, fine):
+def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalty, blocked, rowsum,
+             clear, far, xmin, ymin, res, runs, mask_start, mask_of_fine, fine):
     """Greedy shortcuts of a solved path (poses xs/ys/ts with costs gs, the goal last): from
     pose i, the farthest pose j (tried at spans shrinking by 7/8) whose Dubins / Reeds-Shepp path
     from i is collision-free and cheaper than the path between them replaces it, as OMPL's
@@ -447,8 +516,8 @@ def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalt
                 for k in range(curves.MAX_SEGMENTS):
                     s_m[k] = s_len[k] * radius
                 ok, ex, ey, et = _segments_free(xs[i], ys[i], ts[i], s_steer, s_m, radius, step,
-                                                blocked, xmin, ymin, res, offsets, mask_start,
-                                                mask_of_fine, fine)
+                                                blocked, rowsum, clear, far, xmin, ymin, res, runs,
+                                                mask_start, mask_of_fine, fine)
                 if ok:
                     jump[i] = j
                     steer[i, :] = s_steer

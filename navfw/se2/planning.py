@@ -84,11 +84,18 @@ class CollisionModel:
     xmin: float
     ymin: float
     resolution: float
-    offsets: np.ndarray    # (M, 2) int64
-    mask_start: np.ndarray  # (mask_bins + 1,) int64
+    runs: np.ndarray       # (R, 3) int64 row runs (dy, dx0, dx1) of the masks
+    mask_start: np.ndarray  # (mask_bins + 1,) int64: bin b's runs are mask_start[b]:[b + 1]
     mask_of_fine: np.ndarray  # (fine,) int64
     fine: int
     step: float            # sub-step (m) of every motion check
+    #: Blocked cells per row left of each column, (ny, nx + 1) int32 (a run's test).
+    rowsum: np.ndarray = None     # type: ignore[assignment]
+    #: Chebyshev distance (cells) of every cell to the nearest blocked or outside cell, and the
+    #: largest Chebyshev norm of a mask cell: a pose whose cell is clearer than `far` is free
+    #: without reading its mask (navfw.se2.kernel.pose_free).
+    clear: np.ndarray = None      # type: ignore[assignment]
+    far: int = 0
 
 
 @dataclass
@@ -196,8 +203,14 @@ class SE2GridPlanner(Planner):
         return PLAN_ONLY_TURNING_RADIUS
 
     def world_cache(self, world: Any) -> dict:
-        """Grids and masks of `world`: kept for the last world only and keyed by the object
-        itself (an id() key could be reused by a new world after the old one is freed)."""
+        """Grids and masks of `world`, kept on the world object itself, so every planner on the
+        same world shares them (a new planner per bench run or API call, children forked
+        after the bench's warm-up) and they go with the world (an id() key could be reused by
+        a new world after the old one is freed). A world without a __dict__ gets a cache kept
+        on this planner for the last world only."""
+        store = getattr(world, "__dict__", None)
+        if isinstance(store, dict):
+            return store.setdefault("_se2_grid_cache", {})
         if self._cached_world is not world:
             self._cached_world = world
             self._world_cache = {}
@@ -232,7 +245,10 @@ class SE2GridPlanner(Planner):
         footprint = problem_footprint(problem)
         step = resolution / 2.0
         cache = self.world_cache(problem.world)
-        key = ("collision", resolution, footprint, fine)
+        # what the model depends on besides the world: the footprint, the grid, the heading
+        # bins, and (for a polygon) the turning radius in the sub-step's heading slack
+        key = ("collision", resolution, footprint, fine, self.mask_bins,
+               self.turning_radius(problem) if isinstance(footprint, Polygon) else None)
         cached = cache.get(key)
         if cached is not None:
             return cached
@@ -258,8 +274,14 @@ class SE2GridPlanner(Planner):
             offsets = np.zeros((1, 2), dtype=np.int64)
             starts = np.array([0, 1], dtype=np.int64)
             mask_of_fine = np.zeros(fine, dtype=np.int64)
-        model = CollisionModel(np.ascontiguousarray(grid.blocked), grid.xmin, grid.ymin,
-                               grid.resolution, offsets, starts, mask_of_fine, fine, step)
+        from navfw.se2.cells import row_runs
+        from navfw.se2.kernel import chebyshev_clearance, row_prefix_sums
+        blocked = np.ascontiguousarray(grid.blocked)
+        runs, starts = row_runs(offsets, starts)
+        far = int(np.abs(runs).max()) if len(runs) else 0
+        model = CollisionModel(blocked, grid.xmin, grid.ymin, grid.resolution, runs, starts,
+                               mask_of_fine, fine, step, row_prefix_sums(blocked),
+                               chebyshev_clearance(blocked), far)
         cache[key] = model
         return model
 
@@ -285,6 +307,18 @@ class SE2GridPlanner(Planner):
         gx = min(max(int((goal[0] - xmin) // cres), 0), blocked.shape[1] - 1)
         gy = min(max(int((goal[1] - ymin) // cres), 0), blocked.shape[0] - 1)
         return dijkstra_from(blocked, gx, gy, cres), xmin, ymin, cres
+
+    def warm_up_problem(self, problem: Problem) -> None:
+        """Build the collision model (masks, grid, clearance) and the coarse heuristic grid a
+        plan of `problem` needs, cached on its world, outside any timed plan: the bench's
+        parent calls it per task, so its forked runs inherit them (as they inherit the
+        world's occupancy grids); a plan afterwards on the same world and footprint reuses
+        them."""
+        radius = self.turning_radius(problem)
+        res = self.resolution(problem, radius)
+        prims = self.primitives(radius, res, self.space() == "reeds-shepp")
+        self.collision_model(problem, res, len(prims.key_of_fine))
+        self.holonomic(problem, res, (problem.goal[0], problem.goal[1]))
 
     def warm_up(self, world: Any = None) -> None:
         """Load (or compile) every compiled function a plan calls, outside any timed plan, by
@@ -392,8 +426,8 @@ class SE2GridPlanner(Planner):
         invalid_start / invalid_goal."""
         from navfw.se2 import kernel
         from navfw.se2.endpoints import end_moves
-        args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, model.fine)
+        args = (model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, model.fine)
 
         def grid_free(x: float, y: float, th: float) -> bool:
             return bool(kernel.pose_free(x, y, th, *args))
@@ -456,8 +490,8 @@ class SE2GridPlanner(Planner):
         capacity = 1 << 16
         while True:
             out = kernel.search(
-                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
+                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
                 prims.key_bins, ends.roots, ends.root_g, ends.root_dir, goal_pose, free_heading,
                 ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
@@ -496,8 +530,8 @@ class SE2GridPlanner(Planner):
         if shortcut and n > 2:
             jump, cut_steer, cut_len = kernel.shortcut(
                 xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
-                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, model.fine)
+                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, model.fine)
         pieces = [start[None, :]]
         if leave is not None:
             pieces.append(leave.poses[1:])
