@@ -14,7 +14,7 @@ import signal
 import sys
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
-COMMANDS = ("run", "list", "show", "plot", "bench", "compare", "check", "new")
+COMMANDS = ("run", "list", "show", "plot", "bench", "compare", "suite", "check", "new")
 
 EPILOG = """exit codes: 0 success, 1 the run failed (no path, stuck, timeout, collision, a plugin
 raised, an output could not be written; bench: a run crashed or was killed), 2 bad input,

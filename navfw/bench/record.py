@@ -42,6 +42,11 @@ class RunRecord:
     valid: bool | None = None
     #: Where an invalid path first collides: {"waypoint": index into path, "obstacle": name}.
     invalid_at: dict[str, Any] | None = None
+    #: Seconds of the planning time spent in world queries, as the planner measured it
+    #: (PlanStats.collision_time_s; None where the planner does not measure it).
+    collision_time_s: float | None = None
+    #: (seconds, best cost) at each improvement of an anytime planner (PlanStats.cost_curve).
+    cost_curve: list[list[float]] = field(default_factory=list)
     #: Which budget ended the run, when one did: the planner's own ("time_limit", "iterations",
     #: as OMPL planners report it), or the supervisor's ("run_timeout", "memory_mb").
     stopped_by: str | None = None

@@ -1,0 +1,307 @@
+"""Shipped benchmark suites: named sets of bench experiments run in one command, one report.
+
+A suite is a folder of package data (navfw/suites/NAME/) with a `suite.toml` listing its parts;
+each part is an ordinary bench experiment file of that folder (its maps beside it), run by the
+bench machinery into DIR/PART/ (runs.jsonl, report/), so `navfw bench --report-only --out
+DIR/PART` and `--resume` work on it as on any bench folder. The suite report (DIR/suite.md and
+DIR/suite.json) has, per scenario (part and world), one row per planner: success, valid, time
+(collision / other), length, curvature, AOL, cusps, clearance, read from the records by the
+column table below, so a metric the records gain fills its column.
+
+`--quick` cuts every part to its `quick` table: fewer seeds, a smaller planner time, the first
+`queries` queries of each world and the listed planners.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any, Callable
+
+from navfw.errors import BadInput
+
+#: Where the shared MovingAI maps are looked for when NAVFW_MOVINGAI is not set.
+DEFAULT_MOVINGAI = "/work/shared/movingai"
+
+
+@dataclass(frozen=True)
+class Part:
+    """One experiment of a suite: its name, file, what it shows and its quick cut."""
+
+    name: str
+    experiment: Path
+    what: str = ""
+    quick: dict[str, Any] = field(default_factory=dict)
+    requires: str = ""
+    full_only: bool = False
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A shipped suite: its name, one-line description and parts."""
+
+    name: str
+    description: str
+    folder: Path
+    parts: tuple[Part, ...]
+
+
+def suites_root() -> Path:
+    """The folder holding the shipped suites (package data of navfw.suites)."""
+    return Path(str(resources.files("navfw.suites")))
+
+
+def names() -> list[str]:
+    """The shipped suites, sorted."""
+    root = suites_root()
+    return sorted(p.name for p in root.iterdir() if (p / "suite.toml").is_file())
+
+
+def load(name: str) -> Suite:
+    """The suite `name` (BadInput naming the shipped ones when there is none)."""
+    from navfw.files import read_toml
+    from navfw.params import suggest
+
+    known = names()
+    if name not in known:
+        raise BadInput(f"no suite {name!r}{suggest(name, known)} (suites: {', '.join(known) or 'none'})")
+    folder = suites_root() / name
+    data = read_toml(folder / "suite.toml", "suite")
+    parts = []
+    for i, entry in enumerate(data.get("part", [])):
+        try:
+            parts.append(Part(entry["name"], folder / entry["experiment"], entry.get("what", ""),
+                              dict(entry.get("quick", {})), entry.get("requires", ""),
+                              bool(entry.get("full_only", False))))
+        except (KeyError, TypeError) as exc:
+            raise BadInput(f"{folder / 'suite.toml'}: part {i}: missing or malformed {exc}") from None
+    return Suite(name, str(data.get("description", "")), folder, tuple(parts))
+
+
+def available(part: Part) -> bool:
+    """Whether a part's `requires` file exists (NAVFW_MOVINGAI defaults to DEFAULT_MOVINGAI)."""
+    if not part.requires:
+        return True
+    os.environ.setdefault("NAVFW_MOVINGAI", DEFAULT_MOVINGAI)
+    return Path(os.path.expandvars(part.requires)).is_file()
+
+
+def experiment(part: Part, quick: bool) -> Any:
+    """The part's bench Experiment, cut to its quick table when `quick`."""
+    from navfw.bench import config
+    from navfw.files import read_toml
+
+    os.environ.setdefault("NAVFW_MOVINGAI", DEFAULT_MOVINGAI)
+    data = read_toml(part.experiment, "experiment")
+    if quick and part.quick:
+        data = quick_cut(data, part.quick, part.experiment)
+    return config.parse(data, source=str(part.experiment), base_dir=part.experiment.parent)
+
+
+def quick_cut(data: dict[str, Any], quick: dict[str, Any], where: Path) -> dict[str, Any]:
+    """An experiment's dict with the quick table applied (seeds, planner_time, queries, planners)."""
+    data = dict(data)
+    if "seeds" in quick:
+        data["seeds"] = int(quick["seeds"])
+    if "planner_time" in quick:
+        budget = dict(data.get("budget", {}))
+        budget["planner_time"] = float(quick["planner_time"])
+        budget["run_timeout"] = max(30.0, 4 * float(quick["planner_time"]))
+        data["budget"] = budget
+    if "planners" in quick:
+        wanted = list(quick["planners"])
+        planners = [p for p in data["planners"] if p.get("label", p["name"]) in wanted]
+        missing = set(wanted) - {p.get("label", p["name"]) for p in planners}
+        if missing:
+            raise BadInput(f"{where}: quick planners {sorted(missing)} are not in the experiment")
+        data["planners"] = planners
+    if "queries" in quick:
+        data["worlds"] = [dict(w, queries=[_first_queries(q, int(quick["queries"]), w, where.parent)
+                                           for q in w.get("queries", [{"cases": "all"}])])
+                          for w in data["worlds"]]
+    return data
+
+
+def _first_queries(query: dict[str, Any], count: int, world: dict[str, Any],
+                   base: Path) -> dict[str, Any]:
+    """A query table limited to its first `count` queries."""
+    query = dict(query)
+    if "scen" in query:
+        query["limit"] = min(count, query.get("limit") or count)
+    elif "random" in query:
+        query["random"] = min(count, query["random"])
+    elif query.get("cases") == "all":
+        query["cases"] = case_names(world, base)[:count]
+    elif isinstance(query.get("cases"), list):
+        query["cases"] = query["cases"][:count]
+    return query
+
+
+def case_names(world: dict[str, Any], base: Path) -> list[str]:
+    """The built-in cases of a [[worlds]] table: its class's, or those its file declares."""
+    from navfw import registry
+
+    cls = registry.load("world", world["name"])
+    if cls.cases:
+        return list(cls.cases)
+    params = dict(world.get("params", {}))
+    if isinstance(params.get("file"), str):
+        params["file"] = str(base / params["file"])
+    return list(getattr(cls(**params), "cases", None) or {})
+
+
+# ------------------------------------------------------------------------------- the report
+
+def _median(values: list[float]) -> float | None:
+    values = [v for v in values if v is not None and math.isfinite(v)]
+    return statistics.median(values) if values else None
+
+
+def _collision_s(r: dict[str, Any]) -> float | None:
+    value = r.get("collision_time_s")
+    return None if value is None else float(value)
+
+
+def _other_s(r: dict[str, Any]) -> float | None:
+    c = _collision_s(r)
+    return None if c is None else max(0.0, float(r["time_s"]) - c)
+
+
+#: The suite table's columns after success/valid: (heading, record value, over solved runs
+#: only, format). A record key another metric adds (e.g. "aol") fills its column by itself.
+COLUMNS: tuple[tuple[str, Callable[[dict[str, Any]], Any], bool, str], ...] = (
+    ("time ms", lambda r: r.get("time_s"), False, "ms"),
+    ("collision ms", _collision_s, False, "ms"),
+    ("other ms", _other_s, False, "ms"),
+    ("length m", lambda r: r.get("path_length"), True, "f2"),
+    ("max curv 1/m", lambda r: r.get("max_curvature"), True, "f2"),
+    ("norm curv", lambda r: r.get("normalized_curvature"), True, "f2"),
+    ("AOL", lambda r: r.get("aol"), True, "f3"),
+    ("cusps", lambda r: r.get("cusps", r.get("direction_changes")), True, "f1"),
+    ("clearance min m", lambda r: r.get("min_clearance", r.get("clearance_min")), True, "f3"),
+    ("clearance mean m", lambda r: r.get("mean_clearance", r.get("clearance")), True, "f3"),
+)
+
+
+def scenario_rows(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per planner of one scenario: runs, success and valid rates, and the medians of COLUMNS."""
+    by: dict[str, list[dict[str, Any]]] = {}
+    for r in records:
+        by.setdefault(r["planner"], []).append(r)
+    rows = []
+    for planner, runs in by.items():
+        solved = [r for r in runs if r["solved"]]
+        row: dict[str, Any] = {"planner": planner, "runs": len(runs),
+                               "success": len(solved) / len(runs),
+                               "valid": sum(1 for r in solved if r.get("valid") is True) / len(runs),
+                               "invalid": sum(1 for r in solved if r.get("valid") is False)}
+        for heading, value, solved_only, _ in COLUMNS:
+            values = [value(r) for r in (solved if solved_only else runs)]
+            row[heading] = None if all(v is None for v in values) else _median(values)
+        rows.append(row)
+    return rows
+
+
+def _cell(value: Any, fmt: str) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "inf" if isinstance(value, float) and value == math.inf else "-"
+    if fmt == "ms":
+        ms = value * 1000.0
+        return f"{ms:.0f}" if ms >= 100 else f"{ms:.1f}" if ms >= 1 else f"{ms:.2f}"
+    return f"{value:.{fmt[1:]}f}"
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    """A markdown table of scenario_rows."""
+    head = ["planner", "runs", "success", "valid"] + [c[0] for c in COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for row in rows:
+        cells = [row["planner"], str(row["runs"]), f"{100 * row['success']:.0f}%",
+                 f"{100 * row['valid']:.0f}%" + (f" ({row['invalid']} invalid)" if row["invalid"] else "")]
+        cells += [_cell(row[c[0]], c[3]) for c in COLUMNS]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def anytime_curves(records: list[dict[str, Any]]) -> dict[str, list[list[float]]]:
+    """Per planner, the median best cost at log-spaced times over the runs that record a cost
+    curve ((seconds, best cost) at each improvement; PlanStats.cost_curve), [] when none."""
+    out: dict[str, list[list[float]]] = {}
+    by: dict[str, list[list[list[float]]]] = {}
+    for r in records:
+        curve = r.get("cost_curve")
+        if curve:
+            by.setdefault(r["planner"], []).append(curve)
+    for planner, curves in by.items():
+        t_max = max(c[-1][0] for c in curves)
+        t_min = max(1e-4, min(c[0][0] for c in curves))
+        grid = [t_min * (t_max / t_min) ** (k / 24) for k in range(25)] if t_max > t_min else [t_min]
+        points = []
+        for t in grid:
+            best = [next((cost for (s, cost) in reversed(c) if s <= t), None) for c in curves]
+            known = [b for b in best if b is not None]
+            if len(known) * 2 > len(curves):            # a median over most of the runs
+                points.append([t, statistics.median(known)])
+        out[planner] = points
+    return out
+
+
+def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -> bool:
+    """Draw the anytime curves (median best cost against time, log time axis); False if none."""
+    if not any(curves.values()):
+        return False
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from navfw.files import save_figure
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for planner, pts in curves.items():
+        if pts:
+            ax.step([p[0] for p in pts], [p[1] for p in pts], where="post", label=planner)
+    ax.set_xscale("log")
+    ax.set_xlabel("planning time (s, log scale)")
+    ax.set_ylabel("best path cost (median over runs)")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+    plt.close(fig)
+    return True
+
+
+def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str, Any]]],
+                       skipped: list[str], quick: bool, plots: bool = True) -> str:
+    """DIR/suite.md (and suite.json): one table per scenario, anytime curves where recorded."""
+    from navfw.bench.store import write_json
+    from navfw.files import write_text_atomic
+
+    parts = {p.name: p for p in suite.parts}
+    lines = [f"# Suite `{suite.name}`{' (quick)' if quick else ''}", "", suite.description, ""]
+    summary: dict[str, Any] = {"suite": suite.name, "quick": quick, "scenarios": [], "skipped": skipped}
+    for part_name, records in results.items():
+        for world in dict.fromkeys(r["world"] for r in records):
+            mine = [r for r in records if r["world"] == world]
+            rows = scenario_rows(mine)
+            title = f"{part_name} / {world}"
+            lines += [f"## {title}", "", parts[part_name].what, "",
+                      f"{len(mine)} runs, {len({r['query'] for r in mine})} queries", "", table(rows), ""]
+            curves = anytime_curves(mine)
+            picture = out / f"anytime-{part_name}-{world}.png"
+            if plots and plot_anytime(curves, picture, f"anytime: {title}"):
+                lines += [f"![anytime curves, {title}]({picture.name})", ""]
+            summary["scenarios"].append({"part": part_name, "world": world, "rows": rows,
+                                         "anytime": curves})
+    if skipped:
+        lines += ["Skipped: " + "; ".join(skipped), ""]
+    lines += ["success = solved; valid = solved and the world's own check of the true footprint "
+              "along the path passes; time columns are medians over all runs, the others over "
+              "solved runs; '-' = not measured by these records.", ""]
+    text = "\n".join(lines)
+    write_text_atomic(out / "suite.md", text, "suite report")
+    write_json(out / "suite.json", summary)
+    return text
