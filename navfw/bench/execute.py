@@ -65,6 +65,7 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
     """Call the planner's warm_up(world) (a Planner method: grid planners load their compiled
     kernels there; constructing a planner creates no OMPL object, so OMPL's seed still applies
     in every child)."""
+    compiled_grid_cores()
     cls(**params).warm_up(world)
 
 
@@ -88,12 +89,23 @@ def task_config(task: dict[str, Any]) -> Any:
                      radius=0.0 if robot is not None else float(task.get("radius") or 0.0))
 
 
+def compiled_grid_cores() -> None:
+    """A bench times the compiled grid planners, never their readable Python references (which
+    `navfw run` picks on small grids to skip loading numba): NAVFW_GRID_CORE=compiled for this
+    process and its children, unless the user asked for python explicitly."""
+    from navfw.grid import core_choice
+
+    if core_choice.mode() == "auto":
+        core_choice.set_mode("compiled")
+
+
 def run_task(task: dict[str, Any]) -> RunRecord:
     """Run one task in this process and return its record (no isolation: call it in a child)."""
     from navfw.bench import metrics
     from navfw.runner import build, plan_check, plan_pipeline, run_pipeline
     from navfw.validity import PathCheck
 
+    compiled_grid_cores()
     world = cached_world(task["world"]["name"], task["world"]["params"])
     # The same build() as `navfw run` (validation, robot-aware planners, the robot's footprint),
     # on this process's cached world; the query is the task's explicit start and goal.
