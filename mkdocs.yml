@@ -70,6 +70,7 @@ nav:
       - "Reliability: limits, kills, exit codes": reliability.md
   - Benchmarking:
       - Bench, compare, reports: benchmarking.md
+      - The standard suite (navfw suite): suite.md
       - Planner Arena: planner-arena.md
       - Speed of the grid planners: speed.md
       - Measurements: measurements.md

@@ -86,3 +86,28 @@ def test_a_new_planner_on_the_same_world_reuses_the_cached_model():
     # another turning radius changes the masks' heading slack: its own model
     other = navfw.create("planner", "hybrid-astar", turning_radius=0.6)
     assert other.collision_model(problem, res, fine) is not first.collision_model(problem, res, fine)
+
+
+def test_starts_and_goals_clear_of_the_check_margin_are_never_refused():
+    """Poses whose true footprint clearance (exact polygon gap) is 0.06-0.3 m, above the 0.05 m
+    grid's check margin: hybrid-astar and the lattice plan from and to them (no invalid_*)."""
+    from navfw.pose import Pose
+    from navfw.scene.contact import bounds_gap, footprint_gap
+    from navfw.types import PlanStatus
+
+    world = navfw.create("world", "scene", file=PARKING)
+    shapes, b = world.scene.obstacles, world.bounds
+    rng = np.random.default_rng(7)
+    poses = []
+    while len(poses) < 8:
+        x, y, th = rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax), rng.uniform(-math.pi, math.pi)
+        v = CAR.at(x, y, th)
+        if 0.06 < min([footprint_gap(v, s) for s in shapes] + [bounds_gap(v, b)]) < 0.3:
+            poses.append(Pose(x, y, th))
+    lane = Pose(2.0, 1.05, 0.0)
+    for name in ("hybrid-astar", "lattice"):
+        planner = navfw.create("planner", name, turning_radius=0.3, time_limit=2.0)
+        for pose in poses:
+            for start, goal in ((pose, lane), (lane, pose)):
+                status = planner.plan(world, start, goal, footprint=CAR).status
+                assert status not in (PlanStatus.INVALID_START, PlanStatus.INVALID_GOAL), (name, pose)
