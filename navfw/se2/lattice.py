@@ -10,6 +10,7 @@ import math
 import os
 import tempfile
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -45,11 +46,14 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
+@lru_cache(maxsize=32)
 def generate(turning_radius: float, resolution: float, reverse: bool,
              turns: int = 2) -> PrimitiveSet:
     """For every heading: the straight move to the next lattice point along it, and for each
     heading 1..`turns` bins to either side the shortest Dubins path to a lattice pose at that
-    heading that turns only one way (no S-bends or loops); reverse copies when asked."""
+    heading that turns only one way (no S-bends or loops); reverse copies when asked. Cached
+    per process (a set for a 4 m radius on 0.1 m cells takes seconds to generate): every
+    planner, and every bench run forked after the parent's warm-up, reuses it."""
     from navfw.se2.lattice_gen import best_turn
     reach = int(math.ceil(2.5 * turning_radius / resolution)) + 2
     rows: list[tuple[int, tuple[int, ...], tuple[float, ...]]] = []
