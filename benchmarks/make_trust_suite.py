@@ -106,12 +106,12 @@ def warehouse(seed: int = 2) -> str:
     for i, (cx, cy) in enumerate([(27.5, 15.0), (27.5, 35.0)]):
         out.append(f'[[obstacle]]\nshape = "circle"; center = [{cx}, {cy}]; radius = 0.5; '
                    f'name = "column {i}"\n')
-    cases = [
-        ("dock-to-aisle-3", [4.0, 3.0, 0.0], [16.0, 6.0 + 3 * 6.2 + 1.2 + 2.5, 0.0]),
-        ("aisle-2-to-aisle-5", [14.0, 6.0 + 2 * 6.2 + 1.2 + 2.5, 0.0],
-         [45.0, 6.0 + 5 * 6.2 + 1.2 + 2.5, math.pi]),
+    aisle = lambda k: 6.0 + k * 6.2 + 1.2 + 2.5  # noqa: E731  (centre line of aisle k)
+    cases = [   # the first two are the quick suite's
+        ("aisle-2-to-aisle-5", [14.0, aisle(2), 0.0], [45.0, aisle(5), math.pi]),
+        ("u-turn", [20.0, aisle(1), 0.0], [20.0, aisle(2), math.pi]),
+        ("dock-to-aisle-3", [4.0, 3.0, 0.0], [16.0, aisle(3), 0.0]),
         ("across", [4.0, 45.0, -math.pi / 2], [56.5, 4.0, math.pi / 2]),
-        ("u-turn", [20.0, 6.0 + 1 * 6.2 + 1.2 + 2.5, 0.0], [20.0, 6.0 + 2 * 6.2 + 1.2 + 2.5, math.pi]),
         ("column-gap", [27.5, 4.0, math.pi / 2], [27.5, 45.0, math.pi / 2]),
     ]
     for name, s, g in cases:

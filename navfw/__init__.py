@@ -44,6 +44,7 @@ _LAZY = {
     "GridPlanner": "navfw.grid.planner",
     "GridPlannerParams": "navfw.grid.planner",
     "DEFAULT_PLUGINS": "navfw.kinds",
+    "check_path": "navfw.validity",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]

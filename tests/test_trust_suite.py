@@ -49,7 +49,7 @@ def test_the_shipped_suite_parses_full_and_quick():
     exp = suites.experiment(car, True)
     assert exp.robot["params"]["footprint"].startswith("polygon:")
     assert [q.cases for w in exp.worlds for q in w.queries] == [("entry-to-A4", "entry-to-B7"),
-                                                                 ("dock-to-aisle-3", "aisle-2-to-aisle-5")]
+                                                                 ("aisle-2-to-aisle-5", "u-turn")]
 
 
 def test_suite_run_quick_writes_every_column_and_a_bench_folder_per_part(tiny, tmp_path, capsys):

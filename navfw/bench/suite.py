@@ -9,7 +9,8 @@ DIR/suite.json) has, per scenario (part and world), one row per planner: success
 column table below, so a metric the records gain fills its column.
 
 `--quick` cuts every part to its `quick` table: fewer seeds, a smaller planner time, the first
-`queries` queries of each world and the listed planners.
+`queries` queries of each world, the listed planners and smaller budgets in `params` (per
+planner label, e.g. `{ rrtstar = { iterations = 500 } }`).
 """
 
 from __future__ import annotations
@@ -104,7 +105,7 @@ def experiment(part: Part, quick: bool) -> Any:
 
 def quick_cut(data: dict[str, Any], quick: dict[str, Any], where: Path) -> dict[str, Any]:
     """An experiment's dict with the quick table applied (seeds, planner_time, queries, planners)."""
-    data = dict(data)
+    data = dict(data, planners=[dict(p) for p in data["planners"]])
     if "seeds" in quick:
         data["seeds"] = int(quick["seeds"])
     if "planner_time" in quick:
@@ -119,6 +120,12 @@ def quick_cut(data: dict[str, Any], quick: dict[str, Any], where: Path) -> dict[
         if missing:
             raise BadInput(f"{where}: quick planners {sorted(missing)} are not in the experiment")
         data["planners"] = planners
+    for label, params in dict(quick.get("params", {})).items():
+        entries = [p for p in data["planners"] if p.get("label", p["name"]) == label]
+        if not entries:
+            raise BadInput(f"{where}: quick params for {label!r}, which is not a planner of the experiment")
+        for p in entries:
+            p["params"] = {**p.get("params", {}), **params}
     if "queries" in quick:
         data["worlds"] = [dict(w, queries=[_first_queries(q, int(quick["queries"]), w, where.parent)
                                            for q in w.get("queries", [{"cases": "all"}])])
