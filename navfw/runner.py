@@ -16,9 +16,13 @@ import time
 
 from navfw import errors
 from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
-                            build, problem_of, thresholds)
+                            build, build_smoother, problem_of, thresholds)
+from navfw.pose import Pose
+from navfw.interfaces import Planner
+from navfw.types import FinishedRun, Plan, Problem
+
+import numpy as np
 from navfw.results import RunResult, run_status
-from navfw.types import Plan, Problem
 from navfw.validity import NO_PATH, PathCheck, check_path
 from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  # noqa: F401
                               crash_text)
@@ -26,19 +30,72 @@ from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  
 _call_plugin, _crash_text = call_plugin, crash_text     # their navfw 0.2 names
 
 
+#: Seconds a planner may run past its own `time_limit` before the runner stops it (status
+#: timeout): a planner checks its clock only now and then, and may tidy up its answer.
+PLAN_GRACE_S = 5.0
+
+
+def bounded_plan(planner: Planner, problem: Problem) -> Plan:
+    """`planner.plan_problem(problem)`, stopped PLAN_GRACE_S after the planner's own
+    `time_limit` (when it declares one) with status timeout: a planner that ignores its budget
+    does not run until `--timeout`."""
+    from navfw.deadline import DeadlinePassed, deadline
+    from navfw.types import PlanStatus
+
+    limit = getattr(getattr(planner, "params", None), "time_limit", None)
+    if not isinstance(limit, (int, float)) or isinstance(limit, bool) or not limit > 0:
+        return planner.plan_problem(problem)
+    started = time.perf_counter()
+    try:
+        with deadline(float(limit) + PLAN_GRACE_S):
+            return planner.plan_problem(problem)
+    except DeadlinePassed:
+        plan = Plan(PlanStatus.TIMEOUT, message=(
+            f"{planner.label()} ignored its time_limit of {limit:g} s: stopped after "
+            f"{limit:g} + {PLAN_GRACE_S:g} s grace"))
+        plan.stats.time_s = time.perf_counter() - started
+        return plan
+
+
 def run(config: RunConfig) -> RunResult:
     """Build the pipeline from `config` and run it."""
     return run_pipeline(build(config))
 
 
-def plan_pipeline(p: Pipeline) -> tuple[Problem, Plan]:
-    """The planning half of a run: the problem for the run's footprint (problem_of), the
-    planner's `warm_up(world)` outside the timed plan (compiled kernels load there, so the
-    plan's time is the search's), then the plan. Bench, compare and suites plan through here."""
+def run_pipeline(p: Pipeline) -> RunResult:
+    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run.
+
+    The planner's `warm_up(world)` runs first, outside the timed plan (compiled kernels load
+    there, so the plan's time is the search's).
+    """
+    wall = time.perf_counter()
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
-    plan = call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
-    return problem, plan
+    plan = call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
+    raw_plan = plan
+    outcome = None
+    if p.smoother is not None:
+        from navfw.smoothing.apply import smooth_plan
+        plan, outcome = smooth_plan(p.smoother, plan, problem, p.turning_radius)
+    result = RunResult(inputs=p.inputs(), plan=plan,
+                       world_drawing=call_plugin(p.world, p.world.drawing),
+                       footprint=problem.footprint.describe())
+    if outcome is not None:
+        result.smoothing = outcome.as_dict()
+    record_check(result, plan_check(p, problem, plan))     # the plan as returned (smoothed)
+    if not plan.solved or p.mode == "plan":
+        result.status = run_status(plan.status, p.mode)
+        result.message = plan.message
+    else:
+        try:
+            Simulation(p, problem, plan, result).drive()
+        except errors.NavfwError:
+            raise
+        except Exception as exc:   # a robot, controller, estimator or world bug: name it
+            raise errors.PluginCrashed(crash_text(exc, p.controller)) from exc
+    record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
+    result.wall_time_s = time.perf_counter() - wall
+    return result
 
 
 def plan_check(p: Pipeline, problem: Problem, plan: Plan) -> PathCheck:
@@ -56,23 +113,28 @@ def record_check(result: RunResult, check: PathCheck) -> None:
                              {"waypoint": check.first_waypoint, "obstacle": check.obstacle})
 
 
-def run_pipeline(p: Pipeline) -> RunResult:
-    """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run."""
-    wall = time.perf_counter()
-    problem, plan = plan_pipeline(p)
-    result = RunResult(inputs=p.inputs(), plan=plan,
-                       world_drawing=call_plugin(p.world, p.world.drawing),
-                       footprint=problem.footprint.describe())
-    record_check(result, plan_check(p, problem, plan))
-    if not plan.solved or p.mode == "plan":
-        result.status = run_status(plan.status, p.mode)
-        result.message = plan.message
-    else:
-        try:
-            Simulation(p, problem, plan, result).drive()
-        except errors.NavfwError:
-            raise
-        except Exception as exc:   # a robot, controller, estimator or world bug: name it
-            raise errors.PluginCrashed(crash_text(exc, p.controller)) from exc
-    result.wall_time_s = time.perf_counter() - wall
-    return result
+def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> FinishedRun:
+    """What metrics read of a finished run (`plan`: another plan than the result's, e.g. the
+    raw plan a smoother replaced)."""
+    plan = plan or result.plan
+    driven = result.trajectory if p.mode != "plan" and len(result.trajectory) else None
+    return FinishedRun(world=p.world, path=np.asarray(plan.path, dtype=float), plan=plan,
+                       footprint=problem.footprint, plans=[plan, *result.replan_plans],
+                       trajectory=driven, goal=Pose.of(p.goal), turning_radius=p.turning_radius)
+
+
+def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: Plan | None) -> None:
+    """Every installed metric of the run into `result.metrics` (and of the planner's own path
+    into `result.raw_metrics` when a smoother replaced it); tracking_error from them."""
+    from navfw.pathmetrics.compute import compute_metrics
+
+    result.metrics = compute_metrics(finished_run(result, p, problem))
+    if raw_plan is not None:
+        raw = compute_metrics(finished_run(result, p, problem, raw_plan))
+        result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
+    mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
+    result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}
+
+
+#: Metrics of the drive, not of a path (a raw path that was never driven has none).
+_DRIVE_METRICS = ("tracking_error_mean", "tracking_error_max")

@@ -83,10 +83,18 @@ MALFORMED = [
      "[[obstacle]] #1 (box): field 'center' must be a number"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'circle'\ncenter = [1, 1]\nradius = '0.5'\n",
      "[[obstacle]] #1 (circle): field 'radius' must be a number"),
-    ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[0, 0], [2, 0], [1, 0.5], [2, 2], [0, 2]]\n",
-     "[[obstacle]] #1 (polygon): field 'points': non-convex"),
+    ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[0, 0], [2, 2], [2, 0], [0, 2]]\n",
+     "[[obstacle]] #1 (polygon): field 'points': the outline crosses or touches itself"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[1, 1], [2, 2], [3, 3]]\n",
-     "[[obstacle]] #1 (polygon): field 'points': degenerate"),
+     "[[obstacle]] #1 (polygon): field 'points': the outline has no area"),
+    ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[1, 1], [4, 1], [4, 4], [1, 4]]\n"
+     "holes = [[[3, 2], [5, 2], [5, 3], [3, 3]]]\n",
+     "[[obstacle]] #1 (polygon): field 'points/holes': two of its outlines"),
+    ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[1, 1], [4, 1], [4, 4], [1, 4]]\n"
+     "holes = [[[6, 2], [7, 2], [7, 3]]]\n",
+     "[[obstacle]] #1 (polygon): field 'points/holes': hole 1 is not inside the outline"),
+    ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'polygon'\npoints = [[0, 0], [12, 0], [6, 1], [6, 5]]\n",
+     "[[obstacle]] #1 (polygon): fields points/holes: the shape lies (partly) outside the bounds"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'circle'\ncenter = [9.8, 5]\nradius = 0.5\n",
      "[[obstacle]] #1 (circle): fields center/radius: the shape lies (partly) outside the bounds"),
     ("bounds = [0, 10, 0, 10]\n[[obstacle]]\nshape = 'box'\ncenter = [50, 5]\nsize = [1, 1]\n",
@@ -150,3 +158,40 @@ def test_plot_draws_true_shapes_and_grown_outline(tmp_path):
     assert plan.solved
     fig = plot_run(drawing, plan, (0.5, 0.5), (9.5, 7.5), footprint=0.1, out=tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 10_000
+
+
+def test_non_convex_polygon_with_hole_agrees_with_shapely(tmp_path):
+    """A non-convex polygon with a hole: the world's point and disc queries against its convex
+    pieces agree with shapely's polygon; the drawing holds the outline, not the pieces."""
+    import shapely
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    outer = [[1, 1], [9, 1], [9, 7], [6, 7], [6, 3], [4, 3], [4, 7], [1, 7]]
+    hole = [[2, 4], [3, 4], [3, 6], [2, 6]]
+    path = write(tmp_path, f"bounds = [0, 10, 0, 8]\n[[obstacle]]\nshape = 'polygon'\n"
+                           f"points = {outer}\nholes = [{hole}]\nname = 'U'\n", "u.toml")
+    world = navfw.create("world", "scene", file=path)
+    truth = ShapelyPolygon(outer, [hole])
+    assert len(world.obstacles) > 1 and {s.name for s in world.obstacles} == {"U (obstacle 1, polygon)"}
+    (drawn,) = world.drawing().shapes
+    assert drawn["shape"] == "outline" and len(drawn["rings"]) == 2
+    rng = np.random.default_rng(5)
+    pts = rng.uniform((0, 0), (10, 8), (1500, 2))
+    for radius in (0.0, 0.3):
+        expected = shapely.distance(truth, shapely.points(pts)) < radius if radius else \
+            shapely.contains_xy(truth, pts[:, 0], pts[:, 1])
+        edge = np.abs(shapely.distance(truth.boundary, shapely.points(pts)) - radius) < 1e-9
+        got = np.array([world.collision((x, y), radius) is not None for x, y in pts])
+        assert np.array_equal(got[~edge], expected[~edge])
+
+
+def test_scene_inflation_is_the_default_planning_margin(tmp_path):
+    path = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = 0.25\n[[obstacle]]\n"
+                           "shape = 'circle'\ncenter = [3.0, 4.0]\nradius = 0.5\n", "i.toml")
+    world = navfw.create("world", "scene", file=path)
+    assert world.collision((3.7, 4.0)) is not None            # within 0.25 of the disc
+    assert world.trajectory_collision(np.array([[3.7, 4.0]])) is None   # the drive: true shape
+    assert navfw.create("world", "scene", file=path, clearance=0.0).collision((3.7, 4.0)) is None
+    bad = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = -1\n", "bad.toml")
+    with pytest.raises(BadInput, match="field 'inflation' must be in"):
+        navfw.create("world", "scene", file=bad)

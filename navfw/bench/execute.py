@@ -79,8 +79,10 @@ def task_config(task: dict[str, Any]) -> Any:
     robot = task.get("robot") or task.get("plan_robot")
     controller = task.get("controller")
     drives = task["mode"] != "plan"
+    smoother = p.get("smoother")
     return RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                      planner=PluginChoice(p["name"], p["params"]),
+                     smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
                      robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
                      controller=PluginChoice(controller["name"], controller["params"]) if drives else None,
                      estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]) if drives else None,
@@ -100,42 +102,39 @@ def compiled_grid_cores() -> None:
 
 
 def run_task(task: dict[str, Any]) -> RunRecord:
-    """Run one task in this process and return its record (no isolation: call it in a child)."""
+    """Run one task in this process and return its record (no isolation: call it in a child).
+
+    Every mode runs through the runner's own build() and run_pipeline(), as `navfw run` does:
+    validation, robot-aware planners, the robot's footprint (navfw.pipeline.problem_of), the
+    entry's smoother, every metric, and the plan's validity for the true footprint."""
     from navfw.bench import metrics
-    from navfw.runner import build, plan_check, plan_pipeline, run_pipeline
-    from navfw.validity import PathCheck
+    from navfw.runner import build, run_pipeline
 
     compiled_grid_cores()
     world = cached_world(task["world"]["name"], task["world"]["params"])
-    # The same build() as `navfw run` (validation, robot-aware planners, the robot's footprint),
-    # on this process's cached world; the query is the task's explicit start and goal.
     robot = task.get("robot") or task.get("plan_robot")
     pipeline = build(task_config(task), world=world)
     pipeline.planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     started = time.perf_counter()
     drive: dict[str, Any] | None = None
+    result = run_pipeline(pipeline)
+    plan = result.plan
+    values, raw_values, smoothing = result.metrics, result.raw_metrics, result.smoothing
+    if smoothing is not None and task["mode"] == "plan":
+        smoothing = {k: v for k, v in smoothing.items() if k != "raw_path"}
     if task["mode"] == "plan":
-        problem, plan = plan_pipeline(pipeline)
         status = plan.status.value
         message = plan.message
         plans = [plan]
-        check = plan_check(pipeline, problem, plan)
     else:
-        result = run_pipeline(pipeline)
-        plan = result.plan
         status = plan.status.value if not plan.solved else result.status
         message = result.message or plan.message
         plans = [plan] + list(result.replan_plans)
-        check = PathCheck(result.plan_valid, (result.plan_collision or {}).get("waypoint"),
-                          (result.plan_collision or {}).get("obstacle"))
-        track = metrics.tracking_error(result.trajectory, [pl.path for pl in plans if pl.solved])
         drive = {
             "run_status": result.status,
             "reached": result.status == "reached",
             "distance_driven": result.distance_driven,
             "sim_time": float(result.sim_time),
-            "tracking_error_mean": None if track is None else track[0],
-            "tracking_error_max": None if track is None else track[1],
             "collisions": 1 if result.collision else 0,
             "collision": result.collision,
             "replans": result.replans,
@@ -148,8 +147,8 @@ def run_task(task: dict[str, Any]) -> RunRecord:
     record = RunRecord(
         status=status, solved=bool(solved), message=message,
         time_s=float(stats.time_s), wall_s=wall,
-        path_length=metrics.path_length(path) if solved else None,
-        path_cost=metrics.terrain_path_cost(world, path) if solved else None,
+        path_length=values.get("length", metrics.path_length(path)) if solved else None,
+        path_cost=values.get("cost", metrics.terrain_path_cost(world, path)) if solved else None,
         planner_cost=float(plan.cost) if solved and plan.cost != float("inf") else None,
         smoothness=metrics.smoothness(path) if solved else None,
         clearance=metrics.clearance(world, path) if solved else None,
@@ -160,15 +159,12 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         collision_checks=int(stats.collision_checks), motion_checks=int(stats.motion_checks),
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
         stopped_by=stopped_by(plan), drive=drive,
-        valid=check.valid,
-        collision_time_s=float(stats.collision_time_s) if stats.collision_time_s else None,
-        cost_curve=[[float(t), float(c)] for t, c in stats.cost_curve],
-        invalid_at=None if check.valid is not False else {"waypoint": check.first_waypoint,
-                                                          "obstacle": check.obstacle})
-    kinematic_robot = robot
+        valid=result.plan_valid, invalid_at=result.plan_collision,
+        metrics=values, raw_metrics=raw_values, smoothing=smoothing,
+        cost_curve=[[float(t), float(c)] for t, c in stats.cost_curve])
     start, goal = pipeline.start, pipeline.goal
-    if kinematic_robot or start.theta is not None or goal.theta is not None:
-        record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))
+    if robot or start.theta is not None or goal.theta is not None:
+        record.set_kinematics(**kinematic_fields(robot, path if solved else [], goal))
     return record
 
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
+from navfw.grid.limits import check_resolution
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.defaults import interpolate_pose, sampled_motion_contact
 from navfw.interfaces import POINT, World
@@ -97,6 +98,7 @@ class GridWorld(World):
         grid = self.layers.planning
         radius = footprint.bounding_radius
         if resolution is not None and not math.isclose(resolution, grid.resolution):
+            check_resolution(self, float(resolution))     # before the grid is allocated
             grid = self._resampled(float(resolution), round(radius, 12))
         else:
             grid = grid.inflated(radius)
@@ -216,6 +218,11 @@ class GridWorld(World):
             return None
         t, ix, iy = hit
         return Contact(t, self.describe_cell(ix, iy, footprint=footprint))
+
+    def clearance(self, pose: Pose, footprint: Footprint = POINT) -> float:
+        """Exact distance from the placed footprint to the nearest raw (uninflated) blocked cell."""
+        from navfw.clearance import grid_clearance
+        return grid_clearance(self.layers.raw, Pose.of(pose), footprint)
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         points = np.asarray(points, dtype=float)
