@@ -14,13 +14,28 @@ from navfw.pose import Pose
 
 def shape_clearance(shapes: Iterable[Any], pose: Pose, footprint: Footprint) -> float:
     """Distance from the footprint at `pose` to the nearest of exact obstacle `shapes` (scene
-    Circles and convex Polygons; see module)."""
+    Circles and convex Polygons; see module).
+
+    Broad phase: the distance between the footprint's and a shape's bounding boxes is a lower
+    bound on their gap, so shapes are visited nearest box first and the exact test stops once
+    no remaining box can beat the best gap (the same minimum; a car on a 50-shape parking lot
+    measured ~0.1 s a pose with every shape tested exactly)."""
     from navfw.scene.contact import footprint_gap
 
     vertices = placed_vertices(pose, footprint)
-    best = math.inf
     centre = np.array([[float(pose[0]), float(pose[1])]])
-    for shape in shapes:
+    if vertices is None:
+        r = float(footprint.radius)
+        box = (centre[0, 0] - r, centre[0, 0] + r, centre[0, 1] - r, centre[0, 1] + r)
+    else:
+        v = np.asarray(vertices, dtype=float)
+        box = (float(v[:, 0].min()), float(v[:, 0].max()), float(v[:, 1].min()), float(v[:, 1].max()))
+    ordered = sorted(((_box_gap(box, _bbox(shape)), i, shape) for i, shape in enumerate(shapes)),
+                     key=lambda item: (item[0], item[1]))
+    best = math.inf
+    for bound, _, shape in ordered:
+        if bound >= best:
+            break
         if vertices is None:
             gap = float(shape.signed_distance(centre)[0]) - footprint.radius
         else:
@@ -29,3 +44,26 @@ def shape_clearance(shapes: Iterable[Any], pose: Pose, footprint: Footprint) -> 
         if best <= 0.0:
             return 0.0
     return best
+
+
+def _bbox(shape: Any) -> tuple[float, float, float, float] | None:
+    """(xmin, xmax, ymin, ymax) of a scene shape, or None when it has none to offer."""
+    if hasattr(shape, "bbox"):
+        try:
+            return shape.bbox()
+        except NotImplementedError:
+            return None
+    if all(hasattr(shape, k) for k in ("cx", "cy", "radius")):
+        return (shape.cx - shape.radius, shape.cx + shape.radius,
+                shape.cy - shape.radius, shape.cy + shape.radius)
+    return None
+
+
+def _box_gap(a: tuple[float, float, float, float],
+             b: tuple[float, float, float, float] | None) -> float:
+    """Euclidean distance between two axis-aligned boxes (0 when they touch; -inf: no box)."""
+    if b is None:
+        return -math.inf
+    dx = max(0.0, b[0] - a[1], a[0] - b[1])
+    dy = max(0.0, b[2] - a[3], a[2] - b[3])
+    return math.hypot(dx, dy)
