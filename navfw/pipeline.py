@@ -7,6 +7,8 @@ navfw.runner ties the two together.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -81,6 +83,9 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: The disc planned for in a plan-only run without a robot (a robot plans for its own
+    #: footprint: give it `radius` or `footprint` parameters instead).
+    radius: float = 0.0
     #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
     smoother: PluginChoice | None = None
 
@@ -121,6 +126,8 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if c.radius:        # a plan-only run's disc (absent otherwise: older results lack it)
+            d["radius"] = c.radius
         if self.smoother is not None:
             d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
         return d
@@ -144,6 +151,13 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
         raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
     if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
         raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
+    if not (isinstance(config.radius, (int, float)) and math.isfinite(config.radius)
+            and config.radius >= 0):
+        raise errors.BadInput(f"radius must be a non-negative number, got {config.radius!r}")
+    if config.radius and (config.robot is not None or config.mode not in (None, "plan")
+                          or config.controller is not None):
+        raise errors.BadInput("radius is the disc of a plan-only run without a robot; a robot "
+                              "plans for its own footprint: set robot.radius or robot.footprint")
     world_cls = registry.load("world", config.world.name)
     world_params = dict(config.world.params)
     start, goal = config.start, config.goal
@@ -228,9 +242,12 @@ def _with_robot_params(planner: Planner, robot: Robot | None, choice: PluginChoi
 
 
 def problem_of(p: Pipeline) -> Problem:
-    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
+    """The planning query of a pipeline: its start, goal and seed, and the footprint it plans
+    and is judged for (the robot's; without a robot the config's disc). `navfw run`, bench,
+    compare, suites and the Python API all build their Problem here."""
     footprint = p.robot.footprint if p.robot is not None else None
-    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
+    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), float(p.config.radius),
+                   p.config.seed, footprint)
 
 
 def thresholds(p: Pipeline) -> tuple[float, float]:
