@@ -3,6 +3,7 @@ in world queries and how closely the drive followed the plan."""
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 from navfw.geometry import path_points
@@ -43,7 +44,7 @@ class TrackingErrorMean(Metric):
 
     def compute(self, run: FinishedRun) -> float | None:
         found = tracking(run)
-        return None if found is None else found[0]
+        return _finite(None if found is None else found[0])
 
 
 class TrackingErrorMax(Metric):
@@ -54,4 +55,9 @@ class TrackingErrorMax(Metric):
 
     def compute(self, run: FinishedRun) -> float | None:
         found = tracking(run)
-        return None if found is None else found[1]
+        return _finite(None if found is None else found[1])
+
+
+def _finite(value: float | None) -> float | None:
+    """None for a value a diverged drive overflowed (the mean of 1e308s is inf): not defined."""
+    return value if value is not None and math.isfinite(value) else None

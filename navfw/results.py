@@ -196,7 +196,7 @@ class RunResult:
 
 def metric_lines(metrics: dict[str, float | None]) -> list[str]:
     """'metrics       aol 0.5236, cusps 2, ...': every metric with a value, wrapped at ~96 columns."""
-    items = [f"{name} {_num(value, 4) if not float(value).is_integer() else int(value)}"
+    items = [f"{name} {_num(value, 4) if not float(value).is_integer() or abs(value) >= 1e6 else int(value)}"
              for name, value in metrics.items() if value is not None]
     lines: list[str] = []
     for item in items:

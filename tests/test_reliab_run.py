@@ -139,7 +139,7 @@ def test_an_overflowing_state_is_diverged_with_a_strict_json_result(tmp_path):
         raise AssertionError(f"result.json holds {constant}")
 
     d = json.loads((tmp_path / "o" / "result.json").read_text(), parse_constant=refuse)
-    assert d["status"] == "diverged" and d["tracking_error"]["mean"] is None
+    assert d["status"] == "diverged" and d["metrics"]["tracking_error_mean"] is None
     assert (tmp_path / "o" / "plot.png").stat().st_size > 0
 
 
