@@ -141,6 +141,8 @@ class ControlPlanner(Planner):
                 logbridge.forward_log()
             query.counters.raise_recorded(f"{problem.world.label()} or robot {robot.name!r}",
                                           self.label())
+            if budget.stopped_by == "planner" and status.getStatus().name == "EXACT_SOLUTION":
+                budget.stopped_by = "solution"      # the planner ended itself on its solution
             plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
         finally:
             planner.clear()
