@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import compat, errors
+from navfw import compat, contract, errors
 from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.noise import Noise
@@ -215,6 +215,9 @@ class World(Plugin):
         key = (round(res, 12), shape)
         cache = self.__dict__.setdefault("_occupancy_cache", {})
         if key not in cache:
+            from navfw.grid.limits import check_resolution
+
+            check_resolution(self, res)                  # before the grid is allocated
             cache[key] = rasterise_collision(self, res, shape)
         return cache[key]
 
@@ -293,7 +296,7 @@ class Planner(Plugin):
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
         started = time.perf_counter()
         try:
-            plan = self.solve(problem)
+            plan = contract.plan(self, self.solve(problem))
         except errors.PlannerTimedOut as exc:
             plan = Plan(PlanStatus.TIMEOUT, message=str(exc))
         except errors.PlannerStuck as exc:

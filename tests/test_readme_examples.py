@@ -12,6 +12,8 @@ import json
 import numpy as np
 import pytest
 
+import navfw
+
 from tests.doc_examples import ROOT, doc_files, run_page, runnable_blocks
 
 #: Pages whose runnable blocks a dedicated test runs and checks (here or in test_fcl_readme.py).
@@ -59,8 +61,15 @@ def test_plugin_examples_work_together(tmp_path, monkeypatch):
     assert np.hypot(state.x - 1.0, state.y - 1.5) < 0.05
 
 
-def test_api_example_runs_and_its_run_reaches_the_goal(tmp_path, monkeypatch):
-    ns = run_page(ROOT / "docs/python-api.md", tmp_path, monkeypatch)
+def test_api_example_runs_and_its_run_reaches_the_goal(tmp_path, monkeypatch, capsys):
+    try:
+        ns = run_page(ROOT / "docs/python-api.md", tmp_path, monkeypatch)
+        assert navfw.load("planner", "beeline") is ns["Beeline"]      # registered by the page
+    finally:
+        navfw.unregister("planner", "beeline")
+    printed = capsys.readouterr().out
+    assert "planned\n{'name': 'beeline', 'params': {'time_limit': 2.0}}" in printed
+    assert "from this process (navfw.register)" in printed
     assert ns["plan"].solved and ns["plan"].cost > 0
     saved = json.loads((tmp_path / "result.json").read_text())
     assert ns["result"].status == "reached"
@@ -141,3 +150,21 @@ def test_readme_plugin_table_lists_every_built_in_plugin():
     assert listed - declared == set(), (
         f"README.md's 'Built-in plugins' table lists plugins pyproject.toml does not declare: "
         f"{sorted(listed - declared)}")
+
+
+def test_the_readme_rrtstar_run_replays_exactly(tmp_path):
+    """The README's everyday commands record an rrtstar run and replay it: as written there
+    (an iteration budget, so not machine speed), the replay matches exactly (exit 0)."""
+    from tests.doc_examples import Block, blocks, run_shell, workspace
+
+    (commands,) = [b for b in blocks(ROOT / "README.md", section="Everyday commands")
+                   if b.language == "bash"]
+    lines = commands.code.splitlines()
+    record = [line.split("#")[0].strip() for line in lines if "--planner rrtstar" in line]
+    again = [line.split("#")[0].strip() for line in lines if "--replay runs/rrt/" in line]
+    assert len(record) == 1 and "planner.iterations=" in record[0] and len(again) == 1
+    workspace(tmp_path)
+    script = f"{record[0]} > record.txt\n{again[0]} > replay.txt\n"
+    run_shell(Block(commands.path, commands.line, "bash", script, True), tmp_path)
+    replayed = (tmp_path / "replay.txt").read_text()
+    assert "the outcome matched runs/rrt/result.json exactly" in replayed
