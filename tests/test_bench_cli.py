@@ -140,7 +140,7 @@ def test_help_imports_no_heavy_library():
     assert out.strip() == "[]"
 
 
-def test_compare_gives_counting_planners_an_iteration_budget_and_prm_its_time():
+def test_compare_gives_counting_planners_an_iteration_budget_prm_included():
     from navfw.commands.compare import _planner_entry
 
     entry, words = _planner_entry("astar", 1.0, 2000)
@@ -148,7 +148,7 @@ def test_compare_gives_counting_planners_an_iteration_budget_and_prm_its_time():
     entry, words = _planner_entry("rrtstar", 1.0, 2000)
     assert entry["params"]["iterations"] == 2000 and entry["params"]["time_limit"] >= 10
     assert "reproducible" in words
-    entry, words = _planner_entry("prm", 0.5, 2000)      # OMPL's PRM cannot count iterations
-    assert "params" not in entry and "time only" in words
+    entry, words = _planner_entry("prm", 0.5, 2000)      # navfw drives PRM's roadmap: it counts
+    assert entry["params"] == {"iterations": 2000, "time_limit": 10.0} and "reproducible" in words
     entry, _ = _planner_entry("rrtstar", 1.0, 0)         # --iterations 0: the time limit only
     assert "params" not in entry

@@ -27,7 +27,8 @@ BUDGETS = {
     "bitstar": dict(iterations=300), "fmt": dict(iterations=600, num_samples=300),
     "bfmt": dict(iterations=600, num_samples=300), "kpiece1": dict(iterations=2000),
     "bkpiece1": dict(iterations=2000), "lbkpiece1": dict(iterations=3000),
-    "aorrtc": dict(iterations=300), "prm": dict(time_limit=0.15), "prmstar": dict(time_limit=0.15),
+    "aorrtc": dict(iterations=300), "prm": dict(milestones=200, time_limit=60),
+    "prmstar": dict(milestones=200, time_limit=60),
 }
 
 
