@@ -7,7 +7,8 @@ prints per command how many seeds reached the goal, collided, or ended otherwise
 
     python benchmarks/drive_clearance.py [--seeds 8] [--only door] [--extra world.inflation=0.1]
 
-`--extra` appends `--set` values to the scene/svg commands (to measure a candidate default).
+`--extra` appends `--set` values to the scene/svg commands (to measure a candidate default;
+a later `--set` wins, so `--extra world.clearance=0` measures the SVG commands without theirs).
 """
 
 from __future__ import annotations
@@ -22,7 +23,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DOOR = ["--world", "scene", "--set", "world.file=examples/scenes/door.toml", "--start", "1,1",
         "--goal", "9,7"]
 SVG = ["--world", "svg", "--set", "world.file=examples/svg/parking.svg", "--set", "world.scale=0.05",
-       "--start", "1,3.2", "--goal", "9.4,7"]
+       "--set", "world.clearance=0.1", "--start", "1,3.2", "--goal", "9.4,7"]
+ROOMS = ["--world", "svg", "--set", "world.file=examples/svg/rooms.svg", "--set", "world.scale=0.01",
+         "--set", "world.clearance=0.1", "--start", "1,1", "--goal", "11,7"]
 
 #: Sampling planners stop on an iteration count, not the 1 s default, so that a loaded machine
 #: measures the same plans (the README's rrtstar command on hw0 keeps its defaults).
@@ -52,6 +55,8 @@ COMMANDS = [
                      "--controller", "pure-pursuit"], True),
     ("svg parking rrtstar", SVG + ["--planner", "rrtstar", "--controller", "p", "--set",
                                    "robot.radius=0.2"] + ITERATIONS, True),
+    ("svg rooms astar", ROOMS + ["--planner", "astar", "--controller", "p", "--set",
+                                 "robot.radius=0.2"], True),
 ]
 
 
