@@ -51,6 +51,24 @@ PROPERTIES: tuple[tuple[str, str, Any], ...] = (
 )
 
 
+def properties() -> tuple[tuple[str, str, Any], ...]:
+    """Every run property of a log: OMPL's own (PROPERTIES), then one per installed metric
+    (its name; INTEGER for counts, REAL otherwise), read from the records' metric fields."""
+    from navfw.pathmetrics.compute import metric_infos
+
+    taken = {name for name, _, _ in PROPERTIES}
+    extra = tuple((m.name, "INTEGER" if m.integer else "REAL", _metric_reader(m.name, m.integer))
+                  for m in metric_infos() if m.name not in taken)
+    return PROPERTIES + extra
+
+
+def _metric_reader(name: str, integer: bool) -> Any:
+    def read(record: dict[str, Any]) -> Any:
+        value = record.get(name)
+        return int(value) if integer and value is not None else value
+    return read
+
+
 def _value(x: Any) -> str:
     if x is None:
         return ""
@@ -59,6 +77,44 @@ def _value(x: Any) -> str:
     if isinstance(x, float):
         return repr(x) if x == x and abs(x) != float("inf") else ""
     return str(x).replace(";", ",").replace("\n", " ")
+
+
+#: Seconds between progress samples: OMPL's Benchmark::Request::timeBetweenUpdates default.
+PROGRESS_STEP = 0.05
+#: Progress properties of a run, as OMPL's log names them (Planner Arena's `progress` table).
+PROGRESS_PROPERTIES = ("time REAL", "best cost REAL")
+
+
+def progress_samples(curve: list[list[float]], run_time: float,
+                     step: float = PROGRESS_STEP) -> list[tuple[float, float]]:
+    """(time, best cost) every `step` seconds of a run, as OMPL's Benchmark samples its
+    planners' progress: the anytime curve as a step function carried forward (inf before the
+    first solution), from `step` up to the first multiple of `step` at or after the run's end."""
+    points = sorted((float(t), float(c)) for t, c in curve)
+    out = []
+    k, i, best = 1, 0, float("inf")
+    end = max(run_time, points[-1][0] if points else 0.0)
+    while True:
+        t = round(k * step, 9)
+        while i < len(points) and points[i][0] <= t:
+            best = min(best, points[i][1])
+            i += 1
+        out.append((t, best))
+        if t >= end:
+            return out
+        k += 1
+
+
+def progress_lines(runs: list[dict[str, Any]]) -> list[str]:
+    """A planner's progress block of an OMPL log: the property names, then one line per run
+    (in the runs' order, empty for a run without a curve) of `time,best cost,;` samples."""
+    lines = [f"{len(PROGRESS_PROPERTIES)} progress properties for each run", *PROGRESS_PROPERTIES,
+             f"{len(runs)} runs"]
+    for r in runs:
+        curve = r.get("cost_curve") or []
+        samples = progress_samples(curve, float(r.get("time_s") or 0.0)) if curve else []
+        lines.append("".join(f"{t!r},{_value(c) or 'inf'},;" for t, c in samples))
+    return lines
 
 
 def one_token(name: str) -> str:
@@ -94,6 +150,7 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
         gap = (r["path_cost"] / b - 1.0) if r["solved"] and b and r["path_cost"] is not None else None
         planners[r["planner"]].append({**r, "_gap": gap})
     seeds = sorted({r["seed"] for r in records})
+    props = properties()
     lines = [
         f"navfw version {__version__}",
         f"Experiment {one_token(experiment)}",
@@ -122,11 +179,13 @@ def format_log(records: list[dict[str, Any]], experiment: str, time_limit: float
         lines.append(label)
         lines.append(f"{len(settings)} common properties")
         lines += [f"{k} = {json.dumps(v) if not isinstance(v, str) else v}" for k, v in settings.items()]
-        lines.append(f"{len(PROPERTIES)} properties for each run")
-        lines += [f"{name} {typ}" for name, typ, _ in PROPERTIES]
+        lines.append(f"{len(props)} properties for each run")
+        lines += [f"{name} {typ}" for name, typ, _ in props]
         lines.append(f"{len(runs)} runs")
         for r in runs:
-            lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in PROPERTIES))
+            lines.append("".join(f"{_value(fn(r))}; " for _, _, fn in props))
+        if any(r.get("cost_curve") for r in runs):
+            lines += progress_lines(runs)
         lines.append(".")
     return "\n".join(lines) + "\n"
 

@@ -187,6 +187,8 @@ def draw_trajectory(ax: Any, trajectory: np.ndarray, *, arrows: int = 40,
     idx = np.unique(np.linspace(0, len(trajectory) - 1, min(arrows, len(trajectory))).astype(int))
     span = max(np.ptp(trajectory[:, 1]), np.ptp(trajectory[:, 2]), 0.2)
     u, v = np.cos(trajectory[idx, 3]), np.sin(trajectory[idx, 3])
+    if not span < 1e12:                    # a diverged drive spans ~1e308 m: no arrows to see
+        return
     ax.quiver(trajectory[idx, 1], trajectory[idx, 2], u, v, color=ARROW_COLOUR, angles="xy",
               scale_units="xy", scale=1.0 / (0.04 * span), width=0.004, zorder=6,
               label="heading along the drive")
@@ -254,6 +256,12 @@ def draw_expanded_raster(ax: Any, points: np.ndarray, *, label: str, grid: Any =
         xs, ys = np.unique(points[:, 0]), np.unique(points[:, 1])
         steps = np.concatenate((np.diff(xs), np.diff(ys)))
         step = float(steps.min()) if len(steps) else 1.0
+        # Off-lattice points (an SE(2) search's continuous poses) have no cell: bin them at the
+        # drawn map's resolution, and never finer than RASTER_PIXELS per side of their extent
+        # (their tiniest gap could be 1e-7 m: a 1e16-pixel raster).
+        span = max(float(np.ptp(points[:, 0])), float(np.ptp(points[:, 1])))
+        cell = float(grid.resolution) if grid is not None else 0.0
+        step = max(step, span / RASTER_PIXELS, cell, 1e-12)
         ix = np.rint((points[:, 0] - xs[0]) / step).astype(np.int64)
         iy = np.rint((points[:, 1] - ys[0]) / step).astype(np.int64)
         mask = np.zeros((int(iy.max()) + 1, int(ix.max()) + 1), dtype=bool)
@@ -331,8 +339,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
              out: str | Path | None = None, footprint: float = 0.0,
              jumps: tuple[float, ...] = (),
              estimates: np.ndarray | None = None, snapshots: Any = (),
-             robot_footprint: Any = None, collision: dict[str, Any] | None = None) -> Any:
+             robot_footprint: Any = None, collision: dict[str, Any] | None = None,
+             raw_path: np.ndarray | None = None, smoother: str = "") -> Any:
     """Draw one run and save it to `out` (PNG) if given; returns the figure.
+
+    A `raw_path` (the planner's path a smoother replaced) is drawn thin and dashed beneath.
 
     With a `robot_footprint` (a navfw.footprint value), the footprint is drawn at intervals
     along the plan and the drive; a goal with a heading is drawn as an arrow. A `collision`
@@ -340,7 +351,11 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=_figure_size(world_drawing), dpi=PLOT_DPI)
     draw_world(ax, world_drawing, footprint=footprint)
-    draw_plan(ax, plan, grid=world_drawing.grid)
+    draw_plan(ax, plan, grid=world_drawing.grid,
+              **({"label": f"planned path, smoothed ({smoother})"} if raw_path is not None else {}))
+    if raw_path is not None and len(raw_path):
+        ax.plot(raw_path[:, 0], raw_path[:, 1], "--", color="0.35", linewidth=1.0, zorder=4,
+                label="planner's path before smoothing")
     for k, replan in enumerate(replans):
         draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour="#f77f00", show_search=False)
     if trajectory is not None:
@@ -436,7 +451,8 @@ def plot_view(view: Any, out: str | Path) -> Path:
     plot_run(view.world, plan, view.start, view.goal, trajectory=traj, replans=view.replans,
              title=view.title, out=out, footprint=view.footprint, jumps=view.jumps,
              estimates=view.estimates, snapshots=view.snapshots,
-             robot_footprint=view.robot_footprint, collision=view.collision)
+             robot_footprint=view.robot_footprint, collision=view.collision,
+             raw_path=view.raw_path, smoother=view.smoother)
     return Path(out)
 
 
