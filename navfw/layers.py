@@ -45,7 +45,7 @@ LAYERS: tuple[Layer, ...] = (
           "tracking errors",
           ("navfw.grid", "navfw.gridworld", "navfw.se2", "navfw.scene", "navfw.maps",
            "navfw.motion", "navfw.tracking", "navfw.fcl", "navfw.ompl", "navfw.control",
-           "navfw.terrain_integral", "navfw.pathmetrics", "navfw.smoothing")),
+           "navfw.terrain_integral", "navfw.pathmetrics", "navfw.smoothing", "navfw.validity")),
     Layer("plugins", "the registered plugin classes and their parameters (entry points)",
           tuple(group(kind) for kind in KINDS)),
     Layer("pictures", "plots and animations, drawn from a run's recorded (result.json) form, so "
@@ -56,7 +56,7 @@ LAYERS: tuple[Layer, ...] = (
           ("navfw.blame", "navfw.results", "navfw.pipeline", "navfw.simulation", "navfw.runner",
            "navfw.replay", "navfw.scenario")),
     Layer("tools", "what works on many runs: the benchmark harness and the plugin check kit",
-          ("navfw.bench", "navfw.testing")),
+          ("navfw.bench", "navfw.suites", "navfw.testing")),
     Layer("cli", "the command line: argparse and the commands",
           ("navfw.commands", "navfw.cli")),
 )
