@@ -83,6 +83,11 @@ class RunResult:
     world_drawing: WorldDrawing | None = field(default=None, repr=False)
     #: The footprint planned and checked for, in its text form (e.g. "disc:0.2").
     footprint: str | None = None
+    #: Whether the (initial) plan's path is free for the true footprint by the world's own
+    #: trajectory check (navfw.validity); None without a path. Where it first collides:
+    #: {"waypoint": index into plan.path, "obstacle": what it hit}.
+    plan_valid: bool | None = None
+    plan_collision: dict[str, Any] | None = None
     #: Every installed metric's value for this run, by name (navfw.pathmetrics.compute).
     metrics: dict[str, float | None] = field(default_factory=dict)
     #: The path metrics of the planner's own path when a smoother replaced it, else None.
@@ -138,6 +143,8 @@ class RunResult:
             "distance_driven": self.distance_driven,
             "wall_time_s": self.wall_time_s,
             "footprint": self.footprint,
+            "plan_valid": self.plan_valid,
+            "plan_collision": self.plan_collision,
             "metrics": self.metrics,
             "raw_metrics": self.raw_metrics,
             "smoothing": self.smoothing,
@@ -148,10 +155,12 @@ class RunResult:
     def save(self, path: str | Path, data: dict[str, Any] | None = None) -> Path:
         """Write result.json (atomically: a partial file never replaces a good one); `data` is
         this result's `to_dict()` when the caller has it already (it packs large drawings)."""
-        from navfw.files import write_text_atomic
+        from navfw.files import json_safe, write_text_atomic
 
         data = self.to_dict() if data is None else data
-        return write_text_atomic(path, json.dumps(data, indent=1, allow_nan=False), "result")
+        # A diverged run's numbers may overflow (a mean of 1e308s): they are written as null.
+        return write_text_atomic(path, json.dumps(json_safe(data), indent=1, allow_nan=False),
+                                 "result")
 
     def summary_lines(self) -> list[str]:
         """The console summary."""
@@ -168,6 +177,10 @@ class RunResult:
             + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
             f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
+        if self.plan_valid is False:     # said only when it matters: the plan is not drivable
+            where = self.plan_collision or {}
+            lines.append(f"plan check    INVALID: the footprint along the plan hits "
+                         f"{where.get('obstacle')} at waypoint {where.get('waypoint')}")
         if self.smoothing is not None:
             lines.append(f"smoothing     {self.smoothing['smoother']}: {self.smoothing['message']}")
         if not inp.get("controller") and inp.get("robot"):  # plan mode: the footprint only
@@ -176,7 +189,7 @@ class RunResult:
         elif len(self.trajectory) > 1 or inp.get("controller"):
             lines += [
                 f"robot         {inp['robot']['name']} + {inp['controller']['name']}",
-                f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {self.distance_driven:.3f} m",
+                f"simulated     {self.sim_time:.1f} s, {self.steps} steps, driven {_num(self.distance_driven)} m",
                 f"replans       {self.replans}",
                 f"goal error    {_num(self.goal_error, 4)} m"
                 + (f", heading {_num(self.heading_error, 4)} rad" if self.heading_error is not None else ""),
@@ -194,7 +207,7 @@ class RunResult:
 
 def metric_lines(metrics: dict[str, float | None]) -> list[str]:
     """'metrics       aol 0.5236, cusps 2, ...': every metric with a value, wrapped at ~96 columns."""
-    items = [f"{name} {_num(value, 4) if not float(value).is_integer() else int(value)}"
+    items = [f"{name} {_num(value, 4) if not float(value).is_integer() or abs(value) >= 1e6 else int(value)}"
              for name, value in metrics.items() if value is not None]
     lines: list[str] = []
     for item in items:
@@ -233,6 +246,8 @@ def _pose_text(pose: list[float]) -> str:
 def _num(x: float | None, digits: int = 3) -> str:
     if x is None or not math.isfinite(x):
         return "-"
+    if abs(x) >= 1e6:                        # e.g. a diverged drive: 4.968e+307, not 308 digits
+        return f"{x:.4g}"
     return f"{x:.{digits}f}"
 
 

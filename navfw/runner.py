@@ -18,14 +18,43 @@ from navfw import errors
 from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
                             build, build_smoother, problem_of, thresholds)
 from navfw.pose import Pose
+from navfw.interfaces import Planner
 from navfw.types import FinishedRun, Plan, Problem
 
 import numpy as np
 from navfw.results import RunResult, run_status
+from navfw.validity import NO_PATH, PathCheck, check_path
 from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  # noqa: F401
                               crash_text)
 
 _call_plugin, _crash_text = call_plugin, crash_text     # their navfw 0.2 names
+
+
+#: Seconds a planner may run past its own `time_limit` before the runner stops it (status
+#: timeout): a planner checks its clock only now and then, and may tidy up its answer.
+PLAN_GRACE_S = 5.0
+
+
+def bounded_plan(planner: Planner, problem: Problem) -> Plan:
+    """`planner.plan_problem(problem)`, stopped PLAN_GRACE_S after the planner's own
+    `time_limit` (when it declares one) with status timeout: a planner that ignores its budget
+    does not run until `--timeout`."""
+    from navfw.deadline import DeadlinePassed, deadline
+    from navfw.types import PlanStatus
+
+    limit = getattr(getattr(planner, "params", None), "time_limit", None)
+    if not isinstance(limit, (int, float)) or isinstance(limit, bool) or not limit > 0:
+        return planner.plan_problem(problem)
+    started = time.perf_counter()
+    try:
+        with deadline(float(limit) + PLAN_GRACE_S):
+            return planner.plan_problem(problem)
+    except DeadlinePassed:
+        plan = Plan(PlanStatus.TIMEOUT, message=(
+            f"{planner.label()} ignored its time_limit of {limit:g} s: stopped after "
+            f"{limit:g} + {PLAN_GRACE_S:g} s grace"))
+        plan.stats.time_s = time.perf_counter() - started
+        return plan
 
 
 def run(config: RunConfig) -> RunResult:
@@ -42,7 +71,7 @@ def run_pipeline(p: Pipeline) -> RunResult:
     wall = time.perf_counter()
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
-    plan = call_plugin(p.planner, lambda: p.planner.plan_problem(problem))
+    plan = call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
     raw_plan = plan
     outcome = None
     if p.smoother is not None:
@@ -53,6 +82,7 @@ def run_pipeline(p: Pipeline) -> RunResult:
                        footprint=problem.footprint.describe())
     if outcome is not None:
         result.smoothing = outcome.as_dict()
+    record_check(result, plan_check(p, problem, plan))     # the plan as returned (smoothed)
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
@@ -66,6 +96,21 @@ def run_pipeline(p: Pipeline) -> RunResult:
     record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
     result.wall_time_s = time.perf_counter() - wall
     return result
+
+
+def plan_check(p: Pipeline, problem: Problem, plan: Plan) -> PathCheck:
+    """Whether the plan's path is valid for the run's true footprint (navfw.validity), by the
+    world's own trajectory check; PathCheck(None) when the plan has no path."""
+    if not plan.solved or plan.path is None or len(plan.path) == 0:
+        return NO_PATH
+    return call_plugin(p.world, lambda: check_path(p.world, plan.path, problem.footprint))
+
+
+def record_check(result: RunResult, check: PathCheck) -> None:
+    """Put a plan's PathCheck into the result (plan_valid, plan_collision)."""
+    result.plan_valid = check.valid
+    result.plan_collision = (None if check.valid is not False else
+                             {"waypoint": check.first_waypoint, "obstacle": check.obstacle})
 
 
 def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> FinishedRun:

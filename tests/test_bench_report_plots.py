@@ -102,4 +102,4 @@ def test_summary_prints_large_times_in_full_not_in_scientific_notation():
     row = next(line for line in report.format_summary(report.summarize(runs)).splitlines()
                if line.startswith("w ") and "slow" in line)
     cells = row.split()
-    assert cells[6] == "2274" and cells[9] == "1235", row   # (class, its count) ms, (overhead), m
+    assert cells[7] == "2274" and cells[10] == "1235", row   # (class, its count, valid) ms, (overhead), m

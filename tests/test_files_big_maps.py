@@ -84,8 +84,8 @@ def test_expanded_cells_of_the_map_share_its_pixels_and_others_find_their_lattic
             assert rgba.shape[:2] == shape and tuple(image.get_extent()) == pytest.approx(extent)
             set_pixels = sorted(map(tuple, np.argwhere(rgba[..., 3] > 0)))
             assert set_pixels == sorted({(y // 3, x // 3) for x, y in cells})
-        else:   # its own lattice: one pixel per 3 x 3 of its 3000 x 2500 cells, 4 set
-            assert (rgba[..., 3] > 0).sum() == 4 and rgba.shape[:2] == (834, 1000)
+        else:   # binned on their own extent, at most RASTER_PIXELS a side: the 4 stay apart
+            assert (rgba[..., 3] > 0).sum() == 4 and max(rgba.shape[:2]) == plotting.RASTER_PIXELS
         plt.close(fig)
 
 

@@ -18,7 +18,8 @@ from navfw.files import write_text_atomic
 GROUP_COLUMNS = (
     ("world", "world", "text"), ("query_class", "query class", "text"), ("queries", "queries", "int"),
     ("planner", "planner", "text"), ("runs", "runs", "int"), ("solved", "solved", "int"),
-    ("success_rate", "success %", "pct"), ("time_median", "time ms (median)", "ms"),
+    ("success_rate", "success %", "pct"), ("valid_rate", "valid %", "pct"), ("invalid", "invalid", "int"),
+    ("time_median", "time ms (median)", "ms"),
     ("time_iqr", "time ms (IQR)", "ms"), ("overhead_median", "overhead ms (median)", "ms"),
     ("length_median", "length m (median)", "num"), ("length_iqr", "length m (IQR)", "num"),
     ("crashed", "crashed", "int"), ("killed", "killed", "int"), ("stopped_by", "stopped by", "counts"),
@@ -137,7 +138,7 @@ def _cell(value: Any, how: str) -> str:
 
 def group_columns(summary: dict[str, Any]) -> list[tuple[str, str, str]]:
     """The group table's columns: the known ones present, then any other plain value."""
-    known = {k for k, _, _ in GROUP_COLUMNS}
+    known = {k for k, _, _ in GROUP_COLUMNS} | {"valid"}
     cols = [c for c in GROUP_COLUMNS if any(c[0] in g for g in summary["groups"])]
     extra: dict[str, None] = {}
     metrics: dict[str, None] = {}
@@ -203,6 +204,8 @@ def _pictures(report: Path) -> str:
     known = {name for name, _ in PICTURES}
     found = [(n, c) for n, c in PICTURES if (report / n).is_file()]
     found += [(p.name, p.stem.replace("_", " ")) for p in sorted(report.glob("*.png")) if p.name not in known]
+    found += [(f"anytime/{p.name}", f"best cost against time, {p.stem.replace('__', ': ')}")
+              for p in sorted(report.glob("anytime/*.png"))]
     if not found:
         return "<p class=\"note\">No pictures (the benchmark ran with --no-plots).</p>"
     return "\n".join(f"<figure><img src=\"{_e(n)}\" alt=\"{_e(c)}\" loading=\"lazy\">"

@@ -24,99 +24,18 @@ reverses. `discrete_curvatures` gives the finite turning rate 2 phi / (a + b) pe
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
-#: A step whose chord direction is further than this (radians) outside the swept headings is
-#: not a car motion.
-CHORD_TOLERANCE = 0.01
-#: A polyline vertex turning by more than this (radians) is a kink.
-KINK_TOLERANCE = 1e-6
-#: Consecutive SE(2) rows closer than SAME_PLACE (metres) are one place: the step is skipped,
-#: unless it turns by more than TURN_ON_THE_SPOT (radians), a turn on the spot. These are the
-#: thresholds of the independent feasibility checker of the tests (tests/se2_oracle.py): no row
-#: is merged into a longer step, because a step that joins rows on both sides of a cusp would
-#: measure the heading change of two arcs over the chord of their difference.
-SAME_PLACE = 1e-12
-TURN_ON_THE_SPOT = 1e-9
-#: Steps shorter than this (metres) carry no direction of travel (direction_changes).
-MIN_STEP = 1e-6
-
-
-def wrap(angle: float | np.ndarray) -> float | np.ndarray:
-    """Angles wrapped into [-pi, pi)."""
-    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi if isinstance(angle, np.ndarray) \
-        else (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def as_path(path: Any) -> np.ndarray:
-    """`path` as a float array of rows [x, y] or [x, y, theta] (empty: shape (0, 2))."""
-    p = np.asarray(path, dtype=float)
-    if p.size == 0:
-        return np.empty((0, 2))
-    if p.ndim != 2 or p.shape[1] not in (2, 3):
-        raise ValueError(f"a path has rows [x, y] or [x, y, theta], got shape {p.shape}")
-    return p
-
-
-def is_se2(path: Any) -> bool:
-    """Whether the path carries headings (rows [x, y, theta])."""
-    return as_path(path).shape[1] == 3
-
-
-def step_curvatures(path: Any) -> np.ndarray:
-    """The curvature of every step (SE(2) path) or interior vertex (polyline); see the module."""
-    p = as_path(path)
-    if len(p) < 2:
-        return np.empty(0)
-    if p.shape[1] == 2:
-        phi, _ = _vertex_turns(p)
-        return np.where(phi > KINK_TOLERANCE, math.inf, 0.0)
-    d = np.hypot(*np.diff(p[:, :2], axis=0).T)
-    dtheta = wrap(np.diff(p[:, 2]))
-    kappa = np.zeros(len(d))
-    moving = d >= SAME_PLACE
-    kappa[moving] = 2.0 * np.abs(np.sin(dtheta[moving] / 2.0)) / d[moving]
-    kappa[~moving & (np.abs(dtheta) > TURN_ON_THE_SPOT)] = math.inf       # turning on the spot
-    chord = np.arctan2(*np.diff(p[:, :2], axis=0).T[::-1])
-    off = np.abs(wrap(chord - (p[:-1, 2] + dtheta / 2.0)))
-    sideways = moving & (np.minimum(off, math.pi - off) > np.abs(dtheta) / 2.0 + CHORD_TOLERANCE)
-    kappa[sideways] = math.inf
-    return kappa
-
-
-def _vertex_turns(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Turning angle at every interior vertex of a polyline, and the adjacent lengths a + b."""
-    seg = np.diff(p[:, :2], axis=0)
-    lengths = np.hypot(*seg.T)
-    keep = lengths > MIN_STEP
-    seg, lengths = seg[keep], lengths[keep]
-    if len(seg) < 2:
-        return np.zeros(1), np.ones(1)
-    heading = np.arctan2(seg[:, 1], seg[:, 0])
-    return np.abs(wrap(np.diff(heading))), lengths[:-1] + lengths[1:]
-
-
-def discrete_curvatures(path: Any) -> np.ndarray:
-    """2 phi / (a + b) at every interior vertex of the path's polyline (finite at kinks)."""
-    phi, spans = _vertex_turns(as_path(path))
-    return 2.0 * phi / spans
-
-
-def max_curvature(path: Any) -> float:
-    """The largest curvature along the path (1/m; 0 for a straight line or a single pose)."""
-    k = step_curvatures(path)
-    return float(np.max(k)) if len(k) else 0.0
-
-
-def respects_turning_radius(path: Any, turning_radius: float, tolerance: float = 1e-6) -> bool:
-    """Whether the path's curvature stays within 1 / turning_radius (+ tolerance).
-
-    A robot that turns on the spot (turning_radius 0) can follow any path."""
-    if turning_radius <= 0.0:
-        return True
-    return max_curvature(path) <= 1.0 / turning_radius + tolerance
+# Moved to navfw.tracking.errors in navfw 0.3 (the runner records them); re-exported here.
+from navfw.tracking.errors import (as_path, heading_error, path_headings,  # noqa: F401
+                                   tracking_errors, wrap)
+# Path curvature moved to navfw.pathmetrics.curvature (smoothers measure it too); re-exported.
+from navfw.pathmetrics.curvature import (CHORD_TOLERANCE, KINK_TOLERANCE, MIN_STEP,  # noqa: F401
+                                         SAME_PLACE, TURN_ON_THE_SPOT, discrete_curvatures,
+                                         is_se2, max_curvature, respects_turning_radius,
+                                         step_curvatures)
 
 
 def direction_changes(path: Any) -> int:
@@ -131,38 +50,6 @@ def direction_changes(path: Any) -> int:
     signs = np.sign(along[d > MIN_STEP])
     signs = signs[signs != 0]
     return int(np.count_nonzero(signs[1:] != signs[:-1]))
-
-
-def path_headings(path: Any) -> np.ndarray:
-    """The heading at every row: the recorded theta, or for a polyline the direction of travel."""
-    p = as_path(path)
-    if p.shape[1] == 3:
-        return p[:, 2].copy()
-    if len(p) < 2:
-        return np.zeros(len(p))
-    seg = np.diff(p, axis=0)
-    heading = np.arctan2(seg[:, 1], seg[:, 0])
-    return np.append(heading, heading[-1])
-
-
-def heading_error(theta: float, goal_theta: float | None) -> float | None:
-    """|theta - goal_theta| wrapped into [0, pi]; None when the goal leaves the heading free."""
-    if goal_theta is None:
-        return None
-    return abs(float(wrap(float(theta) - float(goal_theta))))
-
-
-def tracking_errors(trajectory: Any, paths: Sequence[Any]) -> dict[str, float] | None:
-    """Mean and max distance of the driven positions (trajectory rows [t, x, y, theta]) to the
-    nearest point of the planned path(s); None without a trajectory or a path."""
-    from navfw.pathmetrics.tracking import tracking_error
-
-    traj = np.asarray(trajectory, dtype=float)
-    xy_paths = [as_path(path)[:, :2] for path in paths if len(path)]
-    if traj.ndim != 2 or len(traj) == 0 or not xy_paths:
-        return None
-    found = tracking_error(traj, xy_paths)
-    return None if found is None else {"mean": found[0], "max": found[1]}
 
 
 def path_metrics(path: Any, turning_radius: float) -> dict[str, Any]:

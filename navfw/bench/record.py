@@ -37,6 +37,11 @@ class RunRecord:
     collision_checks: int = 0
     motion_checks: int = 0
     path: list[list[float]] = field(default_factory=list)
+    #: Whether the returned path is free for the run's true footprint by the world's own
+    #: trajectory check (navfw.validity; no planning inflation): None when there is no path.
+    valid: bool | None = None
+    #: Where an invalid path first collides: {"waypoint": index into path, "obstacle": name}.
+    invalid_at: dict[str, Any] | None = None
     #: Which budget ended the run, when one did: the planner's own ("time_limit", "iterations",
     #: as OMPL planners report it), or the supervisor's ("run_timeout", "memory_mb").
     stopped_by: str | None = None
@@ -64,6 +69,9 @@ class RunRecord:
     raw_metrics: dict[str, float | None] | None = None
     #: The entry's smoother and what it did: {"smoother", "applied", "message", "time_s", ...}.
     smoothing: dict[str, Any] | None = None
+    #: Anytime progress of the (first) plan: [seconds since it started, best cost] at each
+    #: improvement (PlanStats.cost_curve); empty for planners that return one path.
+    cost_curve: list[list[float]] = field(default_factory=list)
 
     def set_kinematics(self, turning_radius: float, max_curvature: float | None,
                        respects_turning_radius: bool | None, direction_changes: int | None,
@@ -89,7 +97,7 @@ class RunRecord:
         metrics = d.pop("metrics")
         raw = d.pop("raw_metrics")
         smoothing = d.pop("smoothing")
-        for key in ("stopped_by", "culprit"):
+        for key in ("stopped_by", "culprit", "invalid_at"):
             if d[key] is None:
                 del d[key]
         if self.turning_radius is None:         # not a kinematic run
@@ -130,5 +138,9 @@ def identity(task: dict[str, Any]) -> dict[str, Any]:
 
 
 def comparable(record: dict[str, Any]) -> dict[str, Any]:
-    """A record without its machine-dependent fields (what must match across executors)."""
-    return {k: v for k, v in record.items() if k not in VOLATILE}
+    """A record without its machine-dependent fields (what must match across executors): the
+    anytime curve keeps its costs, not their times."""
+    out = {k: v for k, v in record.items() if k not in VOLATILE}
+    if out.get("cost_curve"):
+        out["cost_curve"] = [cost for _, cost in out["cost_curve"]]
+    return out

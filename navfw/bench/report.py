@@ -86,10 +86,16 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             if stopped(r):
                 stops[stopped(r)] += 1
         overhead = quartiles(overhead_s(r) for r in runs)
+        invalid = [r for r in solved if r.get("valid") is False]
         groups.append({
             "world": w, "query_class": c, "queries": len(_ordered(runs, "query")),
             "planner": p, "runs": len(runs), "solved": len(solved),
             "success_rate": len(solved) / len(runs),
+            # solved runs whose path the world's own check passes for the true footprint
+            # (records without the check, from before it existed, count as unchecked)
+            "valid": sum(1 for r in solved if r.get("valid") is True),
+            "invalid": len(invalid),
+            "valid_rate": sum(1 for r in solved if r.get("valid") is True) / len(runs),
             "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
             "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
             "statuses": dict(statuses),
@@ -242,14 +248,15 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
     gw = max([5] + [len(g["world"]) for g in summary["groups"]])
     gc = max([7] + [len(_class_cell(g)) for g in summary["groups"]])
     gp = max([7] + [len(g["planner"]) for g in summary["groups"]])
-    head = f"{'world':<{gw}} {'queries':<{gc}} {'planner':<{gp}} {'runs':>5} {'success':>8}  " \
+    head = f"{'world':<{gw}} {'queries':<{gc}} {'planner':<{gp}} {'runs':>5} {'success':>8} {'valid':>7}  " \
            f"{'time ms: median':>15} {'IQR':>9}  " \
            f"{'overhead ms':>11}  {'length m: median':>16} {'IQR':>8}  stopped by"
     out += ["", "per world, query class (alike queries, their count) and planner", head, "-" * len(head)]
     for g in summary["groups"]:
         stops = ", ".join(f"{k} {v}" for k, v in sorted((g.get("stopped_by") or {}).items())) or "-"
         out.append(f"{g['world']:<{gw}} {_class_cell(g):<{gc}} {g['planner']:<{gp}} {g['runs']:>5} "
-                   f"{100 * g['success_rate']:>7.1f}%  {_fmt(g['time_median'], 1000):>15} "
+                   f"{100 * g['success_rate']:>7.1f}% {100 * g.get('valid_rate', 0.0):>6.1f}%  "
+                   f"{_fmt(g['time_median'], 1000):>15} "
                    f"{_fmt(g['time_iqr'], 1000):>9}  {_fmt(g.get('overhead_median'), 1000, 1):>11}  "
                    f"{_fmt(g['length_median']):>16} {_fmt(g['length_iqr']):>8}  {stops}")
     crashed, killed = failures(summary)
@@ -258,7 +265,13 @@ def format_summary(summary: dict[str, Any], max_queries: int = 30) -> str:
                for g in summary["groups"] if g.get("crashed") or g.get("killed")]
         out += ["", f"FAILED RUNS: {crashed} crashed, {killed} killed at the run timeout "
                 f"(messages in runs.jsonl) - " + "; ".join(who)]
-    out.append("(overhead = wall time of a run minus the planner's own time: fork, world queries, "
+    invalid = [f"{g['world']}/{g.get('query_class', '')}/{g['planner']}: {g['invalid']} of {g['solved']}"
+               for g in summary["groups"] if g.get("invalid")]
+    if invalid:
+        out += ["", f"INVALID PATHS (solved, but the footprint along the path collides; counted in "
+                f"success, not in valid): {'; '.join(invalid)}"]
+    out.append("(valid = solved and the path is free for the true footprint by the world's own check; "
+               "overhead = wall time of a run minus the planner's own time: fork, world queries, "
                "metrics, result transfer)")
     out += kinematics.format_groups(summary["groups"])
     out += format_metrics(summary)
@@ -316,6 +329,7 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
                    by="class")
         plot_success(records, report / "success_vs_budget.png", run_timeout)
         plot_paths(records, report / "paths", max_path_plots)
+        plot_anytime(records, report / "anytime")
     if html:
         from navfw.bench.html_report import write_html
 
@@ -485,6 +499,52 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
            + (f" (runs were killed at {run_timeout:g} s)" if run_timeout else ""), 4.4 * ncols)
     fig.subplots_adjust(hspace=0.6, wspace=0.3)
     _save(fig, path)
+
+
+def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
+    """For each world and query with anytime planners, their best cost against time
+    (DIR/report/anytime/WORLD__QUERY.png): per planner the median over its seeds (a step
+    function carried forward) with the interquartile band, on a log time axis, and the
+    median time to the first solution marked. Nothing when no run recorded a curve."""
+    from navfw.bench.anytime import bands
+
+    found = bands(records)
+    if not found:
+        return []
+    folder.mkdir(parents=True, exist_ok=True)
+    colours = _colours(_ordered(records, "planner"))
+    written = []
+    for (w, q), planner_bands in found.items():
+        fig = _figure((7.5, 4.5))
+        ax = fig.add_subplot()
+        for band in planner_bands:
+            colour = colours[band.planner]
+            finite = lambda a: np.where(np.isfinite(a), a, np.nan)   # noqa: E731 - no solution yet
+            first = band.median_first_solution
+            label = f"{band.planner} ({len(band.first_solutions)}/{band.runs} runs solved"
+            label += f", first solution {first:.3g} s)" if first is not None else ")"
+            ax.step(band.times, finite(band.median), where="post", color=colour, label=label,
+                    linewidth=1.6)
+            if band.runs > 1:
+                ax.fill_between(band.times, finite(band.q1), finite(band.q3), step="post",
+                                color=colour, alpha=0.18, linewidth=0)
+            if first is not None:
+                at = float(band.median[min(len(band.times) - 1,
+                                           int(np.searchsorted(band.times, first)))])
+                ax.axvline(first, color=colour, linestyle=":", linewidth=1.0)
+                if np.isfinite(at):
+                    ax.plot([first], [at], "o", color=colour, markersize=5)
+        ax.set_xscale("log")
+        ax.set_xlabel("time since the plan started (s, log scale)")
+        ax.set_ylabel("best cost so far (planner's objective)")
+        ax.set_title(f"{w}: {q}\nmedian over seeds (line), interquartile range (band), "
+                     "median first solution (dotted)", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        path = folder / picture_name(w, q)
+        _save(fig, path, dpi=100)
+        written.append(path)
+    return written
 
 
 def shown_runs(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[str, dict[str, Any]]]:

@@ -193,7 +193,10 @@ def crash_record(exc: BaseException) -> RunRecord:
     """The record of a run that raised: the plugin to blame (kind and name), the exception and
     where it was raised."""
     from navfw.blame import crash_message
+    from navfw.errors import PluginCrashed
 
+    if isinstance(exc, PluginCrashed) and exc.__cause__ is not None:
+        exc = exc.__cause__     # the runner's wrapper: blame (and locate) what it wraps
     text, culprit = crash_message(exc)
     tb = traceback.extract_tb(exc.__traceback__)
     where = f" at {tb[-1].filename}:{tb[-1].lineno}" if tb else ""
@@ -299,8 +302,14 @@ def thaw_heap() -> None:
 _EXIT_HOOK: list[bool] = []
 
 
-def run_isolated(task: dict[str, Any]) -> dict[str, Any]:
-    """Run one task in a forked child, bounded by its run timeout (what Dask workers call)."""
+def run_isolated(task: dict[str, Any], registered: dict[str, dict[str, type]] | None = None
+                 ) -> dict[str, Any]:
+    """Run one task in a forked child, bounded by its run timeout (what Dask workers call);
+    `registered` are the classes navfw.register added in the submitting process."""
+    if registered:
+        from navfw import registry
+
+        registry.restore(registered)
     prepare(task)
     freeze_heap()
     reap_exited()

@@ -14,7 +14,7 @@ from typing import Any
 
 from navfw.errors import BadInput
 from navfw.files import read_text
-from navfw.grid import Bounds
+from navfw.occupancy import Bounds
 from navfw.scene.outline import outline_shapes
 from navfw.scene.shapes import Circle, Shape, box
 
@@ -276,10 +276,12 @@ def check_grid_size(scene: Scene, resolution: float, max_cells: int | None = Non
     imply has more cells than the limit (before the grid is allocated)."""
     import math
 
-    from navfw.grid.limits import check_cells
+    from navfw.limits import check_cells
 
     b = scene.bounds
     nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))
     ny = max(1, int(math.ceil(b.height / resolution - 1e-9)))
     check_cells(nx, ny, max_cells, f"scene {scene.source or scene.name!r}: bounds "
-                f"{b.width:g} m x {b.height:g} m at resolution {resolution:g} m")
+                f"{b.width:g} m x {b.height:g} m at resolution {resolution:g} m",
+                "use a coarser planner.resolution (or scene resolution), or raise the limit with "
+                "--set world.max_cells=N")
