@@ -219,7 +219,7 @@ def _anchor(world: str, query: str) -> str:
 def _run_links(report: Path, records: list[dict[str, Any]]) -> dict[str, str]:
     """Record id -> the link to the run's result: its result.json where the run wrote one (a
     `result` path relative to DIR), else its record, written to report/runs/ID.json."""
-    from navfw.bench.report import shown_runs
+    from navfw.bench.shown import shown_runs
 
     links: dict[str, str] = {}
     folder = report / "runs"
@@ -239,7 +239,7 @@ def _run_links(report: Path, records: list[dict[str, Any]]) -> dict[str, str]:
 
 def _query_views(report: Path, records: list[dict[str, Any]], summary: dict[str, Any],
                  links: dict[str, str]) -> str:
-    from navfw.bench.report import picture_name, shown_runs
+    from navfw.bench.shown import picture_name, shown_runs
 
     shown = shown_runs(records)
     options, sections = [], []

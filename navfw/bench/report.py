@@ -19,6 +19,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from navfw.bench import kinematics
+from navfw.bench.shown import picture_name, shown_runs  # noqa: F401  (public here too)
 from navfw.bench.store import write_json
 from navfw.files import save_figure, write_text_atomic
 
@@ -545,20 +546,6 @@ def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
         _save(fig, path, dpi=100)
         written.append(path)
     return written
-
-
-def shown_runs(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[str, dict[str, Any]]]:
-    """Per (world, query), each planner's run a picture shows: its lowest-seed solved run, else
-    its lowest-seed run with a partial path, else its lowest-seed run."""
-    out: dict[tuple[str, str], dict[str, dict[str, Any]]] = defaultdict(dict)
-    for r in sorted(records, key=lambda r: (not r["solved"], not r.get("path"), r["seed"])):
-        out[(r["world"], r["query"])].setdefault(r["planner"], r)
-    return out
-
-
-def picture_name(world: str, query: str) -> str:
-    """The file name of a query's picture under report/paths/."""
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in f"{world}__{query}") + ".png"
 
 
 #: Points between the drawn paths of consecutive planners in report/paths/ (overlaps stay visible).

@@ -92,7 +92,7 @@ def draw_headings(ax: Any, poses: np.ndarray, *, colour: str, label: str, span: 
     """Heading arrows (4 % of the view's `span` long, with heads) at `count` poses along (N, 3)
     `poses`: the headings a plan of a point robot chose (an SE(2) plan's own, not its direction
     of travel)."""
-    from navfw.viz.plotting import draw_arrows
+    from navfw.viz.arrows import draw_arrows
 
     poses = np.asarray(poses, dtype=float)
     if len(poses) == 0:
