@@ -170,3 +170,43 @@ def test_register_from_a_script_then_run_and_bench_through_the_cli(tmp_path):
     assert bench.returncode == 0, bench.stdout + bench.stderr
     runs = [json.loads(line) for line in (tmp_path / "b" / "runs.jsonl").read_text().splitlines()]
     assert [r["status"] for r in runs] == ["solved", "solved"]
+
+
+DASK_SCRIPT = '''
+import math, sys
+import numpy as np
+import navfw
+from navfw import Plan, PlanStatus, Planner
+from navfw.bench import config
+from navfw.bench.driver import run_benchmark
+
+
+class DaskLine(Planner):
+    """A planner defined in the script that starts a Dask bench (its workers are spawned)."""
+
+    def solve(self, problem):
+        path = np.array([problem.start, problem.goal], dtype=float)
+        return Plan(PlanStatus.SOLVED, path, math.dist(problem.start, problem.goal))
+
+
+if __name__ == "__main__":
+    navfw.register("planner", "dask-line", DaskLine)
+    exp = config.parse({"seeds": 2, "budget": {"planner_time": 1.0, "run_timeout": 60.0},
+                        "worlds": [{"name": "hw0", "queries": [{"cases": ["coarse-a"]}]}],
+                        "planners": [{"name": "dask-line"}]})
+    out = run_benchmark(exp, sys.argv[1], jobs=1, executor="dask", write_plots=False,
+                        progress_stream=open("/dev/null", "w"))
+    print(sorted(r["status"] for r in out.records))
+'''
+
+
+def test_a_dask_bench_sends_the_registered_classes_to_its_workers(tmp_path):
+    """Dask's workers are spawned, not forked: the class registered in the script (defined in
+    its __main__) reaches them with each task."""
+    pytest.importorskip("distributed", reason="the Dask executor needs dask.distributed")
+    script = tmp_path / "dask_script.py"
+    script.write_text(DASK_SCRIPT)
+    ran = subprocess.run([sys.executable, str(script), str(tmp_path / "b")], capture_output=True,
+                         text=True, cwd=tmp_path, timeout=300)
+    assert ran.returncode == 0, ran.stderr[-3000:]
+    assert ran.stdout.strip().splitlines()[-1] == "['solved', 'solved']", ran.stdout + ran.stderr[-2000:]
