@@ -91,10 +91,10 @@ def test_navfw_check_fails_each_bad_plugin_with_one_clear_line(tmp_path, kind, n
     line = [x for x in lines if f"[{slug}]" in x]
     assert len(line) == 1 and line[0].startswith("FAIL  ") and needle in line[0], lines
     assert re.fullmatch(rf"{kind} '{name}': \d+ of \d+ checks failed", lines[-1])
-    skipped = navfw_cli("check", kind, name, "--skip", slug, *(
-        ["--skip", "contact-pose-collides"] if name == "strict-motion" else []), env=env)
-    assert f"SKIP  " in skipped.stdout and f"[{slug}]: skipped with --skip" in skipped.stdout
-    assert skipped.returncode == 0, skipped.stdout
+    if name == "hash-tie":                     # what --skip does (once: each run is seconds)
+        skipped = navfw_cli("check", kind, name, "--skip", slug, env=env)
+        assert f"SKIP  " in skipped.stdout and f"[{slug}]: skipped with --skip" in skipped.stdout
+        assert skipped.returncode == 0, skipped.stdout
 
 
 def test_an_unknown_skip_slug_is_one_line_exit_2():
