@@ -11,13 +11,11 @@ and the first answer of each method a run calls: a planner's `solve` (a `Plan` w
 
 from __future__ import annotations
 
-import dataclasses
-import functools
 from typing import Any
 
 from navfw.errors import PluginContractError
-
-_META_KEY = "navfw"        # navfw.params' field metadata key
+# Params checks live with the parameters (navfw.params, the base layer); re-exported here.
+from navfw.params import check_params_class  # noqa: F401
 
 
 def _label(owner: Any) -> str:
@@ -27,32 +25,6 @@ def _label(owner: Any) -> str:
 
 def _type(value: Any) -> str:
     return "None" if value is None else type(value).__name__
-
-
-@functools.lru_cache(maxsize=None)
-def check_params_class(params_cls: type, owner: str = "") -> None:
-    """Raise PluginContractError unless `params_cls` is a frozen dataclass of param() fields."""
-    who = owner or getattr(params_cls, "__name__", repr(params_cls))
-    name = getattr(params_cls, "__name__", repr(params_cls))
-    if not dataclasses.is_dataclass(params_cls) or not isinstance(params_cls, type):
-        raise PluginContractError(
-            f"{who}: Params ({name}) is not a dataclass: decorate it with @dataclass(frozen=True) "
-            "and declare each field with navfw.param(default, \"help\")")
-    if not params_cls.__dataclass_params__.frozen:
-        raise PluginContractError(
-            f"{who}: Params ({name}) is not frozen: use @dataclass(frozen=True) (parameters "
-            "must not change after construction; result.json records them)")
-    for field in dataclasses.fields(params_cls):
-        if _META_KEY not in field.metadata:
-            example = field.default if field.default is not dataclasses.MISSING else 1.0
-            raise PluginContractError(
-                f"{who}: {name}.{field.name} is not declared with param(): write "
-                f"`{field.name}: {_annotation(field)} = param({example!r}, \"what it does\")`")
-
-
-def _annotation(field: dataclasses.Field) -> str:
-    kind = field.type
-    return kind if isinstance(kind, str) else getattr(kind, "__name__", "float")
 
 
 def plan(planner: Any, value: Any) -> Any:

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from navfw.errors import ParameterError
+from navfw.errors import ParameterError, PluginContractError
 
 _META_KEY = "navfw"
 _TYPES = (float, int, bool, str)
@@ -135,8 +136,6 @@ def specs(params_cls: type) -> tuple[ParamSpec, ...]:
 
 def build(params_cls: type, values: Mapping[str, Any], owner: str = "") -> Any:
     """Make a parameter dataclass from raw values, validating names, types and ranges."""
-    from navfw.contract import check_params_class
-
     check_params_class(params_cls, owner)           # a plugin author's mistake: exit 3
     declared = {s.name: s for s in specs(params_cls)}
     unknown = [k for k in values if k not in declared]
@@ -192,3 +191,29 @@ def _show(value: Any) -> str:
                 return word
         return _fmt(value)
     return str(value)
+
+
+@functools.lru_cache(maxsize=None)
+def check_params_class(params_cls: type, owner: str = "") -> None:
+    """Raise PluginContractError unless `params_cls` is a frozen dataclass of param() fields."""
+    who = owner or getattr(params_cls, "__name__", repr(params_cls))
+    name = getattr(params_cls, "__name__", repr(params_cls))
+    if not dataclasses.is_dataclass(params_cls) or not isinstance(params_cls, type):
+        raise PluginContractError(
+            f"{who}: Params ({name}) is not a dataclass: decorate it with @dataclass(frozen=True) "
+            "and declare each field with navfw.param(default, \"help\")")
+    if not params_cls.__dataclass_params__.frozen:
+        raise PluginContractError(
+            f"{who}: Params ({name}) is not frozen: use @dataclass(frozen=True) (parameters "
+            "must not change after construction; result.json records them)")
+    for field in dataclasses.fields(params_cls):
+        if _META_KEY not in field.metadata:
+            example = field.default if field.default is not dataclasses.MISSING else 1.0
+            raise PluginContractError(
+                f"{who}: {name}.{field.name} is not declared with param(): write "
+                f"`{field.name}: {_annotation(field)} = param({example!r}, \"what it does\")`")
+
+
+def _annotation(field: dataclasses.Field) -> str:
+    kind = field.type
+    return kind if isinstance(kind, str) else getattr(kind, "__name__", "float")

@@ -3,7 +3,7 @@
 A smoothed path is used only when it starts and ends where the plan does, is free for the
 robot's footprint under the world's own pose and motion checks (the same queries planning
 uses, so the planning margin holds), and, for a path with headings planned for a turning
-radius, stays within that radius's curvature (navfw.bench.kinematics, the curvature the
+radius, stays within that radius's curvature (navfw.pathmetrics.curvature, the curvature the
 kinematic records report). Otherwise the planner's path is kept and the outcome says why.
 """
 
@@ -98,7 +98,7 @@ def reject_reason(new: Any, raw: np.ndarray, checker: PathChecker, turning_radiu
     if hit is not None:
         return f"hits {hit[1]} at row {hit[0]}"
     if raw.shape[1] == 3 and turning_radius > 0.0:
-        from navfw.bench.kinematics import max_curvature, respects_turning_radius
+        from navfw.pathmetrics.curvature import max_curvature, respects_turning_radius
         if not respects_turning_radius(new, turning_radius):
             return (f"turns tighter than the turning radius {turning_radius:g} m "
                     f"(curvature {max_curvature(new):.3g} > {1.0 / turning_radius:.3g} 1/m)")
