@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from navfw.grid import OccupancyGrid
 from navfw.viz.plotting import plot_run
@@ -65,6 +66,7 @@ def test_off_lattice_expansions_are_binned_not_rastered_at_their_tiniest_gap():
         plt.close(fig)
 
 
+@pytest.mark.slow      # 15 s idle, minutes under load; the raster test above covers the bug
 def test_a_no_path_hybrid_astar_run_on_a_scene_writes_its_result_and_picture(tmp_path):
     from tests.cli_helpers import navfw
 
