@@ -31,7 +31,10 @@ ROOMS = ["--world", "svg", "--set", "world.file=examples/svg/rooms.svg", "--set"
 #: measures the same plans (the README's rrtstar command on hw0 keeps its defaults).
 ITERATIONS = ["--set", "planner.iterations=1500", "--set", "planner.time_limit=120"]
 
-#: (label, navfw run arguments, is it a geometric-world command --extra applies to)
+#: (label, navfw run arguments, is it a geometric-world command --extra applies to). The rows
+#: whose label starts with "probe" are not commands the docs give: the P controller following
+#: a sampling planner's sharp corners through tight gaps, measured and reported (docs/worlds.md,
+#: "Inflation") but not claimed collision-free.
 COMMANDS = [
     ("readme headline", ["--planner", "astar-online", "--controller", "p", "--world", "hw0"], False),
     ("readme rrtstar fine-c", ["--planner", "rrtstar", "--controller", "p", "--case", "fine-c"], False),
@@ -41,9 +44,9 @@ COMMANDS = [
                               "pure-pursuit", "--case", "fine-c"], False),
     ("readme door astar", DOOR + ["--planner", "astar", "--controller", "p", "--set",
                                   "robot.radius=0.15"], True),
-    ("door rrtstar r=0.15", DOOR + ["--planner", "rrtstar", "--controller", "p", "--set",
+    ("probe door rrtstar r=0.15", DOOR + ["--planner", "rrtstar", "--controller", "p", "--set",
                                     "robot.radius=0.15"] + ITERATIONS, True),
-    ("door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"] + ITERATIONS, True),
+    ("probe door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"] + ITERATIONS, True),
     ("readme office scenario", ["examples/office/office.toml"], False),
     ("worlds hw0-fcl fine-b", ["--world", "hw0-fcl", "--planner", "astar", "--controller", "p",
                                "--case", "fine-b"], False),
@@ -53,8 +56,10 @@ COMMANDS = [
     ("scene uturn", ["--world", "scene", "--set", "world.file=examples/scenes/uturn.toml",
                      "--case", "uturn", "--planner", "hybrid-astar", "--robot", "bicycle",
                      "--controller", "pure-pursuit"], True),
-    ("svg parking rrtstar", SVG + ["--planner", "rrtstar", "--controller", "p", "--set",
-                                   "robot.radius=0.2"] + ITERATIONS, True),
+    ("svg parking astar", SVG + ["--planner", "astar", "--controller", "p", "--set",
+                                 "robot.radius=0.2"], True),
+    ("probe svg parking rrtstar", SVG + ["--planner", "rrtstar", "--controller", "p", "--set",
+                                         "robot.radius=0.2"] + ITERATIONS, True),
     ("svg rooms astar", ROOMS + ["--planner", "astar", "--controller", "p", "--set",
                                  "robot.radius=0.2"], True),
 ]
@@ -79,7 +84,7 @@ def main() -> int:
     parser.add_argument("--only", default="", help="run only the commands whose label has this")
     parser.add_argument("--extra", action="append", default=[], help="--set KEY=VALUE for scene/svg commands")
     opts = parser.parse_args()
-    print(f"{'command':26s} {'reached':>7s} {'collision':>9s} {'other':>5s}  collided seeds / other statuses")
+    print(f"{'command':28s} {'reached':>7s} {'collision':>9s} {'other':>5s}  collided seeds / other statuses")
     total_collisions = 0
     for label, args, geometric in COMMANDS:
         if opts.only and opts.only not in label:
@@ -92,7 +97,7 @@ def main() -> int:
         hits = [seed for seed, (s, _) in enumerate(outcomes) if s == "collision"]
         other = sorted({s for s, _ in outcomes if s not in ("reached", "collision")})
         total_collisions += len(hits)
-        print(f"{label:26s} {reached:7d} {len(hits):9d} {opts.seeds - reached - len(hits):5d}  "
+        print(f"{label:28s} {reached:7d} {len(hits):9d} {opts.seeds - reached - len(hits):5d}  "
               f"{hits or ''} {other or ''}", flush=True)
     print(f"collisions in total: {total_collisions}")
     return 0

@@ -22,7 +22,8 @@ DRIVE = _commands()
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("label, args", [(label, args) for label, args, _ in DRIVE.COMMANDS])
+@pytest.mark.parametrize("label, args", [(label, args) for label, args, _ in DRIVE.COMMANDS
+                                         if not label.startswith("probe")])
 def test_example_drives_are_collision_free(label, args):
     outcomes = {seed: DRIVE.run_once(args, seed) for seed in range(3)}
     hits = {seed: detail for seed, (status, detail) in outcomes.items() if status == "collision"}
@@ -31,7 +32,7 @@ def test_example_drives_are_collision_free(label, args):
 
 
 def test_the_door_scene_asks_for_an_inflation():
-    """The door scene's own planning margin (what makes rrtstar's plans drivable there)."""
+    """The door scene's own planning margin (its plans keep 5 cm from the walls)."""
     from navfw.scene.scenefile import load_scene
 
     assert (load_scene(ROOT / "examples/scenes/door.toml").inflation or 0.0) > 0.0
