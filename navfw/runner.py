@@ -23,6 +23,7 @@ from navfw.types import FinishedRun, Plan, Problem
 
 import numpy as np
 from navfw.results import RunResult, run_status
+from navfw.validity import NO_PATH, PathCheck, check_path
 from navfw.simulation import (MAX_SNAPSHOTS, Simulation, _target, call_plugin,  # noqa: F401
                               crash_text)
 
@@ -81,6 +82,7 @@ def run_pipeline(p: Pipeline) -> RunResult:
                        footprint=problem.footprint.describe())
     if outcome is not None:
         result.smoothing = outcome.as_dict()
+    record_check(result, plan_check(p, problem, plan))     # the plan as returned (smoothed)
     if not plan.solved or p.mode == "plan":
         result.status = run_status(plan.status, p.mode)
         result.message = plan.message
@@ -94,6 +96,21 @@ def run_pipeline(p: Pipeline) -> RunResult:
     record_metrics(result, p, problem, raw_plan if outcome is not None and outcome.applied else None)
     result.wall_time_s = time.perf_counter() - wall
     return result
+
+
+def plan_check(p: Pipeline, problem: Problem, plan: Plan) -> PathCheck:
+    """Whether the plan's path is valid for the run's true footprint (navfw.validity), by the
+    world's own trajectory check; PathCheck(None) when the plan has no path."""
+    if not plan.solved or plan.path is None or len(plan.path) == 0:
+        return NO_PATH
+    return call_plugin(p.world, lambda: check_path(p.world, plan.path, problem.footprint))
+
+
+def record_check(result: RunResult, check: PathCheck) -> None:
+    """Put a plan's PathCheck into the result (plan_valid, plan_collision)."""
+    result.plan_valid = check.valid
+    result.plan_collision = (None if check.valid is not False else
+                             {"waypoint": check.first_waypoint, "obstacle": check.obstacle})
 
 
 def finished_run(result: RunResult, p: Pipeline, problem: Problem, plan: Plan | None = None) -> FinishedRun:

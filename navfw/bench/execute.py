@@ -44,6 +44,15 @@ def prepare(task: dict[str, Any]) -> None:
     if key not in _WARMED:
         _WARMED.add(key)
         warm_up(cls, p["params"], world)
+    if hasattr(cls, "warm_up_problem"):
+        # grids and masks for this footprint, cached on the world: built once here, not in
+        # every forked run (as the world's occupancy grids are)
+        from navfw.runner import build, problem_of
+        try:
+            pipeline = build(task_config(task), world=world)
+            pipeline.planner.warm_up_problem(problem_of(pipeline))
+        except Exception:   # noqa: BLE001  the run itself reports the same error, as its record
+            pass
     if task.get("robot"):
         registry.load("robot", task["robot"]["name"])
         registry.load("controller", task["controller"]["name"])
@@ -60,6 +69,28 @@ def warm_up(cls: type, params: dict[str, Any], world: Any) -> None:
     cls(**params).warm_up(world)
 
 
+def task_config(task: dict[str, Any]) -> Any:
+    """The RunConfig of a task: what `navfw run` would be given for the same run (the robot, for
+    its footprint and kinematics, in every mode; a plan-only run without one plans for the
+    experiment's disc)."""
+    from navfw.runner import PluginChoice, RunConfig
+
+    p, q = task["planner"], task["query"]
+    robot = task.get("robot") or task.get("plan_robot")
+    controller = task.get("controller")
+    drives = task["mode"] != "plan"
+    smoother = p.get("smoother")
+    return RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
+                     planner=PluginChoice(p["name"], p["params"]),
+                     smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
+                     robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
+                     controller=PluginChoice(controller["name"], controller["params"]) if drives else None,
+                     estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]) if drives else None,
+                     start=Pose.of(q["start"]), goal=Pose.of(q["goal"]),   # [x, y(, theta)]
+                     mode=task["mode"], seed=int(task["seed"]),
+                     radius=0.0 if robot is not None else float(task.get("radius") or 0.0))
+
+
 def compiled_grid_cores() -> None:
     """A bench times the compiled grid planners, never their readable Python references (which
     `navfw run` picks on small grids to skip loading numba): NAVFW_GRID_CORE=compiled for this
@@ -71,53 +102,31 @@ def compiled_grid_cores() -> None:
 
 
 def run_task(task: dict[str, Any]) -> RunRecord:
-    """Run one task in this process and return its record (no isolation: call it in a child)."""
+    """Run one task in this process and return its record (no isolation: call it in a child).
+
+    Every mode runs through the runner's own build() and run_pipeline(), as `navfw run` does:
+    validation, robot-aware planners, the robot's footprint (navfw.pipeline.problem_of), the
+    entry's smoother, every metric, and the plan's validity for the true footprint."""
     from navfw.bench import metrics
-    from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
-    from navfw.types import Problem
+    from navfw.runner import build, run_pipeline
 
     compiled_grid_cores()
     world = cached_world(task["world"]["name"], task["world"]["params"])
-    p = task["planner"]
-    q = task["query"]
-    start, goal = Pose.of(q["start"]), Pose.of(q["goal"])   # [x, y] or [x, y, theta]
-    pipeline = None
-    if task["mode"] == "plan":
-        planner = registry.create("planner", p["name"], **p["params"])
-        plan_robot = task.get("plan_robot")
-        if plan_robot and hasattr(planner, "use_robot"):
-            # As `navfw run --mode plan` does (runner.build): a kinematic planner plans for the
-            # robot its record is judged against (a control planner without it planned for its
-            # default unicycle: max curvature 41.9 against the bicycle's 3.42 in `navfw compare`).
-            planner.use_robot(registry.create("robot", plan_robot["name"], **plan_robot["params"]))
-    else:
-        # The same build() as `navfw run` (validation, robot-aware planners), on this process's
-        # cached world; the query is the task's explicit start and goal.
-        r, c = task["robot"], task["controller"]
-        smoother = p.get("smoother")
-        config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
-                           planner=PluginChoice(p["name"], p["params"]),
-                           smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
-                           robot=PluginChoice(r["name"], r["params"]),
-                           controller=PluginChoice(c["name"], c["params"]),
-                           estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
-                           start=start, goal=goal, mode=task["mode"], seed=int(task["seed"]))
-        pipeline = build(config, world=world)
-        planner = pipeline.planner
-    planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
+    robot = task.get("robot") or task.get("plan_robot")
+    pipeline = build(task_config(task), world=world)
+    pipeline.planner.warm_up(world)      # outside the timed run (a no-op after the parent's warm-up)
     started = time.perf_counter()
     drive: dict[str, Any] | None = None
-    if pipeline is None:
-        problem = Problem(world, start, goal, float(task.get("radius") or 0.0), int(task["seed"]))
-        plan = planner.plan_problem(problem)
-        values, raw_values, smoothing, plan = plan_metrics(task, world, problem, plan, planner)
+    result = run_pipeline(pipeline)
+    plan = result.plan
+    values, raw_values, smoothing = result.metrics, result.raw_metrics, result.smoothing
+    if smoothing is not None and task["mode"] == "plan":
+        smoothing = {k: v for k, v in smoothing.items() if k != "raw_path"}
+    if task["mode"] == "plan":
         status = plan.status.value
         message = plan.message
         plans = [plan]
     else:
-        result = run_pipeline(pipeline)
-        plan = result.plan
-        values, raw_values, smoothing = result.metrics, result.raw_metrics, result.smoothing
         status = plan.status.value if not plan.solved else result.status
         message = result.message or plan.message
         plans = [plan] + list(result.replan_plans)
@@ -150,41 +159,13 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         collision_checks=int(stats.collision_checks), motion_checks=int(stats.motion_checks),
         path=[[float(v) for v in row] for row in path] if len(path) else [],   # [x, y(, theta)]
         stopped_by=stopped_by(plan), drive=drive,
+        valid=result.plan_valid, invalid_at=result.plan_collision,
         metrics=values, raw_metrics=raw_values, smoothing=smoothing,
         cost_curve=[[float(t), float(c)] for t, c in stats.cost_curve])
-    kinematic_robot = task.get("robot") or task.get("plan_robot")
-    if kinematic_robot or start.theta is not None or goal.theta is not None:
-        record.set_kinematics(**kinematic_fields(kinematic_robot, path if solved else [], goal))
+    start, goal = pipeline.start, pipeline.goal
+    if robot or start.theta is not None or goal.theta is not None:
+        record.set_kinematics(**kinematic_fields(robot, path if solved else [], goal))
     return record
-
-
-def plan_metrics(task: dict[str, Any], world: Any, problem: Any, plan: Any, planner: Any) -> tuple:
-    """A plan-mode run's (metrics, raw metrics or None, smoothing or None, plan used): the
-    entry's smoother applied as `navfw run --smoother` applies it, then every metric."""
-    from navfw.pathmetrics.compute import compute_metrics
-    from navfw.runner import PluginChoice, build_smoother
-    from navfw.types import FinishedRun
-
-    robot = task.get("plan_robot")
-    turning = float(getattr(planner.params, "turning_radius", 0.0) or 0.0)
-    if turning <= 0.0 and robot:
-        turning = float(registry.create("robot", robot["name"], **robot["params"]).turning_radius)
-    raw_plan, smoothing = plan, None
-    choice = task["planner"].get("smoother")
-    if choice is not None:
-        from navfw.smoothing.apply import smooth_plan
-        smoother = build_smoother(PluginChoice(choice["name"], choice["params"]), turning)
-        plan, outcome = smooth_plan(smoother, plan, problem, turning)
-        smoothing = outcome.as_dict()
-        del smoothing["raw_path"]
-
-    def measure(which: Any) -> dict[str, Any]:
-        return compute_metrics(FinishedRun(world=world, path=which.path, plan=which,
-                                           footprint=problem.footprint, plans=[which],
-                                           goal=problem.goal, turning_radius=turning))
-    values = measure(plan)
-    raw = measure(raw_plan) if smoothing is not None and smoothing["applied"] else None
-    return values, raw, smoothing, plan
 
 
 def kinematic_fields(robot: dict[str, Any] | None, path: Any, goal: Any) -> dict[str, Any]:

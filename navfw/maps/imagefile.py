@@ -18,7 +18,7 @@ def check_image(path: Path, what: str, max_cells: int | None = None) -> tuple[in
     or larger than `max_cells` pixels (checked before any pixel is decoded)."""
     from PIL import Image, UnidentifiedImageError
 
-    from navfw.grid.limits import check_cells
+    from navfw.limits import check_cells
 
     _check_image_file(path, what)
     try:
@@ -45,7 +45,7 @@ class _pixel_limit:
     check gives the message; Pillow's default would refuse maps the user allowed)."""
 
     def __init__(self, max_cells: int | None) -> None:
-        from navfw.grid.limits import DEFAULT_MAX_CELLS
+        from navfw.limits import DEFAULT_MAX_CELLS
 
         self.limit = DEFAULT_MAX_CELLS if max_cells is None else int(max_cells)
 

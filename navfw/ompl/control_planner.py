@@ -71,7 +71,7 @@ class ControlPlanner(Planner):
     def conformance(cls) -> Any:
         """How `navfw check` runs it: an iteration budget under a time limit that cannot bind
         (so a seed reproduces the plan); the kit's "solves" checks want the goal point itself."""
-        from navfw.testing import CheckOptions
+        from navfw.conformance import CheckOptions
 
         why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
                "tests/test_se2_ompl.py replays control plans open loop into the region instead")
@@ -84,6 +84,10 @@ class ControlPlanner(Planner):
         """The run's robot: the model propagated unless planner.robot names another."""
         self.run_robot = robot
 
+    def short_plan_advice(self) -> str:
+        """A control plan ends in its goal region: a smaller one brings it closer."""
+        return "a smaller planner.goal_tolerance"
+
     def query_terms(self, problem: Problem) -> tuple[Any, float, float, Any]:
         """(robot model, start heading, goal tolerance, command limits) of a query: the start's
         heading else the robot's, the parameter's tolerance else max(0.1 m, the world's cell)."""
@@ -91,7 +95,7 @@ class ControlPlanner(Planner):
         robot = self.model()
         heading = problem.start.theta
         if heading is None:
-            heading = float(getattr(robot.params, "heading", 0.0))
+            heading = robot.heading
         tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
             max(0.1, problem.world.default_resolution)
         limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
@@ -140,6 +144,8 @@ class ControlPlanner(Planner):
                 logbridge.forward_log()
             query.counters.raise_recorded(f"{problem.world.label()} or robot {robot.name!r}",
                                           self.label())
+            if budget.stopped_by == "planner" and status.getStatus().name == "EXACT_SOLUTION":
+                budget.stopped_by = "solution"      # the planner ended itself on its solution
             plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
         finally:
             planner.clear()
