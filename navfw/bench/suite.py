@@ -234,16 +234,20 @@ def table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def anytime_curves(records: list[dict[str, Any]]) -> dict[str, list[list[float]]]:
-    """Per planner, the median best cost at log-spaced times over the runs that record a cost
-    curve ((seconds, best cost) at each improvement; PlanStats.cost_curve), [] when none."""
+def anytime_curves(records: list[dict[str, Any]], max_queries: int = 3) -> dict[str, list[list[float]]]:
+    """Per planner and query ("planner / query", the first `max_queries` queries with curves),
+    the median best cost over the seeds at log-spaced times, from the runs that record a cost
+    curve ((seconds, best cost) at each improvement; PlanStats.cost_curve)."""
     out: dict[str, list[list[float]]] = {}
-    by: dict[str, list[list[list[float]]]] = {}
+    by: dict[tuple[str, str], list[list[list[float]]]] = {}
     for r in records:
         curve = r.get("cost_curve")
         if curve:
-            by.setdefault(r["planner"], []).append(curve)
-    for planner, curves in by.items():
+            by.setdefault((r["planner"], r["query"]), []).append(curve)
+    queries = list(dict.fromkeys(q for _, q in by))[:max_queries]
+    for (planner, query), curves in by.items():
+        if query not in queries:
+            continue
         t_max = max(c[-1][0] for c in curves)
         t_min = max(1e-4, min(c[0][0] for c in curves))
         grid = [t_min * (t_max / t_min) ** (k / 24) for k in range(25)] if t_max > t_min else [t_min]
@@ -251,9 +255,9 @@ def anytime_curves(records: list[dict[str, Any]]) -> dict[str, list[list[float]]
         for t in grid:
             best = [next((cost for (s, cost) in reversed(c) if s <= t), None) for c in curves]
             known = [b for b in best if b is not None]
-            if len(known) * 2 > len(curves):            # a median over most of the runs
+            if len(known) * 2 > len(curves):            # a median over most of the seeds
                 points.append([t, statistics.median(known)])
-        out[planner] = points
+        out[f"{planner} / {query}"] = points
     return out
 
 
@@ -272,8 +276,10 @@ def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -
         if pts:
             ax.step([p[0] for p in pts], [p[1] for p in pts], where="post", label=planner)
     ax.set_xscale("log")
+    from matplotlib.ticker import NullFormatter
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("planning time (s, log scale)")
-    ax.set_ylabel("best path cost (median over runs)")
+    ax.set_ylabel("best path cost (median over seeds)")
     ax.set_title(title)
     ax.legend(fontsize=8)
     save_figure(fig, path)
