@@ -73,4 +73,4 @@ def test_summary_prints_large_times_in_full_not_in_scientific_notation():
     row = next(line for line in report.format_summary(report.summarize(runs)).splitlines()
                if line.startswith("w ") and "slow" in line)
     cells = row.split()
-    assert cells[4] == "2274" and cells[7] == "1235", row   # ms, (overhead), m
+    assert cells[5] == "2274" and cells[8] == "1235", row   # (success, valid) ms, (overhead), m
