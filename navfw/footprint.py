@@ -9,9 +9,10 @@ The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length al
 
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import dataclass
-from typing import Sequence, Union
+from typing import Any, Sequence, Union
 
 import numpy as np
 
@@ -159,58 +160,12 @@ def parse_footprint(text: str) -> Footprint:
             return Polygon(tuple(pts))  # type: ignore[arg-type]
         if sep and kind == "svg":
             path, at, scale = spec.strip().rpartition("@") if "@" in spec else (spec.strip(), "", "1")
-            return svg_footprint(path, float(scale))
+            return _text_form("svg")(path, float(scale))
     except ValueError as exc:
         raise errors.BadInput(f"footprint {text!r}: {exc}; use disc:R, box:LxW, "
                               "polygon:x1,y1;x2,y2;x3,y3 or svg:FILE.svg[@SCALE]") from None
     raise errors.BadInput(f"footprint {text!r} is not disc:R, box:LxW, polygon:x1,y1;x2,y2;... "
                           "or svg:FILE.svg[@SCALE]")
-
-
-def svg_footprint(path: str, scale: float = 1.0) -> Footprint:
-    """The one filled shape of an SVG drawing as a footprint, `scale` metres per user unit.
-
-    The robot's reference point is the centre of the circle or ellipse with id "reference"
-    (never part of the shape), else the page's (viewBox's) centre; the robot's x (forward)
-    is the drawing's rightward x, its y (left) the drawing's upward direction. A circle centred
-    on the reference point is a disc; any other shape must be one convex polygon (worlds check
-    convex footprints only).
-    """
-    from navfw.scene.shapes import Circle
-    from navfw.scene.svgfile import load_drawing
-
-    if not math.isfinite(scale) or scale <= 0:
-        raise errors.BadInput(f"footprint svg:{path}@{scale:g}: the scale (metres per user unit) "
-                              "must be positive")
-    what = "footprint svg file"
-    drawing = load_drawing(path, scale, what=what)
-    where = f"{what} {path!r}"
-    if len(drawing.rings) != 1:
-        found = ", ".join(name for name, _ in drawing.rings) or "none"
-        raise errors.BadInput(f"{where}: a footprint is one filled shape, found {len(drawing.rings)} "
-                              f"({found}); unfilled shapes (fill:none) and a circle with id "
-                              "'reference' may be added")
-    if drawing.reference is not None:
-        ref = drawing.reference
-    else:
-        b = drawing.page
-        ref = np.array([(b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2])
-    shapes = drawing.shapes
-    if len(shapes) == 1 and isinstance(shapes[0], Circle):
-        c = shapes[0]
-        if math.hypot(c.cx - ref[0], c.cy - ref[1]) <= 1e-9 * max(1.0, c.radius):
-            return Disc(c.radius)
-        from navfw.scene.svgpath import ellipse_points
-        pts = ellipse_points(c.cx, c.cy, c.radius, c.radius, 0.0, 0.0, 2 * math.pi,
-                             min(0.001, c.radius / 100))[:-1]
-        return Polygon(tuple((x - ref[0], y - ref[1]) for x, y in pts))
-    if len(shapes) != 1 or getattr(shapes[0], "outline", None) is not None:
-        raise errors.BadInput(f"{where}: the shape is not convex (its outline has a reflex corner "
-                              "or a hole); non-convex footprints are not supported: draw a convex "
-                              "outline (e.g. its convex hull)")
-    # Rounded to 1e-12 m, so that a drawing in round numbers gives round vertices.
-    return Polygon(tuple((round(float(x - ref[0]), 12), round(float(y - ref[1]), 12))
-                         for x, y in shapes[0].points))
 
 
 def _signed_area(pts: Sequence[tuple[float, float]]) -> float:
@@ -237,3 +192,20 @@ def _collinear(pts: Sequence[tuple[float, float]]) -> bool:
 
 def _fmt(pts: Sequence[tuple[float, float]]) -> str:
     return ";".join(f"{x:g},{y:g}" for x, y in pts)
+
+
+#: Footprint text forms whose reader is an engine above this module, loaded by name when used
+#: (as the registry loads plugins), so that footprint values import nothing above them.
+TEXT_FORMS = {"svg": "navfw.scene.svgfootprint:svg_footprint"}
+
+
+def _text_form(kind: str) -> Any:
+    """The reader of a TEXT_FORMS form, imported on first use."""
+    module, _, attr = TEXT_FORMS[kind].partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "svg_footprint":          # its navfw 0.2 home
+        return _text_form("svg")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

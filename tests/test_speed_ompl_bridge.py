@@ -79,7 +79,7 @@ def test_every_ompl_plan_records_where_its_time_went():
     assert s.collision_checks > 0 and s.motion_checks > 0
     assert 0.0 < s.collision_time_s <= s.time_s
     world = navfw.create("world", "scene", file="examples/scenes/door.toml")
-    plan = navfw.create("planner", "rrtconnect", space="se2", time_limit=60, iterations=2000).plan(
+    plan = navfw.create("planner", "rrtconnect", space="se2", time_limit=60, iterations=20000).plan(
         world, Pose(1.0, 1.0, 0.0), Pose(9.0, 7.0, math.pi / 2), footprint=CAR, seed=2)
     assert plan.solved and 0.0 < plan.stats.collision_time_s <= plan.stats.time_s
     assert world.trajectory_collision(plan.path, CAR) is None

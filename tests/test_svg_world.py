@@ -302,7 +302,7 @@ def test_svg_footprint_runs_on_an_svg_world():
                    "--set", "world.scale=0.05", "--start", "2,3.2,0", "--goal", "16,3.2,0",
                    "--planner", "rrtconnect", "--set", "planner.space=se2",
                    "--set", "robot.footprint=svg:examples/svg/car.svg@0.005",
-                   "--set", "planner.iterations=3000", "--seed", "1", "--out", "-", cwd=ROOT)
+                   "--set", "planner.iterations=3000", "--seed", "1", "--no-save", cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     assert "solved" in proc.stdout
 
@@ -367,7 +367,7 @@ def test_cli_bad_svg_exit_2_one_line(tmp_path):
     path = tmp_path / "bomb.svg"
     path.write_text(LAUGHS)
     proc = run_cli("run", "--world", "svg", "--set", f"world.file={path}", "--start", "1,1",
-                   "--goal", "2,2", "--planner", "rrt", "--out", "-")
+                   "--goal", "2,2", "--planner", "rrt", "--no-save")
     assert proc.returncode == 2
     lines = [line for line in proc.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and "internal DTD subset" in lines[0] and "Traceback" not in proc.stderr

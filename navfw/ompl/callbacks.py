@@ -10,6 +10,8 @@ from typing import Any, Callable
 
 from navfw import errors
 from navfw.ompl.discovery import modules
+# The count of live callbacks lives in navfw.ompl.liveness (live_callbacks re-exported).
+from navfw.ompl.liveness import LIVE_CALLBACKS, live_callbacks  # noqa: F401
 from navfw.types import Problem
 
 
@@ -100,15 +102,6 @@ def timed_checker(counters: Counters, check: Callable[[Any], bool]) -> Callable[
     return is_valid
 
 
-#: Python objects handed to OMPL (motion validators, objectives) that are still alive.
-_LIVE_CALLBACKS = [0]
-
-
-def live_callbacks() -> int:
-    """How many navfw callback objects OMPL still holds (the leak report hides when > 0)."""
-    return _LIVE_CALLBACKS[0]
-
-
 @functools.lru_cache(maxsize=None)
 def motion_validator_class() -> type:
     ob, _, _ = modules()
@@ -118,14 +111,14 @@ def motion_validator_class() -> type:
 
         def __init__(self, si: Any, problem: Problem, counters: Counters) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.motion_free = problem.world.queries(problem.planar_footprint).motion_free
             self.value = si.getStateSpace().getValueAddressAtIndex
             self.counters = counters
             self.clock = time.perf_counter
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             c = self.counters
@@ -160,7 +153,7 @@ def terrain_objective_class() -> type:
 
         def __init__(self, si: Any, world: Any, compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.terrain = world.terrain_cost
             self.segment = world.terrain_segment_cost
             self.value = si.getStateSpace().getValueAddressAtIndex
@@ -170,7 +163,7 @@ def terrain_objective_class() -> type:
             self.packed = compiled.packed if compiled is not None else None
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
             v = self.value
@@ -318,21 +311,16 @@ class CompiledTerrain:
 
     @classmethod
     def _build(cls, world: Any) -> "CompiledTerrain | None":
-        import sys
-
         from navfw.grid import terrain_kernel as tk
-        from navfw.grid.world import GridWorld
         from navfw.terrain_integral import region_geometry
 
-        fcl_world = sys.modules.get("navfw.fcl.world")
-        own_integral = world.has_exact_terrain    # False where the world falls back to midpoints
-        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) and own_integral \
-                and type(world).terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
-            geometry = region_geometry(world.scene.terrain)
+        pieces = world.terrain_pieces()        # None where the world integrates point by point
+        if pieces is not None and pieces.kind == "regions":
+            geometry = region_geometry(pieces.regions)
             if geometry is None:
                 return None          # a shape kind the kernel does not know
             rows, geom = [], []
-            for region, (shape_kind, shape) in zip(world.scene.terrain, geometry):
+            for region, (shape_kind, shape) in zip(pieces.regions, geometry):
                 if shape_kind == "circle":
                     rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
                     geom.append((*shape, 0.0))
@@ -344,11 +332,8 @@ class CompiledTerrain:
             if mask is None:
                 return None
             return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
-        if isinstance(world, GridWorld) and own_integral \
-                and type(world).terrain_segment_cost is GridWorld.terrain_segment_cost:
-            grid = world.layers.planning
-            if grid.cost is None:
-                return None
+        if pieces is not None and pieces.kind == "grid":
+            grid = pieces.grid
             return cls(tk.MODE_GRID, grid.cost, grid.xmin, grid.ymin, grid.resolution, [], [])
         return None
 
@@ -395,7 +380,7 @@ def curve_motion_validator_class() -> type:
                      read: Callable[[Any], tuple[float, float, float]], counters: Counters,
                      curve_radius: float = 0.0, pose_free: Callable[..., bool] | None = None) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.si_ = si
             self.space = si.getStateSpace()
             self.step = step
@@ -410,7 +395,7 @@ def curve_motion_validator_class() -> type:
             self.clock = time.perf_counter
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             from navfw.ompl.curves import motion_params

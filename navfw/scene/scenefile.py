@@ -14,7 +14,7 @@ from typing import Any
 
 from navfw.errors import BadInput
 from navfw.files import read_text
-from navfw.grid import Bounds
+from navfw.occupancy import Bounds
 from navfw.scene.outline import outline_shapes
 from navfw.scene.shapes import Circle, Shape, box
 
@@ -276,7 +276,7 @@ def check_grid_size(scene: Scene, resolution: float, max_cells: int | None = Non
     imply has more cells than the limit (before the grid is allocated)."""
     import math
 
-    from navfw.grid.limits import check_cells
+    from navfw.limits import check_cells
 
     b = scene.bounds
     nx = max(1, int(math.ceil(b.width / resolution - 1e-9)))

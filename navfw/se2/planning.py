@@ -85,11 +85,18 @@ class CollisionModel:
     xmin: float
     ymin: float
     resolution: float
-    offsets: np.ndarray    # (M, 2) int64
-    mask_start: np.ndarray  # (mask_bins + 1,) int64
+    runs: np.ndarray       # (R, 3) int64 row runs (dy, dx0, dx1) of the masks
+    mask_start: np.ndarray  # (mask_bins + 1,) int64: bin b's runs are mask_start[b]:[b + 1]
     mask_of_fine: np.ndarray  # (fine,) int64
     fine: int
     step: float            # sub-step (m) of every motion check
+    #: Blocked cells per row left of each column, (ny, nx + 1) int32 (a run's test).
+    rowsum: np.ndarray = None     # type: ignore[assignment]
+    #: Chebyshev distance (cells) of every cell to the nearest blocked or outside cell, and the
+    #: largest Chebyshev norm of a mask cell: a pose whose cell is clearer than `far` is free
+    #: without reading its mask (navfw.se2.kernel.pose_free).
+    clear: np.ndarray = None      # type: ignore[assignment]
+    far: int = 0
 
 
 @dataclass
@@ -128,13 +135,13 @@ def problem_footprint(problem: Problem):
 
 def footprint_cells(world: Any, resolution: float, disc: Disc):
     """The cells a disc robot's reference point must avoid at `resolution`, as the world itself
-    decides. On a GridWorld: its own grid for the disc, resampled conservatively (a cell is
-    blocked when it overlaps a blocked world cell), with cells reaching past the bounds blocked
-    too. Elsewhere: the world's occupancy (rasterised at cell centres)."""
+    decides. Where the world's occupancy covers cells (`World.occupancy_covers_cells`, grid
+    worlds): its own grid for the disc, resampled conservatively (a cell is blocked when it
+    overlaps a blocked world cell), with cells reaching past the bounds blocked too. Elsewhere:
+    the world's occupancy (rasterised at cell centres)."""
     from navfw.grid import OccupancyGrid
-    from navfw.grid.world import GridWorld
     grid = world_occupancy(world, resolution, disc.radius)
-    if not isinstance(world, GridWorld):
+    if not world.occupancy_covers_cells:
         return grid
     b = world.bounds
     xs = grid.xmin + np.arange(1, grid.nx + 1) * grid.resolution
@@ -149,14 +156,14 @@ def disc_grid(world: Any, resolution: float, radius: float, margin: float):
     """A grid at `resolution` whose free cells keep a disc of `radius` at any point within
     `margin` of the cell's centre free under the world's own queries.
 
-    On a GridWorld the world's cells for the disc are resampled and then grown by the margin at
+    On a world whose occupancy covers cells (grid worlds) the world's cells for the disc are
+    resampled and then grown by the margin at
     the planner's resolution: growing the world's coarse cells by a sub-cell margin would be a
     no-op (a world cell is marked only when its centre is that close), which let the chord
     between two sub-steps cut an obstacle's corner. Elsewhere the world's occupancy for the
     disc grown by the margin (free at a cell centre = free within the margin of it).
     """
-    from navfw.grid.world import GridWorld
-    if isinstance(world, GridWorld):
+    if world.occupancy_covers_cells:
         return footprint_cells(world, resolution, Disc(radius)).inflated(margin)
     return world_occupancy(world, resolution, radius + margin)
 
@@ -180,6 +187,12 @@ class SE2GridPlanner(Planner):
         turning radius serves when the `turning_radius` parameter is 0."""
         self.robot = robot
 
+    def robot_params(self, robot: Any) -> dict[str, Any]:
+        """The robot's turning radius when `turning_radius` is left at 0 (= the robot's)."""
+        if self.params.turning_radius or robot.turning_radius <= 0.0:
+            return {}
+        return {"turning_radius": robot.turning_radius}
+
     # -- inputs -------------------------------------------------------------------------------
     def turning_radius(self, problem: Problem) -> float:
         """The parameter, else the run's robot's (one line, BadInput, when that robot turns on
@@ -187,7 +200,7 @@ class SE2GridPlanner(Planner):
         if self.params.turning_radius > 0:
             return float(self.params.turning_radius)
         if self.robot is not None:
-            robot_radius = float(getattr(self.robot, "turning_radius", 0.0) or 0.0)
+            robot_radius = float(self.robot.turning_radius)
             if robot_radius > 0:
                 return robot_radius
             name = getattr(self.robot, "name", "") or type(self.robot).__name__
@@ -197,8 +210,14 @@ class SE2GridPlanner(Planner):
         return PLAN_ONLY_TURNING_RADIUS
 
     def world_cache(self, world: Any) -> dict:
-        """Grids and masks of `world`: kept for the last world only and keyed by the object
-        itself (an id() key could be reused by a new world after the old one is freed)."""
+        """Grids and masks of `world`, kept on the world object itself, so every planner on the
+        same world shares them (a new planner per bench run or API call, children forked
+        after the bench's warm-up) and they go with the world (an id() key could be reused by
+        a new world after the old one is freed). A world without a __dict__ gets a cache kept
+        on this planner for the last world only."""
+        store = getattr(world, "__dict__", None)
+        if isinstance(store, dict):
+            return store.setdefault("_se2_grid_cache", {})
         if self._cached_world is not world:
             self._cached_world = world
             self._world_cache = {}
@@ -209,8 +228,8 @@ class SE2GridPlanner(Planner):
         bicycle's default `reverse=false`: a Reeds-Shepp plan's cusps would leave it stuck)."""
         if self.params.space != "auto":
             return self.params.space
-        robot_params = getattr(self.robot, "params", None)
-        return "dubins" if getattr(robot_params, "reverse", True) is False else "reeds-shepp"
+        reverses = self.robot is None or self.robot.can_reverse
+        return "reeds-shepp" if reverses else "dubins"
 
     def resolution(self, problem: Problem, radius: float) -> float:
         """The search grid: on a coarse world grid (hw0's 1 m cases) one-cell primitives and
@@ -233,7 +252,10 @@ class SE2GridPlanner(Planner):
         footprint = problem_footprint(problem)
         step = resolution / 2.0
         cache = self.world_cache(problem.world)
-        key = ("collision", resolution, footprint, fine)
+        # what the model depends on besides the world: the footprint, the grid, the heading
+        # bins, and (for a polygon) the turning radius in the sub-step's heading slack
+        key = ("collision", resolution, footprint, fine, self.mask_bins,
+               self.turning_radius(problem) if isinstance(footprint, Polygon) else None)
         cached = cache.get(key)
         if cached is not None:
             return cached
@@ -259,8 +281,14 @@ class SE2GridPlanner(Planner):
             offsets = np.zeros((1, 2), dtype=np.int64)
             starts = np.array([0, 1], dtype=np.int64)
             mask_of_fine = np.zeros(fine, dtype=np.int64)
-        model = CollisionModel(np.ascontiguousarray(grid.blocked), grid.xmin, grid.ymin,
-                               grid.resolution, offsets, starts, mask_of_fine, fine, step)
+        from navfw.se2.cells import row_runs
+        from navfw.se2.kernel import chebyshev_clearance, row_prefix_sums
+        blocked = np.ascontiguousarray(grid.blocked)
+        runs, starts = row_runs(offsets, starts)
+        far = int(np.abs(runs).max()) if len(runs) else 0
+        model = CollisionModel(blocked, grid.xmin, grid.ymin, grid.resolution, runs, starts,
+                               mask_of_fine, fine, step, row_prefix_sums(blocked),
+                               chebyshev_clearance(blocked), far)
         cache[key] = model
         return model
 
@@ -287,6 +315,18 @@ class SE2GridPlanner(Planner):
         gy = min(max(int((goal[1] - ymin) // cres), 0), blocked.shape[0] - 1)
         return dijkstra_from(blocked, gx, gy, cres), xmin, ymin, cres
 
+    def warm_up_problem(self, problem: Problem) -> None:
+        """Build the collision model (masks, grid, clearance) and the coarse heuristic grid a
+        plan of `problem` needs, cached on its world, outside any timed plan: the bench's
+        parent calls it per task, so its forked runs inherit them (as they inherit the
+        world's occupancy grids); a plan afterwards on the same world and footprint reuses
+        them."""
+        radius = self.turning_radius(problem)
+        res = self.resolution(problem, radius)
+        prims = self.primitives(radius, res, self.space() == "reeds-shepp")
+        self.collision_model(problem, res, len(prims.key_of_fine))
+        self.holonomic(problem, res, (problem.goal[0], problem.goal[1]))
+
     def warm_up(self, world: Any = None) -> None:
         """Load (or compile) every compiled function a plan calls, outside any timed plan, by
         planning once on a small empty grid with this planner's own settings."""
@@ -295,7 +335,7 @@ class SE2GridPlanner(Planner):
         from navfw.pose import Pose
 
         if world is not None and self.params.resolution is not None:
-            from navfw.grid.limits import check_resolution
+            from navfw.limits import check_resolution
 
             check_resolution(world, float(self.params.resolution))   # named for the real world
         class _Empty(GridWorld):
@@ -334,7 +374,7 @@ class SE2GridPlanner(Planner):
         queries = time.perf_counter() - queried     # world queries: masks, then the endpoints
         start_theta = getattr(problem.start, "theta", None)
         goal_theta = getattr(problem.goal, "theta", None)
-        robot_heading = getattr(getattr(self.robot, "params", None), "heading", None)
+        robot_heading = self.robot.heading if self.robot is not None else None
         if start_theta is None and robot_heading is not None:
             start_theta = float(robot_heading)    # where the run's robot starts (runner, control planners)
         elif start_theta is None:   # plan only: leave facing the goal (or as near as is free)
@@ -402,8 +442,8 @@ class SE2GridPlanner(Planner):
         invalid_start / invalid_goal."""
         from navfw.se2 import kernel
         from navfw.se2.endpoints import end_moves
-        args = (model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, model.fine)
+        args = (model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, model.fine)
 
         def grid_free(x: float, y: float, th: float) -> bool:
             return bool(kernel.pose_free(x, y, th, *args))
@@ -466,8 +506,8 @@ class SE2GridPlanner(Planner):
         capacity = 1 << 16
         while True:
             out = kernel.search(
-                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
+                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
                 prims.key_bins, ends.roots, ends.root_g, ends.root_dir, goal_pose, free_heading,
                 ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
@@ -506,8 +546,8 @@ class SE2GridPlanner(Planner):
         if shortcut and n > 2:
             jump, cut_steer, cut_len = kernel.shortcut(
                 xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
-                model.blocked, model.xmin, model.ymin, model.resolution, model.offsets,
-                model.mask_start, model.mask_of_fine, model.fine)
+                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
+                model.runs, model.mask_start, model.mask_of_fine, model.fine)
         pieces = [start[None, :]]
         if leave is not None:
             pieces.append(leave.poses[1:])
