@@ -31,6 +31,23 @@ class CollisionQueries(Protocol):
     def collision(self, pose: Pose, footprint: Footprint = ...) -> str | None: ...
 
 
+class WorldQueries:
+    """World.queries' default: `collision` and `motion_free` behind the fast queries' signatures."""
+
+    def __init__(self, world: World, footprint: Footprint) -> None:
+        collision, motion = world.collision, world.motion_free
+
+        def pose_free(x: float, y: float, theta: float | None = None) -> bool:
+            return collision(Pose(x, y, theta), footprint) is None
+
+        def motion_free(ax: float, ay: float, at: float | None, bx: float, by: float,
+                        bt: float | None) -> bool:
+            return bool(motion(Pose(ax, ay, at), Pose(bx, by, bt), footprint))
+
+        self.pose_free = pose_free
+        self.motion_free = motion_free
+
+
 def nice_step(x: float) -> float:
     """The largest 1, 2 or 5 times a power of ten that is <= x (x > 0)."""
     if not (x > 0 and math.isfinite(x)):

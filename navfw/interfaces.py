@@ -28,7 +28,7 @@ from navfw.types import (Case, Command, Contact, FinishedRun, Plan, PlanStatus, 
 from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
                             interpolate_pose, midpoint_segment_cost, nice_step,
                             rasterise_collision, same_heading, sampled_motion_contact,
-                            validate_endpoints)
+                            validate_endpoints, WorldQueries)
 from navfw.sessions import PathSession, PlanSession
 
 
@@ -215,6 +215,13 @@ class World(Plugin):
     def motion_free(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> bool:
         """Whether the straight motion from a to b is free (by `motion_contact`)."""
         return self.motion_contact(a, b, footprint) is None
+
+    def queries(self, footprint: Footprint = POINT) -> "WorldQueries":
+        """The pose and motion queries a sampling planner calls per state and per motion, for
+        one footprint: `pose_free(x, y, theta)` and `motion_free(ax, ay, at, bx, by, bt)`
+        (bools, headings in radians), the same answers as `collision` / `motion_free`.
+        Default: those two queries; built-in worlds return compiled exact ones."""
+        return WorldQueries(self, footprint)
 
     def occupancy(self, resolution: float | None = None,
                   footprint: Footprint = POINT) -> OccupancyGrid:

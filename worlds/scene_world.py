@@ -14,7 +14,7 @@ from navfw.scene.scenefile import Scene, load_scene
 
 
 #: The world parameter holding the planning margin, and every name a run may set it by.
-PLANNING_MARGIN = "clearance"
+PLANNING_MARGIN = "inflation"
 INFLATION_KEYS = {"clearance", "inflation"}
 
 

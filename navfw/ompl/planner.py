@@ -166,7 +166,9 @@ class OmplPlanner(Planner):
         """Build the terrain objective's per-world caches before the timed plan (a bench parent
         before forking; `solve` calls it before starting its clock): the known-cost cell mask
         and the compiled integral, whose numba kernel takes about half a second to load.
-        Nothing for oriented spaces (they plan on length)."""
+        Nothing for oriented spaces (they plan on length). The world's fast collision
+        queries (World.queries) load their compiled kernels here too."""
+        world.queries()
         if world.has_terrain and not spaces.SpaceChoice(self.params.space).oriented:
             callbacks.PlainTerrain.of(world)
             callbacks.CompiledTerrain.of(world)
@@ -175,6 +177,9 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         self.warm_up(problem.world)      # before the clock: a no-op once the caches exist
+        # the footprint's queries (a verdict raster, packed shapes), built once per world
+        problem.world.queries(problem.footprint if self.space_choice().oriented
+                              else problem.planar_footprint)
         started = time.perf_counter()
         cls = discovery.planner_class(self.ompl_name, self.label())
         choice = self.space_choice()
@@ -261,7 +266,8 @@ class OmplPlanner(Planner):
         vertices, edges, *curves = readout.planner_graph(query.si, planner, read, curve_step)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
-                          iterations=budget.iterations_run)
+                          iterations=budget.iterations_run,
+                          collision_time_s=query.counters.query_time())
         stats.extra.update(ompl_planner=self.ompl_name, ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, objective=query.objective_name,
                            motion_check=query.motion_check, space=query.choice.kind)
@@ -395,10 +401,11 @@ def _ctrl_c_stops(counters: Any) -> Any:
 
 def _first_invalid_row(rows: np.ndarray, problem: Problem) -> int | None:
     """The index of the first returned pose whose footprint collides, or None: a last guard
-    asked of the world directly (no OMPL state is allocated from Python for it)."""
-    collide = callbacks.footprint_collision(problem)
+    asked of the world directly (its fast queries, World.queries, which answer as `collision`;
+    no OMPL state is allocated from Python for it)."""
+    free = problem.world.queries(problem.footprint).pose_free
     for i, (x, y, theta) in enumerate(rows.tolist()):
-        if collide(x, y, theta) is not None:
+        if not free(x, y, theta):
             return i
     return None
 
