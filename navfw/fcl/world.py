@@ -28,7 +28,7 @@ from navfw.pose import Pose
 from navfw.params import param
 from navfw.types import Contact, Point, TerrainPieces, WorldDrawing
 from navfw.fcl.index import FclIndex
-from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
+from navfw.scene.contact import CONTACT, footprint_gap, leaves_bounds, polygon_motion_contact
 from navfw.fcl.raster import GRID_RULES, rasterise, terrain_layer
 from navfw.scene.outline import drawn_once
 from navfw.scene.scenefile import Scene
@@ -362,18 +362,3 @@ class FclWorld(World):
             if contact is not None:
                 return i, contact.obstacle
         return None
-
-
-def leaves_bounds(b: Bounds, a: Point, c: Point) -> float | None:
-    """First t in [0, 1] at which the segment a -> c is outside the bounds, or None."""
-    if not b.contains(*a):
-        return 0.0
-    if b.contains(*c):
-        return None
-    t = 1.0
-    for p0, d, lo, hi in ((a[0], c[0] - a[0], b.xmin, b.xmax), (a[1], c[1] - a[1], b.ymin, b.ymax)):
-        if d > 0 and p0 + d > hi:
-            t = min(t, (hi - p0) / d)
-        elif d < 0 and p0 + d < lo:
-            t = min(t, (lo - p0) / d)
-    return t

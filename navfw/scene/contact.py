@@ -115,3 +115,18 @@ def polygon_leaves_bounds(a: Pose, b: Pose, footprint: Footprint, bounds: Bounds
     """First t at which a footprint vertex reaches the bounds' edge, or None."""
     speed = motion_speed(a, b, footprint)
     return advance(lambda t: bounds_gap(footprint.at(*pose_at(a, b, t)), bounds), speed)
+
+
+def leaves_bounds(b: Bounds, a: tuple[float, float], c: tuple[float, float]) -> float | None:
+    """First t in [0, 1] at which the segment a -> c is outside the bounds, or None."""
+    if not b.contains(*a):
+        return 0.0
+    if b.contains(*c):
+        return None
+    t = 1.0
+    for p0, d, lo, hi in ((a[0], c[0] - a[0], b.xmin, b.xmax), (a[1], c[1] - a[1], b.ymin, b.ymax)):
+        if d > 0 and p0 + d > hi:
+            t = min(t, (hi - p0) / d)
+        elif d < 0 and p0 + d < lo:
+            t = min(t, (lo - p0) / d)
+    return t

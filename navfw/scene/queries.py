@@ -25,7 +25,7 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon as FootprintPolygon
 from navfw.pose import Pose
-from navfw.scene.contact import CONTACT, footprint_gap, polygon_motion_contact
+from navfw.scene.contact import CONTACT, footprint_gap, leaves_bounds, polygon_motion_contact
 from navfw.scene.shapes import Circle, Polygon, Shape
 
 #: pose_hit / motion_hit code for the reference point outside the world's bounds.
@@ -278,7 +278,6 @@ class SceneQueries:
                    bt: float | None) -> tuple[float, int]:
         """(t, code) of the first contact of the straight motion (code as pose_hit's; the
         reference point leaving the bounds is OUTSIDE at the time it leaves), t < 0 when free."""
-        from navfw.fcl.world import leaves_bounds
 
         t_out = leaves_bounds(self.world.bounds, (ax, ay), (bx, by))
         k = self.kernel
