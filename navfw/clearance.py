@@ -153,6 +153,34 @@ def grid_point_clearance(grid: Any, x: float, y: float) -> float:
     return float(np.sqrt(np.min(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
 
 
+def grid_point_clearances(grid: Any, points: np.ndarray, chunk: int = 256) -> np.ndarray:
+    """grid_point_clearance of every (N, 2) point at once (the same values, vectorised)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    corners = boundary_corners(grid)
+    out = np.full(len(p), math.inf)
+    if len(corners):
+        for k in range(0, len(p), chunk):
+            q = p[k:k + chunk, None, :]
+            d = np.maximum(np.maximum(corners[None] - q, q - (corners[None] + grid.resolution)), 0.0)
+            out[k:k + chunk] = np.sqrt(np.min(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1], axis=1))
+    cells = np.floor((p - (grid.xmin, grid.ymin)) / grid.resolution).astype(np.int64)
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < grid.nx) & (cells[:, 1] >= 0) & (cells[:, 1] < grid.ny)
+    hit = np.zeros(len(p), dtype=bool)
+    hit[inside] = grid.blocked[cells[inside, 1], cells[inside, 0]]
+    out[hit] = 0.0
+    return out
+
+
+def grid_clearances(grid: Any, rows: np.ndarray, footprint: Footprint) -> np.ndarray:
+    """grid_clearance at every row [x, y] or [x, y, theta] (discs vectorised)."""
+    rows = np.asarray(rows, dtype=float)
+    if isinstance(footprint, Polygon):
+        return np.array([grid_clearance(grid, Pose(r[0], r[1], r[2] if len(r) > 2 else None), footprint)
+                         for r in rows])
+    centre = grid_point_clearances(grid, rows[:, :2])
+    return np.where(np.isfinite(centre), np.maximum(centre - footprint.radius, 0.0), math.inf)
+
+
 def grid_clearance(grid: Any, pose: Pose, footprint: Footprint) -> float:
     """Distance from the footprint at `pose` to the nearest blocked cell of `grid` (see module)."""
     x, y = float(pose[0]), float(pose[1])

@@ -227,6 +227,13 @@ class World(Plugin):
         from navfw.clearance import grid_clearance
         return grid_clearance(self.occupancy(), Pose.of(pose), footprint)
 
+    def clearances(self, rows: np.ndarray, footprint: Footprint = POINT) -> np.ndarray:
+        """`clearance` at every row [x, y] or [x, y, theta] of a path (what the clearance metrics
+        ask); worlds may answer it vectorised. Default: one `clearance` per row."""
+        rows = np.asarray(rows, dtype=float)
+        return np.array([self.clearance(Pose(r[0], r[1], r[2]) if len(r) > 2 else Pose(r[0], r[1]), footprint)
+                         for r in rows], dtype=float)
+
     def trajectory_collision(self, points: np.ndarray,
                              footprint: Footprint = POINT) -> tuple[int, str] | None:
         """First collision of a driven polyline (rows [x, y] or [x, y, theta]) with the world's

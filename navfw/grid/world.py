@@ -220,6 +220,11 @@ class GridWorld(World):
         from navfw.clearance import grid_clearance
         return grid_clearance(self.layers.raw, Pose.of(pose), footprint)
 
+    def clearances(self, rows: np.ndarray, footprint: Footprint = POINT) -> np.ndarray:
+        """`clearance` of every row, vectorised for discs."""
+        from navfw.clearance import grid_clearances
+        return grid_clearances(self.layers.raw, rows, footprint)
+
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         points = np.asarray(points, dtype=float)
         if isinstance(footprint, Polygon):

@@ -62,8 +62,9 @@ def interpolated(path: np.ndarray, count: int = INTERPOLATION_STATES) -> np.ndar
                 share = (left * seg[i] / remaining) if remaining > 0 else 0.0
                 inside = int(math.floor(0.5 + share)) + 1 - 2
                 inside = min(max(inside, 0), room)
-            for k in range(1, inside + 1):
-                out.append(p[i] + (p[i + 1] - p[i]) * (k / (inside + 1)))
+            if inside:
+                t = np.arange(1, inside + 1)[:, None] / (inside + 1)
+                out.extend(p[i] + (p[i + 1] - p[i]) * t)
             left -= inside + 1
             remaining -= seg[i]
         else:
@@ -93,24 +94,25 @@ def circle_curvature(p1: np.ndarray, p2: np.ndarray, p3: np.ndarray) -> float:
 
 def curvature_triples(points: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """The (p1, p2, p3) triples Bench-MR's curvature metrics visit (see module)."""
+    rows = np.asarray(points, dtype=float)
+    pts = [tuple(map(float, row)) for row in rows]     # math.dist on tuples is fast
     triples = []
-    n = len(points)
+    n = len(pts)
     i = 0
     while i < n - 2:
-        p1 = points[i]
         j = i + 1
-        while j < n and math.dist(p1, points[j]) < TRIPLE_SPACING:
+        while j < n and math.dist(pts[i], pts[j]) < TRIPLE_SPACING:
             j += 1
         k = j + 1
-        while k < n and math.dist(points[j], points[k]) < TRIPLE_SPACING:
+        while k < n and math.dist(pts[j], pts[k]) < TRIPLE_SPACING:
             k += 1
         if k >= n:
             break
-        p2, p3 = points[j], points[k]
+        first = i
         i = k + 1
-        if np.array_equal(p1, p2) or np.array_equal(p2, p3) or np.array_equal(p1, p3):
+        if pts[first] == pts[j] or pts[j] == pts[k] or pts[first] == pts[k]:
             continue
-        triples.append((p1, p2, p3))
+        triples.append((rows[first], rows[j], rows[k]))
     return triples
 
 

@@ -9,21 +9,24 @@ from navfw.pose import Pose
 from navfw.types import FinishedRun, Problem
 
 
+def benchmr_rows(run: FinishedRun) -> np.ndarray:
+    """The run's path rows interpolated as Bench-MR does (headings kept)."""
+    return run.memo("benchmr_rows", lambda: benchmr.interpolated(run.path))
+
+
 def benchmr_points(run: FinishedRun) -> np.ndarray:
     """The run's path interpolated as Bench-MR does, (x, y) only."""
-    return run.memo("benchmr_points", lambda: benchmr.interpolated(run.path)[:, :2])
+    return benchmr_rows(run)[:, :2]
 
 
 def clearances(run: FinishedRun) -> np.ndarray:
     """World.clearance at every interpolated row: the footprint at the row's heading, or, for a
     path without headings, the footprint's bounding disc (what such paths are planned for)."""
     def measure() -> np.ndarray:
-        rows = benchmr.interpolated(run.path)
-        if rows.shape[1] == 3:
-            fp = run.footprint
-            return np.array([run.world.clearance(Pose(r[0], r[1], r[2]), fp) for r in rows])
-        fp = Problem(run.world, Pose(0.0, 0.0), Pose(0.0, 0.0), footprint=run.footprint).planar_footprint
-        return np.array([run.world.clearance(Pose(r[0], r[1]), fp) for r in rows])
+        rows = benchmr_rows(run)
+        fp = run.footprint if rows.shape[1] == 3 else Problem(
+            run.world, Pose(0.0, 0.0), Pose(0.0, 0.0), footprint=run.footprint).planar_footprint
+        return np.asarray(run.world.clearances(rows, fp), dtype=float)
     return run.memo("clearances", measure)
 
 
