@@ -59,6 +59,8 @@ class RunConfig:
     snapshot_every: float = 5.0
     #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
     smoother: PluginChoice | None = None
+    #: Parameters of metric plugins by metric name (the others keep their defaults).
+    metric_params: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
 @dataclass
@@ -91,6 +93,8 @@ class Pipeline:
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
         if self.smoother is not None:
             d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
+        if c.metric_params:
+            d["metrics"] = {name: dict(values) for name, values in c.metric_params.items()}
         return d
 
     @property
@@ -166,6 +170,8 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     planner = _with_robot_turning_radius(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
+    for name, values in config.metric_params.items():    # unknown metric or parameter: bad input now
+        registry.create("metric", name, **values)
     pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
     if config.smoother is not None:
         pipeline.smoother = build_smoother(config.smoother, pipeline.turning_radius)

@@ -83,9 +83,10 @@ def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: P
     into `result.raw_metrics` when a smoother replaced it); tracking_error from them."""
     from navfw.pathmetrics.compute import compute_metrics
 
-    result.metrics = compute_metrics(finished_run(result, p, problem))
+    params = p.config.metric_params
+    result.metrics = compute_metrics(finished_run(result, p, problem), params)
     if raw_plan is not None:
-        raw = compute_metrics(finished_run(result, p, problem, raw_plan))
+        raw = compute_metrics(finished_run(result, p, problem, raw_plan), params)
         result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
     mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
     result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}

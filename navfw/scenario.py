@@ -169,7 +169,7 @@ def config_from_inputs(inputs: dict[str, Any], where: str = "result.json"):
         return RunConfig(
             world=choice("world"), planner=choice("planner"), robot=choice("robot"),
             controller=choice("controller"), estimator=choice("estimator"),
-            smoother=choice("smoother"), case=case, start=None if case else start, goal=None if case else goal,
+            smoother=choice("smoother"), metric_params=dict(inputs.get("metrics") or {}), case=case, start=None if case else start, goal=None if case else goal,
             mode=inputs["mode"], seed=int(inputs["seed"]),
             perturb=None if perturb is None else Perturb(int(perturb[0]), float(perturb[1]), float(perturb[2])),
             waypoint_threshold=inputs.get("waypoint_threshold"),

@@ -79,6 +79,8 @@ class Experiment:
     robot: dict[str, Any] | None = None        # {"name": ..., "params": {...}}
     controller: dict[str, Any] | None = None
     radius: float | None = None
+    #: Parameters of metric plugins by metric name (`[metrics]` table); the rest keep defaults.
+    metric_params: dict[str, dict[str, Any]] = field(default_factory=dict)
     source_dir: str = "."
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
@@ -94,7 +96,11 @@ def parse(data: dict[str, Any], source: str = "<config>", base_dir: str | Path =
     """Validate an experiment given as a dict (what the TOML file holds)."""
     v = _Validator(source)
     v.keys(data, "", {"name", "seeds", "budget", "worlds", "planners", "mode", "robot",
-                      "controller", "radius"})
+                      "controller", "radius", "metrics"})
+    metric_params = v.typed(data.get("metrics", {}), "metrics", dict,
+                            "a table of metric parameter tables, e.g. cusps = {angle = 45}")
+    for metric, values in metric_params.items():
+        v.typed(values, f"metrics.{metric}", dict, "a table of that metric's parameters")
     name = v.typed(data.get("name", Path(source).stem), "name", str)
     seeds = _seeds(v, data.get("seeds", 1))
     budget = _budget(v, data.get("budget", {}))
@@ -122,7 +128,7 @@ def parse(data: dict[str, Any], source: str = "<config>", base_dir: str | Path =
     _unique(v, [w.label for w in worlds], "worlds", "label")
     _unique(v, [p.label for p in planners], "planners", "label")
     return Experiment(name, worlds, planners, seeds, budget, mode, robot, controller, radius,
-                      str(base), data)
+                      {k: dict(v) for k, v in metric_params.items()}, str(base), data)
 
 
 class _Validator:

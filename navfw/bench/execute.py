@@ -86,6 +86,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         config = RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                            planner=PluginChoice(p["name"], p["params"]),
                            smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
+                           metric_params=dict(task.get("metrics") or {}),
                            robot=PluginChoice(r["name"], r["params"]),
                            controller=PluginChoice(c["name"], c["params"]),
                            estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]),
@@ -168,7 +169,8 @@ def plan_metrics(task: dict[str, Any], world: Any, problem: Any, plan: Any, plan
     def measure(which: Any) -> dict[str, Any]:
         return compute_metrics(FinishedRun(world=world, path=which.path, plan=which,
                                            footprint=problem.footprint, plans=[which],
-                                           goal=problem.goal, turning_radius=turning))
+                                           goal=problem.goal, turning_radius=turning),
+                               task.get("metrics"))
     values = measure(plan)
     raw = measure(raw_plan) if smoothing is not None and smoothing["applied"] else None
     return values, raw, smoothing, plan

@@ -51,6 +51,10 @@ def expand(exp: Experiment) -> Plan:
         if spec.smoother is not None:
             entry["smoother"] = checked_smoother(spec.smoother, spec.label)
         planners.append(entry)
+    metric_params = {}
+    for metric, values in exp.metric_params.items():     # unknown names and values: one line now
+        cls = registry.load("metric", metric)
+        metric_params[metric] = as_dict(build(cls.Params, dict(values), owner=f"metrics.{metric}: {cls.label()}"))
     for kind, choice in (("robot", exp.robot), ("controller", exp.controller)):
         if choice is not None:
             plugin = registry.load(kind, choice["name"])
@@ -102,6 +106,8 @@ def expand(exp: Experiment) -> Plan:
                 }
                 if exp.mode == "plan" and exp.robot is not None:   # kinematic metrics need it
                     task["plan_robot"] = exp.robot
+                if metric_params:
+                    task["metrics"] = metric_params
                 task["id"] = run_id(task)
                 task["budget"] = {"run_timeout": exp.budget.run_timeout,
                                   "memory_mb": exp.budget.memory_mb}

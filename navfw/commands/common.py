@@ -9,7 +9,7 @@ from navfw.errors import BadInput
 from navfw.kinds import RUN_KINDS
 
 #: The kinds `--set KIND.KEY=VALUE` configures (one plugin of each per run).
-SET_KINDS: tuple[str, ...] = RUN_KINDS + ("smoother",)
+SET_KINDS: tuple[str, ...] = RUN_KINDS + ("smoother", "metric")
 
 
 def parse_point(text: str, what: str) -> tuple[float, float]:
@@ -54,7 +54,19 @@ def parse_sets(items: list[str] | None) -> dict[str, dict[str, str]]:
             raise BadInput(f"--set {item!r}: expected KIND.KEY=VALUE, e.g. planner.heuristic=octile")
         if kind not in SET_KINDS:
             raise BadInput(f"--set {item!r}: KIND must be one of {', '.join(SET_KINDS)}")
+        if kind == "metric" and "." not in name:
+            raise BadInput(f"--set {item!r}: a metric parameter is metric.METRIC.KEY=VALUE, "
+                           "e.g. metric.cusps.angle=45")
         out[kind][name.strip()] = value.strip()
+    return out
+
+
+def metric_params(sets: dict[str, str]) -> dict[str, dict[str, str]]:
+    """{'cusps.angle': '45'} (parse_sets' metric entries) -> {'cusps': {'angle': '45'}}."""
+    out: dict[str, dict[str, str]] = {}
+    for key, value in sets.items():
+        metric, _, name = key.partition(".")
+        out.setdefault(metric, {})[name] = value
     return out
 
 

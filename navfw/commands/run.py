@@ -13,7 +13,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from navfw.commands.common import parse_perturb, parse_pose, parse_positive, parse_sets, prepare_out
+from navfw.commands.common import (metric_params, parse_perturb, parse_pose, parse_positive, parse_sets,
+                                   prepare_out)
 
 #: Flags that define a run (so they cannot be combined with --replay).
 RUN_FLAGS = ("world", "planner", "robot", "controller", "estimator", "smoother", "case", "start", "goal",
@@ -46,7 +47,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default: interleave with a controller, else plan)")
     parser.add_argument("--seed", type=int, help="seed of every random stream (default 0)")
     parser.add_argument("--set", action="append", metavar="KIND.KEY=VALUE", dest="sets",
-                        help="set a plugin parameter, repeatable (e.g. planner.heuristic=zero)")
+                        help="set a plugin parameter, repeatable (e.g. planner.heuristic=zero, "
+                             "smoother.iterations=50, metric.cusps.angle=45)")
     parser.add_argument("--perturb", metavar="N:DX,DY", help="displace the robot by (DX, DY) after "
                         "its N-th waypoint to force a replan (the homework: 15:0,-1.2)")
     parser.add_argument("--waypoint-threshold", metavar="M", help="reach distance for waypoints "
@@ -107,6 +109,7 @@ def config_from_args(args: argparse.Namespace, scenario: dict[str, Any] | None =
         controller=controller,
         estimator=choice("estimator", False),
         smoother=choice("smoother", False),
+        metric_params={**(scenario.get("metrics") or {}), **metric_params(sets["metric"])},
         case=case, start=start, goal=goal,
         mode=args.mode if args.mode is not None else scenario.get("mode"),
         seed=args.seed if args.seed is not None else scenario.get("seed", 0),

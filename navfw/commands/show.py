@@ -18,7 +18,8 @@ def main(args: argparse.Namespace) -> int:
     print(f"{args.kind} {args.name}: {cls.summary()}")
     print(f"  from {info.distribution} ({info.target})")
     specs = cls.param_specs()
-    print("parameters (set with --set %s.NAME=VALUE):" % args.kind if specs else "parameters: none")
+    prefix = f"metric.{args.name}" if args.kind == "metric" else args.kind
+    print(f"parameters (set with --set {prefix}.NAME=VALUE):" if specs else "parameters: none")
     rows = [(s.name, s.describe_type(), _default(s.default), s.help) for s in specs]
     widths = [max((len(r[i]) for r in rows), default=0) for i in range(3)]
     for name, kind, default, text in rows:
