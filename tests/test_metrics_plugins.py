@@ -87,3 +87,22 @@ def test_a_metric_returning_nan_is_a_plugin_crash(tmp_path: Path) -> None:
     assert run.returncode == 1
     assert "metric 'broken_heldout' returned nan" in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_metric_parameters_per_run_and_per_experiment(tmp_path: Path) -> None:
+    from navfw.bench import config, tasks
+    from navfw.errors import BadInput
+    from navfw.runner import PluginChoice, RunConfig, run
+
+    base = dict(planner=PluginChoice("astar"), case="fine-c")
+    default = run(RunConfig(**base)).metrics["cusps"]
+    tight = run(RunConfig(**base, metric_params={"cusps": {"angle": 30.0}})).metrics["cusps"]
+    assert tight > default                       # fine-c's 45-degree corners count at 30 degrees
+    bad = navfw("run", "--planner", "astar", "--set", "metric.cusps.angel=3", "--no-save")
+    assert bad.returncode == 2 and "did you mean 'angle'" in bad.stderr
+    exp = config.parse({"worlds": [{"name": "hw0"}], "planners": [{"name": "astar"}],
+                        "metrics": {"cusps": {"angle": 30}}})
+    assert all(t["metrics"] == {"cusps": {"angle": 30.0}} for t in tasks.expand(exp).tasks)
+    with pytest.raises(BadInput, match="unknown metric .nope."):
+        tasks.expand(config.parse({"worlds": [{"name": "hw0"}], "planners": [{"name": "astar"}],
+                                   "metrics": {"nope": {"x": 1}}}))
