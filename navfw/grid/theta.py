@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from navfw.grid import anysearch
+from navfw.grid import anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.lineofsight import SightChecker
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
@@ -26,11 +26,11 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                deadline: float = math.inf) -> SearchResult:
     """Basic Theta* between two free cells in the compiled core (`theta_star_reference`'s
     expansions, path and cost); `path` holds the turning cells, cost in cell units."""
-    kernel = anysearch.load("theta_kernel")
+    kernel = anysearch.load("theta_kernel", blocked.size)
     if kernel is None:
-        return theta_star_reference(blocked, start, goal, cost, corner_cutting=corner_cutting,
-                                    euclidean=euclidean, max_expansions=max_expansions,
-                                    deadline=deadline)
+        return core_choice.timed_reference(lambda: theta_star_reference(
+            blocked, start, goal, cost, corner_cutting=corner_cutting, euclidean=euclidean,
+            max_expansions=max_expansions, deadline=deadline))
     ny, nx = blocked.shape
     for name, (x, y) in (("start", start), ("goal", goal)):
         if not (0 <= x < nx and 0 <= y < ny):
