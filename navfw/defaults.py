@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from navfw import errors
+from navfw import contract, errors
 from navfw.footprint import Footprint
 from navfw.grid import OccupancyGrid
 from navfw.pose import Pose, wrap_angle
@@ -96,7 +96,7 @@ def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | No
                 hit = None
         else:
             footprint = problem.footprint if pose.theta is not None else problem.planar_footprint
-            hit = problem.world.collision(pose, footprint)
+            hit = contract.collision(problem.world, problem.world.collision(pose, footprint))
         if hit is not None:
             why = ""
             if sweep:

@@ -76,10 +76,9 @@ class ControlPlanner(Planner):
         why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
                "tests/test_se2_ompl.py replays control plans open loop into the region instead")
         return CheckOptions(params={"iterations": 3000, "time_limit": 120.0, "goal_tolerance": 0.3},
-                            skip={name: why for name in (
-                                "solves the open square", "solves the wall with a gap",
-                                "solves the wall with a gap, robot radius 0.3",
-                                "solves the wall with a gap, a 0.8 x 0.4 m box robot")})
+                            skip={slug: why for slug in (
+                                "solves-open", "solves-wall-gap", "solves-wall-gap-disc",
+                                "solves-wall-gap-box")})
 
     def use_robot(self, robot: Any) -> None:
         """The run's robot: the model propagated unless planner.robot names another."""
@@ -155,9 +154,11 @@ class ControlPlanner(Planner):
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
-                          graph_states=len(vertices), iterations=budget.iterations_run)
+                          motion_checks=query.counters.motions, graph_states=len(vertices),
+                          iterations=budget.iterations_run)
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, space="control", robot_model=robot.name,
+                           motion_check="world (every propagation step)",
                            control_dt=query.dt, v_range=[limits.v_min, limits.v_max],
                            w_max=limits.w_max)
         drawing = PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)),
