@@ -117,7 +117,8 @@ def record_metrics(result: RunResult, p: Pipeline, problem: Problem, raw_plan: P
         raw = compute_metrics(finished_run(result, p, problem, raw_plan), params)
         result.raw_metrics = {k: v for k, v in raw.items() if k not in _DRIVE_METRICS}
     mean, peak = result.metrics.get("tracking_error_mean"), result.metrics.get("tracking_error_max")
-    result.tracking_error = None if mean is None or peak is None else {"mean": mean, "max": peak}
+    driven = p.mode != "plan" and len(result.trajectory) > 0 and result.plan.solved
+    result.tracking_error = {"mean": mean, "max": peak} if driven else None   # null: overflowed
 
 
 #: Metrics of the drive, not of a path (a raw path that was never driven has none).

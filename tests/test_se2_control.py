@@ -147,8 +147,8 @@ def test_bench_control_plans_are_made_for_the_experiment_robot(name, robot_name)
     assert record.turning_radius == pytest.approx(r_min)
     rows = np.array(record.path)
     if r_min > 0:
-        assert record.respects_turning_radius, record.max_curvature
-        assert record.max_curvature <= 1 / r_min + 1e-6
+        assert record.respects_turning_radius, record.kinematic_max_curvature
+        assert record.kinematic_max_curvature <= 1 / r_min + 1e-6
         assert curvatures(rows).max() <= 1 / r_min + 1e-6
     fresh = navfw.create("robot", robot_name, noise=0.0)
     planner = navfw.create("planner", name, iterations=budgets.get(name, 20000), time_limit=60.0,

@@ -34,5 +34,10 @@ def tracking(run: FinishedRun) -> tuple[float, float] | None:
     """(mean, max) distance of the driven positions to the solved plans' paths."""
     from navfw.pathmetrics.tracking import tracking_error
 
-    return run.memo("tracking", lambda: tracking_error(
-        run.trajectory, [plan.path for plan in (run.plans or [run.plan]) if plan.solved]))
+    def measure():
+        found = tracking_error(run.trajectory, [plan.path for plan in (run.plans or [run.plan]) if plan.solved])
+        # a drive that overflowed (diverged) has no finite distance to its plan: no value
+        if found is None:
+            return None
+        return tuple(float(v) if np.isfinite(v) else None for v in found)
+    return run.memo("tracking", measure)
