@@ -7,6 +7,8 @@ navfw.runner ties the two together.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -81,6 +83,9 @@ class RunConfig:
     stall_time: float = 120.0
     #: Simulated seconds between estimator snapshots (e.g. particle clouds) kept for the plot.
     snapshot_every: float = 5.0
+    #: The disc planned for in a plan-only run without a robot (a robot plans for its own
+    #: footprint: give it `radius` or `footprint` parameters instead).
+    radius: float = 0.0
     #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
     smoother: PluginChoice | None = None
     #: Parameters of metric plugins by metric name (the others keep their defaults).
@@ -123,6 +128,8 @@ class Pipeline:
                  perturb=None if c.perturb is None else [c.perturb.after, c.perturb.dx, c.perturb.dy],
                  waypoint_threshold=waypoint_threshold, goal_threshold=goal_threshold,
                  max_time=c.max_time, stall_time=c.stall_time, snapshot_every=c.snapshot_every)
+        if c.radius:        # a plan-only run's disc (absent otherwise: older results lack it)
+            d["radius"] = c.radius
         if self.smoother is not None:
             d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
         if c.metric_params:
@@ -148,6 +155,13 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
         raise errors.BadInput(f"unknown mode {config.mode!r}; modes: {', '.join(MODES)}")
     if isinstance(config.seed, bool) or not isinstance(config.seed, int) or config.seed < 0:
         raise errors.BadInput(f"seed must be a non-negative integer, got {config.seed!r}")
+    if not (isinstance(config.radius, (int, float)) and math.isfinite(config.radius)
+            and config.radius >= 0):
+        raise errors.BadInput(f"radius must be a non-negative number, got {config.radius!r}")
+    if config.radius and (config.robot is not None or config.mode not in (None, "plan")
+                          or config.controller is not None):
+        raise errors.BadInput("radius is the disc of a plan-only run without a robot; a robot "
+                              "plans for its own footprint: set robot.radius or robot.footprint")
     world_cls = registry.load("world", config.world.name)
     world_params = dict(config.world.params)
     start, goal = config.start, config.goal
@@ -192,14 +206,13 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     if mode != "plan" or config.robot is not None:
         rc = config.robot or PluginChoice(DEFAULT_PLUGINS["robot"])
         robot = registry.create("robot", rc.name, **rc.params)
-        if hasattr(planner, "use_robot"):   # kinematic planners model the run's robot
-            planner.use_robot(robot)
+        planner.use_robot(robot)            # kinematic planners model the run's robot
     if mode != "plan":
         cc = config.controller or PluginChoice(DEFAULT_PLUGINS["controller"])
         controller = registry.create("controller", cc.name, **cc.params)
         ec = config.estimator or PluginChoice(DEFAULT_PLUGINS["estimator"])
         estimator = registry.create("estimator", ec.name, **ec.params)
-    planner = _with_robot_turning_radius(planner, robot, config.planner)
+    planner = _with_robot_params(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
     for name, values in config.metric_params.items():    # unknown metric or parameter: bad input now
@@ -220,26 +233,27 @@ def build_smoother(choice: PluginChoice, turning_radius: float) -> Smoother:
     return registry.create("smoother", choice.name, **params)
 
 
-def _with_robot_turning_radius(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
-    """The planner, rebuilt with the robot's turning radius when it declares a `turning_radius`
-    parameter left at 0 (= "the robot's"), so kinematic planners plan what the robot can drive."""
-    if robot is None or robot.turning_radius <= 0.0 or "turning_radius" in choice.params:
+def _with_robot_params(planner: Planner, robot: Robot | None, choice: PluginChoice) -> Planner:
+    """The planner, rebuilt with the parameters it takes from the robot (`Planner.robot_params`,
+    e.g. a kinematic planner's turning radius) that the user did not set, so the result records
+    what it planned with."""
+    if robot is None:
         return planner
-    if "turning_radius" not in {s.name for s in type(planner).param_specs()}:
+    taken = {k: v for k, v in planner.robot_params(robot).items() if k not in choice.params}
+    if not taken:
         return planner
-    if getattr(planner.params, "turning_radius", 0.0):
-        return planner
-    rebuilt = registry.create("planner", choice.name,
-                              **{**choice.params, "turning_radius": robot.turning_radius})
-    if hasattr(rebuilt, "use_robot"):   # as build() did for the planner it replaces
-        rebuilt.use_robot(robot)
+    rebuilt = registry.create("planner", choice.name, **{**choice.params, **taken})
+    rebuilt.use_robot(robot)                # as build() did for the planner it replaces
     return rebuilt
 
 
 def problem_of(p: Pipeline) -> Problem:
-    """The planning query of a pipeline: its start, goal and seed, the robot's footprint."""
+    """The planning query of a pipeline: its start, goal and seed, and the footprint it plans
+    and is judged for (the robot's; without a robot the config's disc). `navfw run`, bench,
+    compare, suites and the Python API all build their Problem here."""
     footprint = p.robot.footprint if p.robot is not None else None
-    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), 0.0, p.config.seed, footprint)
+    return Problem(p.world, Pose.of(p.start), Pose.of(p.goal), float(p.config.radius),
+                   p.config.seed, footprint)
 
 
 def thresholds(p: Pipeline) -> tuple[float, float]:

@@ -192,6 +192,7 @@ def test_scene_inflation_is_the_default_planning_margin(tmp_path):
     assert world.collision((3.7, 4.0)) is not None            # within 0.25 of the disc
     assert world.trajectory_collision(np.array([[3.7, 4.0]])) is None   # the drive: true shape
     assert navfw.create("world", "scene", file=path, clearance=0.0).collision((3.7, 4.0)) is None
+    assert navfw.create("world", "scene", file=path, inflation=0.0).collision((3.7, 4.0)) is None
     bad = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = -1\n", "bad.toml")
     with pytest.raises(BadInput, match="field 'inflation' must be in"):
         navfw.create("world", "scene", file=bad)

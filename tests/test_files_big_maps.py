@@ -32,22 +32,29 @@ def test_parse_map_names_the_first_bad_cell(row, expected):
         parse_map("type octile\nheight 2\nwidth 4\nmap\n....\n" + row + "\n", "m.map")
 
 
-def test_many_expanded_cells_are_one_raster_and_few_stay_markers():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def test_expanded_cells_are_one_translucent_raster_and_off_grid_nodes_stay_markers():
     grid = OccupancyGrid(np.zeros((300, 400), dtype=bool), 0.0, 0.0, 0.5)
-    for count, images in ((plotting.RASTER_ABOVE + 1, 2), (50, 1)):
+    free = np.array(plotting._rgba8(plotting.FREE_COLOUR)[:3])
+    for count, offset, on_grid in ((plotting.RASTER_ABOVE + 1, 0.0, True), (50, 0.0, True),
+                                   (50, 0.2, False)):
         cells = np.argwhere(np.ones((300, 400), dtype=bool))[:count, ::-1]
         plan = Plan(PlanStatus.SOLVED, grid.centers(cells[:2]), 1.0,
-                    drawing=PlanDrawing(expanded=grid.centers(cells)))
-        fig = plotting.plot_run(WorldDrawing(grid=grid), plan, (0.25, 0.25), (1.0, 1.0), title="t")
+                    drawing=PlanDrawing(expanded=grid.centers(cells) + offset))
+        fig = plotting.plot_run(WorldDrawing(grid=grid), plan, (0.25, 0.25), (1.0, 1.0), title="t",
+                                view="whole")
         ax = fig.axes[0]
-        assert len(ax.images) == images           # the map, plus the raster of expanded cells
-        assert max(len(line.get_xdata()) for line in ax.lines) <= max(count if images == 1 else 2, 2)
-        plt.close(fig)
+        (image,) = ax.images       # the map's image, with the expanded cells blended in
+        assert max(len(line.get_xdata()) for line in ax.lines) == (2 if on_grid else count)
+        tinted = (np.abs(image.get_array()[..., :3].astype(int) - free).sum(axis=2) > 0)
+        if on_grid:   # translucent: each expanded cell tinted, never a solid colour
+            assert tinted.sum() == count
+            cell = image.get_array()[0, 0, :3].astype(int)
+            orange = np.array(plotting._rgba8(plotting.EXPANDED_COLOUR)[:3])
+            assert np.abs(cell - free).sum() > 30 and np.abs(cell - orange).sum() > 30
+        else:
+            assert not tinted.any()
+        legend = [t.get_text() for t in ax.legend_.get_texts()]
+        assert f"expanded {'cells' if on_grid else 'nodes'} ({count})" in legend
 
 
 def test_reduce_any_keeps_single_cells_visible():
@@ -77,8 +84,8 @@ def test_expanded_cells_of_the_map_share_its_pixels_and_others_find_their_lattic
             assert rgba.shape[:2] == shape and tuple(image.get_extent()) == pytest.approx(extent)
             set_pixels = sorted(map(tuple, np.argwhere(rgba[..., 3] > 0)))
             assert set_pixels == sorted({(y // 3, x // 3) for x, y in cells})
-        else:   # its own lattice: one pixel per 3 x 3 of its 3000 x 2500 cells, 4 set
-            assert (rgba[..., 3] > 0).sum() == 4 and rgba.shape[:2] == (834, 1000)
+        else:   # binned on their own extent, at most RASTER_PIXELS a side: the 4 stay apart
+            assert (rgba[..., 3] > 0).sum() == 4 and max(rgba.shape[:2]) == plotting.RASTER_PIXELS
         plt.close(fig)
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from navfw.params import param
 from navfw.types import Case
 from navfw.fcl.world import FclWorld, FclWorldParams
-from navfw.worlds.hw0 import Hw0World
+from navfw.maps.hw0 import CASES as HW0_CASES
 from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
 from navfw.scene.scenefile import Scene
 from navfw.grid import Bounds
@@ -20,9 +20,9 @@ from navfw.scene.shapes import Circle
 class Hw0FclParams(FclWorldParams):
     radius: float = param(0.1, "landmark radius in metres (0.1: the physical landmark, as hw0's "
                           "landmark_radius)", low=1e-3, high=2.0)
-    clearance: float = param(0.2, "extra distance planning keeps from every landmark; with the "
-                             "default radius the planning discs are 0.3 m, hw0's 0.3 m inflation",
-                             low=0.0, high=3.0)
+    inflation: float = param(0.2, "grow every landmark by this many metres for planning; with "
+                             "the default radius the planning discs are 0.3 m, hw0's 0.3 m "
+                             "inflation", low=0.0, high=3.0)
 
 
 class Hw0FclWorld(FclWorld):
@@ -31,7 +31,7 @@ class Hw0FclWorld(FclWorld):
     Params = Hw0FclParams
     #: hw0's six queries; the coarse/fine grid sizes do not apply here (one exact world).
     cases = {name: Case(case.start, case.goal, {}, f"hw0's {name} query ({case.description} there)")
-             for name, case in Hw0World.cases.items()}
+             for name, case in HW0_CASES.items()}
     default_case = "fine-a"
 
     def build_scene(self) -> Scene:

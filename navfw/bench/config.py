@@ -15,25 +15,10 @@ from typing import Any
 from navfw.errors import BadInput
 from navfw.kinds import DEFAULT_PLUGINS
 from navfw.files import read_toml
+# QuerySpec lives with the queries it describes (navfw.bench.queries), re-exported here.
+from navfw.bench.queries import QuerySpec, scen_map_path
 
 MODES = ("plan", "follow", "interleave")
-
-
-@dataclass(frozen=True)
-class QuerySpec:
-    """One entry of a world's `queries` list (exactly one of its kinds is set)."""
-
-    kind: str                       # "cases", "pair", "random", "scen"
-    cases: tuple[str, ...] = ()     # kind "cases": () means every built-in case
-    name: str = ""                  # kind "pair"
-    start: tuple[float, ...] | None = None      # a Pose: (x, y) with an optional heading
-    goal: tuple[float, ...] | None = None
-    count: int = 0                  # kind "random"
-    seed: int = 0
-    min_distance: float = 0.0
-    scen: str = ""                  # kind "scen"
-    limit: int = 0
-    buckets: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -116,6 +101,9 @@ def parse(data: dict[str, Any], source: str = "<config>", base_dir: str | Path =
     radius = data.get("radius")
     if radius is not None:
         radius = v.number(radius, "radius", low=0.0)
+        if robot is not None or mode != "plan":
+            v.fail("radius", "is the disc of plan-only runs without a robot; a robot plans and is "
+                   "judged for its own footprint: give robot.params.radius or robot.params.footprint")
     worlds_raw = v.typed(data.get("worlds"), "worlds", list, "a list of [[worlds]] tables")
     planners_raw = v.typed(data.get("planners"), "planners", list, "a list of [[planners]] tables")
     if not worlds_raw:
@@ -233,7 +221,6 @@ def _world(v: _Validator, table: Any, key: str, base: Path) -> WorldSpec:
         params["file"] = str(_resolve(base, params["file"]))
     scen = [q for q in queries if q.kind == "scen"]
     if name == "movingai" and not params.get("file") and scen:
-        from navfw.bench.queries import scen_map_path
         params["file"] = str(scen_map_path(scen[0].scen))
     return WorldSpec(label, name, params, queries)
 
@@ -321,7 +308,7 @@ EXAMPLE = '''\
 name = "grid-vs-sampling"
 seeds = 5                 # runs per (world, query, planner): seeds 0..4 (or a list: [0, 7, 42])
 mode = "plan"             # plan | follow | interleave (follow/interleave drive a robot)
-# radius = 0.0            # robot footprint for planning (default: the robot's, else 0)
+# radius = 0.0            # disc planned for without a robot (a robot plans for its footprint)
 # robot = "unicycle"      # with a controller, each run also drives the robot:
 # controller = { name = "p", params = {} }
 

@@ -38,9 +38,10 @@ def pure_python() -> bool:
 
 
 def load(name: str, cells: int | None = None):
-    """The compiled kernel module navfw.grid.<name> (imported on first use), or None when the
-    readable reference should run: NAVFW_GRID_CORE=python, numba unavailable, or a grid of
-    `cells` cells too small for loading numba to pay (navfw.grid.core_choice)."""
+    """The compiled kernel module navfw.grid.<name> (a dotted name: that module, e.g.
+    navfw.scene.shape_kernel), imported on first use, or None when the readable reference
+    should run: NAVFW_GRID_CORE=python, numba unavailable, or a grid of `cells` cells too small
+    for loading numba to pay (navfw.grid.core_choice)."""
     if not core_choice.wants_compiled(cells):
         return None
     module = _MODULES.get(name)
@@ -49,7 +50,7 @@ def load(name: str, cells: int | None = None):
             module = _MODULES.get(name)
             if module is None:
                 try:
-                    module = importlib.import_module(f"navfw.grid.{name}")
+                    module = importlib.import_module(name if "." in name else f"navfw.grid.{name}")
                 except ImportError as exc:
                     import warnings
                     warnings.warn(f"numba unavailable ({exc}); {name} runs in pure Python",

@@ -20,13 +20,13 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
-from navfw.grid.limits import check_resolution
+from navfw.limits import check_resolution
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.defaults import interpolate_pose, sampled_motion_contact
 from navfw.interfaces import POINT, World
 from navfw.params import param
 from navfw.pose import Pose, wrap_angle
-from navfw.types import Contact, Point, WorldDrawing
+from navfw.types import Contact, Point, TerrainPieces, WorldDrawing
 
 _EPS = 1e-12
 
@@ -86,6 +86,11 @@ class GridWorld(World):
     @property
     def default_resolution(self) -> float:
         return self.layers.planning.resolution
+
+    @property
+    def occupancy_covers_cells(self) -> bool:
+        """True: another resolution resamples the native cells conservatively (see occupancy)."""
+        return True
 
     def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
         """The planning grid grown by the footprint's bounding disc, at `resolution`.
@@ -149,6 +154,14 @@ class GridWorld(World):
         kind = type(self)
         return kind.terrain_cost is GridWorld.terrain_cost and kind.terrain_costs is GridWorld.terrain_costs
 
+    def terrain_pieces(self) -> TerrainPieces | None:
+        """The planning grid's cost layer, when the cell walk is this world's exact integral."""
+        if (not self.has_exact_terrain
+                or type(self).terrain_segment_cost is not GridWorld.terrain_segment_cost):
+            return None
+        grid = self.layers.planning
+        return None if grid.cost is None else TerrainPieces("grid", grid=grid)
+
     @property
     def has_exact_terrain(self) -> bool:
         """The cell walk is exact unless a subclass costs points by a rule of its own (then the
@@ -170,6 +183,30 @@ class GridWorld(World):
     def landmarks(self) -> np.ndarray:
         return self.layers.landmarks
 
+    def queries(self, footprint: Footprint = POINT) -> Any:
+        """Fast pose and motion queries for `footprint`: the compiled ones when the world
+        answers collisions the base's way, else the generic ones (World.queries)."""
+        compiled = self._compiled_queries(footprint)
+        return compiled if compiled is not None else super().queries(footprint)
+
+    def _compiled_queries(self, footprint: Footprint) -> Any:
+        """The compiled exact pose and motion queries for `footprint` (navfw.grid.queries),
+        built once per footprint; None when a subclass answers collisions its own way."""
+        kind = type(self)
+        if kind.collision is not GridWorld.collision or kind.motion_contact is not GridWorld.motion_contact \
+                or kind.occupancy is not GridWorld.occupancy:
+            return None
+        last = self.__dict__.get("_last_queries")
+        if last is not None and last[0] is footprint:   # hashing a polygon costs ~1 us
+            return last[1]
+        cache = self.__dict__.setdefault("_queries", {})
+        found = cache.get(footprint)
+        if found is None:
+            from navfw.grid.queries import GridQueries
+            found = cache[footprint] = GridQueries(self, footprint)
+        self.__dict__["_last_queries"] = (footprint, found)
+        return found
+
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = pose[0], pose[1]
         planning = self.layers.planning
@@ -177,6 +214,15 @@ class GridWorld(World):
         if not (b.xmin <= x <= b.xmax and b.ymin <= y <= b.ymax):
             return self._outside()
         if isinstance(footprint, Polygon):
+            queries = self._compiled_queries(footprint)
+            if queries is not None:
+                if queries.pose_free(x, y, pose.theta or 0.0):
+                    return None
+                code = queries.pose_hit(x, y, pose.theta)
+                if code < 0:
+                    return None
+                nx = self.layers.planning.nx
+                return self.describe_cell(code % nx, code // nx, footprint=footprint)
             vertices = footprint.at(x, y, pose.theta)
             hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
@@ -207,6 +253,15 @@ class GridWorld(World):
         return f"{what} (blocked cell ({ix}, {iy}){grown})"
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        queries = self._compiled_queries(footprint)
+        if queries is not None:
+            t, code = queries.motion_hit(a[0], a[1], a.theta, b[0], b[1], b.theta)
+            if t < 0:
+                return None
+            if code < 0:
+                return Contact(t, "the bounds" if not isinstance(footprint, Polygon) else self._outside())
+            nx = queries.grid.nx
+            return Contact(t, self.describe_cell(code % nx, code // nx, footprint=footprint))
         if isinstance(footprint, Polygon):
             return sampled_motion_contact(self, a, b, footprint)
         grid = self.occupancy(footprint=footprint)

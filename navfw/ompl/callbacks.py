@@ -4,19 +4,31 @@ from __future__ import annotations
 
 import functools
 import math
+import time
 import weakref
 from typing import Any, Callable
 
 from navfw import errors
 from navfw.ompl.discovery import modules
-from navfw.pose import Pose
+# The count of live callbacks lives in navfw.ompl.liveness (live_callbacks re-exported).
+from navfw.ompl.liveness import LIVE_CALLBACKS, live_callbacks  # noqa: F401
 from navfw.types import Problem
 
 
 class Counters:
-    """Validity and motion checks made, and the first exception a world callback raised."""
+    """Validity and motion checks made, the time spent in them, and the first exception a
+    world callback raised.
 
-    __slots__ = ("states", "motions", "error", "stop")
+    Time in world queries (PlanStats.collision_time_s): every motion check is timed (one
+    perf_counter pair, against checks of 1-100 us); validity checks, which cost about as much
+    as reading the clock twice, are timed one in TIME_EVERY and the total is extrapolated from
+    their mean (`query_time`).
+    """
+
+    __slots__ = ("states", "motions", "error", "stop", "motion_time", "state_time", "states_timed")
+
+    #: One validity check in this many is timed (a power of two: tested with a mask).
+    TIME_EVERY = 16
 
     def __init__(self) -> None:
         self.states = 0
@@ -25,6 +37,15 @@ class Counters:
         #: Stops the running solve() at once (a C++ condition's terminate, for planners whose
         #: own stop condition navfw cannot poll from Python, such as the PRM family).
         self.stop: Callable[[], None] | None = None
+        self.motion_time = 0.0
+        self.state_time = 0.0
+        self.states_timed = 0
+
+    def query_time(self) -> float:
+        """Seconds spent in world queries: the motion checks' measured time plus the sampled
+        validity checks' mean times their count."""
+        states = self.state_time * self.states / self.states_timed if self.states_timed else 0.0
+        return self.motion_time + states
 
     def record(self, exc: BaseException) -> None:
         """Keep the first exception a callback raised (Ctrl-C included) and stop the solve."""
@@ -51,30 +72,34 @@ def validity_checker(problem: Problem, counters: Counters, space: Any) -> Callab
     Returns a real Python bool (OMPL's nanobind binding rejects numpy.bool_). An exception
     in the world is recorded and the state reported invalid; the planner then stops and the
     exception is raised after solve() returns, naming the world. Coordinates are read through
-    the space (navfw.ompl.spaces.reader says why).
+    the space (navfw.ompl.spaces.reader says why); the world answers through its fast
+    queries (World.queries: compiled for the built-in worlds).
     """
-    collision = problem.world.collision
-    footprint = problem.planar_footprint
+    free = problem.world.queries(problem.planar_footprint).pose_free
     value = space.getValueAddressAtIndex
+    return timed_checker(counters, lambda state: free(value(state, 0), value(state, 1)))
+
+
+def timed_checker(counters: Counters, check: Callable[[Any], bool]) -> Callable[[Any], bool]:
+    """OMPL's validity callback around `check`: counted, one in TIME_EVERY calls timed,
+    exceptions recorded (see Counters)."""
+    clock, mask = time.perf_counter, Counters.TIME_EVERY - 1
 
     def is_valid(state: Any) -> bool:
         try:   # everything inside: a Ctrl-C escaping into OMPL's threads would abort the process
             counters.states += 1
-            return collision(Pose(value(state, 0), value(state, 1)), footprint) is None
+            if counters.states & mask:
+                return check(state)
+            started = clock()
+            ok = check(state)
+            counters.state_time += clock() - started
+            counters.states_timed += 1
+            return ok
         except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
             counters.record(exc)
             return False
 
     return is_valid
-
-
-#: Python objects handed to OMPL (motion validators, objectives) that are still alive.
-_LIVE_CALLBACKS = [0]
-
-
-def live_callbacks() -> int:
-    """How many navfw callback objects OMPL still holds (the leak report hides when > 0)."""
-    return _LIVE_CALLBACKS[0]
 
 
 @functools.lru_cache(maxsize=None)
@@ -86,22 +111,24 @@ def motion_validator_class() -> type:
 
         def __init__(self, si: Any, problem: Problem, counters: Counters) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
-            self.motion_free = problem.world.motion_free
+            LIVE_CALLBACKS[0] += 1
+            self.motion_free = problem.world.queries(problem.planar_footprint).motion_free
             self.value = si.getStateSpace().getValueAddressAtIndex
-            self.footprint = problem.planar_footprint
             self.counters = counters
+            self.clock = time.perf_counter
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             c = self.counters
             try:
                 c.motions += 1
                 v = self.value
-                return bool(self.motion_free(Pose(v(a, 0), v(a, 1)), Pose(v(b, 0), v(b, 1)),
-                                             self.footprint))
+                started = self.clock()
+                ok = self.motion_free(v(a, 0), v(a, 1), None, v(b, 0), v(b, 1), None)
+                c.motion_time += self.clock() - started
+                return ok
             except BaseException as exc:  # noqa: BLE001
                 c.record(exc)
                 return False
@@ -126,7 +153,7 @@ def terrain_objective_class() -> type:
 
         def __init__(self, si: Any, world: Any, compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.terrain = world.terrain_cost
             self.segment = world.terrain_segment_cost
             self.value = si.getStateSpace().getValueAddressAtIndex
@@ -136,7 +163,7 @@ def terrain_objective_class() -> type:
             self.packed = compiled.packed if compiled is not None else None
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def stateCost(self, s: Any) -> Any:  # noqa: N802
             v = self.value
@@ -284,21 +311,16 @@ class CompiledTerrain:
 
     @classmethod
     def _build(cls, world: Any) -> "CompiledTerrain | None":
-        import sys
-
         from navfw.grid import terrain_kernel as tk
-        from navfw.grid.world import GridWorld
         from navfw.terrain_integral import region_geometry
 
-        fcl_world = sys.modules.get("navfw.fcl.world")
-        own_integral = world.has_exact_terrain    # False where the world falls back to midpoints
-        if fcl_world is not None and isinstance(world, fcl_world.FclWorld) and own_integral \
-                and type(world).terrain_segment_cost is fcl_world.FclWorld.terrain_segment_cost:
-            geometry = region_geometry(world.scene.terrain)
+        pieces = world.terrain_pieces()        # None where the world integrates point by point
+        if pieces is not None and pieces.kind == "regions":
+            geometry = region_geometry(pieces.regions)
             if geometry is None:
                 return None          # a shape kind the kernel does not know
             rows, geom = [], []
-            for region, (shape_kind, shape) in zip(world.scene.terrain, geometry):
+            for region, (shape_kind, shape) in zip(pieces.regions, geometry):
                 if shape_kind == "circle":
                     rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
                     geom.append((*shape, 0.0))
@@ -310,11 +332,8 @@ class CompiledTerrain:
             if mask is None:
                 return None
             return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
-        if isinstance(world, GridWorld) and own_integral \
-                and type(world).terrain_segment_cost is GridWorld.terrain_segment_cost:
-            grid = world.layers.planning
-            if grid.cost is None:
-                return None
+        if pieces is not None and pieces.kind == "grid":
+            grid = pieces.grid
             return cls(tk.MODE_GRID, grid.cost, grid.xmin, grid.ymin, grid.resolution, [], [])
         return None
 
@@ -322,32 +341,30 @@ class CompiledTerrain:
 _COMPILED: "weakref.WeakKeyDictionary[Any, CompiledTerrain | None]" = weakref.WeakKeyDictionary()
 
 
-def footprint_collision(problem: Problem) -> Callable[[float, float, float], str | None]:
-    """(x, y, theta) -> what the robot's footprint hits there, or None (the 0.2 world query;
-    navfw.compat adapts 0.1 worlds for discs)."""
-    collision = problem.world.collision
-    footprint = problem.footprint
-    return lambda x, y, theta: collision(Pose(x, y, theta), footprint)
-
-
 def pose_validity_checker(problem: Problem, counters: Counters,
-                          read: Callable[[Any], tuple[float, float, float]]) -> Callable[[Any], bool]:
+                          read: Callable[[Any], tuple[float, float, float]],
+                          space: Any = None) -> Callable[[Any], bool]:
     """state -> bool for an oriented space: the footprint at (x, y, heading) is free.
 
     Same contract as `validity_checker`: a real bool, world exceptions recorded and re-raised
-    after solve().
+    after solve(). With the `space` and a world query that has a `verdict` (the compiled
+    ones), the heading is read only for the states whose position leaves the answer open.
     """
-    collide = footprint_collision(problem)
+    queries = problem.world.queries(problem.footprint)
+    verdict = getattr(queries, "verdict", None)
+    if verdict is None or space is None:
+        free = queries.pose_free
+        return timed_checker(counters, lambda state: free(*read(state)))
+    value, exact = space.getValueAddressAtIndex, queries.exact_free
 
-    def is_valid(state: Any) -> bool:
-        try:
-            counters.states += 1
-            return collide(*read(state)) is None
-        except BaseException as exc:  # noqa: BLE001 - carried across the C++ boundary
-            counters.record(exc)
-            return False
+    def check(state: Any) -> bool:
+        x, y = value(state, 0), value(state, 1)
+        v = verdict(x, y)
+        if v == 2:
+            return exact(x, y, value(state, 2))
+        return v == 0
 
-    return is_valid
+    return timed_checker(counters, check)
 
 
 @functools.lru_cache(maxsize=None)
@@ -361,9 +378,9 @@ def curve_motion_validator_class() -> type:
 
         def __init__(self, si: Any, step: float, turning_radius: float,
                      read: Callable[[Any], tuple[float, float, float]], counters: Counters,
-                     curve_radius: float = 0.0) -> None:
+                     curve_radius: float = 0.0, pose_free: Callable[..., bool] | None = None) -> None:
             super().__init__(si)
-            _LIVE_CALLBACKS[0] += 1
+            LIVE_CALLBACKS[0] += 1
             self.si_ = si
             self.space = si.getStateSpace()
             self.step = step
@@ -371,17 +388,33 @@ def curve_motion_validator_class() -> type:
             self.curve_radius = curve_radius
             self.read = read
             self.counters = counters
-            self.work = self.space.allocState()
+            from navfw.ompl.spaces import alloc_state
+            self.work = alloc_state(self.space)      # a wrapper of the right type (its getters)
+            #: (x, y, theta) -> bool, the world's fast query; None: ask OMPL's validity checker
+            self.pose_free = pose_free
+            self.clock = time.perf_counter
 
         def __del__(self) -> None:
-            _LIVE_CALLBACKS[0] -= 1
+            LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
             from navfw.ompl.curves import motion_params
 
+            c = self.counters
             try:
-                self.counters.motions += 1
-                si, space, work = self.si_, self.space, self.work
+                c.motions += 1
+                started = self.clock()
+                ok = self._check(a, b, motion_params)
+                c.motion_time += self.clock() - started
+                return ok
+            except BaseException as exc:  # noqa: BLE001
+                c.record(exc)
+                return False
+
+        def _check(self, a: Any, b: Any, motion_params: Callable[..., list[float]]) -> bool:
+            si, space, work, free = self.si_, self.space, self.work, self.pose_free
+            c = self.counters
+            if free is None:
                 if not si.isValid(b):
                     return False
                 for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
@@ -390,8 +423,46 @@ def curve_motion_validator_class() -> type:
                     if not si.isValid(work):
                         return False
                 return True
-            except BaseException as exc:  # noqa: BLE001
-                self.counters.record(exc)
+            c.states += 1
+            if not free(*self.read(b)):
                 return False
+            poses: dict[float, tuple[float, float, float]] = {}
+            checked = {0.0, 1.0}
+            # The evenly spaced poses motion_params starts from (t = k / n; every later choice
+            # keeps them) are checked as they are interpolated, every 8th first: an invalid
+            # motion ends at its first blocked pose instead of after the whole curve.
+            n = max(1, int(math.ceil(space.distance(a, b) / self.step)))
+            interpolate = space.interpolate
+            # our own state: its wrapper is the right type, so its getters read it (cheaper
+            # than getValueAddressAtIndex, the same doubles)
+            get_x, get_y, get_yaw = work.getX, work.getY, work.getYaw
+            for first in (True, False):
+                for k in range(8 if first else 1, n, 8 if first else 1):
+                    if not first and k % 8 == 0:
+                        continue
+                    t = k / n
+                    interpolate(a, b, t, work)
+                    pose = poses[t] = (get_x(), get_y(), get_yaw())
+                    checked.add(t)
+                    c.states += 1
+                    if not free(*pose):
+                        return False
+            # Then what motion_params adds (cusps; the curve's junctions, the plan's extra
+            # rows, costly to locate, only once the rest passed): the same poses as before.
+            for radius in ((0.0, self.curve_radius) if self.curve_radius > 0 else (0.0,)):
+                ts = motion_params(space, self.read, a, b, self.step, self.turning_radius, work,
+                                   radius, poses)
+                for t in ts:        # the poses motion_params interpolated, each checked once
+                    if t in checked:
+                        continue
+                    checked.add(t)
+                    pose = poses.get(t)
+                    if pose is None:
+                        space.interpolate(a, b, t, work)
+                        pose = poses[t] = self.read(work)
+                    c.states += 1
+                    if not free(*pose):
+                        return False
+            return True
 
     return CurveMotionValidator

@@ -11,12 +11,12 @@ through `robot.step` (noise 0) reproduces the planned states exactly.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
 from navfw.noise import Noise
-from navfw.pose import Pose
-from navfw.ompl.callbacks import Counters, footprint_collision
+from navfw.ompl.callbacks import Counters, timed_checker
 from navfw.ompl.discovery import modules
 from navfw.types import Command, Problem, RobotState
 
@@ -76,7 +76,7 @@ def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: boo
     if v is None:
         v = 0.5
     w = w_max if w_max is not None else getattr(p, "w_max", None)
-    turning = float(getattr(robot, "turning_radius", 0.0) or 0.0)
+    turning = float(robot.turning_radius)
     if w is None:
         w = v / turning if turning > 0.0 else 1.5
     if hasattr(robot, "wheel_targets") and (v_max is None or w_max is None):
@@ -84,7 +84,7 @@ def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: boo
         rim = p.wheel_speed_max * p.wheel_radius
         v = min(v, rim) if v_max is None else v
         w = min(w, 2.0 * rim / p.track) if w_max is None else w
-    allowed_reverse = reverse and bool(getattr(p, "reverse", True))
+    allowed_reverse = reverse and robot.can_reverse
     return ControlLimits(-v if allowed_reverse else 0.0, float(v), float(w), min_steps, max_steps)
 
 
@@ -171,12 +171,12 @@ class StateIO:
 
 def motion_blocked(problem: Problem) -> Callable[[RobotState, RobotState], bool]:
     """(a, b) -> whether the footprint's straight motion from pose a to pose b (heading turning
-    the short way) touches an obstacle: the world's own motion query, exact where the world's is."""
-    motion_free = problem.world.motion_free
-    footprint = problem.footprint
+    the short way) touches an obstacle: the world's fast motion query (World.queries), exact
+    where the world's is."""
+    motion_free = problem.world.queries(problem.footprint).motion_free
 
     def blocked(a: RobotState, b: RobotState) -> bool:
-        return not motion_free(Pose(a.x, a.y, a.theta), Pose(b.x, b.y, b.theta), footprint)
+        return not motion_free(a.x, a.y, a.theta, b.x, b.y, b.theta)
 
     return blocked
 
@@ -192,6 +192,7 @@ def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Coun
     the validity checker rejects, so OMPL keeps only the steps before it."""
     step = robot.step
     control_value = controls.getValueAddressAtIndex
+    clock = time.perf_counter
 
     def propagate(state: Any, control: Any, duration: float, result: Any) -> None:
         try:
@@ -201,7 +202,10 @@ def propagator(robot: Any, io: StateIO, controls: Any, dt: float, counters: Coun
                 nxt = step(rs, command, ZERO_NOISE)
                 if blocked is not None:
                     counters.motions += 1
-                    if blocked(rs, nxt):
+                    started = clock()
+                    hit = blocked(rs, nxt)
+                    counters.motion_time += clock() - started
+                    if hit:
                         nxt = RobotState(math.nan, nxt.y, nxt.theta, nxt.v, nxt.w, nxt.extra)
                         rs = nxt
                         break
@@ -252,22 +256,17 @@ def build_control_query(problem: Problem, robot: Any, limits: ControlLimits,
     controls.setBounds(cb)
     si = oc.SpaceInformation(space, controls)
     counters = Counters()
-    collide = footprint_collision(problem)
+    free = problem.world.queries(problem.footprint).pose_free
 
     io = StateIO(space, keys)
     pose = io.pose
 
-    def is_valid(state: Any) -> bool:
-        try:
-            x, y, theta = pose(state)
-            if x != x:          # NaN: the propagator found the motion into this state blocked
-                return False
-            counters.states += 1
-            return collide(x, y, theta) is None
-        except BaseException as exc:  # noqa: BLE001
-            counters.record(exc)
-            return False
+    def check(state: Any) -> bool:
+        x, y, theta = pose(state)
+        # NaN: the propagator found the motion into this state blocked
+        return x == x and free(x, y, theta)
 
+    is_valid = timed_checker(counters, check)
     si.setStateValidityChecker(is_valid)
     dt = float(robot.dt)
     propagate = propagator(robot, io, controls, dt, counters, motion_blocked(problem))

@@ -71,7 +71,7 @@ class ControlPlanner(Planner):
     def conformance(cls) -> Any:
         """How `navfw check` runs it: an iteration budget under a time limit that cannot bind
         (so a seed reproduces the plan); the kit's "solves" checks want the goal point itself."""
-        from navfw.testing import CheckOptions
+        from navfw.conformance import CheckOptions
 
         why = ("a control plan ends in the goal region (goal_tolerance), not on the goal point; "
                "tests/test_se2_ompl.py replays control plans open loop into the region instead")
@@ -84,6 +84,10 @@ class ControlPlanner(Planner):
         """The run's robot: the model propagated unless planner.robot names another."""
         self.run_robot = robot
 
+    def short_plan_advice(self) -> str:
+        """A control plan ends in its goal region: a smaller one brings it closer."""
+        return "a smaller planner.goal_tolerance"
+
     def query_terms(self, problem: Problem) -> tuple[Any, float, float, Any]:
         """(robot model, start heading, goal tolerance, command limits) of a query: the start's
         heading else the robot's, the parameter's tolerance else max(0.1 m, the world's cell)."""
@@ -91,7 +95,7 @@ class ControlPlanner(Planner):
         robot = self.model()
         heading = problem.start.theta
         if heading is None:
-            heading = float(getattr(robot.params, "heading", 0.0))
+            heading = robot.heading
         tolerance = p.goal_tolerance if p.goal_tolerance is not None else \
             max(0.1, problem.world.default_resolution)
         limits = ompl_control.limits_of(robot, p.v_max, p.w_max, p.reverse, p.min_steps, p.max_steps)
@@ -110,6 +114,7 @@ class ControlPlanner(Planner):
         return ompl_control.noise_free(robot)
 
     def solve(self, problem: Problem) -> Plan:
+        problem.world.queries(problem.footprint)   # compiled queries: loaded before the clock
         started = time.perf_counter()
         ob, _, _ = discovery.modules()
         from ompl import control as oc
@@ -140,6 +145,8 @@ class ControlPlanner(Planner):
                 logbridge.forward_log()
             query.counters.raise_recorded(f"{problem.world.label()} or robot {robot.name!r}",
                                           self.label())
+            if budget.stopped_by == "planner" and status.getStatus().name == "EXACT_SOLUTION":
+                budget.stopped_by = "solution"      # the planner ended itself on its solution
             plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
         finally:
             planner.clear()
@@ -155,7 +162,8 @@ class ControlPlanner(Planner):
         vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.counters.motions, graph_states=len(vertices),
-                          iterations=budget.iterations_run)
+                          iterations=budget.iterations_run,
+                          collision_time_s=query.counters.query_time())
         stats.extra.update(ompl_planner=f"control.{self.ompl_class}", ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, space="control", robot_model=robot.name,
                            motion_check="world (every propagation step)",

@@ -107,6 +107,12 @@ class OmplPlanner(Planner):
         self.robot = robot
         self._run_start: tuple[float, float] | None = None
 
+    def robot_params(self, robot: Any) -> dict[str, Any]:
+        """The robot's turning radius when `turning_radius` is unset (the dubins spaces')."""
+        if self.params.turning_radius or robot.turning_radius <= 0.0:
+            return {}
+        return {"turning_radius": robot.turning_radius}
+
     def space_choice(self) -> spaces.SpaceChoice:
         """The state space to search, with its turning radius resolved (BadInput when none)."""
         kind = self.params.space
@@ -124,13 +130,13 @@ class OmplPlanner(Planner):
             self._run_start = first = (float(start[0]), float(start[1]))
         if (float(start[0]), float(start[1])) != first:
             return None
-        return float(getattr(self.robot.params, "heading", 0.0))
+        return self.robot.heading
 
     @classmethod
     def conformance(cls) -> Any:
         """How `navfw check` runs it: on an iteration budget (a time limit that cannot bind), so
         a seed reproduces the path."""
-        from navfw.testing import CheckOptions
+        from navfw.conformance import CheckOptions
 
         budget = {"iterations": 400, "time_limit": 60.0}
         if "num_samples" in {s.name for s in specs(cls.Params)}:
@@ -160,7 +166,9 @@ class OmplPlanner(Planner):
         """Build the terrain objective's per-world caches before the timed plan (a bench parent
         before forking; `solve` calls it before starting its clock): the known-cost cell mask
         and the compiled integral, whose numba kernel takes about half a second to load.
-        Nothing for oriented spaces (they plan on length)."""
+        Nothing for oriented spaces (they plan on length). The world's fast collision
+        queries (World.queries) load their compiled kernels here too."""
+        world.queries()
         if world.has_terrain and not spaces.SpaceChoice(self.params.space).oriented:
             callbacks.PlainTerrain.of(world)
             callbacks.CompiledTerrain.of(world)
@@ -169,6 +177,9 @@ class OmplPlanner(Planner):
 
     def solve(self, problem: Problem) -> Plan:
         self.warm_up(problem.world)      # before the clock: a no-op once the caches exist
+        # the footprint's queries (a verdict raster, packed shapes), built once per world
+        problem.world.queries(problem.footprint if self.space_choice().oriented
+                              else problem.planar_footprint)
         started = time.perf_counter()
         cls = discovery.planner_class(self.ompl_name, self.label())
         choice = self.space_choice()
@@ -251,16 +262,18 @@ class OmplPlanner(Planner):
         p = self.params
         pdef = query.pdef
         read = spaces.reader(query.choice, query.si.getStateSpace()) if query.choice.oriented else None
-        vertices, edges = readout.planner_graph(query.si, planner, read)
+        curve_step = 0.25 * query.choice.turning_radius if query.choice.kind in spaces.CURVED else 0.0
+        vertices, edges, *curves = readout.planner_graph(query.si, planner, read, curve_step)
         stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
-                          iterations=budget.iterations_run)
+                          iterations=budget.iterations_run,
+                          collision_time_s=query.counters.query_time())
         stats.extra.update(ompl_planner=self.ompl_name, ompl_status=ompl_status,
                            stopped_by=budget.stopped_by, objective=query.objective_name,
                            motion_check=query.motion_check, space=query.choice.kind)
         if query.choice.turning_radius:
             stats.extra["turning_radius"] = query.choice.turning_radius
-        drawing = _drawing(vertices, edges)
+        drawing = _drawing(vertices, edges, curves[0] if curves else None)
         if not pdef.hasSolution():
             status = PlanStatus.TIMEOUT if ompl_status in ("TIMEOUT", "APPROXIMATE_SOLUTION") \
                 else PlanStatus.NO_PATH
@@ -388,10 +401,11 @@ def _ctrl_c_stops(counters: Any) -> Any:
 
 def _first_invalid_row(rows: np.ndarray, problem: Problem) -> int | None:
     """The index of the first returned pose whose footprint collides, or None: a last guard
-    asked of the world directly (no OMPL state is allocated from Python for it)."""
-    collide = callbacks.footprint_collision(problem)
+    asked of the world directly (its fast queries, World.queries, which answer as `collision`;
+    no OMPL state is allocated from Python for it)."""
+    free = problem.world.queries(problem.footprint).pose_free
     for i, (x, y, theta) in enumerate(rows.tolist()):
-        if collide(x, y, theta) is not None:
+        if not free(x, y, theta):
             return i
     return None
 
@@ -423,7 +437,11 @@ def _path_cost(points: list[tuple[float, float]], problem: Problem) -> float:
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 
-def _drawing(vertices: np.ndarray, edges: np.ndarray) -> PlanDrawing:
+def _drawing(vertices: np.ndarray, edges: np.ndarray, curves: np.ndarray | None = None) -> PlanDrawing:
+    """The tree or roadmap to draw: straight edges, or `curves` (segments along each edge's
+    Dubins / Reeds-Shepp curve) where the planner connected states by curves."""
+    if curves is not None:
+        return PlanDrawing(edges=curves, vertices=vertices)
     return PlanDrawing(edges=vertices[edges] if len(edges) else np.empty((0, 2, 2)), vertices=vertices)
 
 
