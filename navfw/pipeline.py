@@ -88,6 +88,8 @@ class RunConfig:
     radius: float = 0.0
     #: A path smoother applied to the plan before the drive (navfw.smoothing), or None.
     smoother: PluginChoice | None = None
+    #: Parameters of metric plugins by metric name (the others keep their defaults).
+    metric_params: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         # A plugin may be given as a name, a class or an instance where a PluginChoice goes.
@@ -130,6 +132,8 @@ class Pipeline:
             d["radius"] = c.radius
         if self.smoother is not None:
             d["smoother"] = {"name": self.smoother.name, "params": self.smoother.get_params()}
+        if c.metric_params:
+            d["metrics"] = {name: dict(values) for name, values in c.metric_params.items()}
         return d
 
     @property
@@ -211,6 +215,8 @@ def build(config: RunConfig, *, world: World | None = None) -> Pipeline:
     planner = _with_robot_params(planner, robot, config.planner)
     config = replace(config, case=case_name)
     start, goal = Pose.of(start), Pose.of(goal)
+    for name, values in config.metric_params.items():    # unknown metric or parameter: bad input now
+        registry.create("metric", name, **values)
     pipeline = Pipeline(config, world, planner, robot, controller, estimator, start, goal, mode)
     if config.smoother is not None:
         pipeline.smoother = build_smoother(config.smoother, pipeline.turning_radius)

@@ -83,6 +83,7 @@ def task_config(task: dict[str, Any]) -> Any:
     return RunConfig(world=PluginChoice(task["world"]["name"], task["world"]["params"]),
                      planner=PluginChoice(p["name"], p["params"]),
                      smoother=None if smoother is None else PluginChoice(smoother["name"], smoother["params"]),
+                     metric_params=dict(task.get("metrics") or {}),
                      robot=None if robot is None else PluginChoice(robot["name"], robot["params"]),
                      controller=PluginChoice(controller["name"], controller["params"]) if drives else None,
                      estimator=PluginChoice(DEFAULT_PLUGINS["estimator"]) if drives else None,
