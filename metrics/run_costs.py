@@ -3,12 +3,11 @@ in world queries and how closely the drive followed the plan."""
 
 from __future__ import annotations
 
-import math
 from typing import ClassVar
 
 from navfw.geometry import path_points
 from navfw.interfaces import Metric
-from navfw.pathmetrics.shared import tracking
+from navfw.pathmetrics.shared import finite_or_none, tracking
 from navfw.types import FinishedRun
 
 
@@ -44,7 +43,7 @@ class TrackingErrorMean(Metric):
 
     def compute(self, run: FinishedRun) -> float | None:
         found = tracking(run)
-        return _finite(None if found is None else found[0])
+        return finite_or_none(None if found is None else found[0])
 
 
 class TrackingErrorMax(Metric):
@@ -55,9 +54,4 @@ class TrackingErrorMax(Metric):
 
     def compute(self, run: FinishedRun) -> float | None:
         found = tracking(run)
-        return _finite(None if found is None else found[1])
-
-
-def _finite(value: float | None) -> float | None:
-    """None for a value a diverged drive overflowed (the mean of 1e308s is inf): not defined."""
-    return value if value is not None and math.isfinite(value) else None
+        return finite_or_none(None if found is None else found[1])

@@ -190,7 +190,7 @@ class GridQueries:
             if self.kernel is not None:
                 t, ix, iy = self.kernel.segment_hit(self.flat, self.geo, ax, ay, bx, by)
             else:
-                from navfw.grid.world import first_blocked_on_segment
+                from navfw.grid.segment_walk import first_blocked_on_segment
                 hit = first_blocked_on_segment(self.grid, (ax, ay), (bx, by))
                 t, ix, iy = (-1.0, 0, 0) if hit is None else hit
             return (float(t), -1) if t < 0 else (float(t), int(iy) * self.grid.nx + int(ix))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from navfw.pathmetrics import benchmr
@@ -41,3 +43,8 @@ def tracking(run: FinishedRun) -> tuple[float, float] | None:
             return None
         return tuple(float(v) if np.isfinite(v) else None for v in found)
     return run.memo("tracking", measure)
+
+
+def finite_or_none(value: float | None) -> float | None:
+    """None for a value a diverged drive overflowed (the mean of 1e308s is inf): not defined."""
+    return value if value is not None and math.isfinite(value) else None
