@@ -25,7 +25,8 @@ class Counters:
     their mean (`query_time`).
     """
 
-    __slots__ = ("states", "motions", "error", "stop", "motion_time", "state_time", "states_timed")
+    __slots__ = ("states", "motions", "error", "stop", "motion_time", "state_time", "states_timed",
+                 "motion_states")
 
     #: One validity check in this many is timed (a power of two: tested with a mask).
     TIME_EVERY = 16
@@ -40,6 +41,14 @@ class Counters:
         self.motion_time = 0.0
         self.state_time = 0.0
         self.states_timed = 0
+        #: Poses a motion check tested itself (their time is inside motion_time, so they are
+        #: counted apart from `states`, whose sampled mean time is extrapolated).
+        self.motion_states = 0
+
+    @property
+    def pose_checks(self) -> int:
+        """Every pose checked: by the validity checker and inside motion checks."""
+        return self.states + self.motion_states
 
     def query_time(self) -> float:
         """Seconds spent in world queries: the motion checks' measured time plus the sampled
@@ -423,7 +432,7 @@ def curve_motion_validator_class() -> type:
                     if not si.isValid(work):
                         return False
                 return True
-            c.states += 1
+            c.motion_states += 1
             if not free(*self.read(b)):
                 return False
             poses: dict[float, tuple[float, float, float]] = {}
@@ -444,7 +453,7 @@ def curve_motion_validator_class() -> type:
                     interpolate(a, b, t, work)
                     pose = poses[t] = (get_x(), get_y(), get_yaw())
                     checked.add(t)
-                    c.states += 1
+                    c.motion_states += 1
                     if not free(*pose):
                         return False
             # Then what motion_params adds (cusps; the curve's junctions, the plan's extra
@@ -460,7 +469,7 @@ def curve_motion_validator_class() -> type:
                     if pose is None:
                         space.interpolate(a, b, t, work)
                         pose = poses[t] = self.read(work)
-                    c.states += 1
+                    c.motion_states += 1
                     if not free(*pose):
                         return False
             return True

@@ -160,7 +160,7 @@ class ControlPlanner(Planner):
     def _to_plan(self, ompl_status: str, query: ompl_control.ControlQuery, planner: Any,
                  budget: Budget, robot: Any, limits: ompl_control.ControlLimits) -> Plan:
         vertices, edges = readout.planner_graph(query.si, planner)   # read through the space
-        stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
+        stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.pose_checks,
                           motion_checks=query.counters.motions, graph_states=len(vertices),
                           iterations=budget.iterations_run,
                           collision_time_s=query.counters.query_time())

@@ -264,7 +264,7 @@ class OmplPlanner(Planner):
         read = spaces.reader(query.choice, query.si.getStateSpace()) if query.choice.oriented else None
         curve_step = 0.25 * query.choice.turning_radius if query.choice.kind in spaces.CURVED else 0.0
         vertices, edges, *curves = readout.planner_graph(query.si, planner, read, curve_step)
-        stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.states,
+        stats = PlanStats(expanded=len(vertices), collision_checks=query.counters.pose_checks,
                           motion_checks=query.checked_motions(), graph_states=len(vertices),
                           iterations=budget.iterations_run,
                           collision_time_s=query.counters.query_time())
