@@ -35,6 +35,7 @@ def test_the_example_experiments_hold_the_same_problems_as_compare_kinematic(nam
     assert shipped.robot["name"] == robot and shipped.mode == "follow"
 
 
+@pytest.mark.slow
 def test_compare_kinematic_records_and_report(tmp_path):
     out = tmp_path / "cmp"
     proc = navfw("compare", "--kinematic", "--robot", "bicycle", "--planners", "astar", "--seeds", "1",
@@ -76,6 +77,7 @@ def test_compare_kinematic_bad_input_is_one_line():
         assert not (ROOT / "never").exists()
 
 
+@pytest.mark.slow
 def test_compare_kinematic_hands_robot_and_controller_parameters_to_the_runs(tmp_path):
     out = tmp_path / "cmp"
     proc = navfw("compare", "--kinematic", "--robot", "bicycle", "--set", "robot.reverse=true",

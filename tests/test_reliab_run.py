@@ -48,6 +48,7 @@ def test_run_has_a_wall_clock_limit(monkeypatch, capsys, tmp_path, register):
     assert main(["run", "--timeout", "-1", "--no-save"]) == 2
 
 
+@pytest.mark.slow
 def test_a_planner_ignoring_its_time_limit_is_stopped_after_the_grace(capsys, tmp_path, register):
     """test-sleeper never returns; with time_limit 0.5 s the planning phase ends at 0.5 s + the
     documented grace (status timeout, saying so), not at --timeout's 600 s; the run's own

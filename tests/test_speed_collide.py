@@ -124,21 +124,26 @@ def test_grid_polygon_queries_equal_the_readable_test():
         assert q.motion_free(a[0], a[1], a.theta, b[0], b[1], b.theta) == (contact is None)
 
 
+#: Random queries per test: a quarter in the default run, all of them in the slow run.
+SCALES = [pytest.param(0.25, id="quarter"), pytest.param(1.0, id="full", marks=pytest.mark.slow)]
+
+
+@pytest.mark.parametrize("scale", SCALES)
 @pytest.mark.parametrize("inflation", [0.0, 0.15])
-def test_scene_disc_queries_equal_the_shapes_geometry(inflation):
+def test_scene_disc_queries_equal_the_shapes_geometry(inflation, scale):
     rng = np.random.default_rng(2)
     shapes = random_scene(rng)
     world = scene_world(shapes, inflation)
     for radius in (0.0, 0.2):
         q = world.queries(Disc(radius))
         r = radius + inflation
-        for _ in range(2000):
+        for _ in range(int(2000 * scale)):
             x, y = rng.uniform(0, 10, 2)
             hit = sq.reference_disc_hit(shapes, x, y, r)
             assert q.pose_hit(x, y) == hit
             assert q.pose_free(x, y) == (hit < 0)
             assert (world.fcl.point_hit(x, y, r) is None) == (hit < 0)   # FCL agrees
-        for _ in range(600):
+        for _ in range(int(600 * scale)):
             a = tuple(rng.uniform(0, 10, 2))
             b = (a[0] + rng.uniform(-3, 3), a[1] + rng.uniform(-3, 3))
             t_ref, s_ref = sq.reference_disc_contact(shapes, a, b, r)
@@ -148,18 +153,19 @@ def test_scene_disc_queries_equal_the_shapes_geometry(inflation):
                 assert t == pytest.approx(t_ref, abs=1e-12)
 
 
+@pytest.mark.parametrize("scale", SCALES)
 @pytest.mark.parametrize("inflation", [0.0, 0.1])
-def test_scene_polygon_queries_equal_the_shapes_geometry(inflation):
+def test_scene_polygon_queries_equal_the_shapes_geometry(inflation, scale):
     rng = np.random.default_rng(4)
     shapes = random_scene(rng)
     world = scene_world(shapes, inflation)
     q = world.queries(CAR)
-    for _ in range(2000):
+    for _ in range(int(2000 * scale)):
         x, y, theta = rng.uniform(0, 10), rng.uniform(0, 10), rng.uniform(-4, 4)
         hit = sq.reference_polygon_hit(shapes, CAR.at(x, y, theta), inflation)
         assert q.pose_hit(x, y, theta) == hit
         assert q.pose_free(x, y, theta) == (hit < 0)
-    for _ in range(150):
+    for _ in range(int(150 * scale)):
         a = Pose(rng.uniform(0, 10), rng.uniform(0, 10), rng.uniform(-4, 4))
         b = Pose(a[0] + rng.uniform(-2, 2), a[1] + rng.uniform(-2, 2), rng.uniform(-4, 4))
         t_ref, s_ref = sq.reference_polygon_contact(shapes, a, b, CAR, inflation)
