@@ -30,7 +30,7 @@ class Layer:
 #: root package `navfw` only itself: every top-level module is placed by name).
 LAYERS: tuple[Layer, ...] = (
     Layer("base", "values and helpers with no navfw dependencies beyond this layer",
-          ("navfw", "navfw.layers", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
+          ("navfw", "navfw.layers", "navfw.lazy", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
            "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise",
            "navfw.params", "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
            "navfw.deadline", "navfw.limits")),

@@ -11,8 +11,7 @@ from navfw.occupancy import Bounds, OccupancyGrid, inflate, inflate_square
 __all__ = ["Bounds", "OccupancyGrid", "inflate", "inflate_square", "GridPlanner",
            "GridPlannerParams", "GridWorld", "InflationParams"]
 
-import importlib as _importlib
-from typing import Any as _Any
+from navfw.lazy import exports as _exports
 
 #: The public base classes (the grid planner and grid world base classes),
 #: loaded on first use so that importing the package stays cheap:
@@ -25,8 +24,4 @@ _BASES = {
 }
 
 
-def __getattr__(name: str) -> _Any:
-    module = _BASES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(_importlib.import_module(module), name)
+__getattr__ = _exports(__name__, _BASES)

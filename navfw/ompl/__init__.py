@@ -7,8 +7,7 @@ readout (paths and planner graphs back into navfw values). OMPL itself is import
 functions, so importing any of these (as `navfw list` does) costs nothing.
 """
 
-import importlib as _importlib
-from typing import Any as _Any
+from navfw.lazy import exports as _exports
 
 #: The public base classes (the geometric and control OMPL planner base classes),
 #: loaded on first use so that importing the package stays cheap:
@@ -21,8 +20,4 @@ _BASES = {
 }
 
 
-def __getattr__(name: str) -> _Any:
-    module = _BASES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(_importlib.import_module(module), name)
+__getattr__ = _exports(__name__, _BASES)

@@ -1,8 +1,7 @@
 """SE(2) planning on grids: Dubins and Reeds-Shepp curves, footprint cell masks, and the compiled
 search core shared by the `hybrid-astar` and `lattice` planners."""
 
-import importlib as _importlib
-from typing import Any as _Any
+from navfw.lazy import exports as _exports
 
 #: The public base classes (the SE(2) grid planner base class),
 #: loaded on first use so that importing the package stays cheap:
@@ -13,8 +12,4 @@ _BASES = {
 }
 
 
-def __getattr__(name: str) -> _Any:
-    module = _BASES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(_importlib.import_module(module), name)
+__getattr__ = _exports(__name__, _BASES)

@@ -1,7 +1,6 @@
 """Path-tracking engines shared by the SE(2) controller plugins."""
 
-import importlib as _importlib
-from typing import Any as _Any
+from navfw.lazy import exports as _exports
 
 #: The public base classes (the SE(2) path-tracking controller base class),
 #: loaded on first use so that importing the package stays cheap:
@@ -12,8 +11,4 @@ _BASES = {
 }
 
 
-def __getattr__(name: str) -> _Any:
-    module = _BASES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(_importlib.import_module(module), name)
+__getattr__ = _exports(__name__, _BASES)

@@ -266,53 +266,6 @@ def _ring_distance(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
     return np.where(inside, 0.0, best)
 
 
-def draw_outline(ax: Any, shape: dict[str, Any], footprint: float, grown_label: str | None) -> str | None:
-    """A polygon with holes ({"rings": [outer, hole, ...]}), and its dashed outline grown by the
-    clearance plus the footprint (a level line of the distance to it); the legend label left."""
-    from matplotlib.patches import PathPatch
-    from matplotlib.path import Path
-
-    rings = [np.asarray(r, dtype=float) for r in shape["rings"]]
-    vertices = np.concatenate([np.vstack((r, r[:1])) for r in rings])
-    codes = np.concatenate([[Path.MOVETO] + [Path.LINETO] * (len(r) - 1) + [Path.CLOSEPOLY]
-                            for r in rings])
-    ax.add_patch(PathPatch(Path(vertices, codes), facecolor=OBSTACLE_COLOUR, edgecolor="black",
-                           linewidth=0.6, zorder=1))
-    grow = footprint + float(shape.get("clearance", 0.0))
-    if grow <= 0:
-        return grown_label
-    lo, hi = rings[0].min(axis=0) - 1.5 * grow, rings[0].max(axis=0) + 1.5 * grow
-    step = max(float((hi - lo).max()) / 400.0, grow / 8.0)
-    xs, ys = np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)
-    gx, gy = np.meshgrid(xs, ys)
-    distance = _ring_distance(np.column_stack((gx.ravel(), gy.ravel())), rings).reshape(gx.shape)
-    ax.contour(gx, gy, distance, levels=[grow], colors=[OBSTACLE_COLOUR], linewidths=0.6,
-               linestyles="--", zorder=1)
-    if grown_label:                      # contour sets carry no legend label: a stand-in line
-        ax.plot([], [], "--", color=OBSTACLE_COLOUR, linewidth=0.6, label=grown_label)
-    return None
-
-
-def _ring_distance(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
-    """Distance from each point to the region bounded by the rings (0 inside, even-odd)."""
-    a = np.concatenate(rings)
-    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
-    best = np.full(len(points), np.inf)
-    inside = np.zeros(len(points), dtype=bool)
-    for k in range(0, len(a), 64):
-        sa, sb = a[k:k + 64], b[k:k + 64]
-        ab = sb - sa
-        ap = points[:, None, :] - sa[None]
-        t = np.clip(np.sum(ap * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=1), 1e-300), 0, 1)
-        best = np.minimum(best, np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1)).min(axis=1))
-        y = points[:, 1:2]
-        cross = (sa[None, :, 1] > y) != (sb[None, :, 1] > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = sa[None, :, 0] + (y - sa[None, :, 1]) * ab[None, :, 0] / ab[None, :, 1]
-        inside ^= (np.count_nonzero(cross & (x > points[:, :1]), axis=1) % 2).astype(bool)
-    return np.where(inside, 0.0, best)
-
-
 def grown_outline(points: np.ndarray, grow: float, arc_points: int = 8) -> np.ndarray:
     """Outline of a convex CCW polygon grown by a disc of `grow`: offset edges, rounded corners."""
     n = len(points)
