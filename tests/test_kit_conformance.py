@@ -69,7 +69,9 @@ def test_every_builtin_planner_plans_alike_in_fresh_processes(kind, name):
     from navfw.testing.check import slugs
 
     cls = navfw.load(kind, name)
-    skip = {slug: "the default run checks it" for slug in slugs(cls) if slug != FRESH}
+    # every other check is the default run's; construction stays, the fresh-process check needs it
+    skip = {slug: "the default run checks it" for slug in slugs(cls)
+            if slug not in (FRESH, "concrete-subclass", "params-only-constructor", "constructs")}
     report = check_plugin(cls, skip=skip)
     fresh = [o for o in report.outcomes if o.slug == FRESH]
     assert len(fresh) == 1 and fresh[0].status in ("pass", "skip"), report.lines()
