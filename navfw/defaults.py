@@ -188,3 +188,19 @@ def midpoint_segment_cost(terrain_cost: Callable[[Any], float], a: Sequence[floa
         t = (k + 0.5) / n
         total += float(terrain_cost((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)))
     return total * length / n
+
+
+def queries_per_footprint(world: Any, footprint: Any, build: Any) -> Any:
+    """`build(footprint)` once per footprint for this world (None where it cannot be built),
+    kept on the world; the last footprint asked for is found without hashing it (hashing a
+    polygon costs ~1 us, and a planner asks for the same footprint every state)."""
+    last = world.__dict__.get("_last_queries")
+    if last is not None and last[0] is footprint:
+        return last[1]
+    cache = world.__dict__.setdefault("_queries", {})
+    if footprint in cache:
+        found = cache[footprint]
+    else:
+        found = cache[footprint] = build(footprint)
+    world.__dict__["_last_queries"] = (footprint, found)
+    return found

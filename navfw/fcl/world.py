@@ -23,6 +23,7 @@ import numpy as np
 
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid
+from navfw.defaults import queries_per_footprint
 from navfw.interfaces import POINT, World
 from navfw.pose import Pose
 from navfw.params import param
@@ -108,20 +109,7 @@ class FclWorld(World):
         kind = type(self)
         if kind.collision is not FclWorld.collision or kind.motion_contact is not FclWorld.motion_contact:
             return None
-        last = self.__dict__.get("_last_queries")
-        if last is not None and last[0] is footprint:   # hashing a polygon costs ~1 us
-            return last[1] or None
-        cache = self.__dict__.setdefault("_queries", {})
-        found = cache.get(footprint)
-        if found is None:
-            from navfw.scene.queries import SceneQueries
-            try:
-                found = SceneQueries(self, footprint)
-            except TypeError:      # a shape kind the compiled tests do not know
-                found = False
-            cache[footprint] = found
-        self.__dict__["_last_queries"] = (footprint, found)
-        return found or None
+        return queries_per_footprint(self, footprint, lambda fp: _scene_queries(self, fp))
 
     # ----------------------------------------------------------------------- point queries
 
@@ -361,4 +349,14 @@ class FclWorld(World):
             contact = self._polygon_motion(poses[i - 1], pose, footprint, 0.0)
             if contact is not None:
                 return i, contact.obstacle
+        return None
+
+
+def _scene_queries(world: FclWorld, footprint: Footprint) -> Any:
+    """The compiled queries of `world` for `footprint`, or None for a shape kind they lack."""
+    from navfw.scene.queries import SceneQueries
+
+    try:
+        return SceneQueries(world, footprint)
+    except TypeError:
         return None

@@ -23,7 +23,7 @@ from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.segment_walk import first_blocked_on_segment  # noqa: F401  (0.2 import path)
-from navfw.defaults import interpolate_pose, sampled_motion_contact
+from navfw.defaults import interpolate_pose, queries_per_footprint, sampled_motion_contact
 from navfw.interfaces import POINT, World
 from navfw.params import param
 from navfw.pose import Pose, wrap_angle
@@ -197,16 +197,9 @@ class GridWorld(World):
         if kind.collision is not GridWorld.collision or kind.motion_contact is not GridWorld.motion_contact \
                 or kind.occupancy is not GridWorld.occupancy:
             return None
-        last = self.__dict__.get("_last_queries")
-        if last is not None and last[0] is footprint:   # hashing a polygon costs ~1 us
-            return last[1]
-        cache = self.__dict__.setdefault("_queries", {})
-        found = cache.get(footprint)
-        if found is None:
-            from navfw.grid.queries import GridQueries
-            found = cache[footprint] = GridQueries(self, footprint)
-        self.__dict__["_last_queries"] = (footprint, found)
-        return found
+        from navfw.grid.queries import GridQueries
+
+        return queries_per_footprint(self, footprint, lambda fp: GridQueries(self, fp))
 
     def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
         x, y = pose[0], pose[1]
