@@ -13,6 +13,8 @@ import re
 import signal
 import sys
 
+from navfw import compile_clock
+
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
 COMMANDS = ("run", "list", "show", "plot", "bench", "compare", "suite", "check", "new")
 
@@ -70,6 +72,11 @@ def make_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _say_compiling() -> None:
+    print("navfw: compiling navfw's kernels for their first use on this machine (cached for "
+          "later runs; not counted as planning time)", file=sys.stderr, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     parser = make_parser()
@@ -88,6 +95,7 @@ def main(argv: list[str] | None = None) -> int:
 
     code = 1
     previous = _terminate_like_interrupt()
+    compile_clock.on_first_compile(_say_compiling)
     try:
         code = int(args._module.main(args) or 0)
         return code

@@ -3,7 +3,8 @@ armed (e.g. `navfw run --timeout`), so that a plugin which ignores its own budge
 
 Python code is interrupted at once; native code that never returns to Python is not (the
 outer `--timeout` watchdog covers that). The interruption is a BaseException, so a plugin's
-`except Exception` cannot swallow it.
+`except Exception` cannot swallow it. Time numba spends compiling kernels inside the block is
+added to the bound (navfw.compile_clock): a first run on a fresh install is not stopped for it.
 """
 
 from __future__ import annotations
@@ -14,6 +15,11 @@ import threading
 import time
 from contextlib import contextmanager
 from typing import Iterator
+
+from navfw import compile_clock
+
+#: Seconds between looks at a compilation in progress when the bound expires during it.
+_RECHECK_S = 0.25
 
 
 class DeadlinePassed(BaseException):
@@ -33,11 +39,21 @@ def deadline(seconds: float) -> Iterator[None]:
         yield                           # the outer limit ends it first: leave that timer alone
         return
     armed = [True]
+    granted = [compile_clock.compile_seconds()]     # compile time already added to the bound
 
     def expire(signum, frame):
-        if armed[0]:
-            armed[0] = False
-            raise DeadlinePassed
+        if not armed[0]:
+            return
+        if compile_clock.compiling():               # never interrupt the compiler: look again
+            signal.setitimer(signal.ITIMER_REAL, _RECHECK_S)
+            return
+        extra = compile_clock.compile_seconds() - granted[0]
+        if extra > 1e-3:                            # kernels compiled meanwhile: that much more
+            granted[0] += extra
+            signal.setitimer(signal.ITIMER_REAL, extra)
+            return
+        armed[0] = False
+        raise DeadlinePassed
 
     started = time.monotonic()
     outer_handler = signal.signal(signal.SIGALRM, expire)

@@ -16,6 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from navfw import compat, contract, errors
+from navfw.compile_clock import compile_seconds
 from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
 from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.noise import Noise
@@ -345,7 +346,7 @@ class Planner(Plugin):
         if math.dist(problem.start, problem.goal) == 0.0 and same_heading(problem):
             # every planner gives the same answer: stay put
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
-        started = time.perf_counter()
+        started, compiled = time.perf_counter(), compile_seconds()
         try:
             plan = contract.plan(self, self.solve(problem))
         except errors.PlannerTimedOut as exc:
@@ -356,6 +357,10 @@ class Planner(Plugin):
             plan = Plan(PlanStatus.NO_PATH, message=str(exc))
         if not plan.stats.time_s:
             plan.stats.time_s = time.perf_counter() - started
+        compiled = compile_seconds() - compiled
+        if compiled > 0.0:      # a first run compiled kernels: planning time is the rest
+            plan.stats.extra["compile_s"] = round(compiled, 3)
+            plan.stats.time_s = max(plan.stats.time_s - compiled, 0.0)
         return plan
 
     def validate(self, problem: Problem) -> Plan | None:

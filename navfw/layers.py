@@ -33,7 +33,7 @@ LAYERS: tuple[Layer, ...] = (
           ("navfw", "navfw.layers", "navfw.lazy", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
            "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise",
            "navfw.params", "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
-           "navfw.deadline", "navfw.limits")),
+           "navfw.deadline", "navfw.compile_clock", "navfw.limits")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
           ("navfw.types",)),
     Layer("interfaces", "the abstract plugin classes, their default algorithms, plan sessions, "
@@ -56,7 +56,7 @@ LAYERS: tuple[Layer, ...] = (
           ("navfw.blame", "navfw.results", "navfw.pipeline", "navfw.simulation", "navfw.runner",
            "navfw.replay", "navfw.scenario")),
     Layer("tools", "what works on many runs: the benchmark harness and the plugin check kit",
-          ("navfw.bench", "navfw.suites", "navfw.testing")),
+          ("navfw.bench", "navfw.suites", "navfw.testing", "navfw.precompile")),
     Layer("cli", "the command line: argparse and the commands",
           ("navfw.commands", "navfw.cli")),
 )

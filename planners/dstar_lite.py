@@ -33,6 +33,7 @@ from navfw.types import Plan, Problem
 from navfw.grid.planner import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
 from navfw.grid.dstar_navigator import DStarLiteSession, Navigator, WalkResult  # noqa: F401
+from navfw.compile_clock import planning_clock
 
 __all__ = ["DStarLite", "DStarLiteCore", "Navigator"]
 
@@ -79,7 +80,7 @@ class DStarLite(GridPlanner):
             path.append(nxt)
             if len(path) > limit:     # cannot happen in a static world; a guard, not a rule
                 raise PlannerTimedOut(f"D* Lite walked {limit} cells without reaching the goal")
-            if time.perf_counter() > nav.options.deadline:
+            if planning_clock() > nav.options.deadline:
                 raise PlannerTimedOut(f"D* Lite used up its time budget after walking {len(path) - 1} cells")
             nav.observe(grid.center(*nxt))
         cells = np.array(path, dtype=np.int64)

@@ -32,6 +32,17 @@ def _require_the_installed_plugins() -> None:
 _require_the_installed_plugins()
 
 
+def pytest_sessionstart(session):
+    """Compile navfw's kernels into numba's cache once, in parallel, before the test workers
+    start (python -m navfw.precompile; about 2 s when the cache is warm): on a fresh machine
+    each worker would otherwise compile the same kernels inside its tests (about 1 min each)."""
+    if hasattr(session.config, "workerinput") or os.environ.get("NAVFW_SKIP_PRECOMPILE"):
+        return              # an xdist worker: the controller has done it
+    from navfw.precompile import precompile
+
+    precompile(jobs=2, quiet=True)
+
+
 @pytest.fixture
 def register():
     """navfw.register for one test: what it registers is unregistered when the test ends."""

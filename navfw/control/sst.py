@@ -37,6 +37,7 @@ from typing import Any, Callable
 import numpy as np
 
 from navfw.types import Command, RobotState
+from navfw.compile_clock import planning_clock
 
 #: Where an inactive node's metric point is moved to: no sample is ever near it.
 _FAR = 1e100
@@ -168,7 +169,7 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
             node = parents[node]
         return out[::-1]
 
-    deadline = time.perf_counter() + s.time_limit
+    deadline = planning_clock() + s.time_limit
     stopped_by = "iterations"
     width, height = bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin
     span_v, span_w = s.v_max - s.v_min, 2.0 * s.w_max
@@ -178,7 +179,7 @@ def search(start: RobotState, step: Callable[[RobotState, Command], RobotState],
     while True:
         if s.iterations is not None and iteration >= s.iterations:
             break
-        if time.perf_counter() >= deadline:
+        if planning_clock() >= deadline:
             stopped_by = "time_limit"
             break
         row = iteration % _BLOCK

@@ -15,15 +15,14 @@ from __future__ import annotations
 
 import importlib
 import math
-import os
 import threading
-import time
 
 import numpy as np
 
 from navfw.grid import core_choice
 from navfw.grid.buffers import grid_buffer
 from navfw.grid.search import LazyClosedResult
+from navfw.compile_clock import planning_clock
 
 _MODULES: dict[str, object] = {}
 _LOCK = threading.Lock()
@@ -101,7 +100,7 @@ def drive(kernel, call, ws: Workspace, deadline: float) -> int:
     while status >= kernel.PAUSED:
         if status == kernel.FULL:
             ws.grow_heap()
-        elif time.perf_counter() > deadline:
+        elif planning_clock() > deadline:
             return kernel.BUDGET
         else:
             stop_at += CHUNK

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import heapq
 import math
-import time
 
 import numpy as np
 
 from navfw.errors import PlannerTimedOut
 from navfw.grid.search import NEIGHBOURS, SearchOptions
+from navfw.compile_clock import planning_clock
 
 _INF = math.inf
 #: Keys are multiples of 1 / SNAP_SCALE.
@@ -185,7 +185,7 @@ class DStarLiteCore:
             touched[u] = 1
             if self.max_expansions and self.expanded >= self.max_expansions:
                 raise PlannerTimedOut(f"D* Lite used up max_expansions={self.max_expansions}")
-            if self.expanded & 1023 == 0 and time.perf_counter() > self.deadline:
+            if self.expanded & 1023 == 0 and planning_clock() > self.deadline:
                 raise PlannerTimedOut("D* Lite used up its time budget")
             if g[u] > rhs[u]:
                 g[u] = rhs[u]
@@ -335,8 +335,6 @@ class CompiledDStarLiteCore:
         self._add(flat, expand)
 
     def compute(self) -> None:
-        import time as _time
-
         from navfw.grid.anysearch import CHUNK, NO_STOP
         timed = self.deadline != _INF
         stop_at = self.expanded + CHUNK if timed else NO_STOP
@@ -349,7 +347,7 @@ class CompiledDStarLiteCore:
             if status == self.k.FULL:
                 self._room(64)
                 self._room(len(self.heap) // 4)     # double
-            elif _time.perf_counter() > self.deadline:
+            elif planning_clock() > self.deadline:
                 raise PlannerTimedOut("D* Lite used up its time budget")
             else:
                 stop_at += CHUNK

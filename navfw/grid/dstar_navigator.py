@@ -8,7 +8,6 @@ walk with a Navigator; the search itself is navfw.grid.dstar.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +19,7 @@ from navfw.grid.planner import GridPlanner, endpoint_cells
 from navfw.grid.search import SearchOptions
 from navfw.sessions import PlanSession
 from navfw.types import Plan, PlanStats, PlanStatus, Point, Problem
+from navfw.compile_clock import planning_clock
 
 
 @dataclass
@@ -56,7 +56,7 @@ class DStarLiteSession(PlanSession):
         before = len(self.nav.replan_expansions)
         # Every repair gets the full time budget, like a plan: a budget counted from the
         # session's start would end long runs as timeouts depending on the machine's speed.
-        self.nav.core.deadline = time.perf_counter() + self.planner.params.time_limit
+        self.nav.core.deadline = planning_clock() + self.planner.params.time_limit
         self.nav.observe(position)
         self.expanded = self.nav.core.expanded
         if len(self.nav.replan_expansions) > before:

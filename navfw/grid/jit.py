@@ -94,9 +94,29 @@ def import_numba() -> ModuleType:
             if "numba" in sys.modules:   # imported before us: its config is already read
                 sys.modules["numba"].config.CACHE_DIR = str(_CACHE_DIR)
         _CONFIGURED = True
+        import numba
+
+        _listen_to_compiles()
+        return numba
     import numba
 
     return numba
+
+
+def _listen_to_compiles() -> None:
+    """Count numba's compilations on navfw.compile_clock (the planning clock skips them)."""
+    from numba.core import event
+
+    from navfw import compile_clock
+
+    class _CompileListener(event.Listener):
+        def on_start(self, ev):
+            compile_clock.compile_started()
+
+        def on_end(self, ev):
+            compile_clock.compile_ended()
+
+    event.register("numba:compile", _CompileListener())
 
 
 def cache_enabled() -> bool:

@@ -8,7 +8,6 @@ the class and documents the algorithm's requirements.
 
 from __future__ import annotations
 
-import time
 import weakref
 
 import numpy as np
@@ -16,6 +15,7 @@ import numpy as np
 from navfw.grid import OccupancyGrid, anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
+from navfw.compile_clock import planning_clock
 
 _ALL_DIRECTIONS = ((1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (-1, -1), (1, -1))
 
@@ -209,7 +209,7 @@ def jump_point_search_reference(blocked: np.ndarray, start: tuple[int, int], goa
             return SearchResult("solved", _fill(frontier.parent, goal), g_cur, expanded,
                                 frontier.closed_cells())
         if (options.max_expansions and expanded >= options.max_expansions) or \
-                (expanded & 255 == 0 and time.perf_counter() > options.deadline):
+                (expanded & 255 == 0 and planning_clock() > options.deadline):
             return SearchResult("timeout", expanded=expanded, closed=frontier.closed_cells())
         x, y = cell
         up = frontier.parent[cell]

@@ -22,6 +22,7 @@ from navfw.interfaces import Planner, PlannerParams, World
 from navfw.sessions import PathSession
 from navfw.params import param
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
+from navfw.compile_clock import planning_clock
 
 
 #: Grids up to this many cells get a whole warm-up search in `warm_up`, and their search
@@ -104,7 +105,7 @@ class GridPlanner(Planner):
         p = self.params
         return SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
                              corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
-                             deadline=time.perf_counter() + p.time_limit)
+                             deadline=planning_clock() + p.time_limit)
 
     def solve(self, problem: Problem) -> Plan:
         started = time.perf_counter()

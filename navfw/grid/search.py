@@ -19,13 +19,13 @@ import functools
 import heapq
 import math
 import threading
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from navfw.grid import core_choice
 from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer
+from navfw.compile_clock import planning_clock
 
 HEURISTICS = ("auto", "octile", "chebyshev", "manhattan", "euclidean", "zero")
 SQRT2 = math.sqrt(2.0)
@@ -116,7 +116,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     while status >= kernel.PAUSED:
         if status == kernel.FULL:
             ws.grow_heap()
-        elif time.perf_counter() > options.deadline:
+        elif planning_clock() > options.deadline:
             status = kernel.BUDGET
             break
         else:
@@ -162,7 +162,7 @@ def astar_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int
             return SearchResult("solved", _trace(parent, goal), g_cur, expanded, _cells(order))
         if options.max_expansions and expanded >= options.max_expansions:
             return SearchResult("timeout", expanded=expanded, closed=_cells(order))
-        if expanded & 1023 == 0 and time.perf_counter() > options.deadline:
+        if expanded & 1023 == 0 and planning_clock() > options.deadline:
             return SearchResult("timeout", expanded=expanded, closed=_cells(order))
         cx, cy = cell
         for dx, dy in NEIGHBOURS:

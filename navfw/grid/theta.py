@@ -8,7 +8,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 
@@ -16,6 +15,7 @@ from navfw.grid import anysearch, core_choice
 from navfw.grid.frontier import Frontier
 from navfw.grid.lineofsight import SightChecker
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
+from navfw.compile_clock import planning_clock
 
 _EMPTY = np.empty(0, dtype=np.float64)
 
@@ -88,7 +88,7 @@ def theta_star_reference(blocked: np.ndarray, start: tuple[int, int], goal: tupl
             return SearchResult("solved", np.array(path[::-1], dtype=np.int64), g_cur, expanded,
                                 frontier.closed_cells())
         if (max_expansions and expanded >= max_expansions) or \
-                (expanded & 1023 == 0 and time.perf_counter() > deadline):
+                (expanded & 1023 == 0 and planning_clock() > deadline):
             return SearchResult("timeout", expanded=expanded, closed=frontier.closed_cells())
         cx, cy = cell
         up = parent[cell]

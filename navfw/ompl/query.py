@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -13,6 +12,7 @@ from navfw.ompl.callbacks import (CompiledTerrain, Counters,
                                            validity_checker)
 from navfw.ompl.discovery import modules
 from navfw.types import Problem
+from navfw.compile_clock import planning_clock
 
 
 @dataclass
@@ -145,7 +145,7 @@ class Budget:
     """
 
     def __init__(self, time_limit: float, iterations: int | None, counters: Counters) -> None:
-        self.deadline = time.perf_counter() + time_limit
+        self.deadline = planning_clock() + time_limit
         self.iterations = iterations
         self.counters = counters
         self.calls = 0
@@ -164,7 +164,7 @@ class Budget:
         if self.iterations is not None and self.calls > self.iterations:
             self.stopped_by = "iterations"
             return True
-        if time.perf_counter() >= self.deadline:
+        if planning_clock() >= self.deadline:
             self.stopped_by = "time_limit"
             return True
         self.iterations_run += 1

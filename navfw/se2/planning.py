@@ -22,6 +22,7 @@ from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
 from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
+from navfw.compile_clock import planning_clock_ns
 
 SPACES = ("auto", "reeds-shepp", "dubins")
 #: Turning radius of a plan-only call that names no robot and no `turning_radius` (documented
@@ -501,7 +502,7 @@ class SE2GridPlanner(Planner):
         from navfw.se2 import kernel
         p = self.params
         hol_dist, hxmin, hymin, hres = hol
-        deadline = time.perf_counter_ns() + int(p.time_limit * 1e9)
+        deadline = planning_clock_ns() + int(p.time_limit * 1e9)
         window = p.nonholonomic_window or 10.0 * radius
         capacity = 1 << 16
         while True:
