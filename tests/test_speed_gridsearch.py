@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
+
+from navfw.compile_clock import planning_clock
 import pytest
 
 from navfw.grid import search as gs
@@ -123,7 +124,7 @@ def test_budgets_stop_the_search() -> None:
     np.testing.assert_array_equal(fast.closed, ref.closed)
     big = np.zeros((1500, 1500), dtype=bool)
     late = gs.astar(big, (0, 0), (1499, 1499),
-                    gs.SearchOptions(heuristic="zero", deadline=time.perf_counter()))
+                    gs.SearchOptions(heuristic="zero", deadline=planning_clock()))
     assert late.status == "timeout" and 0 < late.expanded < big.size
 
 

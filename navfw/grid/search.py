@@ -42,7 +42,7 @@ class SearchOptions:
     heuristic: str = "auto"
     corner_cutting: bool = True
     max_expansions: int = 0          # 0: unlimited
-    deadline: float = math.inf       # time.perf_counter() value after which the search stops
+    deadline: float = math.inf       # navfw.compile_clock.planning_clock() value after which it stops
     weight: float = 1.0              # f = g + weight * h (> 1: weighted A*, bounded suboptimal)
 
     def heuristic_fn(self):
