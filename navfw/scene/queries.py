@@ -190,6 +190,15 @@ class SceneQueries:
         self.verdict = self._verdict_of()
         self.motion_free = self._motion_free()
 
+    def pose_test_arrays(self) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """(F, I, margin): this polygon footprint's exact pose test in packed form, for compiled
+        callers (navfw.se2's grid planners): free when the reference point is inside F[5:9]
+        (xmin, xmax, ymin, ymax) and shape_kernel.polygon_hit(F, I, x, y, theta, margin) is -1,
+        as `pose_free` answers; None for a disc or without the compiled kernels."""
+        if not self.polygon or self.kernel is None:
+            return None
+        return self.F, self.I, self.margin
+
     def exact_free(self, x: float, y: float, theta: float = 0.0) -> bool:
         """The exact pose test, for poses `verdict` leaves open (ASK)."""
         return self.pose_hit(x, y, theta) == -1

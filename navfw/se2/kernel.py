@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
+from navfw.scene import shape_kernel
 from navfw.se2 import curves
 
 numba = import_numba()
@@ -217,8 +218,28 @@ def pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask
 
 
 @numba.njit(**_JIT)
+def checked_pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start,
+                      mask_of_fine, fine, exact_f, exact_i, exact_margin):
+    """pose_free, and where its conservative mask refuses the pose, the world's own exact test
+    when the model has one (exact_margin >= 0: navfw.scene.shape_kernel.polygon_hit of the
+    placed polygon within exact_margin of an obstacle, the reference point inside the world's
+    bounds, both packed in exact_f / exact_i). Why: the masks' slack (a cell, the heading bin's
+    turn, the sub-step) adds up to about 0.25 m for a 4.2 x 2.4 m car on 0.1 m cells, which
+    closes passages a car passes with 0.3 m to spare (the trust suite's aisle-to-aisle)."""
+    if pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start,
+                 mask_of_fine, fine):
+        return True
+    if exact_margin < 0.0:
+        return False
+    if x < exact_f[5] or x > exact_f[6] or y < exact_f[7] or y > exact_f[8]:
+        return False
+    return shape_kernel.polygon_hit(exact_f, exact_i, x, y, th, exact_margin) < 0
+
+
+@numba.njit(**_JIT)
 def _segments_free(x, y, th, steer, lengths, radius, step, blocked, rowsum, clear, far, xmin,
-                   ymin, res, runs, mask_start, mask_of_fine, fine):
+                   ymin, res, runs, mask_start, mask_of_fine, fine, exact_f, exact_i,
+                   exact_margin):
     """Check a multi-segment motion (lengths in metres) at sub-steps <= step; returns
     (free, end x, end y, end heading)."""
     for k in range(steer.shape[0]):
@@ -228,8 +249,9 @@ def _segments_free(x, y, th, steer, lengths, radius, step, blocked, rowsum, clea
         n = max(1, int(math.ceil(abs(seg) / step)))
         for j in range(1, n + 1):
             px, py, pt = curves.advance(x, y, th, steer[k], seg * j / n, radius)
-            if not pose_free(px, py, pt, blocked, rowsum, clear, far, xmin, ymin, res, runs,
-                             mask_start, mask_of_fine, fine):
+            if not checked_pose_free(px, py, pt, blocked, rowsum, clear, far, xmin, ymin, res,
+                                     runs, mask_start, mask_of_fine, fine, exact_f, exact_i,
+                                     exact_margin):
                 return False, x, y, th
         x, y, th = curves.advance(x, y, th, steer[k], seg, radius)
     return True, x, y, th
@@ -297,7 +319,8 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
            key_of_fine, fine, key_bins, roots, root_g, root_dir, goal, free_heading, targets,
            target_g, bearing_slot, radius, space, window, weight, prim_start, prim_steer,
            prim_len, step, hol, hxmin, hymin, hres, reverse_penalty, change_penalty,
-           turn_penalty, analytic_ratio, max_expansions, deadline_ns, capacity, key_res):
+           turn_penalty, analytic_ratio, max_expansions, deadline_ns, capacity, key_res,
+           exact_f, exact_i, exact_margin):
     """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
     the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
     (radius units), expanded count, node poses, node prims, node g, the shot's target, whether
@@ -410,7 +433,8 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
                     shot_m[k] = shot_len[k] * radius
                 ok, ex, ey, et = _segments_free(x, y, th, shot_steer, shot_m, radius, step,
                                                 blocked, rowsum, clear, far, xmin, ymin, res, runs,
-                                                mask_start, mask_of_fine, fine)
+                                                mask_start, mask_of_fine, fine, exact_f, exact_i,
+                                                exact_margin)
                 if ok:
                     best = c
                     best_target = gi
@@ -424,7 +448,8 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
         for p in range(prim_start[kb], prim_start[kb + 1]):
             ok, ex, ey, et = _segments_free(x, y, th, prim_steer[p], prim_len[p], radius, step,
                                             blocked, rowsum, clear, far, xmin, ymin, res, runs,
-                                            mask_start, mask_of_fine, fine)
+                                            mask_start, mask_of_fine, fine, exact_f, exact_i,
+                                            exact_margin)
             if not ok:
                 continue
             cost = 0.0
@@ -487,7 +512,8 @@ def _now_ns() -> int:
 
 @numba.njit(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
 def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalty, blocked, rowsum,
-             clear, far, xmin, ymin, res, runs, mask_start, mask_of_fine, fine):
+             clear, far, xmin, ymin, res, runs, mask_start, mask_of_fine, fine, exact_f, exact_i,
+             exact_margin):
     """Greedy shortcuts of a solved path (poses xs/ys/ts with costs gs, the goal last): from
     pose i, the farthest pose j (tried at spans shrinking by 7/8) whose Dubins / Reeds-Shepp path
     from i is collision-free and cheaper than the path between them replaces it, as OMPL's
@@ -517,7 +543,8 @@ def shortcut(xs, ys, ts, gs, radius, space, step, reverse_penalty, change_penalt
                     s_m[k] = s_len[k] * radius
                 ok, ex, ey, et = _segments_free(xs[i], ys[i], ts[i], s_steer, s_m, radius, step,
                                                 blocked, rowsum, clear, far, xmin, ymin, res, runs,
-                                                mask_start, mask_of_fine, fine)
+                                                mask_start, mask_of_fine, fine, exact_f, exact_i,
+                                                exact_margin)
                 if ok:
                     jump[i] = j
                     steer[i, :] = s_steer

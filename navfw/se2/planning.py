@@ -10,7 +10,7 @@ from __future__ import annotations
 import inspect
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -98,6 +98,20 @@ class CollisionModel:
     #: without reading its mask (navfw.se2.kernel.pose_free).
     clear: np.ndarray = None      # type: ignore[assignment]
     far: int = 0
+    #: The world's own exact pose test where a mask refuses a pose (navfw.se2.kernel.
+    #: checked_pose_free): packed shapes and footprint, and the distance a placed footprint must
+    #: keep from them (the world's margin plus the sub-steps' slack; < 0 = no exact test).
+    exact_f: np.ndarray = field(default_factory=lambda: np.zeros(9))
+    exact_i: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))
+    exact_margin: float = -1.0
+
+    @property
+    def pose_args(self) -> tuple:
+        """The arguments after the pose of navfw.se2.kernel.checked_pose_free (and of every
+        kernel function that checks motions)."""
+        return (self.blocked, self.rowsum, self.clear, self.far, self.xmin, self.ymin,
+                self.resolution, self.runs, self.mask_start, self.mask_of_fine, self.fine,
+                self.exact_f, self.exact_i, self.exact_margin)
 
 
 @dataclass
@@ -167,6 +181,21 @@ def disc_grid(world: Any, resolution: float, radius: float, margin: float):
     if world.occupancy_covers_cells:
         return footprint_cells(world, resolution, Disc(radius)).inflated(margin)
     return world_occupancy(world, resolution, radius + margin)
+
+
+def exact_pose_test(world: Any, footprint: Polygon, step: float, radius: float) -> dict:
+    """The CollisionModel fields of the world's own exact pose test for a polygon footprint,
+    when its queries offer one in packed form (`pose_test_arrays`, the scene worlds); {} when
+    not. The margin keeps every pose between two checked sub-steps (half a step away, turned
+    by at most half a step's arc) as free as the world's margin: the footprint's points move
+    at most step/2 + bounding radius x step / (2 r_min) between them."""
+    arrays = getattr(world.queries(footprint), "pose_test_arrays", None)
+    packed = arrays() if arrays is not None else None
+    if packed is None:
+        return {}
+    f, i, world_margin = packed
+    slack = step / 2.0 + footprint.bounding_radius * step / (2.0 * radius) + 2.0 * GOAL_TOLERANCE
+    return {"exact_f": f, "exact_i": i, "exact_margin": float(world_margin) + slack}
 
 
 class SE2GridPlanner(Planner):
@@ -287,9 +316,12 @@ class SE2GridPlanner(Planner):
         blocked = np.ascontiguousarray(grid.blocked)
         runs, starts = row_runs(offsets, starts)
         far = int(np.abs(runs).max()) if len(runs) else 0
+        exact = {}
+        if isinstance(footprint, Polygon):
+            exact = exact_pose_test(world, footprint, step, self.turning_radius(problem))
         model = CollisionModel(blocked, grid.xmin, grid.ymin, grid.resolution, runs, starts,
                                mask_of_fine, fine, step, row_prefix_sums(blocked),
-                               chebyshev_clearance(blocked), far)
+                               chebyshev_clearance(blocked), far, **exact)
         cache[key] = model
         return model
 
@@ -443,11 +475,10 @@ class SE2GridPlanner(Planner):
         invalid_start / invalid_goal."""
         from navfw.se2 import kernel
         from navfw.se2.endpoints import end_moves
-        args = (model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
-                model.runs, model.mask_start, model.mask_of_fine, model.fine)
+        args = model.pose_args
 
         def grid_free(x: float, y: float, th: float) -> bool:
-            return bool(kernel.pose_free(x, y, th, *args))
+            return bool(kernel.checked_pose_free(x, y, th, *args))
 
         p = self.params
         footprint = problem_footprint(problem)
@@ -507,14 +538,16 @@ class SE2GridPlanner(Planner):
         capacity = 1 << 16
         while True:
             out = kernel.search(
-                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
-                model.runs, model.mask_start, model.mask_of_fine, prims.key_of_fine, model.fine,
+                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin,
+                model.resolution, model.runs, model.mask_start, model.mask_of_fine,
+                prims.key_of_fine, model.fine,
                 prims.key_bins, ends.roots, ends.root_g, ends.root_dir, goal_pose, free_heading,
                 ends.targets, ends.target_g, ends.bearing_slot, radius, space, window,
                 p.heuristic_weight, prims.start, prims.steer, prims.lengths, model.step,
                 hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
                 p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity,
-                p.state_cell or self.default_state_cell(prims, model.resolution))
+                p.state_cell or self.default_state_cell(prims, model.resolution),
+                model.exact_f, model.exact_i, model.exact_margin)
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 return out
             capacity *= 8
@@ -547,8 +580,7 @@ class SE2GridPlanner(Planner):
         if shortcut and n > 2:
             jump, cut_steer, cut_len = kernel.shortcut(
                 xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
-                model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin, model.resolution,
-                model.runs, model.mask_start, model.mask_of_fine, model.fine)
+                *model.pose_args)
         pieces = [start[None, :]]
         if leave is not None:
             pieces.append(leave.poses[1:])
