@@ -27,4 +27,5 @@ def hybrid_primitives(radius: float, resolution: float, bins: int, reverse: bool
     table_steer = np.array(steer * bins, dtype=np.int64)
     table_len = np.array(lengths * bins, dtype=float)
     start = np.arange(bins + 1, dtype=np.int64) * len(steer)
-    return Primitives(start, table_steer, table_len, np.arange(bins, dtype=np.int64), bins)
+    return Primitives(start, table_steer, table_len, np.arange(bins, dtype=np.int64), bins,
+                      np.arange(bins) * bin_size)

@@ -10,7 +10,10 @@ parent and the primitive are kept per node; the open list is a lazy binary heap.
 Collision: a pose is free when none of the cells in its heading bin's mask, placed at the
 pose's cell, is blocked (masks from navfw.se2.cells as row runs, tested by row prefix sums, or
 the one cell (0, 0) on a grid already grown for a disc); a pose whose cell is farther from
-every blocked cell than the mask reaches is free at once. Primitives and the analytic shot are
+every blocked cell than the mask reaches is free at once. Where a mask refuses a polygon pose,
+the world's own exact test decides when the model carries one (checked_pose_free); a
+primitive from its nominal heading is first tested whole against its swept mask
+(navfw.se2.swept), and sub-step by sub-step only when that is not certainly free. Primitives and the analytic shot are
 checked at sub-steps of at most `step` metres; the masks carry the slack for poses between
 sub-steps.
 
@@ -236,6 +239,35 @@ def checked_pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, ru
     return shape_kernel.polygon_hit(exact_f, exact_i, x, y, th, exact_margin) < 0
 
 
+@numba.njit(inline="always")
+def _swept_free(x, y, th, p, prim_heading, swept_runs, swept_start, swept_far, blocked, rowsum,
+                clear, xmin, ymin, res):
+    """Whether primitive p's swept mask (navfw.se2.swept) placed at the node (x, y, th) is
+    certainly free: the node's heading must be the primitive's nominal one, every run inside
+    the grid and free. False means "check the sub-steps", not "blocked"."""
+    if swept_start[p + 1] == swept_start[p]:
+        return False
+    d = (th - prim_heading[p] + math.pi) % TWO_PI - math.pi
+    if abs(d) > 1e-6:       # navfw.se2.swept.HEADING_TOLERANCE
+        return False
+    ny, nx = blocked.shape
+    ix = int(math.floor((x - xmin) / res))
+    iy = int(math.floor((y - ymin) / res))
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        return False
+    if clear[iy, ix] > swept_far[p]:
+        return True
+    for k in range(swept_start[p], swept_start[p + 1]):
+        cy = iy + swept_runs[k, 0]
+        x0 = ix + swept_runs[k, 1]
+        x1 = ix + swept_runs[k, 2]
+        if cy < 0 or cy >= ny or x0 < 0 or x1 >= nx:
+            return False
+        if rowsum[cy, x1 + 1] != rowsum[cy, x0]:
+            return False
+    return True
+
+
 @numba.njit(**_JIT)
 def _segments_free(x, y, th, steer, lengths, radius, step, blocked, rowsum, clear, far, xmin,
                    ymin, res, runs, mask_start, mask_of_fine, fine, exact_f, exact_i,
@@ -320,7 +352,7 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
            target_g, bearing_slot, radius, space, window, weight, prim_start, prim_steer,
            prim_len, step, hol, hxmin, hymin, hres, reverse_penalty, change_penalty,
            turn_penalty, analytic_ratio, max_expansions, deadline_ns, capacity, key_res,
-           exact_f, exact_i, exact_margin):
+           exact_f, exact_i, exact_margin, prim_heading, swept_runs, swept_start, swept_far):
     """Search from the `roots` (R, 3) poses (entered at cost root_g after driving root_dir) to
     the goal; returns (status, node ids of the path from a root, the shot's steer/lengths
     (radius units), expanded count, node poses, node prims, node g, the shot's target, whether
@@ -446,12 +478,20 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
                 break
         kb = key_of_fine[_fine_bin(th, fine)]
         for p in range(prim_start[kb], prim_start[kb + 1]):
-            ok, ex, ey, et = _segments_free(x, y, th, prim_steer[p], prim_len[p], radius, step,
-                                            blocked, rowsum, clear, far, xmin, ymin, res, runs,
-                                            mask_start, mask_of_fine, fine, exact_f, exact_i,
-                                            exact_margin)
-            if not ok:
-                continue
+            if _swept_free(x, y, th, p, prim_heading, swept_runs, swept_start, swept_far,
+                           blocked, rowsum, clear, xmin, ymin, res):
+                ex, ey, et = x, y, th
+                for k in range(prim_steer.shape[1]):
+                    if prim_len[p, k] != 0.0:
+                        ex, ey, et = curves.advance(ex, ey, et, prim_steer[p, k], prim_len[p, k],
+                                                    radius)
+            else:
+                ok, ex, ey, et = _segments_free(x, y, th, prim_steer[p], prim_len[p], radius,
+                                                step, blocked, rowsum, clear, far, xmin, ymin,
+                                                res, runs, mask_start, mask_of_fine, fine,
+                                                exact_f, exact_i, exact_margin)
+                if not ok:
+                    continue
             cost = 0.0
             nd = 0
             for k in range(prim_steer.shape[1]):

@@ -137,4 +137,5 @@ def to_tables(primitives: PrimitiveSet) -> Primitives:
         counts[k + 1] += 1
     fine = np.arange(FINE_BINS) * 2 * math.pi / FINE_BINS
     diff = np.abs((fine[:, None] - HEADINGS[None, :] + math.pi) % (2 * math.pi) - math.pi)
-    return Primitives(np.cumsum(counts), steer, lengths, diff.argmin(axis=1).astype(np.int64), 16)
+    return Primitives(np.cumsum(counts), steer, lengths, diff.argmin(axis=1).astype(np.int64), 16,
+                      HEADINGS.copy())

@@ -76,6 +76,14 @@ class Primitives:
     lengths: np.ndarray    # (P, S) float64 metres, negative = reverse
     key_of_fine: np.ndarray  # (fine,) int64: the search's heading bin of each fine heading bin
     key_bins: int
+    #: (key_bins,) each bin's nominal heading (radians), which its primitives' swept masks
+    #: start from (navfw.se2.swept); None = no swept masks.
+    key_headings: np.ndarray | None = None
+
+    @property
+    def row_headings(self) -> np.ndarray:
+        """(P,) the nominal start heading of every primitive row."""
+        return np.repeat(np.asarray(self.key_headings, dtype=float), np.diff(self.start))
 
 
 @dataclass(frozen=True)
@@ -104,6 +112,24 @@ class CollisionModel:
     exact_f: np.ndarray = field(default_factory=lambda: np.zeros(9))
     exact_i: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))
     exact_margin: float = -1.0
+    #: Swept masks per primitive set (navfw.se2.swept), built on first use.
+    swept: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def swept_for(self, prims: "Primitives", radius: float) -> tuple:
+        """(row headings, swept runs, their starts, their reach) of `prims` on this model; empty
+        arrays (no swept test) for primitives without nominal headings."""
+        if prims.key_headings is None:
+            none = np.zeros(1, dtype=np.int64)
+            return (np.zeros(len(prims.steer)), np.zeros((0, 3), dtype=np.int64),
+                    np.zeros(len(prims.steer) + 1, dtype=np.int64), none)
+        key = (prims.steer.tobytes(), prims.lengths.tobytes(), prims.key_headings.tobytes(), radius)
+        if key not in self.swept:
+            from navfw.se2.swept import swept_masks
+            headings = prims.row_headings
+            self.swept[key] = (headings,) + swept_masks(
+                prims.steer, prims.lengths, headings, radius, self.step, self.resolution,
+                self.runs, self.mask_start, self.mask_of_fine, self.fine)
+        return self.swept[key]
 
     @property
     def pose_args(self) -> tuple:
@@ -357,7 +383,7 @@ class SE2GridPlanner(Planner):
         radius = self.turning_radius(problem)
         res = self.resolution(problem, radius)
         prims = self.primitives(radius, res, self.space() == "reeds-shepp")
-        self.collision_model(problem, res, len(prims.key_of_fine))
+        self.collision_model(problem, res, len(prims.key_of_fine)).swept_for(prims, radius)
         self.holonomic(problem, res, (problem.goal[0], problem.goal[1]))
 
     def warm_up(self, world: Any = None) -> None:
@@ -536,6 +562,7 @@ class SE2GridPlanner(Planner):
         deadline = planning_clock_ns() + int(p.time_limit * 1e9)
         window = p.nonholonomic_window or 10.0 * radius
         capacity = 1 << 16
+        swept = model.swept_for(prims, radius)
         while True:
             out = kernel.search(
                 model.blocked, model.rowsum, model.clear, model.far, model.xmin, model.ymin,
@@ -547,7 +574,7 @@ class SE2GridPlanner(Planner):
                 hol_dist, hxmin, hymin, hres, p.reverse_penalty, p.change_penalty,
                 p.turn_penalty, p.analytic_ratio, p.max_expansions, deadline, capacity,
                 p.state_cell or self.default_state_cell(prims, model.resolution),
-                model.exact_f, model.exact_i, model.exact_margin)
+                model.exact_f, model.exact_i, model.exact_margin, *swept)
             if out[0] != kernel.FULL or capacity >= 1 << 25:
                 return out
             capacity *= 8
