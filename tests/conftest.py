@@ -8,6 +8,13 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# Cache bytecode even where the environment says not to (PYTHONDONTWRITEBYTECODE=1): every
+# CLI test starts a Python that would otherwise recompile navfw from source (~0.5 s each), and
+# each xdist worker would rewrite every test module's asserts again (~10 s).
+if os.environ.pop("PYTHONDONTWRITEBYTECODE", None) is not None:
+    import sys
+
+    sys.dont_write_bytecode = False
 # In-process tests run the compiled grid cores on every grid size, so the tests that compare them
 # with their readable references compare two different implementations (the default, auto, runs
 # the references on small grids: navfw.grid.core_choice; tests/test_grid_core_choice.py tests it).

@@ -19,6 +19,7 @@ pytest.importorskip("ompl")
 SHOW = {"NAVFW_SHOW_LEAKS": "1"}
 
 
+@pytest.mark.slow
 def test_a_small_rrtconnect_bench_prints_no_leak_report(tmp_path):
     bench = tmp_path / "small.toml"
     bench.write_text('name = "small"\nseeds = 2\n[[worlds]]\nname = "hw0"\n'

@@ -94,6 +94,7 @@ def test_compare_on_hw0_includes_the_sampling_planners(tmp_path, capsys):
     assert {"astar", "astar-online", "rrtstar", "prm"} <= planners
 
 
+@pytest.mark.slow
 def test_benchmark_on_the_fcl_world(tmp_path):
     planners = ["astar", "rrtstar"]
     cases = list(registry.load("world", "hw0-fcl").cases)[:2]

@@ -126,6 +126,7 @@ def legacy_site(tmp_path_factory) -> Path:
     return _install(tmp_path_factory.mktemp("legacy") / "site")
 
 
+@pytest.mark.slow
 def test_legacy_plugins_plan_and_drive_unchanged(legacy_site: Path, tmp_path: Path) -> None:
     env = {"PYTHONPATH": str(legacy_site)}
     done = navfw("run", "--world", "ring", "--planner", "detour", "--controller", "gentle",

@@ -29,6 +29,7 @@ def _impostor(site: Path) -> Path:
     return site
 
 
+@pytest.mark.slow
 def test_a_top_level_planners_distribution_beside_navfw_changes_nothing(tmp_path: Path) -> None:
     site = _impostor(tmp_path / "site")
     out = tmp_path / "out"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 import textwrap
+import pytest
 
 from tests.cli_helpers import navfw
 
@@ -35,6 +36,7 @@ def _install_dist(root, name, module_source, entry_points):
     (info / "entry_points.txt").write_text(textwrap.dedent(entry_points))
 
 
+@pytest.mark.slow
 def test_third_party_planner_is_used_by_name(tmp_path):
     site = tmp_path / "site"
     site.mkdir()
@@ -50,6 +52,7 @@ def test_third_party_planner_is_used_by_name(tmp_path):
     assert blocked.returncode == 1 and "no_path" in blocked.stdout
 
 
+@pytest.mark.slow
 def test_broken_plugin_is_reported_and_the_rest_keep_working(tmp_path):
     site = tmp_path / "site"
     site.mkdir()

@@ -34,6 +34,7 @@ def test_non_finite_or_malformed_heading_is_one_line_exit_2(pose, tmp_path):
     assert not (tmp_path / "o" / "result.json").exists()
 
 
+@pytest.mark.slow
 def test_start_heading_sets_the_robot_and_the_goal_heading_is_measured(tmp_path):
     out = tmp_path / "run"
     proc = navfw("run", "--start", "2.45,-3.55,3.1416", "--goal", "0.95,-1.55,1.5708",
@@ -73,6 +74,7 @@ def test_every_hw0_case_starts_at_minus_half_pi():
         assert case.start.theta == pytest.approx(-math.pi / 2), name
 
 
+@pytest.mark.slow
 def test_schema_1_result_still_replays_and_plots(tmp_path):
     out = tmp_path / "run"
     assert navfw("run", "--case", "fine-a", "--controller", "p", "--out", str(out)).returncode == 0

@@ -63,6 +63,7 @@ def test_astar_solves_the_six_cases_with_safe_segments(robot_radius):
     _six_cases_safely_solved("astar", robot_radius, {})
 
 
+@pytest.mark.slow
 def test_rrtstar_solves_the_six_cases_with_safe_segments():
     _six_cases_safely_solved("rrtstar", 0.15, {"time_limit": 1.0})
 

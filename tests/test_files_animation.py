@@ -38,6 +38,7 @@ def marker_centre(frame, legend=None):
     return None if len(rows) == 0 else np.array([cols.mean(), rows.mean()])
 
 
+@pytest.mark.slow
 def test_headline_animation_shows_the_robot_driving(headline, tmp_path):
     info = animate(view_of_result(headline), tmp_path / "run.gif", progress=False)
     frames = read_frames(tmp_path / "run.gif")
@@ -113,6 +114,7 @@ def test_mp4_when_ffmpeg_is_available(headline, tmp_path):
     assert decoded.returncode == 0 and not decoded.stderr.strip()
 
 
+@pytest.mark.slow
 def test_plot_command_animates_a_saved_run(headline, tmp_path, capsys):
     from navfw.cli import main
     headline.save(tmp_path / "result.json")
@@ -149,6 +151,7 @@ def test_the_current_plan_follows_the_replans(hw0):
     assert animation.current_waypoint(view, 11) == (4.0, 4.0)
 
 
+@pytest.mark.slow
 def test_each_frame_shows_the_status_of_that_moment_with_axes_in_metres_and_the_robot_named(headline):
     view = view_of_result(headline)
     canvas = animation._Canvas(view, AnimationOptions())

@@ -91,6 +91,7 @@ def test_the_start_marker_at_the_map_edge_is_drawn_whole(tmp_path):
     assert (np.abs(px[row - 4:row + 5, col - 1:col + 2] - green).sum(axis=2) < 40).any()
 
 
+@pytest.mark.slow
 def test_run_and_plot_take_the_view_flags(tmp_path):
     from tests.cli_helpers import navfw
 

@@ -192,6 +192,7 @@ def _doc_plugins(tmp_path: Path, monkeypatch, page: str) -> list[type]:
             if isinstance(v, type) and issubclass(v, Plugin) and v.__module__ == name]
 
 
+@pytest.mark.slow
 def test_the_docs_example_plugins_pass_the_kit(tmp_path, monkeypatch):
     found = _doc_plugins(tmp_path, monkeypatch, "docs/plugin-examples.md")
     assert {c.__name__ for c in found} == {"StraightLine", "BoxWorld", "PointRobot", "Bang", "Odometry"}

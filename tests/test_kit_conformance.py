@@ -44,13 +44,21 @@ def world_params(name: str, tmp_path: Path) -> dict:
     return {}
 
 
-#: Planners whose fresh-process check runs in the default test run (one per engine: the grid
-#: kernels, the SE(2) kernel, OMPL's geometric bridge); the slow run checks every planner so.
-FRESH_IN_DEFAULT_RUN = {"astar", "hybrid-astar", "rrtstar"}
+#: Planners whose fresh-process check (two interpreters each, ~2 s) runs in the default test run;
+#: the slow run checks every other planner so.
+FRESH_IN_DEFAULT_RUN = {"astar"}
 FRESH = "same-plans-fresh-processes"
+#: Plugins whose whole conformance check takes over 5 s on 2 cores: checked in the slow run.
+SLOW_CONFORMANCE = {("planner", "lattice")}
 
 
-@pytest.mark.parametrize("kind, name", plugin_params("navfw"))
+def conformance_params() -> list:
+    """plugin_params("navfw"), those in SLOW_CONFORMANCE marked slow."""
+    return [pytest.param(*p.values, id=p.id, marks=pytest.mark.slow)
+            if tuple(p.values) in SLOW_CONFORMANCE else p for p in plugin_params("navfw")]
+
+
+@pytest.mark.parametrize("kind, name", conformance_params())
 def test_builtin_plugin_passes_the_conformance_kit(kind, name, tmp_path):
     params = world_params(name, tmp_path) if kind == "world" else {}
     skip = None

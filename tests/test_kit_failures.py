@@ -163,6 +163,7 @@ class Straight(Planner):
 '''
 
 
+@pytest.mark.slow
 def test_cli_check_lines_and_exit_codes(tmp_path):
     ok = navfw_cli("check", "planner", "astar")
     assert ok.returncode == 0, ok.stderr

@@ -24,7 +24,12 @@ def generate(tmp_path, kind: str, name: str):
     return target
 
 
-@pytest.mark.parametrize("kind", KINDS)
+#: Scaffolds whose check takes over 2.4 s on 2 cores: checked in the slow run.
+SLOW_KINDS = {"world", "metric", "smoother"}
+
+
+@pytest.mark.parametrize("kind", [pytest.param(k, marks=pytest.mark.slow) if k in SLOW_KINDS else k
+                                  for k in KINDS])
 def test_generated_plugin_passes_check_plugin(kind, tmp_path, monkeypatch):
     name = f"demo-{kind}"
     target = generate(tmp_path, kind, name)

@@ -46,6 +46,7 @@ def install_metric_distribution(site: Path, entries: dict[str, str]) -> dict[str
     return {"PYTHONPATH": str(site)}
 
 
+@pytest.mark.slow
 def test_a_third_party_metric_reaches_every_output(tmp_path: Path) -> None:
     env = install_metric_distribution(tmp_path / "site", {"rows_heldout": "Waypoints"})
     listed = navfw("list", env=env, cwd=tmp_path)

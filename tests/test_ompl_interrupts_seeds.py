@@ -26,6 +26,7 @@ def test_seeds_map_one_to_one_and_out_of_range_seeds_are_refused():
             ompl_seed_of(bad)
 
 
+@pytest.mark.slow
 def test_seed_1_and_2_to_the_32_are_not_the_same_run(tmp_path):
     out1 = tmp_path / "one"
     r = run_cli("run", "--world", "hw0", "--planner", "rrtconnect", "--set", "planner.iterations=300",
@@ -40,7 +41,8 @@ def test_seed_1_and_2_to_the_32_are_not_the_same_run(tmp_path):
     assert not (big / "result.json").exists() and not (big / "plot.png").exists()
 
 
-@pytest.mark.parametrize("name", ["prm", "prm", "prmstar"])
+@pytest.mark.parametrize("name", ["prm", pytest.param("prm", marks=pytest.mark.slow),
+                                  pytest.param("prmstar", marks=pytest.mark.slow)])
 def test_ctrl_c_during_prm_exits_130_promptly(name, tmp_path):
     env = {**os.environ, "MPLBACKEND": "Agg"}
     proc = subprocess.Popen([sys.executable, "-m", "navfw.cli", "run", "--world", "hw0",

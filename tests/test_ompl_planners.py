@@ -202,6 +202,7 @@ def _paths(*seeds: int) -> list[list[str]]:
     return json.loads(done.stdout)
 
 
+@pytest.mark.slow
 def test_same_seed_same_path_in_two_processes_and_different_seeds_differ():
     a = _paths(7)[0]
     b = _paths(7)[0]
@@ -468,6 +469,7 @@ def test_cli_list_does_not_import_ompl():
     assert "rrtstar" in done.stdout
 
 
+@pytest.mark.slow
 def test_cli_hides_the_leak_report_of_an_ompl_internal_cycle():
     # BIT* keeps a C++ reference cycle after a trivial solve, pinning navfw's motion validator.
     args = ("run", "--planner", "bitstar", "--start", "2.45,-3.55", "--goal", "2.45,-3.0", "--no-save")

@@ -30,8 +30,9 @@ def _navfw(*args: str, timeout: float) -> subprocess.CompletedProcess:
                           text=True, timeout=timeout, env=ENV, preexec_fn=_sigint_default)
 
 
-@pytest.mark.parametrize("name, space", [("prm", "se2"), ("prmstar", "se2"),
-                                         ("prm", "reeds-shepp")])
+@pytest.mark.parametrize("name, space", [("prm", "se2"),
+                                         pytest.param("prmstar", "se2", marks=pytest.mark.slow),
+                                         pytest.param("prm", "reeds-shepp", marks=pytest.mark.slow)])
 def test_the_16_state_goal_reproduction_finishes(name, space, tmp_path):
     # Issue 20's reproduction: the goal has no heading, so it is 16 goal states; before the
     # roadmap driver PRM's helper thread deadlocked with the main thread here, 4 runs of 4.
@@ -44,6 +45,7 @@ def test_the_16_state_goal_reproduction_finishes(name, space, tmp_path):
     assert stats["stopped_by"] == "time_limit" and stats["space"] == space
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_prm_on_a_16_state_goal(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "navfw.cli", "run", "--world", "hw0",
                              "--case", "fine-a", "--planner", "prm", "--set", "planner.space=se2",

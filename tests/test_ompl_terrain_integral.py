@@ -247,6 +247,7 @@ def test_pure_python_switch_turns_the_kernel_off(tmp_path, monkeypatch):
     assert CompiledTerrain.of(next(worlds(tmp_path))) is None
 
 
+@pytest.mark.slow
 def test_planning_with_the_compiled_objective_changes_nothing(monkeypatch):
     """RRT* on examples/scenes/door.toml (a box of costly ground near the start): the same
     seed and iterations give the same path and cost with the compiled and the readable

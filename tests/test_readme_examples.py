@@ -31,7 +31,12 @@ def test_the_documentation_has_runnable_examples():
     assert {"docs/running.md", "docs/planners.md"} <= pages
 
 
-@pytest.mark.parametrize("page", [p for p in _pages_with_examples() if p not in CHECKED_BY_OWN_TEST])
+#: Pages whose examples take over 5 s to run on 2 cores: checked in the slow run.
+SLOW_PAGES = {"docs/running.md"}
+
+
+@pytest.mark.parametrize("page", [pytest.param(p, marks=pytest.mark.slow) if p in SLOW_PAGES else p
+                                  for p in _pages_with_examples() if p not in CHECKED_BY_OWN_TEST])
 def test_runnable_examples(page, tmp_path, monkeypatch):
     run_page(ROOT / page, tmp_path, monkeypatch)
 
@@ -152,6 +157,7 @@ def test_readme_plugin_table_lists_every_built_in_plugin():
         f"{sorted(listed - declared)}")
 
 
+@pytest.mark.slow
 def test_the_readme_rrtstar_run_replays_exactly(tmp_path):
     """The README's everyday commands record an rrtstar run and replay it: as written there
     (an iteration budget, so not machine speed), the replay matches exactly (exit 0)."""

@@ -124,6 +124,7 @@ def test_a_diverging_state_ends_the_run_with_a_status(monkeypatch, tmp_path, cap
     assert d["status"] == "diverged" and d["sim_time"] == pytest.approx(d["trajectory"][-1][0])
 
 
+@pytest.mark.slow
 def test_an_overflowing_state_is_diverged_with_a_strict_json_result(tmp_path):
     """Gains and limits of 1e308 overflow the state to inf: status diverged, and result.json
     is strict JSON (an overflowed mean is null), with no warning or internal error on stderr."""

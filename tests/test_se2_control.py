@@ -162,6 +162,7 @@ def test_bench_control_plans_are_made_for_the_experiment_robot(name, robot_name)
 
 # --------------------------------------- OMPL control plans mixed with geometric ones, one process
 
+@pytest.mark.slow
 def test_many_control_plans_mixed_with_geometric_ones_in_one_process():
     """The nanobind binding handed control callbacks stale state wrappers of another type after
     many plans in one process; states are now read through the space and written through a

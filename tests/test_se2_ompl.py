@@ -135,6 +135,7 @@ def test_dubins_refuses_symmetric_planners_in_one_line(name, tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_curved_space_without_a_turning_radius_is_one_line(tmp_path):
     r = run_cli("run", "--world", "hw0", "--planner", "rrtconnect", "--set", "planner.space=dubins",
                 "--out", str(tmp_path / "o"))
@@ -145,6 +146,7 @@ def test_curved_space_without_a_turning_radius_is_one_line(tmp_path):
     assert r.returncode == 2 and "turns on the spot" in r.stderr
 
 
+@pytest.mark.slow
 def test_turning_radius_and_start_heading_come_from_the_run_s_robot(tmp_path):
     import json
 
@@ -241,6 +243,7 @@ def test_control_plans_are_reproducible_by_seed():
     assert np.array_equal(a.path, b.path)
 
 
+@pytest.mark.slow
 def test_an_se2_plan_is_driven_and_replanned_in_interleave_mode(tmp_path):
     import json
 

@@ -72,6 +72,7 @@ def test_curvature_beyond_the_turning_radius_keeps_the_input() -> None:
     assert shortcut.raw_metrics["length"] > shortcut.metrics["length"]
 
 
+@pytest.mark.slow
 def test_run_cli_records_raw_and_smoothed(tmp_path) -> None:
     done = navfw("run", "--planner", "rrt", "--case", "fine-c", "--smoother", "shortcut",
                  "--set", "smoother.iterations=50", "--out", str(tmp_path))

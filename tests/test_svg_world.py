@@ -297,6 +297,7 @@ def test_bad_svg_footprints(tmp_path, body, words):
         parse_footprint(f"svg:{path}")
 
 
+@pytest.mark.slow
 def test_svg_footprint_runs_on_an_svg_world():
     proc = run_cli("run", "--world", "svg", "--set", "world.file=examples/svg/parking.svg",
                    "--set", "world.scale=0.05", "--start", "2,3.2,0", "--goal", "16,3.2,0",
