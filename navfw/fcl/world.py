@@ -166,6 +166,11 @@ class FclWorld(World):
         from navfw.scene.clearance import shape_clearance
         return shape_clearance(self.obstacles, Pose.of(pose), footprint)
 
+    def clearances(self, rows: np.ndarray, footprint: Footprint = POINT) -> np.ndarray:
+        """`clearance` at every row of a path, in one compiled call (the same exact values)."""
+        from navfw.scene.clearance import path_clearances
+        return path_clearances(self, rows, footprint)
+
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         if isinstance(footprint, Polygon):
             return self._polygon_trajectory(np.asarray(points, dtype=float), footprint)

@@ -1,4 +1,6 @@
-"""Footprint-to-obstacle distance against exact scene shapes (World.clearance of FCL worlds)."""
+"""Footprint-to-obstacle distance against exact scene shapes (World.clearance and
+World.clearances of FCL worlds): `shape_clearance` one pose at a time (the readable reference),
+`path_clearances` every row of a path in one compiled call (navfw.scene.clearance_kernel)."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from navfw.clearance import placed_vertices
-from navfw.footprint import Footprint
+from navfw.footprint import Footprint, Polygon
 from navfw.pose import Pose
 
 
@@ -44,6 +46,36 @@ def shape_clearance(shapes: Iterable[Any], pose: Pose, footprint: Footprint) -> 
         if best <= 0.0:
             return 0.0
     return best
+
+
+def path_clearances(world: Any, rows: np.ndarray, footprint: Footprint) -> np.ndarray:
+    """shape_clearance of `footprint` at every row [x, y] or [x, y, theta] of a path against
+    `world.obstacles` (a missing heading counts as 0): one compiled call over the packed shapes
+    (kept per world and footprint), or the reference per row where compiled code is off."""
+    from navfw.grid import anysearch
+
+    rows = np.asarray(rows, dtype=float).reshape(len(rows), -1) if len(rows) else np.empty((0, 3))
+    kernel = anysearch.load("navfw.scene.clearance_kernel")
+    if kernel is None:
+        return np.array([shape_clearance(world.obstacles, Pose(r[0], r[1], r[2] if len(r) > 2 else None),
+                                         footprint) for r in rows], dtype=float)
+    polygon = isinstance(footprint, Polygon)
+    F, I = _packed(world, footprint if polygon else None)
+    poses = np.zeros((len(rows), 3))
+    poses[:, :min(rows.shape[1], 3)] = rows[:, :3]
+    return kernel.path_clearances(F, I, poses, 0.0 if polygon else float(footprint.radius))
+
+
+def _packed(world: Any, footprint: Polygon | None) -> tuple[np.ndarray, np.ndarray]:
+    """navfw.scene.queries.pack_index of the world's true shapes with `footprint`, once per
+    world and footprint (kept on the world)."""
+    from navfw.scene.queries import pack_index
+
+    cache = world.__dict__.setdefault("_clearance_index", {})
+    key = footprint.array.tobytes() if footprint is not None else None
+    if key not in cache:
+        cache[key] = pack_index(tuple(world.obstacles), world.bounds, footprint)
+    return cache[key]
 
 
 def _bbox(shape: Any) -> tuple[float, float, float, float] | None:
