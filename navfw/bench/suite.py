@@ -288,14 +288,18 @@ def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -
 
 
 def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str, Any]]],
-                       skipped: list[str], quick: bool, plots: bool = True) -> str:
-    """DIR/suite.md (and suite.json): one table per scenario, anytime curves where recorded."""
+                       skipped: list[str], quick: bool, plots: bool = True,
+                       seconds: dict[str, float] | None = None) -> str:
+    """DIR/suite.md, suite.json and index.html: one table per scenario, anytime curves where
+    recorded; `seconds` is each part's wall time, shown when given."""
     from navfw.bench.store import write_json
+    from navfw.bench.suite_html import write_suite_html
     from navfw.files import write_text_atomic
 
     parts = {p.name: p for p in suite.parts}
     lines = [f"# Suite `{suite.name}`{' (quick)' if quick else ''}", "", suite.description, ""]
-    summary: dict[str, Any] = {"suite": suite.name, "quick": quick, "scenarios": [], "skipped": skipped}
+    summary: dict[str, Any] = {"suite": suite.name, "description": suite.description, "quick": quick,
+                               "scenarios": [], "skipped": skipped, "seconds": dict(seconds or {})}
     for part_name, records in results.items():
         for world in dict.fromkeys(r["world"] for r in records):
             mine = [r for r in records if r["world"] == world]
@@ -308,6 +312,7 @@ def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str
             if plots and plot_anytime(curves, picture, f"anytime: {title}"):
                 lines += [f"![anytime curves, {title}]({picture.name})", ""]
             summary["scenarios"].append({"part": part_name, "world": world, "rows": rows,
+                                         "queries": len({r["query"] for r in mine}),
                                          "anytime": curves})
     if skipped:
         lines += ["Skipped: " + "; ".join(skipped), ""]
@@ -317,4 +322,5 @@ def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str
     text = "\n".join(lines)
     write_text_atomic(out / "suite.md", text, "suite report")
     write_json(out / "suite.json", summary)
+    write_suite_html(out, summary, {name: part.what for name, part in parts.items()}, COLUMNS)
     return text

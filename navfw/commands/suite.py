@@ -51,6 +51,7 @@ def main(args: argparse.Namespace) -> int:
 
 def run(suite, args: argparse.Namespace) -> int:
     """Every available part of `suite` into DIR/PART, then DIR/suite.md; the worst exit code."""
+    import time
     from pathlib import Path
 
     from navfw.bench import store
@@ -68,13 +69,17 @@ def run(suite, args: argparse.Namespace) -> int:
             skipped.append(f"{part.name} (needs {part.requires})")
             continue
         chosen.append((part, suites.experiment(part, args.quick)))   # all bad input first
-    code, results = 0, {}
+    code, results, seconds = 0, {}, {}
     for part, exp in chosen:
         print(f"\n== suite {suite.name}: part {part.name} ({part.what})", flush=True)
+        started = time.perf_counter()
         code = max(code, execute(exp, args, str(out / part.name)))
+        seconds[part.name] = round(time.perf_counter() - started, 1)
         results[part.name] = store.read_runs(out / part.name)
     text = suites.write_suite_report(out, suite, results, skipped, args.quick,
-                                     plots=not args.no_plots)
+                                     plots=not args.no_plots, seconds=seconds)
     print("\n" + text)
-    print(f"wrote {out}/suite.md, {out}/suite.json and one bench folder per part")
+    print("part wall times: " + ", ".join(f"{k} {v:.1f} s" for k, v in seconds.items()))
+    print(f"wrote {out}/index.html (the suite's page), {out}/suite.md, {out}/suite.json and one "
+          "bench folder per part")
     return code
