@@ -153,22 +153,36 @@ def grid_point_clearance(grid: Any, x: float, y: float) -> float:
     return float(np.sqrt(np.min(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
 
 
-def grid_point_clearances(grid: Any, points: np.ndarray, chunk: int = 256) -> np.ndarray:
-    """grid_point_clearance of every (N, 2) point at once (the same values, vectorised)."""
+def grid_point_clearances(grid: Any, points: np.ndarray, chunk: int = 64) -> np.ndarray:
+    """grid_point_clearance of every (N, 2) point at once (the same values, vectorised).
+
+    Points are taken `chunk` at a time: the chunk's first point's exact distance plus the
+    chunk's box diagonal bounds every point's distance in it, so only boundary cells within
+    that bound of the chunk's box can be nearest (consecutive points of a path share a few)."""
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     corners = boundary_corners(grid)
+    res = grid.resolution
     out = np.full(len(p), math.inf)
     if len(corners):
         for k in range(0, len(p), chunk):
-            q = p[k:k + chunk, None, :]
-            d = np.maximum(np.maximum(corners[None] - q, q - (corners[None] + grid.resolution)), 0.0)
-            out[k:k + chunk] = np.sqrt(np.min(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1], axis=1))
+            q = p[k:k + chunk]
+            lo, hi = q.min(axis=0), q.max(axis=0)
+            reach = _nearest_cell(q[:1], corners, res)[0] + math.hypot(*(hi - lo))
+            gap = np.maximum(np.maximum(corners - hi, lo - (corners + res)), 0.0)
+            near = corners[np.hypot(gap[:, 0], gap[:, 1]) <= reach * (1 + 1e-12) + 1e-12]
+            out[k:k + chunk] = _nearest_cell(q, near, res)
     cells = np.floor((p - (grid.xmin, grid.ymin)) / grid.resolution).astype(np.int64)
     inside = (cells[:, 0] >= 0) & (cells[:, 0] < grid.nx) & (cells[:, 1] >= 0) & (cells[:, 1] < grid.ny)
     hit = np.zeros(len(p), dtype=bool)
     hit[inside] = grid.blocked[cells[inside, 1], cells[inside, 0]]
     out[hit] = 0.0
     return out
+
+
+def _nearest_cell(q: np.ndarray, corners: np.ndarray, res: float) -> np.ndarray:
+    """Exact distance from each (P, 2) point to the nearest of the squares at `corners` (size res)."""
+    d = np.maximum(np.maximum(corners[None] - q[:, None, :], q[:, None, :] - (corners[None] + res)), 0.0)
+    return np.sqrt(np.min(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1], axis=1))
 
 
 def grid_clearances(grid: Any, rows: np.ndarray, footprint: Footprint) -> np.ndarray:

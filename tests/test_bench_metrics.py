@@ -62,3 +62,18 @@ def test_tracking_error_of_a_parallel_offset_is_the_offset():
 def test_terrain_cost_is_the_length_without_terrain(hw0):
     path = np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]])
     assert metrics.terrain_path_cost(hw0, path) == pytest.approx(6.0)
+
+
+def test_vectorised_grid_clearances_equal_the_point_query_on_paths_and_scattered_points():
+    from navfw.clearance import grid_point_clearances, point_clearance
+
+    rng = np.random.default_rng(5)
+    blocked = rng.random((60, 80)) < 0.08
+    grid = OccupancyGrid(blocked, xmin=-2.0, ymin=1.0, resolution=0.25)
+    walk = np.cumsum(rng.normal(0.0, 0.05, (300, 2)), axis=0) + (8.0, 8.0)       # a dense path
+    scattered = rng.uniform((-2.0, 1.0), (18.0, 16.0), (100, 2))                  # no coherence
+    for points in (walk, scattered):
+        got = grid_point_clearances(grid, points, chunk=32)
+        want = [point_clearance(grid, x, y) for x, y in points]
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)     # hypot vs sqrt: 1 ulp
+        assert (got > 0).sum() > len(points) // 2

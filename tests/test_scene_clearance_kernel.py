@@ -124,3 +124,40 @@ def test_scene_world_clearances_match_its_clearance(tmp_path):
     want = [world.clearance(Pose(*r), CAR) for r in rows]
     np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
     assert (got > 0).sum() > 10
+
+
+def test_compiled_trajectory_check_equals_the_python_one(monkeypatch):
+    """FclWorld's driven-path check of a polygon (the bench's `valid`): compiled steps find the
+    same first contact and obstacle as the Python conservative advancement."""
+    from navfw import registry
+    from navfw.bench.suite import load
+    from navfw.grid import anysearch
+
+    world = registry.create("world", "scene", file=str(load("trust").folder / "parking-rows.toml"))
+    rng = np.random.default_rng(11)
+    b = world.bounds
+    paths = []
+    while len(paths) < 12:
+        start = (rng.uniform(b.xmin + 3, b.xmax - 3), rng.uniform(b.ymin + 3, b.ymax - 3), rng.uniform(-3, 3))
+        if world.collision(Pose(*start), CAR) is not None:
+            continue                                   # drives that start free, some hit later
+        steps = np.column_stack((rng.normal(0, 0.2, 40), rng.normal(0, 0.2, 40), rng.normal(0, 0.05, 40)))
+        paths.append(np.cumsum(steps, axis=0) + start)
+    compiled = [world.trajectory_collision(p, CAR) for p in paths]
+    monkeypatch.setattr(anysearch, "load", lambda name, cells=None: None)
+    python = [world.trajectory_collision(p, CAR) for p in paths]
+    assert compiled == python
+    assert sum(hit is None for hit in compiled) >= 1 and sum(hit is not None for hit in compiled) >= 3
+
+
+def test_shapes_beyond_the_far_bounds_are_candidates():
+    """The bucket grid lists a shape that begins beyond the bounds' far edge in its last bucket;
+    the compiled queries visit it there (they skipped it)."""
+    from navfw.scene.queries import pack_index
+    from navfw.scene.shape_kernel import disc_hit
+
+    far = [Circle(10.4, 5.0, 0.5), Circle(5.0, 10.3, 0.5)]      # bounds end at 10
+    F, I = pack_index(far, Bounds(0.0, 10.0, 0.0, 10.0))
+    assert disc_hit(F, I, 9.8, 5.0, 0.2) == 0
+    assert disc_hit(F, I, 5.0, 9.7, 0.2) == 1
+    assert disc_hit(F, I, 9.0, 5.0, 0.2) == -1

@@ -11,6 +11,8 @@ import json
 import time
 from typing import Any
 
+import numpy as np
+
 from navfw import registry
 from navfw.footprint import Disc
 from navfw.kinds import DEFAULT_PLUGINS
@@ -44,13 +46,25 @@ def prepare(task: dict[str, Any]) -> None:
     if key not in _WARMED:
         _WARMED.add(key)
         warm_up(cls, p["params"], world)
-    if hasattr(cls, "warm_up_problem"):
-        # grids and masks for this footprint, cached on the world: built once here, not in
-        # every forked run (as the world's occupancy grids are)
-        from navfw.runner import build, problem_of
+    # The world's compiled pose and motion queries for the task's footprints (endpoint checks
+    # ask them in every run; a car's on a parking scene took 0.9 s to build), its clearance
+    # query (the clearance metrics'), and for planners with warm_up_problem their grids and
+    # masks: cached on the world, built or loaded once here, not in every forked run (as the
+    # world's occupancy grids are)
+    from navfw.runner import build, problem_of
+    shape = key + json.dumps([task.get("robot") or task.get("plan_robot"), task.get("radius"),
+                              task["query"]], sort_keys=True, default=str)
+    if shape not in _WARMED:
+        _WARMED.add(shape)
         try:
             pipeline = build(task_config(task), world=world)
-            pipeline.planner.warm_up_problem(problem_of(pipeline))
+            problem = problem_of(pipeline)
+            for footprint in dict.fromkeys((problem.footprint, problem.planar_footprint)):
+                world.queries(footprint)
+            start = problem.start
+            world.clearances(np.array([[start[0], start[1], start.theta or 0.0]]), problem.footprint)
+            if hasattr(cls, "warm_up_problem"):
+                pipeline.planner.warm_up_problem(problem)
         except Exception:   # noqa: BLE001  the run itself reports the same error, as its record
             pass
     if task.get("robot"):
@@ -145,6 +159,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         }
     wall = time.perf_counter() - started
     path, solved, stats = plan.path, plan.solved, plan.stats
+    clearance = metrics.clearance_pair(world, path) if solved else (None, None)
     record = RunRecord(
         status=status, solved=bool(solved), message=message,
         time_s=float(stats.time_s), wall_s=wall,
@@ -152,8 +167,7 @@ def run_task(task: dict[str, Any]) -> RunRecord:
         path_cost=values.get("cost", metrics.terrain_path_cost(world, path)) if solved else None,
         planner_cost=float(plan.cost) if solved and plan.cost != float("inf") else None,
         smoothness=metrics.smoothness(path) if solved else None,
-        clearance=metrics.clearance(world, path) if solved else None,
-        clearance_min=metrics.clearance_min(world, path) if solved else None,
+        clearance=clearance[0], clearance_min=clearance[1],
         waypoints=int(len(path)),
         expanded=int(sum(pl.stats.expanded for pl in plans)),
         graph_states=int(stats.graph_states), iterations=int(stats.iterations),

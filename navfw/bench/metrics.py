@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from navfw.geometry import path_points
-from navfw.clearance import point_clearance  # noqa: F401  (its old home)
+from navfw.clearance import grid_point_clearances, point_clearance  # noqa: F401  (point_clearance: its old home)
 from navfw.pathmetrics.tracking import tracking_error  # noqa: F401  (its old home)
 
 
@@ -52,8 +52,7 @@ def smoothness(path: np.ndarray) -> float:
 def state_clearances(world: Any, path: np.ndarray) -> np.ndarray:
     """cl(s) of every waypoint: its distance to the nearest obstacle."""
     p = path_points(path)
-    grid = world.occupancy()
-    return np.array([point_clearance(grid, x, y) for x, y in p])
+    return grid_point_clearances(world.occupancy(), p)      # point_clearance's values, at once
 
 
 def clearance(world: Any, path: np.ndarray) -> float:
@@ -66,6 +65,12 @@ def clearance_min(world: Any, path: np.ndarray) -> float:
     """The smallest cl(s) over the waypoints (inf for an empty path)."""
     cl = state_clearances(world, path)
     return float(np.min(cl)) if len(cl) else math.inf
+
+
+def clearance_pair(world: Any, path: np.ndarray) -> tuple[float, float]:
+    """(clearance, clearance_min) from one pass over the waypoints (each alone measures them again)."""
+    cl = state_clearances(world, path)
+    return (float(np.mean(cl)), float(np.min(cl))) if len(cl) else (math.inf, math.inf)
 
 
 def terrain_path_cost(world: Any, path: np.ndarray) -> float:

@@ -342,18 +342,38 @@ class FclWorld(World):
         return None
 
     def _polygon_trajectory(self, points: np.ndarray, footprint: Polygon) -> tuple[int, str] | None:
-        """A driven path of poses [x, y, theta] against the true shapes (no clearance)."""
+        """A driven path of poses [x, y, theta] against the true shapes (no clearance): each
+        step's exact contact in one compiled call (navfw.scene.shape_kernel.polygon_contact, the
+        same conservative advancement as _polygon_motion), or _polygon_motion without numba."""
+        from navfw.grid import anysearch
+        from navfw.scene.clearance import packed_index
+
         rows = points.reshape(len(points), -1)
         poses = [Pose(r[0], r[1], r[2] if len(r) > 2 else None) for r in rows]
+        kernel = anysearch.load("navfw.scene.shape_kernel")
+        F, I = packed_index(self, footprint) if kernel is not None else (None, None)
+        reach = footprint.bounding_radius
         for i, pose in enumerate(poses):
             if i == 0:
                 hit = self._polygon_collision(pose, footprint, margin=0.0)
                 if hit is not None:
                     return 0, hit
                 continue
-            contact = self._polygon_motion(poses[i - 1], pose, footprint, 0.0)
-            if contact is not None:
-                return i, contact.obstacle
+            a = poses[i - 1]
+            if kernel is None:
+                contact = self._polygon_motion(a, pose, footprint, 0.0)
+                if contact is not None:
+                    return i, contact.obstacle
+                continue
+            ta = a.theta if a.theta is not None else (pose.theta or 0.0)
+            tb = pose.theta if pose.theta is not None else ta
+            t, s = kernel.polygon_contact(F, I, reach, float(a[0]), float(a[1]), float(ta),
+                                          float(pose[0]), float(pose[1]), float(tb), 0.0)
+            t_out = leaves_bounds(self.bounds, a.point, pose.point)
+            if s >= 0 and (t_out is None or t <= t_out):
+                return i, self.obstacles[s].name
+            if t_out is not None:
+                return i, "the bounds"
         return None
 
 

@@ -60,15 +60,16 @@ def path_clearances(world: Any, rows: np.ndarray, footprint: Footprint) -> np.nd
         return np.array([shape_clearance(world.obstacles, Pose(r[0], r[1], r[2] if len(r) > 2 else None),
                                          footprint) for r in rows], dtype=float)
     polygon = isinstance(footprint, Polygon)
-    F, I = _packed(world, footprint if polygon else None)
+    F, I = packed_index(world, footprint if polygon else None)
     poses = np.zeros((len(rows), 3))
     poses[:, :min(rows.shape[1], 3)] = rows[:, :3]
     return kernel.path_clearances(F, I, poses, 0.0 if polygon else float(footprint.radius))
 
 
-def _packed(world: Any, footprint: Polygon | None) -> tuple[np.ndarray, np.ndarray]:
-    """navfw.scene.queries.pack_index of the world's true shapes with `footprint`, once per
-    world and footprint (kept on the world)."""
+def packed_index(world: Any, footprint: Polygon | None) -> tuple[np.ndarray, np.ndarray]:
+    """navfw.scene.queries.pack_index of the world's true shapes with `footprint` (None: no
+    vertices), once per world and footprint (kept on the world): what the compiled clearance
+    and trajectory checks read."""
     from navfw.scene.queries import pack_index
 
     cache = world.__dict__.setdefault("_clearance_index", {})

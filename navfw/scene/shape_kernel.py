@@ -98,9 +98,10 @@ def candidates(grid, start, items, box, x0, x1, y0, y1, out):
                 s = items[k]
                 if box[s, 0] > x1 or box[s, 1] < x0 or box[s, 2] > y1 or box[s, 3] < y0:
                     continue
-                # visit s in the first bucket both boxes share, only
-                sx, _ = _bucket_range(grid, box[s, 0], box[s, 0], 0)
-                sy, _ = _bucket_range(grid, box[s, 2], box[s, 2], 1)
+                # visit s in the first bucket both boxes share, only (a shape beginning
+                # beyond the grid's far edge is listed in its last bucket)
+                sx = min(_bucket_range(grid, box[s, 0], box[s, 0], 0)[0], nx - 1)
+                sy = min(_bucket_range(grid, box[s, 2], box[s, 2], 1)[0], int(grid[4]) - 1)
                 if bx == max(bx0, sx) and by == max(by0, sy):
                     out[count] = s
                     count += 1
