@@ -104,6 +104,21 @@ class PurePursuit(Controller):
                 p.stop_gain * (distance + tr.remaining))
         return Command(v, v * curvature)
 
+    def stall_reason(self, state: RobotState, target: Target) -> str | None:
+        """The point it was pursuing, where that lies from the robot, and the turn it asked for."""
+        tr = self.tracking(state, target)
+        dx, dy = tr.point[0] - state.x, tr.point[1] - state.y
+        c, s = math.cos(state.theta), math.sin(state.theta)
+        ahead, beside = dx * c + dy * s, -dx * s + dy * c
+        distance = math.hypot(dx, dy)
+        curvature = 2.0 * abs(beside) / distance ** 2 if distance > 1e-12 else math.inf
+        what = "the end of the path" if tr.remaining <= 1e-9 else "a look-ahead point on the path"
+        return (f"{self.label()}: pursuing {what}, {abs(ahead):.3f} m "
+                f"{'ahead of' if ahead >= 0 else 'behind'} the robot and {abs(beside):.3f} m to its "
+                f"side, a turn of curvature {curvature:.1f} 1/m (radius {1.0 / curvature if curvature else math.inf:.3f} m); "
+                "pure pursuit never reverses: a car that cannot turn that tightly circles the point "
+                "(with robot.reverse=true, pose-pursuit and stanley back up and approach again)")
+
     def passed(self, state: RobotState, target: Target) -> bool:
         """The waypoint is done once the robot, within a look-ahead of the path, projects onto the
         path beyond it (so the path continues ahead of the robot)."""

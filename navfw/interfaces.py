@@ -500,6 +500,11 @@ class Controller(Plugin):
         the runner keeps driving while it is, even within the threshold. Default: never."""
         return False
 
+    def stall_reason(self, state: RobotState, target: Target) -> str | None:
+        """Why the robot stopped short of `target` under this controller, as far as it knows (what
+        it was doing and how far off it is), for the run's message when it stalls. Default: None."""
+        return None
+
     @abstractmethod
     def command(self, state: RobotState, target: Target, dt: float) -> Command:
         """The (v, w) command steering `state` towards `target`."""

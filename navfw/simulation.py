@@ -143,7 +143,7 @@ class Simulation:
                 self._sync(state, estimate, steps, t)
                 self._check_collisions(leg_start)
                 raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
-                                "of simulated time")
+                                "of simulated time" + self._stall_reasons(state, estimate, target))
             command = command_of(estimate, target, dt)
             if unchecked:
                 contract.command(controller, command)
@@ -177,17 +177,24 @@ class Simulation:
                 if since_best >= stall_steps:
                     self._sync(state, estimate, steps, t)
                     self._check_collisions(leg_start)
-                    reason = robot.stall_reason(state, (tx, ty))
                     raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
                                     f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)"
                                     + (self._short_plan_note(threshold, best) if final else "")
-                                    + (f": {reason}" if reason else ""))
+                                    + self._stall_reasons(state, estimate, target))
         self._sync(state, estimate, steps, t)
         self._check_collisions(leg_start)
         if not final:
             self.reached += 1
             return self._maybe_perturb() is False and d > threshold
         return False
+
+    def _stall_reasons(self, state: RobotState, estimate: RobotState, target: Target) -> str:
+        """": controller's reason; robot's reason" for a stuck run's message (either may be
+        missing): what the controller was trying to do, and what keeps this robot from it."""
+        reasons = [call_plugin(self.controller, lambda: self.controller.stall_reason(estimate, target)),
+                   self.robot.stall_reason(state, target.point)]
+        found = [r for r in reasons if r]
+        return (": " + "; ".join(found)) if found else ""
 
     def _short_plan_note(self, threshold: float, closest: float) -> str:
         """A plan that ends short of the goal (a control planner stops in its goal region):

@@ -95,8 +95,12 @@ class Run:
         return (px + t * (qx - px), py + t * (qy - py))
 
 
-def split_runs(rows: np.ndarray, extension: float) -> list[Run]:
-    """`rows` ([x, y, theta], N >= 1) as runs of constant direction (the last one `final`)."""
+def split_runs(rows: np.ndarray, extension: float, min_final: float = 0.0) -> list[Run]:
+    """`rows` ([x, y, theta], N >= 1) as runs of constant direction (the last one `final`).
+
+    A last run shorter than `min_final` (m) after a cusp is folded into the run before it:
+    a few centimetres of wiggle a Reeds-Shepp shot leaves at the goal are no manoeuvre a car
+    can drive, and the side of the goal the plan really arrives from is the run before."""
     xy, theta = rows[:, :2], rows[:, 2]
     chords = np.diff(xy, axis=0)
     directions: list[int] = []
@@ -108,6 +112,11 @@ def split_runs(rows: np.ndarray, extension: float) -> list[Run]:
         directions.append(1 if cx * math.cos(h) + cy * math.sin(h) >= 0.0 else -1)
     if not directions:          # a single pose: a run of one point (only its extension)
         return [Run(xy, theta.copy(), 1, True, extension)]
+    last = len(directions) - 1
+    while last > 0 and directions[last] == directions[-1]:
+        last -= 1
+    if directions[last] != directions[-1] and float(np.hypot(*chords[last + 1:].T).sum()) < min_final:
+        directions[last + 1:] = [directions[last]] * (len(directions) - last - 1)
     runs, begin = [], 0
     for k in range(1, len(directions) + 1):
         if k == len(directions) or directions[k] != directions[begin]:
@@ -143,8 +152,8 @@ def rows_of(state: RobotState, target: Target) -> tuple[np.ndarray, bool]:
 class RouteMemory:
     """The route being followed, kept while each new target's plan is the rest of it."""
 
-    def __init__(self, extension: float) -> None:
-        self.extension = extension
+    def __init__(self, extension: float, min_final: float = 0.0) -> None:
+        self.extension, self.min_final = extension, min_final
         self.reset()
 
     def reset(self) -> None:
@@ -169,7 +178,7 @@ class RouteMemory:
             return False
         rows, self.se2 = rows_of(state, target)
         self.rows = rows
-        self.runs = split_runs(rows, self.extension)
+        self.runs = split_runs(rows, self.extension, self.min_final)
         self.run, self.index = 0, 0
         return True
 
@@ -194,7 +203,7 @@ class RouteMemory:
         rows = rows.copy()
         rows[-1, 2] = heading
         run, index = self.run, self.index
-        self.rows, self.runs = rows, split_runs(rows, self.extension)
+        self.rows, self.runs = rows, split_runs(rows, self.extension, self.min_final)
         if run < len(self.runs):
             self.run, self.index = run, min(index, len(self.runs[run].points) - 2)
         else:

@@ -75,7 +75,7 @@ class SE2Tracker(Controller):
         return 1.0
 
     def reset(self) -> None:
-        self.route = RouteMemory(self.extension())
+        self.route = RouteMemory(self.extension(), self.params.cusp_tolerance)
         self._backing = False
         self._attempts = 0
         self._refusals = 0
@@ -157,16 +157,16 @@ class SE2Tracker(Controller):
         return Command(v, abs(v) * curvature)
 
     def _goal_line(self, run: Run) -> Run:
-        """The straight line onto the goal along its heading of travel (cached per route)."""
+        """The straight line onto the goal along its heading of travel (cached per route), on
+        the side the plan arrives from: a plan that ends reversing came from ahead of the goal
+        pose, so the robot realigns there (behind it may be the wall the plan backs up to)."""
         key = (id(self.route.runs), run.points[-2])
         if getattr(self, "_line_key", None) != key:
             gx, gy = run.points[-2]
-            # Forward onto the goal heading, also after a plan that ends reversing (its last
-            # run may be a few centimetres of wiggle): heading is what the goal asks for.
-            h = run.travel[-2] + (0.0 if run.direction > 0 else math.pi)
+            h = run.travel[-2]
             length = self._backoff(self.params.realign_attempts) + self.reach() + 1.0
             xy = np.array([[gx - length * math.cos(h), gy - length * math.sin(h)], [gx, gy]])
-            self._line = Run(xy, np.array([h, h]), 1, True, self.extension())
+            self._line = Run(xy, np.array([h, h]), run.direction, True, self.extension())
             self._line_key = key
         return self._line
 
@@ -195,6 +195,37 @@ class SE2Tracker(Controller):
             self._backing, self._attempts = True, self._attempts + 1
             return -1, max(backoff - remaining, 0.0)
         return 1, remaining
+
+    def stall_reason(self, state: RobotState, target: Target) -> str | None:
+        """Where on the route the robot stopped and what it was doing: the run (cusp or goal),
+        how far off the plan's line and heading, and the realignments used."""
+        route = self.route
+        if not route.runs:
+            return None
+        p = self.params
+        run = route.runs[route.run]
+        if run.final and self._attempts:
+            run = self._goal_line(run)
+        proj = run.project(state.x, state.y, 0 if run.final and self._attempts else route.index, math.inf)
+        travel = state.theta + (0.0 if run.direction > 0 else math.pi)
+        off = abs(wrap(travel - proj.heading))
+        where = ("the goal" if run.final
+                 else f"the cusp {route.run + 1} of {len(route.runs) - 1}")
+        doing = ("backing up to realign" if self._backing
+                 else f"{'reversing' if run.direction < 0 else 'driving forward'} onto {where}")
+        ahead = run.s_end - proj.s
+        text = (f"{self.label()}: {doing}, {abs(ahead):.3f} m {'before' if ahead >= 0 else 'past'} "
+                "it along the plan, "
+                f"{proj.distance:.3f} m beside the plan's line and {off:.2f} rad off its heading")
+        if run.final:
+            if not self._can_reverse:
+                text += ("; the robot did not reverse when told to, so it cannot back up to "
+                         "realign (robot.reverse=true, or a larger --goal-threshold)")
+            elif self._attempts >= p.realign_attempts:
+                text += (f"; it backed up to realign {self._attempts} of realign_attempts="
+                         f"{p.realign_attempts} times (more attempts or a longer backoff, or a "
+                         "larger --goal-threshold)")
+        return text
 
     def _backoff(self, attempt: int | None = None) -> float:
         """How far to back up on realign attempt `attempt` (default: the current one): an
