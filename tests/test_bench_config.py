@@ -54,6 +54,9 @@ def test_example_parses_and_expands():
     assert len({t["id"] for t in plan.tasks}) == len(plan.tasks)
     astar = [t for t in plan.tasks if t["planner"]["label"] == "astar"][0]
     assert astar["planner"]["params"]["time_limit"] == 2.0
+    for label in ("rrtstar", "prm"):                     # iterations, not the load, end their runs
+        params = [t for t in plan.tasks if t["planner"]["label"] == label][0]["planner"]["params"]
+        assert params["iterations"] and params["time_limit"] >= 10.0
 
 
 def test_ids_are_stable_and_depend_on_what_determines_the_run():

@@ -344,7 +344,8 @@ name = "astar-online"
 
 [[planners]]
 name = "rrtstar"          # a sampling planner (OMPL)
-params = { range = 0.5, iterations = 2000 }   # an iteration budget: reproducible runs
+params = { range = 0.5, iterations = 2000, time_limit = 10.0 }   # iterations end the run, the time
+                          # limit is a backstop above budget.planner_time: reproducible under load
 
 [[planners]]
 name = "prm"              # a roadmap planner: iterations (or milestones) make it reproducible
