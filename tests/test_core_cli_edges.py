@@ -191,6 +191,10 @@ def test_driving_flags_in_a_plan_only_run_are_refused(capsys):
     code, out, err = cli(capsys, "run", "--perturb", "15:0,-1.2", "--max-time", "5", "--no-save")
     assert code == 2 and out == ""
     one_line_error(err, "--perturb, --max-time only matter when the robot drives")
+    code, out, err = cli(capsys, "run", "--perturb", "15:0,-1.2", "--no-save")
+    assert code == 2 and out == ""
+    one_line_error(err, "--perturb only matters when the robot drives: add --controller NAME "
+                   "(e.g. p), or drop it")
     code, out, _ = cli(capsys, "run", "--mode", "follow", "--max-time", "500", "--no-save")
     assert code == 0 and "robot         unicycle + p" in out
 

@@ -145,8 +145,9 @@ def main(args: argparse.Namespace) -> int:
                if getattr(args, f) is not None]
     if driving and config.controller is None and config.mode in (None, "plan"):
         flags = ", ".join("--" + f.replace("_", "-") for f in driving)
-        raise BadInput(f"{flags} only matter when the robot drives: add --controller NAME "
-                       "(e.g. p), or drop them")
+        verb, them = ("matter", "them") if len(driving) > 1 else ("matters", "it")
+        raise BadInput(f"{flags} only {verb} when the robot drives: add --controller NAME "
+                       f"(e.g. p), or drop {them}")
     if config.controller is None and (config.mode in ("follow", "interleave")):
         from dataclasses import replace
         from navfw.runner import PluginChoice
