@@ -8,7 +8,7 @@ prints per command how many seeds reached the goal, collided, or ended otherwise
     python benchmarks/drive_clearance.py [--seeds 8] [--only door] [--extra world.inflation=0.1]
 
 `--extra` appends `--set` values to the scene/svg commands (to measure a candidate default;
-a later `--set` wins, so `--extra world.clearance=0` measures the SVG commands without theirs).
+a later `--set` wins, so `--extra world.inflation=0` measures the SVG commands without theirs).
 """
 
 from __future__ import annotations
