@@ -190,6 +190,21 @@ def _heap_push(heap_f, heap_n, size, fv, m):
     heap_f[j], heap_n[j] = fv, m
 
 
+@numba.njit(inline="always")
+def _runs_free(ix, iy, runs, first, last, rowsum, nx, ny):
+    """Whether runs[first:last] (dy, dx0, dx1) placed at cell (ix, iy) lie inside the grid and
+    hold no blocked cell: one pair of row prefix sums per run."""
+    for k in range(first, last):
+        cy = iy + runs[k, 0]
+        x0 = ix + runs[k, 1]
+        x1 = ix + runs[k, 2]
+        if cy < 0 or cy >= ny or x0 < 0 or x1 >= nx:
+            return False
+        if rowsum[cy, x1 + 1] != rowsum[cy, x0]:
+            return False
+    return True
+
+
 @numba.njit(**_JIT)
 def pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start,
               mask_of_fine, fine):
@@ -209,15 +224,7 @@ def pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask
     if clear[iy, ix] > far:
         return True
     m = mask_of_fine[_fine_bin(th, fine)]
-    for k in range(mask_start[m], mask_start[m + 1]):
-        cy = iy + runs[k, 0]
-        x0 = ix + runs[k, 1]
-        x1 = ix + runs[k, 2]
-        if cy < 0 or cy >= ny or x0 < 0 or x1 >= nx:
-            return False
-        if rowsum[cy, x1 + 1] != rowsum[cy, x0]:
-            return False
-    return True
+    return _runs_free(ix, iy, runs, mask_start[m], mask_start[m + 1], rowsum, nx, ny)
 
 
 @numba.njit(**_JIT)
@@ -257,15 +264,7 @@ def _swept_free(x, y, th, p, prim_heading, swept_runs, swept_start, swept_far, b
         return False
     if clear[iy, ix] > swept_far[p]:
         return True
-    for k in range(swept_start[p], swept_start[p + 1]):
-        cy = iy + swept_runs[k, 0]
-        x0 = ix + swept_runs[k, 1]
-        x1 = ix + swept_runs[k, 2]
-        if cy < 0 or cy >= ny or x0 < 0 or x1 >= nx:
-            return False
-        if rowsum[cy, x1 + 1] != rowsum[cy, x0]:
-            return False
-    return True
+    return _runs_free(ix, iy, swept_runs, swept_start[p], swept_start[p + 1], rowsum, nx, ny)
 
 
 @numba.njit(**_JIT)
