@@ -15,7 +15,7 @@ pytest.importorskip("ompl")
 
 from navfw import errors  # noqa: E402
 from navfw.ompl.seeding import MAX_SEED, ompl_seed_of  # noqa: E402
-from tests.cli_helpers import navfw as run_cli  # noqa: E402
+from tests.cli_helpers import navfw as run_cli, wait_until_planning  # noqa: E402
 
 
 def test_seeds_map_one_to_one_and_out_of_range_seeds_are_refused():
@@ -49,7 +49,7 @@ def test_ctrl_c_during_prm_exits_130_promptly(name, tmp_path):
                              "--planner", name, "--set", "planner.time_limit=20", "-v",
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    time.sleep(3.0)              # imports done, the roadmap is growing
+    wait_until_planning(proc)    # imports done, the roadmap is growing
     assert proc.poll() is None
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)

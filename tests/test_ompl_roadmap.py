@@ -12,6 +12,8 @@ import time
 
 import pytest
 
+from tests.cli_helpers import wait_until_planning
+
 pytest.importorskip("ompl")
 
 import navfw  # noqa: E402
@@ -53,7 +55,7 @@ def test_ctrl_c_stops_prm_on_a_16_state_goal(tmp_path):
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
                             preexec_fn=_sigint_default)
-    time.sleep(4.0)              # imports done, the roadmap is growing
+    wait_until_planning(proc)    # imports done, the roadmap is growing
     assert proc.poll() is None
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
