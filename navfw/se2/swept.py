@@ -56,6 +56,11 @@ def swept_masks(steer: np.ndarray, lengths: np.ndarray, headings: np.ndarray, ra
     from navfw.se2.curves import advance
     images, reach = _mask_images(runs, mask_start)
     size = 2 * reach + 1
+    # each mask at the four shifts (0 or 1 cell per axis) a sub-step's cell takes, as one image
+    pairs = np.zeros((len(images), size + 1, size + 1), dtype=bool)
+    for sy in (0, 1):
+        for sx in (0, 1):
+            pairs[:, sy:sy + size, sx:sx + size] |= images
     offsets, starts, far = [], [0], []
     for p in range(len(steer)):
         x = y = 0.0
@@ -84,6 +89,10 @@ def swept_masks(steer: np.ndarray, lengths: np.ndarray, headings: np.ndarray, ra
         canvas = np.zeros((extent[1] + size, extent[0] + size), dtype=bool)
         for (x0, y0), (x1, y1), bin_set in zip(lo, hi, bins):
             for b in bin_set:
+                if x1 == x0 + 1 and y1 == y0 + 1:       # the usual case: one pair image
+                    oy, ox = y0 - base[1], x0 - base[0]
+                    canvas[oy:oy + size + 1, ox:ox + size + 1] |= pairs[b]
+                    continue
                 for sy in range(y0, y1 + 1):
                     for sx in range(x0, x1 + 1):
                         oy, ox = sy - base[1], sx - base[0]
