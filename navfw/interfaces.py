@@ -359,8 +359,12 @@ class Planner(Plugin):
             plan.stats.time_s = time.perf_counter() - started
         compiled = compile_seconds() - compiled
         if compiled > 0.0:      # a first run compiled kernels: planning time is the rest
-            plan.stats.extra["compile_s"] = round(compiled, 3)
-            plan.stats.time_s = max(plan.stats.time_s - compiled, 0.0)
+            stats = plan.stats
+            stats.extra["compile_s"] = round(compiled, 3)
+            stats.time_s = max(stats.time_s - compiled, 0.0)
+            if stats.collision_time_s >= compiled:  # compiled in a world query's first call
+                stats.collision_time_s -= compiled
+            stats.collision_time_s = min(stats.collision_time_s, stats.time_s)
         return plan
 
     def validate(self, problem: Problem) -> Plan | None:

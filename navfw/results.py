@@ -175,9 +175,7 @@ class RunResult:
             f"{len(p.path)} waypoints",
             f"expanded      {self.plan.stats.expanded}"
             + (f" (initial plan), {self.total_expanded} in total" if self.total_expanded is not None else ""),
-            f"planning time {p.stats.time_s * 1000:.1f} ms"
-            + (f" (and {p.stats.extra['compile_s']:.1f} s compiling kernels: first use)"
-               if p.stats.extra.get("compile_s") else ""),
+            f"planning time {p.stats.time_s * 1000:.1f} ms",
         ]
         if self.plan_valid is False:     # said only when it matters: the plan is not drivable
             where = self.plan_collision or {}

@@ -74,3 +74,13 @@ def test_a_plan_that_compiles_records_its_compile_time_apart():
     assert plan.stats.extra["compile_s"] > 0.01
     assert plan.stats.time_s + plan.stats.extra["compile_s"] <= wall + 1e-3
     assert plan.stats.time_s < plan.stats.extra["compile_s"]
+
+
+def test_the_run_summary_says_how_long_kernels_compiled(monkeypatch):
+    from navfw.commands import run as run_command
+
+    monkeypatch.setattr(compile_clock, "compile_seconds", lambda: 0.0)
+    assert run_command._compiled_line() == []
+    monkeypatch.setattr(compile_clock, "compile_seconds", lambda: 12.34)
+    (line,) = run_command._compiled_line()
+    assert line.startswith("compiled      12.3 s of navfw kernels") and "not planning time" in line

@@ -173,8 +173,17 @@ def main(args: argparse.Namespace) -> int:
     wrote = _write(result, out, data, pictures)
     if animate:
         _animate(data, animate, options)
-    _print(result.summary_lines() + wrote)
+    _print(result.summary_lines() + _compiled_line() + wrote)
     return result.exit_code
+
+
+def _compiled_line() -> list[str]:
+    """The summary's line on kernels this run compiled (first use on a machine), if any."""
+    from navfw.compile_clock import compile_seconds
+
+    seconds = compile_seconds()
+    return [f"compiled      {seconds:.1f} s of navfw kernels (first use on this machine, cached "
+            "now; not planning time)"] if seconds > 0.05 else []
 
 
 class _WallClockExpired(KeyboardInterrupt):
