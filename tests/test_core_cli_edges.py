@@ -250,6 +250,7 @@ def test_a_drive_stuck_short_of_the_goal_on_a_region_plan_names_the_threshold(ca
     # control planners end within goal_tolerance (0.3 m here) of the goal; hw0 wants 5 mm
     code, out, _ = cli(capsys, "run", "--planner", "control-rrt", "--robot", "bicycle",
                        "--controller", "pose-pursuit", "--set", "planner.iterations=3000",
+                       "--set", "planner.time_limit=60",      # the iterations end it, not the load
                        "--set", "planner.goal_tolerance=0.3", "--mode", "follow", "--no-save")
     status = out.splitlines()[0]         # seed 0: the plan ends 0.204 m short, the drive 0.1425 m
     assert code == 1 and "stuck" in status
