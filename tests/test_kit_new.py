@@ -85,31 +85,35 @@ def test_bad_kind_or_name_is_one_line_and_writes_nothing(args, needle, tmp_path)
     assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
 
 
+#: a name no doc suggests: the plugin guide has a newcomer install "demo", which `navfw new` then refuses
+PROBE = "kit-new-probe"
+
+
 def test_an_existing_non_empty_dir_is_refused_untouched(tmp_path):
     target = tmp_path / "busy"
     target.mkdir()
     (target / "keep.txt").write_text("mine")
-    proc = navfw("new", "planner", "demo", "--dir", str(target))
+    proc = navfw("new", "planner", PROBE, "--dir", str(target))
     assert proc.returncode == 2 and "not empty" in proc.stderr
     assert [p.name for p in target.iterdir()] == ["keep.txt"]
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert navfw("new", "planner", "demo", "--dir", str(empty)).returncode == 0
+    assert navfw("new", "planner", PROBE, "--dir", str(empty)).returncode == 0
 
 
 @pytest.mark.slow
 def test_install_check_run_and_pytest_as_generated(tmp_path):
     """pip install (into a target folder, no network) -> navfw check -> navfw run -> pytest."""
-    target = generate(tmp_path, "planner", "demo")
+    target = generate(tmp_path, "planner", PROBE)
     site = tmp_path / "site"
     pip = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
                           "--no-index", "--target", str(site), str(target)],
                          capture_output=True, text=True, timeout=300)
     assert pip.returncode == 0, pip.stderr
     env = {"PYTHONPATH": os.pathsep.join([str(site), os.environ.get("PYTHONPATH", "")])}
-    check = navfw("check", "planner", "demo", env=env)
+    check = navfw("check", "planner", PROBE, env=env)
     assert check.returncode == 0 and check.stdout.splitlines()[-1].endswith("checks passed"), check.stdout
-    run = navfw("run", "--planner", "demo", "--no-save", env=env, cwd=tmp_path)
+    run = navfw("run", "--planner", PROBE, "--no-save", env=env, cwd=tmp_path)
     assert run.returncode == 0 and "status        planned" in run.stdout, run.stdout + run.stderr
     tests = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(target)],
                            capture_output=True, text=True, timeout=300, cwd=tmp_path,
