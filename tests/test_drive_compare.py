@@ -122,3 +122,23 @@ def test_the_runner_gives_a_kinematic_planner_the_robots_turning_radius():
                            planner=PluginChoice("hybrid-astar", {"turning_radius": 0.5}),
                            robot=PluginChoice("bicycle"), case="fine-a")).planner
     assert kept.params.turning_radius == 0.5
+
+
+@pytest.mark.parametrize("robot, curved", [("unicycle", False), ("bicycle", True)])
+def test_compare_kinematic_skips_curve_planners_for_a_robot_that_turns_on_the_spot(
+        robot, curved, monkeypatch, capsys):
+    import navfw.commands.bench as bench_command
+    from navfw.cli import make_parser
+    from navfw.commands import compare
+
+    ran = {}
+    monkeypatch.setattr(bench_command, "execute",
+                        lambda exp, args, out: ran.setdefault("labels", [p.label for p in exp.planners]) and 0)
+    args, _ = make_parser().parse_known_args(["compare", "--kinematic", "--robot", robot])
+    compare._kinematic(args)
+    said = capsys.readouterr().out
+    for label in compare.NEEDS_TURNING_RADIUS:
+        assert (label in ran["labels"]) is curved
+        assert (f"{label} (needs a turning radius; robot 'unicycle' turns on the spot)" in said) \
+            is not curved
+    assert "astar" in ran["labels"] and "control-rrt" in ran["labels"]

@@ -21,6 +21,10 @@ KINEMATIC_PLANNERS = (
     ("control-sst", "control-sst", {}),
     ("astar", "astar", {}),
 )
+#: Labels of KINEMATIC_PLANNERS that plan curves of a turning radius: skipped (and said so) for a
+#: robot that turns on the spot, which gives none.
+NEEDS_TURNING_RADIUS = {"hybrid-astar", "lattice", "rrtconnect-dubins", "rrtconnect-reeds-shepp",
+                        "bitstar-reeds-shepp"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -129,18 +133,23 @@ def _kinematic(args: argparse.Namespace) -> int:
     if args.seeds < 1 or args.iterations < 0 or args.time <= 0:
         raise BadInput("--seeds must be >= 1, --iterations >= 0 and --time > 0")
     robot = args.robot or "unicycle"
-    registry.load("robot", robot)
     sets = parse_sets(args.sets)
     if any(values for kind, values in sets.items() if kind not in ("robot", "controller")):
         raise BadInput("--set: compare --kinematic takes robot. and controller. parameters "
                        "(each planner keeps its own)")
     if sets["controller"] and not args.drive:
         raise BadInput("--set controller.*: give --drive CONTROLLER too")
+    robot_cls = registry.load("robot", robot)
+    spins = not robot_cls(**as_dict(build(robot_cls.Params, sets["robot"],
+                                          owner=robot_cls.label()))).turning_radius > 0
     installed = registry.names("planner")
     chosen = ([(p, p, {}) for p in (n.strip() for n in args.planners.split(",")) if p]
               if args.planners else KINEMATIC_PLANNERS)
     entries, budgets, skipped = [], [], []
     for label, name, params in chosen:
+        if spins and not args.planners and label in NEEDS_TURNING_RADIUS:
+            skipped.append(f"{label} (needs a turning radius; robot {robot!r} turns on the spot)")
+            continue
         if name not in installed:
             if args.planners:
                 registry.load("planner", name)      # the one-line unknown-plugin error
