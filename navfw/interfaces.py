@@ -338,6 +338,13 @@ class Planner(Plugin):
         nothing. It must not change any result.
         """
 
+    def warm_up_problem(self, problem: Problem) -> None:
+        """Build what a plan of `problem` needs that stays valid for later plans on the same
+        world and footprint (an SE(2) planner's footprint masks and heuristic grid), outside the
+        timed plan, as a costmap is built before a nav2 planner runs. The runner and the bench's
+        parent call it after `warm_up`; the default does nothing. It must not change any result.
+        """
+
     def plan_problem(self, problem: Problem) -> Plan:
         """`plan` for a ready-made Problem: validation, timing and error mapping around solve()."""
         invalid = self.validate(problem)

@@ -65,12 +65,14 @@ def run(config: RunConfig) -> RunResult:
 def run_pipeline(p: Pipeline) -> RunResult:
     """Plan, and unless the mode is `plan`, drive the robot; never raises for a failed run.
 
-    The planner's `warm_up(world)` runs first, outside the timed plan (compiled kernels load
-    there, so the plan's time is the search's).
+    The planner's `warm_up(world)` and `warm_up_problem(problem)` run first, outside the timed
+    plan (compiled kernels load and SE(2) footprint masks are built there, as the bench's parent
+    does before forking its runs), so the plan's time is the search's in run and bench alike.
     """
     wall = time.perf_counter()
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
+    call_plugin(p.planner, lambda: p.planner.warm_up_problem(problem))   # as the bench's parent
     plan = call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
     raw_plan = plan
     outcome = None

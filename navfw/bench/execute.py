@@ -48,8 +48,8 @@ def prepare(task: dict[str, Any]) -> None:
         warm_up(cls, p["params"], world)
     # The world's compiled pose and motion queries for the task's footprints (endpoint checks
     # ask them in every run; a car's on a parking scene took 0.9 s to build), its clearance
-    # query (the clearance metrics'), and for planners with warm_up_problem their grids and
-    # masks: cached on the world, built or loaded once here, not in every forked run (as the
+    # query (the clearance metrics'), and the planner's warm_up_problem (SE(2) grids and
+    # masks): cached on the world, built or loaded once here, not in every forked run (as the
     # world's occupancy grids are)
     from navfw.runner import build, problem_of
     shape = key + json.dumps([task.get("robot") or task.get("plan_robot"), task.get("radius"),
@@ -63,8 +63,7 @@ def prepare(task: dict[str, Any]) -> None:
                 world.queries(footprint)
             start = problem.start
             world.clearances(np.array([[start[0], start[1], start.theta or 0.0]]), problem.footprint)
-            if hasattr(cls, "warm_up_problem"):
-                pipeline.planner.warm_up_problem(problem)
+            pipeline.planner.warm_up_problem(problem)
         except Exception:   # noqa: BLE001  the run itself reports the same error, as its record
             pass
     if task.get("robot"):
