@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from navfw import errors
 from navfw.ompl import discovery
-from navfw.ompl.planner import _GOAL_BIAS, _RANGE, _REWIRE, OmplParams, OmplPlanner, _opt
+from navfw.ompl.planner import _GOAL_BIAS, _RANGE, _REWIRE, OmplParams, OmplPlanner, _opt, iterations
 from navfw.params import param
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
 from navfw.ompl.planner import named_planners  # noqa: F401
@@ -24,6 +24,7 @@ from navfw.ompl.planner import named_planners  # noqa: F401
 
 @dataclass(frozen=True)
 class RRTParams(OmplParams):
+    iterations: int | None = iterations(25_000)
     range: float | None = _opt(_RANGE, float)
     goal_bias: float | None = _opt(_GOAL_BIAS, float, 0.0, 1.0)
     intermediate_states: bool | None = param(None, "keep the intermediate states of each "
@@ -32,6 +33,7 @@ class RRTParams(OmplParams):
 
 @dataclass(frozen=True)
 class RRTConnectParams(OmplParams):
+    iterations: int | None = iterations(40_000)
     range: float | None = _opt(_RANGE, float)
     intermediate_states: bool | None = param(None, "keep intermediate states (none = OMPL: false)",
                                              type=bool)
@@ -39,6 +41,7 @@ class RRTConnectParams(OmplParams):
 
 @dataclass(frozen=True)
 class RRTstarParams(OmplParams):
+    iterations: int | None = iterations(1_000)
     range: float | None = _opt(_RANGE, float)
     goal_bias: float | None = _opt(_GOAL_BIAS, float, 0.0, 1.0)
     rewire_factor: float | None = _opt(_REWIRE, float)
@@ -52,6 +55,7 @@ class RRTstarParams(OmplParams):
 
 @dataclass(frozen=True)
 class PRMstarParams(OmplParams):
+    iterations: int | None = iterations(2_500)
     milestones: int | None = param(None, "stop once the roadmap has this many vertices "
                                    "(deterministic with --seed, like iterations; none = no "
                                    "milestone budget)", type=int, low=1)
@@ -59,12 +63,14 @@ class PRMstarParams(OmplParams):
 
 @dataclass(frozen=True)
 class PRMParams(PRMstarParams):
+    iterations: int | None = iterations(4_000)
     max_nearest_neighbors: int | None = _opt("neighbours each new milestone tries to connect "
                                              "to (none = OMPL: 10)", int, 1)
 
 
 @dataclass(frozen=True)
 class FMTParams(OmplParams):
+    iterations: int | None = iterations(25_000)
     num_samples: int | None = _opt("samples drawn up front (none = OMPL: 1000)", int, 1)
     radius_multiplier: float | None = _opt("scale of the connection radius (none = OMPL: 1.1)", float)
     nearest_k: bool | None = param(None, "connect k nearest instead of a radius (none = OMPL: "
@@ -76,6 +82,7 @@ class FMTParams(OmplParams):
 
 @dataclass(frozen=True)
 class BITstarParams(OmplParams):
+    iterations: int | None = iterations(8_000)
     rewire_factor: float | None = _opt(_REWIRE, float)
     samples_per_batch: int | None = _opt("samples per batch (none = OMPL: 100)", int, 1)
     use_k_nearest: bool | None = param(None, "k-nearest instead of radius (none = OMPL: true)",
@@ -85,6 +92,7 @@ class BITstarParams(OmplParams):
 
 @dataclass(frozen=True)
 class KPIECEParams(OmplParams):
+    iterations: int | None = iterations(60_000)
     range: float | None = _opt(_RANGE, float)
     goal_bias: float | None = _opt(_GOAL_BIAS, float, 0.0, 1.0)
     border_fraction: float | None = _opt("fraction of expansions from border cells (none = "
@@ -93,6 +101,7 @@ class KPIECEParams(OmplParams):
 
 @dataclass(frozen=True)
 class BKPIECEParams(OmplParams):
+    iterations: int | None = iterations(50_000)
     range: float | None = _opt(_RANGE, float)
     border_fraction: float | None = _opt("fraction of expansions from border cells (none = "
                                          "OMPL: 0.9)", float, 0.0, 1.0)
@@ -100,6 +109,7 @@ class BKPIECEParams(OmplParams):
 
 @dataclass(frozen=True)
 class AORRTCParams(OmplParams):
+    iterations: int | None = iterations(25_000)
     range: float | None = _opt(_RANGE, float)
 
 
@@ -208,6 +218,10 @@ class AORRTC(OmplPlanner):
 
 @dataclass(frozen=True)
 class GenericParams(OmplParams):
+    # One iteration costs 1 us to 1 ms depending on the algorithm: no count fits them all, so
+    # `ompl` keeps a 1 s time budget (set iterations for a reproducible run).
+    time_limit: float = param(1.0, "wall-clock budget in seconds (not reproducible on its own: "
+                              "add iterations for bit-identical runs)", low=1e-6)
     algorithm: str = param("RRTstar", "class name in ompl.geometric (e.g. PRM, BITstar); any "
                       "geometric planner of the installed OMPL; its setX() parameters are "
                       "accepted as --set planner.x=...")

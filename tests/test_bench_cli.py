@@ -150,5 +150,5 @@ def test_compare_gives_counting_planners_an_iteration_budget_prm_included():
     assert "reproducible" in words
     entry, words = _planner_entry("prm", 0.5, 2000)      # navfw drives PRM's roadmap: it counts
     assert entry["params"] == {"iterations": 2000, "time_limit": 10.0} and "reproducible" in words
-    entry, _ = _planner_entry("rrtstar", 1.0, 0)         # --iterations 0: the time limit only
-    assert "params" not in entry
+    entry, words = _planner_entry("rrtstar", 1.0, 0)     # --iterations 0: the time limit only
+    assert entry["params"] == {"iterations": "none"} and "not bit-reproducible" in words

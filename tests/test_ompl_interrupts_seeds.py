@@ -44,7 +44,7 @@ def test_seed_1_and_2_to_the_32_are_not_the_same_run(tmp_path):
 def test_ctrl_c_during_prm_exits_130_promptly(name, tmp_path):
     env = {**os.environ, "MPLBACKEND": "Agg"}
     proc = subprocess.Popen([sys.executable, "-m", "navfw.cli", "run", "--world", "hw0",
-                             "--planner", name, "--set", "planner.time_limit=20", "-v",
+                             "--planner", name, "--set", "planner.time_limit=20", "--set", "planner.iterations=none", "-v",
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     time.sleep(3.0)              # imports done, the roadmap is growing

@@ -41,13 +41,14 @@ def test_the_16_state_goal_reproduction_finishes(name, space, tmp_path):
                   "--out", str(tmp_path / "o"), timeout=120)
     assert done.returncode in (0, 1), done.stderr[-400:]
     stats = json.loads((tmp_path / "o" / "result.json").read_text())["plan"]["stats"]
-    assert stats["stopped_by"] == "time_limit" and stats["space"] == space
+    # The default budget counts iterations; under load the 1 s safety cap may end it first.
+    assert stats["stopped_by"] in ("iterations", "time_limit") and stats["space"] == space
 
 
 def test_ctrl_c_stops_prm_on_a_16_state_goal(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "navfw.cli", "run", "--world", "hw0",
                              "--case", "fine-a", "--planner", "prm", "--set", "planner.space=se2",
-                             "--set", "planner.time_limit=60", "--mode", "plan",
+                             "--set", "planner.time_limit=60", "--set", "planner.iterations=none", "--mode", "plan",
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
                             preexec_fn=_sigint_default)

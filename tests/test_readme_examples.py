@@ -154,7 +154,8 @@ def test_readme_plugin_table_lists_every_built_in_plugin():
 
 def test_the_readme_rrtstar_run_replays_exactly(tmp_path):
     """The README's everyday commands record an rrtstar run and replay it: as written there
-    (an iteration budget, so not machine speed), the replay matches exactly (exit 0)."""
+    (rrtstar's default budget counts iterations, not machine speed), the replay matches exactly
+    (exit 0)."""
     from tests.doc_examples import Block, blocks, run_shell, workspace
 
     (commands,) = [b for b in blocks(ROOT / "README.md", section="Everyday commands")
@@ -162,7 +163,7 @@ def test_the_readme_rrtstar_run_replays_exactly(tmp_path):
     lines = commands.code.splitlines()
     record = [line.split("#")[0].strip() for line in lines if "--planner rrtstar" in line]
     again = [line.split("#")[0].strip() for line in lines if "--replay runs/rrt/" in line]
-    assert len(record) == 1 and "planner.iterations=" in record[0] and len(again) == 1
+    assert len(record) == 1 and "planner.time_limit" not in record[0] and len(again) == 1
     workspace(tmp_path)
     script = f"{record[0]} > record.txt\n{again[0]} > replay.txt\n"
     run_shell(Block(commands.path, commands.line, "bash", script, True), tmp_path)

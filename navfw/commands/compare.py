@@ -221,6 +221,9 @@ def _planner_entry(name: str, seconds: float, iterations: int) -> tuple[dict, st
         entry["params"] = {"iterations": iterations, "time_limit": backstop}
         return entry, f"{iterations} iterations (reproducible; {backstop:g} s time limit as a backstop)"
     if "time_limit" in declared:
+        if "iterations" in declared and getattr(cls.Params, "iterations", None) is not None:
+            entry["params"] = {"iterations": "none"}   # its own default budget counts iterations
+            return entry, f"{seconds:g} s time limit only (not bit-reproducible)"
         return entry, f"{seconds:g} s time limit"
     return entry, "runs to completion"
 

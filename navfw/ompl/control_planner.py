@@ -30,10 +30,13 @@ from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 class ControlParams(PlannerParams):
     """Budget, robot model, command box and goal region of the control planners."""
 
-    time_limit: float = param(5.0, "wall-clock budget in seconds (add iterations for "
-                              "bit-identical runs)", low=1e-6)
-    iterations: int | None = param(None, "stop after this many iterations (deterministic with "
-                                   "--seed; none = the time limit only)", type=int, low=1)
+    time_limit: float = param(30.0, "wall-clock safety cap in seconds, well above the default "
+                              "iteration budget's time (a run it ends is not reproducible: "
+                              "stopped_by says which budget ended it)", low=1e-6)
+    iterations: int | None = param(15_000, "stop after this many iterations (deterministic with "
+                                   "--seed; the default takes 2-4 s on a quiet machine, at "
+                                   "4,200-6,900 iterations/s; none = the time limit only, not "
+                                   "reproducible)", type=int, low=1, optional=True)
     robot: str | None = param(None, "robot model to propagate (a robot plugin name with its "
                               "default parameters; none = the run's robot, else unicycle)", type=str)
     v_max: float | None = param(None, "largest commanded speed in m/s (none = the robot's cap, "

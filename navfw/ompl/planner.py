@@ -31,8 +31,9 @@ from navfw.ompl import query as omplquery
 class OmplParams(PlannerParams):
     """Budget and behaviour shared by every OMPL planner."""
 
-    time_limit: float = param(1.0, "wall-clock budget in seconds (not reproducible on its own; "
-                              "add iterations for bit-identical runs)", low=1e-6)
+    time_limit: float = param(10.0, "wall-clock safety cap in seconds, well above the default "
+                              "iteration budget's time (a run it ends is not reproducible: "
+                              "stopped_by says which budget ended it)", low=1e-6)
     iterations: int | None = param(None, "stop after this many iterations (deterministic with "
                                    "--seed; none = the time limit only)", type=int, low=1)
     simplify: bool = param(False, "run OMPL's path simplifier (deterministic simplifyMax) and "
@@ -58,6 +59,15 @@ _REWIRE = "scale of the rewiring radius / k (none = OMPL: 1.1)"
 
 def _opt(help_text: str, kind: type, low: float | None = 0.0, high: float | None = None) -> Any:
     return param(None, help_text, type=kind, low=low, high=high)
+
+
+def iterations(default: int) -> Any:
+    """The `iterations` parameter with a planner's own default budget: about as many iterations
+    as 1 s allows on a quiet 2-core machine (docs/planners.md has the rates), so a default run
+    is reproducible from its seed and time_limit is only the safety cap."""
+    return param(default, "stop after this many iterations (deterministic with --seed; the "
+                 "default takes about 1 s on a quiet machine; none = the time limit only, not "
+                 "reproducible)", type=int, low=1, optional=True)
 
 
 class OmplPlanner(Planner):
