@@ -222,7 +222,8 @@ def test_a_malformed_trajectory_in_a_result_file_is_named(tmp_path, capsys):
 def test_the_wall_clock_limit_also_stops_an_ompl_planner(capsys):
     import time
     started = time.monotonic()
-    code = main(["run", "--planner", "rrtstar", "--set", "planner.time_limit=20", "--timeout", "0.5",
+    code = main(["run", "--planner", "rrtstar", "--set", "planner.time_limit=20",
+                 "--set", "planner.iterations=none", "--timeout", "0.5",
                  "--no-save"])
     out, err = capsys.readouterr()
     assert code == 1 and out.startswith("status        timeout") and err == ""
