@@ -28,7 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))   # tests.oracles (the scipy oracle) from a checkout
 
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, compiled_search
 from navfw.grid.dstar import DStarLiteCore
 from navfw.grid.search import SQRT2, SearchOptions, astar
 from navfw.planners.dijkstra import Dijkstra
@@ -99,7 +99,7 @@ def bench_map(name: str, blocked: np.ndarray, count: int, rng: np.random.Generat
     zero = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False, heuristic="zero")
     weighted = SearchOptions(diagonal_cost=SQRT2, corner_cutting=False, weight=2.0)
     grid = OccupancyGrid(blocked, 0.0, 0.0, 1.0)
-    _, t_tables = timed(lambda: CompiledTables(blocked, anysearch.load("jps_kernel")))
+    _, t_tables = timed(lambda: CompiledTables(blocked, compiled_search.load("jps_kernel")))
     planners = {
         "jps": lambda s, g: jump_point_search(blocked, s, g, strict, grid=grid),
         "theta-star": lambda s, g: theta_star(blocked, s, g, corner_cutting=False),

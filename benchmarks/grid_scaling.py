@@ -70,20 +70,19 @@ def reserved_bytes() -> int:
     """Bytes of the workspaces' page-by-page buffers (navfw.grid.buffers, grids over 1 M
     cells): mapped with mmap, so tracemalloc does not see them. Counted whole, as numpy's
     allocations are (of which, too, only the pages written take memory)."""
-    from navfw.grid import anysearch, search
+    from navfw.grid import compiled_search
     from navfw.grid.buffers import is_lazy
 
-    spaces = [getattr(search._LOCAL, "ws", None), *getattr(anysearch._LOCAL, "spaces", {}).values()]
-    return sum(a.nbytes for ws in spaces if ws is not None for a in vars(ws).values()
-               if isinstance(a, np.ndarray) and is_lazy(a))
+    spaces = getattr(compiled_search._LOCAL, "spaces", {}).values()
+    return sum(a.nbytes for ws in spaces for a in vars(ws).values()   # views of ibuf not again
+               if isinstance(a, np.ndarray) and not isinstance(a.base, np.ndarray) and is_lazy(a))
 
 
 def drop_workspaces() -> None:
     """Forget the per-thread search workspaces the compiled cores reuse across queries."""
-    from navfw.grid import anysearch, search
+    from navfw.grid import compiled_search
 
-    search._LOCAL.__dict__.clear()
-    anysearch._LOCAL.__dict__.clear()
+    compiled_search._LOCAL.__dict__.clear()
 
 
 def exponent(cells: list[int], values: list[float]) -> float:

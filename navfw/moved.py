@@ -38,6 +38,10 @@ MOVED: dict[str, tuple[str, ...]] = {
     "navfw.robots.kinematics": ("navfw.motion.kinematics",),
     "navfw.controllers.se2_route": ("navfw.tracking.route",),
     "navfw.controllers.se2_tracker": ("navfw.tracking.tracker",),
+    # Grid search modules renamed for what they hold (one search core, issue 18 item 6).
+    "navfw.grid.kernels": ("navfw.grid.astar_kernel",),
+    "navfw.grid.anysearch": ("navfw.grid.compiled_search", "navfw.grid.search"),
+    "navfw.grid.lazyheap": ("navfw.grid.open_list",),
 }
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, compiled_search
 from navfw.grid.search import SearchResult
 from navfw.sessions import PlanSession
 from navfw.types import Plan, PlanStatus, Problem
@@ -30,7 +30,7 @@ class OnlineAStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled walk (disk cache or compile) so that timing excludes it."""
-        if anysearch.load("online_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
+        if compiled_search.load("online_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             online_walk(OccupancyGrid(np.zeros((2, 2), dtype=bool), 0.0, 0.0, 1.0), (0, 0), (1, 1),
                         self.options())
 

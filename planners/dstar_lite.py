@@ -25,7 +25,7 @@ import numpy as np
 
 from navfw.errors import PlannerTimedOut
 from navfw.grid import OccupancyGrid
-from navfw.grid import anysearch
+from navfw.grid import compiled_search
 from navfw.grid.dstar import DStarLiteCore, make_core
 from navfw.sessions import PlanSession
 from navfw.params import param
@@ -55,7 +55,7 @@ class DStarLite(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled D* Lite core (disk cache or compile) so that timing excludes it."""
-        if anysearch.load("dstar_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
+        if compiled_search.load("dstar_kernel", self.grid_cells(world)) is not None:   # and the dispatcher's first-call work
             core = make_core(2, 2, (0, 0), (1, 1), self.options())
             core.add_obstacles([(1, 0)])
             core.compute()

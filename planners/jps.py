@@ -13,7 +13,7 @@ lookups in per-direction "next stop" tables built once per grid.
 `jump_point_search` (navfw.grid.jps) runs the compiled core (navfw.grid.jps_kernel) which expands exactly the
 jump points of `jump_point_search_reference`, the readable Python version (kept, and used when
 NAVFW_PURE_PYTHON=1). Memory per cell: 1 byte blocked, 16 bytes of int32 jump tables (kept
-while the grid lives) and 20 bytes of search workspace (navfw.grid.anysearch), 37 in all,
+while the grid lives) and 20 bytes of search workspace (navfw.grid.compiled_search), 37 in all,
 about 0.6 GB on a 4000 x 4000 map; the reference's list-based tables need ~100 bytes per cell.
 """
 
@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, compiled_search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -49,7 +49,7 @@ class JumpPointSearch(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("jps_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
+        if compiled_search.load("jps_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
 

@@ -11,7 +11,7 @@ where it turns.
 `theta_star` runs the compiled core (navfw.grid.theta_kernel): the expansions, path and cost
 of `theta_star_reference`, the readable version in navfw.grid.theta (used with NAVFW_PURE_PYTHON=1).
 Memory per cell: the grid (1 byte, 8 with terrain) and the workspace's 20 bytes
-(navfw.grid.anysearch); the reference's SightChecker adds ~100 bytes per cell of lists and
+(navfw.grid.compiled_search); the reference's SightChecker adds ~100 bytes per cell of lists and
 prefix counts.
 """
 
@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, anysearch
+from navfw.grid import OccupancyGrid, compiled_search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -45,7 +45,7 @@ class ThetaStar(GridPlanner):
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
-        if anysearch.load("theta_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
+        if compiled_search.load("theta_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             for cost in (None, np.ones((2, 2))):
                 _ = theta_star(tiny, (0, 0), (1, 1), cost).closed

@@ -10,7 +10,7 @@ import pytest
 
 import navfw
 from navfw.footprint import Disc, Polygon
-from navfw.grid import anysearch
+from navfw.grid import compiled_search
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.world import first_blocked_on_segment
 from navfw.interfaces import sampled_motion_contact
@@ -18,7 +18,7 @@ from navfw.pose import Pose
 from navfw.scene import queries as sq
 from navfw.scene.shapes import Circle, box, convex_polygon
 
-pytestmark = pytest.mark.skipif(anysearch.load("collide_kernel") is None, reason="needs numba")
+pytestmark = pytest.mark.skipif(compiled_search.load("collide_kernel") is None, reason="needs numba")
 
 CAR = Polygon(((-0.15, -0.1), (0.3, -0.1), (0.35, 0.0), (0.3, 0.1), (-0.15, 0.1)))
 

@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from navfw.grid import anysearch
+from navfw.grid import compiled_search
 from navfw.grid.search import SQRT2, SearchOptions
 from navfw.grid.jps import jump_point_search, jump_point_search_reference
 from navfw.grid.theta import theta_star, theta_star_reference
 from tests.test_speed_gridsearch import random_grid
 
-pytestmark = pytest.mark.skipif(anysearch.pure_python(), reason="NAVFW_PURE_PYTHON set")
+pytestmark = pytest.mark.skipif(compiled_search.pure_python(), reason="NAVFW_PURE_PYTHON set")
 
 
 def assert_same(fast, ref, where: str) -> None:
@@ -146,8 +146,8 @@ def test_compiled_online_walk_matches_reference() -> None:
 
 
 @pytest.mark.parametrize("name,module", [
-    ("astar", "navfw.grid.kernels"), ("dijkstra", "navfw.grid.kernels"),
-    ("weighted-astar", "navfw.grid.kernels"), ("jps", "navfw.grid.jps_kernel"),
+    ("astar", "navfw.grid.astar_kernel"), ("dijkstra", "navfw.grid.astar_kernel"),
+    ("weighted-astar", "navfw.grid.astar_kernel"), ("jps", "navfw.grid.jps_kernel"),
     ("theta-star", "navfw.grid.theta_kernel"), ("dstar-lite", "navfw.grid.dstar_kernel"),
     ("astar-online", "navfw.grid.online_kernel")])
 def test_warm_up_loads_the_core_the_planner_runs(name, module):

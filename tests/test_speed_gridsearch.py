@@ -9,7 +9,7 @@ import numpy as np
 from navfw.compile_clock import planning_clock
 import pytest
 
-from navfw.grid import search as gs
+from navfw.grid import compiled_search, search as gs
 from tests.oracles import distances
 
 import scipy.sparse as scipy_sparse            # noqa: E402  (scipy is in the test extra)
@@ -167,7 +167,7 @@ def test_open_list_grows_when_full() -> None:
     out = {}
 
     def run() -> None:
-        gs._LOCAL.ws = ws = gs._Workspace(blocked.size)
+        ws = compiled_search.workspace("astar", blocked.size, indexed=True)
         ws.heap = np.empty(4 * 9)
         out["fast"] = gs.astar(blocked, (0, 0), (149, 119), options)
         out["capacity"] = len(ws.heap)
@@ -229,7 +229,7 @@ def test_query_stamp_wrap_around_clears_stale_marks() -> None:
     queries before and after the wrap match the reference."""
     import threading
 
-    from navfw.grid import kernels as kernel
+    from navfw.grid import astar_kernel as kernel
 
     rng = np.random.default_rng(17)
     cases = [random_grid(rng, 30) for _ in range(8)]
@@ -237,7 +237,7 @@ def test_query_stamp_wrap_around_clears_stale_marks() -> None:
     out = []
 
     def run() -> None:
-        gs._LOCAL.ws = ws = gs._Workspace(30 * 30)
+        ws = compiled_search.workspace("astar", 30 * 30, indexed=True)
         ws.st[kernel.S_QID] = kernel.QID_LIMIT - 6
         for b, s, t in cases:
             r = gs.astar(b, s, t, options)

@@ -62,7 +62,7 @@ if {force_read_only}:
     jit._in_tree_writable = lambda: False   # root ignores file modes; simulate a read-only mount
 from navfw.grid import search as gridsearch
 r = gridsearch.astar(np.zeros((20, 30), bool), (0, 0), (29, 19))
-from navfw.grid import kernels as k
+from navfw.grid import astar_kernel as k
 print(json.dumps({{"file": navfw.__file__, "cost": r.cost, "cache": str(jit.cache_dir()),
                   "hits": sum(k.search.stats.cache_hits.values())}}))
 """

@@ -2,7 +2,7 @@
 
 `navfw.grid` itself exports the occupancy-grid types (as in navfw 0.1) and the base classes
 GridPlanner and GridWorld; the search lives in
-`navfw.grid.search` (readable reference) and `navfw.grid.kernels` (numba), the world base in
+`navfw.grid.search` (readable reference) and `navfw.grid.astar_kernel` (numba), the world base in
 `navfw.grid.world`.
 """
 

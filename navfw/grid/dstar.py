@@ -335,7 +335,7 @@ class CompiledDStarLiteCore:
         self._add(flat, expand)
 
     def compute(self) -> None:
-        from navfw.grid.anysearch import CHUNK, NO_STOP
+        from navfw.grid.compiled_search import CHUNK, NO_STOP
         timed = self.deadline != _INF
         stop_at = self.expanded + CHUNK if timed else NO_STOP
         while True:
@@ -389,9 +389,9 @@ def make_core(nx: int, ny: int, start: tuple[int, int], goal: tuple[int, int],
               options: SearchOptions, cost: np.ndarray | None = None):
     """The compiled D* Lite core when numba is available (and NAVFW_PURE_PYTHON unset), else
     the readable DStarLiteCore; both behave identically."""
-    from navfw.grid import anysearch
+    from navfw.grid import compiled_search
 
-    kernel = anysearch.load("dstar_kernel", nx * ny)
+    kernel = compiled_search.load("dstar_kernel", nx * ny)
     if kernel is None:
         return DStarLiteCore(nx, ny, start, goal, options, cost)
     return CompiledDStarLiteCore(nx, ny, start, goal, options, cost, kernel)

@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
-from navfw.grid.kernels import _heuristic
-from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
+from navfw.grid.astar_kernel import heuristic
+from navfw.grid.open_list import before, pop, push  # noqa: F401  (before: used by push/pop)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -60,7 +60,7 @@ def _edge(blocked, cost, nx, ny, u, k, into, diag, cc):
 
 @numba.njit(inline="always")
 def _h(a, b, nx, hcode, d2):
-    return _heuristic(abs(a % nx - b % nx), abs(a // nx - b // nx), hcode, d2)
+    return heuristic(abs(a % nx - b % nx), abs(a // nx - b // nx), hcode, d2)
 
 
 @numba.njit(inline="always")

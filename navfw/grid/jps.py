@@ -12,7 +12,7 @@ import weakref
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, anysearch, core_choice
+from navfw.grid import OccupancyGrid, compiled_search, core_choice, search
 from navfw.grid.frontier import Frontier
 from navfw.grid.search import SQRT2, SearchOptions, SearchResult, _heuristic_code
 from navfw.compile_clock import planning_clock
@@ -92,7 +92,7 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     """JPS between two free cells of a uniform-cost grid (no corner cutting, diagonals sqrt2),
     in the compiled core: the expansions, path and cost of `jump_point_search_reference`.
     `grid`, when given, keeps the compiled tables for later queries on it."""
-    kernel = anysearch.load("jps_kernel", blocked.size)
+    kernel = compiled_search.load("jps_kernel", blocked.size)
     if kernel is None:
         if tables is None and grid is not None:
             tables = tables_for(grid)
@@ -107,7 +107,7 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
         if grid is not None:
             _COMPILED[grid] = compiled
     code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
-    ws = anysearch.workspace("jps", nx * ny)
+    ws = compiled_search.workspace("jps", nx * ny)
     s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
 
     def call(stop_at: int, resume: bool) -> int:
@@ -115,15 +115,15 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
                              int(options.max_expansions), stop_at, resume, ws.mark, ws.parent,
                              ws.g, ws.order, ws.heap, ws.st)
 
-    status = anysearch.drive(kernel, call, ws, options.deadline)
+    status = compiled_search.drive(kernel, call, ws, options.deadline)
     expanded = int(ws.st[kernel.S_EXPANDED])
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return anysearch.SortedClosedResult("solved", kernel.fill_path(ws.parent, t, nx),
+        return search.SortedClosedResult("solved", kernel.fill_path(ws.parent, t, nx),
                                             float(ws.g[t]), expanded, order=order, nx=nx)
     if status == kernel.BUDGET:
-        return anysearch.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
-    return anysearch.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
+        return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
+    return search.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def jump_point_search_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],

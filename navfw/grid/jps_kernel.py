@@ -1,7 +1,7 @@
 """The compiled (numba) core of jump point search: navfw.grid.jps.jump_point_search exactly.
 
 Imported only when `jps` runs. Cells are flat indices iy * nx + ix. Per-cell state (see
-navfw.grid.anysearch.Workspace) is valid where `mark` carries the query's stamp (qid: seen,
+navfw.grid.compiled_search.Workspace) is valid where `mark` carries the query's stamp (qid: seen,
 qid + 1: closed), so a query never clears whole-grid arrays. The four straight "next stop"
 tables are int32 (16 bytes per cell), built here in one pass each.
 """
@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
-from navfw.grid.kernels import _heuristic
-from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
+from navfw.grid.astar_kernel import heuristic
+from navfw.grid.open_list import before, pop, push  # noqa: F401  (before: used by push/pop)
 from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
                                   pause_query, resume_query, start_query)
 
@@ -137,7 +137,7 @@ def search(blocked, nx, ny, E, W, N, S, start, goal, hcode, d2, max_expansions, 
     gx = goal % nx
     gy = goal // nx
     if not resume:
-        h0 = _heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
+        h0 = heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
         start_query(st, mark, g, parent, heap, start, -1, h0, h0)
     qid, size, counter, expanded, capacity = resume_query(st, heap)
     closed = qid + 1
@@ -222,7 +222,7 @@ def search(blocked, nx, ny, E, W, N, S, start, goal, hcode, d2, max_expansions, 
                 g[j] = g_new
                 parent[j] = cell
                 counter += 1
-                h = _heuristic(abs(jx - gx), abs(jy - gy), hcode, d2)
+                h = heuristic(abs(jx - gx), abs(jy - gy), hcode, d2)
                 push(heap, size, g_new + h, h, float(counter), float(j))
                 size += 1
     pause_query(st, size, counter, expanded)

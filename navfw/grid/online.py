@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.errors import PlannerStuck, PlannerTimedOut
-from navfw.grid import OccupancyGrid, anysearch, core_choice
+from navfw.grid import OccupancyGrid, compiled_search, core_choice
 from navfw.grid.planner import GridPlanner, endpoint_cells
 from navfw.grid.search import SearchOptions, SearchResult, _heuristic_code, online_step
 from navfw.sessions import PlanSession
@@ -22,7 +22,7 @@ def online_walk(grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, in
                 options: SearchOptions) -> SearchResult:
     """Online A*'s whole walk from start to goal in the compiled core (the steps, cost,
     expansions and closed cells of `online_walk_reference`)."""
-    kernel = anysearch.load("online_kernel", grid.nx * grid.ny)
+    kernel = compiled_search.load("online_kernel", grid.nx * grid.ny)
     if kernel is None:
         return core_choice.timed_reference(lambda: online_walk_reference(grid, start, goal, options))
     nx, ny = grid.nx, grid.ny

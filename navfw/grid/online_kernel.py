@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
-from navfw.grid.kernels import _heuristic
+from navfw.grid.astar_kernel import heuristic
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -62,7 +62,7 @@ def walk(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_cut
             if has_cost:
                 step *= cost[nb]
             g_new = g + step
-            h = _heuristic(abs(x - gx), abs(y - gy), hcode, d2)
+            h = heuristic(abs(x - gx), abs(y - gy), hcode, d2)
             f = g_new + weight * h
             if best < 0 or f < bf or (f == bf and h < bh):
                 best, bf, bh, bg = nb, f, h, g_new

@@ -52,14 +52,14 @@ class GridQueries:
     """Pose and motion queries of one footprint on a GridWorld (see the module docstring)."""
 
     def __init__(self, world: Any, footprint: Footprint) -> None:
-        from navfw.grid import anysearch
+        from navfw.grid import compiled_search
 
         self.world = world
         self.footprint = footprint
         b = world.bounds
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
         self.polygon = isinstance(footprint, Polygon)
-        self.kernel = anysearch.load("collide_kernel")
+        self.kernel = compiled_search.load("collide_kernel")
         if self.polygon:
             grid = world.layers.planning
             self.grid = grid

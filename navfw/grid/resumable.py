@@ -1,6 +1,6 @@
 """The resumable-search state the compiled grid cores share (numba helpers, inlined).
 
-A core (navfw.grid.kernels, jps_kernel, theta_kernel) runs until solved, exhausted or out of
+A core (navfw.grid.astar_kernel, jps_kernel, theta_kernel) runs until solved, exhausted or out of
 budget, or pauses and is called again with `resume` to go on. What it carries between calls
 lives in a small int64 array `st` (slots S_*): the query's stamp, the open list's size, the
 insertion counter, the expansions so far. Per-cell entries are valid where `mark` holds the

@@ -8,7 +8,7 @@ new g is lower. Orthogonal moves cost 1, diagonal moves `diagonal_cost`, both mu
 the destination cell's terrain cost when a cost layer is given. Without corner cutting a
 diagonal move needs both orthogonal neighbours free. Cells are (ix, iy); grids `blocked[iy, ix]`.
 
-`astar` runs a compiled kernel (navfw.grid.kernels, numba, imported on first use) that
+`astar` runs a compiled kernel (navfw.grid.astar_kernel, numba, imported on first use) that
 expands exactly the nodes `astar_reference`, the readable pure-Python version, expands.
 Set NAVFW_PURE_PYTHON=1 to use the reference instead (also the fallback without numba).
 """
@@ -18,13 +18,12 @@ from __future__ import annotations
 import functools
 import heapq
 import math
-import threading
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from navfw.grid import core_choice
-from navfw.grid.buffers import LARGE_GRID_CELLS, grid_buffer
+from navfw.grid import compiled_search, core_choice
+from navfw.grid.buffers import LARGE_GRID_CELLS
 from navfw.compile_clock import planning_clock
 
 HEURISTICS = ("auto", "octile", "chebyshev", "manhattan", "euclidean", "zero")
@@ -65,7 +64,7 @@ class SearchOptions:
         return lambda dx, dy: (dx + dy) + (d2 - 2.0) * min(dx, dy)
 
     def heuristic_code(self) -> tuple[int, float]:
-        """(kernel heuristic code, D2) for the compiled core (codes of navfw.grid.kernels)."""
+        """(kernel heuristic code, D2) for the compiled core (codes of navfw.grid.astar_kernel)."""
         d2 = {"auto": self.diagonal_cost, "octile": SQRT2, "chebyshev": 1.0}.get(self.heuristic)
         if d2 is not None:
             return 0, float(d2)
@@ -106,26 +105,18 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
     flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
     code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
-    ws = _workspace(nx * ny)
+    ws = compiled_search.workspace("astar", nx * ny, indexed=True)
     t = ty * nx + tx
-    timed = options.deadline != math.inf
-    stop_at = _CHUNK if timed else _NO_STOP
     args = (flat, flat_cost, nx, ny, sy * nx + sx, t, float(options.diagonal_cost), code, d2,
             float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
-    status = kernel.search(*args, stop_at, False, ws.ibuf, ws.g, ws.heap, ws.st)
-    while status >= kernel.PAUSED:
-        if status == kernel.FULL:
-            ws.grow_heap()
-        elif planning_clock() > options.deadline:
-            status = kernel.BUDGET
-            break
-        else:
-            stop_at += _CHUNK
-        status = kernel.search(*args, stop_at, True, ws.ibuf, ws.g, ws.heap, ws.st)
+    status = compiled_search.drive(
+        kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
+                                                      ws.heap, ws.st),
+        ws, options.deadline, _CHUNK)
     expanded = int(ws.st[kernel.S_EXPANDED])
-    order = ws.ibuf[3 * ws.n:3 * ws.n + expanded].copy()
+    order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return LazyClosedResult("solved", kernel.trace(ws.ibuf, t, nx), float(ws.g[t]), expanded,
+        return LazyClosedResult("solved", kernel.trace(ws.parent, t, nx), float(ws.g[t]), expanded,
                                order=order, nx=nx)
     if status == kernel.BUDGET:
         return LazyClosedResult("timeout", expanded=expanded, order=order, nx=nx)
@@ -250,10 +241,7 @@ def _cells(cells: list[tuple[int, int]]) -> np.ndarray:
 
 _EMPTY_COST = np.empty(0, dtype=np.float64)
 _CHUNK = 1 << 16          # expansions between deadline checks (a few ms)
-_NO_STOP = 1 << 62
-_KERNEL: object = None
-_KERNEL_LOCK = threading.Lock()
-_LOCAL = threading.local()
+_KERNEL = "astar_kernel"
 
 
 def load_kernel(cells: int | None = None) -> bool:
@@ -264,24 +252,8 @@ def load_kernel(cells: int | None = None) -> bool:
 
 
 def _kernel(cells: int | None = None):
-    """The compiled kernel module (imported, i.e. loaded from cache or compiled, on first use),
-    or None when the reference should run: NAVFW_GRID_CORE=python, numba unavailable, or a grid
-    of `cells` cells too small for loading numba to pay (navfw.grid.core_choice)."""
-    global _KERNEL
-    if not core_choice.wants_compiled(cells):
-        return None
-    if _KERNEL is None:
-        with _KERNEL_LOCK:
-            if _KERNEL is None:
-                try:
-                    from navfw.grid import kernels
-                    _KERNEL = kernels
-                except ImportError as exc:
-                    import warnings
-                    warnings.warn(f"numba unavailable ({exc}); grid A* runs in pure Python",
-                                  RuntimeWarning, stacklevel=3)
-                    _KERNEL = False
-    return _KERNEL or None
+    """navfw.grid.astar_kernel, or None when the reference should run (compiled_search.load)."""
+    return compiled_search.load(_KERNEL, cells)
 
 
 class LazyClosedResult(SearchResult):
@@ -322,34 +294,26 @@ class LazyClosedResult(SearchResult):
         self._closed = value
 
 
+class SortedClosedResult(LazyClosedResult):
+    """A LazyClosedResult whose `closed` is sorted as Frontier.closed_cells sorts the
+    expanded cells (the order the readable references report; jps, theta-star)."""
+
+    def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
+        return sorted_cells(order, nx)
+
+
+def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:
+    """(ix, iy) rows of flat cells, sorted as Python sorts (ix, iy) tuples (Frontier.closed_cells)."""
+    flat = order.astype(np.int64)
+    x, y = flat % nx, flat // nx
+    idx = np.lexsort((y, x))
+    return np.column_stack((x[idx], y[idx])).astype(np.int64).reshape(-1, 2)
+
+
 @functools.lru_cache(maxsize=64)
 def _heuristic_code(heuristic: str, diagonal_cost: float) -> tuple[int, float]:
     """SearchOptions.heuristic_code, memoised (it runs once per query)."""
     return SearchOptions(diagonal_cost=diagonal_cost, heuristic=heuristic).heuristic_code()
-
-
-class _Workspace:
-    """Per-thread search arrays, sized for the largest grid seen and reused by every query.
-
-    Entries are valid only where `mark` holds the current query's stamp, so starting a query
-    costs O(1), not O(cells). `ibuf` holds the int32 arrays mark, parent, heap position and
-    expansion order (n each); `st` the kernel's state slots, kept across queries (the stamp).
-    About 24 bytes per cell plus 32 per open-list entry.
-    """
-
-    def __init__(self, n: int) -> None:
-        self.n = n
-        # On large grids mapped page by page as the search reaches them (navfw.grid.buffers).
-        self.ibuf = grid_buffer(4 * n, np.int32, n)
-        self.g = grid_buffer(n, np.float64, n)
-        self.heap = grid_buffer(4 * max(64, n // 4), np.float64, n)   # 4 floats per entry
-        self.st = np.zeros(8, dtype=np.int64)
-
-    def grow_heap(self) -> None:
-        """Double the open list's capacity, keeping its entries."""
-        bigger = np.empty(2 * len(self.heap), dtype=np.float64)
-        bigger[:len(self.heap)] = self.heap
-        self.heap = bigger
 
 
 def warm_up(cells: int) -> None:
@@ -363,7 +327,7 @@ def warm_up(cells: int) -> None:
     a corner-to-corner search that wrote ~80 MB of them).
     """
     if load_kernel(cells):
-        ws = _workspace(int(cells))
+        ws = compiled_search.workspace("astar", int(cells), indexed=True)
         if cells <= LARGE_GRID_CELLS:
             # Entries are valid only under the current stamp: the values written do not matter.
             ws.ibuf[:] = 0
@@ -375,15 +339,6 @@ def warm_up(cells: int) -> None:
         for cost in (None, np.ones((2, 2))):
             result = astar(tiny, (0, 0), (1, 1), SearchOptions(), cost)
             _ = result.closed, result.path
-
-
-def _workspace(n: int) -> _Workspace:
-    if n >= 2**31 - 1:
-        raise ValueError(f"grid of {n} cells is too large for the compiled core")
-    ws = getattr(_LOCAL, "ws", None)
-    if ws is None or ws.n < n:
-        ws = _LOCAL.ws = _Workspace(n)
-    return ws
 
 
 def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:

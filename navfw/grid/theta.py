@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from navfw.grid import anysearch, core_choice
+from navfw.grid import compiled_search, core_choice, search
 from navfw.grid.frontier import Frontier
 from navfw.grid.lineofsight import SightChecker
 from navfw.grid.search import NEIGHBOURS, SQRT2, SearchResult
@@ -26,7 +26,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                deadline: float = math.inf) -> SearchResult:
     """Basic Theta* between two free cells in the compiled core (`theta_star_reference`'s
     expansions, path and cost); `path` holds the turning cells, cost in cell units."""
-    kernel = anysearch.load("theta_kernel", blocked.size)
+    kernel = compiled_search.load("theta_kernel", blocked.size)
     if kernel is None:
         return core_choice.timed_reference(lambda: theta_star_reference(
             blocked, start, goal, cost, corner_cutting=corner_cutting, euclidean=euclidean,
@@ -37,7 +37,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
             raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
     flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
     flat_cost = _EMPTY if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
-    ws = anysearch.workspace("theta", nx * ny)
+    ws = compiled_search.workspace("theta", nx * ny)
     s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
 
     def call(stop_at: int, resume: bool) -> int:
@@ -45,16 +45,16 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                              int(max_expansions), stop_at, resume, ws.mark, ws.parent, ws.g,
                              ws.order, ws.heap, ws.st)
 
-    status = anysearch.drive(kernel, call, ws, deadline)
+    status = compiled_search.drive(kernel, call, ws, deadline)
     expanded = int(ws.st[kernel.S_EXPANDED])
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        path = np.array(anysearch.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
-        return anysearch.SortedClosedResult("solved", path, float(ws.g[t]), expanded, order=order,
+        path = np.array(compiled_search.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
+        return search.SortedClosedResult("solved", path, float(ws.g[t]), expanded, order=order,
                                             nx=nx)
     if status == kernel.BUDGET:
-        return anysearch.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
-    return anysearch.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
+        return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
+    return search.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
 
 
 def theta_star_reference(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],

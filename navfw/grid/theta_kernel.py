@@ -1,7 +1,7 @@
 """The compiled (numba) core of Theta*: navfw.grid.theta.theta_star_reference exactly.
 
 Imported only when `theta-star` runs. Cells are flat indices iy * nx + ix; the workspace is
-navfw.grid.anysearch's (stamped marks, so a query never clears whole-grid arrays). The line
+navfw.grid.compiled_search's (stamped marks, so a query never clears whole-grid arrays). The line
 of sight is navfw.grid.lineofsight.rows_segment_cost's exact integer walk; the cost along
 a segment is the shared exact walk navfw.grid.cellwalk_kernel.walk_integral.
 """
@@ -14,7 +14,7 @@ import numpy as np
 
 from navfw.grid.cellwalk_kernel import walk_integral
 from navfw.grid.jit import cache_enabled, import_numba
-from navfw.grid.lazyheap import before, pop, push  # noqa: F401  (before: used by push/pop)
+from navfw.grid.open_list import before, pop, push  # noqa: F401  (before: used by push/pop)
 from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
                                   pause_query, resume_query, start_query)
 

@@ -283,9 +283,9 @@ class CompiledTerrain:
 
     def __init__(self, mode: int, raster: Any, xmin: float, ymin: float, size: float,
                  regions: Any, geom: Any) -> None:
-        from navfw.grid import anysearch
+        from navfw.grid import compiled_search
 
-        kernel = anysearch.load("terrain_kernel")
+        kernel = compiled_search.load("terrain_kernel")
         self.segment_kernel = kernel.segment_cost
         self.point_kernel = kernel.point_cost
         #: the one array the kernels read (navfw.grid.terrain_kernel.pack)
@@ -303,15 +303,15 @@ class CompiledTerrain:
     @classmethod
     def of(cls, world: Any) -> "CompiledTerrain | None":
         """The compiled form for `world` (built once per world), or None (see the class doc)."""
-        from navfw.grid import anysearch
+        from navfw.grid import compiled_search
 
-        if anysearch.pure_python():
+        if compiled_search.pure_python():
             return None
         try:
             return _COMPILED[world]
         except (KeyError, TypeError):
             pass
-        compiled = cls._build(world) if anysearch.load("terrain_kernel") is not None else None
+        compiled = cls._build(world) if compiled_search.load("terrain_kernel") is not None else None
         try:
             _COMPILED[world] = compiled
         except TypeError:

@@ -164,7 +164,7 @@ class SceneQueries:
     """Pose and motion queries of one footprint on an FclWorld (see the module docstring)."""
 
     def __init__(self, world: Any, footprint: Footprint) -> None:
-        from navfw.grid import anysearch
+        from navfw.grid import compiled_search
 
         self.world = world
         self.footprint = footprint
@@ -179,7 +179,7 @@ class SceneQueries:
         else:
             self.radius = footprint.radius + self.margin     # the disc planning checks
             self.reach = self.radius
-        self.kernel = anysearch.load("navfw.scene.shape_kernel")
+        self.kernel = compiled_search.load("navfw.scene.shape_kernel")
         if self.kernel is not None:
             self.F, self.I = pack_index(self.shapes, b, footprint if self.polygon else None)
         raster, self.raster_geo = verdict_raster(

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
+from navfw.grid.open_list import before, pop_indexed, sift_hole, sift_up
 # The state slots and stamps of a resumable search (S_*, QID_LIMIT: public here too).
 from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
                                   STATE_SLOTS, pause_query, resume_query, start_query)
@@ -45,7 +46,7 @@ H_DIAGONAL, H_MANHATTAN, H_EUCLIDEAN, H_ZERO = 0, 1, 2, 3
 
 
 @numba.njit(inline="always")
-def _heuristic(dx, dy, code, d2):
+def heuristic(dx, dy, code, d2):
     if code == 0:
         return (dx + dy) + (d2 - 2.0) * min(dx, dy)
     if code == 1:
@@ -53,61 +54,6 @@ def _heuristic(dx, dy, code, d2):
     if code == 2:
         return math.sqrt(float(dx * dx + dy * dy))
     return 0.0
-
-
-@numba.njit(inline="always")
-def _before(fa, ha, ca, fb, hb, cb):
-    """Open-list order: lower f, then lower h, then earlier insertion (counter)."""
-    return fa < fb or (fa == fb and (ha < hb or (ha == hb and ca < cb)))
-
-
-@numba.njit(inline="always")
-def _push(heap, pos, i, f, h, c, cell):
-    """Put entry (f, h, c, cell) in the hole at `i` and move it up to its place
-    (entry i is heap[4i:4i+4]; pos[cell] tracks where each cell's entry is)."""
-    while i > 0:
-        p = (i - 1) >> 1
-        if not _before(f, h, c, heap[4 * p], heap[4 * p + 1], heap[4 * p + 2]):
-            break
-        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
-            heap[4 * p], heap[4 * p + 1], heap[4 * p + 2], heap[4 * p + 3]
-        pos[np.int64(heap[4 * i + 3])] = i
-        i = p
-    heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = f, h, c, cell
-    pos[np.int64(cell)] = i
-
-
-@numba.njit(inline="always")
-def _sift_hole(heap, pos, size, f, h, c, cell):
-    """With a hole at the root of `size` entries (the hole not counted), sink the hole to a
-    leaf along the smaller children (chosen without branches), then let entry (f, h, c, cell)
-    rise from there to its place. New entries on a grid mostly belong near the bottom, so
-    this beats a top-down sift with early exit (measured: the branchy exit test cost more)."""
-    i = 0
-    while True:
-        child = 2 * i + 1
-        if child >= size:
-            break
-        right = child + 1
-        fr, fc = heap[4 * right], heap[4 * child]
-        hr, hc = heap[4 * right + 1], heap[4 * child + 1]
-        take = (right < size) & ((fr < fc) | ((fr == fc) & (
-            (hr < hc) | ((hr == hc) & (heap[4 * right + 2] < heap[4 * child + 2])))))
-        child += np.int64(take)
-        heap[4 * i], heap[4 * i + 1], heap[4 * i + 2], heap[4 * i + 3] = \
-            heap[4 * child], heap[4 * child + 1], heap[4 * child + 2], heap[4 * child + 3]
-        pos[np.int64(heap[4 * i + 3])] = i
-        i = child
-    _push(heap, pos, i, f, h, c, cell)
-
-
-@numba.njit(inline="always")
-def _pop(heap, pos, size):
-    """Remove the first of `size` > 0 entries: the last entry fills the hole."""
-    size -= 1
-    if size > 0:
-        last = 4 * size
-        _sift_hole(heap, pos, size, heap[last], heap[last + 1], heap[last + 2], heap[last + 3])
 
 
 #: The order of navfw.grid.search.NEIGHBOURS: E N W S, then NE NW SW SE.
@@ -125,8 +71,8 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
     (PAUSED after `stop_at` expansions, FULL when the heap needs room): then call again with
     `resume` and the same arrays (a bigger heap after FULL) to continue.
 
-    `ibuf` holds four int32 arrays of m >= nx * ny cells: mark, parent, heap position, and
-    the expansion order (m is fixed per workspace, so a smaller grid's state never lands in
+    `ibuf` holds four int32 arrays of m >= nx * ny cells: mark, parent, the expansion order
+    and heap position (navfw.grid.compiled_search.Workspace; m is fixed per workspace, so a smaller grid's state never lands in
     a bigger grid's marks). `st` holds the state slots S_*; a fresh query (not `resume`) takes
     the next stamp there.
 
@@ -139,12 +85,12 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
     n = ibuf.shape[0] // 4
     mark = ibuf[0:n]
     parent = ibuf[n:2 * n]
-    pos = ibuf[2 * n:3 * n]
-    order = ibuf[3 * n:4 * n]
+    order = ibuf[2 * n:3 * n]
+    pos = ibuf[3 * n:4 * n]
     gx = goal % nx
     gy = goal // nx
     if not resume:
-        h0 = _heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
+        h0 = heuristic(abs(start % nx - gx), abs(start // nx - gy), hcode, d2)
         start_query(st, mark, g, parent, heap, start, -1, 0.0 + weight * h0, h0)
         pos[start] = 0
     qid, size, counter, expanded, capacity = resume_query(st, heap)
@@ -159,7 +105,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
     while held or size > 0:
         if expanded >= stop_at or size + 9 > capacity:
             if held:                              # pause with the whole open list in the heap
-                _push(heap, pos, size, hf, hh, hcount, float(hcell))
+                sift_up(heap, pos, size, hf, hh, hcount, float(hcell))
                 size += 1
             status = PAUSED if expanded >= stop_at else FULL
             break
@@ -168,7 +114,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
             held = False
         else:
             cell = np.int64(heap[3])
-            _pop(heap, pos, size)
+            pop_indexed(heap, pos, size)
             size -= 1
         g_cur = g[cell]
         mark[cell] = closed_mark
@@ -224,41 +170,39 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
                 i = pos[nb]
                 f_new = g_new + weight * heap[4 * i + 1]
                 if f_new < heap[4 * i]:           # an equal f keeps its earlier place
-                    _push(heap, pos, i, f_new, heap[4 * i + 1], float(counter), float(nb))
+                    sift_up(heap, pos, i, f_new, heap[4 * i + 1], float(counter), float(nb))
                 continue
             if not g_new < math.inf:              # as the reference: g < inf to be opened
                 continue
             mark[nb] = qid
             g[nb] = g_new
             parent[nb] = cell
-            h_new = _heuristic(abs(x - gx), abs(y - gy), hcode, d2)
+            h_new = heuristic(abs(x - gx), abs(y - gy), hcode, d2)
             f_new = g_new + weight * h_new
             counter += 1
             if not best:
                 best, bf, bh, bc, bcell = True, f_new, h_new, float(counter), nb
-            elif _before(f_new, h_new, float(counter), bf, bh, bc):
-                _push(heap, pos, size, bf, bh, bc, float(bcell))
+            elif before(f_new, h_new, float(counter), bf, bh, bc):
+                sift_up(heap, pos, size, bf, bh, bc, float(bcell))
                 size += 1
                 bf, bh, bc, bcell = f_new, h_new, float(counter), nb
             else:
-                _push(heap, pos, size, f_new, h_new, float(counter), float(nb))
+                sift_up(heap, pos, size, f_new, h_new, float(counter), float(nb))
                 size += 1
         if best:
-            if size == 0 or _before(bf, bh, bc, heap[0], heap[1], heap[2]):
+            if size == 0 or before(bf, bh, bc, heap[0], heap[1], heap[2]):
                 held, hf, hh, hcount, hcell = True, bf, bh, bc, bcell
             else:                                 # push it and pop the first, in one walk
                 held, hf, hh, hcount, hcell = True, heap[0], heap[1], heap[2], np.int64(heap[3])
-                _sift_hole(heap, pos, size, bf, bh, bc, float(bcell))
+                sift_hole(heap, pos, size, bf, bh, bc, float(bcell))
     pause_query(st, size, counter, expanded)
     return status
 
 
 @numba.njit("int64[:, ::1](int32[::1], int64, int64)", **_JIT)
-def trace(ibuf, goal, nx):
-    """The (ix, iy) cells from the start to `goal`, following the parent links of the
-    workspace buffer `ibuf` (see `search`)."""
-    n = ibuf.shape[0] // 4
-    parent = ibuf[n:2 * n]
+def trace(parent, goal, nx):
+    """The (ix, iy) cells from the start to `goal`, following the `parent` links a search
+    left in its workspace (the start's parent is -1)."""
     count = 0
     c = goal
     while c != -1:

@@ -1,14 +1,20 @@
-"""Python side of the compiled cores of jps, theta-star, dstar-lite, astar-online: loading, workspace.
+"""Python side of every compiled grid core (astar, jps, theta-star, dstar-lite, astar-online):
+loading, the per-thread workspace, and driving a resumable search to its end.
 
-A kernel module (navfw.grid.jps_kernel, theta_kernel, dstar_kernel, online_kernel) is
-imported - loaded from numba's disk cache or compiled - on first use or by `load`, which the
-planners' `warm_up` calls so that timing a search measures the search only. NAVFW_PURE_PYTHON=1 (or a missing numba)
-selects the readable references instead.
+A kernel module (navfw.grid.astar_kernel, jps_kernel, theta_kernel, dstar_kernel,
+online_kernel) is imported - loaded from numba's disk cache or compiled - on first use or by
+`load`, which the planners' `warm_up` calls so that timing a search measures the search only.
+NAVFW_GRID_CORE=python (or NAVFW_PURE_PYTHON=1, or a missing numba) selects the readable
+references instead. Every core keeps its state between calls in the workspace
+(navfw.grid.resumable) and pauses every few thousand expansions or when its heap is full;
+`drive` resumes it, growing the heap or checking the deadline in between.
 
 Memory per cell of a workspace: mark, parent and expansion order (int32, 12 bytes) and g
-(float64, 8 bytes), 20 bytes, plus 32 bytes per open-list entry (the heap starts at 1024
-entries and doubles when full). Workspaces are per thread and sized for the largest grid seen;
-on grids over a million cells only the pages a search writes take memory (navfw.grid.buffers).
+(float64, 8 bytes), 20 bytes, plus 4 for the heap positions of an indexed open list
+(navfw.grid.open_list; A*), and 32 bytes per open-list entry (the heap starts at 1024 entries,
+a quarter of the grid for A*, and doubles when full). Workspaces are per thread and sized for
+the largest grid seen; on grids over a million cells only the pages a search writes take
+memory (navfw.grid.buffers).
 """
 
 from __future__ import annotations
@@ -21,7 +27,6 @@ import numpy as np
 
 from navfw.grid import core_choice
 from navfw.grid.buffers import grid_buffer
-from navfw.grid.search import LazyClosedResult
 from navfw.compile_clock import planning_clock
 
 _MODULES: dict[str, object] = {}
@@ -60,26 +65,35 @@ def load(name: str, cells: int | None = None):
 
 
 class Workspace:
-    """Per-thread arrays of one kernel family, valid where `mark` holds the query's stamp."""
+    """Per-thread arrays of one kernel family, valid where `mark` holds the query's stamp.
 
-    def __init__(self, n: int) -> None:
+    The int32 per-cell arrays are views of one buffer `ibuf` (mark, parent, expansion order,
+    and with `indexed` the heap positions), so a core may take them as one argument."""
+
+    def __init__(self, n: int, indexed: bool = False) -> None:
         self.n = n
+        self.indexed = indexed
         # On large grids mapped page by page as a search reaches them (navfw.grid.buffers).
-        self.mark = grid_buffer(n, np.int32, n)
-        self.parent = grid_buffer(n, np.int32, n)
-        self.order = grid_buffer(n, np.int32, n)
+        self.ibuf = grid_buffer((4 if indexed else 3) * n, np.int32, n)
+        self.mark = self.ibuf[0:n]
+        self.parent = self.ibuf[n:2 * n]
+        self.order = self.ibuf[2 * n:3 * n]
+        self.pos = self.ibuf[3 * n:4 * n] if indexed else None
         self.g = grid_buffer(n, np.float64, n)
-        self.heap = np.empty(4 * 1024, dtype=np.float64)
+        entries = max(64, n // 4) if indexed else 1024
+        self.heap = grid_buffer(4 * entries, np.float64, n)
         self.st = np.zeros(8, dtype=np.int64)
 
     def grow_heap(self) -> None:
+        """Double the open list's capacity, keeping its entries."""
         bigger = np.empty(2 * len(self.heap), dtype=np.float64)
         bigger[:len(self.heap)] = self.heap
         self.heap = bigger
 
 
-def workspace(kind: str, n: int) -> Workspace:
-    """The calling thread's workspace for kernel family `kind`, with room for n cells."""
+def workspace(kind: str, n: int, indexed: bool = False) -> Workspace:
+    """The calling thread's workspace for kernel family `kind`, with room for n cells (and
+    heap positions when `indexed`)."""
     if n >= 2**31 - 1:
         raise ValueError(f"grid of {n} cells is too large for the compiled core")
     spaces = getattr(_LOCAL, "spaces", None)
@@ -87,15 +101,15 @@ def workspace(kind: str, n: int) -> Workspace:
         spaces = _LOCAL.spaces = {}
     ws = spaces.get(kind)
     if ws is None or ws.n < n:
-        ws = spaces[kind] = Workspace(n)
+        ws = spaces[kind] = Workspace(n, indexed)
     return ws
 
 
-def drive(kernel, call, ws: Workspace, deadline: float) -> int:
+def drive(kernel, call, ws: Workspace, deadline: float, chunk: int = CHUNK) -> int:
     """Run `call(stop_at, resume)` until the kernel finishes: grow the heap when it is FULL,
-    check the deadline every CHUNK expansions when one is set. Returns the final status."""
+    check the deadline every `chunk` expansions when one is set. Returns the final status."""
     timed = deadline != math.inf
-    stop_at = CHUNK if timed else NO_STOP
+    stop_at = chunk if timed else NO_STOP
     status = call(stop_at, False)
     while status >= kernel.PAUSED:
         if status == kernel.FULL:
@@ -103,25 +117,9 @@ def drive(kernel, call, ws: Workspace, deadline: float) -> int:
         elif planning_clock() > deadline:
             return kernel.BUDGET
         else:
-            stop_at += CHUNK
+            stop_at += chunk
         status = call(stop_at, True)
     return status
-
-
-class SortedClosedResult(LazyClosedResult):
-    """A LazyClosedResult whose `closed` is sorted as Frontier.closed_cells sorts the
-    expanded cells (the order the readable references report)."""
-
-    def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
-        return sorted_cells(order, nx)
-
-
-def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:
-    """(ix, iy) rows of flat cells, sorted as Python sorts (ix, iy) tuples (Frontier.closed_cells)."""
-    flat = order.astype(np.int64)
-    x, y = flat % nx, flat // nx
-    idx = np.lexsort((y, x))
-    return np.column_stack((x[idx], y[idx])).astype(np.int64).reshape(-1, 2)
 
 
 def trace(parent: np.ndarray, goal: int, nx: int, stop: int = -1) -> list[tuple[int, int]]:

@@ -1,0 +1,183 @@
+"""The grid planners' core searches, this tree against a git revision, side by side in one run.
+
+    python benchmarks/grid_core_ab.py [--before main] [--queries 40] [--rounds 5] [--maps DIR]
+                                      [--planners astar weighted-astar dijkstra jps theta-star]
+
+Two worker processes, one importing this tree's navfw and one a `git archive` of `--before`
+(laid out as installed, as benchmarks/big_map.py does), time the same seeded queries on the
+MovingAI game maps (from /work/shared/movingai when present, else generated mazes) through
+each planner's `search(grid, start, goal)` (the core search `plan` times: astar, dijkstra and
+weighted-astar run navfw.grid.search.astar), diagonal sqrt2 and no corner cutting (the MovingAI
+setting), after `warm_up`. The workers take turns map by map for `--rounds` rounds, so load drifts hit both; each query's
+time is its fastest over the rounds. Prints per map and planner the median query time of each
+side, the median of the per-query ratios (this tree / before), the ratio of the summed times
+(single queries on the big maps swing 0.5x-2x under load; their sum is steadier), and whether every result
+(status, expansions, cost, path and expanded cells) is identical; then the geometric mean ratio
+per planner. Exit 1 when any result differs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from big_map import REPO, export_revision  # noqa: E402  (a sibling script, not a package)
+
+GAME_MAPS = ("den312d", "den520d", "brc202d", "ht_chantry", "lak303d", "orz900d", "w_woundedcoast")
+PLANNERS = ("astar", "weighted-astar", "dijkstra", "jps", "theta-star")
+
+#: The worker: reads "map planner" lines, answers one JSON line of per-query times and digests.
+WORKER = r'''
+import hashlib, json, math, sys, time
+import numpy as np
+from scipy.ndimage import label
+import navfw
+
+queries, worlds, planners = int(sys.argv[1]), {}, {}
+
+def setup(path):
+    world = navfw.create("world", "movingai", file=path)
+    blocked = world.occupancy(None).blocked
+    labels, _ = label(~blocked, structure=np.ones((3, 3)))
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0
+    cells = np.argwhere(labels == sizes.argmax())
+    rng = np.random.default_rng(7)
+    pairs = []
+    for _ in range(queries):
+        a, b = cells[rng.choice(len(cells), 2, replace=False)]
+        pairs.append(((int(a[1]), int(a[0])), (int(b[1]), int(b[0]))))
+    return world, pairs
+
+for line in sys.stdin:
+    path, name = line.split()
+    if path not in worlds:
+        worlds[path] = setup(path)
+    world, pairs = worlds[path]
+    if name not in planners:
+        planners[name] = navfw.create("planner", name, diagonal_cost=math.sqrt(2.0),
+                                      corner_cutting=False)
+    planner = planners[name]
+    planner.warm_up(world)
+    grid = world.occupancy(None)
+    times, digests = [], []
+    for s, g in pairs:
+        t0 = time.perf_counter()
+        r = planner.search(grid, s, g)
+        times.append(time.perf_counter() - t0)
+        h = hashlib.sha1(f"{r.status} {r.expanded} {r.cost!r}".encode())
+        h.update(np.ascontiguousarray(r.path, dtype=np.int64).tobytes())
+        h.update(np.ascontiguousarray(r.closed, dtype=np.int64).tobytes())
+        digests.append(h.hexdigest())
+    print(json.dumps({"times": times, "digests": digests}), flush=True)
+'''
+
+
+def map_files(folder: Path, tmp: Path) -> list[Path]:
+    """The game maps in `folder`, or two generated mazes when there are none."""
+    found = [folder / f"{name}.map" for name in GAME_MAPS if (folder / f"{name}.map").is_file()]
+    if found:
+        return found
+    import numpy as np
+    rng = np.random.default_rng(0)
+    out = []
+    for size in (256, 512):
+        blocked = rng.random((size, size)) < 0.25
+        blocked[::32, :] = True
+        blocked[:, ::32] = True
+        blocked[::32, 5::16] = False
+        blocked[5::16, ::32] = False
+        path = tmp / f"generated-{size}.map"
+        rows = ["".join("@" if b else "." for b in row) for row in blocked]
+        path.write_text(f"type octile\nheight {size}\nwidth {size}\nmap\n" + "\n".join(rows) + "\n")
+        out.append(path)
+    return out
+
+
+def start_worker(pythonpath: Path | None, queries: int, cwd: Path) -> subprocess.Popen:
+    """A worker importing navfw from `pythonpath`, or this environment's navfw when None (cwd
+    outside the repository, so `-c` does not put this checkout first on sys.path)."""
+    env = dict(os.environ)
+    if pythonpath is not None:
+        env["PYTHONPATH"] = str(pythonpath)
+    return subprocess.Popen([sys.executable, "-c", WORKER, str(queries)],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env,
+                            cwd=cwd)
+
+
+def ask(worker: subprocess.Popen, path: Path, planner: str) -> dict:
+    worker.stdin.write(f"{path} {planner}\n")
+    worker.stdin.flush()
+    line = worker.stdout.readline()
+    if not line:
+        raise SystemExit(f"a worker died on {path.name} {planner}")
+    return json.loads(line)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--before", default="main", help="git revision to compare with (main)")
+    parser.add_argument("--queries", type=int, default=40)
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"))
+    parser.add_argument("--planners", nargs="+", default=list(PLANNERS))
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        before_tree = export_revision(args.before, tmp / "before")
+        files = map_files(args.maps, tmp)
+        sides = {"before": start_worker(before_tree, args.queries, tmp),
+                 "after": start_worker(None, args.queries, tmp)}
+        best: dict[tuple, dict[str, list[float]]] = {}
+        digests: dict[tuple, dict[str, list[str]]] = {}
+        for k in range(args.rounds):
+            for path in files:
+                for planner in args.planners:
+                    order = ("before", "after") if k % 2 == 0 else ("after", "before")
+                    for side in order:
+                        got = ask(sides[side], path, planner)
+                        key = (path.stem, planner)
+                        old = best.setdefault(key, {}).get(side)
+                        best[key][side] = got["times"] if old is None else list(map(min, old, got["times"]))
+                        digests.setdefault(key, {})[side] = got["digests"]
+        for worker in sides.values():
+            worker.stdin.close()
+            worker.wait()
+    sha = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", args.before],
+                         capture_output=True, text=True).stdout.strip()
+    print(f"grid planners' search(), this tree vs {args.before} ({sha}); "
+          f"{args.queries} queries per map, fastest of {args.rounds} rounds")
+    print(f"{'map':16} {'planner':15} {'before ms':>10} {'after ms':>10} {'after/before':>13} {'sum ratio':>10}  same results")
+    ratios: dict[str, list[float]] = {v: [] for v in args.planners}
+    totals: dict[str, list[float]] = {v: [] for v in args.planners}
+    differ = 0
+    for (name, planner), times in best.items():
+        per_query = [a / b for a, b in zip(times["after"], times["before"])]
+        same = digests[(name, planner)]["after"] == digests[(name, planner)]["before"]
+        differ += not same
+        ratio = statistics.median(per_query)
+        ratios[planner].append(ratio)
+        total = sum(times["after"]) / sum(times["before"])
+        totals[planner].append(total)
+        print(f"{name:16} {planner:15} {1e3 * statistics.median(times['before']):10.3f} "
+              f"{1e3 * statistics.median(times['after']):10.3f} {ratio:13.3f} {total:10.3f}  "
+              f"{'yes' if same else 'NO'}")
+    for planner, values in ratios.items():
+        mean = math.exp(statistics.fmean(math.log(r) for r in values))
+        mean_total = math.exp(statistics.fmean(math.log(r) for r in totals[planner]))
+        print(f"geometric mean after/before, {planner}: median ratio {mean:.3f}, "
+              f"sum ratio {mean_total:.3f}")
+    print("results identical on every query" if not differ else f"{differ} map/planner rows differ")
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
