@@ -455,6 +455,12 @@ class Robot(Plugin):
         """The heading a run starts with when its start pose gives none (radians)."""
         return float(getattr(self.params, "heading", 0.0))
 
+    def speed_limits(self, v: float, w: float) -> tuple[float, float]:
+        """The body speed caps (|v| in m/s, |w| in rad/s) this robot can hold when a planner
+        would cap them at v and w: the default keeps them; a robot with tighter hardware caps
+        lowers them (differential drive: its wheels' rim speed and the turn rate it allows)."""
+        return v, w
+
     def step_batch(self, states: dict[str, np.ndarray], command: Command,
                    normals: np.ndarray) -> dict[str, np.ndarray]:
         """`step` for N states at once (particle filters): the same model, vectorised.

@@ -44,6 +44,13 @@ class DiffDrive(Robot):
     Params = DiffDriveParams
     noise_dims = 2
 
+    def speed_limits(self, v: float, w: float) -> tuple[float, float]:
+        """The wheel cap bounds both: |v| by the wheels' rim speed, |w| by the rim speed
+        difference across the track."""
+        p = self.params
+        rim = p.wheel_speed_max * p.wheel_radius
+        return min(v, rim), min(w, 2.0 * rim / p.track)
+
     def wheel_targets(self, v: float, w: float) -> tuple[float, float]:
         """(left, right) wheel speeds in rad/s for a body command, after every cap."""
         p = self.params

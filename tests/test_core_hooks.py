@@ -59,6 +59,30 @@ def test_robots_say_whether_they_reverse_and_where_they_head():
     assert navfw.create("robot", "diffdrive", heading=0.5).heading == 0.5
 
 
+def test_speed_limits_are_a_robot_hook_the_control_planners_read():
+    """The control planners' command bounds come from `speed_limits`: unchanged by default,
+    the wheels' caps for differential drive, whatever an overriding robot says."""
+    from navfw.ompl.control import limits_of
+
+    unicycle = navfw.create("robot", "unicycle")
+    assert unicycle.speed_limits(0.7, 2.0) == (0.7, 2.0)
+    diff = navfw.create("robot", "diffdrive", wheel_speed_max=5.0, wheel_radius=0.04, track=0.2)
+    rim = 5.0 * 0.04
+    assert diff.speed_limits(0.5, 1.5) == (rim, 1.5)
+    assert diff.speed_limits(0.5, 9.0) == (rim, 2.0 * rim / 0.2)
+    limits = limits_of(diff, None, None, False, 1, 10)
+    assert (limits.v_min, limits.v_max, limits.w_max) == (0.0, rim, 1.5)
+    planner_set = limits_of(diff, 0.4, 3.0, False, 1, 10)      # the planner's own caps stand
+    assert (planner_set.v_max, planner_set.w_max) == (0.4, 3.0)
+
+    class Slow(type(unicycle)):
+        def speed_limits(self, v: float, w: float) -> tuple[float, float]:
+            return min(v, 0.1), min(w, 0.3)
+
+    slow = limits_of(Slow(), None, None, True, 1, 10)
+    assert (slow.v_min, slow.v_max, slow.w_max) == (-0.1, 0.1, 0.3)
+
+
 @pytest.mark.parametrize("name", ["unicycle", "diffdrive", "bicycle"])
 def test_every_built_in_robot_declares_the_robot_parameter_base(name):
     cls = navfw.load("robot", name)
@@ -88,8 +112,10 @@ def _planner_engine_files() -> list[tuple[str, Path]]:
 
 @pytest.mark.parametrize("module, path", _planner_engine_files(), ids=lambda v: str(v).rpartition(".")[2])
 def test_planners_probe_neither_attributes_nor_world_types(module, path):
-    """No hasattr(x, "use_robot")-style probes, no isinstance checks on World classes."""
+    """No hasattr(robot, ...)-style probes (capabilities are hooks), no isinstance checks on
+    World classes."""
     world_classes = {"World", "GridWorld", "FclWorld", "SceneWorld", "Hw0World", "MovingAIWorld"}
+    plugins = {"robot", "world", "planner", "controller", "estimator"}     # hasattr on these: a probe
     tree = ast.parse(path.read_text())
     for node in ast.walk(tree):
         if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)):
@@ -99,7 +125,11 @@ def test_planners_probe_neither_attributes_nor_world_types(module, path):
                      for n in ast.walk(node.args[1])}
             assert not named & world_classes, f"{module}:{node.lineno} checks a world's type"
         if node.func.id in ("hasattr", "getattr") and len(node.args) >= 2 \
-                and isinstance(node.args[1], ast.Constant) \
-                and node.args[1].value in ("use_robot", "turning_radius", "reverse", "heading",
-                                            "goal_tolerance"):
-            assert False, f"{module}:{node.lineno} probes for {node.args[1].value!r}"
+                and isinstance(node.args[1], ast.Constant):
+            probed = node.args[0]
+            owner = probed.id if isinstance(probed, ast.Name) else getattr(probed, "attr", "")
+            assert not (node.func.id == "hasattr" and owner in plugins), \
+                f"{module}:{node.lineno} probes {owner} for {node.args[1].value!r}"
+            assert node.args[1].value not in ("use_robot", "turning_radius", "reverse", "heading",
+                                              "goal_tolerance", "wheel_targets", "speed_limits"), \
+                f"{module}:{node.lineno} probes for {node.args[1].value!r}"

@@ -79,11 +79,9 @@ def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: boo
     turning = float(robot.turning_radius)
     if w is None:
         w = v / turning if turning > 0.0 else 1.5
-    if hasattr(robot, "wheel_targets") and (v_max is None or w_max is None):
-        # differential drive: the wheel cap bounds both (the wheel rim speed and its curvature)
-        rim = p.wheel_speed_max * p.wheel_radius
-        v = min(v, rim) if v_max is None else v
-        w = min(w, 2.0 * rim / p.track) if w_max is None else w
+    capped_v, capped_w = robot.speed_limits(v, w)     # the robot's hardware caps (wheels)
+    v = capped_v if v_max is None else v
+    w = capped_w if w_max is None else w
     allowed_reverse = reverse and robot.can_reverse
     return ControlLimits(-v if allowed_reverse else 0.0, float(v), float(w), min_steps, max_steps)
 

@@ -124,20 +124,20 @@ class ControlPlanner(Planner):
         seed_info = seeding.seed_rng(problem.seed)
         query = ompl_control.build_control_query(problem, robot, limits, heading, tolerance,
                                                  p.heading_tolerance)
-        planner = getattr(oc, self.ompl_class)(query.si)
+        ompl_planner = getattr(oc, self.ompl_class)(query.si)
         try:
             if p.goal_bias is not None:
-                if not hasattr(planner, "setGoalBias"):
+                if not hasattr(ompl_planner, "setGoalBias"):
                     raise errors.ParameterError(f"{self.label()}.goal_bias: the installed OMPL's "
                                                 f"control {self.ompl_class} binds no setGoalBias()")
-                planner.setGoalBias(p.goal_bias)
+                ompl_planner.setGoalBias(p.goal_bias)
             reserve = min(0.1 * p.time_limit, 0.2)
             budget = Budget(p.time_limit - reserve - (time.perf_counter() - started),
                             p.iterations, query.counters)
             try:
-                planner.setProblemDefinition(query.pdef)
-                planner.setup()
-                status = planner.solve(ob.PlannerTerminationCondition(budget))
+                ompl_planner.setProblemDefinition(query.pdef)
+                ompl_planner.setup()
+                status = ompl_planner.solve(ob.PlannerTerminationCondition(budget))
             except Exception as exc:
                 raise errors.PluginCrashed(f"{self.label()} (OMPL control {self.ompl_class}) raised "
                                            f"{type(exc).__name__}: {exc}") from exc
@@ -147,9 +147,10 @@ class ControlPlanner(Planner):
                                           self.label())
             if budget.stopped_by == "planner" and status.getStatus().name == "EXACT_SOLUTION":
                 budget.stopped_by = "solution"      # the planner ended itself on its solution
-            plan = self._to_plan(status.getStatus().name, query, planner, budget, robot, limits)
+            plan = self._to_plan(status.getStatus().name, query, ompl_planner, budget, robot,
+                                 limits)
         finally:
-            planner.clear()
+            ompl_planner.clear()
             query.pdef.clearSolutionPaths()
             query.pdef.clearStartStates()
             query.pdef.clearGoal()
