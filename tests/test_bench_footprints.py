@@ -48,7 +48,7 @@ def straight_line(monkeypatch):
         eps = dict(real(kind))
         if kind == "planner":
             eps["test-straight-line"] = metadata.EntryPoint(
-                "test-straight-line", "tests.test_trust_footprints:StraightLine", "navfw.planners")
+                "test-straight-line", "tests.test_bench_footprints:StraightLine", "navfw.planners")
         return eps
 
     monkeypatch.setattr(registry, "entry_points", patched)

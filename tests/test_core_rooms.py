@@ -82,3 +82,19 @@ def test_animation_flags_become_typed_options():
         check_used(parser.parse_args(["--animate-fps", "7"]), None)
     with pytest.raises(BadInput, match=r"--animate-dpi: 5 is out of range \[10, 600\]"):
         options_from_args(parser.parse_args(["--animate-dpi", "5"]), "x.gif")
+
+
+#: The test areas docs/contributing.md lists: tests/test_<area>_<what>.py.
+TEST_AREAS = ("core", "grid", "se2", "ompl", "fcl", "scene", "footprint", "motion", "drive",
+              "files", "bench", "metrics", "smoothers", "kit", "reliab", "speed")
+
+
+def test_every_test_file_is_named_for_a_documented_area():
+    """A module's tests are found from their name: tests/test_<area>_<what>.py, one of the
+    areas the contributor guide lists (and it lists no area without tests)."""
+    tests = Path(__file__).parent
+    areas = {path.stem.split("_")[1] for path in tests.glob("test_*.py")}
+    assert areas <= set(TEST_AREAS), f"test files outside the documented areas: {areas - set(TEST_AREAS)}"
+    assert areas == set(TEST_AREAS), f"areas without a test file: {set(TEST_AREAS) - areas}"
+    guide = (tests.parent / "docs" / "contributing.md").read_text()
+    assert all(f"`{area}`" in guide for area in TEST_AREAS)

@@ -116,7 +116,7 @@ def test_displaced_into_the_inflation_zone_is_a_failed_run_not_bad_input():
 
 def test_a_grid_session_starting_on_the_far_bounds_does_not_replan():
     # (10, 10) lies on the closed bounds; its cell is the last one, where the plan starts.
-    from tests._gridplanners_oracle import ArrayWorld
+    from tests._grid_oracle import ArrayWorld
 
     world = ArrayWorld(np.zeros((10, 10), dtype=bool))
     problem = navfw.types.Problem(world, (10.0, 10.0), (0.5, 0.5), 0.0, 0)

@@ -13,7 +13,7 @@ from navfw.grid.search import SearchOptions
 from navfw.runner import Pipeline, RunConfig, run_pipeline
 from navfw.types import PlanStatus
 from navfw.planners.dstar_lite import Navigator
-from tests._gridplanners_oracle import SQRT2, ArrayWorld, dead_end_blocked, oracle_cost, random_problem
+from tests._grid_oracle import SQRT2, ArrayWorld, dead_end_blocked, oracle_cost, random_problem
 
 
 def _run(world, planner, start, goal):
@@ -128,7 +128,7 @@ def test_each_repair_gets_the_full_time_budget(monkeypatch):
     # repair: the budget is per repair, like a plan, not counted from the session's start.
     import navfw.planners.dstar_lite as dl
     from navfw.types import Problem
-    from tests._gridplanners_oracle import ArrayWorld, dead_end_blocked
+    from tests._grid_oracle import ArrayWorld, dead_end_blocked
 
     blocked, start, goal = dead_end_blocked()
     world = ArrayWorld(blocked)

@@ -9,7 +9,7 @@ import navfw
 from navfw.grid.world import GridLayers, GridWorld
 from navfw.grid import OccupancyGrid
 from navfw.types import PlanStatus
-from tests._gridplanners_oracle import ArrayWorld as CostWorld  # with a terrain cost layer
+from tests._grid_oracle import ArrayWorld as CostWorld  # with a terrain cost layer
 from navfw.worlds.hw0 import Hw0World
 
 

@@ -11,7 +11,7 @@ import navfw
 from navfw.grid import OccupancyGrid
 from navfw.grid.world import first_blocked_on_segment
 from navfw.types import PlanStatus
-from tests._gridplanners_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
+from tests._grid_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
 
 
 def _plan(name, world, start, goal, **params):

@@ -67,7 +67,7 @@ def test_axis_aligned_and_degenerate_segments():
 def test_a_short_driven_step_that_clips_a_blocked_corner_is_a_collision():
     # From cell (0, 0) to cell (1, 1) in 0.21 m: the step crosses x = 1 at y = 0.95, inside
     # the blocked cell (1, 0); both samples are in free cells.
-    from tests._gridplanners_oracle import ArrayWorld
+    from tests._grid_oracle import ArrayWorld
 
     blocked = np.zeros((3, 3), dtype=bool)
     blocked[0, 1] = True
@@ -81,7 +81,7 @@ def test_a_short_driven_step_that_clips_a_blocked_corner_is_a_collision():
 
 def test_a_trajectory_starting_on_the_far_bounds_is_not_a_collision():
     # (3, 3) is inside the closed bounds (a valid start for planning) though past the last cell.
-    from tests._gridplanners_oracle import ArrayWorld
+    from tests._grid_oracle import ArrayWorld
 
     world = ArrayWorld(np.zeros((3, 3), dtype=bool))
     assert world.is_free((3.0, 3.0))

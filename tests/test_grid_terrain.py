@@ -13,7 +13,7 @@ from navfw.errors import ParameterError
 from navfw.grid import OccupancyGrid
 from navfw.grid.lineofsight import segment_cost
 from navfw.scene.terrain import cost_layer, load_cost_file, parse_regions
-from tests._gridplanners_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
+from tests._grid_oracle import SQRT2, ArrayWorld, oracle_cost, path_cost_cells, random_problem
 
 
 def _plan(name, world, start, goal, **params):

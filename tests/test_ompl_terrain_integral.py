@@ -272,7 +272,7 @@ def test_a_grid_world_with_its_own_point_rule_says_its_terrain_is_not_exact():
     # Its terrain_segment_cost falls back to the midpoint rule; the capability must say so.
     import numpy as np
 
-    from tests._gridplanners_oracle import ArrayWorld
+    from tests._grid_oracle import ArrayWorld
 
     plain = ArrayWorld(np.zeros((10, 10), dtype=bool), cost=np.full((10, 10), 2.0))
     assert plain.has_terrain and plain.has_exact_terrain

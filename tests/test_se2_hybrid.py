@@ -13,7 +13,7 @@ from navfw import errors
 from navfw.footprint import Disc, Polygon
 from navfw.pose import Pose
 from navfw.types import PlanStatus, Problem
-from tests._gridplanners_oracle import ArrayWorld
+from tests._grid_oracle import ArrayWorld
 from tests.se2_oracle import check_se2_path, world_collision
 
 
