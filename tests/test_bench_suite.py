@@ -69,5 +69,5 @@ def test_suite_run_quick_writes_every_column_and_a_bench_folder_per_part(tiny, t
     assert rows[("hw0", "astar")]["success"] == 1.0
     summary = __import__("json").loads((out / "suite.json").read_text())
     assert set(summary["seconds"]) == {"car", "hw0"}        # each part's wall time
-    page = (out / "index.html").read_text()                  # the suite's page (tests/test_suite_html_report.py)
+    page = (out / "index.html").read_text()                  # the suite's page (tests/test_bench_suite_html_report.py)
     assert "<h2>car / parking</h2>" in page and "<h2>hw0 / hw0</h2>" in page

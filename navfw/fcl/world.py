@@ -345,12 +345,12 @@ class FclWorld(World):
         """A driven path of poses [x, y, theta] against the true shapes (no clearance): each
         step's exact contact in one compiled call (navfw.scene.shape_kernel.polygon_contact, the
         same conservative advancement as _polygon_motion), or _polygon_motion without numba."""
-        from navfw.grid import anysearch
+        from navfw.grid import compiled_search
         from navfw.scene.clearance import packed_index
 
         rows = points.reshape(len(points), -1)
         poses = [Pose(r[0], r[1], r[2] if len(r) > 2 else None) for r in rows]
-        kernel = anysearch.load("navfw.scene.shape_kernel")
+        kernel = compiled_search.load("navfw.scene.shape_kernel")
         F, I = packed_index(self, footprint) if kernel is not None else (None, None)
         reach = footprint.bounding_radius
         for i, pose in enumerate(poses):

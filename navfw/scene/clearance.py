@@ -52,10 +52,10 @@ def path_clearances(world: Any, rows: np.ndarray, footprint: Footprint) -> np.nd
     """shape_clearance of `footprint` at every row [x, y] or [x, y, theta] of a path against
     `world.obstacles` (a missing heading counts as 0): one compiled call over the packed shapes
     (kept per world and footprint), or the reference per row where compiled code is off."""
-    from navfw.grid import anysearch
+    from navfw.grid import compiled_search
 
     rows = np.asarray(rows, dtype=float).reshape(len(rows), -1) if len(rows) else np.empty((0, 3))
-    kernel = anysearch.load("navfw.scene.clearance_kernel")
+    kernel = compiled_search.load("navfw.scene.clearance_kernel")
     if kernel is None:
         return np.array([shape_clearance(world.obstacles, Pose(r[0], r[1], r[2] if len(r) > 2 else None),
                                          footprint) for r in rows], dtype=float)
