@@ -29,9 +29,9 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from big_map import REPO, export_revision  # noqa: E402  (a sibling script, not a package)
+import grid_api_overhead  # noqa: E402  (sibling scripts, not a package)
+from big_map import REPO, export_revision  # noqa: E402
 
-GAME_MAPS = ("den312d", "den520d", "brc202d", "ht_chantry", "lak303d", "orz900d", "w_woundedcoast")
 PLANNERS = ("astar", "weighted-astar", "dijkstra", "jps", "theta-star")
 
 #: The worker: reads "map planner" lines, answers one JSON line of per-query times and digests.
@@ -81,25 +81,9 @@ for line in sys.stdin:
 '''
 
 
-def map_files(folder: Path, tmp: Path) -> list[Path]:
-    """The game maps in `folder`, or two generated mazes when there are none."""
-    found = [folder / f"{name}.map" for name in GAME_MAPS if (folder / f"{name}.map").is_file()]
-    if found:
-        return found
-    import numpy as np
-    rng = np.random.default_rng(0)
-    out = []
-    for size in (256, 512):
-        blocked = rng.random((size, size)) < 0.25
-        blocked[::32, :] = True
-        blocked[:, ::32] = True
-        blocked[::32, 5::16] = False
-        blocked[5::16, ::32] = False
-        path = tmp / f"generated-{size}.map"
-        rows = ["".join("@" if b else "." for b in row) for row in blocked]
-        path.write_text(f"type octile\nheight {size}\nwidth {size}\nmap\n" + "\n".join(rows) + "\n")
-        out.append(path)
-    return out
+def map_files(folder: Path) -> list[Path]:
+    """The game maps in `folder`, or generated mazes when there are none (grid_api_overhead's)."""
+    return [Path(world.params.file) for world in grid_api_overhead.maps(folder).values()]
 
 
 def start_worker(pythonpath: Path | None, queries: int, cwd: Path) -> subprocess.Popen:
@@ -133,7 +117,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         before_tree = export_revision(args.before, tmp / "before")
-        files = map_files(args.maps, tmp)
+        files = map_files(args.maps)
         sides = {"before": start_worker(before_tree, args.queries, tmp),
                  "after": start_worker(None, args.queries, tmp)}
         best: dict[tuple, dict[str, list[float]]] = {}
