@@ -131,7 +131,7 @@ def test_compiled_trajectory_check_equals_the_python_one(monkeypatch):
     same first contact and obstacle as the Python conservative advancement."""
     from navfw import registry
     from navfw.bench.suite import load
-    from navfw.grid import anysearch
+    from navfw.grid import compiled_search
 
     world = registry.create("world", "scene", file=str(load("trust").folder / "parking-rows.toml"))
     rng = np.random.default_rng(11)
@@ -144,7 +144,7 @@ def test_compiled_trajectory_check_equals_the_python_one(monkeypatch):
         steps = np.column_stack((rng.normal(0, 0.2, 40), rng.normal(0, 0.2, 40), rng.normal(0, 0.05, 40)))
         paths.append(np.cumsum(steps, axis=0) + start)
     compiled = [world.trajectory_collision(p, CAR) for p in paths]
-    monkeypatch.setattr(anysearch, "load", lambda name, cells=None: None)
+    monkeypatch.setattr(compiled_search, "load", lambda name, cells=None: None)
     python = [world.trajectory_collision(p, CAR) for p in paths]
     assert compiled == python
     assert sum(hit is None for hit in compiled) >= 1 and sum(hit is not None for hit in compiled) >= 3
