@@ -30,7 +30,7 @@ def test_validity_and_motion_callbacks_answer_as_the_world():
     query = _query(world, Disc(0.15), "r2")
     space, rng = query.si.getStateSpace(), np.random.default_rng(0)
     for _ in range(400):
-        a, b = space.allocState(), space.allocState()
+        a, b = spaces.alloc_state(space), spaces.alloc_state(space)   # never a stale wrapper
         a[0], a[1] = rng.uniform(0, 10), rng.uniform(0, 8)
         b[0], b[1] = a[0] + rng.uniform(-2, 2), a[1] + rng.uniform(-2, 2)
         pa, pb = Pose(a[0], a[1]), Pose(b[0], b[1])
