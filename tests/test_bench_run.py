@@ -98,8 +98,9 @@ def test_report_numbers_agree_with_a_recomputation_from_runs_jsonl(small_bench):
         q = statistics.quantiles(v, n=4, method="inclusive") if len(v) > 1 else [v[0]] * 3
         return q[1], q[2] - q[0]
 
-    def query_class(r):   # cases pool by the name before their dash (coarse-a: coarse), others alone
-        return r["query"].rsplit("-", 1)[0] if r.get("case") else r["query"]
+    def query_class(r):   # lettered cases pool by the name before their dash (coarse-a: coarse), others alone
+        lettered = r.get("case") and len(r["query"].rsplit("-", 1)[-1]) == 1
+        return r["query"].rsplit("-", 1)[0] if lettered else r["query"]
 
     assert {(g["world"], g["query_class"], g["planner"]) for g in summary["groups"]} == \
         {(r["world"], query_class(r), r["planner"]) for r in runs}

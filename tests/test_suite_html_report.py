@@ -56,7 +56,7 @@ def test_the_suite_page_is_self_contained_and_links_each_part_page_that_exists(s
     assert "hw0/report/index.html" not in parser.refs       # that part wrote no page: no dead link
     assert "movingai-shared (needs X)" in page
     head, *rows = parser.tables["parts-table"]
-    assert [(r[0][1], r[4][1]) for r in rows] == [("car", "12.500"), ("hw0", "3.000")]
+    assert [(r[0][1], r[4][1]) for r in rows] == [("car", "12.5"), ("hw0", "3")]
 
 
 def test_every_scenario_table_equals_suite_json(suite_run):

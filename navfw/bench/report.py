@@ -41,16 +41,17 @@ def _ordered(records: list[dict[str, Any]], key: str) -> list[str]:
 
 
 def query_class(record: dict[str, Any]) -> str:
-    """Which queries are alike enough to pool: a world's built-in cases by the name before their
-    last dash (hw0's coarse-a, -b, -c are "coarse", 1 m cells; fine-a.. "fine", 0.1 m cells),
-    random queries by their generator ("random1"), a .scen file's by its bucket, else the query
-    alone."""
+    """Which queries are alike enough to pool: a world's built-in cases lettered after a dash by
+    the name before it (hw0's coarse-a, -b, -c are "coarse", 1 m cells; fine-a.. "fine", 0.1 m
+    cells; other case names, such as a scene's entry-to-A4 or u-turn, stay alone), random
+    queries by their generator ("random1"), a .scen file's by its bucket, else the query alone."""
     given = record.get("query_class")
     if given:
         return str(given)
     name = str(record["query"])
-    if record.get("case") and "-" in name:
-        return name.rsplit("-", 1)[0]
+    lettered = re.fullmatch(r"(.+)-[a-z]", name)
+    if record.get("case") and lettered:
+        return lettered.group(1)
     m = re.fullmatch(r"(random\d*)-\d+", name)
     if m:
         return m.group(1)
@@ -387,9 +388,31 @@ def _count(n: int, one: str, many: str) -> str:
 
 
 def _title(fig: Any, text: str, width_in: float, fontsize: float = 9) -> None:
-    """A figure title wrapped to the figure's width (never wider than the picture)."""
+    """A figure title wrapped to the figure's width (never wider than the picture), with the
+    room its lines need kept above the panels' own titles."""
     chars = max(30, int(width_in * 72 / (0.55 * fontsize)))
-    fig.suptitle("\n".join(textwrap.wrap(text, chars)), fontsize=fontsize)
+    lines = textwrap.wrap(text, chars)
+    fig.suptitle("\n".join(lines), fontsize=fontsize, y=1.0, va="top")
+    height = fig.get_figheight()
+    fig.subplots_adjust(top=1.0 - (len(lines) * fontsize * 1.35 / 72 + 0.35) / height)
+
+
+def _plain_log_ticks(axis: Any) -> None:
+    """Label a log axis with plain numbers (0.03, 0.1, 2), major and minor ticks alike and at
+    one size, instead of mixed-size powers of ten."""
+    from matplotlib.ticker import FuncFormatter
+
+    def minor(value: float, _: Any) -> str:
+        lo, hi = sorted(axis.get_view_interval())
+        decades = math.log10(hi / lo) if lo > 0 and hi > lo else 0.0
+        if decades > 1.2:                 # powers of ten are enough
+            return ""
+        digit = round(value / 10 ** math.floor(math.log10(value) + 1e-9))
+        return f"{value:.3g}" if decades < 0.5 or digit in (2, 3, 5) else ""
+
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+    axis.set_minor_formatter(FuncFormatter(minor))
+    axis.set_tick_params(which="both", labelsize=7)
 
 
 #: At most this many panels in a per-query picture (the rest is in summary.json / index.html).
@@ -444,6 +467,7 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
             ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         if log:
             ax.set_yscale("log")
+            _plain_log_ticks(ax.yaxis)
         queries = len({r["query"] for r in records if r["world"] == w and query_class(r) == q})
         ax.set_title(f"{w}: {q}" + (f" ({_count(queries, 'query', 'queries')})" if by == "class" else ""),
                      fontsize=9)
@@ -451,9 +475,9 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
         ax.tick_params(axis="y", labelsize=7)
         ax.grid(alpha=0.3)
     note = f" First {MAX_PANELS} panels; {more} more in summary.json and index.html." if more > 0 else ""
+    fig.subplots_adjust(hspace=0.75, wspace=0.35)
     _title(fig, (title + ". " if title else "") + "Box: quartiles, black line: median, "
            "whiskers: 1.5 IQR, circles: outliers." + note, pw * ncols)
-    fig.subplots_adjust(hspace=0.75, wspace=0.35)
     _save(fig, path)
 
 
@@ -487,6 +511,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
                 ax.step(budgets, 100 * success_curve(mine, budgets), where="post", label=p,
                         color=colours[p])
         ax.set_xscale("log")
+        _plain_log_ticks(ax.xaxis)
         ax.set_xlim(lo, hi)
         ax.set_ylim(-2, 102)
         ax.set_xlabel("time budget (s, log scale)", fontsize=8)
@@ -496,9 +521,9 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
         ax.set_title(f"{w}: {c} ({_count(queries, 'query', 'queries')})", fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
+    fig.subplots_adjust(hspace=0.6, wspace=0.3)
     _title(fig, "Success rate against the planning-time budget, from each run's planning time"
            + (f" (runs were killed at {run_timeout:g} s)" if run_timeout else ""), 4.4 * ncols)
-    fig.subplots_adjust(hspace=0.6, wspace=0.3)
     _save(fig, path)
 
 

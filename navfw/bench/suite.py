@@ -262,28 +262,43 @@ def anytime_curves(records: list[dict[str, Any]], max_queries: int = 3) -> dict[
 
 
 def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -> bool:
-    """Draw the anytime curves (median best cost against time, log time axis); False if none."""
-    if not any(curves.values()):
-        return False
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from navfw.files import save_figure
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for planner, pts in curves.items():
+    """Draw the anytime curves, one panel per query (costs of unlike queries never share an
+    axis): each planner's median best cost against time (log time axis, plain-number ticks),
+    in one colour per planner across panels; False if there are none."""
+    by_query: dict[str, dict[str, list[list[float]]]] = {}
+    for key, pts in curves.items():
         if pts:
-            ax.step([p[0] for p in pts], [p[1] for p in pts], where="post", label=planner)
-    ax.set_xscale("log")
-    from matplotlib.ticker import NullFormatter
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel("planning time (s, log scale)")
-    ax.set_ylabel("best path cost (median over seeds)")
-    ax.set_title(title)
-    ax.legend(fontsize=8)
-    save_figure(fig, path)
-    plt.close(fig)
+            planner, query = key.split(" / ", 1)
+            by_query.setdefault(query, {})[planner] = pts
+    if not by_query:
+        return False
+    from matplotlib import colormaps
+
+    from navfw.bench.report import _plain_log_ticks
+    from navfw.files import save_figure
+    from navfw.viz.plotting import new_figure
+
+    planners = list(dict.fromkeys(p for q in by_query.values() for p in q))
+    colour = {p: colormaps["tab10"](i % 10) for i, p in enumerate(planners)}
+    fig = new_figure((4.2 * len(by_query), 3.8), dpi=110)
+    axes = fig.subplots(1, len(by_query), squeeze=False)[0]
+    for ax, (query, lines) in zip(axes, by_query.items()):
+        for planner, pts in lines.items():
+            ax.step([p[0] for p in pts], [p[1] for p in pts], where="post", label=planner,
+                    color=colour[planner], linewidth=1.6)
+            ax.plot([pts[0][0]], [pts[0][1]], "o", color=colour[planner], markersize=4)
+        ax.set_xscale("log")
+        _plain_log_ticks(ax.xaxis)
+        ax.set_title(query, fontsize=9)
+        ax.set_xlabel("planning time (s, log scale)", fontsize=8)
+        ax.tick_params(axis="y", labelsize=7)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[0].set_ylabel("best path cost, median over seeds", fontsize=8)
+    fig.suptitle(f"{title}: best cost found so far against time (dot: median first solution)",
+                 fontsize=9)
+    fig.subplots_adjust(wspace=0.3)
+    save_figure(fig, path, "anytime curves", bbox_inches="tight", pad_inches=0.08)
     return True
 
 

@@ -62,7 +62,7 @@ def _parts_table(out: Path, parts: list[str], summary: dict[str, Any], what: dic
         rows.append("<tr>" + f"<td class=\"text\" data-value=\"{_e(part)}\">"
                     f"{_part_link(out, part, part)}</td>" + _cell(what.get(part, ""), "text")
                     + _cell(len(scenarios), "int") + _cell(runs, "int")
-                    + _cell(seconds.get(part), "num") + "</tr>")
+                    + _cell(seconds.get(part), "auto") + "</tr>")
     return ("<div class=\"scroll\"><table id=\"parts-table\" class=\"sortable\"><thead><tr>"
             "<th class=\"text\">part (its bench page)</th><th class=\"text\">what</th>"
             "<th class=\"num\">scenarios</th><th class=\"num\">runs</th>"
