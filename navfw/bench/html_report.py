@@ -86,12 +86,17 @@ def write_html(out: Path, records: list[dict[str, Any]], summary: dict[str, Any]
             "to the best known cost</h2>", _queries_table(summary),
             "<h2 id=\"pictures\">Pictures</h2>", _pictures(report),
             "<h2 id=\"paths\">Paths per query</h2>", _query_views(report, records, summary, links)]
+    return write_page(report / "index.html", f"{name} - navfw benchmark", body, "HTML report")
+
+
+def write_page(target: Path, title: str, body: list[str], what: str) -> Path:
+    """Write one self-contained page: `body`'s HTML with the shared style and the sorting and
+    query-picking script inline (no network)."""
     page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-            f"<title>{_e(name)} - navfw benchmark</title><style>{STYLE}</style></head><body>\n"
+            f"<title>{_e(title)}</title><style>{STYLE}</style></head><body>\n"
             + "\n".join(body) + f"\n<script>{SCRIPT}</script>\n</body></html>\n")
-    target = report / "index.html"
-    write_text_atomic(target, page, "HTML report")
+    write_text_atomic(target, page, what)
     return target
 
 

@@ -8,8 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from navfw.bench.html_report import SCRIPT, STYLE, _cell, _e
-from navfw.files import write_text_atomic
+from navfw.bench.html_report import _cell, _e, write_page
 
 
 def write_suite_html(out: Path, summary: dict[str, Any], what: dict[str, str],
@@ -32,13 +31,7 @@ def write_suite_html(out: Path, summary: dict[str, Any], what: dict[str, str],
                 "others over solved runs; '-' = not measured by these records. Click a header to "
                 "sort. Also: <a href=\"suite.md\">suite.md</a>, <a href=\"suite.json\">suite.json</a>."
                 "</p>")
-    page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-            f"<title>{_e(title)} - navfw suite</title><style>{STYLE}</style></head><body>\n"
-            + "\n".join(body) + f"\n<script>{SCRIPT}</script>\n</body></html>\n")
-    target = out / "index.html"
-    write_text_atomic(target, page, "suite HTML report")
-    return target
+    return write_page(out / "index.html", f"{title} - navfw suite", body, "suite HTML report")
 
 
 def _anchor(scenario: dict[str, Any]) -> str:
