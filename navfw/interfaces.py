@@ -338,6 +338,13 @@ class Planner(Plugin):
         nothing. It must not change any result.
         """
 
+    def warm_up_problem(self, problem: Problem) -> None:
+        """Build what a plan of `problem` needs that stays valid for later plans on the same
+        world and footprint (an SE(2) planner's footprint masks and heuristic grid), outside the
+        timed plan, as a costmap is built before a nav2 planner runs. The runner and the bench's
+        parent call it after `warm_up`; the default does nothing. It must not change any result.
+        """
+
     def plan_problem(self, problem: Problem) -> Plan:
         """`plan` for a ready-made Problem: validation, timing and error mapping around solve()."""
         invalid = self.validate(problem)
@@ -359,8 +366,12 @@ class Planner(Plugin):
             plan.stats.time_s = time.perf_counter() - started
         compiled = compile_seconds() - compiled
         if compiled > 0.0:      # a first run compiled kernels: planning time is the rest
-            plan.stats.extra["compile_s"] = round(compiled, 3)
-            plan.stats.time_s = max(plan.stats.time_s - compiled, 0.0)
+            stats = plan.stats
+            stats.extra["compile_s"] = round(compiled, 3)
+            stats.time_s = max(stats.time_s - compiled, 0.0)
+            if stats.collision_time_s >= compiled:  # compiled in a world query's first call
+                stats.collision_time_s -= compiled
+            stats.collision_time_s = min(stats.collision_time_s, stats.time_s)
         return plan
 
     def validate(self, problem: Problem) -> Plan | None:
