@@ -13,9 +13,12 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from navfw.errors import PluginContractError
 # Params checks live with the parameters (navfw.params, the base layer); re-exported here.
 from navfw.params import check_params_class  # noqa: F401
+from navfw.types import Command, Plan, PlanStatus, RobotState
 
 
 def _label(owner: Any) -> str:
@@ -29,10 +32,14 @@ def _type(value: Any) -> str:
 
 def plan(planner: Any, value: Any) -> Any:
     """`value` if it is a usable Plan from `planner.solve`, else PluginContractError."""
-    import numpy as np
-
-    from navfw.types import Plan, PlanStatus
-
+    # What every built-in returns, recognised in a few type reads (this runs once per plan):
+    # a Plan whose status is a PlanStatus and whose path is an (N, 2) or (N, 3) float array,
+    # non-empty when solved. Anything else takes the checks below, which name the mistake.
+    path = getattr(value, "path", None)
+    if type(path) is np.ndarray and path.dtype.kind == "f" and path.ndim == 2 \
+            and isinstance(value, Plan) and type(value.status) is PlanStatus:
+        if path.shape[1] in (2, 3) and (len(path) or value.status is not PlanStatus.SOLVED):
+            return value
     who = _label(planner)
     if not isinstance(value, Plan):
         hint = (" (an array of waypoints? wrap it: Plan(PlanStatus.SOLVED, path, cost))"
@@ -58,8 +65,6 @@ def plan(planner: Any, value: Any) -> Any:
 
 def command(controller: Any, value: Any) -> Any:
     """`value` if it is a navfw Command, else PluginContractError."""
-    from navfw.types import Command
-
     if not isinstance(value, Command):
         raise PluginContractError(
             f"{_label(controller)}: command() returned {_type(value)}, not a navfw.Command: "
@@ -69,8 +74,6 @@ def command(controller: Any, value: Any) -> Any:
 
 def state(plugin: Any, method: str, value: Any) -> Any:
     """`value` if it is a navfw RobotState (what robots and estimators return), else an error."""
-    from navfw.types import RobotState
-
     if not isinstance(value, RobotState):
         raise PluginContractError(
             f"{_label(plugin)}: {method}() returned {_type(value)}, not a navfw.RobotState: "

@@ -13,7 +13,7 @@ from typing import Any, Callable, Protocol, Sequence
 import numpy as np
 
 from navfw import contract, errors
-from navfw.footprint import Footprint
+from navfw.footprint import Disc, Footprint
 from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.pose import Pose, wrap_angle
 from navfw.types import Contact, Plan, PlanStatus, Problem
@@ -113,6 +113,16 @@ def validate_endpoints(problem: Problem, any_heading: bool = False) -> Plan | No
     A pose without a heading is checked with the footprint's bounding disc, or, with
     `any_heading` (planners that choose the heading), accepted when the footprint is free at one
     of FREE_HEADINGS headings."""
+    footprint = problem.footprint
+    planar = footprint if type(footprint) is Disc else problem.planar_footprint
+    start, goal = problem.start, problem.goal
+    if planar is footprint or not any_heading:
+        # The usual answer, both endpoints free (None needs no contract check), in two queries;
+        # a hit, or a heading sweep, takes the loop below, which words the message.
+        collision = problem.world.collision
+        if collision(start, footprint if start.theta is not None else planar) is None \
+                and collision(goal, footprint if goal.theta is not None else planar) is None:
+            return None
     for which, pose, status in (("start", problem.start, PlanStatus.INVALID_START),
                                 ("goal", problem.goal, PlanStatus.INVALID_GOAL)):
         sweep = any_heading and pose.theta is None and problem.planar_footprint is not problem.footprint

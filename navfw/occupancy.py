@@ -107,11 +107,20 @@ class OccupancyGrid:
         """World coordinates of an (N, 2) array of (ix, iy) cells, as an (N, 2) float array."""
         # In place in one (N, 2) array: the same arithmetic, xmin + (ix + 0.5) * resolution,
         # without a float copy, two temporaries per column and a stack (1 M cells: 3x faster).
-        out = np.array(cells, dtype=float).reshape(-1, 2)
+        # Every plan's path passes here: an (N, 2) array takes astype, the cheapest float copy.
+        if type(cells) is np.ndarray and cells.ndim == 2:
+            out = cells.astype(np.float64)
+        else:
+            out = np.array(cells, dtype=float).reshape(-1, 2)
         out += 0.5
         out *= self.resolution
-        out += (self.xmin, self.ymin)
+        out += self._origin
         return out
+
+    @functools.cached_property
+    def _origin(self) -> np.ndarray:
+        """(xmin, ymin) as an array, made once (`centers` adds it to every point)."""
+        return np.array((self.xmin, self.ymin), dtype=float)
 
     def in_grid(self, ix: int, iy: int) -> bool:
         return 0 <= ix < self.nx and 0 <= iy < self.ny

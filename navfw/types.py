@@ -69,8 +69,10 @@ class Problem:
     footprint: Footprint | None = None
 
     def __post_init__(self) -> None:
-        self.start = Pose.of(self.start)
-        self.goal = Pose.of(self.goal)
+        if type(self.start) is not Pose:          # Planner.plan hands over Poses already
+            self.start = Pose.of(self.start)
+        if type(self.goal) is not Pose:
+            self.goal = Pose.of(self.goal)
         if self.footprint is None:
             self.footprint = _POINT if self.radius == 0.0 else Disc(float(self.radius))
         else:

@@ -9,11 +9,11 @@ heuristic is not admissible, because then no bound holds.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import ClassVar
 
 from navfw.grid import OccupancyGrid
-from navfw.grid.search import SearchOptions, SearchResult, astar, heuristic_is_admissible
+from navfw.grid.search import SearchResult, astar, heuristic_is_admissible
 from navfw.params import param
 from navfw.types import Plan, Problem
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -30,8 +30,8 @@ class WeightedAStar(GridPlanner):
 
     Params: ClassVar[type] = WeightedAStarParams
 
-    def options(self) -> SearchOptions:
-        return replace(super().options(), weight=self.params.epsilon)
+    def option_fields(self) -> dict[str, float]:
+        return {"weight": self.params.epsilon}
 
     def warm_up(self, world) -> None:
         """Load the compiled A* kernel (and size its buffers) before the timed plan."""

@@ -29,12 +29,31 @@ _python_seconds = 0.0
 T = TypeVar("T")
 
 
+def _environment_reader() -> Callable[[str], str | None]:
+    """name -> os.environ's value or None, read once per search. On POSIX it looks in the
+    bytes dict behind os.environ (what os.environ.get reads, and setenv/monkeypatch write)
+    directly: os.environ.get of a missing name raises and catches a KeyError inside, ~2 us of
+    a grid plan's fixed cost for these two names."""
+    data = getattr(os.environ, "_data", None)
+    if os.name != "posix" or not isinstance(data, dict):
+        return os.environ.get
+    keys = {name: os.fsencode(name) for name in ("NAVFW_PURE_PYTHON", "NAVFW_GRID_CORE")}
+
+    def read(name: str) -> str | None:
+        value = data.get(keys[name])
+        return None if value is None else os.fsdecode(value)
+
+    return read
+
+
+_read = _environment_reader()
+
+
 def mode() -> str:
     """The NAVFW_GRID_CORE mode in force (auto, compiled or python)."""
-    environ = os.environ
-    if environ.get("NAVFW_PURE_PYTHON", "") not in ("", "0"):
+    if (_read("NAVFW_PURE_PYTHON") or "0") != "0":
         return "python"
-    value = environ.get("NAVFW_GRID_CORE")
+    value = _read("NAVFW_GRID_CORE")
     if value is None or value == "auto":
         return "auto"
     value = value.strip().lower() or "auto"

@@ -102,20 +102,39 @@ class GridPlanner(Planner):
             to_plan(self.search(grid, (a % grid.nx, a // grid.nx), (b % grid.nx, b // grid.nx)), grid)
 
     def options(self) -> SearchOptions:
-        p = self.params
-        return SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
-                             corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
-                             deadline=planning_clock() + p.time_limit)
+        """The search's options from the parameters, its deadline time_limit from now."""
+        template = self.__dict__.get("_options")
+        if template is None or template[0] is not self.params:
+            p = self.params
+            fields = SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
+                                   corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
+                                   **self.option_fields()).__dict__
+            template = self.__dict__["_options"] = (p, fields, float(p.time_limit))
+        # SearchOptions(..., deadline=...) without its frozen __init__ (half of this call's
+        # cost): the fields made once per parameters, the deadline set (tests compare the two)
+        options = object.__new__(SearchOptions)
+        options.__dict__.update(template[1])
+        options.__dict__["deadline"] = planning_clock() + template[2]
+        return options
+
+    def option_fields(self) -> dict[str, Any]:
+        """SearchOptions fields this planner sets beyond the shared parameters (e.g. weighted
+        A*'s weight), read once per parameters by `options`. Default: none."""
+        return {}
 
     def solve(self, problem: Problem) -> Plan:
+        # grid_and_cells written out: one clock read between the world queries and the search
         started = time.perf_counter()
-        grid, cells, queried = self.grid_and_cells(problem)
-        if isinstance(cells, Plan):
+        grid = self.grid_for(problem)
+        cells = endpoint_cells(grid, problem)
+        queried_at = time.perf_counter()
+        if type(cells) is Plan:
+            cells.stats.collision_time_s = cells.stats.time_s = queried_at - started
             return cells
-        result = self.search(grid, cells[0], cells[1])
-        plan = to_plan(result, grid)
-        plan.stats.time_s = time.perf_counter() - started
-        plan.stats.collision_time_s = queried
+        plan = to_plan(self.search(grid, cells[0], cells[1]), grid)
+        stats = plan.stats
+        stats.time_s = time.perf_counter() - started
+        stats.collision_time_s = queried_at - started
         return plan
 
     def grid_and_cells(self, problem: Problem) -> tuple[OccupancyGrid, Any, float]:
@@ -153,8 +172,9 @@ class GridPathSession(PathSession):
 
 def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, int], tuple[int, int]] | Plan:
     """The start and goal cells, or an invalid_start / invalid_goal Plan if either is blocked."""
-    start = grid.clamped_cell_of(problem.start[0], problem.start[1])
-    goal = grid.clamped_cell_of(problem.goal[0], problem.goal[1])
+    a, b = problem.start, problem.goal
+    start = grid.clamped_cell_of(a[0], a[1])
+    goal = grid.clamped_cell_of(b[0], b[1])
     blocked = grid.blocked
     if blocked[start[1], start[0]] or blocked[goal[1], goal[0]]:
         for which, point, (ix, iy), status in (
@@ -176,8 +196,8 @@ class ExpandedCellsDrawing(PlanDrawing):
     def __init__(self, result: SearchResult, grid: OccupancyGrid) -> None:
         self._source: tuple[SearchResult, OccupancyGrid] | None = (result, grid)
         self._expanded: np.ndarray | None = None
-        self.edges = np.empty((0, 2, 2))
-        self.vertices = np.empty((0, 2))
+        self.edges = _NO_EDGES          # shared and read-only: a grid search draws no tree
+        self.vertices = _NO_VERTICES
 
     @property
     def expanded(self) -> np.ndarray:              # type: ignore[override]
@@ -195,11 +215,16 @@ class ExpandedCellsDrawing(PlanDrawing):
 
 def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None = None) -> Plan:
     """A navfw Plan (world coordinates at cell centres, cost in metres) from a SearchResult."""
-    status = status or PlanStatus(result.status)
-    path = grid.centers(result.path) if len(result.path) else grid.centers(result.path).reshape(0, 2)
+    status = status or _STATUSES[result.status]
     cost = result.cost * grid.resolution if math.isfinite(result.cost) else math.inf
     stats = PlanStats(expanded=result.expanded, collision_checks=result.expanded * 8)
-    drawing = ExpandedCellsDrawing(result, grid)
-    message = {"no_path": "the search exhausted every reachable cell without reaching the goal",
-               "timeout": "the search used up its time or expansion budget"}.get(result.status, "")
-    return Plan(status, path, cost, stats, drawing, message)
+    return Plan(status, grid.centers(result.path), cost, stats, ExpandedCellsDrawing(result, grid),
+                _MESSAGES.get(result.status, ""))
+
+
+_STATUSES = {s.value: s for s in PlanStatus}
+_MESSAGES = {"no_path": "the search exhausted every reachable cell without reaching the goal",
+             "timeout": "the search used up its time or expansion budget"}
+_NO_EDGES = np.empty((0, 2, 2))
+_NO_VERTICES = np.empty((0, 2))
+_NO_EDGES.flags.writeable = _NO_VERTICES.flags.writeable = False

@@ -1,0 +1,95 @@
+"""The grid planners' per-plan fast paths give what the plain code gives (navfw/grid/planner.py,
+navfw/occupancy.py, navfw/contract.py, navfw/defaults.py)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import navfw
+from navfw.compile_clock import planning_clock
+from navfw.grid.search import SearchOptions
+from navfw.occupancy import OccupancyGrid
+from navfw.types import Plan, PlanStatus
+
+DEN312D = Path(__file__).parent / "data" / "den312d.map"
+START, GOAL = (28.5, 42.5), (50.5, 10.5)
+
+
+@pytest.mark.parametrize("name", ["astar", "dijkstra", "weighted-astar", "jps", "theta-star"])
+def test_options_equal_the_dataclass_built_from_the_parameters(name):
+    planner = navfw.create("planner", name, time_limit=3.5)
+    p = planner.params
+    before = planning_clock()
+    options = planner.options()
+    after = planning_clock()
+    plain = SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
+                          corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
+                          deadline=options.deadline, weight=getattr(p, "epsilon", 1.0))
+    assert type(options) is SearchOptions and options == plain
+    assert before + 3.5 <= options.deadline <= after + 3.5
+    for field in dataclasses.fields(SearchOptions):          # a new field is not left unset
+        assert getattr(options, field.name) == getattr(plain, field.name)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        options.deadline = 0.0
+
+
+def test_options_follow_new_parameters():
+    planner = navfw.create("planner", "astar", max_expansions=5)
+    assert planner.options().max_expansions == 5
+    planner.params = dataclasses.replace(planner.params, max_expansions=9, heuristic="zero")
+    options = planner.options()
+    assert (options.max_expansions, options.heuristic) == (9, "zero")
+
+
+def test_centers_are_the_same_arithmetic_for_every_input():
+    grid = OccupancyGrid(np.zeros((5, 7), dtype=bool), -3.7, 1.3, 0.1)
+    rng = np.random.default_rng(0)
+    cells = rng.integers(0, 7, size=(50, 2))
+    expected = np.array([[-3.7 + (ix + 0.5) * 0.1, 1.3 + (iy + 0.5) * 0.1] for ix, iy in cells.tolist()])
+    for given in (cells, cells.astype(np.int32), cells.tolist(), cells.astype(float)):
+        got = grid.centers(given)
+        assert got.dtype == np.float64 and np.array_equal(got, expected)
+    assert grid.centers(np.empty((0, 2), dtype=np.int64)).shape == (0, 2)
+    assert grid.centers(np.array([2, 3])).shape == (1, 2)
+    assert cells.dtype.kind == "i"                           # the input is not changed
+
+
+def test_a_grid_plan_is_usable_and_its_drawing_arrays_are_shared_read_only():
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    plan = navfw.create("planner", "astar").plan(world, START, GOAL)
+    assert plan.status is PlanStatus.SOLVED and plan.path.dtype == np.float64
+    assert plan.drawing.edges.shape == (0, 2, 2) and not plan.drawing.edges.flags.writeable
+    assert len(plan.drawing.expanded) == plan.stats.expanded
+
+
+def test_endpoint_fast_path_keeps_the_messages():
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    planner = navfw.create("planner", "astar")
+    blocked = world.occupancy(None).blocked
+    iy, ix = np.argwhere(blocked)[0]
+    point = world.occupancy(None).center(int(ix), int(iy))
+    start = planner.plan(world, point, GOAL)
+    assert start.status is PlanStatus.INVALID_START and start.message.startswith("start (")
+    goal = planner.plan(world, GOAL, point)
+    assert goal.status is PlanStatus.INVALID_GOAL and goal.message.startswith("goal (")
+    outside = planner.plan(world, GOAL, (1e6, 0.0))
+    assert outside.status is PlanStatus.INVALID_GOAL and "outside the bounds" in outside.message
+
+
+def test_contract_fast_path_still_names_bad_plans():
+    from navfw import contract
+    from navfw.errors import PluginContractError
+
+    planner = navfw.create("planner", "astar")
+    good = Plan(PlanStatus.SOLVED, np.zeros((3, 2)), 1.0)
+    assert contract.plan(planner, good) is good
+    for bad in (Plan(PlanStatus.SOLVED, np.zeros((0, 2)), 1.0), Plan(PlanStatus.SOLVED, np.zeros((3, 4)), 1.0),
+                Plan("solved", np.zeros((3, 2)), 1.0)):
+        with pytest.raises(PluginContractError):
+            contract.plan(planner, bad)
+    listed = contract.plan(planner, Plan(PlanStatus.SOLVED, [[0, 0], [1, 1]], 1.0))
+    assert isinstance(listed.path, np.ndarray) and listed.path.dtype == np.float64
