@@ -221,7 +221,16 @@ def _dist_name(ep: metadata.EntryPoint) -> str:
     dist = getattr(ep, "dist", None)
     if dist is None:
         return "unknown distribution"
-    return f"{dist.metadata['Name']} {dist.version}"
+    return _dist_label(dist)
+
+
+@functools.lru_cache(maxsize=None)
+def _dist_label(dist: metadata.Distribution) -> str:
+    """"NAME VERSION" of a distribution, read once: every entry point of a distribution shares
+    its Distribution, and reading `metadata` parses the METADATA file again each time (that
+    was a sixth of `navfw list`)."""
+    meta = dist.metadata
+    return f"{meta['Name']} {meta['Version']}"
 
 
 def _cause(exc: BaseException) -> str:

@@ -159,21 +159,29 @@ def main(args: argparse.Namespace) -> int:
     if animate:
         from navfw.files import check_writable_file
         check_writable_file(animate, "--animate")
-    pipeline = build(config)
-    if out is not None:
-        prepare_out(out)
-    result = run_bounded(pipeline, limit)
-    if result is None:
-        return _timed_out(limit)
-    if result.status in ("invalid_start", "invalid_goal"):   # bad input: its one line only
-        raise BadInput(result.message)
-    # Files first: a closed stdout (`| head`) must not lose them.
-    data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
-    wrote = _write(result, out, data, pictures)
+    with _plot_worker(out) as worker:        # loads matplotlib while the run goes on
+        pipeline = build(config)
+        if out is not None:
+            prepare_out(out)
+        result = run_bounded(pipeline, limit)
+        if result is None:
+            return _timed_out(limit)
+        if result.status in ("invalid_start", "invalid_goal"):   # bad input: its one line only
+            raise BadInput(result.message)
+        # Files first: a closed stdout (`| head`) must not lose them.
+        data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
+        wrote = _write(result, out, data, pictures, worker)
     if animate:
         _animate(data, animate, options)
     _print(result.summary_lines() + wrote)
     return result.exit_code
+
+
+def _plot_worker(out: Path | None):
+    """A PlotWorker standing by to draw plot.png when the run writes one (navfw.viz.plot_worker)."""
+    from navfw.viz.plot_worker import PlotWorker
+
+    return PlotWorker.start() if out is not None else PlotWorker()
 
 
 class _WallClockExpired(KeyboardInterrupt):
@@ -313,17 +321,20 @@ def replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(result: Any, out: Path | None, data: dict[str, Any], pictures: Any = None) -> list[str]:
+def _write(result: Any, out: Path | None, data: dict[str, Any], pictures: Any = None,
+           worker: Any = None) -> list[str]:
     """Write DIR/result.json and DIR/plot.png from the result's `data` (its to_dict(): the file
-    and the picture are drawn from the same form); returns the summary line saying so."""
+    and the picture are drawn from the same form), the picture by `worker` (a PlotWorker)
+    when given; returns the summary line saying so."""
     if out is None:
         return []
     out.mkdir(parents=True, exist_ok=True)
     result.save(out / "result.json", data)
-    from navfw.viz.plotting import plot_view
-    from navfw.viz.view import view_of
-
-    plot_view(view_of(data), out / "plot.png", pictures)
+    if worker is None:
+        from navfw.viz.plot_worker import draw_here
+        draw_here(data, out / "plot.png", pictures)
+    else:
+        worker.draw(data, out / "plot.png", pictures)
     return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
 
 
