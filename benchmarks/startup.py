@@ -3,7 +3,10 @@
 Each measurement runs navfw the way a user does (the console script, a fresh process) except
 the simulation loop, which is timed in-process over a long run. Prints measured vs target.
 
-    python benchmarks/startup.py [--maps ../shared/movingai] [--repeat 5]
+    python benchmarks/startup.py [--maps ../shared/movingai] [--repeat 5] [--quick]
+
+--quick measures only the start-up rows (--help, list, show, the headline run with its plot
+drawn by the forked plot worker and, alternated with it, drawn in process: NAVFW_PLOT_WORKER=0).
 """
 
 from __future__ import annotations
@@ -32,6 +35,19 @@ def wall(cmd: list[str], env: dict | None = None) -> float:
 def median_wall(cmd: list[str], repeat: int) -> float:
     wall(cmd)                                       # warm the OS file cache and the numba cache
     return statistics.median(wall(cmd) for _ in range(repeat))
+
+
+def headline_walls(out_dir: str, repeat: int) -> tuple[float, float]:
+    """Median wall s of the headline run with the plot worker and without it
+    (NAVFW_PLOT_WORKER=0), alternated so that load changes hit both alike."""
+    cmd = [NAVFW, *HEADLINE, "--out", out_dir]
+    inproc = dict(os.environ, NAVFW_PLOT_WORKER="0")
+    wall(cmd)
+    worker, here = [], []
+    for _ in range(repeat):
+        worker.append(wall(cmd))
+        here.append(wall(cmd, inproc))
+    return statistics.median(worker), statistics.median(here)
 
 
 def sim_steps_per_second(maps: Path) -> tuple[float, int]:
@@ -139,6 +155,8 @@ def main(argv: list[str] | None = None) -> int:
     here = Path(__file__).resolve().parent
     parser.add_argument("--maps", type=Path, default=here.parent.parent.parent / "shared" / "movingai")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--quick", action="store_true",
+                        help="only --help, list, show and the headline run (with and without the plot worker)")
     parser.add_argument("--plot-only", action="store_true",
                         help="only the headline run and its plot's share of it")
     args = parser.parse_args(argv)
@@ -152,14 +170,29 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     rows.append(("navfw --help (warm, median)", median_wall([NAVFW, "--help"], args.repeat), 0.3, "s", "<="))
     rows.append(("navfw list (warm, median)", median_wall([NAVFW, "list"], args.repeat), 0.6, "s", "<="))
-    rows.append(("headline run astar-online + p on hw0 (warm)",
-                 median_wall([NAVFW, *HEADLINE, "--out", out], max(3, args.repeat // 2)), 2.0, "s", "<="))
+    rows.append(("navfw show planner astar (warm, median)",
+                 median_wall([NAVFW, "show", "planner", "astar"], args.repeat), 0.6, "s", "<="))
+    worker, here = headline_walls(out, args.repeat)
+    rows.append(("headline run astar-online + p on hw0 (warm)", worker, 1.2, "s", "<="))
+    rows.append(("  the same, plot drawn in process", here, 1.2, "s", "<="))
+    if args.quick:
+        _print_rows(rows)
+        print(f"plot worker / in process: {worker / here:.2f}; load average {os.getloadavg()[0]:.1f}")
+        return 0
     w, p, d, share = plot_share(out, max(3, args.repeat // 2))
     rate, steps = sim_steps_per_second(args.maps)
     rows.append((f"simulation loop, unicycle + p ({steps} steps)", rate, 100_000, "steps/s", ">="))
     mb, expanded = orz900d_peak_memory(args.maps)
     rows.append((f"peak RSS, one orz900d query ({expanded} expanded)", mb, 200, "MB", "<="))
     rows.append(("first run after install (empty numba cache)", first_run(out), 15.0, "s", "<="))
+    ok = _print_rows(rows)
+    print(f"plot.png: {p:.2f} s in a fresh process (matplotlib's import included; drawing and saving "
+          f"{d:.2f} s) = {100 * share:.0f} % of the headline run's {w:.2f} s")
+    return 0 if ok else 1
+
+
+def _print_rows(rows: list[tuple[str, float, float, str, str]]) -> bool:
+    """Print measured vs target per row; whether every target is met."""
     ok = True
     print(f"{'measurement':<50} {'measured':>12} {'target':>12}  ok")
     for name, value, target, unit, sense in rows:
@@ -167,9 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         ok &= met
         fmt = (lambda v: f"{v:,.0f} {unit}") if unit == "steps/s" else (lambda v: f"{v:.2f} {unit}")
         print(f"{name:<50} {fmt(value):>12} {sense} {fmt(target):>9}  {'yes' if met else 'NO'}")
-    print(f"plot.png: {p:.2f} s in a fresh process (matplotlib's import included; drawing and saving "
-          f"{d:.2f} s) = {100 * share:.0f} % of the headline run's {w:.2f} s")
-    return 0 if ok else 1
+    return ok
 
 
 if __name__ == "__main__":

@@ -49,7 +49,7 @@ except ValueError as exc:
 
 worker = plot_worker.PlotWorker.start()
 pid = worker.pid
-worker.close()                                   # no job: the child exits by itself
+worker.close()                                   # no job: the child is ended at once
 try:
     os.waitpid(pid, os.WNOHANG)
     report["reaped"] = False

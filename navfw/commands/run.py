@@ -130,12 +130,22 @@ def _number(flag: str | None, what: str, fallback: float | None) -> float | None
 
 def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
-    from navfw.runner import build
 
     if args.no_save and args.out is not None:
         raise BadInput("--no-save writes nothing, --out says where to write: give one of them")
     if args.replay is not None:
         return replay(args)
+    # Forked first (matplotlib's import then overlaps everything below); a run that turns
+    # out to write nothing lets it go unused.
+    with _plot_worker(not args.no_save) as worker:
+        return _run(args, worker)
+
+
+def _run(args: argparse.Namespace, worker: Any) -> int:
+    """`navfw run` from a scenario and flags, plot.png drawn by `worker`."""
+    from navfw.errors import BadInput
+    from navfw.runner import build
+
     scenario: dict[str, Any] = {}
     if args.scenario is not None:
         from navfw.scenario import load_scenario
@@ -159,29 +169,28 @@ def main(args: argparse.Namespace) -> int:
     if animate:
         from navfw.files import check_writable_file
         check_writable_file(animate, "--animate")
-    with _plot_worker(out) as worker:        # loads matplotlib while the run goes on
-        pipeline = build(config)
-        if out is not None:
-            prepare_out(out)
-        result = run_bounded(pipeline, limit)
-        if result is None:
-            return _timed_out(limit)
-        if result.status in ("invalid_start", "invalid_goal"):   # bad input: its one line only
-            raise BadInput(result.message)
-        # Files first: a closed stdout (`| head`) must not lose them.
-        data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
-        wrote = _write(result, out, data, pictures, worker)
+    pipeline = build(config)
+    if out is not None:
+        prepare_out(out)
+    result = run_bounded(pipeline, limit)
+    if result is None:
+        return _timed_out(limit)
+    if result.status in ("invalid_start", "invalid_goal"):   # bad input: its one line only
+        raise BadInput(result.message)
+    # Files first: a closed stdout (`| head`) must not lose them.
+    data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
+    wrote = _write(result, out, data, pictures, worker)
     if animate:
         _animate(data, animate, options)
     _print(result.summary_lines() + wrote)
     return result.exit_code
 
 
-def _plot_worker(out: Path | None):
-    """A PlotWorker standing by to draw plot.png when the run writes one (navfw.viz.plot_worker)."""
+def _plot_worker(saving: bool):
+    """A PlotWorker standing by to draw plot.png when the run saves one (navfw.viz.plot_worker)."""
     from navfw.viz.plot_worker import PlotWorker
 
-    return PlotWorker.start() if out is not None else PlotWorker()
+    return PlotWorker.start() if saving else PlotWorker()
 
 
 class _WallClockExpired(KeyboardInterrupt):

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import signal
 import struct
 import sys
 import threading
@@ -34,6 +35,7 @@ class PlotWorker:
 
     def __init__(self) -> None:
         self.pid: int | None = None
+        self._sent = False              # whether the child has its job (else it may be killed)
         self._jobs = -1                 # the parent's write end of the job pipe
         self._replies = -1              # the parent's read end of the reply pipe
 
@@ -71,6 +73,7 @@ class PlotWorker:
         stands by and succeeds, else here)."""
         if self.pid is not None:
             try:
+                self._sent = True
                 _send(self._jobs, (data, str(path), pictures))
                 reply = _receive(self._replies)
             except (OSError, EOFError, pickle.PicklingError, TypeError, AttributeError):
@@ -81,9 +84,16 @@ class PlotWorker:
         draw_here(data, path, pictures)
 
     def close(self) -> None:
-        """Let the child go (it exits when its job pipe closes) and reap it."""
+        """End the child and reap it: one without a job is killed (it has only been
+        importing, and a run that ends early, e.g. on bad input, should not wait for that);
+        one that had its job has answered, or died, by now."""
         if self.pid is None:
             return
+        if not self._sent:
+            try:
+                os.kill(self.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         for fd in (self._jobs, self._replies):
             try:
                 os.close(fd)
