@@ -7,7 +7,8 @@ users see.
 For each MovingAI game map (from /work/shared/movingai when present, else generated mazes),
 `--queries` random start/goal pairs in the largest connected region (8-connected, no corner
 cutting, diagonal sqrt2: JPS's setting). Each query's time is the fastest of `--repeat` calls.
-Prints per planner the median API and core-search time and the per-plan overhead (API - core),
+Prints per planner (astar, jps, theta-star, dijkstra, weighted-astar) the mean API and
+core-search (`planner.search(grid, start, goal)`) time and the median per-plan overhead (API - core),
 then JPS and Theta* against A* through the API, with the targets (overhead <= 20 us per plan;
 JPS >= 5x A* and Theta* <= 3x A*'s time on every game map).
 """
@@ -25,7 +26,7 @@ import navfw
 from navfw.grid.search import SQRT2
 
 GAME_MAPS = ("den312d", "den520d", "brc202d", "ht_chantry", "lak303d", "orz900d", "w_woundedcoast")
-PLANNERS = ("astar", "jps", "theta-star")
+PLANNERS = ("astar", "jps", "theta-star", "dijkstra", "weighted-astar")
 OVERHEAD_TARGET_US = 20.0
 
 
