@@ -130,12 +130,22 @@ def _number(flag: str | None, what: str, fallback: float | None) -> float | None
 
 def main(args: argparse.Namespace) -> int:
     from navfw.errors import BadInput
-    from navfw.runner import build
 
     if args.no_save and args.out is not None:
         raise BadInput("--no-save writes nothing, --out says where to write: give one of them")
     if args.replay is not None:
         return replay(args)
+    # Forked first (matplotlib's import then overlaps everything below); a run that turns
+    # out to write nothing lets it go unused.
+    with _plot_worker(not args.no_save) as worker:
+        return _run(args, worker)
+
+
+def _run(args: argparse.Namespace, worker: Any) -> int:
+    """`navfw run` from a scenario and flags, plot.png drawn by `worker`."""
+    from navfw.errors import BadInput
+    from navfw.runner import build
+
     scenario: dict[str, Any] = {}
     if args.scenario is not None:
         from navfw.scenario import load_scenario
@@ -170,7 +180,7 @@ def main(args: argparse.Namespace) -> int:
         raise BadInput(result.message)
     # Files first: a closed stdout (`| head`) must not lose them.
     data = result.to_dict() if out is not None or animate else None   # packed once for all outputs
-    wrote = _write(result, out, data, pictures)
+    wrote = _write(result, out, data, pictures, worker)
     if animate:
         _animate(data, animate, options)
     _print(result.summary_lines() + _compiled_line() + wrote)
@@ -184,6 +194,13 @@ def _compiled_line() -> list[str]:
     seconds = compile_seconds()
     return [f"compiled      {seconds:.1f} s of navfw kernels (first use on this machine, cached "
             "now; not planning time)"] if seconds > 0.05 else []
+
+
+def _plot_worker(saving: bool):
+    """A PlotWorker standing by to draw plot.png when the run saves one (navfw.viz.plot_worker)."""
+    from navfw.viz.plot_worker import PlotWorker
+
+    return PlotWorker.start() if saving else PlotWorker()
 
 
 class _WallClockExpired(KeyboardInterrupt):
@@ -323,17 +340,20 @@ def replay(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write(result: Any, out: Path | None, data: dict[str, Any], pictures: Any = None) -> list[str]:
+def _write(result: Any, out: Path | None, data: dict[str, Any], pictures: Any = None,
+           worker: Any = None) -> list[str]:
     """Write DIR/result.json and DIR/plot.png from the result's `data` (its to_dict(): the file
-    and the picture are drawn from the same form); returns the summary line saying so."""
+    and the picture are drawn from the same form), the picture by `worker` (a PlotWorker)
+    when given; returns the summary line saying so."""
     if out is None:
         return []
     out.mkdir(parents=True, exist_ok=True)
     result.save(out / "result.json", data)
-    from navfw.viz.plotting import plot_view
-    from navfw.viz.view import view_of
-
-    plot_view(view_of(data), out / "plot.png", pictures)
+    if worker is None:
+        from navfw.viz.plot_worker import draw_here
+        draw_here(data, out / "plot.png", pictures)
+    else:
+        worker.draw(data, out / "plot.png", pictures)
     return [f"wrote         {out / 'result.json'}, {out / 'plot.png'}"]
 
 
