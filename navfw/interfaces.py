@@ -466,6 +466,11 @@ class Robot(Plugin):
         """The heading a run starts with when its start pose gives none (radians)."""
         return float(getattr(self.params, "heading", 0.0))
 
+    def speed_caps(self) -> tuple[float | None, float | None]:
+        """This robot's own body speed caps (|v| in m/s, |w| in rad/s; None = uncapped), which
+        a control planner plans with where it sets none. Default: none."""
+        return None, None
+
     def speed_limits(self, v: float, w: float) -> tuple[float, float]:
         """The body speed caps (|v| in m/s, |w| in rad/s) this robot can hold when a planner
         would cap them at v and w: the default keeps them; a robot with tighter hardware caps

@@ -43,6 +43,9 @@ class Bicycle(Robot):
     Params = BicycleParams
     noise_dims = 2
 
+    def speed_caps(self) -> tuple[float | None, float | None]:
+        return self.params.v_max, None      # the turn rate follows from the steering limits
+
     @property
     def can_reverse(self) -> bool:
         """Only with `reverse` set (otherwise v >= 0)."""

@@ -44,6 +44,9 @@ class DiffDrive(Robot):
     Params = DiffDriveParams
     noise_dims = 2
 
+    def speed_caps(self) -> tuple[float | None, float | None]:
+        return self.params.v_max, self.params.w_max
+
     def speed_limits(self, v: float, w: float) -> tuple[float, float]:
         """The wheel cap bounds both: |v| by the wheels' rim speed, |w| by the rim speed
         difference across the track."""

@@ -36,6 +36,9 @@ class Unicycle(Robot):
     Params = UnicycleParams
     noise_dims = 2
 
+    def speed_caps(self) -> tuple[float | None, float | None]:
+        return self.params.v_max, self.params.w_max
+
     def step(self, state: RobotState, command: Command, noise: Noise) -> RobotState:
         # The hot loop of every simulation: `limit` is inlined (same arithmetic, same results).
         p = self.params

@@ -83,6 +83,23 @@ def test_speed_limits_are_a_robot_hook_the_control_planners_read():
     assert (slow.v_min, slow.v_max, slow.w_max) == (-0.1, 0.1, 0.3)
 
 
+def test_a_robots_own_speed_caps_come_from_its_hook_not_its_parameter_names():
+    from navfw.ompl.control import limits_of
+
+    capped = navfw.create("robot", "unicycle", v_max=0.3, w_max=0.9)
+    assert capped.speed_caps() == (0.3, 0.9)
+    limits = limits_of(capped, None, None, False, 1, 10)
+    assert (limits.v_max, limits.w_max) == (0.3, 0.9)
+    assert navfw.create("robot", "bicycle", v_max=0.4).speed_caps() == (0.4, None)
+
+    class NamedLikeACap(type(capped)):      # parameters named v_max alone cap nothing
+        def speed_caps(self):
+            return None, None
+
+    plain = limits_of(NamedLikeACap(v_max=0.3, w_max=0.9), None, None, False, 1, 10)
+    assert (plain.v_max, plain.w_max) == (0.5, 1.5)
+
+
 @pytest.mark.parametrize("name", ["unicycle", "diffdrive", "bicycle"])
 def test_every_built_in_robot_declares_the_robot_parameter_base(name):
     cls = navfw.load("robot", name)

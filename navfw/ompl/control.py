@@ -71,11 +71,11 @@ def extra_keys(robot: Any) -> tuple[str, ...]:
 def limits_of(robot: Any, v_max: float | None, w_max: float | None, reverse: bool,
               min_steps: int, max_steps: int) -> ControlLimits:
     """Command bounds: the planner's values, else the robot's own caps, else 0.5 m/s, 1.5 rad/s."""
-    p = robot.params
-    v = v_max if v_max is not None else getattr(p, "v_max", None)
+    own_v, own_w = robot.speed_caps()
+    v = v_max if v_max is not None else own_v
     if v is None:
         v = 0.5
-    w = w_max if w_max is not None else getattr(p, "w_max", None)
+    w = w_max if w_max is not None else own_w
     turning = float(robot.turning_radius)
     if w is None:
         w = v / turning if turning > 0.0 else 1.5
