@@ -73,7 +73,8 @@ def test_a_no_path_hybrid_astar_run_on_a_scene_writes_its_result_and_picture(tmp
     root = Path(__file__).resolve().parents[1]
     proc = navfw("run", "--world", "scene", "--set", f"world.file={root}/examples/scenes/door.toml",
                  "--start", "1,1,0", "--goal", "9,7,0", "--planner", "hybrid-astar", "--robot",
-                 "bicycle", "--set", "robot.footprint=box:0.5x0.3", "--set", "robot.reverse=false",
+                 "bicycle", "--set", "robot.footprint=box:0.9x0.8",   # wider than the 0.6 m door
+                 "--set", "robot.reverse=false",
                  "--mode", "plan", "--out", str(tmp_path / "o"), timeout=300)
     assert proc.returncode == 1 and proc.stdout.startswith("status        no_path"), proc.stderr
     assert "out of memory" not in proc.stderr
