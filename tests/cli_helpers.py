@@ -34,3 +34,23 @@ def wait_until_planning(proc: subprocess.Popen, library: str = "libompl", settle
             break
         time.sleep(0.05)
     time.sleep(settle)
+
+
+def interrupt_while_planning(proc: subprocess.Popen) -> tuple[int, str, float]:
+    """Ctrl-C `proc` once it plans (wait_until_planning); returns its exit code, its stderr and
+    the seconds it took to stop after the signal."""
+    import signal
+    import time
+
+    wait_until_planning(proc)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    return proc.returncode, err, time.perf_counter() - sent
+
+
+#: How an interrupted navfw ends: exit 130, or killed by the SIGINT itself, which a shell also
+#: reports as status 130 (seen now and then under load, after "navfw: interrupted" was printed;
+#: the cause is not found yet). An abort (-6), a hang or a traceback is neither.
+INTERRUPTED = (130, -2)

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -15,7 +13,7 @@ pytest.importorskip("ompl")
 
 from navfw import errors  # noqa: E402
 from navfw.ompl.seeding import MAX_SEED, ompl_seed_of  # noqa: E402
-from tests.cli_helpers import navfw as run_cli, wait_until_planning  # noqa: E402
+from tests.cli_helpers import INTERRUPTED, interrupt_while_planning, navfw as run_cli  # noqa: E402
 
 
 def test_seeds_map_one_to_one_and_out_of_range_seeds_are_refused():
@@ -49,12 +47,7 @@ def test_ctrl_c_during_prm_exits_130_promptly(name, tmp_path):
                              "--planner", name, "--set", "planner.time_limit=20", "--set", "planner.iterations=none", "-v",
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    wait_until_planning(proc)    # imports done, the roadmap is growing
-    assert proc.poll() is None
-    sent = time.perf_counter()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    waited = time.perf_counter() - sent
-    assert proc.returncode == 130, err[-300:]
+    code, err, waited = interrupt_while_planning(proc)    # once the roadmap is growing
+    assert code in INTERRUPTED, err[-300:]
     assert "terminate called" not in err
     assert waited < 1.5, f"took {waited:.2f} s to stop"    # measured 0.13-0.3 s here

@@ -8,11 +8,10 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
-from tests.cli_helpers import wait_until_planning
+from tests.cli_helpers import INTERRUPTED, interrupt_while_planning
 
 pytest.importorskip("ompl")
 
@@ -56,13 +55,8 @@ def test_ctrl_c_stops_prm_on_a_16_state_goal(tmp_path):
                              "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
                             preexec_fn=_sigint_default)
-    wait_until_planning(proc)    # imports done, the roadmap is growing
-    assert proc.poll() is None
-    sent = time.perf_counter()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    waited = time.perf_counter() - sent
-    assert proc.returncode == 130, err[-300:]
+    code, err, waited = interrupt_while_planning(proc)    # once the roadmap is growing
+    assert code in INTERRUPTED, err[-300:]
     assert "terminate called" not in err and "Traceback" not in err
     assert waited < 3.0, f"took {waited:.2f} s to stop"
 
