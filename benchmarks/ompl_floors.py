@@ -36,6 +36,8 @@ from navfw.footprint import Disc, Polygon
 from navfw.pose import Pose
 from navfw.types import Problem
 
+import _direct_ompl  # benchmarks/_direct_ompl.py (this script's folder is on sys.path)
+
 ROOT = Path(__file__).resolve().parent.parent
 CAR = Polygon.box(0.5, 0.3)
 ROWS: list[tuple[str, str, str, float]] = []     # (row, navfw, floor, ratio)
@@ -178,29 +180,12 @@ def motion_rows(worlds, n: int, rng) -> None:
 # ------------------------------------------------------------------------------ RRT*
 
 def direct_rrtstar(world, grid, start, goal, iterations: int, ompl_seed: int, step: float) -> float:
-    from ompl import base as ob, geometric as og, util as ou
+    from ompl import util as ou
 
     ou.RNG.setSeed(ompl_seed)
     si = floor_si(world, numpy_checker(grid, False), "r2", step)
-    pdef = ob.ProblemDefinition(si)
-    space = si.getStateSpace()
-    s, g = space.allocState(), space.allocState()
-    s[0], s[1] = start
-    g[0], g[1] = goal
-    pdef.setStartAndGoalStates(s, g, 1e-3 * world.default_resolution)
-    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    planner = og.RRTstar(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    count = [0]
-
-    def stop() -> bool:
-        count[0] += 1
-        return count[0] > iterations
-
-    started = time.perf_counter()
-    planner.solve(ob.PlannerTerminationCondition(stop))
-    elapsed = time.perf_counter() - started
+    planner, pdef = _direct_ompl.rrtstar(si, start, goal, 1e-3 * world.default_resolution)
+    elapsed = _direct_ompl.solve_iterations(planner, iterations)
     planner.clear()
     pdef.clearSolutionPaths()
     return elapsed

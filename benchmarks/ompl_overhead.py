@@ -16,12 +16,13 @@ import statistics
 import time
 
 import navfw
+import _direct_ompl  # benchmarks/_direct_ompl.py (this script's folder is on sys.path)
 from navfw.worlds.hw0 import Hw0World
 
 
 def direct_rrtstar(world, start, goal, iterations: int, ompl_seed: int) -> list[tuple[float, float]]:
     """RRT* written against OMPL's Python API alone, with the world's checks as callbacks."""
-    from ompl import base as ob, geometric as og, util as ou
+    from ompl import base as ob, util as ou
 
     ou.RNG.setSeed(ompl_seed)
     b = world.bounds
@@ -48,22 +49,8 @@ def direct_rrtstar(world, start, goal, iterations: int, ompl_seed: int) -> list[
 
     si.setMotionValidator(Motion(si))
     si.setup()
-    pdef = ob.ProblemDefinition(si)
-    s, g = space.allocState(), space.allocState()
-    s[0], s[1] = start
-    g[0], g[1] = goal
-    pdef.setStartAndGoalStates(s, g, 1e-3 * world.default_resolution)
-    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    planner = og.RRTstar(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    count = [0]
-
-    def stop() -> bool:
-        count[0] += 1
-        return count[0] > iterations
-
-    planner.solve(ob.PlannerTerminationCondition(stop))
+    planner, pdef = _direct_ompl.rrtstar(si, start, goal, 1e-3 * world.default_resolution)
+    _direct_ompl.solve_iterations(planner, iterations)
     path = pdef.getSolutionPath()
     out = [(path.getState(i)[0], path.getState(i)[1]) for i in range(path.getStateCount())]
     planner.clear()

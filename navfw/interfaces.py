@@ -221,8 +221,15 @@ class World(Plugin):
         """The pose and motion queries a sampling planner calls per state and per motion, for
         one footprint: `pose_free(x, y, theta)` and `motion_free(ax, ay, at, bx, by, bt)`
         (bools, headings in radians), the same answers as `collision` / `motion_free`.
-        Default: those two queries; built-in worlds return compiled exact ones."""
-        return WorldQueries(self, footprint)
+        Default: the world's compiled ones (`_compiled_queries`) where it has them, else
+        those two queries."""
+        compiled = self._compiled_queries(footprint)
+        return compiled if compiled is not None else WorldQueries(self, footprint)
+
+    def _compiled_queries(self, footprint: Footprint) -> Any:
+        """Compiled exact queries for `footprint` (the built-in worlds build them once per
+        footprint), or None: the generic ones. Default: None."""
+        return None
 
     def occupancy(self, resolution: float | None = None,
                   footprint: Footprint = POINT) -> OccupancyGrid:
@@ -353,7 +360,7 @@ class Planner(Plugin):
         if math.dist(problem.start, problem.goal) == 0.0 and same_heading(problem):
             # every planner gives the same answer: stay put
             return Plan(PlanStatus.SOLVED, np.array([problem.start], dtype=float), 0.0)
-        started, compiled = time.perf_counter(), compile_seconds()
+        started, compiled_before = time.perf_counter(), compile_seconds()
         try:
             plan = contract.plan(self, self.solve(problem))
         except errors.PlannerTimedOut as exc:
@@ -364,7 +371,7 @@ class Planner(Plugin):
             plan = Plan(PlanStatus.NO_PATH, message=str(exc))
         if not plan.stats.time_s:
             plan.stats.time_s = time.perf_counter() - started
-        compiled = compile_seconds() - compiled
+        compiled = compile_seconds() - compiled_before
         if compiled > 0.0:      # a first run compiled kernels: planning time is the rest
             stats = plan.stats
             stats.extra["compile_s"] = round(compiled, 3)

@@ -97,12 +97,6 @@ class FclWorld(World):
         """The radius planning queries use: the robot's plus the world's inflation."""
         return float(radius) + self.planning_inflation
 
-    def queries(self, footprint: Footprint = POINT) -> Any:
-        """Fast pose and motion queries for `footprint`: the compiled ones when the world
-        answers collisions the base's way, else the generic ones (World.queries)."""
-        compiled = self._compiled_queries(footprint)
-        return compiled if compiled is not None else super().queries(footprint)
-
     def _compiled_queries(self, footprint: Footprint) -> Any:
         """The compiled exact pose and motion queries for `footprint` (navfw.scene.queries),
         built once per footprint; None when a subclass answers collisions its own way."""

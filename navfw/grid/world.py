@@ -184,12 +184,6 @@ class GridWorld(World):
     def landmarks(self) -> np.ndarray:
         return self.layers.landmarks
 
-    def queries(self, footprint: Footprint = POINT) -> Any:
-        """Fast pose and motion queries for `footprint`: the compiled ones when the world
-        answers collisions the base's way, else the generic ones (World.queries)."""
-        compiled = self._compiled_queries(footprint)
-        return compiled if compiled is not None else super().queries(footprint)
-
     def _compiled_queries(self, footprint: Footprint) -> Any:
         """The compiled exact pose and motion queries for `footprint` (navfw.grid.queries),
         built once per footprint; None when a subclass answers collisions its own way."""

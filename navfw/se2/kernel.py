@@ -33,6 +33,7 @@ import numpy as np
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.scene import shape_kernel
 from navfw.se2 import curves
+from navfw.compile_clock import planning_clock_ns
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -545,8 +546,7 @@ def search(blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start, mask_
 
 
 def _now_ns() -> int:
-    from navfw.compile_clock import planning_clock_ns   # stands still while kernels compile
-    return planning_clock_ns()
+    return planning_clock_ns()          # the planning clock: it stands still while kernels compile
 
 
 @numba.njit(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
