@@ -7,6 +7,9 @@ the robot (the projection itself when the robot is farther away). The arc throug
 to the heading has curvature 2 sin(alpha) / D. Speed drops with that curvature and with the
 distance left to the end of the known path, so the robot stops on the goal. Works for every
 robot: w = v * curvature, which a car-like robot turns into a steering angle and saturates.
+Pure pursuit never reverses: a car that misses the goal (it lies inside its turning circle)
+drives a re-approach loop onto it instead (navfw.tracking.reapproach), as the SE(2) trackers
+do for a car that cannot reverse.
 """
 
 from __future__ import annotations
@@ -18,14 +21,15 @@ import numpy as np
 
 from navfw.interfaces import Controller
 from navfw.params import param
-from navfw.types import Command, RobotState, Target
+from navfw.types import Command, DriveSetup, RobotState, Target
 from navfw.angles import wrap_angle
+from navfw.tracking.reapproach import LoopParams, Reapproach
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
 from navfw.tracking.pursuit import Polyline, Tracking, track  # noqa: F401
 
 
 @dataclass(frozen=True)
-class PurePursuitParams:
+class PurePursuitParams(LoopParams):
     lookahead: float = param(0.2, "look-ahead distance in metres (the minimum when speed-scaled)",
                              low=1e-3, high=100.0)
     lookahead_time: float = param(0.0, "speed-scaled look-ahead: max(lookahead, lookahead_time * |v|) "
@@ -46,6 +50,7 @@ class PurePursuit(Controller):
 
     def __init__(self, **params) -> None:
         super().__init__(**params)
+        self._reapproach = Reapproach(self.params)
         self.reset()
 
     def reset(self) -> None:
@@ -53,6 +58,19 @@ class PurePursuit(Controller):
         self._polyline: tuple[tuple, Polyline] | None = None
         self._current: tuple[float, float] | None = None
         self._previous: tuple[float, float] | None = None
+        self._reapproach.reset()
+        self._loop_line: Polyline | None = None
+        self._loop_index = 0
+        self._loop_s = 0.0
+        self._plan_heading: float | None = None
+
+    def begin_drive(self, setup: DriveSetup) -> None:
+        """Know the drive's robot and world (to plan and check re-approach loops)."""
+        self._reapproach.begin(setup)
+
+    def maneuvering(self) -> bool:
+        """Turning round on a re-approach loop: moving away from the goal on purpose."""
+        return self._reapproach.turning(self._loop_s)
 
     def previous_waypoint(self, state: RobotState, target: Target) -> tuple[float, float]:
         """The waypoint before `target` (where the incoming path segment starts): the previous
@@ -90,7 +108,15 @@ class PurePursuit(Controller):
         return found
 
     def command(self, state: RobotState, target: Target, dt: float) -> Command:
-        tr = self.tracking(state, target)
+        self._note_plan_end(target)
+        if self._reapproach.applies(target):
+            looping = self._loop_command(state, target)
+            if looping is not None:
+                return looping
+        return self._pursue(state, self.tracking(state, target))
+
+    def _pursue(self, state: RobotState, tr: Tracking) -> Command:
+        """Steer along the arc to the tracked look-ahead point, slowing for the turn and the end."""
         dx, dy = tr.point[0] - state.x, tr.point[1] - state.y
         distance = math.hypot(dx, dy)
         if distance < 1e-12:
@@ -104,8 +130,51 @@ class PurePursuit(Controller):
                 p.stop_gain * (distance + tr.remaining))
         return Command(v, v * curvature)
 
+    def _note_plan_end(self, target: Target) -> None:
+        """Remember the direction the plan arrives at its end in (an SE(2) plan's last heading,
+        else its last chord's): the approach heading of a re-approach loop."""
+        if target.poses is not None and len(target.poses):
+            self._plan_heading = float(target.poses[-1][2])
+        elif target.path is not None and len(target.path) >= 2:
+            chord = np.asarray(target.path[-1][:2], dtype=float) - np.asarray(target.path[-2][:2], dtype=float)
+            if math.hypot(*chord) > 1e-9:
+                self._plan_heading = math.atan2(chord[1], chord[0])
+
+    def _loop_command(self, state: RobotState, target: Target) -> Command | None:
+        """At the goal with a car: follow the re-approach loop, start one when the car has missed
+        the goal (it lies inside its turning circle), or stop when none is left; None: pursue
+        the path as usual."""
+        reap = self._reapproach
+        if reap.loop is not None:
+            tr = self._loop_tracking(state)
+            if reap.turning(self._loop_s):
+                return self._pursue(state, tr)
+        if reap.gave_up:
+            return Command(0.0, 0.0)
+        miss = reap.miss(state, target)
+        if miss is None:
+            return None if reap.loop is None else self._pursue(state, tr)
+        loop = reap.start(state, target, miss, self._plan_heading)
+        if loop is None:
+            return Command(0.0, 0.0)
+        self._loop_line, self._loop_index = Polyline(loop.rows[:, :2]), 0
+        return self._pursue(state, self._loop_tracking(state))
+
+    def _loop_tracking(self, state: RobotState) -> Tracking:
+        """The robot's look-ahead point on the current loop (projected from where it was)."""
+        line = self._loop_line
+        assert line is not None
+        distance = self.lookahead(state)
+        tr = track(line, state.x, state.y, distance, self.params.window * distance, start=self._loop_index)
+        self._loop_index = tr.index
+        self._loop_s = line.after[0] - line.after[tr.index]
+        return tr
+
     def stall_reason(self, state: RobotState, target: Target) -> str | None:
-        """The point it was pursuing, where that lies from the robot, and the turn it asked for."""
+        """Its re-approach loops, or the point it was pursuing and the turn it asked for."""
+        looped = self._reapproach.reason(self.label())
+        if looped is not None:
+            return looped
         tr = self.tracking(state, target)
         dx, dy = tr.point[0] - state.x, tr.point[1] - state.y
         c, s = math.cos(state.theta), math.sin(state.theta)
@@ -115,9 +184,16 @@ class PurePursuit(Controller):
         what = "the end of the path" if tr.remaining <= 1e-9 else "a look-ahead point on the path"
         return (f"{self.label()}: pursuing {what}, {abs(ahead):.3f} m "
                 f"{'ahead of' if ahead >= 0 else 'behind'} the robot and {abs(beside):.3f} m to its "
-                f"side, a turn of curvature {curvature:.1f} 1/m (radius {1.0 / curvature if curvature else math.inf:.3f} m); "
-                "pure pursuit never reverses: a car that cannot turn that tightly circles the point "
-                "(with robot.reverse=true, pose-pursuit and stanley back up and approach again)")
+                f"side (a turn of radius {1.0 / curvature if curvature else math.inf:.3f} m)")
+
+    def stall_advice(self, state: RobotState, target: Target) -> list[str]:
+        """At the goal: loops switched on, or a longer run-in for loops that did not settle; and
+        for a car that cannot reverse, reversing with a follower that backs up (this one never does)."""
+        reap = self._reapproach
+        looping = reap.advice(target)
+        switch = reap.reverse_switch() if reap.applies_to(target) else None
+        return ([looping] if looping else []) + (
+            [f"{switch} --controller pose-pursuit (it backs up; pure pursuit never does)"] if switch else [])
 
     def passed(self, state: RobotState, target: Target) -> bool:
         """The waypoint is done once the robot, within a look-ahead of the path, projects onto the

@@ -22,8 +22,8 @@ from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
 from navfw.pose import Pose
-from navfw.types import (Case, Command, Contact, FinishedRun, Plan, PlanStatus, Point, Problem,
-                         RobotState, Target, TerrainPieces, WorldDrawing)
+from navfw.types import (Case, Command, Contact, DriveSetup, FinishedRun, Plan, PlanStatus, Point,
+                         Problem, RobotState, Target, TerrainPieces, WorldDrawing)
 # The default algorithms and the plan sessions live beside the interfaces (re-exported here,
 # where navfw 0.2 had them).
 from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
@@ -529,10 +529,22 @@ class Controller(Plugin):
         the runner keeps driving while it is, even within the threshold. Default: never."""
         return False
 
+    def begin_drive(self, setup: DriveSetup) -> None:
+        """Called by the runner once before a drive (after `reset`) with the world, robot,
+        footprint, goal and thresholds of the run; a controller that plans a manoeuvre checks it
+        against them. Default: ignore it."""
+
     def stall_reason(self, state: RobotState, target: Target) -> str | None:
-        """Why the robot stopped short of `target` under this controller, as far as it knows (what
-        it was doing and how far off it is), for the run's message when it stalls. Default: None."""
+        """Why the robot stopped short of `target` under this controller, as far as it knows
+        (what it was doing and how far off it is), as one short sentence for the run's message
+        when it stalls. Default: None."""
         return None
+
+    def stall_advice(self, state: RobotState, target: Target) -> list[str]:
+        """What to change in this run so that this controller would get there (e.g.
+        "--set robot.reverse=true"), most useful first; the runner's stall message keeps one or
+        two. Default: none."""
+        return []
 
     @abstractmethod
     def command(self, state: RobotState, target: Target, dt: float) -> Command:

@@ -16,7 +16,7 @@ from navfw.pipeline import Pipeline, thresholds
 from navfw.pose import Pose
 from navfw.results import RunResult
 from navfw.tracking.errors import heading_error
-from navfw.types import Command, Plan, Point, Problem, RobotState, Target
+from navfw.types import Command, DriveSetup, Plan, Point, Problem, RobotState, Target
 
 _INF = math.inf
 #: At most this many estimator snapshots are kept per run (see Simulation._snapshot).
@@ -65,6 +65,9 @@ class Simulation:
         """Run the mode's waypoint loop, then record the outcome in the result."""
         status, message = "reached", ""
         self.controller.reset()
+        setup = DriveSetup(self.p.world, self.robot, self.footprint, Pose.of(self.p.goal),
+                           self.goal_threshold, self.wp_threshold)
+        call_plugin(self.controller, lambda: self.controller.begin_drive(setup))
         try:
             if self.p.mode == "follow":
                 self._follow()
@@ -142,8 +145,9 @@ class Simulation:
             if steps >= max_steps:
                 self._sync(state, estimate, steps, t)
                 self._check_collisions(leg_start)
-                raise _RunEnded("stuck", f"no convergence within max_time={self.p.config.max_time:g} s "
-                                "of simulated time" + self._stall_reasons(state, estimate, target))
+                raise _RunEnded("stuck", self._stall_message(
+                    f"no convergence within max_time={self.p.config.max_time:g} s of simulated time",
+                    state, estimate, target, threshold, best))
             command = command_of(estimate, target, dt)
             if unchecked:
                 contract.command(controller, command)
@@ -177,10 +181,11 @@ class Simulation:
                 if since_best >= stall_steps:
                     self._sync(state, estimate, steps, t)
                     self._check_collisions(leg_start)
-                    raise _RunEnded("stuck", f"the robot stopped converging on waypoint "
-                                    f"({tx:g}, {ty:g}) (closest {best:.4f} m, threshold {threshold:g} m)"
-                                    + (self._short_plan_note(threshold, best) if final else "")
-                                    + self._stall_reasons(state, estimate, target))
+                    where = "the goal" if self._at_goal(target) else "waypoint"
+                    raise _RunEnded("stuck", self._stall_message(
+                        f"the robot stopped converging on {where} ({tx:g}, {ty:g}), closest "
+                        f"{best:.4f} m (threshold {threshold:g} m)",
+                        state, estimate, target, threshold, best))
         self._sync(state, estimate, steps, t)
         self._check_collisions(leg_start)
         if not final:
@@ -188,29 +193,63 @@ class Simulation:
             return self._maybe_perturb() is False and d > threshold
         return False
 
-    def _stall_reasons(self, state: RobotState, estimate: RobotState, target: Target) -> str:
-        """": controller's reason; robot's reason" for a stuck run's message (either may be
-        missing): what the controller was trying to do, and what keeps this robot from it."""
-        reasons = [call_plugin(self.controller, lambda: self.controller.stall_reason(estimate, target)),
-                   self.robot.stall_reason(state, target.point)]
-        found = [r for r in reasons if r]
-        return (": " + "; ".join(found)) if found else ""
+    def _stall_message(self, what: str, state: RobotState, estimate: RobotState, target: Target,
+                       threshold: float, closest: float) -> str:
+        """A stuck run's message: what happened, why (the plan's short end, else the
+        controller's reason, else the robot's), and the one or two remedies that apply."""
+        controller = self.controller
+        why = self._short_plan_note(target, threshold)
+        if why is None:
+            why = (call_plugin(controller, lambda: controller.stall_reason(estimate, target))
+                   or self.robot.stall_reason(state, target.point))
+        remedies = self._remedies(estimate, target, closest)
+        return (what + (f": {why}" if why else "")
+                + (f". Remedies: {'; or '.join(remedies)}" if remedies else ""))
 
-    def _short_plan_note(self, threshold: float, closest: float) -> str:
-        """A plan that ends short of the goal (a control planner stops in its goal region):
-        the goal threshold that would have ended the run (the robot came `closest`), else ""."""
-        path = self.plan.path
-        if len(path) == 0:
-            return ""
-        gap = math.dist(tuple(path[-1][:2]), tuple(self.p.goal[:2]))
-        if gap <= threshold:
-            return ""
+    def _remedies(self, estimate: RobotState, target: Target, closest: float) -> list[str]:
+        """At most two changes to this run that would let the robot arrive: for a car, a path
+        follower (or the path ahead for one); the planner's own for a plan that ends short; else
+        the controller's; and a threshold the robot met."""
+        controller, planner = self.controller, self.p.planner
+        car = self.robot.turning_radius > 0
+        found: list[str] = []
+        if car and not controller.tracks_path:
+            se2 = self.plan.path.ndim == 2 and self.plan.path.shape[1] == 3
+            found.append(f"a path follower, --controller {'pose-pursuit' if se2 else 'pure-pursuit'}"
+                         " (a car cannot turn onto waypoints this close)")
+        elif car and not self._at_goal(target) and (target.path is None or len(target.path) < 2):
+            found.append("--mode follow (the follower then sees the path ahead, not one waypoint "
+                         "at a time)")
+        elif target.final and self._plan_gap() > self.goal_threshold and planner.short_plan_advice():
+            found.append(planner.short_plan_advice())
+        else:
+            found += call_plugin(controller, lambda: controller.stall_advice(estimate, target))[:1]
         need = math.ceil(closest * 1000.0) / 1000.0
-        planner = self.p.planner
-        advice = planner.short_plan_advice()
-        return (f"; the plan itself ends {gap:.4f} m from the goal ({planner.label()} stops "
-                f"within its goal region): --goal-threshold {need:g} or more"
-                + (f", or {advice}" if advice else ""))
+        if target.final:
+            found.append(f"--goal-threshold {need:g} or more")
+        elif self._at_goal(target):       # the plan's last point: both legs end on the goal
+            found.append(f"--waypoint-threshold {need:g} --goal-threshold {need:g} or more")
+        else:
+            found.append(f"--waypoint-threshold {need:g} or more")
+        return found[:2]
+
+    def _at_goal(self, target: Target) -> bool:
+        """Whether `target` is the goal (the final leg, or the plan's last point on it)."""
+        return target.final or math.dist(target.point, tuple(self.p.goal[:2])) <= 1e-9
+
+    def _plan_gap(self) -> float:
+        """How far the plan's last point is from the goal (m; 0 without a path)."""
+        path = self.plan.path
+        return math.dist(tuple(path[-1][:2]), tuple(self.p.goal[:2])) if len(path) else 0.0
+
+    def _short_plan_note(self, target: Target, threshold: float) -> str | None:
+        """On the final leg of a plan that ends short of the goal (a control planner stops in
+        its goal region), the reason; else None."""
+        gap = self._plan_gap()
+        if not target.final or gap <= threshold:
+            return None
+        return (f"the plan itself ends {gap:.4f} m from the goal ({self.p.planner.label()} stops "
+                "within its goal region)")
 
     def _last_finite(self, estimates: bool = False) -> RobotState:
         """The last recorded pose (the state before it became non-finite)."""

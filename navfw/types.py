@@ -245,6 +245,25 @@ class Target:
     heading: float | None = None
 
 
+@dataclass(frozen=True)
+class DriveSetup:
+    """What the runner tells a controller once before a drive (`Controller.begin_drive`): the
+    world and robot it drives, the robot's footprint, the goal and the reach thresholds. A
+    controller may use it to check a manoeuvre against the world (a forward-only car's
+    re-approach loop); controllers driven without a runner never get one."""
+
+    world: Any              # the navfw.interfaces.World (types sits below interfaces)
+    robot: Any              # the navfw.interfaces.Robot
+    footprint: Footprint
+    goal: Pose
+    goal_threshold: float
+    waypoint_threshold: float
+
+    def threshold(self, target: "Target") -> float:
+        """The reach distance the runner applies to `target` (the goal's on the final leg)."""
+        return self.goal_threshold if target.final else self.waypoint_threshold
+
+
 @dataclass
 class WorldDrawing:
     """What a plot shows of a world: its grid, true obstacle shapes and landmarks.

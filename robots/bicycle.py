@@ -103,9 +103,4 @@ class Bicycle(Robot):
                      for side in (1.0, -1.0))
         where = ("it lies inside the car's turning circle" if inside
                  else "the car overshoots it and cannot turn tightly enough to come back onto it")
-        hint = ("remedies: a path follower (--controller pure-pursuit, pose-pursuit or stanley) "
-                "with a planner that gives the path ahead (it cuts corners; with waypoints only, "
-                "as from astar-online, it cannot), a larger --waypoint-threshold (--goal-threshold "
-                "for the goal), a smaller robot.wheelbase or a larger robot.steer_max")
-        return (f"bicycle: {where} (minimum turning radius {r:.3f} m = wheelbase "
-                f"{self.params.wheelbase:g} m / tan(steer_max {self.params.steer_max:g} rad)); {hint}")
+        return f"{self.label()}: {where} (minimum turning radius {r:.3f} m)"

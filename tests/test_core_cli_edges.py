@@ -251,8 +251,10 @@ def test_a_drive_stuck_short_of_the_goal_on_a_region_plan_names_the_threshold(ca
     code, out, _ = cli(capsys, "run", "--planner", "control-rrt", "--robot", "bicycle",
                        "--controller", "pose-pursuit", "--set", "planner.iterations=3000",
                        "--set", "planner.time_limit=60",      # the iterations end it, not the load
-                       "--set", "planner.goal_tolerance=0.3", "--mode", "follow", "--no-save")
+                       "--set", "planner.goal_tolerance=0.3", "--mode", "follow", "--no-save",
+                       "--set", "controller.loop_attempts=0")    # (a re-approach loop reaches it)
     status = out.splitlines()[0]         # seed 0: the plan ends 0.204 m short, the drive 0.1425 m
     assert code == 1 and "stuck" in status
     assert "the plan itself ends 0.2040 m from the goal" in status
-    assert "(planner 'control-rrt' stops within its goal region): --goal-threshold 0.143 or more" in status
+    assert ("(planner 'control-rrt' stops within its goal region). Remedies: a smaller "
+            "planner.goal_tolerance; or --goal-threshold 0.143 or more") in status

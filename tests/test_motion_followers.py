@@ -5,6 +5,7 @@ what the follower was doing."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -97,27 +98,35 @@ def test_a_plan_ending_reversing_is_finished_on_the_side_it_arrives_from(control
 
 
 def stuck_run(controller: str):
+    """hw0 fine-a with a forward-only car and its re-approach loops switched off: the plan ends
+    on a turn at the car's minimum radius, and the noisy car misses the goal by about a
+    centimetre (threshold 5 mm) with no way to correct."""
     return run_pipeline(build(RunConfig(
         world=PluginChoice("hw0"), case="fine-a", planner=PluginChoice("hybrid-astar"),
-        robot=PluginChoice("bicycle"), controller=PluginChoice(controller), mode="follow", seed=1,
-        stall_time=5.0)))
+        robot=PluginChoice("bicycle"), controller=PluginChoice(controller, {"loop_attempts": 0}),
+        mode="follow", seed=1, stall_time=5.0)))
 
 
 def test_a_forward_only_car_that_stalls_says_what_pure_pursuit_was_doing():
-    """hw0 fine-a with a forward-only car: the plan ends on a turn at the car's minimum radius,
-    the noisy car misses the goal by about a centimetre (threshold 5 mm) and cannot back up."""
-    result = stuck_run("pure-pursuit")
-    assert result.status == "stuck"
-    assert "controller 'pure-pursuit': pursuing the end of the path" in result.message
-    assert "pure pursuit never reverses" in result.message and "bicycle:" in result.message
+    message = stuck_run("pure-pursuit").message
+    found = re.match(r"the robot stopped converging on the goal \(0.95, -1.55\), closest (0\.0\d+) m "
+                     r"\(threshold 0.005 m\): ", message)
+    assert found, message
+    assert "controller 'pure-pursuit': pursuing the end of the path" in message
+    # Remedies for this run: its loops back on, or the threshold it met; not a list of every
+    # remedy there is (it is already a path follower).
+    assert "Remedies: --set controller.loop_attempts=3" in message
+    need = f"{math.ceil(float(found.group(1)) * 1000) / 1000:g}"
+    assert f"--waypoint-threshold {need} --goal-threshold {need} or more" in message
+    assert "a path follower" not in message and len(message) < 400, message
 
 
 @pytest.mark.slow
 def test_a_forward_only_car_that_stalls_says_what_pose_pursuit_was_doing():
-    result = stuck_run("pose-pursuit")
-    assert result.status == "stuck"
-    assert "controller 'pose-pursuit': driving forward onto the goal" in result.message
-    assert "did not reverse when told to" in result.message
+    message = stuck_run("pose-pursuit").message
+    assert "controller 'pose-pursuit': driving forward onto the goal" in message
+    assert "the robot cannot back up to realign" in message
+    assert "Remedies: --set controller.loop_attempts=3" in message and len(message) < 400, message
 
 
 @pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.slow)])

@@ -133,6 +133,21 @@ def dubins(x, y, phi, steer, lengths):
     return best
 
 
+def dubins_words(x: float, y: float, phi: float) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """Every Dubins word (LSL, RSR, LSR, RSL, RLR, LRL) that reaches relative pose (x, y, phi)
+    (radius units), shortest first, as (length, steer, lengths) arrays `walk` takes: the
+    alternatives a manoeuvre tries when the shortest path does not fit (navfw.tracking.loop)."""
+    d = math.hypot(x, y)
+    th = float(mod2pi(math.atan2(y, x))) if d > 0.0 else 0.0
+    a, b = float(mod2pi(-th)), float(mod2pi(phi - th))
+    found = []
+    for word in range(6):
+        ok, t, p, q = _dubins_word(word, d, a, b)
+        if ok:
+            found.append((t + p + q, _DUBINS_STEER[word].copy(), np.array([t, p, q])))
+    return sorted(found, key=lambda item: item[0])
+
+
 @numba.njit(**_JIT)
 def dubins_distance(x, y, phi):
     """Length (radius units) of the shortest Dubins path to relative pose (x, y, phi)."""

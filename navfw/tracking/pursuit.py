@@ -18,6 +18,7 @@ class Tracking:
     remaining: float  # path length from `point` to the end
     offset: float  # distance from the robot to the path
     beyond_first: bool  # whether the projection lies past the current waypoint
+    index: int = 0      # the segment the robot projects onto
 
 
 class Polyline:
@@ -30,16 +31,17 @@ class Polyline:
 
 
 def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, window: float,
-          first: int = 0) -> Tracking:
-    """Project (x, y) onto `path` (segments starting within `window` of arc length), then find
-    the first point after the projection at least `distance` from (x, y).
+          first: int = 0, start: int = 0) -> Tracking:
+    """Project (x, y) onto `path` (segments from `start` on, starting within `window` of arc
+    length), then find the first point after the projection at least `distance` from (x, y).
 
     `beyond_first` tells whether the projection lies past vertex `first` (the current waypoint)."""
     line = path if isinstance(path, Polyline) else Polyline(path)
     pts, after = line.points, line.after
-    best, best_i, best_t = math.inf, 0, 0.0
+    start = min(max(start, 0), max(len(pts) - 2, 0))
+    best, best_i, best_t = math.inf, start, 0.0
     arc = 0.0
-    for i in range(len(pts) - 1):
+    for i in range(start, len(pts) - 1):
         (px, py), (qx, qy) = pts[i], pts[i + 1]
         ex, ey = qx - px, qy - py
         a = ex * ex + ey * ey
@@ -60,7 +62,7 @@ def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, wind
     nxt = best_i + 1
     if best >= distance:
         left = (math.hypot(pts[nxt][0] - px, pts[nxt][1] - py) + after[nxt]) if nxt < len(pts) else 0.0
-        return Tracking((px, py), left, best, beyond)
+        return Tracking((px, py), left, best, beyond, best_i)
     for i in range(nxt, len(pts)):
         qx, qy = pts[i]
         if math.hypot(qx - x, qy - y) >= distance:
@@ -72,6 +74,6 @@ def track(path: np.ndarray | Polyline, x: float, y: float, distance: float, wind
             c = fx * fx + fy * fy - distance * distance
             t = min(max((-b + math.sqrt(max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0), 1.0)
             return Tracking((px + t * ex, py + t * ey), (1.0 - t) * math.sqrt(a) + after[i],
-                            best, beyond)
+                            best, beyond, best_i)
         px, py = qx, qy
-    return Tracking((px, py), 0.0, best, beyond)
+    return Tracking((px, py), 0.0, best, beyond, best_i)

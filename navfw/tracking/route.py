@@ -182,6 +182,13 @@ class RouteMemory:
         self.run, self.index = 0, 0
         return True
 
+    def follow(self, rows: np.ndarray) -> None:
+        """Follow `rows` ([x, y, theta], a manoeuvre from the robot that ends where the route
+        does) instead of the rest of the route; the current target's plan stays adopted."""
+        self.rows = np.asarray(rows, dtype=float)
+        self.runs = split_runs(self.rows, self.extension, self.min_final)
+        self.run, self.index = 0, 0
+
     def _continues(self, target: Target) -> bool:
         rows = self.rows
         assert rows is not None

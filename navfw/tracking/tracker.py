@@ -8,8 +8,10 @@ heading); when the robot is about to arrive with its heading more than
 backs up by `backoff` (half a `backoff` more on each further attempt) along the goal line
 (the straight line through the goal along its heading: not checked for obstacles, so keep
 `backoff` short in tight spaces), and approaches again on it
-(at most `realign_attempts` times, and only if the robot has been seen to reverse or never
-refused to). Subclasses give the steering: a curvature in the frame of travel.
+(at most `realign_attempts` times, and only if the robot may reverse: the drive's robot says
+so, or, driven without a runner, it has never refused to). A car that cannot reverse drives a
+re-approach loop instead (navfw.tracking.reapproach). Subclasses give the steering: a
+curvature in the frame of travel.
 """
 
 from __future__ import annotations
@@ -23,12 +25,14 @@ import numpy as np
 
 from navfw.interfaces import Controller
 from navfw.params import param
-from navfw.types import Command, RobotState, Target
+from navfw.types import Command, DriveSetup, RobotState, Target
+from navfw.tracking.reapproach import LoopParams, Reapproach
 from navfw.tracking.route import Projection, RouteMemory, Run, wrap
 
+
 @dataclass(frozen=True)
-class TrackerParams:
-    """The parameters every SE(2) tracker has."""
+class TrackerParams(LoopParams):
+    """The parameters every SE(2) tracker has (and the re-approach loops' of every car follower)."""
 
     speed: float = param(0.3, "cruise speed in m/s on straight path", low=1e-6, high=100.0)
     curvature_slowdown: float = param(0.5, "speed = speed / (1 + curvature_slowdown * |curvature|), "
@@ -64,7 +68,13 @@ class SE2Tracker(Controller):
 
     def __init__(self, **params) -> None:
         super().__init__(**params)
+        self._reapproach = Reapproach(self.params)
         self.reset()
+
+    def begin_drive(self, setup: DriveSetup) -> None:
+        """Know the drive's robot (whether it reverses) and world (to check re-approach loops)."""
+        self._reapproach.begin(setup)
+        self._can_reverse = bool(setup.robot.can_reverse)
 
     def extension(self) -> float:
         """How far each run's virtual extension reaches past its end (m)."""
@@ -79,15 +89,18 @@ class SE2Tracker(Controller):
         self._backing = False
         self._attempts = 0
         self._refusals = 0
-        self._can_reverse = True
+        self._can_reverse = self._reapproach.can_reverse is not False
         self._last_v = 0.0
         self._line_key: tuple | None = None
         self._fronts: dict = {}
+        self._reapproach.reset()
+        self._loop_s = 0.0                 # arc length along the current re-approach loop
 
     def maneuvering(self) -> bool:
-        """Backing up to realign: the robot may cross the goal point on its way back (a plan
-        ending on a short reverse run arrives from beyond the goal), which is no arrival."""
-        return self._backing
+        """Backing up to realign, or turning round on a re-approach loop: the robot may cross the
+        goal point on its way (a plan ending on a short reverse run arrives from beyond the
+        goal), which is no arrival, and moving away from the goal on purpose is no stall."""
+        return self._backing or self._reapproach.turning(self._loop_s)
 
     def passed(self, state: RobotState, target: Target) -> bool:
         """A waypoint is passed once the robot, near the route, projects beyond it: the route
@@ -117,10 +130,11 @@ class SE2Tracker(Controller):
         route = self.route
         if route.update(state, target):
             self._backing, self._attempts = False, 0
+            self._reapproach.reset()
         if not route.runs:
             return Command(0.0, 0.0)
         p = self.params
-        window = 3.0 * self.reach() + 0.5
+        window = self._window()
         while True:
             run = route.runs[route.run]
             # Backing up to realign moves the robot back along the run: search behind it too.
@@ -133,6 +147,12 @@ class SE2Tracker(Controller):
                 break
             route.run, route.index = route.run + 1, 0
         self._note_reversing(state)
+        if run.final and not self._can_reverse and self._reapproach.applies(target):
+            looped = self._loop_onto_goal(state, target, run, proj, remaining)
+            if looped is None:
+                self._last_v = 0.0
+                return Command(0.0, 0.0)        # no loop left: stop, and say why when stuck
+            run, proj, remaining = looped
         along = 1                      # +1: along the run as planned, -1: back along it
         if run.final and self._attempts:
             # Realigning: back up along, and approach on, the goal line (the plan's own last
@@ -156,6 +176,47 @@ class SE2Tracker(Controller):
         self._last_v = v
         return Command(v, abs(v) * curvature)
 
+    def _window(self) -> float:
+        """How far along the run (m) the robot is projected onto it."""
+        return 3.0 * self.reach() + 0.5
+
+    def _loop_onto_goal(self, state: RobotState, target: Target, run: Run, proj: Projection,
+                        remaining: float) -> tuple[Run, Projection, float] | None:
+        """A car that cannot reverse at its goal: start a re-approach loop once it has missed
+        the goal (stopped beside it, the goal inside its turning circle, or for a goal with a
+        heading arriving askew); the run, projection and distance left to follow, or None when
+        it must stop (no attempt left, or no loop fits)."""
+        reap = self._reapproach
+        if reap.loop is not None:
+            self._loop_s = proj.s
+            if reap.turning(proj.s):
+                return run, proj, remaining
+        if reap.gave_up:
+            return None
+        miss = reap.miss(state, target, stopped=remaining <= _AT_END)
+        if (miss is None and target.final and target.heading is not None
+                and remaining < self.params.realign_distance and self._misaligned(state, run, proj)):
+            miss = math.dist((state.x, state.y), target.point)
+        if miss is None:
+            return run, proj, remaining
+        loop = reap.start(state, target, miss, run.travel[-2] if run.direction > 0 else None)
+        if loop is None:
+            return None
+        self.route.follow(loop.rows)
+        run = self.route.runs[0]
+        proj = run.project(state.x, state.y, 0, self._window())
+        self.route.index, self._loop_s = proj.index, proj.s
+        return run, proj, run.s_end - proj.s
+
+    def _misaligned(self, state: RobotState, run: Run, proj: Projection) -> bool:
+        """Whether the robot is more than the tolerances off the plan's heading where it is (it
+        still turns onto the goal's) or beside the plan's line: a car cannot close a sideways gap
+        at the goal."""
+        p = self.params
+        travel = state.theta + (0.0 if run.direction > 0 else math.pi)
+        off = abs(wrap(travel - proj.heading))
+        return off > p.goal_heading_tolerance or proj.distance > p.goal_offset_tolerance
+
     def _goal_line(self, run: Run) -> Run:
         """The straight line onto the goal along its heading of travel (cached per route), on
         the side the plan arrives from: a plan that ends reversing came from ahead of the goal
@@ -174,13 +235,8 @@ class SE2Tracker(Controller):
                         final_leg: bool) -> tuple[int, float]:
         """(+1 or -1 along the run, distance to stop) on the last run, backing up to realign."""
         p = self.params
-        travel = state.theta + (0.0 if run.direction > 0 else math.pi)
-        # Judged against the plan's heading where the robot is (it still turns onto the goal's).
-        off = abs(wrap(travel - proj.heading))
-        # Off the goal line when arriving: a car cannot close a sideways gap at the goal either.
-        misaligned = off > p.goal_heading_tolerance or proj.distance > p.goal_offset_tolerance
         # Stopped at the plan's end yet the runner still drives: not within its goal threshold.
-        misaligned = misaligned or (final_leg and remaining <= _AT_END)
+        misaligned = self._misaligned(state, run, proj) or (final_leg and remaining <= _AT_END)
         # A final run shorter than `backoff` is backed up along its whole length at most.
         backoff = min(self._backoff(), run.s_end - 1e-3)
         if self._backing:
@@ -197,11 +253,15 @@ class SE2Tracker(Controller):
         return 1, remaining
 
     def stall_reason(self, state: RobotState, target: Target) -> str | None:
-        """Where on the route the robot stopped and what it was doing: the run (cusp or goal),
-        how far off the plan's line and heading, and the realignments used."""
+        """Where on the route the robot stopped and what it was doing: its re-approach loops,
+        or the run (cusp or goal), how far off the plan's line and heading, and whether it
+        ran out of realignments or found the robot will not reverse."""
         route = self.route
         if not route.runs:
             return None
+        looped = self._reapproach.reason(self.label())
+        if looped is not None:
+            return looped
         p = self.params
         run = route.runs[route.run]
         if run.final and self._attempts:
@@ -215,17 +275,28 @@ class SE2Tracker(Controller):
                  else f"{'reversing' if run.direction < 0 else 'driving forward'} onto {where}")
         ahead = run.s_end - proj.s
         text = (f"{self.label()}: {doing}, {abs(ahead):.3f} m {'before' if ahead >= 0 else 'past'} "
-                "it along the plan, "
-                f"{proj.distance:.3f} m beside the plan's line and {off:.2f} rad off its heading")
-        if run.final:
-            if not self._can_reverse:
-                text += ("; the robot did not reverse when told to, so it cannot back up to "
-                         "realign (robot.reverse=true, or a larger --goal-threshold)")
-            elif self._attempts >= p.realign_attempts:
-                text += (f"; it backed up to realign {self._attempts} of realign_attempts="
-                         f"{p.realign_attempts} times (more attempts or a longer backoff, or a "
-                         "larger --goal-threshold)")
+                f"it along the plan, {proj.distance:.3f} m beside its line and {off:.2f} rad off "
+                "its heading")
+        if run.final and not self._can_reverse:
+            text += ", and the robot cannot back up to realign"
+        elif run.final and self._attempts >= p.realign_attempts:
+            text += f", after backing up to realign {self._attempts} times (realign_attempts)"
         return text
+
+    def stall_advice(self, state: RobotState, target: Target) -> list[str]:
+        """Reversing for a car that cannot, more realignments or a longer backoff for one that
+        used them up, a longer run-in for loops that did not settle."""
+        p, reap = self.params, self._reapproach
+        advice = []
+        looping = reap.advice(target)
+        if looping is not None:
+            advice.append(looping)
+        switch = reap.reverse_switch() if not self._can_reverse and reap.applies_to(target) else None
+        if switch:
+            advice.append(f"{switch} (the controller then backs up to realign)")
+        if self._can_reverse and self._attempts >= p.realign_attempts > 0:
+            advice.append(f"--set controller.backoff={2.0 * p.backoff:g} (more room to line up)")
+        return advice
 
     def _backoff(self, attempt: int | None = None) -> float:
         """How far to back up on realign attempt `attempt` (default: the current one): an
