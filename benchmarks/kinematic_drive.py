@@ -145,8 +145,8 @@ def main(argv: list[str] | None = None) -> int:
             ok = sum(r["passed"] for r in rows)
             passed, total = passed + ok, total + len(rows)
             first = rows[0]
-            curv = "-" if first["kinematic_max_curvature"] is None else f"{first['kinematic_max_curvature']:.2f}"
-            if first["respects_turning_radius"] is False and first["kinematic_max_curvature"] is None:
+            curv = "-" if first["max_curvature"] is None else f"{first['max_curvature']:.2f}"
+            if first["respects_turning_radius"] is False and first["max_curvature"] is None:
                 curv = "inf"
             pos = " ".join("-" if r["position"] is None else f"{r['position']:.3f}" for r in rows)
             dth = " ".join("-" if r["heading"] is None else f"{r['heading']:.3f}" for r in rows)

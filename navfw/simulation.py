@@ -212,12 +212,15 @@ class Simulation:
         the controller's; and a threshold the robot met."""
         controller, planner = self.controller, self.p.planner
         car = self.robot.turning_radius > 0
+        # A planner session that hands one waypoint at a time (astar-online): no path ahead.
+        one_at_a_time = not self._at_goal(target) and (target.path is None or len(target.path) < 2)
         found: list[str] = []
         if car and not controller.tracks_path:
             se2 = self.plan.path.ndim == 2 and self.plan.path.shape[1] == 3
             found.append(f"a path follower, --controller {'pose-pursuit' if se2 else 'pure-pursuit'}"
-                         " (a car cannot turn onto waypoints this close)")
-        elif car and not self._at_goal(target) and (target.path is None or len(target.path) < 2):
+                         + (" --mode follow" if one_at_a_time else "")
+                         + " (a car cannot turn onto waypoints this close)")
+        elif car and one_at_a_time:
             found.append("--mode follow (the follower then sees the path ahead, not one waypoint "
                          "at a time)")
         elif target.final and self._plan_gap() > self.goal_threshold and planner.short_plan_advice():

@@ -8,7 +8,8 @@ cannot drives a re-approach loop (navfw.tracking.loop): a turn-around at a littl
 minimum turning radius onto a straight run-in along the plan's end tangent (the goal's heading
 where it has one), checked against the world for the robot's footprint. At most
 `loop_attempts` loops, each with a run-in half as long again; then, or when no loop fits, the
-follower stops and says why.
+follower goes on as it would without loops (an SE(2) tracker creeps to the end of the plan or
+loop and stops there; pure pursuit, which would circle the goal, stops) and says why.
 """
 
 from __future__ import annotations
@@ -85,7 +86,7 @@ class Reapproach:
 
     @property
     def gave_up(self) -> bool:
-        """Whether the follower must stop: the attempts are used up, or no loop fits."""
+        """Whether no further loop will be tried: the attempts are used up, or none fitted."""
         return self.loop is None and (self.attempts >= self.params.loop_attempts
                                       or (self.search is not None and self.search.loop is None))
 

@@ -148,11 +148,7 @@ class SE2Tracker(Controller):
             route.run, route.index = route.run + 1, 0
         self._note_reversing(state)
         if run.final and not self._can_reverse and self._reapproach.applies(target):
-            looped = self._loop_onto_goal(state, target, run, proj, remaining)
-            if looped is None:
-                self._last_v = 0.0
-                return Command(0.0, 0.0)        # no loop left: stop, and say why when stuck
-            run, proj, remaining = looped
+            run, proj, remaining = self._loop_onto_goal(state, target, run, proj, remaining)
         along = 1                      # +1: along the run as planned, -1: back along it
         if run.final and self._attempts:
             # Realigning: back up along, and approach on, the goal line (the plan's own last
@@ -181,18 +177,19 @@ class SE2Tracker(Controller):
         return 3.0 * self.reach() + 0.5
 
     def _loop_onto_goal(self, state: RobotState, target: Target, run: Run, proj: Projection,
-                        remaining: float) -> tuple[Run, Projection, float] | None:
+                        remaining: float) -> tuple[Run, Projection, float]:
         """A car that cannot reverse at its goal: start a re-approach loop once it has missed
         the goal (stopped beside it, the goal inside its turning circle, or for a goal with a
-        heading arriving askew); the run, projection and distance left to follow, or None when
-        it must stop (no attempt left, or no loop fits)."""
+        heading arriving askew); the run, projection and distance left to follow. With no
+        attempt left, or no loop that fits, it goes on approaching as it was (it creeps to the
+        end of the plan or loop and stops there)."""
         reap = self._reapproach
         if reap.loop is not None:
             self._loop_s = proj.s
             if reap.turning(proj.s):
                 return run, proj, remaining
         if reap.gave_up:
-            return None
+            return run, proj, remaining
         miss = reap.miss(state, target, stopped=remaining <= _AT_END)
         if (miss is None and target.final and target.heading is not None
                 and remaining < self.params.realign_distance and self._misaligned(state, run, proj)):
@@ -201,7 +198,7 @@ class SE2Tracker(Controller):
             return run, proj, remaining
         loop = reap.start(state, target, miss, run.travel[-2] if run.direction > 0 else None)
         if loop is None:
-            return None
+            return run, proj, remaining
         self.route.follow(loop.rows)
         run = self.route.runs[0]
         proj = run.project(state.x, state.y, 0, self._window())
