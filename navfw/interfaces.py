@@ -333,6 +333,12 @@ class Planner(Plugin):
         result records what was planned with. Default: none."""
         return {}
 
+    def cannot_plan_for(self, robot: "Robot") -> str | None:
+        """Why this planner, as configured, cannot plan for `robot` (None: it can), asked before
+        any run so that a comparison skips it with the reason instead of failing every run (a
+        curve planner and a robot that turns on the spot). Default: None."""
+        return None
+
     def short_plan_advice(self) -> str:
         """What to change in this planner when its plan ends short of the goal (e.g. a control
         planner stopping in its goal region); the runner's stall message adds it. Default: ""."""

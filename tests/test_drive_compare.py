@@ -137,8 +137,38 @@ def test_compare_kinematic_skips_curve_planners_for_a_robot_that_turns_on_the_sp
     args, _ = make_parser().parse_known_args(["compare", "--kinematic", "--robot", robot])
     compare._kinematic(args)
     said = capsys.readouterr().out
-    for label in compare.NEEDS_TURNING_RADIUS:
+    curve_planners = ("hybrid-astar", "lattice", "rrtconnect-dubins", "rrtconnect-reeds-shepp",
+                      "bitstar-reeds-shepp")
+    for label in curve_planners:
         assert (label in ran["labels"]) is curved
-        assert (f"{label} (needs a turning radius; robot 'unicycle' turns on the spot)" in said) \
-            is not curved
+        assert (f"{label} (" in said and "'unicycle' turns on the spot" in said) is not curved
     assert "astar" in ran["labels"] and "control-rrt" in ran["labels"]
+
+
+def test_a_curve_planner_asked_for_with_a_robot_that_turns_on_the_spot_is_refused_up_front():
+    from navfw.cli import make_parser
+    from navfw.commands import compare
+    from navfw.errors import BadInput
+
+    args, _ = make_parser().parse_known_args(["compare", "--kinematic", "--robot", "unicycle",
+                                              "--planners", "astar,hybrid-astar"])
+    with pytest.raises(BadInput, match=r"^hybrid-astar: the robot 'unicycle' turns on the spot"):
+        compare._kinematic(args)
+
+
+@pytest.mark.parametrize("name, params", [("hybrid-astar", {}), ("lattice", {}),
+                                          ("rrtconnect", {"space": "dubins"}),
+                                          ("rrtconnect", {"space": "reeds-shepp"})])
+def test_cannot_plan_for_says_why_a_curve_planner_has_no_turning_radius(name, params):
+    from navfw import registry
+    from navfw.params import as_dict, build
+
+    cls = registry.load("planner", name)
+    planner = cls(**as_dict(build(cls.Params, params, owner=name)))
+    spinner, car = registry.load("robot", "unicycle")(), registry.load("robot", "bicycle")()
+    assert "turns on the spot" in planner.cannot_plan_for(spinner)
+    assert planner.cannot_plan_for(car) is None
+    given = cls(**as_dict(build(cls.Params, {**params, "turning_radius": 0.7}, owner=name)))
+    assert given.cannot_plan_for(spinner) is None            # the parameter gives the radius
+    straight = registry.load("planner", "astar")()
+    assert straight.cannot_plan_for(spinner) is None         # the default: any robot

@@ -21,10 +21,6 @@ KINEMATIC_PLANNERS = (
     ("control-sst", "control-sst", {}),
     ("astar", "astar", {}),
 )
-#: Labels of KINEMATIC_PLANNERS that plan curves of a turning radius: skipped (and said so) for a
-#: robot that turns on the spot, which gives none.
-NEEDS_TURNING_RADIUS = {"hybrid-astar", "lattice", "rrtconnect-dubins", "rrtconnect-reeds-shepp",
-                        "bitstar-reeds-shepp"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -140,16 +136,12 @@ def _kinematic(args: argparse.Namespace) -> int:
     if sets["controller"] and not args.drive:
         raise BadInput("--set controller.*: give --drive CONTROLLER too")
     robot_cls = registry.load("robot", robot)
-    spins = not robot_cls(**as_dict(build(robot_cls.Params, sets["robot"],
-                                          owner=robot_cls.label()))).turning_radius > 0
+    robot_model = robot_cls(**as_dict(build(robot_cls.Params, sets["robot"], owner=robot_cls.label())))
     installed = registry.names("planner")
     chosen = ([(p, p, {}) for p in (n.strip() for n in args.planners.split(",")) if p]
               if args.planners else KINEMATIC_PLANNERS)
     entries, budgets, skipped = [], [], []
     for label, name, params in chosen:
-        if spins and not args.planners and label in NEEDS_TURNING_RADIUS:
-            skipped.append(f"{label} (needs a turning radius; robot {robot!r} turns on the spot)")
-            continue
         if name not in installed:
             if args.planners:
                 registry.load("planner", name)      # the one-line unknown-plugin error
@@ -159,13 +151,19 @@ def _kinematic(args: argparse.Namespace) -> int:
             entry, budget = _planner_entry(name, args.time, args.iterations)
             cls = registry.load("planner", name)
             declared = {s.name for s in cls.param_specs()}
-            if not args.planners:   # what the bench will do with it: a failure skips, not aborts
-                values = {**entry.get("params", {}), **{k: v for k, v in params.items() if k in declared}}
-                cls(**as_dict(build(cls.Params, values, owner=cls.label())))
+            values = {**entry.get("params", {}), **{k: v for k, v in params.items() if k in declared}}
+            # what the bench will do with it: a planner that cannot be built, or cannot plan for
+            # the robot, is skipped with the reason (a default one) or refused (one asked for)
+            refusal = cls(**as_dict(build(cls.Params, values, owner=cls.label()))).cannot_plan_for(robot_model)
         except NavfwError as exc:
             if args.planners:
                 raise
             skipped.append(f"{label} (cannot be built: {exc})")
+            continue
+        if refusal is not None:
+            if args.planners:
+                raise BadInput(f"{label}: {refusal}")
+            skipped.append(f"{label} ({refusal})")
             continue
         if any(key not in declared for key in params):
             skipped.append(f"{label} (no {', '.join(k for k in params if k not in declared)} parameter)")

@@ -123,6 +123,11 @@ class OmplPlanner(Planner):
             return {}
         return {"turning_radius": robot.turning_radius}
 
+    def cannot_plan_for(self, robot: Any) -> str | None:
+        """A curved space (dubins, reeds-shepp) with no turning radius from the parameter or
+        the robot (one that turns on the spot) cannot be searched."""
+        return spaces.turning_radius_refusal(self.params.space, self.params.turning_radius, robot)
+
     def space_choice(self) -> spaces.SpaceChoice:
         """The state space to search, with its turning radius resolved (BadInput when none)."""
         kind = self.params.space

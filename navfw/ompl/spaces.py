@@ -64,13 +64,22 @@ def resolve_turning_radius(kind: str, given: float | None, robot: Any, owner: st
         if not given > 0.0:
             raise errors.BadInput(f"{owner}.turning_radius: must be > 0 m, got {given}")
         return float(given)
-    robot_radius = float(robot.turning_radius) if robot is not None else 0.0
-    if robot_radius > 0.0:
-        return robot_radius
+    refusal = turning_radius_refusal(kind, given, robot)
+    if refusal is not None:
+        raise errors.BadInput(f"{owner}: {refusal}; set planner.turning_radius=R (metres) or use "
+                              "--robot bicycle")
+    return float(robot.turning_radius)
+
+
+def turning_radius_refusal(kind: str, given: float | None, robot: Any) -> str | None:
+    """Why `kind` has no turning radius to plan with (None: the parameter or `robot` gives one)."""
+    if kind not in CURVED or given is not None:
+        return None
+    if robot is not None and float(robot.turning_radius) > 0.0:
+        return None
     who = f"the robot {getattr(robot, 'name', '') or type(robot).__name__!r} turns on the spot" \
         if robot is not None else "no robot is given"
-    raise errors.BadInput(f"{owner}: planner.space={kind} needs a turning radius and {who}; set "
-                          "planner.turning_radius=R (metres) or use --robot bicycle")
+    return f"planner.space={kind} needs a turning radius and {who}"
 
 
 def make_space(choice: SpaceChoice, bounds: Any) -> Any:

@@ -256,14 +256,20 @@ class SE2GridPlanner(Planner):
         if self.params.turning_radius > 0:
             return float(self.params.turning_radius)
         if self.robot is not None:
-            robot_radius = float(self.robot.turning_radius)
-            if robot_radius > 0:
-                return robot_radius
-            name = getattr(self.robot, "name", "") or type(self.robot).__name__
-            raise errors.BadInput(f"{self.label()}: the robot {name!r} turns on the spot, so it "
-                                  "gives no turning radius; set planner.turning_radius=R (metres) "
-                                  "or use --robot bicycle")
+            refusal = self.cannot_plan_for(self.robot)
+            if refusal is not None:
+                raise errors.BadInput(f"{self.label()}: {refusal}; set planner.turning_radius=R "
+                                      "(metres) or use --robot bicycle")
+            return float(self.robot.turning_radius)
         return PLAN_ONLY_TURNING_RADIUS
+
+    def cannot_plan_for(self, robot: Any) -> str | None:
+        """A robot that turns on the spot gives no turning radius, so unless the parameter
+        sets one there are no curves to plan with."""
+        if self.params.turning_radius > 0 or float(robot.turning_radius) > 0:
+            return None
+        name = getattr(robot, "name", "") or type(robot).__name__
+        return f"the robot {name!r} turns on the spot, so it gives no turning radius"
 
     def world_cache(self, world: Any) -> dict:
         """Grids and masks of `world`, kept on the world object itself, so every planner on the
