@@ -113,6 +113,8 @@ class PurePursuit(Controller):
             looping = self._loop_command(state, target)
             if looping is not None:
                 return looping
+        else:
+            self._reapproach.finish()      # a new target (a replan) ends any loop
         return self._pursue(state, self.tracking(state, target))
 
     def _pursue(self, state: RobotState, tr: Tracking) -> Command:

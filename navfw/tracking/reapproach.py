@@ -137,7 +137,7 @@ class Reapproach:
         return self.loop
 
     def finish(self) -> None:
-        """The current loop is driven (the car reached its end)."""
+        """Drop the current loop (the follower has another target now)."""
         self.loop = None
 
     def motion_free(self):
