@@ -33,8 +33,8 @@ RUNIN_CHOICES = (1.0, 1.5, 2.0)
 class LoopParams:
     """The re-approach parameters of every car-like follower."""
 
-    loop_attempts: int = param(3, "how many re-approach loops a car that cannot reverse may drive "
-                               "onto a goal it missed (0 = never)", low=0, high=20)
+    loop_attempts: int = param(3, "how many re-approach loops a car may drive onto a goal it missed "
+                               "where it does not back up instead (0 = never)", low=0, high=20)
     loop_runin: float = param(0.6, "length (m) of the straight run-in onto the goal that ends a loop "
                               "(half as long again on each further attempt)", low=0.05, high=100.0)
 
