@@ -179,6 +179,20 @@ def bad_endpoint(which: str, value: Any) -> str | None:
     return f"{which} {items} is not a finite point"
 
 
+def endpoint_pose(which: str, value: Any) -> Pose | str:
+    """`value` as a Pose, or why it is not a usable start/goal (`bad_endpoint`'s message).
+    A Pose passes as it is and a pair of finite floats becomes one without a second check
+    (Planner.plan's two endpoints, every plan)."""
+    if type(value) is Pose:
+        return value
+    if type(value) is tuple and len(value) == 2:
+        x, y = value
+        if type(x) is float and type(y) is float and math.isfinite(x) and math.isfinite(y):
+            return Pose._finite_point(x, y)
+    bad = bad_endpoint(which, value)
+    return bad if bad is not None else Pose.of(value)
+
+
 def same_heading(problem: Problem) -> bool:
     """Whether staying at the start also satisfies the goal's heading."""
     goal, start = problem.goal.theta, problem.start.theta

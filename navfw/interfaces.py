@@ -26,7 +26,7 @@ from navfw.types import (Case, Command, Contact, FinishedRun, Plan, PlanStatus, 
                          RobotState, Target, TerrainPieces, WorldDrawing)
 # The default algorithms and the plan sessions live beside the interfaces (re-exported here,
 # where navfw 0.2 had them).
-from navfw.defaults import (FREE_HEADINGS, bad_endpoint, free_heading_at,  # noqa: F401
+from navfw.defaults import (FREE_HEADINGS, bad_endpoint, endpoint_pose, free_heading_at,  # noqa: F401
                             interpolate_pose, midpoint_segment_cost, nice_step,
                             rasterise_collision, same_heading, sampled_motion_contact,
                             validate_endpoints, WorldQueries)
@@ -306,12 +306,13 @@ class Planner(Plugin):
              seed: int = 0, footprint: Footprint | None = None) -> Plan:
         """Plan on `world` for `footprint` (default: a disc of `radius`); never raises for a
         planning failure, the status says what happened. `start`/`goal` are Poses or (x, y)."""
-        for which, value, status in (("start", start, PlanStatus.INVALID_START),
-                                     ("goal", goal, PlanStatus.INVALID_GOAL)):
-            bad = bad_endpoint(which, value)
-            if bad is not None:
-                return Plan(status, message=bad)
-        problem = Problem(world, Pose.of(start), Pose.of(goal), float(radius), int(seed),
+        start = endpoint_pose("start", start)
+        if type(start) is str:
+            return Plan(PlanStatus.INVALID_START, message=start)
+        goal = endpoint_pose("goal", goal)
+        if type(goal) is str:
+            return Plan(PlanStatus.INVALID_GOAL, message=goal)
+        problem = Problem(world, start, goal, float(radius), int(seed),
                           None if footprint is None else as_footprint(footprint))
         return self.plan_problem(problem)
 

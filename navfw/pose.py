@@ -92,6 +92,14 @@ class Pose(tuple):
         return (Pose, (self[0], self[1], self.theta))
 
     @classmethod
+    def _finite_point(cls, x: float, y: float) -> "Pose":
+        """Pose(x, y) for two floats already known to be finite (no conversions or checks:
+        Planner.plan's endpoints, checked by bad_endpoint just before)."""
+        self = tuple.__new__(cls, (x, y))
+        self._theta = None
+        return self
+
+    @classmethod
     def of(cls, value: "Pose | Sequence[float]") -> "Pose":
         """A Pose from a Pose, an (x, y) point or an (x, y, theta) triple (theta may be None)."""
         if isinstance(value, Pose):

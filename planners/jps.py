@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.grid import OccupancyGrid, compiled_search
+from navfw.grid import OccupancyGrid, compiled_search, search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -52,6 +52,7 @@ class JumpPointSearch(GridPlanner):
         if compiled_search.load("jps_kernel", self.grid_cells(world)) is not None:  # and the dispatcher's first-call work
             tiny = np.zeros((2, 2), dtype=bool)
             _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
+            search.warm_up_path()
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         if grid.cost is not None and bool((grid.cost != 1.0).any()):

@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, compiled_search
+from navfw.grid import OccupancyGrid, compiled_search, search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -49,6 +49,7 @@ class ThetaStar(GridPlanner):
             tiny = np.zeros((2, 2), dtype=bool)
             for cost in (None, np.ones((2, 2))):
                 _ = theta_star(tiny, (0, 0), (1, 1), cost).closed
+            search.warm_up_path()
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         o = self.options()

@@ -93,3 +93,87 @@ def test_contract_fast_path_still_names_bad_plans():
             contract.plan(planner, bad)
     listed = contract.plan(planner, Plan(PlanStatus.SOLVED, [[0, 0], [1, 1]], 1.0))
     assert isinstance(listed.path, np.ndarray) and listed.path.dtype == np.float64
+
+
+def test_compiled_path_centres_are_the_bits_of_grid_centers():
+    from navfw.grid import path_kernel
+
+    rng = np.random.default_rng(3)
+    for xmin, ymin, res in ((-3.7, 1.3, 0.1), (0.0, 0.0, 1.0), (123.456, -98.7, 0.05), (1e-3, 7.0, 0.3)):
+        grid = OccupancyGrid(np.zeros((4, 4), dtype=bool), xmin, ymin, res)
+        cells = rng.integers(0, 100_000, size=(2000, 2))
+        got = path_kernel.centers(cells, xmin, ymin, res)
+        assert got.tobytes() == grid.centers(cells).tobytes()
+
+
+def _problem(world, start, goal, **kw):
+    from navfw.pose import Pose
+    from navfw.types import Problem
+
+    return Problem(world, Pose.of(start), Pose.of(goal), **kw)
+
+
+def test_the_one_endpoint_check_answers_as_the_world_does():
+    from navfw.defaults import validate_endpoints
+
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    planner = navfw.create("planner", "astar")
+    grid = world.occupancy(None)
+    free = [grid.center(int(ix), int(iy)) for iy, ix in np.argwhere(~grid.blocked)[::97]]
+    blocked = [grid.center(int(ix), int(iy)) for iy, ix in np.argwhere(grid.blocked)[::211]]
+    b = world.bounds
+    edges = [(b.xmin, b.ymin), (b.xmax, b.ymax), (b.xmax + 1e-9, 5.5), (-0.5, 3.5)]
+    for radius in (0.0, 0.6):
+        for start in free[:6] + blocked[:3] + edges:
+            for goal in free[6:9] + blocked[3:5] + edges:
+                problem = _problem(world, start, goal, radius=radius)
+                fast = planner.validate(problem)
+                plain = validate_endpoints(problem)
+                assert (fast is None) == (plain is None)
+                if fast is not None:
+                    assert (fast.status, fast.message) == (plain.status, plain.message)
+
+
+def test_the_checked_cells_serve_only_their_own_problem():
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    planner = navfw.create("planner", "astar")
+    there = (31.5, 40.5)
+    problem = _problem(world, START, GOAL)
+    assert planner.validate(problem) is None and planner._endpoints is not None
+    other = _problem(world, START, there)
+    direct = planner.solve(other)                      # another problem: its own cells
+    assert direct.solved and np.allclose(direct.path[-1], there) and planner._endpoints is None
+    assert planner.validate(problem) is None
+    problem.goal = other.goal                          # changed after the check: checked again
+    moved = planner.solve(problem)
+    assert np.allclose(moved.path[-1], there) and planner._endpoints is None
+    assert np.allclose(planner.plan(world, START, GOAL).path[-1], GOAL)
+
+
+def test_other_resolutions_and_worlds_take_the_generic_check():
+    from navfw.footprint import parse_footprint
+    from navfw.grid.planner import native_endpoints
+
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    problem = _problem(world, START, GOAL)
+    assert native_endpoints(navfw.create("planner", "astar"), problem) is not None
+    coarse = navfw.create("planner", "astar", resolution=2.0)
+    assert native_endpoints(coarse, problem) is None and coarse.plan(world, START, GOAL).solved
+    car = _problem(world, START, GOAL, footprint=parse_footprint("box:0.6x0.4"))
+    assert native_endpoints(navfw.create("planner", "astar"), car) is None
+
+
+def test_plan_takes_float_pairs_as_poses_and_refuses_bad_points_in_order():
+    from navfw.defaults import endpoint_pose
+    from navfw.pose import Pose
+
+    pose = endpoint_pose("start", (1.5, -2.25))
+    assert type(pose) is Pose and pose == Pose(1.5, -2.25) and pose.theta is None
+    assert endpoint_pose("start", [1, 2]) == Pose(1.0, 2.0)
+    assert endpoint_pose("goal", (1.0, 2.0, 7.0)) == Pose(1.0, 2.0, 7.0)
+    assert endpoint_pose("goal", (float("nan"), 1.0)) == "goal (nan, 1.0) is not a finite point"
+    world = navfw.create("world", "movingai", file=str(DEN312D))
+    planner = navfw.create("planner", "astar")
+    both = planner.plan(world, (float("inf"), 1.0), (float("nan"), 1.0))
+    assert both.status is PlanStatus.INVALID_START
+    assert planner.plan(world, START, (float("nan"), 1.0)).status is PlanStatus.INVALID_GOAL

@@ -105,12 +105,14 @@ def workspace(kind: str, n: int, indexed: bool = False) -> Workspace:
     return ws
 
 
-def drive(kernel, call, ws: Workspace, deadline: float, chunk: int = CHUNK) -> int:
+def drive(kernel, call, ws: Workspace, deadline: float, chunk: int = CHUNK,
+          first: int | None = None) -> int:
     """Run `call(stop_at, resume)` until the kernel finishes: grow the heap when it is FULL,
-    check the deadline every `chunk` expansions when one is set. Returns the final status."""
+    check the deadline every `chunk` expansions when one is set. Returns the final status.
+    `first`: the status of a first call(chunk or NO_STOP, False) the caller already made."""
     timed = deadline != math.inf
     stop_at = chunk if timed else NO_STOP
-    status = call(stop_at, False)
+    status = call(stop_at, False) if first is None else first
     while status >= kernel.PAUSED:
         if status == kernel.FULL:
             ws.grow_heap()

@@ -17,7 +17,10 @@ import numpy as np
 from navfw.grid import OccupancyGrid
 from navfw.grid import search
 from navfw.grid.buffers import LARGE_GRID_CELLS
-from navfw.grid.search import HEURISTICS, SearchOptions, SearchResult
+from navfw.grid.search import HEURISTICS, LazyClosedResult, SearchOptions, SearchResult
+from navfw.grid.world import GridWorld
+from navfw.defaults import validate_endpoints
+from navfw.footprint import Disc
 from navfw.interfaces import Planner, PlannerParams, World
 from navfw.sessions import PathSession
 from navfw.params import param
@@ -63,6 +66,8 @@ class GridPlanner(Planner):
     """
 
     Params: ClassVar[type] = GridPlannerParams
+    #: What `validate` found for the problem being planned (see `_known_endpoints`).
+    _endpoints: tuple | None = None
 
     def grid_for(self, problem: Problem) -> OccupancyGrid:
         """The grid to search: the world's, at the chosen resolution, for the problem's footprint."""
@@ -122,16 +127,46 @@ class GridPlanner(Planner):
         A*'s weight), read once per parameters by `options`. Default: none."""
         return {}
 
+    def validate(self, problem: Problem) -> Plan | None:
+        """The endpoint check, done once: on a grid world answering its own queries, with a disc
+        footprint and the world's resolution, `collision` looks up the very cells of the grid
+        this planner searches, so those two lookups are the check (and `solve` reuses the grid
+        and cells, see `_known_endpoints`); anywhere else, or when an endpoint is not free,
+        the generic check (`validate_endpoints`), which words the message."""
+        known = native_endpoints(self, problem)
+        if known is not None:
+            self._endpoints = known
+            return None
+        return validate_endpoints(problem)
+
+    def _known_endpoints(self, problem: Problem) -> tuple[OccupancyGrid, tuple[int, int], tuple[int, int]] | None:
+        """(grid, start cell, goal cell) that `validate` found free for this very problem (the
+        same world, endpoints and footprint objects), else None; taken once either way (another
+        thread's plan then only checks its endpoints again)."""
+        known = self._endpoints
+        if known is None:
+            return None
+        self._endpoints = None
+        if known[0] is not problem or known[1] is not problem.start or known[2] is not problem.goal \
+                or known[3] is not problem.footprint or known[4] is not problem.world:
+            return None
+        return known[5], known[6], known[7]
+
     def solve(self, problem: Problem) -> Plan:
         # grid_and_cells written out: one clock read between the world queries and the search
         started = time.perf_counter()
-        grid = self.grid_for(problem)
-        cells = endpoint_cells(grid, problem)
+        known = self._known_endpoints(problem)
+        if known is not None:
+            grid, start, goal = known
+        else:
+            grid = self.grid_for(problem)
+            cells = endpoint_cells(grid, problem)
+            if type(cells) is Plan:
+                cells.stats.collision_time_s = cells.stats.time_s = time.perf_counter() - started
+                return cells
+            start, goal = cells
         queried_at = time.perf_counter()
-        if type(cells) is Plan:
-            cells.stats.collision_time_s = cells.stats.time_s = queried_at - started
-            return cells
-        plan = to_plan(self.search(grid, cells[0], cells[1]), grid)
+        plan = to_plan(self.search(grid, start, goal), grid)
         stats = plan.stats
         stats.time_s = time.perf_counter() - started
         stats.collision_time_s = queried_at - started
@@ -140,9 +175,13 @@ class GridPlanner(Planner):
     def grid_and_cells(self, problem: Problem) -> tuple[OccupancyGrid, Any, float]:
         """(grid, endpoint cells or an invalid_start/invalid_goal Plan, seconds): the world
         queries of a grid plan, timed (PlanStats.collision_time_s): the world's occupancy grid
-        for the footprint (built on first use, cached after) and the endpoint cells. The search
-        itself reads the grid's array, no world query."""
+        for the footprint (built on first use, cached after) and the endpoint cells (those
+        `validate` already found, when it did). The search itself reads the grid's array, no
+        world query."""
         started = time.perf_counter()
+        known = self._known_endpoints(problem)
+        if known is not None:
+            return known[0], known[1:], time.perf_counter() - started
         grid = self.grid_for(problem)
         cells = endpoint_cells(grid, problem)
         seconds = time.perf_counter() - started
@@ -168,6 +207,38 @@ class GridPathSession(PathSession):
 
     def displaced(self, position: Point, expected: Point) -> bool:
         return self.grid.clamped_cell_of(*position) != self.grid.clamped_cell_of(*expected)
+
+
+def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
+    """(problem, start, goal, footprint, world, grid, start cell, goal cell) when both endpoints
+    are free on a grid the endpoint check and the search share, else None (ask `collision`).
+
+    That is a GridWorld answering `collision` and `occupancy` itself, a disc footprint and the
+    world's own resolution: there `collision(pose, disc)` is "outside the bounds" or the
+    clamped cell of the planning grid grown by the disc, and `occupancy(resolution, disc)` is
+    that same grid, so the planner's two cell lookups give `validate_endpoints`' answer."""
+    world, footprint = problem.world, problem.footprint
+    kind = type(world)
+    if type(footprint) is not Disc or kind.collision is not GridWorld.collision \
+            or kind.occupancy is not GridWorld.occupancy:
+        return None
+    planning = world.layers.planning
+    resolution = planner.params.resolution
+    if resolution is not None and not math.isclose(resolution, planning.resolution):
+        return None
+    grid = planning.inflated(footprint.radius)
+    b = planning.bounds
+    start, goal = problem.start, problem.goal
+    x, y, u, v = start[0], start[1], goal[0], goal[1]
+    if not (b.xmin <= x <= b.xmax and b.ymin <= y <= b.ymax and b.xmin <= u <= b.xmax
+            and b.ymin <= v <= b.ymax):
+        return None
+    s = grid.clamped_cell_of(x, y)
+    g = grid.clamped_cell_of(u, v)
+    blocked = grid.blocked
+    if blocked[s[1], s[0]] or blocked[g[1], g[0]]:
+        return None
+    return problem, start, goal, footprint, world, grid, s, g
 
 
 def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, int], tuple[int, int]] | Plan:
@@ -218,7 +289,9 @@ def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None
     status = status or _STATUSES[result.status]
     cost = result.cost * grid.resolution if math.isfinite(result.cost) else math.inf
     stats = PlanStats(expanded=result.expanded, collision_checks=result.expanded * 8)
-    return Plan(status, grid.centers(result.path), cost, stats, ExpandedCellsDrawing(result, grid),
+    # A compiled core's result converts its path in one compiled call (same bits as centers)
+    path = result.world_path(grid) if isinstance(result, LazyClosedResult) else grid.centers(result.path)
+    return Plan(status, path, cost, stats, ExpandedCellsDrawing(result, grid),
                 _MESSAGES.get(result.status, ""))
 
 

@@ -109,10 +109,15 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     t = ty * nx + tx
     args = (flat, flat_cost, nx, ny, sy * nx + sx, t, float(options.diagonal_cost), code, d2,
             float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
-    status = compiled_search.drive(
-        kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
-                                                      ws.heap, ws.st),
-        ws, options.deadline, _CHUNK)
+    deadline = options.deadline
+    # The first stretch called directly (most searches end in it); drive() resumes the rest.
+    status = kernel.search(*args, _CHUNK if deadline != math.inf else compiled_search.NO_STOP,
+                           False, ws.ibuf, ws.g, ws.heap, ws.st)
+    if status >= kernel.PAUSED:
+        status = compiled_search.drive(
+            kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
+                                                          ws.heap, ws.st),
+            ws, deadline, _CHUNK, status)
     expanded = int(ws.st[kernel.S_EXPANDED])
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
@@ -251,6 +256,24 @@ def load_kernel(cells: int | None = None) -> bool:
     return _kernel(cells) is not None
 
 
+def _path_kernel():
+    """navfw.grid.path_kernel (only results of compiled cores call it: numba is loaded)."""
+    global _PATH_KERNEL
+    if _PATH_KERNEL is None:
+        from navfw.grid import path_kernel
+        _PATH_KERNEL = path_kernel
+    return _PATH_KERNEL
+
+
+def warm_up_path() -> None:
+    """Load the compiled path conversion and make its first call (compiled planners' `warm_up`:
+    a timed plan then pays neither)."""
+    _path_kernel().centers(np.zeros((1, 2), dtype=np.int64), 0.0, 0.0, 1.0)
+
+
+_PATH_KERNEL = None
+
+
 def _kernel(cells: int | None = None):
     """navfw.grid.astar_kernel, or None when the reference should run (compiled_search.load)."""
     return compiled_search.load(_KERNEL, cells)
@@ -278,6 +301,14 @@ class LazyClosedResult(SearchResult):
     def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
         """(ix, iy) rows of the flat cells in `order`, in expansion order."""
         return _kernel().cells(order, nx)
+
+    def world_path(self, grid) -> np.ndarray:
+        """The path's cells as world points at their centres on `grid`: `grid.centers(path)`
+        in one compiled call (navfw.grid.path_kernel, the same bits)."""
+        path = self.path
+        if path.dtype != np.int64 or not path.flags.c_contiguous or path.ndim != 2:
+            return grid.centers(path)
+        return _path_kernel().centers(path, grid.xmin, grid.ymin, grid.resolution)
 
     @property
     def closed(self) -> np.ndarray:             # type: ignore[override]
@@ -339,6 +370,7 @@ def warm_up(cells: int) -> None:
         for cost in (None, np.ones((2, 2))):
             result = astar(tiny, (0, 0), (1, 1), SearchOptions(), cost)
             _ = result.closed, result.path
+        warm_up_path()
 
 
 def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:
