@@ -28,7 +28,9 @@ class Pose(tuple):
     their points and headings are.
     """
 
-    _theta: float | None  # set once in __new__ (a tuple subclass with an instance dict)
+    #: The heading, set once in __new__ when there is one (a tuple subclass with an instance
+    #: dict); a pose without one reads this class default and needs no dict.
+    _theta: float | None = None
 
     def __new__(cls, x: float, y: float, theta: float | None = None) -> "Pose":
         values = (float(x), float(y))
@@ -40,7 +42,8 @@ class Pose(tuple):
                 raise errors.BadInput(f"a heading must be a finite number of radians, got {theta}")
             theta = wrap_angle(theta)
         self = super().__new__(cls, values)
-        self._theta = theta
+        if theta is not None:
+            self._theta = theta
         return self
 
     @property
@@ -95,9 +98,7 @@ class Pose(tuple):
     def _finite_point(cls, x: float, y: float) -> "Pose":
         """Pose(x, y) for two floats already known to be finite (no conversions or checks:
         Planner.plan's endpoints, checked by bad_endpoint just before)."""
-        self = tuple.__new__(cls, (x, y))
-        self._theta = None
-        return self
+        return tuple.__new__(cls, (x, y))
 
     @classmethod
     def of(cls, value: "Pose | Sequence[float]") -> "Pose":

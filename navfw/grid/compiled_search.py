@@ -91,6 +91,16 @@ class Workspace:
         self.heap = bigger
 
 
+_BOOL = np.dtype(np.bool_)
+
+
+def flat_blocked(blocked: np.ndarray) -> np.ndarray:
+    """`blocked` as the flat C-ordered bool array the cores take (a view of a grid's array)."""
+    if blocked.dtype is _BOOL:
+        return blocked.ravel()                  # a view when C-contiguous, else a copy
+    return np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+
+
 def workspace(kind: str, n: int, indexed: bool = False) -> Workspace:
     """The calling thread's workspace for kernel family `kind`, with room for n cells (and
     heap positions when `indexed`)."""

@@ -29,39 +29,41 @@ _python_seconds = 0.0
 T = TypeVar("T")
 
 
-def _environment_reader() -> Callable[[str], str | None]:
-    """name -> os.environ's value or None, read once per search. On POSIX it looks in the
-    bytes dict behind os.environ (what os.environ.get reads, and setenv/monkeypatch write)
-    directly: os.environ.get of a missing name raises and catches a KeyError inside, ~2 us of
-    a grid plan's fixed cost for these two names."""
+def _environment_reader() -> Callable[[], tuple]:
+    """() -> the raw values of NAVFW_PURE_PYTHON and NAVFW_GRID_CORE (None when unset), read
+    once per search. On POSIX it looks in the bytes dict behind os.environ (what os.environ.get
+    reads, and setenv/monkeypatch write) directly: os.environ.get of a missing name raises and
+    catches a KeyError inside, ~2 us of a grid plan's fixed cost for these two names."""
     data = getattr(os.environ, "_data", None)
     if os.name != "posix" or not isinstance(data, dict):
-        return os.environ.get
-    keys = {name: os.fsencode(name) for name in ("NAVFW_PURE_PYTHON", "NAVFW_GRID_CORE")}
-
-    def read(name: str) -> str | None:
-        value = data.get(keys[name])
-        return None if value is None else os.fsdecode(value)
-
-    return read
+        return lambda: (os.environ.get("NAVFW_PURE_PYTHON"), os.environ.get("NAVFW_GRID_CORE"))
+    pure, core = os.fsencode("NAVFW_PURE_PYTHON"), os.fsencode("NAVFW_GRID_CORE")
+    return lambda: (data.get(pure), data.get(core))
 
 
 _read = _environment_reader()
+_last: tuple = (object(), "auto")      # (raw values, the mode they mean): the last answer
 
 
 def mode() -> str:
     """The NAVFW_GRID_CORE mode in force (auto, compiled or python)."""
-    if (_read("NAVFW_PURE_PYTHON") or "0") != "0":
-        return "python"
-    value = _read("NAVFW_GRID_CORE")
-    if value is None or value == "auto":
-        return "auto"
-    value = value.strip().lower() or "auto"
-    if value not in MODES:
-        from navfw.errors import BadInput
+    global _last
+    raw = _read()
+    if raw == _last[0]:                 # the usual case: unchanged since the last search
+        return _last[1]
+    pure, value = (None if v is None else os.fsdecode(v) if isinstance(v, bytes) else v for v in raw)
+    if (pure or "0") != "0":
+        chosen = "python"
+    elif value is None or value == "auto":
+        chosen = "auto"
+    else:
+        chosen = value.strip().lower() or "auto"
+        if chosen not in MODES:
+            from navfw.errors import BadInput
 
-        raise BadInput(f"NAVFW_GRID_CORE={value!r}: use auto, compiled or python")
-    return value
+            raise BadInput(f"NAVFW_GRID_CORE={chosen!r}: use auto, compiled or python")
+    _last = (raw, chosen)
+    return chosen
 
 
 def set_mode(value: str) -> None:

@@ -116,11 +116,11 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
                              ws.g, ws.order, ws.heap, ws.st)
 
     status = compiled_search.drive(kernel, call, ws, options.deadline)
-    expanded = int(ws.st[kernel.S_EXPANDED])
+    expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
         return search.SortedClosedResult("solved", kernel.fill_path(ws.parent, t, nx),
-                                            float(ws.g[t]), expanded, order=order, nx=nx)
+                                            ws.g.item(t), expanded, order=order, nx=nx)
     if status == kernel.BUDGET:
         return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
     return search.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)

@@ -102,7 +102,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
         for name, (x, y) in (("start", start), ("goal", goal)):
             if not (0 <= x < nx and 0 <= y < ny):
                 raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
-    flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+    flat = compiled_search.flat_blocked(blocked)
     flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
     code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
     ws = compiled_search.workspace("astar", nx * ny, indexed=True)
@@ -118,10 +118,10 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
             kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
                                                           ws.heap, ws.st),
             ws, deadline, _CHUNK, status)
-    expanded = int(ws.st[kernel.S_EXPANDED])
+    expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return LazyClosedResult("solved", kernel.trace(ws.parent, t, nx), float(ws.g[t]), expanded,
+        return LazyClosedResult("solved", kernel.trace(ws.parent, t, nx), ws.g.item(t), expanded,
                                order=order, nx=nx)
     if status == kernel.BUDGET:
         return LazyClosedResult("timeout", expanded=expanded, order=order, nx=nx)
@@ -305,10 +305,10 @@ class LazyClosedResult(SearchResult):
     def world_path(self, grid) -> np.ndarray:
         """The path's cells as world points at their centres on `grid`: `grid.centers(path)`
         in one compiled call (navfw.grid.path_kernel, the same bits)."""
-        path = self.path
-        if path.dtype != np.int64 or not path.flags.c_contiguous or path.ndim != 2:
-            return grid.centers(path)
-        return _path_kernel().centers(path, grid.xmin, grid.ymin, grid.resolution)
+        try:
+            return _path_kernel().centers(self.path, grid.xmin, grid.ymin, grid.resolution)
+        except TypeError:                    # not a C-contiguous (N, 2) int64 array
+            return grid.centers(self.path)
 
     @property
     def closed(self) -> np.ndarray:             # type: ignore[override]

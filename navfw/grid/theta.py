@@ -35,7 +35,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
     for name, (x, y) in (("start", start), ("goal", goal)):
         if not (0 <= x < nx and 0 <= y < ny):
             raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
-    flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+    flat = compiled_search.flat_blocked(blocked)
     flat_cost = _EMPTY if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
     ws = compiled_search.workspace("theta", nx * ny)
     s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])
@@ -46,11 +46,11 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
                              ws.order, ws.heap, ws.st)
 
     status = compiled_search.drive(kernel, call, ws, deadline)
-    expanded = int(ws.st[kernel.S_EXPANDED])
+    expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
         path = np.array(compiled_search.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
-        return search.SortedClosedResult("solved", path, float(ws.g[t]), expanded, order=order,
+        return search.SortedClosedResult("solved", path, ws.g.item(t), expanded, order=order,
                                             nx=nx)
     if status == kernel.BUDGET:
         return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
