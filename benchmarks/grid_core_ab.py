@@ -2,6 +2,7 @@
 
     python benchmarks/grid_core_ab.py [--before main] [--queries 40] [--rounds 5] [--maps DIR]
                                       [--planners astar weighted-astar dijkstra jps theta-star]
+                                      [--through search|plan] [--clock wall|cpu]
 
 Two worker processes, one importing this tree's navfw and one a `git archive` of `--before`
 (laid out as installed, as benchmarks/big_map.py does), time the same seeded queries on the
@@ -13,7 +14,9 @@ time is its fastest over the rounds. Prints per map and planner the median query
 side, the median of the per-query ratios (this tree / before), the ratio of the summed times
 (single queries on the big maps swing 0.5x-2x under load; their sum is steadier), and whether every result
 (status, expansions, cost, path and expanded cells) is identical; then the geometric mean ratio
-per planner. Exit 1 when any result differs.
+per planner. Exit 1 when any result differs. `--through plan` times and compares the public
+`plan(world, start, goal)` instead (cell centres in; the Plan's status, expansions, cost,
+message, world path and drawn expanded points compared byte for byte).
 """
 
 from __future__ import annotations
@@ -42,6 +45,8 @@ from scipy.ndimage import label
 import navfw
 
 queries, worlds, planners = int(sys.argv[1]), {}, {}
+through_plan = sys.argv[2] == "plan"
+clock = time.thread_time if sys.argv[3] == "cpu" else time.perf_counter
 
 def setup(path):
     world = navfw.create("world", "movingai", file=path)
@@ -70,12 +75,21 @@ for line in sys.stdin:
     grid = world.occupancy(None)
     times, digests = [], []
     for s, g in pairs:
-        t0 = time.perf_counter()
-        r = planner.search(grid, s, g)
-        times.append(time.perf_counter() - t0)
-        h = hashlib.sha1(f"{r.status} {r.expanded} {r.cost!r}".encode())
-        h.update(np.ascontiguousarray(r.path, dtype=np.int64).tobytes())
-        h.update(np.ascontiguousarray(r.closed, dtype=np.int64).tobytes())
+        if through_plan:        # the public API: world points in, a Plan out
+            ps, pg = grid.center(*s), grid.center(*g)
+            t0 = clock()
+            r = planner.plan(world, ps, pg)
+            times.append(clock() - t0)
+            h = hashlib.sha1(f"{r.status.value} {r.stats.expanded} {r.cost!r} {r.message}".encode())
+            h.update(np.ascontiguousarray(r.path, dtype=np.float64).tobytes())
+            h.update(np.ascontiguousarray(r.drawing.expanded, dtype=np.float64).tobytes())
+        else:
+            t0 = clock()
+            r = planner.search(grid, s, g)
+            times.append(clock() - t0)
+            h = hashlib.sha1(f"{r.status} {r.expanded} {r.cost!r}".encode())
+            h.update(np.ascontiguousarray(r.path, dtype=np.int64).tobytes())
+            h.update(np.ascontiguousarray(r.closed, dtype=np.int64).tobytes())
         digests.append(h.hexdigest())
     print(json.dumps({"times": times, "digests": digests}), flush=True)
 '''
@@ -86,13 +100,15 @@ def map_files(folder: Path) -> list[Path]:
     return [Path(world.params.file) for world in grid_api_overhead.maps(folder).values()]
 
 
-def start_worker(pythonpath: Path | None, queries: int, cwd: Path) -> subprocess.Popen:
+def start_worker(pythonpath: Path | None, queries: int, cwd: Path, through: str = "search",
+                 clock: str = "wall") -> subprocess.Popen:
     """A worker importing navfw from `pythonpath`, or this environment's navfw when None (cwd
-    outside the repository, so `-c` does not put this checkout first on sys.path)."""
+    outside the repository, so `-c` does not put this checkout first on sys.path); it times
+    `through` (search or plan) on `clock` (wall or cpu)."""
     env = dict(os.environ)
     if pythonpath is not None:
         env["PYTHONPATH"] = str(pythonpath)
-    return subprocess.Popen([sys.executable, "-c", WORKER, str(queries)],
+    return subprocess.Popen([sys.executable, "-c", WORKER, str(queries), through, clock],
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env,
                             cwd=cwd)
 
@@ -113,13 +129,19 @@ def main() -> int:
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"))
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS))
+    parser.add_argument("--through", choices=("search", "plan"), default="search",
+                        help="time the core search (search(grid, cells)) or the public API "
+                             "(plan(world, start, goal): digests its path, cost, expansions, "
+                             "message and drawing)")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="wall time, or the worker thread's CPU time (steadier under load)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         before_tree = export_revision(args.before, tmp / "before")
         files = map_files(args.maps)
-        sides = {"before": start_worker(before_tree, args.queries, tmp),
-                 "after": start_worker(None, args.queries, tmp)}
+        sides = {"before": start_worker(before_tree, args.queries, tmp, args.through, args.clock),
+                 "after": start_worker(None, args.queries, tmp, args.through, args.clock)}
         best: dict[tuple, dict[str, list[float]]] = {}
         digests: dict[tuple, dict[str, list[str]]] = {}
         for k in range(args.rounds):
@@ -137,8 +159,9 @@ def main() -> int:
             worker.wait()
     sha = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", args.before],
                          capture_output=True, text=True).stdout.strip()
-    print(f"grid planners' search(), this tree vs {args.before} ({sha}); "
-          f"{args.queries} queries per map, fastest of {args.rounds} rounds")
+    what = "search()" if args.through == "search" else "plan() (the public API)"
+    print(f"grid planners' {what}, this tree vs {args.before} ({sha}); "
+          f"{args.queries} queries per map, fastest of {args.rounds} rounds, {args.clock} clock")
     print(f"{'map':16} {'planner':15} {'before ms':>10} {'after ms':>10} {'after/before':>13} {'sum ratio':>10}  same results")
     ratios: dict[str, list[float]] = {v: [] for v in args.planners}
     totals: dict[str, list[float]] = {v: [] for v in args.planners}

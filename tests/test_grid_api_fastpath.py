@@ -177,3 +177,16 @@ def test_plan_takes_float_pairs_as_poses_and_refuses_bad_points_in_order():
     both = planner.plan(world, (float("inf"), 1.0), (float("nan"), 1.0))
     assert both.status is PlanStatus.INVALID_START
     assert planner.plan(world, START, (float("nan"), 1.0)).status is PlanStatus.INVALID_GOAL
+
+
+def test_compiled_results_carry_every_search_result_field():
+    from navfw.grid.search import LazyClosedResult, SearchResult, SortedClosedResult
+
+    path = np.array([[0, 0], [1, 1]], dtype=np.int64)
+    order = np.array([0, 4], dtype=np.int32)
+    plain = SearchResult("solved", path, 1.5, 2, np.array([[0, 0], [1, 1]], dtype=np.int64))
+    for kind in (LazyClosedResult, SortedClosedResult):
+        for made in (kind.solved(path, 1.5, 2, order, 3), kind("solved", path, 1.5, 2, order=order, nx=3)):
+            assert isinstance(made, SearchResult)
+            for field in dataclasses.fields(SearchResult):
+                assert np.array_equal(getattr(made, field.name), getattr(plain, field.name)), field.name

@@ -119,8 +119,8 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return search.SortedClosedResult("solved", kernel.fill_path(ws.parent, t, nx),
-                                            ws.g.item(t), expanded, order=order, nx=nx)
+        return search.SortedClosedResult.solved(kernel.fill_path(ws.parent, t, nx), ws.g.item(t),
+                                                expanded, order, nx)
     if status == kernel.BUDGET:
         return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
     return search.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)

@@ -17,7 +17,7 @@ import numpy as np
 from navfw.grid import OccupancyGrid
 from navfw.grid import search
 from navfw.grid.buffers import LARGE_GRID_CELLS
-from navfw.grid.search import HEURISTICS, LazyClosedResult, SearchOptions, SearchResult
+from navfw.grid.search import HEURISTICS, SHARED, LazyClosedResult, SearchOptions, SearchResult
 from navfw.grid.world import GridWorld
 from navfw.defaults import validate_endpoints
 from navfw.footprint import Disc
@@ -111,9 +111,10 @@ class GridPlanner(Planner):
         template = self.__dict__.get("_options")
         if template is None or template[0] is not self.params:
             p = self.params
-            fields = SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
-                                   corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
-                                   **self.option_fields()).__dict__
+            fields = dict(SearchOptions(diagonal_cost=p.diagonal_cost, heuristic=p.heuristic,
+                                        corner_cutting=p.corner_cutting, max_expansions=p.max_expansions,
+                                        **self.option_fields()).__dict__)
+            fields[SHARED] = {}           # what the cores derive from these fields, made once
             template = self.__dict__["_options"] = (p, fields, float(p.time_limit))
         # SearchOptions(..., deadline=...) without its frozen __init__ (half of this call's
         # cost): the fields made once per parameters, the deadline set (tests compare the two)

@@ -104,11 +104,9 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
                 raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
     flat = compiled_search.flat_blocked(blocked)
     flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
-    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
     ws = compiled_search.workspace("astar", nx * ny, indexed=True)
     t = ty * nx + tx
-    args = (flat, flat_cost, nx, ny, sy * nx + sx, t, float(options.diagonal_cost), code, d2,
-            float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
+    args = (flat, flat_cost, nx, ny, sy * nx + sx, t) + _astar_settings(options)
     deadline = options.deadline
     # The first stretch called directly (most searches end in it); drive() resumes the rest.
     status = kernel.search(*args, _CHUNK if deadline != math.inf else compiled_search.NO_STOP,
@@ -121,8 +119,8 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return LazyClosedResult("solved", kernel.trace(ws.parent, t, nx), ws.g.item(t), expanded,
-                               order=order, nx=nx)
+        return LazyClosedResult.solved(kernel.trace(ws.parent, t, nx), ws.g.item(t), expanded,
+                                       order, nx)
     if status == kernel.BUDGET:
         return LazyClosedResult("timeout", expanded=expanded, order=order, nx=nx)
     return LazyClosedResult("no_path", expanded=expanded, order=order, nx=nx)
@@ -298,6 +296,15 @@ class LazyClosedResult(SearchResult):
         self._closed = closed
         self._order, self._nx = order, nx
 
+    @classmethod
+    def solved(cls, path: np.ndarray, cost: float, expanded: int, order: np.ndarray,
+               nx: int) -> "LazyClosedResult":
+        """A solved result, its fields written straight into a new instance (every plan)."""
+        self = object.__new__(cls)
+        self.__dict__.update(status="solved", path=path, cost=cost, expanded=expanded,
+                             _closed=None, _order=order, _nx=nx)
+        return self
+
     def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
         """(ix, iy) rows of the flat cells in `order`, in expansion order."""
         return _kernel().cells(order, nx)
@@ -339,6 +346,27 @@ def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:
     x, y = flat % nx, flat // nx
     idx = np.lexsort((y, x))
     return np.column_stack((x[idx], y[idx])).astype(np.int64).reshape(-1, 2)
+
+
+#: The key, in a SearchOptions' __dict__, of a dict shared by every options object made from one
+#: set of planner parameters (GridPlanner.options): what the cores derive from those fields.
+SHARED = "_shared"
+
+
+def _astar_settings(options: SearchOptions) -> tuple:
+    """The A* kernel's arguments from `options` (diagonal cost, heuristic code and D2, weight,
+    corner rule, expansion budget), kept in the options' shared dict when they have one."""
+    shared = options.__dict__.get(SHARED)
+    if shared is not None:
+        found = shared.get("astar")
+        if found is not None:
+            return found
+    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
+    found = (float(options.diagonal_cost), code, d2, float(options.weight),
+             bool(options.corner_cutting), int(options.max_expansions))
+    if shared is not None:
+        shared["astar"] = found
+    return found
 
 
 @functools.lru_cache(maxsize=64)

@@ -50,8 +50,7 @@ def theta_star(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
         path = np.array(compiled_search.trace(ws.parent, t, nx, stop=-2), dtype=np.int64)
-        return search.SortedClosedResult("solved", path, ws.g.item(t), expanded, order=order,
-                                            nx=nx)
+        return search.SortedClosedResult.solved(path, ws.g.item(t), expanded, order, nx)
     if status == kernel.BUDGET:
         return search.SortedClosedResult("timeout", expanded=expanded, order=order, nx=nx)
     return search.SortedClosedResult("no_path", expanded=expanded, order=order, nx=nx)
