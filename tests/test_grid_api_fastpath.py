@@ -148,6 +148,8 @@ def test_the_checked_cells_serve_only_their_own_problem():
     moved = planner.solve(problem)
     assert np.allclose(moved.path[-1], there) and planner._endpoints is None
     assert np.allclose(planner.plan(world, START, GOAL).path[-1], GOAL)
+    stay = planner.plan(world, START, START)           # answered without solve: nothing kept
+    assert stay.solved and len(stay.path) == 1 and planner._endpoints is None
 
 
 def test_other_resolutions_and_worlds_take_the_generic_check():

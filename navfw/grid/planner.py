@@ -136,7 +136,8 @@ class GridPlanner(Planner):
         the generic check (`validate_endpoints`), which words the message."""
         known = native_endpoints(self, problem)
         if known is not None:
-            self._endpoints = known
+            if math.dist(problem.start, problem.goal) != 0.0:   # else plan_problem stays put
+                self._endpoints = known
             return None
         return validate_endpoints(problem)
 
