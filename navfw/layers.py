@@ -33,7 +33,7 @@ LAYERS: tuple[Layer, ...] = (
           ("navfw", "navfw.layers", "navfw.lazy", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
            "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise",
            "navfw.params", "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
-           "navfw.deadline", "navfw.compile_clock", "navfw.limits")),
+           "navfw.deadline", "navfw.compile_clock", "navfw.limits", "navfw.interrupts")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
           ("navfw.types",)),
     Layer("interfaces", "the abstract plugin classes, their default algorithms, plan sessions, "

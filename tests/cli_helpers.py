@@ -50,7 +50,6 @@ def interrupt_while_planning(proc: subprocess.Popen) -> tuple[int, str, float]:
     return proc.returncode, err, time.perf_counter() - sent
 
 
-#: How an interrupted navfw ends: exit 130, or killed by the SIGINT itself, which a shell also
-#: reports as status 130 (seen now and then under load, after "navfw: interrupted" was printed;
-#: the cause is not found yet). An abort (-6), a hang or a traceback is neither.
-INTERRUPTED = (130, -2)
+#: How an interrupted navfw ends: exit 130 (a shell's status for a Ctrl-C). Killed by the SIGINT
+#: itself (-2), an abort (-6), a hang or a traceback is a failure (tests/test_reliab_interrupts.py).
+INTERRUPTED = (130,)

@@ -10,6 +10,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from navfw.interrupts import import_held
 from navfw.types import Point
 from navfw.scene.shapes import Box, Circle, Polygon, Shape
 
@@ -24,7 +25,7 @@ class FclIndex:
     """FCL objects for a list of shapes, their broad-phase manager, and the queries on them."""
 
     def __init__(self, shapes: tuple[Shape, ...]) -> None:
-        import fcl
+        fcl = import_held("fcl")       # Cython module set-up: a Ctrl-C waits for its end
 
         self._fcl = fcl
         self.shapes = shapes

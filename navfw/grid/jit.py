@@ -21,6 +21,8 @@ import tempfile
 from pathlib import Path
 from types import ModuleType
 
+from navfw.interrupts import held_interrupts
+
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
@@ -94,7 +96,8 @@ def import_numba() -> ModuleType:
             if "numba" in sys.modules:   # imported before us: its config is already read
                 sys.modules["numba"].config.CACHE_DIR = str(_CACHE_DIR)
         _CONFIGURED = True
-        import numba
+        with held_interrupts():        # numpy.random's Cython set-up can lose a Ctrl-C
+            import numba
 
         _listen_to_compiles()
         return numba

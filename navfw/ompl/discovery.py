@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from navfw import errors
+from navfw.interrupts import held_interrupts
 from navfw.params import ParamSpec
 
 _SCALAR_TYPES = {"bool": bool, "int": int, "float": float}
@@ -17,7 +18,8 @@ _GETTER_RETURN = re.compile(r"->\s*(bool|int|float)\s*$")
 def modules() -> tuple[Any, Any, Any]:
     """(ompl.base, ompl.geometric, ompl.util), imported now; PluginLoadError when OMPL is missing."""
     try:
-        from ompl import base as ob, geometric as og, util as ou
+        with held_interrupts():        # a Ctrl-C inside nanobind's module set-up aborts
+            from ompl import base as ob, geometric as og, util as ou
     except ImportError as exc:
         raise errors.PluginLoadError(
             f"the OMPL planners need the 'ompl' package (pip install 'ompl>=2.0,<2.1'): {exc}") from exc
