@@ -181,7 +181,8 @@ class _Canvas:
         from matplotlib.collections import LineCollection
         from matplotlib.patches import Circle
 
-        from navfw.viz.plotting import PATH_COLOUR, TRAJ_COLOUR, draw_world
+        from navfw.viz.plotting import (ESTIMATE_COLOUR, PARTICLE_ALPHA, PARTICLE_SIZE, PATH_COLOUR,
+                                        TRAJ_COLOUR, draw_world, particle_colour)
 
         self.view = view
         self.plt = plt
@@ -226,6 +227,10 @@ class _Canvas:
         (self.replans,) = ax.plot([], [], "x", color=REPLAN_COLOUR, markersize=7, mew=2, zorder=8,
                                   animated=True)
         (self.waypoint,) = ax.plot([], [], "+", color="black", markersize=8, zorder=8, animated=True)
+        (self.estimate,) = ax.plot([], [], "--", color=ESTIMATE_COLOUR, linewidth=1.0, zorder=5.2,
+                                   animated=True)
+        self.particles = ax.scatter([], [], s=PARTICLE_SIZE, color=particle_colour(1.0),
+                                    alpha=PARTICLE_ALPHA, linewidths=0, zorder=9.5, animated=True)
         # The robot: its own outline when it has one big enough to see (a box turns with the
         # heading), else a disc of its radius, at least 1.3 % of the map (a point robot's marker).
         marker = 0.013 * max(w, h)
@@ -257,6 +262,11 @@ class _Canvas:
                                  label="robot (its footprint)" if self.robot_outline is not None
                                  else "robot"))
             legend.append(Line2D([], [], color="black", linewidth=1.0, label="robot heading"))
+        if view.estimates is not None and len(view.estimates) > 1:
+            legend.append(Line2D([], [], color=ESTIMATE_COLOUR, linestyle="--", label="estimate"))
+        if any(len(points) for _, points in view.snapshots):
+            legend.append(Line2D([], [], color=particle_colour(1.0), marker="o", markersize=4,
+                                 linestyle="none", alpha=PARTICLE_ALPHA, label="particles (latest)"))
         if len(view.replan_log):      # a run that never replanned shows no replan marker
             legend.append(Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none",
                                  label="replan"))
@@ -329,9 +339,12 @@ class _Canvas:
                 self.robot.center = (x, y)
             r = self.robot_size
             self.heading.set_data([x, x + 1.6 * r * math.cos(theta)], [y, y + 1.6 * r * math.sin(theta)])
+            self._show_estimate(t)
             just = any(int(e["step"]) == s for e in v.replan_log)
             text = f"t = {t:.1f} s   {self.state_at(s, just)}   replans {replans}"
-            artists += [self.plan, self.traj, self.replans, self.waypoint, self.robot, self.heading]
+            # the particles above the robot: the cloud sits where the robot is, and is smaller
+            artists += [self.plan, self.traj, self.estimate, self.replans, self.waypoint, self.robot,
+                        self.particles, self.heading]
         self.status.set_text(text)
         artists.append(self.status)
         for artist in artists:
@@ -339,6 +352,19 @@ class _Canvas:
         canvas.blit(self.fig.bbox)
         x0, y0, x1, y1 = self.crop
         return np.asarray(canvas.buffer_rgba())[y0:y1, x0:x1, :3].copy()
+
+    def _show_estimate(self, t: float) -> None:
+        """The estimate driven so far and the particle cloud of the last snapshot at or before
+        time `t` (none before the first)."""
+        v = self.view
+        if v.estimates is not None and len(v.estimates):
+            shown = v.estimates[v.estimates[:, 0] <= t + 1e-9]
+            self.estimate.set_data(shown[:, 1], shown[:, 2])
+        cloud = np.empty((0, 2))
+        for when, points in v.snapshots:
+            if when <= t + 1e-9 and len(points):
+                cloud = points
+        self.particles.set_offsets(cloud)
 
     def close(self) -> None:
         self.plt.close(self.fig)

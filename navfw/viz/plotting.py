@@ -25,6 +25,7 @@ PATH_COLOUR = "#7b2cbf"
 TRAJ_COLOUR = "#d62828"
 ARROW_COLOUR = "#2a9d43"
 ESTIMATE_COLOUR = "#1d3557"
+PARTICLE_LATE_COLOUR = "#00a6d6"     # the last particle snapshot's (the first: ESTIMATE_COLOUR)
 EXPANDED_COLOUR = "#ffcc00"          # yellow: far from the obstacles' brown, translucent over the map
 TREE_COLOUR = "#6c6c6c"
 REPLAN_COLOUR = "#f77f00"
@@ -308,6 +309,20 @@ def draw_plan(ax: Any, plan: Plan, *, label: str | None = "planned path", colour
                 label=label, zorder=zorder)
 
 
+#: A replanned path's band: this wide (points) under the driven trajectory's line, which drives
+#: along it (a path as thin as the trajectory would vanish under it).
+REPLAN_WIDTH = 5.0
+
+
+def draw_replan(ax: Any, plan: Plan, *, label: str | None) -> None:
+    """A replanned path as a wide translucent band with its waypoints, under the trajectory
+    (zorder 6) that follows it, so both stay visible where they coincide."""
+    if not len(plan.path):
+        return
+    ax.plot(plan.path[:, 0], plan.path[:, 1], "-", color=REPLAN_COLOUR, linewidth=REPLAN_WIDTH,
+            alpha=0.55, solid_capstyle="round", zorder=4.2, label=label)
+
+
 #: Heading arrows along a drive: about one per this share of the view's larger side driven.
 ARROW_EVERY = 0.05
 ARROW_LENGTH = 0.03
@@ -352,14 +367,28 @@ def draw_estimates(ax: Any, estimates: np.ndarray | None, snapshots: Any = ()) -
     snapshots = [(t, np.asarray(pts)) for t, pts in snapshots if len(pts)]
     if not snapshots:
         return
-    import matplotlib
-
-    cmap = matplotlib.colormaps["viridis"]
     last = max(t for t, _ in snapshots) or 1.0
     for k, (t, pts) in enumerate(snapshots):
-        ax.scatter(pts[:, 0], pts[:, 1], s=3, color=cmap(0.85 * t / last), alpha=0.5,
-                   linewidths=0, zorder=6.3,
-                   label=f"particles ({len(snapshots)} snapshots)" if k == 0 else None)
+        ax.scatter(pts[:, 0], pts[:, 1], s=PARTICLE_SIZE, color=particle_colour(t / last),
+                   alpha=PARTICLE_ALPHA, linewidths=0, zorder=6.3,
+                   label=(f"particles ({len(snapshots)} snapshots of {len(pts)}; "
+                          "navy early, cyan late)") if k == 0 else None)
+
+
+#: Particle marks: area in points^2 and opacity (a cloud of 3 pt^2 dots at 50 % was invisible
+#: on the 0.1 m cells; these stay see-through where a cloud is dense).
+PARTICLE_SIZE = 9.0
+PARTICLE_ALPHA = 0.6
+
+
+def particle_colour(share: float) -> tuple[float, float, float]:
+    """A particle snapshot's colour at `share` (0 early .. 1 late) of the drive: navy (the
+    estimate's colour) to cyan, a hue no other layer uses and darker than the free cells."""
+    from matplotlib.colors import to_rgb
+
+    share = min(max(share, 0.0), 1.0)
+    early, late = np.array(to_rgb(ESTIMATE_COLOUR)), np.array(to_rgb(PARTICLE_LATE_COLOUR))
+    return tuple(float(c) for c in early + share * (late - early))
 
 
 #: Above this many expanded cells they are drawn as one raster image instead of markers
@@ -511,8 +540,7 @@ def plot_run(world_drawing: WorldDrawing, plan: Plan, start: Any, goal: Any, *,
         ax.plot(raw_path[:, 0], raw_path[:, 1], "--", color="0.35", linewidth=1.0, zorder=3.9,
                 label="planner's path before smoothing")
     for k, replan in enumerate(replans):
-        draw_plan(ax, replan, label="replanned path" if k == 0 else None, colour=REPLAN_COLOUR,
-                  show_search=False, zorder=4.2)
+        draw_replan(ax, replan, label="replanned path" if k == 0 else None)
     if trajectory is not None:
         draw_trajectory(ax, trajectory, jumps=jumps, span=limits.span)
     draw_estimates(ax, estimates, snapshots)

@@ -166,5 +166,21 @@ def world_of(inputs: dict[str, Any], where: str):
 
 
 def title_of(inputs: dict[str, Any], status: str) -> str:
-    return (f"{inputs['planner']['name']} on {inputs['world']['name']}"
+    """A run picture's title: the planner (as planner_name_of names it), the world and its case,
+    and how the run ended."""
+    return (f"{planner_name_of(inputs['planner'])} on {inputs['world']['name']}"
             + (f" ({inputs['case']})" if inputs.get("case") else "") + f" - {status}")
+
+
+def planner_name_of(planner: dict[str, Any]) -> str:
+    """What a recorded planner ran, by name: the generic `ompl` plugin's algorithm ("BITstar
+    (ompl)", not "ompl"), and a state space other than the plane ("rrtstar, reeds-shepp")."""
+    name = str(planner["name"])
+    params = planner.get("params") or {}
+    algorithm = params.get("algorithm")
+    if isinstance(algorithm, str) and algorithm:
+        name = f"{algorithm} ({name})"
+    space = params.get("space")
+    if isinstance(space, str) and space and space != "r2":
+        name += f", {space}"
+    return name
