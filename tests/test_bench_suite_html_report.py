@@ -64,7 +64,10 @@ def test_every_scenario_table_equals_suite_json(suite_run):
     parser = Page()
     parser.feed((suite_run / "index.html").read_text())
     tables = [rows for name, rows in parser.tables.items() if name != "parts-table"]
-    assert len(tables) == len(summary["scenarios"]) == 2
+    # a table per query class: q1 and q2 are unlike (no lettered case), never pooled
+    assert len(tables) == len(summary["scenarios"]) == 4
+    assert [(s["part"], s["class"]) for s in summary["scenarios"]] == [
+        ("car", "q1"), ("car", "q2"), ("hw0", "q1"), ("hw0", "q2")]
     for (head, *rows), scenario in zip(tables, summary["scenarios"]):
         titles = [c[1] for c in head]
         assert titles[:5] == ["planner", "runs", "success %", "valid %", "invalid"]
@@ -80,8 +83,10 @@ def test_every_scenario_table_equals_suite_json(suite_run):
                 assert (value == "") == (want[heading] is None), heading
                 if value:
                     assert float(value) == pytest.approx(want[heading]), heading
-    car = {r["planner"]: r for r in summary["scenarios"][0]["rows"]}
-    assert car["hybrid-astar"]["invalid"] == 1 and car["rrtstar-rs"]["success"] == 0.75
+    car_q1, car_q2 = ({r["planner"]: r for r in s["rows"]} for s in summary["scenarios"][:2])
+    assert car_q1["hybrid-astar"]["invalid"] == 1 and car_q2["hybrid-astar"]["invalid"] == 0
+    assert car_q1["rrtstar-rs"]["success"] == 1.0 and car_q2["rrtstar-rs"]["success"] == 0.5
+    assert car_q1["rrtstar-rs"]["length m"] == pytest.approx(11.5)   # its own query's runs only
 
 
 @pytest.mark.slow          # a Chromium start takes 5-12 s on a loaded 2-core machine

@@ -38,6 +38,7 @@ padding:0 1em;color:#222;line-height:1.4}
 h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.8em;border-bottom:1px solid #ddd}
 table{border-collapse:collapse;font-size:.85em;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:.25em .5em;text-align:right;white-space:nowrap}
+th{white-space:normal;vertical-align:bottom;min-width:3em}h3{font-size:1.05em;margin:1.2em 0 .3em}
 td.text,th.text{text-align:left}th{background:#f0f0f0;cursor:pointer;user-select:none}
 th.asc::after{content:" \\25B2"}th.desc::after{content:" \\25BC"}
 tr:nth-child(even) td{background:#fafafa}.scroll{overflow-x:auto}

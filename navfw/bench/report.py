@@ -19,6 +19,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from navfw.bench import kinematics
+from navfw.bench.log_axis import plain_log_ticks
 from navfw.bench.shown import picture_name, shown_runs  # noqa: F401  (public here too)
 from navfw.bench.store import write_json
 from navfw.files import save_figure, write_text_atomic
@@ -397,24 +398,6 @@ def _title(fig: Any, text: str, width_in: float, fontsize: float = 9) -> None:
     fig.subplots_adjust(top=1.0 - (len(lines) * fontsize * 1.35 / 72 + 0.35) / height)
 
 
-def _plain_log_ticks(axis: Any) -> None:
-    """Label a log axis with plain numbers (0.03, 0.1, 2), major and minor ticks alike and at
-    one size, instead of mixed-size powers of ten."""
-    from matplotlib.ticker import FuncFormatter
-
-    def minor(value: float, _: Any) -> str:
-        lo, hi = sorted(axis.get_view_interval())
-        decades = math.log10(hi / lo) if lo > 0 and hi > lo else 0.0
-        if decades > 1.2:                 # powers of ten are enough
-            return ""
-        digit = round(value / 10 ** math.floor(math.log10(value) + 1e-9))
-        return f"{value:.3g}" if decades < 0.5 or digit in (2, 3, 5) else ""
-
-    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
-    axis.set_minor_formatter(FuncFormatter(minor))
-    axis.set_tick_params(which="both", labelsize=7)
-
-
 #: At most this many panels in a per-query picture (the rest is in summary.json / index.html).
 MAX_PANELS = 24
 
@@ -467,7 +450,7 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
             ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         if log:
             ax.set_yscale("log")
-            _plain_log_ticks(ax.yaxis)
+            plain_log_ticks(ax.yaxis)
         queries = len({r["query"] for r in records if r["world"] == w and query_class(r) == q})
         ax.set_title(f"{w}: {q}" + (f" ({_count(queries, 'query', 'queries')})" if by == "class" else ""),
                      fontsize=9)
@@ -511,7 +494,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
                 ax.step(budgets, 100 * success_curve(mine, budgets), where="post", label=p,
                         color=colours[p])
         ax.set_xscale("log")
-        _plain_log_ticks(ax.xaxis)
+        plain_log_ticks(ax.xaxis)
         ax.set_xlim(lo, hi)
         ax.set_ylim(-2, 102)
         ax.set_xlabel("time budget (s, log scale)", fontsize=8)
@@ -561,6 +544,7 @@ def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
                 if np.isfinite(at):
                     ax.plot([first], [at], "o", color=colour, markersize=5)
         ax.set_xscale("log")
+        plain_log_ticks(ax.xaxis, labelsize=8)
         ax.set_xlabel("time since the plan started (s, log scale)")
         ax.set_ylabel("best cost so far (planner's objective)")
         ax.set_title(f"{w}: {q}\nmedian over seeds (line), interquartile range (band), "

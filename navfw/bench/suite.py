@@ -261,6 +261,16 @@ def anytime_curves(records: list[dict[str, Any]], max_queries: int = 3) -> dict[
     return out
 
 
+def log_span(times: list[float], factor: float = 3.0) -> tuple[float, float]:
+    """Log-axis limits over `times` with a 15 % margin, at least `factor` wide (a range inside a
+    sliver of one decade would get no tick labels)."""
+    lo, hi = min(times) / 1.15, max(times) * 1.15
+    if hi / lo < factor:
+        middle = math.sqrt(lo * hi)
+        lo, hi = middle / math.sqrt(factor), middle * math.sqrt(factor)
+    return lo, hi
+
+
 def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -> bool:
     """Draw the anytime curves, one panel per query (costs of unlike queries never share an
     axis): each planner's median best cost against time (log time axis, plain-number ticks),
@@ -273,8 +283,9 @@ def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -
     if not by_query:
         return False
     from matplotlib import colormaps
+    from matplotlib.lines import Line2D
 
-    from navfw.bench.report import _plain_log_ticks
+    from navfw.bench.log_axis import plain_log_ticks
     from navfw.files import save_figure
     from navfw.viz.plotting import new_figure
 
@@ -287,26 +298,41 @@ def plot_anytime(curves: dict[str, list[list[float]]], path: Path, title: str) -
             ax.step([p[0] for p in pts], [p[1] for p in pts], where="post", label=planner,
                     color=colour[planner], linewidth=1.6)
             ax.plot([pts[0][0]], [pts[0][1]], "o", color=colour[planner], markersize=4)
+            ax.plot([pts[-1][0]], [pts[-1][1]], "|", color=colour[planner], markersize=7)
         ax.set_xscale("log")
-        _plain_log_ticks(ax.xaxis)
+        ax.set_xlim(*log_span([p[0] for pts in lines.values() for p in pts]))
+        plain_log_ticks(ax.xaxis)
         ax.set_title(query, fontsize=9)
         ax.set_xlabel("planning time (s, log scale)", fontsize=8)
         ax.tick_params(axis="y", labelsize=7)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
+        ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("best path cost, median over seeds", fontsize=8)
-    fig.suptitle(f"{title}: best cost found so far against time (dot: median first solution)",
-                 fontsize=9)
-    fig.subplots_adjust(wspace=0.3)
+    # one legend for all the panels (a planner has one colour in all), below them: inside a
+    # panel it covered the curves, which start at its top
+    handles = [Line2D([], [], color=colour[p], linewidth=1.6, label=p) for p in planners]
+    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), fontsize=7,
+               ncol=min(len(planners), 4), frameon=False)
+    fig.suptitle(f"{title}: best cost found so far against time\n"
+                 "(dot: median first solution; bar: the longest run's end)", fontsize=9)
+    fig.subplots_adjust(wspace=0.3, top=0.84)
     save_figure(fig, path, "anytime curves", bbox_inches="tight", pad_inches=0.08)
     return True
+
+
+def _class_title(cls: str, names: list[str]) -> str:
+    """A query class's heading: the class, and its queries when they are not just the class."""
+    if names == [cls]:
+        return f"query {cls}"
+    shown = ", ".join(names[:6]) + (f", ... ({len(names)} queries)" if len(names) > 6 else "")
+    return f"query class {cls}: {shown}"
 
 
 def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str, Any]]],
                        skipped: list[str], quick: bool, plots: bool = True,
                        seconds: dict[str, float] | None = None) -> str:
-    """DIR/suite.md, suite.json and index.html: one table per scenario, anytime curves where
-    recorded; `seconds` is each part's wall time, shown when given."""
+    """DIR/suite.md, suite.json and index.html: per scenario (part and world) one table per
+    query class (navfw.bench.report.query_class: never pooled across unlike queries), and the
+    anytime curves where recorded; `seconds` is each part's wall time, shown when given."""
     from navfw.bench.store import write_json
     from navfw.bench.suite_html import write_suite_html
     from navfw.files import write_text_atomic
@@ -315,20 +341,33 @@ def write_suite_report(out: Path, suite: Suite, results: dict[str, list[dict[str
     lines = [f"# Suite `{suite.name}`{' (quick)' if quick else ''}", "", suite.description, ""]
     summary: dict[str, Any] = {"suite": suite.name, "description": suite.description, "quick": quick,
                                "scenarios": [], "skipped": skipped, "seconds": dict(seconds or {})}
+    from navfw.bench.report import query_class
+
     for part_name, records in results.items():
         for world in dict.fromkeys(r["world"] for r in records):
             mine = [r for r in records if r["world"] == world]
-            rows = scenario_rows(mine)
             title = f"{part_name} / {world}"
             lines += [f"## {title}", "", parts[part_name].what, "",
-                      f"{len(mine)} runs, {len({r['query'] for r in mine})} queries", "", table(rows), ""]
+                      f"{len(mine)} runs, {len({r['query'] for r in mine})} queries; one table per "
+                      "query class (alike queries only: medians of unlike ones mean little)", ""]
             curves = anytime_curves(mine)
             picture = out / f"anytime-{part_name}-{world}.png"
-            if plots and plot_anytime(curves, picture, f"anytime: {title}"):
+            drawn = plots and plot_anytime(curves, picture, f"anytime: {title}")
+            classes = list(dict.fromkeys(query_class(r) for r in mine))
+            for k, cls in enumerate(classes):
+                alike = [r for r in mine if query_class(r) == cls]
+                names = list(dict.fromkeys(str(r["query"]) for r in alike))
+                rows = scenario_rows(alike)
+                lines += [f"### {_class_title(cls, names)}", "", table(rows), ""]
+                last = k == len(classes) - 1
+                summary["scenarios"].append({
+                    "part": part_name, "world": world, "class": cls, "query_names": names,
+                    "rows": rows, "queries": len(names), "world_queries": len({r["query"] for r in mine}),
+                    "anytime": anytime_curves(alike),
+                    # the world's picture (a panel per query) after its last class's table
+                    "anytime_picture": picture.name if drawn and last else None})
+            if drawn:
                 lines += [f"![anytime curves, {title}]({picture.name})", ""]
-            summary["scenarios"].append({"part": part_name, "world": world, "rows": rows,
-                                         "queries": len({r["query"] for r in mine}),
-                                         "anytime": curves})
     if skipped:
         lines += ["Skipped: " + "; ".join(skipped), ""]
     lines += ["success = solved; valid = solved and the world's own check of the true footprint "
