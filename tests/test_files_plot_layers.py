@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from navfw.grid import OccupancyGrid
-from navfw.types import Plan, PlanStatus, WorldDrawing
+from navfw.types import Plan, PlanDrawing, PlanStatus, WorldDrawing
 from navfw.viz.plotting import (FREE_COLOUR, PARTICLE_ALPHA, PARTICLE_SIZE, REPLAN_COLOUR,
                                 particle_colour, plot_run)
 from navfw.viz.view import planner_name_of, title_of
@@ -85,6 +85,10 @@ def test_titles_name_the_generic_ompl_planners_algorithm_and_a_curved_space():
     assert title_of(inputs, "planned") == "BITstar (ompl) on hw0 (fine-c) - planned"
     assert planner_name_of({"name": "rrtstar", "params": {"space": "reeds-shepp"}}) == "rrtstar, reeds-shepp"
     assert planner_name_of({"name": "astar", "params": {}}) == "astar"
+    assert planner_name_of({"name": "hybrid-astar", "params": {"space": "auto"}}) == "hybrid-astar"
+    scene = {"planner": {"name": "astar"}, "case": None,
+             "world": {"name": "scene", "params": {"file": "/x/examples/scenes/door.toml"}}}
+    assert title_of(scene, "reached") == "astar on scene door.toml - reached"
 
 
 @pytest.mark.slow     # an OMPL run and a redraw: a few seconds, minutes under load
@@ -123,3 +127,20 @@ def test_the_animation_shows_the_particle_cloud_of_that_moment():
         assert canvas.particles.get_zorder() > canvas.robot.get_zorder()
     finally:
         canvas.close()
+
+
+def test_many_off_grid_expansions_are_a_translucent_raster_not_a_blob_of_markers():
+    from navfw.viz.plotting import EXPANDED_ALPHA, RASTER_ABOVE
+
+    rng = np.random.default_rng(1)
+    poses = rng.uniform((0.2, 0.2), (3.0, 0.7), (5000, 2))      # a search filling a lane
+    assert len(poses) > RASTER_ABOVE
+    plan = Plan(PlanStatus.SOLVED, PLAN, 5.0, drawing=PlanDrawing(expanded=poses))
+    fig = plot_run(WorldDrawing(grid=GRID), plan, PLAN[0], PLAN[-1], title="t", view="whole")
+    ax = fig.axes[0]
+    assert not any(len(line.get_xdata()) == len(poses) for line in ax.lines)   # no markers
+    raster = ax.images[-1].get_array()
+    shown = raster[..., 3] > 0
+    assert shown.any() and (raster[shown, 3] == round(EXPANDED_ALPHA * 255)).all()   # see-through
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "expanded nodes (5000)" in legend

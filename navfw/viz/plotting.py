@@ -391,9 +391,11 @@ def particle_colour(share: float) -> tuple[float, float, float]:
     return tuple(float(c) for c in early + share * (late - early))
 
 
-#: Above this many expanded cells they are drawn as one raster image instead of markers
-#: (a million markers took 6.7 s and 1 GB to draw on a 4000 x 4000 map).
-RASTER_ABOVE = 20_000
+#: Above this many expanded nodes off the map's cells (an SE(2) search's poses) they are binned
+#: into one translucent raster instead of drawn as markers: 5,155 Hybrid-A* markers on the
+#: U-turn scene piled into an opaque yellow blob over the lane (and a million took 6.7 s and
+#: 1 GB to draw). Expanded grid cells are always a raster.
+RASTER_ABOVE = 500
 
 
 #: Rasters wider or taller than this are reduced (a run figure is about 1000 pixels wide at 130 dpi).

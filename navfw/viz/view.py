@@ -9,6 +9,7 @@ plugin is needed; for a schema-1 file the world is rebuilt from the recorded inp
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -168,8 +169,19 @@ def world_of(inputs: dict[str, Any], where: str):
 def title_of(inputs: dict[str, Any], status: str) -> str:
     """A run picture's title: the planner (as planner_name_of names it), the world and its case,
     and how the run ended."""
-    return (f"{planner_name_of(inputs['planner'])} on {inputs['world']['name']}"
+    return (f"{planner_name_of(inputs['planner'])} on {world_name_of(inputs['world'])}"
             + (f" ({inputs['case']})" if inputs.get("case") else "") + f" - {status}")
+
+
+def world_name_of(world: dict[str, Any]) -> str:
+    """A recorded world by name, with the file it was read from ("scene door.toml"): every
+    scene, map or drawing is otherwise just "scene", "rosmap", "svg"."""
+    name = str(world["name"])
+    params = world.get("params") or {}
+    file = params.get("file") or params.get("yaml")      # rosmap's map is its YAML file
+    if isinstance(file, str) and file:
+        name += f" {Path(file).name}"
+    return name
 
 
 def planner_name_of(planner: dict[str, Any]) -> str:
@@ -181,6 +193,6 @@ def planner_name_of(planner: dict[str, Any]) -> str:
     if isinstance(algorithm, str) and algorithm:
         name = f"{algorithm} ({name})"
     space = params.get("space")
-    if isinstance(space, str) and space and space != "r2":
+    if isinstance(space, str) and space not in ("", "r2", "auto"):   # "auto": the robot's
         name += f", {space}"
     return name
