@@ -144,3 +144,28 @@ def test_many_off_grid_expansions_are_a_translucent_raster_not_a_blob_of_markers
     assert shown.any() and (raster[shown, 3] == round(EXPANDED_ALPHA * 255)).all()   # see-through
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "expanded nodes (5000)" in legend
+
+
+def test_the_animation_legend_sits_whole_beside_the_map_and_names_start_and_goal():
+    from navfw.viz import animation
+    from navfw.viz.animation import AnimationOptions, RunView
+
+    blocked = np.zeros((60, 60), dtype=bool)
+    blocked[20:30, 20:30] = True
+    world = WorldDrawing(grid=OccupancyGrid(blocked, 0.0, 0.0, 0.1), landmarks=np.array([[2.5, 2.5]]))
+    t = np.linspace(0, 10, 21)
+    traj = np.column_stack([t, np.linspace(0.5, 5, 21), np.full(21, 0.5), np.zeros(21)])
+    view = RunView(world=world, start=(0.5, 0.5), goal=(5.0, 0.5), plan_path=traj[:, 1:3],
+                   trajectory=traj, status="reached", title="t - reached")
+    canvas = animation._Canvas(view, AnimationOptions(view="whole"))
+    try:
+        renderer = canvas.fig.canvas.get_renderer()
+        legend = canvas.ax.get_legend().get_window_extent(renderer)
+        assert not legend.overlaps(canvas.ax.get_window_extent(renderer))
+        assert legend.x0 >= 0 and legend.x1 <= canvas.fig.bbox.width        # not cut off
+        labels = [t.get_text() for t in canvas.ax.get_legend().get_texts()]
+        for name in ("blocked cells (the landmarks inflated)", "landmarks (truth)", "start", "goal",
+                     "robot", "driven", "current plan"):
+            assert name in labels
+    finally:
+        canvas.close()

@@ -28,6 +28,8 @@ ROBOT_COLOUR = (230, 0, 126)          # a magenta used by nothing else: tests fi
 ROBOT_HEX = "#%02x%02x%02x" % ROBOT_COLOUR
 REPLAN_COLOUR = "#f77f00"
 FORMATS = (".gif", ".mp4")
+#: Inches added to the frame's width for the legend beside the map (its longest label fits).
+LEGEND_INCHES = 1.9
 
 
 @dataclass
@@ -198,7 +200,8 @@ class _Canvas:
         xlim, ylim = (limits.xmin, limits.xmax), (limits.ymin, limits.ymax)
         w, h = xlim[1] - xlim[0], ylim[1] - ylim[0]
         scale = 6.0 / max(w, h)
-        figsize = (max(2.5, w * scale + 0.9), max(2.5, h * scale + 0.8))
+        # + LEGEND_INCHES on the right: the legend sits beside the map, never over it
+        figsize = (max(2.5, w * scale + 0.9) + LEGEND_INCHES, max(2.5, h * scale + 0.8))
         self.fig, ax = plt.subplots(figsize=figsize, dpi=options.dpi)
         self.ax = ax
         draw_world(ax, view.world, footprint=view.footprint, limits=limits)
@@ -254,8 +257,10 @@ class _Canvas:
                               zorder=11, animated=True,
                               bbox=dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.5))
         from matplotlib.lines import Line2D
-        legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
-                  Line2D([], [], color=TRAJ_COLOUR, label="driven")]
+        # the world's own entries (blocked cells, shapes, landmarks) first, as in plot.png
+        legend = list(ax.get_legend_handles_labels()[0])
+        legend += [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
+                   Line2D([], [], color=TRAJ_COLOUR, label="driven")]
         if len(view.trajectory):
             legend.append(Line2D([], [], color=ROBOT_HEX, marker="s" if self.robot_outline is not None
                                  else "o", markersize=6, linestyle="none",
@@ -271,8 +276,14 @@ class _Canvas:
             legend.append(Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none",
                                  label="replan"))
         if len(view.tree_edges):
-            legend.insert(0, Line2D([], [], color="#888888", label="tree"))
-        ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
+            legend.append(Line2D([], [], color="#888888", label="tree"))
+        legend += [Line2D([], [], color="#1b9e3e", marker="o", markeredgecolor="black", markersize=6,
+                          linestyle="none", label="start"),
+                   Line2D([], [], color="#1b9e3e", marker="D", markeredgecolor="black", markersize=5,
+                          linestyle="none", label="goal")]
+        ax.legend(handles=legend, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                  fontsize=6, framealpha=0.85)
+        _fit_legend(self.fig, ax)
         self.fig.canvas.draw()
         self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
         box = ax.get_legend().get_window_extent()
@@ -368,6 +379,19 @@ class _Canvas:
 
     def close(self) -> None:
         self.plt.close(self.fig)
+
+
+def _fit_legend(fig: Any, ax: Any, pad: float = 0.06) -> None:
+    """Widen (or narrow) the figure so that the legend beside the map ends `pad` inches inside
+    its right edge, the axes keeping their size and place in inches (tight_layout leaves an
+    equal-aspect map's legend cut off)."""
+    renderer = fig.canvas.get_renderer()
+    box = ax.get_legend().get_window_extent(renderer)
+    old_w, h = fig.get_figwidth(), fig.get_figheight()
+    x0, y0, w, hh = ax.get_position().bounds
+    width = box.x1 / fig.dpi + pad
+    fig.set_size_inches(width, h)
+    ax.set_position((x0 * old_w / width, y0, w * old_w / width, hh))
 
 
 def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> None:
