@@ -21,6 +21,7 @@ GROUP_COLUMNS = (
     ("success_rate", "success %", "pct"), ("valid_rate", "valid %", "pct"), ("invalid", "invalid", "int"),
     ("time_median", "time ms (median)", "ms"),
     ("time_iqr", "time ms (IQR)", "ms"), ("overhead_median", "overhead ms (median)", "ms"),
+    ("gap_median", "cost gap % (median)", "pct"),
     ("length_median", "length m (median)", "num"), ("length_iqr", "length m (IQR)", "num"),
     ("crashed", "crashed", "int"), ("killed", "killed", "int"), ("stopped_by", "stopped by", "counts"),
 )
@@ -82,7 +83,10 @@ def write_html(out: Path, records: list[dict[str, Any]], summary: dict[str, Any]
             "<a href=\"#pictures\">pictures</a><a href=\"#paths\">paths per query</a></nav>",
             "<h2 id=\"groups\">Per world, query class and planner</h2>",
             "<p class=\"note\">A query class pools alike queries only (hw0's coarse cases, its fine "
-            "cases, one random generator). Click a header to sort.</p>",
+            "cases, one random generator). The cost gap compares each solved run with its own "
+            "query's best known cost, so it reads alike across a class's queries; the length "
+            "columns span the class's queries' own lengths (per query: the table and pictures "
+            "below). Click a header to sort.</p>",
             _groups_table(summary), "<h2 id=\"queries\">Per query: gap of each planner's median path cost "
             "to the best known cost</h2>", _queries_table(summary),
             "<h2 id=\"pictures\">Pictures</h2>", _pictures(report),

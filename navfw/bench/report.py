@@ -62,6 +62,24 @@ def query_class(record: dict[str, Any]) -> str:
     return name
 
 
+def best_known(runs: list[dict[str, Any]]) -> float | None:
+    """A query's best known cost: the lowest solved cost of its runs, or its optimum if lower."""
+    costs = [r["path_cost"] for r in runs if r["solved"] and r.get("path_cost") is not None]
+    optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
+    candidates = costs + ([optimal] if optimal is not None else [])
+    return min(candidates) if candidates else None
+
+
+def gaps_to_best(runs: list[dict[str, Any]], best: dict[tuple[str, str], float | None]) -> list[float]:
+    """Each solved run's path cost over its query's best known cost, minus 1."""
+    out = []
+    for r in runs:
+        b = best.get((r["world"], r["query"]))
+        if r["solved"] and r.get("path_cost") is not None and b:
+            out.append(r["path_cost"] / b - 1.0)
+    return out
+
+
 def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
     """The summary numbers, recomputable from runs.jsonl alone: per world, query class and
     planner (never pooled across unlike queries), and per query."""
@@ -74,6 +92,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
         classes[r["world"]].setdefault(c, None)
         by_group[(r["world"], c, r["planner"])].append(r)
         by_query[(r["world"], r["query"])].append(r)
+    best = {key: best_known(runs) for key, runs in by_query.items()}
     groups = []
     for w, c, p in ((w, c, p) for w in worlds for c in classes[w] for p in planners):
         runs = by_group.get((w, c, p), [])
@@ -101,6 +120,9 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             "valid_rate": sum(1 for r in solved if r.get("valid") is True) / len(runs),
             "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
             "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
+            # each solved run's cost over its own query's best known: comparable across the
+            # class's queries, where the pooled length above spans their different lengths
+            "gap_median": _median(gaps_to_best(solved, best)),
             "statuses": dict(statuses),
             "crashed": sum(1 for r in runs if r["status"] == "crash"),
             "killed": sum(1 for r in runs if was_killed(r)),
@@ -116,17 +138,15 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             groups[-1]["smoothing"] = smoothing
     queries = []
     for (w, q), runs in by_query.items():
-        costs = [r["path_cost"] for r in runs if r["solved"] and r.get("path_cost") is not None]
         optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
-        candidates = costs + ([optimal] if optimal is not None else [])
-        best = min(candidates) if candidates else None
+        best_cost = best[(w, q)]
         per_planner = {}
         for p in planners:
             mine = [r for r in runs if r["planner"] == p]
             if not mine:
                 continue
             ok = [r["path_cost"] for r in mine if r["solved"] and r.get("path_cost") is not None]
-            gaps = [c / best - 1.0 for c in ok] if best else []
+            gaps = [c / best_cost - 1.0 for c in ok] if best_cost else []
             opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
                               "crashed": sum(1 for r in mine if r["status"] == "crash"),
@@ -134,7 +154,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                               "gap_median": float(np.median(gaps)) if gaps else None,
                               "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
         queries.append({"world": w, "query": q, "query_class": query_class(runs[0]),
-                        "best_cost": best, "optimal": optimal, "planners": per_planner})
+                        "best_cost": best_cost, "optimal": optimal, "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
 
@@ -343,18 +363,13 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
 def with_gaps(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Solved records with `cost_gap`: their path cost above the query's best known cost, in %
     (alike across unlike queries, unlike a length)."""
-    best: dict[tuple[str, str], float] = {}
+    by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
     for r in records:
-        for c in (r.get("path_cost") if r["solved"] else None, r.get("optimal")):
-            if c is not None and c > 0:
-                k = (r["world"], r["query"])
-                best[k] = min(best.get(k, math.inf), float(c))
-    out = []
-    for r in records:
-        b = best.get((r["world"], r["query"]))
-        if r["solved"] and r.get("path_cost") is not None and b:
-            out.append({**r, "cost_gap": 100.0 * (float(r["path_cost"]) / b - 1.0)})
-    return out
+        by_query[(r["world"], r["query"])].append(r)
+    best = {key: best_known(runs) for key, runs in by_query.items()}
+    return [{**r, "cost_gap": 100.0 * (float(r["path_cost"]) / best[(r["world"], r["query"])] - 1.0)}
+            for r in records if r["solved"] and r.get("path_cost") is not None
+            and best[(r["world"], r["query"])]]
 
 
 def _figure(figsize: tuple[float, float]) -> Any:
