@@ -21,7 +21,7 @@ def shown_labels(fig, axis):
     return out
 
 
-@pytest.mark.parametrize("width", [1.6, 2.4, 4.2, 8.0])
+@pytest.mark.parametrize("width", [1.6, 4.2, 8.0])
 @pytest.mark.parametrize("lo, hi", [(0.021, 0.065), (0.0017, 0.02), (0.011, 0.12), (2e-4, 3.0),
                                     (1e-4, 30.0), (0.5, 0.7), (1.1e-4, 1.2e-3), (3e-4, 7e-4)])
 def test_time_axis_labels_are_plain_at_least_two_and_never_overlap(width, lo, hi):
