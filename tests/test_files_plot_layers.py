@@ -169,3 +169,18 @@ def test_the_animation_legend_sits_whole_beside_the_map_and_names_start_and_goal
             assert name in labels
     finally:
         canvas.close()
+
+
+def test_the_animation_trail_breaks_at_a_perturbation_and_dots_the_displacement():
+    from navfw.viz.animation import jump_cuts, trail_until
+
+    t = np.array([0.0, 1.0, 2.0, 2.0, 3.0])          # displaced at t = 2: a second sample then
+    traj = np.column_stack([t, [0, 1, 2, 2, 3], [0, 0, 0, -1, -1], np.zeros(5)])
+    cuts = jump_cuts(traj, (2.0,))
+    assert cuts == [3]
+    trail, jumped = trail_until(traj, cuts, 2)        # before the jump: the plain trail
+    assert trail.tolist() == [[0, 0], [1, 0], [2, 0]] and not len(jumped)
+    trail, jumped = trail_until(traj, cuts, 4)
+    rows = [r.tolist() if np.isfinite(r).all() else None for r in trail]
+    assert rows == [[0, 0], [1, 0], [2, 0], None, [2, -1], [3, -1]]   # no line drawn across the jump
+    assert jumped[:2].tolist() == [[2, 0], [2, -1]]

@@ -227,6 +227,9 @@ class _Canvas:
         (self.plan,) = ax.plot([], [], ".-", color=PATH_COLOUR, linewidth=1.4, markersize=3, zorder=4,
                                animated=True)
         (self.traj,) = ax.plot([], [], "-", color=TRAJ_COLOUR, linewidth=1.1, zorder=5, animated=True)
+        # a perturbation moves the robot without driving: its trail breaks there, dotted across
+        (self.jumped,) = ax.plot([], [], ":", color=TRAJ_COLOUR, linewidth=1.0, zorder=5, animated=True)
+        self.cuts = jump_cuts(view.trajectory, view.jumps)
         (self.replans,) = ax.plot([], [], "x", color=REPLAN_COLOUR, markersize=7, mew=2, zorder=8,
                                   animated=True)
         (self.waypoint,) = ax.plot([], [], "+", color="black", markersize=8, zorder=8, animated=True)
@@ -267,6 +270,8 @@ class _Canvas:
                                  label="robot (its footprint)" if self.robot_outline is not None
                                  else "robot"))
             legend.append(Line2D([], [], color="black", linewidth=1.0, label="robot heading"))
+        if len(self.cuts):
+            legend.append(Line2D([], [], color=TRAJ_COLOUR, linestyle=":", label="perturbation"))
         if view.estimates is not None and len(view.estimates) > 1:
             legend.append(Line2D([], [], color=ESTIMATE_COLOUR, linestyle="--", label="estimate"))
         if any(len(points) for _, points in view.snapshots):
@@ -336,8 +341,9 @@ class _Canvas:
             if index is not None and index < len(v.replan_trees) and len(v.replan_trees[index]):
                 self.tree.set_segments(v.replan_trees[index])   # the tree of the plan in use
             self.plan.set_data(path[:, 0], path[:, 1])
-            traj = v.trajectory[:s + 1]
-            self.traj.set_data(traj[:, 1], traj[:, 2])
+            trail, jumped = trail_until(v.trajectory, self.cuts, s)
+            self.traj.set_data(trail[:, 0], trail[:, 1])
+            self.jumped.set_data(jumped[:, 0], jumped[:, 1])
             done = [e for e in v.replan_log if int(e["step"]) <= s]
             spots = v.trajectory[[int(e["step"]) for e in done], 1:3] if done else np.empty((0, 2))
             self.replans.set_data(spots[:, 0], spots[:, 1])
@@ -354,7 +360,7 @@ class _Canvas:
             just = any(int(e["step"]) == s for e in v.replan_log)
             text = f"t = {t:.1f} s   {self.state_at(s, just)}   replans {replans}"
             # the particles above the robot: the cloud sits where the robot is, and is smaller
-            artists += [self.plan, self.traj, self.estimate, self.replans, self.waypoint, self.robot,
+            artists += [self.plan, self.traj, self.jumped, self.estimate, self.replans, self.waypoint, self.robot,
                         self.particles, self.heading]
         self.status.set_text(text)
         artists.append(self.status)
@@ -381,6 +387,32 @@ class _Canvas:
         self.plt.close(self.fig)
 
 
+def jump_cuts(trajectory: np.ndarray, jumps: tuple[float, ...]) -> list[int]:
+    """Trajectory indices where a perturbation put the robot (its second sample at the jump's
+    time: the drive before it ends at the index before)."""
+    if len(trajectory) < 2:
+        return []
+    cuts = [int(np.searchsorted(trajectory[:, 0], t, side="right")) - 1 for t in jumps]
+    return sorted(c for c in set(cuts) if 0 < c < len(trajectory))
+
+
+def trail_until(trajectory: np.ndarray, cuts: list[int], step: int) -> tuple[np.ndarray, np.ndarray]:
+    """The driven trail (x, y) up to `step`, broken (a NaN row) at each perturbation reached,
+    and the perturbations' displacements as NaN-separated segments."""
+    trail = trajectory[:step + 1, 1:3]
+    reached = [c for c in cuts if c <= step]
+    if not reached:
+        return trail, np.empty((0, 2))
+    gap = np.full((1, 2), np.nan)
+    pieces, jumped, start = [], [], 0
+    for c in reached:
+        pieces += [trail[start:c], gap]
+        jumped += [trajectory[c - 1:c + 1, 1:3], gap]
+        start = c
+    pieces.append(trail[start:])
+    return np.vstack(pieces), np.vstack(jumped)
+
+
 def _fit_legend(fig: Any, ax: Any, pad: float = 0.06) -> None:
     """Widen (or narrow) the figure so that the legend beside the map ends `pad` inches inside
     its right edge, the axes keeping their size and place in inches (tight_layout leaves an
@@ -402,12 +434,14 @@ def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> 
     from navfw.viz import plotting
 
     last = images[-1]
-    band = max(8, last.shape[0] // 8)
+    band = max(8, last.shape[0] // 16)     # big enough to win a palette entry, small enough to leave
+    # the map's fade its shades (at // 8 and 160 colours the fade quantized into grey boxes)
     swatches = [np.broadcast_to(np.array(c, dtype=np.uint8), (band, last.shape[1], 3))
                 for c in [ROBOT_COLOUR] + [plotting._rgba8(h)[:3] for h in (
                     plotting.START_COLOUR, plotting.PATH_COLOUR, plotting.TRAJ_COLOUR, REPLAN_COLOUR,
-                    plotting.TREE_COLOUR, plotting.OBSTACLE_COLOUR)]]
-    palette = Image.fromarray(np.vstack([last, *swatches])).quantize(colors=160,
+                    plotting.TREE_COLOUR, plotting.OBSTACLE_COLOUR, plotting.PARTICLE_LATE_COLOUR,
+                    plotting.ESTIMATE_COLOUR, plotting.FREE_COLOUR)]]
+    palette = Image.fromarray(np.vstack([last, *swatches])).quantize(colors=256,
                                                                      method=Image.Quantize.MEDIANCUT)
     frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
     from navfw.files import atomic_output
