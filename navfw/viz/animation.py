@@ -28,6 +28,8 @@ ROBOT_COLOUR = (230, 0, 126)          # a magenta used by nothing else: tests fi
 ROBOT_HEX = "#%02x%02x%02x" % ROBOT_COLOUR
 REPLAN_COLOUR = "#f77f00"
 FORMATS = (".gif", ".mp4")
+#: Inches added to the frame's width for the legend beside the map (its longest label fits).
+LEGEND_INCHES = 1.9
 
 
 @dataclass
@@ -181,7 +183,8 @@ class _Canvas:
         from matplotlib.collections import LineCollection
         from matplotlib.patches import Circle
 
-        from navfw.viz.plotting import PATH_COLOUR, TRAJ_COLOUR, draw_world
+        from navfw.viz.plotting import (ESTIMATE_COLOUR, PARTICLE_ALPHA, PARTICLE_SIZE, PATH_COLOUR,
+                                        TRAJ_COLOUR, draw_world, particle_colour)
 
         self.view = view
         self.plt = plt
@@ -197,7 +200,8 @@ class _Canvas:
         xlim, ylim = (limits.xmin, limits.xmax), (limits.ymin, limits.ymax)
         w, h = xlim[1] - xlim[0], ylim[1] - ylim[0]
         scale = 6.0 / max(w, h)
-        figsize = (max(2.5, w * scale + 0.9), max(2.5, h * scale + 0.8))
+        # + LEGEND_INCHES on the right: the legend sits beside the map, never over it
+        figsize = (max(2.5, w * scale + 0.9) + LEGEND_INCHES, max(2.5, h * scale + 0.8))
         self.fig, ax = plt.subplots(figsize=figsize, dpi=options.dpi)
         self.ax = ax
         draw_world(ax, view.world, footprint=view.footprint, limits=limits)
@@ -223,9 +227,16 @@ class _Canvas:
         (self.plan,) = ax.plot([], [], ".-", color=PATH_COLOUR, linewidth=1.4, markersize=3, zorder=4,
                                animated=True)
         (self.traj,) = ax.plot([], [], "-", color=TRAJ_COLOUR, linewidth=1.1, zorder=5, animated=True)
+        # a perturbation moves the robot without driving: its trail breaks there, dotted across
+        (self.jumped,) = ax.plot([], [], ":", color=TRAJ_COLOUR, linewidth=1.0, zorder=5, animated=True)
+        self.cuts = jump_cuts(view.trajectory, view.jumps)
         (self.replans,) = ax.plot([], [], "x", color=REPLAN_COLOUR, markersize=7, mew=2, zorder=8,
                                   animated=True)
         (self.waypoint,) = ax.plot([], [], "+", color="black", markersize=8, zorder=8, animated=True)
+        (self.estimate,) = ax.plot([], [], "--", color=ESTIMATE_COLOUR, linewidth=1.0, zorder=5.2,
+                                   animated=True)
+        self.particles = ax.scatter([], [], s=PARTICLE_SIZE, color=particle_colour(1.0),
+                                    alpha=PARTICLE_ALPHA, linewidths=0, zorder=9.5, animated=True)
         # The robot: its own outline when it has one big enough to see (a box turns with the
         # heading), else a disc of its radius, at least 1.3 % of the map (a point robot's marker).
         marker = 0.013 * max(w, h)
@@ -249,20 +260,35 @@ class _Canvas:
                               zorder=11, animated=True,
                               bbox=dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.5))
         from matplotlib.lines import Line2D
-        legend = [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
-                  Line2D([], [], color=TRAJ_COLOUR, label="driven")]
+        # the world's own entries (blocked cells, shapes, landmarks) first, as in plot.png
+        legend = list(ax.get_legend_handles_labels()[0])
+        legend += [Line2D([], [], color=PATH_COLOUR, marker=".", label="current plan"),
+                   Line2D([], [], color=TRAJ_COLOUR, label="driven")]
         if len(view.trajectory):
             legend.append(Line2D([], [], color=ROBOT_HEX, marker="s" if self.robot_outline is not None
                                  else "o", markersize=6, linestyle="none",
                                  label="robot (its footprint)" if self.robot_outline is not None
                                  else "robot"))
             legend.append(Line2D([], [], color="black", linewidth=1.0, label="robot heading"))
+        if len(self.cuts):
+            legend.append(Line2D([], [], color=TRAJ_COLOUR, linestyle=":", label="perturbation"))
+        if view.estimates is not None and len(view.estimates) > 1:
+            legend.append(Line2D([], [], color=ESTIMATE_COLOUR, linestyle="--", label="estimate"))
+        if any(len(points) for _, points in view.snapshots):
+            legend.append(Line2D([], [], color=particle_colour(1.0), marker="o", markersize=4,
+                                 linestyle="none", alpha=PARTICLE_ALPHA, label="particles (latest)"))
         if len(view.replan_log):      # a run that never replanned shows no replan marker
             legend.append(Line2D([], [], color=REPLAN_COLOUR, marker="x", linestyle="none",
                                  label="replan"))
         if len(view.tree_edges):
-            legend.insert(0, Line2D([], [], color="#888888", label="tree"))
-        ax.legend(handles=legend, loc="upper right", fontsize=6, framealpha=0.85)
+            legend.append(Line2D([], [], color="#888888", label="tree"))
+        legend += [Line2D([], [], color="#1b9e3e", marker="o", markeredgecolor="black", markersize=6,
+                          linestyle="none", label="start"),
+                   Line2D([], [], color="#1b9e3e", marker="D", markeredgecolor="black", markersize=5,
+                          linestyle="none", label="goal")]
+        ax.legend(handles=legend, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                  fontsize=6, framealpha=0.85)
+        _fit_legend(self.fig, ax)
         self.fig.canvas.draw()
         self.background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
         box = ax.get_legend().get_window_extent()
@@ -315,8 +341,9 @@ class _Canvas:
             if index is not None and index < len(v.replan_trees) and len(v.replan_trees[index]):
                 self.tree.set_segments(v.replan_trees[index])   # the tree of the plan in use
             self.plan.set_data(path[:, 0], path[:, 1])
-            traj = v.trajectory[:s + 1]
-            self.traj.set_data(traj[:, 1], traj[:, 2])
+            trail, jumped = trail_until(v.trajectory, self.cuts, s)
+            self.traj.set_data(trail[:, 0], trail[:, 1])
+            self.jumped.set_data(jumped[:, 0], jumped[:, 1])
             done = [e for e in v.replan_log if int(e["step"]) <= s]
             spots = v.trajectory[[int(e["step"]) for e in done], 1:3] if done else np.empty((0, 2))
             self.replans.set_data(spots[:, 0], spots[:, 1])
@@ -329,9 +356,12 @@ class _Canvas:
                 self.robot.center = (x, y)
             r = self.robot_size
             self.heading.set_data([x, x + 1.6 * r * math.cos(theta)], [y, y + 1.6 * r * math.sin(theta)])
+            self._show_estimate(t)
             just = any(int(e["step"]) == s for e in v.replan_log)
             text = f"t = {t:.1f} s   {self.state_at(s, just)}   replans {replans}"
-            artists += [self.plan, self.traj, self.replans, self.waypoint, self.robot, self.heading]
+            # the particles above the robot: the cloud sits where the robot is, and is smaller
+            artists += [self.plan, self.traj, self.jumped, self.estimate, self.replans, self.waypoint, self.robot,
+                        self.particles, self.heading]
         self.status.set_text(text)
         artists.append(self.status)
         for artist in artists:
@@ -340,8 +370,60 @@ class _Canvas:
         x0, y0, x1, y1 = self.crop
         return np.asarray(canvas.buffer_rgba())[y0:y1, x0:x1, :3].copy()
 
+    def _show_estimate(self, t: float) -> None:
+        """The estimate driven so far and the particle cloud of the last snapshot at or before
+        time `t` (none before the first)."""
+        v = self.view
+        if v.estimates is not None and len(v.estimates):
+            shown = v.estimates[v.estimates[:, 0] <= t + 1e-9]
+            self.estimate.set_data(shown[:, 1], shown[:, 2])
+        cloud = np.empty((0, 2))
+        for when, points in v.snapshots:
+            if when <= t + 1e-9 and len(points):
+                cloud = points
+        self.particles.set_offsets(cloud)
+
     def close(self) -> None:
         self.plt.close(self.fig)
+
+
+def jump_cuts(trajectory: np.ndarray, jumps: tuple[float, ...]) -> list[int]:
+    """Trajectory indices where a perturbation put the robot (its second sample at the jump's
+    time: the drive before it ends at the index before)."""
+    if len(trajectory) < 2:
+        return []
+    cuts = [int(np.searchsorted(trajectory[:, 0], t, side="right")) - 1 for t in jumps]
+    return sorted(c for c in set(cuts) if 0 < c < len(trajectory))
+
+
+def trail_until(trajectory: np.ndarray, cuts: list[int], step: int) -> tuple[np.ndarray, np.ndarray]:
+    """The driven trail (x, y) up to `step`, broken (a NaN row) at each perturbation reached,
+    and the perturbations' displacements as NaN-separated segments."""
+    trail = trajectory[:step + 1, 1:3]
+    reached = [c for c in cuts if c <= step]
+    if not reached:
+        return trail, np.empty((0, 2))
+    gap = np.full((1, 2), np.nan)
+    pieces, jumped, start = [], [], 0
+    for c in reached:
+        pieces += [trail[start:c], gap]
+        jumped += [trajectory[c - 1:c + 1, 1:3], gap]
+        start = c
+    pieces.append(trail[start:])
+    return np.vstack(pieces), np.vstack(jumped)
+
+
+def _fit_legend(fig: Any, ax: Any, pad: float = 0.06) -> None:
+    """Widen (or narrow) the figure so that the legend beside the map ends `pad` inches inside
+    its right edge, the axes keeping their size and place in inches (tight_layout leaves an
+    equal-aspect map's legend cut off)."""
+    renderer = fig.canvas.get_renderer()
+    box = ax.get_legend().get_window_extent(renderer)
+    old_w, h = fig.get_figwidth(), fig.get_figheight()
+    x0, y0, w, hh = ax.get_position().bounds
+    width = box.x1 / fig.dpi + pad
+    fig.set_size_inches(width, h)
+    ax.set_position((x0 * old_w / width, y0, w * old_w / width, hh))
 
 
 def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> None:
@@ -352,12 +434,14 @@ def _write_gif(images: list[np.ndarray], durations: list[float], path: Path) -> 
     from navfw.viz import plotting
 
     last = images[-1]
-    band = max(8, last.shape[0] // 8)
+    band = max(8, last.shape[0] // 16)     # big enough to win a palette entry, small enough to leave
+    # the map's fade its shades (at // 8 and 160 colours the fade quantized into grey boxes)
     swatches = [np.broadcast_to(np.array(c, dtype=np.uint8), (band, last.shape[1], 3))
                 for c in [ROBOT_COLOUR] + [plotting._rgba8(h)[:3] for h in (
                     plotting.START_COLOUR, plotting.PATH_COLOUR, plotting.TRAJ_COLOUR, REPLAN_COLOUR,
-                    plotting.TREE_COLOUR, plotting.OBSTACLE_COLOUR)]]
-    palette = Image.fromarray(np.vstack([last, *swatches])).quantize(colors=160,
+                    plotting.TREE_COLOUR, plotting.OBSTACLE_COLOUR, plotting.PARTICLE_LATE_COLOUR,
+                    plotting.ESTIMATE_COLOUR, plotting.FREE_COLOUR)]]
+    palette = Image.fromarray(np.vstack([last, *swatches])).quantize(colors=256,
                                                                      method=Image.Quantize.MEDIANCUT)
     frames = [Image.fromarray(im).quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
     from navfw.files import atomic_output
