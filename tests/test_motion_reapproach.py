@@ -184,3 +184,30 @@ def test_a_forward_only_car_reaches_every_hw0_goal_on_seeds_0_to_7(controller, c
             robot=PluginChoice("bicycle"), controller=PluginChoice(controller), mode="follow",
             seed=seed)))
         assert result.status == "reached", (seed, result.message)
+
+
+def test_a_miss_is_a_goal_inside_the_turning_circle_by_more_than_the_threshold():
+    from navfw.tracking.reapproach import Reapproach
+    from navfw.types import DriveSetup, RobotState, Target
+
+    robot = registry.create("robot", "bicycle")            # r_min 0.292 m, forward only
+    reap = Reapproach(registry.create("controller", "pose-pursuit").params)
+    reap.begin(DriveSetup(Room(), robot, Disc(0.0), Pose(1.0, 1.0), 0.005, 0.005))
+    goal = Target((1.0, 1.0), None, True)
+
+    def miss(x, y, theta, stopped=False):
+        return reap.miss(RobotState(x, y, theta), goal, stopped)
+
+    assert reap.applies(goal) and reap.can_reverse is False
+    assert miss(1.0, 0.988, 0.0) == pytest.approx(0.012)      # abeam, 12 mm to the side
+    assert miss(1.0, 1.012, 0.0) == pytest.approx(0.012)      # either side
+    assert miss(0.7, 1.0, 0.0) is None                        # straight ahead
+    assert miss(0.9, 0.99, 0.0) is None                       # a gentle turn still gets there
+    assert miss(0.997, 1.0, 0.0) is None                      # within the threshold
+    assert miss(0.994, 1.0, 0.0) is None                      # 6 mm ahead, still driving
+    assert miss(0.994, 1.0, 0.0, stopped=True) == pytest.approx(0.006)   # stopped short of it
+    assert miss(1.0, 0.7, math.pi / 2) is None                # the goal ahead at any heading
+    # A robot that turns on the spot never loops.
+    reap.begin(DriveSetup(Room(), registry.create("robot", "unicycle"), Disc(0.0), Pose(1.0, 1.0),
+                          0.005, 0.005))
+    assert not reap.applies(goal)
