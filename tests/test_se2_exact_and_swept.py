@@ -91,11 +91,14 @@ def test_swept_masks_hold_every_cell_a_sub_step_test_reads(gap_world, name):
     for b in range(len(model.mask_start) - 1):
         masks[b] = {(dx, dy) for dy, x0, x1 in model.runs[model.mask_start[b]:model.mask_start[b + 1]]
                     for dx in range(x0, x1 + 1)}
+    tol = kernel.SWEPT_HEADING_TOLERANCE
     for p in rng.choice(len(prims.steer), 12, replace=False):
         swept = {(dx, dy) for dy, x0, x1 in runs[starts[p]:starts[p + 1]] for dx in range(x0, x1 + 1)}
         assert max(max(abs(dx), abs(dy)) for dx, dy in swept) == far[p]
-        for fx, fy in rng.uniform(0.0, 1.0, (6, 2)):       # the node anywhere in its cell
-            x, y, th = fx * res, fy * res, float(headings[p])
+        # the node anywhere in its cell, its heading nominal or off by up to the tolerance
+        offs = [0.0, tol, -tol, *rng.uniform(-tol, tol, 3)]
+        for (fx, fy), off in zip(rng.uniform(0.0, 1.0, (6, 2)), offs):
+            x, y, th = fx * res, fy * res, float(headings[p]) + off
             for k in range(prims.steer.shape[1]):
                 seg = float(prims.lengths[p, k])
                 if seg == 0.0:

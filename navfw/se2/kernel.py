@@ -42,6 +42,11 @@ SOLVED, NO_PATH, BUDGET, FULL = 0, 1, 2, 3
 SPACE_DUBINS, SPACE_REEDS_SHEPP = 0, 1
 SQRT2 = math.sqrt(2.0)
 TWO_PI = 2.0 * math.pi
+#: How far (radians) a node's heading may be from a primitive's nominal start heading for its
+#: swept mask (navfw.se2.swept) to apply. Why not ~0: a start typed as 1.5708 or 3.14 (not
+#: exactly pi/2, pi) puts every lattice node that far off, and without swept masks the
+#: lattice checked every sub-step (the trust suite's `across`: 5.2 million, 13.5 s).
+SWEPT_HEADING_TOLERANCE = 2e-3
 
 
 # ------------------------------------------------------------------------ holonomic heuristic
@@ -256,7 +261,7 @@ def _swept_free(x, y, th, p, prim_heading, swept_runs, swept_start, swept_far, b
     if swept_start[p + 1] == swept_start[p]:
         return False
     d = (th - prim_heading[p] + math.pi) % TWO_PI - math.pi
-    if abs(d) > 1e-6:       # navfw.se2.swept.HEADING_TOLERANCE
+    if abs(d) > SWEPT_HEADING_TOLERANCE:
         return False
     ny, nx = blocked.shape
     ix = int(math.floor((x - xmin) / res))

@@ -5,11 +5,12 @@ Why: the lattice's primitives for a 4 m turning radius are 2-4 m long, 40-75 sub
 10 per heading: about 440 pose tests (each a mask of ~50 row runs for the suite's car) per
 expansion, 0.3-0.7 ms. The union of those masks is a few hundred row runs per primitive.
 
-Exactness: from a node whose heading is the primitive's nominal start heading (within
-HEADING_TOLERANCE), sub-step j lies at the node's pose displaced by (dx_j, dy_j), which does
-not depend on where the node is; its cell is the node's cell plus floor(frac + dx_j / res),
-one of at most two (three at a boundary) values per axis, and its mask is that of its heading
-bin (both bins at a bin boundary). The swept mask is the union of those masks at every such
+Exactness: from a node whose heading is the primitive's nominal start heading plus some delta
+within HEADING_TOLERANCE, sub-step j lies at the node's pose displaced by (dx_j, dy_j) turned
+by delta, which does not depend on where the node is and moves at most |(dx_j, dy_j)| x
+HEADING_TOLERANCE from the nominal displacement; its cell is the node's cell plus
+floor(frac + dx_j / res) within that slack, one of at most two (three at a boundary) values
+per axis, and its mask is that of any heading bin within the tolerance of its heading. The swept mask is the union of those masks at every such
 shift, so a primitive whose swept mask is free passes every sub-step's own test: a superset,
 never a different answer. Where it is not free the search checks the sub-steps one by one (and
 asks the world's exact test where a mask refuses, navfw.se2.kernel.checked_pose_free).
@@ -23,11 +24,10 @@ import numpy as np
 
 from navfw.se2.cells import row_runs
 
-#: How far (radians) a node's heading may be from a primitive's nominal start heading for the
-#: swept mask to apply; sub-step headings within twice this of a bin boundary take both bins.
-HEADING_TOLERANCE = 1e-6
-#: Slack (cells) in the sub-steps' cell shifts, for the drift of a node's pose after many
-#: primitives (<= a primitive's length x HEADING_TOLERANCE).
+from navfw.se2.kernel import SWEPT_HEADING_TOLERANCE as HEADING_TOLERANCE
+
+#: Slack (cells) in the sub-steps' cell shifts for rounding, on top of the displacement's turn
+#: by up to HEADING_TOLERANCE (added per sub-step).
 SHIFT_SLACK = 1e-4
 
 
@@ -45,6 +45,15 @@ def _mask_images(runs: np.ndarray, mask_start: np.ndarray) -> tuple[np.ndarray, 
 def _fine_bin(theta: float, fine: int) -> int:
     """navfw.se2.kernel._fine_bin."""
     return int(math.floor(theta / (2.0 * math.pi) * fine + 0.5)) % fine
+
+
+def _mask_bins_near(theta: float, mask_of_fine: np.ndarray, fine: int) -> set[int]:
+    """Every mask bin of a heading within twice HEADING_TOLERANCE of `theta` (all the fine
+    bins between the interval's ends)."""
+    lo = _fine_bin(theta - 2.0 * HEADING_TOLERANCE, fine)
+    hi = _fine_bin(theta + 2.0 * HEADING_TOLERANCE, fine)
+    span = (hi - lo) % fine
+    return {int(mask_of_fine[(lo + i) % fine]) for i in range(span + 1)}
 
 
 def swept_masks(steer: np.ndarray, lengths: np.ndarray, headings: np.ndarray, radius: float,
@@ -65,7 +74,7 @@ def swept_masks(steer: np.ndarray, lengths: np.ndarray, headings: np.ndarray, ra
     for p in range(len(steer)):
         x = y = 0.0
         th = float(headings[p])
-        shifts, bins = [], []
+        shifts, slack, bins = [], [], []
         for k in range(steer.shape[1]):
             seg = float(lengths[p, k])
             if seg == 0.0:
@@ -74,16 +83,18 @@ def swept_masks(steer: np.ndarray, lengths: np.ndarray, headings: np.ndarray, ra
             for j in range(1, n + 1):
                 px, py, pt = advance(x, y, th, int(steer[p, k]), seg * j / n, radius)
                 shifts.append((px / resolution, py / resolution))
-                bins.append({int(mask_of_fine[_fine_bin(pt + d, fine)])
-                             for d in (-2 * HEADING_TOLERANCE, 0.0, 2 * HEADING_TOLERANCE)})
+                # the node's heading off by <= the tolerance turns the displacement with it
+                slack.append(SHIFT_SLACK + math.hypot(px, py) * HEADING_TOLERANCE / resolution)
+                bins.append(_mask_bins_near(pt, mask_of_fine, fine))
             x, y, th = advance(x, y, th, int(steer[p, k]), seg, radius)
         if not shifts:
             starts.append(starts[-1])
             far.append(0)
             continue
         u = np.array(shifts)
-        lo = np.floor(u - SHIFT_SLACK).astype(int)
-        hi = np.floor(u + 1.0 + SHIFT_SLACK).astype(int)
+        du = np.array(slack)[:, None]
+        lo = np.floor(u - du).astype(int)
+        hi = np.floor(u + 1.0 + du).astype(int)
         base = lo.min(axis=0)
         extent = hi.max(axis=0) - base
         canvas = np.zeros((extent[1] + size, extent[0] + size), dtype=bool)
