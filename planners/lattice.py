@@ -12,8 +12,8 @@ from navfw import errors
 from navfw.params import param
 from navfw.se2.planning import Primitives, SE2GridParams, SE2GridPlanner
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
-from navfw.se2.lattice import (FINE_BINS, HEADINGS, PrimitiveSet, generate, load,  # noqa: F401
-                               save, to_tables)
+from navfw.se2.lattice import (FINE_BINS, HEADINGS, LONG_STRAIGHT,  # noqa: F401
+                               PrimitiveSet, generate, load, save, straight_reach, to_tables)
 
 
 @dataclass(frozen=True)
@@ -72,6 +72,14 @@ class StateLattice(SE2GridPlanner):
         if self.params.primitives_file:
             return self._file_header()[1]
         return super().resolution(problem, radius)
+
+    def default_state_cell(self, prims: Primitives, resolution: float) -> float:
+        """Blocks of LONG_STRAIGHT x LONG_STRAIGHT grid cells (per heading), or less when a
+        loaded set's straights are shorter: keyed on single cells, the search told apart poses
+        one straight step apart. On the trust suite's 11 car queries (4.2 x 2.4 m polygon,
+        r_min 4 m, 0.1 m grid) 2,715 expansions instead of 21,747 (`across` 1,825 instead of
+        17,053), paths 0.5 % longer in all; docs/se2.md."""
+        return max(resolution, min(LONG_STRAIGHT * resolution, straight_reach(prims)))
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         key = ("tables", radius, resolution, reverse)

@@ -132,3 +132,21 @@ def test_swept_masks_change_no_search_result(gap_world):
     assert with_swept.solved and without.solved
     assert with_swept.stats.expanded == without.stats.expanded
     assert np.array_equal(with_swept.path, without.path)
+
+
+def test_a_swept_mask_applies_to_a_node_a_few_microradians_off_its_heading(gap_world):
+    """A start typed as 1.5708 (pi/2 - 3.7e-6) puts every lattice node that far off its
+    heading; before, no swept mask applied to any node then (each sub-step was tested)."""
+    planner = navfw.create("planner", "lattice", turning_radius=1.0)
+    problem = Problem(gap_world, (1.0, 2.0, 0.0), (5.0, 2.0, 0.0), footprint=CAR)
+    res = planner.resolution(problem, 1.0)
+    prims = planner.primitives(1.0, res, True)
+    model = planner.collision_model(problem, res, len(prims.key_of_fine))
+    headings, runs, starts, far = model.swept_for(prims, 1.0)
+    p = int(np.flatnonzero(np.isclose(headings, math.pi / 2))[0])
+    args = (p, headings, runs, starts, far, model.blocked, model.rowsum, model.clear,
+            model.xmin, model.ymin, model.resolution)
+    x, y = 1.05, 0.95                 # open floor, primitives from here stay clear of the walls
+    swept_free = getattr(kernel._swept_free, "py_func", kernel._swept_free)   # no compile
+    for th, applies in ((math.pi / 2, True), (1.5708, True), (1.5708 + 2.5e-3, False)):
+        assert swept_free(x, y, th, *args) is applies, th

@@ -385,3 +385,19 @@ def test_a_goal_without_heading_is_accepted_where_the_box_fits_at_some_heading()
     inside = Problem(world, Pose(4.0, 2.0, 0.0), Pose(3.3, 6.0), footprint=box)
     refused = navfw.create("planner", "hybrid-astar", turning_radius=0.5).plan_problem(inside)
     assert refused.status is PlanStatus.INVALID_GOAL and "at every one of 72 headings" in refused.message
+
+
+def test_the_lattice_keys_states_on_blocks_its_long_straight_always_leaves(tmp_path):
+    """The default closed-set cell is 4 grid cells when the set has the 4-step straight (a
+    one-step straight from a node stays in its block 3 times in 4 and is pruned there), and
+    the grid's own cell for a loaded set with only one-step straights."""
+    from navfw.se2.lattice import LONG_STRAIGHT, generate, save, straight_reach, to_tables
+    long_set, short_set = generate(0.6, 0.1, True), generate(0.6, 0.1, True, long_straight=1)
+    assert straight_reach(to_tables(long_set)) == pytest.approx(LONG_STRAIGHT * 0.1)
+    assert straight_reach(to_tables(short_set)) == pytest.approx(0.1)
+    path = tmp_path / "short.json"
+    save(short_set, str(path))
+    for params, cell in (({}, LONG_STRAIGHT * 0.1), ({"primitives_file": str(path)}, 0.1)):
+        planner = navfw.create("planner", "lattice", turning_radius=0.6, **params)
+        prims = planner.primitives(0.6, 0.1, True)
+        assert planner.default_state_cell(prims, 0.1) == pytest.approx(cell)

@@ -24,6 +24,11 @@ _DIRECTIONS = [(1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1)
 HEADINGS = np.array([math.atan2(dy, dx) for dx, dy in _DIRECTIONS])
 #: Fine heading bins mapping continuous headings onto the lattice's (0.5 degree each).
 FINE_BINS = 720
+#: Lattice steps of the long straight primitive generated beside the one-step straight. Why:
+#: the planner keys its closed set on blocks of this many cells (planners/lattice.py), and a
+#: one-step straight from a node stays in the node's block 3 times in 4, where it is pruned;
+#: the long one always leaves it (straight through a narrow gap needs that).
+LONG_STRAIGHT = 4
 
 
 @dataclass(frozen=True)
@@ -48,8 +53,9 @@ def _wrap(a: float) -> float:
 
 @lru_cache(maxsize=32)
 def generate(turning_radius: float, resolution: float, reverse: bool,
-             turns: int = 2) -> PrimitiveSet:
-    """For every heading: the straight move to the next lattice point along it, and for each
+             turns: int = 2, long_straight: int = LONG_STRAIGHT) -> PrimitiveSet:
+    """For every heading: the straight moves to the next lattice point along it and to the
+    `long_straight`-th (1 = only the next), and for each
     heading 1..`turns` bins to either side the shortest Dubins path to a lattice pose at that
     heading that turns only one way (no S-bends or loops); reverse copies when asked. Cached
     per process (a set for a 4 m radius on 0.1 m cells takes seconds to generate): every
@@ -60,7 +66,8 @@ def generate(turning_radius: float, resolution: float, reverse: bool,
     forward: dict[int, list[tuple[tuple[int, ...], tuple[float, ...]]]] = {}
     for k, (ax, ay) in enumerate(_DIRECTIONS):
         th = HEADINGS[k]
-        prims = [((0,), (math.hypot(ax, ay) * resolution,))]
+        step = math.hypot(ax, ay) * resolution
+        prims = [((0,), (n * step,)) for n in sorted({1, max(1, long_straight)})]
         for dj in [d for t in range(1, turns + 1) for d in (t, -t)]:
             j = (k + dj) % 16
             found, steer, lengths = best_turn(th, HEADINGS[j], ax, ay, reach, resolution,
@@ -122,6 +129,17 @@ def load(path: str, turning_radius: float, resolution: float) -> PrimitiveSet:
             raise errors.BadInput(f"lattice primitives file {path!r}: primitive {k, steer, lengths}"
                                   " does not end on a lattice pose")
     return PrimitiveSet(r, res, headings, rows)
+
+
+def straight_reach(tables: Primitives) -> float:
+    """The distance (m) along x or y that every start heading's longest straight primitive
+    covers (0 when a heading has none): a closed-set cell no larger is always left by it."""
+    straight = np.all(tables.steer == 0, axis=1) & np.all(tables.lengths[:, 1:] == 0.0, axis=1)
+    heads = tables.row_headings
+    cover = np.abs(tables.lengths[:, 0]) * np.maximum(np.abs(np.cos(heads)), np.abs(np.sin(heads)))
+    reach = [cover[a:b][straight[a:b]].max(initial=0.0)
+             for a, b in zip(tables.start[:-1], tables.start[1:])]
+    return float(min(reach))
 
 
 def to_tables(primitives: PrimitiveSet) -> Primitives:

@@ -64,7 +64,7 @@ class SE2GridParams(PlannerParams):
                            "Dubins / Reeds-Shepp curves (as OMPL's path simplifier does)")
     max_expansions: int = param(0, "stop after this many expansions (0 = no limit)", low=0)
     state_cell: float = param(0.0, "cell size (m) of the search's closed set (0 = hybrid-astar: "
-                              "its primitives' length; lattice: the grid's)", low=0.0)
+                              "its primitives' length; lattice: 4 grid cells)", low=0.0)
 
 
 @dataclass(frozen=True)
