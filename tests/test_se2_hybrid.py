@@ -401,3 +401,12 @@ def test_the_lattice_keys_states_on_blocks_its_long_straight_always_leaves(tmp_p
         planner = navfw.create("planner", "lattice", turning_radius=0.6, **params)
         prims = planner.primitives(0.6, 0.1, True)
         assert planner.default_state_cell(prims, 0.1) == pytest.approx(cell)
+
+
+def test_headings_are_wrapped_as_wrap_angle_wraps_each_bit_for_bit():
+    from navfw.pose import wrap_angle
+    from navfw.se2.planning import wrap_headings
+    rng = np.random.default_rng(5)
+    theta = np.concatenate((rng.uniform(-20.0, 20.0, 2000), [math.pi, -math.pi, 0.0, 3 * math.pi,
+                                                              -3 * math.pi, np.nextafter(math.pi, 0)]))
+    assert np.array_equal(wrap_headings(theta), [wrap_angle(t) for t in theta])

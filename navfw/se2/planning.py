@@ -20,7 +20,6 @@ from navfw.footprint import Disc, Polygon
 from navfw.defaults import free_heading_at, validate_endpoints
 from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
-from navfw.pose import wrap_angle
 from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Problem
 from navfw.compile_clock import planning_clock_ns
 
@@ -482,7 +481,7 @@ class SE2GridPlanner(Planner):
             miss = math.hypot(path[-1, 0] - goal[0], path[-1, 1] - goal[1])
             if miss <= GOAL_TOLERANCE:
                 break
-        path[:, 2] = [wrap_angle(t) for t in path[:, 2]]
+        path[:, 2] = wrap_headings(path[:, 2])
         if miss > GOAL_TOLERANCE:
             # Not expected (every curve ends on its target pose); never reported as solved.
             return Plan(PlanStatus.APPROXIMATE, path, math.inf, stats, drawing,
@@ -644,6 +643,15 @@ class SE2GridPlanner(Planner):
         if tol <= 0:
             return np.array([goal_theta])
         return goal_theta + np.array([0.0, -tol / 2, tol / 2, -tol, tol])
+
+
+def wrap_headings(theta: np.ndarray) -> np.ndarray:
+    """navfw.pose.wrap_angle of every heading at once, bit for bit (the same fmod and steps):
+    a per-pose Python call cost 4-7 ms on a 1,500-pose raster-warehouse path."""
+    wrapped = np.fmod(theta + math.pi, 2.0 * math.pi)
+    wrapped = np.where(wrapped < 0.0, wrapped + 2.0 * math.pi, wrapped)
+    result = wrapped - math.pi
+    return np.where(result >= math.pi, -math.pi, result)
 
 
 def direction_changes(path: np.ndarray) -> int:
