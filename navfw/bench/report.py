@@ -19,6 +19,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from navfw.bench import kinematics
+from navfw.bench.log_axis import plain_log_ticks
 from navfw.bench.shown import picture_name, shown_runs  # noqa: F401  (public here too)
 from navfw.bench.store import write_json
 from navfw.files import save_figure, write_text_atomic
@@ -61,6 +62,24 @@ def query_class(record: dict[str, Any]) -> str:
     return name
 
 
+def best_known(runs: list[dict[str, Any]]) -> float | None:
+    """A query's best known cost: the lowest solved cost of its runs, or its optimum if lower."""
+    costs = [r["path_cost"] for r in runs if r["solved"] and r.get("path_cost") is not None]
+    optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
+    candidates = costs + ([optimal] if optimal is not None else [])
+    return min(candidates) if candidates else None
+
+
+def gaps_to_best(runs: list[dict[str, Any]], best: dict[tuple[str, str], float | None]) -> list[float]:
+    """Each solved run's path cost over its query's best known cost, minus 1."""
+    out = []
+    for r in runs:
+        b = best.get((r["world"], r["query"]))
+        if r["solved"] and r.get("path_cost") is not None and b:
+            out.append(r["path_cost"] / b - 1.0)
+    return out
+
+
 def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
     """The summary numbers, recomputable from runs.jsonl alone: per world, query class and
     planner (never pooled across unlike queries), and per query."""
@@ -73,6 +92,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
         classes[r["world"]].setdefault(c, None)
         by_group[(r["world"], c, r["planner"])].append(r)
         by_query[(r["world"], r["query"])].append(r)
+    best = {key: best_known(runs) for key, runs in by_query.items()}
     groups = []
     for w, c, p in ((w, c, p) for w in worlds for c in classes[w] for p in planners):
         runs = by_group.get((w, c, p), [])
@@ -100,6 +120,9 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             "valid_rate": sum(1 for r in solved if r.get("valid") is True) / len(runs),
             "time_median": t and t[1], "time_iqr": t and (t[2] - t[0]),
             "length_median": length and length[1], "length_iqr": length and (length[2] - length[0]),
+            # each solved run's cost over its own query's best known: comparable across the
+            # class's queries, where the pooled length above spans their different lengths
+            "gap_median": _median(gaps_to_best(solved, best)),
             "statuses": dict(statuses),
             "crashed": sum(1 for r in runs if r["status"] == "crash"),
             "killed": sum(1 for r in runs if was_killed(r)),
@@ -115,17 +138,15 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
             groups[-1]["smoothing"] = smoothing
     queries = []
     for (w, q), runs in by_query.items():
-        costs = [r["path_cost"] for r in runs if r["solved"] and r.get("path_cost") is not None]
         optimal = next((r["optimal"] for r in runs if r.get("optimal") is not None), None)
-        candidates = costs + ([optimal] if optimal is not None else [])
-        best = min(candidates) if candidates else None
+        best_cost = best[(w, q)]
         per_planner = {}
         for p in planners:
             mine = [r for r in runs if r["planner"] == p]
             if not mine:
                 continue
             ok = [r["path_cost"] for r in mine if r["solved"] and r.get("path_cost") is not None]
-            gaps = [c / best - 1.0 for c in ok] if best else []
+            gaps = [c / best_cost - 1.0 for c in ok] if best_cost else []
             opt_gaps = [c / optimal - 1.0 for c in ok] if optimal else []
             per_planner[p] = {"runs": len(mine), "solved": len(ok),
                               "crashed": sum(1 for r in mine if r["status"] == "crash"),
@@ -133,7 +154,7 @@ def summarize(records: list[dict[str, Any]]) -> dict[str, Any]:
                               "gap_median": float(np.median(gaps)) if gaps else None,
                               "optimal_gap_median": float(np.median(opt_gaps)) if opt_gaps else None}
         queries.append({"world": w, "query": q, "query_class": query_class(runs[0]),
-                        "best_cost": best, "optimal": optimal, "planners": per_planner})
+                        "best_cost": best_cost, "optimal": optimal, "planners": per_planner})
     return {"runs": len(records), "worlds": worlds, "planners": planners, "groups": groups,
             "queries": queries}
 
@@ -342,18 +363,13 @@ def write_report(out: str | Path, records: list[dict[str, Any]], run_timeout: fl
 def with_gaps(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Solved records with `cost_gap`: their path cost above the query's best known cost, in %
     (alike across unlike queries, unlike a length)."""
-    best: dict[tuple[str, str], float] = {}
+    by_query: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
     for r in records:
-        for c in (r.get("path_cost") if r["solved"] else None, r.get("optimal")):
-            if c is not None and c > 0:
-                k = (r["world"], r["query"])
-                best[k] = min(best.get(k, math.inf), float(c))
-    out = []
-    for r in records:
-        b = best.get((r["world"], r["query"]))
-        if r["solved"] and r.get("path_cost") is not None and b:
-            out.append({**r, "cost_gap": 100.0 * (float(r["path_cost"]) / b - 1.0)})
-    return out
+        by_query[(r["world"], r["query"])].append(r)
+    best = {key: best_known(runs) for key, runs in by_query.items()}
+    return [{**r, "cost_gap": 100.0 * (float(r["path_cost"]) / best[(r["world"], r["query"])] - 1.0)}
+            for r in records if r["solved"] and r.get("path_cost") is not None
+            and best[(r["world"], r["query"])]]
 
 
 def _figure(figsize: tuple[float, float]) -> Any:
@@ -395,24 +411,6 @@ def _title(fig: Any, text: str, width_in: float, fontsize: float = 9) -> None:
     fig.suptitle("\n".join(lines), fontsize=fontsize, y=1.0, va="top")
     height = fig.get_figheight()
     fig.subplots_adjust(top=1.0 - (len(lines) * fontsize * 1.35 / 72 + 0.35) / height)
-
-
-def _plain_log_ticks(axis: Any) -> None:
-    """Label a log axis with plain numbers (0.03, 0.1, 2), major and minor ticks alike and at
-    one size, instead of mixed-size powers of ten."""
-    from matplotlib.ticker import FuncFormatter
-
-    def minor(value: float, _: Any) -> str:
-        lo, hi = sorted(axis.get_view_interval())
-        decades = math.log10(hi / lo) if lo > 0 and hi > lo else 0.0
-        if decades > 1.2:                 # powers of ten are enough
-            return ""
-        digit = round(value / 10 ** math.floor(math.log10(value) + 1e-9))
-        return f"{value:.3g}" if decades < 0.5 or digit in (2, 3, 5) else ""
-
-    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
-    axis.set_minor_formatter(FuncFormatter(minor))
-    axis.set_tick_params(which="both", labelsize=7)
 
 
 #: At most this many panels in a per-query picture (the rest is in summary.json / index.html).
@@ -467,7 +465,7 @@ def plot_boxes(records: list[dict[str, Any]], path: Path, key: str, label: str, 
             ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         if log:
             ax.set_yscale("log")
-            _plain_log_ticks(ax.yaxis)
+            plain_log_ticks(ax.yaxis)
         queries = len({r["query"] for r in records if r["world"] == w and query_class(r) == q})
         ax.set_title(f"{w}: {q}" + (f" ({_count(queries, 'query', 'queries')})" if by == "class" else ""),
                      fontsize=9)
@@ -511,7 +509,7 @@ def plot_success(records: list[dict[str, Any]], path: Path, run_timeout: float |
                 ax.step(budgets, 100 * success_curve(mine, budgets), where="post", label=p,
                         color=colours[p])
         ax.set_xscale("log")
-        _plain_log_ticks(ax.xaxis)
+        plain_log_ticks(ax.xaxis)
         ax.set_xlim(lo, hi)
         ax.set_ylim(-2, 102)
         ax.set_xlabel("time budget (s, log scale)", fontsize=8)
@@ -561,6 +559,7 @@ def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
                 if np.isfinite(at):
                     ax.plot([first], [at], "o", color=colour, markersize=5)
         ax.set_xscale("log")
+        plain_log_ticks(ax.xaxis, labelsize=8)
         ax.set_xlabel("time since the plan started (s, log scale)")
         ax.set_ylabel("best cost so far (planner's objective)")
         ax.set_title(f"{w}: {q}\nmedian over seeds (line), interquartile range (band), "
