@@ -91,11 +91,14 @@ def test_swept_masks_hold_every_cell_a_sub_step_test_reads(gap_world, name):
     for b in range(len(model.mask_start) - 1):
         masks[b] = {(dx, dy) for dy, x0, x1 in model.runs[model.mask_start[b]:model.mask_start[b + 1]]
                     for dx in range(x0, x1 + 1)}
+    tol = kernel.SWEPT_HEADING_TOLERANCE
     for p in rng.choice(len(prims.steer), 12, replace=False):
         swept = {(dx, dy) for dy, x0, x1 in runs[starts[p]:starts[p + 1]] for dx in range(x0, x1 + 1)}
         assert max(max(abs(dx), abs(dy)) for dx, dy in swept) == far[p]
-        for fx, fy in rng.uniform(0.0, 1.0, (6, 2)):       # the node anywhere in its cell
-            x, y, th = fx * res, fy * res, float(headings[p])
+        # the node anywhere in its cell, its heading nominal or off by up to the tolerance
+        offs = [0.0, tol, -tol, *rng.uniform(-tol, tol, 3)]
+        for (fx, fy), off in zip(rng.uniform(0.0, 1.0, (6, 2)), offs):
+            x, y, th = fx * res, fy * res, float(headings[p]) + off
             for k in range(prims.steer.shape[1]):
                 seg = float(prims.lengths[p, k])
                 if seg == 0.0:
@@ -129,3 +132,21 @@ def test_swept_masks_change_no_search_result(gap_world):
     assert with_swept.solved and without.solved
     assert with_swept.stats.expanded == without.stats.expanded
     assert np.array_equal(with_swept.path, without.path)
+
+
+def test_a_swept_mask_applies_to_a_node_a_few_microradians_off_its_heading(gap_world):
+    """A start typed as 1.5708 (pi/2 - 3.7e-6) puts every lattice node that far off its
+    heading; before, no swept mask applied to any node then (each sub-step was tested)."""
+    planner = navfw.create("planner", "lattice", turning_radius=1.0)
+    problem = Problem(gap_world, (1.0, 2.0, 0.0), (5.0, 2.0, 0.0), footprint=CAR)
+    res = planner.resolution(problem, 1.0)
+    prims = planner.primitives(1.0, res, True)
+    model = planner.collision_model(problem, res, len(prims.key_of_fine))
+    headings, runs, starts, far = model.swept_for(prims, 1.0)
+    p = int(np.flatnonzero(np.isclose(headings, math.pi / 2))[0])
+    args = (p, headings, runs, starts, far, model.blocked, model.rowsum, model.clear,
+            model.xmin, model.ymin, model.resolution)
+    x, y = 1.05, 0.95                 # open floor, primitives from here stay clear of the walls
+    swept_free = getattr(kernel._swept_free, "py_func", kernel._swept_free)   # no compile
+    for th, applies in ((math.pi / 2, True), (1.5708, True), (1.5708 + 2.5e-3, False)):
+        assert swept_free(x, y, th, *args) is applies, th
