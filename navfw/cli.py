@@ -10,10 +10,9 @@ import argparse
 import importlib
 import logging
 import re
-import signal
 import sys
 
-from navfw import compile_clock
+from navfw import compile_clock, interrupts
 
 #: Sub-commands, each a module navfw.commands.<name> with `add_arguments` and `main`.
 COMMANDS = ("run", "list", "show", "plot", "bench", "compare", "suite", "check", "new")
@@ -94,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     from navfw.files import remove_created_empty_folders
 
     code = 1
-    previous = _terminate_like_interrupt()
+    previous = interrupts.install()
     compile_clock.on_first_compile(_say_compiling)
     try:
         code = int(args._module.main(args) or 0)
@@ -130,8 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if code != 0:                      # no empty --out folders left by a failed command
             remove_created_empty_folders()
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        interrupts.restore(previous)
 
 
 def _forget_unhandled_interrupt() -> None:
@@ -143,18 +141,6 @@ def _forget_unhandled_interrupt() -> None:
     Measured: 2 runs in 100 ended -2 after printing "navfw: interrupted" before this.
     """
     eval("None")  # a constant: the point is the string eval's bookkeeping
-
-
-def _terminate_like_interrupt():
-    """SIGTERM raises KeyboardInterrupt, so `kill PID` cleans up (children, temporary files) and
-    exits 130 exactly as Ctrl-C does; returns the previous handler (None off the main thread)."""
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
-
-    try:
-        return signal.signal(signal.SIGTERM, interrupt)
-    except ValueError:                     # not the main thread (e.g. main() called from a test)
-        return None
 
 
 def _version() -> str:

@@ -9,9 +9,15 @@ exception like any other. Measured on this machine with a Ctrl-C sent at random 
 - during `import numba` (which imports numpy.random's Cython modules) C code clears it as an
   ordinary error: it is lost, and the run plans on for its whole time limit.
 
+- inside a ctypes callback (llvmlite's, while numba loads a cached kernel) Python prints
+  "Exception ignored on calling ctypes callback function" and drops it.
+
 `held_interrupts()` around such an import records SIGINT and SIGTERM (which navfw treats alike)
 instead of raising, then restores the handlers and re-raises the recorded signal, so it reaches
 whatever handler was installed (the CLI's KeyboardInterrupt, a planner's stop flag) at once.
+The CLI's handler (`install`) also remembers every interrupt it raised, so one that native code
+swallowed anyway is raised again at the next checkpoint (`raise_if_pending`: before and after
+the plan, every simulation step, the start of an OMPL solve).
 """
 
 from __future__ import annotations
@@ -25,6 +31,39 @@ from types import ModuleType
 
 _HELD = (signal.SIGINT, signal.SIGTERM)
 _holding = False
+_pending = False        # an interrupt the CLI's handler raised (it ends the command: never reset)
+
+
+def install() -> dict[int, object] | None:
+    """Make SIGINT and SIGTERM raise KeyboardInterrupt and be remembered (see the module
+    docstring): `kill PID` then cleans up (children, temporary files) and exits 130 exactly as
+    Ctrl-C does. Returns the previous handlers for `restore`, None off the main thread."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return {signum: signal.signal(signum, _interrupt) for signum in _HELD}
+
+
+def restore(previous: dict[int, object] | None) -> None:
+    """Put back the handlers `install` replaced."""
+    for signum, handler in (previous or {}).items():
+        signal.signal(signum, handler)
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    global _pending
+    _pending = True
+    raise KeyboardInterrupt
+
+
+def pending() -> bool:
+    """Whether an interrupt arrived (under `install`) that may not have been acted on yet."""
+    return _pending
+
+
+def raise_if_pending() -> None:
+    """Raise KeyboardInterrupt again for an interrupt that native code swallowed."""
+    if _pending:
+        raise KeyboardInterrupt
 
 
 @contextlib.contextmanager

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import time
 
-from navfw import errors
+from navfw import errors, interrupts
 from navfw.pipeline import (MODES, Perturb, Pipeline, PluginChoice, RunConfig,  # noqa: F401
                             build, build_smoother, problem_of, thresholds)
 from navfw.pose import Pose
@@ -73,7 +73,9 @@ def run_pipeline(p: Pipeline) -> RunResult:
     problem = call_plugin(p.robot, lambda: problem_of(p)) if p.robot is not None else problem_of(p)
     call_plugin(p.planner, lambda: p.planner.warm_up(p.world))
     call_plugin(p.planner, lambda: p.planner.warm_up_problem(problem))   # as the bench's parent
+    interrupts.raise_if_pending()      # a Ctrl-C that loading a compiled kernel swallowed
     plan = call_plugin(p.planner, lambda: bounded_plan(p.planner, problem))
+    interrupts.raise_if_pending()
     raw_plan = plan
     outcome = None
     if p.smoother is not None:

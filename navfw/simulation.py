@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from navfw import contract, errors
+from navfw import contract, errors, interrupts
 from navfw.footprint import Polygon
 from navfw.interfaces import Estimator, PlanSession
 from navfw.noise import streams
@@ -117,6 +117,7 @@ class Simulation:
 
         Returns True when the controller declared the waypoint passed instead (and the robot
         was not perturbed afterwards)."""
+        interrupts.raise_if_pending()      # a Ctrl-C that native code swallowed (navfw.interrupts)
         threshold = self.goal_threshold if final else self.wp_threshold
         target = _target(target_point, rest, final, self.p.goal)
         tx, ty = target.point

@@ -102,3 +102,42 @@ def test_a_ctrl_c_caught_inside_a_string_eval_still_exits_130(tmp_path):
                           text=True, timeout=60, cwd=tmp_path, check=False)
     assert done.returncode == 130, (done.returncode, done.stderr[-400:])
     assert done.stderr.strip() == "navfw: interrupted"
+
+
+def _swallowed_ctrl_c() -> None:
+    """A Ctrl-C raised inside a ctypes callback, which Python drops ("Exception ignored on calling
+    ctypes callback function"), as it did inside llvmlite while numba loaded a cached kernel."""
+    import ctypes
+
+    ctypes.CFUNCTYPE(None)(lambda: signal.raise_signal(signal.SIGINT))()
+
+
+@pytest.fixture
+def cli_handlers():
+    from navfw import interrupts
+
+    previous = interrupts.install()
+    yield interrupts
+    interrupts.restore(previous)
+    interrupts._pending = False        # this process goes on (in the CLI the interrupt ends it)
+
+
+def test_an_interrupt_native_code_swallowed_is_raised_at_the_next_checkpoint(cli_handlers):
+    _swallowed_ctrl_c()                                   # lost: the code after it runs on
+    assert cli_handlers.pending()
+    with pytest.raises(KeyboardInterrupt):
+        cli_handlers.raise_if_pending()
+
+
+def test_a_run_whose_warm_up_swallowed_a_ctrl_c_stops_before_planning(cli_handlers, monkeypatch):
+    from navfw.pipeline import PluginChoice, RunConfig
+    from navfw.runner import build, run_pipeline
+
+    pipeline = build(RunConfig(world=PluginChoice("hw0"), planner=PluginChoice("astar"),
+                               case="fine-a", mode="plan"))
+    planned = []
+    monkeypatch.setattr(pipeline.planner, "warm_up", lambda world: _swallowed_ctrl_c())
+    monkeypatch.setattr(pipeline.planner, "plan_problem", lambda problem: planned.append(problem))
+    with pytest.raises(KeyboardInterrupt):
+        run_pipeline(pipeline)
+    assert planned == []

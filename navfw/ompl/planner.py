@@ -17,7 +17,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw import errors, terrain_integral
+from navfw import errors, interrupts, terrain_integral
 from navfw.interfaces import Planner, PlannerParams
 from navfw.sessions import PathSession, PlanSession
 from navfw.params import ParamSpec, as_dict, build, param, specs, unknown_message
@@ -407,6 +407,8 @@ def _ctrl_c_stops(counters: Any) -> Any:
         if counters.error is None:
             counters.error = KeyboardInterrupt()
 
+    if interrupts.pending():           # one that native code swallowed before the solve
+        on_sigint(signal.SIGINT, None)
     previous = signal.signal(signal.SIGINT, on_sigint)
     try:
         yield
