@@ -31,7 +31,7 @@ from types import ModuleType
 
 _HELD = (signal.SIGINT, signal.SIGTERM)
 _holding = False
-_pending = False        # an interrupt the CLI's handler raised (it ends the command: never reset)
+_pending = False        # an interrupt the CLI's handler raised (it ends the command)
 
 
 def install() -> dict[int, object] | None:
@@ -44,9 +44,12 @@ def install() -> dict[int, object] | None:
 
 
 def restore(previous: dict[int, object] | None) -> None:
-    """Put back the handlers `install` replaced."""
+    """Put back the handlers `install` replaced, the command over (its interrupt forgotten, for
+    a process that runs another command, as tests do)."""
+    global _pending
     for signum, handler in (previous or {}).items():
         signal.signal(signum, handler)
+    _pending = False
 
 
 def _interrupt(signum: int, frame: object) -> None:

@@ -119,7 +119,7 @@ def cli_handlers():
     previous = interrupts.install()
     yield interrupts
     interrupts.restore(previous)
-    interrupts._pending = False        # this process goes on (in the CLI the interrupt ends it)
+    assert not interrupts.pending()     # the command is over: its interrupt is forgotten
 
 
 def test_an_interrupt_native_code_swallowed_is_raised_at_the_next_checkpoint(cli_handlers):
