@@ -60,6 +60,4 @@ class OmplSimplify(Smoother):
         query.counters.raise_recorded("the world", "ompl-simplify", " in a collision query")
         if not oriented:
             return np.array(readout.path_points(ompl_path, space), dtype=float).reshape(-1, 2)
-        curve = choice.turning_radius
-        return readout.pose_rows(ompl_path, space, spaces.reader(choice, space), query.check_step,
-                                 curve if kind == "reeds-shepp" else 0.0, curve_radius=curve)
+        return readout.pose_rows(ompl_path, space, spaces.reader(choice, space), query.curve)

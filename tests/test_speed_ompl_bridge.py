@@ -1,5 +1,5 @@
 """The OMPL bridge on the worlds' fast queries: the same answers as the world's own queries,
-the curve motion check on the same poses as before, and time recorded where it went."""
+and time recorded where it went (the curve motion check: tests/test_ompl_curve_check.py)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ import pytest
 import navfw
 from navfw.footprint import Disc, Polygon
 from navfw.ompl import query as omplquery, spaces
-from navfw.ompl.curves import motion_params
 from navfw.pose import Pose
 from navfw.types import Problem
 
@@ -37,38 +36,6 @@ def test_validity_and_motion_callbacks_answer_as_the_world():
         assert query.si.isValid(a) == (world.collision(pa, Disc(0.15)) is None)
         if query.si.isValid(a) and world.bounds.contains(b[0], b[1]):
             assert query.si.checkMotion(a, b) == world.motion_free(pa, pb, Disc(0.15))
-
-
-def _old_curve_check(validator, si, space, read, a, b):
-    """The curve motion check as it was: si.isValid at every motion_params pose."""
-    work = space.allocState()
-    if not si.isValid(b):
-        return False
-    for t in motion_params(space, read, a, b, validator.step, validator.turning_radius, work,
-                           validator.curve_radius)[1:-1]:
-        space.interpolate(a, b, t, work)
-        if not si.isValid(work):
-            return False
-    return True
-
-
-def test_reeds_shepp_motion_check_tests_the_same_poses_as_before():
-    world = navfw.create("world", "scene", file="examples/scenes/door.toml")
-    query = _query(world, CAR, "reeds-shepp", 0.6)
-    validator = query.keep[0]
-    si, space = query.si, query.si.getStateSpace()
-    read = spaces.reader(query.choice, space)
-    rng, answers = np.random.default_rng(1), set()
-    for _ in range(60):
-        a, b = spaces.alloc_state(space), spaces.alloc_state(space)
-        spaces.write_state(space, a, rng.uniform(0.5, 9.5), rng.uniform(0.5, 7.5), rng.uniform(-3, 3))
-        spaces.write_state(space, b, rng.uniform(0.5, 9.5), rng.uniform(0.5, 7.5), rng.uniform(-3, 3))
-        if not si.isValid(a):
-            continue
-        new = validator.checkMotion(a, b)
-        assert new == _old_curve_check(validator, si, space, read, a, b)
-        answers.add(new)
-    assert answers == {True, False}
 
 
 def test_every_ompl_plan_records_where_its_time_went():

@@ -85,6 +85,14 @@ class GridQueries:
         """The exact pose test, for poses `verdict` leaves open (ASK)."""
         return self.pose_hit(x, y, theta) == -1
 
+    def verdict_raster(self) -> tuple[np.ndarray, tuple[float, ...]]:
+        """(codes, geo): `verdict`'s answer per cell as a flat uint8 array (0 free at every
+        heading, 1 blocked, 2 ask the exact test) and its cells' (xmin, ymin, resolution, nx,
+        ny, rounding eps added before flooring), for compiled callers (navfw.ompl.curve_kernel)."""
+        g = self.grid
+        codes = np.frombuffer(self._free_cells, dtype=np.uint8) * (2 if self.polygon else 1)
+        return codes.astype(np.uint8), (g.xmin, g.ymin, g.resolution, g.nx, g.ny, 1e-9)
+
     def _verdict(self):
         """(x, y) -> 0 free at every heading, 1 blocked, 2 ask `exact_free` (the heading
         decides): lets an oriented checker skip reading the heading for most states."""

@@ -6,13 +6,16 @@ import functools
 import math
 import time
 import weakref
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from navfw import errors
 from navfw.ompl.discovery import modules
 # The count of live callbacks lives in navfw.ompl.liveness (live_callbacks re-exported).
 from navfw.ompl.liveness import LIVE_CALLBACKS, live_callbacks  # noqa: F401
 from navfw.types import Problem
+
+if TYPE_CHECKING:
+    from navfw.ompl.curve_check import CurveCheck
 
 
 class Counters:
@@ -381,97 +384,41 @@ def curve_motion_validator_class() -> type:
     ob, _, _ = modules()
 
     class CurveMotionValidator(ob.MotionValidator):
-        """Motion validity on SE(2) / Dubins / Reeds-Shepp: the state validity checker at the
-        poses curves.motion_params picks (at most `step` apart, every cusp and junction), the very
-        poses the plan's rows are read at."""
+        """Motion validity on SE(2) / Dubins / Reeds-Shepp: the end state by the world's pose
+        query, the curve between by navfw.ompl.curve_check (sample poses at most `step` of
+        footprint travel apart, each tested with the footprint grown by step / 2: exact, see
+        navfw.ompl.curve_reference), in one compiled call where the world's queries allow."""
 
-        def __init__(self, si: Any, step: float, turning_radius: float,
-                     read: Callable[[Any], tuple[float, float, float]], counters: Counters,
-                     curve_radius: float = 0.0, pose_free: Callable[..., bool] | None = None) -> None:
+        def __init__(self, si: Any, check: "CurveCheck", pose_free: Callable[..., bool],
+                     counters: Counters) -> None:
             super().__init__(si)
             LIVE_CALLBACKS[0] += 1
-            self.si_ = si
-            self.space = si.getStateSpace()
-            self.step = step
-            self.turning_radius = turning_radius
-            self.curve_radius = curve_radius
-            self.read = read
-            self.counters = counters
-            from navfw.ompl.spaces import alloc_state
-            self.work = alloc_state(self.space)      # a wrapper of the right type (its getters)
-            #: (x, y, theta) -> bool, the world's fast query; None: ask OMPL's validity checker
+            self.check = check
+            self.motion_free = check.motion_free
             self.pose_free = pose_free
+            self.value = si.getStateSpace().getValueAddressAtIndex
+            self.counters = counters
             self.clock = time.perf_counter
 
         def __del__(self) -> None:
             LIVE_CALLBACKS[0] -= 1
 
         def checkMotion(self, a: Any, b: Any, *last_valid: Any) -> bool:  # noqa: N802 - OMPL's name
-            from navfw.ompl.curves import motion_params
-
             c = self.counters
             try:
                 c.motions += 1
                 started = self.clock()
-                ok = self._check(a, b, motion_params)
+                v = self.value
+                bx, by, bt = v(b, 0), v(b, 1), v(b, 2)
+                c.motion_states += 1
+                ok = self.pose_free(bx, by, bt)
+                if ok:
+                    ok, tested = self.motion_free(v(a, 0), v(a, 1), v(a, 2), bx, by, bt)
+                    c.motion_states += tested
                 c.motion_time += self.clock() - started
-                return ok
+                return bool(ok)
             except BaseException as exc:  # noqa: BLE001
                 c.record(exc)
                 return False
-
-        def _check(self, a: Any, b: Any, motion_params: Callable[..., list[float]]) -> bool:
-            si, space, work, free = self.si_, self.space, self.work, self.pose_free
-            c = self.counters
-            if free is None:
-                if not si.isValid(b):
-                    return False
-                for t in motion_params(space, self.read, a, b, self.step, self.turning_radius,
-                                       work, self.curve_radius)[1:-1]:
-                    space.interpolate(a, b, t, work)
-                    if not si.isValid(work):
-                        return False
-                return True
-            c.motion_states += 1
-            if not free(*self.read(b)):
-                return False
-            poses: dict[float, tuple[float, float, float]] = {}
-            checked = {0.0, 1.0}
-            # The evenly spaced poses motion_params starts from (t = k / n; every later choice
-            # keeps them) are checked as they are interpolated, every 8th first: an invalid
-            # motion ends at its first blocked pose instead of after the whole curve.
-            n = max(1, int(math.ceil(space.distance(a, b) / self.step)))
-            interpolate = space.interpolate
-            # our own state: its wrapper is the right type, so its getters read it (cheaper
-            # than getValueAddressAtIndex, the same doubles)
-            get_x, get_y, get_yaw = work.getX, work.getY, work.getYaw
-            for first in (True, False):
-                for k in range(8 if first else 1, n, 8 if first else 1):
-                    if not first and k % 8 == 0:
-                        continue
-                    t = k / n
-                    interpolate(a, b, t, work)
-                    pose = poses[t] = (get_x(), get_y(), get_yaw())
-                    checked.add(t)
-                    c.motion_states += 1
-                    if not free(*pose):
-                        return False
-            # Then what motion_params adds (cusps; the curve's junctions, the plan's extra
-            # rows, costly to locate, only once the rest passed): the same poses as before.
-            for radius in ((0.0, self.curve_radius) if self.curve_radius > 0 else (0.0,)):
-                ts = motion_params(space, self.read, a, b, self.step, self.turning_radius, work,
-                                   radius, poses)
-                for t in ts:        # the poses motion_params interpolated, each checked once
-                    if t in checked:
-                        continue
-                    checked.add(t)
-                    pose = poses.get(t)
-                    if pose is None:
-                        space.interpolate(a, b, t, work)
-                        pose = poses[t] = self.read(work)
-                    c.motion_states += 1
-                    if not free(*pose):
-                        return False
-            return True
 
     return CurveMotionValidator

@@ -345,10 +345,8 @@ class OmplPlanner(Planner):
         """An SE(2) / Dubins / Reeds-Shepp solution as rows [x, y, theta] along its curves."""
         pdef = query.pdef
         chosen = self._chosen_path(path, query, stats)
-        rows = readout.pose_rows(chosen, query.si.getStateSpace(), spaces.reader(query.choice, query.si.getStateSpace()),
-                                query.check_step,
-                                query.choice.turning_radius if query.choice.kind == "reeds-shepp" else 0.0,
-                                curve_radius=query.choice.turning_radius if query.choice.kind in ("dubins", "reeds-shepp") else 0.0)
+        space = query.si.getStateSpace()
+        rows = readout.pose_rows(chosen, space, spaces.reader(query.choice, space), query.curve)
         hit = _first_invalid_row(rows, problem)
         if hit is not None:
             stats.extra["invalid_row"] = hit

@@ -10,6 +10,7 @@ from navfw.ompl.callbacks import (CompiledTerrain, Counters,
                                            curve_motion_validator_class, motion_validator_class,
                                            pose_validity_checker, terrain_objective_class,
                                            validity_checker)
+from navfw.ompl.curve_check import CurveCheck
 from navfw.ompl.discovery import modules
 from navfw.types import Problem
 from navfw.compile_clock import planning_clock
@@ -30,6 +31,8 @@ class OmplQuery:
     check_step: float = 0.0
     #: Python callbacks OMPL holds (kept alive with the query).
     keep: tuple[Any, ...] = ()
+    #: Oriented spaces: the curve motion check, whose samples are the plan's rows too.
+    curve: CurveCheck | None = None
 
     def checked_motions(self) -> int:
         """Motion checks made (ours when the world answers them, else OMPL's count)."""
@@ -104,11 +107,10 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     b = world.bounds
     xy_extent = ((b.xmax - b.xmin) ** 2 + (b.ymax - b.ymin) ** 2) ** 0.5
     si.setStateValidityCheckingResolution(min(1.0, step / max(space.getMaximumExtent(), xy_extent)))
-    # navfw's validator checks the poses the plan's rows are read at (cusps and junctions included)
+    # navfw's validator checks the very poses the plan's rows are read at (curve_check)
+    curve = CurveCheck(problem, choice.kind, choice.turning_radius, step)
     validator = curve_motion_validator_class()(
-        si, step, choice.turning_radius if choice.kind == "reeds-shepp" else 0.0, read, counters,
-        choice.turning_radius if choice.kind in ("dubins", "reeds-shepp") else 0.0,
-        world.queries(problem.footprint).pose_free)
+        si, curve, world.queries(problem.footprint).pose_free, counters)
     si.setMotionValidator(validator)
     si.setup()
     pdef = ob.ProblemDefinition(si)
@@ -129,7 +131,7 @@ def _oriented_query(problem: Problem, resolution: float | None, choice: spaces.S
     objective = ob.PathLengthOptimizationObjective(si)
     pdef.setOptimizationObjective(objective)
     return OmplQuery(si, pdef, objective, counters, "poses", "path_length", choice, step,
-                     (validator,))
+                     (validator,), curve)
 
 
 def _goal_tolerance(world: Any) -> float:

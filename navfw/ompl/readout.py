@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
-from navfw.ompl.curves import motion_params
 from navfw.ompl.discovery import modules
 from navfw.ompl.query import OmplQuery
+
+if TYPE_CHECKING:
+    from navfw.ompl.curve_check import CurveCheck
 
 
 def path_points(path: Any, space: Any) -> list[tuple[float, float]]:
@@ -22,22 +24,33 @@ def path_points(path: Any, space: Any) -> list[tuple[float, float]]:
 
 
 def pose_rows(path: Any, space: Any, read: Callable[[Any], tuple[float, float, float]],
-              step: float, turning_radius: float = 0.0, curve_radius: float = 0.0) -> Any:
-    """(N, 3) rows [x, y, theta] along an oriented OMPL path, on its curves (the space's own
-    interpolation), no two consecutive rows more than `step` metres apart: the poses the motion
-    validator checked (curves.motion_params), and for Dubins / Reeds-Shepp curves (`curve_radius`)
-    also every junction of two curve pieces, so consecutive rows lie on one arc or line."""
+              curve: "CurveCheck") -> Any:
+    """(N, 3) rows [x, y, theta] along an oriented OMPL path: for each motion the sample poses
+    its motion check tested (curve.poses: every cusp and junction of the curve's pieces among
+    them, so consecutive rows lie on one arc or line)."""
     import numpy as np
 
-    work = space.allocState()
-    rows: list[tuple[float, float, float]] = [read(path.getState(0))]
+    rows = [np.asarray([read(path.getState(0))], dtype=float)]
     for i in range(path.getStateCount() - 1):
-        a, b = path.getState(i), path.getState(i + 1)
-        for t in motion_params(space, read, a, b, step, turning_radius, work, curve_radius)[1:-1]:
-            space.interpolate(a, b, t, work)
-            rows.append(read(work))
-        rows.append(read(b))
-    return np.array(rows, dtype=float).reshape(-1, 3)
+        rows.append(curve.poses(read(path.getState(i)), read(path.getState(i + 1)))[1:])
+    return _without_repeats(np.concatenate(rows).reshape(-1, 3))
+
+
+def _without_repeats(rows: Any, tol: float = 1e-9) -> Any:
+    """`rows` without a row that repeats its predecessor's pose to `tol` (RRT-Connect joins its
+    two trees with a state repeated, or a motion ~1e-17 m long): the last row stays the path's
+    last state."""
+    import numpy as np
+
+    if len(rows) < 2:
+        return rows
+    step = np.hypot(*np.diff(rows[:, :2], axis=0).T)
+    turn = np.abs((np.diff(rows[:, 2]) + math.pi) % (2.0 * math.pi) - math.pi)
+    keep = np.concatenate(([True], (step > tol) | (turn > tol)))
+    if not keep[-1]:
+        last = np.flatnonzero(keep)[-1]
+        keep[last], keep[-1] = last == 0, True
+    return rows[keep]
 
 
 def planner_graph(si: Any, planner: Any,

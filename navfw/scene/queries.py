@@ -203,6 +203,12 @@ class SceneQueries:
         """The exact pose test, for poses `verdict` leaves open (ASK)."""
         return self.pose_hit(x, y, theta) == -1
 
+    def verdict_raster(self) -> tuple[np.ndarray, tuple[float, ...]]:
+        """(codes, geo): `verdict`'s FREE / BLOCKED / ASK per cell as a flat uint8 array and its
+        cells' (xmin, ymin, resolution, nx, ny, rounding eps 0), for compiled callers
+        (navfw.ompl.curve_kernel; the exact test is shape_kernel's on F, I)."""
+        return np.frombuffer(self._verdict, dtype=np.uint8).copy(), (*self.raster_geo, 0.0)
+
     def _verdict_of(self):
         """(x, y) -> FREE at every heading, BLOCKED, or ASK `exact_free` (the heading decides)."""
         bx0, bx1, by0, by1 = self.bounds
