@@ -8,7 +8,8 @@ footprint and turning radius read from navfw/suites/trust/car.toml: a 4.2 x 2.4 
 r_min = wheelbase / tan(steer_max) = 4 m, may reverse), hybrid-astar and lattice must solve
 every query some OMPL planner solves. Every plan goes through the public API (`Planner.plan`)
 and every solved path is judged by the world's own check of the true footprint
-(navfw.validity.check_path, what bench records call `valid`). The OMPL planners run on the
+(navfw.validity.check_path, what bench records call `valid`) and by the independent shapely
+check of the footprint swept densely along it (benchmarks/swept_check.py); "valid" needs both. The OMPL planners run on the
 reeds-shepp space with an iteration budget (`--iterations`, reproducible per seed; a
 `--budget`-second time limit only as a safety net), one run per seed; the grid planners are
 deterministic and get Bench-MR's 15 s budget. As in `navfw bench`, each planner's compiled
@@ -34,6 +35,8 @@ from navfw.footprint import parse_footprint
 from navfw.types import Problem
 from navfw.validity import check_path
 
+import swept_check  # benchmarks/swept_check.py (this script's folder is on sys.path)
+
 SUITE = Path(__file__).resolve().parent.parent / "navfw" / "suites" / "trust"
 SCENES = ("parking-rows", "warehouse")
 GRID_PLANNERS = ("hybrid-astar", "lattice")
@@ -46,13 +49,19 @@ def suite_car() -> tuple[object, float]:
     return parse_footprint(robot["footprint"]), radius
 
 
-def run(planner, world, case, footprint, seed: int) -> tuple[str, float, bool | None]:
-    """(status, seconds, valid) of one plan through the public API."""
+def run(planner, world, case, footprint, seed: int, obstacles) -> tuple[str, float, bool | None]:
+    """(status, seconds, valid) of one plan through the public API: valid by the world's own
+    check and the independent swept check (a line is printed for any path either refuses)."""
     t = time.perf_counter()
     plan = planner.plan(world, case.start, case.goal, footprint=footprint, seed=seed)
     seconds = time.perf_counter() - t
-    valid = check_path(world, plan.path, footprint).valid if plan.solved else None
-    return plan.status.value, seconds, valid
+    if not plan.solved:
+        return plan.status.value, seconds, None
+    own = check_path(world, plan.path, footprint)
+    swept = swept_check.check_path(obstacles, ("polygon", list(footprint.vertices)), plan.path)
+    if not own.valid or swept is not None:
+        print(f"    INVALID seed {seed}: world's check {own.describe()}; swept check {swept or 'valid'}")
+    return plan.status.value, seconds, bool(own.valid) and swept is None
 
 
 def main() -> None:
@@ -76,6 +85,7 @@ def main() -> None:
     queries: list[str] = []
     for scene in SCENES:
         world = navfw.create("world", "scene", file=str(SUITE / f"{scene}.toml"))
+        obstacles = swept_check.scene_obstacles(SUITE / f"{scene}.toml")
         for name, planner in planners.items():
             t = time.perf_counter()
             planner.warm_up(world)
@@ -92,7 +102,8 @@ def main() -> None:
             queries.append(query)
             for name, planner in planners.items():
                 seeds = range(1) if name in GRID_PLANNERS else range(args.seeds)
-                results[query, name] = [run(planner, world, case, footprint, s) for s in seeds]
+                results[query, name] = [run(planner, world, case, footprint, s, obstacles)
+                                       for s in seeds]
                 solved = [r for r in results[query, name] if r[0] == "solved"]
                 print(f"  {query:<34} {name:<13} solved {len(solved)}/{len(results[query, name])}"
                       f"  {', '.join(f'{r[0]} {r[1] * 1e3:.0f} ms' for r in results[query, name])}",
@@ -121,6 +132,9 @@ def main() -> None:
         invalid = [q for q in queries if any(r[2] is False for r in results[q, grid])]
         print(f"{grid}: misses {len(missed)} of the queries an OMPL planner solved"
               f"{': ' + ', '.join(missed) if missed else ''}; invalid paths: {len(invalid)}")
+    solved = [r for rows in results.values() for r in rows if r[0] == "solved"]
+    print(f"all planners: {len(solved)} solved paths, "
+          f"{sum(r[2] is False for r in solved)} invalid (world's check or swept check)")
 
 
 if __name__ == "__main__":
