@@ -61,6 +61,10 @@ WORKLOADS: tuple[Workload, ...] = (
              planner_params={"iterations": 200}, case="park", robot="bicycle"),
     Workload("rrtstar on terrain", "scene", "rrtstar", _scene("door.toml"),
              planner_params={"iterations": 200}, start=(1.0, 1.0), goal=(9.0, 7.0)),
+    # the compiled curve motion check (navfw.ompl.curve_kernel)
+    Workload("rrtconnect reeds-shepp on a polygon scene", "scene", "rrtconnect",
+             _scene("parking.toml"), planner_params={"space": "reeds-shepp", "iterations": 200},
+             case="park", robot="bicycle", robot_params={"reverse": True}),
 )
 
 
