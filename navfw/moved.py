@@ -22,8 +22,10 @@ MOVED: dict[str, tuple[str, ...]] = {
     "navfw.planners.sst_search": ("navfw.control.sst",),
     "navfw.planners.ompl": ("navfw.ompl",),
     **{f"navfw.planners.ompl.{name}": (f"navfw.ompl.{name}",) for name in (
-        "callbacks", "control", "curves", "discovery", "logbridge", "query", "readout",
+        "callbacks", "control", "discovery", "logbridge", "query", "readout",
         "seeding", "spaces")},
+    # where a curve motion is sampled: now exact, its readable form (motion_params is gone)
+    "navfw.planners.ompl.curves": ("navfw.ompl.curve_reference",),
     "navfw.planners.ompl_planners": ("navfw.planners.ompl_geometric", "navfw.ompl.planner"),
     "navfw.planners.ompl_control": ("navfw.planners.ompl_kinodynamic", "navfw.ompl.control_planner"),
     "navfw.worlds.fcl_world": ("navfw.fcl.world",),
