@@ -12,6 +12,11 @@ take a `Pose` and a footprint (`collision(pose, footprint)`). `adapt_world_class
 - a 0.2 signature is wrapped so calls written for 0.1 keep working on it: a plain (x, y) is
   made a Pose (`Pose.of`) and a number given as the footprint (or as `radius=`) becomes a Disc
   (`as_footprint`).
+
+Every query (the base World's included, see `adapt_world_class`) also sees a
+`NonConvexPolygon` footprint piece by piece: the wrapper asks the world's own query once per
+convex piece and combines the answers (`over_pieces`: the first hit, the earliest contact, the
+smallest clearance, all pieces free), so a world only ever checks discs and convex polygons.
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ import warnings
 from typing import Any, Callable
 
 from navfw import errors
-from navfw.footprint import Disc, Polygon, as_footprint
+from navfw.footprint import Disc, NonConvexPolygon, Polygon, as_footprint
 from navfw.pose import Pose
 
 #: World queries: name -> (positions of their pose arguments, position of the footprint),
@@ -34,8 +39,12 @@ WORLD_QUERIES: dict[str, tuple[tuple[int, ...], int]] = {
     "motion_free": ((0, 1), 2),
     "occupancy": ((), 1),
     "trajectory_collision": ((), 1),
+    "clearance": ((0,), 1),
+    "clearances": ((), 1),
+    "queries": ((), 0),
 }
 
+#: Footprints a world's own query receives (a NonConvexPolygon is split into Polygons first).
 _FOOTPRINT_TYPES = (Disc, Polygon)
 _WARNED: set[type] = set()
 
@@ -49,7 +58,7 @@ def adapt_world_class(cls: type) -> None:
         if is_legacy_signature(method, slot):
             wrapped = _legacy(method, name, slot)
         else:
-            wrapped = _normalised(method, pose_slots, slot)
+            wrapped = _normalised(method, name, pose_slots, slot)
         wrapped._navfw_wrapped = True  # type: ignore[attr-defined]
         setattr(cls, name, wrapped)
 
@@ -102,7 +111,7 @@ def _legacy(method: Callable[..., Any], name: str, slot: int) -> Callable[..., A
             radius = 0.0
         else:
             footprint = as_footprint(footprint)
-            if isinstance(footprint, Polygon):
+            if not isinstance(footprint, Disc):
                 raise errors.BadInput(migration_message(self, name))
             radius = footprint.radius
         cls = type(self)
@@ -117,7 +126,8 @@ def _legacy(method: Callable[..., Any], name: str, slot: int) -> Callable[..., A
     return adapted
 
 
-def _normalised(method: Callable[..., Any], pose_slots: tuple[int, ...], slot: int) -> Callable[..., Any]:
+def _normalised(method: Callable[..., Any], name: str, pose_slots: tuple[int, ...],
+                slot: int) -> Callable[..., Any]:
     need = max(pose_slots, default=-1) + 1
 
     @functools.wraps(method)
@@ -139,6 +149,61 @@ def _normalised(method: Callable[..., Any], pose_slots: tuple[int, ...], slot: i
         for i, key in zip(pose_slots, ("a", "b") if len(pose_slots) == 2 else ("pose",)):
             if i >= n and key in kwargs:
                 kwargs[key] = normalise_pose(kwargs[key])
-        return method(self, *args, **kwargs)
+        rest, kwargs, footprint = _take_footprint(args, kwargs, slot)
+        if isinstance(footprint, NonConvexPolygon):
+            if len(rest) >= slot:
+                return over_pieces(name, footprint, lambda piece: method(
+                    self, *rest[:slot], piece, *rest[slot:], **kwargs))
+            return over_pieces(name, footprint, lambda piece: method(self, *rest, footprint=piece, **kwargs))
+        if footprint is not None:
+            if len(rest) >= slot:
+                rest.insert(slot, footprint)
+            else:
+                kwargs["footprint"] = footprint
+        return method(self, *rest, **kwargs)
 
     return normalised
+
+
+def over_pieces(query: str, footprint: NonConvexPolygon, ask: Callable[[Any], Any]) -> Any:
+    """A world query's answer for a non-convex footprint from `ask(piece)` per convex piece:
+    the union of the pieces collides where any piece does, first where the first one does."""
+    pieces = footprint.pieces
+    if query == "collision":
+        return next((hit for hit in map(ask, pieces) if hit is not None), None)
+    if query in ("is_free", "motion_free"):
+        return all(map(ask, pieces))
+    if query == "motion_contact":
+        return min((c for c in map(ask, pieces) if c is not None), key=lambda c: c.t, default=None)
+    if query == "trajectory_collision":
+        return min((h for h in map(ask, pieces) if h is not None), key=lambda h: h[0], default=None)
+    if query == "clearance":
+        return min(map(ask, pieces))
+    if query == "clearances":
+        import numpy as np
+        return np.minimum.reduce([np.asarray(ask(piece), dtype=float) for piece in pieces])
+    if query == "occupancy":            # a polygon counts as its bounding disc there
+        return ask(Disc(footprint.bounding_radius))
+    if query == "queries":
+        return PieceQueries(tuple(map(ask, pieces)))
+    raise TypeError(f"no union rule for the world query {query!r}")
+
+
+class PieceQueries:
+    """World.queries for a non-convex footprint: each piece's compiled pose and motion queries,
+    free where every piece is free."""
+
+    def __init__(self, per_piece: tuple[Any, ...]) -> None:
+        poses = tuple(q.pose_free for q in per_piece)
+        motions = tuple(q.motion_free for q in per_piece)
+
+        def pose_free(x: float, y: float, theta: float | None = None) -> bool:
+            return all(free(x, y, theta) for free in poses)
+
+        def motion_free(ax: float, ay: float, at: float | None, bx: float, by: float,
+                        bt: float | None) -> bool:
+            return all(free(ax, ay, at, bx, by, bt) for free in motions)
+
+        self.pieces = per_piece
+        self.pose_free = pose_free
+        self.motion_free = motion_free

@@ -1,17 +1,19 @@
-"""Robot footprints as values: a `Disc` or a convex `Polygon` in the robot's own frame.
+"""Robot footprints as values: a `Disc`, a convex `Polygon` or a `NonConvexPolygon` (an L, a
+U, a car with mirrors: the union of its exact convex pieces) in the robot's own frame.
 
 Worlds receive the footprint with every collision and motion query; a polygon is placed at a
-pose by rotating it by the pose's heading (a free heading counts as 0 for the shape).
+pose by rotating it by the pose's heading (a free heading counts as 0 for the shape). Worlds
+see a non-convex footprint piece by piece (navfw.compat splits it before a world's own query).
 The text form (`robot.footprint=...`) is `disc:R`, `box:LxW` (centred, length along x),
-`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, convex, non-zero area) or
-`svg:FILE.svg[@SCALE]` (one convex shape drawn in an SVG, see `svg_footprint`).
+`polygon:x1,y1;x2,y2;...` (counter-clockwise or clockwise, simple, non-zero area; convex or
+not) or `svg:FILE.svg[@SCALE]` (one filled shape drawn in an SVG, see `svg_footprint`).
 """
 
 from __future__ import annotations
 
 import importlib
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Sequence, Union
 
 import numpy as np
@@ -131,20 +133,113 @@ class Polygon:
         return "polygon:" + ";".join(f"{x:g},{y:g}" for x, y in self.vertices)
 
 
-Footprint = Union[Disc, Polygon]
+@dataclass(frozen=True)
+class NonConvexPolygon:
+    """A simple polygon with a reflex corner, vertices in the robot frame (x forward), stored
+    counter-clockwise; every query checks it as `pieces`, convex Polygons whose union is
+    exactly the outline (never its hull). Holes are not supported."""
+
+    vertices: tuple[tuple[float, float], ...]
+    pieces: tuple[Polygon, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        from navfw.scene.decompose import DecompositionError, check_rings, clean_ring, convex_pieces
+
+        pts = tuple((float(x), float(y)) for x, y in self.vertices)
+        if len(pts) < 3 or not all(math.isfinite(c) for p in pts for c in p):
+            raise errors.BadInput(f"a polygon footprint needs at least 3 finite vertices: {_fmt(pts)}")
+        ring = np.asarray(pts, dtype=float)
+        size = max(float(np.ptp(ring[:, 0])), float(np.ptp(ring[:, 1])), 1e-300)
+        ring = clean_ring(ring, 1e-9 * size)
+        try:
+            if len(ring) >= 3:
+                check_rings([ring])
+        except DecompositionError as exc:
+            raise errors.BadInput(f"a polygon footprint must not cross or touch itself ({exc}): "
+                                  f"{_fmt(pts)}") from None
+        if len(ring) < 3 or abs(_signed_area(ring.tolist())) <= 1e-12 * size * size:
+            raise errors.BadInput(f"a polygon footprint must have a non-zero area: {_fmt(pts)}")
+        if _signed_area(ring.tolist()) < 0:
+            ring = ring[::-1]
+        pts = tuple((float(x), float(y)) for x, y in ring)
+        if _is_convex_ccw(pts):
+            raise errors.BadInput(f"the polygon footprint {_fmt(pts)} is convex: use Polygon "
+                                  "(polygon_footprint picks the right one)")
+        object.__setattr__(self, "vertices", pts)
+        object.__setattr__(self, "pieces", tuple(Polygon(tuple(map(tuple, piece)))
+                                                 for piece in convex_pieces(ring)))
+
+    @property
+    def array(self) -> np.ndarray:
+        """The (K, 2) outline vertices in the robot frame."""
+        return np.asarray(self.vertices, dtype=float)
+
+    def at(self, x: float, y: float, theta: float | None) -> np.ndarray:
+        """The (K, 2) outline in the world frame at pose (x, y, theta) (None counts as 0)."""
+        c, s = (1.0, 0.0) if not theta else (math.cos(theta), math.sin(theta))
+        v = self.array
+        return np.column_stack((x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]))
+
+    @property
+    def bounding_radius(self) -> float:
+        return float(max(math.hypot(x, y) for x, y in self.vertices))
+
+    @property
+    def inscribed_radius(self) -> float:
+        """Distance from the reference point to the outline (0 when it lies outside)."""
+        from navfw.scene.decompose import inside_ring
+
+        if not inside_ring(np.zeros(2), self.array):
+            return 0.0
+        v = self.array
+        e = np.roll(v, -1, axis=0) - v
+        t = np.clip(-(v * e).sum(axis=1) / (e * e).sum(axis=1), 0.0, 1.0)
+        return float(np.hypot(*(v + t[:, None] * e).T).min())
+
+    @property
+    def smallest_dimension(self) -> float:
+        """The smallest width of any piece (bounds the sampled checks' step, so no thin arm of
+        the outline can step over a thin obstacle)."""
+        return min(piece.smallest_dimension for piece in self.pieces)
+
+    def describe(self) -> str:
+        return "polygon:" + ";".join(f"{x:g},{y:g}" for x, y in self.vertices)
+
+
+def polygon_footprint(vertices: Sequence[Sequence[float]]) -> "Polygon | NonConvexPolygon":
+    """A Polygon when the vertices are convex, else a NonConvexPolygon (BadInput when they
+    cross themselves or enclose no area)."""
+    pts = tuple((float(x), float(y)) for x, y in vertices)
+    try:
+        return Polygon(pts)
+    except errors.BadInput:
+        if len(pts) < 3:
+            raise
+    return NonConvexPolygon(pts)
+
+
+Footprint = Union[Disc, Polygon, NonConvexPolygon]
+
+#: Every footprint type (what world queries accept as a footprint).
+FOOTPRINT_TYPES = (Disc, Polygon, NonConvexPolygon)
+
+
+def pieces_of(footprint: "Footprint") -> tuple["Disc | Polygon", ...]:
+    """The convex parts a world checks for `footprint`: a NonConvexPolygon's pieces, else itself."""
+    return footprint.pieces if isinstance(footprint, NonConvexPolygon) else (footprint,)
 
 
 def as_footprint(value: "Footprint | float | int") -> Footprint:
     """A footprint from a footprint or a navfw 0.1 radius (a number means a disc)."""
-    if isinstance(value, (Disc, Polygon)):
+    if isinstance(value, FOOTPRINT_TYPES):
         return value
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return Disc(float(value))
-    raise errors.BadInput(f"a footprint is a Disc, a Polygon or a radius, got {value!r}")
+    raise errors.BadInput(f"a footprint is a Disc, a Polygon, a NonConvexPolygon or a radius, got {value!r}")
 
 
 def parse_footprint(text: str) -> Footprint:
-    """`disc:R`, `box:LxW` or `polygon:x,y;x,y;...` (see the module docstring)."""
+    """`disc:R`, `box:LxW`, `polygon:x,y;x,y;...` or `svg:F.svg[@S]` (see the module docstring)."""
     kind, sep, spec = text.strip().partition(":")
     kind = kind.strip().lower()
     try:
@@ -157,7 +252,7 @@ def parse_footprint(text: str) -> Footprint:
             pts = [tuple(float(c) for c in p.split(",")) for p in spec.split(";") if p.strip()]
             if any(len(p) != 2 for p in pts):
                 raise ValueError("each vertex is x,y")
-            return Polygon(tuple(pts))  # type: ignore[arg-type]
+            return polygon_footprint(pts)
         if sep and kind == "svg":
             path, at, scale = spec.strip().rpartition("@") if "@" in spec else (spec.strip(), "", "1")
             return _text_form("svg")(path, float(scale))

@@ -32,7 +32,7 @@ LAYERS: tuple[Layer, ...] = (
     Layer("base", "values and helpers with no navfw dependencies beyond this layer",
           ("navfw", "navfw.layers", "navfw.lazy", "navfw.moved", "navfw.errors", "navfw.files", "navfw.arrays",
            "navfw.angles", "navfw.geometry", "navfw.clearance", "navfw.pose", "navfw.noise",
-           "navfw.params", "navfw.footprint", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
+           "navfw.params", "navfw.footprint", "navfw.scene.decompose", "navfw.kinds", "navfw.occupancy", "navfw.parsing",
            "navfw.deadline", "navfw.compile_clock", "navfw.limits")),
     Layer("types", "the values plugins exchange: Problem, Plan, RobotState, Command, ...",
           ("navfw.types",)),

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from navfw import contract, errors
-from navfw.footprint import Polygon
+from navfw.footprint import Disc
 from navfw.interfaces import Estimator, PlanSession
 from navfw.noise import streams
 from navfw.pipeline import Pipeline, thresholds
@@ -33,7 +33,7 @@ class Simulation:
         self.problem = problem
         self.footprint = problem.footprint
         #: How many of x, y, theta the collision checks read (the heading turns a polygon).
-        self._pose_width = 3 if isinstance(self.footprint, Polygon) else 2
+        self._pose_width = 2 if isinstance(self.footprint, Disc) else 3
         self.plan = plan
         self.result = result
         self.noise = streams(p.config.seed, ("robot", "estimator"))

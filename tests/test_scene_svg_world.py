@@ -13,7 +13,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 
 import navfw
 from navfw.errors import BadInput
-from navfw.footprint import Disc, Polygon, parse_footprint
+from navfw.footprint import Disc, NonConvexPolygon, Polygon, parse_footprint
 from tests.cli_helpers import ROOT, navfw as run_cli
 
 SCALE = 0.1        # metres per user unit in these drawings
@@ -284,8 +284,28 @@ def test_footprint_from_svg(tmp_path):
     assert parse_footprint(f"svg:{path}") == Disc(7.0)
 
 
+def test_non_convex_svg_footprints_are_their_outline(tmp_path):
+    path = tmp_path / "ell.svg"
+    path.write_text(svg('<polygon points="10,10 40,10 40,40 30,40 30,20 10,20"/>', viewbox="0 0 50 50"))
+    ell = parse_footprint(f"svg:{path}")
+    assert isinstance(ell, NonConvexPolygon) and len(ell.pieces) == 2
+    assert sorted(map(tuple, np.round(ell.vertices, 9))) == sorted(
+        [(-15.0, 15.0), (15.0, 15.0), (15.0, -15.0), (5.0, -15.0), (5.0, 5.0), (-15.0, 5.0)])
+    car = parse_footprint(f"svg:{ROOT / 'examples/svg/car-mirrors.svg'}@0.01")
+    assert isinstance(car, NonConvexPolygon)
+    v = np.array(car.vertices)
+    assert v[:, 1].min() == pytest.approx(-1.08) and v[:, 1].max() == pytest.approx(1.08)
+    def area(points) -> float:
+        x, y = np.array(points).T
+        return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+    # the pieces tile the outline: the body (4.2 x 1.8 less the front chamfers) and two mirrors
+    assert sum(area(p.vertices) for p in car.pieces) == pytest.approx(area(car.vertices))
+    assert area(car.vertices) == pytest.approx(4.2 * 1.8 - 2 * 0.5 * 0.5 * 0.3 + 2 * 0.2 * 0.16)
+
+
 @pytest.mark.parametrize("body, words", [
-    ('<polygon points="10,10 40,10 40,40 30,40 30,20 10,20"/>', "not convex"),
+    ('<path d="M0,0 H50 V50 H0 Z M10,10 V40 H40 V10 Z"/>', "has a hole"),
     ('<rect width="5" height="5"/><rect x="10" width="5" height="5"/>', "one filled shape, found 2"),
     ('<rect width="0" height="5"/>', "found 0"),
     ('<rect width="5" height="5" id="reference"/>', "must be a circle or an ellipse"),

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from navfw import errors
-from navfw.footprint import Disc, Footprint, Polygon
+from navfw.footprint import Disc, Footprint, NonConvexPolygon, Polygon
 
 
 def svg_footprint(path: str, scale: float = 1.0) -> Footprint:
@@ -18,8 +18,9 @@ def svg_footprint(path: str, scale: float = 1.0) -> Footprint:
     The robot's reference point is the centre of the circle or ellipse with id "reference"
     (never part of the shape), else the page's (viewBox's) centre; the robot's x (forward)
     is the drawing's rightward x, its y (left) the drawing's upward direction. A circle centred
-    on the reference point is a disc; any other shape must be one convex polygon (worlds check
-    convex footprints only).
+    on the reference point is a disc; a convex shape is a Polygon, a non-convex one (a car
+    outline with mirrors) a NonConvexPolygon, checked as its exact convex pieces; holes are
+    refused.
     """
     from navfw.scene.shapes import Circle
     from navfw.scene.svgfile import load_drawing
@@ -49,10 +50,13 @@ def svg_footprint(path: str, scale: float = 1.0) -> Footprint:
         pts = ellipse_points(c.cx, c.cy, c.radius, c.radius, 0.0, 0.0, 2 * math.pi,
                              min(0.001, c.radius / 100))[:-1]
         return Polygon(tuple((x - ref[0], y - ref[1]) for x, y in pts))
-    if len(shapes) != 1 or getattr(shapes[0], "outline", None) is not None:
-        raise errors.BadInput(f"{where}: the shape is not convex (its outline has a reflex corner "
-                              "or a hole); non-convex footprints are not supported: draw a convex "
-                              "outline (e.g. its convex hull)")
+    outline = getattr(shapes[0], "outline", None)
+    if outline is not None:
+        if len(outline.rings) > 1:
+            raise errors.BadInput(f"{where}: the shape has a hole; a footprint is one outline "
+                                  "without holes (fill the hole, or draw the outline around it)")
+        return NonConvexPolygon(tuple((round(float(x - ref[0]), 12), round(float(y - ref[1]), 12))
+                                      for x, y in outline.rings[0]))
     # Rounded to 1e-12 m, so that a drawing in round numbers gives round vertices.
     return Polygon(tuple((round(float(x - ref[0]), 12), round(float(y - ref[1]), 12))
                          for x, y in shapes[0].points))

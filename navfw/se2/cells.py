@@ -84,6 +84,22 @@ def polygon_masks(polygon: Polygon, resolution: float, bins: int, slack: float,
     return offsets, starts
 
 
+def footprint_masks(pieces: tuple[Polygon, ...], resolution: float, bins: int, slack: float,
+                    heading_slack: float) -> tuple[np.ndarray, np.ndarray]:
+    """`polygon_masks` of a footprint made of convex pieces (a NonConvexPolygon's): per heading
+    bin the union of the pieces' cells, so a non-convex robot is masked as itself, not its hull."""
+    if len(pieces) == 1:
+        return polygon_masks(pieces[0], resolution, bins, slack, heading_slack)
+    masks = [polygon_masks(piece, resolution, bins, slack, heading_slack) for piece in pieces]
+    chunks, starts = [], [0]
+    for b in range(bins):
+        cells = np.unique(np.concatenate([o[s[b]:s[b + 1]] for o, s in masks]), axis=0)
+        chunks.append(cells)
+        starts.append(starts[-1] + len(cells))
+    offsets = np.concatenate(chunks).astype(np.int64)
+    return offsets, np.asarray(starts, dtype=np.int64)
+
+
 def row_runs(offsets: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The masks as row runs: per bin, (dy, dx0, dx1) for every maximal run of consecutive
     offsets dx0..dx1 in row dy (any mask shape, convex or not), and the bins' start indices."""

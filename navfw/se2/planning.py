@@ -16,7 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.footprint import Disc, Polygon
+from navfw.footprint import Disc, NonConvexPolygon, Polygon, pieces_of
 from navfw.defaults import free_heading_at, validate_endpoints
 from navfw.interfaces import Planner, PlannerParams
 from navfw.params import param
@@ -310,14 +310,15 @@ class SE2GridPlanner(Planner):
         cache = self.world_cache(problem.world)
         # what the model depends on besides the world: the footprint, the grid, the heading
         # bins, and (for a polygon) the turning radius in the sub-step's heading slack
+        turns = isinstance(footprint, (Polygon, NonConvexPolygon))
         key = ("collision", resolution, footprint, fine, self.mask_bins,
-               self.turning_radius(problem) if isinstance(footprint, Polygon) else None)
+               self.turning_radius(problem) if turns else None)
         cached = cache.get(key)
         if cached is not None:
             return cached
         world = problem.world
-        if isinstance(footprint, Polygon):
-            from navfw.se2.cells import polygon_masks
+        if turns:
+            from navfw.se2.cells import footprint_masks
             grid = footprint_cells(world, resolution, Disc(0.0))
             # Headings between two sub-steps are within half a step's turn of one of them; when
             # the fine heading bins are not the masks' own, rounding a fine bin to a mask bin
@@ -325,8 +326,8 @@ class SE2GridPlanner(Planner):
             turn_slack = step / self.turning_radius(problem) / 2.0
             if fine != self.mask_bins:
                 turn_slack += math.pi / fine
-            offsets, starts = polygon_masks(footprint, resolution, self.mask_bins, step / 2.0,
-                                            turn_slack)
+            offsets, starts = footprint_masks(pieces_of(footprint), resolution, self.mask_bins,
+                                              step / 2.0, turn_slack)
             mask_of_fine = np.round(np.arange(fine) * self.mask_bins / fine).astype(np.int64) \
                 % self.mask_bins
         else:
