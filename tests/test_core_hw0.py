@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 import navfw
 from navfw.maps.landmarks import mrclam_landmarks
@@ -54,3 +55,46 @@ def test_disc_inflation_option_and_footprint_radius():
     world = navfw.create("world", "hw0")
     assert world.occupancy(radius=0.2).blocked.sum() > square
     assert world.is_free((2.45, -3.55)) and world.is_free((2.45, -3.55), radius=0.2)
+
+
+# ------------------------------------------------- the landmark discs the coarse cells miss
+
+def test_coarse_queries_refuse_the_landmark_discs_the_cells_miss():
+    """Landmark 13 (3.08, 0.25) pokes 2 cm out of its 1 m cell: a motion along x = 2.99 stays
+    in free cells but crosses its disc. Grid planners keep the homework's cells; the pose and
+    motion queries (what sampling planners plan on) refuse the disc as the plan check does."""
+    from navfw.footprint import Polygon
+    from navfw.pose import Pose
+    from navfw.validity import check_path
+
+    world = navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    assert world.occupancy().blocked.sum() == 15                     # the homework's map
+    poking = set(world.disc_guard.names)
+    assert any(name.startswith("landmark 13 ") for name in poking)
+    assert not any(name.startswith("landmark 7 ") for name in poking)  # 0.22 m inside its cell
+    a, b = Pose(2.99, -0.5), Pose(2.99, 1.0)
+    assert check_path(world, [a, b]).valid is False
+    assert not world.motion_free(a, b)
+    assert not world.queries().motion_free(2.99, -0.5, None, 2.99, 1.0, None)
+    assert world.motion_contact(a, b).t == pytest.approx((0.25 - np.sqrt(0.1**2 - 0.0896**2) + 0.5) / 1.5,
+                                                         abs=1e-3)
+    assert world.collision(Pose(2.99, 0.25)).startswith("inside landmark 13 ")
+    assert world.motion_free(Pose(2.85, -0.5), Pose(2.85, 1.0))       # 0.23 m off: free
+    box = Polygon.box(0.1, 0.1)
+    assert not world.queries(box).pose_free(2.97, 0.25, 0.0)
+    assert world.queries(box).pose_free(2.85, 0.25, 0.0)
+    fine = navfw.create("world", "hw0")
+    assert not fine.disc_guard                                         # the 0.3 m blocks hold them
+
+
+@pytest.mark.parametrize("planner", ["rrtconnect", pytest.param("rrtstar", marks=pytest.mark.slow)])
+def test_ompl_paths_past_landmark_13_on_the_coarse_grid_are_valid(planner):
+    from navfw.pose import Pose
+    from navfw.validity import check_path
+
+    world = navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    for seed in range(4):
+        plan = navfw.create("planner", planner, iterations=1500).plan(
+            world, Pose(2.99, -0.6), Pose(2.99, 1.1), seed=seed)   # straight: through its disc
+        assert plan.status == "solved"
+        assert check_path(world, plan.path).valid, seed

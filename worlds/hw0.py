@@ -7,6 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from typing import Any
+
+from navfw.defaults import queries_per_footprint
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import OccupancyGrid, inflate, inflate_square
 from navfw.geometry import first_disc_hit, point_segment_distance
@@ -16,7 +19,9 @@ from navfw.params import param
 from navfw.pose import Pose
 from navfw.maps.hw0 import CASES
 from navfw.maps.landmarks import HW0_BOUNDS, mrclam_landmarks
+from navfw.scene.disc_guard import DiscGuard, GuardedQueries, discs_outside_cells
 from navfw.scene.terrain import cost_layer, load_cost_file, parse_regions
+from navfw.types import Contact
 
 
 @dataclass(frozen=True)
@@ -78,6 +83,52 @@ class Hw0World(GridWorld):
         cost = cost_layer(raw_grid, self._regions, self._file_costs, f"{self.label()}.terrain")
         return GridLayers(raw_grid, OccupancyGrid(planning, xmin, ymin, size, cost),
                           labels, names, np.array(xy))
+
+    @property
+    def disc_guard(self) -> DiscGuard:
+        """The landmark discs (landmark_radius) the planning cells do not cover: none on the
+        fine grid (the 0.3 m blocks hold them), several on the coarse 1.0 m grid (landmark 13's
+        disc pokes 2 cm out of its cell). The pose and motion queries refuse them too."""
+        guard = self.__dict__.get("_disc_guard")
+        if guard is None:
+            layers, r = self.layers, self.params.landmark_radius
+            poking = discs_outside_cells(layers.planning, layers.landmarks, r) if r > 0 else []
+            guard = self.__dict__["_disc_guard"] = DiscGuard(
+                layers.landmarks[poking], r, tuple(layers.names[k] for k in poking))
+        return guard
+
+    def _compiled_queries(self, footprint: Footprint) -> Any:
+        """The grid's compiled queries, with the landmark discs the cells miss refused too."""
+        from navfw.grid.queries import GridQueries
+
+        inner = queries_per_footprint(self, footprint, lambda fp: GridQueries(self, fp))
+        guard = self.disc_guard
+        if not guard:
+            return inner
+        cache = self.__dict__.setdefault("_guarded_queries", {})
+        if cache.get(footprint, (None,))[0] is not inner:
+            cache[footprint] = (inner, GuardedQueries(inner, guard, footprint))
+        return cache[footprint][1]
+
+    def collision(self, pose: Pose, footprint: Footprint = POINT) -> str | None:
+        """The grid's answer; where its cells are free, the landmark discs they miss."""
+        hit = super().collision(pose, footprint)
+        guard = self.disc_guard
+        if hit is None and guard:
+            name = guard.pose_hit(pose, footprint)
+            if name is not None:
+                return f"inside {name} (its {guard.radius:g} m disc, outside its cell)"
+        return hit
+
+    def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
+        """The grid's first contact, or an earlier one with a landmark disc the cells miss."""
+        contact = super().motion_contact(a, b, footprint)
+        guard = self.disc_guard
+        if guard:
+            hit = guard.motion_hit(a, b, footprint)
+            if hit is not None and (contact is None or hit[0] < contact.t):
+                return Contact(hit[0], f"{hit[1]} (its {guard.radius:g} m disc, outside its cell)")
+        return contact
 
     def trajectory_collision(self, points: np.ndarray, footprint: Footprint = POINT) -> tuple[int, str] | None:
         """Collisions of a driven path with the landmarks as discs (and with the bounds); a
