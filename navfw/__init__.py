@@ -46,6 +46,7 @@ _LAZY = {
     "Pose": "navfw.pose",
     "Disc": "navfw.footprint",
     "Polygon": "navfw.footprint",
+    "NonConvexPolygon": "navfw.footprint",
     "parse_footprint": "navfw.footprint",
     "GridPlanner": "navfw.grid.planner",
     "GridPlannerParams": "navfw.grid.planner",

@@ -52,8 +52,30 @@ class Disc:
         return f"disc:{self.radius:g}"
 
 
+class _Vertices:
+    """What polygon footprints share: their vertices as an array, placed at a pose, and reach."""
+
+    vertices: tuple[tuple[float, float], ...]
+
+    @property
+    def array(self) -> np.ndarray:
+        """The (K, 2) vertices (a non-convex polygon's outline) in the robot frame."""
+        return np.asarray(self.vertices, dtype=float)
+
+    def at(self, x: float, y: float, theta: float | None) -> np.ndarray:
+        """The (K, 2) vertices in the world frame at pose (x, y, theta) (None counts as 0)."""
+        c, s = (1.0, 0.0) if not theta else (math.cos(theta), math.sin(theta))
+        v = self.array
+        return np.column_stack((x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]))
+
+    @property
+    def bounding_radius(self) -> float:
+        """The radius of the smallest disc about the reference point that contains the footprint."""
+        return float(max(math.hypot(x, y) for x, y in self.vertices))
+
+
 @dataclass(frozen=True)
-class Polygon:
+class Polygon(_Vertices):
     """A convex polygon, vertices in the robot frame (x forward), stored counter-clockwise."""
 
     vertices: tuple[tuple[float, float], ...]
@@ -84,21 +106,6 @@ class Polygon:
         hl, hw = length / 2.0, width / 2.0
         return cls(((center_x - hl, -hw), (center_x + hl, -hw), (center_x + hl, hw),
                     (center_x - hl, hw)))
-
-    @property
-    def array(self) -> np.ndarray:
-        """The (K, 2) vertices in the robot frame."""
-        return np.asarray(self.vertices, dtype=float)
-
-    def at(self, x: float, y: float, theta: float | None) -> np.ndarray:
-        """The (K, 2) vertices in the world frame at pose (x, y, theta) (None counts as 0)."""
-        c, s = (1.0, 0.0) if not theta else (math.cos(theta), math.sin(theta))
-        v = self.array
-        return np.column_stack((x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]))
-
-    @property
-    def bounding_radius(self) -> float:
-        return float(max(math.hypot(x, y) for x, y in self.vertices))
 
     @property
     def inscribed_radius(self) -> float:
@@ -134,7 +141,7 @@ class Polygon:
 
 
 @dataclass(frozen=True)
-class NonConvexPolygon:
+class NonConvexPolygon(_Vertices):
     """A simple polygon with a reflex corner, vertices in the robot frame (x forward), stored
     counter-clockwise; every query checks it as `pieces`, convex Polygons whose union is
     exactly the outline (never its hull). Holes are not supported."""
@@ -168,21 +175,6 @@ class NonConvexPolygon:
         object.__setattr__(self, "vertices", pts)
         object.__setattr__(self, "pieces", tuple(Polygon(tuple(map(tuple, piece)))
                                                  for piece in convex_pieces(ring)))
-
-    @property
-    def array(self) -> np.ndarray:
-        """The (K, 2) outline vertices in the robot frame."""
-        return np.asarray(self.vertices, dtype=float)
-
-    def at(self, x: float, y: float, theta: float | None) -> np.ndarray:
-        """The (K, 2) outline in the world frame at pose (x, y, theta) (None counts as 0)."""
-        c, s = (1.0, 0.0) if not theta else (math.cos(theta), math.sin(theta))
-        v = self.array
-        return np.column_stack((x + c * v[:, 0] - s * v[:, 1], y + s * v[:, 0] + c * v[:, 1]))
-
-    @property
-    def bounding_radius(self) -> float:
-        return float(max(math.hypot(x, y) for x, y in self.vertices))
 
     @property
     def inscribed_radius(self) -> float:
