@@ -196,3 +196,17 @@ def test_scene_inflation_is_the_default_planning_margin(tmp_path):
     bad = write(tmp_path, "bounds = [0, 10, 0, 8]\ninflation = -1\n", "bad.toml")
     with pytest.raises(BadInput, match="field 'inflation' must be in"):
         navfw.create("world", "scene", file=bad)
+
+
+def test_scene_arrival_threshold_is_the_default_reach_distance(tmp_path):
+    path = write(tmp_path, "bounds = [0, 10, 0, 8]\narrival_threshold = 0.05\n")
+    assert navfw.create("world", "scene", file=path).arrival_threshold == 0.05
+    assert navfw.create("world", "scene", file=path, arrival_threshold=0.01).arrival_threshold == 0.01
+    plain = write(tmp_path, "bounds = [0, 10, 0, 8]\n", "plain.toml")
+    assert navfw.create("world", "scene", file=plain).arrival_threshold == 0.005
+    root = Path(__file__).resolve().parents[1]
+    door = navfw.create("world", "scene", file=str(root / "examples/scenes/door.toml"))
+    assert door.arrival_threshold == 0.05              # what the example's noisy drives need
+    bad = write(tmp_path, "bounds = [0, 10, 0, 8]\narrival_threshold = 0\n", "bad.toml")
+    with pytest.raises(BadInput, match="field 'arrival_threshold' must be in"):
+        navfw.create("world", "scene", file=bad)

@@ -98,9 +98,14 @@ class Hw0World(GridWorld):
         return guard
 
     def _compiled_queries(self, footprint: Footprint) -> Any:
-        """The grid's compiled queries, with the landmark discs the cells miss refused too."""
+        """The grid's compiled queries, with the landmark discs the cells miss refused too; None
+        when a subclass answers collisions its own way (as GridWorld's)."""
         from navfw.grid.queries import GridQueries
 
+        kind = type(self)
+        if kind.collision is not Hw0World.collision or kind.motion_contact is not Hw0World.motion_contact \
+                or kind.occupancy is not Hw0World.occupancy:
+            return None
         inner = queries_per_footprint(self, footprint, lambda fp: GridQueries(self, fp))
         guard = self.disc_guard
         if not guard:

@@ -39,6 +39,8 @@ class SceneWorld(FclWorld):
         # world's parameters, so result.json and replays carry the value used).
         if self._scene.inflation is not None and not INFLATION_KEYS & set(params):
             self.params = replace(self.params, **{PLANNING_MARGIN: self._scene.inflation})
+        if self._scene.arrival_threshold is not None and "arrival_threshold" not in params:
+            self.params = replace(self.params, arrival_threshold=self._scene.arrival_threshold)
         # The file's [[case]] queries (poses with headings); the class has none of its own.
         self.cases = {name: Case(Pose(*start), Pose(*goal), {}, f"from {self.params.file}")
                       for name, start, goal in self._scene.cases}

@@ -53,6 +53,9 @@ class FclWorldParams:
                       choices=GRID_RULES)
     max_cells: int = param(50_000_000, "refuse a planning grid with more cells than this (bounds / "
                            "resolution), before allocating it", low=1)
+    arrival_threshold: float | None = param(None, "how close in metres a driven robot must come to "
+                                            "each waypoint and the goal (none = the scene file's, "
+                                            "else 0.005)", type=float, low=1e-6, high=10.0)
 
 
 class FclWorld(World):

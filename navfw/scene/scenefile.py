@@ -21,7 +21,8 @@ from navfw.scene.shapes import Circle, Shape, box
 SHAPES = ("circle", "box", "polygon")
 _FIELDS = {"circle": ("center", "radius"), "box": ("center", "size"), "polygon": ("points",)}
 _OPTIONAL = {"circle": (), "box": ("angle",), "polygon": ("holes",)}
-_TOP_LEVEL = ("bounds", "resolution", "inflation", "name", "obstacle", "terrain", "case")
+_TOP_LEVEL = ("bounds", "resolution", "inflation", "arrival_threshold", "name", "obstacle", "terrain",
+              "case")
 
 
 @dataclass(frozen=True)
@@ -46,6 +47,8 @@ class Scene:
     cases: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...] = ()
     #: The planning inflation the scene asks for when the world's parameter is not given.
     inflation: float | None = None
+    #: The waypoint and goal reach distance the scene asks for when the world's is not given.
+    arrival_threshold: float | None = None
 
 
 class _Invalid(Exception):
@@ -124,13 +127,18 @@ def scene_from_dict(data: dict[str, Any], source: str = "<scene>") -> Scene:
             inflation = _number(data["inflation"], "inflation")
             if not 0.0 <= inflation <= 100.0:
                 raise _Invalid(f"field 'inflation' must be in [0, 100] metres, got {inflation:g}")
+        arrival = None
+        if "arrival_threshold" in data:
+            arrival = _number(data["arrival_threshold"], "arrival_threshold")
+            if not 0.0 < arrival <= 10.0:
+                raise _Invalid(f"field 'arrival_threshold' must be in (0, 10] metres, got {arrival:g}")
     except _Invalid as exc:
         raise BadInput(f"{where}: {exc}") from None
     obstacles = tuple(_entries(data, "obstacle", where, bounds, terrain=False))
     terrain = tuple(_entries(data, "terrain", where, bounds, terrain=True))
     cases = _cases(data.get("case", []), where)
     return Scene(bounds, obstacles, terrain, resolution, name, source, cases,  # type: ignore[arg-type]
-                 inflation)
+                 inflation, arrival)
 
 
 def _cases(raw: Any, where: str) -> tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...]:
