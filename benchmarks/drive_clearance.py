@@ -33,7 +33,8 @@ ITERATIONS = ["--set", "planner.iterations=1500", "--set", "planner.time_limit=1
 
 #: (label, navfw run arguments, is it a geometric-world command --extra applies to). The rows
 #: whose label starts with "probe" are not commands the docs give: the P controller following
-#: a sampling planner's sharp corners through tight gaps, measured and reported (docs/worlds.md,
+#: RRT-Connect's sharp corners (it turns at full speed, so it swings wide even without noise)
+#: or a 0.15 m robot through the 0.6 m door, measured and reported (docs/worlds.md,
 #: "Inflation") but not claimed collision-free.
 COMMANDS = [
     ("readme headline", ["--planner", "astar-online", "--controller", "p", "--world", "hw0"], False),
@@ -46,7 +47,14 @@ COMMANDS = [
                                   "robot.radius=0.15"], True),
     ("probe door rrtstar r=0.15", DOOR + ["--planner", "rrtstar", "--controller", "p", "--set",
                                     "robot.radius=0.15"] + ITERATIONS, True),
-    ("probe door rrtstar point", DOOR + ["--planner", "rrtstar", "--controller", "p"] + ITERATIONS, True),
+    ("door rrtstar p", DOOR + ["--planner", "rrtstar", "--controller", "p"] + ITERATIONS, True),
+    ("door rrtstar pure-pursuit", DOOR + ["--planner", "rrtstar", "--controller", "pure-pursuit"]
+     + ITERATIONS, True),
+    ("door rrtconnect pure-pursuit", DOOR + ["--planner", "rrtconnect", "--controller",
+                                             "pure-pursuit"] + ITERATIONS, True),
+    ("door astar pure-pursuit", DOOR + ["--planner", "astar", "--controller", "pure-pursuit"], True),
+    ("probe door rrtconnect p", DOOR + ["--planner", "rrtconnect", "--controller", "p"] + ITERATIONS,
+     True),
     ("readme office scenario", ["examples/office/office.toml"], False),
     ("worlds hw0-fcl fine-b", ["--world", "hw0-fcl", "--planner", "astar", "--controller", "p",
                                "--case", "fine-b"], False),
