@@ -91,6 +91,16 @@ class Workspace:
         self.heap = bigger
 
 
+_BOOL = np.dtype(np.bool_)
+
+
+def flat_blocked(blocked: np.ndarray) -> np.ndarray:
+    """`blocked` as the flat C-ordered bool array the cores take (a view of a grid's array)."""
+    if blocked.dtype is _BOOL:
+        return blocked.ravel()                  # a view when C-contiguous, else a copy
+    return np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+
+
 def workspace(kind: str, n: int, indexed: bool = False) -> Workspace:
     """The calling thread's workspace for kernel family `kind`, with room for n cells (and
     heap positions when `indexed`)."""
@@ -105,12 +115,14 @@ def workspace(kind: str, n: int, indexed: bool = False) -> Workspace:
     return ws
 
 
-def drive(kernel, call, ws: Workspace, deadline: float, chunk: int = CHUNK) -> int:
+def drive(kernel, call, ws: Workspace, deadline: float, chunk: int = CHUNK,
+          first: int | None = None) -> int:
     """Run `call(stop_at, resume)` until the kernel finishes: grow the heap when it is FULL,
-    check the deadline every `chunk` expansions when one is set. Returns the final status."""
+    check the deadline every `chunk` expansions when one is set. Returns the final status.
+    `first`: the status of a first call(chunk or NO_STOP, False) the caller already made."""
     timed = deadline != math.inf
     stop_at = chunk if timed else NO_STOP
-    status = call(stop_at, False)
+    status = call(stop_at, False) if first is None else first
     while status >= kernel.PAUSED:
         if status == kernel.FULL:
             ws.grow_heap()

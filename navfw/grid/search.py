@@ -102,22 +102,25 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
         for name, (x, y) in (("start", start), ("goal", goal)):
             if not (0 <= x < nx and 0 <= y < ny):
                 raise ValueError(f"{name} cell ({x}, {y}) is outside the {nx}x{ny} grid")
-    flat = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
+    flat = compiled_search.flat_blocked(blocked)
     flat_cost = _EMPTY_COST if cost is None else np.ascontiguousarray(cost, dtype=np.float64).reshape(-1)
-    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
     ws = compiled_search.workspace("astar", nx * ny, indexed=True)
     t = ty * nx + tx
-    args = (flat, flat_cost, nx, ny, sy * nx + sx, t, float(options.diagonal_cost), code, d2,
-            float(options.weight), bool(options.corner_cutting), int(options.max_expansions))
-    status = compiled_search.drive(
-        kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
-                                                      ws.heap, ws.st),
-        ws, options.deadline, _CHUNK)
-    expanded = int(ws.st[kernel.S_EXPANDED])
+    args = (flat, flat_cost, nx, ny, sy * nx + sx, t) + _astar_settings(options)
+    deadline = options.deadline
+    # The first stretch called directly (most searches end in it); drive() resumes the rest.
+    status = kernel.search(*args, _CHUNK if deadline != math.inf else compiled_search.NO_STOP,
+                           False, ws.ibuf, ws.g, ws.heap, ws.st)
+    if status >= kernel.PAUSED:
+        status = compiled_search.drive(
+            kernel, lambda stop_at, resume: kernel.search(*args, stop_at, resume, ws.ibuf, ws.g,
+                                                          ws.heap, ws.st),
+            ws, deadline, _CHUNK, status)
+    expanded = ws.st.item(kernel.S_EXPANDED)
     order = ws.order[:expanded].copy()
     if status == kernel.SOLVED:
-        return LazyClosedResult("solved", kernel.trace(ws.parent, t, nx), float(ws.g[t]), expanded,
-                               order=order, nx=nx)
+        return LazyClosedResult.solved(kernel.trace(ws.parent, t, nx), ws.g.item(t), expanded,
+                                       order, nx)
     if status == kernel.BUDGET:
         return LazyClosedResult("timeout", expanded=expanded, order=order, nx=nx)
     return LazyClosedResult("no_path", expanded=expanded, order=order, nx=nx)
@@ -251,6 +254,24 @@ def load_kernel(cells: int | None = None) -> bool:
     return _kernel(cells) is not None
 
 
+def _path_kernel():
+    """navfw.grid.path_kernel (only results of compiled cores call it: numba is loaded)."""
+    global _PATH_KERNEL
+    if _PATH_KERNEL is None:
+        from navfw.grid import path_kernel
+        _PATH_KERNEL = path_kernel
+    return _PATH_KERNEL
+
+
+def warm_up_path() -> None:
+    """Load the compiled path conversion and make its first call (compiled planners' `warm_up`:
+    a timed plan then pays neither)."""
+    _path_kernel().centers(np.zeros((1, 2), dtype=np.int64), 0.0, 0.0, 1.0)
+
+
+_PATH_KERNEL = None
+
+
 def _kernel(cells: int | None = None):
     """navfw.grid.astar_kernel, or None when the reference should run (compiled_search.load)."""
     return compiled_search.load(_KERNEL, cells)
@@ -275,9 +296,26 @@ class LazyClosedResult(SearchResult):
         self._closed = closed
         self._order, self._nx = order, nx
 
+    @classmethod
+    def solved(cls, path: np.ndarray, cost: float, expanded: int, order: np.ndarray,
+               nx: int) -> "LazyClosedResult":
+        """A solved result, its fields written straight into a new instance (every plan)."""
+        self = object.__new__(cls)
+        self.__dict__.update(status="solved", path=path, cost=cost, expanded=expanded,
+                             _closed=None, _order=order, _nx=nx)
+        return self
+
     def to_cells(self, order: np.ndarray, nx: int) -> np.ndarray:
         """(ix, iy) rows of the flat cells in `order`, in expansion order."""
         return _kernel().cells(order, nx)
+
+    def world_path(self, grid) -> np.ndarray:
+        """The path's cells as world points at their centres on `grid`: `grid.centers(path)`
+        in one compiled call (navfw.grid.path_kernel, the same bits)."""
+        try:
+            return _path_kernel().centers(self.path, grid.xmin, grid.ymin, grid.resolution)
+        except TypeError:                    # not a C-contiguous (N, 2) int64 array
+            return grid.centers(self.path)
 
     @property
     def closed(self) -> np.ndarray:             # type: ignore[override]
@@ -310,6 +348,27 @@ def sorted_cells(order: np.ndarray, nx: int) -> np.ndarray:
     return np.column_stack((x[idx], y[idx])).astype(np.int64).reshape(-1, 2)
 
 
+#: The key, in a SearchOptions' __dict__, of a dict shared by every options object made from one
+#: set of planner parameters (GridPlanner.options): what the cores derive from those fields.
+SHARED = "_shared"
+
+
+def _astar_settings(options: SearchOptions) -> tuple:
+    """The A* kernel's arguments from `options` (diagonal cost, heuristic code and D2, weight,
+    corner rule, expansion budget), kept in the options' shared dict when they have one."""
+    shared = options.__dict__.get(SHARED)
+    if shared is not None:
+        found = shared.get("astar")
+        if found is not None:
+            return found
+    code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
+    found = (float(options.diagonal_cost), code, d2, float(options.weight),
+             bool(options.corner_cutting), int(options.max_expansions))
+    if shared is not None:
+        shared["astar"] = found
+    return found
+
+
 @functools.lru_cache(maxsize=64)
 def _heuristic_code(heuristic: str, diagonal_cost: float) -> tuple[int, float]:
     """SearchOptions.heuristic_code, memoised (it runs once per query)."""
@@ -339,6 +398,7 @@ def warm_up(cells: int) -> None:
         for cost in (None, np.ones((2, 2))):
             result = astar(tiny, (0, 0), (1, 1), SearchOptions(), cost)
             _ = result.closed, result.path
+        warm_up_path()
 
 
 def heuristic_is_admissible(heuristic: str, diagonal_cost: float) -> bool:
