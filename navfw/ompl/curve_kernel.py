@@ -65,11 +65,7 @@ def _rs_try(word, back, x, y, phi, xb, yb, best, steer, lengths):
     fixed = _HALF_PI if (word == 5 or word == 6) else (math.pi if word == 7 else 0.0)
     bx, by = (xb, yb) if back else (x, y)
     for sym in range(4):
-        flip = sym == 1 or sym == 3
-        reflect = sym == 2 or sym == 3
-        qx = -bx if flip else bx
-        qy = -by if reflect else by
-        qphi = -phi if flip != reflect else phi
+        flip, reflect, qx, qy, qphi = curves.rs_symmetry(sym, bx, by, phi)
         ok, l0, l1, l2, l3, l4 = curves._rs_base(word, qx, qy, qphi)
         if not ok:
             continue

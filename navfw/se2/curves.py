@@ -275,6 +275,19 @@ def _rs_base(word, x, y, phi):
 
 
 @numba.njit(**_JIT)
+def rs_symmetry(sym, x, y, phi):
+    """Reeds-Shepp symmetry `sym` (0 none, 1 timeflip, 2 reflect, 3 both) applied to the goal
+    (x, y, phi) in the start's frame: (flip, reflect, x', y', phi'), the base word solved there
+    and mapped back gives the word for the original goal."""
+    flip = sym == 1 or sym == 3
+    reflect = sym == 2 or sym == 3
+    qx = -x if flip else x
+    qy = -y if reflect else y
+    qphi = -phi if flip != reflect else phi
+    return flip, reflect, qx, qy, qphi
+
+
+@numba.njit(**_JIT)
 def _rs_best(x, y, phi):
     """The shortest Reeds-Shepp word over every base word and its symmetries (timeflip: drive
     it in reverse; reflect: swap left and right; backwards: the word read from the goal):
@@ -289,11 +302,7 @@ def _rs_best(x, y, phi):
                 continue
             bx, by = (xb, yb) if back == 1 else (x, y)
             for sym in range(4):
-                flip = sym == 1 or sym == 3
-                reflect = sym == 2 or sym == 3
-                qx = -bx if flip else bx
-                qy = -by if reflect else by
-                qphi = -phi if flip != reflect else phi
+                flip, reflect, qx, qy, qphi = rs_symmetry(sym, bx, by, phi)
                 ok, l0, l1, l2, l3, l4 = _rs_base(word, qx, qy, qphi)
                 if not ok:
                     continue
