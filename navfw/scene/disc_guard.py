@@ -50,8 +50,10 @@ class DiscGuard:
         x, y = float(pose[0]), float(pose[1])
         d = np.hypot(self.centers[:, 0] - x, self.centers[:, 1] - y)
         near = np.nonzero(d < self.radius + footprint.bounding_radius)[0]
+        if not len(near):
+            return None                    # the common case: no disc within reach
         if isinstance(footprint, Disc):
-            return self.names[int(near[0])] if len(near) else None
+            return self.names[int(near[0])]
         vertices = footprint.at(x, y, pose.theta)
         for k in near:
             if footprint_gap(vertices, self.circles[k]) < 0.0:
