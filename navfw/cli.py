@@ -97,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     compile_clock.on_first_compile(_say_compiling)
     try:
         code = int(args._module.main(args) or 0)
+        if code != EXIT_INTERRUPTED:
+            interrupts.raise_if_pending()  # a Ctrl-C swallowed after the run's last checkpoint
         return code
     except NavfwError as exc:
         code = exc.exit_code

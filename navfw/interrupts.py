@@ -17,7 +17,7 @@ instead of raising, then restores the handlers and re-raises the recorded signal
 whatever handler was installed (the CLI's KeyboardInterrupt, a planner's stop flag) at once.
 The CLI's handler (`install`) also remembers every interrupt it raised, so one that native code
 swallowed anyway is raised again at the next checkpoint (`raise_if_pending`: before and after
-the plan, every simulation step, the start of an OMPL solve).
+the plan, every simulation leg, the start of an OMPL solve, and when the command returns).
 """
 
 from __future__ import annotations
@@ -40,15 +40,17 @@ def install() -> dict[int, object] | None:
     Ctrl-C does. Returns the previous handlers for `restore`, None off the main thread."""
     if threading.current_thread() is not threading.main_thread():
         return None
-    return {signum: signal.signal(signum, _interrupt) for signum in _HELD}
+    with _blocked():
+        return {signum: signal.signal(signum, _interrupt) for signum in _HELD}
 
 
 def restore(previous: dict[int, object] | None) -> None:
     """Put back the handlers `install` replaced, the command over (its interrupt forgotten, for
     a process that runs another command, as tests do)."""
     global _pending
-    for signum, handler in (previous or {}).items():
-        signal.signal(signum, handler)
+    with _blocked():
+        for signum, handler in (previous or {}).items():
+            signal.signal(signum, handler)
     _pending = False
 
 
@@ -86,20 +88,33 @@ def held_interrupts() -> Iterator[None]:
         arrived.append(signum)
 
     previous = {}
-    for signum in _HELD:
-        handler = signal.getsignal(signum)
-        if handler is signal.SIG_IGN or handler is None:
-            continue
-        previous[signum] = signal.signal(signum, record)
+    with _blocked():
+        for signum in _HELD:
+            handler = signal.getsignal(signum)
+            if handler is signal.SIG_IGN or handler is None:
+                continue
+            previous[signum] = signal.signal(signum, record)
     _holding = True
     try:
         yield
     finally:
         _holding = False
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
+        with _blocked():
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
         if arrived:
             signal.raise_signal(arrived[0])      # to the handler that is back in place
+
+
+@contextlib.contextmanager
+def _blocked() -> Iterator[None]:
+    """SIGINT and SIGTERM blocked while handlers are swapped, so that none arrives with one
+    handler swapped and the other not (a blocked signal is delivered when the block ends)."""
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
 
 
 def import_held(name: str) -> ModuleType:

@@ -160,6 +160,8 @@ class Simulation:
                 contract.state(estimator, "update", estimate)
                 unchecked = False
             steps += 1
+            if not steps & 1023:
+                interrupts.raise_if_pending()   # a Ctrl-C native code swallowed mid-leg
             t = steps * dt
             append_traj((t, state.x, state.y, state.theta))
             append_est((t, estimate.x, estimate.y, estimate.theta))

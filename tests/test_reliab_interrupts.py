@@ -141,3 +141,20 @@ def test_a_run_whose_warm_up_swallowed_a_ctrl_c_stops_before_planning(cli_handle
     with pytest.raises(KeyboardInterrupt):
         run_pipeline(pipeline)
     assert planned == []
+
+
+def test_a_ctrl_c_swallowed_after_the_last_checkpoint_still_ends_the_command_with_130(
+        monkeypatch, capsys):
+    import importlib
+
+    import navfw.cli
+
+    listing = importlib.import_module("navfw.commands.list")
+
+    def swallows_one_and_finishes(args):
+        _swallowed_ctrl_c()
+        return 0
+
+    monkeypatch.setattr(listing, "main", swallows_one_and_finishes)
+    assert navfw.cli.main(["list"]) == 130
+    assert capsys.readouterr().err.strip() == "navfw: interrupted"

@@ -162,7 +162,7 @@ def _kinematic(args: argparse.Namespace) -> int:
             continue
         if refusal is not None:
             if args.planners:
-                raise BadInput(f"{label}: {refusal}; compare it with a car-like robot (--robot bicycle)")
+                raise BadInput(f"{label}: {refusal}; leave it out of --planners or choose another --robot")
             skipped.append(f"{label} ({refusal})")
             continue
         if any(key not in declared for key in params):

@@ -51,11 +51,6 @@ def certainly_free(grid: OccupancyGrid, reach: float) -> np.ndarray:
 class GridQueries:
     """Pose and motion queries of one footprint on a GridWorld (see the module docstring)."""
 
-    #: A disc footprint is answered by a raster lookup at the grid's cells (a disc smaller than
-    #: a cell is not tested exactly); its polygon test is exact. Callers that need an exact
-    #: small disc (navfw.ompl.curve_check's grown samples) test a polygon around it instead.
-    rounds_discs_to_cells = True
-
     def __init__(self, world: Any, footprint: Footprint) -> None:
         from navfw.grid import compiled_search
 

@@ -33,10 +33,9 @@ class CurveCheck:
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
         pieces = (footprint,) if isinstance(footprint, (Disc, Polygon)) else \
             tuple(getattr(footprint, "pieces", (footprint,)))
-        # a grid world's disc test is a raster lookup: its exact polygon test takes the octagon
-        # (also behind a wrapper of the grid's queries, such as hw0's landmark-disc guard)
-        octagon = bool(getattr(world.queries(footprint), "rounds_discs_to_cells", False))
-        grown = [world.queries(ref.grown_footprint(p, self.step / 2.0, octagon)) for p in pieces]
+        # a grown disc is tested as the octagon around it: every world's polygon test is exact,
+        # while a disc test may be a raster lookup (a grid world's, or one behind a subclass)
+        grown = [world.queries(ref.grown_footprint(p, self.step / 2.0, True)) for p in pieces]
         self.grown_free = _all_free([q.pose_free for q in grown])
         compiled = _compiled(grown[0]) if len(grown) == 1 else None
         if compiled is not None:

@@ -20,8 +20,8 @@ with a disc). The interior samples are tested with the footprint grown by step /
 the end states a and b are tested as they are (OMPL's start state is valid, b by the world's
 own query), so their neighbouring intervals, halved to length <= step / 2, are covered wholly
 by the grown footprint at the adjacent sample (its growth step / 2 >= the whole l). The grown
-footprint is a disc of radius r + step / 2 (on grid worlds, whose disc test looks the reference
-point up in a raster, the octagon around that disc, tested exactly against the cells), or the
+footprint is the regular octagon around the disc of radius r + step / 2 (every world's polygon
+test is exact, while a disc test may look the reference point up in a raster, as a grid's does), or the
 polygon with every edge pushed out by step / 2 (it contains the polygon's Minkowski sum with
 that disc). So a motion this check passes keeps
 the true footprint clear of every obstacle by the world's planning margin: no false "valid",
@@ -48,8 +48,8 @@ KIND = {"se2": 0, "dubins": 1, "reeds-shepp": 2}
 
 def grown_footprint(footprint: Footprint, margin: float, polygonal: bool = False) -> Footprint:
     """A footprint containing every point within `margin` of `footprint`: a disc of radius +
-    margin (with `polygonal`, the regular octagon around that disc, for worlds whose disc test
-    is a raster lookup rather than exact: grid worlds), or the convex polygon with each edge
+    margin (with `polygonal`, the regular octagon around that disc, for a world whose disc test
+    may be a raster lookup rather than exact, as a grid's is), or the convex polygon with each edge
     moved out by `margin` (its vertices where the moved edges meet)."""
     if isinstance(footprint, Disc):
         radius = footprint.radius + margin
