@@ -157,13 +157,18 @@ def _quiet_dask_logs() -> None:
     import logging
 
     level = logging.getLogger().getEffectiveLevel()
+    parent = level
     if level > logging.INFO:       # without -v/--debug: Dask's warnings and errors about
         # cancelled tasks, lost workers and closed comms (an interrupt, a shutdown) are noise:
         # a run that fails is recorded as a crash in runs.jsonl and counted in the summary.
-        # (At ERROR, the scheduler's shutdown traces still reached Ctrl-C's output 1 time in 5.)
+        # (At ERROR, the scheduler's shutdown traces still reached Ctrl-C's output 1 time in 5;
+        # at CRITICAL, "CRITICAL distributed.scheduler: Closed comm ..." 1 time in ~10.)
         level = logging.CRITICAL
-        logging.getLogger("tornado.application").setLevel(logging.CRITICAL)
-    logging.getLogger("distributed").setLevel(level)
+        parent = logging.CRITICAL + 1
+        logging.getLogger("tornado.application").setLevel(parent)
+    for name in ["distributed", *(n for n in logging.root.manager.loggerDict
+                                  if n.startswith("distributed."))]:
+        logging.getLogger(name).setLevel(parent)   # children with a level of their own too
     # Worker processes read their logging level from the environment when they import Dask.
     os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", logging.getLevelName(level).lower())
     try:
@@ -179,10 +184,18 @@ def _silence_dask() -> None:
     (their KeyboardInterrupt tracebacks are noise; navfw prints one `interrupted` line)."""
     import logging
 
-    for name in ("distributed", "tornado", "asyncio"):
+    silent = logging.CRITICAL + 1
+    prefixes = ("distributed", "tornado", "asyncio")
+    # every logger of theirs, not only the top ones: a child with a level of its own (Dask's
+    # config sets some) still reaches its parents' handlers, whatever the parents' levels
+    # (seen: "CRITICAL distributed.scheduler: Closed comm ..." after Ctrl-C, 1 run in ~10)
+    names = [n for n in logging.root.manager.loggerDict if n.split(".")[0] in prefixes]
+    for name in (*prefixes, *names):
         logger = logging.getLogger(name)
-        logger.setLevel(logging.CRITICAL + 1)
+        logger.setLevel(silent)
         logger.propagate = False
+        for handler in logger.handlers:
+            handler.setLevel(silent)
 
 
 def make_executor(kind: str, jobs: int, scheduler: str | None) -> Any:
