@@ -9,7 +9,6 @@ import numpy as np
 
 from typing import Any
 
-from navfw.defaults import queries_per_footprint
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import OccupancyGrid, inflate, inflate_square
 from navfw.geometry import first_disc_hit, point_segment_distance
@@ -100,13 +99,9 @@ class Hw0World(GridWorld):
     def _compiled_queries(self, footprint: Footprint) -> Any:
         """The grid's compiled queries, with the landmark discs the cells miss refused too; None
         when a subclass answers collisions its own way (as GridWorld's)."""
-        from navfw.grid.queries import GridQueries
-
-        kind = type(self)
-        if kind.collision is not Hw0World.collision or kind.motion_contact is not Hw0World.motion_contact \
-                or kind.occupancy is not Hw0World.occupancy:
+        if not self._answers_as(Hw0World):
             return None
-        inner = queries_per_footprint(self, footprint, lambda fp: GridQueries(self, fp))
+        inner = self._grid_queries(footprint)
         guard = self.disc_guard
         if not guard:
             return inner

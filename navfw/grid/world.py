@@ -187,10 +187,18 @@ class GridWorld(World):
     def _compiled_queries(self, footprint: Footprint) -> Any:
         """The compiled exact pose and motion queries for `footprint` (navfw.grid.queries),
         built once per footprint; None when a subclass answers collisions its own way."""
+        return self._grid_queries(footprint) if self._answers_as(GridWorld) else None
+
+    def _answers_as(self, owner: type) -> bool:
+        """Whether this world answers collision, motion_contact and occupancy with `owner`'s
+        methods: a subclass overriding one answers its own way, which compiled queries of
+        `owner`'s geometry would not reproduce."""
         kind = type(self)
-        if kind.collision is not GridWorld.collision or kind.motion_contact is not GridWorld.motion_contact \
-                or kind.occupancy is not GridWorld.occupancy:
-            return None
+        return all(getattr(kind, name) is getattr(owner, name)
+                   for name in ("collision", "motion_contact", "occupancy"))
+
+    def _grid_queries(self, footprint: Footprint) -> Any:
+        """The grid's compiled queries for `footprint` (navfw.grid.queries), once per footprint."""
         from navfw.grid.queries import GridQueries
 
         return queries_per_footprint(self, footprint, lambda fp: GridQueries(self, fp))
