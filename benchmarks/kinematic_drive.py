@@ -17,7 +17,6 @@ Exit status 0 when every run of the first planner passes, else 1.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from dataclasses import dataclass

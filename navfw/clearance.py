@@ -12,7 +12,7 @@ always include a vertex of one of them).
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable
+from typing import Any
 
 import numpy as np
 

@@ -30,7 +30,7 @@ from navfw.grid.dstar import DStarLiteCore, make_core
 from navfw.sessions import PlanSession
 from navfw.params import param
 from navfw.types import Plan, Problem
-from navfw.grid.planner import GridPlanner, GridPlannerParams, endpoint_cells, to_plan
+from navfw.grid.planner import GridPlanner, GridPlannerParams, to_plan
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
 from navfw.grid.dstar_navigator import DStarLiteSession, Navigator, WalkResult  # noqa: F401
 from navfw.compile_clock import planning_clock

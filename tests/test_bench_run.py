@@ -10,7 +10,7 @@ import statistics
 
 import pytest
 
-from navfw.bench import config, execute, ompl_log, record, store
+from navfw.bench import config, ompl_log, record, store
 from navfw.bench.driver import run_benchmark
 from tests.bench_helpers import install_test_planners, make_scenario
 

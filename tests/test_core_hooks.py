@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 import navfw
-from navfw.interfaces import Planner, Robot, RobotParams, World
+from navfw.interfaces import RobotParams, World
 from navfw.layers import installed_site, module_files
 
 

@@ -15,7 +15,7 @@ from navfw.noise import Noise
 from navfw.pose import Pose
 from navfw.runner import PluginChoice, RunConfig, build, run_pipeline
 from navfw.types import RobotState, Target
-from tests.cli_helpers import ROOT, navfw
+from tests.cli_helpers import navfw
 
 TRACKERS = ("pose-pursuit", "stanley")
 POSITION_TOLERANCE, HEADING_TOLERANCE = 0.1, 0.15

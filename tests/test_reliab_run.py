@@ -9,13 +9,11 @@ import resource
 import signal
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 from navfw.cli import main
 from tests import reliab_plugins
-from tests.cli_helpers import navfw
 
 
 def test_a_world_raising_inside_the_planners_collision_query_is_blamed_on_the_world(monkeypatch, capsys, register):

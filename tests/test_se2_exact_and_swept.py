@@ -14,7 +14,6 @@ import navfw
 from navfw.footprint import parse_footprint
 from navfw.se2 import kernel
 from navfw.se2.curves import advance
-from navfw.se2.swept import swept_masks
 from navfw.types import Problem
 from navfw.validity import check_path
 

@@ -12,8 +12,6 @@ import pytest
 from navfw.grid import compiled_search, search as gs
 from tests.oracles import distances
 
-import scipy.sparse as scipy_sparse            # noqa: E402  (scipy is in the test extra)
-import scipy.sparse.csgraph as csgraph          # noqa: E402
 
 
 def random_grid(rng: np.random.Generator, max_side: int = 40):

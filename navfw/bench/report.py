@@ -582,7 +582,7 @@ def plot_paths(records: list[dict[str, Any]], folder: Path, max_per_world: int =
     before it is dashed over it (and the legend says so). Returns the pictures written."""
     from navfw import registry
     from navfw.viz.framing import frame
-    from navfw.viz.plotting import PLOT_DPI, draw_frame, draw_world, new_figure
+    from navfw.viz.plotting import draw_frame, draw_world, new_figure
 
     folder.mkdir(parents=True, exist_ok=True)
     planners = _ordered(records, "planner")
