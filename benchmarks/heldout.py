@@ -486,16 +486,21 @@ def rows_rrtstar(inp: Inputs, queries: int) -> None:
         space = r2_space(spec.bounds)
         planner = navfw.create("planner", "rrtstar", iterations=1500, time_limit=60)
         rng = np.random.default_rng(21)
-        nts, fts, bad, unsolved, floor_unsolved, checks = [], [], 0, 0, 0, []
+        nts, fts, bad, unsolved, floor_unsolved, lost, checks = [], [], 0, 0, 0, 0, []
+        x0b, x1b, y0b, y1b = spec.bounds
+        inner = (x0b + 0.2, x1b - 0.2, y0b + 0.2, y1b - 0.2)       # inside the maze's outer wall
         for i in range(queries):
-            a, b = free_points(2, rng, spec.bounds, lambda x, y, t: q.pose_free(x, y, 0.0))
+            a, b = free_points(2, rng, inner, lambda x, y, t: q.pose_free(x, y, 0.0))
             plan = planner.plan(world, a, b, footprint=disc, seed=i)
             look = Lookup(free, x0, y0, res / 2, False)
             fsec, fsolved, fmotions = floor_plan(space, look.check, res, a, b, "RRTstar", 1500, 60)
+            floor_unsolved += not fsolved
             if plan.status.value != "solved":
                 unsolved += 1
+                lost += fsolved
+                finding(f"rrtstar 1500 it on {name}, query {i} {a} -> {b}, seed {i}: navfw {plan.status.value} "
+                        f"({plan.message}); the floor {'solved it' if fsolved else 'did not solve it either'}")
                 continue
-            floor_unsolved += not fsolved
             nts.append(plan.stats.time_s); fts.append(fsec)
             bad += check_r2_path(oracle, plan.path, 0.1)
             checks.append((plan.stats.motion_checks, fmotions, plan.stats.collision_time_s, plan.stats.time_s))
@@ -507,7 +512,7 @@ def rows_rrtstar(inp: Inputs, queries: int) -> None:
         add(f"rrtstar {name}{terrain}, 1500 it, {len(nts)} q", f"{statistics.median(nts) * 1e3:.0f} ms",
             f"{statistics.median(fts) * 1e3:.0f} ms", ratio, ratio <= 1.5, "<= 1.5x")
         add(f"  paths exact (shapely) {name}", f"{bad} bad segs", f"{floor_unsolved} floor unsolved", None,
-            bad == 0 and unsolved == 0, f"{unsolved} navfw unsolved")
+            bad == 0 and lost == 0, f"{unsolved} navfw unsolved, {lost} of them solved by the floor")
         nm = statistics.median(c[0] for c in checks)
         fm = statistics.median(c[1] for c in checks)
         share = statistics.median(c[2] / c[3] for c in checks)
@@ -517,7 +522,7 @@ def rows_rrtstar(inp: Inputs, queries: int) -> None:
             finding(f"rrtstar on {name}: {bad} path segments collide (shapely)")
         cworld = inp.scene_world(name)
         made = counted(cworld)
-        a, b = free_points(2, rng, spec.bounds, lambda x, y, t: q.pose_free(x, y, 0.0))
+        a, b = free_points(2, rng, inner, lambda x, y, t: q.pose_free(x, y, 0.0))
         plan = planner.plan(cworld, a, b, footprint=disc, seed=99)
         poses, motions = sum(c.poses for c in made), sum(c.motions for c in made)
         st = plan.stats
@@ -567,13 +572,18 @@ def rows_reeds_shepp(inp: Inputs, queries: int) -> None:
 
 
 def rows_car_poses(inp: Inputs, n: int) -> None:
-    print("car-polygon poses per second through the world's public query (4.2 x 2.4 m car)")
-    for name in ("heldout-parking-60", "heldout-parking-45"):
-        world, spec = inp.scene_world(name), inp.scenes[name]
-        car = navfw.parse_footprint("box:4.2x2.4")
+    print("car-polygon poses per second through the world's public query (4.2 x 2.4 m car; the project's own "
+          "parking.toml with its 0.3 x 0.16 car measured beside, for scale)")
+    own = Path(__file__).resolve().parent.parent / "examples" / "scenes" / "parking.toml"
+    for name in ("heldout-parking-60", "heldout-parking-45", "own parking.toml"):
+        if name == "own parking.toml":
+            world, spec, size = navfw.create("world", "scene", file=str(own)), None, (0.3, 0.16)
+        else:
+            world, spec, size = inp.scene_world(name), inp.scenes[name], (4.2, 2.4)
+        car = navfw.parse_footprint(f"box:{size[0]}x{size[1]}")
         q = world.queries(car)
         rng = np.random.default_rng(41)
-        b = spec.bounds
+        b = spec.bounds if spec else bounds_of(world)
         poses = [(rng.uniform(b[0], b[1]), rng.uniform(b[2], b[3]), rng.uniform(-math.pi, math.pi)) for _ in range(n)]
         t0 = time.perf_counter()
         for x, y, th in poses:
@@ -587,6 +597,8 @@ def rows_car_poses(inp: Inputs, n: int) -> None:
         add(f"car poses {name}, world.queries(car).pose_free", f"{rate_q:,.0f} /s", "", None, rate_q >= 100_000,
             ">= 100,000/s")
         add(f"car poses {name}, world.collision", f"{rate_c:,.0f} /s", "", None, rate_c >= 100_000, ">= 100,000/s")
+        if spec is None:
+            continue
         oracle = SceneOracle(spec)
         wrong = judged = 0
         for x, y, th in poses[:1500]:
