@@ -28,14 +28,14 @@ from shapely import affinity
 from shapely.geometry import LineString, Point, box
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import heldout_inputs as H  # noqa: E402
+import heldout_inputs as H
 
-import navfw  # noqa: E402
+import navfw
 
 MOVINGAI = Path("/work/shared/movingai")
 HELDOUT_MAPS = ("Berlin_1_256", "maze-128-128-10", "room-64-64-8", "warehouse-10-20-10-2-1",
                 "random-64-64-20", "random-32-32-10", "random-32-32-20")
-ROWS: list["Row"] = []
+ROWS: list[Row] = []
 FINDINGS: list[str] = []
 
 
@@ -71,19 +71,19 @@ class CountingQueries:
     def __init__(self, inner):
         self._inner, self.poses, self.motions, self.seconds = inner, 0, 0, 0.0
 
-    def pose_free(self, *args):
-        self.poses += 1
+    def _timed(self, query, args):
         t0 = time.perf_counter()
-        out = self._inner.pose_free(*args)
+        out = query(*args)
         self.seconds += time.perf_counter() - t0
         return out
 
+    def pose_free(self, *args):
+        self.poses += 1
+        return self._timed(self._inner.pose_free, args)
+
     def motion_free(self, *args):
         self.motions += 1
-        t0 = time.perf_counter()
-        out = self._inner.motion_free(*args)
-        self.seconds += time.perf_counter() - t0
-        return out
+        return self._timed(self._inner.motion_free, args)
 
     def __getattr__(self, name):
         return getattr(self._inner, name)
@@ -171,7 +171,8 @@ def car_polygon(x: float, y: float, th: float, length: float, width: float):
 # ----------------------------------------------------------------------------- the floors (ompl wheel)
 
 def ompl():
-    from ompl import base as ob, geometric as og
+    from ompl import base as ob
+    from ompl import geometric as og
     return ob, og
 
 
@@ -199,11 +200,7 @@ class Lookup:
     def __init__(self, free: np.ndarray, x0: float, y0: float, res: float, se2: bool):
         self.free, self.x0, self.y0, self.k, self.calls = free, x0, y0, 1.0 / res, 0
         self.ny, self.nx = free.shape
-        self.__call__ = None
-        if se2:
-            self.check = self._se2
-        else:
-            self.check = self._r2
+        self.check = self._se2 if se2 else self._r2
 
     def _r2(self, s) -> bool:
         self.calls += 1
@@ -239,7 +236,7 @@ def navfw_si(space, queries, se2: bool):
 
 
 def floor_plan(space, check, step, start, goal, algorithm: str, iterations: int | None, time_limit: float):
-    """Solve with the floor; (seconds, solved, path poses, motion checks)."""
+    """Solve with the floor; (seconds, solved, motion checks)."""
     ob, og = ompl()
     si = floor_si(space, check, step)
     pdef = ob.ProblemDefinition(si)
@@ -260,7 +257,7 @@ def floor_plan(space, check, step, start, goal, algorithm: str, iterations: int 
     else:
         ptc = ob.timedPlannerTerminationCondition(time_limit)
     t0 = time.perf_counter()
-    status = planner.solve(ptc)
+    planner.solve(ptc)
     seconds = time.perf_counter() - t0
     solved = bool(pdef.hasExactSolution())
     return seconds, solved, si.getCheckedMotionCount()
@@ -748,7 +745,7 @@ def rows_grid(inp: Inputs, queries: int) -> None:
         for line in lines:
             f = line.split("\t")
             s, g, opt = (int(f[4]), int(f[5])), (int(f[6]), int(f[7])), float(f[8])
-            plan = planner.plan(world, grid.center(*s) if False else (s[0] + 0.5, s[1] + 0.5), (g[0] + 0.5, g[1] + 0.5))
+            plan = planner.plan(world, (s[0] + 0.5, s[1] + 0.5), (g[0] + 0.5, g[1] + 0.5))   # docs/worlds.md
             wrong += plan.status.value != "solved" or abs(plan.cost - opt) > 1e-6
         add(f"  astar vs {scen.name} optima", f"{wrong}/{len(lines)} wrong", "", None, wrong == 0)
 
@@ -824,9 +821,36 @@ def rows_cli(inp: Inputs, _: int) -> None:
             finding(f"{label}: exit {code} (expected {sorted(codes)}): {' '.join(cmd)}\n    {err.strip()[-400:]}")
 
 
+def rows_compare(inp: Inputs, seeds: int) -> None:
+    print("navfw compare --kinematic on two held-out scenes with [[case]] queries (bicycle)")
+    files = []
+    for name, start, goal in (("heldout-maze", None, None), ("heldout-room", None, None)):
+        spec = inp.scenes[name]
+        world = inp.scene_world(name)
+        q = world.queries(navfw.parse_footprint("disc:0.25"))
+        x0, x1, y0, y1 = spec.bounds
+        a, b = free_points(2, np.random.default_rng(91), (x0 + 0.5, x1 - 0.5, y0 + 0.5, y1 - 0.5),
+                           lambda x, y, t: q.pose_free(x, y, 0.0))
+        path = inp.folder / f"{name}-cases.toml"
+        path.write_text(spec.toml() + f"\n[[case]]\nname = \"q\"; start = [{a[0]:.3f}, {a[1]:.3f}, 0.0]; "
+                        f"goal = [{b[0]:.3f}, {b[1]:.3f}, 1.5708]\n")
+        files.append(str(path))
+    cmd = ["navfw", "compare", "--kinematic", "--robot", "bicycle", "--scenes", ",".join(files), "--seeds",
+           str(seeds), "--out", str(inp.folder / "compare"), "-j", "2"]
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=1200)
+    err = r.stderr + r.stdout
+    ok = r.returncode in (0, 1) and "internal error" not in err and "Traceback" not in err
+    add("compare --kinematic on held-out scenes", f"exit {r.returncode}", "", None, ok,
+        f"{time.perf_counter() - t0:.0f} s")
+    if not ok:
+        finding(f"{' '.join(cmd)}: exit {r.returncode}: {err.strip().splitlines()[-1][:300]}")
+
+
 SECTIONS = {"validity": rows_validity, "motion": rows_motion, "rrtstar": rows_rrtstar,
             "reeds-shepp": rows_reeds_shepp, "car-poses": rows_car_poses, "first-rs": rows_first_rs,
-            "se2-grid": rows_se2_grid, "grid": rows_grid, "startup": rows_startup, "cli": rows_cli}
+            "se2-grid": rows_se2_grid, "grid": rows_grid, "startup": rows_startup, "cli": rows_cli,
+            "compare": rows_compare}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -839,7 +863,8 @@ def main(argv: list[str] | None = None) -> int:
     sizes = {"validity": 20000 if quick else 100000, "motion": 300 if quick else 1500, "rrtstar": 2 if quick else 5,
              "reeds-shepp": 5 if quick else 20, "car-poses": 20000 if quick else 100000,
              "first-rs": 5 if quick else 10, "se2-grid": 2 if quick else 5, "grid": 10 if quick else 40,
-             "startup": 3 if quick else 5, "cli": 1}
+             "startup": 3 if quick else 5, "cli": 1,
+             "compare": 1 if quick else 2}
     with tempfile.TemporaryDirectory(prefix="navfw-heldout-") as tmp:
         inp = Inputs(args.seed, Path(tmp), quick)
         print(f"held-out inputs from seed {args.seed} in {tmp}; load average {Path('/proc/loadavg').read_text().split()[:3]}")

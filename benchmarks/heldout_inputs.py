@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon, Point, box
 from shapely import affinity
+from shapely.geometry import Point, Polygon, box
 
 
 @dataclass
