@@ -382,6 +382,26 @@ def rows_validity(inp: Inputs, n: int) -> None:
         x, y = rng.uniform(b[0], b[1]), rng.uniform(b[2], b[3])
         diff += bool(q.pose_free(x, y, 0.0)) != bool(look._r2([x, y]))
     add("  exact poses raster rooms.pgm, point", f"{diff}/3000 differ", "", None, diff == 0)
+    # a disc on the raster: docs/worlds.md says footprints are checked exactly against the blocked squares
+    oracle = RasterOracle(inp.rooms, inp.rooms_res, b[0], b[2])
+    q = world.queries(navfw.parse_footprint("disc:0.15"))
+    missed = conservative = 0
+    worst = 0.0
+    for _ in range(3000):
+        x, y = rng.uniform(b[0], b[1]), rng.uniform(b[2], b[3])
+        gap = oracle.segment_clearance((x, y), (x, y), 0.15)
+        if abs(gap - 0.15) < 1e-9:
+            continue
+        free = bool(q.pose_free(x, y, 0.0))
+        if free and gap < 0.15:
+            missed += 1
+            worst = max(worst, 0.15 - gap)
+        conservative += (not free) and gap > 0.15
+    add("  exact poses raster rooms.pgm, disc 0.15", f"{missed} missed", f"{conservative} false hits", None,
+        missed == 0, f"deepest missed overlap {worst * 100:.1f} cm (cells {inp.rooms_res * 100:g} cm)")
+    if missed:
+        finding(f"disc 0.15 on the raster world: {missed} of 3000 poses called free overlap a blocked cell's square, "
+                f"by up to {worst * 100:.1f} cm (docs/worlds.md: 'checked exactly against the blocked cells')")
 
 
 def rows_motion(inp: Inputs, n: int) -> None:
