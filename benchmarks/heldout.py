@@ -672,12 +672,14 @@ def rows_se2_grid(inp: Inputs, queries: int) -> None:
     depot = inp.depot_world()
     db = bounds_of(depot)
     depot_free = RasterOracle(inp.depot, inp.depot_res, db[0], db[2]).disc_free_raster(0.5)
+    oracles = [SceneOracle(inp.scenes["heldout-parking-60"]), SceneOracle(inp.scenes["heldout-warehouse"])]
     for planner_name in ("hybrid-astar", "lattice"):
         per_m = {"poly": [], "raster": []}
         unsolved = {"poly": 0, "raster": 0}
+        bad_rows = 0
         for side, worlds, fp, r in (("poly", poly_worlds, car, 4.0), ("raster", [depot], disc, 0.73)):
             planner = navfw.create("planner", planner_name, turning_radius=r, time_limit=30)
-            for w in worlds:
+            for wi, w in enumerate(worlds):
                 q = w.queries(fp)
                 rng = np.random.default_rng(61)
                 b = bounds_of(w)
@@ -693,12 +695,19 @@ def rows_se2_grid(inp: Inputs, queries: int) -> None:
                         unsolved[side] += 1
                         continue
                     per_m[side].append(plan.stats.time_s / max(path_length(plan.path), 1e-9))
+                    if side == "poly":
+                        bad_rows += sum(bool(oracles[wi].polygon_hits(car_polygon(*row[:3], 4.2, 2.4)))
+                                        for row in np.asarray(plan.path, float))
         if not per_m["poly"] or not per_m["raster"]:
             add(f"{planner_name} polygon vs raster", "-", "-", None, False, f"unsolved {unsolved}")
             continue
         pm, rm = statistics.median(per_m["poly"]), statistics.median(per_m["raster"])
         add(f"{planner_name} per metre: polygon scenes vs raster depot", f"{pm * 1e3:.2f} ms/m", f"{rm * 1e3:.2f} ms/m",
             pm / rm, pm / rm <= 3.0, f"<= 3x; unsolved poly {unsolved['poly']}, raster {unsolved['raster']}")
+        add(f"  {planner_name} path rows vs shapely (car on the polygon scenes)", f"{bad_rows} colliding", "", None,
+            bad_rows == 0)
+        if bad_rows:
+            finding(f"{planner_name}: {bad_rows} path rows of the car collide on the polygon scenes (shapely)")
 
 
 def rows_grid(inp: Inputs, queries: int) -> None:
