@@ -71,9 +71,10 @@ def grid_world():
     return Cells()
 
 
-def test_grid_disc_queries_equal_the_cell_walk():
+def test_grid_point_queries_equal_the_cell_walk():
+    # a disc of radius > 0: tests/test_grid_disc_exact.py (exact against the cells' squares)
     world, rng = grid_world(), np.random.default_rng(0)
-    for radius in (0.0, 0.12):
+    for radius in (0.0,):
         q = world.queries(Disc(radius))
         grid = world.occupancy(footprint=Disc(radius))
         for _ in range(3000):

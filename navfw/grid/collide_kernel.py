@@ -4,6 +4,8 @@ Each function has a readable reference it equals (tests/test_speed_collide.py co
 random queries):
 
 - `segment_hit`: navfw.grid.world.first_blocked_on_segment (exact Amanatides-Woo cell walk);
+- `disc_hit`, `capsule_hit`: navfw.grid.disc_cells.disc_hit / first_capsule_hit (a disc and
+  its straight motion against the blocked cells' squares, exact; tests/test_grid_disc_exact.py);
 - `polygon_hit`: navfw.grid.footprint_cells.first_polygon_hit (separating axes against cells);
 - `polygon_motion_hit`: navfw.interfaces.sampled_motion_contact on a GridWorld (the footprint at
   evenly spaced poses, the reference point inside the bounds at each).
@@ -59,12 +61,13 @@ def _blocked(blocked, nx, ny, ix, iy):
 
 # Explicit signatures: compiled (or loaded from the cache) at import, and integer arguments
 # convert instead of compiling another version.
-_B, _G = "boolean[::1]", "float64[::1]"
+_B, _G, _U = "boolean[::1]", "float64[::1]", "uint8[::1]"
 
 
-@numba.njit(f"Tuple((float64, int64, int64))({_B}, {_G}, float64, float64, float64, float64)", **_JIT)
-def segment_hit(blocked, geo, ax, ay, bx, by):
-    """first_blocked_on_segment: (t, ix, iy) of the first blocked cell a->b enters, t < 0: none."""
+@numba.njit(inline="always")
+def _walk_start(geo, ax, ay, bx, by):
+    """The Amanatides-Woo walk's state for a -> b in cell units: (ix, iy, end_x, end_y, step_x,
+    step_y, t_max_x, t_max_y, t_dx, t_dy, steps)."""
     xmin, ymin, res = geo[0], geo[1], geo[2]
     nx, ny = int(geo[3]), int(geo[4])
     ax, ay = (ax - xmin) / res, (ay - ymin) / res
@@ -78,27 +81,35 @@ def segment_hit(blocked, geo, ax, ay, bx, by):
     t_max_y = ((iy + (1 if step_y > 0 else 0)) - ay) / dy if dy != 0 else math.inf
     t_dx = abs(1.0 / dx) if dx != 0 else math.inf
     t_dy = abs(1.0 / dy) if dy != 0 else math.inf
+    steps = abs(end_x - ix) + abs(end_y - iy) + 2
+    return ix, iy, end_x, end_y, step_x, step_y, t_max_x, t_max_y, t_dx, t_dy, steps
+
+
+@numba.njit(inline="always")
+def _walk_step(ix, iy, step_x, step_y, t_max_x, t_max_y, t_dx, t_dy):
+    """One step of the walk into the next cell: (t entering it, ix, iy, t_max_x, t_max_y); a
+    corner crossing steps diagonally."""
+    if math.isfinite(t_max_x) and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
+        return t_max_x, ix + step_x, iy + step_y, t_max_x + t_dx, t_max_y + t_dy
+    if t_max_x < t_max_y:
+        return t_max_x, ix + step_x, iy, t_max_x + t_dx, t_max_y
+    return t_max_y, ix, iy + step_y, t_max_x, t_max_y + t_dy
+
+
+@numba.njit(f"Tuple((float64, int64, int64))({_B}, {_G}, float64, float64, float64, float64)", **_JIT)
+def segment_hit(blocked, geo, ax, ay, bx, by):
+    """first_blocked_on_segment: (t, ix, iy) of the first blocked cell a->b enters, t < 0: none."""
+    nx, ny = int(geo[3]), int(geo[4])
+    ix, iy, end_x, end_y, step_x, step_y, t_max_x, t_max_y, t_dx, t_dy, steps = \
+        _walk_start(geo, ax, ay, bx, by)
     t = 0.0
-    limit = abs(end_x - ix) + abs(end_y - iy) + 2
-    for _ in range(limit + 1):
+    for _ in range(steps + 1):
         if _blocked(blocked, nx, ny, ix, iy):
             return max(0.0, min(1.0, t)), ix, iy
         if ix == end_x and iy == end_y:
             return -1.0, 0, 0
-        if math.isfinite(t_max_x) and abs(t_max_x - t_max_y) <= 1e-9 * max(1.0, t_max_x):
-            t = t_max_x
-            ix += step_x
-            iy += step_y
-            t_max_x += t_dx
-            t_max_y += t_dy
-        elif t_max_x < t_max_y:
-            t = t_max_x
-            ix += step_x
-            t_max_x += t_dx
-        else:
-            t = t_max_y
-            iy += step_y
-            t_max_y += t_dy
+        t, ix, iy, t_max_x, t_max_y = _walk_step(ix, iy, step_x, step_y, t_max_x, t_max_y,
+                                                 t_dx, t_dy)
         if t > 1.0 + 1e-9:
             return -1.0, 0, 0
     return -1.0, 0, 0
@@ -112,6 +123,202 @@ def segment_free(blocked, geo, ax, ay, bx, by):
     if not (geo[5] <= bx <= geo[6] and geo[7] <= by <= geo[8]):
         return False
     return segment_hit(blocked, geo, ax, ay, bx, by)[0] < 0.0
+
+
+@numba.njit(inline="always")
+def _window(origin, res, n, lo, hi):
+    """navfw.grid.disc_cells.window: (first, last) cell along one axis, one spare each side."""
+    first = int(math.floor((lo - origin) / res)) - 1
+    last = int(math.floor((hi - origin) / res)) + 1
+    return max(first, 0), min(last, n - 1)
+
+
+@numba.njit(inline="always")
+def _clamped_cell(geo, x, y):
+    """OccupancyGrid.clamped_cell_of as a flat index."""
+    nx, ny = int(geo[3]), int(geo[4])
+    ix = int(math.floor((x - geo[0]) / geo[2] + 1e-9))
+    iy = int(math.floor((y - geo[1]) / geo[2] + 1e-9))
+    ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
+    iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
+    return iy * nx + ix
+
+
+@numba.njit(inline="always")
+def _disc_cells(blocked, geo, r, x, y):
+    """navfw.grid.disc_cells.disc_hit: the flat index of the first blocked cell (row-major)
+    the disc overlaps, -1 free; radius 0 the clamped cell's lookup."""
+    if r <= 0.0:
+        k = _clamped_cell(geo, x, y)
+        return k if blocked[k] else -1
+    xmin, ymin, res = geo[0], geo[1], geo[2]
+    nx, ny = int(geo[3]), int(geo[4])
+    r2 = r * r
+    lo_y, hi_y = _window(ymin, res, ny, y - r, y + r)
+    lo_x, hi_x = _window(xmin, res, nx, x - r, x + r)
+    for iy in range(lo_y, hi_y + 1):
+        y0 = ymin + iy * res
+        gy = max(y0 - y, 0.0, y - (y0 + res))
+        for ix in range(lo_x, hi_x + 1):
+            if not blocked[iy * nx + ix]:
+                continue
+            x0 = xmin + ix * res
+            gx = max(x0 - x, 0.0, x - (x0 + res))
+            if gx * gx + gy * gy < r2:
+                return iy * nx + ix
+    return -1
+
+
+@numba.njit(f"int64({_B}, {_G}, float64, float64, float64)", **_JIT)
+def disc_hit(blocked, geo, r, x, y):
+    """GridWorld.collision for a disc: -2 outside the bounds, the flat index of the first
+    blocked cell it overlaps, or -1 when free."""
+    if not (geo[5] <= x <= geo[6] and geo[7] <= y <= geo[8]):
+        return -2
+    return _disc_cells(blocked, geo, r, x, y)
+
+
+@numba.njit(inline="always")
+def _box_entry(ax, ay, dx, dy, x0, x1, y0, y1):
+    """navfw.grid.disc_cells._box_entry."""
+    enter, leave = 0.0, 1.0
+    if dx == 0.0:
+        if not (x0 < ax < x1):
+            return -1.0
+    else:
+        t0, t1 = (x0 - ax) / dx, (x1 - ax) / dx
+        if t0 > t1:
+            t0, t1 = t1, t0
+        enter, leave = max(enter, t0), min(leave, t1)
+    if dy == 0.0:
+        if not (y0 < ay < y1):
+            return -1.0
+    else:
+        t0, t1 = (y0 - ay) / dy, (y1 - ay) / dy
+        if t0 > t1:
+            t0, t1 = t1, t0
+        enter, leave = max(enter, t0), min(leave, t1)
+    return enter if enter < leave else -1.0
+
+
+@numba.njit(inline="always")
+def _circle_entry(fx, fy, dx, dy, r2):
+    """navfw.grid.disc_cells._circle_entry."""
+    a = dx * dx + dy * dy
+    if a == 0.0:
+        return 0.0 if fx * fx + fy * fy < r2 else -1.0
+    closest = -(fx * dx + fy * dy) / a            # t of the closest approach, then its depth:
+    qx, qy = fx + closest * dx, fy + closest * dy  # an axis-parallel tangent stays exactly free
+    depth = r2 - (qx * qx + qy * qy)
+    if depth <= 0.0:
+        return -1.0
+    half = math.sqrt(depth / a)
+    enter, leave = max(closest - half, 0.0), min(closest + half, 1.0)
+    return enter if enter < leave else -1.0
+
+
+@numba.njit(inline="always")
+def _earlier(t, best):
+    return t >= 0.0 and (best < 0.0 or t < best)
+
+
+@numba.njit(inline="always")
+def _capsule_entry(ax, ay, bx, by, r, x0, y0, x1, y1):
+    """navfw.grid.disc_cells.capsule_entry."""
+    dx, dy = bx - ax, by - ay
+    r2 = r * r
+    best = _box_entry(ax, ay, dx, dy, x0 - r, x1 + r, y0, y1)
+    t = _box_entry(ax, ay, dx, dy, x0, x1, y0 - r, y1 + r)
+    best = t if _earlier(t, best) else best
+    t = _circle_entry(ax - x0, ay - y0, dx, dy, r2)
+    best = t if _earlier(t, best) else best
+    t = _circle_entry(ax - x1, ay - y0, dx, dy, r2)
+    best = t if _earlier(t, best) else best
+    t = _circle_entry(ax - x0, ay - y1, dx, dy, r2)
+    best = t if _earlier(t, best) else best
+    t = _circle_entry(ax - x1, ay - y1, dx, dy, r2)
+    return t if _earlier(t, best) else best
+
+
+@numba.njit(inline="always")
+def _capsule_cells(blocked, codes, geo, r, ax, ay, bx, by):
+    """navfw.grid.disc_cells.first_capsule_hit for r > 0: (t, flat index) or (-1, -1). The walk
+    visits the cells the segment crosses; where `codes` does not call a cell certainly free,
+    the blocked squares within reach of it are tested exactly. It stops once it enters cells
+    after the earliest contact found (a later cell's squares cannot be entered earlier)."""
+    start = _disc_cells(blocked, geo, r, ax, ay)
+    if start >= 0:
+        return 0.0, start
+    xmin, ymin, res = geo[0], geo[1], geo[2]
+    nx, ny = int(geo[3]), int(geo[4])
+    reach = int(math.floor(r / res + 1e-6)) + 1
+    ix, iy, end_x, end_y, step_x, step_y, t_max_x, t_max_y, t_dx, t_dy, steps = \
+        _walk_start(geo, ax, ay, bx, by)
+    best_t, best_k = -1.0, -1
+    t = 0.0
+    for _ in range(steps + 1):
+        if best_k >= 0 and t > best_t:
+            break
+        if 0 <= ix < nx and 0 <= iy < ny and codes[iy * nx + ix] != 0:
+            for jy in range(max(iy - reach, 0), min(iy + reach, ny - 1) + 1):
+                y0 = ymin + jy * res
+                for jx in range(max(ix - reach, 0), min(ix + reach, nx - 1) + 1):
+                    k = jy * nx + jx
+                    if not blocked[k]:
+                        continue
+                    x0 = xmin + jx * res
+                    te = _capsule_entry(ax, ay, bx, by, r, x0, y0, x0 + res, y0 + res)
+                    if te >= 0.0 and (best_k < 0 or te < best_t or (te == best_t and k < best_k)):
+                        best_t, best_k = te, k
+        if ix == end_x and iy == end_y:
+            break
+        t, ix, iy, t_max_x, t_max_y = _walk_step(ix, iy, step_x, step_y, t_max_x, t_max_y,
+                                                 t_dx, t_dy)
+        if t > 1.0 + 1e-9:
+            break
+    if best_k >= 0:
+        return best_t, best_k
+    end = _disc_cells(blocked, geo, r, bx, by)
+    return (1.0, end) if end >= 0 else (-1.0, -1)
+
+
+@numba.njit(f"Tuple((float64, int64))({_B}, {_U}, {_G}, float64, float64, float64, float64, float64)",
+            **_JIT)
+def capsule_hit(blocked, codes, geo, r, ax, ay, bx, by):
+    """GridWorld.motion_contact for a disc (ends inside the bounds): (t of the first contact, flat
+    index of the cell), t < 0 when free; radius 0 the exact cell walk of `segment_hit`."""
+    if r <= 0.0:
+        t, ix, iy = segment_hit(blocked, geo, ax, ay, bx, by)
+        return (t, iy * int(geo[3]) + ix) if t >= 0.0 else (-1.0, -1)
+    return _capsule_cells(blocked, codes, geo, r, ax, ay, bx, by)
+
+
+@numba.njit(f"boolean({_B}, {_U}, {_G}, float64, float64, float64, float64, float64)", **_JIT)
+def capsule_free(blocked, codes, geo, r, ax, ay, bx, by):
+    """GridWorld.motion_free for a disc: both ends in the bounds and no contact on the way."""
+    if not (geo[5] <= ax <= geo[6] and geo[7] <= ay <= geo[8]):
+        return False
+    if not (geo[5] <= bx <= geo[6] and geo[7] <= by <= geo[8]):
+        return False
+    return capsule_hit(blocked, codes, geo, r, ax, ay, bx, by)[0] < 0.0
+
+
+@numba.njit(f"Tuple((int64, int64))({_B}, {_U}, {_G}, float64, float64[:, ::1])", **_JIT)
+def path_capsule_hit(blocked, codes, geo, r, points):
+    """A driven path of points against the cells: (index of the first point that is outside the
+    bounds, or whose segment from the previous point collides, -2 or the cell's flat index);
+    (-1, -1) when the whole path is free. Point 0 by the pose test alone."""
+    for i in range(points.shape[0]):
+        x, y = points[i, 0], points[i, 1]
+        if not (geo[5] <= x <= geo[6] and geo[7] <= y <= geo[8]):
+            return i, -2
+        if i == 0:
+            k = _disc_cells(blocked, geo, r, x, y)
+        else:
+            k = capsule_hit(blocked, codes, geo, r, points[i - 1, 0], points[i - 1, 1], x, y)[1]
+        if k >= 0:
+            return i, k
+    return -1, -1
 
 
 @numba.njit(inline="always")

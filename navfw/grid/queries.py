@@ -4,9 +4,13 @@ What the sampling planners call per state and per motion (navfw.ompl.callbacks),
 `GridWorld.collision` / `motion_contact` call for polygon footprints. The answers are the
 world's own, bit for bit (tests/test_speed_collide.py):
 
-- a disc: the cell of the grid grown by the disc, looked up in Python from a `bytes` copy
-  (one index: cheaper than any compiled call, measured 0.85 us against numba's 1.2 us dispatch);
-  motions by the compiled twin of the exact cell walk (navfw.grid.collide_kernel.segment_hit).
+- a disc: exact against the blocked cells' squares (navfw.grid.disc_cells). A verdict raster
+  in a `bytes` copy (certainly free / certainly blocked / ask) answers most poses with one
+  Python index (cheaper than any compiled call: 0.85 us against numba's 1.2 us dispatch); the
+  others go to the compiled exact test over the nearby squares (collide_kernel.disc_hit).
+  Motions: one compiled call walking the segment's cells, exact capsule-vs-square where the
+  raster does not call a cell certainly free (collide_kernel.capsule_hit). Radius 0 is the
+  point robot: the cell lookup and the exact cell walk (collide_kernel.segment_hit).
 - a polygon: a Python lookup of the reference point's cell in a "certainly free" raster (no
   blocked cell within the footprint's bounding radius of any point of that cell) answers most
   poses; the others, and every motion (sampled at the world's motion resolution, as
@@ -23,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from navfw.footprint import Footprint, Polygon
+from navfw.grid.disc_cells import disc_hit, first_capsule_hit, verdict_codes
 from navfw.grid.occupancy import OccupancyGrid
 
 #: Reported by pose_hit/motion_hit for the reference point outside the world's bounds.
@@ -71,9 +76,11 @@ class GridQueries:
             lookup = certainly_free(grid, self.reach)
             self._free_cells = (~lookup).ravel().astype(np.uint8).tobytes()   # 0: certainly free
         else:
-            grid = world.occupancy(footprint=footprint)
+            grid = world.layers.planning
             self.grid = grid
-            self._free_cells = grid.blocked.ravel().astype(np.uint8).tobytes()  # 0: free
+            self.radius = float(footprint.radius)
+            self.codes = verdict_codes(grid, self.radius).ravel()
+            self._free_cells = self.codes.tobytes()      # 0 free, 1 blocked, 2 ask disc_hit
         self.flat = np.ascontiguousarray(grid.blocked.ravel())
         self.geo = (self.kernel.pack_geo(grid, b, footprint.array if self.polygon else None)
                     if self.kernel is not None else None)
@@ -90,7 +97,8 @@ class GridQueries:
         heading, 1 blocked, 2 ask the exact test) and its cells' (xmin, ymin, resolution, nx,
         ny, rounding eps added before flooring), for compiled callers (navfw.ompl.curve_kernel)."""
         g = self.grid
-        codes = np.frombuffer(self._free_cells, dtype=np.uint8) * (2 if self.polygon else 1)
+        codes = np.frombuffer(self._free_cells, dtype=np.uint8)    # a disc's are the codes
+        codes = codes * 2 if self.polygon else codes.copy()
         return codes.astype(np.uint8), (g.xmin, g.ymin, g.resolution, g.nx, g.ny, 1e-9)
 
     def _verdict(self):
@@ -98,12 +106,19 @@ class GridQueries:
         decides): lets an oriented checker skip reading the heading for most states."""
         bx0, bx1, by0, by1 = self.bounds
         cells, cell = self._free_cells, self._cell()
-        ask = 2 if self.polygon else 1
 
-        def verdict(x: float, y: float) -> int:
+        if self.polygon:
+            def verdict(x: float, y: float) -> int:
+                if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+                    return 1
+                return 2 if cells[cell(x, y)] else 0
+
+            return verdict
+
+        def verdict(x: float, y: float) -> int:       # the disc's raster holds the codes
             if not (bx0 <= x <= bx1 and by0 <= y <= by1):
                 return 1
-            return ask if cells[cell(x, y)] else 0
+            return cells[cell(x, y)]
 
         return verdict
 
@@ -127,9 +142,15 @@ class GridQueries:
     def _disc_pose_free(self):
         bx0, bx1, by0, by1 = self.bounds
         cells, cell = self._free_cells, self._cell()
+        exact = self.pose_hit
 
         def pose_free(x: float, y: float, theta: float = 0.0) -> bool:
-            return bx0 <= x <= bx1 and by0 <= y <= by1 and not cells[cell(x, y)]
+            if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+                return False
+            code = cells[cell(x, y)]
+            if code != 2:
+                return not code
+            return exact(x, y) == -1
 
         return pose_free
 
@@ -153,8 +174,10 @@ class GridQueries:
         if not (bx0 <= x <= bx1 and by0 <= y <= by1):
             return OUTSIDE
         if not self.polygon:
-            k = self._cell()(x, y)
-            return k if self._free_cells[k] else -1
+            if self.kernel is not None:
+                return int(self.kernel.disc_hit(self.flat, self.geo, self.radius, x, y))
+            hit = disc_hit(self.grid, x, y, self.radius)
+            return -1 if hit is None else hit[1] * self.grid.nx + hit[0]
         if self.kernel is not None:
             return int(self.kernel.polygon_hit(self.flat, self.geo, x, y, theta or 0.0))
         from navfw.grid.footprint_cells import first_polygon_hit
@@ -170,12 +193,20 @@ class GridQueries:
                 return self.motion_hit(ax, ay, at, bx, by, bt)[0] < 0.0
             return reference
         flat, geo = self.flat, self.geo
-        if not self.polygon:
+        if not self.polygon and self.radius <= 0.0:
             segment_free = kernel.segment_free
+
+            def point_motion_free(ax: float, ay: float, at: float, bx: float, by: float,
+                                  bt: float) -> bool:
+                return segment_free(flat, geo, ax, ay, bx, by)
+
+            return point_motion_free
+        if not self.polygon:
+            capsule_free, codes, radius = kernel.capsule_free, self.codes, self.radius
 
             def disc_motion_free(ax: float, ay: float, at: float, bx: float, by: float,
                                  bt: float) -> bool:
-                return segment_free(flat, geo, ax, ay, bx, by)
+                return capsule_free(flat, codes, geo, radius, ax, ay, bx, by)
 
             return disc_motion_free
         motion, reach, step = kernel.polygon_motion_hit, self.reach, self.step
@@ -196,11 +227,11 @@ class GridQueries:
                 if not (bx0 <= x <= bx1 and by0 <= y <= by1):
                     return t, OUTSIDE
             if self.kernel is not None:
-                t, ix, iy = self.kernel.segment_hit(self.flat, self.geo, ax, ay, bx, by)
-            else:
-                from navfw.grid.segment_walk import first_blocked_on_segment
-                hit = first_blocked_on_segment(self.grid, (ax, ay), (bx, by))
-                t, ix, iy = (-1.0, 0, 0) if hit is None else hit
+                t, code = self.kernel.capsule_hit(self.flat, self.codes, self.geo, self.radius,
+                                                  ax, ay, bx, by)
+                return float(t), int(code)
+            hit = first_capsule_hit(self.grid, (ax, ay), (bx, by), self.radius)
+            t, ix, iy = (-1.0, 0, 0) if hit is None else hit
             return (float(t), -1) if t < 0 else (float(t), int(iy) * self.grid.nx + int(ix))
         headings = (at is not None) + 2 * (bt is not None)
         if self.kernel is not None:
@@ -215,6 +246,24 @@ class GridQueries:
         if contact is None:
             return -1.0, -1
         return float(contact.t), int(contact.obstacle)
+
+
+    def path_hit(self, points: np.ndarray) -> tuple[int, int]:
+        """A disc's driven path of (N, 2) points: (index of the first point outside the bounds
+        (code OUTSIDE) or whose segment from the previous point collides (code: the cell's flat
+        index)), (-1, -1) when free."""
+        if self.kernel is not None:
+            index, code = self.kernel.path_capsule_hit(self.flat, self.codes, self.geo,
+                                                       self.radius, points)
+            return int(index), int(code)
+        for i, (x, y) in enumerate(points):
+            if i == 0:
+                code = self.pose_hit(x, y)
+            else:
+                code = self.motion_hit(points[i - 1][0], points[i - 1][1], None, x, y, None)[1]
+            if code != -1:
+                return i, code
+        return -1, -1
 
 
 class _ReferenceWorld:

@@ -21,6 +21,7 @@ import numpy as np
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
+from navfw.grid.disc_cells import first_capsule_hit
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.segment_walk import first_blocked_on_segment  # noqa: F401  (0.2 import path)
 from navfw.defaults import interpolate_pose, queries_per_footprint, sampled_motion_contact
@@ -222,11 +223,10 @@ class GridWorld(World):
             vertices = footprint.at(x, y, pose.theta)
             hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
-        grid = planning.inflated(footprint.bounding_radius)   # what occupancy(footprint=...) gives
-        ix, iy = grid.clamped_cell_of(x, y)
-        if grid.blocked[iy, ix]:
-            return self.describe_cell(ix, iy, footprint=footprint)
-        return None
+        code = self._grid_queries(footprint).pose_hit(x, y)     # exact against the squares
+        if code < 0:
+            return None
+        return self.describe_cell(code % planning.nx, code // planning.nx, footprint=footprint)
 
     def _outside(self) -> str:
         b = self.bounds
@@ -245,8 +245,9 @@ class GridWorld(World):
             return f"{what} (the footprint overlaps blocked cell ({ix}, {iy}))"
         if footprint is not None:
             radius = footprint.radius
-        grown = " grown by the robot's radius" if radius > 0 else ""
-        return f"{what} (blocked cell ({ix}, {iy}){grown})"
+        if radius > 0:
+            return f"{what} (the disc overlaps blocked cell ({ix}, {iy}))"
+        return f"{what} (blocked cell ({ix}, {iy}))"
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
         queries = self._compiled_queries(footprint)
@@ -260,11 +261,10 @@ class GridWorld(World):
             return Contact(t, self.describe_cell(code % nx, code // nx, footprint=footprint))
         if isinstance(footprint, Polygon):
             return sampled_motion_contact(self, a, b, footprint)
-        grid = self.occupancy(footprint=footprint)
         for point in (a, b):
             if not self.bounds.contains(point[0], point[1]):
                 return Contact(0.0 if point is a else 1.0, "the bounds")
-        hit = first_blocked_on_segment(grid, a, b)
+        hit = first_capsule_hit(self.layers.planning, a, b, footprint.radius)
         if hit is None:
             return None
         t, ix, iy = hit
@@ -285,7 +285,9 @@ class GridWorld(World):
         if isinstance(footprint, Polygon):
             return self._polygon_trajectory_collision(points, footprint)
         points = points[:, :2].reshape(-1, 2) if points.ndim == 2 else points.reshape(-1, 2)
-        raw = self.layers.raw.inflated(footprint.radius)
+        if footprint.radius > 0:
+            return self._disc_trajectory_collision(points, footprint)
+        raw = self.layers.raw
         b = self.bounds
         outside = ((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                    | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))
@@ -305,6 +307,24 @@ class GridWorld(World):
                 return first, "outside the bounds"
             return first, self._raw_description(int(cells[first, 0]), int(cells[first, 1]))
         return None
+
+    def _disc_trajectory_collision(self, points: np.ndarray,
+                                   footprint: Footprint) -> tuple[int, str] | None:
+        """A driven path of a disc against the raw cells, exactly: the first point outside the
+        bounds, or whose straight segment from the previous point overlaps a blocked square."""
+        from navfw.grid.queries import GridQueries
+
+        raw = self.layers.raw
+        queries = self.__dict__.setdefault("_raw_disc_queries", {}).get(footprint.radius)
+        if queries is None:
+            queries = GridQueries(_RawLayer(self), footprint)
+            self.__dict__["_raw_disc_queries"][footprint.radius] = queries
+        index, code = queries.path_hit(np.ascontiguousarray(points, dtype=np.float64))
+        if index < 0:
+            return None
+        if code < 0:
+            return index, "outside the bounds"
+        return index, self._raw_description(code % raw.nx, code // raw.nx)
 
     def _polygon_trajectory_collision(self, points: np.ndarray,
                                       footprint: Polygon) -> tuple[int, str] | None:
@@ -340,6 +360,15 @@ class GridWorld(World):
 
     def drawing(self) -> WorldDrawing:
         return WorldDrawing(grid=self.layers.planning, landmarks=self.landmarks())
+
+
+class _RawLayer:
+    """A grid world seen through its raw (uninflated) cells, for the driven-path check's disc
+    queries (GridQueries reads `bounds` and `layers.planning`)."""
+
+    def __init__(self, world: GridWorld) -> None:
+        self.bounds = world.bounds
+        self.layers = GridLayers(raw=world.layers.raw, planning=world.layers.raw)
 
 
 def resample(grid: OccupancyGrid, resolution: float) -> OccupancyGrid:
