@@ -216,9 +216,10 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
     are free on a grid the endpoint check and the search share, else None (ask `collision`).
 
     That is a GridWorld answering `collision` and `occupancy` itself, a disc footprint and the
-    world's own resolution: there `collision(pose, disc)` is "outside the bounds" or the
-    clamped cell of the planning grid grown by the disc, and `occupancy(resolution, disc)` is
-    that same grid, so the planner's two cell lookups give `validate_endpoints`' answer."""
+    world's own resolution, and both endpoints in cells `GridWorld.search_cells` calls free
+    for the disc everywhere (so `collision` is None there) and free in the searched grid
+    (`occupancy(resolution, disc)`): then these lookups give `validate_endpoints`' answer.
+    Elsewhere (an endpoint near an obstacle, where only the exact test decides) None."""
     world, footprint = problem.world, problem.footprint
     kind = type(world)
     if type(footprint) is not Disc or kind.collision is not GridWorld.collision \
@@ -228,7 +229,7 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
     resolution = planner.params.resolution
     if resolution is not None and not math.isclose(resolution, planning.resolution):
         return None
-    grid = planning.inflated(footprint.radius)
+    grid, sure = world.search_cells(footprint.radius)
     b = planning.bounds
     start, goal = problem.start, problem.goal
     x, y, u, v = start[0], start[1], goal[0], goal[1]
@@ -237,8 +238,7 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
         return None
     s = grid.clamped_cell_of(x, y)
     g = grid.clamped_cell_of(u, v)
-    blocked = grid.blocked
-    if blocked[s[1], s[0]] or blocked[g[1], g[0]]:
+    if not (sure[s[1], s[0]] and sure[g[1], g[0]]):
         return None
     return problem, start, goal, footprint, world, grid, s, g
 

@@ -21,7 +21,7 @@ import numpy as np
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
-from navfw.grid.disc_cells import first_capsule_hit
+from navfw.grid.disc_cells import first_capsule_hit, verdict_codes
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.segment_walk import first_blocked_on_segment  # noqa: F401  (0.2 import path)
 from navfw.defaults import interpolate_pose, queries_per_footprint, sampled_motion_contact
@@ -66,6 +66,14 @@ def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
                          raw.resolution, raw.cost)
 
 
+def moves_reach(radius: float, resolution: float) -> float:
+    """How far from every blocked square a free cell's centre must be so that a disc of
+    `radius` moving straight between two neighbouring free centres (diagonals included) never
+    overlaps a square: sqrt(radius^2 + resolution^2 / 2), 0 for a point (whose cell walk is
+    exact). Half a diagonal move is resolution / sqrt(2); the disc is deepest at its middle."""
+    return math.sqrt(radius * radius + resolution * resolution / 2.0) if radius > 0 else 0.0
+
+
 class GridWorld(World):
     """A world whose obstacles are grid cells. Subclasses implement `build_layers`."""
 
@@ -95,12 +103,16 @@ class GridWorld(World):
         return True
 
     def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
-        """The planning grid grown by the footprint's bounding disc, at `resolution`.
+        """The grid grid planners search for the footprint's bounding disc, at `resolution`.
 
-        Another resolution resamples the grown native grid (a cell is blocked when it overlaps a
-        blocked native cell), so a free cell's centre is free under `collision` too. For a
-        polygon, whose every vertex must stay inside the bounds, cells closer to the bounds than
-        its bounding radius are blocked as well.
+        Radius 0: the planning grid itself. A disc of radius r > 0: a cell is blocked when its
+        centre is closer than sqrt(r^2 + res^2 / 2) to a blocked square (`moves_reach`), which
+        makes every move between neighbouring free centres, diagonals past a corner included,
+        free under the exact `motion_contact`. Another resolution resamples the native grid
+        grown by that plus half a native cell's diagonal (a cell is blocked when it overlaps a
+        blocked native cell), so the same holds there. For a polygon, whose every vertex must
+        stay inside the bounds, cells closer to the bounds than its bounding radius are blocked
+        as well.
         """
         grid = self.layers.planning
         radius = footprint.bounding_radius
@@ -108,14 +120,31 @@ class GridWorld(World):
             check_resolution(self, float(resolution))     # before the grid is allocated
             grid = self._resampled(float(resolution), round(radius, 12))
         else:
-            grid = grid.inflated(radius)
+            grid = grid.inflated(moves_reach(radius, grid.resolution))
         if isinstance(footprint, Polygon) and radius > 0:
             grid = self._inside_bounds(grid, round(radius, 12))
         return grid
 
+    def search_cells(self, radius: float) -> tuple[OccupancyGrid, np.ndarray]:
+        """(occupancy(None, Disc(radius)), an (ny, nx) bool raster: True where every point of
+        the cell is free for the disc under `collision`, and the cell free in that grid).
+        Grid planners look their endpoints up in it (one index each) and ask `collision`
+        only where it says False."""
+        cached = self.__dict__.setdefault("_search_cells", {}).get(radius)
+        if cached is None:
+            planning = self.layers.planning
+            grid = planning.inflated(moves_reach(radius, planning.resolution))
+            sure = verdict_codes(planning, radius) == 0 if radius > 0 else ~planning.blocked
+            cached = self.__dict__["_search_cells"][radius] = (grid, sure)
+        return cached
+
     @functools.lru_cache(maxsize=16)
     def _resampled(self, resolution: float, radius: float) -> OccupancyGrid:
-        return resample(self.layers.planning.inflated(radius), resolution)
+        planning = self.layers.planning
+        reach = moves_reach(radius, resolution)
+        if reach > 0:
+            reach += planning.resolution * math.sqrt(0.5)   # the resampled centre's native cell
+        return resample(planning.inflated(reach), resolution)
 
     @functools.lru_cache(maxsize=16)
     def _inside_bounds(self, grid: OccupancyGrid, radius: float) -> OccupancyGrid:
