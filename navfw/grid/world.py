@@ -2,10 +2,12 @@
 
 A subclass only says how to build its layers: the true obstacle cells, the inflated cells
 planners must avoid, and optionally which named obstacle each cell belongs to. The base
-answers every World query from them: disc checks on the grid grown by the disc (exact segment
-checks by cell traversal, not sampling), polygon footprints checked exactly against the blocked
-cells' squares (their motions sampled at a quarter cell), the grid view at any resolution, and
-collision checks of driven trajectories against the true, uninflated obstacles.
+answers every World query from them: discs and their straight motions checked exactly against
+the blocked cells' squares (navfw.grid.disc_cells; radius 0 by the point's cell and the exact
+cell walk), polygon footprints checked exactly against the squares too (their motions sampled
+at a quarter cell), the grid view at any resolution (grown so that moves between neighbouring
+free centres pass those exact checks, `moves_reach`), and collision checks of driven
+trajectories against the true, uninflated obstacles.
 """
 
 from __future__ import annotations
