@@ -42,6 +42,7 @@ class ThetaStar(GridPlanner):
     """Theta*: any-angle grid search; shortcuts along exact lines of sight."""
 
     Params: ClassVar[type] = ThetaStarParams
+    crosses_cells: ClassVar[bool] = True      # lines of sight: cells free at every point
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""

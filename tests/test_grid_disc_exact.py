@@ -34,9 +34,9 @@ def cells_world(blocked: np.ndarray, xmin: float = 0.0, ymin: float = 0.0, res: 
     return Cells()
 
 
-def random_world(seed: int = 0, res: float = 0.25) -> GridWorld:
+def random_world(seed: int = 0, res: float = 0.25, density: float = 0.12) -> GridWorld:
     rng = np.random.default_rng(seed)
-    return cells_world(rng.random((24, 32)) < 0.12, res=res)
+    return cells_world(rng.random((24, 32)) < density, res=res)
 
 
 class Squares:
@@ -198,3 +198,86 @@ def test_driven_disc_paths_are_judged_against_the_raw_cells_exactly():
     assert hit == (2, "an obstacle (cell (4, 4))")
     assert world.trajectory_collision(np.array([[0.2, 0.2], [2.5, 0.2]]), disc) == (1, "outside the bounds")
     assert world.trajectory_collision(np.array([[1.3, 1.3]]), disc) == (0, "an obstacle (cell (4, 4))")
+
+
+@pytest.mark.parametrize("radius", [0.07, 0.125, 0.3])
+def test_every_move_between_free_neighbouring_centres_passes_the_exact_check(radius):
+    world = random_world(9, res=0.1, density=0.03)
+    q = world.queries(Disc(radius))
+    for resolution in (None, 0.15):
+        grid = world.occupancy(resolution, Disc(radius))
+        free = np.argwhere(~grid.blocked)
+        moves = 0
+        for iy, ix in free:
+            a = grid.center(int(ix), int(iy))
+            for dx, dy in ((1, 0), (0, 1), (1, 1), (1, -1)):
+                jx, jy = ix + dx, iy + dy
+                if 0 <= jx < grid.nx and 0 <= jy < grid.ny and not grid.blocked[jy, jx]:
+                    b = grid.center(int(jx), int(jy))
+                    if world.bounds.contains(*a) and world.bounds.contains(*b):
+                        moves += 1
+                        assert q.motion_free(a[0], a[1], 0.0, b[0], b[1], 0.0), (a, b)
+        assert moves > 100
+
+
+def test_cells_grown_by_the_radius_alone_let_corner_cutting_diagonals_clip_a_square():
+    world, clipped = random_world(9, res=0.1, density=0.08), 0
+    for radius in (0.15, 0.25):
+        q = world.queries(Disc(radius))
+        grown = world.layers.planning.inflated(radius)          # the grid planners searched before
+        for iy, ix in np.argwhere(~grown.blocked[:-1, :-1]):
+            if not grown.blocked[iy + 1, ix + 1]:
+                a, b = grown.center(int(ix), int(iy)), grown.center(int(ix) + 1, int(iy) + 1)
+                clipped += not q.motion_free(a[0], a[1], 0.0, b[0], b[1], 0.0)
+    assert clipped > 0
+
+
+def test_a_point_robots_grids_are_the_planning_grid_as_before():
+    world = random_world(10, res=0.1)
+    assert world.occupancy(None, Disc(0.0)) is world.layers.planning
+    assert world.cell_occupancy(None, Disc(0.0)) is world.layers.planning
+    grid, sure = world.search_cells(0.0)
+    assert grid is world.layers.planning and (sure == ~grid.blocked).all()
+
+
+@pytest.mark.parametrize("name", ["astar", "jps", "theta-star", "dijkstra"])
+def test_grid_planner_disc_paths_pass_the_exact_check(name):
+    world = random_world(11, res=0.1, density=0.015)
+    disc = Disc(0.12)
+    planner, rng = navfw.create("planner", name), np.random.default_rng(12)
+    q = world.queries(disc)
+    solved = 0
+    for _ in range(12):
+        a, b = (tuple(rng.uniform((0.1, 0.1), (3.1, 2.3))) for _ in range(2))
+        plan = planner.plan(world, a, b, footprint=disc)
+        if plan.status.value != "solved":
+            continue
+        solved += 1
+        assert navfw.check_path(world, plan.path, disc).valid
+        for p, r in zip(plan.path[:-1], plan.path[1:]):
+            assert q.motion_free(p[0], p[1], 0.0, r[0], r[1], 0.0)
+    assert solved >= 3
+
+
+def test_the_endpoint_fast_path_agrees_with_the_exact_check_near_obstacles():
+    from navfw.defaults import validate_endpoints
+    from navfw.grid.planner import native_endpoints
+    from navfw.types import Problem
+
+    world = random_world(13, res=0.1, density=0.03)
+    disc = Disc(0.12)
+    planner, rng = navfw.create("planner", "astar"), np.random.default_rng(14)
+    near = fast = 0
+    for _ in range(400):
+        a, b = (tuple(rng.uniform((0.0, 0.0), (3.2, 2.4))) for _ in range(2))
+        problem = Problem(world, Pose(*a), Pose(*b), footprint=disc)
+        known = native_endpoints(planner, problem)
+        generic = validate_endpoints(problem)
+        if known is not None:
+            fast += 1
+            assert generic is None                    # the fast path only passes free endpoints
+            grid = known[5]
+            assert not grid.blocked[known[6][1], known[6][0]] and not grid.blocked[known[7][1], known[7][0]]
+        else:
+            near += generic is None
+    assert fast > 20 and near > 20                 # both paths taken

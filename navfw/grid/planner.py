@@ -69,9 +69,18 @@ class GridPlanner(Planner):
     #: What `validate` found for the problem being planned (see `_known_endpoints`).
     _endpoints: tuple | None = None
 
+    #: Whether this planner's segments cross cells anywhere (any-angle lines of sight) rather
+    #: than join neighbouring cell centres: on a grid world it then searches
+    #: `GridWorld.cell_occupancy`, whose free cells are free for the disc at every point.
+    crosses_cells: ClassVar[bool] = False
+
     def grid_for(self, problem: Problem) -> OccupancyGrid:
         """The grid to search: the world's, at the chosen resolution, for the problem's footprint."""
-        return problem.world.occupancy(self.params.resolution, problem.footprint)
+        world = problem.world
+        if self.crosses_cells and type(world).occupancy is GridWorld.occupancy \
+                and problem.footprint.bounding_radius > 0:
+            return world.cell_occupancy(self.params.resolution, problem.footprint)
+        return world.occupancy(self.params.resolution, problem.footprint)
 
     def grid_cells(self, world: World | None) -> int | None:
         """Cells of the grid this planner searches on `world` (None without a world): what
@@ -229,7 +238,7 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
     resolution = planner.params.resolution
     if resolution is not None and not math.isclose(resolution, planning.resolution):
         return None
-    grid, sure = world.search_cells(footprint.radius)
+    grid, sure = world.search_cells(footprint.radius, planner.crosses_cells)
     b = planning.bounds
     start, goal = problem.start, problem.goal
     x, y, u, v = start[0], start[1], goal[0], goal[1]

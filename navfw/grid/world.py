@@ -127,18 +127,47 @@ class GridWorld(World):
             grid = self._inside_bounds(grid, round(radius, 12))
         return grid
 
-    def search_cells(self, radius: float) -> tuple[OccupancyGrid, np.ndarray]:
-        """(occupancy(None, Disc(radius)), an (ny, nx) bool raster: True where every point of
-        the cell is free for the disc under `collision`, and the cell free in that grid).
-        Grid planners look their endpoints up in it (one index each) and ask `collision`
-        only where it says False."""
-        cached = self.__dict__.setdefault("_search_cells", {}).get(radius)
+    def cell_occupancy(self, resolution: float | None = None,
+                       footprint: Footprint = POINT) -> OccupancyGrid:
+        """`occupancy` for planners whose segments cross cells anywhere (any-angle: theta-star):
+        a cell is free only when the footprint's bounding disc is free at every point of it (its
+        centre at least r + half a cell diagonal from every blocked square), so a line of sight
+        through free cells passes the exact motion check. Radius 0: `occupancy`'s grid."""
+        radius = footprint.bounding_radius
+        if radius <= 0:
+            return self.occupancy(resolution, footprint)
+        grid = self.search_cells(round(radius, 12), any_angle=True)[0]
+        if resolution is not None and not math.isclose(resolution, grid.resolution):
+            check_resolution(self, float(resolution))
+            grid = self._resampled_cells(float(resolution), round(radius, 12))
+        if isinstance(footprint, Polygon):
+            grid = self._inside_bounds(grid, round(radius, 12))
+        return grid
+
+    def search_cells(self, radius: float, any_angle: bool = False) -> tuple[OccupancyGrid, np.ndarray]:
+        """(the grid planners search for a disc of `radius` at the world's resolution:
+        `occupancy`'s, or `cell_occupancy`'s when `any_angle`; an (ny, nx) bool raster, True
+        where every point of the cell is free for the disc under `collision`, and the cell
+        free in both grids). Grid planners look their endpoints up in it (one index each) and
+        ask `collision` only where it says False."""
+        key = (radius, any_angle)
+        cached = self.__dict__.setdefault("_search_cells", {}).get(key)
         if cached is None:
             planning = self.layers.planning
-            grid = planning.inflated(moves_reach(radius, planning.resolution))
             sure = verdict_codes(planning, radius) == 0 if radius > 0 else ~planning.blocked
-            cached = self.__dict__["_search_cells"][radius] = (grid, sure)
+            if any_angle and radius > 0:
+                grid = OccupancyGrid(~sure, planning.xmin, planning.ymin, planning.resolution,
+                                     planning.cost)
+            else:
+                grid = planning.inflated(moves_reach(radius, planning.resolution))
+            cached = self.__dict__["_search_cells"][key] = (grid, sure)
         return cached
+
+    @functools.lru_cache(maxsize=16)
+    def _resampled_cells(self, resolution: float, radius: float) -> OccupancyGrid:
+        """cell_occupancy at another resolution: blocked when it overlaps a native cell that
+        is not free at every point."""
+        return resample(self.search_cells(radius, any_angle=True)[0], resolution)
 
     @functools.lru_cache(maxsize=16)
     def _resampled(self, resolution: float, radius: float) -> OccupancyGrid:
