@@ -75,7 +75,14 @@ def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], lis
     return api, core
 
 
-def maps(folder: Path | None) -> dict[str, object]:
+def maps(folder: Path | None, files: list[Path] | None = None) -> dict[str, object]:
+    """MovingAI worlds by name: `files` when given, else the game maps in `folder`, else two
+    generated mazes."""
+    if files:
+        for path in files:
+            if not path.is_file():
+                raise SystemExit(f"no map file {path}")
+        return {path.stem: navfw.create("world", "movingai", file=str(path)) for path in files}
     if folder is not None and folder.is_dir():
         found = {name: navfw.create("world", "movingai", file=str(folder / f"{name}.map"))
                  for name in GAME_MAPS if (folder / f"{name}.map").is_file()}

@@ -2,7 +2,7 @@
 
     python benchmarks/grid_core_ab.py [--before main] [--queries 40] [--rounds 5] [--maps DIR]
                                       [--planners astar weighted-astar dijkstra jps theta-star]
-                                      [--through search|plan] [--clock wall|cpu]
+                                      [--through search|plan] [--clock wall|cpu] [--files MAP...]
 
 Two worker processes, one importing this tree's navfw and one a `git archive` of `--before`
 (laid out as installed, as benchmarks/big_map.py does), time the same seeded queries on the
@@ -16,7 +16,9 @@ side, the median of the per-query ratios (this tree / before), the ratio of the 
 (status, expansions, cost, path and expanded cells) is identical; then the geometric mean ratio
 per planner. Exit 1 when any result differs. `--through plan` times and compares the public
 `plan(world, start, goal)` instead (cell centres in; the Plan's status, expansions, cost,
-message, world path and drawn expanded points compared byte for byte).
+message, collision checks, extra stats, world path and drawn expanded points compared byte
+for byte). `--files A.map B.map ...` takes those maps instead of the game maps (maps the
+project does not hold).
 """
 
 from __future__ import annotations
@@ -80,7 +82,10 @@ for line in sys.stdin:
             t0 = clock()
             r = planner.plan(world, ps, pg)
             times.append(clock() - t0)
-            h = hashlib.sha1(f"{r.status.value} {r.stats.expanded} {r.cost!r} {r.message}".encode())
+            extra = sorted((k, repr(v)) for k, v in r.stats.extra.items() if k != "compile_s")
+            h = hashlib.sha1(f"{r.status.value} {r.stats.expanded} {r.cost!r} {r.message} "
+                             f"{r.stats.collision_checks} {extra} {r.path.dtype} {r.path.shape} "
+                             f"{r.drawing.edges.shape} {r.drawing.vertices.shape}".encode())
             h.update(np.ascontiguousarray(r.path, dtype=np.float64).tobytes())
             h.update(np.ascontiguousarray(r.drawing.expanded, dtype=np.float64).tobytes())
         else:
@@ -95,9 +100,10 @@ for line in sys.stdin:
 '''
 
 
-def map_files(folder: Path) -> list[Path]:
-    """The game maps in `folder`, or generated mazes when there are none (grid_api_overhead's)."""
-    return [Path(world.params.file) for world in grid_api_overhead.maps(folder).values()]
+def map_files(folder: Path, files: list[Path] | None = None) -> list[Path]:
+    """`files`, else the game maps in `folder`, or generated mazes when there are none
+    (grid_api_overhead's)."""
+    return [Path(world.params.file) for world in grid_api_overhead.maps(folder, files).values()]
 
 
 def start_worker(pythonpath: Path | None, queries: int, cwd: Path, through: str = "search",
@@ -128,6 +134,8 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=40)
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"))
+    parser.add_argument("--files", type=Path, nargs="+", default=None, metavar="MAP",
+                        help="MovingAI .map files to use instead of the game maps in --maps")
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS))
     parser.add_argument("--through", choices=("search", "plan"), default="search",
                         help="time the core search (search(grid, cells)) or the public API "
@@ -139,7 +147,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         before_tree = export_revision(args.before, tmp / "before")
-        files = map_files(args.maps)
+        files = map_files(args.maps, args.files)
         sides = {"before": start_worker(before_tree, args.queries, tmp, args.through, args.clock),
                  "after": start_worker(None, args.queries, tmp, args.through, args.clock)}
         best: dict[tuple, dict[str, list[float]]] = {}

@@ -4,11 +4,13 @@
 
 Plans between two neighbouring free cells of a MovingAI map (/work/shared/movingai, else
 tests/data/den312d.map), so the search itself is a few microseconds and what remains is the
-per-plan glue. Times each step of the chain on its own (the thread's CPU time, so other
-processes' load does not count; the best of 40 batches of 250 calls), then the whole
-`Planner.plan` and the kernel call it wraps (A*'s `astar_kernel.search` + `trace`; for the other
-planners their `search(grid, start, goal)`), and prints plan - kernel: the overhead the
-target (<= 20 us) is about. `--profile` adds cProfile's top entries over 10,000 plans.
+per-plan glue. Times each step of the generic chain (plan_problem -> validate -> solve ->
+search -> to_plan, what a plan takes where the fused call does not apply) on its own, then
+the fused path (navfw.grid.fused: one compiled call per plan) and that call alone, then the
+whole `Planner.plan` and the bare kernel (the family's compiled search and path trace,
+benchmarks/_grid_kernels.py), and prints plan - kernel: the overhead the target (<= 20 us) is
+about. Times are the thread's CPU time (other processes' load does not count), the best of 40
+batches of 250 calls. `--profile` adds cProfile's top entries over 10,000 plans.
 """
 
 from __future__ import annotations
@@ -23,11 +25,13 @@ from pathlib import Path
 import numpy as np
 
 import navfw
+from _grid_kernels import kernel_call
 from navfw import contract
 from navfw.defaults import endpoint_pose, validate_endpoints
 from navfw.grid import compiled_search, core_choice
 from navfw.grid.planner import native_endpoints, to_plan
 from navfw.grid.search import SQRT2
+from navfw.interfaces import Planner
 from navfw.types import Problem
 
 TARGET_US = 20.0
@@ -51,27 +55,6 @@ def neighbours(grid) -> tuple[tuple[int, int], tuple[int, int]]:
     return (int(ix), int(iy)), (int(ix) + 1, int(iy))
 
 
-def kernel_call(planner, grid, s, g):
-    """The compiled call(s) a plan cannot avoid: A*'s kernel search and path trace."""
-    if planner.search.__func__.__qualname__.split(".")[0] not in ("AStar", "Dijkstra", "WeightedAStar"):
-        return lambda: planner.search(grid, s, g)
-    kernel = compiled_search.load("astar_kernel")
-    o = planner.options()
-    nx, ny = grid.nx, grid.ny
-    ws = compiled_search.workspace("astar", nx * ny, indexed=True)
-    flat, goal = grid.blocked.reshape(-1), g[1] * nx + g[0]
-    code, d2 = o.heuristic_code()
-    no_cost = np.empty(0, dtype=np.float64)
-
-    def call() -> None:
-        kernel.search(flat, no_cost, nx, ny, s[1] * nx + s[0], goal, o.diagonal_cost, code, d2,
-                      o.weight, o.corner_cutting, 0, compiled_search.NO_STOP, False, ws.ibuf,
-                      ws.g, ws.heap, ws.st)
-        kernel.trace(ws.parent, goal, nx)
-
-    return call
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--planner", default="astar")
@@ -92,25 +75,35 @@ def main() -> None:
     problem = Problem(world, start, goal, 0.0, 0, None)
     result = planner.search(grid, s, g)
     plan = to_plan(result, grid)
+    fused = planner.__dict__.get("_fused") if planner.plan(world, ps, pg).solved else None
     steps = {
-        "endpoints as Poses (x2)": lambda: (endpoint_pose("start", ps), endpoint_pose("goal", pg)),
-        "Problem": lambda: Problem(world, start, goal, 0.0, 0, None),
-        "endpoint check (validate)": lambda: native_endpoints(planner, problem),
-        "  the generic check it replaces": lambda: validate_endpoints(problem),
-        "search options (deadline)": planner.options,
-        "planner.search(grid, cells)": lambda: planner.search(grid, s, g),
-        "  of it the kernel call(s)": kernel_call(planner, grid, s, g),
-        "to_plan (path, stats, drawing)": lambda: to_plan(result, grid),
-        "contract check": lambda: contract.plan(planner, plan),
-        "solve (validated problem)": lambda: (planner.validate(problem), planner.solve(problem)),
-        "plan_problem": lambda: planner.plan_problem(problem),
+        "the generic path, step by step:": None,
+        "  endpoints as Poses (x2)": lambda: (endpoint_pose("start", ps), endpoint_pose("goal", pg)),
+        "  Problem": lambda: Problem(world, start, goal, 0.0, 0, None),
+        "  endpoint check (validate)": lambda: native_endpoints(planner, problem),
+        "    the generic check it replaces": lambda: validate_endpoints(problem),
+        "  search options (deadline)": planner.options,
+        "  planner.search(grid, cells)": lambda: planner.search(grid, s, g),
+        "  to_plan (path, stats, drawing)": lambda: to_plan(result, grid),
+        "  contract check": lambda: contract.plan(planner, plan),
+        "  solve (validated problem)": lambda: (planner.validate(problem), planner.solve(problem)),
+        "  Planner.plan_problem": lambda: Planner.plan_problem(planner, problem),
+        "the fused path (navfw.grid.fused):": None,
+        "  plan_problem": lambda: planner.plan_problem(problem),
     }
-    print(f"{args.planner} on {path.stem}, cells {s} -> {g}; thread CPU time per call")
+    if fused is not None:
+        ws = compiled_search.workspace(fused.core.workspace, len(fused.blocked), fused.core.indexed)
+        steps["  of it the one compiled call"] = lambda: fused.kernel.plan(
+            fused.blocked, fused.extra, fused.ints, fused.floats, ps[0], ps[1], pg[0], pg[1],
+            fused.core.chunk, False, ws.ibuf, ws.g, ws.heap, ws.st)
+    print(f"{args.planner} on {path.stem}, cells {s} -> {g}; thread CPU time per call"
+          f"{'' if fused is not None else ' (no fused call here: plan takes the generic path)'}")
     for name, fn in steps.items():
-        print(f"  {name:34s} {per_call_us(fn):7.2f} us")
+        print(f"  {name:36s} {per_call_us(fn):7.2f} us" if fn is not None else f"  {name}")
     whole = per_call_us(lambda: planner.plan(world, ps, pg))
-    kernel = per_call_us(steps["  of it the kernel call(s)"])
-    print(f"  {'Planner.plan':34s} {whole:7.2f} us")
+    kernel = per_call_us(kernel_call(planner, grid, s, g))
+    print(f"  {'Planner.plan':36s} {whole:7.2f} us")
+    print(f"  {'the kernel: search + trace':36s} {kernel:7.2f} us")
     print(f"overhead over the kernel: {whole - kernel:.1f} us per plan (target <= {TARGET_US:g}: "
           f"{'met' if whole - kernel <= TARGET_US else 'NOT met'})")
     if args.profile:

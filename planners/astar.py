@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from navfw.grid import OccupancyGrid
 from navfw.grid.search import SearchResult, astar
 from navfw.grid.planner import GridPlanner
@@ -9,6 +11,8 @@ from navfw.grid.planner import GridPlanner
 
 class AStar(GridPlanner):
     """Offline 8-connected grid A* (optimal with an admissible heuristic)."""
+
+    fused_core: ClassVar[str | None] = "astar"
 
     def warm_up(self, world) -> None:
         """Load the compiled A* kernel (and size its buffers) before the timed plan."""

@@ -24,6 +24,7 @@ class Dijkstra(GridPlanner):
     """Dijkstra's uniform-cost grid search (A* with h = 0): optimal, expands the most."""
 
     Params: ClassVar[type] = DijkstraParams
+    fused_core: ClassVar[str | None] = "astar"
 
     def warm_up(self, world) -> None:
         """Load the compiled A* kernel (and size its buffers) before the timed plan."""

@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from navfw import errors
-from navfw.grid import OccupancyGrid, compiled_search, search
+from navfw.grid import OccupancyGrid, compiled_search, fused, search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -46,6 +46,7 @@ class JumpPointSearch(GridPlanner):
     """Jump point search: astar's optimal cost (no corner cutting, sqrt2) with far fewer expansions."""
 
     Params: ClassVar[type] = JPSParams
+    fused_core: ClassVar[str | None] = "jps"
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
@@ -53,6 +54,7 @@ class JumpPointSearch(GridPlanner):
             tiny = np.zeros((2, 2), dtype=bool)
             _ = jump_point_search(tiny, (0, 0), (1, 1), self.options()).closed
             search.warm_up_path()
+            fused.warm_up(self, self.grid_cells(world))
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         if grid.cost is not None and bool((grid.cost != 1.0).any()):

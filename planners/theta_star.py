@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from navfw.grid import OccupancyGrid, compiled_search, search
+from navfw.grid import OccupancyGrid, compiled_search, fused, search
 from navfw.grid.search import SQRT2, SearchResult
 from navfw.params import param
 from navfw.grid.planner import GridPlanner, GridPlannerParams
@@ -42,6 +42,7 @@ class ThetaStar(GridPlanner):
     """Theta*: any-angle grid search; shortcuts along exact lines of sight."""
 
     Params: ClassVar[type] = ThetaStarParams
+    fused_core: ClassVar[str | None] = "theta"
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""
@@ -50,6 +51,7 @@ class ThetaStar(GridPlanner):
             for cost in (None, np.ones((2, 2))):
                 _ = theta_star(tiny, (0, 0), (1, 1), cost).closed
             search.warm_up_path()
+            fused.warm_up(self, self.grid_cells(world))
 
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         o = self.options()

@@ -15,7 +15,7 @@ from typing import ClassVar
 from navfw.grid import OccupancyGrid
 from navfw.grid.search import SearchResult, astar, heuristic_is_admissible
 from navfw.params import param
-from navfw.types import Plan, Problem
+from navfw.types import Plan
 from navfw.grid.planner import GridPlanner, GridPlannerParams
 
 
@@ -29,6 +29,7 @@ class WeightedAStar(GridPlanner):
     """Weighted A* (f = g + epsilon*h): fewer expansions, cost within epsilon x optimal."""
 
     Params: ClassVar[type] = WeightedAStarParams
+    fused_core: ClassVar[str | None] = "astar"
 
     def option_fields(self) -> dict[str, float]:
         return {"weight": self.params.epsilon}
@@ -40,22 +41,30 @@ class WeightedAStar(GridPlanner):
     def search(self, grid: OccupancyGrid, start: tuple[int, int], goal: tuple[int, int]) -> SearchResult:
         return astar(grid.blocked, start, goal, self.options(), grid.cost)
 
-    def solve(self, problem: Problem) -> Plan:
-        plan = super().solve(problem)
+    def annotate(self, plan: Plan, grid: OccupancyGrid) -> None:
+        """The suboptimality bound in the stats and the message (or why none holds)."""
         p = self.params
-        if not plan.solved:
-            return plan
-        grid = self.grid_for(problem)
-        cheap_terrain = grid.cost is not None and float(grid.cost.min()) < 1.0
-        if heuristic_is_admissible(p.heuristic, p.diagonal_cost) and not cheap_terrain:
+        bound = self._bound_on(grid)
+        if bound is None:
             plan.stats.extra["suboptimality_bound"] = p.epsilon
             plan.stats.extra["optimal_cost_at_least"] = plan.cost / p.epsilon
             plan.message = (f"weighted A* (epsilon={p.epsilon:g}): cost {plan.cost:.4g} is within "
                             f"{p.epsilon:g}x the optimum (optimum >= {plan.cost / p.epsilon:.4g})")
         else:
             plan.stats.extra["suboptimality_bound"] = None
+            plan.message = f"weighted A* (epsilon={p.epsilon:g}): no suboptimality bound, {bound}"
+
+    def _bound_on(self, grid: OccupancyGrid) -> str | None:
+        """Why no suboptimality bound holds on `grid` with these parameters (None: it holds),
+        decided once per parameters and grid (the last pair asked)."""
+        last = self.__dict__.get("_last_bound")
+        if last is not None and last[0] is self.params and last[1] is grid:
+            return last[2]
+        p = self.params
+        cheap_terrain = grid.cost is not None and float(grid.cost.min()) < 1.0
+        why = None
+        if not heuristic_is_admissible(p.heuristic, p.diagonal_cost) or cheap_terrain:
             why = ("terrain costs below 1 make the heuristic overestimate" if cheap_terrain else
                    f"heuristic {p.heuristic!r} is not admissible with diagonal_cost={p.diagonal_cost:g}")
-            plan.message = f"weighted A* (epsilon={p.epsilon:g}): no suboptimality bound, {why}"
-        return plan
-
+        self.__dict__["_last_bound"] = (p, grid, why)
+        return why

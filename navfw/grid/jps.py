@@ -74,16 +74,28 @@ def tables_for(grid: OccupancyGrid) -> JumpTables:
 
 
 class CompiledTables:
-    """JumpTables' four next-stop tables as flat int32 arrays, for the compiled core."""
+    """JumpTables' four next-stop tables as flat int32 arrays, for the compiled core: views of
+    one buffer (east, west, north, south one after the other), which a fused plan call takes
+    as one argument (navfw.grid.jps_plan_kernel)."""
 
     def __init__(self, blocked: np.ndarray, kernel) -> None:
         ny, nx = blocked.shape
+        n = nx * ny
         self.blocked = np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1)
-        self.tables = tuple(np.empty(nx * ny, dtype=np.int32) for _ in range(4))
+        self.buffer = np.empty(4 * n, dtype=np.int32)
+        self.tables = tuple(self.buffer[k * n:(k + 1) * n] for k in range(4))
         kernel.build_tables(self.blocked, nx, ny, *self.tables)
 
 
 _COMPILED: "weakref.WeakKeyDictionary[OccupancyGrid, CompiledTables]" = weakref.WeakKeyDictionary()
+
+
+def compiled_tables(grid: OccupancyGrid, kernel) -> CompiledTables:
+    """The compiled jump tables of a grid, built on first use and kept while the grid lives."""
+    compiled = _COMPILED.get(grid)
+    if compiled is None:
+        compiled = _COMPILED[grid] = CompiledTables(grid.blocked, kernel)
+    return compiled
 
 
 def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
@@ -101,11 +113,7 @@ def jump_point_search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     ny, nx = blocked.shape
     if not (0 <= start[0] < nx and 0 <= start[1] < ny and 0 <= goal[0] < nx and 0 <= goal[1] < ny):
         raise ValueError(f"start {start} or goal {goal} is outside the {nx}x{ny} grid")
-    compiled = _COMPILED.get(grid) if grid is not None else None
-    if compiled is None:
-        compiled = CompiledTables(blocked, kernel)
-        if grid is not None:
-            _COMPILED[grid] = compiled
+    compiled = compiled_tables(grid, kernel) if grid is not None else CompiledTables(blocked, kernel)
     code, d2 = _heuristic_code(options.heuristic, options.diagonal_cost)
     ws = compiled_search.workspace("jps", nx * ny)
     s, t = int(start[1]) * nx + int(start[0]), int(goal[1]) * nx + int(goal[0])

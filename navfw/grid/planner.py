@@ -15,16 +15,19 @@ from typing import Any, ClassVar
 import numpy as np
 
 from navfw.grid import OccupancyGrid
-from navfw.grid import search
+from navfw.grid import fused, search
 from navfw.grid.buffers import LARGE_GRID_CELLS
-from navfw.grid.search import HEURISTICS, SHARED, LazyClosedResult, SearchOptions, SearchResult
+# The Plan of a search moved to navfw.grid.grid_plans; re-exported (dstar_lite, benchmarks).
+from navfw.grid.grid_plans import ExpandedCellsDrawing, to_plan  # noqa: F401
+from navfw.grid.search import HEURISTICS, SHARED, SearchOptions, SearchResult
 from navfw.grid.world import GridWorld
 from navfw.defaults import validate_endpoints
-from navfw.footprint import Disc
+from navfw.footprint import Disc, Footprint
 from navfw.interfaces import Planner, PlannerParams, World
+from navfw.pose import Pose
 from navfw.sessions import PathSession
 from navfw.params import param
-from navfw.types import Plan, PlanDrawing, PlanStats, PlanStatus, Point, Problem
+from navfw.types import Plan, PlanStatus, Point, Problem
 from navfw.compile_clock import planning_clock
 
 
@@ -63,9 +66,17 @@ class GridPlanner(Planner):
     cells, honouring `self.options()` (its deadline and expansion budget). A planner using
     compiled code loads it in `warm_up(world)`, which the runner calls before the timed plan.
     Interleaved runs replan when the robot leaves the expected cell (`GridPathSession`).
+
+    The built-in planners set `fused_core`: their `plan` and `plan_problem` then run a whole
+    plan in one compiled call (navfw.grid.fused) wherever that gives the generic path's plan,
+    and the generic path everywhere else. A subclass overriding a step of the plan
+    (navfw.grid.fused.SAME_METHODS) plans through the generic path.
     """
 
     Params: ClassVar[type] = GridPlannerParams
+    #: The fused compiled plan call (a key of navfw.grid.fused.CORES) that gives exactly the
+    #: plans this class's `search` and `to_plan` give; None: plans take the generic path.
+    fused_core: ClassVar[str | None] = None
     #: What `validate` found for the problem being planned (see `_known_endpoints`).
     _endpoints: tuple | None = None
 
@@ -87,11 +98,13 @@ class GridPlanner(Planner):
         (without a world, only load the kernel)."""
         if world is None:
             search.load_kernel()
+            fused.warm_up(self, None)
             return
         grid = world.occupancy(self.params.resolution)
         cells = grid.nx * grid.ny
         if not search.load_kernel(cells):
             return              # the readable core will run: nothing to load or to warm
+        fused.warm_up(self, cells)
         small = cells <= WARM_SEARCH_CELLS
         search.warm_up(cells)
         # One search of this planner across its grid: the grid's arrays and the buffers are
@@ -105,6 +118,22 @@ class GridPlanner(Planner):
         if len(free) >= 2:
             a, b = int(free[0]), int(free[-1])
             to_plan(self.search(grid, (a % grid.nx, a // grid.nx), (b % grid.nx, b // grid.nx)), grid)
+
+    def plan(self, world: World, start: Pose | Point, goal: Pose | Point, *, radius: float = 0.0,
+             seed: int = 0, footprint: Footprint | None = None) -> Plan:
+        if footprint is None:
+            plan = fused.answer(self, world, start, goal, radius)
+            if plan is not None:
+                return plan
+        return super().plan(world, start, goal, radius=radius, seed=seed, footprint=footprint)
+
+    def plan_problem(self, problem: Problem) -> Plan:
+        plan = fused.answer_problem(self, problem)
+        return plan if plan is not None else super().plan_problem(problem)
+
+    def annotate(self, plan: Plan, grid: OccupancyGrid) -> None:
+        """Add what this planner says about a solved plan on `grid` (stats, message) to it;
+        both the generic path and the fused call call it. Default: nothing."""
 
     def options(self) -> SearchOptions:
         """The search's options from the parameters, its deadline time_limit from now."""
@@ -172,6 +201,8 @@ class GridPlanner(Planner):
         stats = plan.stats
         stats.time_s = time.perf_counter() - started
         stats.collision_time_s = queried_at - started
+        if plan.status is PlanStatus.SOLVED:
+            self.annotate(plan, grid)
         return plan
 
     def grid_and_cells(self, problem: Problem) -> tuple[OccupancyGrid, Any, float]:
@@ -257,49 +288,3 @@ def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, in
                 return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in "
                             f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
     return start, goal
-
-
-class ExpandedCellsDrawing(PlanDrawing):
-    """A grid plan's drawing whose expanded cells become world points only when first read.
-
-    Most plans (bench runs, API loops) are never drawn; converting a search's closed cells to
-    sorted world points cost more than a fast search itself (JPS on den520d: ~60 us of ~35 us).
-    """
-
-    def __init__(self, result: SearchResult, grid: OccupancyGrid) -> None:
-        self._source: tuple[SearchResult, OccupancyGrid] | None = (result, grid)
-        self._expanded: np.ndarray | None = None
-        self.edges = _NO_EDGES          # shared and read-only: a grid search draws no tree
-        self.vertices = _NO_VERTICES
-
-    @property
-    def expanded(self) -> np.ndarray:              # type: ignore[override]
-        if self._source is not None:
-            result, grid = self._source
-            self._expanded = grid.centers(result.closed)
-            self._source = None
-        return self._expanded
-
-    @expanded.setter
-    def expanded(self, value: np.ndarray) -> None:
-        self._expanded = value
-        self._source = None
-
-
-def to_plan(result: SearchResult, grid: OccupancyGrid, status: PlanStatus | None = None) -> Plan:
-    """A navfw Plan (world coordinates at cell centres, cost in metres) from a SearchResult."""
-    status = status or _STATUSES[result.status]
-    cost = result.cost * grid.resolution if math.isfinite(result.cost) else math.inf
-    stats = PlanStats(expanded=result.expanded, collision_checks=result.expanded * 8)
-    # A compiled core's result converts its path in one compiled call (same bits as centers)
-    path = result.world_path(grid) if isinstance(result, LazyClosedResult) else grid.centers(result.path)
-    return Plan(status, path, cost, stats, ExpandedCellsDrawing(result, grid),
-                _MESSAGES.get(result.status, ""))
-
-
-_STATUSES = {s.value: s for s in PlanStatus}
-_MESSAGES = {"no_path": "the search exhausted every reachable cell without reaching the goal",
-             "timeout": "the search used up its time or expansion budget"}
-_NO_EDGES = np.empty((0, 2, 2))
-_NO_VERTICES = np.empty((0, 2))
-_NO_EDGES.flags.writeable = _NO_VERTICES.flags.writeable = False
