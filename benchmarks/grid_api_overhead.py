@@ -3,16 +3,22 @@ core search, side by side on the same queries: the fixed per-plan overhead, and 
 users see.
 
     python benchmarks/grid_api_overhead.py [--queries 60] [--repeat 3] [--maps DIR]
+                                           [--files MAP ...] [--clock cpu|wall]
 
-For each MovingAI game map (from /work/shared/movingai when present, else generated mazes),
-`--queries` random start/goal pairs in the largest connected region (8-connected, no corner
-cutting, diagonal sqrt2: JPS's setting). Each query's time is the fastest of `--repeat` calls,
-on the thread's CPU clock by default (`--clock wall` for wall time).
-Prints per planner (astar, jps, theta-star, dijkstra, weighted-astar) the mean API and
-core-search (`planner.search(grid, start, goal)`) time and the median per-plan overhead (API - core),
-then JPS and Theta* against A* through the API beside the same ratios of the core searches,
-with the targets (overhead <= 20 us per plan; JPS >= 5x A* on every game map where the core
-searches are >= 5x apart, and Theta* <= 3x A*'s time on every game map).
+For each MovingAI game map (from /work/shared/movingai when present, else generated mazes; or
+the maps `--files` names), `--queries` random start/goal pairs in the largest connected region
+(8-connected, no corner cutting, diagonal sqrt2: JPS's setting). Each query's time is the
+fastest of `--repeat` rounds in which the compared calls take turns, on the thread's CPU clock
+by default (`--clock wall` for wall time). On searches of milliseconds the fastest of a few
+calls still varies by ~1 % (tens of us) between calls, so there the overhead column is mostly
+that noise; `grid_plan_steps.py` measures the overhead itself on a trivial plan.
+Prints per planner (astar, jps, theta-star, dijkstra, weighted-astar) the mean time of the
+public API (`Planner.plan`), of `planner.search(grid, start, goal)` and of the bare kernel
+(the family's compiled search and path trace, benchmarks/_grid_kernels.py), and the median
+per-plan overhead over the kernel (API - kernel, what the target is about) and over search();
+then JPS and Theta* against A* through the API beside the same ratios of the kernels, with the
+targets (overhead <= 20 us per plan; JPS >= 5x A* on every map where the kernels are >= 5x
+apart, and Theta* <= 3x A*'s time on every map).
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 import navfw
+from _grid_kernels import kernel_call
 from navfw.grid.search import SQRT2
 
 GAME_MAPS = ("den312d", "den520d", "brc202d", "ht_chantry", "lak303d", "orz900d", "w_woundedcoast")
@@ -36,12 +43,15 @@ CLOCKS = {"cpu": time.thread_time, "wall": time.perf_counter}
 clock = CLOCKS["cpu"]
 
 
-def fastest(fn, repeat: int) -> float:
-    best = float("inf")
+def fastest_interleaved(fns, repeat: int) -> list[float]:
+    """Each call's fastest time over `repeat` rounds, the calls taking turns within a round
+    (so a drift in load or cache state hits all of them alike)."""
+    best = [float("inf")] * len(fns)
     for _ in range(repeat):
-        t0 = clock()
-        fn()
-        best = min(best, clock() - t0)
+        for i, fn in enumerate(fns):
+            t0 = clock()
+            fn()
+            best[i] = min(best[i], clock() - t0)
     return best
 
 
@@ -60,19 +70,22 @@ def queries(world, count: int, rng: np.random.Generator) -> list[tuple[tuple[int
     return out
 
 
-def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], list[float]]:
-    """(API seconds, core-search seconds) per solved query."""
+def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], list[float], list[float]]:
+    """(API seconds, search() seconds, bare kernel seconds) per solved query."""
     planner = navfw.create("planner", planner_name, diagonal_cost=SQRT2, corner_cutting=False)
     planner.warm_up(world)
     grid = world.occupancy(None)
-    api, core = [], []
+    api, core, bare = [], [], []
     for s, g in qs:
         ps, pg = grid.center(*s), grid.center(*g)
         if planner.plan(world, ps, pg).status.value != "solved":
             continue
-        api.append(fastest(lambda: planner.plan(world, ps, pg), repeat))
-        core.append(fastest(lambda: planner.search(grid, s, g), repeat))
-    return api, core
+        times = fastest_interleaved((lambda: planner.plan(world, ps, pg),
+                                     lambda: planner.search(grid, s, g),
+                                     kernel_call(planner, grid, s, g)), repeat)
+        for out, t in zip((api, core, bare), times):
+            out.append(t)
+    return api, core, bare
 
 
 def maps(folder: Path | None, files: list[Path] | None = None) -> dict[str, object]:
@@ -108,7 +121,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--queries", type=int, default=60)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"))
+    parser.add_argument("--maps", type=Path, default=Path("/work/shared/movingai"),
+                        help="a folder holding the MovingAI game maps (default: /work/shared/movingai)")
+    parser.add_argument("--files", type=Path, nargs="+", default=None, metavar="MAP",
+                        help="MovingAI .map files to use instead of the game maps")
     parser.add_argument("--clock", choices=tuple(CLOCKS), default="cpu",
                         help="the thread's CPU time (default: other processes' load does not "
                              "count) or wall time")
@@ -119,38 +135,41 @@ def main() -> None:
 
     core_choice.set_mode("compiled")          # as the bench does
     rng = np.random.default_rng(1)
-    print(f"{'map':16s} {'planner':10s} {'API ms':>8s} {'core ms':>8s} {'overhead us':>12s}")
+    print(f"{'map':16s} {'planner':15s} {'API ms':>8s} {'search ms':>9s} {'kernel ms':>9s} "
+          f"{'over kernel us':>14s} {'over search us':>14s}")
     summary = []
-    for name, world in maps(args.maps).items():
+    for name, world in maps(args.maps, args.files).items():
         qs = queries(world, args.queries, rng)
         med = {}
         for planner in PLANNERS:
-            api, core = measure(world, planner, qs, args.repeat)
-            over = [a - c for a, c in zip(api, core)]
-            med[planner] = (statistics.mean(api), statistics.mean(core), statistics.median(over))
-            print(f"{name:16s} {planner:10s} {med[planner][0] * 1e3:8.3f} {med[planner][1] * 1e3:8.3f} "
-                  f"{med[planner][2] * 1e6:12.1f}")
+            api, core, bare = measure(world, planner, qs, args.repeat)
+            med[planner] = (statistics.mean(api), statistics.mean(core), statistics.mean(bare),
+                            statistics.median(a - k for a, k in zip(api, bare)),
+                            statistics.median(a - c for a, c in zip(api, core)))
+            m = med[planner]
+            print(f"{name:16s} {planner:15s} {m[0] * 1e3:8.3f} {m[1] * 1e3:9.3f} {m[2] * 1e3:9.3f} "
+                  f"{m[3] * 1e6:14.1f} {m[4] * 1e6:14.1f}")
         summary.append((name, med))
     print(f"\nthrough the API (mean {args.clock} time per plan over the solved queries) and in the "
-          "core search:")
-    print(f"{'map':16s} {'A*/JPS':>8s} {'(core)':>8s} {'Theta*/A*':>10s} {'(core)':>8s} "
-          f"{'max overhead us':>16s}  JPS target")
+          "bare kernels (search + trace):")
+    print(f"{'map':16s} {'A*/JPS':>8s} {'(kernel)':>8s} {'Theta*/A*':>10s} {'(kernel)':>8s} "
+          f"{'max over kernel us':>19s}  JPS target")
     ok = True
     for name, med in summary:
         jps_api = med["astar"][0] / med["jps"][0]
-        jps_core = med["astar"][1] / med["jps"][1]
+        jps_core = med["astar"][2] / med["jps"][2]
         th_api = med["theta-star"][0] / med["astar"][0]
-        th_core = med["theta-star"][1] / med["astar"][1]
-        worst = max(v[2] for v in med.values()) * 1e6
-        # JPS >= 5x A* is asked where the core searches themselves are >= 5x apart: elsewhere
-        # no per-plan overhead could make it hold (the premise fails on that map).
+        th_core = med["theta-star"][2] / med["astar"][2]
+        worst = max(v[3] for v in med.values()) * 1e6
+        # JPS >= 5x A* is asked where the kernels themselves are >= 5x apart: elsewhere no
+        # per-plan overhead could make it hold (the premise fails on that map).
         premise = jps_core >= 5.0
         jps_ok = jps_api >= 5.0 or not premise
         ok &= jps_ok and th_api <= 3.0 and worst <= OVERHEAD_TARGET_US
-        verdict = ("met" if jps_api >= 5.0 else "NOT met") if premise else "premise fails (core < 5)"
-        print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {worst:16.1f}  {verdict}")
-    print(f"\ntargets: A*/JPS >= 5 where the core ratio is >= 5, Theta*/A* <= 3, overhead <= "
-          f"{OVERHEAD_TARGET_US:g} us: {'met' if ok else 'NOT met'}")
+        verdict = ("met" if jps_api >= 5.0 else "NOT met") if premise else "premise fails (kernel < 5)"
+        print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {worst:19.1f}  {verdict}")
+    print(f"\ntargets: A*/JPS >= 5 where the kernel ratio is >= 5, Theta*/A* <= 3, overhead over "
+          f"the kernel <= {OVERHEAD_TARGET_US:g} us: {'met' if ok else 'NOT met'}")
 
 
 if __name__ == "__main__":
