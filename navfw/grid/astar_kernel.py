@@ -32,6 +32,7 @@ import numpy as np
 
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.grid.open_list import before, pop_indexed, sift_hole, sift_up
+from navfw.grid.path_kernel import chain
 # The state slots and stamps of a resumable search (S_*, QID_LIMIT: public here too).
 from navfw.grid.resumable import (QID_LIMIT, S_COUNTER, S_EXPANDED, S_QID, S_SIZE,  # noqa: F401
                                   STATE_SLOTS, pause_query, resume_query, start_query)
@@ -203,18 +204,7 @@ def search(blocked, cost, nx, ny, start, goal, diag, hcode, d2, weight, corner_c
 def trace(parent, goal, nx):
     """The (ix, iy) cells from the start to `goal`, following the `parent` links a search
     left in its workspace (the start's parent is -1)."""
-    count = 0
-    c = goal
-    while c != -1:
-        count += 1
-        c = parent[c]
-    out = np.empty((count, 2), dtype=np.int64)
-    c = goal
-    for i in range(count - 1, -1, -1):
-        out[i, 0] = c % nx
-        out[i, 1] = c // nx
-        c = parent[c]
-    return out
+    return chain(parent, goal, nx, False)
 
 
 @numba.njit("int64[:, ::1](int32[::1], int64)", **_JIT)

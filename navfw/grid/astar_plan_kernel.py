@@ -10,14 +10,12 @@ fused A* plan runs.
 
 from __future__ import annotations
 
-import numpy as np
-
 # The statuses (compiled_search.drive reads BUDGET, FULL, PAUSED off this module too).
 from navfw.grid.astar_kernel import BUDGET, FULL, NO_PATH, PAUSED, SOLVED, search, trace  # noqa: F401
 from navfw.grid.jit import cache_enabled, import_numba
 from navfw.grid.path_kernel import centers
-from navfw.grid.plan_steps import (F_FAMILY, F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, NOT_FREE,
-                                   S_GOAL, S_PLAN, free_endpoints)
+from navfw.grid.plan_steps import (F_FAMILY, F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, S_PLAN,
+                                   begin, no_points)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -39,20 +37,14 @@ def plan(blocked, cost, ints, floats, x, y, u, v, stop_at, resume, ibuf, g, heap
     searched), or astar_kernel's status (PAUSED or FULL: call again with `resume`, a later
     `stop_at`, and after FULL a bigger heap). The workspace arrays are astar_kernel.search's."""
     nx, ny = ints[I_NX], ints[I_NY]
-    if resume:
-        t = st[S_GOAL]
-        s = 0
-    else:
-        free, s, t = free_endpoints(blocked, nx, ny, floats, x, y, u, v)
-        if not free:
-            st[S_PLAN] = NOT_FREE
-            return np.empty((0, 2), dtype=np.float64)
-        st[S_GOAL] = t
+    go, s, t = begin(blocked, nx, ny, floats, x, y, u, v, resume, st)
+    if not go:
+        return no_points()
     status = search(blocked, cost, nx, ny, s, t, floats[F_DIAG], ints[I_HCODE], floats[F_D2],
                     floats[F_WEIGHT], ints[I_CORNER] != 0, ints[I_MAX_EXPANSIONS], stop_at, resume,
                     ibuf, g, heap, st)
     st[S_PLAN] = status
     if status != SOLVED:
-        return np.empty((0, 2), dtype=np.float64)
+        return no_points()
     n = ibuf.shape[0] // 4
     return centers(trace(ibuf[n:2 * n], t, nx), floats[F_XMIN], floats[F_YMIN], floats[F_RES])

@@ -9,14 +9,12 @@ when a fused JPS plan runs.
 
 from __future__ import annotations
 
-import numpy as np
-
 from navfw.grid.jit import cache_enabled, import_numba
 # The statuses (compiled_search.drive reads BUDGET, FULL, PAUSED off this module too).
 from navfw.grid.jps_kernel import BUDGET, FULL, NO_PATH, PAUSED, SOLVED, fill_path, search  # noqa: F401
 from navfw.grid.path_kernel import centers
-from navfw.grid.plan_steps import (F_FAMILY, F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, NOT_FREE,
-                                   S_GOAL, S_PLAN, free_endpoints)
+from navfw.grid.plan_steps import (F_FAMILY, F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, S_PLAN,
+                                   begin, no_points)
 
 numba = import_numba()
 _JIT = dict(cache=cache_enabled(), nogil=True, boundscheck=False, error_model="numpy")
@@ -37,15 +35,9 @@ def plan(blocked, tables, ints, floats, x, y, u, v, stop_at, resume, ibuf, g, he
     other (navfw.grid.jps.CompiledTables), `ibuf` the workspace's mark, parent and order."""
     nx, ny = ints[I_NX], ints[I_NY]
     cells = nx * ny
-    if resume:
-        t = st[S_GOAL]
-        s = 0
-    else:
-        free, s, t = free_endpoints(blocked, nx, ny, floats, x, y, u, v)
-        if not free:
-            st[S_PLAN] = NOT_FREE
-            return np.empty((0, 2), dtype=np.float64)
-        st[S_GOAL] = t
+    go, s, t = begin(blocked, nx, ny, floats, x, y, u, v, resume, st)
+    if not go:
+        return no_points()
     n = ibuf.shape[0] // 3
     parent = ibuf[n:2 * n]
     status = search(blocked, nx, ny, tables[0:cells], tables[cells:2 * cells],
@@ -54,5 +46,5 @@ def plan(blocked, tables, ints, floats, x, y, u, v, stop_at, resume, ibuf, g, he
                     ibuf[2 * n:3 * n], heap, st)
     st[S_PLAN] = status
     if status != SOLVED:
-        return np.empty((0, 2), dtype=np.float64)
+        return no_points()
     return centers(fill_path(parent, t, nx), floats[F_XMIN], floats[F_YMIN], floats[F_RES])

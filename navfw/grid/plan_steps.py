@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from navfw.grid.jit import import_numba
 from navfw.grid.resumable import STATE_SLOTS
 
@@ -56,3 +58,24 @@ def free_endpoints(blocked, nx, ny, floats, x, y, u, v):
     s = cell_at(x, y, nx, ny, floats)
     t = cell_at(u, v, nx, ny, floats)
     return not (blocked[s] or blocked[t]), s, t
+
+
+@numba.njit(inline="always")
+def begin(blocked, nx, ny, floats, x, y, u, v, resume, st):
+    """(search, start cell, goal cell) of a fused call: a fresh plan checks its endpoints
+    (`free_endpoints`; not free: S_PLAN = NOT_FREE and no search) and keeps the goal in
+    st[S_GOAL], where a resumed one finds it."""
+    if resume:
+        return True, 0, st[S_GOAL]
+    free, s, t = free_endpoints(blocked, nx, ny, floats, x, y, u, v)
+    if not free:
+        st[S_PLAN] = NOT_FREE
+        return False, s, t
+    st[S_GOAL] = t
+    return True, s, t
+
+
+@numba.njit(inline="always")
+def no_points():
+    """The world points of a plan without a path."""
+    return np.empty((0, 2), dtype=np.float64)

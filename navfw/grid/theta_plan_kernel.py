@@ -10,12 +10,10 @@ fused Theta* plan runs.
 
 from __future__ import annotations
 
-import numpy as np
-
 from navfw.grid.jit import cache_enabled, import_numba
-from navfw.grid.path_kernel import centers
-from navfw.grid.plan_steps import (F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, NOT_FREE, S_GOAL,
-                                   S_PLAN, free_endpoints)
+from navfw.grid.path_kernel import centers, chain
+from navfw.grid.plan_steps import (F_RES, F_XMIN, F_YMIN, I_FAMILY, I_NX, I_NY, S_PLAN, begin,
+                                   no_points)
 # The statuses (compiled_search.drive reads BUDGET, FULL, PAUSED off this module too).
 from navfw.grid.theta_kernel import BUDGET, FULL, NO_PATH, PAUSED, SOLVED, search  # noqa: F401
 
@@ -34,18 +32,7 @@ _SIG = ("float64[:, ::1](boolean[::1], float64[::1], int64[::1], float64[::1], f
 def rooted_trace(parent, goal, nx):
     """The (ix, iy) cells from the start to `goal` along `parent` links, where the start is its
     own parent (Theta*'s): compiled_search.trace(parent, goal, nx, stop=-2)."""
-    count = 1
-    c = goal
-    while parent[c] != c:
-        count += 1
-        c = parent[c]
-    out = np.empty((count, 2), dtype=np.int64)
-    c = goal
-    for i in range(count - 1, -1, -1):
-        out[i, 0] = c % nx
-        out[i, 1] = c // nx
-        c = parent[c]
-    return out
+    return chain(parent, goal, nx, True)
 
 
 @numba.njit(_SIG, **_JIT)
@@ -53,15 +40,9 @@ def plan(blocked, cost, ints, floats, x, y, u, v, stop_at, resume, ibuf, g, heap
     """Plan from world point (x, y) to (u, v) as navfw.grid.astar_plan_kernel.plan does, with
     Theta*: `ibuf` holds the workspace's mark, parent and order."""
     nx, ny = ints[I_NX], ints[I_NY]
-    if resume:
-        t = st[S_GOAL]
-        s = 0
-    else:
-        free, s, t = free_endpoints(blocked, nx, ny, floats, x, y, u, v)
-        if not free:
-            st[S_PLAN] = NOT_FREE
-            return np.empty((0, 2), dtype=np.float64)
-        st[S_GOAL] = t
+    go, s, t = begin(blocked, nx, ny, floats, x, y, u, v, resume, st)
+    if not go:
+        return no_points()
     n = ibuf.shape[0] // 3
     parent = ibuf[n:2 * n]
     status = search(blocked, cost, nx, ny, s, t, ints[I_CORNER] != 0, ints[I_EUCLIDEAN] != 0,
@@ -69,5 +50,5 @@ def plan(blocked, cost, ints, floats, x, y, u, v, stop_at, resume, ibuf, g, heap
                     ibuf[2 * n:3 * n], heap, st)
     st[S_PLAN] = status
     if status != SOLVED:
-        return np.empty((0, 2), dtype=np.float64)
+        return no_points()
     return centers(rooted_trace(parent, t, nx), floats[F_XMIN], floats[F_YMIN], floats[F_RES])
