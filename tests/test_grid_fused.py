@@ -194,6 +194,16 @@ def test_other_settings_take_the_generic_path(den312d, monkeypatch):
     assert own.plan(den312d, start, goal).solved and own.searched
     assert fused.core_of(OwnSearch) is None and fused.core_of(type(_planner("jps"))) is fused.CORES["jps"]
 
+    class Noted(type(_planner("astar"))):
+        def annotate(self, plan, grid):
+            plan.message = f"{len(plan.path)} cells of {grid.nx} x {grid.ny}"
+
+    noted = Noted(diagonal_cost=SQRT2, corner_cutting=False)
+    assert fused.core_of(Noted) is fused.CORES["astar"]                  # annotate: still fused
+    assert noted.plan(den312d, start, goal).message == "52 cells of 65 x 81"
+    assert type(noted.__dict__["_fused"]) is fused.FusedPlan
+    assert _generic(noted, den312d, start, goal).message == "52 cells of 65 x 81"
+
     planner = _planner("astar")
     assert planner.plan(den312d, start, goal).solved
     monkeypatch.setenv("NAVFW_GRID_CORE", "python")       # set after the FusedPlan was made

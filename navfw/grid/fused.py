@@ -198,9 +198,10 @@ _S_PLAN, _S_GOAL = 4, 5  # navfw.grid.plan_steps.S_PLAN, S_GOAL (likewise; tests
 
 
 #: The methods a planner class must share with the class that chose its fused core: a subclass
-#: overriding one plans its own way, which the fused call would not reproduce.
+#: overriding one plans its own way, which the fused call would not reproduce (`annotate` may
+#: differ: the fused call calls it too).
 SAME_METHODS = ("search", "solve", "validate", "grid_for", "options", "option_fields", "plan",
-                "plan_problem", "annotate")
+                "plan_problem")
 _CLASS_CORES: dict[type, Core | None] = {}
 
 

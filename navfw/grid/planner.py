@@ -121,6 +121,7 @@ class GridPlanner(Planner):
 
     def plan(self, world: World, start: Pose | Point, goal: Pose | Point, *, radius: float = 0.0,
              seed: int = 0, footprint: Footprint | None = None) -> Plan:
+        """Planner.plan, in one compiled call where navfw.grid.fused gives its very plan."""
         if footprint is None:
             plan = fused.answer(self, world, start, goal, radius)
             if plan is not None:
@@ -128,6 +129,7 @@ class GridPlanner(Planner):
         return super().plan(world, start, goal, radius=radius, seed=seed, footprint=footprint)
 
     def plan_problem(self, problem: Problem) -> Plan:
+        """Planner.plan_problem, in one compiled call where navfw.grid.fused gives its very plan."""
         plan = fused.answer_problem(self, problem)
         return plan if plan is not None else super().plan_problem(problem)
 
