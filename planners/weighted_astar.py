@@ -43,28 +43,34 @@ class WeightedAStar(GridPlanner):
 
     def annotate(self, plan: Plan, grid: OccupancyGrid) -> None:
         """The suboptimality bound in the stats and the message (or why none holds)."""
-        p = self.params
-        bound = self._bound_on(grid)
-        if bound is None:
-            plan.stats.extra["suboptimality_bound"] = p.epsilon
-            plan.stats.extra["optimal_cost_at_least"] = plan.cost / p.epsilon
-            plan.message = (f"weighted A* (epsilon={p.epsilon:g}): cost {plan.cost:.4g} is within "
-                            f"{p.epsilon:g}x the optimum (optimum >= {plan.cost / p.epsilon:.4g})")
-        else:
-            plan.stats.extra["suboptimality_bound"] = None
-            plan.message = f"weighted A* (epsilon={p.epsilon:g}): no suboptimality bound, {bound}"
+        eps = self.params.epsilon
+        head, tail = self._notes_on(grid)
+        extra = plan.stats.extra
+        if tail is None:                      # no bound: the message is fixed
+            extra["suboptimality_bound"] = None
+            plan.message = head
+            return
+        at_least = plan.cost / eps
+        extra["suboptimality_bound"] = eps
+        extra["optimal_cost_at_least"] = at_least
+        plan.message = f"{head}{plan.cost:.4g}{tail}{at_least:.4g})"
 
-    def _bound_on(self, grid: OccupancyGrid) -> str | None:
-        """Why no suboptimality bound holds on `grid` with these parameters (None: it holds),
-        decided once per parameters and grid (the last pair asked)."""
-        last = self.__dict__.get("_last_bound")
+    def _notes_on(self, grid: OccupancyGrid) -> tuple[str, str | None]:
+        """What a solved plan's message says on `grid` with these parameters: (the text before
+        the cost, the text between the cost and the optimum's lower bound) when the bound
+        holds, else (the whole message saying why not, None); decided once per parameters and
+        grid (the last pair asked)."""
+        last = self.__dict__.get("_last_notes")
         if last is not None and last[0] is self.params and last[1] is grid:
             return last[2]
         p = self.params
         cheap_terrain = grid.cost is not None and float(grid.cost.min()) < 1.0
-        why = None
-        if not heuristic_is_admissible(p.heuristic, p.diagonal_cost) or cheap_terrain:
+        head = f"weighted A* (epsilon={p.epsilon:g}): "
+        if heuristic_is_admissible(p.heuristic, p.diagonal_cost) and not cheap_terrain:
+            notes = (f"{head}cost ", f" is within {p.epsilon:g}x the optimum (optimum >= ")
+        else:
             why = ("terrain costs below 1 make the heuristic overestimate" if cheap_terrain else
                    f"heuristic {p.heuristic!r} is not admissible with diagonal_cost={p.diagonal_cost:g}")
-        self.__dict__["_last_bound"] = (p, grid, why)
-        return why
+            notes = (f"{head}no suboptimality bound, {why}", None)
+        self.__dict__["_last_notes"] = (p, grid, notes)
+        return notes
