@@ -3,15 +3,16 @@ core search, side by side on the same queries: the fixed per-plan overhead, and 
 users see.
 
     python benchmarks/grid_api_overhead.py [--queries 60] [--repeat 3] [--maps DIR]
-                                           [--files MAP ...] [--clock cpu|wall]
+                                           [--files MAP ...] [--short-ms 0.25] [--clock cpu|wall]
 
 For each MovingAI game map (from /work/shared/movingai when present, else generated mazes; or
 the maps `--files` names), `--queries` random start/goal pairs in the largest connected region
 (8-connected, no corner cutting, diagonal sqrt2: JPS's setting). Each query's time is the
 fastest of `--repeat` rounds in which the compared calls take turns, on the thread's CPU clock
 by default (`--clock wall` for wall time). On searches of milliseconds the fastest of a few
-calls still varies by ~1 % (tens of us) between calls, so there the overhead column is mostly
-that noise; `grid_plan_steps.py` measures the overhead itself on a trivial plan.
+calls still varies by ~1 % (tens of us) between calls, so there the overhead is mostly that
+noise: the target is judged on the queries whose kernel takes at most `--short-ms` (0.25 ms),
+and `grid_plan_steps.py` measures the overhead itself on a trivial plan.
 Prints per planner (astar, jps, theta-star, dijkstra, weighted-astar) the mean time of the
 public API (`Planner.plan`), of `planner.search(grid, start, goal)` and of the bare kernel
 (the family's compiled search and path trace, benchmarks/_grid_kernels.py), and the median
@@ -125,6 +126,9 @@ def main() -> None:
                         help="a folder holding the MovingAI game maps (default: /work/shared/movingai)")
     parser.add_argument("--files", type=Path, nargs="+", default=None, metavar="MAP",
                         help="MovingAI .map files to use instead of the game maps")
+    parser.add_argument("--short-ms", type=float, default=0.25,
+                        help="searches whose kernel takes at most this long are the overhead "
+                             "target's (default 0.25 ms)")
     parser.add_argument("--clock", choices=tuple(CLOCKS), default="cpu",
                         help="the thread's CPU time (default: other processes' load does not "
                              "count) or wall time")
@@ -135,41 +139,58 @@ def main() -> None:
 
     core_choice.set_mode("compiled")          # as the bench does
     rng = np.random.default_rng(1)
+    short_s = args.short_ms * 1e-3
     print(f"{'map':16s} {'planner':15s} {'API ms':>8s} {'search ms':>9s} {'kernel ms':>9s} "
-          f"{'over kernel us':>14s} {'over search us':>14s}")
+          f"{'over kernel us':>14s} {'short searches':>15s} {'over search us':>14s}")
     summary = []
     for name, world in maps(args.maps, args.files).items():
         qs = queries(world, args.queries, rng)
         med = {}
         for planner in PLANNERS:
             api, core, bare = measure(world, planner, qs, args.repeat)
+            short = [a - k for a, k in zip(api, bare) if k <= short_s]
             med[planner] = (statistics.mean(api), statistics.mean(core), statistics.mean(bare),
                             statistics.median(a - k for a, k in zip(api, bare)),
+                            statistics.median(short) if short else None, len(short),
                             statistics.median(a - c for a, c in zip(api, core)))
             m = med[planner]
+            on_short = f"{m[4] * 1e6:9.1f} ({m[5]:2d})" if short else f"{'-':>9s} ( 0)"
             print(f"{name:16s} {planner:15s} {m[0] * 1e3:8.3f} {m[1] * 1e3:9.3f} {m[2] * 1e3:9.3f} "
-                  f"{m[3] * 1e6:14.1f} {m[4] * 1e6:14.1f}")
+                  f"{m[3] * 1e6:14.1f} {on_short:>15s} {m[6] * 1e6:14.1f}")
         summary.append((name, med))
+    print(f"\nover kernel: median of API - kernel over the solved queries; short searches: the same "
+          f"over the queries whose kernel takes <= {args.short_ms:g} ms (how many), the overhead "
+          "target's rows (on longer searches the difference is mostly timing noise)")
     print(f"\nthrough the API (mean {args.clock} time per plan over the solved queries) and in the "
           "bare kernels (search + trace):")
     print(f"{'map':16s} {'A*/JPS':>8s} {'(kernel)':>8s} {'Theta*/A*':>10s} {'(kernel)':>8s} "
-          f"{'max over kernel us':>19s}  JPS target")
+          f"{'max over kernel us (short)':>27s}  JPS target")
     ok = True
     for name, med in summary:
         jps_api = med["astar"][0] / med["jps"][0]
         jps_core = med["astar"][2] / med["jps"][2]
         th_api = med["theta-star"][0] / med["astar"][0]
         th_core = med["theta-star"][2] / med["astar"][2]
-        worst = max(v[3] for v in med.values()) * 1e6
+        shorts = [v[4] for v in med.values() if v[4] is not None]
+        worst = max(shorts) * 1e6 if shorts else None
         # JPS >= 5x A* is asked where the kernels themselves are >= 5x apart: elsewhere no
-        # per-plan overhead could make it hold (the premise fails on that map).
+        # per-plan overhead could make it hold (the premise fails on that map). Where they are,
+        # the same overhead o on both plans gives (a + o) / (j + o) >= 5 only for
+        # o <= (a - 5 j) / 4, printed when that is below what a plan costs.
         premise = jps_core >= 5.0
         jps_ok = jps_api >= 5.0 or not premise
-        ok &= jps_ok and th_api <= 3.0 and worst <= OVERHEAD_TARGET_US
-        verdict = ("met" if jps_api >= 5.0 else "NOT met") if premise else "premise fails (kernel < 5)"
-        print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {worst:19.1f}  {verdict}")
+        ok &= jps_ok and th_api <= 3.0 and (worst is None or worst <= OVERHEAD_TARGET_US)
+        if not premise:
+            verdict = "premise fails (kernel < 5)"
+        elif jps_api >= 5.0:
+            verdict = "met"
+        else:
+            budget = (med["astar"][2] - 5.0 * med["jps"][2]) / 4.0 * 1e6
+            verdict = f"NOT met: needs an overhead <= {budget:.1f} us"
+        shown = f"{worst:27.1f}" if worst is not None else f"{'-':>27s}"
+        print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {shown}  {verdict}")
     print(f"\ntargets: A*/JPS >= 5 where the kernel ratio is >= 5, Theta*/A* <= 3, overhead over "
-          f"the kernel <= {OVERHEAD_TARGET_US:g} us: {'met' if ok else 'NOT met'}")
+          f"the kernel on short searches <= {OVERHEAD_TARGET_US:g} us: {'met' if ok else 'NOT met'}")
 
 
 if __name__ == "__main__":

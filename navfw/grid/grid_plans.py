@@ -66,12 +66,12 @@ def plan_of(status: PlanStatus, path: np.ndarray, cost: float, expanded: int, dr
     call's): its PlanStats and Plan written straight into new instances, half the time of their
     dataclass __init__s on every plan (tests compare the two, field by field)."""
     stats = _new(PlanStats)
-    stats.__dict__.update(expanded=expanded, time_s=time_s, collision_checks=expanded * 8,
-                          motion_checks=0, graph_states=0, iterations=0,
-                          collision_time_s=collision_time_s, cost_curve=[], extra={})
+    stats.__dict__ = {"expanded": expanded, "time_s": time_s, "collision_checks": expanded * 8,
+                      "motion_checks": 0, "graph_states": 0, "iterations": 0,
+                      "collision_time_s": collision_time_s, "cost_curve": [], "extra": {}}
     plan = _new(Plan)
-    plan.__dict__.update(status=status, path=path, cost=cost, stats=stats, drawing=drawing,
-                         message=message)
+    plan.__dict__ = {"status": status, "path": path, "cost": cost, "stats": stats,
+                     "drawing": drawing, "message": message}
     return plan
 
 
