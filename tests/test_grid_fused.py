@@ -206,9 +206,11 @@ def test_other_settings_take_the_generic_path(den312d, monkeypatch):
 
     planner = _planner("astar")
     assert planner.plan(den312d, start, goal).solved
+    made = planner.plan(den312d, start, goal)
     monkeypatch.setenv("NAVFW_GRID_CORE", "python")       # set after the FusedPlan was made
     assert fused.answer(planner, den312d, start, goal, 0.0) is None
     _same(planner.plan(den312d, start, goal), _generic(planner, den312d, start, goal))
+    assert len(made.drawing.expanded) == made.stats.expanded          # drawn under python too
 
 
 def test_endpoints_the_fused_call_does_not_take_get_the_generic_answers(den312d):

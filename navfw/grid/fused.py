@@ -121,7 +121,9 @@ class ExpandedOrder:
     def closed(self) -> np.ndarray:
         if self.sort:
             return search.sorted_cells(self.order, self.nx)
-        return search._kernel().cells(self.order, self.nx)
+        from navfw.grid import astar_kernel      # loaded: the plan that made this ran it
+
+        return astar_kernel.cells(self.order, self.nx)
 
 
 class FusedPlan:
@@ -222,9 +224,9 @@ def prepare(planner: Any, world: Any, radius: float) -> FusedPlan | None:
     """A FusedPlan for this planner, world and disc radius, or None where the fused call does
     not reproduce the generic path (see the module docstring)."""
     core = core_of(type(planner))
-    if core is None or not isinstance(world, GridWorld):
+    if core is None:
         return None
-    kind = type(world)
+    kind = type(world)       # a GridWorld answering collision and occupancy itself (no override)
     if kind.collision is not GridWorld.collision or kind.occupancy is not GridWorld.occupancy:
         return None
     planning = world.layers.planning
