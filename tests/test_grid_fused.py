@@ -243,6 +243,11 @@ def test_a_new_parameter_set_or_radius_gets_its_own_fused_plan(den312d):
     first = planner.__dict__["_fused"]
     planner.plan(den312d, (28.5, 42.5), (50.5, 10.5), radius=0.4)
     assert planner.__dict__["_fused"] is not first and planner.__dict__["_fused"].radius == 0.4
+    from navfw.footprint import Disc
+
+    as_disc = planner.plan(den312d, (28.5, 42.5), (50.5, 10.5), footprint=Disc(0.3))
+    assert planner.__dict__["_fused"].radius == 0.3                   # a Disc footprint: fused
+    _same(as_disc, _generic(planner, den312d, (28.5, 42.5), (50.5, 10.5), 0.3))
     planner.params = dataclasses.replace(planner.params, max_expansions=3)
     assert planner.plan(den312d, (28.5, 42.5), (50.5, 10.5)).stats.expanded == 3
 

@@ -122,8 +122,9 @@ class GridPlanner(Planner):
     def plan(self, world: World, start: Pose | Point, goal: Pose | Point, *, radius: float = 0.0,
              seed: int = 0, footprint: Footprint | None = None) -> Plan:
         """Planner.plan, in one compiled call where navfw.grid.fused gives its very plan."""
-        if footprint is None:
-            plan = fused.answer(self, world, start, goal, radius)
+        if footprint is None or type(footprint) is Disc:
+            disc = radius if footprint is None else footprint.radius
+            plan = fused.answer(self, world, start, goal, disc)
             if plan is not None:
                 return plan
         return super().plan(world, start, goal, radius=radius, seed=seed, footprint=footprint)
