@@ -85,6 +85,18 @@ def test_the_report_plots_one_anytime_figure_per_query_with_curves(tmp_path):
     assert plot_anytime([_record("grid", 0, [])], tmp_path / "none") == []
 
 
+def test_a_query_most_seeds_left_unsolved_still_plots_its_solved_runs(tmp_path):
+    """One solved seed of two: the median is inf everywhere (bench once ended in 'Data cannot
+    be log-scaled'); the figure keeps the time axis and draws the solved run."""
+    from navfw.bench.report import plot_anytime
+
+    runs = [_record("bitstar", 0, []), _record("bitstar", 1, [[0.17, 19.7], [0.41, 18.2]])]
+    (band,) = bands(runs)[("w", "q")]
+    assert np.isinf(band.median).all() and len(band.solved_curves) == 1
+    written = plot_anytime(runs, tmp_path)
+    assert [p.name for p in written] == ["w__q.png"] and written[0].stat().st_size > 5000
+
+
 ompl = pytest.importorskip("ompl")
 
 

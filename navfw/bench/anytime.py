@@ -4,7 +4,7 @@ median and interquartile range of those functions over a planner's runs of one q
 from __future__ import annotations
 
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -37,6 +37,7 @@ class AnytimeBand:
     q3: np.ndarray
     first_solutions: list[float]
     runs: int
+    solved_curves: list[np.ndarray] = field(default_factory=list)   # each solved run's best costs
 
     @property
     def median_first_solution(self) -> float | None:
@@ -93,6 +94,7 @@ def bands(records: list[dict[str, Any]]) -> dict[tuple[str, str], list[AnytimeBa
             values = np.array([step_values(r.get("cost_curve") or [], times) for r in runs])
             q1, median, q3 = quartiles(values)
             firsts = [float(r["cost_curve"][0][0]) for r in runs if r.get("cost_curve")]
-            found.append(AnytimeBand(planner, times, median, q1, q3, firsts, len(runs)))
+            solved = [v for v in values if np.isfinite(v).any()]
+            found.append(AnytimeBand(planner, times, median, q1, q3, firsts, len(runs), solved))
         out[key] = found
     return out

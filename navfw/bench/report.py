@@ -547,8 +547,15 @@ def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
             first = band.median_first_solution
             label = f"{band.planner} ({len(band.first_solutions)}/{band.runs} runs solved"
             label += f", first solution {first:.3g} s)" if first is not None else ")"
-            ax.step(band.times, finite(band.median), where="post", color=colour, label=label,
-                    linewidth=1.6)
+            if np.isfinite(band.median).any():
+                ax.step(band.times, finite(band.median), where="post", color=colour, label=label,
+                        linewidth=1.6)
+            else:     # fewer than half the runs solved: the median is inf, draw the solved runs
+                label += "; median unsolved, each solved run drawn thin"
+                for run in band.solved_curves:
+                    ax.step(band.times, finite(run), where="post", color=colour, linewidth=0.8,
+                            alpha=0.7, label=label)
+                    label = None
             if band.runs > 1:
                 ax.fill_between(band.times, finite(band.q1), finite(band.q3), step="post",
                                 color=colour, alpha=0.18, linewidth=0)
@@ -559,6 +566,8 @@ def plot_anytime(records: list[dict[str, Any]], folder: Path) -> list[Path]:
                 if np.isfinite(at):
                     ax.plot([first], [at], "o", color=colour, markersize=5)
         ax.set_xscale("log")
+        times = planner_bands[0].times     # the query's shared grid, positive by construction
+        ax.set_xlim(float(times[0]), float(times[-1]))   # even where no curve has a finite point
         plain_log_ticks(ax.xaxis, labelsize=8)
         ax.set_xlabel("time since the plan started (s, log scale)")
         ax.set_ylabel("best cost so far (planner's objective)")
