@@ -3,7 +3,8 @@ core search, side by side on the same queries: the fixed per-plan overhead, and 
 users see.
 
     python benchmarks/grid_api_overhead.py [--queries 60] [--repeat 3] [--maps DIR]
-                                           [--files MAP ...] [--short-ms 0.25] [--clock cpu|wall]
+                                           [--files MAP ...] [--short-ms 0.25] [--short-repeat 12]
+                                           [--clock cpu|wall]
 
 For each MovingAI game map (from /work/shared/movingai when present, else generated mazes; or
 the maps `--files` names), `--queries` random start/goal pairs in the largest connected region
@@ -12,7 +13,8 @@ fastest of `--repeat` rounds in which the compared calls take turns, on the thre
 by default (`--clock wall` for wall time). On searches of milliseconds the fastest of a few
 calls still varies by ~1 % (tens of us) between calls, so there the overhead is mostly that
 noise: the target is judged on the queries whose kernel takes at most `--short-ms` (0.25 ms),
-and `grid_plan_steps.py` measures the overhead itself on a trivial plan.
+which get `--short-repeat` (12) more rounds, and `grid_plan_steps.py` measures the overhead
+itself on a trivial plan.
 Prints per planner (astar, jps, theta-star, dijkstra, weighted-astar) the mean time of the
 public API (`Planner.plan`), of `planner.search(grid, start, goal)` and of the bare kernel
 (the family's compiled search and path trace, benchmarks/_grid_kernels.py), and the median
@@ -71,8 +73,11 @@ def queries(world, count: int, rng: np.random.Generator) -> list[tuple[tuple[int
     return out
 
 
-def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], list[float], list[float]]:
-    """(API seconds, search() seconds, bare kernel seconds) per solved query."""
+def measure(world, planner_name: str, qs, repeat: int, short_s: float = 0.0,
+            short_repeat: int = 0) -> tuple[list[float], list[float], list[float]]:
+    """(API seconds, search() seconds, bare kernel seconds) per solved query; a query whose
+    kernel takes at most `short_s` gets `short_repeat` more rounds (cheap, and the overhead
+    target's queries: fewer samples leave a few us of noise in one query's difference)."""
     planner = navfw.create("planner", planner_name, diagonal_cost=SQRT2, corner_cutting=False)
     planner.warm_up(world)
     grid = world.occupancy(None)
@@ -81,9 +86,11 @@ def measure(world, planner_name: str, qs, repeat: int) -> tuple[list[float], lis
         ps, pg = grid.center(*s), grid.center(*g)
         if planner.plan(world, ps, pg).status.value != "solved":
             continue
-        times = fastest_interleaved((lambda: planner.plan(world, ps, pg),
-                                     lambda: planner.search(grid, s, g),
-                                     kernel_call(planner, grid, s, g)), repeat)
+        calls = (lambda: planner.plan(world, ps, pg), lambda: planner.search(grid, s, g),
+                 kernel_call(planner, grid, s, g))
+        times = fastest_interleaved(calls, repeat)
+        if times[2] <= short_s and short_repeat > 0:
+            times = list(map(min, times, fastest_interleaved(calls, short_repeat)))
         for out, t in zip((api, core, bare), times):
             out.append(t)
     return api, core, bare
@@ -129,6 +136,8 @@ def main() -> None:
     parser.add_argument("--short-ms", type=float, default=0.25,
                         help="searches whose kernel takes at most this long are the overhead "
                              "target's (default 0.25 ms)")
+    parser.add_argument("--short-repeat", type=int, default=12,
+                        help="more rounds for those short searches (default 12)")
     parser.add_argument("--clock", choices=tuple(CLOCKS), default="cpu",
                         help="the thread's CPU time (default: other processes' load does not "
                              "count) or wall time")
@@ -147,7 +156,7 @@ def main() -> None:
         qs = queries(world, args.queries, rng)
         med = {}
         for planner in PLANNERS:
-            api, core, bare = measure(world, planner, qs, args.repeat)
+            api, core, bare = measure(world, planner, qs, args.repeat, short_s, args.short_repeat)
             short = [a - k for a, k in zip(api, bare) if k <= short_s]
             med[planner] = (statistics.mean(api), statistics.mean(core), statistics.mean(bare),
                             statistics.median(a - k for a, k in zip(api, bare)),
@@ -165,7 +174,7 @@ def main() -> None:
           "bare kernels (search + trace):")
     print(f"{'map':16s} {'A*/JPS':>8s} {'(kernel)':>8s} {'Theta*/A*':>10s} {'(kernel)':>8s} "
           f"{'max over kernel us (short)':>27s}  JPS target")
-    ok = True
+    worst_all, theta_all, jps_met, jps_premise, jps_budget = 0.0, 0.0, [], [], []
     for name, med in summary:
         jps_api = med["astar"][0] / med["jps"][0]
         jps_core = med["astar"][2] / med["jps"][2]
@@ -173,24 +182,32 @@ def main() -> None:
         th_core = med["theta-star"][2] / med["astar"][2]
         shorts = [v[4] for v in med.values() if v[4] is not None]
         worst = max(shorts) * 1e6 if shorts else None
+        worst_all, theta_all = max(worst_all, worst or 0.0), max(theta_all, th_api)
         # JPS >= 5x A* is asked where the kernels themselves are >= 5x apart: elsewhere no
         # per-plan overhead could make it hold (the premise fails on that map). Where they are,
         # the same overhead o on both plans gives (a + o) / (j + o) >= 5 only for
-        # o <= (a - 5 j) / 4, printed when that is below what a plan costs.
-        premise = jps_core >= 5.0
-        jps_ok = jps_api >= 5.0 or not premise
-        ok &= jps_ok and th_api <= 3.0 and (worst is None or worst <= OVERHEAD_TARGET_US)
-        if not premise:
+        # o <= (a - 5 j) / 4, printed when the API ratio is below 5.
+        if jps_core < 5.0:
             verdict = "premise fails (kernel < 5)"
+            jps_premise.append(name)
         elif jps_api >= 5.0:
             verdict = "met"
+            jps_met.append(name)
         else:
             budget = (med["astar"][2] - 5.0 * med["jps"][2]) / 4.0 * 1e6
             verdict = f"NOT met: needs an overhead <= {budget:.1f} us"
+            jps_budget.append(f"{name} (kernel {jps_core:.2f}: o <= {budget:.1f} us)")
         shown = f"{worst:27.1f}" if worst is not None else f"{'-':>27s}"
         print(f"{name:16s} {jps_api:8.2f} {jps_core:8.2f} {th_api:10.2f} {th_core:8.2f} {shown}  {verdict}")
-    print(f"\ntargets: A*/JPS >= 5 where the kernel ratio is >= 5, Theta*/A* <= 3, overhead over "
-          f"the kernel on short searches <= {OVERHEAD_TARGET_US:g} us: {'met' if ok else 'NOT met'}")
+    print("\ntargets:")
+    print(f"  overhead over the kernel on short searches <= {OVERHEAD_TARGET_US:g} us: "
+          f"{'met' if worst_all <= OVERHEAD_TARGET_US else 'NOT met'} (max {worst_all:.1f} us)")
+    print(f"  Theta*/A* <= 3 through the API on every map: {'met' if theta_all <= 3.0 else 'NOT met'} "
+          f"(max {theta_all:.2f})")
+    print(f"  A*/JPS >= 5 through the API where the kernels are >= 5x apart: "
+          f"{'met' if not jps_budget else 'NOT met'} on {len(jps_met) + len(jps_budget)} such maps"
+          f"{' (' + ', '.join(jps_budget) + ')' if jps_budget else ''}; kernels < 5x apart on "
+          f"{', '.join(jps_premise) or 'none'}")
 
 
 if __name__ == "__main__":
