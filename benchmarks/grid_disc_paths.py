@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import struct
 import sys
 import tempfile
-import struct
 import zlib
 
 import numpy as np

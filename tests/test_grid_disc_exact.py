@@ -83,6 +83,7 @@ def test_compiled_disc_pose_and_motion_equal_the_reference_bit_for_bit(radius):
         code = q.pose_hit(x, y)
         assert code == (-2 if not inside else -1 if ref is None else ref[1] * grid.nx + ref[0])
         assert q.pose_free(x, y) == (inside and ref is None)
+        assert (world.collision(Pose(x, y), Disc(radius)) is None) == (inside and ref is None)
     for k in range(300):
         a = points[k]
         b = points[-1 - k] if k % 3 else tuple(np.add(a, rng.uniform(-0.6, 0.6, 2)))

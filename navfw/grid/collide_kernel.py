@@ -179,25 +179,22 @@ def disc_hit(blocked, geo, r, x, y):
 
 
 @numba.njit(inline="always")
+def _slab(a, d, lo, hi, enter, leave):
+    """One axis of `_box_entry`: (enter, leave) narrowed to the t where lo < a + t d < hi
+    (enter >= leave: nowhere)."""
+    if d == 0.0:
+        return (enter, leave) if lo < a < hi else (1.0, 0.0)
+    t0, t1 = (lo - a) / d, (hi - a) / d
+    if t0 > t1:
+        t0, t1 = t1, t0
+    return max(enter, t0), min(leave, t1)
+
+
+@numba.njit(inline="always")
 def _box_entry(ax, ay, dx, dy, x0, x1, y0, y1):
     """navfw.grid.disc_cells._box_entry."""
-    enter, leave = 0.0, 1.0
-    if dx == 0.0:
-        if not (x0 < ax < x1):
-            return -1.0
-    else:
-        t0, t1 = (x0 - ax) / dx, (x1 - ax) / dx
-        if t0 > t1:
-            t0, t1 = t1, t0
-        enter, leave = max(enter, t0), min(leave, t1)
-    if dy == 0.0:
-        if not (y0 < ay < y1):
-            return -1.0
-    else:
-        t0, t1 = (y0 - ay) / dy, (y1 - ay) / dy
-        if t0 > t1:
-            t0, t1 = t1, t0
-        enter, leave = max(enter, t0), min(leave, t1)
+    enter, leave = _slab(ax, dx, x0, x1, 0.0, 1.0)
+    enter, leave = _slab(ay, dy, y0, y1, enter, leave)
     return enter if enter < leave else -1.0
 
 

@@ -297,6 +297,9 @@ def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, in
                 ("start", problem.start, start, PlanStatus.INVALID_START),
                 ("goal", problem.goal, goal, PlanStatus.INVALID_GOAL)):
             if blocked[iy, ix]:
+                radius = problem.footprint.bounding_radius
+                grown = (f" grown for the robot's {radius:g} m radius (a cell this near an "
+                         "obstacle is blocked so that the planner's moves clear it)") if radius > 0 else ""
                 return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in "
-                            f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
+                            f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid{grown}")
     return start, goal

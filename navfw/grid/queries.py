@@ -56,7 +56,9 @@ def certainly_free(grid: OccupancyGrid, reach: float) -> np.ndarray:
 class GridQueries:
     """Pose and motion queries of one footprint on a GridWorld (see the module docstring)."""
 
-    def __init__(self, world: Any, footprint: Footprint) -> None:
+    def __init__(self, world: Any, footprint: Footprint, cells: int | None = None) -> None:
+        """`cells`: the grid's size, when a small grid should leave numba unloaded and run the
+        readable references (navfw.grid.core_choice); None: compiled whenever numba is there."""
         from navfw.grid import compiled_search
 
         self.world = world
@@ -64,7 +66,7 @@ class GridQueries:
         b = world.bounds
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
         self.polygon = isinstance(footprint, Polygon)
-        self.kernel = compiled_search.load("collide_kernel")
+        self.kernel = compiled_search.load("collide_kernel", cells)
         if self.polygon:
             grid = world.layers.planning
             self.grid = grid

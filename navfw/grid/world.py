@@ -23,7 +23,7 @@ import numpy as np
 from navfw.footprint import Footprint, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
-from navfw.grid.disc_cells import first_capsule_hit, verdict_codes
+from navfw.grid.disc_cells import disc_hit, first_capsule_hit, verdict_codes
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.segment_walk import first_blocked_on_segment  # noqa: F401  (0.2 import path)
 from navfw.defaults import interpolate_pose, queries_per_footprint, sampled_motion_contact
@@ -283,10 +283,17 @@ class GridWorld(World):
             vertices = footprint.at(x, y, pose.theta)
             hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
-        code = self._grid_queries(footprint).pose_hit(x, y)     # exact against the squares
-        if code < 0:
+        radius = footprint.radius
+        if radius <= 0:                                    # a point: its cell
+            ix, iy = planning.clamped_cell_of(x, y)
+            return self.describe_cell(ix, iy, footprint=footprint) if planning.blocked[iy, ix] else None
+        # Exact against the squares, in Python (a one-off run's endpoint checks need no numba):
+        # one lookup where every point of the cell is free, else the readable disc test.
+        ix, iy = planning.clamped_cell_of(x, y)
+        if self.search_cells(radius)[1][iy, ix]:
             return None
-        return self.describe_cell(code % planning.nx, code // planning.nx, footprint=footprint)
+        hit = disc_hit(planning, x, y, radius)
+        return None if hit is None else self.describe_cell(*hit, footprint=footprint)
 
     def _outside(self) -> str:
         b = self.bounds
@@ -376,8 +383,8 @@ class GridWorld(World):
 
         raw = self.layers.raw
         queries = self.__dict__.setdefault("_raw_disc_queries", {}).get(footprint.radius)
-        if queries is None:
-            queries = GridQueries(_RawLayer(self), footprint)
+        if queries is None:           # small grids: the readable test, numba left unloaded
+            queries = GridQueries(_RawLayer(self), footprint, cells=raw.nx * raw.ny)
             self.__dict__["_raw_disc_queries"][footprint.radius] = queries
         index, code = queries.path_hit(np.ascontiguousarray(points, dtype=np.float64))
         if index < 0:
