@@ -45,35 +45,37 @@ def timed(world, iterations: int, seed: int, start, goal, time_limit: float | No
 
 
 class Variant:
-    """Switch the objective's fast paths off for one run (monkeypatching the class lookups)."""
+    """Switch the objective's fast paths off for one run (monkeypatching the class lookups):
+    the objective's motionCost is the closure `CompiledTerrain.cost_function` returns."""
 
     def __init__(self, name: str, count: bool = False) -> None:
         self.name = name
         self.count = count
-        self.objective = callbacks.terrain_objective_class()
-        self.saved = (callbacks.CompiledTerrain.of, self.objective.motionCost)
+        self.saved = (callbacks.CompiledTerrain.of, callbacks.CompiledTerrain.cost_function)
 
     def __enter__(self) -> None:
+        real = callbacks.CompiledTerrain.cost_function
         if self.name == "readable":
             callbacks.CompiledTerrain.of = classmethod(lambda cls, w: None)
-        real = self.objective.motionCost
         if self.name == "py-length":
-            from navfw.ompl.discovery import modules
-            cost, hypot = modules()[0].Cost, math.hypot
+            hypot = math.hypot
 
-            def motion_cost(objective, a, b):
-                v = objective.value
-                return cost(hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
-            self.objective.motionCost = motion_cost
+            def length_function(compiled, read, wrap):
+                return lambda a, b: wrap(hypot(read(b, 0) - read(a, 0), read(b, 1) - read(a, 1)))
+            callbacks.CompiledTerrain.cost_function = length_function
         elif self.count and self.name != "length":
-            def motion_cost(objective, a, b):
-                CALLS[0] += 1
-                return real(objective, a, b)
-            self.objective.motionCost = motion_cost
+            def counting_function(compiled, read, wrap):
+                motion_cost = real(compiled, read, wrap)
+
+                def counted(a, b):
+                    CALLS[0] += 1
+                    return motion_cost(a, b)
+                return counted
+            callbacks.CompiledTerrain.cost_function = counting_function
         CALLS[0] = 0
 
     def __exit__(self, *exc) -> None:
-        (callbacks.CompiledTerrain.of, self.objective.motionCost) = self.saved
+        (callbacks.CompiledTerrain.of, callbacks.CompiledTerrain.cost_function) = self.saved
 
 
 def main() -> int:

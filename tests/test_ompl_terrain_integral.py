@@ -176,6 +176,81 @@ def test_compiled_integral_is_bit_identical(tmp_path):
         assert costly > 300               # many segments do cross terrain
 
 
+def near_box_segments(compiled, rng, count):
+    """Segments whose bounding box just misses, touches or just meets a region's box (grown by
+    BOX_MARGIN): where the length shortcut of CompiledTerrain.cost_function decides."""
+    for k in range(count):
+        x0, x1, y0, y1 = compiled.boxes[k % len(compiled.boxes)]
+        gap = [-1e-3, -1e-6, -1e-9, 0.0, 1e-12, 1e-9, 1e-6, 1e-3][k % 8]   # > 0: outside
+        side = (k // 8) % 4
+        u = rng.uniform(-1.0, 1.0, 2)
+        w = rng.uniform(0.0, 2.0, 2)
+        if side == 0:      # both ends right of the box's right side (by `gap` at least)
+            a, c = (x1 + gap + w[0], y0 + u[0] * 3), (x1 + gap, y0 + u[1] * 3)
+        elif side == 1:    # left
+            a, c = (x0 - gap - w[0], y1 + u[0] * 3), (x0 - gap - w[1], y1 + u[1] * 3)
+        elif side == 2:    # above
+            a, c = (x0 + u[0] * 3, y1 + gap), (x1 + u[1] * 3, y1 + gap + w[1])
+        else:              # below
+            a, c = (x0 + u[0] * 3, y0 - gap - w[0]), (x1 + u[1] * 3, y0 - gap)
+        yield a, c
+
+
+def counting_cost_function(compiled):
+    """compiled.cost_function over tuples, and the count of its kernel calls."""
+    import operator
+
+    calls = [0]
+    kernel = compiled.segment_kernel
+
+    def counted(*args):
+        calls[0] += 1
+        return kernel(*args)
+
+    compiled.segment_kernel = counted
+    try:
+        return compiled.cost_function(operator.getitem, float), calls
+    finally:
+        compiled.segment_kernel = kernel
+
+
+def test_length_shortcut_is_bit_identical_near_the_region_boxes(tmp_path):
+    """A motion whose box misses every grown region box costs math.hypot of its sides without
+    the kernel: bit for bit the readable integral, on segments at the boxes' borders (the
+    scene's box, circle and triangle) and on random ones; the shortcut does skip the kernel."""
+    _, scene = worlds(tmp_path)
+    compiled = CompiledTerrain.of(scene)
+    assert len(compiled.boxes) == 3
+    cost, calls = counting_cost_function(compiled)
+    rng = np.random.default_rng(9)
+    segments = list(near_box_segments(compiled, rng, 2400)) + list(border_segments(scene, rng, 600))
+    for a, c in segments:
+        assert cost(a, c) == scene.terrain_segment_cost(a, c), (a, c)
+    assert 300 < calls[0] < len(segments) - 300     # both ways taken, many times
+    far = [((9.5, 0.2), (9.9, 3.9)), ((0.1, 7.9), (4.9, 7.6)), ((7.0, 0.2), (7.0, 0.2))]
+    before = calls[0]
+    assert [cost(a, c) for a, c in far] == [math.dist(a, c) for a, c in far]
+    assert calls[0] == before
+
+
+def test_objective_motion_cost_reads_ompl_states_as_the_readable_integral(tmp_path):
+    """TerrainObjective.motionCost on OMPL states (what RRT* calls) equals the world's readable
+    integral bit for bit, on a scene (the shortcut and the kernel) and on a grid world."""
+    from navfw.ompl import query as omplquery, spaces
+    from navfw.types import Problem
+
+    rng = np.random.default_rng(10)
+    for world in worlds(tmp_path):
+        b = world.bounds
+        problem = Problem(world, (b.xmin + 0.5, b.ymin + 0.5), (b.xmax - 0.5, b.ymax - 0.5))
+        query = omplquery.build_query(problem, None, spaces.SpaceChoice("r2", 0.0), 0.0)
+        space = query.si.getStateSpace()
+        s, t = space.allocState(), space.allocState()
+        for a, c in border_segments(world, rng, 600):
+            s[0], s[1], t[0], t[1] = a[0], a[1], c[0], c[1]
+            assert query.objective.motionCost(s, t).value() == world.terrain_segment_cost(a, c)
+
+
 class _PointTerrainWorld(World):
     """A third-party world that only defines terrain_cost(point): cost 3 for x > 5."""
 

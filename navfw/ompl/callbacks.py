@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 import time
 import weakref
 from typing import TYPE_CHECKING, Any, Callable
@@ -159,20 +160,26 @@ def terrain_objective_class() -> type:
         `terrain_cost(point)`).
 
         Terrain costs are >= 1, so the Euclidean distance is an admissible heuristic. With a
-        `compiled` form of the world's terrain (CompiledTerrain) each call is one compiled
-        kernel call, equal to the world's readable integral (navfw.terrain_integral).
+        `compiled` form of the world's terrain (CompiledTerrain) a call is a bounding-box test
+        and, for motions near terrain, one compiled kernel call (CompiledTerrain.cost_function),
+        equal to the world's readable integral (navfw.terrain_integral) bit for bit.
         """
 
         def __init__(self, si: Any, world: Any, compiled: "CompiledTerrain | None" = None) -> None:
             super().__init__(si)
             LIVE_CALLBACKS[0] += 1
             self.terrain = world.terrain_cost
-            self.segment = world.terrain_segment_cost
-            self.value = si.getStateSpace().getValueAddressAtIndex
+            self.value = value = si.getStateSpace().getValueAddressAtIndex
             self.compiled = compiled
-            self.segment_kernel = compiled.segment_kernel if compiled is not None else None
             self.point_kernel = compiled.point_kernel if compiled is not None else None
             self.packed = compiled.packed if compiled is not None else None
+            if compiled is not None:     # the hot path: about 200 calls per RRT* iteration
+                #: motionCost itself, an instance attribute (a closure: no `self.` lookups)
+                self.motionCost = compiled.cost_function(value, cost)
+            else:
+                segment = world.terrain_segment_cost
+                self.motionCost = lambda a, b: cost(float(segment((value(a, 0), value(a, 1)),
+                                                                  (value(b, 0), value(b, 1)))))
 
         def __del__(self) -> None:
             LIVE_CALLBACKS[0] -= 1
@@ -184,12 +191,9 @@ def terrain_objective_class() -> type:
             return cost(float(self.terrain((v(s, 0), v(s, 1)))))
 
         def motionCost(self, a: Any, b: Any) -> Any:  # noqa: N802
-            v = self.value
-            ax, ay, bx, by = v(a, 0), v(a, 1), v(b, 0), v(b, 1)
-            kernel = self.segment_kernel
-            if kernel is not None:      # the hot path: about 200 calls per RRT* iteration
-                return cost(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), self.packed))
-            return cost(float(self.segment((ax, ay), (bx, by))))
+            """The cost of a->b (replaced in __init__ by the world's closure, which OMPL's
+            trampoline finds first: this method only documents the signature)."""
+            return self.__dict__["motionCost"](a, b)
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
             v = self.value
@@ -285,7 +289,7 @@ class CompiledTerrain:
     """
 
     def __init__(self, mode: int, raster: Any, xmin: float, ymin: float, size: float,
-                 regions: Any, geom: Any) -> None:
+                 regions: Any, geom: Any, boxes: "tuple[tuple[float, float, float, float], ...] | None" = None) -> None:
         from navfw.grid import compiled_search
 
         kernel = compiled_search.load("terrain_kernel")
@@ -293,11 +297,44 @@ class CompiledTerrain:
         self.point_kernel = kernel.point_cost
         #: the one array the kernels read (navfw.grid.terrain_kernel.pack)
         self.packed = kernel.pack(mode, raster, xmin, ymin, size, regions, geom)
+        #: scenes: each region's bounding box (x0, x1, y0, y1), grown by BOX_MARGIN; a motion
+        #: whose own box misses them all costs its length (see cost_function); grids: None
+        self.boxes = boxes
+        self._segment = self.cost_function(operator.getitem, float)
+
+    #: How far the region boxes of the length shortcut are grown (metres): far above the
+    #: rounding of the kernel's inside tests and crossings (~1e-15 m at scene scales).
+    BOX_MARGIN = 1e-6
+
+    def cost_function(self, read: Callable[[Any, int], float],
+                      wrap: Callable[[float], Any]) -> Callable[[Any, Any], Any]:
+        """(a, b) -> wrap(the exact terrain integral of a->b), the points' coordinates read as
+        read(a, 0), read(a, 1): the OMPL objective's motionCost (read = the space's value
+        reader, wrap = ompl Cost) and `segment_cost` (tuples, float) are this one function.
+
+        On a scene a motion whose bounding box misses every region's box (most motions) costs
+        `math.hypot` of its sides with no kernel call: with no region near, the readable
+        integral has no breakpoint, one piece, a midpoint of cost 1 outside every region, and
+        computes (1.0 - 0.0) * 1.0 * length, which is `length` exactly; the kernel likewise."""
+        kernel, packed, hypot, boxes = self.segment_kernel, self.packed, math.hypot, self.boxes
+        if boxes is None:
+            def grid_cost(a: Any, b: Any) -> Any:
+                ax, ay, bx, by = read(a, 0), read(a, 1), read(b, 0), read(b, 1)
+                return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
+            return grid_cost
+
+        def scene_cost(a: Any, b: Any) -> Any:
+            ax, ay, bx, by = read(a, 0), read(a, 1), read(b, 0), read(b, 1)
+            for x0, x1, y0, y1 in boxes:
+                # chained: both ends right of the box, or left of it, or above, or below
+                if not (ax > x1 < bx or ax < x0 > bx or ay > y1 < by or ay < y0 > by):
+                    return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
+            return wrap(hypot(bx - ax, by - ay))
+        return scene_cost
 
     def segment_cost(self, a: tuple[float, float], b: tuple[float, float]) -> float:
         """The world's `terrain_segment_cost` of a->b (the exact integral), compiled."""
-        return self.segment_kernel(a[0], a[1], b[0], b[1], math.hypot(b[0] - a[0], b[1] - a[1]),
-                                   self.packed)
+        return self._segment(a, b)
 
     def point_cost(self, x: float, y: float) -> float:
         """The world's `terrain_cost` at (x, y), compiled."""
@@ -331,19 +368,24 @@ class CompiledTerrain:
             geometry = region_geometry(pieces.regions)
             if geometry is None:
                 return None          # a shape kind the kernel does not know
-            rows, geom = [], []
+            rows, geom, boxes, grow = [], [], [], cls.BOX_MARGIN
             for region, (shape_kind, shape) in zip(pieces.regions, geometry):
                 if shape_kind == "circle":
                     rows.append((tk.KIND_CIRCLE, region.cost, len(geom), 1))
                     geom.append((*shape, 0.0))
+                    cx, cy, r = shape
+                    boxes.append((cx - r - grow, cx + r + grow, cy - r - grow, cy + r + grow))
                 else:
                     points, normals = shape
                     rows.append((tk.KIND_POLYGON, region.cost, len(geom), len(points)))
                     geom.extend((p[0], p[1], n[0], n[1]) for p, n in zip(points, normals))
+                    xs, ys = [p[0] for p in points], [p[1] for p in points]
+                    boxes.append((min(xs) - grow, max(xs) + grow, min(ys) - grow, max(ys) + grow))
             mask = PlainTerrain.of(world)
             if mask is None:
                 return None
-            return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom)
+            return cls(tk.MODE_SCENE, mask.cost, mask.xmin, mask.ymin, mask.size, rows, geom,
+                       tuple(boxes))
         if pieces is not None and pieces.kind == "grid":
             grid = pieces.grid
             return cls(tk.MODE_GRID, grid.cost, grid.xmin, grid.ymin, grid.resolution, [], [])
