@@ -178,8 +178,7 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float,
     geom_at = int(terrain[7])
     ts = np.empty(2 * regions + 2)
     ts[0] = 0.0
-    ts[1] = 1.0
-    count = 2
+    count = 1
     lox, hix = min(ax, bx), max(ax, bx)
     loy, hiy = min(ay, by), max(ay, by)
     for r in range(regions):
@@ -193,7 +192,17 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float,
         else:
             count = _polygon_breakpoints(terrain, g, int(terrain[row + 3]), ax, ay, dx, dy,
                                          ts, count)
-    ts = np.sort(ts[:count])
+    # every breakpoint lies in (0, 1): sort them in place between 0 and 1 (np.sort would copy,
+    # ~0.2 us a call), then close with 1
+    for i in range(2, count):
+        t = ts[i]
+        j = i - 1
+        while j >= 1 and ts[j] > t:
+            ts[j + 1] = ts[j]
+            j -= 1
+        ts[j + 1] = t
+    ts[count] = 1.0
+    count += 1
     total = 0.0
     for i in range(count - 1):
         t0 = ts[i]
