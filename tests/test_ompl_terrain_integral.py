@@ -5,6 +5,7 @@ readable against compiled, and the fallback for worlds that only define terrain_
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,10 +26,11 @@ shape = "polygon"; points = [[6, 5], [9, 5], [7.5, 7.5]]; cost = 1.5
 
 
 def worlds(tmp_path):
+    """A grid world with a cost layer (hw0) and an FCL scene of three terrain regions."""
     scene = tmp_path / "t.toml"
     scene.write_text(SCENE)
-    yield navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5")
-    yield navfw.create("world", "scene", file=str(scene))
+    return (navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5"),
+            navfw.create("world", "scene", file=str(scene)))
 
 
 def border_segments(world, rng, count):
@@ -142,7 +144,7 @@ def test_exact_integral_of_known_segments(tmp_path):
 def test_grid_integral_is_theta_stars_cell_walk(tmp_path):
     """Between cell centres the terrain integral is Theta*'s segment cost (the same walk; the
     1e-9 shift of cells_of's rounding moves breakpoints by 1e-9 cell at most)."""
-    world = next(worlds(tmp_path))
+    world = worlds(tmp_path)[0]
     grid = world.layers.planning
     free = np.zeros_like(grid.blocked)
     rng = np.random.default_rng(8)
@@ -214,13 +216,19 @@ def counting_cost_function(compiled):
         compiled.segment_kernel = kernel
 
 
-def test_length_shortcut_is_bit_identical_near_the_region_boxes(tmp_path):
+DOOR = Path(__file__).resolve().parents[1] / "examples" / "scenes" / "door.toml"
+
+
+@pytest.mark.parametrize("which", ["three regions", "door.toml"])
+def test_length_shortcut_is_bit_identical_near_the_region_boxes(tmp_path, which):
     """A motion whose box misses every grown region box costs math.hypot of its sides without
-    the kernel: bit for bit the readable integral, on segments at the boxes' borders (the
-    scene's box, circle and triangle) and on random ones; the shortcut does skip the kernel."""
-    _, scene = worlds(tmp_path)
+    the kernel: bit for bit the readable integral, on segments at the boxes' borders (a box,
+    a circle and a triangle; door.toml's one box, where the union test alone decides) and on
+    random ones; the shortcut does skip the kernel, and only for such motions."""
+    scene = worlds(tmp_path)[1] if which == "three regions" else navfw.create(
+        "world", "scene", file=str(DOOR))
     compiled = CompiledTerrain.of(scene)
-    assert len(compiled.boxes) == 3
+    assert len(compiled.boxes) == (3 if which == "three regions" else 1)
     cost, calls = counting_cost_function(compiled)
     rng = np.random.default_rng(9)
     segments = list(near_box_segments(compiled, rng, 2400)) + list(border_segments(scene, rng, 600))
@@ -231,6 +239,23 @@ def test_length_shortcut_is_bit_identical_near_the_region_boxes(tmp_path):
     before = calls[0]
     assert [cost(a, c) for a, c in far] == [math.dist(a, c) for a, c in far]
     assert calls[0] == before
+
+
+def test_points_that_cannot_be_indexed_are_read_through_the_reader(tmp_path):
+    """The objective reads a state as s[0], s[1], and through the space's reader when the
+    binding hands over a wrapper that cannot be indexed (a stale SE(2) one): same costs."""
+
+    class Stale:
+        def __init__(self, x, y):
+            self.xy = (x, y)
+
+    read = lambda s, i: s.xy[i]
+    rng = np.random.default_rng(11)
+    for world in worlds(tmp_path):
+        compiled = CompiledTerrain.of(world)
+        cost = compiled.cost_function(read, float)
+        for a, c in border_segments(world, rng, 300):
+            assert cost(Stale(*a), Stale(*c)) == cost(a, c) == world.terrain_segment_cost(a, c)
 
 
 def test_objective_motion_cost_reads_ompl_states_as_the_readable_integral(tmp_path):
@@ -307,7 +332,7 @@ def test_compiled_point_cost_matches_the_world(tmp_path):
 
 
 def test_compiled_form_only_for_terrain_it_knows(tmp_path):
-    world = next(worlds(tmp_path))
+    world = worlds(tmp_path)[0]
 
     class Odd(type(world)):
         def terrain_cost(self, point):
@@ -319,7 +344,7 @@ def test_compiled_form_only_for_terrain_it_knows(tmp_path):
 
 def test_pure_python_switch_turns_the_kernel_off(tmp_path, monkeypatch):
     monkeypatch.setenv("NAVFW_PURE_PYTHON", "1")
-    assert CompiledTerrain.of(next(worlds(tmp_path))) is None
+    assert CompiledTerrain.of(worlds(tmp_path)[0]) is None
 
 
 @pytest.mark.slow
@@ -327,8 +352,6 @@ def test_planning_with_the_compiled_objective_changes_nothing(monkeypatch):
     """RRT* on examples/scenes/door.toml (a box of costly ground near the start): the same
     seed and iterations give the same path and cost with the compiled and the readable
     objective, and the run ends on its iteration budget."""
-    from pathlib import Path
-
     from navfw.ompl import callbacks
 
     scene = Path(__file__).resolve().parents[1] / "examples" / "scenes" / "door.toml"

@@ -308,28 +308,51 @@ class CompiledTerrain:
 
     def cost_function(self, read: Callable[[Any, int], float],
                       wrap: Callable[[float], Any]) -> Callable[[Any, Any], Any]:
-        """(a, b) -> wrap(the exact terrain integral of a->b), the points' coordinates read as
-        read(a, 0), read(a, 1): the OMPL objective's motionCost (read = the space's value
-        reader, wrap = ompl Cost) and `segment_cost` (tuples, float) are this one function.
+        """(a, b) -> wrap(the exact terrain integral of a->b): the OMPL objective's motionCost
+        (OMPL states, wrap = ompl Cost) and `segment_cost` (tuples, float) are this function.
+
+        Coordinates are read as a[0], a[1] (an R^2 state's cheapest read, 0.1 us against the
+        space's 0.14), or as read(a, 0), read(a, 1) for a point that cannot be indexed (the
+        binding can hand over a stale SE(2) wrapper: see navfw.ompl.spaces.reader).
 
         On a scene a motion whose bounding box misses every region's box (most motions) costs
         `math.hypot` of its sides with no kernel call: with no region near, the readable
         integral has no breakpoint, one piece, a midpoint of cost 1 outside every region, and
-        computes (1.0 - 0.0) * 1.0 * length, which is `length` exactly; the kernel likewise."""
+        computes (1.0 - 0.0) * 1.0 * length, which is `length` exactly; the kernel likewise.
+        The boxes' union is tested first; a scene of one region stops there."""
         kernel, packed, hypot, boxes = self.segment_kernel, self.packed, math.hypot, self.boxes
+
+        def ends(a: Any, b: Any) -> tuple[float, float, float, float]:
+            return read(a, 0), read(a, 1), read(b, 0), read(b, 1)
+
         if boxes is None:
             def grid_cost(a: Any, b: Any) -> Any:
-                ax, ay, bx, by = read(a, 0), read(a, 1), read(b, 0), read(b, 1)
+                try:
+                    ax, ay, bx, by = a[0], a[1], b[0], b[1]
+                except TypeError:
+                    ax, ay, bx, by = ends(a, b)
                 return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
             return grid_cost
 
+        ux0, ux1 = min(b[0] for b in boxes), max(b[1] for b in boxes)
+        uy0, uy1 = min(b[2] for b in boxes), max(b[3] for b in boxes)
+        several = boxes if len(boxes) > 1 else ()
+
         def scene_cost(a: Any, b: Any) -> Any:
-            ax, ay, bx, by = read(a, 0), read(a, 1), read(b, 0), read(b, 1)
-            for x0, x1, y0, y1 in boxes:
-                # chained: both ends right of the box, or left of it, or above, or below
-                if not (ax > x1 < bx or ax < x0 > bx or ay > y1 < by or ay < y0 > by):
-                    return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
-            return wrap(hypot(bx - ax, by - ay))
+            try:
+                ax, ay, bx, by = a[0], a[1], b[0], b[1]
+            except TypeError:
+                ax, ay, bx, by = ends(a, b)
+            # (chained: both ends right of the box, or left of it, or above, or below)
+            if ax > ux1 < bx or ax < ux0 > bx or ay > uy1 < by or ay < uy0 > by:
+                return wrap(hypot(bx - ax, by - ay))
+            if several:
+                for x0, x1, y0, y1 in several:
+                    if not (ax > x1 < bx or ax < x0 > bx or ay > y1 < by or ay < y0 > by):
+                        break
+                else:
+                    return wrap(hypot(bx - ax, by - ay))
+            return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
         return scene_cost
 
     def segment_cost(self, a: tuple[float, float], b: tuple[float, float]) -> float:
