@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import Any, Callable
 
 
 def rrtstar(si: Any, start: tuple[float, float], goal: tuple[float, float],
-            tolerance: float) -> tuple[Any, Any]:
+            tolerance: float, objective: Callable[[Any], Any] | None = None) -> tuple[Any, Any]:
     """(planner, problem definition): OMPL's RRT* on a set-up R^2 SpaceInformation, minimising
-    path length from `start` to `goal`."""
+    path length from `start` to `goal` (or `objective(si)`, an OMPL optimization objective)."""
     from ompl import base as ob, geometric as og
 
     pdef = ob.ProblemDefinition(si)
@@ -18,7 +18,8 @@ def rrtstar(si: Any, start: tuple[float, float], goal: tuple[float, float],
     s[0], s[1] = start
     g[0], g[1] = goal
     pdef.setStartAndGoalStates(s, g, tolerance)
-    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    pdef.setOptimizationObjective(objective(si) if objective is not None
+                                  else ob.PathLengthOptimizationObjective(si))
     planner = og.RRTstar(si)
     planner.setProblemDefinition(pdef)
     planner.setup()

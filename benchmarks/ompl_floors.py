@@ -11,13 +11,19 @@ and prints their ratio (load noise on the shared machine cancels in the ratio):
   against OMPL's own discrete validator with the numpy callback at navfw's motion resolution;
 - rrtstar: RRT* with 1,500 iterations through Planner.plan against the same OMPL RRT* with the
   numpy checker and OMPL's discrete validator at the same resolution (same OMPL seed);
+- terrain (part of rrtstar): on a world with terrain (door.toml, or each --terrain world) navfw
+  plans on its terrain objective; three direct floors with the numpy checker, same OMPL seed
+  and iterations: OMPL's C++ path length, a Python objective returning the length (what any
+  objective called back from C++ costs), and a minimal Python terrain objective (a numpy
+  midpoint rule on the cost raster read from the scene file; benchmarks/_terrain_floor.py);
+  and navfw on the same obstacles without terrain;
 - reeds-shepp: RRT-Connect on Reeds-Shepp curves on a generated 1500 x 1500, 0.05 m warehouse
   image (3 m aisles) with a car box, median over queries, against the same planner with a
   plain Python raster checker (the car's bounding disc, OMPL's default validator);
 - polygon poses per second through FclWorld.collision on examples/scenes/parking.toml;
 - a first Reeds-Shepp RRT solution on generated parking rows (boxes for parked cars).
 
-    python benchmarks/ompl_floors.py [--quick] [--markdown]
+    python benchmarks/ompl_floors.py [--quick] [--markdown] [--only ...] [--terrain SPEC ...]
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import math
 import statistics
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -37,8 +44,10 @@ from navfw.pose import Pose
 from navfw.types import Problem
 
 import _direct_ompl  # benchmarks/_direct_ompl.py (this script's folder is on sys.path)
+import _terrain_floor  # benchmarks/_terrain_floor.py
 
 ROOT = Path(__file__).resolve().parent.parent
+DOOR_TERRAIN = f"scene 1,1 9,7 file={ROOT / 'examples/scenes/door.toml'}"
 CAR = Polygon.box(0.5, 0.3)
 ROWS: list[tuple[str, str, str, float]] = []     # (row, navfw, floor, ratio)
 
@@ -179,12 +188,15 @@ def motion_rows(worlds, n: int, rng) -> None:
 
 # ------------------------------------------------------------------------------ RRT*
 
-def direct_rrtstar(world, grid, start, goal, iterations: int, ompl_seed: int, step: float) -> float:
+def direct_rrtstar(world, grid, start, goal, iterations: int, ompl_seed: int, step: float,
+                   objective=None) -> float:
+    """Seconds of the direct OMPL RRT* with the numpy checker (path length, or `objective(si)`)."""
     from ompl import util as ou
 
     ou.RNG.setSeed(ompl_seed)
     si = floor_si(world, numpy_checker(grid, False), "r2", step)
-    planner, pdef = _direct_ompl.rrtstar(si, start, goal, 1e-3 * world.default_resolution)
+    planner, pdef = _direct_ompl.rrtstar(si, start, goal, 1e-3 * world.default_resolution,
+                                         objective)
     elapsed = _direct_ompl.solve_iterations(planner, iterations)
     planner.clear()
     pdef.clearSolutionPaths()
@@ -207,6 +219,87 @@ def rrtstar_rows(cases, iterations: int, repeat: int) -> None:
                "<= 1.5x")
         print(f"{'':46s} (navfw collision_time_s = {statistics.median(share) * 100:.0f} % of its "
               "planning time)")
+
+
+# ----------------------------------------------------------------------- terrain
+
+@dataclass
+class TerrainCase:
+    """A world with terrain for the RRT* rows: navfw plans on its terrain objective."""
+
+    label: str
+    world: object
+    plain: object             # the same obstacles without terrain
+    grid: object              # the floors' occupancy grid (numpy checker)
+    raster: _terrain_floor.CostRaster
+    start: tuple[float, float]
+    goal: tuple[float, float]
+
+
+def terrain_case(spec: str, tmp: Path) -> TerrainCase:
+    """--terrain "KIND X,Y X,Y [param=value ...]": a scene (file=...; the floor's raster is
+    read from the file) or a grid world whose planning grid has a cost layer."""
+    words = spec.split()
+    if len(words) < 3:
+        raise SystemExit(f"--terrain {spec!r}: expected 'KIND X,Y X,Y [param=value ...]'")
+    kind, start, goal = words[0], words[1], words[2]
+    params = dict(w.split("=", 1) for w in words[3:])
+    point = lambda text: tuple(float(v) for v in text.split(","))
+    world = navfw.create("world", kind, **params)
+    if not world.has_terrain:
+        raise SystemExit(f"--terrain {spec!r}: this world has no terrain")
+    if "file" in params:
+        path = Path(params["file"])
+        plain_file = tmp / f"plain-{len(list(tmp.iterdir()))}-{path.name}"
+        plain_file.write_text(_terrain_floor.without_terrain(path.read_text()))
+        plain = navfw.create("world", kind, **{**params, "file": str(plain_file)})
+        raster = _terrain_floor.scene_raster(path)
+        grid = world.occupancy(resolution=world.default_resolution / 2)
+        label = path.name
+    else:
+        g = world.layers.planning
+        raster = _terrain_floor.CostRaster(np.asarray(g.cost, dtype=float), g.xmin, g.ymin,
+                                           g.resolution)
+        plain = navfw.create("world", kind, **{k: v for k, v in params.items()
+                                               if not k.startswith("terrain")})
+        grid = world.occupancy()
+        label = " ".join([kind] + words[3:])
+    return TerrainCase(label, world, plain, grid, raster, point(start), point(goal))
+
+
+def terrain_rows(cases: list[TerrainCase], iterations: int, repeat: int) -> None:
+    """RRT* through Planner.plan on the terrain objective, against three direct floors with the
+    numpy checker, same OMPL seed and iterations: OMPL's C++ path length, a Python objective
+    returning the length (the least any Python objective costs), and a minimal Python terrain
+    objective (numpy midpoint rule on the file's own cost raster); and navfw on the same
+    obstacles without terrain."""
+    planner = navfw.create("planner", "rrtstar", iterations=iterations, time_limit=600)
+    for case in cases:
+        runs = {k: [] for k in ("navfw", "plain", "length", "py-length", "py-terrain")}
+        terrain = _terrain_floor.numpy_terrain_objective(case.raster)
+        step = case.world.motion_resolution
+        for seed in range(repeat):
+            plan = planner.plan(case.world, case.start, case.goal, seed=seed)
+            runs["navfw"].append(plan.stats.time_s)
+            runs["plain"].append(planner.plan(case.plain, case.start, case.goal, seed=seed).stats.time_s)
+            ompl_seed = plan.stats.extra["ompl_seed"]
+            for name, objective in (("length", None),
+                                    ("py-length", _terrain_floor.python_length_objective),
+                                    ("py-terrain", terrain)):
+                runs[name].append(direct_rrtstar(case.world, case.grid, case.start, case.goal,
+                                                 iterations, ompl_seed, step, objective))
+        ms = {k: statistics.median(v) * 1e3 for k, v in runs.items()}
+        name = f"rrtstar {case.label} (terrain objective), {iterations} iterations"
+        report(name, f"{ms['navfw']:.0f} ms", f"{ms['length']:.0f} ms", ms["navfw"] / ms["length"],
+               "<= 1.5x")
+        report(f"{'':8s}same, against a Python numpy terrain objective", f"{ms['navfw']:.0f} ms",
+               f"{ms['py-terrain']:.0f} ms", ms["navfw"] / ms["py-terrain"], "<= 1.5x")
+        report(f"{'':8s}floor: a Python objective returning the length", f"{ms['py-length']:.0f} ms",
+               f"{ms['length']:.0f} ms", ms["py-length"] / ms["length"], "(any Python objective)")
+        report(f"rrtstar {case.label} obstacles, no terrain", f"{ms['plain']:.0f} ms",
+               f"{ms['length']:.0f} ms", ms["plain"] / ms["length"], "<= 1.5x")
+        print(f"{'':46s} (navfw/length floor {ms['navfw'] / ms['length']:.2f}x, navfw/Python "
+              f"terrain floor {ms['navfw'] / ms['py-terrain']:.2f}x side by side)", flush=True)
 
 
 # ----------------------------------------------------------------------- Reeds-Shepp
@@ -327,10 +420,19 @@ def main() -> int:
     parser.add_argument("--quick", action="store_true", help="fewer states, runs and queries")
     parser.add_argument("--markdown", action="store_true", help="print the table for docs/speed.md")
     parser.add_argument("--rs-queries", type=int, default=20, help="Reeds-Shepp warehouse queries")
+    parser.add_argument("--repeat", type=int, default=None,
+                        help="RRT* seeds per rrtstar/terrain row (default 7; 3 with --quick)")
     parser.add_argument("--only", nargs="*", default=None,
-                        choices=("validity", "motion", "rrtstar", "reeds-shepp", "polygon"))
+                        choices=("validity", "motion", "rrtstar", "terrain", "reeds-shepp",
+                                 "polygon"))
+    parser.add_argument("--terrain", action="append", metavar="SPEC",
+                        help="a terrain world for the rrtstar terrain rows, 'KIND X,Y X,Y "
+                        "[param=value ...]' (start, goal): a scene with file=... or a grid world "
+                        "with a cost layer, e.g. \"hw0 2.45,-3.55 0.95,-1.55 terrain=0,-5,3,-2:3\"; "
+                        "repeat for more (default: \"%s\")" % DOOR_TERRAIN.replace("%", "%%"))
     args = parser.parse_args()
     only = set(args.only or ("validity", "motion", "rrtstar", "reeds-shepp", "polygon"))
+    seeds = args.repeat if args.repeat is not None else (3 if args.quick else 7)
     hw0 = navfw.create("world", "hw0")
     door = navfw.create("world", "scene", file=str(ROOT / "examples/scenes/door.toml"))
 
@@ -349,19 +451,13 @@ def main() -> int:
             motion_rows(worlds, 500 if args.quick else 3000, rng)
         if "rrtstar" in only:
             case = hw0.cases["fine-a"]
-            # door.toml has a costly patch: navfw then optimises the terrain integral (OMPL
-            # calls the objective ~200 times per iteration), the floor path length; the same
-            # obstacles without the patch compare the collision path alone
-            text = (ROOT / "examples/scenes/door.toml").read_text()
-            plain = Path(tmp) / "door-no-terrain.toml"
-            plain.write_text(text[:text.index("[[terrain]]")])
-            bare = navfw.create("world", "scene", file=str(plain))
-            rrtstar_rows([("hw0 fine-a", hw0, hw0_grid(Disc(0.0)), case.start, case.goal),
-                          ("door.toml (terrain objective)", door, door_grid(Disc(0.0)),
-                           (1.0, 1.0), (9.0, 7.0)),
-                          ("door.toml obstacles, no terrain", bare,
-                           bare.occupancy(resolution=0.05), (1.0, 1.0), (9.0, 7.0))],
-                         1500, 3 if args.quick else 7)
+            rrtstar_rows([("hw0 fine-a", hw0, hw0_grid(Disc(0.0)), case.start, case.goal)],
+                         1500, seeds)
+        if "rrtstar" in only or "terrain" in only:
+            # a terrain world: navfw optimises the terrain integral (OMPL calls the objective
+            # ~200 times per iteration), the C++ floor path length
+            cases = [terrain_case(spec, Path(tmp)) for spec in (args.terrain or [DOOR_TERRAIN])]
+            terrain_rows(cases, 1500, seeds)
         if "reeds-shepp" in only:
             reeds_shepp_rows(6 if args.quick else args.rs_queries, Path(tmp))
         if "polygon" in only:
