@@ -382,3 +382,20 @@ def test_a_grid_world_with_its_own_point_rule_says_its_terrain_is_not_exact():
 
     own = OwnRule(np.zeros((10, 10), dtype=bool), cost=np.full((10, 10), 2.0))
     assert own.has_terrain and not own.has_exact_terrain
+
+
+def test_direct_entry_skips_the_dispatcher_and_falls_back_to_it(tmp_path):
+    """CompiledTerrain calls the kernels' compiled entries (no argument typing per call),
+    which give the dispatcher's answers; a kernel numba offers no entry for is kept as is."""
+    from navfw.grid import terrain_kernel as tk
+
+    compiled = CompiledTerrain.of(worlds(tmp_path)[1])
+    assert compiled.segment_kernel is not tk.segment_cost
+    args = (0.5, 2.0, 5.5, 2.0, 5.0, compiled.packed)
+    assert compiled.segment_kernel(*args) == tk.segment_cost(*args) == pytest.approx(
+        0.5 + 3.0 * 4.0 + 0.5 * 2.5 + 1.0, rel=1e-12)
+
+    def plain(x):
+        return x + 1.0
+
+    assert tk.direct_entry(plain, 1.0) is plain

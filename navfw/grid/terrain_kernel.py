@@ -63,6 +63,18 @@ def pack(mode: int, raster: np.ndarray, xmin: float, ymin: float, size: float,
                            raster.ravel()))
 
 
+def direct_entry(kernel, *example):
+    """`kernel`'s compiled entry for the argument types of `example` (numba's C wrapper of
+    that one overload, which unboxes the arguments itself): calling it skips the dispatcher's
+    typing of every argument, 0.5 of the 1.1 us a terrain call costs from Python. Loads (or
+    compiles) the overload; the dispatcher itself where numba offers no such entry."""
+    kernel(*example)
+    try:
+        return kernel.overloads[tuple(numba.typeof(value) for value in example)].entry_point
+    except (AttributeError, KeyError):      # numba's JIT off, or a numba without this entry
+        return kernel
+
+
 @numba.njit(**_JIT)
 def region_cost(x: float, y: float, terrain: np.ndarray) -> float:
     """The terrain cost at (x, y) from the region shapes: max(1, costs of the regions holding it)."""

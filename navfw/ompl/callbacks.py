@@ -293,10 +293,12 @@ class CompiledTerrain:
         from navfw.grid import compiled_search
 
         kernel = compiled_search.load("terrain_kernel")
-        self.segment_kernel = kernel.segment_cost
-        self.point_kernel = kernel.point_cost
         #: the one array the kernels read (navfw.grid.terrain_kernel.pack)
-        self.packed = kernel.pack(mode, raster, xmin, ymin, size, regions, geom)
+        self.packed = packed = kernel.pack(mode, raster, xmin, ymin, size, regions, geom)
+        # the compiled overloads' own entries (terrain_kernel.direct_entry: no argument typing)
+        self.segment_kernel = kernel.direct_entry(kernel.segment_cost, 0.0, 0.0, 1.0, 1.0, 1.0,
+                                                  packed)
+        self.point_kernel = kernel.direct_entry(kernel.point_cost, 0.0, 0.0, packed)
         #: scenes: each region's bounding box (x0, x1, y0, y1), grown by BOX_MARGIN; a motion
         #: whose own box misses them all costs its length (see cost_function); grids: None
         self.boxes = boxes
