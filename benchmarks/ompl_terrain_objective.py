@@ -14,8 +14,14 @@ Then compiled and length run once more with the planner's default time_limit (1 
 and budgets of --check-iterations and --iterations, to show which budget stopped each
 (`stopped_by`) and how many iterations it did.
 
+With --per-call it instead prints where one motionCost call's time goes: objective bodies of
+growing work called from OMPL's C++ (PathGeometric.cost calls motionCost once per pair of
+consecutive states) on a random walk of 2.3 m steps (RRT*'s median motion on door.toml), CPU
+time per call, the best of 7 rounds.
+
     python benchmarks/ompl_terrain_objective.py [--iterations 1500] [--scene FILE] [--repeat 1]
                                                 [--check-iterations 500] [--skip-readable]
+                                                [--per-call]
 """
 
 from __future__ import annotations
@@ -78,6 +84,63 @@ class Variant:
         (callbacks.CompiledTerrain.of, callbacks.CompiledTerrain.cost_function) = self.saved
 
 
+def per_call(world, states: int = 20000, rounds: int = 7) -> None:
+    """Microseconds per motionCost called from C++ for objective bodies of growing work."""
+    import numpy as np
+    from ompl import base as ob, geometric as og
+
+    from navfw.grid import terrain_kernel
+    from navfw.ompl import query as omplquery, spaces
+    from navfw.types import Problem
+
+    b = world.bounds
+    problem = Problem(world, (b.xmin, b.ymin), (b.xmax, b.ymax))
+    query = omplquery.build_query(problem, None, spaces.SpaceChoice("r2", 0.0), 0.0)
+    si, space = query.si, query.si.getStateSpace()
+    rng = np.random.default_rng(0)
+    path, state = og.PathGeometric(si), space.allocState()
+    x, y = rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax)
+    while path.getStateCount() < states:         # a random walk of 2.3 m steps in the bounds
+        angle = rng.uniform(0, 2 * math.pi)
+        nx, ny = x + 2.3 * math.cos(angle), y + 2.3 * math.sin(angle)
+        if b.xmin <= nx <= b.xmax and b.ymin <= ny <= b.ymax:
+            x, y = nx, ny
+            state[0], state[1] = x, y
+            path.append(state)
+    cost, hypot, value = ob.Cost, math.hypot, space.getValueAddressAtIndex
+    compiled = callbacks.CompiledTerrain.of(world)
+    dispatcher, entry, packed = terrain_kernel.segment_cost, compiled.segment_kernel, compiled.packed
+    made = cost(1.0)
+
+    def objective(body):
+        return type("Body", (ob.OptimizationObjective,), {"motionCost": body})(si)
+
+    bodies = {
+        "OMPL's C++ PathLengthOptimizationObjective": ob.PathLengthOptimizationObjective(si),
+        "Python entry only (returns a made Cost)": objective(lambda o, a, c: made),
+        "+ 4 reads space.getValueAddressAtIndex(s, i)": objective(
+            lambda o, a, c: (value(a, 0), value(a, 1), value(c, 0), value(c, 1)) and made),
+        "+ 4 reads s[i]": objective(lambda o, a, c: (a[0], a[1], c[0], c[1]) and made),
+        "py-length: s[i], math.hypot, Cost": objective(
+            lambda o, a, c: cost(hypot(c[0] - a[0], c[1] - a[1]))),
+        "the kernel on every call, by numba's dispatcher": objective(lambda o, a, c: cost(dispatcher(
+            a[0], a[1], c[0], c[1], hypot(c[0] - a[0], c[1] - a[1]), packed))),
+        "the kernel on every call, by its compiled entry": objective(lambda o, a, c: cost(entry(
+            a[0], a[1], c[0], c[1], hypot(c[0] - a[0], c[1] - a[1]), packed))),
+        "navfw's TerrainObjective": query.objective,
+    }
+    times = {k: [] for k in bodies}
+    for _ in range(rounds):
+        for name, body in bodies.items():
+            started = time.process_time()
+            path.cost(body)
+            times[name].append((time.process_time() - started) / (states - 1) * 1e6)
+    print(f"motionCost called from C++ on {states - 1} motions of 2.3 m (CPU us per call, best of "
+          f"{rounds})\n| objective body | us per call |\n|---|---|")
+    for name in bodies:
+        print(f"| {name} | {min(times[name]):.2f} |")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=1500)
@@ -88,7 +151,12 @@ def main() -> int:
     parser.add_argument("--skip-readable", action="store_true", help="leave out the readable run")
     parser.add_argument("--check-iterations", type=int, default=500,
                         help="a budget that fits the default time limit on path length")
+    parser.add_argument("--per-call", action="store_true",
+                        help="only where one motionCost call's time goes (see above)")
     args = parser.parse_args()
+    if args.per_call:
+        per_call(navfw.create("world", "scene", file=args.scene))
+        return 0
     start = tuple(float(v) for v in args.start.split(","))
     goal = tuple(float(v) for v in args.goal.split(","))
     world = navfw.create("world", "scene", file=args.scene)
