@@ -292,14 +292,13 @@ def terrain_rows(cases: list[TerrainCase], iterations: int, repeat: int) -> None
         name = f"rrtstar {case.label} (terrain objective), {iterations} iterations"
         report(name, f"{ms['navfw']:.0f} ms", f"{ms['length']:.0f} ms", ms["navfw"] / ms["length"],
                "<= 1.5x")
+        report(f"{'':8s}same, against a Python objective returning the length",
+               f"{ms['navfw']:.0f} ms", f"{ms['py-length']:.0f} ms", ms["navfw"] / ms["py-length"],
+               f"(that floor alone: {ms['py-length'] / ms['length']:.2f}x the C++ one)")
         report(f"{'':8s}same, against a Python numpy terrain objective", f"{ms['navfw']:.0f} ms",
                f"{ms['py-terrain']:.0f} ms", ms["navfw"] / ms["py-terrain"], "<= 1.5x")
-        report(f"{'':8s}floor: a Python objective returning the length", f"{ms['py-length']:.0f} ms",
-               f"{ms['length']:.0f} ms", ms["py-length"] / ms["length"], "(any Python objective)")
         report(f"rrtstar {case.label} obstacles, no terrain", f"{ms['plain']:.0f} ms",
                f"{ms['length']:.0f} ms", ms["plain"] / ms["length"], "<= 1.5x")
-        print(f"{'':46s} (navfw/length floor {ms['navfw'] / ms['length']:.2f}x, navfw/Python "
-              f"terrain floor {ms['navfw'] / ms['py-terrain']:.2f}x side by side)", flush=True)
 
 
 # ----------------------------------------------------------------------- Reeds-Shepp
