@@ -399,3 +399,14 @@ def test_direct_entry_skips_the_dispatcher_and_falls_back_to_it(tmp_path):
         return x + 1.0
 
     assert tk.direct_entry(plain, 1.0) is plain
+
+
+def test_a_scene_without_terrain_costs_every_motion_its_length():
+    """A scene with no terrain region (no boxes at all) still gets its compiled form, and
+    every motion costs its length, as the readable integral says."""
+    world = navfw.create("world", "scene", file=str(DOOR.parent / "parking.toml"))
+    assert not world.scene.terrain
+    compiled = CompiledTerrain.of(world)
+    assert compiled is not None and compiled.boxes == ()
+    for a, c in (((1.0, 1.0), (2.0, 3.0)), ((0.5, 0.5), (0.5, 0.5)), ((3.1, 0.2), (0.4, 2.9))):
+        assert compiled.segment_cost(a, c) == world.terrain_segment_cost(a, c) == math.dist(a, c)

@@ -289,7 +289,8 @@ class CompiledTerrain:
     """
 
     def __init__(self, mode: int, raster: Any, xmin: float, ymin: float, size: float,
-                 regions: Any, geom: Any, boxes: "tuple[tuple[float, float, float, float], ...] | None" = None) -> None:
+                 regions: Any, geom: Any,
+                 boxes: "tuple[tuple[float, float, float, float], ...] | None" = None) -> None:
         from navfw.grid import compiled_search
 
         kernel = compiled_search.load("terrain_kernel")
@@ -336,8 +337,10 @@ class CompiledTerrain:
                 return wrap(kernel(ax, ay, bx, by, hypot(bx - ax, by - ay), packed))
             return grid_cost
 
-        ux0, ux1 = min(b[0] for b in boxes), max(b[1] for b in boxes)
-        uy0, uy1 = min(b[2] for b in boxes), max(b[3] for b in boxes)
+        # the union of the boxes (of none: empty, which every motion misses)
+        inf = math.inf
+        ux0, ux1 = min((b[0] for b in boxes), default=inf), max((b[1] for b in boxes), default=-inf)
+        uy0, uy1 = min((b[2] for b in boxes), default=inf), max((b[3] for b in boxes), default=-inf)
         several = boxes if len(boxes) > 1 else ()
 
         def scene_cost(a: Any, b: Any) -> Any:
