@@ -13,7 +13,7 @@ import pytest
 import navfw
 from navfw.interfaces import World
 from navfw.grid.lineofsight import segment_cost as theta_segment_cost
-from navfw.ompl.callbacks import CompiledTerrain
+from navfw.ompl.callbacks import CompiledTerrain, euclidean_cost
 
 SCENE = """bounds = [0.0, 10.0, 0.0, 8.0]
 [[terrain]]
@@ -256,6 +256,7 @@ def test_points_that_cannot_be_indexed_are_read_through_the_reader(tmp_path):
         cost = compiled.cost_function(read, float)
         for a, c in border_segments(world, rng, 300):
             assert cost(Stale(*a), Stale(*c)) == cost(a, c) == world.terrain_segment_cost(a, c)
+            assert euclidean_cost(read, float)(Stale(*a), Stale(*c)) == math.dist(a, c)
 
 
 def test_objective_motion_cost_reads_ompl_states_as_the_readable_integral(tmp_path):
@@ -274,6 +275,7 @@ def test_objective_motion_cost_reads_ompl_states_as_the_readable_integral(tmp_pa
         for a, c in border_segments(world, rng, 600):
             s[0], s[1], t[0], t[1] = a[0], a[1], c[0], c[1]
             assert query.objective.motionCost(s, t).value() == world.terrain_segment_cost(a, c)
+            assert query.objective.motionCostHeuristic(s, t).value() == math.dist(a, c)
 
 
 class _PointTerrainWorld(World):

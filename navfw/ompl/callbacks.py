@@ -152,7 +152,7 @@ def motion_validator_class() -> type:
 @functools.lru_cache(maxsize=None)
 def terrain_objective_class() -> type:
     ob, _, _ = modules()
-    cost, hypot = ob.Cost, math.hypot      # closure cells: cheaper than attribute lookups
+    cost = ob.Cost
 
     class TerrainObjective(ob.OptimizationObjective):
         """Cost = the exact integral of the world's terrain cost along the motion
@@ -180,6 +180,8 @@ def terrain_objective_class() -> type:
                 segment = world.terrain_segment_cost
                 self.motionCost = lambda a, b: cost(float(segment((value(a, 0), value(a, 1)),
                                                                   (value(b, 0), value(b, 1)))))
+            #: BIT*'s hot path (about 90 calls per motionCost on door.toml): a closure too
+            self.motionCostHeuristic = euclidean_cost(value, cost)
 
         def __del__(self) -> None:
             LIVE_CALLBACKS[0] -= 1
@@ -196,10 +198,25 @@ def terrain_objective_class() -> type:
             return self.__dict__["motionCost"](a, b)
 
         def motionCostHeuristic(self, a: Any, b: Any) -> Any:  # noqa: N802
-            v = self.value
-            return cost(hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
+            """The straight-line length of a->b (replaced in __init__ by `euclidean_cost`,
+            as motionCost is)."""
+            return self.__dict__["motionCostHeuristic"](a, b)
 
     return TerrainObjective
+
+
+def euclidean_cost(read: Callable[[Any, int], float],
+                   wrap: Callable[[float], Any]) -> Callable[[Any, Any], Any]:
+    """(a, b) -> wrap(math.hypot of a->b), reading a[0], a[1] (read(a, i) for a point that
+    cannot be indexed, as CompiledTerrain.cost_function does)."""
+    hypot = math.hypot
+
+    def length(a: Any, b: Any) -> Any:
+        try:
+            return wrap(hypot(b[0] - a[0], b[1] - a[1]))
+        except TypeError:
+            return wrap(hypot(read(b, 0) - read(a, 0), read(b, 1) - read(a, 1)))
+    return length
 
 
 class PlainTerrain:
