@@ -42,19 +42,17 @@ def test_floor_raster_is_the_worlds_terrain_at_cell_centres(path):
 
 
 def test_floor_objective_is_the_midpoint_rule_and_the_plain_scene_has_no_terrain(tmp_path):
-    from ompl import base as ob
+    from navfw.ompl import query as omplquery, spaces
+    from navfw.types import Problem
 
     floor = floor_module()
     path = SCENES[1]
     world = navfw.create("world", "scene", file=str(path))
     raster = floor.scene_raster(path)
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0.0)
-    bounds.setHigh(12.0)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
+    si = omplquery.build_query(Problem(world, (0.8, 0.8), (11.2, 8.2)), None,
+                               spaces.SpaceChoice("r2", 0.0), 0.0).si      # any R^2 si
     objective = floor.numpy_terrain_objective(raster)(si)
+    space = si.getStateSpace()
     a, b = space.allocState(), space.allocState()
     rng = np.random.default_rng(0)
     for _ in range(200):
