@@ -50,4 +50,5 @@ def test_ctrl_c_during_prm_exits_130_promptly(name, tmp_path):
     code, err, waited = interrupt_while_planning(proc)    # once the roadmap is growing
     assert code in INTERRUPTED, err[-300:]
     assert "terminate called" not in err
-    assert waited < 1.5, f"took {waited:.2f} s to stop"    # measured 0.13-0.3 s here
+    # measured 0.13-0.3 s quiet, 1.8 s at load 10 on 2 cores; a hang would run to the 20 s limit
+    assert waited < 5.0, f"took {waited:.2f} s to stop"
