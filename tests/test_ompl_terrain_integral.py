@@ -5,6 +5,7 @@ readable against compiled, and the fallback for worlds that only define terrain_
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ import pytest
 import navfw
 from navfw.interfaces import World
 from navfw.grid.lineofsight import segment_cost as theta_segment_cost
-from navfw.ompl.callbacks import CompiledTerrain
+from navfw.ompl.callbacks import CompiledTerrain, euclidean_cost
 
 SCENE = """bounds = [0.0, 10.0, 0.0, 8.0]
 [[terrain]]
@@ -25,10 +26,11 @@ shape = "polygon"; points = [[6, 5], [9, 5], [7.5, 7.5]]; cost = 1.5
 
 
 def worlds(tmp_path):
+    """A grid world with a cost layer (hw0) and an FCL scene of three terrain regions."""
     scene = tmp_path / "t.toml"
     scene.write_text(SCENE)
-    yield navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5")
-    yield navfw.create("world", "scene", file=str(scene))
+    return (navfw.create("world", "hw0", terrain="-0.5,2,1,3:3;0.5,3,2,3.5:1.5"),
+            navfw.create("world", "scene", file=str(scene)))
 
 
 def border_segments(world, rng, count):
@@ -142,7 +144,7 @@ def test_exact_integral_of_known_segments(tmp_path):
 def test_grid_integral_is_theta_stars_cell_walk(tmp_path):
     """Between cell centres the terrain integral is Theta*'s segment cost (the same walk; the
     1e-9 shift of cells_of's rounding moves breakpoints by 1e-9 cell at most)."""
-    world = next(worlds(tmp_path))
+    world = worlds(tmp_path)[0]
     grid = world.layers.planning
     free = np.zeros_like(grid.blocked)
     rng = np.random.default_rng(8)
@@ -174,6 +176,106 @@ def test_compiled_integral_is_bit_identical(tmp_path):
             assert compiled.segment_cost(a, c) == one, (a, c)
             costly += one > math.dist(a, c) * (1 + 1e-9)
         assert costly > 300               # many segments do cross terrain
+
+
+def near_box_segments(compiled, rng, count):
+    """Segments whose bounding box just misses, touches or just meets a region's box (grown by
+    BOX_MARGIN): where the length shortcut of CompiledTerrain.cost_function decides."""
+    for k in range(count):
+        x0, x1, y0, y1 = compiled.boxes[k % len(compiled.boxes)]
+        gap = [-1e-3, -1e-6, -1e-9, 0.0, 1e-12, 1e-9, 1e-6, 1e-3][k % 8]   # > 0: outside
+        side = (k // 8) % 4
+        u = rng.uniform(-1.0, 1.0, 2)
+        w = rng.uniform(0.0, 2.0, 2)
+        if side == 0:      # both ends right of the box's right side (by `gap` at least)
+            a, c = (x1 + gap + w[0], y0 + u[0] * 3), (x1 + gap, y0 + u[1] * 3)
+        elif side == 1:    # left
+            a, c = (x0 - gap - w[0], y1 + u[0] * 3), (x0 - gap - w[1], y1 + u[1] * 3)
+        elif side == 2:    # above
+            a, c = (x0 + u[0] * 3, y1 + gap), (x1 + u[1] * 3, y1 + gap + w[1])
+        else:              # below
+            a, c = (x0 + u[0] * 3, y0 - gap - w[0]), (x1 + u[1] * 3, y0 - gap)
+        yield a, c
+
+
+def counting_cost_function(compiled):
+    """compiled.cost_function over tuples, and the count of its kernel calls."""
+    import operator
+
+    calls = [0]
+    kernel = compiled.segment_kernel
+
+    def counted(*args):
+        calls[0] += 1
+        return kernel(*args)
+
+    compiled.segment_kernel = counted
+    try:
+        return compiled.cost_function(operator.getitem, float), calls
+    finally:
+        compiled.segment_kernel = kernel
+
+
+DOOR = Path(__file__).resolve().parents[1] / "examples" / "scenes" / "door.toml"
+
+
+@pytest.mark.parametrize("which", ["three regions", "door.toml"])
+def test_length_shortcut_is_bit_identical_near_the_region_boxes(tmp_path, which):
+    """A motion whose box misses every grown region box costs math.hypot of its sides without
+    the kernel: bit for bit the readable integral, on segments at the boxes' borders (a box,
+    a circle and a triangle; door.toml's one box, where the union test alone decides) and on
+    random ones; the shortcut does skip the kernel, and only for such motions."""
+    scene = worlds(tmp_path)[1] if which == "three regions" else navfw.create(
+        "world", "scene", file=str(DOOR))
+    compiled = CompiledTerrain.of(scene)
+    assert len(compiled.boxes) == (3 if which == "three regions" else 1)
+    cost, calls = counting_cost_function(compiled)
+    rng = np.random.default_rng(9)
+    segments = list(near_box_segments(compiled, rng, 2400)) + list(border_segments(scene, rng, 600))
+    for a, c in segments:
+        assert cost(a, c) == scene.terrain_segment_cost(a, c), (a, c)
+    assert 300 < calls[0] < len(segments) - 300     # both ways taken, many times
+    far = [((9.5, 0.2), (9.9, 3.9)), ((0.1, 7.9), (4.9, 7.6)), ((7.0, 0.2), (7.0, 0.2))]
+    before = calls[0]
+    assert [cost(a, c) for a, c in far] == [math.dist(a, c) for a, c in far]
+    assert calls[0] == before
+
+
+def test_points_that_cannot_be_indexed_are_read_through_the_reader(tmp_path):
+    """The objective reads a state as s[0], s[1], and through the space's reader when the
+    binding hands over a wrapper that cannot be indexed (a stale SE(2) one): same costs."""
+
+    class Stale:
+        def __init__(self, x, y):
+            self.xy = (x, y)
+
+    read = lambda s, i: s.xy[i]
+    rng = np.random.default_rng(11)
+    for world in worlds(tmp_path):
+        compiled = CompiledTerrain.of(world)
+        cost = compiled.cost_function(read, float)
+        for a, c in border_segments(world, rng, 300):
+            assert cost(Stale(*a), Stale(*c)) == cost(a, c) == world.terrain_segment_cost(a, c)
+            assert euclidean_cost(read, float)(Stale(*a), Stale(*c)) == math.dist(a, c)
+
+
+def test_objective_motion_cost_reads_ompl_states_as_the_readable_integral(tmp_path):
+    """TerrainObjective.motionCost on OMPL states (what RRT* calls) equals the world's readable
+    integral bit for bit, on a scene (the shortcut and the kernel) and on a grid world."""
+    from navfw.ompl import query as omplquery, spaces
+    from navfw.types import Problem
+
+    rng = np.random.default_rng(10)
+    for world in worlds(tmp_path):
+        b = world.bounds
+        problem = Problem(world, (b.xmin + 0.5, b.ymin + 0.5), (b.xmax - 0.5, b.ymax - 0.5))
+        query = omplquery.build_query(problem, None, spaces.SpaceChoice("r2", 0.0), 0.0)
+        space = query.si.getStateSpace()
+        s, t = space.allocState(), space.allocState()
+        for a, c in border_segments(world, rng, 600):
+            s[0], s[1], t[0], t[1] = a[0], a[1], c[0], c[1]
+            assert query.objective.motionCost(s, t).value() == world.terrain_segment_cost(a, c)
+            assert query.objective.motionCostHeuristic(s, t).value() == math.dist(a, c)
 
 
 class _PointTerrainWorld(World):
@@ -232,7 +334,7 @@ def test_compiled_point_cost_matches_the_world(tmp_path):
 
 
 def test_compiled_form_only_for_terrain_it_knows(tmp_path):
-    world = next(worlds(tmp_path))
+    world = worlds(tmp_path)[0]
 
     class Odd(type(world)):
         def terrain_cost(self, point):
@@ -244,7 +346,7 @@ def test_compiled_form_only_for_terrain_it_knows(tmp_path):
 
 def test_pure_python_switch_turns_the_kernel_off(tmp_path, monkeypatch):
     monkeypatch.setenv("NAVFW_PURE_PYTHON", "1")
-    assert CompiledTerrain.of(next(worlds(tmp_path))) is None
+    assert CompiledTerrain.of(worlds(tmp_path)[0]) is None
 
 
 @pytest.mark.slow
@@ -252,8 +354,6 @@ def test_planning_with_the_compiled_objective_changes_nothing(monkeypatch):
     """RRT* on examples/scenes/door.toml (a box of costly ground near the start): the same
     seed and iterations give the same path and cost with the compiled and the readable
     objective, and the run ends on its iteration budget."""
-    from pathlib import Path
-
     from navfw.ompl import callbacks
 
     scene = Path(__file__).resolve().parents[1] / "examples" / "scenes" / "door.toml"
@@ -284,3 +384,31 @@ def test_a_grid_world_with_its_own_point_rule_says_its_terrain_is_not_exact():
 
     own = OwnRule(np.zeros((10, 10), dtype=bool), cost=np.full((10, 10), 2.0))
     assert own.has_terrain and not own.has_exact_terrain
+
+
+def test_direct_entry_skips_the_dispatcher_and_falls_back_to_it(tmp_path):
+    """CompiledTerrain calls the kernels' compiled entries (no argument typing per call),
+    which give the dispatcher's answers; a kernel numba offers no entry for is kept as is."""
+    from navfw.grid import terrain_kernel as tk
+
+    compiled = CompiledTerrain.of(worlds(tmp_path)[1])
+    assert compiled.segment_kernel is not tk.segment_cost
+    args = (0.5, 2.0, 5.5, 2.0, 5.0, compiled.packed)
+    assert compiled.segment_kernel(*args) == tk.segment_cost(*args) == pytest.approx(
+        0.5 + 3.0 * 4.0 + 0.5 * 2.5 + 1.0, rel=1e-12)
+
+    def plain(x):
+        return x + 1.0
+
+    assert tk.direct_entry(plain, 1.0) is plain
+
+
+def test_a_scene_without_terrain_costs_every_motion_its_length():
+    """A scene with no terrain region (no boxes at all) still gets its compiled form, and
+    every motion costs its length, as the readable integral says."""
+    world = navfw.create("world", "scene", file=str(DOOR.parent / "parking.toml"))
+    assert not world.scene.terrain
+    compiled = CompiledTerrain.of(world)
+    assert compiled is not None and compiled.boxes == ()
+    for a, c in (((1.0, 1.0), (2.0, 3.0)), ((0.5, 0.5), (0.5, 0.5)), ((3.1, 0.2), (0.4, 2.9))):
+        assert compiled.segment_cost(a, c) == world.terrain_segment_cost(a, c) == math.dist(a, c)
