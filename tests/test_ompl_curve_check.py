@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import navfw
-from navfw.footprint import Disc, Polygon
+from navfw.footprint import Disc, NonConvexPolygon, Polygon, parse_footprint
 from navfw.ompl import curve_kernel, curve_reference as ref, query as omplquery, spaces
 from navfw.types import Problem
 
@@ -20,6 +20,8 @@ from shapely.geometry import Point, Polygon as ShapelyPolygon  # noqa: E402
 
 CAR = Polygon.box(0.5, 0.3)
 SUITE_CAR = Polygon.box(4.2, 2.4)
+#: An L (a 0.6 x 0.15 m arm, a 0.15 x 0.4 m foot at its rear): two convex pieces.
+L = parse_footprint("polygon:-0.3,-0.2;0.3,-0.2;0.3,-0.05;-0.15,-0.05;-0.15,0.2;-0.3,0.2")
 
 
 def _space(kind: int, radius: float):
@@ -194,16 +196,24 @@ def _random_motions(world, footprint, kind, radius, count, seed):
         yield check, a, z
 
 
-@pytest.mark.parametrize("world_kind", ["scene", "grid"])
-@pytest.mark.parametrize("footprint", [CAR, Disc(0.2)], ids=["car", "disc"])
+def _world(world_kind: str):
+    if world_kind == "scene":
+        return navfw.create("world", "scene", file="examples/scenes/door.toml")
+    if world_kind == "hw0-coarse":          # grid queries behind the landmark-disc guard
+        return navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    return navfw.create("world", "hw0")
+
+
+@pytest.mark.parametrize("world_kind", ["scene", "grid", "hw0-coarse"])
+@pytest.mark.parametrize("footprint", [CAR, Disc(0.2), L], ids=["car", "disc", "L"])
 def test_compiled_check_answers_as_the_reference(world_kind, footprint):
     """curve_kernel.motion_free = curve_reference.motion_free (the world's Python pose query of
-    the grown footprint at the same poses) on random Reeds-Shepp and SE(2) motions."""
-    world = (navfw.create("world", "scene", file="examples/scenes/door.toml")
-             if world_kind == "scene" else navfw.create("world", "hw0"))
+    each grown piece at the same poses) on random Reeds-Shepp and SE(2) motions: convex and
+    non-convex footprints, and hw0's coarse grid with the landmark discs its cells miss."""
+    world = _world(world_kind)
     answers = set()
     for kind in ("reeds-shepp", "se2"):
-        for check, a, z in _random_motions(world, footprint, kind, 0.6, 60, 3):
+        for check, a, z in _random_motions(world, footprint, kind, 0.6, 40, 3):
             assert check.compiled
             fast = check.motion_free(*a, *z)
             slow = ref.motion_free(check.kind, a, z, check.radius, check.step, check.reach,
@@ -211,6 +221,56 @@ def test_compiled_check_answers_as_the_reference(world_kind, footprint):
             assert fast == slow
             answers.add(fast[0])
     assert answers == {True, False}
+
+
+@pytest.mark.parametrize("footprint", [CAR, L], ids=["car", "L"])
+def test_compiled_check_grazes_a_coarse_landmark_disc_as_the_reference(footprint):
+    """Straight SE(2) motions past landmark 13's disc (it pokes out of its free-looking 1 m
+    cell on hw0's coarse grid), swept across the offset where the grown footprint starts to
+    touch it: compiled = reference at every offset, blocked close in, free further out."""
+    world = _world("hw0-coarse")
+    guard = world.disc_guard
+    k = next(i for i, name in enumerate(guard.names) if name.startswith("landmark 13 "))
+    cx, cy = guard.centers[k]
+    query = _query(world, footprint, "se2", 0.0, (cx - 0.6, cy - 1.0, 0.0), (cx - 0.6, cy + 1.0, 0.0))
+    check = query.curve
+    assert check.compiled
+    seen = set()
+    for offset in np.linspace(0.05, 0.45, 161):
+        a, z = (cx - offset, cy - 0.6, math.pi / 2), (cx - offset, cy + 0.6, math.pi / 2)
+        fast = check.motion_free(*a, *z)
+        assert fast == ref.motion_free(check.kind, a, z, check.radius, check.step, check.reach,
+                                       check.grown_free, check.bounds)
+        seen.add(fast[0])
+    assert seen == {True, False}
+
+
+def test_a_non_convex_check_is_sound_against_shapely():
+    """The L's curve check against shapely on the door scene: a motion it passes keeps the L
+    (the union of its pieces, never its hull) clear of every obstacle at densely interpolated
+    poses; a motion whose dense poses overlap an obstacle is refused."""
+    from shapely.ops import unary_union
+
+    from navfw.scene.scenefile import load_scene
+
+    world = _world("scene")
+    shapes = []
+    for shape in load_scene("examples/scenes/door.toml").obstacles:
+        d = shape.drawing()
+        shapes.append(Point(d["center"]).buffer(d["radius"], 256) if d["shape"] == "circle"
+                      else ShapelyPolygon(d["points"]))
+    obstacles = unary_union(shapes)
+    passed = refused = 0
+    for check, a, z in _random_motions(world, L, "reeds-shepp", 0.6, 60, 5):
+        free, _ = check.motion_free(*a, *z)
+        dense = ref.sample_poses(check.kind, a, z, check.radius, check.step / 8.0, check.reach)
+        hit = any(ShapelyPolygon(L.at(*p)).intersects(obstacles) for p in dense[1:-1])
+        if free:
+            assert not hit
+            passed += 1
+        elif hit:
+            refused += 1
+    assert passed >= 5 and refused >= 5
 
 
 def test_rows_are_the_checked_poses_and_lie_on_the_plan():
@@ -237,3 +297,4 @@ def test_grown_footprint_contains_the_footprint_grown_by_the_margin():
         assert grown.buffer(1e-12).contains(exact)
         assert grown.area <= exact.area * 1.05
     assert ref.grown_footprint(Disc(0.3), 0.05) == Disc(0.35)
+    assert isinstance(L, NonConvexPolygon) and len(L.pieces) == 2

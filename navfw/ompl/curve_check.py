@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from navfw.footprint import Disc, Polygon
+from navfw.footprint import Polygon, pieces_of
 from navfw.ompl import curve_reference as ref
 from navfw.types import Problem
 
@@ -31,13 +31,13 @@ class CurveCheck:
         self.reach = ref.rotation_reach(footprint)
         b = world.bounds
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
-        pieces = (footprint,) if isinstance(footprint, (Disc, Polygon)) else \
-            tuple(getattr(footprint, "pieces", (footprint,)))
+        pieces = pieces_of(footprint)
         # a grown disc is tested as the octagon around it: every world's polygon test is exact,
         # while a disc test may be a raster lookup (a grid world's, or one behind a subclass)
-        grown = [world.queries(ref.grown_footprint(p, self.step / 2.0, True)) for p in pieces]
-        self.grown_free = _all_free([q.pose_free for q in grown])
-        compiled = _compiled(grown[0]) if len(grown) == 1 else None
+        grown = [ref.grown_footprint(p, self.step / 2.0, True) for p in pieces]
+        per_piece = [world.queries(p) for p in grown]
+        self.grown_free = _all_free([q.pose_free for q in per_piece])
+        compiled = _compiled(per_piece, grown)
         if compiled is not None:
             compiled = (compiled[0], compiled[1] + (np.asarray(self.bounds, dtype=float),))
         self._compiled = compiled
@@ -78,27 +78,36 @@ def _kernel() -> Any:
     return compiled_search.load("navfw.ompl.curve_kernel")
 
 
-def _compiled(queries: Any) -> tuple[Any, tuple[Any, ...]] | None:
-    """(curve_kernel, the pose-test arguments of motion_free) for the built-in compiled world
-    queries of the grown footprint, or None (the reference runs)."""
+def _compiled(per_piece: list[Any], grown: list[Polygon]) -> tuple[Any, tuple[Any, ...]] | None:
+    """(curve_kernel, the pose-test arguments of motion_free) for the world's queries of each
+    grown piece, when they are the built-in compiled ones (grid or scene queries, or hw0's grid
+    queries behind a landmark-disc guard) of one world; else None (the reference runs)."""
     from navfw.grid.queries import GridQueries
+    from navfw.scene.disc_guard import GuardedQueries
     from navfw.scene.queries import SceneQueries
 
     kernel = _kernel()
-    if kernel is None or getattr(queries, "kernel", None) is None:
+    if kernel is None:
         return None
-    empty_i = np.zeros(0, dtype=np.int64)
-    no_cells = np.zeros(0, dtype=np.bool_)
-    if isinstance(queries, GridQueries):
-        codes, geo = queries.verdict_raster()
-        if not queries.polygon:
-            return None
-        return kernel, (kernel.GRID_POLYGON, codes, np.asarray(geo, dtype=float), queries.flat,
-                        queries.geo, empty_i, 0.0)
-    if isinstance(queries, SceneQueries):
-        codes, geo = queries.verdict_raster()
-        mode, size = ((kernel.SCENE_POLYGON, queries.margin) if queries.polygon
-                      else (kernel.SCENE_DISC, queries.radius))
-        return kernel, (mode, codes, np.asarray(geo, dtype=float), no_cells, queries.F, queries.I,
-                        float(size))
-    return None
+    guarded = [q for q in per_piece if isinstance(q, GuardedQueries)]
+    if guarded and (len(guarded) != len(per_piece) or len({id(q.guard) for q in guarded}) != 1):
+        return None
+    inner = [q.inner for q in guarded] if guarded else per_piece
+    kinds = {type(q) for q in inner}
+    if kinds not in ({GridQueries}, {SceneQueries}) or len({id(q.world) for q in inner}) != 1:
+        return None
+    if any(getattr(q, "kernel", None) is None or not q.polygon for q in inner):
+        return None
+    # the raster of the widest piece: a cell free for it is free for every piece (the rasters'
+    # "certainly free" shrinks as the reach grows); its other cells ask every piece exactly
+    widest = max(inner, key=lambda q: q.reach)
+    codes, geo = widest.verdict_raster()
+    discs = guarded[0].guard.packed() if guarded else np.zeros(0)
+    body = kernel.pack_body(grown)
+    first = inner[0]
+    if isinstance(first, GridQueries):
+        return kernel, (kernel.GRID_POLYGON, codes, np.asarray(geo, dtype=float), first.flat,
+                        first.geo, np.zeros(0, dtype=np.int64), 0.0, body, discs)
+    return kernel, (kernel.SCENE_POLYGON, codes, np.asarray(geo, dtype=float),
+                    np.zeros(0, dtype=np.bool_), first.F, first.I, float(first.margin), body,
+                    discs)

@@ -38,7 +38,7 @@ KIND_SE2, KIND_DUBINS, KIND_REEDS_SHEPP = 0, 1, 2
 #: SE(2)'s one segment: straight, the heading turning linearly (its change in `lengths`' slot 1).
 TURNING = 2
 #: Pose test modes (`motion_free`): which exact test answers the raster's "ask" cells.
-GRID_POLYGON, SCENE_POLYGON, SCENE_DISC = 1, 2, 3
+GRID_POLYGON, SCENE_POLYGON = 1, 2
 FREE, BLOCKED, ASK = 0, 1, 2
 _TWO_PI = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
@@ -263,37 +263,65 @@ def poses(kind, ax, ay, at, bx, by, bt, radius, step, reach):
     return out
 
 
+@numba.njit(inline="always")
+def _guard_free(discs, v, k, reach, x, y):
+    """Whether the placed piece v[:k] (bounding radius `reach` about (x, y)) overlaps none of
+    the guard's discs (cx, cy, r rows of `discs`): navfw.scene.disc_guard.DiscGuard.pose_hit."""
+    for d in range(discs.shape[0] // 3):
+        cx, cy, r = discs[3 * d], discs[3 * d + 1], discs[3 * d + 2]
+        if math.hypot(cx - x, cy - y) < r + reach and \
+                shape_kernel._polygon_sd(v, 0, k, cx, cy) - r < 0.0:
+            return False
+    return True
+
+
 @numba.njit(**_JIT)
-def _pose_free(mode, raster, rgeo, blocked, F, I, size, x, y, theta):
-    """The grown footprint's pose test at (x, y, theta): the raster's verdict, its ASK cells by
-    the world's exact test (rgeo: raster xmin, ymin, resolution, nx, ny, cell rounding eps)."""
+def _pose_free(mode, raster, rgeo, blocked, F, I, size, body, discs, work, x, y, theta):
+    """The grown footprint's pose test at (x, y, theta), every piece of `body` (see
+    pack_body) placed in turn: the raster's verdict, its ASK cells by the world's exact test
+    of each piece (rgeo: raster xmin, ymin, resolution, nx, ny, cell rounding eps), then the
+    guard's discs (none: an empty `discs`)."""
     ix = int(math.floor((x - rgeo[0]) / rgeo[2] + rgeo[5]))
     iy = int(math.floor((y - rgeo[1]) / rgeo[2] + rgeo[5]))
     nx, ny = int(rgeo[3]), int(rgeo[4])
     ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
     iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
     v = raster[iy * nx + ix]
-    if v != ASK:
-        return v == FREE
-    if mode == GRID_POLYGON:
-        return collide_kernel.polygon_hit(blocked, F, x, y, theta) == -1
-    if mode == SCENE_POLYGON:
-        return shape_kernel.polygon_hit(F, I, x, y, theta, size) == -1
-    return shape_kernel.disc_hit(F, I, x, y, size) == -1
+    if v == BLOCKED:
+        return False
+    if v == FREE and discs.shape[0] == 0:
+        return True
+    o = 2
+    for _ in range(int(body[0])):
+        k, reach = int(body[o]), body[o + 1]
+        local = body[o + 2:o + 2 + 2 * k].reshape((k, 2))
+        o += 2 + 2 * k
+        placed = work[:k]
+        collide_kernel._place(local, x, y, theta, placed)
+        if v == ASK:
+            if mode == GRID_POLYGON:
+                if collide_kernel._polygon_cells(blocked, F, placed) != -1:
+                    return False
+            elif shape_kernel.placed_hit(F, I, placed, size) != -1:
+                return False
+        if not _guard_free(discs, placed, k, reach, x, y):
+            return False
+    return True
 
 
 @numba.njit(**_JIT)
 def motion_free(kind, radius, step, reach, ax, ay, at, bx, by, bt, mode, raster, rgeo, blocked,
-                F, I, size, bounds):
+                F, I, size, body, discs, bounds):
     """(free, poses tested) of the motion a -> b between its end states (neither tested here):
     every sample pose strictly between them, its reference point inside `bounds` shrunk by
-    step / 2 and its footprint grown by step / 2 free (the pose test's arrays are that grown
-    footprint's). Every 8th pose first, so a blocked motion ends early."""
+    step / 2 and every piece of its footprint grown by step / 2 free (the pose test's arrays
+    are those grown pieces'). Every 8th pose first, so a blocked motion ends early."""
     table = np.zeros((5, 6))
     count = layout(kind, ax, ay, at, bx, by, bt, radius, step, reach, table)
     inner = pose_count(count) - 2      # samples 1 .. inner lie strictly between a and b
     half = 0.5 * step
     x0, x1, y0, y1 = bounds[0] + half, bounds[1] - half, bounds[2] + half, bounds[3] - half
+    work = np.empty((int(body[1]), 2))
     tested = 0
     for stride in (8, 1):
         for i in range(1, inner + 1):
@@ -306,6 +334,18 @@ def motion_free(kind, radius, step, reach, ax, ay, at, bx, by, bt, mode, raster,
             tested += 1
             if not (x0 <= x <= x1 and y0 <= y <= y1):
                 return False, tested
-            if not _pose_free(mode, raster, rgeo, blocked, F, I, size, x, y, th):
+            if not _pose_free(mode, raster, rgeo, blocked, F, I, size, body, discs, work,
+                              x, y, th):
                 return False, tested
     return True, tested
+
+
+def pack_body(pieces) -> np.ndarray:
+    """`body` of motion_free: [piece count, most vertices of a piece, then per piece its
+    vertex count K, bounding radius and K robot-frame (x, y) vertices], from convex
+    navfw.footprint.Polygon pieces (one array: numba unboxes each array argument for ~0.17 us)."""
+    out = [float(len(pieces)), float(max(len(p.vertices) for p in pieces))]
+    for piece in pieces:
+        out += [float(len(piece.vertices)), float(piece.bounding_radius)]
+        out += [c for xy in piece.vertices for c in xy]
+    return np.asarray(out, dtype=np.float64)

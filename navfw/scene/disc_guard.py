@@ -45,6 +45,12 @@ class DiscGuard:
     def __bool__(self) -> bool:
         return len(self.centers) > 0
 
+    def packed(self) -> np.ndarray:
+        """The discs as one flat float64 array of (cx, cy, radius) rows, for compiled callers
+        (navfw.ompl.curve_kernel tests them as pose_hit does)."""
+        rows = np.column_stack((self.centers, np.full(len(self.centers), self.radius)))
+        return np.ascontiguousarray(rows.ravel(), dtype=np.float64)
+
     def pose_hit(self, pose: Pose, footprint: Footprint) -> str | None:
         """The name of the first disc the footprint at `pose` overlaps (touching is free)."""
         x, y = float(pose[0]), float(pose[1])
@@ -100,6 +106,7 @@ class GuardedQueries:
 
     def __init__(self, inner: Any, guard: DiscGuard, footprint: Footprint) -> None:
         self.inner = inner
+        self.guard = guard
         inner_pose, inner_motion = inner.pose_free, inner.motion_free
 
         def pose_free(x: float, y: float, theta: float | None = None) -> bool:

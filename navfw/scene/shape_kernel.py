@@ -280,14 +280,13 @@ def _footprint_gap(v, circ, span, pts, s):
     return best
 
 
-@numba.njit(f"int64({_FI}, float64, float64, float64, float64)", **_JIT)
-def polygon_hit(F, I, x, y, theta, margin):
-    """The lowest-numbered shape the footprint at (x, y, theta) comes within `margin` of
-    (gap < margin - CONTACT), or -1 (FclWorld._polygon_collision without the bounds)."""
+@numba.njit(**_JIT)
+def placed_hit(F, I, v, margin):
+    """polygon_hit of a convex footprint already placed: world vertices v (K, 2), counter-
+    clockwise (what callers testing several footprints or pieces per pose use, e.g.
+    navfw.ompl.curve_kernel; F's own footprint is not read)."""
     grid, start, items, box, circ, span, pts, nrm, local = unpack(F, I)
     work = np.empty(box.shape[0], dtype=np.int64)
-    v = np.empty((local.shape[0], 2))
-    _place(local, x, y, theta, v)
     x0, x1, y0, y1 = v[0, 0], v[0, 0], v[0, 1], v[0, 1]
     for i in range(1, v.shape[0]):
         x0, x1 = min(x0, v[i, 0]), max(x1, v[i, 0])
@@ -300,6 +299,16 @@ def polygon_hit(F, I, x, y, theta, margin):
         if (best < 0 or s < best) and _footprint_gap(v, circ, span, pts, s) < margin - CONTACT:
             best = s
     return best
+
+
+@numba.njit(f"int64({_FI}, float64, float64, float64, float64)", **_JIT)
+def polygon_hit(F, I, x, y, theta, margin):
+    """The lowest-numbered shape the footprint at (x, y, theta) comes within `margin` of
+    (gap < margin - CONTACT), or -1 (FclWorld._polygon_collision without the bounds)."""
+    local = unpack(F, I)[8]
+    v = np.empty((local.shape[0], 2))
+    _place(local, x, y, theta, v)
+    return placed_hit(F, I, v, margin)
 
 
 @numba.njit(inline="always")

@@ -1,0 +1,171 @@
+"""The OMPL curve motion check: its readable Python reference against the compiled kernel, side by side.
+
+    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 3000] [--seeds 3]
+
+Why: issue 20 item 1 asks for compiled collision queries wherever a sampling planner checks;
+the Reeds-Shepp / Dubins / SE(2) motion check (navfw/ompl/curve_check.py) used to run its
+readable reference (navfw/ompl/curve_reference.py, one Python pose query per sample) on hw0's
+coarse grid (whose queries refuse the landmark discs its cells miss, navfw.scene.disc_guard)
+and for every non-convex footprint (one grown piece at a time). Now both run in
+navfw/ompl/curve_kernel.py.
+
+Part 1, per motion: the same random Reeds-Shepp motions (--motions per case, seeded) checked
+by `CurveCheck.motion_free` (compiled) and by `curve_reference.motion_free` on the world's
+Python pose queries of each grown piece, alternately, so the load falls on both alike. Every
+answer (free, poses tested) must be equal; prints microseconds per motion and the ratio.
+
+Part 2, per plan: RRT-Connect on `reeds-shepp` through `Planner.plan` (fixed iterations, seeds
+0..--seeds-1) for the same footprints, once with the compiled check and once with the
+reference forced (curve_check's compiled path switched off for that plan), alternately;
+prints the median plan time and collision time of each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+import navfw
+from navfw.footprint import Polygon, parse_footprint
+from navfw.ompl import curve_check, curve_reference as ref
+from navfw.ompl.query import oriented_check_step
+from navfw.types import Problem
+
+ROOT = Path(__file__).resolve().parent.parent
+DOOR = str(ROOT / "examples" / "scenes" / "door.toml")
+#: A 0.5 x 0.3 m car, a 0.6 x 0.15 m bar and an L made of that bar and a 0.15 x 0.4 m foot.
+CAR = Polygon.box(0.5, 0.3)
+BAR = Polygon.box(0.6, 0.15)
+L = parse_footprint("polygon:-0.3,-0.2;0.3,-0.2;0.3,-0.05;-0.15,-0.05;-0.15,0.2;-0.3,0.2")
+RADIUS = 0.6
+
+
+def worlds() -> dict:
+    return {"hw0 coarse (guarded)": navfw.create("world", "hw0", cell_size=1.0, inflation=0.0),
+            "hw0 fine-a": navfw.create("world", "hw0"),
+            "door scene": navfw.create("world", "scene", file=DOOR)}
+
+
+CASES = [("hw0 coarse (guarded)", "car", CAR), ("hw0 coarse (guarded)", "L", L),
+         ("hw0 fine-a", "car", CAR), ("hw0 fine-a", "L", L),
+         ("door scene", "bar", BAR), ("door scene", "L", L)]
+
+
+def check_for(world, footprint) -> curve_check.CurveCheck:
+    b = world.bounds
+    problem = Problem(world, (b.xmin, b.ymin), (b.xmax, b.ymax), footprint=footprint)
+    return curve_check.CurveCheck(problem, "reeds-shepp", RADIUS, oriented_check_step(problem, None))
+
+
+def motions(world, count: int, seed: int) -> list[tuple[tuple, tuple]]:
+    b, rng = world.bounds, np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        a = (rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax), rng.uniform(-3, 3))
+        z = (a[0] + rng.uniform(-1.5, 1.5), a[1] + rng.uniform(-1.5, 1.5), rng.uniform(-3, 3))
+        out.append((a, z))
+    return out
+
+
+def per_motion(args, all_worlds) -> None:
+    print(f"Part 1: {args.motions} random Reeds-Shepp motions per case (r_min {RADIUS} m), "
+          "us per motion check")
+    print(f"{'world':<22} {'footprint':<9} {'free':>5} {'reference':>10} {'compiled':>9} "
+          f"{'ratio':>7}  equal")
+    for world_name, label, footprint in CASES:
+        world = all_worlds[world_name]
+        check = check_for(world, footprint)
+        assert check.compiled, f"{world_name} {label}: the compiled check is not used"
+        pairs = motions(world, args.motions, 7)
+        check.motion_free(*pairs[0][0], *pairs[0][1])     # loads the kernel (not timed)
+        slow_t = fast_t = 0.0
+        equal, free = True, 0
+        for a, z in pairs:
+            t = time.perf_counter()
+            fast = check.motion_free(*a, *z)
+            fast_t += time.perf_counter() - t
+            t = time.perf_counter()
+            slow = ref.motion_free(check.kind, a, z, check.radius, check.step, check.reach,
+                                   check.grown_free, check.bounds)
+            slow_t += time.perf_counter() - t
+            equal &= fast == slow
+            free += bool(fast[0])
+        n = len(pairs)
+        print(f"{world_name:<22} {label:<9} {free:>5} {1e6 * slow_t / n:>10.1f} "
+              f"{1e6 * fast_t / n:>9.1f} {slow_t / fast_t:>6.1f}x  {'yes' if equal else 'NO'}")
+
+
+@contextmanager
+def reference_only():
+    """curve_check's compiled path off (every CurveCheck built meanwhile runs the reference)."""
+    original = curve_check._compiled
+    curve_check._compiled = lambda *args: None
+    try:
+        yield
+    finally:
+        curve_check._compiled = original
+
+
+def per_plan(args, all_worlds) -> None:
+    print(f"\nPart 2: rrtconnect on reeds-shepp (r_min {RADIUS} m), {args.iterations} "
+          f"iterations, seeds 0-{args.seeds - 1}, median over seeds")
+    print(f"{'world':<22} {'footprint':<9} {'solved':>6} {'plan ref':>9} {'plan comp':>9} "
+          f"{'ratio':>6} {'coll ref':>9} {'coll comp':>9}")
+    for world_name, label, footprint in CASES:
+        world = all_worlds[world_name]
+        b = world.bounds
+        start, goal = _ends(world, footprint)
+        times = {"ref": [], "comp": []}
+        colls = {"ref": [], "comp": []}
+        solved = 0
+        for seed in range(args.seeds):
+            for side in ("comp", "ref"):
+                planner = navfw.create("planner", "rrtconnect", space="reeds-shepp",
+                                       turning_radius=RADIUS, iterations=args.iterations,
+                                       time_limit=120.0)
+                t = time.perf_counter()
+                if side == "ref":
+                    with reference_only():
+                        plan = planner.plan(world, start, goal, footprint=footprint, seed=seed)
+                else:
+                    plan = planner.plan(world, start, goal, footprint=footprint, seed=seed)
+                times[side].append(time.perf_counter() - t)
+                colls[side].append(plan.stats.collision_time_s or 0.0)
+                solved += side == "comp" and plan.solved
+        del b
+        med = {k: statistics.median(v) for k, v in times.items()}
+        cmed = {k: statistics.median(v) for k, v in colls.items()}
+        print(f"{world_name:<22} {label:<9} {solved:>3}/{args.seeds:<2} {1e3 * med['ref']:>7.0f}ms "
+              f"{1e3 * med['comp']:>7.0f}ms {med['ref'] / med['comp']:>5.1f}x "
+              f"{1e3 * cmed['ref']:>7.0f}ms {1e3 * cmed['comp']:>7.0f}ms")
+
+
+def _ends(world, footprint) -> tuple[tuple, tuple]:
+    """A start and goal both free for the footprint: the world's first built-in case on hw0,
+    the door scene's two rooms."""
+    if "door" in str(getattr(world.params, "file", "")):
+        return (1.0, 1.0, 0.0), (9.0, 7.0, math.pi / 2)
+    return (2.45, -3.55, -math.pi / 2), (0.95, -1.55, math.pi)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--motions", type=int, default=300)
+    parser.add_argument("--iterations", type=int, default=3000)
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--skip-plans", action="store_true", help="part 1 only")
+    args = parser.parse_args()
+    all_worlds = worlds()
+    per_motion(args, all_worlds)
+    if not args.skip_plans:
+        per_plan(args, all_worlds)
+
+
+if __name__ == "__main__":
+    main()
