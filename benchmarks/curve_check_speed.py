@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 import navfw
+from navfw.compat import PieceQueries
 from navfw.footprint import Polygon, parse_footprint
 from navfw.ompl import curve_check, curve_reference as ref
 from navfw.ompl.query import oriented_check_step
@@ -146,6 +147,37 @@ def per_plan(args, all_worlds) -> None:
               f"{1e3 * cmed['ref']:>7.0f}ms {1e3 * cmed['comp']:>7.0f}ms")
 
 
+def world_queries(args, all_worlds) -> None:
+    print(f"\nPart 3: the world's queries of the L (`World.queries(L)`), {args.motions * 10} random "
+          "poses and straight motions (SE(2)), us per call: its pieces' compiled queries "
+          "combined in Python (compat.PieceQueries) against what `World.queries` gives")
+    print(f"{'world':<22} {'query':<7} {'pieces':>8} {'queries':>8} {'ratio':>6}  {'given':<14} equal")
+    for world_name in ("hw0 fine-a", "door scene"):
+        world = all_worlds[world_name]
+        given = world.queries(L)
+        pieces = PieceQueries(tuple(world.queries(p) for p in L.pieces))
+        b, rng = world.bounds, np.random.default_rng(3)
+        n = args.motions * 10
+        xs = rng.uniform(b.xmin, b.xmax, (n, 2))
+        ys = rng.uniform(b.ymin, b.ymax, (n, 2))
+        ts = rng.uniform(-3, 3, (n, 2))
+        poses = [(xs[i, 0], ys[i, 0], ts[i, 0]) for i in range(n)]
+        moves = [(xs[i, 0], ys[i, 0], ts[i, 0], xs[i, 0] + (xs[i, 1] - xs[i, 0]) * 0.1,
+                  ys[i, 0] + (ys[i, 1] - ys[i, 0]) * 0.1, ts[i, 1]) for i in range(n)]
+        for label, calls, name in (("pose", poses, "pose_free"), ("motion", moves, "motion_free")):
+            times = {}
+            answers = {}
+            for side, q in (("pieces", pieces), ("given", given), ("pieces", pieces),
+                            ("given", given)):
+                f = getattr(q, name)
+                t = time.perf_counter()
+                answers[side] = [f(*c) for c in calls]
+                times[side] = min(times.get(side, math.inf), time.perf_counter() - t)
+            print(f"{world_name:<22} {label:<7} {1e6 * times['pieces'] / n:>8.2f} "
+                  f"{1e6 * times['given'] / n:>8.2f} {times['pieces'] / times['given']:>5.1f}x  "
+                  f"{type(given).__name__:<14} {'yes' if answers['pieces'] == answers['given'] else 'NO'}")
+
+
 def _ends(world, footprint) -> tuple[tuple, tuple]:
     """A start and goal both free for the footprint: the world's first built-in case on hw0,
     the door scene's two rooms."""
@@ -163,6 +195,7 @@ def main() -> None:
     args = parser.parse_args()
     all_worlds = worlds()
     per_motion(args, all_worlds)
+    world_queries(args, all_worlds)
     if not args.skip_plans:
         per_plan(args, all_worlds)
 

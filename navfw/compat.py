@@ -17,6 +17,9 @@ Every query (the base World's included, see `adapt_world_class`) also sees a
 `NonConvexPolygon` footprint piece by piece: the wrapper asks the world's own query once per
 convex piece and combines the answers (`over_pieces`: the first hit, the earliest contact, the
 smallest clearance, all pieces free), so a world only ever checks discs and convex polygons.
+The one exception is a world's own compiled queries: `queries` first asks
+`World._compiled_outline_queries` (built-in worlds answer with queries that test every piece
+inside one compiled call), and combines the pieces' queries only when it has none.
 """
 
 from __future__ import annotations
@@ -151,6 +154,10 @@ def _normalised(method: Callable[..., Any], name: str, pose_slots: tuple[int, ..
                 kwargs[key] = normalise_pose(kwargs[key])
         rest, kwargs, footprint = _take_footprint(args, kwargs, slot)
         if isinstance(footprint, NonConvexPolygon):
+            if name == "queries":
+                whole = self._compiled_outline_queries(footprint)
+                if whole is not None:
+                    return whole
             if len(rest) >= slot:
                 return over_pieces(name, footprint, lambda piece: method(
                     self, *rest[:slot], piece, *rest[slot:], **kwargs))

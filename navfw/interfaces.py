@@ -17,7 +17,7 @@ import numpy as np
 
 from navfw import compat, contract, errors
 from navfw.compile_clock import compile_seconds
-from navfw.footprint import Disc, Footprint, as_footprint, parse_footprint
+from navfw.footprint import Disc, Footprint, NonConvexPolygon, as_footprint, parse_footprint
 from navfw.occupancy import Bounds, OccupancyGrid
 from navfw.noise import Noise
 from navfw.params import NoParams, ParamSpec, as_dict, build, param, specs
@@ -229,6 +229,12 @@ class World(Plugin):
     def _compiled_queries(self, footprint: Footprint) -> Any:
         """Compiled exact queries for `footprint` (the built-in worlds build them once per
         footprint), or None: the generic ones. Default: None."""
+        return None
+
+    def _compiled_outline_queries(self, footprint: NonConvexPolygon) -> Any:
+        """Compiled exact queries for a non-convex footprint taken whole (every convex piece
+        tested inside each compiled call), or None: `queries` then combines its pieces' queries
+        (navfw.compat.PieceQueries). Default: None."""
         return None
 
     def occupancy(self, resolution: float | None = None,

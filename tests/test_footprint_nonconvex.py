@@ -125,6 +125,42 @@ def test_grid_world_queries_equal_shapely_on_random_poses():
     assert free > 100 and hull_only >= 5
 
 
+def _graze_offsets():
+    """Offsets (m) across the touch of the L's arm with the tooth's underside: blocked above
+    0, free below, exact touches left out (either answer)."""
+    return [d for d in np.linspace(-2e-5, 2e-5, 41) if abs(d) > 1e-8]
+
+
+@pytest.mark.parametrize("world_kind", ["scene"])
+def test_world_queries_take_the_l_whole_and_answer_as_its_pieces(world_kind):
+    """`World.queries(L)` on a built-in world tests every piece inside each compiled call (no
+    Python loop over the pieces' queries, navfw.compat.PieceQueries) and answers exactly as
+    the pieces' own compiled queries combined: random poses and SE(2) motions, and motions
+    grazing the tooth by micrometres (blocked when the arm overlaps it, free when it does not)."""
+    from navfw.compat import PieceQueries
+
+    world = nook_world()
+    whole = world.queries(L)
+    assert not isinstance(whole, PieceQueries)
+    pieces = PieceQueries(tuple(world.queries(p) for p in L.pieces))
+    rng = np.random.default_rng(5)
+    answers = set()
+    for _ in range(400):
+        a = (*rng.uniform(0.5, 5.5, 1), *rng.uniform(0.5, 4.5, 1), rng.uniform(-3, 3))
+        z = (a[0] + rng.uniform(-1, 1), a[1] + rng.uniform(-1, 1), rng.uniform(-3, 3))
+        assert whole.pose_free(*a) == pieces.pose_free(*a)
+        assert whole.motion_free(*a, *z) == pieces.motion_free(*a, *z)
+        answers.add(whole.motion_free(*a, *z))
+    assert answers == {True, False}
+    for d in _graze_offsets():             # the arm's top edge is 0.2 below the pose's y
+        y = 2.2 + d
+        assert whole.pose_free(3.0, y, 0.0) == pieces.pose_free(3.0, y, 0.0) == (d < 0)
+        rise = (3.0, 1.5, 0.0, 3.0, y, 0.0)      # up under the tooth, stopping d above it
+        assert whole.motion_free(*rise) == pieces.motion_free(*rise) == (d < 0)
+        slide = (1.0, y, 0.0, 3.0, y, 0.0)       # along its underside (conservative advancement
+        assert whole.motion_free(*slide) == pieces.motion_free(*slide)   # calls a graze a hit)
+
+
 def test_motion_and_trajectory_checks_see_every_piece():
     world = nook_world()
     tooth = shapely_box(2.7, 2.0, 6.0, 5.0)

@@ -18,6 +18,9 @@ from navfw.types import Problem
 from navfw.validity import check_path
 
 CAR = parse_footprint("polygon:0.5,-0.25;0.5,0.25;-0.5,0.25;-0.5,-0.25")
+#: The car with a 0.7 x 0.25 m bite out of its front left: an L as wide as the car (non-convex,
+#: checked as its convex pieces), which passes the gap where the car does.
+L_CAR = parse_footprint("polygon:0.5,-0.25;0.5,0.0;-0.2,0.0;-0.2,0.25;-0.5,0.25;-0.5,-0.25")
 #: A wall across a 6 x 4 m room with a gap 0.74 m wide for the 0.5 m wide car: 0.12 m to spare
 #: on each side, less than the masks' slack (cell, heading bin, sub-step) at 0.1 m cells.
 GAP_SCENE = """
@@ -39,30 +42,51 @@ def gap_world(tmp_path_factory):
 
 
 @pytest.mark.parametrize("name", ["hybrid-astar", "lattice"])
-def test_a_passage_the_masks_close_is_passed_with_the_worlds_exact_test(gap_world, name):
+@pytest.mark.parametrize("footprint", [CAR, L_CAR], ids=["car", "L"])
+def test_a_passage_the_masks_close_is_passed_with_the_worlds_exact_test(gap_world, name,
+                                                                       footprint):
+    """Convex and non-convex (every piece tested in the exact test) alike."""
     planner = navfw.create("planner", name, turning_radius=1.0, space="dubins", time_limit=5.0)
     start, goal = (1.0, 2.0, 0.0), (5.0, 2.0, 0.0)
-    problem = Problem(gap_world, start, goal, footprint=CAR)
+    problem = Problem(gap_world, start, goal, footprint=footprint)
     res = planner.resolution(problem, 1.0)
     fine = len(planner.primitives(1.0, res, False).key_of_fine)
     model = planner.collision_model(problem, res, fine)
     assert model.exact_margin > 0.0
     through = (3.0, 2.0, 0.0)      # in the gap: the world calls it free, the masks do not
-    assert gap_world.collision(navfw.Pose(*through), CAR) is None
+    assert gap_world.collision(navfw.Pose(*through), footprint) is None
     args = model.pose_args
     assert not kernel.pose_free(*through, *args[:11]), "the premise: the mask refuses it"
     assert kernel.checked_pose_free(*through, *args)
-    plan = planner.plan(gap_world, start, goal, footprint=CAR)
+    plan = planner.plan(gap_world, start, goal, footprint=footprint)
     assert plan.solved, plan.message
-    assert check_path(gap_world, plan.path, CAR).valid
+    assert check_path(gap_world, plan.path, footprint).valid
     assert np.all(np.abs(plan.path[:, 1] - 2.0) < 0.12 + 1e-9)     # straight through the gap
     # without the exact test (the masks alone) there is no way through
     key = next(k for k, v in planner.world_cache(gap_world).items() if v is model)
     planner.world_cache(gap_world)[key] = dataclasses.replace(model, exact_margin=-1.0)
     try:
-        assert planner.plan(gap_world, start, goal, footprint=CAR).status.value == "no_path"
+        assert planner.plan(gap_world, start, goal, footprint=footprint).status.value == "no_path"
     finally:
         planner.world_cache(gap_world)[key] = model
+
+
+def test_the_exact_test_of_an_l_is_its_pieces_not_its_hull(gap_world):
+    """The wall's end inside the L's bite, 0.1-0.12 m from the L: the exact test passes the
+    pose (the masks' slack refuses it), while the L's hull, tested the same way, overlaps."""
+    from navfw.footprint import Polygon
+
+    hull = Polygon.box(1.0, 0.5)
+    pose = (3.0, 2.25, 0.0)
+    assert gap_world.collision(navfw.Pose(*pose), L_CAR) is None
+    assert gap_world.collision(navfw.Pose(*pose), hull) is not None
+    for footprint, free in ((L_CAR, True), (hull, False)):
+        planner = navfw.create("planner", "hybrid-astar", turning_radius=1.0)
+        problem = Problem(gap_world, (1.0, 2.0, 0.0), (5.0, 2.0, 0.0), footprint=footprint)
+        model = planner.collision_model(problem, 0.1, 72)
+        assert model.exact_margin > 0.0
+        assert not kernel.pose_free(*pose, *model.pose_args[:11])
+        assert kernel.checked_pose_free(*pose, *model.pose_args) is free
 
 
 def test_the_exact_test_keeps_its_margin_from_the_obstacles(gap_world):

@@ -21,7 +21,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from navfw.footprint import Footprint, Polygon
+from navfw.footprint import Footprint, NonConvexPolygon, Polygon
 from navfw.grid import Bounds, OccupancyGrid
 from navfw.defaults import queries_per_footprint
 from navfw.interfaces import POINT, World
@@ -107,6 +107,13 @@ class FclWorld(World):
         if kind.collision is not FclWorld.collision or kind.motion_contact is not FclWorld.motion_contact:
             return None
         return queries_per_footprint(self, footprint, lambda fp: _scene_queries(self, fp))
+
+    def _compiled_outline_queries(self, footprint: NonConvexPolygon) -> Any:
+        """The compiled queries of a non-convex footprint, every piece tested inside one
+        compiled call (navfw.scene.queries), once per footprint; None as `_compiled_queries`."""
+        if type(self).queries is not FclWorld.queries:
+            return None
+        return self._compiled_queries(footprint)
 
     # ----------------------------------------------------------------------- point queries
 

@@ -23,7 +23,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from navfw.footprint import Footprint, Polygon as FootprintPolygon
+from navfw.footprint import Footprint, NonConvexPolygon, Polygon as FootprintPolygon, pieces_of
 from navfw.pose import Pose
 from navfw.scene.contact import CONTACT, footprint_gap, leaves_bounds, polygon_motion_contact
 from navfw.scene.shapes import Circle, Polygon, Shape
@@ -78,9 +78,10 @@ def reference_polygon_contact(shapes: Sequence[Shape], a: Pose, b: Pose,
 # ------------------------------------------------------------------------- the index
 
 def pack_index(shapes: Sequence[Shape], bounds: Any,
-               footprint: FootprintPolygon | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(F, I): the shapes, a bucket grid over `bounds` and the footprint's robot-frame vertices,
-    packed as navfw.scene.shape_kernel reads them."""
+               footprint: FootprintPolygon | NonConvexPolygon | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """(F, I): the shapes, a bucket grid over `bounds` and the footprint's robot-frame vertices
+    (a non-convex one's convex pieces), packed as navfw.scene.shape_kernel reads them."""
     S = len(shapes)
     circ = np.zeros((S, 3))
     span = np.zeros((S, 3), dtype=np.int64)
@@ -119,13 +120,15 @@ def pack_index(shapes: Sequence[Shape], bounds: Any,
     start = np.zeros(nx * ny + 1, dtype=np.int64)
     start[1:] = np.cumsum([len(b) for b in lists])
     items = np.array([i for b in lists for i in b], dtype=np.int64)
-    local = np.zeros((0, 2)) if footprint is None else footprint.array
+    pieces = () if footprint is None else pieces_of(footprint)
+    local = np.concatenate([p.array for p in pieces]) if pieces else np.zeros((0, 2))
+    rows = np.cumsum([0] + [len(p.vertices) for p in pieces], dtype=np.int64)
     grid = [bounds.xmin, bounds.ymin, size, nx, ny, bounds.xmin, bounds.xmax, bounds.ymin,
             bounds.ymax]
     F = np.concatenate((np.array(grid, dtype=float), circ.ravel(), box.ravel(), pts_a.ravel(),
                         nrm_a.ravel(), local.ravel()))
     I = np.concatenate((np.array([S, len(pts_a), nx * ny, len(local)], dtype=np.int64),
-                        span.ravel(), start, items))
+                        span.ravel(), start, items, rows))
     return np.ascontiguousarray(F), np.ascontiguousarray(I)
 
 
@@ -161,7 +164,8 @@ def verdict_raster(shapes: Sequence[Shape], bounds: Any, resolution: float, reac
 
 
 class SceneQueries:
-    """Pose and motion queries of one footprint on an FclWorld (see the module docstring)."""
+    """Pose and motion queries of one footprint on an FclWorld (see the module docstring); a
+    non-convex footprint is tested piece by piece inside each compiled call."""
 
     def __init__(self, world: Any, footprint: Footprint) -> None:
         from navfw.grid import compiled_search
@@ -172,7 +176,7 @@ class SceneQueries:
         b = world.bounds
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
         self.margin = float(world.planning_inflation)
-        self.polygon = isinstance(footprint, FootprintPolygon)
+        self.polygon = isinstance(footprint, (FootprintPolygon, NonConvexPolygon))
         if self.polygon:
             self.reach = footprint.bounding_radius
             self.radius = 0.0
@@ -250,7 +254,9 @@ class SceneQueries:
         if self.polygon:
             if k is not None:
                 return int(k.polygon_hit(self.F, self.I, x, y, theta or 0.0, self.margin))
-            return reference_polygon_hit(self.shapes, self.footprint.at(x, y, theta), self.margin)
+            return next((hit for hit in (reference_polygon_hit(self.shapes, p.at(x, y, theta),
+                                                               self.margin)
+                                         for p in pieces_of(self.footprint)) if hit >= 0), -1)
         if k is not None:
             return int(k.disc_hit(self.F, self.I, x, y, self.radius))
         return reference_disc_hit(self.shapes, x, y, self.radius)
@@ -303,8 +309,10 @@ class SceneQueries:
                 t, s = k.polygon_contact(self.F, self.I, self.reach, ax, ay, ta, bx, by, tb,
                                          self.margin)
             else:
-                t, s = reference_polygon_contact(self.shapes, Pose(ax, ay, at), Pose(bx, by, bt),
-                                                 self.footprint, self.margin)
+                t, s = min((reference_polygon_contact(self.shapes, Pose(ax, ay, at),
+                                                      Pose(bx, by, bt), p, self.margin)
+                            for p in pieces_of(self.footprint)),
+                           key=lambda c: (c[1] < 0, c[0], c[1]))
         elif k is not None:
             t, s = k.disc_contact(self.F, self.I, ax, ay, bx, by, self.radius)
         else:

@@ -19,8 +19,10 @@ unbox, so a query takes two; built by navfw.scene.queries.pack_index):
 F (float64): `grid` [xmin, ymin, bucket size, nx, ny, bounds xmin, xmax, ymin, ymax], `circ`
 (S, 3) centre and radius of circles, `box` (S, 4) xmin, xmax, ymin, ymax, `pts` and `nrm` (P, 2)
 polygon vertices and unit outward edge normals, `local` (K, 2) the footprint's vertices in the
-robot frame; I (int64): S, P, number of buckets, K, `span` (S, 3) kind (0 circle, 1 polygon),
-first vertex row, vertex count, `start` (buckets + 1) and `items` (CSR bucket lists).
+robot frame (a non-convex footprint's convex pieces one after another); I (int64): S, P,
+number of buckets, K, `span` (S, 3) kind (0 circle, 1 polygon), first vertex row, vertex
+count, `start` (buckets + 1), `items` (CSR bucket lists) and last `pieces` (Q + 1 for Q
+pieces: piece q is rows pieces[q] .. pieces[q + 1] of `local`; [0, K] for a convex polygon).
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ def unpack(F, I):
     o += 3 * S
     start = I[o:o + nb + 1]
     o += nb + 1
-    items = I[o:]
+    items = I[o:o + start[nb]]
     grid = F[0:9]
     f = 9
     circ = F[f:f + 3 * S].reshape((S, 3))
@@ -73,6 +75,14 @@ def unpack(F, I):
     f += 2 * P
     local = F[f:f + 2 * K].reshape((K, 2))
     return grid, start, items, box, circ, span, pts, nrm, local
+
+
+@numba.njit(inline="always")
+def piece_rows(I):
+    """The footprint's pieces: piece q is rows piece_rows(I)[q] .. [q + 1] of `local`."""
+    S, nb = I[0], I[2]
+    o = 4 + 3 * S + nb + 1
+    return I[o + I[o - 1]:]
 
 
 @numba.njit(inline="always")
@@ -304,11 +314,17 @@ def placed_hit(F, I, v, margin):
 @numba.njit(f"int64({_FI}, float64, float64, float64, float64)", **_JIT)
 def polygon_hit(F, I, x, y, theta, margin):
     """The lowest-numbered shape the footprint at (x, y, theta) comes within `margin` of
-    (gap < margin - CONTACT), or -1 (FclWorld._polygon_collision without the bounds)."""
+    (gap < margin - CONTACT), or -1 (FclWorld._polygon_collision without the bounds); for a
+footprint of several convex pieces, the first piece's that hits one."""
     local = unpack(F, I)[8]
+    rows = piece_rows(I)
     v = np.empty((local.shape[0], 2))
     _place(local, x, y, theta, v)
-    return placed_hit(F, I, v, margin)
+    for q in range(rows.shape[0] - 1):
+        hit = placed_hit(F, I, v[rows[q]:rows[q + 1]], margin)
+        if hit >= 0:
+            return hit
+    return -1
 
 
 @numba.njit(inline="always")
@@ -346,21 +362,33 @@ def _advance(local, v, circ, span, pts, s, ax, ay, ta, bx, by, delta, speed, mar
 def polygon_contact(F, I, reach, ax, ay, ta, bx, by, tb, margin):
     """(first t at which the footprint moving a -> b comes within `margin` of a shape, that
     shape) or (-1, -1): FclWorld._polygon_motion without the bounds (ta, tb: the headings
-    navfw.scene.contact.pose_at resolves)."""
+    navfw.scene.contact.pose_at resolves); `reach` is the footprint's bounding radius, and a
+    footprint of several convex pieces is advanced piece by piece, the earliest contact first."""
     grid, start, items, box, circ, span, pts, nrm, local = unpack(F, I)
+    rows = piece_rows(I)
     work = np.empty(box.shape[0], dtype=np.int64)
     grow = reach + margin
     n = candidates(grid, start, items, box, min(ax, bx) - grow, max(ax, bx) + grow,
                    min(ay, by) - grow, max(ay, by) + grow, work)
     delta = _wrap(tb - ta)
-    speed = math.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)) + abs(delta) * reach
+    distance = math.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay))
     v = np.empty((local.shape[0], 2))
     best_t, best_s = math.inf, -1
-    for k in range(n):
-        s = work[k]
-        t = _advance(local, v, circ, span, pts, s, ax, ay, ta, bx, by, delta, speed, margin)
-        if t >= 0.0 and (t < best_t or (t == best_t and s < best_s)):
-            best_t, best_s = t, s
+    pieces = rows.shape[0] - 1
+    for q in range(pieces):
+        part, placed = local[rows[q]:rows[q + 1]], v[rows[q]:rows[q + 1]]
+        own = reach
+        if pieces > 1:                  # each piece advances by its own reach
+            own = 0.0
+            for i in range(part.shape[0]):
+                own = max(own, math.hypot(part[i, 0], part[i, 1]))
+        speed = distance + abs(delta) * own
+        for k in range(n):
+            s = work[k]
+            t = _advance(part, placed, circ, span, pts, s, ax, ay, ta, bx, by, delta, speed,
+                         margin)
+            if t >= 0.0 and (t < best_t or (t == best_t and s < best_s)):
+                best_t, best_s = t, s
     if best_s < 0:
         return -1.0, -1
     return best_t, best_s

@@ -238,8 +238,10 @@ def checked_pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, ru
                       mask_of_fine, fine, exact_f, exact_i, exact_margin):
     """pose_free, and where its conservative mask refuses the pose, the world's own exact test
     when the model has one (exact_margin >= 0: navfw.scene.shape_kernel.polygon_hit of the
-    placed polygon within exact_margin of an obstacle, the reference point inside the world's
-    bounds, both packed in exact_f / exact_i). Why: the masks' slack (a cell, the heading bin's
+    placed polygon, or of every convex piece of a non-convex one, within exact_margin of an
+    obstacle, the reference point inside the world's bounds, all packed in exact_f / exact_i;
+    numba caches this function with polygon_hit compiled in, so a change of that packing must
+    change this file too). Why: the masks' slack (a cell, the heading bin's
     turn, the sub-step) adds up to about 0.25 m for a 4.2 x 2.4 m car on 0.1 m cells, which
     closes passages a car passes with 0.3 m to spare (the trust suite's aisle-to-aisle)."""
     if pose_free(x, y, th, blocked, rowsum, clear, far, xmin, ymin, res, runs, mask_start,

@@ -208,9 +208,11 @@ def disc_grid(world: Any, resolution: float, radius: float, margin: float):
     return world_occupancy(world, resolution, radius + margin)
 
 
-def exact_pose_test(world: Any, footprint: Polygon, step: float, radius: float) -> dict:
-    """The CollisionModel fields of the world's own exact pose test for a polygon footprint,
-    when its queries offer one in packed form (`pose_test_arrays`, the scene worlds); {} when
+def exact_pose_test(world: Any, footprint: Polygon | NonConvexPolygon, step: float,
+                    radius: float) -> dict:
+    """The CollisionModel fields of the world's own exact pose test for a polygon footprint
+    (a non-convex one's pieces all tested in one call), when its queries offer one in packed
+    form (`pose_test_arrays`, the scene worlds); {} when
     not. The margin keeps every pose between two checked sub-steps (half a step away, turned
     by at most half a step's arc) as free as the world's margin: the footprint's points move
     at most step/2 + bounding radius x step / (2 r_min) between them."""
@@ -349,7 +351,7 @@ class SE2GridPlanner(Planner):
         runs, starts = row_runs(offsets, starts)
         far = int(np.abs(runs).max()) if len(runs) else 0
         exact = {}
-        if isinstance(footprint, Polygon):
+        if isinstance(footprint, (Polygon, NonConvexPolygon)):
             exact = exact_pose_test(world, footprint, step, self.turning_radius(problem))
         model = CollisionModel(blocked, grid.xmin, grid.ymin, grid.resolution, runs, starts,
                                mask_of_fine, fine, step, row_prefix_sums(blocked),
