@@ -1,6 +1,6 @@
 """The OMPL curve motion check: its readable Python reference against the compiled kernel, side by side.
 
-    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 3000] [--seeds 3]
+    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 1000] [--seeds 3]
 
 Why: issue 20 item 1 asks for compiled collision queries wherever a sampling planner checks;
 the Reeds-Shepp / Dubins / SE(2) motion check (navfw/ompl/curve_check.py) used to run its
@@ -14,10 +14,15 @@ by `CurveCheck.motion_free` (compiled) and by `curve_reference.motion_free` on t
 Python pose queries of each grown piece, alternately, so the load falls on both alike. Every
 answer (free, poses tested) must be equal; prints microseconds per motion and the ratio.
 
-Part 2, per plan: RRT-Connect on `reeds-shepp` through `Planner.plan` (fixed iterations, seeds
-0..--seeds-1) for the same footprints, once with the compiled check and once with the
-reference forced (curve_check's compiled path switched off for that plan), alternately;
-prints the median plan time and collision time of each.
+Part 2, per plan: RRT* on `reeds-shepp` through `Planner.plan` (--iterations, seeds
+0..--seeds-1; RRT* runs all its iterations, so both sides do the same work) for the same
+footprints, once with the compiled check and once with the reference forced (curve_check's
+compiled path switched off for that plan), alternately; prints the median plan time and
+collision time (`PlanStats.collision_time_s`) of each.
+
+Part 3, the world's queries of the L per pose and per straight motion: `World.queries(L)` (every
+piece inside one compiled call) against its pieces' compiled queries combined in Python
+(navfw.compat.PieceQueries, what World.queries gave a non-convex footprint before).
 """
 
 from __future__ import annotations
@@ -114,20 +119,19 @@ def reference_only():
 
 
 def per_plan(args, all_worlds) -> None:
-    print(f"\nPart 2: rrtconnect on reeds-shepp (r_min {RADIUS} m), {args.iterations} "
+    print(f"\nPart 2: rrtstar on reeds-shepp (r_min {RADIUS} m), {args.iterations} "
           f"iterations, seeds 0-{args.seeds - 1}, median over seeds")
     print(f"{'world':<22} {'footprint':<9} {'solved':>6} {'plan ref':>9} {'plan comp':>9} "
           f"{'ratio':>6} {'coll ref':>9} {'coll comp':>9}")
     for world_name, label, footprint in CASES:
         world = all_worlds[world_name]
-        b = world.bounds
         start, goal = _ends(world, footprint)
         times = {"ref": [], "comp": []}
         colls = {"ref": [], "comp": []}
         solved = 0
         for seed in range(args.seeds):
             for side in ("comp", "ref"):
-                planner = navfw.create("planner", "rrtconnect", space="reeds-shepp",
+                planner = navfw.create("planner", "rrtstar", space="reeds-shepp",
                                        turning_radius=RADIUS, iterations=args.iterations,
                                        time_limit=120.0)
                 t = time.perf_counter()
@@ -139,7 +143,6 @@ def per_plan(args, all_worlds) -> None:
                 times[side].append(time.perf_counter() - t)
                 colls[side].append(plan.stats.collision_time_s or 0.0)
                 solved += side == "comp" and plan.solved
-        del b
         med = {k: statistics.median(v) for k, v in times.items()}
         cmed = {k: statistics.median(v) for k, v in colls.items()}
         print(f"{world_name:<22} {label:<9} {solved:>3}/{args.seeds:<2} {1e3 * med['ref']:>7.0f}ms "
@@ -189,7 +192,7 @@ def _ends(world, footprint) -> tuple[tuple, tuple]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--motions", type=int, default=300)
-    parser.add_argument("--iterations", type=int, default=3000)
+    parser.add_argument("--iterations", type=int, default=1000)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--skip-plans", action="store_true", help="part 1 only")
     args = parser.parse_args()

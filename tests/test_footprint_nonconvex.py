@@ -131,7 +131,14 @@ def _graze_offsets():
     return [d for d in np.linspace(-2e-5, 2e-5, 41) if abs(d) > 1e-8]
 
 
-@pytest.mark.parametrize("world_kind", ["scene"])
+def _nook_grid():
+    """The nook on a 0.05 m grid: the tooth's cells (x >= 2.7, y >= 2.0)."""
+    blocked = np.zeros((100, 120), dtype=bool)
+    blocked[40:, 54:] = True
+    return ArrayWorld(blocked, resolution=0.05)
+
+
+@pytest.mark.parametrize("world_kind", ["scene", "grid", "hw0-coarse"])
 def test_world_queries_take_the_l_whole_and_answer_as_its_pieces(world_kind):
     """`World.queries(L)` on a built-in world tests every piece inside each compiled call (no
     Python loop over the pieces' queries, navfw.compat.PieceQueries) and answers exactly as
@@ -139,19 +146,28 @@ def test_world_queries_take_the_l_whole_and_answer_as_its_pieces(world_kind):
     grazing the tooth by micrometres (blocked when the arm overlaps it, free when it does not)."""
     from navfw.compat import PieceQueries
 
-    world = nook_world()
+    if world_kind == "hw0-coarse":          # grid cells and the landmark discs they miss
+        world = navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    else:
+        world = nook_world() if world_kind == "scene" else _nook_grid()
     whole = world.queries(L)
     assert not isinstance(whole, PieceQueries)
     pieces = PieceQueries(tuple(world.queries(p) for p in L.pieces))
-    rng = np.random.default_rng(5)
+    rng, b = np.random.default_rng(5), world.bounds
     answers = set()
     for _ in range(400):
-        a = (*rng.uniform(0.5, 5.5, 1), *rng.uniform(0.5, 4.5, 1), rng.uniform(-3, 3))
+        a = (rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax), rng.uniform(-3, 3))
         z = (a[0] + rng.uniform(-1, 1), a[1] + rng.uniform(-1, 1), rng.uniform(-3, 3))
         assert whole.pose_free(*a) == pieces.pose_free(*a)
         assert whole.motion_free(*a, *z) == pieces.motion_free(*a, *z)
+        if hasattr(whole, "motion_hit"):
+            assert whole.motion_hit(*a, *z)[0] == pytest.approx(
+                min((t for t in (q.motion_hit(*a, *z)[0] for q in pieces.pieces) if t >= 0),
+                    default=-1.0), abs=1e-12)
         answers.add(whole.motion_free(*a, *z))
     assert answers == {True, False}
+    if world_kind == "hw0-coarse":
+        return
     for d in _graze_offsets():             # the arm's top edge is 0.2 below the pose's y
         y = 2.2 + d
         assert whole.pose_free(3.0, y, 0.0) == pieces.pose_free(3.0, y, 0.0) == (d < 0)

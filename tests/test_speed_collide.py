@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import navfw
-from navfw.footprint import Disc, Polygon
+from navfw.footprint import Disc, Polygon, parse_footprint
 from navfw.grid import compiled_search
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.world import first_blocked_on_segment
@@ -21,6 +21,8 @@ from navfw.scene.shapes import Circle, box, convex_polygon
 pytestmark = pytest.mark.skipif(compiled_search.load("collide_kernel") is None, reason="needs numba")
 
 CAR = Polygon(((-0.15, -0.1), (0.3, -0.1), (0.35, 0.0), (0.3, 0.1), (-0.15, 0.1)))
+#: An L (two convex pieces): a 0.6 x 0.15 m arm and a 0.15 x 0.4 m foot at its rear.
+L = parse_footprint("polygon:-0.3,-0.2;0.3,-0.2;0.3,-0.05;-0.15,-0.05;-0.15,0.2;-0.3,0.2")
 
 
 def random_scene(rng: np.random.Generator, n: int = 25):
@@ -177,13 +179,16 @@ def test_scene_polygon_queries_equal_the_shapes_geometry(inflation, scale):
 
 
 def test_pure_python_queries_give_the_same_answers(monkeypatch):
+    """Compiled = readable queries for a disc, a convex car and a non-convex L (its pieces
+    all tested inside one compiled call, one at a time in the readable version)."""
     rng = np.random.default_rng(5)
     shapes = random_scene(rng, 12)
-    compiled = [scene_world(shapes, 0.05).queries(f) for f in (Disc(0.1), CAR)]
-    compiled += [grid_world().queries(f) for f in (Disc(0.1), CAR)]
+    footprints = (Disc(0.1), CAR, L)
+    compiled = [scene_world(shapes, 0.05).queries(f) for f in footprints]
+    compiled += [grid_world().queries(f) for f in footprints]
     monkeypatch.setenv("NAVFW_PURE_PYTHON", "1")
-    readable = [scene_world(shapes, 0.05).queries(f) for f in (Disc(0.1), CAR)]
-    readable += [grid_world().queries(f) for f in (Disc(0.1), CAR)]
+    readable = [scene_world(shapes, 0.05).queries(f) for f in footprints]
+    readable += [grid_world().queries(f) for f in footprints]
     for c, r in zip(compiled, readable):
         assert r.kernel is None and c.kernel is not None
         for _ in range(150):

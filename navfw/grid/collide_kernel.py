@@ -10,7 +10,9 @@ random queries):
 
 Grids are flat row-major bool arrays (iy * nx + ix). `geo` packs a grid's placement and the
 footprint (one array: numba unboxes each array argument for ~0.17 us): [xmin, ymin,
-resolution, nx, ny, bounds xmin, xmax, ymin, ymax, K, then the K robot-frame vertices x0, y0, ...].
+resolution, nx, ny, bounds xmin, xmax, ymin, ymax, K, then the K robot-frame vertices x0, y0, ...;
+a footprint of several convex pieces has them one after another and then its piece table,
+see pack_geo].
 """
 
 from __future__ import annotations
@@ -27,18 +29,37 @@ _TOUCH = 1e-9     # navfw.grid.footprint_cells.TOUCH
 _PI = math.pi
 
 
-def pack_geo(grid, bounds, vertices=None) -> np.ndarray:
-    """`geo` for an OccupancyGrid, the world's Bounds and a footprint's robot-frame vertices."""
+def pack_geo(grid, bounds, vertices=None, pieces=None) -> np.ndarray:
+    """`geo` for an OccupancyGrid, the world's Bounds and a footprint's robot-frame vertices;
+    for a footprint of several convex pieces, their vertices one after another and `pieces`
+    (vertex count, bounding radius, motion step) per piece, appended as [Q, then those three
+    per piece] (a convex footprint has no such table)."""
     local = np.zeros((0, 2)) if vertices is None else np.asarray(vertices, dtype=np.float64)
     head = [grid.xmin, grid.ymin, grid.resolution, grid.nx, grid.ny,
             bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax, len(local)]
-    return np.concatenate((np.array(head, dtype=np.float64), local.ravel()))
+    table = [] if not pieces else [len(pieces)] + [float(v) for row in pieces for v in row]
+    return np.concatenate((np.array(head, dtype=np.float64), local.ravel(),
+                           np.array(table, dtype=np.float64)))
 
 
 @numba.njit(inline="always")
 def _local(geo):
     k = int(geo[9])
     return geo[10:10 + 2 * k].reshape((k, 2))
+
+
+@numba.njit(inline="always")
+def _piece_count(geo):
+    """How many convex pieces the footprint's table lists (0: no table, one convex footprint)."""
+    o = 10 + 2 * int(geo[9])
+    return int(geo[o]) if geo.shape[0] > o else 0
+
+
+@numba.njit(inline="always")
+def _piece(geo, q):
+    """(vertex count, bounding radius, motion step) of piece q of the footprint's table."""
+    o = 10 + 2 * int(geo[9]) + 1 + 3 * q
+    return int(geo[o]), geo[o + 1], geo[o + 2]
 
 
 @numba.njit(inline="always")
@@ -186,8 +207,20 @@ def polygon_hit(blocked, geo, x, y, theta):
         return -2
     local = _local(geo)
     v = np.empty((local.shape[0], 2))
-    _place(local, x, y, theta, v)
-    return _polygon_cells(blocked, geo, v)
+    pieces = _piece_count(geo)
+    if pieces == 0:
+        _place(local, x, y, theta, v)
+        return _polygon_cells(blocked, geo, v)
+    row = 0
+    for q in range(pieces):         # a non-convex footprint: the first piece that hits
+        n = _piece(geo, q)[0]
+        part, placed = local[row:row + n], v[row:row + n]
+        _place(part, x, y, theta, placed)
+        hit = _polygon_cells(blocked, geo, placed)
+        if hit >= 0:
+            return hit
+        row += n
+    return -1
 
 
 @numba.njit(inline="always")
@@ -200,16 +233,12 @@ def _wrap(theta):
     return -_PI if result >= _PI else result
 
 
-@numba.njit(f"Tuple((float64, int64))({_B}, {_G}, {', '.join(['float64'] * 8)}, int64)", **_JIT)
-def polygon_motion_hit(blocked, geo, reach, step, ax, ay, at, bx, by, bt, headings):
-    """sampled_motion_contact of a polygon on a grid world: (t of the first colliding sample,
-    its polygon_hit code), t < 0 when every sample is free. `headings`: 0 neither pose has one
-    (heading 0), 1 only a's, 2 only b's, 3 both."""
+@numba.njit(inline="always")
+def _sampled_hit(blocked, geo, local, v, reach, step, ax, ay, at, bx, by, bt, headings):
+    """polygon_motion_hit of one convex footprint (robot-frame `local`, work array v)."""
     turn = abs(_wrap(bt - at)) if headings == 3 else 0.0
     travel = math.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)) + turn * reach
     n = max(1, int(math.ceil(travel / max(step, 1e-9))))
-    local = _local(geo)
-    v = np.empty((local.shape[0], 2))
     delta = _wrap(bt - at) if headings == 3 else 0.0
     for k in range(n + 1):
         t = k / n
@@ -230,3 +259,28 @@ def polygon_motion_hit(blocked, geo, reach, step, ax, ay, at, bx, by, bt, headin
         if hit >= 0:
             return t, hit
     return -1.0, -1
+
+
+@numba.njit(f"Tuple((float64, int64))({_B}, {_G}, {', '.join(['float64'] * 8)}, int64)", **_JIT)
+def polygon_motion_hit(blocked, geo, reach, step, ax, ay, at, bx, by, bt, headings):
+    """sampled_motion_contact of a polygon on a grid world: (t of the first colliding sample,
+    its polygon_hit code), t < 0 when every sample is free. `headings`: 0 neither pose has one
+    (heading 0), 1 only a's, 2 only b's, 3 both. A footprint of several convex pieces samples
+    each piece as its own footprint (its reach and step from geo's table; `reach` and `step`
+    are then unused) and reports the earliest contact, the first piece's on a tie."""
+    local = _local(geo)
+    v = np.empty((local.shape[0], 2))
+    pieces = _piece_count(geo)
+    if pieces == 0:
+        return _sampled_hit(blocked, geo, local, v, reach, step, ax, ay, at, bx, by, bt,
+                            headings)
+    best_t, best_code = -1.0, -1
+    row = 0
+    for q in range(pieces):
+        n, own_reach, own_step = _piece(geo, q)
+        t, code = _sampled_hit(blocked, geo, local[row:row + n], v[row:row + n], own_reach,
+                               own_step, ax, ay, at, bx, by, bt, headings)
+        if t >= 0.0 and (best_t < 0.0 or t < best_t):
+            best_t, best_code = t, code
+        row += n
+    return best_t, best_code

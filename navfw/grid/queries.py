@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from navfw.footprint import Footprint, Polygon
+from navfw.footprint import Footprint, NonConvexPolygon, Polygon, pieces_of
 from navfw.grid.occupancy import OccupancyGrid
 
 #: Reported by pose_hit/motion_hit for the reference point outside the world's bounds.
@@ -48,8 +48,32 @@ def certainly_free(grid: OccupancyGrid, reach: float) -> np.ndarray:
     return count == 0
 
 
+def motion_step(world: Any, footprint: Footprint) -> float:
+    """The sampled motion check's step for a polygon: the world's motion resolution, at most
+    half the footprint's smallest width (World.motion_contact's rule)."""
+    step = float(world.motion_resolution)
+    if footprint.smallest_dimension > 0:
+        step = min(step, footprint.smallest_dimension / 2.0)
+    return step
+
+
+def _packed_vertices(world: Any, footprint: Footprint) -> tuple[Any, Any]:
+    """(vertices, piece table) of collide_kernel.pack_geo: a convex polygon's vertices; a
+    non-convex one's pieces one after another, each sampled as its own footprint; (None, None)
+    for a disc."""
+    if isinstance(footprint, Polygon):
+        return footprint.array, None
+    if not isinstance(footprint, NonConvexPolygon):
+        return None, None
+    pieces = pieces_of(footprint)
+    table = [(len(p.vertices), p.bounding_radius, motion_step(world, p)) for p in pieces]
+    return np.concatenate([p.array for p in pieces]), table
+
+
 class GridQueries:
-    """Pose and motion queries of one footprint on a GridWorld (see the module docstring)."""
+    """Pose and motion queries of one footprint on a GridWorld (see the module docstring); a
+    non-convex footprint is tested piece by piece inside each compiled call, every piece as
+    the world tests it alone."""
 
     def __init__(self, world: Any, footprint: Footprint) -> None:
         from navfw.grid import compiled_search
@@ -58,15 +82,12 @@ class GridQueries:
         self.footprint = footprint
         b = world.bounds
         self.bounds = (b.xmin, b.xmax, b.ymin, b.ymax)
-        self.polygon = isinstance(footprint, Polygon)
+        self.polygon = isinstance(footprint, (Polygon, NonConvexPolygon))
         self.kernel = compiled_search.load("collide_kernel")
         if self.polygon:
             grid = world.layers.planning
             self.grid = grid
-            step = float(world.motion_resolution)
-            if footprint.smallest_dimension > 0:
-                step = min(step, footprint.smallest_dimension / 2.0)
-            self.step = step
+            self.step = motion_step(world, footprint)
             self.reach = footprint.bounding_radius
             lookup = certainly_free(grid, self.reach)
             self._free_cells = (~lookup).ravel().astype(np.uint8).tobytes()   # 0: certainly free
@@ -75,7 +96,7 @@ class GridQueries:
             self.grid = grid
             self._free_cells = grid.blocked.ravel().astype(np.uint8).tobytes()  # 0: free
         self.flat = np.ascontiguousarray(grid.blocked.ravel())
-        self.geo = (self.kernel.pack_geo(grid, b, footprint.array if self.polygon else None)
+        self.geo = (self.kernel.pack_geo(grid, b, *_packed_vertices(world, footprint))
                     if self.kernel is not None else None)
         self.pose_free = self._polygon_pose_free() if self.polygon else self._disc_pose_free()
         self.verdict = self._verdict()
@@ -157,9 +178,7 @@ class GridQueries:
             return k if self._free_cells[k] else -1
         if self.kernel is not None:
             return int(self.kernel.polygon_hit(self.flat, self.geo, x, y, theta or 0.0))
-        from navfw.grid.footprint_cells import first_polygon_hit
-        hit = first_polygon_hit(self.grid, self.footprint.at(x, y, theta))
-        return -1 if hit is None else hit[1] * self.grid.nx + hit[0]
+        return _reference_polygon_hit(self.grid, self.footprint, x, y, theta)
 
     # ---------------------------------------------------------------------- motions
 
@@ -210,21 +229,40 @@ class GridQueries:
             return float(t), int(code)
         from navfw.interfaces import sampled_motion_contact
         from navfw.pose import Pose
-        contact = sampled_motion_contact(_ReferenceWorld(self), Pose(ax, ay, at), Pose(bx, by, bt),
-                                         self.footprint)
+        contacts = [sampled_motion_contact(_ReferenceWorld(self), Pose(ax, ay, at),
+                                           Pose(bx, by, bt), piece)
+                    for piece in pieces_of(self.footprint)]        # each piece sampled alone
+        contact = min((c for c in contacts if c is not None), key=lambda c: c.t, default=None)
         if contact is None:
             return -1.0, -1
         return float(contact.t), int(contact.obstacle)
 
 
+def _reference_polygon_hit(grid: OccupancyGrid, footprint: Footprint, x: float, y: float,
+                           theta: float | None) -> int:
+    """The readable pose test: the flat index of a blocked cell the first piece that hits
+    overlaps (navfw.grid.footprint_cells), or -1."""
+    from navfw.grid.footprint_cells import first_polygon_hit
+
+    for piece in pieces_of(footprint):
+        hit = first_polygon_hit(grid, piece.at(x, y, theta))
+        if hit is not None:
+            return hit[1] * grid.nx + hit[0]
+    return -1
+
+
 class _ReferenceWorld:
     """The readable sampled motion check's view of a GridQueries: motion_resolution and a
-    collision answering the flat cell index (as text) or None."""
+    collision of one convex piece answering the flat cell index (as text) or None."""
 
     def __init__(self, queries: GridQueries) -> None:
         self.queries = queries
         self.motion_resolution = queries.world.motion_resolution
 
     def collision(self, pose: Any, footprint: Footprint) -> str | None:
-        code = self.queries.pose_hit(pose[0], pose[1], pose.theta)
+        x, y = pose[0], pose[1]
+        bx0, bx1, by0, by1 = self.queries.bounds
+        if not (bx0 <= x <= bx1 and by0 <= y <= by1):
+            return str(OUTSIDE)
+        code = _reference_polygon_hit(self.queries.grid, footprint, x, y, pose.theta)
         return None if code == -1 else str(code)

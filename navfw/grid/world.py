@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from navfw.footprint import Footprint, Polygon
+from navfw.footprint import Footprint, NonConvexPolygon, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
 from navfw.grid.footprint_cells import first_polygon_hit
@@ -188,6 +188,12 @@ class GridWorld(World):
         """The compiled exact pose and motion queries for `footprint` (navfw.grid.queries),
         built once per footprint; None when a subclass answers collisions its own way."""
         return self._grid_queries(footprint) if self._answers_as(GridWorld) else None
+
+    def _compiled_outline_queries(self, footprint: NonConvexPolygon) -> Any:
+        """The compiled queries of a non-convex footprint, every piece tested inside one
+        compiled call (navfw.grid.queries), as `_compiled_queries` gives them."""
+        return self._compiled_queries(footprint) if type(self).queries is GridWorld.queries \
+            else None
 
     def _answers_as(self, owner: type) -> bool:
         """Whether this world answers collision, motion_contact and occupancy with `owner`'s

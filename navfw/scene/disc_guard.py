@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from navfw.footprint import Disc, Footprint
+from navfw.footprint import Disc, Footprint, pieces_of
 from navfw.occupancy import OccupancyGrid
 from navfw.pose import Pose
 from navfw.scene.contact import footprint_gap, polygon_motion_contact
@@ -60,10 +60,11 @@ class DiscGuard:
             return None                    # the common case: no disc within reach
         if isinstance(footprint, Disc):
             return self.names[int(near[0])]
-        vertices = footprint.at(x, y, pose.theta)
-        for k in near:
-            if footprint_gap(vertices, self.circles[k]) < 0.0:
-                return self.names[int(k)]
+        for piece in pieces_of(footprint):         # a non-convex footprint piece by piece
+            vertices = piece.at(x, y, pose.theta)
+            for k in near:
+                if footprint_gap(vertices, self.circles[k]) < 0.0:
+                    return self.names[int(k)]
         return None
 
     def motion_hit(self, a: Pose, b: Pose, footprint: Footprint) -> tuple[float, str] | None:
@@ -79,7 +80,10 @@ class DiscGuard:
             if isinstance(footprint, Disc):
                 t = _disc_entry(a0, d, self.centers[k], self.radius + footprint.radius)
             else:
-                t = polygon_motion_contact(Pose.of(a), Pose.of(b), footprint, self.circles[k])
+                t = min((t for t in (polygon_motion_contact(Pose.of(a), Pose.of(b), piece,
+                                                            self.circles[k])
+                                     for piece in pieces_of(footprint)) if t is not None),
+                        default=None)
             if t is not None and (best is None or t < best[0]):
                 best = (float(t), self.names[int(k)])
         return best
