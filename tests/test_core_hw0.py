@@ -87,6 +87,29 @@ def test_coarse_queries_refuse_the_landmark_discs_the_cells_miss():
     assert not fine.disc_guard                                         # the 0.3 m blocks hold them
 
 
+def test_coarse_oriented_checks_refuse_the_landmark_discs_too():
+    """The verdict / exact_free pair OMPL's oriented validity checker reads (the heading only
+    where the position leaves the answer open) answers as pose_free, discs included: a disc
+    robot at (2.97, 0.25) sits in a free cell but inside landmark 13's post."""
+    from navfw.footprint import Disc, Polygon, parse_footprint
+
+    world = navfw.create("world", "hw0", cell_size=1.0, inflation=0.0)
+    centers = world.disc_guard.centers
+    rng = np.random.default_rng(4)
+    l_shape = parse_footprint("polygon:-0.3,-0.2;0.3,-0.2;0.3,-0.05;-0.15,-0.05;-0.15,0.2;-0.3,0.2")
+    for footprint in (Disc(0.05), Polygon.box(0.1, 0.1), l_shape):
+        q = world.queries(footprint)
+        assert not q.pose_free(2.97, 0.25, 0.0)
+        refused = 0
+        for _ in range(300):
+            cx, cy = centers[rng.integers(len(centers))]
+            x, y, th = cx + rng.uniform(-0.5, 0.5), cy + rng.uniform(-0.5, 0.5), rng.uniform(-3, 3)
+            v = q.verdict(x, y)
+            assert (v == 0 or (v == 2 and q.exact_free(x, y, th))) == q.pose_free(x, y, th)
+            refused += not q.pose_free(x, y, th) and q.inner.pose_free(x, y, th)
+        assert refused > 0                  # poses only the discs refuse
+
+
 @pytest.mark.parametrize("planner", ["rrtconnect", pytest.param("rrtstar", marks=pytest.mark.slow)])
 def test_ompl_paths_past_landmark_13_on_the_coarse_grid_are_valid(planner):
     from navfw.pose import Pose

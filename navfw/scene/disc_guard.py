@@ -9,7 +9,7 @@ plan on those queries, plan for the same true obstacles the plan check and the d
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -53,19 +53,43 @@ class DiscGuard:
 
     def pose_hit(self, pose: Pose, footprint: Footprint) -> str | None:
         """The name of the first disc the footprint at `pose` overlaps (touching is free)."""
-        x, y = float(pose[0]), float(pose[1])
-        d = np.hypot(self.centers[:, 0] - x, self.centers[:, 1] - y)
-        near = np.nonzero(d < self.radius + footprint.bounding_radius)[0]
-        if not len(near):
-            return None                    # the common case: no disc within reach
-        if isinstance(footprint, Disc):
-            return self.names[int(near[0])]
-        for piece in pieces_of(footprint):         # a non-convex footprint piece by piece
-            vertices = piece.at(x, y, pose.theta)
-            for k in near:
-                if footprint_gap(vertices, self.circles[k]) < 0.0:
-                    return self.names[int(k)]
-        return None
+        k = self.pose_test(footprint)(float(pose[0]), float(pose[1]), pose.theta)
+        return None if k < 0 else self.names[k]
+
+    def near_test(self, footprint: Footprint) -> Callable[[float, float], bool]:
+        """(x, y) -> whether a disc lies within reach of the footprint at (x, y), any heading
+        (a few discs: a Python loop is cheaper than numpy's per-call overhead)."""
+        reach = self.radius + footprint.bounding_radius
+        xy = tuple((float(cx), float(cy)) for cx, cy in self.centers)
+        hypot = math.hypot
+
+        def near(x: float, y: float) -> bool:
+            return any(hypot(cx - x, cy - y) < reach for cx, cy in xy)
+
+        return near
+
+    def pose_test(self, footprint: Footprint) -> Callable[[float, float, float | None], int]:
+        """(x, y, theta) -> the index of the first disc the footprint overlaps, or -1: pose_hit
+        for one footprint, its reach worked out once."""
+        reach = self.radius + footprint.bounding_radius
+        xy = tuple((float(cx), float(cy)) for cx, cy in self.centers)
+        pieces, circles, hypot = pieces_of(footprint), self.circles, math.hypot
+        disc = isinstance(footprint, Disc)
+
+        def test(x: float, y: float, theta: float | None) -> int:
+            near = [k for k, (cx, cy) in enumerate(xy) if hypot(cx - x, cy - y) < reach]
+            if not near:
+                return -1                  # the common case: no disc within reach
+            if disc:
+                return near[0]
+            for piece in pieces:           # a non-convex footprint piece by piece
+                vertices = piece.at(x, y, theta)
+                for k in near:
+                    if footprint_gap(vertices, circles[k]) < 0.0:
+                        return k
+            return -1
+
+        return test
 
     def motion_hit(self, a: Pose, b: Pose, footprint: Footprint) -> tuple[float, str] | None:
         """(t, name) of the first disc the footprint moving straight a -> b enters, or None."""
@@ -105,16 +129,19 @@ def _disc_entry(a: np.ndarray, d: np.ndarray, c: np.ndarray, reach: float) -> fl
 
 
 class GuardedQueries:
-    """A world's compiled queries for one footprint with a DiscGuard's discs refused too; the
-    compiled queries' other attributes (pose_hit, motion_hit, grid, ...) are the inner ones."""
+    """A world's compiled queries for one footprint with a DiscGuard's discs refused too:
+    pose_free, motion_free, and the oriented checkers' verdict / exact_free pair (a position
+    with a disc within reach is never "free at every heading"); the compiled queries' other
+    attributes (pose_hit, motion_hit, grid, ...) are the inner ones."""
 
     def __init__(self, inner: Any, guard: DiscGuard, footprint: Footprint) -> None:
         self.inner = inner
         self.guard = guard
         inner_pose, inner_motion = inner.pose_free, inner.motion_free
+        disc_at, near = guard.pose_test(footprint), guard.near_test(footprint)
 
         def pose_free(x: float, y: float, theta: float | None = None) -> bool:
-            return inner_pose(x, y, theta) and guard.pose_hit(Pose(x, y, theta), footprint) is None
+            return inner_pose(x, y, theta) and disc_at(x, y, theta) < 0
 
         def motion_free(ax: float, ay: float, at: float | None, bx: float, by: float,
                         bt: float | None) -> bool:
@@ -123,6 +150,19 @@ class GuardedQueries:
 
         self.pose_free = pose_free
         self.motion_free = motion_free
+        inner_verdict = getattr(inner, "verdict", None)
+        if inner_verdict is not None:
+            inner_exact = inner.exact_free
+
+            def verdict(x: float, y: float) -> int:
+                v = inner_verdict(x, y)
+                return 2 if v == 0 and near(x, y) else v
+
+            def exact_free(x: float, y: float, theta: float = 0.0) -> bool:
+                return inner_exact(x, y, theta) and disc_at(x, y, theta) < 0
+
+            self.verdict = verdict
+            self.exact_free = exact_free
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.inner, name)
