@@ -1,6 +1,6 @@
 """The OMPL curve motion check: its readable Python reference against the compiled kernel, side by side.
 
-    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 1000] [--seeds 3]
+    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 1500] [--seeds 3]
 
 Why: issue 20 item 1 asks for compiled collision queries wherever a sampling planner checks;
 the Reeds-Shepp / Dubins / SE(2) motion check (navfw/ompl/curve_check.py) used to run its
@@ -14,8 +14,9 @@ by `CurveCheck.motion_free` (compiled) and by `curve_reference.motion_free` on t
 Python pose queries of each grown piece, alternately, so the load falls on both alike. Every
 answer (free, poses tested) must be equal; prints microseconds per motion and the ratio.
 
-Part 2, per plan: RRT* on `reeds-shepp` through `Planner.plan` (--iterations, seeds
-0..--seeds-1; RRT* runs all its iterations, so both sides do the same work) for the same
+Part 2, per plan: RRT* on `se2` through `Planner.plan` (--iterations, seeds 0..--seeds-1;
+RRT* runs all its iterations, so both sides do the same work; on `reeds-shepp` OMPL's own C++
+work takes ~80 % of an RRT* plan, cProfile on hw0 coarse with the L) for the same
 footprints, once with the compiled check and once with the reference forced (curve_check's
 compiled path switched off for that plan), alternately; prints the median plan time and
 collision time (`PlanStats.collision_time_s`) of each.
@@ -119,7 +120,7 @@ def reference_only():
 
 
 def per_plan(args, all_worlds) -> None:
-    print(f"\nPart 2: rrtstar on reeds-shepp (r_min {RADIUS} m), {args.iterations} "
+    print(f"\nPart 2: rrtstar on se2, {args.iterations} "
           f"iterations, seeds 0-{args.seeds - 1}, median over seeds")
     print(f"{'world':<22} {'footprint':<9} {'solved':>6} {'plan ref':>9} {'plan comp':>9} "
           f"{'ratio':>6} {'coll ref':>9} {'coll comp':>9}")
@@ -131,9 +132,8 @@ def per_plan(args, all_worlds) -> None:
         solved = 0
         for seed in range(args.seeds):
             for side in ("comp", "ref"):
-                planner = navfw.create("planner", "rrtstar", space="reeds-shepp",
-                                       turning_radius=RADIUS, iterations=args.iterations,
-                                       time_limit=120.0)
+                planner = navfw.create("planner", "rrtstar", space="se2",
+                                       iterations=args.iterations, time_limit=120.0)
                 t = time.perf_counter()
                 if side == "ref":
                     with reference_only():
@@ -192,7 +192,7 @@ def _ends(world, footprint) -> tuple[tuple, tuple]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--motions", type=int, default=300)
-    parser.add_argument("--iterations", type=int, default=1000)
+    parser.add_argument("--iterations", type=int, default=1500)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--skip-plans", action="store_true", help="part 1 only")
     args = parser.parse_args()
