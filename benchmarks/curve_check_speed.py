@@ -182,10 +182,10 @@ def world_queries(args, all_worlds) -> None:
 
 
 def _ends(world, footprint) -> tuple[tuple, tuple]:
-    """A start and goal both free for the footprint: the world's first built-in case on hw0,
-    the door scene's two rooms."""
+    """A start and goal both free for the footprint: hw0's fine-a case, corner to corner of
+    the door scene's west room (past the pillar)."""
     if "door" in str(getattr(world.params, "file", "")):
-        return (1.0, 1.0, 0.0), (9.0, 7.0, math.pi / 2)
+        return (1.0, 1.0, 0.0), (3.5, 6.5, math.pi / 2)
     return (2.45, -3.55, -math.pi / 2), (0.95, -1.55, math.pi)
 
 

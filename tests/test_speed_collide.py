@@ -191,7 +191,9 @@ def test_pure_python_queries_give_the_same_answers(monkeypatch):
     readable += [grid_world().queries(f) for f in footprints]
     for c, r in zip(compiled, readable):
         assert r.kernel is None and c.kernel is not None
-        for _ in range(150):
+        # the readable L (its pieces' numpy geometry, conservative advancement) costs ~10 ms
+        # a motion: fewer of them
+        for _ in range(25 if c.footprint is L else 150):
             x, y, th = rng.uniform(0, 6), rng.uniform(0, 4), rng.uniform(-3, 3)
             assert c.pose_free(x, y, th) == r.pose_free(x, y, th)
             bx, by = x + rng.uniform(-1, 1), y + rng.uniform(-1, 1)
