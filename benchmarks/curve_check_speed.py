@@ -1,6 +1,6 @@
 """The OMPL curve motion check: its readable Python reference against the compiled kernel, side by side.
 
-    python benchmarks/curve_check_speed.py [--motions 300] [--iterations 1500] [--seeds 3]
+    python benchmarks/curve_check_speed.py [--motions 300] [--repeat 3] [--iterations 1500] [--seeds 3]
 
 Why: issue 20 item 1 asks for compiled collision queries wherever a sampling planner checks;
 the Reeds-Shepp / Dubins / SE(2) motion check (navfw/ompl/curve_check.py) used to run its
@@ -11,8 +11,9 @@ navfw/ompl/curve_kernel.py.
 
 Part 1, per motion: the same random Reeds-Shepp motions (--motions per case, seeded) checked
 by `CurveCheck.motion_free` (compiled) and by `curve_reference.motion_free` on the world's
-Python pose queries of each grown piece, alternately, so the load falls on both alike. Every
-answer (free, poses tested) must be equal; prints microseconds per motion and the ratio.
+Python pose queries of each grown piece, alternately, --repeat times each, the fastest time
+of each kept (a burst of load from other processes falls on one side only once). Every answer
+(free, poses tested) must be equal; prints microseconds per motion and the ratio.
 
 Part 2, per plan: RRT* on `se2` through `Planner.plan` (--iterations, seeds 0..--seeds-1;
 RRT* runs all its iterations, so both sides do the same work; on `reeds-shepp` OMPL's own C++
@@ -94,13 +95,17 @@ def per_motion(args, all_worlds) -> None:
         slow_t = fast_t = 0.0
         equal, free = True, 0
         for a, z in pairs:
-            t = time.perf_counter()
-            fast = check.motion_free(*a, *z)
-            fast_t += time.perf_counter() - t
-            t = time.perf_counter()
-            slow = ref.motion_free(check.kind, a, z, check.radius, check.step, check.reach,
-                                   check.grown_free, check.bounds)
-            slow_t += time.perf_counter() - t
+            best_fast = best_slow = math.inf
+            for _ in range(args.repeat):       # the fastest of each: a load burst falls on one
+                t = time.perf_counter()
+                fast = check.motion_free(*a, *z)
+                best_fast = min(best_fast, time.perf_counter() - t)
+                t = time.perf_counter()
+                slow = ref.motion_free(check.kind, a, z, check.radius, check.step, check.reach,
+                                       check.grown_free, check.bounds)
+                best_slow = min(best_slow, time.perf_counter() - t)
+            fast_t += best_fast
+            slow_t += best_slow
             equal &= fast == slow
             free += bool(fast[0])
         n = len(pairs)
@@ -192,6 +197,7 @@ def _ends(world, footprint) -> tuple[tuple, tuple]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--motions", type=int, default=300)
+    parser.add_argument("--repeat", type=int, default=3, help="timings per motion (part 1)")
     parser.add_argument("--iterations", type=int, default=1500)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--skip-plans", action="store_true", help="part 1 only")

@@ -4,8 +4,9 @@ One object answers both questions the bridge asks of a curve: is the motion a ->
 (CurveMotionValidator, once per OMPL motion check) and which poses stand for it in the plan's
 rows (readout.pose_rows). Both come from the same samples, so every row was checked. Where and
 why: navfw.ompl.curve_reference (the readable version and the proof of the bound);
-navfw.ompl.curve_kernel (compiled: the curve, its samples and the grown footprint's pose test in
-one call, used where the world's queries are the built-in compiled ones and numba is on).
+navfw.ompl.curve_kernel (compiled: the curve, its samples and the pose test of every grown
+convex piece in one call, used where the world's queries are the built-in compiled ones - grid,
+scene, and hw0's grid behind its landmark-disc guard - and numba is on).
 """
 
 from __future__ import annotations

@@ -3,7 +3,10 @@
 Why: OMPL's binding forces one Python entry per motion check, but interpolating the curve pose
 by pose through `space.interpolate` cost one more Python call per pose (issue 20: Reeds-Shepp
 RRT-Connect 7.9x its direct-OMPL floor). Here the two states' (x, y, theta) go in once and the
-curve, its sample poses and their footprint tests run compiled. The readable reference of
+curve, its sample poses and their footprint tests run compiled: every grown convex piece of
+the footprint (one for a disc or a convex polygon) against the world's verdict raster and exact
+test, and against the landmark discs hw0's coarse grid guards (navfw.scene.disc_guard).
+The readable reference of
 everything here is navfw.ompl.curve_reference (tests/test_ompl_curve_check.py compares them,
 and both with OMPL's own interpolate).
 
