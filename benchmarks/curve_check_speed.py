@@ -1,6 +1,6 @@
 """The OMPL curve motion check: its readable Python reference against the compiled kernel, side by side.
 
-    python benchmarks/curve_check_speed.py [--motions 300] [--repeat 3] [--iterations 1500] [--seeds 3]
+    python benchmarks/curve_check_speed.py [--motions 300] [--repeat 3] [--iterations 1500] [--seeds 3] [--parts 1,2,3]
 
 Why: issue 20 item 1 asks for compiled collision queries wherever a sampling planner checks;
 the Reeds-Shepp / Dubins / SE(2) motion check (navfw/ompl/curve_check.py) used to run its
@@ -24,7 +24,8 @@ collision time (`PlanStats.collision_time_s`) of each.
 
 Part 3, the world's queries of the L per pose and per straight motion: `World.queries(L)` (every
 piece inside one compiled call) against its pieces' compiled queries combined in Python
-(navfw.compat.PieceQueries, what World.queries gave a non-convex footprint before).
+(navfw.compat.PieceQueries, what World.queries gave a non-convex footprint before), in chunks
+of 100 calls, the fastest of --repeat timings of each chunk on each side.
 """
 
 from __future__ import annotations
@@ -173,14 +174,18 @@ def world_queries(args, all_worlds) -> None:
         moves = [(xs[i, 0], ys[i, 0], ts[i, 0], xs[i, 0] + (xs[i, 1] - xs[i, 0]) * 0.1,
                   ys[i, 0] + (ys[i, 1] - ys[i, 0]) * 0.1, ts[i, 1]) for i in range(n)]
         for label, calls, name in (("pose", poses, "pose_free"), ("motion", moves, "motion_free")):
-            times = {}
-            answers = {}
-            for side, q in (("pieces", pieces), ("given", given), ("pieces", pieces),
-                            ("given", given)):
-                f = getattr(q, name)
-                t = time.perf_counter()
-                answers[side] = [f(*c) for c in calls]
-                times[side] = min(times.get(side, math.inf), time.perf_counter() - t)
+            times = {"pieces": 0.0, "given": 0.0}
+            answers = {"pieces": [], "given": []}
+            for k in range(0, n, 100):         # chunks of 100 calls, each side --repeat times
+                chunk = calls[k:k + 100]
+                for side, q in (("pieces", pieces), ("given", given)):
+                    f, best = getattr(q, name), math.inf
+                    for _ in range(args.repeat):
+                        t = time.perf_counter()
+                        got = [f(*c) for c in chunk]
+                        best = min(best, time.perf_counter() - t)
+                    times[side] += best
+                    answers[side] += got
             print(f"{world_name:<22} {label:<7} {1e6 * times['pieces'] / n:>8.2f} "
                   f"{1e6 * times['given'] / n:>8.2f} {times['pieces'] / times['given']:>5.1f}x  "
                   f"{type(given).__name__:<14} {'yes' if answers['pieces'] == answers['given'] else 'NO'}")
@@ -200,12 +205,15 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="timings per motion (part 1)")
     parser.add_argument("--iterations", type=int, default=1500)
     parser.add_argument("--seeds", type=int, default=3)
-    parser.add_argument("--skip-plans", action="store_true", help="part 1 only")
+    parser.add_argument("--parts", default="1,2,3", help="which parts to run, e.g. 1,3")
     args = parser.parse_args()
     all_worlds = worlds()
-    per_motion(args, all_worlds)
-    world_queries(args, all_worlds)
-    if not args.skip_plans:
+    parts = {int(p) for p in args.parts.split(",")}
+    if 1 in parts:
+        per_motion(args, all_worlds)
+    if 3 in parts:
+        world_queries(args, all_worlds)
+    if 2 in parts:
         per_plan(args, all_worlds)
 
 
