@@ -63,6 +63,18 @@ def pack(mode: int, raster: np.ndarray, xmin: float, ymin: float, size: float,
                            raster.ravel()))
 
 
+def direct_entry(kernel, *example):
+    """`kernel`'s compiled entry for the argument types of `example` (numba's C wrapper of
+    that one overload, which unboxes the arguments itself): calling it skips the dispatcher's
+    typing of every argument, 0.5 of the 1.1 us a terrain call costs from Python. Loads (or
+    compiles) the overload; the dispatcher itself where numba offers no such entry."""
+    kernel(*example)
+    try:
+        return kernel.overloads[tuple(numba.typeof(value) for value in example)].entry_point
+    except (AttributeError, KeyError):      # numba's JIT off, or a numba without this entry
+        return kernel
+
+
 @numba.njit(**_JIT)
 def region_cost(x: float, y: float, terrain: np.ndarray) -> float:
     """The terrain cost at (x, y) from the region shapes: max(1, costs of the regions holding it)."""
@@ -178,8 +190,7 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float,
     geom_at = int(terrain[7])
     ts = np.empty(2 * regions + 2)
     ts[0] = 0.0
-    ts[1] = 1.0
-    count = 2
+    count = 1
     lox, hix = min(ax, bx), max(ax, bx)
     loy, hiy = min(ay, by), max(ay, by)
     for r in range(regions):
@@ -193,7 +204,17 @@ def segment_cost(ax: float, ay: float, bx: float, by: float, length: float,
         else:
             count = _polygon_breakpoints(terrain, g, int(terrain[row + 3]), ax, ay, dx, dy,
                                          ts, count)
-    ts = np.sort(ts[:count])
+    # every breakpoint lies in (0, 1): sort them in place between 0 and 1 (np.sort would copy,
+    # ~0.2 us a call), then close with 1
+    for i in range(2, count):
+        t = ts[i]
+        j = i - 1
+        while j >= 1 and ts[j] > t:
+            ts[j + 1] = ts[j]
+            j -= 1
+        ts[j + 1] = t
+    ts[count] = 1.0
+    count += 1
     total = 0.0
     for i in range(count - 1):
         t0 = ts[i]
