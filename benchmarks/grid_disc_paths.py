@@ -7,8 +7,13 @@ maps from /work/shared/movingai (1 m cells). For each (world, disc radius) it dr
 queries whose endpoints the world calls free, plans with each planner through Planner.plan, and
 judges every solved path with shapely against the planning grid's blocked cells as closed
 squares: a path overlaps when a segment between consecutive rows comes closer than the radius
-(less 1e-9 m) to a blocked square. No navfw collision code judges. It also prints how often
-the world's own queries (pose_free, check_path) agree with shapely on the same paths.
+(less 1e-9 m) to a blocked square. No navfw collision code judges. It also prints how many of
+those paths the world's own check (navfw.check_path, the runner's plan check) flags.
+
+Measured 09:26 UTC (15 queries per row; endpoints drawn where the world's pose_free says free):
+before the exact disc test astar 66/137 solved paths overlapped, jps 0/136, theta-star 78/137,
+rrtconnect 104/136, rrtstar 64/90 (up to 4.9 cm on 0.1 m cells, 50 cm on 1 m MovingAI cells),
+check_path flagging none; after it 0 of 90, 89, 58, 132 and 75.
 """
 
 from __future__ import annotations
