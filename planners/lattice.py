@@ -11,9 +11,11 @@ from typing import ClassVar
 from navfw import errors
 from navfw.params import param
 from navfw.se2.planning import Primitives, SE2GridParams, SE2GridPlanner
+from navfw.types import Plan
 # Moved in navfw 0.3; re-exported so that 0.2 imports keep working.
 from navfw.se2.lattice import (FINE_BINS, HEADINGS, LONG_STRAIGHT,  # noqa: F401
-                               PrimitiveSet, generate, load, save, straight_reach, to_tables)
+                               PrimitiveSet, generate, lattice_roots, load, save, straight_reach,
+                               to_tables)
 
 
 @dataclass(frozen=True)
@@ -26,6 +28,9 @@ class LatticeParams(SE2GridParams):
     heuristic_weight: float = param(1.5, "f = g + weight * h: above 1 the search is greedier "
                                     "(faster, paths up to weight x longer in the worst case)",
                                     low=1.0)
+    onto_lattice: bool = param(True, "start the search from full-lock arcs that bring an "
+                               "off-lattice start heading onto the two nearest lattice headings "
+                               "(false = apply the primitives from the start's own heading)")
 
 
 class StateLattice(SE2GridPlanner):
@@ -80,6 +85,18 @@ class StateLattice(SE2GridPlanner):
         r_min 4 m, 0.1 m grid) 2,715 expansions instead of 21,747 (`across` 1,825 instead of
         17,053), paths 0.5 % longer in all; docs/se2.md."""
         return max(resolution, min(LONG_STRAIGHT * resolution, straight_reach(prims)))
+
+    def endpoints(self, problem, model, start, goal, goal_headings, free_heading, radius, res,
+                  reverse):
+        """The base planner's search ends, the roots then brought onto the lattice's headings
+        (navfw.se2.lattice.lattice_roots) so that the primitives' swept masks apply."""
+        ends = super().endpoints(problem, model, start, goal, goal_headings, free_heading, radius,
+                                 res, reverse)
+        if isinstance(ends, Plan) or not self.params.onto_lattice:
+            return ends
+        p = self.params
+        return lattice_roots(ends, model, radius, reverse, (p.reverse_penalty, p.turn_penalty),
+                             p.change_penalty)
 
     def primitives(self, radius: float, resolution: float, reverse: bool) -> Primitives:
         key = ("tables", radius, resolution, reverse)

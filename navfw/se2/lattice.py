@@ -9,14 +9,14 @@ import json
 import math
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
 from navfw import errors
-from navfw.se2.planning import Primitives
+from navfw.se2.planning import CollisionModel, Primitives, SearchEnds
 
 #: The 16 lattice headings: directions of these cell vectors (and their mirror images).
 _DIRECTIONS = [(1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1),
@@ -157,3 +157,75 @@ def to_tables(primitives: PrimitiveSet) -> Primitives:
     diff = np.abs((fine[:, None] - HEADINGS[None, :] + math.pi) % (2 * math.pi) - math.pi)
     return Primitives(np.cumsum(counts), steer, lengths, diff.argmin(axis=1).astype(np.int64), 16,
                       HEADINGS.copy())
+
+
+def onto_lattice(pose: tuple[float, float, float], radius: float, step: float, reverse: bool,
+                 grid_free: Callable[[float, float, float], bool], tolerance: float
+                 ) -> list[tuple[int, float, tuple[float, float, float], np.ndarray]]:
+    """Full-lock arcs from `pose` that end exactly on one of the two lattice headings either
+    side of its heading (forward, and reverse when allowed), each (steer, signed length m,
+    end pose, dense poses) whose sub-steps `grid_free` accepts; [] when the heading is already
+    within `tolerance` of a lattice heading. Why: primitives applied from a heading delta off
+    the lattice keep every descendant delta off, where no swept mask applies (they hold within
+    SWEPT_HEADING_TOLERANCE of a primitive's heading) and every one of a primitive's 40-75
+    sub-steps is tested on its own: a random start heading cost the held-out lots 3-10x the
+    time per expansion (docs/se2.md, *Speed*)."""
+    from navfw.se2.curves import walk
+    x, y, th = pose
+    offsets = [_wrap(h - th) for h in HEADINGS]
+    if min(abs(d) for d in offsets) <= tolerance:
+        return []
+    below = max((d for d in offsets if d < 0), default=None)
+    above = min((d for d in offsets if d > 0), default=None)
+    arcs = []
+    for turn in (below, above):
+        if turn is None:
+            continue
+        for direction in ((1.0, -1.0) if reverse else (1.0,)):
+            length = direction * abs(turn) * radius
+            steer = int(math.copysign(1.0, turn * direction))
+            poses = walk(x, y, th, np.array([steer], dtype=np.int64),
+                         np.array([length / radius]), radius, step)
+            if all(grid_free(*p) for p in poses[1:]):
+                arcs.append((steer, length, tuple(float(v) for v in poses[-1]), poses))
+    return arcs
+
+
+def lattice_roots(ends: SearchEnds, model: CollisionModel, radius: float, reverse: bool,
+                  penalties: tuple[float, float], change_penalty: float) -> SearchEnds:
+    """`ends` with every root whose heading is off the lattice replaced by the ends of its
+    onto_lattice arcs (the arc appended to the root's move out of the start, at the search's
+    cost of driving it); a root with no free arc is kept as it is."""
+    from navfw.se2 import kernel
+    from navfw.se2.endpoints import EndMove
+    args = model.pose_args
+
+    def grid_free(x: float, y: float, th: float) -> bool:
+        return bool(kernel.checked_pose_free(x, y, th, *args))
+
+    reverse_penalty, turn_penalty = penalties
+    roots, root_g, root_dir, leave = [], [], [], []
+    for i, root in enumerate(ends.roots):
+        pose = (float(root[0]), float(root[1]), float(root[2]))
+        arcs = onto_lattice(pose, radius, model.step, reverse, grid_free,
+                            kernel.SWEPT_HEADING_TOLERANCE / 2.0)
+        if not arcs:
+            roots.append(pose)
+            root_g.append(float(ends.root_g[i]))
+            root_dir.append(int(ends.root_dir[i]))
+            leave.append(ends.leave[i])
+            continue
+        before = ends.leave[i]
+        for steer, length, end, poses in arcs:
+            direction = 1 if length > 0 else -1
+            cost = abs(length) * (reverse_penalty if length < 0 else 1.0) * turn_penalty
+            if ends.root_dir[i] != 0 and direction != ends.root_dir[i]:
+                cost += change_penalty
+            dense = poses if before is None else np.concatenate((before.poses, poses[1:]))
+            g = float(ends.root_g[i]) + cost
+            roots.append(end)
+            root_g.append(g)
+            root_dir.append(direction)
+            leave.append(EndMove(steer, length, end, g, dense))
+    return replace(ends, roots=np.array(roots, dtype=float), root_g=np.array(root_g, dtype=float),
+                   root_dir=np.array(root_dir, dtype=np.int8), leave=leave)
