@@ -53,7 +53,8 @@ def test_arcs_end_on_the_lattice_headings_either_side(theta, reverse):
 
 
 def test_no_arc_on_the_lattice_or_where_the_grid_refuses_every_sub_step():
-    assert onto_lattice((1.0, 2.0, HEADINGS[3] + 1e-4), 1.5, 0.05, True, lambda *p: True, 1e-3) == []
+    on = (1.0, 2.0, HEADINGS[3] + 1e-4)
+    assert onto_lattice(on, 1.5, 0.05, True, lambda *p: True, 1e-3) == []
     assert onto_lattice((1.0, 2.0, 0.3), 1.5, 0.05, True, lambda *p: False, 1e-3) == []
     # a grid that refuses only the forward arcs' far half leaves the reverse arcs
     arcs = onto_lattice((1.0, 2.0, 0.3), 1.5, 0.05, True, lambda x, y, t: x < 1.02, 1e-3)
@@ -68,19 +69,28 @@ def room(tmp_path_factory):
 
 
 def test_a_plan_from_an_off_lattice_start_drives_onto_the_lattice(room):
-    """The path still starts exactly at the start, is free under the world's check, and after
-    its first arc it is at a lattice heading (the shortcut pass may replace the rest by curves;
-    without the arcs no pose is: every node keeps the start's offset)."""
+    """The path still starts exactly at the start and is free under the world's check; the
+    search's poses after the first arc are at lattice headings (without the arcs none is: every
+    node keeps the start's offset), and the shortcut pass may replace the arc itself."""
     start, goal = (1.0, 1.2, 0.3), (5.0, 2.5, 0.2)
     plans = {}
     for onto in (True, False):
-        planner = navfw.create("planner", "lattice", turning_radius=1.0, time_limit=5.0,
-                               onto_lattice=onto)
-        plan = planner.plan(room, start, goal, footprint=CAR, seed=0)
-        assert plan.solved, plan.message
-        assert np.allclose(plan.path[0], start, atol=1e-12)
-        assert np.allclose(plan.path[-1], goal, atol=1e-9)
-        assert check_path(room, plan.path, CAR).valid
-        plans[onto] = plan
-    assert any(_lattice_offset(t) < 1e-9 for t in plans[True].path[:, 2])
-    assert not any(_lattice_offset(t) < 1e-9 for t in plans[False].path[:, 2])
+        for shortcut in (True, False):
+            planner = navfw.create("planner", "lattice", turning_radius=1.0, time_limit=5.0,
+                                   onto_lattice=onto, shortcut=shortcut)
+            plan = planner.plan(room, start, goal, footprint=CAR, seed=0)
+            assert plan.solved, plan.message
+            assert np.allclose(plan.path[0], start, atol=1e-12)
+            assert np.allclose(plan.path[-1], goal, atol=1e-9)
+            assert check_path(room, plan.path, CAR).valid
+            plans[onto, shortcut] = plan
+    on = [_lattice_offset(t) < 1e-9 for t in plans[True, False].path[:, 2]]
+    assert sum(on) >= 2        # the arc's end and the search node(s) after it
+    assert not any(_lattice_offset(t) < 1e-9 for t in plans[False, False].path[:, 2])
+    # the shortcut pass cut from the start itself: the arc onto the lattice is not kept
+    assert plans[True, True].length < plans[True, False].length
+    arc_ends = [end for _, _, end, _ in onto_lattice(start, 1.0, 0.05, True, lambda *p: True, 1e-3)]
+    kept = [np.min(np.abs(plans[onto, True].path - end).max(axis=1)) < 1e-9
+            for onto in (True, False) for end in arc_ends]
+    assert kept and not any(kept)
+    assert any(np.min(np.abs(plans[True, False].path - end).max(axis=1)) < 1e-9 for end in arc_ends)

@@ -37,6 +37,10 @@ class EndMove:
     pose: tuple[float, float, float]   # the grid-accepted end (a root, or a shot's target)
     cost: float             # the search's cost of driving the move
     poses: np.ndarray       # (N, 3) dense poses of the move in driving order
+    #: Whether the path's shortcut pass may replace the move (the lattice's arcs onto its
+    #: headings, checked as the search checks primitives); moves the world's own queries had to
+    #: check stay.
+    loose: bool = False
 
     @property
     def direction(self) -> int:

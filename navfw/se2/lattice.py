@@ -226,6 +226,6 @@ def lattice_roots(ends: SearchEnds, model: CollisionModel, radius: float, revers
             roots.append(end)
             root_g.append(g)
             root_dir.append(direction)
-            leave.append(EndMove(steer, length, end, g, dense))
+            leave.append(EndMove(steer, length, end, g, dense, loose=before is None))
     return replace(ends, roots=np.array(roots, dtype=float), root_g=np.array(root_g, dtype=float),
                    root_dir=np.array(root_dir, dtype=np.int8), leave=leave)

@@ -591,7 +591,8 @@ class SE2GridPlanner(Planner):
         """The solved path sampled every sub-step: the move out of the start (when the search
         began at such a move's end), each node's primitive from its parent, the analytic shot,
         the move into the goal (when the shot ended at one); with `shortcut`, runs of the
-        search's own poses replaced by cheaper free curves."""
+        search's own poses replaced by cheaper free curves (from the start itself when the move
+        out of it is `loose`)."""
         from navfw.se2 import kernel
         from navfw.se2.curves import walk
         p = self.params
@@ -608,6 +609,10 @@ class SE2GridPlanner(Planner):
         gs = np.append(ng[chain], ng[chain[-1]] + shot_cost)
         if leave is None:
             xs[0], ys[0], ts[0] = start
+        lead = int(leave is not None and leave.loose)   # the start, then the move, may be cut
+        if lead:
+            xs, ys, ts = (np.insert(v, 0, s) for v, s in zip((xs, ys, ts), start))
+            gs = np.insert(gs, 0, gs[0] - leave.cost)
         n = len(xs)
         jump = np.full(n, -1, dtype=np.int64)
         if shortcut and n > 2:
@@ -615,7 +620,7 @@ class SE2GridPlanner(Planner):
                 xs, ys, ts, gs, radius, space, model.step, p.reverse_penalty, p.change_penalty,
                 *model.pose_args)
         pieces = [start[None, :]]
-        if leave is not None:
+        if leave is not None and not lead:
             pieces.append(leave.poses[1:])
         i = 0
         while i < n - 1:
@@ -623,8 +628,11 @@ class SE2GridPlanner(Planner):
             if jump[i] >= 0:
                 pieces.append(walk(x, y, th, cut_steer[i], cut_len[i], radius, model.step)[1:])
                 i = int(jump[i])
+            elif lead and i == 0:
+                pieces.append(leave.poses[1:])
+                i += 1
             elif i + 1 < n - 1:
-                k = nprim[chain[i + 1]]
+                k = nprim[chain[i + 1 - lead]]
                 pieces.append(walk(x, y, th, prims.steer[k], prims.lengths[k] / radius, radius,
                                    model.step)[1:])
                 i += 1
