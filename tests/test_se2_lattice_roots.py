@@ -35,7 +35,7 @@ def _direction(theta: float) -> tuple[float, float]:
 @pytest.mark.parametrize("theta", [0.3, -2.0, 3.1, 1.2])
 @pytest.mark.parametrize("reverse", [False, True])
 def test_arcs_end_on_the_lattice_headings_either_side(theta, reverse):
-    arcs = onto_lattice((1.0, 2.0, theta), 1.5, 0.05, reverse, lambda x, y, t: True, 1e-3)
+    arcs = onto_lattice((1.0, 2.0, theta), 1.5, 0.05, reverse, lambda steer, length: True, 1e-3)
     assert len(arcs) == (4 if reverse else 2)
     ends = set()
     for steer, length, end, poses in arcs:
@@ -56,8 +56,8 @@ def test_no_arc_on_the_lattice_or_where_the_grid_refuses_every_sub_step():
     on = (1.0, 2.0, HEADINGS[3] + 1e-4)
     assert onto_lattice(on, 1.5, 0.05, True, lambda *p: True, 1e-3) == []
     assert onto_lattice((1.0, 2.0, 0.3), 1.5, 0.05, True, lambda *p: False, 1e-3) == []
-    # a grid that refuses only the forward arcs' far half leaves the reverse arcs
-    arcs = onto_lattice((1.0, 2.0, 0.3), 1.5, 0.05, True, lambda x, y, t: x < 1.02, 1e-3)
+    # a check that refuses the forward arcs leaves the reverse ones
+    arcs = onto_lattice((1.0, 2.0, 0.3), 1.5, 0.05, True, lambda steer, length: length < 0, 1e-3)
     assert arcs and all(length < 0 for _, length, _, _ in arcs)
 
 

@@ -63,10 +63,19 @@ class WorldQueries:
         self.motion = motion if motion is not None and _speaks_poses(motion) else None
         #: A 0.1 world cannot check a polygon: no exempt moves there.
         self.usable = self.poses or isinstance(footprint, Disc)
+        #: The world's per-footprint queries (`World.queries`: the same answers as `collision`
+        #: and `motion_contact`, compiled on the built-in worlds) when it offers them. Why: a
+        #: goal the grid refuses took 6 moves x ~100 `collision` calls of ~55 us each, 17 ms
+        #: of a 40 ms lattice plan on the held-out warehouse.
+        offered = getattr(world, "queries", None)
+        self.compiled = offered(footprint) if self.poses and self.motion is not None \
+            and callable(offered) else None
 
     def pose_free(self, x: float, y: float, th: float) -> bool:
         """Whether the world's own pose query calls the footprint at (x, y, th) free."""
         from navfw.pose import Pose
+        if self.compiled is not None:
+            return bool(self.compiled.pose_free(x, y, th))
         if self.poses:
             return self.world.collision(Pose(x, y, th), self.footprint) is None
         return self.usable and self.world.collision((x, y), self.footprint.radius) is None
@@ -74,6 +83,8 @@ class WorldQueries:
     def motion_free(self, a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
         """Whether the world's exact motion query (when it has one) calls the move a->b free."""
         from navfw.pose import Pose
+        if self.compiled is not None:
+            return bool(self.compiled.motion_free(*a, *b))
         return self.motion is None or self.motion(Pose(*a), Pose(*b), self.footprint) is None
 
 

@@ -160,12 +160,12 @@ def to_tables(primitives: PrimitiveSet) -> Primitives:
 
 
 def onto_lattice(pose: tuple[float, float, float], radius: float, step: float, reverse: bool,
-                 grid_free: Callable[[float, float, float], bool], tolerance: float
+                 arc_free: Callable[[int, float], bool], tolerance: float
                  ) -> list[tuple[int, float, tuple[float, float, float], np.ndarray]]:
     """Full-lock arcs from `pose` that end exactly on one of the two lattice headings either
     side of its heading (forward, and reverse when allowed), each (steer, signed length m,
-    end pose, dense poses) whose sub-steps `grid_free` accepts; [] when the heading is already
-    within `tolerance` of a lattice heading. Why: primitives applied from a heading delta off
+    end pose, dense poses at most `step` apart) that `arc_free(steer, length)` accepts; []
+    when the heading is already within `tolerance` of a lattice heading. Why: primitives applied from a heading delta off
     the lattice keep every descendant delta off, where no swept mask applies (they hold within
     SWEPT_HEADING_TOLERANCE of a primitive's heading) and every one of a primitive's 40-75
     sub-steps is tested on its own: a random start heading cost the held-out lots 3-10x the
@@ -184,9 +184,9 @@ def onto_lattice(pose: tuple[float, float, float], radius: float, step: float, r
         for direction in ((1.0, -1.0) if reverse else (1.0,)):
             length = direction * abs(turn) * radius
             steer = int(math.copysign(1.0, turn * direction))
-            poses = walk(x, y, th, np.array([steer], dtype=np.int64),
-                         np.array([length / radius]), radius, step)
-            if all(grid_free(*p) for p in poses[1:]):
+            if arc_free(steer, length):
+                poses = walk(x, y, th, np.array([steer], dtype=np.int64),
+                             np.array([length / radius]), radius, step)
                 arcs.append((steer, length, tuple(float(v) for v in poses[-1]), poses))
     return arcs
 
@@ -199,15 +199,17 @@ def lattice_roots(ends: SearchEnds, model: CollisionModel, radius: float, revers
     from navfw.se2 import kernel
     from navfw.se2.endpoints import EndMove
     args = model.pose_args
-
-    def grid_free(x: float, y: float, th: float) -> bool:
-        return bool(kernel.checked_pose_free(x, y, th, *args))
-
     reverse_penalty, turn_penalty = penalties
     roots, root_g, root_dir, leave = [], [], [], []
     for i, root in enumerate(ends.roots):
         pose = (float(root[0]), float(root[1]), float(root[2]))
-        arcs = onto_lattice(pose, radius, model.step, reverse, grid_free,
+
+        def arc_free(steer: int, length: float, pose=pose) -> bool:
+            # the sub-steps the search checks a primitive at, with its checks
+            return bool(kernel._segments_free(*pose, np.array([steer], dtype=np.int64),
+                                              np.array([length]), radius, model.step, *args)[0])
+
+        arcs = onto_lattice(pose, radius, model.step, reverse, arc_free,
                             kernel.SWEPT_HEADING_TOLERANCE / 2.0)
         if not arcs:
             roots.append(pose)
