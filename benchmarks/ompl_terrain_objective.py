@@ -14,8 +14,14 @@ Then compiled and length run once more with the planner's default time_limit (1 
 and budgets of --check-iterations and --iterations, to show which budget stopped each
 (`stopped_by`) and how many iterations it did.
 
+With --per-call it instead prints where one motionCost call's time goes: objective bodies of
+growing work called from OMPL's C++ (PathGeometric.cost calls motionCost once per pair of
+consecutive states) on a random walk of 2.3 m steps (RRT*'s median motion on door.toml), CPU
+time per call, the best of 7 rounds.
+
     python benchmarks/ompl_terrain_objective.py [--iterations 1500] [--scene FILE] [--repeat 1]
                                                 [--check-iterations 500] [--skip-readable]
+                                                [--per-call]
 """
 
 from __future__ import annotations
@@ -45,35 +51,94 @@ def timed(world, iterations: int, seed: int, start, goal, time_limit: float | No
 
 
 class Variant:
-    """Switch the objective's fast paths off for one run (monkeypatching the class lookups)."""
+    """Switch the objective's fast paths off for one run (monkeypatching the class lookups):
+    the objective's motionCost is the closure `CompiledTerrain.cost_function` returns."""
 
     def __init__(self, name: str, count: bool = False) -> None:
         self.name = name
         self.count = count
-        self.objective = callbacks.terrain_objective_class()
-        self.saved = (callbacks.CompiledTerrain.of, self.objective.motionCost)
+        self.saved = (callbacks.CompiledTerrain.of, callbacks.CompiledTerrain.cost_function)
 
     def __enter__(self) -> None:
+        real = callbacks.CompiledTerrain.cost_function
         if self.name == "readable":
             callbacks.CompiledTerrain.of = classmethod(lambda cls, w: None)
-        real = self.objective.motionCost
         if self.name == "py-length":
-            from navfw.ompl.discovery import modules
-            cost, hypot = modules()[0].Cost, math.hypot
+            hypot = math.hypot
 
-            def motion_cost(objective, a, b):
-                v = objective.value
-                return cost(hypot(v(b, 0) - v(a, 0), v(b, 1) - v(a, 1)))
-            self.objective.motionCost = motion_cost
+            def length_function(compiled, read, wrap):
+                return lambda a, b: wrap(hypot(read(b, 0) - read(a, 0), read(b, 1) - read(a, 1)))
+            callbacks.CompiledTerrain.cost_function = length_function
         elif self.count and self.name != "length":
-            def motion_cost(objective, a, b):
-                CALLS[0] += 1
-                return real(objective, a, b)
-            self.objective.motionCost = motion_cost
+            def counting_function(compiled, read, wrap):
+                motion_cost = real(compiled, read, wrap)
+
+                def counted(a, b):
+                    CALLS[0] += 1
+                    return motion_cost(a, b)
+                return counted
+            callbacks.CompiledTerrain.cost_function = counting_function
         CALLS[0] = 0
 
     def __exit__(self, *exc) -> None:
-        (callbacks.CompiledTerrain.of, self.objective.motionCost) = self.saved
+        (callbacks.CompiledTerrain.of, callbacks.CompiledTerrain.cost_function) = self.saved
+
+
+def per_call(world, states: int = 20000, rounds: int = 7) -> None:
+    """Microseconds per motionCost called from C++ for objective bodies of growing work."""
+    import numpy as np
+    from ompl import base as ob, geometric as og
+
+    from navfw.grid import terrain_kernel
+    from navfw.ompl import query as omplquery, spaces
+    from navfw.types import Problem
+
+    b = world.bounds
+    problem = Problem(world, (b.xmin, b.ymin), (b.xmax, b.ymax))
+    query = omplquery.build_query(problem, None, spaces.SpaceChoice("r2", 0.0), 0.0)
+    si, space = query.si, query.si.getStateSpace()
+    rng = np.random.default_rng(0)
+    path, state = og.PathGeometric(si), space.allocState()
+    x, y = rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax)
+    while path.getStateCount() < states:         # a random walk of 2.3 m steps in the bounds
+        angle = rng.uniform(0, 2 * math.pi)
+        nx, ny = x + 2.3 * math.cos(angle), y + 2.3 * math.sin(angle)
+        if b.xmin <= nx <= b.xmax and b.ymin <= ny <= b.ymax:
+            x, y = nx, ny
+            state[0], state[1] = x, y
+            path.append(state)
+    cost, hypot, value = ob.Cost, math.hypot, space.getValueAddressAtIndex
+    compiled = callbacks.CompiledTerrain.of(world)
+    dispatcher, entry, packed = terrain_kernel.segment_cost, compiled.segment_kernel, compiled.packed
+    made = cost(1.0)
+
+    def objective(body):
+        return type("Body", (ob.OptimizationObjective,), {"motionCost": body})(si)
+
+    bodies = {
+        "OMPL's C++ PathLengthOptimizationObjective": ob.PathLengthOptimizationObjective(si),
+        "Python entry only (returns a made Cost)": objective(lambda o, a, c: made),
+        "+ 4 reads space.getValueAddressAtIndex(s, i)": objective(
+            lambda o, a, c: (value(a, 0), value(a, 1), value(c, 0), value(c, 1)) and made),
+        "+ 4 reads s[i]": objective(lambda o, a, c: (a[0], a[1], c[0], c[1]) and made),
+        "py-length: s[i], math.hypot, Cost": objective(
+            lambda o, a, c: cost(hypot(c[0] - a[0], c[1] - a[1]))),
+        "the kernel on every call, by numba's dispatcher": objective(lambda o, a, c: cost(dispatcher(
+            a[0], a[1], c[0], c[1], hypot(c[0] - a[0], c[1] - a[1]), packed))),
+        "the kernel on every call, by its compiled entry": objective(lambda o, a, c: cost(entry(
+            a[0], a[1], c[0], c[1], hypot(c[0] - a[0], c[1] - a[1]), packed))),
+        "navfw's TerrainObjective": query.objective,
+    }
+    times = {k: [] for k in bodies}
+    for _ in range(rounds):
+        for name, body in bodies.items():
+            started = time.process_time()
+            path.cost(body)
+            times[name].append((time.process_time() - started) / (states - 1) * 1e6)
+    print(f"motionCost called from C++ on {states - 1} motions of 2.3 m (CPU us per call, best of "
+          f"{rounds})\n| objective body | us per call |\n|---|---|")
+    for name in bodies:
+        print(f"| {name} | {min(times[name]):.2f} |")
 
 
 def main() -> int:
@@ -86,7 +151,12 @@ def main() -> int:
     parser.add_argument("--skip-readable", action="store_true", help="leave out the readable run")
     parser.add_argument("--check-iterations", type=int, default=500,
                         help="a budget that fits the default time limit on path length")
+    parser.add_argument("--per-call", action="store_true",
+                        help="only where one motionCost call's time goes (see above)")
     args = parser.parse_args()
+    if args.per_call:
+        per_call(navfw.create("world", "scene", file=args.scene))
+        return 0
     start = tuple(float(v) for v in args.start.split(","))
     goal = tuple(float(v) for v in args.goal.split(","))
     world = navfw.create("world", "scene", file=args.scene)
