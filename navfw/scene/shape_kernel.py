@@ -290,13 +290,10 @@ def _footprint_gap(v, circ, span, pts, s):
     return best
 
 
-@numba.njit(**_JIT)
-def placed_hit(F, I, v, margin):
-    """polygon_hit of a convex footprint already placed: world vertices v (K, 2), counter-
-    clockwise (what callers testing several footprints or pieces per pose use, e.g.
-    navfw.ompl.curve_kernel; F's own footprint is not read)."""
-    grid, start, items, box, circ, span, pts, nrm, local = unpack(F, I)
-    work = np.empty(box.shape[0], dtype=np.int64)
+@numba.njit(inline="always")
+def _hit_placed(grid, start, items, box, circ, span, pts, v, margin, work):
+    """The lowest-numbered shape a convex footprint placed at world vertices v comes within
+    `margin` of, or -1; `work` is scratch for the candidates (one int per shape)."""
     x0, x1, y0, y1 = v[0, 0], v[0, 0], v[0, 1], v[0, 1]
     for i in range(1, v.shape[0]):
         x0, x1 = min(x0, v[i, 0]), max(x1, v[i, 0])
@@ -311,17 +308,32 @@ def placed_hit(F, I, v, margin):
     return best
 
 
+@numba.njit(**_JIT)
+def placed_hit(F, I, v, margin):
+    """polygon_hit of a convex footprint already placed: world vertices v (K, 2), counter-
+    clockwise (what callers testing several footprints or pieces per pose use, e.g.
+    navfw.ompl.curve_kernel; F's own footprint is not read)."""
+    grid, start, items, box, circ, span, pts, nrm, local = unpack(F, I)
+    work = np.empty(box.shape[0], dtype=np.int64)
+    return _hit_placed(grid, start, items, box, circ, span, pts, v, margin, work)
+
+
 @numba.njit(f"int64({_FI}, float64, float64, float64, float64)", **_JIT)
 def polygon_hit(F, I, x, y, theta, margin):
     """The lowest-numbered shape the footprint at (x, y, theta) comes within `margin` of
     (gap < margin - CONTACT), or -1 (FclWorld._polygon_collision without the bounds); for a
-footprint of several convex pieces, the first piece's that hits one."""
-    local = unpack(F, I)[8]
+    footprint of several convex pieces, the first piece's that hits one. One unpacking and
+    one scratch array per call (a convex footprint costs what it did before pieces existed)."""
+    grid, start, items, box, circ, span, pts, nrm, local = unpack(F, I)
     rows = piece_rows(I)
+    work = np.empty(box.shape[0], dtype=np.int64)
     v = np.empty((local.shape[0], 2))
     _place(local, x, y, theta, v)
+    if rows.shape[0] <= 2:
+        return _hit_placed(grid, start, items, box, circ, span, pts, v, margin, work)
     for q in range(rows.shape[0] - 1):
-        hit = placed_hit(F, I, v[rows[q]:rows[q + 1]], margin)
+        hit = _hit_placed(grid, start, items, box, circ, span, pts, v[rows[q]:rows[q + 1]],
+                          margin, work)
         if hit >= 0:
             return hit
     return -1
