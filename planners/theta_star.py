@@ -43,6 +43,7 @@ class ThetaStar(GridPlanner):
 
     Params: ClassVar[type] = ThetaStarParams
     fused_core: ClassVar[str | None] = "theta"
+    crosses_cells: ClassVar[bool] = True      # lines of sight: cells free at every point
 
     def warm_up(self, world=None) -> None:
         """Load the compiled core (disk cache or compile) so that timed searches exclude it."""

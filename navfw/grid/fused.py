@@ -130,13 +130,14 @@ class FusedPlan:
     """What every plan of one planner (its parameters) on one world's grid for one disc radius
     reuses, and the plan itself (`run`)."""
 
-    __slots__ = ("params", "world", "radius", "grid", "kernel", "core", "blocked", "extra",
+    __slots__ = ("params", "world", "radius", "grid", "sure", "kernel", "core", "blocked", "extra",
                  "ints", "floats", "resolution", "nx", "limit")
 
     def __init__(self, planner: Any, world: GridWorld | None, radius: float, grid: OccupancyGrid,
                  kernel: Any, core: Core, extra: np.ndarray, ints: tuple, floats: tuple) -> None:
         self.params, self.world, self.radius, self.grid = planner.params, world, radius, grid
         self.kernel, self.core, self.extra = kernel, core, extra
+        self.sure = None             # a disc's cells free at every point (set by `prepare`)
         self.blocked = grid.blocked.reshape(-1)
         b = grid.bounds
         self.ints = np.array((grid.nx, grid.ny) + ints, dtype=np.int64)
@@ -147,14 +148,31 @@ class FusedPlan:
 
     def serves(self, planner: Any, world: Any, radius: float) -> bool:
         """Whether this is still the planner's grid for `world` and `radius` (the same
-        parameters, and the world's planning grid for the disc the same object)."""
-        return (self.world is world and self.params is planner.params and self.radius == radius
-                and world.layers.planning.inflated(radius) is self.grid)
+        parameters, and the world's grid for the disc the same object)."""
+        if self.world is not world or self.params is not planner.params or self.radius != radius:
+            return False
+        if radius == 0:
+            return world.layers.planning is self.grid
+        return world.search_cells(float(radius), planner.crosses_cells)[0] is self.grid
+
+    def surely_free(self, x: float, y: float) -> bool:
+        """For a disc of radius > 0: whether (x, y)'s cell is free for it at every point
+        (GridWorld.search_cells), where the kernel's lookup in the searched grid is the exact
+        `collision`'s answer; elsewhere the generic path asks `collision`."""
+        g = self.grid
+        ix = math.floor((x - g.xmin) / g.resolution + 1e-9)
+        iy = math.floor((y - g.ymin) / g.resolution + 1e-9)
+        nx, ny = g.nx, g.ny
+        ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
+        iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
+        return bool(self.sure[iy * nx + ix])
 
     def run(self, planner: Any, x: float, y: float, u: float, v: float) -> Plan | None:
         """The planner's plan from (x, y) to (u, v), or None when an endpoint is not free (the
         caller then takes the generic path, which words the message)."""
         started = perf_counter()
+        if self.sure is not None and not (self.surely_free(x, y) and self.surely_free(u, v)):
+            return None
         core = self.core
         ws = compiled_search.workspace(core.workspace, len(self.blocked), core.indexed)
         st = ws.st
@@ -233,7 +251,7 @@ def prepare(planner: Any, world: Any, radius: float) -> FusedPlan | None:
     resolution = planner.params.resolution
     if resolution is not None and not math.isclose(resolution, planning.resolution):
         return None
-    grid = planning.inflated(radius)
+    grid, sure = world.search_cells(radius, planner.crosses_cells)
     cells = grid.nx * grid.ny
     if not grid.blocked.flags.c_contiguous or cells >= 2**31 - 1:
         return None
@@ -243,7 +261,9 @@ def prepare(planner: Any, world: Any, radius: float) -> FusedPlan | None:
     found = core.settings(planner, grid, kernel)
     if found is None:
         return None
-    return FusedPlan(planner, world, radius, grid, kernel, core, *found)
+    fused = FusedPlan(planner, world, radius, grid, kernel, core, *found)
+    fused.sure = sure.ravel().tobytes() if radius > 0 else None   # radius 0: the kernel's lookup
+    return fused
 
 
 def warm_up(planner: Any, cells: int | None) -> None:

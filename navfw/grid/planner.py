@@ -80,9 +80,18 @@ class GridPlanner(Planner):
     #: What `validate` found for the problem being planned (see `_known_endpoints`).
     _endpoints: tuple | None = None
 
+    #: Whether this planner's segments cross cells anywhere (any-angle lines of sight) rather
+    #: than join neighbouring cell centres: on a grid world it then searches
+    #: `GridWorld.cell_occupancy`, whose free cells are free for the disc at every point.
+    crosses_cells: ClassVar[bool] = False
+
     def grid_for(self, problem: Problem) -> OccupancyGrid:
         """The grid to search: the world's, at the chosen resolution, for the problem's footprint."""
-        return problem.world.occupancy(self.params.resolution, problem.footprint)
+        world = problem.world
+        if self.crosses_cells and type(world).occupancy is GridWorld.occupancy \
+                and problem.footprint.bounding_radius > 0:
+            return world.cell_occupancy(self.params.resolution, problem.footprint)
+        return world.occupancy(self.params.resolution, problem.footprint)
 
     def grid_cells(self, world: World | None) -> int | None:
         """Cells of the grid this planner searches on `world` (None without a world): what
@@ -250,9 +259,10 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
     are free on a grid the endpoint check and the search share, else None (ask `collision`).
 
     That is a GridWorld answering `collision` and `occupancy` itself, a disc footprint and the
-    world's own resolution: there `collision(pose, disc)` is "outside the bounds" or the
-    clamped cell of the planning grid grown by the disc, and `occupancy(resolution, disc)` is
-    that same grid, so the planner's two cell lookups give `validate_endpoints`' answer."""
+    world's own resolution, and both endpoints in cells `GridWorld.search_cells` calls free
+    for the disc everywhere (so `collision` is None there) and free in the searched grid
+    (`occupancy(resolution, disc)`): then these lookups give `validate_endpoints`' answer.
+    Elsewhere (an endpoint near an obstacle, where only the exact test decides) None."""
     world, footprint = problem.world, problem.footprint
     kind = type(world)
     if type(footprint) is not Disc or kind.collision is not GridWorld.collision \
@@ -262,7 +272,7 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
     resolution = planner.params.resolution
     if resolution is not None and not math.isclose(resolution, planning.resolution):
         return None
-    grid = planning.inflated(footprint.radius)
+    grid, sure = world.search_cells(footprint.radius, planner.crosses_cells)
     b = planning.bounds
     start, goal = problem.start, problem.goal
     x, y, u, v = start[0], start[1], goal[0], goal[1]
@@ -271,8 +281,7 @@ def native_endpoints(planner: GridPlanner, problem: Problem) -> tuple | None:
         return None
     s = grid.clamped_cell_of(x, y)
     g = grid.clamped_cell_of(u, v)
-    blocked = grid.blocked
-    if blocked[s[1], s[0]] or blocked[g[1], g[0]]:
+    if not (sure[s[1], s[0]] and sure[g[1], g[0]]):
         return None
     return problem, start, goal, footprint, world, grid, s, g
 
@@ -288,6 +297,9 @@ def endpoint_cells(grid: OccupancyGrid, problem: Problem) -> tuple[tuple[int, in
                 ("start", problem.start, start, PlanStatus.INVALID_START),
                 ("goal", problem.goal, goal, PlanStatus.INVALID_GOAL)):
             if blocked[iy, ix]:
+                radius = problem.footprint.bounding_radius
+                grown = (f" grown for the robot's {radius:g} m radius (a cell this near an "
+                         "obstacle is blocked so that the planner's moves clear it)") if radius > 0 else ""
                 return Plan(status, message=f"{which} ({point[0]:g}, {point[1]:g}) falls in "
-                            f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid")
+                            f"blocked cell ({ix}, {iy}) of the {grid.resolution:g} m grid{grown}")
     return start, goal

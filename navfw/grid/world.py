@@ -2,10 +2,12 @@
 
 A subclass only says how to build its layers: the true obstacle cells, the inflated cells
 planners must avoid, and optionally which named obstacle each cell belongs to. The base
-answers every World query from them: disc checks on the grid grown by the disc (exact segment
-checks by cell traversal, not sampling), polygon footprints checked exactly against the blocked
-cells' squares (their motions sampled at a quarter cell), the grid view at any resolution, and
-collision checks of driven trajectories against the true, uninflated obstacles.
+answers every World query from them: discs and their straight motions checked exactly against
+the blocked cells' squares (navfw.grid.disc_cells; radius 0 by the point's cell and the exact
+cell walk), polygon footprints checked exactly against the squares too (their motions sampled
+at a quarter cell), the grid view at any resolution (grown so that moves between neighbouring
+free centres pass those exact checks, `moves_reach`), and collision checks of driven
+trajectories against the true, uninflated obstacles.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import numpy as np
 from navfw.footprint import Footprint, NonConvexPolygon, Polygon
 from navfw.grid import Bounds, OccupancyGrid, inflate
 from navfw.limits import check_resolution
+from navfw.grid.disc_cells import disc_hit, first_capsule_hit, verdict_codes
 from navfw.grid.footprint_cells import first_polygon_hit
 from navfw.grid.segment_walk import first_blocked_on_segment  # noqa: F401  (0.2 import path)
 from navfw.defaults import interpolate_pose, queries_per_footprint, sampled_motion_contact
@@ -65,6 +68,14 @@ def inflate_disc(raw: OccupancyGrid, radius: float) -> OccupancyGrid:
                          raw.resolution, raw.cost)
 
 
+def moves_reach(radius: float, resolution: float) -> float:
+    """How far from every blocked square a free cell's centre must be so that a disc of
+    `radius` moving straight between two neighbouring free centres (diagonals included) never
+    overlaps a square: sqrt(radius^2 + resolution^2 / 2), 0 for a point (whose cell walk is
+    exact). Half a diagonal move is resolution / sqrt(2); the disc is deepest at its middle."""
+    return math.sqrt(radius * radius + resolution * resolution / 2.0) if radius > 0 else 0.0
+
+
 class GridWorld(World):
     """A world whose obstacles are grid cells. Subclasses implement `build_layers`."""
 
@@ -94,12 +105,16 @@ class GridWorld(World):
         return True
 
     def occupancy(self, resolution: float | None = None, footprint: Footprint = POINT) -> OccupancyGrid:
-        """The planning grid grown by the footprint's bounding disc, at `resolution`.
+        """The grid grid planners search for the footprint's bounding disc, at `resolution`.
 
-        Another resolution resamples the grown native grid (a cell is blocked when it overlaps a
-        blocked native cell), so a free cell's centre is free under `collision` too. For a
-        polygon, whose every vertex must stay inside the bounds, cells closer to the bounds than
-        its bounding radius are blocked as well.
+        Radius 0: the planning grid itself. A disc of radius r > 0: a cell is blocked when its
+        centre is closer than sqrt(r^2 + res^2 / 2) to a blocked square (`moves_reach`), which
+        makes every move between neighbouring free centres, diagonals past a corner included,
+        free under the exact `motion_contact`. Another resolution resamples the native grid
+        grown by that plus half a native cell's diagonal (a cell is blocked when it overlaps a
+        blocked native cell), so the same holds there. For a polygon, whose every vertex must
+        stay inside the bounds, cells closer to the bounds than its bounding radius are blocked
+        as well.
         """
         grid = self.layers.planning
         radius = footprint.bounding_radius
@@ -107,14 +122,60 @@ class GridWorld(World):
             check_resolution(self, float(resolution))     # before the grid is allocated
             grid = self._resampled(float(resolution), round(radius, 12))
         else:
-            grid = grid.inflated(radius)
+            grid = grid.inflated(moves_reach(radius, grid.resolution))
         if isinstance(footprint, Polygon) and radius > 0:
             grid = self._inside_bounds(grid, round(radius, 12))
         return grid
 
+    def cell_occupancy(self, resolution: float | None = None,
+                       footprint: Footprint = POINT) -> OccupancyGrid:
+        """`occupancy` for planners whose segments cross cells anywhere (any-angle: theta-star):
+        a cell is free only when the footprint's bounding disc is free at every point of it (its
+        centre at least r + half a cell diagonal from every blocked square), so a line of sight
+        through free cells passes the exact motion check. Radius 0: `occupancy`'s grid."""
+        radius = footprint.bounding_radius
+        if radius <= 0:
+            return self.occupancy(resolution, footprint)
+        grid = self.search_cells(round(radius, 12), any_angle=True)[0]
+        if resolution is not None and not math.isclose(resolution, grid.resolution):
+            check_resolution(self, float(resolution))
+            grid = self._resampled_cells(float(resolution), round(radius, 12))
+        if isinstance(footprint, Polygon):
+            grid = self._inside_bounds(grid, round(radius, 12))
+        return grid
+
+    def search_cells(self, radius: float, any_angle: bool = False) -> tuple[OccupancyGrid, np.ndarray]:
+        """(the grid planners search for a disc of `radius` at the world's resolution:
+        `occupancy`'s, or `cell_occupancy`'s when `any_angle`; an (ny, nx) bool raster, True
+        where every point of the cell is free for the disc under `collision`, and the cell
+        free in both grids). Grid planners look their endpoints up in it (one index each) and
+        ask `collision` only where it says False."""
+        key = (radius, any_angle)
+        cached = self.__dict__.setdefault("_search_cells", {}).get(key)
+        if cached is None:
+            planning = self.layers.planning
+            sure = verdict_codes(planning, radius) == 0 if radius > 0 else ~planning.blocked
+            if any_angle and radius > 0:
+                grid = OccupancyGrid(~sure, planning.xmin, planning.ymin, planning.resolution,
+                                     planning.cost)
+            else:
+                grid = planning.inflated(moves_reach(radius, planning.resolution))
+            cached = self.__dict__["_search_cells"][key] = (grid, sure)
+        return cached
+
+    @functools.lru_cache(maxsize=16)
+    def _resampled_cells(self, resolution: float, radius: float) -> OccupancyGrid:
+        """cell_occupancy at another resolution: blocked when it overlaps a native cell that
+        is not free at every point."""
+        return resample(self.search_cells(radius, any_angle=True)[0], resolution)
+
     @functools.lru_cache(maxsize=16)
     def _resampled(self, resolution: float, radius: float) -> OccupancyGrid:
-        return resample(self.layers.planning.inflated(radius), resolution)
+        planning = self.layers.planning
+        reach = moves_reach(radius, resolution)
+        if reach > 0:
+            reach += planning.resolution * math.sqrt(0.5)   # the resampled centre's native cell
+        return resample(planning.inflated(reach), resolution)
 
     @functools.lru_cache(maxsize=16)
     def _inside_bounds(self, grid: OccupancyGrid, radius: float) -> OccupancyGrid:
@@ -228,11 +289,17 @@ class GridWorld(World):
             vertices = footprint.at(x, y, pose.theta)
             hit = first_polygon_hit(planning, vertices)
             return None if hit is None else self.describe_cell(*hit, footprint=footprint)
-        grid = planning.inflated(footprint.bounding_radius)   # what occupancy(footprint=...) gives
-        ix, iy = grid.clamped_cell_of(x, y)
-        if grid.blocked[iy, ix]:
-            return self.describe_cell(ix, iy, footprint=footprint)
-        return None
+        radius = footprint.radius
+        if radius <= 0:                                    # a point: its cell
+            ix, iy = planning.clamped_cell_of(x, y)
+            return self.describe_cell(ix, iy, footprint=footprint) if planning.blocked[iy, ix] else None
+        # Exact against the squares, in Python (a one-off run's endpoint checks need no numba):
+        # one lookup where every point of the cell is free, else the readable disc test.
+        ix, iy = planning.clamped_cell_of(x, y)
+        if self.search_cells(radius)[1][iy, ix]:
+            return None
+        hit = disc_hit(planning, x, y, radius)
+        return None if hit is None else self.describe_cell(*hit, footprint=footprint)
 
     def _outside(self) -> str:
         b = self.bounds
@@ -251,8 +318,9 @@ class GridWorld(World):
             return f"{what} (the footprint overlaps blocked cell ({ix}, {iy}))"
         if footprint is not None:
             radius = footprint.radius
-        grown = " grown by the robot's radius" if radius > 0 else ""
-        return f"{what} (blocked cell ({ix}, {iy}){grown})"
+        if radius > 0:
+            return f"{what} (the disc overlaps blocked cell ({ix}, {iy}))"
+        return f"{what} (blocked cell ({ix}, {iy}))"
 
     def motion_contact(self, a: Pose, b: Pose, footprint: Footprint = POINT) -> Contact | None:
         queries = self._compiled_queries(footprint)
@@ -266,11 +334,10 @@ class GridWorld(World):
             return Contact(t, self.describe_cell(code % nx, code // nx, footprint=footprint))
         if isinstance(footprint, Polygon):
             return sampled_motion_contact(self, a, b, footprint)
-        grid = self.occupancy(footprint=footprint)
         for point in (a, b):
             if not self.bounds.contains(point[0], point[1]):
                 return Contact(0.0 if point is a else 1.0, "the bounds")
-        hit = first_blocked_on_segment(grid, a, b)
+        hit = first_capsule_hit(self.layers.planning, a, b, footprint.radius)
         if hit is None:
             return None
         t, ix, iy = hit
@@ -291,7 +358,9 @@ class GridWorld(World):
         if isinstance(footprint, Polygon):
             return self._polygon_trajectory_collision(points, footprint)
         points = points[:, :2].reshape(-1, 2) if points.ndim == 2 else points.reshape(-1, 2)
-        raw = self.layers.raw.inflated(footprint.radius)
+        if footprint.radius > 0:
+            return self._disc_trajectory_collision(points, footprint)
+        raw = self.layers.raw
         b = self.bounds
         outside = ((points[:, 0] < b.xmin) | (points[:, 0] > b.xmax)
                    | (points[:, 1] < b.ymin) | (points[:, 1] > b.ymax))
@@ -311,6 +380,24 @@ class GridWorld(World):
                 return first, "outside the bounds"
             return first, self._raw_description(int(cells[first, 0]), int(cells[first, 1]))
         return None
+
+    def _disc_trajectory_collision(self, points: np.ndarray,
+                                   footprint: Footprint) -> tuple[int, str] | None:
+        """A driven path of a disc against the raw cells, exactly: the first point outside the
+        bounds, or whose straight segment from the previous point overlaps a blocked square."""
+        from navfw.grid.queries import GridQueries
+
+        raw = self.layers.raw
+        queries = self.__dict__.setdefault("_raw_disc_queries", {}).get(footprint.radius)
+        if queries is None:           # small grids: the readable test, numba left unloaded
+            queries = GridQueries(_RawLayer(self), footprint, cells=raw.nx * raw.ny)
+            self.__dict__["_raw_disc_queries"][footprint.radius] = queries
+        index, code = queries.path_hit(np.ascontiguousarray(points, dtype=np.float64))
+        if index < 0:
+            return None
+        if code < 0:
+            return index, "outside the bounds"
+        return index, self._raw_description(code % raw.nx, code // raw.nx)
 
     def _polygon_trajectory_collision(self, points: np.ndarray,
                                       footprint: Polygon) -> tuple[int, str] | None:
@@ -346,6 +433,15 @@ class GridWorld(World):
 
     def drawing(self) -> WorldDrawing:
         return WorldDrawing(grid=self.layers.planning, landmarks=self.landmarks())
+
+
+class _RawLayer:
+    """A grid world seen through its raw (uninflated) cells, for the driven-path check's disc
+    queries (GridQueries reads `bounds` and `layers.planning`)."""
+
+    def __init__(self, world: GridWorld) -> None:
+        self.bounds = world.bounds
+        self.layers = GridLayers(raw=world.layers.raw, planning=world.layers.raw)
 
 
 def resample(grid: OccupancyGrid, resolution: float) -> OccupancyGrid:
