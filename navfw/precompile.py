@@ -6,6 +6,12 @@ every process that meets a kernel first. `python -m navfw.precompile [-j N]` pla
 of each compiled planner family on each kind of world (grid, polygon scene, terrain) in N
 processes at once, so later processes load every kernel from the cache. With a warm cache it only
 loads them (about a second per process).
+
+numba keys each cached kernel on its own source file only: a kernel that calls one in another
+file (curve_kernel -> shape_kernel, the fused grid plans -> astar_kernel) keeps the callee's old
+code after that other file is edited. `--fresh` deletes navfw's cached kernels first, so every
+kernel is compiled from the sources as they are (do it after editing a kernel in a checkout;
+installs and upgrades from a package change every file, which numba notices).
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 @dataclass(frozen=True)
@@ -113,13 +120,45 @@ def precompile(jobs: int = 2, quiet: bool = False) -> int:
     return failed
 
 
+def cached_kernel_files() -> list[Path]:
+    """navfw's numba cache files (index .nbi and data .nbc) wherever navfw.grid.jit keeps them."""
+    from navfw.grid import jit
+
+    jit.import_numba()
+    root = jit.cache_dir()
+    if root is None:
+        return []
+    package = Path(jit.__file__).resolve().parent.parent
+    if root.resolve().is_relative_to(package):       # in-tree: __pycache__ next to each module
+        folders = [p for p in package.rglob("__pycache__") if p.is_dir()]
+    else:                                            # numba mirrors the module paths under root
+        folders = [root]
+    return sorted(f for folder in folders for pattern in ("*.nbi", "*.nbc")
+                  for f in folder.rglob(pattern) if "navfw" in str(f))
+
+
+def forget_kernels(quiet: bool = False) -> int:
+    """Delete navfw's cached kernels; returns how many files went."""
+    files = cached_kernel_files()
+    for f in files:
+        f.unlink(missing_ok=True)
+    if not quiet:
+        print(f"navfw: deleted {len(files)} cached kernel files")
+    return len(files)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m navfw.precompile", description=__doc__)
     parser.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                         help="processes compiling at once (default: one per core)")
+    parser.add_argument("--fresh", action="store_true",
+                        help="delete navfw's cached kernels first and compile them all anew "
+                             "(after editing a kernel: numba does not notice an edited callee)")
     parser.add_argument("--part", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--parts", type=int, default=1, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.fresh and args.part is None:
+        forget_kernels()
     if args.part is not None:
         print("\n".join(run_part(args.part, args.parts)), flush=True)
         return 0
