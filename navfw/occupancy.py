@@ -167,7 +167,10 @@ def inflate(blocked: np.ndarray, radius_cells: float) -> np.ndarray:
     A free cell is marked when the distance from its centre to the nearest point of a blocked
     cell's square is strictly less than the radius.
     """
-    r = int(math.ceil(radius_cells + 0.5))
+    ny, nx = blocked.shape
+    if radius_cells > math.hypot(nx, ny) and blocked.any():
+        return np.ones_like(blocked)       # every centre is closer than that to any square
+    r = min(int(math.ceil(radius_cells + 0.5)), max(nx, ny))   # longer shifts leave the grid
     out = blocked.copy()
     for dy in range(-r, r + 1):
         for dx in range(-r, r + 1):
@@ -190,5 +193,7 @@ def inflate_square(blocked: np.ndarray, k: int) -> np.ndarray:
 def _or_shifted(out: np.ndarray, blocked: np.ndarray, dx: int, dy: int) -> None:
     """out[iy + dy, ix + dx] |= blocked[iy, ix] wherever both are inside the array."""
     ny, nx = blocked.shape
+    if abs(dx) >= nx or abs(dy) >= ny:
+        return                             # every shifted cell lands outside the array
     src = blocked[max(0, -dy):ny - max(0, dy), max(0, -dx):nx - max(0, dx)]
     out[max(0, dy):ny - max(0, -dy), max(0, dx):nx - max(0, -dx)] |= src

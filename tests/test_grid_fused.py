@@ -227,6 +227,27 @@ def test_endpoints_the_fused_call_does_not_take_get_the_generic_answers(den312d)
     _same(floats64, planner.plan(den312d, start, goal))
 
 
+@pytest.mark.parametrize("name", ["astar", "jps", "theta-star", "dijkstra", "weighted-astar"])
+def test_a_point_that_is_not_finite_gets_the_generic_message_for_a_disc_too(name):
+    """Radius > 0 looks the endpoints up in the disc's grid first (review: NaN raised there)."""
+    blocked = np.zeros((20, 20), bool)
+    blocked[5:15, 10] = True
+    world, planner = _world(blocked), _planner(name)
+    assert planner.plan(world, (2.5, 2.5), (17.5, 17.5), radius=0.4).solved   # fused call made
+    for a, b in (((float("nan"), 1.0), (17.5, 17.5)), ((2.5, 2.5), (float("inf"), 1.0))):
+        plan = planner.plan(world, a, b, radius=0.4)
+        assert (plan.status, plan.message) == _generic_or_bad(planner, world, a, b)
+        assert "is not a finite point" in plan.message
+
+
+def test_a_disc_wider_than_the_whole_grid_is_refused_with_a_message():
+    """inflate once sliced past a small grid (review: ValueError on a 2 x 2 map, radius 2.5)."""
+    world, planner = _world(np.array([[False, False], [False, True]])), _planner("astar")
+    plan = planner.plan(world, (0.5, 0.5), (1.5, 0.5), radius=2.5)
+    assert plan.status.name == "INVALID_START" and "obstacle" in plan.message
+    assert "obstacle" in world.collision(Pose(0.5, 0.5), navfw.Disc(20.0))
+
+
 def _generic_or_bad(planner, world, a, b) -> tuple:
     """(status, message) of Planner.plan without GridPlanner's override."""
     class Plain(type(planner)):

@@ -158,7 +158,10 @@ class FusedPlan:
     def surely_free(self, x: float, y: float) -> bool:
         """For a disc of radius > 0: whether (x, y)'s cell is free for it at every point
         (GridWorld.search_cells), where the kernel's lookup in the searched grid is the exact
-        `collision`'s answer; elsewhere the generic path asks `collision`."""
+        `collision`'s answer; elsewhere the generic path asks `collision` (and words the
+        message for a point that is not finite)."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return False
         g = self.grid
         ix = math.floor((x - g.xmin) / g.resolution + 1e-9)
         iy = math.floor((y - g.ymin) / g.resolution + 1e-9)
