@@ -156,7 +156,7 @@ def test_plot_draws_true_shapes_and_grown_outline(tmp_path):
     assert all(s["clearance"] == 0.1 for s in drawing.shapes)
     plan = navfw.create("planner", "astar").plan(world, (0.5, 0.5), (9.5, 7.5), radius=0.1)
     assert plan.solved
-    fig = plot_run(drawing, plan, (0.5, 0.5), (9.5, 7.5), footprint=0.1, out=tmp_path / "p.png")
+    plot_run(drawing, plan, (0.5, 0.5), (9.5, 7.5), footprint=0.1, out=tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 10_000
 
 

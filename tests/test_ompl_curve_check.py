@@ -188,7 +188,7 @@ def test_the_suite_car_still_drives_a_3_m_aisle(tmp_path):
 
 def _random_motions(world, footprint, kind, radius, count, seed):
     query = _query(world, footprint, kind, radius)
-    check, space = query.curve, query.si.getStateSpace()
+    check = query.curve
     b, rng = world.bounds, np.random.default_rng(seed)
     for _ in range(count):
         a = (rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax), rng.uniform(-3, 3))

@@ -162,13 +162,8 @@ class FusedPlan:
         message for a point that is not finite)."""
         if not (math.isfinite(x) and math.isfinite(y)):
             return False
-        g = self.grid
-        ix = math.floor((x - g.xmin) / g.resolution + 1e-9)
-        iy = math.floor((y - g.ymin) / g.resolution + 1e-9)
-        nx, ny = g.nx, g.ny
-        ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
-        iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
-        return bool(self.sure[iy * nx + ix])
+        ix, iy = self.grid.clamped_cell_of(x, y)
+        return bool(self.sure[iy * self.grid.nx + ix])
 
     def run(self, planner: Any, x: float, y: float, u: float, v: float) -> Plan | None:
         """The planner's plan from (x, y) to (u, v), or None when an endpoint is not free (the
